@@ -1,0 +1,102 @@
+#include "cli_support.h"
+
+#include <atomic>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <unistd.h>
+
+namespace lodapp {
+
+namespace {
+std::atomic<bool> g_interrupted{false};
+extern "C" void on_sigint(int) { g_interrupted = true; }
+} // namespace
+
+Progress::Progress(std::string label) : label_(std::move(label)), tty_(::isatty(2) != 0) {
+    g_interrupted = false;
+    std::signal(SIGINT, on_sigint);
+}
+
+Progress::~Progress() {
+    finish();
+    std::signal(SIGINT, SIG_DFL);
+}
+
+bool Progress::interrupted() { return g_interrupted; }
+
+std::function<bool(double)> Progress::callback() {
+    return [this](double fraction) {
+        if (tty_) {
+            int percent = int(std::lround(std::min(1.0, std::max(0.0, fraction)) * 100));
+            if (percent != last_percent_) {
+                last_percent_ = percent;
+                int filled = percent * 30 / 100;
+                std::fprintf(stderr, "\r%s [%.*s%*s] %3d%%", label_.c_str(), filled,
+                             "##############################", 30 - filled, "", percent);
+                std::fflush(stderr);
+                drawn_ = true;
+            }
+        }
+        return !g_interrupted;
+    };
+}
+
+void Progress::finish() {
+    if (drawn_) {
+        std::fprintf(stderr, "\r%*s\r", int(label_.size()) + 40, "");
+        std::fflush(stderr);
+        drawn_ = false;
+    }
+}
+
+std::string Json::quote(const std::string& s) {
+    std::string out = "\"";
+    for (unsigned char c : s) {
+        if (c == '"' || c == '\\') {
+            out.push_back('\\');
+            out.push_back(char(c));
+        } else if (c < 0x20) {
+            char buf[8];
+            std::snprintf(buf, sizeof buf, "\\u%04x", c);
+            out += buf;
+        } else {
+            out.push_back(char(c));
+        }
+    }
+    return out + "\"";
+}
+
+Json& Json::num(const std::string& key, double v) {
+    char buf[64];
+    if (std::isfinite(v)) std::snprintf(buf, sizeof buf, "%.9g", v);
+    else std::snprintf(buf, sizeof buf, "null");
+    items_.emplace_back(key, buf);
+    return *this;
+}
+Json& Json::integer(const std::string& key, long long v) {
+    items_.emplace_back(key, std::to_string(v));
+    return *this;
+}
+Json& Json::str(const std::string& key, const std::string& v) {
+    items_.emplace_back(key, quote(v));
+    return *this;
+}
+Json& Json::boolean(const std::string& key, bool v) {
+    items_.emplace_back(key, v ? "true" : "false");
+    return *this;
+}
+Json& Json::raw(const std::string& key, const std::string& json) {
+    items_.emplace_back(key, json);
+    return *this;
+}
+std::string Json::dump() const {
+    std::string out = "{";
+    for (size_t i = 0; i < items_.size(); ++i) {
+        if (i) out += ", ";
+        out += quote(items_[i].first) + ": " + items_[i].second;
+    }
+    return out + "}";
+}
+
+} // namespace lodapp

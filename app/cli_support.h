@@ -1,0 +1,44 @@
+// lodlab CLI helpers: a terminal progress bar and a small JSON object writer.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace lodapp {
+
+/// A progress bar on stderr, drawn only when stderr is a terminal. Also turns SIGINT into a
+/// cancel request, so that long work stops cleanly and leaves no partial file.
+class Progress {
+public:
+    explicit Progress(std::string label);
+    ~Progress();
+    /// For SimplifyOptions::progress: draws and returns false once Ctrl-C was pressed.
+    std::function<bool(double)> callback();
+    void finish();
+    static bool interrupted();
+
+private:
+    std::string label_;
+    bool tty_;
+    int last_percent_ = -1;
+    bool drawn_ = false;
+};
+
+/// Builds one JSON object, keys in insertion order.
+class Json {
+public:
+    Json& num(const std::string& key, double v);
+    Json& integer(const std::string& key, long long v);
+    Json& str(const std::string& key, const std::string& v);
+    Json& boolean(const std::string& key, bool v);
+    Json& raw(const std::string& key, const std::string& json);
+    std::string dump() const;
+    static std::string quote(const std::string& s);
+
+private:
+    std::vector<std::pair<std::string, std::string>> items_;
+};
+
+} // namespace lodapp

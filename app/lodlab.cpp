@@ -1,0 +1,554 @@
+// lodlab: the command-line face of the core (simplify, build, extract, info, menu).
+//
+// Exit codes: 0 success, 1 bad input (one line "FILE: problem" on stderr, no output file),
+// 2 usage error.
+#include "cli_support.h"
+#include "mesh.h"
+#include "sequence.h"
+#include "simplify.h"
+
+#include <CLI/CLI.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+#include <unistd.h>
+
+using namespace lod;
+using lodapp::Json;
+using lodapp::Progress;
+
+namespace {
+
+struct UsageError : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+// ===========================================================================================
+// Shared option handling
+// ===========================================================================================
+
+struct MethodArgs {
+    std::string method;
+    std::string blend;
+    std::string ratios = "paper";
+};
+
+void add_method_options(CLI::App* cmd, MethodArgs& a) {
+    cmd->add_option("--method", a.method,
+                    "Measure: dclod, tclod, vollod, pvlod, fmlod, melod, fmslod, qem, or fastest "
+                    "(PVLOD evaluated once, paper Fig. 17 choice 5)");
+    cmd->add_option("--blend", a.blend, "Blend of measures with weights, e.g. dclod=95,tclod=60,vollod=20,pvlod=45");
+    cmd->add_option("--ratios", a.ratios, "Blend ratios: paper (Table 1) or auto (1/median of initial costs)")
+        ->check(CLI::IsMember({"paper", "auto"}));
+}
+
+MethodDescriptor parse_method(const std::string& method, const std::string& blend, const std::string& ratios) {
+    if (!method.empty() && !blend.empty()) throw UsageError("give --method or --blend, not both");
+    MethodDescriptor d;
+    d.ratio_mode = ratios == "auto" ? RatioMode::Auto : RatioMode::Paper;
+    if (!blend.empty()) {
+        std::string error;
+        if (!MethodDescriptor::parse_blend(blend, &d, &error)) throw UsageError("--blend: " + error);
+        return d;
+    }
+    std::string m = method.empty() ? "dclod" : method;
+    if (m == "fastest") return MethodDescriptor::fastest_pvlod();
+    Measure measure;
+    if (!parse_measure(m, &measure)) throw UsageError("unknown method '" + m + "'");
+    d = MethodDescriptor::single(measure);
+    return d;
+}
+
+std::string method_label(const MethodDescriptor& d) {
+    Measure m;
+    if (d.fastest) return "Fastest (PVLOD evaluated once)";
+    if (d.is_single(&m)) return measure_info(m).label;
+    return d.name();
+}
+
+void require_output_format(const std::string& path) {
+    std::string ext = file_extension(path);
+    if (ext != "obj" && ext != "off" && ext != "ply")
+        throw UsageError(path + ": unknown output format (expected .obj, .off or .ply)");
+}
+
+std::string weights_json(const MethodDescriptor& d) {
+    auto p = d.normalized_weights();
+    Json j;
+    for (int m = 0; m < kMeasureCount; ++m)
+        if (p[m] > 0) j.num(measure_info(Measure(m)).name, p[m]);
+    return j.dump();
+}
+
+void print_paper_summary(std::ostream& out, size_t vertices, size_t faces, double percent, size_t removed,
+                         double seconds, size_t faces_left) {
+    // The wording of the paper's text program (Fig. 17).
+    char buf[256];
+    out << "Total vertices used : " << vertices << "\n";
+    out << "Total faces displayed : " << faces << "\n";
+    std::snprintf(buf, sizeof buf, "Simplified %g%% which is %zu vertices.\n", percent, removed);
+    out << buf;
+    std::snprintf(buf, sizeof buf, "Amount of time used was %.3f seconds.\n", seconds);
+    out << buf;
+    out << "Faces left is : " << faces_left << "\n";
+}
+
+// ===========================================================================================
+// simplify
+// ===========================================================================================
+
+struct SimplifyArgs {
+    std::string input, output;
+    MethodArgs method;
+    double percent = -1;
+    long long faces = -1;
+    double angle = 90;
+    bool json = false;
+};
+
+int run_simplify(const SimplifyArgs& a) {
+    MethodDescriptor method = parse_method(a.method.method, a.method.blend, a.method.ratios);
+    require_output_format(a.output);
+    if (a.percent >= 0 && a.faces >= 0) throw UsageError("give --percent or --faces, not both");
+    double percent = a.percent < 0 && a.faces < 0 ? 90.0 : a.percent;
+    FilterReport report;
+    Mesh mesh = read_mesh(a.input, &report);
+
+    SimplifyOptions options;
+    options.method = method;
+    options.max_normal_angle_degrees = a.angle;
+    size_t n = mesh.vertex_count();
+    if (a.faces >= 0) options.min_triangles = size_t(a.faces);
+    else options.max_collapses = size_t(std::floor(percent * double(n) / 100.0 + 1e-9));
+    Progress progress("simplify");
+    options.progress = progress.callback();
+    CollapseTrace trace = simplify(mesh, options);
+    progress.finish();
+    if (trace.cancelled) throw InputError(a.input, "interrupted; nothing written");
+    ProgressiveSequence seq = build_sequence(mesh, trace, method);
+    size_t level = seq.collapse_count();
+    Mesh out = extract_level(mesh, seq, level);
+    write_mesh(a.output, out);
+
+    double achieved = 100.0 * double(level) / double(n);
+    if (a.faces < 0 && level < options.max_collapses)
+        std::fprintf(stderr, "%s: only %zu of %zu collapses are legal (%.2f%% of the vertices)\n", a.input.c_str(), level,
+                     options.max_collapses, achieved);
+    if (a.faces >= 0 && out.triangle_count() > size_t(a.faces))
+        std::fprintf(stderr, "%s: no legal collapse left at %zu faces (asked for %lld)\n", a.input.c_str(),
+                     out.triangle_count(), a.faces);
+    if (a.json) {
+        Json j;
+        j.str("method", method.name())
+            .raw("weights", weights_json(method))
+            .str("ratio_mode", method.ratio_mode == RatioMode::Paper ? "paper" : "auto")
+            .str("input", a.input)
+            .str("output", a.output)
+            .integer("input_vertices", (long long)n)
+            .integer("input_faces", (long long)mesh.triangle_count())
+            .integer("removed_vertices", (long long)level)
+            .integer("output_vertices", (long long)out.vertex_count())
+            .integer("output_faces", (long long)out.triangle_count())
+            .num("percent", achieved)
+            .num("error", seq.level_error(level))
+            .num("seconds", trace.seconds)
+            .integer("locked_vertices", (long long)trace.classification.locked_count);
+        std::cout << j.dump() << "\n";
+    } else {
+        std::cout << "Method : " << method_label(method) << "\n";
+        print_paper_summary(std::cout, n, mesh.triangle_count(), a.faces >= 0 ? std::round(achieved * 100) / 100 : percent,
+                            level, trace.seconds, out.triangle_count());
+    }
+    return 0;
+}
+
+// ===========================================================================================
+// build / extract / info
+// ===========================================================================================
+
+struct BuildArgs {
+    std::string input, output;
+    std::string methods = "all";
+    std::vector<std::string> blends;
+    std::string ratios = "paper";
+    double angle = 90;
+    bool json = false;
+};
+
+int run_build(const BuildArgs& a) {
+    if (file_extension(a.output) != "lodseq") throw UsageError(a.output + ": output must end in .lodseq");
+    std::vector<MethodDescriptor> methods;
+    if (a.methods == "all") {
+        for (int m = 0; m < kMeasureCount; ++m) methods.push_back(MethodDescriptor::single(Measure(m)));
+    } else if (!a.methods.empty() && a.methods != "none") {
+        std::stringstream ss(a.methods);
+        std::string item;
+        while (std::getline(ss, item, ',')) methods.push_back(parse_method(item, "", a.ratios));
+    }
+    for (const std::string& b : a.blends) methods.push_back(parse_method("", b, a.ratios));
+    if (methods.empty()) throw UsageError("no method to build");
+
+    LodFile file;
+    file.source_name = a.input;
+    file.base = read_mesh(a.input, &file.filter);
+    for (const MethodDescriptor& m : methods) {
+        SimplifyOptions options;
+        options.method = m;
+        options.max_normal_angle_degrees = a.angle;
+        Progress progress(m.name());
+        options.progress = progress.callback();
+        CollapseTrace trace = simplify(file.base, options);
+        progress.finish();
+        if (trace.cancelled) throw InputError(a.input, "interrupted; nothing written");
+        file.sequences.push_back(build_sequence(file.base, trace, m));
+        if (!a.json)
+            std::printf("%-28s %7zu collapses, coarsest %7u faces, %.3f s\n", m.name().c_str(),
+                        file.sequences.back().collapse_count(),
+                        file.sequences.back().level_triangle_count(file.sequences.back().collapse_count()), trace.seconds);
+    }
+    std::string bytes = encode_lodseq(file);
+    write_file_atomic(a.output, bytes);
+    if (a.json) {
+        std::string list = "[";
+        for (size_t i = 0; i < file.sequences.size(); ++i) {
+            const ProgressiveSequence& s = file.sequences[i];
+            Json j;
+            j.str("method", s.method.name())
+                .integer("collapses", (long long)s.collapse_count())
+                .integer("coarsest_faces", s.level_triangle_count(s.collapse_count()))
+                .num("seconds", s.build_seconds);
+            list += (i ? ", " : "") + j.dump();
+        }
+        list += "]";
+        Json j;
+        j.str("output", a.output).integer("bytes", (long long)bytes.size()).raw("methods", list);
+        std::cout << j.dump() << "\n";
+    } else {
+        std::printf("wrote %s (%zu bytes, %.1f bytes per triangle)\n", a.output.c_str(), bytes.size(),
+                    double(bytes.size()) / double(file.base.triangle_count()));
+    }
+    return 0;
+}
+
+const ProgressiveSequence& find_sequence(const LodFile& file, const std::string& path, const std::string& wanted_raw) {
+    if (file.sequences.empty()) throw InputError(path, "holds no sequence");
+    if (wanted_raw.empty()) return file.sequences.front();
+    std::string wanted = wanted_raw;
+    for (char& c : wanted) c = char(std::tolower((unsigned char)c));
+    for (const ProgressiveSequence& s : file.sequences)
+        if (s.method.name() == wanted) return s;
+    if (wanted[0] == '#') {
+        char* end = nullptr;
+        long i = std::strtol(wanted.c_str() + 1, &end, 10);
+        if (*end == 0 && i >= 0 && size_t(i) < file.sequences.size()) return file.sequences[size_t(i)];
+    }
+    // "blend" alone picks the first blend
+    for (const ProgressiveSequence& s : file.sequences)
+        if (wanted == "blend" && s.method.active_count() > 1) return s;
+    std::string held;
+    for (size_t i = 0; i < file.sequences.size(); ++i) held += (i ? ", " : "") + file.sequences[i].method.name();
+    throw InputError(path, "holds no sequence for method '" + wanted_raw + "' (it holds: " + held + ")");
+}
+
+struct ExtractArgs {
+    std::string input, output, method;
+    double percent = -1;
+    long long faces = -1;
+    bool json = false;
+};
+
+int run_extract(const ExtractArgs& a) {
+    require_output_format(a.output);
+    if (a.percent >= 0 && a.faces >= 0) throw UsageError("give --percent or --faces, not both");
+    if (a.percent < 0 && a.faces < 0) throw UsageError("give --percent or --faces");
+    LodFile file = read_lodseq(a.input);
+    const ProgressiveSequence& seq = find_sequence(file, a.input, a.method);
+    size_t level = a.faces >= 0 ? seq.level_for_faces(size_t(a.faces)) : seq.level_for_percent(a.percent);
+    Mesh out = extract_level(file.base, seq, level);
+    write_mesh(a.output, out);
+    if (a.json) {
+        Json j;
+        j.str("method", seq.method.name())
+            .integer("level", (long long)level)
+            .integer("output_vertices", (long long)out.vertex_count())
+            .integer("output_faces", (long long)out.triangle_count())
+            .num("error", seq.level_error(level));
+        std::cout << j.dump() << "\n";
+    } else {
+        std::printf("%s level %zu: %zu vertices, %zu faces, error %.6g of the diagonal -> %s\n", seq.method.name().c_str(),
+                    level, out.vertex_count(), out.triangle_count(), seq.level_error(level), a.output.c_str());
+    }
+    return 0;
+}
+
+void print_filter(const FilterReport& r) {
+    std::printf("read          : %zu vertices, %zu faces (%zu polygons triangulated)\n", r.input_vertex_count,
+                r.input_face_count, r.polygon_count);
+    std::printf("noise dropped : %zu standalone vertices, %zu welded vertices, %zu lines/points/2-vertex faces,\n"
+                "                %zu degenerate triangles, %zu duplicate triangles\n",
+                r.standalone_vertex_count, r.welded_vertex_count, r.line_count, r.degenerate_count, r.duplicate_count);
+    std::printf("kept          : %zu vertices, %zu triangles\n", r.output_vertex_count, r.output_triangle_count);
+}
+
+std::string filter_json(const FilterReport& r) {
+    Json j;
+    j.integer("input_vertices", (long long)r.input_vertex_count)
+        .integer("input_faces", (long long)r.input_face_count)
+        .integer("polygons", (long long)r.polygon_count)
+        .integer("standalone_vertices", (long long)r.standalone_vertex_count)
+        .integer("welded_vertices", (long long)r.welded_vertex_count)
+        .integer("lines", (long long)r.line_count)
+        .integer("degenerate_triangles", (long long)r.degenerate_count)
+        .integer("duplicate_triangles", (long long)r.duplicate_count)
+        .integer("vertices", (long long)r.output_vertex_count)
+        .integer("faces", (long long)r.output_triangle_count);
+    return j.dump();
+}
+
+int run_info(const std::string& path, bool json) {
+    if (is_lodseq_file(path)) {
+        LodFile file = read_lodseq(path);
+        Classification c = classify_vertices(file.base);
+        if (json) {
+            std::string list = "[";
+            for (size_t i = 0; i < file.sequences.size(); ++i) {
+                const ProgressiveSequence& s = file.sequences[i];
+                Json j;
+                j.str("method", s.method.name())
+                    .integer("collapses", (long long)s.collapse_count())
+                    .integer("coarsest_vertices", s.level_vertex_count(s.collapse_count()))
+                    .integer("coarsest_faces", s.level_triangle_count(s.collapse_count()))
+                    .num("coarsest_error", s.level_error(s.collapse_count()))
+                    .num("seconds", s.build_seconds);
+                list += (i ? ", " : "") + j.dump();
+            }
+            list += "]";
+            Json j;
+            j.str("file", path).str("kind", "lodseq").str("source", file.source_name)
+                .integer("vertices", (long long)file.base.vertex_count())
+                .integer("faces", (long long)file.base.triangle_count())
+                .integer("centre_vertices", (long long)c.centre_count)
+                .integer("boundary_vertices", (long long)c.boundary_count)
+                .integer("locked_vertices", (long long)c.locked_count)
+                .raw("filter", filter_json(file.filter))
+                .raw("methods", list);
+            std::cout << j.dump() << "\n";
+            return 0;
+        }
+        std::printf("%s: lodseq, base mesh from %s\n", path.c_str(), file.source_name.c_str());
+        print_filter(file.filter);
+        std::printf("classes       : %zu Centre, %zu Boundary, %zu locked\n", c.centre_count, c.boundary_count, c.locked_count);
+        std::printf("methods       : %zu\n", file.sequences.size());
+        for (const ProgressiveSequence& s : file.sequences)
+            std::printf("  %-34s %7zu collapses -> %7u vertices, %7u faces, error %.4g, built in %.3f s\n",
+                        s.method.name().c_str(), s.collapse_count(), s.level_vertex_count(s.collapse_count()),
+                        s.level_triangle_count(s.collapse_count()), s.level_error(s.collapse_count()), s.build_seconds);
+        return 0;
+    }
+    FilterReport r;
+    Mesh mesh = read_mesh(path, &r);
+    Classification c = classify_vertices(mesh);
+    double diag = bounding_box_diagonal(mesh.positions.data(), mesh.vertex_count());
+    if (json) {
+        Json j;
+        j.str("file", path).str("kind", "mesh")
+            .integer("vertices", (long long)mesh.vertex_count())
+            .integer("faces", (long long)mesh.triangle_count())
+            .integer("centre_vertices", (long long)c.centre_count)
+            .integer("boundary_vertices", (long long)c.boundary_count)
+            .integer("locked_vertices", (long long)c.locked_count)
+            .integer("boundary_edges", (long long)c.boundary_edge_count)
+            .num("diagonal", diag)
+            .raw("filter", filter_json(r));
+        std::cout << j.dump() << "\n";
+        return 0;
+    }
+    std::printf("%s: mesh\n", path.c_str());
+    print_filter(r);
+    std::printf("classes       : %zu Centre, %zu Boundary, %zu locked (non-manifold)\n", c.centre_count,
+                c.boundary_count, c.locked_count);
+    std::printf("boundary edges: %zu\n", c.boundary_edge_count);
+    std::printf("bbox diagonal : %.6g\n", diag);
+    return 0;
+}
+
+// ===========================================================================================
+// menu: the paper's Fig. 17 dialogue
+// ===========================================================================================
+
+class Dialogue {
+public:
+    explicit Dialogue(std::istream& in) : in_(in) {}
+    std::string word(const char* prompt) {
+        std::cout << prompt << std::flush;
+        std::string w;
+        if (!(in_ >> w)) throw UsageError("menu: input ended before the dialogue was complete");
+        if (!interactive_) std::cout << w << "\n";
+        return w;
+    }
+    long integer(const char* prompt, long lo, long hi) {
+        std::string w = word(prompt);
+        char* end = nullptr;
+        long v = std::strtol(w.c_str(), &end, 10);
+        if (*end != 0 || v < lo || v > hi)
+            throw UsageError("menu: expected a whole number from " + std::to_string(lo) + " to " + std::to_string(hi) + ", got '" + w + "'");
+        return v;
+    }
+    double number(const char* prompt, double lo, double hi) {
+        std::string w = word(prompt);
+        char* end = nullptr;
+        double v = std::strtod(w.c_str(), &end);
+        if (*end != 0 || !(v >= lo && v <= hi))
+            throw UsageError("menu: expected a number from " + std::to_string(lo) + " to " + std::to_string(hi) + ", got '" + w + "'");
+        return v;
+    }
+    bool interactive_ = ::isatty(0) != 0;
+
+private:
+    std::istream& in_;
+};
+
+int run_menu(std::string input, const std::string& output) {
+    if (!output.empty()) require_output_format(output);
+    Dialogue d(std::cin);
+    if (input.empty()) input = d.word("Enter the model file (.obj, .off, .ply): ");
+    FilterReport report;
+    Mesh mesh = read_mesh(input, &report); // read first: a bad file fails before the questions
+    std::cout << "In this program, you can choose\n"
+                 "(1.) At what quality model or characteristics model that you want or\n"
+                 "(2.) At the fastest speed regardless of the quality model or\n"
+                 "(3.) The combination of the qualities.\n"
+                 "Choose one from below:\n"
+                 "For: Highest quality (Smoothest but lost some features) --> 1\n"
+                 "Medium quality (Smoother and lost a little bit features) --> 2\n"
+                 "Medium quality (Smooth and lost a little bit features) --> 3\n"
+                 "Low quality (Rough but preserve a lot of features) --> 4\n"
+                 "Fastest --> 5\n"
+                 "Combine several choices above --> 6\n";
+    // Choices 1-4 -> PVLOD, VolLOD, TCLOD, DCLOD (paper §6, Fig. 17). Default weights for a
+    // combination are the paper's example (95, 60, 20, 45): our choice, the paper names none.
+    const Measure choice_measure[5] = {Measure::PVLOD, Measure::PVLOD, Measure::VolLOD, Measure::TCLOD, Measure::DCLOD};
+    const double default_weight[5] = {0, 95, 60, 20, 45};
+    long choice = d.integer("Enter your choice: ", 1, 6);
+    MethodDescriptor method;
+    if (choice <= 4) {
+        method = MethodDescriptor::single(choice_measure[choice]);
+    } else if (choice == 5) {
+        method = MethodDescriptor::fastest_pvlod();
+    } else {
+        long count = d.integer("How many choices you want to combine? ", 1, 4);
+        std::vector<long> choices;
+        std::cout << "Please enter your choices now: " << std::flush;
+        for (long i = 0; i < count; ++i) {
+            long c = d.integer("", 1, 4);
+            for (long prev : choices)
+                if (prev == c) throw UsageError("menu: choice " + std::to_string(c) + " given twice");
+            choices.push_back(c);
+        }
+        long user = d.integer("Type (1) for user defined value or type (0) to use the default value: ", 0, 1);
+        std::vector<double> weights;
+        for (long c : choices) {
+            std::string prompt = "The weight for choice " + std::to_string(c) + " is ";
+            weights.push_back(user ? d.number(prompt.c_str(), 0, 1e9) : default_weight[c]);
+            if (!user) std::cout << prompt << default_weight[c] << "\n";
+        }
+        double sum = 0;
+        for (double w : weights) sum += w;
+        if (!(sum > 0)) throw UsageError("menu: the weights sum to zero");
+        std::cout << "The weight for the choices in percentage is:\n";
+        for (size_t i = 0; i < choices.size(); ++i) {
+            std::cout << "choice " << choices[i] << " is " << weights[i] / sum << "\n";
+            method.weights[int(choice_measure[choices[i]])] += weights[i];
+        }
+        method.ratio_mode = RatioMode::Paper;
+    }
+    double percent = d.number("How many percentage of vertices that you want to simplify: ", 0, 100);
+    std::cout << "Simplification started!\n";
+    SimplifyOptions options;
+    options.method = method;
+    options.max_collapses = size_t(std::floor(percent * double(mesh.vertex_count()) / 100.0 + 1e-9));
+    CollapseTrace trace = simplify(mesh, options);
+    ProgressiveSequence seq = build_sequence(mesh, trace, method);
+    Mesh out = extract_level(mesh, seq, seq.collapse_count());
+    if (!output.empty()) write_mesh(output, out);
+    print_paper_summary(std::cout, mesh.vertex_count(), mesh.triangle_count(), percent, seq.collapse_count(), trace.seconds,
+                        out.triangle_count());
+    if (!output.empty()) std::cout << "Written to " << output << "\n";
+    return 0;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"lodlab: level-of-detail simplification lab (Ng & Wong's measures, their blend, QEM)"};
+    app.require_subcommand(1);
+
+    SimplifyArgs sa;
+    CLI::App* simplify_cmd = app.add_subcommand("simplify", "Simplify a mesh and write the result");
+    simplify_cmd->add_option("input", sa.input, "Input mesh (.obj .off .ply)")->required();
+    simplify_cmd->add_option("-o,--output", sa.output, "Output mesh (.obj .off .ply)")->required();
+    add_method_options(simplify_cmd, sa.method);
+    simplify_cmd->add_option("--percent", sa.percent, "Percentage of vertices to remove (default 90)")->check(CLI::Range(0.0, 100.0));
+    simplify_cmd->add_option("--faces", sa.faces, "Stop at this many triangles instead")->check(CLI::NonNegativeNumber);
+    simplify_cmd->add_option("--angle", sa.angle, "Largest legal turn of a triangle normal, degrees (default 90)")->check(CLI::Range(1.0, 180.0));
+    simplify_cmd->add_flag("--json", sa.json, "Print one JSON object instead of the paper's summary");
+
+    BuildArgs ba;
+    CLI::App* build_cmd = app.add_subcommand("build", "Precompute progressive sequences into a .lodseq file");
+    build_cmd->add_option("input", ba.input, "Input mesh")->required();
+    build_cmd->add_option("-o,--output", ba.output, "Output .lodseq")->required();
+    build_cmd->add_option("--methods", ba.methods, "all, none, or a comma list of measures (and 'fastest')");
+    build_cmd->add_option("--blend", ba.blends, "Add a blended sequence (repeatable), e.g. pvlod=95,vollod=60");
+    build_cmd->add_option("--ratios", ba.ratios, "Ratios for blends: paper or auto")->check(CLI::IsMember({"paper", "auto"}));
+    build_cmd->add_option("--angle", ba.angle, "Largest legal turn of a triangle normal, degrees")->check(CLI::Range(1.0, 180.0));
+    build_cmd->add_flag("--json", ba.json, "Print one JSON object");
+
+    ExtractArgs ea;
+    CLI::App* extract_cmd = app.add_subcommand("extract", "Write one level of a .lodseq as a mesh");
+    extract_cmd->add_option("input", ea.input, "Input .lodseq")->required();
+    extract_cmd->add_option("-o,--output", ea.output, "Output mesh")->required();
+    extract_cmd->add_option("--method", ea.method, "Method name as 'lodlab info' lists it, or #INDEX (default: the first)");
+    extract_cmd->add_option("--percent", ea.percent, "Percentage of vertices removed")->check(CLI::Range(0.0, 100.0));
+    extract_cmd->add_option("--faces", ea.faces, "Coarsest level with at most this many triangles")->check(CLI::NonNegativeNumber);
+    extract_cmd->add_flag("--json", ea.json, "Print one JSON object");
+
+    std::string info_path;
+    bool info_json = false;
+    CLI::App* info_cmd = app.add_subcommand("info", "Counts, vertex classes, noise dropped, methods held");
+    info_cmd->add_option("file", info_path, "Mesh or .lodseq")->required();
+    info_cmd->add_flag("--json", info_json, "Print one JSON object");
+
+    std::string menu_input, menu_output;
+    CLI::App* menu_cmd = app.add_subcommand("menu", "The paper's Fig. 17 dialogue on stdin/stdout");
+    menu_cmd->add_option("input", menu_input, "Input mesh (asked for when missing)");
+    menu_cmd->add_option("-o,--output", menu_output, "Write the simplified mesh here");
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        int code = app.exit(e);
+        return code == 0 ? 0 : 2;
+    }
+    try {
+        if (*simplify_cmd) return run_simplify(sa);
+        if (*build_cmd) return run_build(ba);
+        if (*extract_cmd) return run_extract(ea);
+        if (*info_cmd) return run_info(info_path, info_json);
+        if (*menu_cmd) return run_menu(menu_input, menu_output);
+    } catch (const UsageError& e) {
+        std::fprintf(stderr, "lodlab: %s\n", e.what());
+        return 2;
+    } catch (const InputError& e) {
+        std::fprintf(stderr, "%s\n", e.what());
+        return 1;
+    } catch (const std::bad_alloc&) {
+        std::fprintf(stderr, "lodlab: out of memory\n");
+        return 1;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "lodlab: internal error: %s\n", e.what());
+        return 1;
+    }
+    return 2;
+}

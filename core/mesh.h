@@ -1,0 +1,92 @@
+// lodlab core: triangle meshes, input and the noise filter of Ng & Wong §3 step (1).
+//
+// Everything that enters lodlab passes through read_mesh(): it reads OBJ (tinyobjloader),
+// OFF and PLY (ASCII, binary little and big endian), triangulates polygons, and drops the
+// "noise" the paper's first step talks about. Errors a user can act on are thrown as
+// lod::InputError whose what() is one line: "FILE: problem".
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace lod {
+
+/// An indexed triangle mesh: 3 floats per vertex, 3 indices per triangle (counter-clockwise
+/// seen from outside when the file is consistently oriented).
+struct Mesh {
+    std::vector<float> positions;  ///< x,y,z per vertex; size 3 * vertex_count()
+    std::vector<uint32_t> indices; ///< 3 per triangle; every index < vertex_count()
+
+    size_t vertex_count() const { return positions.size() / 3; }
+    size_t triangle_count() const { return indices.size() / 3; }
+};
+
+/// A mesh as read from a file, before filtering: polygons of any size, CSR layout.
+struct RawMesh {
+    std::vector<float> positions;       ///< x,y,z per vertex
+    std::vector<uint32_t> face_offsets; ///< size face_count + 1
+    std::vector<uint32_t> face_indices; ///< vertex indices of all faces, concatenated
+    size_t line_count = 0;              ///< OBJ `l` elements and the like (dropped as noise)
+    size_t point_count = 0;             ///< OBJ `p` elements (dropped as noise)
+
+    size_t vertex_count() const { return positions.size() / 3; }
+    size_t face_count() const { return face_offsets.empty() ? 0 : face_offsets.size() - 1; }
+};
+
+/// What the noise filter dropped (paper §3: "standalone vertices and edges").
+struct FilterReport {
+    size_t input_vertex_count = 0;
+    size_t input_face_count = 0;       ///< faces as written in the file (any size)
+    size_t polygon_count = 0;          ///< faces with more than 3 corners, fan-triangulated
+    size_t line_count = 0;             ///< lines, points and faces with fewer than 3 corners
+    size_t degenerate_count = 0;       ///< triangles with a repeated index or zero area
+    size_t duplicate_count = 0;        ///< triangles on the same 3 vertices as an earlier one
+    size_t welded_vertex_count = 0;    ///< vertices merged into an exactly equal position
+    size_t standalone_vertex_count = 0;///< vertices referenced by no kept triangle
+    size_t output_vertex_count = 0;
+    size_t output_triangle_count = 0;
+};
+
+/// A problem with a file the user gave us. what() is "PATH: problem", one line.
+class InputError : public std::runtime_error {
+public:
+    InputError(const std::string& path, const std::string& problem)
+        : std::runtime_error(path + ": " + problem) {}
+};
+
+/// Reads OBJ, OFF or PLY (by extension, case-insensitive) into a RawMesh.
+/// Throws InputError for a missing, unreadable, truncated or malformed file, out-of-range
+/// indices and non-finite coordinates.
+RawMesh read_raw_mesh(const std::string& path);
+
+/// Parses a mesh from memory; `format` is "obj", "off" or "ply"; `name` is used in errors.
+RawMesh parse_raw_mesh(const std::string& bytes, const std::string& format, const std::string& name);
+
+/// Paper §3 step (1): triangulate, drop lines / degenerate / duplicate triangles, weld exactly
+/// equal positions, drop standalone vertices. `name` is used in errors. Throws InputError when
+/// no triangle is left.
+Mesh filter_mesh(const RawMesh& raw, const std::string& name, FilterReport* report = nullptr);
+
+/// read_raw_mesh + filter_mesh.
+Mesh read_mesh(const std::string& path, FilterReport* report = nullptr);
+
+/// Writes OBJ, OFF or PLY (binary little endian) by extension, atomically: the data goes to a
+/// temporary file beside `path` that is renamed over it only when complete. Throws InputError.
+void write_mesh(const std::string& path, const Mesh& mesh);
+
+/// Lower-case extension without the dot ("obj"), or "" when there is none.
+std::string file_extension(const std::string& path);
+
+/// Writes `bytes` to `path` atomically (temporary + rename). Throws InputError on failure.
+void write_file_atomic(const std::string& path, const std::string& bytes);
+
+/// Reads a whole file. Throws InputError when it is missing or unreadable.
+std::string read_file(const std::string& path);
+
+/// Axis-aligned bounding box diagonal length of the vertices (0 for an empty mesh).
+double bounding_box_diagonal(const float* positions, size_t vertex_count);
+
+} // namespace lod

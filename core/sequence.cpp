@@ -1,0 +1,427 @@
+// lodlab core: progressive sequence layout, replay and the .lodseq format (SPEC §5).
+#include "sequence.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+
+namespace lod {
+
+// ===========================================================================================
+// Levels
+// ===========================================================================================
+
+size_t ProgressiveSequence::level_for_percent(double percent) const {
+    percent = std::max(0.0, std::min(100.0, percent));
+    // floor with a little slack so that 90 % of 2903 (2612.7) gives 2612 and 50 % of 2 gives 1
+    size_t k = size_t(std::floor(percent * double(vertex_count) / 100.0 + 1e-9));
+    return std::min(k, collapse_count());
+}
+
+size_t ProgressiveSequence::level_for_faces(size_t faces) const {
+    if (faces >= triangle_count) return 0;
+    // triangles_after is non-increasing: first level with at most `faces` triangles
+    auto it = std::lower_bound(triangles_after.begin(), triangles_after.end(), uint32_t(std::min<size_t>(faces, UINT32_MAX)),
+                               [](uint32_t a, uint32_t b) { return a > b; });
+    if (it == triangles_after.end()) return collapse_count();
+    return size_t(it - triangles_after.begin()) + 1;
+}
+
+// ===========================================================================================
+// Layout
+// ===========================================================================================
+
+ProgressiveSequence build_sequence(const Mesh& base, const CollapseTrace& trace, const MethodDescriptor& method) {
+    ProgressiveSequence seq;
+    seq.method = method;
+    seq.ratios = trace.ratios;
+    seq.build_seconds = trace.seconds;
+    uint32_t n = uint32_t(base.vertex_count());
+    uint32_t f = uint32_t(base.triangle_count());
+    seq.vertex_count = n;
+    seq.triangle_count = f;
+    size_t k = trace.collapse_count();
+
+    // Vertices: never-removed first (base order), then the removed ones in reverse order.
+    std::vector<uint32_t> new_id(n, UINT32_MAX);
+    for (size_t i = 0; i < k; ++i) new_id[trace.removed_vertex[i]] = uint32_t(n - 1 - i);
+    seq.vertex_order.assign(n, 0);
+    uint32_t next = 0;
+    for (uint32_t v = 0; v < n; ++v)
+        if (new_id[v] == UINT32_MAX) new_id[v] = next++;
+    for (uint32_t v = 0; v < n; ++v) seq.vertex_order[new_id[v]] = v;
+
+    // Triangles: never-dying first (base order), then by death time, latest first.
+    std::vector<uint32_t> slot(f, UINT32_MAX);
+    // collapse i's dead triangles occupy [f - dead_offsets[i+1], f - dead_offsets[i])
+    for (size_t i = 0; i < k; ++i) {
+        uint32_t begin = trace.dead_offsets[i], end = trace.dead_offsets[i + 1];
+        for (uint32_t j = begin; j < end; ++j) slot[trace.dead_triangles[j]] = f - 1 - j;
+    }
+    next = 0;
+    for (uint32_t t = 0; t < f; ++t)
+        if (slot[t] == UINT32_MAX) slot[t] = next++;
+    seq.triangle_order.assign(f, 0);
+    for (uint32_t t = 0; t < f; ++t) seq.triangle_order[slot[t]] = t;
+
+    seq.target.resize(k);
+    seq.triangles_after.resize(k);
+    seq.error.assign(trace.error.begin(), trace.error.end());
+    seq.corner_offsets.assign(trace.corner_offsets.begin(), trace.corner_offsets.end());
+    seq.corners.resize(trace.corners.size());
+    for (size_t i = 0; i < k; ++i) {
+        seq.target[i] = new_id[trace.target_vertex[i]];
+        seq.triangles_after[i] = f - trace.dead_offsets[i + 1];
+    }
+    for (size_t c = 0; c < trace.corners.size(); ++c) {
+        uint32_t t = trace.corners[c] / 3, corner = trace.corners[c] % 3;
+        seq.corners[c] = 3 * slot[t] + corner;
+    }
+    if (!trace.new_position.empty()) {
+        std::vector<float> current(base.positions);
+        seq.positions_before.resize(3 * k);
+        seq.positions_after.resize(3 * k);
+        for (size_t i = 0; i < k; ++i) {
+            uint32_t w = trace.target_vertex[i];
+            for (int c = 0; c < 3; ++c) {
+                seq.positions_before[3 * i + c] = current[3 * w + c];
+                seq.positions_after[3 * i + c] = trace.new_position[3 * i + c];
+                current[3 * w + c] = trace.new_position[3 * i + c];
+            }
+        }
+    }
+    if (seq.corner_offsets.empty()) seq.corner_offsets.push_back(0);
+    return seq;
+}
+
+ProgressiveSequence build_sequence(const Mesh& base, const SimplifyOptions& options) {
+    return build_sequence(base, simplify(base, options), options.method);
+}
+
+void initial_buffers(const Mesh& base, const ProgressiveSequence& seq, std::vector<float>* positions,
+                     std::vector<uint32_t>* indices) {
+    uint32_t n = seq.vertex_count, f = seq.triangle_count;
+    std::vector<uint32_t> new_id(n);
+    for (uint32_t i = 0; i < n; ++i) new_id[seq.vertex_order[i]] = i;
+    positions->resize(size_t(3) * n);
+    for (uint32_t i = 0; i < n; ++i)
+        std::memcpy(&(*positions)[3 * size_t(i)], &base.positions[3 * size_t(seq.vertex_order[i])], 12);
+    indices->resize(size_t(3) * f);
+    for (uint32_t s = 0; s < f; ++s)
+        for (int c = 0; c < 3; ++c)
+            (*indices)[3 * size_t(s) + c] = new_id[base.indices[3 * size_t(seq.triangle_order[s]) + c]];
+}
+
+// ===========================================================================================
+// Replay
+// ===========================================================================================
+
+Replayer::Replayer(const Mesh& base, const ProgressiveSequence& seq) : seq_(&seq) {
+    initial_buffers(base, seq, &positions_, &indices_);
+}
+
+void Replayer::clear_dirty() {
+    dirty_begin_ = dirty_vbegin_ = SIZE_MAX;
+    dirty_end_ = dirty_vend_ = 0;
+}
+
+size_t Replayer::set_level(size_t level) {
+    const ProgressiveSequence& s = *seq_;
+    level = std::min(level, s.collapse_count());
+    size_t touched = 0;
+    const uint32_t* offsets = s.corner_offsets.data();
+    const uint32_t* corners = s.corners.data();
+    uint32_t* idx = indices_.data();
+    bool moves = s.moves_vertices();
+    size_t lo = dirty_begin_, hi = dirty_end_;
+    while (level_ < level) { // apply record level_
+        size_t i = level_;
+        uint32_t w = s.target[i];
+        for (uint32_t c = offsets[i]; c < offsets[i + 1]; ++c) {
+            idx[corners[c]] = w;
+            lo = std::min<size_t>(lo, corners[c]);
+            hi = std::max<size_t>(hi, corners[c] + 1);
+        }
+        if (moves) {
+            std::memcpy(&positions_[3 * size_t(w)], &s.positions_after[3 * i], 12);
+            dirty_vbegin_ = std::min<size_t>(dirty_vbegin_, w);
+            dirty_vend_ = std::max<size_t>(dirty_vend_, w + 1);
+        }
+        ++level_;
+        ++touched;
+    }
+    while (level_ > level) { // undo record level_ - 1
+        size_t i = level_ - 1;
+        uint32_t v = s.vertex_count - 1 - uint32_t(i);
+        for (uint32_t c = offsets[i]; c < offsets[i + 1]; ++c) {
+            idx[corners[c]] = v;
+            lo = std::min<size_t>(lo, corners[c]);
+            hi = std::max<size_t>(hi, corners[c] + 1);
+        }
+        if (moves) {
+            uint32_t w = s.target[i];
+            std::memcpy(&positions_[3 * size_t(w)], &s.positions_before[3 * i], 12);
+            dirty_vbegin_ = std::min<size_t>(dirty_vbegin_, w);
+            dirty_vend_ = std::max<size_t>(dirty_vend_, w + 1);
+        }
+        --level_;
+        ++touched;
+    }
+    dirty_begin_ = lo;
+    dirty_end_ = hi;
+    return touched;
+}
+
+Mesh Replayer::mesh() const {
+    Mesh m;
+    m.positions.assign(positions_.begin(), positions_.begin() + 3 * size_t(vertex_count()));
+    m.indices.assign(indices_.begin(), indices_.begin() + 3 * size_t(triangle_count()));
+    return m;
+}
+
+Mesh extract_level(const Mesh& base, const ProgressiveSequence& seq, size_t level) {
+    Replayer r(base, seq);
+    r.set_level(level);
+    return r.mesh();
+}
+
+// ===========================================================================================
+// .lodseq
+// ===========================================================================================
+
+namespace {
+
+const char kMagic[8] = {'L', 'O', 'D', 'S', 'E', 'Q', '\r', '\n'};
+constexpr uint32_t kVersion = 1;
+
+uint64_t fnv1a(const void* data, size_t size, uint64_t h = 1469598103934665603ull) {
+    const unsigned char* p = static_cast<const unsigned char*>(data);
+    for (size_t i = 0; i < size; ++i) h = (h ^ p[i]) * 1099511628211ull;
+    return h;
+}
+
+class Writer {
+public:
+    template <typename T> void pod(const T& v) { bytes.append(reinterpret_cast<const char*>(&v), sizeof(T)); }
+    template <typename T> void array(const std::vector<T>& v) {
+        pod(uint64_t(v.size()));
+        bytes.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+    }
+    void string(const std::string& s) {
+        pod(uint32_t(s.size()));
+        bytes.append(s);
+    }
+    std::string bytes;
+};
+
+class Reader {
+public:
+    Reader(const std::string& bytes, size_t end, const std::string& name) : b_(bytes), end_(end), name_(name) {}
+    template <typename T> T pod(const char* what) {
+        if (end_ - pos_ < sizeof(T)) fail(std::string("truncated in ") + what);
+        T v;
+        std::memcpy(&v, b_.data() + pos_, sizeof(T));
+        pos_ += sizeof(T);
+        return v;
+    }
+    template <typename T> std::vector<T> array(const char* what, uint64_t expected) {
+        uint64_t n = pod<uint64_t>(what);
+        if (n != expected) fail(std::string("bad length of ") + what + " (" + std::to_string(n) + ", expected " + std::to_string(expected) + ")");
+        return raw<T>(what, n);
+    }
+    template <typename T> std::vector<T> array_any(const char* what, uint64_t max) {
+        uint64_t n = pod<uint64_t>(what);
+        if (n > max) fail(std::string("bad length of ") + what);
+        return raw<T>(what, n);
+    }
+    std::string string(const char* what) {
+        uint32_t n = pod<uint32_t>(what);
+        if (n > end_ - pos_ || n > 4096) fail(std::string("bad length of ") + what);
+        std::string s = b_.substr(pos_, n);
+        pos_ += n;
+        return s;
+    }
+    [[noreturn]] void fail(const std::string& problem) const { throw InputError(name_, "damaged .lodseq: " + problem); }
+    size_t position() const { return pos_; }
+
+private:
+    template <typename T> std::vector<T> raw(const char* what, uint64_t n) {
+        if (n > (end_ - pos_) / sizeof(T)) fail(std::string("truncated in ") + what);
+        std::vector<T> v(n);
+        if (n) std::memcpy(v.data(), b_.data() + pos_, n * sizeof(T));
+        pos_ += n * sizeof(T);
+        return v;
+    }
+    const std::string& b_;
+    size_t pos_ = 0;
+    size_t end_;
+    const std::string& name_;
+};
+
+} // namespace
+
+uint64_t mesh_hash(const Mesh& mesh) {
+    uint64_t h = fnv1a(mesh.positions.data(), mesh.positions.size() * sizeof(float));
+    return fnv1a(mesh.indices.data(), mesh.indices.size() * sizeof(uint32_t), h);
+}
+
+std::string encode_lodseq(const LodFile& file) {
+    Writer w;
+    w.bytes.append(kMagic, 8);
+    w.pod(kVersion);
+    w.pod(uint32_t(file.base.vertex_count()));
+    w.pod(uint32_t(file.base.triangle_count()));
+    w.pod(uint32_t(file.sequences.size()));
+    w.pod(mesh_hash(file.base));
+    w.string(file.source_name);
+    const FilterReport& r = file.filter;
+    uint64_t report[10] = {r.input_vertex_count, r.input_face_count, r.polygon_count, r.line_count,
+                           r.degenerate_count, r.duplicate_count, r.welded_vertex_count,
+                           r.standalone_vertex_count, r.output_vertex_count, r.output_triangle_count};
+    for (uint64_t x : report) w.pod(x);
+    w.array(file.base.positions);
+    w.array(file.base.indices);
+    for (const ProgressiveSequence& s : file.sequences) {
+        for (double x : s.method.weights) w.pod(x);
+        w.pod(uint8_t(s.method.ratio_mode));
+        w.pod(uint8_t(s.method.fastest));
+        for (double x : s.ratios) w.pod(x);
+        w.pod(s.build_seconds);
+        w.pod(uint64_t(s.collapse_count()));
+        w.array(s.vertex_order);
+        w.array(s.triangle_order);
+        w.array(s.target);
+        w.array(s.corner_offsets);
+        w.array(s.corners);
+        w.array(s.triangles_after);
+        w.array(s.error);
+        w.array(s.positions_before);
+        w.array(s.positions_after);
+    }
+    uint64_t checksum = fnv1a(w.bytes.data(), w.bytes.size());
+    w.pod(checksum);
+    return w.bytes;
+}
+
+LodFile decode_lodseq(const std::string& bytes, const std::string& name) {
+    if (bytes.size() < 8 || std::memcmp(bytes.data(), kMagic, 8) != 0)
+        throw InputError(name, "not a .lodseq file (bad magic)");
+    if (bytes.size() < 8 + 4 + 8) throw InputError(name, "damaged .lodseq: truncated header");
+    uint32_t version;
+    std::memcpy(&version, bytes.data() + 8, 4);
+    if (version != kVersion)
+        throw InputError(name, ".lodseq version " + std::to_string(version) + " is not supported (this lodlab reads version " +
+                                   std::to_string(kVersion) + ")");
+    size_t body = bytes.size() - 8;
+    uint64_t stored;
+    std::memcpy(&stored, bytes.data() + body, 8);
+    if (fnv1a(bytes.data(), body) != stored) throw InputError(name, "damaged .lodseq: checksum mismatch (truncated or corrupted)");
+
+    Reader rd(bytes, body, name);
+    rd.pod<uint64_t>("magic");
+    rd.pod<uint32_t>("version");
+    LodFile file;
+    uint32_t n = rd.pod<uint32_t>("header");
+    uint32_t f = rd.pod<uint32_t>("header");
+    uint32_t methods = rd.pod<uint32_t>("header");
+    uint64_t hash = rd.pod<uint64_t>("header");
+    if (methods > 64) rd.fail("absurd method count " + std::to_string(methods));
+    file.source_name = rd.string("source name");
+    uint64_t report[10];
+    for (uint64_t& x : report) x = rd.pod<uint64_t>("filter report");
+    FilterReport& r = file.filter;
+    r.input_vertex_count = report[0]; r.input_face_count = report[1]; r.polygon_count = report[2];
+    r.line_count = report[3]; r.degenerate_count = report[4]; r.duplicate_count = report[5];
+    r.welded_vertex_count = report[6]; r.standalone_vertex_count = report[7];
+    r.output_vertex_count = report[8]; r.output_triangle_count = report[9];
+    file.base.positions = rd.array<float>("positions", uint64_t(n) * 3);
+    file.base.indices = rd.array<uint32_t>("indices", uint64_t(f) * 3);
+    for (uint32_t i : file.base.indices)
+        if (i >= n) rd.fail("base mesh index out of range");
+    for (float x : file.base.positions)
+        if (!std::isfinite(x)) rd.fail("non-finite position");
+    if (mesh_hash(file.base) != hash) rd.fail("base mesh hash mismatch");
+    for (uint32_t m = 0; m < methods; ++m) {
+        ProgressiveSequence s;
+        s.vertex_count = n;
+        s.triangle_count = f;
+        for (double& x : s.method.weights) {
+            x = rd.pod<double>("method");
+            if (!std::isfinite(x) || x < 0) rd.fail("bad method weight");
+        }
+        uint8_t mode = rd.pod<uint8_t>("method"), fastest = rd.pod<uint8_t>("method");
+        if (mode > 1 || fastest > 1 || s.method.active_count() == 0) rd.fail("bad method descriptor");
+        s.method.ratio_mode = RatioMode(mode);
+        s.method.fastest = fastest != 0;
+        for (double& x : s.ratios) x = rd.pod<double>("ratios");
+        s.build_seconds = rd.pod<double>("build time");
+        uint64_t k = rd.pod<uint64_t>("collapse count");
+        if (k >= n) rd.fail("collapse count " + std::to_string(k) + " not below vertex count");
+        s.vertex_order = rd.array<uint32_t>("vertex order", n);
+        s.triangle_order = rd.array<uint32_t>("triangle order", f);
+        s.target = rd.array<uint32_t>("targets", k);
+        s.corner_offsets = rd.array<uint32_t>("corner offsets", k + 1);
+        s.corners = rd.array_any<uint32_t>("corners", uint64_t(f) * 3 * (k + 1));
+        s.triangles_after = rd.array<uint32_t>("triangle counts", k);
+        s.error = rd.array<float>("errors", k);
+        s.positions_before = rd.array_any<float>("positions before", 3 * k);
+        s.positions_after = rd.array<float>("positions after", s.positions_before.size());
+        if (!s.positions_before.empty() && s.positions_before.size() != 3 * k) rd.fail("bad QEM position arrays");
+        // Validate: permutations, targets below the removed vertex, monotone counts, corners.
+        std::vector<uint8_t> seen(std::max(n, f), 0);
+        for (uint32_t v : s.vertex_order) {
+            if (v >= n || seen[v]) rd.fail("vertex order is not a permutation");
+            seen[v] = 1;
+        }
+        std::fill(seen.begin(), seen.end(), 0);
+        for (uint32_t t : s.triangle_order) {
+            if (t >= f || seen[t]) rd.fail("triangle order is not a permutation");
+            seen[t] = 1;
+        }
+        if (s.corner_offsets[0] != 0 || s.corner_offsets[k] != s.corners.size()) rd.fail("bad corner offsets");
+        uint32_t prev_tri = f;
+        for (uint64_t i = 0; i < k; ++i) {
+            uint32_t removed = n - 1 - uint32_t(i);
+            if (s.target[i] >= removed) rd.fail("collapse " + std::to_string(i) + " targets a vertex that is already removed");
+            if (s.corner_offsets[i + 1] < s.corner_offsets[i]) rd.fail("bad corner offsets");
+            if (s.triangles_after[i] > prev_tri) rd.fail("triangle counts increase");
+            prev_tri = s.triangles_after[i];
+            if (!std::isfinite(s.error[i]) || s.error[i] < 0) rd.fail("bad error value");
+            for (uint32_t c = s.corner_offsets[i]; c < s.corner_offsets[i + 1]; ++c)
+                if (s.corners[c] >= 3 * s.triangles_after[i]) rd.fail("corner outside the live triangles");
+        }
+        for (float x : s.positions_after)
+            if (!std::isfinite(x)) rd.fail("non-finite position");
+        // Replaying to the coarsest level must only reference live vertices; check once.
+        {
+            std::vector<float> pos;
+            std::vector<uint32_t> idx;
+            initial_buffers(file.base, s, &pos, &idx);
+            for (uint64_t i = 0; i < k; ++i) {
+                uint32_t removed = n - 1 - uint32_t(i);
+                for (uint32_t c = s.corner_offsets[i]; c < s.corner_offsets[i + 1]; ++c) {
+                    if (idx[s.corners[c]] != removed) rd.fail("collapse " + std::to_string(i) + " rewrites a corner of another vertex");
+                    idx[s.corners[c]] = s.target[i];
+                }
+            }
+            for (size_t j = 0; j < 3 * size_t(k == 0 ? f : s.triangles_after[k - 1]); ++j)
+                if (idx[j] >= n - k) rd.fail("coarsest level references a removed vertex");
+        }
+        file.sequences.push_back(std::move(s));
+    }
+    if (rd.position() != body) rd.fail("trailing bytes");
+    return file;
+}
+
+void write_lodseq(const std::string& path, const LodFile& file) { write_file_atomic(path, encode_lodseq(file)); }
+
+LodFile read_lodseq(const std::string& path) { return decode_lodseq(read_file(path), path); }
+
+bool is_lodseq_file(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    char buf[8];
+    return in.read(buf, 8) && std::memcmp(buf, kMagic, 8) == 0;
+}
+
+} // namespace lod

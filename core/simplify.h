@@ -1,0 +1,68 @@
+// lodlab core: vertex classification and the one half-edge-collapse engine that every
+// measure drives (Ng & Wong §3 steps 2-6).
+#pragma once
+
+#include "measures.h"
+#include "mesh.h"
+
+#include <functional>
+
+namespace lod {
+
+/// Paper §3: "Each Centre vertex is surrounded by a complete triangles-fan. The vertices with
+/// incomplete triangles-fan are classified as Boundary vertices." Anything else (pinched
+/// vertices, non-manifold edges, inconsistent orientation around the vertex) is Locked: never
+/// removed.
+enum class VertexClass : uint8_t { Centre = 0, Boundary = 1, Locked = 2 };
+
+struct Classification {
+    std::vector<VertexClass> classes; ///< one per vertex
+    size_t centre_count = 0;
+    size_t boundary_count = 0;
+    size_t locked_count = 0;
+    size_t boundary_edge_count = 0;
+};
+
+/// O(V + F). Classifies every vertex of a filtered mesh.
+Classification classify_vertices(const Mesh& mesh);
+
+struct SimplifyOptions {
+    MethodDescriptor method = MethodDescriptor::single(Measure::DCLOD);
+    /// A collapse is illegal when a surviving triangle's normal turns by more than this (SPEC §2).
+    double max_normal_angle_degrees = 90.0;
+    /// Stop after this many collapses; the default runs until no legal collapse remains.
+    size_t max_collapses = SIZE_MAX;
+    /// Also stop as soon as at most this many triangles are left (0: no such bound).
+    size_t min_triangles = 0;
+    /// Run the connectivity checker after every collapse (tests only: O(V + F) each time).
+    /// A violation throws std::logic_error naming the collapse and the broken invariant.
+    bool check_invariants = false;
+    /// Called about every 1 % of the vertices with the fraction done; return false to cancel.
+    std::function<bool(double)> progress;
+};
+
+/// The collapses in the order they happened, in the input mesh's vertex and triangle ids.
+struct CollapseTrace {
+    std::vector<uint32_t> removed_vertex;  ///< per collapse
+    std::vector<uint32_t> target_vertex;   ///< per collapse: the vertex it collapsed onto
+    std::vector<uint32_t> dead_offsets;    ///< CSR, size collapse_count + 1
+    std::vector<uint32_t> dead_triangles;  ///< triangles that vanish in each collapse (1 or 2)
+    std::vector<uint32_t> corner_offsets;  ///< CSR, size collapse_count + 1
+    std::vector<uint32_t> corners;         ///< corners 3*t+c that switch from removed to target
+    std::vector<float> new_position;       ///< 3 per collapse: target's new position (pure QEM only)
+    std::vector<float> error;              ///< per collapse: conservative Hausdorff bound of the
+                                           ///< level it yields, relative to the bbox diagonal
+    std::vector<float> cost;               ///< per collapse: the (blended) cost that chose it
+    std::array<double, kMeasureCount> ratios{}; ///< blend ratios r_m that were used
+    Classification classification;         ///< of the input mesh
+    double seconds = 0;                    ///< wall time of the simplification
+    bool cancelled = false;                ///< progress() asked to stop
+
+    size_t collapse_count() const { return removed_vertex.size(); }
+};
+
+/// Runs the collapse engine on a filtered mesh. Throws std::logic_error only when
+/// check_invariants finds a broken invariant (a bug).
+CollapseTrace simplify(const Mesh& mesh, const SimplifyOptions& options);
+
+} // namespace lod

@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# Fetch the larger benchmark meshes from Debian packages into ${1:-build/meshes}.
+# Only apt-get download + dpkg -x: nothing is installed.
+set -euo pipefail
+dest=${1:-build/meshes}
+mkdir -p "$dest"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+( cd "$tmp" && apt-get download glmark2-data libcgal-demo >/dev/null )
+for deb in "$tmp"/*.deb; do dpkg -x "$deb" "$tmp/x"; done
+cp "$tmp/x/usr/share/glmark2/models/bunny.obj" "$dest/bunny.obj"
+tar -xzf "$tmp/x/usr/share/doc/libcgal-dev/data.tar.gz" -C "$tmp" data/meshes/bunny00.off
+cp "$tmp/data/meshes/bunny00.off" "$dest/bunny00.off"
+echo "meshes in $dest: $(ls "$dest" | tr '\n' ' ')"
