@@ -481,6 +481,24 @@ RawMesh parse_obj(const std::string& bytes, const std::string& name) {
         raw.positions[i] = float(attrib.vertices[i]);
     }
     raw.face_offsets.push_back(0);
+    // tinyobjloader silently drops `f` lines with fewer than 3 corners: count them here.
+    for (size_t pos = 0; pos < bytes.size();) {
+        size_t end = bytes.find_first_of("\r\n", pos);
+        if (end == std::string::npos) end = bytes.size();
+        size_t i = pos;
+        while (i < end && (bytes[i] == ' ' || bytes[i] == '\t')) ++i;
+        if (i + 1 < end && bytes[i] == 'f' && (bytes[i + 1] == ' ' || bytes[i + 1] == '\t')) {
+            size_t tokens = 0;
+            for (size_t j = i + 1; j < end;) {
+                while (j < end && (bytes[j] == ' ' || bytes[j] == '\t')) ++j;
+                if (j < end && bytes[j] != '#') ++tokens;
+                else break;
+                while (j < end && bytes[j] != ' ' && bytes[j] != '\t') ++j;
+            }
+            if (tokens < 3) ++raw.line_count;
+        }
+        pos = end + 1;
+    }
     size_t face = 0;
     for (const tinyobj::shape_t& shape : reader.GetShapes()) {
         size_t corner = 0;

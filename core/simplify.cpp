@@ -71,6 +71,19 @@ struct Quadric {
                    2 * a23 * p.z + a33;
         return std::max(e, 0.0);
     }
+    // Minimiser on the segment a + t (b - a), t in [0, 1] (a 1-D quadratic in t).
+    bool segment_optimum(Vec3 a, Vec3 b, Vec3* p) const {
+        Vec3 d = b - a;
+        // Q(a + t d) = Q(a) + 2 t (A a + c).d + t^2 d.A d
+        Vec3 Aa{a00 * a.x + a01 * a.y + a02 * a.z + a03, a01 * a.x + a11 * a.y + a12 * a.z + a13,
+                a02 * a.x + a12 * a.y + a22 * a.z + a23};
+        Vec3 Ad{a00 * d.x + a01 * d.y + a02 * d.z, a01 * d.x + a11 * d.y + a12 * d.z, a02 * d.x + a12 * d.y + a22 * d.z};
+        double curvature = dot(d, Ad);
+        if (!(curvature > 0)) return false;
+        double t = std::max(0.0, std::min(1.0, -dot(Aa, d) / curvature));
+        *p = a + t * d;
+        return true;
+    }
     // Minimiser of the quadric (3x3 solve, Garland & Heckbert §4); false when ill-conditioned.
     bool optimum(Vec3* p) const {
         double m00 = a00, m01 = a01, m02 = a02, m11 = a11, m12 = a12, m22 = a22;
@@ -311,8 +324,10 @@ public:
     Engine(const Mesh& mesh, const SimplifyOptions& options) : mesh_(mesh), options_(options) {}
 
     CollapseTrace run();
+    CandidateReport probe(uint32_t v, uint32_t w);
 
 private:
+    void init(CollapseTrace& trace);
     // --- topology -------------------------------------------------------------------------
     void gather_ring(uint32_t v, std::vector<RingEntry>& ring);
     bool topology_legal(uint32_t v, uint32_t w, uint32_t* opposite_count);
@@ -399,6 +414,9 @@ bool Engine::topology_legal(uint32_t v, uint32_t w, uint32_t* opposite_count) {
     }
     if (class_[v] == VertexClass::Boundary) {
         if (vw_triangles != 1) return false; // a Boundary vertex moves along its boundary only
+        // Onto a locked (non-manifold) vertex, a boundary collapse can join boundary loops
+        // that meet there: refused, the outline around a pinch stays as it is.
+        if (class_[w] == VertexClass::Locked) return false;
     } else if (vw_triangles != 2) {
         return false;
     }
@@ -595,7 +613,14 @@ bool Engine::evaluate_candidate(uint32_t v, uint32_t w, double phi_factor, Candi
             Vec3 candidates[3] = {pos_[w], pos_[v], 0.5 * (pos_[v] + pos_[w])};
             double best = kInf;
             Vec3 opt;
-            if (q.optimum(&opt) && length(opt - 0.5 * (pos_[v] + pos_[w])) < 2.0 * length(pos_[v] - pos_[w]) + 1e-12) {
+            if (class_[v] == VertexClass::Boundary) {
+                // A boundary collapse keeps the outline on the old outline: the optimum is
+                // sought on the segment [w, v] only (SPEC §2: boundaries are kept).
+                if (q.segment_optimum(pos_[w], pos_[v], &opt)) {
+                    best = q.error(opt);
+                    p = opt;
+                }
+            } else if (q.optimum(&opt) && length(opt - 0.5 * (pos_[v] + pos_[w])) < 2.0 * length(pos_[v] - pos_[w]) + 1e-12) {
                 best = q.error(opt);
                 p = opt;
             }
@@ -822,9 +847,7 @@ void Engine::validate(size_t index) const {
         fail("boundary loops changed from " + std::to_string(boundary_components_) + " to " + std::to_string(comps));
 }
 
-CollapseTrace Engine::run() {
-    auto start = std::chrono::steady_clock::now();
-    CollapseTrace trace;
+void Engine::init(CollapseTrace& trace) {
     vertex_count_ = mesh_.vertex_count();
     tri_ = mesh_.indices;
     size_t nt = tri_.size() / 3;
@@ -869,6 +892,39 @@ CollapseTrace Engine::run() {
         trace.ratios[m] = single ? 1.0 : measure_info(Measure(m)).paper_ratio;
         weight_[m] = p[m] * trace.ratios[m];
     }
+
+}
+
+CandidateReport Engine::probe(uint32_t v, uint32_t w) {
+    CandidateReport report;
+    CollapseTrace trace;
+    init(trace);
+    report.ratios = trace.ratios;
+    if (v >= vertex_count_ || w >= vertex_count_ || class_[v] == VertexClass::Locked) return report;
+    gather_ring(v, ring_v_);
+    bool neighbour = false;
+    for (const RingEntry& r : ring_v_) neighbour |= r.vertex == w;
+    if (!neighbour) return report;
+    double phi = need_phi_ ? max_edge_angle_factor(v) : 1.0;
+    CandidateCost c;
+    report.legal = evaluate_candidate(v, w, phi, &c);
+    if (report.legal) {
+        report.total = c.total;
+        report.per_measure = c.per;
+        report.placement = {float(scale_ * c.placement.x + centre_.x), float(scale_ * c.placement.y + centre_.y),
+                            float(scale_ * c.placement.z + centre_.z)};
+    }
+    return report;
+}
+
+CollapseTrace Engine::run() {
+    auto start = std::chrono::steady_clock::now();
+    CollapseTrace trace;
+    init(trace);
+    const MethodDescriptor& method = options_.method;
+    auto p = method.normalized_weights();
+    bool single = method.active_count() == 1;
+    size_t nt = tri_.size() / 3;
 
     // Initial evaluation (step 3). With --ratios auto the per-measure costs are collected
     // first and r_m = 1 / median(initial costs of m) (SPEC §4).
@@ -999,6 +1055,12 @@ CollapseTrace Engine::run() {
 CollapseTrace simplify(const Mesh& mesh, const SimplifyOptions& options) {
     Engine engine(mesh, options);
     return engine.run();
+}
+
+CandidateReport evaluate_collapse(const Mesh& mesh, uint32_t removed_vertex, uint32_t target_vertex,
+                                  const SimplifyOptions& options) {
+    Engine engine(mesh, options);
+    return engine.probe(removed_vertex, target_vertex);
 }
 
 } // namespace lod

@@ -61,6 +61,20 @@ struct CollapseTrace {
     size_t collapse_count() const { return removed_vertex.size(); }
 };
 
+/// One candidate collapse evaluated as the engine would, on the unsimplified mesh.
+struct CandidateReport {
+    bool legal = false;                          ///< false: illegal, or w is not a neighbour of v
+    double total = 0;                            ///< blended cost sum_m p_m r_m cost_m
+    std::array<double, kMeasureCount> per_measure{}; ///< raw cost of each active measure
+    std::array<double, kMeasureCount> ratios{};  ///< r_m (paper mode; auto needs the whole run)
+    std::array<float, 3> placement{};            ///< where the target ends up (file units)
+};
+
+/// Evaluates the collapse removed_vertex -> target_vertex with options.method, as the engine's
+/// first evaluation would (costs on the unit-diagonal mesh, SPEC §4). For tests and tools.
+CandidateReport evaluate_collapse(const Mesh& mesh, uint32_t removed_vertex, uint32_t target_vertex,
+                                  const SimplifyOptions& options);
+
 /// Runs the collapse engine on a filtered mesh. Throws std::logic_error only when
 /// check_invariants finds a broken invariant (a bug).
 CollapseTrace simplify(const Mesh& mesh, const SimplifyOptions& options);

@@ -1,0 +1,158 @@
+// Mesh input, the noise filter (SPEC §1) and output.
+#include "mesh.h"
+#include "test_util.h"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <fstream>
+
+using namespace lod;
+using lodtest::asset;
+
+namespace {
+
+std::string binary_ply(bool big_endian) {
+    // 4 vertices with an extra float property, 2 triangles as one quad + a uchar "flags".
+    std::string s = std::string("ply\nformat ") + (big_endian ? "binary_big_endian" : "binary_little_endian") +
+                    " 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+                    "property float confidence\nelement face 1\nproperty list uchar int vertex_indices\n"
+                    "property uchar flags\nend_header\n";
+    auto put = [&](const void* p, size_t n) {
+        std::string b(static_cast<const char*>(p), n);
+        if (big_endian) std::reverse(b.begin(), b.end());
+        s += b;
+    };
+    float v[4][4] = {{0, 0, 0, 1}, {1, 0, 0, 1}, {1, 1, 0, 1}, {0, 1, 0, 1}};
+    for (auto& row : v)
+        for (float x : row) put(&x, 4);
+    uint8_t n = 4;
+    put(&n, 1);
+    for (int32_t i : {0, 1, 2, 3}) put(&i, 4);
+    uint8_t flags = 7;
+    put(&flags, 1);
+    return s;
+}
+
+} // namespace
+
+TEST(Io, CowReferenceCounts) {
+    // SPEC §1: the paper's program reports 2903 vertices and 5804 faces for cow.off.
+    FilterReport r;
+    Mesh m = read_mesh(asset("cow.off"), &r);
+    EXPECT_EQ(r.input_vertex_count, 2904u);
+    EXPECT_EQ(m.vertex_count(), 2903u);
+    EXPECT_EQ(m.triangle_count(), 5804u);
+    EXPECT_EQ(r.welded_vertex_count, 1u);
+    EXPECT_EQ(r.standalone_vertex_count, 0u);
+}
+
+TEST(Io, AssetsLoad) {
+    for (const char* name : {"cow.off", "bunny_holes.ply", "spider.obj"}) {
+        Mesh m = read_mesh(asset(name));
+        EXPECT_GT(m.triangle_count(), 1000u) << name;
+        for (uint32_t i : m.indices) ASSERT_LT(i, m.vertex_count());
+    }
+    FilterReport r;
+    read_mesh(asset("bunny_holes.ply"), &r); // extra PLY properties skipped, duplicates dropped
+    EXPECT_EQ(r.input_vertex_count, 1889u);
+    EXPECT_GT(r.duplicate_count, 0u);
+}
+
+TEST(Io, OffVariantsAndComments) {
+    Mesh m = filter_mesh(parse_raw_mesh("OFF 4 1 0\n# comment\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n", "off", "q.off"), "q.off");
+    EXPECT_EQ(m.triangle_count(), 2u);
+    // CR-only line endings and counts on their own line
+    Mesh cr = filter_mesh(parse_raw_mesh("OFF\r3 1 0\r0 0 0\r1 0 0\r0 1 0\r3 0 1 2\r", "off", "cr.off"), "cr.off");
+    EXPECT_EQ(cr.triangle_count(), 1u);
+    // COFF with colours after the coordinates
+    Mesh c = filter_mesh(parse_raw_mesh("COFF\n3 1 0\n0 0 0 255 0 0 255\n1 0 0 0 255 0 255\n0 1 0 0 0 255 255\n3 0 1 2\n", "off", "c.off"), "c.off");
+    EXPECT_EQ(c.vertex_count(), 3u);
+}
+
+TEST(Io, PlyAsciiAndBinaryBothEndians) {
+    Mesh a = filter_mesh(parse_raw_mesh("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                                        "property float z\nproperty uchar red\nelement face 1\n"
+                                        "property list uchar int vertex_indices\nend_header\n"
+                                        "0 0 0 9\n1 0 0 9\n0 1 0 9\n3 0 1 2\n",
+                                        "ply", "a.ply"),
+                         "a.ply");
+    EXPECT_EQ(a.triangle_count(), 1u);
+    for (bool big : {false, true}) {
+        Mesh b = filter_mesh(parse_raw_mesh(binary_ply(big), "ply", "b.ply"), "b.ply");
+        EXPECT_EQ(b.vertex_count(), 4u);
+        EXPECT_EQ(b.triangle_count(), 2u);
+        EXPECT_FLOAT_EQ(b.positions[3 * 2 + 1], 1.0f);
+    }
+}
+
+TEST(Io, NoiseFilterCountsEverything) {
+    // v5 is standalone, v4 repeats v0's position (welded), a line, a 2-vertex face, a
+    // degenerate (repeated index), a zero-area (collinear) and a duplicate triangle.
+    std::string obj =
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nv 0 0 0\nv 5 5 5\nv 2 0 0\n"
+        "f 1 2 3\nf 2 4 3\nl 1 2\nf 1 2\nf 1 1 2\nf 1 2 7\nf 3 2 1\nf 5 2 4\n";
+    FilterReport r;
+    Mesh m = filter_mesh(parse_raw_mesh(obj, "obj", "n.obj"), "n.obj", &r);
+    EXPECT_EQ(m.triangle_count(), 3u); // (1,2,3), (2,4,3), (5->1,2,4)
+    EXPECT_EQ(r.line_count, 2u);
+    EXPECT_EQ(r.degenerate_count, 2u);
+    EXPECT_EQ(r.duplicate_count, 1u);
+    EXPECT_EQ(r.welded_vertex_count, 1u);
+    EXPECT_EQ(r.standalone_vertex_count, 2u); // v6 (5,5,5) and v7 (only in the collinear triangle)
+    EXPECT_EQ(m.vertex_count(), 4u);
+}
+
+TEST(Io, BadInputIsOneLineNamingTheFile) {
+    struct Case {
+        const char* format;
+        std::string bytes;
+        const char* expect;
+    };
+    std::vector<Case> cases = {
+        {"off", "", "empty"},
+        {"off", "OFF\n3 1 0\n0 0 0\n1 0 0\n", "truncated"},
+        {"off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 5\n", "outside"},
+        {"off", "OFF\n3 1 0\n0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n", "non-finite"},
+        {"off", "OFF\n3 1 0\n0 0 0\n1 inf 0\n0 1 0\n3 0 1 2\n", "non-finite"},
+        {"off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 -1 2\n", "outside"},
+        {"off", "OFF\n999999999 999999999 0\n0 0 0\n", "more than the file can hold"},
+        {"off", "NOPE\n", "not an OFF"},
+        {"off", std::string("O\0F\0F\0", 6), "binary"},
+        {"ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n", "end_header"},
+        {"ply", "ply\nformat ascii 1.0\nelement vertex 4000000000\nproperty float x\nproperty float y\nproperty float z\nend_header\n0 0 0\n", "more than the file can hold"},
+        {"ply", "garbage", "not a PLY"},
+        {"obj", "v 0 0 0\nv 1 0 0\nf 1 2 3\n", "outside"},
+        {"obj", "v 0 0 0\nv 1 0 0\nv 1 1 1\nl 1 2\n", "no valid triangles"},
+        {"obj", std::string("\xff\xfev\0 \0", 6), "binary"},
+    };
+    for (const Case& c : cases) {
+        try {
+            filter_mesh(parse_raw_mesh(c.bytes, c.format, "bad.x"), "bad.x");
+            ADD_FAILURE() << "accepted: " << c.bytes.substr(0, 40);
+        } catch (const InputError& e) {
+            std::string what = e.what();
+            EXPECT_EQ(what.rfind("bad.x: ", 0), 0u) << what;
+            EXPECT_NE(what.find(c.expect), std::string::npos) << what;
+            EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+        }
+    }
+    EXPECT_THROW(read_mesh("/nonexistent/file.obj"), InputError);
+    EXPECT_THROW(read_mesh("/tmp/file.stl"), InputError);
+}
+
+TEST(Io, WritersRoundTrip) {
+    Mesh cow = read_mesh(asset("cow.off"));
+    std::string dir = lodtest::temp_dir();
+    for (const char* ext : {"obj", "off", "ply"}) {
+        std::string path = dir + "/cow." + ext;
+        write_mesh(path, cow);
+        Mesh back = read_mesh(path);
+        ASSERT_EQ(back.vertex_count(), cow.vertex_count()) << ext;
+        ASSERT_EQ(back.indices, cow.indices) << ext;
+        for (size_t i = 0; i < cow.positions.size(); ++i) ASSERT_FLOAT_EQ(back.positions[i], cow.positions[i]) << ext;
+        std::remove(path.c_str());
+    }
+    EXPECT_THROW(write_mesh(dir + "/no/such/dir/x.obj", cow), InputError);
+    EXPECT_FALSE(lodtest::file_exists(dir + "/no/such/dir/x.obj"));
+}

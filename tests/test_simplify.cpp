@@ -1,0 +1,165 @@
+// The collapse engine: legality (SPEC §2), every measure on every asset with the invariant
+// checker after every collapse, and the paper's cow reference run (Fig. 17).
+#include "sequence.h"
+#include "simplify.h"
+#include "test_util.h"
+
+#include <gtest/gtest.h>
+
+using namespace lod;
+
+namespace {
+
+SimplifyOptions options_for(const MethodDescriptor& m, bool check = true) {
+    SimplifyOptions o;
+    o.method = m;
+    o.check_invariants = check;
+    return o;
+}
+
+std::vector<MethodDescriptor> all_methods() {
+    std::vector<MethodDescriptor> v;
+    for (int k = 0; k < kMeasureCount; ++k) v.push_back(MethodDescriptor::single(Measure(k)));
+    v.push_back(MethodDescriptor::fastest_pvlod());
+    MethodDescriptor blend;
+    std::string error;
+    MethodDescriptor::parse_blend("pvlod=95,vollod=60,tclod=20,dclod=45", &blend, &error);
+    v.push_back(blend);
+    blend.ratio_mode = RatioMode::Auto;
+    v.push_back(blend);
+    MethodDescriptor all;
+    MethodDescriptor::parse_blend("dclod=1,tclod=1,vollod=1,pvlod=1,fmlod=1,melod=1,fmslod=1,qem=1", &all, &error);
+    all.ratio_mode = RatioMode::Auto;
+    v.push_back(all);
+    return v;
+}
+
+} // namespace
+
+TEST(Simplify, TetrahedronCannotBeSimplified) {
+    for (const MethodDescriptor& m : all_methods()) {
+        CollapseTrace t = simplify(lodtest::tetrahedron(), options_for(m));
+        EXPECT_EQ(t.collapse_count(), 0u) << m.name();
+    }
+}
+
+TEST(Simplify, SingleTriangleAndBowTieStay) {
+    Mesh tri = lodtest::make_mesh({0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, 1, 2});
+    EXPECT_EQ(simplify(tri, options_for(MethodDescriptor::single(Measure::DCLOD))).collapse_count(), 0u);
+    Mesh bow = lodtest::make_mesh({0, 0, 0, 1, 0, 0, 1, 1, 0, -1, 0, 0, -1, -1, 0}, {0, 1, 2, 0, 3, 4});
+    EXPECT_EQ(simplify(bow, options_for(MethodDescriptor::single(Measure::DCLOD))).collapse_count(), 0u);
+}
+
+TEST(Simplify, BipyramidStopsAtTheSmallestClosedMesh) {
+    // A closed genus-0 mesh can be reduced until it is a tetrahedron (4 vertices) at best.
+    for (const MethodDescriptor& m : all_methods()) {
+        CollapseTrace t = simplify(lodtest::bipyramid(8, 1.0f), options_for(m));
+        EXPECT_GE(t.collapse_count(), 1u) << m.name();
+        EXPECT_LE(t.collapse_count(), 6u) << m.name();
+    }
+}
+
+TEST(Simplify, BoundaryFanKeepsItsOutline) {
+    Mesh fan = lodtest::open_fan(6, 0.3f);
+    CollapseTrace t = simplify(fan, options_for(MethodDescriptor::single(Measure::DCLOD)));
+    // an open disc can be reduced to one triangle, never to nothing
+    EXPECT_EQ(t.collapse_count(), fan.vertex_count() - 3);
+    ProgressiveSequence s = build_sequence(fan, t, MethodDescriptor::single(Measure::DCLOD));
+    EXPECT_EQ(s.level_triangle_count(s.collapse_count()), 1u);
+}
+
+TEST(Simplify, PinchedVertexIsNeverRemoved) {
+    // Two open fans glued at vertex 0 only: 0 is locked, everything else may go.
+    Mesh a = lodtest::open_fan(4, 0.2f);
+    Mesh m = a;
+    uint32_t offset = uint32_t(a.vertex_count());
+    for (size_t i = 3; i < a.positions.size(); ++i) m.positions.push_back(i % 3 == 2 ? a.positions[i] : -a.positions[i] + 3.0f);
+    for (size_t i = 1; i < a.vertex_count(); ++i) (void)i;
+    // second fan: same centre vertex 0, rim vertices offset..offset+4 (mirrored)
+    for (size_t t = 0; t < a.triangle_count(); ++t) {
+        uint32_t b = a.indices[3 * t + 1], c = a.indices[3 * t + 2];
+        m.indices.insert(m.indices.end(), {0u, offset + b - 1, offset + c - 1});
+    }
+    Classification c = classify_vertices(m);
+    ASSERT_EQ(c.classes[0], VertexClass::Locked);
+    CollapseTrace t = simplify(m, options_for(MethodDescriptor::single(Measure::TCLOD)));
+    EXPECT_GT(t.collapse_count(), 0u);
+    for (uint32_t v : t.removed_vertex) EXPECT_NE(v, 0u);
+}
+
+TEST(Simplify, EveryMethodOnEveryAssetWithInvariantChecks) {
+    // Every collapse is followed by the connectivity checker (manifold fans, no flipped or
+    // degenerate triangle, Euler characteristic and boundary loops unchanged).
+    for (const char* name : {"cow.off", "bunny_holes.ply", "spider.obj"}) {
+        Mesh mesh = read_mesh(lodtest::asset(name));
+        for (const MethodDescriptor& m : all_methods()) {
+            SimplifyOptions o = options_for(m);
+            o.max_collapses = size_t(0.95 * double(mesh.vertex_count()));
+            CollapseTrace t;
+            ASSERT_NO_THROW(t = simplify(mesh, o)) << name << " " << m.name();
+            // the cow is nearly closed and clean: 95 % is reachable; the others have locked
+            // vertices and many small pieces, but most of them must still go
+            double reached = double(t.collapse_count()) / double(mesh.vertex_count());
+            EXPECT_GT(reached, std::string(name) == "cow.off" ? 0.949 : 0.6) << name << " " << m.name();
+            for (size_t i = 1; i < t.error.size(); ++i) ASSERT_GE(t.error[i], t.error[i - 1]);
+        }
+    }
+}
+
+TEST(Simplify, CowReferenceRun) {
+    // Paper Fig. 17: "Simplified 90% which is 2612 vertices" ... "Faces left is : 581".
+    Mesh cow = read_mesh(lodtest::asset("cow.off"));
+    for (const MethodDescriptor& m : all_methods()) {
+        SimplifyOptions o = options_for(m, false);
+        o.max_collapses = 2612;
+        CollapseTrace t = simplify(cow, o);
+        ASSERT_EQ(t.collapse_count(), 2612u) << m.name();
+        ProgressiveSequence s = build_sequence(cow, t, m);
+        EXPECT_NEAR(double(s.level_triangle_count(2612)), 581.0, 4.0) << m.name();
+        EXPECT_EQ(s.level_vertex_count(2612), 291u);
+    }
+}
+
+TEST(Simplify, DeterministicAndStopsEarlyOnThePrefix) {
+    Mesh cow = read_mesh(lodtest::asset("cow.off"));
+    SimplifyOptions full = options_for(MethodDescriptor::single(Measure::VolLOD), false);
+    CollapseTrace a = simplify(cow, full);
+    CollapseTrace b = simplify(cow, full);
+    EXPECT_EQ(a.removed_vertex, b.removed_vertex);
+    EXPECT_EQ(a.target_vertex, b.target_vertex);
+    SimplifyOptions part = full;
+    part.max_collapses = 1000;
+    CollapseTrace c = simplify(cow, part);
+    ASSERT_EQ(c.collapse_count(), 1000u);
+    EXPECT_TRUE(std::equal(c.removed_vertex.begin(), c.removed_vertex.end(), a.removed_vertex.begin()));
+    // runs on until no legal collapse remains: a closed genus-0 cow keeps only a handful
+    EXPECT_GT(a.collapse_count(), cow.vertex_count() - 20);
+}
+
+TEST(Simplify, ProgressCanCancel) {
+    Mesh cow = read_mesh(lodtest::asset("cow.off"));
+    SimplifyOptions o = options_for(MethodDescriptor::single(Measure::DCLOD), false);
+    int calls = 0;
+    o.progress = [&](double f) {
+        EXPECT_GE(f, 0.0);
+        EXPECT_LE(f, 1.0);
+        return ++calls < 10;
+    };
+    CollapseTrace t = simplify(cow, o);
+    EXPECT_TRUE(t.cancelled);
+    EXPECT_LT(t.collapse_count(), cow.vertex_count() / 2);
+}
+
+TEST(Simplify, QemMovesVerticesAndIsBetterPlaced) {
+    Mesh g = lodtest::grid(12, 0.3f);
+    CollapseTrace t = simplify(g, options_for(MethodDescriptor::single(Measure::QEM)));
+    ASSERT_GT(t.collapse_count(), 0u);
+    EXPECT_EQ(t.new_position.size(), 3 * t.collapse_count());
+    // the grid's outline (a square) survives: boundary vertices stay on the square
+    ProgressiveSequence s = build_sequence(g, t, MethodDescriptor::single(Measure::QEM));
+    Mesh coarse = extract_level(g, s, s.collapse_count());
+    for (size_t i = 0; i < coarse.vertex_count(); ++i) {
+        float x = coarse.positions[3 * i], y = coarse.positions[3 * i + 1];
+        EXPECT_TRUE(x > -1e-3f && x < 1.001f && y > -1e-3f && y < 1.001f) << x << " " << y;
+    }
+}

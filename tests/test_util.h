@@ -1,0 +1,120 @@
+// Shared helpers for the lodlab tests: tiny inline meshes and running the CLI.
+#pragma once
+
+#include "mesh.h"
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace lodtest {
+
+inline std::string asset(const std::string& name) { return std::string(LODLAB_ASSETS) + "/" + name; }
+
+inline lod::Mesh make_mesh(std::vector<float> positions, std::vector<uint32_t> indices) {
+    lod::Mesh m;
+    m.positions = std::move(positions);
+    m.indices = std::move(indices);
+    return m;
+}
+
+/// Regular tetrahedron, consistently oriented (outward normals).
+inline lod::Mesh tetrahedron() {
+    return make_mesh({1, 1, 1, 1, -1, -1, -1, 1, -1, -1, -1, 1}, {0, 1, 2, 0, 3, 1, 0, 2, 3, 1, 3, 2});
+}
+
+/// Apex (vertex 0) at height h over a closed ring of n vertices, plus a bottom cap vertex
+/// (index n + 1) so that every vertex is a Centre vertex: a closed double cone ("bipyramid").
+inline lod::Mesh bipyramid(int n, float h, float bottom = -1.0f) {
+    std::vector<float> p = {0, 0, h};
+    for (int k = 0; k < n; ++k) {
+        float a = float(2 * M_PI * k / n);
+        p.insert(p.end(), {std::cos(a), std::sin(a), 0.0f});
+    }
+    p.insert(p.end(), {0, 0, bottom});
+    std::vector<uint32_t> t;
+    for (int k = 0; k < n; ++k) {
+        uint32_t a = 1 + k, b = 1 + (k + 1) % n;
+        t.insert(t.end(), {0u, a, b});
+        t.insert(t.end(), {uint32_t(n + 1), b, a});
+    }
+    return make_mesh(p, t);
+}
+
+/// An open fan: centre vertex 0 at height h with n triangles over an arc (n + 1 rim vertices).
+inline lod::Mesh open_fan(int n, float h) {
+    std::vector<float> p = {0, 0, h};
+    for (int k = 0; k <= n; ++k) {
+        float a = float(M_PI * k / n);
+        p.insert(p.end(), {std::cos(a), std::sin(a), 0.0f});
+    }
+    std::vector<uint32_t> t;
+    for (int k = 0; k < n; ++k) t.insert(t.end(), {0u, uint32_t(1 + k), uint32_t(2 + k)});
+    return make_mesh(p, t);
+}
+
+/// A regular grid of (n+1) x (n+1) vertices in the plane z = bump(x, y): an open sheet.
+inline lod::Mesh grid(int n, float bump = 0.0f) {
+    std::vector<float> p;
+    for (int j = 0; j <= n; ++j)
+        for (int i = 0; i <= n; ++i) {
+            float x = float(i) / n, y = float(j) / n;
+            p.insert(p.end(), {x, y, bump * std::sin(3.0f * x) * std::cos(2.0f * y)});
+        }
+    std::vector<uint32_t> t;
+    for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) {
+            uint32_t a = j * (n + 1) + i, b = a + 1, c = a + n + 1, d = c + 1;
+            t.insert(t.end(), {a, b, d, a, d, c});
+        }
+    return make_mesh(p, t);
+}
+
+struct CommandResult {
+    int exit_code = -1;
+    std::string out;
+    std::string err;
+};
+
+/// Runs a shell command, capturing stdout and stderr separately.
+inline CommandResult run(const std::string& command, const std::string& stdin_text = "") {
+    char err_path[] = "/tmp/lodlab_test_err_XXXXXX";
+    int fd = mkstemp(err_path);
+    close(fd);
+    std::string full = command + " 2>" + err_path;
+    if (!stdin_text.empty()) {
+        char in_path[] = "/tmp/lodlab_test_in_XXXXXX";
+        int ifd = mkstemp(in_path);
+        if (write(ifd, stdin_text.data(), stdin_text.size()) < 0) {}
+        close(ifd);
+        full += std::string(" <") + in_path;
+    } else {
+        full += " </dev/null";
+    }
+    CommandResult r;
+    FILE* p = popen(full.c_str(), "r");
+    char buf[4096];
+    size_t n;
+    while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+    int status = pclose(p);
+    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    FILE* e = fopen(err_path, "rb");
+    while ((n = fread(buf, 1, sizeof buf, e)) > 0) r.err.append(buf, n);
+    fclose(e);
+    std::remove(err_path);
+    return r;
+}
+
+inline std::string lodlab() { return LODLAB_BINARY; }
+
+inline bool file_exists(const std::string& path) { return access(path.c_str(), F_OK) == 0; }
+
+/// A fresh empty temporary directory.
+inline std::string temp_dir() {
+    char path[] = "/tmp/lodlab_test_XXXXXX";
+    return mkdtemp(path);
+}
+
+} // namespace lodtest
