@@ -100,7 +100,7 @@ TEST(Simplify, EveryMethodOnEveryAssetWithInvariantChecks) {
             // the cow is nearly closed and clean: 95 % is reachable; the others have locked
             // vertices and many small pieces, but most of them must still go
             double reached = double(t.collapse_count()) / double(mesh.vertex_count());
-            EXPECT_GT(reached, std::string(name) == "cow.off" ? 0.949 : 0.6) << name << " " << m.name();
+            EXPECT_GT(reached, std::string(name) == "cow.off" ? 0.949 : 0.85) << name << " " << m.name();
             for (size_t i = 1; i < t.error.size(); ++i) ASSERT_GE(t.error[i], t.error[i - 1]);
         }
     }

@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# lodlab set-up on Debian 12: installs what is missing (Debian packages only), builds, and
+#   bootstrap.sh run   runs the main job (the paper's cow reference run, paper Fig. 17)
+#   bootstrap.sh test  runs the test suite (ctest prints its summary)
+set -euo pipefail
+mode=${1:-run}
+here=$(cd "$(dirname "$0")/.." && pwd)
+build=${LODLAB_BUILD_DIR:-$here/build}
+
+packages=(cmake ninja-build g++ pkg-config libtinyobjloader-dev libcli11-dev libgtest-dev)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "installing: ${missing[*]}"
+  sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo="sudo"
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+cmake -S "$here" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+cmake --build "$build" -j "$(nproc)"
+
+case "$mode" in
+  run)
+    out=$build/out
+    mkdir -p "$out"
+    "$build/lodlab" info "$here/assets/cow.off"
+    "$build/lodlab" simplify "$here/assets/cow.off" --percent 90 -o "$out/cow_90.obj"
+    echo "wrote $out/cow_90.obj"
+    ;;
+  test)
+    cd "$build" && ctest --output-on-failure -j "$(nproc)"
+    ;;
+  *)
+    echo "usage: $0 run|test" >&2
+    exit 2
+    ;;
+esac
