@@ -481,7 +481,10 @@ RawMesh parse_obj(const std::string& bytes, const std::string& name) {
         raw.positions[i] = float(attrib.vertices[i]);
     }
     raw.face_offsets.push_back(0);
-    // tinyobjloader silently drops `f` lines with fewer than 3 corners: count them here.
+    // tinyobjloader silently drops `f` lines with fewer than 3 corners: count them here. It
+    // also stores each face's corner count in an unsigned char, so a face of more than 255
+    // corners comes back with its count modulo 256: the sizes seen here repair that.
+    std::vector<size_t> face_sizes;
     for (size_t pos = 0; pos < bytes.size();) {
         size_t end = bytes.find_first_of("\r\n", pos);
         if (end == std::string::npos) end = bytes.size();
@@ -496,6 +499,7 @@ RawMesh parse_obj(const std::string& bytes, const std::string& name) {
                 while (j < end && bytes[j] != ' ' && bytes[j] != '\t') ++j;
             }
             if (tokens < 3) ++raw.line_count;
+            else face_sizes.push_back(tokens);
         }
         pos = end + 1;
     }
@@ -503,6 +507,8 @@ RawMesh parse_obj(const std::string& bytes, const std::string& name) {
     for (const tinyobj::shape_t& shape : reader.GetShapes()) {
         size_t corner = 0;
         for (unsigned int n : shape.mesh.num_face_vertices) {
+            if (face < face_sizes.size() && face_sizes[face] > 255 && (face_sizes[face] & 255) == n)
+                n = unsigned(face_sizes[face]);
             if (corner + n > shape.mesh.indices.size()) throw InputError(name, "inconsistent face data");
             for (unsigned int k = 0; k < n; ++k) {
                 int idx = shape.mesh.indices[corner + k].vertex_index;

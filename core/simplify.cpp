@@ -104,6 +104,8 @@ struct Quadric {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr uint32_t kNone = UINT32_MAX;
+// A vertex with more incident triangles than this is locked (see classify_fan).
+constexpr uint32_t kMaxFanTriangles = 512;
 
 // Taylor polynomial of cos to order 4 (paper §4.4: "Cos(X) = 1 - X^2/2 + X^4/24").
 inline double cos_taylor4(double x) {
@@ -177,14 +179,18 @@ private:
 
 // Per-vertex list of incident triangles in one arena; a list that outgrows its slot moves to
 // the end of the arena with twice the room (amortised O(1) append, no per-vertex allocation).
+// Each corner remembers where it sits in its vertex's list, so removal is O(1) too, even
+// around a vertex of very high valence.
 class Adjacency {
 public:
     void build(const std::vector<uint32_t>& tri, size_t vertex_count) {
+        tri_ = &tri;
         begin_.assign(vertex_count, 0);
         count_.assign(vertex_count, 0);
         capacity_.assign(vertex_count, 0);
+        where_.assign(tri.size(), 0);
         for (uint32_t v : tri) ++capacity_[v];
-        uint32_t offset = 0;
+        size_t offset = 0;
         for (size_t v = 0; v < vertex_count; ++v) {
             begin_[v] = offset;
             offset += capacity_[v];
@@ -192,34 +198,42 @@ public:
         arena_.assign(offset + vertex_count / 4 + 16, 0);
         for (size_t c = 0; c < tri.size(); ++c) {
             uint32_t v = tri[c];
+            where_[c] = count_[v];
             arena_[begin_[v] + count_[v]++] = uint32_t(c / 3);
         }
     }
     const uint32_t* begin(uint32_t v) const { return &arena_[begin_[v]]; }
     uint32_t count(uint32_t v) const { return count_[v]; }
+    /// Adds triangle t, which must already hold v in one corner.
     void append(uint32_t v, uint32_t t) {
         if (count_[v] == capacity_[v]) {
             uint32_t cap = std::max<uint32_t>(4, capacity_[v] * 2);
             size_t at = arena_.size();
             arena_.resize(at + cap);
             std::copy(arena_.begin() + begin_[v], arena_.begin() + begin_[v] + count_[v], arena_.begin() + at);
-            begin_[v] = uint32_t(at);
+            begin_[v] = at;
             capacity_[v] = cap;
         }
+        where_[corner(t, v)] = count_[v];
         arena_[begin_[v] + count_[v]++] = t;
     }
+    /// Removes triangle t, which must still hold v in one corner.
     void remove(uint32_t v, uint32_t t) {
-        uint32_t* list = &arena_[begin_[v]];
-        for (uint32_t i = 0; i < count_[v]; ++i)
-            if (list[i] == t) {
-                list[i] = list[--count_[v]];
-                return;
-            }
+        uint32_t i = where_[corner(t, v)];
+        uint32_t last = arena_[begin_[v] + --count_[v]];
+        arena_[begin_[v] + i] = last;
+        where_[corner(last, v)] = i;
     }
     void clear(uint32_t v) { count_[v] = 0; }
 
 private:
-    std::vector<uint32_t> begin_, count_, capacity_, arena_;
+    size_t corner(uint32_t t, uint32_t v) const {
+        const uint32_t* c = &(*tri_)[3 * size_t(t)];
+        return 3 * size_t(t) + (c[0] == v ? 0 : c[1] == v ? 1 : 2);
+    }
+    const std::vector<uint32_t>* tri_ = nullptr;
+    std::vector<size_t> begin_;
+    std::vector<uint32_t> count_, capacity_, where_, arena_;
 };
 
 struct RingEntry {
@@ -236,6 +250,9 @@ struct RingEntry {
 VertexClass classify_fan(uint32_t v, const uint32_t* tris, uint32_t count, const std::vector<uint32_t>& tri,
                          std::vector<std::pair<uint32_t, uint32_t>>& links) {
     links.clear();
+    // Hubs are locked: every measure's evaluation is O(valence^2) per vertex, and so is
+    // collapsing onto a hub, which would let one pathological vertex stall the whole run.
+    if (count > kMaxFanTriangles) return VertexClass::Locked;
     for (uint32_t i = 0; i < count; ++i) {
         const uint32_t* t = &tri[3 * tris[i]];
         int k = t[0] == v ? 0 : t[1] == v ? 1 : 2;
@@ -286,21 +303,24 @@ Classification classify_vertices(const Mesh& mesh) {
     Classification c;
     c.classes.resize(mesh.vertex_count());
     std::vector<std::pair<uint32_t, uint32_t>> links;
+    std::vector<uint32_t> neighbours;
     for (uint32_t v = 0; v < mesh.vertex_count(); ++v) {
         c.classes[v] = classify_fan(v, adj.begin(v), adj.count(v), mesh.indices, links);
         if (c.classes[v] == VertexClass::Centre) ++c.centre_count;
         else if (c.classes[v] == VertexClass::Boundary) ++c.boundary_count;
         else ++c.locked_count;
-        // Boundary edges: link edges (a -> b) whose edge (v, a) is held by one triangle only.
-        for (auto& l : links) {
-            size_t held = 0;
-            for (auto& m : links) held += (m.first == l.first) + (m.second == l.first);
-            if (held == 1 && v < l.first) ++c.boundary_edge_count;
-        }
-        for (auto& l : links) {
-            size_t held = 0;
-            for (auto& m : links) held += (m.first == l.second) + (m.second == l.second);
-            if (held == 1 && v < l.second) ++c.boundary_edge_count;
+        // Boundary edges (v, x), x > v: x appears in exactly one of v's triangles. O(k log k).
+        neighbours.clear();
+        const uint32_t* tris = adj.begin(v);
+        for (uint32_t i = 0; i < adj.count(v); ++i)
+            for (int k = 0; k < 3; ++k)
+                if (mesh.indices[3 * tris[i] + k] != v) neighbours.push_back(mesh.indices[3 * tris[i] + k]);
+        std::sort(neighbours.begin(), neighbours.end());
+        for (size_t i = 0; i < neighbours.size();) {
+            size_t j = i;
+            while (j < neighbours.size() && neighbours[j] == neighbours[i]) ++j;
+            if (j - i == 1 && neighbours[i] > v) ++c.boundary_edge_count;
+            i = j;
         }
     }
     return c;
@@ -405,6 +425,7 @@ void Engine::gather_ring(uint32_t v, std::vector<RingEntry>& ring) {
 // SPEC §2 topology: link condition, boundary stays on boundary, no 3-edge boundary loop
 // vanishes, no duplicate triangle. Expects ring_v_ = ring of v (gather_ring(v)).
 bool Engine::topology_legal(uint32_t v, uint32_t w, uint32_t* opposite_count) {
+    if (adj_.count(w) + adj_.count(v) > 2 * kMaxFanTriangles) return false; // keeps every fan bounded
     const std::vector<RingEntry>& rv = ring_v_;
     uint32_t vw_triangles = 0;
     uint32_t other_boundary = kNone; // v's other boundary neighbour

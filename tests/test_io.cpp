@@ -156,3 +156,18 @@ TEST(Io, WritersRoundTrip) {
     EXPECT_THROW(write_mesh(dir + "/no/such/dir/x.obj", cow), InputError);
     EXPECT_FALSE(lodtest::file_exists(dir + "/no/such/dir/x.obj"));
 }
+
+TEST(Io, ObjPolygonWithMoreThan255Corners) {
+    // tinyobjloader keeps corner counts in an unsigned char; lodlab repairs them.
+    std::string obj;
+    const int n = 300;
+    for (int k = 0; k < n; ++k)
+        obj += "v " + std::to_string(std::cos(2 * M_PI * k / n)) + " " + std::to_string(std::sin(2 * M_PI * k / n)) + " 0\n";
+    obj += "f";
+    for (int k = 1; k <= n; ++k) obj += " " + std::to_string(k);
+    obj += "\n";
+    FilterReport r;
+    Mesh m = filter_mesh(parse_raw_mesh(obj, "obj", "p.obj"), "p.obj", &r);
+    EXPECT_EQ(m.triangle_count(), size_t(n - 2));
+    EXPECT_EQ(r.polygon_count, 1u);
+}

@@ -163,3 +163,20 @@ TEST(Simplify, QemMovesVerticesAndIsBetterPlaced) {
         EXPECT_TRUE(x > -1e-3f && x < 1.001f && y > -1e-3f && y < 1.001f) << x << " " << y;
     }
 }
+
+TEST(Simplify, HighValenceHubIsLockedNotAStall) {
+    // A 5000-gon, fan-triangulated from vertex 0: the hub is locked, the rim simplifies.
+    const int n = 5000;
+    std::vector<float> p;
+    std::vector<uint32_t> t;
+    for (int k = 0; k < n; ++k) p.insert(p.end(), {float(std::cos(2 * M_PI * k / n)), float(std::sin(2 * M_PI * k / n)), 0.01f * float(std::sin(7.0 * k))});
+    for (int k = 1; k + 1 < n; ++k) t.insert(t.end(), {0u, uint32_t(k), uint32_t(k + 1)});
+    Mesh m = lodtest::make_mesh(p, t);
+    Classification c = classify_vertices(m);
+    EXPECT_EQ(c.classes[0], VertexClass::Locked);
+    SimplifyOptions o = options_for(MethodDescriptor::single(Measure::DCLOD), false);
+    o.max_collapses = n / 2;
+    CollapseTrace tr = simplify(m, o);
+    EXPECT_EQ(tr.collapse_count(), size_t(n / 2));
+    for (uint32_t v : tr.removed_vertex) ASSERT_NE(v, 0u);
+}
