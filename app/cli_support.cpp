@@ -32,8 +32,8 @@ std::function<bool(double)> Progress::callback() {
             if (percent != last_percent_) {
                 last_percent_ = percent;
                 int filled = percent * 30 / 100;
-                std::fprintf(stderr, "\r%s [%.*s%*s] %3d%%", label_.c_str(), filled,
-                             "##############################", 30 - filled, "", percent);
+                std::fprintf(stderr, "\r%s [%.*s%*s] %3d%%", label_.c_str(), filled, "##############################",
+                             30 - filled, "", percent);
                 std::fflush(stderr);
                 drawn_ = true;
             }
@@ -69,8 +69,10 @@ std::string Json::quote(const std::string& s) {
 
 Json& Json::num(const std::string& key, double v) {
     char buf[64];
-    if (std::isfinite(v)) std::snprintf(buf, sizeof buf, "%.9g", v);
-    else std::snprintf(buf, sizeof buf, "null");
+    if (std::isfinite(v))
+        std::snprintf(buf, sizeof buf, "%.9g", v);
+    else
+        std::snprintf(buf, sizeof buf, "null");
     items_.emplace_back(key, buf);
     return *this;
 }

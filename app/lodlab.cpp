@@ -120,8 +120,10 @@ int run_simplify(const SimplifyArgs& a) {
     options.method = method;
     options.max_normal_angle_degrees = a.angle;
     size_t n = mesh.vertex_count();
-    if (a.faces >= 0) options.min_triangles = size_t(a.faces);
-    else options.max_collapses = size_t(std::floor(percent * double(n) / 100.0 + 1e-9));
+    if (a.faces >= 0)
+        options.min_triangles = size_t(a.faces);
+    else
+        options.max_collapses = size_t(std::floor(percent * double(n) / 100.0 + 1e-9));
     Progress progress("simplify");
     options.progress = progress.callback();
     CollapseTrace trace = simplify(mesh, options);
@@ -134,8 +136,8 @@ int run_simplify(const SimplifyArgs& a) {
 
     double achieved = 100.0 * double(level) / double(n);
     if (a.faces < 0 && level < options.max_collapses)
-        std::fprintf(stderr, "%s: only %zu of %zu collapses are legal (%.2f%% of the vertices)\n", a.input.c_str(), level,
-                     options.max_collapses, achieved);
+        std::fprintf(stderr, "%s: only %zu of %zu collapses are legal (%.2f%% of the vertices)\n", a.input.c_str(),
+                     level, options.max_collapses, achieved);
     if (a.faces >= 0 && out.triangle_count() > size_t(a.faces))
         std::fprintf(stderr, "%s: no legal collapse left at %zu faces (asked for %lld)\n", a.input.c_str(),
                      out.triangle_count(), a.faces);
@@ -158,8 +160,9 @@ int run_simplify(const SimplifyArgs& a) {
         std::cout << j.dump() << "\n";
     } else {
         std::cout << "Method : " << method_label(method) << "\n";
-        print_paper_summary(std::cout, n, mesh.triangle_count(), a.faces >= 0 ? std::round(achieved * 100) / 100 : percent,
-                            level, trace.seconds, out.triangle_count());
+        print_paper_summary(std::cout, n, mesh.triangle_count(),
+                            a.faces >= 0 ? std::round(achieved * 100) / 100 : percent, level, trace.seconds,
+                            out.triangle_count());
     }
     return 0;
 }
@@ -181,13 +184,16 @@ int run_build(const BuildArgs& a) {
     if (file_extension(a.output) != "lodseq") throw UsageError(a.output + ": output must end in .lodseq");
     std::vector<MethodDescriptor> methods;
     if (a.methods == "all") {
-        for (int m = 0; m < kMeasureCount; ++m) methods.push_back(MethodDescriptor::single(Measure(m)));
+        for (int m = 0; m < kMeasureCount; ++m)
+            methods.push_back(MethodDescriptor::single(Measure(m)));
     } else if (!a.methods.empty() && a.methods != "none") {
         std::stringstream ss(a.methods);
         std::string item;
-        while (std::getline(ss, item, ',')) methods.push_back(parse_method(item, "", a.ratios));
+        while (std::getline(ss, item, ','))
+            methods.push_back(parse_method(item, "", a.ratios));
     }
-    for (const std::string& b : a.blends) methods.push_back(parse_method("", b, a.ratios));
+    for (const std::string& b : a.blends)
+        methods.push_back(parse_method("", b, a.ratios));
     if (methods.empty()) throw UsageError("no method to build");
 
     LodFile file;
@@ -206,7 +212,8 @@ int run_build(const BuildArgs& a) {
         if (!a.json)
             std::printf("%-28s %7zu collapses, coarsest %7u faces, %.3f s\n", m.name().c_str(),
                         file.sequences.back().collapse_count(),
-                        file.sequences.back().level_triangle_count(file.sequences.back().collapse_count()), trace.seconds);
+                        file.sequences.back().level_triangle_count(file.sequences.back().collapse_count()),
+                        trace.seconds);
     }
     std::string bytes = encode_lodseq(file);
     write_file_atomic(a.output, bytes);
@@ -236,7 +243,8 @@ const ProgressiveSequence& find_sequence(const LodFile& file, const std::string&
     if (file.sequences.empty()) throw InputError(path, "holds no sequence");
     if (wanted_raw.empty()) return file.sequences.front();
     std::string wanted = wanted_raw;
-    for (char& c : wanted) c = char(std::tolower((unsigned char)c));
+    for (char& c : wanted)
+        c = char(std::tolower((unsigned char)c));
     for (const ProgressiveSequence& s : file.sequences)
         if (s.method.name() == wanted) return s;
     if (wanted[0] == '#') {
@@ -248,7 +256,8 @@ const ProgressiveSequence& find_sequence(const LodFile& file, const std::string&
     for (const ProgressiveSequence& s : file.sequences)
         if (wanted == "blend" && s.method.active_count() > 1) return s;
     std::string held;
-    for (size_t i = 0; i < file.sequences.size(); ++i) held += (i ? ", " : "") + file.sequences[i].method.name();
+    for (size_t i = 0; i < file.sequences.size(); ++i)
+        held += (i ? ", " : "") + file.sequences[i].method.name();
     throw InputError(path, "holds no sequence for method '" + wanted_raw + "' (it holds: " + held + ")");
 }
 
@@ -277,8 +286,9 @@ int run_extract(const ExtractArgs& a) {
             .num("error", seq.level_error(level));
         std::cout << j.dump() << "\n";
     } else {
-        std::printf("%s level %zu: %zu vertices, %zu faces, error %.6g of the diagonal -> %s\n", seq.method.name().c_str(),
-                    level, out.vertex_count(), out.triangle_count(), seq.level_error(level), a.output.c_str());
+        std::printf("%s level %zu: %zu vertices, %zu faces, error %.6g of the diagonal -> %s\n",
+                    seq.method.name().c_str(), level, out.vertex_count(), out.triangle_count(), seq.level_error(level),
+                    a.output.c_str());
     }
     return 0;
 }
@@ -326,7 +336,9 @@ int run_info(const std::string& path, bool json) {
             }
             list += "]";
             Json j;
-            j.str("file", path).str("kind", "lodseq").str("source", file.source_name)
+            j.str("file", path)
+                .str("kind", "lodseq")
+                .str("source", file.source_name)
                 .integer("vertices", (long long)file.base.vertex_count())
                 .integer("faces", (long long)file.base.triangle_count())
                 .integer("centre_vertices", (long long)c.centre_count)
@@ -339,7 +351,8 @@ int run_info(const std::string& path, bool json) {
         }
         std::printf("%s: lodseq, base mesh from %s\n", path.c_str(), file.source_name.c_str());
         print_filter(file.filter);
-        std::printf("classes       : %zu Centre, %zu Boundary, %zu locked\n", c.centre_count, c.boundary_count, c.locked_count);
+        std::printf("classes       : %zu Centre, %zu Boundary, %zu locked\n", c.centre_count, c.boundary_count,
+                    c.locked_count);
         std::printf("methods       : %zu\n", file.sequences.size());
         for (const ProgressiveSequence& s : file.sequences)
             std::printf("  %-34s %7zu collapses -> %7u vertices, %7u faces, error %.4g, built in %.3f s\n",
@@ -353,7 +366,8 @@ int run_info(const std::string& path, bool json) {
     double diag = bounding_box_diagonal(mesh.positions.data(), mesh.vertex_count());
     if (json) {
         Json j;
-        j.str("file", path).str("kind", "mesh")
+        j.str("file", path)
+            .str("kind", "mesh")
             .integer("vertices", (long long)mesh.vertex_count())
             .integer("faces", (long long)mesh.triangle_count())
             .integer("centre_vertices", (long long)c.centre_count)
@@ -393,7 +407,8 @@ public:
         char* end = nullptr;
         long v = std::strtol(w.c_str(), &end, 10);
         if (*end != 0 || v < lo || v > hi)
-            throw UsageError("menu: expected a whole number from " + std::to_string(lo) + " to " + std::to_string(hi) + ", got '" + w + "'");
+            throw UsageError("menu: expected a whole number from " + std::to_string(lo) + " to " + std::to_string(hi) +
+                             ", got '" + w + "'");
         return v;
     }
     double number(const char* prompt, double lo, double hi) {
@@ -401,7 +416,8 @@ public:
         char* end = nullptr;
         double v = std::strtod(w.c_str(), &end);
         if (*end != 0 || !(v >= lo && v <= hi))
-            throw UsageError("menu: expected a number from " + std::to_string(lo) + " to " + std::to_string(hi) + ", got '" + w + "'");
+            throw UsageError("menu: expected a number from " + std::to_string(lo) + " to " + std::to_string(hi) +
+                             ", got '" + w + "'");
         return v;
     }
     bool interactive_ = ::isatty(0) != 0;
@@ -455,7 +471,8 @@ int run_menu(std::string input, const std::string& output) {
             if (!user) std::cout << prompt << default_weight[c] << "\n";
         }
         double sum = 0;
-        for (double w : weights) sum += w;
+        for (double w : weights)
+            sum += w;
         if (!(sum > 0)) throw UsageError("menu: the weights sum to zero");
         std::cout << "The weight for the choices in percentage is:\n";
         for (size_t i = 0; i < choices.size(); ++i) {
@@ -473,8 +490,8 @@ int run_menu(std::string input, const std::string& output) {
     ProgressiveSequence seq = build_sequence(mesh, trace, method);
     Mesh out = extract_level(mesh, seq, seq.collapse_count());
     if (!output.empty()) write_mesh(output, out);
-    print_paper_summary(std::cout, mesh.vertex_count(), mesh.triangle_count(), percent, seq.collapse_count(), trace.seconds,
-                        out.triangle_count());
+    print_paper_summary(std::cout, mesh.vertex_count(), mesh.triangle_count(), percent, seq.collapse_count(),
+                        trace.seconds, out.triangle_count());
     if (!output.empty()) std::cout << "Written to " << output << "\n";
     return 0;
 }
@@ -490,9 +507,11 @@ int main(int argc, char** argv) {
     simplify_cmd->add_option("input", sa.input, "Input mesh (.obj .off .ply)")->required();
     simplify_cmd->add_option("-o,--output", sa.output, "Output mesh (.obj .off .ply)")->required();
     add_method_options(simplify_cmd, sa.method);
-    simplify_cmd->add_option("--percent", sa.percent, "Percentage of vertices to remove (default 90)")->check(CLI::Range(0.0, 100.0));
+    simplify_cmd->add_option("--percent", sa.percent, "Percentage of vertices to remove (default 90)")
+        ->check(CLI::Range(0.0, 100.0));
     simplify_cmd->add_option("--faces", sa.faces, "Stop at this many triangles instead")->check(CLI::NonNegativeNumber);
-    simplify_cmd->add_option("--angle", sa.angle, "Largest legal turn of a triangle normal, degrees (default 90)")->check(CLI::Range(1.0, 180.0));
+    simplify_cmd->add_option("--angle", sa.angle, "Largest legal turn of a triangle normal, degrees (default 90)")
+        ->check(CLI::Range(1.0, 180.0));
     simplify_cmd->add_flag("--json", sa.json, "Print one JSON object instead of the paper's summary");
 
     BuildArgs ba;
@@ -501,17 +520,21 @@ int main(int argc, char** argv) {
     build_cmd->add_option("-o,--output", ba.output, "Output .lodseq")->required();
     build_cmd->add_option("--methods", ba.methods, "all, none, or a comma list of measures (and 'fastest')");
     build_cmd->add_option("--blend", ba.blends, "Add a blended sequence (repeatable), e.g. pvlod=95,vollod=60");
-    build_cmd->add_option("--ratios", ba.ratios, "Ratios for blends: paper or auto")->check(CLI::IsMember({"paper", "auto"}));
-    build_cmd->add_option("--angle", ba.angle, "Largest legal turn of a triangle normal, degrees")->check(CLI::Range(1.0, 180.0));
+    build_cmd->add_option("--ratios", ba.ratios, "Ratios for blends: paper or auto")
+        ->check(CLI::IsMember({"paper", "auto"}));
+    build_cmd->add_option("--angle", ba.angle, "Largest legal turn of a triangle normal, degrees")
+        ->check(CLI::Range(1.0, 180.0));
     build_cmd->add_flag("--json", ba.json, "Print one JSON object");
 
     ExtractArgs ea;
     CLI::App* extract_cmd = app.add_subcommand("extract", "Write one level of a .lodseq as a mesh");
     extract_cmd->add_option("input", ea.input, "Input .lodseq")->required();
     extract_cmd->add_option("-o,--output", ea.output, "Output mesh")->required();
-    extract_cmd->add_option("--method", ea.method, "Method name as 'lodlab info' lists it, or #INDEX (default: the first)");
+    extract_cmd->add_option("--method", ea.method,
+                            "Method name as 'lodlab info' lists it, or #INDEX (default: the first)");
     extract_cmd->add_option("--percent", ea.percent, "Percentage of vertices removed")->check(CLI::Range(0.0, 100.0));
-    extract_cmd->add_option("--faces", ea.faces, "Coarsest level with at most this many triangles")->check(CLI::NonNegativeNumber);
+    extract_cmd->add_option("--faces", ea.faces, "Coarsest level with at most this many triangles")
+        ->check(CLI::NonNegativeNumber);
     extract_cmd->add_flag("--json", ea.json, "Print one JSON object");
 
     std::string info_path;

@@ -29,7 +29,8 @@ std::string file_extension(const std::string& path) {
     size_t dot = path.find_last_of('.');
     if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
     std::string ext = path.substr(dot + 1);
-    for (char& c : ext) c = char(std::tolower((unsigned char)c));
+    for (char& c : ext)
+        c = char(std::tolower((unsigned char)c));
     return ext;
 }
 
@@ -93,7 +94,8 @@ public:
     bool next_line(std::vector<std::string_view>& tokens) {
         while (pos_ < s_.size()) {
             size_t end = pos_;
-            while (end < s_.size() && s_[end] != '\n' && s_[end] != '\r') ++end;
+            while (end < s_.size() && s_[end] != '\n' && s_[end] != '\r')
+                ++end;
             std::string_view line(s_.data() + pos_, end - pos_);
             pos_ = end;
             if (pos_ < s_.size() && s_[pos_] == '\r') {
@@ -108,9 +110,11 @@ public:
             tokens.clear();
             size_t i = 0;
             while (i < line.size()) {
-                while (i < line.size() && std::isspace((unsigned char)line[i])) ++i;
+                while (i < line.size() && std::isspace((unsigned char)line[i]))
+                    ++i;
                 size_t j = i;
-                while (j < line.size() && !std::isspace((unsigned char)line[j])) ++j;
+                while (j < line.size() && !std::isspace((unsigned char)line[j]))
+                    ++j;
                 if (j > i) tokens.emplace_back(line.data() + i, j - i);
                 i = j;
             }
@@ -165,9 +169,8 @@ void check_finite(double v, size_t vertex, const std::string& name) {
 
 void check_index(long long index, size_t vertex_count, size_t face, const std::string& name) {
     if (index < 0 || (unsigned long long)index >= vertex_count)
-        throw InputError(name, "face " + std::to_string(face) + " has vertex index " +
-                                   std::to_string(index) + " outside 0.." +
-                                   std::to_string(vertex_count == 0 ? 0 : vertex_count - 1));
+        throw InputError(name, "face " + std::to_string(face) + " has vertex index " + std::to_string(index) +
+                                   " outside 0.." + std::to_string(vertex_count == 0 ? 0 : vertex_count - 1));
 }
 
 // ===========================================================================================
@@ -192,19 +195,17 @@ RawMesh parse_off(const std::string& bytes, const std::string& name) {
         first = 0;
     }
     long long nv = 0, nf = 0;
-    if (tok.size() < first + 2 || !parse_int(tok[first], &nv) || !parse_int(tok[first + 1], &nf) ||
-        nv < 0 || nf < 0)
+    if (tok.size() < first + 2 || !parse_int(tok[first], &nv) || !parse_int(tok[first + 1], &nf) || nv < 0 || nf < 0)
         sc.fail("bad vertex/face counts");
     // Each vertex needs at least 6 bytes ("0 0 0\n"), each face at least 8 ("3 0 1 2\n").
-    if ((unsigned long long)nv > sc.remaining_bytes() / 6 + 1 ||
-        (unsigned long long)nf > sc.remaining_bytes() / 8 + 1)
-        throw InputError(name, "header announces " + std::to_string(nv) + " vertices and " +
-                                   std::to_string(nf) + " faces, more than the file can hold");
+    if ((unsigned long long)nv > sc.remaining_bytes() / 6 + 1 || (unsigned long long)nf > sc.remaining_bytes() / 8 + 1)
+        throw InputError(name, "header announces " + std::to_string(nv) + " vertices and " + std::to_string(nf) +
+                                   " faces, more than the file can hold");
     raw.positions.resize(size_t(nv) * 3);
     for (long long i = 0; i < nv; ++i) {
         if (!sc.next_line(tok))
-            throw InputError(name, "truncated: expected " + std::to_string(nv) + " vertices, found " +
-                                       std::to_string(i));
+            throw InputError(name,
+                             "truncated: expected " + std::to_string(nv) + " vertices, found " + std::to_string(i));
         if (tok.size() < 3) sc.fail("vertex needs 3 coordinates");
         for (int k = 0; k < 3; ++k) {
             double v;
@@ -217,14 +218,15 @@ RawMesh parse_off(const std::string& bytes, const std::string& name) {
     raw.face_offsets.push_back(0);
     for (long long f = 0; f < nf; ++f) {
         if (!sc.next_line(tok))
-            throw InputError(name, "truncated: expected " + std::to_string(nf) + " faces, found " +
-                                       std::to_string(f));
+            throw InputError(name, "truncated: expected " + std::to_string(nf) + " faces, found " + std::to_string(f));
         long long n;
         if (!parse_int(tok[0], &n) || n < 0) sc.fail("bad face size");
-        if ((unsigned long long)n + 1 > tok.size()) sc.fail("face announces " + std::to_string(n) + " vertices but lists fewer");
+        if ((unsigned long long)n + 1 > tok.size())
+            sc.fail("face announces " + std::to_string(n) + " vertices but lists fewer");
         for (long long k = 0; k < n; ++k) {
             long long idx;
-            if (!parse_int(tok[size_t(k) + 1], &idx)) sc.fail("bad vertex index '" + std::string(tok[size_t(k) + 1]) + "'");
+            if (!parse_int(tok[size_t(k) + 1], &idx))
+                sc.fail("bad vertex index '" + std::string(tok[size_t(k) + 1]) + "'");
             check_index(idx, size_t(nv), size_t(f), name);
             raw.face_indices.push_back(uint32_t(idx));
         }
@@ -253,11 +255,20 @@ PlyType ply_type(std::string_view t) {
 
 size_t ply_size(PlyType t) {
     switch (t) {
-    case PlyType::Int8: case PlyType::UInt8: return 1;
-    case PlyType::Int16: case PlyType::UInt16: return 2;
-    case PlyType::Int32: case PlyType::UInt32: case PlyType::Float32: return 4;
-    case PlyType::Float64: return 8;
-    default: return 0;
+    case PlyType::Int8:
+    case PlyType::UInt8:
+        return 1;
+    case PlyType::Int16:
+    case PlyType::UInt16:
+        return 2;
+    case PlyType::Int32:
+    case PlyType::UInt32:
+    case PlyType::Float32:
+        return 4;
+    case PlyType::Float64:
+        return 8;
+    default:
+        return 0;
     }
 }
 
@@ -287,15 +298,45 @@ public:
         pos_ += n;
         if (big_) std::reverse(b, b + n);
         switch (t) {
-        case PlyType::Int8: { int8_t v; std::memcpy(&v, b, 1); return v; }
-        case PlyType::UInt8: return b[0];
-        case PlyType::Int16: { int16_t v; std::memcpy(&v, b, 2); return v; }
-        case PlyType::UInt16: { uint16_t v; std::memcpy(&v, b, 2); return v; }
-        case PlyType::Int32: { int32_t v; std::memcpy(&v, b, 4); return v; }
-        case PlyType::UInt32: { uint32_t v; std::memcpy(&v, b, 4); return v; }
-        case PlyType::Float32: { float v; std::memcpy(&v, b, 4); return v; }
-        case PlyType::Float64: { double v; std::memcpy(&v, b, 8); return v; }
-        default: return 0;
+        case PlyType::Int8: {
+            int8_t v;
+            std::memcpy(&v, b, 1);
+            return v;
+        }
+        case PlyType::UInt8:
+            return b[0];
+        case PlyType::Int16: {
+            int16_t v;
+            std::memcpy(&v, b, 2);
+            return v;
+        }
+        case PlyType::UInt16: {
+            uint16_t v;
+            std::memcpy(&v, b, 2);
+            return v;
+        }
+        case PlyType::Int32: {
+            int32_t v;
+            std::memcpy(&v, b, 4);
+            return v;
+        }
+        case PlyType::UInt32: {
+            uint32_t v;
+            std::memcpy(&v, b, 4);
+            return v;
+        }
+        case PlyType::Float32: {
+            float v;
+            std::memcpy(&v, b, 4);
+            return v;
+        }
+        case PlyType::Float64: {
+            double v;
+            std::memcpy(&v, b, 8);
+            return v;
+        }
+        default:
+            return 0;
         }
     }
     size_t remaining() const { return s_.size() - pos_; }
@@ -369,7 +410,8 @@ RawMesh parse_ply(const std::string& bytes, const std::string& name) {
     for (const PlyElement& e : elements) {
         // Minimum bytes per element: 2 in ASCII ("0\n"), the fixed part in binary.
         size_t min_bytes = 0;
-        for (const PlyProperty& p : e.properties) min_bytes += p.is_list() ? ply_size(p.count_type) : ply_size(p.type);
+        for (const PlyProperty& p : e.properties)
+            min_bytes += p.is_list() ? ply_size(p.count_type) : ply_size(p.type);
         if (ascii) min_bytes = e.properties.empty() ? 0 : 2;
         if (min_bytes > 0 && e.count > remaining / min_bytes + 1)
             throw InputError(name, "header announces " + std::to_string(e.count) + " " + e.name +
@@ -429,10 +471,13 @@ RawMesh parse_ply(const std::string& bytes, const std::string& name) {
                     if (n < 0 || n != std::floor(n) || n > 1e6)
                         throw InputError(name, "bad list length in " + e.name + " element " + std::to_string(r));
                     list_values.resize(size_t(n));
-                    for (size_t k = 0; k < size_t(n); ++k) list_values[k] = next_value(p.type);
+                    for (size_t k = 0; k < size_t(n); ++k)
+                        list_values[k] = next_value(p.type);
                     if (is_face && int(i) == face_prop) {
                         for (double v : list_values) {
-                            if (v != std::floor(v)) throw InputError(name, "face " + std::to_string(face_number) + " has a non-integer index");
+                            if (v != std::floor(v))
+                                throw InputError(name,
+                                                 "face " + std::to_string(face_number) + " has a non-integer index");
                             check_index((long long)std::max(-1.0, std::min(v, 9e18)), vertex_count, face_number, name);
                             raw.face_indices.push_back(uint32_t(v));
                         }
@@ -468,7 +513,8 @@ RawMesh parse_obj(const std::string& bytes, const std::string& name) {
     tinyobj::ObjReader reader;
     if (!reader.ParseFromString(bytes, "", config)) {
         std::string err = reader.Error();
-        while (!err.empty() && (err.back() == '\n' || err.back() == '\r')) err.pop_back();
+        while (!err.empty() && (err.back() == '\n' || err.back() == '\r'))
+            err.pop_back();
         std::replace(err.begin(), err.end(), '\n', ' ');
         throw InputError(name, err.empty() ? "cannot parse OBJ" : err);
     }
@@ -489,17 +535,24 @@ RawMesh parse_obj(const std::string& bytes, const std::string& name) {
         size_t end = bytes.find_first_of("\r\n", pos);
         if (end == std::string::npos) end = bytes.size();
         size_t i = pos;
-        while (i < end && (bytes[i] == ' ' || bytes[i] == '\t')) ++i;
+        while (i < end && (bytes[i] == ' ' || bytes[i] == '\t'))
+            ++i;
         if (i + 1 < end && bytes[i] == 'f' && (bytes[i + 1] == ' ' || bytes[i + 1] == '\t')) {
             size_t tokens = 0;
             for (size_t j = i + 1; j < end;) {
-                while (j < end && (bytes[j] == ' ' || bytes[j] == '\t')) ++j;
-                if (j < end && bytes[j] != '#') ++tokens;
-                else break;
-                while (j < end && bytes[j] != ' ' && bytes[j] != '\t') ++j;
+                while (j < end && (bytes[j] == ' ' || bytes[j] == '\t'))
+                    ++j;
+                if (j < end && bytes[j] != '#')
+                    ++tokens;
+                else
+                    break;
+                while (j < end && bytes[j] != ' ' && bytes[j] != '\t')
+                    ++j;
             }
-            if (tokens < 3) ++raw.line_count;
-            else face_sizes.push_back(tokens);
+            if (tokens < 3)
+                ++raw.line_count;
+            else
+                face_sizes.push_back(tokens);
         }
         pos = end + 1;
     }
@@ -541,9 +594,7 @@ RawMesh read_raw_mesh(const std::string& path) {
     return parse_raw_mesh(read_file(path), ext, path);
 }
 
-Mesh read_mesh(const std::string& path, FilterReport* report) {
-    return filter_mesh(read_raw_mesh(path), path, report);
-}
+Mesh read_mesh(const std::string& path, FilterReport* report) { return filter_mesh(read_raw_mesh(path), path, report); }
 
 // ===========================================================================================
 // Writers
@@ -562,29 +613,30 @@ void write_mesh(const std::string& path, const Mesh& mesh) {
             out.append(buf, size_t(n));
         }
         for (size_t t = 0; t < nt; ++t) {
-            int n = std::snprintf(buf, sizeof buf, "f %u %u %u\n", mesh.indices[3 * t] + 1,
-                                  mesh.indices[3 * t + 1] + 1, mesh.indices[3 * t + 2] + 1);
+            int n = std::snprintf(buf, sizeof buf, "f %u %u %u\n", mesh.indices[3 * t] + 1, mesh.indices[3 * t + 1] + 1,
+                                  mesh.indices[3 * t + 2] + 1);
             out.append(buf, size_t(n));
         }
     } else if (ext == "off") {
         out += "OFF\n" + std::to_string(nv) + " " + std::to_string(nt) + " 0\n";
         for (size_t i = 0; i < nv; ++i) {
-            int n = std::snprintf(buf, sizeof buf, "%.9g %.9g %.9g\n", mesh.positions[3 * i],
-                                  mesh.positions[3 * i + 1], mesh.positions[3 * i + 2]);
+            int n = std::snprintf(buf, sizeof buf, "%.9g %.9g %.9g\n", mesh.positions[3 * i], mesh.positions[3 * i + 1],
+                                  mesh.positions[3 * i + 2]);
             out.append(buf, size_t(n));
         }
         for (size_t t = 0; t < nt; ++t) {
-            int n = std::snprintf(buf, sizeof buf, "3 %u %u %u\n", mesh.indices[3 * t],
-                                  mesh.indices[3 * t + 1], mesh.indices[3 * t + 2]);
+            int n = std::snprintf(buf, sizeof buf, "3 %u %u %u\n", mesh.indices[3 * t], mesh.indices[3 * t + 1],
+                                  mesh.indices[3 * t + 2]);
             out.append(buf, size_t(n));
         }
     } else if (ext == "ply") {
-        out += "ply\nformat binary_little_endian 1.0\ncomment written by lodlab\nelement vertex " +
-               std::to_string(nv) + "\nproperty float x\nproperty float y\nproperty float z\nelement face " +
-               std::to_string(nt) + "\nproperty list uchar uint vertex_indices\nend_header\n";
+        out += "ply\nformat binary_little_endian 1.0\ncomment written by lodlab\nelement vertex " + std::to_string(nv) +
+               "\nproperty float x\nproperty float y\nproperty float z\nelement face " + std::to_string(nt) +
+               "\nproperty list uchar uint vertex_indices\nend_header\n";
         static_assert(sizeof(float) == 4, "");
         const uint16_t probe = 1;
-        if (*reinterpret_cast<const uint8_t*>(&probe) != 1) throw InputError(path, "big-endian host not supported for PLY output");
+        if (*reinterpret_cast<const uint8_t*>(&probe) != 1)
+            throw InputError(path, "big-endian host not supported for PLY output");
         out.append(reinterpret_cast<const char*>(mesh.positions.data()), nv * 12);
         for (size_t t = 0; t < nt; ++t) {
             out.push_back(char(3));

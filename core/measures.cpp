@@ -26,7 +26,8 @@ const MeasureInfo& measure_info(Measure m) { return kInfo[int(m)]; }
 
 bool parse_measure(const std::string& name, Measure* out) {
     std::string lower;
-    for (char c : name) lower.push_back(char(std::tolower((unsigned char)c)));
+    for (char c : name)
+        lower.push_back(char(std::tolower((unsigned char)c)));
     for (int i = 0; i < kMeasureCount; ++i)
         if (lower == kInfo[i].name) {
             *out = Measure(i);
@@ -55,7 +56,8 @@ bool MethodDescriptor::parse_blend(const std::string& list, MethodDescriptor* ou
         size_t eq = item.find('=');
         Measure m;
         if (eq == std::string::npos || !parse_measure(item.substr(0, eq), &m)) {
-            *error = "bad blend item '" + item + "' (expected NAME=WEIGHT, NAME one of dclod tclod vollod pvlod fmlod melod fmslod qem)";
+            *error = "bad blend item '" + item +
+                     "' (expected NAME=WEIGHT, NAME one of dclod tclod vollod pvlod fmlod melod fmslod qem)";
             return false;
         }
         char* end = nullptr;
@@ -78,16 +80,19 @@ bool MethodDescriptor::parse_blend(const std::string& list, MethodDescriptor* ou
 
 std::array<double, kMeasureCount> MethodDescriptor::normalized_weights() const {
     double sum = 0;
-    for (double w : weights) sum += w;
+    for (double w : weights)
+        sum += w;
     std::array<double, kMeasureCount> p{};
     if (sum > 0)
-        for (int i = 0; i < kMeasureCount; ++i) p[i] = weights[i] / sum;
+        for (int i = 0; i < kMeasureCount; ++i)
+            p[i] = weights[i] / sum;
     return p;
 }
 
 int MethodDescriptor::active_count() const {
     int n = 0;
-    for (double w : weights) n += w > 0;
+    for (double w : weights)
+        n += w > 0;
     return n;
 }
 

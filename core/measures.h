@@ -14,11 +14,11 @@ enum class Measure : uint8_t { DCLOD, TCLOD, VolLOD, PVLOD, FMLOD, MELOD, FMSLOD
 constexpr int kMeasureCount = 8;
 
 struct MeasureInfo {
-    const char* name;        ///< CLI name, lower case ("dclod")
-    const char* label;       ///< display name ("DCLOD")
-    const char* source;      ///< paper and equation
-    bool reconstruction;     ///< true for FMLOD, MELOD, FMSLOD
-    double paper_ratio;      ///< Table 1 ratio (1 where the paper gives none)
+    const char* name;    ///< CLI name, lower case ("dclod")
+    const char* label;   ///< display name ("DCLOD")
+    const char* source;  ///< paper and equation
+    bool reconstruction; ///< true for FMLOD, MELOD, FMSLOD
+    double paper_ratio;  ///< Table 1 ratio (1 where the paper gives none)
 };
 
 const MeasureInfo& measure_info(Measure m);

@@ -23,7 +23,8 @@ struct PositionKey {
 struct PositionHash {
     size_t operator()(const PositionKey& k) const {
         uint64_t h = 1469598103934665603ull;
-        for (uint32_t b : k.bits) h = (h ^ b) * 1099511628211ull;
+        for (uint32_t b : k.bits)
+            h = (h ^ b) * 1099511628211ull;
         return size_t(h ^ (h >> 29));
     }
 };
@@ -120,27 +121,32 @@ Mesh filter_mesh(const RawMesh& raw, const std::string& name, FilterReport* repo
 
     // Compact: keep referenced vertices in their original order.
     std::vector<uint32_t> remap(nv, UINT32_MAX);
-    for (uint32_t v : triangles) remap[v] = 0;
+    for (uint32_t v : triangles)
+        remap[v] = 0;
     Mesh mesh;
     uint32_t next = 0;
     for (size_t i = 0; i < nv; ++i) {
         if (remap[i] == UINT32_MAX) {
-            if (weld[i] != i) ++report.welded_vertex_count;
-            else ++report.standalone_vertex_count;
+            if (weld[i] != i)
+                ++report.welded_vertex_count;
+            else
+                ++report.standalone_vertex_count;
             continue;
         }
         remap[i] = next++;
         mesh.positions.insert(mesh.positions.end(), &raw.positions[3 * i], &raw.positions[3 * i + 3]);
     }
     mesh.indices.resize(triangles.size());
-    for (size_t i = 0; i < triangles.size(); ++i) mesh.indices[i] = remap[triangles[i]];
+    for (size_t i = 0; i < triangles.size(); ++i)
+        mesh.indices[i] = remap[triangles[i]];
 
     report.output_vertex_count = mesh.vertex_count();
     report.output_triangle_count = mesh.triangle_count();
     if (report_out) *report_out = report;
-    if (mesh.triangle_count() == 0) throw InputError(name, "no valid triangles after filtering (" +
-        std::to_string(report.input_face_count) + " faces read, " + std::to_string(report.degenerate_count) +
-        " degenerate, " + std::to_string(report.line_count) + " lines)");
+    if (mesh.triangle_count() == 0)
+        throw InputError(name, "no valid triangles after filtering (" + std::to_string(report.input_face_count) +
+                                   " faces read, " + std::to_string(report.degenerate_count) + " degenerate, " +
+                                   std::to_string(report.line_count) + " lines)");
     return mesh;
 }
 

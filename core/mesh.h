@@ -39,13 +39,13 @@ struct RawMesh {
 /// What the noise filter dropped (paper §3: "standalone vertices and edges").
 struct FilterReport {
     size_t input_vertex_count = 0;
-    size_t input_face_count = 0;       ///< faces as written in the file (any size)
-    size_t polygon_count = 0;          ///< faces with more than 3 corners, fan-triangulated
-    size_t line_count = 0;             ///< lines, points and faces with fewer than 3 corners
-    size_t degenerate_count = 0;       ///< triangles with a repeated index or zero area
-    size_t duplicate_count = 0;        ///< triangles on the same 3 vertices as an earlier one
-    size_t welded_vertex_count = 0;    ///< vertices merged into an exactly equal position
-    size_t standalone_vertex_count = 0;///< vertices referenced by no kept triangle
+    size_t input_face_count = 0;        ///< faces as written in the file (any size)
+    size_t polygon_count = 0;           ///< faces with more than 3 corners, fan-triangulated
+    size_t line_count = 0;              ///< lines, points and faces with fewer than 3 corners
+    size_t degenerate_count = 0;        ///< triangles with a repeated index or zero area
+    size_t duplicate_count = 0;         ///< triangles on the same 3 vertices as an earlier one
+    size_t welded_vertex_count = 0;     ///< vertices merged into an exactly equal position
+    size_t standalone_vertex_count = 0; ///< vertices referenced by no kept triangle
     size_t output_vertex_count = 0;
     size_t output_triangle_count = 0;
 };
@@ -53,8 +53,7 @@ struct FilterReport {
 /// A problem with a file the user gave us. what() is "PATH: problem", one line.
 class InputError : public std::runtime_error {
 public:
-    InputError(const std::string& path, const std::string& problem)
-        : std::runtime_error(path + ": " + problem) {}
+    InputError(const std::string& path, const std::string& problem) : std::runtime_error(path + ": " + problem) {}
 };
 
 /// Reads OBJ, OFF or PLY (by extension, case-insensitive) into a RawMesh.

@@ -22,8 +22,9 @@ size_t ProgressiveSequence::level_for_percent(double percent) const {
 size_t ProgressiveSequence::level_for_faces(size_t faces) const {
     if (faces >= triangle_count) return 0;
     // triangles_after is non-increasing: first level with at most `faces` triangles
-    auto it = std::lower_bound(triangles_after.begin(), triangles_after.end(), uint32_t(std::min<size_t>(faces, UINT32_MAX)),
-                               [](uint32_t a, uint32_t b) { return a > b; });
+    auto it =
+        std::lower_bound(triangles_after.begin(), triangles_after.end(), uint32_t(std::min<size_t>(faces, UINT32_MAX)),
+                         [](uint32_t a, uint32_t b) { return a > b; });
     if (it == triangles_after.end()) return collapse_count();
     return size_t(it - triangles_after.begin()) + 1;
 }
@@ -45,25 +46,29 @@ ProgressiveSequence build_sequence(const Mesh& base, const CollapseTrace& trace,
 
     // Vertices: never-removed first (base order), then the removed ones in reverse order.
     std::vector<uint32_t> new_id(n, UINT32_MAX);
-    for (size_t i = 0; i < k; ++i) new_id[trace.removed_vertex[i]] = uint32_t(n - 1 - i);
+    for (size_t i = 0; i < k; ++i)
+        new_id[trace.removed_vertex[i]] = uint32_t(n - 1 - i);
     seq.vertex_order.assign(n, 0);
     uint32_t next = 0;
     for (uint32_t v = 0; v < n; ++v)
         if (new_id[v] == UINT32_MAX) new_id[v] = next++;
-    for (uint32_t v = 0; v < n; ++v) seq.vertex_order[new_id[v]] = v;
+    for (uint32_t v = 0; v < n; ++v)
+        seq.vertex_order[new_id[v]] = v;
 
     // Triangles: never-dying first (base order), then by death time, latest first.
     std::vector<uint32_t> slot(f, UINT32_MAX);
     // collapse i's dead triangles occupy [f - dead_offsets[i+1], f - dead_offsets[i])
     for (size_t i = 0; i < k; ++i) {
         uint32_t begin = trace.dead_offsets[i], end = trace.dead_offsets[i + 1];
-        for (uint32_t j = begin; j < end; ++j) slot[trace.dead_triangles[j]] = f - 1 - j;
+        for (uint32_t j = begin; j < end; ++j)
+            slot[trace.dead_triangles[j]] = f - 1 - j;
     }
     next = 0;
     for (uint32_t t = 0; t < f; ++t)
         if (slot[t] == UINT32_MAX) slot[t] = next++;
     seq.triangle_order.assign(f, 0);
-    for (uint32_t t = 0; t < f; ++t) seq.triangle_order[slot[t]] = t;
+    for (uint32_t t = 0; t < f; ++t)
+        seq.triangle_order[slot[t]] = t;
 
     seq.target.resize(k);
     seq.triangles_after.resize(k);
@@ -103,7 +108,8 @@ void initial_buffers(const Mesh& base, const ProgressiveSequence& seq, std::vect
                      std::vector<uint32_t>* indices) {
     uint32_t n = seq.vertex_count, f = seq.triangle_count;
     std::vector<uint32_t> new_id(n);
-    for (uint32_t i = 0; i < n; ++i) new_id[seq.vertex_order[i]] = i;
+    for (uint32_t i = 0; i < n; ++i)
+        new_id[seq.vertex_order[i]] = i;
     positions->resize(size_t(3) * n);
     for (uint32_t i = 0; i < n; ++i)
         std::memcpy(&(*positions)[3 * size_t(i)], &base.positions[3 * size_t(seq.vertex_order[i])], 12);
@@ -197,7 +203,8 @@ constexpr uint32_t kVersion = 1;
 
 uint64_t fnv1a(const void* data, size_t size, uint64_t h = 1469598103934665603ull) {
     const unsigned char* p = static_cast<const unsigned char*>(data);
-    for (size_t i = 0; i < size; ++i) h = (h ^ p[i]) * 1099511628211ull;
+    for (size_t i = 0; i < size; ++i)
+        h = (h ^ p[i]) * 1099511628211ull;
     return h;
 }
 
@@ -227,7 +234,9 @@ public:
     }
     template <typename T> std::vector<T> array(const char* what, uint64_t expected) {
         uint64_t n = pod<uint64_t>(what);
-        if (n != expected) fail(std::string("bad length of ") + what + " (" + std::to_string(n) + ", expected " + std::to_string(expected) + ")");
+        if (n != expected)
+            fail(std::string("bad length of ") + what + " (" + std::to_string(n) + ", expected " +
+                 std::to_string(expected) + ")");
         return raw<T>(what, n);
     }
     template <typename T> std::vector<T> array_any(const char* what, uint64_t max) {
@@ -276,17 +285,21 @@ std::string encode_lodseq(const LodFile& file) {
     w.pod(mesh_hash(file.base));
     w.string(file.source_name);
     const FilterReport& r = file.filter;
-    uint64_t report[10] = {r.input_vertex_count, r.input_face_count, r.polygon_count, r.line_count,
-                           r.degenerate_count, r.duplicate_count, r.welded_vertex_count,
-                           r.standalone_vertex_count, r.output_vertex_count, r.output_triangle_count};
-    for (uint64_t x : report) w.pod(x);
+    uint64_t report[10] = {r.input_vertex_count,   r.input_face_count,        r.polygon_count,
+                           r.line_count,           r.degenerate_count,        r.duplicate_count,
+                           r.welded_vertex_count,  r.standalone_vertex_count, r.output_vertex_count,
+                           r.output_triangle_count};
+    for (uint64_t x : report)
+        w.pod(x);
     w.array(file.base.positions);
     w.array(file.base.indices);
     for (const ProgressiveSequence& s : file.sequences) {
-        for (double x : s.method.weights) w.pod(x);
+        for (double x : s.method.weights)
+            w.pod(x);
         w.pod(uint8_t(s.method.ratio_mode));
         w.pod(uint8_t(s.method.fastest));
-        for (double x : s.ratios) w.pod(x);
+        for (double x : s.ratios)
+            w.pod(x);
         w.pod(s.build_seconds);
         w.pod(uint64_t(s.collapse_count()));
         w.array(s.vertex_order);
@@ -311,12 +324,13 @@ LodFile decode_lodseq(const std::string& bytes, const std::string& name) {
     uint32_t version;
     std::memcpy(&version, bytes.data() + 8, 4);
     if (version != kVersion)
-        throw InputError(name, ".lodseq version " + std::to_string(version) + " is not supported (this lodlab reads version " +
-                                   std::to_string(kVersion) + ")");
+        throw InputError(name, ".lodseq version " + std::to_string(version) +
+                                   " is not supported (this lodlab reads version " + std::to_string(kVersion) + ")");
     size_t body = bytes.size() - 8;
     uint64_t stored;
     std::memcpy(&stored, bytes.data() + body, 8);
-    if (fnv1a(bytes.data(), body) != stored) throw InputError(name, "damaged .lodseq: checksum mismatch (truncated or corrupted)");
+    if (fnv1a(bytes.data(), body) != stored)
+        throw InputError(name, "damaged .lodseq: checksum mismatch (truncated or corrupted)");
 
     Reader rd(bytes, body, name);
     rd.pod<uint64_t>("magic");
@@ -329,12 +343,19 @@ LodFile decode_lodseq(const std::string& bytes, const std::string& name) {
     if (methods > 64) rd.fail("absurd method count " + std::to_string(methods));
     file.source_name = rd.string("source name");
     uint64_t report[10];
-    for (uint64_t& x : report) x = rd.pod<uint64_t>("filter report");
+    for (uint64_t& x : report)
+        x = rd.pod<uint64_t>("filter report");
     FilterReport& r = file.filter;
-    r.input_vertex_count = report[0]; r.input_face_count = report[1]; r.polygon_count = report[2];
-    r.line_count = report[3]; r.degenerate_count = report[4]; r.duplicate_count = report[5];
-    r.welded_vertex_count = report[6]; r.standalone_vertex_count = report[7];
-    r.output_vertex_count = report[8]; r.output_triangle_count = report[9];
+    r.input_vertex_count = report[0];
+    r.input_face_count = report[1];
+    r.polygon_count = report[2];
+    r.line_count = report[3];
+    r.degenerate_count = report[4];
+    r.duplicate_count = report[5];
+    r.welded_vertex_count = report[6];
+    r.standalone_vertex_count = report[7];
+    r.output_vertex_count = report[8];
+    r.output_triangle_count = report[9];
     file.base.positions = rd.array<float>("positions", uint64_t(n) * 3);
     file.base.indices = rd.array<uint32_t>("indices", uint64_t(f) * 3);
     for (uint32_t i : file.base.indices)
@@ -354,7 +375,8 @@ LodFile decode_lodseq(const std::string& bytes, const std::string& name) {
         if (mode > 1 || fastest > 1 || s.method.active_count() == 0) rd.fail("bad method descriptor");
         s.method.ratio_mode = RatioMode(mode);
         s.method.fastest = fastest != 0;
-        for (double& x : s.ratios) x = rd.pod<double>("ratios");
+        for (double& x : s.ratios)
+            x = rd.pod<double>("ratios");
         s.build_seconds = rd.pod<double>("build time");
         uint64_t k = rd.pod<uint64_t>("collapse count");
         if (k >= n) rd.fail("collapse count " + std::to_string(k) + " not below vertex count");
@@ -383,7 +405,8 @@ LodFile decode_lodseq(const std::string& bytes, const std::string& name) {
         uint32_t prev_tri = f;
         for (uint64_t i = 0; i < k; ++i) {
             uint32_t removed = n - 1 - uint32_t(i);
-            if (s.target[i] >= removed) rd.fail("collapse " + std::to_string(i) + " targets a vertex that is already removed");
+            if (s.target[i] >= removed)
+                rd.fail("collapse " + std::to_string(i) + " targets a vertex that is already removed");
             if (s.corner_offsets[i + 1] < s.corner_offsets[i]) rd.fail("bad corner offsets");
             if (s.triangles_after[i] > prev_tri) rd.fail("triangle counts increase");
             prev_tri = s.triangles_after[i];
@@ -401,7 +424,8 @@ LodFile decode_lodseq(const std::string& bytes, const std::string& name) {
             for (uint64_t i = 0; i < k; ++i) {
                 uint32_t removed = n - 1 - uint32_t(i);
                 for (uint32_t c = s.corner_offsets[i]; c < s.corner_offsets[i + 1]; ++c) {
-                    if (idx[s.corners[c]] != removed) rd.fail("collapse " + std::to_string(i) + " rewrites a corner of another vertex");
+                    if (idx[s.corners[c]] != removed)
+                        rd.fail("collapse " + std::to_string(i) + " rewrites a corner of another vertex");
                     idx[s.corners[c]] = s.target[i];
                 }
             }

@@ -20,16 +20,16 @@ struct ProgressiveSequence {
     std::array<double, kMeasureCount> ratios{}; ///< r_m used by the engine
     uint32_t vertex_count = 0;                  ///< of the base mesh
     uint32_t triangle_count = 0;                ///< of the base mesh
-    std::vector<uint32_t> vertex_order;   ///< new id -> base vertex id (size vertex_count)
-    std::vector<uint32_t> triangle_order; ///< slot -> base triangle id (size triangle_count)
-    std::vector<uint32_t> target;         ///< per collapse: target vertex (new id)
-    std::vector<uint32_t> corner_offsets; ///< CSR, size collapse_count + 1
-    std::vector<uint32_t> corners;        ///< slot corners 3 * slot + c
-    std::vector<uint32_t> triangles_after;///< per collapse: live triangles (prefix) afterwards
-    std::vector<float> error;             ///< per collapse: conservative error of the level,
-                                          ///< relative to the bounding-box diagonal
-    std::vector<float> positions_before;  ///< 3 per collapse (pure QEM), target's old position
-    std::vector<float> positions_after;   ///< 3 per collapse (pure QEM), target's new position
+    std::vector<uint32_t> vertex_order;         ///< new id -> base vertex id (size vertex_count)
+    std::vector<uint32_t> triangle_order;       ///< slot -> base triangle id (size triangle_count)
+    std::vector<uint32_t> target;               ///< per collapse: target vertex (new id)
+    std::vector<uint32_t> corner_offsets;       ///< CSR, size collapse_count + 1
+    std::vector<uint32_t> corners;              ///< slot corners 3 * slot + c
+    std::vector<uint32_t> triangles_after;      ///< per collapse: live triangles (prefix) afterwards
+    std::vector<float> error;                   ///< per collapse: conservative error of the level,
+                                                ///< relative to the bounding-box diagonal
+    std::vector<float> positions_before;        ///< 3 per collapse (pure QEM), target's old position
+    std::vector<float> positions_after;         ///< 3 per collapse (pure QEM), target's new position
     double build_seconds = 0;
 
     size_t collapse_count() const { return target.size(); }
@@ -98,8 +98,8 @@ Mesh extract_level(const Mesh& base, const ProgressiveSequence& seq, size_t leve
 /// A .lodseq file: the filtered base mesh and one sequence per method.
 struct LodFile {
     Mesh base;
-    FilterReport filter;      ///< what the filter dropped when the base mesh was read
-    std::string source_name;  ///< file the base mesh came from (informative)
+    FilterReport filter;     ///< what the filter dropped when the base mesh was read
+    std::string source_name; ///< file the base mesh came from (informative)
     std::vector<ProgressiveSequence> sequences;
 };
 

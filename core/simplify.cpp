@@ -54,21 +54,34 @@ struct Quadric {
 
     static Quadric plane(Vec3 n, double d, double weight) {
         Quadric q;
-        q.a00 = weight * n.x * n.x; q.a01 = weight * n.x * n.y; q.a02 = weight * n.x * n.z; q.a03 = weight * n.x * d;
-        q.a11 = weight * n.y * n.y; q.a12 = weight * n.y * n.z; q.a13 = weight * n.y * d;
-        q.a22 = weight * n.z * n.z; q.a23 = weight * n.z * d;
+        q.a00 = weight * n.x * n.x;
+        q.a01 = weight * n.x * n.y;
+        q.a02 = weight * n.x * n.z;
+        q.a03 = weight * n.x * d;
+        q.a11 = weight * n.y * n.y;
+        q.a12 = weight * n.y * n.z;
+        q.a13 = weight * n.y * d;
+        q.a22 = weight * n.z * n.z;
+        q.a23 = weight * n.z * d;
         q.a33 = weight * d * d;
         return q;
     }
     Quadric& operator+=(const Quadric& o) {
-        a00 += o.a00; a01 += o.a01; a02 += o.a02; a03 += o.a03; a11 += o.a11;
-        a12 += o.a12; a13 += o.a13; a22 += o.a22; a23 += o.a23; a33 += o.a33;
+        a00 += o.a00;
+        a01 += o.a01;
+        a02 += o.a02;
+        a03 += o.a03;
+        a11 += o.a11;
+        a12 += o.a12;
+        a13 += o.a13;
+        a22 += o.a22;
+        a23 += o.a23;
+        a33 += o.a33;
         return *this;
     }
     double error(Vec3 p) const {
-        double e = a00 * p.x * p.x + 2 * a01 * p.x * p.y + 2 * a02 * p.x * p.z + 2 * a03 * p.x +
-                   a11 * p.y * p.y + 2 * a12 * p.y * p.z + 2 * a13 * p.y + a22 * p.z * p.z +
-                   2 * a23 * p.z + a33;
+        double e = a00 * p.x * p.x + 2 * a01 * p.x * p.y + 2 * a02 * p.x * p.z + 2 * a03 * p.x + a11 * p.y * p.y +
+                   2 * a12 * p.y * p.z + 2 * a13 * p.y + a22 * p.z * p.z + 2 * a23 * p.z + a33;
         return std::max(e, 0.0);
     }
     // Minimiser on the segment a + t (b - a), t in [0, 1] (a 1-D quadratic in t).
@@ -77,7 +90,8 @@ struct Quadric {
         // Q(a + t d) = Q(a) + 2 t (A a + c).d + t^2 d.A d
         Vec3 Aa{a00 * a.x + a01 * a.y + a02 * a.z + a03, a01 * a.x + a11 * a.y + a12 * a.z + a13,
                 a02 * a.x + a12 * a.y + a22 * a.z + a23};
-        Vec3 Ad{a00 * d.x + a01 * d.y + a02 * d.z, a01 * d.x + a11 * d.y + a12 * d.z, a02 * d.x + a12 * d.y + a22 * d.z};
+        Vec3 Ad{a00 * d.x + a01 * d.y + a02 * d.z, a01 * d.x + a11 * d.y + a12 * d.z,
+                a02 * d.x + a12 * d.y + a22 * d.z};
         double curvature = dot(d, Ad);
         if (!(curvature > 0)) return false;
         double t = std::max(0.0, std::min(1.0, -dot(Aa, d) / curvature));
@@ -189,7 +203,8 @@ public:
         count_.assign(vertex_count, 0);
         capacity_.assign(vertex_count, 0);
         where_.assign(tri.size(), 0);
-        for (uint32_t v : tri) ++capacity_[v];
+        for (uint32_t v : tri)
+            ++capacity_[v];
         size_t offset = 0;
         for (size_t v = 0; v < vertex_count; ++v) {
             begin_[v] = offset;
@@ -306,9 +321,12 @@ Classification classify_vertices(const Mesh& mesh) {
     std::vector<uint32_t> neighbours;
     for (uint32_t v = 0; v < mesh.vertex_count(); ++v) {
         c.classes[v] = classify_fan(v, adj.begin(v), adj.count(v), mesh.indices, links);
-        if (c.classes[v] == VertexClass::Centre) ++c.centre_count;
-        else if (c.classes[v] == VertexClass::Boundary) ++c.boundary_count;
-        else ++c.locked_count;
+        if (c.classes[v] == VertexClass::Centre)
+            ++c.centre_count;
+        else if (c.classes[v] == VertexClass::Boundary)
+            ++c.boundary_count;
+        else
+            ++c.locked_count;
         // Boundary edges (v, x), x > v: x appears in exactly one of v's triangles. O(k log k).
         neighbours.clear();
         const uint32_t* tris = adj.begin(v);
@@ -318,7 +336,8 @@ Classification classify_vertices(const Mesh& mesh) {
         std::sort(neighbours.begin(), neighbours.end());
         for (size_t i = 0; i < neighbours.size();) {
             size_t j = i;
-            while (j < neighbours.size() && neighbours[j] == neighbours[i]) ++j;
+            while (j < neighbours.size() && neighbours[j] == neighbours[i])
+                ++j;
             if (j - i == 1 && neighbours[i] > v) ++c.boundary_edge_count;
             i = j;
         }
@@ -334,9 +353,9 @@ namespace {
 
 // Per-candidate geometry of the half-edge collapse v -> w shared by the measures.
 struct CandidateCost {
-    double total = kInf;                        // blended cost
-    std::array<double, kMeasureCount> per{};    // each measure's raw cost (for --ratios auto)
-    Vec3 placement;                             // QEM: where w goes
+    double total = kInf;                     // blended cost
+    std::array<double, kMeasureCount> per{}; // each measure's raw cost (for --ratios auto)
+    Vec3 placement;                          // QEM: where w goes
 };
 
 class Engine {
@@ -365,12 +384,12 @@ private:
     const Mesh& mesh_;
     const SimplifyOptions& options_;
     size_t vertex_count_ = 0;
-    std::vector<Vec3> pos_;            // normalised to a unit bounding-box diagonal
+    std::vector<Vec3> pos_; // normalised to a unit bounding-box diagonal
     Vec3 centre_;
-    double scale_ = 1;                 // file units per normalised unit
+    double scale_ = 1; // file units per normalised unit
     std::vector<uint32_t> tri_;
     std::vector<uint8_t> tri_alive_;
-    std::vector<float> tri_error_;     // accumulated displacement bound per triangle
+    std::vector<float> tri_error_; // accumulated displacement bound per triangle
     Adjacency adj_;
     std::vector<VertexClass> class_;
     std::vector<uint8_t> vertex_alive_;
@@ -403,23 +422,30 @@ uint32_t next_epoch(std::vector<uint32_t>& mark, uint32_t& epoch) {
     return epoch;
 }
 
-void Engine::gather_ring(uint32_t v, std::vector<RingEntry>& ring) {
+// The distinct neighbours of v, each with the number of live triangles on the edge to it.
+// O(valence); `mark`/`slot` are per-vertex scratch stamped with `epoch`.
+void collect_ring(const Adjacency& adj, const std::vector<uint32_t>& tri, uint32_t v, std::vector<uint32_t>& mark,
+                  std::vector<uint32_t>& slot, uint32_t& epoch, std::vector<RingEntry>& ring) {
     ring.clear();
-    uint32_t e = next_epoch(mark_, epoch_);
-    const uint32_t* tris = adj_.begin(v);
-    for (uint32_t i = 0; i < adj_.count(v); ++i) {
-        const uint32_t* t = &tri_[3 * tris[i]];
+    uint32_t e = next_epoch(mark, epoch);
+    const uint32_t* tris = adj.begin(v);
+    for (uint32_t i = 0; i < adj.count(v); ++i) {
+        const uint32_t* t = &tri[3 * tris[i]];
         for (int k = 0; k < 3; ++k) {
             uint32_t x = t[k];
             if (x == v) continue;
-            if (mark_[x] != e) {
-                mark_[x] = e;
-                slot_[x] = uint32_t(ring.size());
+            if (mark[x] != e) {
+                mark[x] = e;
+                slot[x] = uint32_t(ring.size());
                 ring.push_back({x, 0});
             }
-            ++ring[slot_[x]].edge_triangles;
+            ++ring[slot[x]].edge_triangles;
         }
     }
+}
+
+void Engine::gather_ring(uint32_t v, std::vector<RingEntry>& ring) {
+    collect_ring(adj_, tri_, v, mark_, slot_, epoch_, ring);
 }
 
 // SPEC §2 topology: link condition, boundary stays on boundary, no 3-edge boundary loop
@@ -430,8 +456,10 @@ bool Engine::topology_legal(uint32_t v, uint32_t w, uint32_t* opposite_count) {
     uint32_t vw_triangles = 0;
     uint32_t other_boundary = kNone; // v's other boundary neighbour
     for (const RingEntry& r : rv) {
-        if (r.vertex == w) vw_triangles = r.edge_triangles;
-        else if (r.edge_triangles == 1) other_boundary = r.vertex;
+        if (r.vertex == w)
+            vw_triangles = r.edge_triangles;
+        else if (r.edge_triangles == 1)
+            other_boundary = r.vertex;
     }
     if (class_[v] == VertexClass::Boundary) {
         if (vw_triangles != 1) return false; // a Boundary vertex moves along its boundary only
@@ -456,7 +484,8 @@ bool Engine::topology_legal(uint32_t v, uint32_t w, uint32_t* opposite_count) {
     *opposite_count = n_opp;
     // Link condition (Dey et al. 1999; Hoppe 1996): ring(v) ∩ ring(w) == the opposite vertices.
     uint32_t e = next_epoch(mark_, epoch_);
-    for (const RingEntry& r : rv) mark_[r.vertex] = e;
+    for (const RingEntry& r : rv)
+        mark_[r.vertex] = e;
     const uint32_t* wt = adj_.begin(w);
     for (uint32_t i = 0; i < adj_.count(w); ++i) {
         const uint32_t* t = &tri_[3 * wt[i]];
@@ -603,7 +632,8 @@ void Engine::measure_costs(uint32_t v, uint32_t w, double phi_factor, CandidateC
             phi = std::acos(std::max(-1.0, std::min(1.0, dot(e_old, e_new))));
         }
         double outline = 50.0 * phi * length(pv - pw);
-        for (int m = 0; m < int(Measure::QEM); ++m) s[m] = outline + 2.0 * s[m];
+        for (int m = 0; m < int(Measure::QEM); ++m)
+            s[m] = outline + 2.0 * s[m];
     }
     if (active_mask_ & (1u << int(Measure::QEM))) {
         Quadric q = quadric_[v];
@@ -641,7 +671,8 @@ bool Engine::evaluate_candidate(uint32_t v, uint32_t w, double phi_factor, Candi
                     best = q.error(opt);
                     p = opt;
                 }
-            } else if (q.optimum(&opt) && length(opt - 0.5 * (pos_[v] + pos_[w])) < 2.0 * length(pos_[v] - pos_[w]) + 1e-12) {
+            } else if (q.optimum(&opt) &&
+                       length(opt - 0.5 * (pos_[v] + pos_[w])) < 2.0 * length(pos_[v] - pos_[w]) + 1e-12) {
                 best = q.error(opt);
                 p = opt;
             }
@@ -679,7 +710,8 @@ double Engine::evaluate(uint32_t v, uint32_t* target, Vec3* placement, std::arra
         CandidateCost c;
         if (!evaluate_candidate(v, r.vertex, phi_factor, &c)) continue;
         if (best_per)
-            for (int m = 0; m < kMeasureCount; ++m) (*best_per)[m] = std::min((*best_per)[m], c.per[m]);
+            for (int m = 0; m < kMeasureCount; ++m)
+                (*best_per)[m] = std::min((*best_per)[m], c.per[m]);
         if (c.total < best) {
             best = c.total;
             *target = r.vertex;
@@ -702,7 +734,8 @@ void Engine::setup_quadrics() {
         if (area <= 0) continue;
         Vec3 n = normalized(c);
         Quadric q = Quadric::plane(n, -dot(n, p0), area);
-        for (int k = 0; k < 3; ++k) quadric_[tri_[3 * t + k]] += q;
+        for (int k = 0; k < 3; ++k)
+            quadric_[tri_[3 * t + k]] += q;
     }
     for (uint32_t v = 0; v < vertex_count_; ++v) {
         gather_ring(v, ring_v_);
@@ -785,16 +818,19 @@ void Engine::count_topology(long long* euler, size_t* boundary_components) const
     size_t nt = tri_.size() / 3;
     long long f = 0;
     std::vector<uint32_t> parent(vertex_count_);
-    for (uint32_t i = 0; i < vertex_count_; ++i) parent[i] = i;
+    for (uint32_t i = 0; i < vertex_count_; ++i)
+        parent[i] = i;
     auto find = [&](uint32_t x) {
-        while (parent[x] != x) x = parent[x] = parent[parent[x]];
+        while (parent[x] != x)
+            x = parent[x] = parent[parent[x]];
         return x;
     };
     std::vector<uint8_t> used(vertex_count_, 0);
     for (size_t t = 0; t < nt; ++t) {
         if (!tri_alive_[t]) continue;
         ++f;
-        for (int k = 0; k < 3; ++k) used[tri_[3 * t + k]] = 1;
+        for (int k = 0; k < 3; ++k)
+            used[tri_[3 * t + k]] = 1;
     }
     long long v_count = 0, e_count = 0;
     std::vector<uint8_t> on_boundary(vertex_count_, 0);
@@ -804,20 +840,7 @@ void Engine::count_topology(long long* euler, size_t* boundary_components) const
     for (uint32_t v = 0; v < vertex_count_; ++v) {
         if (!used[v]) continue;
         ++v_count;
-        ring.clear();
-        ++epoch;
-        const uint32_t* tris = adj_.begin(v);
-        for (uint32_t i = 0; i < adj_.count(v); ++i)
-            for (int k = 0; k < 3; ++k) {
-                uint32_t x = tri_[3 * tris[i] + k];
-                if (x == v) continue;
-                if (mark[x] != epoch) {
-                    mark[x] = epoch;
-                    slot[x] = uint32_t(ring.size());
-                    ring.push_back({x, 0});
-                }
-                ++ring[slot[x]].edge_triangles;
-            }
+        collect_ring(adj_, tri_, v, mark, slot, epoch, ring);
         for (const RingEntry& r : ring) {
             if (r.vertex > v) ++e_count;
             if (r.edge_triangles == 1) {
@@ -844,7 +867,8 @@ void Engine::validate(size_t index) const {
     for (size_t t = 0; t < nt; ++t) {
         if (!tri_alive_[t]) continue;
         const uint32_t* c = &tri_[3 * t];
-        if (c[0] == c[1] || c[1] == c[2] || c[0] == c[2]) fail("triangle " + std::to_string(t) + " has a repeated vertex");
+        if (c[0] == c[1] || c[1] == c[2] || c[0] == c[2])
+            fail("triangle " + std::to_string(t) + " has a repeated vertex");
         for (int k = 0; k < 3; ++k)
             if (!vertex_alive_[c[k]]) fail("triangle " + std::to_string(t) + " uses a removed vertex");
         Vec3 n = cross(pos_[c[1]] - pos_[c[0]], pos_[c[2]] - pos_[c[0]]);
@@ -863,7 +887,8 @@ void Engine::validate(size_t index) const {
     long long euler;
     size_t comps;
     count_topology(&euler, &comps);
-    if (euler != euler_) fail("Euler characteristic changed from " + std::to_string(euler_) + " to " + std::to_string(euler));
+    if (euler != euler_)
+        fail("Euler characteristic changed from " + std::to_string(euler_) + " to " + std::to_string(euler));
     if (comps != boundary_components_)
         fail("boundary loops changed from " + std::to_string(boundary_components_) + " to " + std::to_string(comps));
 }
@@ -913,7 +938,6 @@ void Engine::init(CollapseTrace& trace) {
         trace.ratios[m] = single ? 1.0 : measure_info(Measure(m)).paper_ratio;
         weight_[m] = p[m] * trace.ratios[m];
     }
-
 }
 
 CandidateReport Engine::probe(uint32_t v, uint32_t w) {
@@ -924,7 +948,8 @@ CandidateReport Engine::probe(uint32_t v, uint32_t w) {
     if (v >= vertex_count_ || w >= vertex_count_ || class_[v] == VertexClass::Locked) return report;
     gather_ring(v, ring_v_);
     bool neighbour = false;
-    for (const RingEntry& r : ring_v_) neighbour |= r.vertex == w;
+    for (const RingEntry& r : ring_v_)
+        neighbour |= r.vertex == w;
     if (!neighbour) return report;
     double phi = need_phi_ ? max_edge_angle_factor(v) : 1.0;
     CandidateCost c;
@@ -952,7 +977,8 @@ CollapseTrace Engine::run() {
     VertexHeap heap(vertex_count_);
     std::vector<Vec3> placement(pure_qem_ ? vertex_count_ : 0);
     if (!single && method.ratio_mode == RatioMode::Auto) {
-        for (int m = 0; m < kMeasureCount; ++m) weight_[m] = (active_mask_ & (1u << m)) ? 1.0 : 0.0;
+        for (int m = 0; m < kMeasureCount; ++m)
+            weight_[m] = (active_mask_ & (1u << m)) ? 1.0 : 0.0;
         std::vector<std::vector<double>> per(kMeasureCount);
         for (uint32_t v = 0; v < vertex_count_; ++v) {
             uint32_t t;
@@ -986,13 +1012,15 @@ CollapseTrace Engine::run() {
             heap.update(v, c);
         }
     };
-    for (uint32_t v = 0; v < vertex_count_; ++v) refresh(v);
+    for (uint32_t v = 0; v < vertex_count_; ++v)
+        refresh(v);
 
     if (options_.check_invariants) {
         count_topology(&euler_, &boundary_components_);
         tri_normal_.resize(nt);
         for (size_t t = 0; t < nt; ++t)
-            tri_normal_[t] = normalized(cross(pos_[tri_[3 * t + 1]] - pos_[tri_[3 * t]], pos_[tri_[3 * t + 2]] - pos_[tri_[3 * t]]));
+            tri_normal_[t] =
+                normalized(cross(pos_[tri_[3 * t + 1]] - pos_[tri_[3 * t]], pos_[tri_[3 * t + 2]] - pos_[tri_[3 * t]]));
     }
 
     trace.dead_offsets.push_back(0);
@@ -1032,7 +1060,8 @@ CollapseTrace Engine::run() {
         // Neighbours to re-evaluate (step 5): the target and v's former neighbours; for QEM,
         // whose target moves, the whole new ring of w.
         affected.clear();
-        for (const RingEntry& r : ring_tmp_) affected.push_back(r.vertex);
+        for (const RingEntry& r : ring_tmp_)
+            affected.push_back(r.vertex);
         collapse(v, w, pure_qem_ ? check.placement : pos_[w], trace);
         trace.cost.push_back(float(cost));
         live_triangles -= trace.dead_offsets[trace.collapse_count()] - trace.dead_offsets[trace.collapse_count() - 1];
@@ -1040,19 +1069,22 @@ CollapseTrace Engine::run() {
             validate(trace.collapse_count() - 1);
             for (size_t i = trace.corner_offsets[trace.collapse_count() - 1]; i < trace.corners.size(); ++i) {
                 uint32_t t = trace.corners[i] / 3;
-                tri_normal_[t] = normalized(cross(pos_[tri_[3 * t + 1]] - pos_[tri_[3 * t]], pos_[tri_[3 * t + 2]] - pos_[tri_[3 * t]]));
+                tri_normal_[t] = normalized(
+                    cross(pos_[tri_[3 * t + 1]] - pos_[tri_[3 * t]], pos_[tri_[3 * t + 2]] - pos_[tri_[3 * t]]));
             }
             if (pure_qem_) {
                 const uint32_t* tris = adj_.begin(w);
                 for (uint32_t i = 0; i < adj_.count(w); ++i) {
                     uint32_t t = tris[i];
-                    tri_normal_[t] = normalized(cross(pos_[tri_[3 * t + 1]] - pos_[tri_[3 * t]], pos_[tri_[3 * t + 2]] - pos_[tri_[3 * t]]));
+                    tri_normal_[t] = normalized(
+                        cross(pos_[tri_[3 * t + 1]] - pos_[tri_[3 * t]], pos_[tri_[3 * t + 2]] - pos_[tri_[3 * t]]));
                 }
             }
         }
         if (pure_qem_) {
             gather_ring(w, ring_w_);
-            for (const RingEntry& r : ring_w_) affected.push_back(r.vertex);
+            for (const RingEntry& r : ring_w_)
+                affected.push_back(r.vertex);
         }
         if (!method.fastest) {
             std::sort(affected.begin(), affected.end());

@@ -43,31 +43,31 @@ struct SimplifyOptions {
 
 /// The collapses in the order they happened, in the input mesh's vertex and triangle ids.
 struct CollapseTrace {
-    std::vector<uint32_t> removed_vertex;  ///< per collapse
-    std::vector<uint32_t> target_vertex;   ///< per collapse: the vertex it collapsed onto
-    std::vector<uint32_t> dead_offsets;    ///< CSR, size collapse_count + 1
-    std::vector<uint32_t> dead_triangles;  ///< triangles that vanish in each collapse (1 or 2)
-    std::vector<uint32_t> corner_offsets;  ///< CSR, size collapse_count + 1
-    std::vector<uint32_t> corners;         ///< corners 3*t+c that switch from removed to target
-    std::vector<float> new_position;       ///< 3 per collapse: target's new position (pure QEM only)
-    std::vector<float> error;              ///< per collapse: conservative Hausdorff bound of the
-                                           ///< level it yields, relative to the bbox diagonal
-    std::vector<float> cost;               ///< per collapse: the (blended) cost that chose it
+    std::vector<uint32_t> removed_vertex;       ///< per collapse
+    std::vector<uint32_t> target_vertex;        ///< per collapse: the vertex it collapsed onto
+    std::vector<uint32_t> dead_offsets;         ///< CSR, size collapse_count + 1
+    std::vector<uint32_t> dead_triangles;       ///< triangles that vanish in each collapse (1 or 2)
+    std::vector<uint32_t> corner_offsets;       ///< CSR, size collapse_count + 1
+    std::vector<uint32_t> corners;              ///< corners 3*t+c that switch from removed to target
+    std::vector<float> new_position;            ///< 3 per collapse: target's new position (pure QEM only)
+    std::vector<float> error;                   ///< per collapse: conservative Hausdorff bound of the
+                                                ///< level it yields, relative to the bbox diagonal
+    std::vector<float> cost;                    ///< per collapse: the (blended) cost that chose it
     std::array<double, kMeasureCount> ratios{}; ///< blend ratios r_m that were used
-    Classification classification;         ///< of the input mesh
-    double seconds = 0;                    ///< wall time of the simplification
-    bool cancelled = false;                ///< progress() asked to stop
+    Classification classification;              ///< of the input mesh
+    double seconds = 0;                         ///< wall time of the simplification
+    bool cancelled = false;                     ///< progress() asked to stop
 
     size_t collapse_count() const { return removed_vertex.size(); }
 };
 
 /// One candidate collapse evaluated as the engine would, on the unsimplified mesh.
 struct CandidateReport {
-    bool legal = false;                          ///< false: illegal, or w is not a neighbour of v
-    double total = 0;                            ///< blended cost sum_m p_m r_m cost_m
+    bool legal = false;                              ///< false: illegal, or w is not a neighbour of v
+    double total = 0;                                ///< blended cost sum_m p_m r_m cost_m
     std::array<double, kMeasureCount> per_measure{}; ///< raw cost of each active measure
-    std::array<double, kMeasureCount> ratios{};  ///< r_m (paper mode; auto needs the whole run)
-    std::array<float, 3> placement{};            ///< where the target ends up (file units)
+    std::array<double, kMeasureCount> ratios{};      ///< r_m (paper mode; auto needs the whole run)
+    std::array<float, 3> placement{};                ///< where the target ends up (file units)
 };
 
 /// Evaluates the collapse removed_vertex -> target_vertex with options.method, as the engine's

@@ -25,10 +25,12 @@ std::string binary_ply(bool big_endian) {
     };
     float v[4][4] = {{0, 0, 0, 1}, {1, 0, 0, 1}, {1, 1, 0, 1}, {0, 1, 0, 1}};
     for (auto& row : v)
-        for (float x : row) put(&x, 4);
+        for (float x : row)
+            put(&x, 4);
     uint8_t n = 4;
     put(&n, 1);
-    for (int32_t i : {0, 1, 2, 3}) put(&i, 4);
+    for (int32_t i : {0, 1, 2, 3})
+        put(&i, 4);
     uint8_t flags = 7;
     put(&flags, 1);
     return s;
@@ -51,7 +53,8 @@ TEST(Io, AssetsLoad) {
     for (const char* name : {"cow.off", "bunny_holes.ply", "spider.obj"}) {
         Mesh m = read_mesh(asset(name));
         EXPECT_GT(m.triangle_count(), 1000u) << name;
-        for (uint32_t i : m.indices) ASSERT_LT(i, m.vertex_count());
+        for (uint32_t i : m.indices)
+            ASSERT_LT(i, m.vertex_count());
     }
     FilterReport r;
     read_mesh(asset("bunny_holes.ply"), &r); // extra PLY properties skipped, duplicates dropped
@@ -60,13 +63,17 @@ TEST(Io, AssetsLoad) {
 }
 
 TEST(Io, OffVariantsAndComments) {
-    Mesh m = filter_mesh(parse_raw_mesh("OFF 4 1 0\n# comment\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n", "off", "q.off"), "q.off");
+    Mesh m = filter_mesh(
+        parse_raw_mesh("OFF 4 1 0\n# comment\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n", "off", "q.off"), "q.off");
     EXPECT_EQ(m.triangle_count(), 2u);
     // CR-only line endings and counts on their own line
     Mesh cr = filter_mesh(parse_raw_mesh("OFF\r3 1 0\r0 0 0\r1 0 0\r0 1 0\r3 0 1 2\r", "off", "cr.off"), "cr.off");
     EXPECT_EQ(cr.triangle_count(), 1u);
     // COFF with colours after the coordinates
-    Mesh c = filter_mesh(parse_raw_mesh("COFF\n3 1 0\n0 0 0 255 0 0 255\n1 0 0 0 255 0 255\n0 1 0 0 0 255 255\n3 0 1 2\n", "off", "c.off"), "c.off");
+    Mesh c =
+        filter_mesh(parse_raw_mesh("COFF\n3 1 0\n0 0 0 255 0 0 255\n1 0 0 0 255 0 255\n0 1 0 0 0 255 255\n3 0 1 2\n",
+                                   "off", "c.off"),
+                    "c.off");
     EXPECT_EQ(c.vertex_count(), 3u);
 }
 
@@ -89,9 +96,8 @@ TEST(Io, PlyAsciiAndBinaryBothEndians) {
 TEST(Io, NoiseFilterCountsEverything) {
     // v5 is standalone, v4 repeats v0's position (welded), a line, a 2-vertex face, a
     // degenerate (repeated index), a zero-area (collinear) and a duplicate triangle.
-    std::string obj =
-        "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nv 0 0 0\nv 5 5 5\nv 2 0 0\n"
-        "f 1 2 3\nf 2 4 3\nl 1 2\nf 1 2\nf 1 1 2\nf 1 2 7\nf 3 2 1\nf 5 2 4\n";
+    std::string obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nv 0 0 0\nv 5 5 5\nv 2 0 0\n"
+                      "f 1 2 3\nf 2 4 3\nl 1 2\nf 1 2\nf 1 1 2\nf 1 2 7\nf 3 2 1\nf 5 2 4\n";
     FilterReport r;
     Mesh m = filter_mesh(parse_raw_mesh(obj, "obj", "n.obj"), "n.obj", &r);
     EXPECT_EQ(m.triangle_count(), 3u); // (1,2,3), (2,4,3), (5->1,2,4)
@@ -120,7 +126,10 @@ TEST(Io, BadInputIsOneLineNamingTheFile) {
         {"off", "NOPE\n", "not an OFF"},
         {"off", std::string("O\0F\0F\0", 6), "binary"},
         {"ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n", "end_header"},
-        {"ply", "ply\nformat ascii 1.0\nelement vertex 4000000000\nproperty float x\nproperty float y\nproperty float z\nend_header\n0 0 0\n", "more than the file can hold"},
+        {"ply",
+         "ply\nformat ascii 1.0\nelement vertex 4000000000\nproperty float x\nproperty float y\nproperty float "
+         "z\nend_header\n0 0 0\n",
+         "more than the file can hold"},
         {"ply", "garbage", "not a PLY"},
         {"obj", "v 0 0 0\nv 1 0 0\nf 1 2 3\n", "outside"},
         {"obj", "v 0 0 0\nv 1 0 0\nv 1 1 1\nl 1 2\n", "no valid triangles"},
@@ -150,7 +159,8 @@ TEST(Io, WritersRoundTrip) {
         Mesh back = read_mesh(path);
         ASSERT_EQ(back.vertex_count(), cow.vertex_count()) << ext;
         ASSERT_EQ(back.indices, cow.indices) << ext;
-        for (size_t i = 0; i < cow.positions.size(); ++i) ASSERT_FLOAT_EQ(back.positions[i], cow.positions[i]) << ext;
+        for (size_t i = 0; i < cow.positions.size(); ++i)
+            ASSERT_FLOAT_EQ(back.positions[i], cow.positions[i]) << ext;
         std::remove(path.c_str());
     }
     EXPECT_THROW(write_mesh(dir + "/no/such/dir/x.obj", cow), InputError);
@@ -162,9 +172,11 @@ TEST(Io, ObjPolygonWithMoreThan255Corners) {
     std::string obj;
     const int n = 300;
     for (int k = 0; k < n; ++k)
-        obj += "v " + std::to_string(std::cos(2 * M_PI * k / n)) + " " + std::to_string(std::sin(2 * M_PI * k / n)) + " 0\n";
+        obj += "v " + std::to_string(std::cos(2 * M_PI * k / n)) + " " + std::to_string(std::sin(2 * M_PI * k / n)) +
+               " 0\n";
     obj += "f";
-    for (int k = 1; k <= n; ++k) obj += " " + std::to_string(k);
+    for (int k = 1; k <= n; ++k)
+        obj += " " + std::to_string(k);
     obj += "\n";
     FilterReport r;
     Mesh m = filter_mesh(parse_raw_mesh(obj, "obj", "p.obj"), "p.obj", &r);

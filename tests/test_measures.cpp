@@ -29,10 +29,12 @@ std::array<double, 7> reference_sums(const Mesh& m, uint32_t v, uint32_t w, doub
             lo[k] = std::min(lo[k], double(m.positions[3 * i + k]));
             hi[k] = std::max(hi[k], double(m.positions[3 * i + k]));
         }
-    double diag = std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) + (hi[2] - lo[2]) * (hi[2] - lo[2]));
+    double diag = std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+                            (hi[2] - lo[2]) * (hi[2] - lo[2]));
     auto P = [&](uint32_t i) {
         V p;
-        for (int k = 0; k < 3; ++k) p[k] = (m.positions[3 * i + k] - 0.5 * (lo[k] + hi[k])) / diag;
+        for (int k = 0; k < 3; ++k)
+            p[k] = (m.positions[3 * i + k] - 0.5 * (lo[k] + hi[k])) / diag;
         return p;
     };
     std::array<double, 7> s{};
@@ -62,7 +64,8 @@ std::array<double, 7> reference_sums(const Mesh& m, uint32_t v, uint32_t w, doub
     double min_cos = 1;
     for (size_t i = 0; i < ring.size(); ++i)
         for (size_t j = 0; j < ring.size(); ++j)
-            if (ring[i] != ring[j]) min_cos = std::min(min_cos, dotp(unit(sub(P(ring[i]), pv)), unit(sub(P(ring[j]), pv))));
+            if (ring[i] != ring[j])
+                min_cos = std::min(min_cos, dotp(unit(sub(P(ring[i]), pv)), unit(sub(P(ring[j]), pv))));
     double x = std::acos(min_cos) / 2;
     *phi_factor = 1 - x * x / 2 + x * x * x * x / 24;
     s[3] *= *phi_factor;
@@ -81,17 +84,17 @@ TEST(Measures, SquareBipyramidByHand) {
     // Apex (0,0,1) over the square (1,0,0), (0,1,0), (-1,0,0), (0,-1,0), bottom (0,0,-1).
     // Collapse apex -> (1,0,0): the two surviving triangles flatten into z = 0.
     Mesh m = lodtest::bipyramid(4, 1.0f);
-    const double diag = 2 * std::sqrt(3.0);             // bounding box [-1,1]^3
-    const double theta = 1 - 1 / std::sqrt(3.0);        // 1 - n.n', n = (-1,1,1)/sqrt(3), n' = (0,0,1)
+    const double diag = 2 * std::sqrt(3.0);      // bounding box [-1,1]^3
+    const double theta = 1 - 1 / std::sqrt(3.0); // 1 - n.n', n = (-1,1,1)/sqrt(3), n' = (0,0,1)
     const double c = 1 - std::pow(M_PI / 4, 2) / 2 + std::pow(M_PI / 4, 4) / 24; // C(phi/2), phi = 90 deg
     struct Expect {
         Measure m;
         double value;
     } expect[] = {
-        {Measure::DCLOD, 2 * theta * std::sqrt(2.5) / diag},   // |(1.5, -0.5, 0)|
+        {Measure::DCLOD, 2 * theta * std::sqrt(2.5) / diag},      // |(1.5, -0.5, 0)|
         {Measure::TCLOD, 2 * theta * std::sqrt(10.0) / 3 / diag}, // |v - (0, 1/3, 0)|
-        {Measure::VolLOD, 2 * theta * 2 / std::pow(diag, 3)},  // |(0,0,-2) . (0,-1,1)|
-        {Measure::PVLOD, c * 2 / diag},                         // distance 1 to z = 0, twice
+        {Measure::VolLOD, 2 * theta * 2 / std::pow(diag, 3)},     // |(0,0,-2) . (0,-1,1)|
+        {Measure::PVLOD, c * 2 / diag},                           // distance 1 to z = 0, twice
         {Measure::FMLOD, 2 * theta * 0.5 * (std::sqrt(2.0) + (2 * std::sqrt(2.0) + 2) / 3) / diag},
         {Measure::MELOD, 2 * theta * 0.5 * (std::sqrt(3.0) / 2 + 1) / (diag * diag)},
         {Measure::FMSLOD, 2 * theta * 1.0 / (diag * diag)},
@@ -103,8 +106,10 @@ TEST(Measures, SquareBipyramidByHand) {
         // QEM inside a blend is the half-edge quadric error at the target (pure QEM would
         // move the target to the optimum instead).
         std::string error;
-        if (e.m == Measure::QEM) ASSERT_TRUE(MethodDescriptor::parse_blend("qem=1,dclod=1", &o.method, &error));
-        else o.method = MethodDescriptor::single(e.m);
+        if (e.m == Measure::QEM)
+            ASSERT_TRUE(MethodDescriptor::parse_blend("qem=1,dclod=1", &o.method, &error));
+        else
+            o.method = MethodDescriptor::single(e.m);
         CandidateReport r = evaluate_collapse(m, 0, 1, o);
         ASSERT_TRUE(r.legal) << measure_info(e.m).name;
         EXPECT_NEAR(r.per_measure[int(e.m)], e.value, 1e-5 * e.value) << measure_info(e.m).name;
@@ -114,7 +119,8 @@ TEST(Measures, SquareBipyramidByHand) {
 TEST(Measures, MatchReferenceOnIrregularFan) {
     // A closed, irregular bipyramid with a bumpy ring: every candidate of the apex.
     Mesh m = lodtest::bipyramid(7, 0.8f, -0.6f);
-    for (size_t i = 1; i <= 7; ++i) m.positions[3 * i + 2] = 0.15f * float(std::sin(3.0 * i));
+    for (size_t i = 1; i <= 7; ++i)
+        m.positions[3 * i + 2] = 0.15f * float(std::sin(3.0 * i));
     m.positions[3 * 2 + 0] *= 1.3f;
     for (uint32_t w = 1; w <= 7; ++w) {
         double phi;
@@ -135,7 +141,8 @@ TEST(Measures, BoundaryFormAddsOutlineTerm) {
     double phi_factor;
     auto ref = reference_sums(m, v, w, &phi_factor);
     double ymax = 0;
-    for (size_t i = 0; i < m.vertex_count(); ++i) ymax = std::max(ymax, double(m.positions[3 * i + 1]));
+    for (size_t i = 0; i < m.vertex_count(); ++i)
+        ymax = std::max(ymax, double(m.positions[3 * i + 1]));
     double diag = std::sqrt(4 + ymax * ymax + 0.16); // x in [-1, 1], y in [0, ymax], z in [0, 0.4]
     auto P = [&](uint32_t i) { return V{m.positions[3 * i], m.positions[3 * i + 1], m.positions[3 * i + 2]}; };
     double Phi = std::acos(dotp(unit(sub(P(v), P(w))), unit(sub(P(other), P(w)))));
@@ -143,7 +150,8 @@ TEST(Measures, BoundaryFormAddsOutlineTerm) {
     for (int k = 0; k < 7; ++k) {
         CandidateReport r = probe(m, v, w, Measure(k));
         ASSERT_TRUE(r.legal) << measure_info(Measure(k)).name;
-        EXPECT_NEAR(r.per_measure[k], outline + 2 * ref[k], 1e-6 * (outline + 2 * ref[k])) << measure_info(Measure(k)).name;
+        EXPECT_NEAR(r.per_measure[k], outline + 2 * ref[k], 1e-6 * (outline + 2 * ref[k]))
+            << measure_info(Measure(k)).name;
     }
     // a Boundary vertex may not collapse onto an interior neighbour
     EXPECT_FALSE(probe(m, 0, 3, Measure::DCLOD).legal);
@@ -152,7 +160,8 @@ TEST(Measures, BoundaryFormAddsOutlineTerm) {
 TEST(Measures, FlatFanCostsNothingForThetaMeasures) {
     Mesh m = lodtest::grid(4); // flat: theta = 0 everywhere
     uint32_t centre = 2 * 5 + 2, neighbour = centre + 1;
-    for (Measure k : {Measure::DCLOD, Measure::TCLOD, Measure::VolLOD, Measure::FMLOD, Measure::MELOD, Measure::FMSLOD, Measure::PVLOD}) {
+    for (Measure k : {Measure::DCLOD, Measure::TCLOD, Measure::VolLOD, Measure::FMLOD, Measure::MELOD, Measure::FMSLOD,
+                      Measure::PVLOD}) {
         CandidateReport r = probe(m, centre, neighbour, k);
         ASSERT_TRUE(r.legal);
         EXPECT_NEAR(r.per_measure[int(k)], 0.0, 1e-12) << measure_info(k).name;

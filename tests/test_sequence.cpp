@@ -31,14 +31,16 @@ std::vector<std::array<float, 9>> triangle_soup(const Mesh& m) {
     for (size_t t = 0; t < m.triangle_count(); ++t) {
         std::array<std::array<float, 3>, 3> c;
         for (int k = 0; k < 3; ++k)
-            for (int j = 0; j < 3; ++j) c[k][j] = m.positions[3 * m.indices[3 * t + k] + j];
+            for (int j = 0; j < 3; ++j)
+                c[k][j] = m.positions[3 * m.indices[3 * t + k] + j];
         // rotate so the smallest corner comes first (keeps orientation)
         int s = 0;
         for (int k = 1; k < 3; ++k)
             if (c[k] < c[s]) s = k;
         std::array<float, 9> f;
         for (int k = 0; k < 3; ++k)
-            for (int j = 0; j < 3; ++j) f[3 * k + j] = c[(s + k) % 3][j];
+            for (int j = 0; j < 3; ++j)
+                f[3 * k + j] = c[(s + k) % 3][j];
         soup.push_back(f);
     }
     std::sort(soup.begin(), soup.end());
@@ -54,7 +56,8 @@ TEST(Sequence, LayoutIsPrefixAndLevelsAreConsistent) {
     for (size_t k = 0; k <= s.collapse_count(); k += 97) {
         r.set_level(k);
         uint32_t nv = r.vertex_count(), nt = r.triangle_count();
-        for (size_t i = 0; i < 3 * size_t(nt); ++i) ASSERT_LT(r.indices()[i], nv) << "level " << k;
+        for (size_t i = 0; i < 3 * size_t(nt); ++i)
+            ASSERT_LT(r.indices()[i], nv) << "level " << k;
         for (size_t t = 0; t < nt; ++t) {
             const uint32_t* c = &r.indices()[3 * t];
             ASSERT_TRUE(c[0] != c[1] && c[1] != c[2] && c[0] != c[2]) << "level " << k;
@@ -180,7 +183,8 @@ TEST(LodSeq, RoundTripsAndRefusesDamage) {
 
 TEST(Cli, CowReferenceSummary) {
     std::string dir = lodtest::temp_dir();
-    auto r = lodtest::run(lodtest::lodlab() + " simplify " + asset("cow.off") + " -o " + dir + "/cow90.obj --percent 90");
+    auto r =
+        lodtest::run(lodtest::lodlab() + " simplify " + asset("cow.off") + " -o " + dir + "/cow90.obj --percent 90");
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_NE(r.out.find("Total vertices used : 2903"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("Total faces displayed : 5804"), std::string::npos);
@@ -210,24 +214,28 @@ TEST(Cli, JsonAndBlend) {
 TEST(Cli, BuildExtractInfo) {
     std::string dir = lodtest::temp_dir();
     std::string seq = dir + "/cow.lodseq";
-    auto b = lodtest::run(lodtest::lodlab() + " build " + asset("cow.off") + " -o " + seq + " --methods all --blend pvlod=95,vollod=60,tclod=20,dclod=45");
+    auto b = lodtest::run(lodtest::lodlab() + " build " + asset("cow.off") + " -o " + seq +
+                          " --methods all --blend pvlod=95,vollod=60,tclod=20,dclod=45");
     ASSERT_EQ(b.exit_code, 0) << b.err;
     auto i = lodtest::run(lodtest::lodlab() + " info " + seq);
     ASSERT_EQ(i.exit_code, 0) << i.err;
     for (const char* m : {"dclod", "tclod", "vollod", "pvlod", "fmlod", "melod", "fmslod", "qem", "blend("})
         EXPECT_NE(i.out.find(m), std::string::npos) << m;
     for (const char* m : {"pvlod", "qem", "blend"}) {
-        auto e = lodtest::run(lodtest::lodlab() + " extract " + seq + " --method " + m + " --percent 90 -o " + dir + "/e.off --json");
+        auto e = lodtest::run(lodtest::lodlab() + " extract " + seq + " --method " + m + " --percent 90 -o " + dir +
+                              "/e.off --json");
         ASSERT_EQ(e.exit_code, 0) << e.err;
         EXPECT_NE(e.out.find("\"output_vertices\": 291"), std::string::npos) << e.out;
     }
     // extract at P equals simplify at P, through the files
-    auto s = lodtest::run(lodtest::lodlab() + " simplify " + asset("cow.off") + " --method vollod --percent 75 -o " + dir + "/s.obj");
+    auto s = lodtest::run(lodtest::lodlab() + " simplify " + asset("cow.off") + " --method vollod --percent 75 -o " +
+                          dir + "/s.obj");
     auto e = lodtest::run(lodtest::lodlab() + " extract " + seq + " --method vollod --percent 75 -o " + dir + "/x.obj");
     ASSERT_EQ(s.exit_code | e.exit_code, 0);
     Mesh a = read_mesh(dir + "/s.obj"), c = read_mesh(dir + "/x.obj");
     EXPECT_EQ(triangle_soup(a), triangle_soup(c));
-    auto missing = lodtest::run(lodtest::lodlab() + " extract " + seq + " --method nosuch --percent 5 -o " + dir + "/n.obj");
+    auto missing =
+        lodtest::run(lodtest::lodlab() + " extract " + seq + " --method nosuch --percent 5 -o " + dir + "/n.obj");
     EXPECT_EQ(missing.exit_code, 1);
     EXPECT_FALSE(lodtest::file_exists(dir + "/n.obj"));
 }
@@ -254,18 +262,24 @@ TEST(Cli, BadInputExitsOneWithOneLineAndNoOutput) {
 TEST(Cli, UsageErrorsExitTwo) {
     EXPECT_EQ(lodtest::run(lodtest::lodlab()).exit_code, 2);
     EXPECT_EQ(lodtest::run(lodtest::lodlab() + " simplify " + asset("cow.off")).exit_code, 2);
-    EXPECT_EQ(lodtest::run(lodtest::lodlab() + " simplify " + asset("cow.off") + " -o /tmp/x.obj --method nosuch").exit_code, 2);
+    EXPECT_EQ(
+        lodtest::run(lodtest::lodlab() + " simplify " + asset("cow.off") + " -o /tmp/x.obj --method nosuch").exit_code,
+        2);
     EXPECT_EQ(lodtest::run(lodtest::lodlab() + " simplify " + asset("cow.off") + " -o /tmp/x.xyz").exit_code, 2);
-    EXPECT_EQ(lodtest::run(lodtest::lodlab() + " simplify " + asset("cow.off") + " -o /tmp/x.obj --percent 120").exit_code, 2);
+    EXPECT_EQ(
+        lodtest::run(lodtest::lodlab() + " simplify " + asset("cow.off") + " -o /tmp/x.obj --percent 120").exit_code,
+        2);
 }
 
 TEST(Cli, MenuDialogueFromAPipe) {
     // The paper's Fig. 17 session: combine choices 1-4 with weights 95, 60, 20, 45, 90 %.
     std::string dir = lodtest::temp_dir();
-    auto r = lodtest::run(lodtest::lodlab() + " menu " + asset("cow.off") + " -o " + dir + "/m.obj", "6\n4\n1 2 3 4\n1\n95\n60\n20\n45\n90\n");
+    auto r = lodtest::run(lodtest::lodlab() + " menu " + asset("cow.off") + " -o " + dir + "/m.obj",
+                          "6\n4\n1 2 3 4\n1\n95\n60\n20\n45\n90\n");
     ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
-    for (const char* line : {"choice 1 is 0.431818", "choice 2 is 0.272727", "choice 3 is 0.0909091", "choice 4 is 0.204545",
-                             "Simplification started!", "Total vertices used : 2903", "Simplified 90% which is 2612 vertices."})
+    for (const char* line :
+         {"choice 1 is 0.431818", "choice 2 is 0.272727", "choice 3 is 0.0909091", "choice 4 is 0.204545",
+          "Simplification started!", "Total vertices used : 2903", "Simplified 90% which is 2612 vertices."})
         EXPECT_NE(r.out.find(line), std::string::npos) << line << "\n" << r.out;
     EXPECT_EQ(read_mesh(dir + "/m.obj").vertex_count(), 291u);
     auto fast = lodtest::run(lodtest::lodlab() + " menu " + asset("cow.off"), "5\n50\n");

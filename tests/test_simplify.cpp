@@ -19,7 +19,8 @@ SimplifyOptions options_for(const MethodDescriptor& m, bool check = true) {
 
 std::vector<MethodDescriptor> all_methods() {
     std::vector<MethodDescriptor> v;
-    for (int k = 0; k < kMeasureCount; ++k) v.push_back(MethodDescriptor::single(Measure(k)));
+    for (int k = 0; k < kMeasureCount; ++k)
+        v.push_back(MethodDescriptor::single(Measure(k)));
     v.push_back(MethodDescriptor::fastest_pvlod());
     MethodDescriptor blend;
     std::string error;
@@ -73,8 +74,10 @@ TEST(Simplify, PinchedVertexIsNeverRemoved) {
     Mesh a = lodtest::open_fan(4, 0.2f);
     Mesh m = a;
     uint32_t offset = uint32_t(a.vertex_count());
-    for (size_t i = 3; i < a.positions.size(); ++i) m.positions.push_back(i % 3 == 2 ? a.positions[i] : -a.positions[i] + 3.0f);
-    for (size_t i = 1; i < a.vertex_count(); ++i) (void)i;
+    for (size_t i = 3; i < a.positions.size(); ++i)
+        m.positions.push_back(i % 3 == 2 ? a.positions[i] : -a.positions[i] + 3.0f);
+    for (size_t i = 1; i < a.vertex_count(); ++i)
+        (void)i;
     // second fan: same centre vertex 0, rim vertices offset..offset+4 (mirrored)
     for (size_t t = 0; t < a.triangle_count(); ++t) {
         uint32_t b = a.indices[3 * t + 1], c = a.indices[3 * t + 2];
@@ -84,7 +87,8 @@ TEST(Simplify, PinchedVertexIsNeverRemoved) {
     ASSERT_EQ(c.classes[0], VertexClass::Locked);
     CollapseTrace t = simplify(m, options_for(MethodDescriptor::single(Measure::TCLOD)));
     EXPECT_GT(t.collapse_count(), 0u);
-    for (uint32_t v : t.removed_vertex) EXPECT_NE(v, 0u);
+    for (uint32_t v : t.removed_vertex)
+        EXPECT_NE(v, 0u);
 }
 
 TEST(Simplify, EveryMethodOnEveryAssetWithInvariantChecks) {
@@ -101,7 +105,8 @@ TEST(Simplify, EveryMethodOnEveryAssetWithInvariantChecks) {
             // vertices and many small pieces, but most of them must still go
             double reached = double(t.collapse_count()) / double(mesh.vertex_count());
             EXPECT_GT(reached, std::string(name) == "cow.off" ? 0.949 : 0.85) << name << " " << m.name();
-            for (size_t i = 1; i < t.error.size(); ++i) ASSERT_GE(t.error[i], t.error[i - 1]);
+            for (size_t i = 1; i < t.error.size(); ++i)
+                ASSERT_GE(t.error[i], t.error[i - 1]);
         }
     }
 }
@@ -169,8 +174,11 @@ TEST(Simplify, HighValenceHubIsLockedNotAStall) {
     const int n = 5000;
     std::vector<float> p;
     std::vector<uint32_t> t;
-    for (int k = 0; k < n; ++k) p.insert(p.end(), {float(std::cos(2 * M_PI * k / n)), float(std::sin(2 * M_PI * k / n)), 0.01f * float(std::sin(7.0 * k))});
-    for (int k = 1; k + 1 < n; ++k) t.insert(t.end(), {0u, uint32_t(k), uint32_t(k + 1)});
+    for (int k = 0; k < n; ++k)
+        p.insert(p.end(), {float(std::cos(2 * M_PI * k / n)), float(std::sin(2 * M_PI * k / n)),
+                           0.01f * float(std::sin(7.0 * k))});
+    for (int k = 1; k + 1 < n; ++k)
+        t.insert(t.end(), {0u, uint32_t(k), uint32_t(k + 1)});
     Mesh m = lodtest::make_mesh(p, t);
     Classification c = classify_vertices(m);
     EXPECT_EQ(c.classes[0], VertexClass::Locked);
@@ -178,5 +186,6 @@ TEST(Simplify, HighValenceHubIsLockedNotAStall) {
     o.max_collapses = n / 2;
     CollapseTrace tr = simplify(m, o);
     EXPECT_EQ(tr.collapse_count(), size_t(n / 2));
-    for (uint32_t v : tr.removed_vertex) ASSERT_NE(v, 0u);
+    for (uint32_t v : tr.removed_vertex)
+        ASSERT_NE(v, 0u);
 }

@@ -51,7 +51,8 @@ inline lod::Mesh open_fan(int n, float h) {
         p.insert(p.end(), {std::cos(a), std::sin(a), 0.0f});
     }
     std::vector<uint32_t> t;
-    for (int k = 0; k < n; ++k) t.insert(t.end(), {0u, uint32_t(1 + k), uint32_t(2 + k)});
+    for (int k = 0; k < n; ++k)
+        t.insert(t.end(), {0u, uint32_t(1 + k), uint32_t(2 + k)});
     return make_mesh(p, t);
 }
 
@@ -87,7 +88,8 @@ inline CommandResult run(const std::string& command, const std::string& stdin_te
     if (!stdin_text.empty()) {
         char in_path[] = "/tmp/lodlab_test_in_XXXXXX";
         int ifd = mkstemp(in_path);
-        if (write(ifd, stdin_text.data(), stdin_text.size()) < 0) {}
+        if (write(ifd, stdin_text.data(), stdin_text.size()) < 0) {
+        }
         close(ifd);
         full += std::string(" <") + in_path;
     } else {
@@ -97,11 +99,13 @@ inline CommandResult run(const std::string& command, const std::string& stdin_te
     FILE* p = popen(full.c_str(), "r");
     char buf[4096];
     size_t n;
-    while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+    while ((n = fread(buf, 1, sizeof buf, p)) > 0)
+        r.out.append(buf, n);
     int status = pclose(p);
     r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
     FILE* e = fopen(err_path, "rb");
-    while ((n = fread(buf, 1, sizeof buf, e)) > 0) r.err.append(buf, n);
+    while ((n = fread(buf, 1, sizeof buf, e)) > 0)
+        r.err.append(buf, n);
     fclose(e);
     std::remove(err_path);
     return r;
