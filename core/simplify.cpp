@@ -7,14 +7,16 @@
 // The operator is the half-edge collapse v -> w (paper: v1 -> v6): v is removed, the two
 // triangles on edge (v,w) vanish and every other triangle of v's fan is re-attached to w:
 //
-//            a ------- b                        a ------- b
-//           / \  T_k  / \                      / \  T'_k / \
-//         ...  \     /  ...      v -> w      ...  \     /  ...
-//               \   /           ======>            \   /
-//          o1 ---- v ---- o2                 o1 ---- w ---- o2
-//            \     |     /                     (the triangles (v,w,o1)
-//             \    |    /                       and (v,w,o2) vanish)
-//                  w
+/*
+            a ------- b                        a ------- b
+           / \  T_k  / \                      / \  T'_k / \
+         ...  \     /  ...      v -> w      ...  \     /  ...
+               \   /           ======>            \   /
+          o1 ---- v ---- o2                 o1 ---- w ---- o2
+            \     |     /                     (the triangles (v,w,o1)
+             \    |    /                       and (v,w,o2) vanish)
+                  w
+*/
 //
 // Pure QEM (Garland & Heckbert 1997) runs a full edge collapse instead: w moves to the optimal
 // position p of the summed quadric.
