@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.16)
-project(lodlab VERSION 0.1.0 LANGUAGES CXX)
+project(lodlab VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -22,6 +22,7 @@ add_library(lodcore STATIC
   core/measures.cpp
   core/simplify.cpp
   core/sequence.cpp
+  core/lod_select.cpp
 )
 target_include_directories(lodcore PUBLIC core)
 target_link_libraries(lodcore PUBLIC tinyobjloader::tinyobjloader)
@@ -33,6 +34,35 @@ target_link_libraries(lodlab PRIVATE lodcore Threads::Threads)
 target_link_libraries(lodlab PRIVATE CLI11::CLI11)
 target_compile_options(lodlab PRIVATE -Wall -Wextra)
 
+# ---- app: the lodview viewer (OpenGL 3.3 core, GLFW, Dear ImGui, EGL / OSMesa) ----------
+option(LODLAB_BUILD_VIEWER "Build lodview" ON)
+if(LODLAB_BUILD_VIEWER)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(VIEWER_DEPS REQUIRED IMPORTED_TARGET glfw3 egl osmesa imgui stb)
+  find_program(GLAD_EXECUTABLE glad REQUIRED)
+  # glad 2 generates the GL 3.3 core loader offline from the specs that python3-glad ships.
+  set(GLAD_DIR ${CMAKE_BINARY_DIR}/glad)
+  add_custom_command(
+    OUTPUT ${GLAD_DIR}/src/gl.c ${GLAD_DIR}/include/glad/gl.h
+    COMMAND ${GLAD_EXECUTABLE} --api gl:core=3.3 --out-path ${GLAD_DIR} --quiet --reproducible c
+    COMMENT "glad: generating the OpenGL 3.3 core loader")
+  add_library(glad STATIC ${GLAD_DIR}/src/gl.c)
+  target_include_directories(glad PUBLIC ${GLAD_DIR}/include)
+  # The shaders in shaders/ are compiled into the binary.
+  add_custom_command(
+    OUTPUT ${CMAKE_BINARY_DIR}/generated/shader_sources.h
+    COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_BINARY_DIR}/generated/shader_sources.h -DDIR=${CMAKE_SOURCE_DIR}/shaders
+            -P ${CMAKE_SOURCE_DIR}/cmake/embed_shaders.cmake
+    DEPENDS ${CMAKE_SOURCE_DIR}/shaders/mesh.vert ${CMAKE_SOURCE_DIR}/shaders/mesh.frag ${CMAKE_SOURCE_DIR}/cmake/embed_shaders.cmake)
+  set(IMGUI_BACKENDS /usr/share/doc/libimgui-dev/examples/backends)
+  add_executable(lodview app/lodview.cpp app/viewer_app.cpp app/renderer.cpp app/headless.cpp app/cli_support.cpp
+                 ${IMGUI_BACKENDS}/imgui_impl_glfw.cpp ${IMGUI_BACKENDS}/imgui_impl_opengl3.cpp
+                 ${CMAKE_BINARY_DIR}/generated/shader_sources.h)
+  target_include_directories(lodview PRIVATE app ${CMAKE_BINARY_DIR}/generated /usr/include/imgui/backends)
+  target_compile_definitions(lodview PRIVATE LODLAB_DEFAULT_MESH="${CMAKE_SOURCE_DIR}/assets/cow.off")
+  target_link_libraries(lodview PRIVATE lodcore glad PkgConfig::VIEWER_DEPS CLI11::CLI11 Threads::Threads ${CMAKE_DL_LIBS})
+endif()
+
 # ---- tests ------------------------------------------------------------------------------
 if(LODLAB_BUILD_TESTS)
   enable_testing()
@@ -43,12 +73,18 @@ if(LODLAB_BUILD_TESTS)
     tests/test_measures.cpp
     tests/test_simplify.cpp
     tests/test_sequence.cpp
+    tests/test_lod_select.cpp
   )
   target_link_libraries(lodlab_tests PRIVATE lodcore GTest::gtest GTest::gtest_main)
   target_compile_definitions(lodlab_tests PRIVATE
     LODLAB_ASSETS="${CMAKE_SOURCE_DIR}/assets"
     LODLAB_BINARY="$<TARGET_FILE:lodlab>")
   add_dependencies(lodlab_tests lodlab)
+  if(LODLAB_BUILD_VIEWER)
+    target_sources(lodlab_tests PRIVATE tests/test_viewer.cpp)
+    target_compile_definitions(lodlab_tests PRIVATE LODVIEW_BINARY="$<TARGET_FILE:lodview>")
+    add_dependencies(lodlab_tests lodview)
+  endif()
   include(GoogleTest)
   gtest_discover_tests(lodlab_tests DISCOVERY_TIMEOUT 60)
 endif()

@@ -73,6 +73,7 @@ ProgressiveSequence build_sequence(const Mesh& base, const CollapseTrace& trace,
     seq.target.resize(k);
     seq.triangles_after.resize(k);
     seq.error.assign(trace.error.begin(), trace.error.end());
+    seq.deviation.assign(trace.deviation.begin(), trace.deviation.end());
     seq.corner_offsets.assign(trace.corner_offsets.begin(), trace.corner_offsets.end());
     seq.corners.resize(trace.corners.size());
     for (size_t i = 0; i < k; ++i) {
@@ -199,7 +200,7 @@ Mesh extract_level(const Mesh& base, const ProgressiveSequence& seq, size_t leve
 namespace {
 
 const char kMagic[8] = {'L', 'O', 'D', 'S', 'E', 'Q', '\r', '\n'};
-constexpr uint32_t kVersion = 1;
+constexpr uint32_t kVersion = 2; // 2: per-level deviation estimate
 
 uint64_t fnv1a(const void* data, size_t size, uint64_t h = 1469598103934665603ull) {
     const unsigned char* p = static_cast<const unsigned char*>(data);
@@ -309,6 +310,7 @@ std::string encode_lodseq(const LodFile& file) {
         w.array(s.corners);
         w.array(s.triangles_after);
         w.array(s.error);
+        w.array(s.deviation);
         w.array(s.positions_before);
         w.array(s.positions_after);
     }
@@ -387,6 +389,7 @@ LodFile decode_lodseq(const std::string& bytes, const std::string& name) {
         s.corners = rd.array_any<uint32_t>("corners", uint64_t(f) * 3 * (k + 1));
         s.triangles_after = rd.array<uint32_t>("triangle counts", k);
         s.error = rd.array<float>("errors", k);
+        s.deviation = rd.array<float>("deviations", k);
         s.positions_before = rd.array_any<float>("positions before", 3 * k);
         s.positions_after = rd.array<float>("positions after", s.positions_before.size());
         if (!s.positions_before.empty() && s.positions_before.size() != 3 * k) rd.fail("bad QEM position arrays");
@@ -410,7 +413,9 @@ LodFile decode_lodseq(const std::string& bytes, const std::string& name) {
             if (s.corner_offsets[i + 1] < s.corner_offsets[i]) rd.fail("bad corner offsets");
             if (s.triangles_after[i] > prev_tri) rd.fail("triangle counts increase");
             prev_tri = s.triangles_after[i];
-            if (!std::isfinite(s.error[i]) || s.error[i] < 0) rd.fail("bad error value");
+            if (!std::isfinite(s.error[i]) || s.error[i] < 0 || !std::isfinite(s.deviation[i]) || s.deviation[i] < 0 ||
+                (i > 0 && (s.error[i] < s.error[i - 1] || s.deviation[i] < s.deviation[i - 1])))
+                rd.fail("bad error value");
             for (uint32_t c = s.corner_offsets[i]; c < s.corner_offsets[i + 1]; ++c)
                 if (s.corners[c] >= 3 * s.triangles_after[i]) rd.fail("corner outside the live triangles");
         }

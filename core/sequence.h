@@ -28,6 +28,8 @@ struct ProgressiveSequence {
     std::vector<uint32_t> triangles_after;      ///< per collapse: live triangles (prefix) afterwards
     std::vector<float> error;                   ///< per collapse: conservative error of the level,
                                                 ///< relative to the bounding-box diagonal
+    std::vector<float> deviation;         ///< per collapse: estimated deviation (not a bound),
+                                          ///< relative to the diagonal; drives automatic LOD
     std::vector<float> positions_before;        ///< 3 per collapse (pure QEM), target's old position
     std::vector<float> positions_after;         ///< 3 per collapse (pure QEM), target's new position
     double build_seconds = 0;
@@ -38,6 +40,7 @@ struct ProgressiveSequence {
     uint32_t level_vertex_count(size_t k) const { return vertex_count - uint32_t(k); }
     uint32_t level_triangle_count(size_t k) const { return k == 0 ? triangle_count : triangles_after[k - 1]; }
     float level_error(size_t k) const { return k == 0 ? 0.0f : error[k - 1]; }
+    float level_deviation(size_t k) const { return k == 0 ? 0.0f : deviation[k - 1]; }
     /// Level for "remove P % of the vertices" (paper Fig. 17: 90 % of 2903 -> 2612): floor(P n / 100),
     /// capped at collapse_count().
     size_t level_for_percent(double percent) const;

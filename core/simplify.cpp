@@ -392,6 +392,8 @@ private:
     std::vector<uint32_t> tri_;
     std::vector<uint8_t> tri_alive_;
     std::vector<float> tri_error_; // accumulated displacement bound per triangle
+    std::vector<float> tri_deviation_; // accumulated plane-distance estimate per triangle
+    double level_deviation_ = 0;
     Adjacency adj_;
     std::vector<VertexClass> class_;
     std::vector<uint8_t> vertex_alive_;
@@ -768,6 +770,25 @@ void Engine::collapse(uint32_t v, uint32_t w, Vec3 p, CollapseTrace& trace) {
     double move_w = length(pos_[w] - p);
     scratch_.assign(adj_.begin(v), adj_.begin(v) + adj_.count(v));
     float worst = float(level_error_);
+    // Deviation estimate: how far the removed vertex (and, for QEM, the moved target) lies from
+    // the planes of the new triangles, the same distance PVLOD's d_k measures (Eq. 7).
+    double step = 0;
+    Vec3 pv = pos_[v], pw = pos_[w];
+    for (uint32_t t : scratch_) {
+        const uint32_t* c = &tri_[3 * t];
+        if (c[0] == w || c[1] == w || c[2] == w) continue;
+        int k = c[0] == v ? 0 : c[1] == v ? 1 : 2;
+        Vec3 a = pos_[c[(k + 1) % 3]], b = pos_[c[(k + 2) % 3]];
+        Vec3 n = normalized(cross(a - p, b - p));
+        step = std::max(step, std::fabs(dot(pv - a, n)));
+        if (pure_qem_) step = std::max(step, std::fabs(dot(pw - a, n)));
+    }
+    float worst_dev = float(level_deviation_);
+    float dead_dev = 0;
+    for (uint32_t t : scratch_) {
+        const uint32_t* c = &tri_[3 * t];
+        if (c[0] == w || c[1] == w || c[2] == w) dead_dev = std::max(dead_dev, tri_deviation_[t]);
+    }
     for (uint32_t t : scratch_) {
         uint32_t* c = &tri_[3 * t];
         if (c[0] == w || c[1] == w || c[2] == w) {
@@ -783,6 +804,8 @@ void Engine::collapse(uint32_t v, uint32_t w, Vec3 p, CollapseTrace& trace) {
         adj_.append(w, t);
         tri_error_[t] = float(tri_error_[t] + move_v);
         worst = std::max(worst, tri_error_[t]);
+        tri_deviation_[t] = float(std::max(tri_deviation_[t], dead_dev) + step);
+        worst_dev = std::max(worst_dev, tri_deviation_[t]);
     }
     adj_.clear(v);
     vertex_alive_[v] = 0;
@@ -792,8 +815,12 @@ void Engine::collapse(uint32_t v, uint32_t w, Vec3 p, CollapseTrace& trace) {
             uint32_t t = tris[i];
             // triangles that came from v already carry move_v; w's own ones move by move_w
             bool from_v = std::find(scratch_.begin(), scratch_.end(), t) != scratch_.end();
-            if (!from_v) tri_error_[t] = float(tri_error_[t] + move_w);
+            if (!from_v) {
+                tri_error_[t] = float(tri_error_[t] + move_w);
+                tri_deviation_[t] = float(tri_deviation_[t] + step);
+            }
             worst = std::max(worst, tri_error_[t]);
+            worst_dev = std::max(worst_dev, tri_deviation_[t]);
         }
         pos_[w] = p;
         quadric_[w] += quadric_[v];
@@ -803,6 +830,8 @@ void Engine::collapse(uint32_t v, uint32_t w, Vec3 p, CollapseTrace& trace) {
         trace.new_position.push_back(float(file.z));
     }
     level_error_ = worst;
+    level_deviation_ = worst_dev;
+    trace.deviation.push_back(float(level_deviation_));
     trace.removed_vertex.push_back(v);
     trace.target_vertex.push_back(w);
     trace.dead_offsets.push_back(uint32_t(trace.dead_triangles.size()));
@@ -901,6 +930,7 @@ void Engine::init(CollapseTrace& trace) {
     size_t nt = tri_.size() / 3;
     tri_alive_.assign(nt, 1);
     tri_error_.assign(nt, 0.0f);
+    tri_deviation_.assign(nt, 0.0f);
     vertex_alive_.assign(vertex_count_, 1);
     mark_.assign(vertex_count_, 0);
     slot_.assign(vertex_count_, 0);

@@ -52,6 +52,8 @@ struct CollapseTrace {
     std::vector<float> new_position;            ///< 3 per collapse: target's new position (pure QEM only)
     std::vector<float> error;                   ///< per collapse: conservative Hausdorff bound of the
                                                 ///< level it yields, relative to the bbox diagonal
+    std::vector<float> deviation; ///< per collapse: estimated deviation of the level (removed vertex to the new
+                                  ///< planes, accumulated), relative to the diagonal; tighter, not a bound
     std::vector<float> cost;                    ///< per collapse: the (blended) cost that chose it
     std::array<double, kMeasureCount> ratios{}; ///< blend ratios r_m that were used
     Classification classification;              ///< of the input mesh

@@ -1,13 +1,16 @@
 #!/usr/bin/env bash
 # lodlab set-up on Debian 12: installs what is missing (Debian packages only), builds, and
-#   bootstrap.sh run   runs the main job (the paper's cow reference run, paper Fig. 17)
+#   bootstrap.sh run   runs the main job: the viewer on the bundled cow (with no display, a
+#                      headless screenshot) after the paper's cow reference run (Fig. 17)
 #   bootstrap.sh test  runs the test suite (ctest prints its summary)
 set -euo pipefail
 mode=${1:-run}
 here=$(cd "$(dirname "$0")/.." && pwd)
 build=${LODLAB_BUILD_DIR:-$here/build}
 
-packages=(cmake ninja-build g++ pkg-config libtinyobjloader-dev libcli11-dev libgtest-dev)
+packages=(cmake ninja-build g++ pkg-config libtinyobjloader-dev libcli11-dev libgtest-dev
+          libglfw3-dev libglm-dev libimgui-dev python3-glad libstb-dev libegl-dev libosmesa6-dev
+          libegl-mesa0 libgl1-mesa-dri)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -27,9 +30,14 @@ case "$mode" in
   run)
     out=$build/out
     mkdir -p "$out"
-    "$build/lodlab" info "$here/assets/cow.off"
     "$build/lodlab" simplify "$here/assets/cow.off" --percent 90 -o "$out/cow_90.obj"
     echo "wrote $out/cow_90.obj"
+    if [ -n "${DISPLAY:-}${WAYLAND_DISPLAY:-}" ]; then
+      "$build/lodview" "$here/assets/cow.off"
+    else
+      "$build/lodview" --headless --mesh "$here/assets/cow.off" --method pvlod --percent 90 \
+        --view angled-right --size 800x600 --out "$out/cow_pvlod_90.png"
+    fi
     ;;
   test)
     cd "$build" && ctest --output-on-failure -j "$(nproc)"

@@ -168,7 +168,7 @@ TEST(LodSeq, RoundTripsAndRefusesDamage) {
         refuses(flipped, "flipped byte");
     }
     std::string version = bytes;
-    version[8] = 7;
+    version[8] = 7; // neither 1 nor the current 2
     try {
         decode_lodseq(version, "x.lodseq");
         ADD_FAILURE();

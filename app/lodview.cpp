@@ -1,0 +1,455 @@
+// lodview: the real-time viewer (SPEC §6). This file holds the scene set-up shared by the
+// window and headless modes, and the headless modes: a single capture (PNG + JSON sidecar),
+// the Fig. 14 comparison grid, and the "field" scene for automatic LOD by distance.
+#include "headless.h"
+#include "lod_select.h"
+#include "renderer.h"
+#include "viewer_app.h"
+
+#include "cli_support.h"
+#include "mesh.h"
+#include "sequence.h"
+
+#include <CLI/CLI.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+#include <stb_easy_font.h>
+#include <stb_image_write.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+using lodapp::Json;
+
+namespace lodview {
+
+// ===========================================================================================
+// Scene: a base mesh and the sequences of the methods asked for
+// ===========================================================================================
+
+lod::MethodDescriptor parse_method_or_blend(const std::string& method, const std::string& blend, const std::string& ratios) {
+    lod::MethodDescriptor d;
+    d.ratio_mode = ratios == "auto" ? lod::RatioMode::Auto : lod::RatioMode::Paper;
+    if (!blend.empty()) {
+        std::string error;
+        if (!lod::MethodDescriptor::parse_blend(blend, &d, &error)) throw UsageError("--blend: " + error);
+        return d;
+    }
+    if (method == "fastest") return lod::MethodDescriptor::fastest_pvlod();
+    lod::Measure m;
+    if (!lod::parse_measure(method, &m)) throw UsageError("unknown method '" + method + "'");
+    return lod::MethodDescriptor::single(m);
+}
+
+void Scene::load(const std::string& path) {
+    source = path;
+    sequences.clear();
+    if (lod::is_lodseq_file(path)) {
+        lod::LodFile file = lod::read_lodseq(path);
+        base = std::move(file.base);
+        for (auto& s : file.sequences) sequences.push_back(std::make_unique<lod::ProgressiveSequence>(std::move(s)));
+    } else {
+        base = lod::read_mesh(path);
+    }
+    classes = lod::classify_vertices(base);
+}
+
+const lod::ProgressiveSequence& Scene::sequence_for(const lod::MethodDescriptor& method,
+                                                    const std::function<bool(double)>& progress) {
+    for (auto& s : sequences)
+        if (s->method.name() == method.name()) return *s;
+    lod::SimplifyOptions o;
+    o.method = method;
+    o.progress = progress;
+    sequences.push_back(std::make_unique<lod::ProgressiveSequence>(lod::build_sequence(base, o)));
+    return *sequences.back();
+}
+
+// ===========================================================================================
+// Images
+// ===========================================================================================
+
+void Image::fill_rect(int x0, int y0, int x1, int y1, unsigned char r, unsigned char g, unsigned char b) {
+    for (int y = std::max(0, y0); y < std::min(height, y1); ++y)
+        for (int x = std::max(0, x0); x < std::min(width, x1); ++x) {
+            unsigned char* p = &rgb[(size_t(y) * width + x) * 3];
+            p[0] = r;
+            p[1] = g;
+            p[2] = b;
+        }
+}
+
+void Image::text(int x, int y, const std::string& s, int scale) {
+    // stb_easy_font emits axis-aligned quads; rasterise them (with a dark shadow).
+    static char buffer[60000];
+    std::vector<char> copy(s.begin(), s.end());
+    copy.push_back(0);
+    int quads = stb_easy_font_print(0, 0, copy.data(), nullptr, buffer, sizeof buffer);
+    struct V {
+        float x, y, z;
+        unsigned char c[4];
+    };
+    const V* v = reinterpret_cast<const V*>(buffer);
+    for (int pass = 0; pass < 2; ++pass)
+        for (int q = 0; q < quads; ++q) {
+            int ax = x + int(v[4 * q].x * scale) + (pass == 0 ? 1 : 0), ay = y + int(v[4 * q].y * scale) + (pass == 0 ? 1 : 0);
+            int bx = x + int(v[4 * q + 2].x * scale) + (pass == 0 ? 1 : 0), by = y + int(v[4 * q + 2].y * scale) + (pass == 0 ? 1 : 0);
+            if (pass == 0) fill_rect(ax, ay, bx, by, 0, 0, 0);
+            else fill_rect(ax, ay, bx, by, 255, 255, 255);
+        }
+}
+
+void Image::blit(const Image& tile, int at_x, int at_y) {
+    for (int y = 0; y < tile.height && at_y + y < height; ++y)
+        std::copy(&tile.rgb[size_t(y) * tile.width * 3], &tile.rgb[size_t(y) * tile.width * 3] + tile.width * 3,
+                  &rgb[(size_t(at_y + y) * width + at_x) * 3]);
+}
+
+void write_png(const std::string& path, const Image& image) {
+    std::string bytes;
+    stbi_write_png_to_func(
+        [](void* context, void* data, int size) {
+            static_cast<std::string*>(context)->append(static_cast<const char*>(data), size_t(size));
+        },
+        &bytes, image.width, image.height, 3, image.rgb.data(), image.width * 3);
+    if (bytes.empty()) throw lod::InputError(path, "PNG encoding failed");
+    lod::write_file_atomic(path, bytes);
+}
+
+Image render_tile(Renderer& renderer, OffscreenTarget& target, const GpuMesh& mesh, const Camera& camera,
+                  const DrawStyle& style) {
+    target.bind();
+    renderer.begin_frame(0, 0, target.width(), target.height());
+    renderer.draw(mesh, camera, float(target.width()) / float(target.height()), style);
+    glFinish();
+    check_gl("frame");
+    Image img;
+    img.width = target.width();
+    img.height = target.height();
+    img.rgb = target.read_rgb();
+    return img;
+}
+
+namespace {
+
+// ===========================================================================================
+// Headless modes
+// ===========================================================================================
+
+bool parse_size(const std::string& s, int* w, int* h) {
+    return std::sscanf(s.c_str(), "%dx%d", w, h) == 2 && *w >= 16 && *h >= 16 && *w <= 8192 && *h <= 8192;
+}
+
+std::vector<View> parse_views(const std::string& list) {
+    std::vector<View> views;
+    if (list == "all") return {View::AngledRight, View::Right, View::Left, View::AngledLeft};
+    std::stringstream ss(list);
+    std::string item;
+    while (std::getline(ss, item, ',')) {
+        View v;
+        if (!parse_view(item, &v)) throw UsageError("unknown view '" + item + "' (angled-right, right, left, angled-left, all)");
+        views.push_back(v);
+    }
+    if (views.empty()) throw UsageError("no view given");
+    return views;
+}
+
+std::string weights_json(const lod::MethodDescriptor& d) {
+    auto p = d.normalized_weights();
+    Json j;
+    for (int m = 0; m < lod::kMeasureCount; ++m)
+        if (p[m] > 0) j.num(lod::measure_info(lod::Measure(m)).name, p[m]);
+    return j.dump();
+}
+
+std::string camera_json(const Camera& c) {
+    Json j;
+    j.num("yaw", c.yaw).num("pitch", c.pitch).num("distance", c.distance).num("fov_y", c.fov_y);
+    return j.dump();
+}
+
+int run_capture(const Options& o) {
+    int w, h;
+    if (!parse_size(o.size, &w, &h)) throw UsageError("--size must be WIDTHxHEIGHT (16..8192)");
+    if (lod::file_extension(o.out) != "png") throw UsageError("--out must end in .png");
+    View view;
+    if (!parse_view(o.view, &view)) throw UsageError("unknown view '" + o.view + "'");
+    lod::MethodDescriptor method = parse_method_or_blend(o.method, o.blend, o.ratios);
+    Scene scene;
+    scene.load(o.mesh);
+    const lod::ProgressiveSequence& seq = scene.sequence_for(method);
+    auto context = HeadlessContext::create(o.backend);
+    Renderer renderer;
+    renderer.create();
+    OffscreenTarget target;
+    target.create(w, h);
+    GpuMesh mesh;
+    mesh.create(scene.base, seq);
+    size_t level = o.faces >= 0 ? seq.level_for_faces(size_t(o.faces)) : seq.level_for_percent(o.percent);
+    mesh.set_level(level);
+    mesh.set_smooth(o.smooth);
+    DrawStyle style;
+    style.smooth = o.smooth;
+    style.wireframe = o.wireframe;
+    style.show_classes = o.classes;
+    Camera camera = camera_for_view(view);
+    Image img = render_tile(renderer, target, mesh, camera, style);
+    write_png(o.out, img);
+    std::string sidecar = o.out.substr(0, o.out.size() - 4) + ".json";
+    Json j;
+    j.str("mesh", o.mesh)
+        .str("method", method.name())
+        .raw("blend", weights_json(method))
+        .str("ratio_mode", method.ratio_mode == lod::RatioMode::Paper ? "paper" : "auto")
+        .num("percent", 100.0 * double(level) / double(seq.vertex_count))
+        .integer("level", (long long)level)
+        .integer("vertices", mesh.replayer().vertex_count())
+        .integer("faces", mesh.triangle_count())
+        .num("error", seq.level_error(level))
+        .str("view", view_name(view))
+        .raw("camera", camera_json(camera))
+        .integer("width", w)
+        .integer("height", h)
+        .str("backend", context->description());
+    lod::write_file_atomic(sidecar, j.dump() + "\n");
+    if (o.json) std::cout << j.dump() << "\n";
+    else std::printf("wrote %s and %s (%s, %u faces)\n", o.out.c_str(), sidecar.c_str(), method.name().c_str(), mesh.triangle_count());
+    return 0;
+}
+
+int run_compare(const Options& o) {
+    int w, h;
+    if (!parse_size(o.size, &w, &h)) throw UsageError("--size must be WIDTHxHEIGHT (16..8192)");
+    if (lod::file_extension(o.out) != "png") throw UsageError("--out must end in .png");
+    std::vector<View> views = parse_views(o.views);
+    std::vector<lod::MethodDescriptor> methods;
+    std::stringstream ss(o.compare);
+    std::string item;
+    while (std::getline(ss, item, ',')) methods.push_back(parse_method_or_blend(item, "", o.ratios));
+    if (methods.empty() || methods.size() > 16) throw UsageError("--compare takes 1 to 16 methods");
+    Scene scene;
+    scene.load(o.mesh);
+    auto context = HeadlessContext::create(o.backend);
+    Renderer renderer;
+    renderer.create();
+    OffscreenTarget target;
+    target.create(w, h);
+    // Rows: the original, then one per method (Fig. 14); columns: the views.
+    size_t rows = methods.size() + 1;
+    Image grid;
+    grid.width = int(views.size()) * w;
+    grid.height = int(rows) * h;
+    grid.rgb.assign(size_t(grid.width) * grid.height * 3, 0);
+    std::string rows_json = "[";
+    for (size_t r = 0; r < rows; ++r) {
+        const lod::ProgressiveSequence& seq = scene.sequence_for(r == 0 ? methods[0] : methods[r - 1]);
+        GpuMesh mesh;
+        mesh.create(scene.base, seq);
+        size_t level = r == 0 ? 0 : (o.faces >= 0 ? seq.level_for_faces(size_t(o.faces)) : seq.level_for_percent(o.percent));
+        mesh.set_level(level);
+        mesh.set_smooth(o.smooth);
+        DrawStyle style;
+        style.smooth = o.smooth;
+        style.wireframe = o.wireframe;
+        std::string label = r == 0 ? std::string("original")
+                                   : (methods[r - 1].is_single() || methods[r - 1].fastest ? std::string(methods[r - 1].name()) : "blend");
+        char counts[96];
+        std::snprintf(counts, sizeof counts, "Vn %u  Tn %u", mesh.replayer().vertex_count(), mesh.triangle_count());
+        for (size_t c = 0; c < views.size(); ++c) {
+            Image tile = render_tile(renderer, target, mesh, camera_for_view(views[c]), style);
+            tile.text(6, 6, label, 2);
+            tile.text(6, h - 22, counts, 2);
+            if (r == 0) tile.text(6, 26, view_name(views[c]), 1);
+            grid.blit(tile, int(c) * w, int(r) * h);
+        }
+        Json j;
+        j.str("method", r == 0 ? "original" : seq.method.name())
+            .integer("vertices", mesh.replayer().vertex_count())
+            .integer("faces", mesh.triangle_count())
+            .num("error", seq.level_error(level));
+        rows_json += (r ? ", " : "") + j.dump();
+    }
+    rows_json += "]";
+    write_png(o.out, grid);
+    std::string views_json = "[";
+    for (size_t c = 0; c < views.size(); ++c) views_json += std::string(c ? ", " : "") + "\"" + view_name(views[c]) + "\"";
+    views_json += "]";
+    Json j;
+    j.str("mesh", o.mesh).num("percent", o.percent).raw("rows", rows_json).raw("views", views_json)
+        .integer("tile_width", w).integer("tile_height", h).integer("width", grid.width).integer("height", grid.height)
+        .str("backend", context->description());
+    lod::write_file_atomic(o.out.substr(0, o.out.size() - 4) + ".json", j.dump() + "\n");
+    if (o.json) std::cout << j.dump() << "\n";
+    else std::printf("wrote %s (%zu rows x %zu views)\n", o.out.c_str(), rows, views.size());
+    return 0;
+}
+
+} // namespace
+
+FieldStats run_field_frames(Renderer& renderer, const Scene& scene, const lod::ProgressiveSequence& seq,
+                            std::vector<std::unique_ptr<GpuMesh>>& instances, const FieldSettings& settings, int width,
+                            int height, int frames) {
+    FieldStats stats;
+    Camera camera;
+    camera.yaw = 0;
+    camera.pitch = 12;
+    camera.distance = 1.8f;
+    camera.target = glm::vec3(0, 0, 0);
+    int n = settings.grid;
+    if (instances.size() != size_t(n * n)) {
+        instances.clear();
+        for (int i = 0; i < n * n; ++i) {
+            instances.push_back(std::make_unique<GpuMesh>());
+            instances.back()->create(scene.base, seq);
+        }
+    }
+    stats.levels.assign(instances.size(), 0);
+    glm::vec3 eye = camera.eye();
+    for (int f = 0; f < frames; ++f) {
+        auto start = std::chrono::steady_clock::now();
+        renderer.begin_frame(0, 0, width, height);
+        size_t triangles = 0;
+        for (int i = 0; i < n * n; ++i) {
+            // rows recede into the distance: row r sits at z = -r * spacing
+            glm::vec3 offset(float(i % n - (n - 1) / 2.0) * settings.spacing, 0.0f, -float(i / n) * settings.spacing);
+            GpuMesh& m = *instances[size_t(i)];
+            size_t level = 0;
+            if (settings.auto_lod) {
+                float depth = glm::length(offset - eye);
+                double pixels = camera.pixels_per_unit(depth, height); // unit diagonal -> pixels
+                level = lod::select_level(seq, pixels, settings.tau_pixels, m.level());
+            } else if (settings.band_percent.size() == 3) {
+                // classic mode: distance bands -> percentages
+                float depth = glm::length(offset - eye);
+                int band = depth < settings.band_distance[0] ? 0 : depth < settings.band_distance[1] ? 1 : 2;
+                level = seq.level_for_percent(settings.band_percent[size_t(band)]);
+            }
+            if (level != m.level()) m.set_level(level);
+            DrawStyle style;
+            renderer.draw(m, camera, float(width) / float(height), style, offset);
+            triangles += m.triangle_count();
+            stats.levels[size_t(i)] = level;
+        }
+        glFinish();
+        check_gl("frame");
+        stats.frame_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+        stats.triangles = triangles;
+    }
+    return stats;
+}
+
+namespace {
+
+int run_field(const Options& o) {
+    int w, h;
+    if (!parse_size(o.size, &w, &h)) throw UsageError("--size must be WIDTHxHEIGHT (16..8192)");
+    if (o.frames < 1 || o.frames > 100000) throw UsageError("--frames must be 1..100000");
+    lod::MethodDescriptor method = parse_method_or_blend(o.method, o.blend, o.ratios);
+    Scene scene;
+    scene.load(o.mesh);
+    const lod::ProgressiveSequence& seq = scene.sequence_for(method);
+    auto context = HeadlessContext::create(o.backend);
+    Renderer renderer;
+    renderer.create();
+    OffscreenTarget target;
+    target.create(w, h);
+    target.bind();
+    FieldSettings settings;
+    settings.auto_lod = o.auto_lod == "on";
+    settings.tau_pixels = o.tau;
+    settings.grid = o.grid;
+    std::vector<std::unique_ptr<GpuMesh>> instances;
+    FieldStats stats = run_field_frames(renderer, scene, seq, instances, settings, w, h, o.frames);
+    if (!o.out.empty()) {
+        Image img;
+        img.width = w;
+        img.height = h;
+        img.rgb = target.read_rgb();
+        write_png(o.out, img);
+    }
+    std::vector<double> sorted = stats.frame_ms;
+    std::sort(sorted.begin(), sorted.end());
+    std::string levels = "[";
+    for (size_t i = 0; i < stats.levels.size(); ++i) levels += (i ? ", " : "") + std::to_string(stats.levels[i]);
+    levels += "]";
+    std::string frames = "[";
+    for (size_t i = 0; i < stats.frame_ms.size(); ++i) {
+        char b[32];
+        std::snprintf(b, sizeof b, "%s%.3f", i ? ", " : "", stats.frame_ms[i]);
+        frames += b;
+    }
+    frames += "]";
+    Json j;
+    j.str("scene", "field").str("mesh", o.mesh).str("method", method.name()).boolean("auto_lod", settings.auto_lod)
+        .num("tau_pixels", settings.tau_pixels).integer("instances", (long long)stats.levels.size())
+        .integer("frames", o.frames).num("frame_ms_median", sorted[sorted.size() / 2])
+        .integer("triangles_drawn", (long long)stats.triangles)
+        .integer("full_triangles", (long long)(stats.levels.size() * seq.triangle_count))
+        .raw("levels", levels).raw("frame_ms", frames).str("backend", context->description());
+    if (o.json) std::cout << j.dump() << "\n";
+    else
+        std::printf("field %dx%d, auto LOD %s: median frame %.2f ms, %zu triangles drawn (of %zu)\n", settings.grid,
+                    settings.grid, settings.auto_lod ? "on" : "off", sorted[sorted.size() / 2], stats.triangles,
+                    stats.levels.size() * size_t(seq.triangle_count));
+    return 0;
+}
+
+} // namespace
+
+} // namespace lodview
+
+int main(int argc, char** argv) {
+    using namespace lodview;
+    CLI::App app{"lodview: real-time level-of-detail viewer (window, or headless capture with --headless)"};
+    Options o;
+    app.add_option("file", o.mesh, "Mesh (.obj .off .ply) or .lodseq; default the bundled cow");
+    app.add_flag("--headless", o.headless, "Render offscreen (EGL surfaceless, OSMesa fallback); no window");
+    app.add_option("--mesh", o.mesh, "Mesh or .lodseq (same as the positional argument)");
+    app.add_option("--method", o.method, "dclod tclod vollod pvlod fmlod melod fmslod qem fastest");
+    app.add_option("--blend", o.blend, "Blend, e.g. pvlod=95,vollod=60,tclod=20,dclod=45");
+    app.add_option("--ratios", o.ratios, "paper or auto")->check(CLI::IsMember({"paper", "auto"}));
+    app.add_option("--percent", o.percent, "Percentage of vertices removed")->check(CLI::Range(0.0, 100.0));
+    app.add_option("--faces", o.faces, "Coarsest level with at most this many triangles");
+    app.add_option("--view", o.view, "angled-right, right, left, angled-left");
+    app.add_option("--views", o.views, "With --compare: all or a comma list of views");
+    app.add_option("--size", o.size, "WIDTHxHEIGHT of the picture (of each tile with --compare)");
+    app.add_option("--out", o.out, "Output PNG (a JSON sidecar is written beside it)");
+    app.add_option("--compare", o.compare, "Comma list of methods: writes the Fig. 14 grid");
+    app.add_option("--scene", o.scene, "field: a grid of instances receding into the distance")->check(CLI::IsMember({"single", "field"}));
+    app.add_option("--auto-lod", o.auto_lod, "on or off (field scene)")->check(CLI::IsMember({"on", "off"}));
+    app.add_option("--tau", o.tau, "Automatic LOD: largest projected error in pixels")->check(CLI::Range(0.01, 1000.0));
+    app.add_option("--grid", o.grid, "Field scene: instances per side")->check(CLI::Range(1, 32));
+    app.add_option("--frames", o.frames, "Field scene: frames to render");
+    app.add_option("--backend", o.backend, "Headless backend: auto, egl, osmesa")->check(CLI::IsMember({"auto", "egl", "osmesa"}));
+    app.add_flag("--smooth", o.smooth, "Smooth shading (default flat)");
+    app.add_flag("--wireframe", o.wireframe, "Wireframe overlay");
+    app.add_flag("--classes", o.classes, "Colour vertex classes, draw boundary edges");
+    app.add_flag("--json", o.json, "Print one JSON object");
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        int code = app.exit(e);
+        return code == 0 ? 0 : 2;
+    }
+    if (o.mesh.empty()) o.mesh = LODLAB_DEFAULT_MESH;
+    try {
+        if (!o.headless) return run_window(o);
+        if (!o.compare.empty()) return run_compare(o);
+        if (o.scene == "field") return run_field(o);
+        if (o.out.empty()) throw UsageError("--headless needs --out FILE.png (or --scene field)");
+        return run_capture(o);
+    } catch (const UsageError& e) {
+        std::fprintf(stderr, "lodview: %s\n", e.what());
+        return 2;
+    } catch (const lod::InputError& e) {
+        std::fprintf(stderr, "%s\n", e.what());
+        return 1;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "lodview: %s\n", e.what());
+        return 1;
+    }
+}

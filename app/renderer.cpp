@@ -1,0 +1,368 @@
+#include "renderer.h"
+
+#include "shader_sources.h" // generated at build time from shaders/
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/type_ptr.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+namespace lodview {
+
+// ===========================================================================================
+// Cameras
+// ===========================================================================================
+
+const char* view_name(View v) {
+    switch (v) {
+    case View::AngledRight: return "angled-right";
+    case View::Right: return "right";
+    case View::Left: return "left";
+    case View::AngledLeft: return "angled-left";
+    }
+    return "?";
+}
+
+bool parse_view(const std::string& name, View* out) {
+    for (View v : {View::AngledRight, View::Right, View::Left, View::AngledLeft})
+        if (name == view_name(v)) {
+            *out = v;
+            return true;
+        }
+    return false;
+}
+
+glm::vec3 Camera::eye() const {
+    float y = glm::radians(yaw), p = glm::radians(pitch);
+    return target + distance * glm::vec3(std::sin(y) * std::cos(p), std::sin(p), std::cos(y) * std::cos(p));
+}
+
+glm::mat4 Camera::view() const { return glm::lookAt(eye(), target, glm::vec3(0, 1, 0)); }
+
+glm::mat4 Camera::projection(float aspect) const {
+    return glm::perspective(glm::radians(fov_y), aspect, 0.01f, 1000.0f);
+}
+
+float Camera::pixels_per_unit(float depth, int height) const {
+    return float(height) / (2.0f * std::tan(glm::radians(fov_y) / 2.0f) * std::max(depth, 1e-4f));
+}
+
+Camera camera_for_view(View v) {
+    // Fig. 14: angled right side-view, right side-view, left side-view, angled left side-view.
+    // The bundled cow faces +x with +y up: its right flank is seen from +z.
+    Camera c;
+    switch (v) {
+    case View::AngledRight: c.yaw = 40.0f; c.pitch = 15.0f; break;
+    case View::Right: c.yaw = 0.0f; c.pitch = 5.0f; break;
+    case View::Left: c.yaw = 180.0f; c.pitch = 5.0f; break;
+    case View::AngledLeft: c.yaw = 140.0f; c.pitch = 15.0f; break;
+    }
+    return c;
+}
+
+// ===========================================================================================
+// GPU mesh
+// ===========================================================================================
+
+GpuMesh::~GpuMesh() {
+    if (vao_) glDeleteVertexArrays(1, &vao_);
+    if (boundary_vao_) glDeleteVertexArrays(1, &boundary_vao_);
+    GLuint buffers[5] = {positions_, normals_, classes_, indices_, boundary_buffer_};
+    for (GLuint b : buffers)
+        if (b) glDeleteBuffers(1, &b);
+}
+
+void GpuMesh::create(const lod::Mesh& base, const lod::ProgressiveSequence& seq) {
+    seq_ = &seq;
+    replayer_ = std::make_unique<lod::Replayer>(base, seq);
+    // normalise to a unit diagonal around the origin (SPEC §4 uses the same frame for costs)
+    glm::vec3 lo(1e30f), hi(-1e30f);
+    for (size_t i = 0; i < base.vertex_count(); ++i) {
+        glm::vec3 p(base.positions[3 * i], base.positions[3 * i + 1], base.positions[3 * i + 2]);
+        lo = glm::min(lo, p);
+        hi = glm::max(hi, p);
+    }
+    diagonal_ = std::max(glm::length(hi - lo), 1e-30f);
+    model_ = glm::scale(glm::mat4(1.0f), glm::vec3(1.0f / diagonal_)) * glm::translate(glm::mat4(1.0f), -(lo + hi) * 0.5f);
+
+    // vertex classes in the sequence's vertex order
+    lod::Classification classes = lod::classify_vertices(base);
+    std::vector<float> class_of(seq.vertex_count);
+    for (uint32_t i = 0; i < seq.vertex_count; ++i) class_of[i] = float(int(classes.classes[seq.vertex_order[i]]));
+
+    glGenVertexArrays(1, &vao_);
+    glBindVertexArray(vao_);
+    glGenBuffers(1, &positions_);
+    glBindBuffer(GL_ARRAY_BUFFER, positions_);
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(replayer_->positions().size() * sizeof(float)), replayer_->positions().data(),
+                 GL_DYNAMIC_DRAW);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 12, nullptr);
+    glEnableVertexAttribArray(0);
+    glGenBuffers(1, &normals_);
+    glBindBuffer(GL_ARRAY_BUFFER, normals_);
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(replayer_->positions().size() * sizeof(float)), nullptr, GL_DYNAMIC_DRAW);
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 12, nullptr);
+    glEnableVertexAttribArray(1);
+    glGenBuffers(1, &classes_);
+    glBindBuffer(GL_ARRAY_BUFFER, classes_);
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(class_of.size() * sizeof(float)), class_of.data(), GL_STATIC_DRAW);
+    glVertexAttribPointer(2, 1, GL_FLOAT, GL_FALSE, 4, nullptr);
+    glEnableVertexAttribArray(2);
+    glGenBuffers(1, &indices_);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, indices_);
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(replayer_->indices().size() * sizeof(uint32_t)),
+                 replayer_->indices().data(), GL_DYNAMIC_DRAW);
+    glBindVertexArray(0);
+
+    glGenVertexArrays(1, &boundary_vao_);
+    glBindVertexArray(boundary_vao_);
+    glGenBuffers(1, &boundary_buffer_);
+    glBindBuffer(GL_ARRAY_BUFFER, boundary_buffer_);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 12, nullptr);
+    glEnableVertexAttribArray(0);
+    glVertexAttrib3f(1, 0, 1, 0);
+    glVertexAttrib1f(2, 1);
+    glBindVertexArray(0);
+    replayer_->clear_dirty();
+    update_normals();
+    update_boundary();
+    check_gl("GpuMesh::create");
+}
+
+double GpuMesh::set_level(size_t level) {
+    auto start = std::chrono::steady_clock::now();
+    replayer_->clear_dirty();
+    replayer_->set_level(level);
+    size_t b = replayer_->dirty_index_begin(), e = replayer_->dirty_index_end();
+    if (b < e) {
+        glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, indices_);
+        glBufferSubData(GL_ELEMENT_ARRAY_BUFFER, GLintptr(b * 4), GLsizeiptr((e - b) * 4), replayer_->indices().data() + b);
+    }
+    size_t vb = replayer_->dirty_vertex_begin(), ve = replayer_->dirty_vertex_end();
+    if (vb < ve) {
+        glBindBuffer(GL_ARRAY_BUFFER, positions_);
+        glBufferSubData(GL_ARRAY_BUFFER, GLintptr(vb * 12), GLsizeiptr((ve - vb) * 12), replayer_->positions().data() + 3 * vb);
+    }
+    double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
+    if (smooth_) update_normals();
+    update_boundary();
+    return us;
+}
+
+void GpuMesh::set_smooth(bool smooth) {
+    if (smooth == smooth_) return;
+    smooth_ = smooth;
+    if (smooth_) update_normals();
+}
+
+void GpuMesh::update_normals() {
+    // Area-weighted vertex normals of the current level: O(F), only when smooth shading is on.
+    const std::vector<float>& p = replayer_->positions();
+    const std::vector<uint32_t>& idx = replayer_->indices();
+    std::vector<float> n(p.size(), 0.0f);
+    size_t nt = replayer_->triangle_count();
+    for (size_t t = 0; t < nt; ++t) {
+        const uint32_t* c = &idx[3 * t];
+        glm::vec3 a(p[3 * c[0]], p[3 * c[0] + 1], p[3 * c[0] + 2]);
+        glm::vec3 b(p[3 * c[1]], p[3 * c[1] + 1], p[3 * c[1] + 2]);
+        glm::vec3 d(p[3 * c[2]], p[3 * c[2] + 1], p[3 * c[2] + 2]);
+        glm::vec3 f = glm::cross(b - a, d - a);
+        for (int k = 0; k < 3; ++k)
+            for (int j = 0; j < 3; ++j) n[3 * c[k] + j] += f[j];
+    }
+    glBindBuffer(GL_ARRAY_BUFFER, normals_);
+    glBufferSubData(GL_ARRAY_BUFFER, 0, GLsizeiptr(n.size() * 4), n.data());
+}
+
+void GpuMesh::update_boundary() {
+    // Boundary edges of the current level (edges held by one triangle), as line segments.
+    const std::vector<float>& p = replayer_->positions();
+    const std::vector<uint32_t>& idx = replayer_->indices();
+    size_t nt = replayer_->triangle_count();
+    std::vector<uint64_t> edges;
+    edges.reserve(3 * nt);
+    for (size_t t = 0; t < nt; ++t)
+        for (int k = 0; k < 3; ++k) {
+            uint32_t a = idx[3 * t + k], b = idx[3 * t + (k + 1) % 3];
+            edges.push_back(uint64_t(std::min(a, b)) << 32 | std::max(a, b));
+        }
+    std::sort(edges.begin(), edges.end());
+    std::vector<float> lines;
+    for (size_t i = 0; i < edges.size();) {
+        size_t j = i;
+        while (j < edges.size() && edges[j] == edges[i]) ++j;
+        if (j - i == 1) {
+            uint32_t a = uint32_t(edges[i] >> 32), b = uint32_t(edges[i]);
+            lines.insert(lines.end(), {p[3 * a], p[3 * a + 1], p[3 * a + 2], p[3 * b], p[3 * b + 1], p[3 * b + 2]});
+        }
+        i = j;
+    }
+    boundary_count_ = GLsizei(lines.size() / 3);
+    glBindBuffer(GL_ARRAY_BUFFER, boundary_buffer_);
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(lines.size() * 4), lines.data(), GL_DYNAMIC_DRAW);
+}
+
+void GpuMesh::draw() const {
+    glBindVertexArray(vao_);
+    glDrawElements(GL_TRIANGLES, GLsizei(3 * replayer_->triangle_count()), GL_UNSIGNED_INT, nullptr);
+    glBindVertexArray(0);
+}
+
+void GpuMesh::draw_boundary() const {
+    if (!boundary_count_) return;
+    glBindVertexArray(boundary_vao_);
+    glDrawArrays(GL_LINES, 0, boundary_count_);
+    glBindVertexArray(0);
+}
+
+// ===========================================================================================
+// Shader and draw calls
+// ===========================================================================================
+
+namespace {
+
+GLuint compile(GLenum type, const char* source, const char* name) {
+    GLuint s = glCreateShader(type);
+    glShaderSource(s, 1, &source, nullptr);
+    glCompileShader(s);
+    GLint ok = 0;
+    glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+    if (!ok) {
+        char log[2048];
+        glGetShaderInfoLog(s, sizeof log, nullptr, log);
+        throw std::runtime_error(std::string(name) + ": " + log);
+    }
+    return s;
+}
+
+} // namespace
+
+void Renderer::create() {
+    GLuint vs = compile(GL_VERTEX_SHADER, kMeshVert, "shaders/mesh.vert");
+    GLuint fs = compile(GL_FRAGMENT_SHADER, kMeshFrag, "shaders/mesh.frag");
+    program_ = glCreateProgram();
+    glAttachShader(program_, vs);
+    glAttachShader(program_, fs);
+    glLinkProgram(program_);
+    glDeleteShader(vs);
+    glDeleteShader(fs);
+    GLint ok = 0;
+    glGetProgramiv(program_, GL_LINK_STATUS, &ok);
+    if (!ok) {
+        char log[2048];
+        glGetProgramInfoLog(program_, sizeof log, nullptr, log);
+        throw std::runtime_error(std::string("shader link: ") + log);
+    }
+    u_model_ = glGetUniformLocation(program_, "u_model");
+    u_view_projection_ = glGetUniformLocation(program_, "u_view_projection");
+    u_offset_ = glGetUniformLocation(program_, "u_offset");
+    u_smooth_ = glGetUniformLocation(program_, "u_smooth");
+    u_colour_mode_ = glGetUniformLocation(program_, "u_colour_mode");
+    u_colour_ = glGetUniformLocation(program_, "u_colour");
+    u_eye_ = glGetUniformLocation(program_, "u_eye");
+    check_gl("Renderer::create");
+}
+
+Renderer::~Renderer() {
+    if (program_) glDeleteProgram(program_);
+}
+
+void Renderer::begin_frame(int x, int y, int width, int height, glm::vec3 clear, bool clear_all) {
+    glViewport(x, y, width, height);
+    glEnable(GL_SCISSOR_TEST);
+    glScissor(x, y, width, height);
+    glClearColor(clear.r, clear.g, clear.b, 1.0f);
+    if (clear_all) glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    glDisable(GL_SCISSOR_TEST);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LEQUAL);
+}
+
+void Renderer::draw(const GpuMesh& mesh, const Camera& camera, float aspect, const DrawStyle& style, glm::vec3 offset) {
+    glUseProgram(program_);
+    glm::mat4 vp = camera.projection(aspect) * camera.view();
+    glUniformMatrix4fv(u_model_, 1, GL_FALSE, glm::value_ptr(mesh.model()));
+    glUniformMatrix4fv(u_view_projection_, 1, GL_FALSE, glm::value_ptr(vp));
+    glUniform3fv(u_offset_, 1, glm::value_ptr(offset));
+    glm::vec3 eye = camera.eye();
+    glUniform3fv(u_eye_, 1, glm::value_ptr(eye));
+    glUniform1i(u_smooth_, style.smooth ? 1 : 0);
+    glUniform1i(u_colour_mode_, style.show_classes ? 1 : 0);
+    glUniform3fv(u_colour_, 1, glm::value_ptr(style.colour));
+    glEnable(GL_POLYGON_OFFSET_FILL);
+    glPolygonOffset(1.0f, 1.0f);
+    mesh.draw();
+    glDisable(GL_POLYGON_OFFSET_FILL);
+    if (style.wireframe) {
+        glUniform1i(u_colour_mode_, 2);
+        glm::vec3 line(0.08f, 0.09f, 0.1f);
+        glUniform3fv(u_colour_, 1, glm::value_ptr(line));
+        glPolygonMode(GL_FRONT_AND_BACK, GL_LINE);
+        mesh.draw();
+        glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+    }
+    if (style.show_classes) {
+        glUniform1i(u_colour_mode_, 2);
+        glm::vec3 orange(1.0f, 0.45f, 0.0f);
+        glUniform3fv(u_colour_, 1, glm::value_ptr(orange));
+        mesh.draw_boundary();
+    }
+}
+
+// ===========================================================================================
+// Offscreen target
+// ===========================================================================================
+
+OffscreenTarget::~OffscreenTarget() {
+    if (fbo_) glDeleteFramebuffers(1, &fbo_);
+    if (colour_) glDeleteRenderbuffers(1, &colour_);
+    if (depth_) glDeleteRenderbuffers(1, &depth_);
+}
+
+void OffscreenTarget::create(int width, int height) {
+    width_ = width;
+    height_ = height;
+    glGenFramebuffers(1, &fbo_);
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
+    glGenRenderbuffers(1, &colour_);
+    glBindRenderbuffer(GL_RENDERBUFFER, colour_);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, width, height);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colour_);
+    glGenRenderbuffers(1, &depth_);
+    glBindRenderbuffer(GL_RENDERBUFFER, depth_);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, width, height);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_);
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+        throw std::runtime_error("offscreen framebuffer incomplete");
+    check_gl("OffscreenTarget::create");
+}
+
+void OffscreenTarget::bind() const { glBindFramebuffer(GL_FRAMEBUFFER, fbo_); }
+
+std::vector<unsigned char> OffscreenTarget::read_rgb() const {
+    bind();
+    std::vector<unsigned char> rgba(size_t(width_) * height_ * 4);
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
+    std::vector<unsigned char> rgb(size_t(width_) * height_ * 3);
+    for (int y = 0; y < height_; ++y)
+        for (int x = 0; x < width_; ++x)
+            for (int c = 0; c < 3; ++c)
+                rgb[(size_t(y) * width_ + x) * 3 + c] = rgba[(size_t(height_ - 1 - y) * width_ + x) * 4 + c];
+    check_gl("glReadPixels");
+    return rgb;
+}
+
+void check_gl(const char* where) {
+    GLenum e = glGetError();
+    if (e != GL_NO_ERROR) {
+        char buf[128];
+        std::snprintf(buf, sizeof buf, "OpenGL error 0x%04x in %s", e, where);
+        throw std::runtime_error(buf);
+    }
+}
+
+} // namespace lodview

@@ -1,0 +1,132 @@
+// lodview renderer: a progressive mesh on the GPU, its shader, cameras and offscreen targets.
+// OpenGL 3.3 core through glad; the core library never sees any of this.
+#pragma once
+
+#include "sequence.h"
+#include "simplify.h"
+
+#include <glad/gl.h>
+#include <glm/glm.hpp>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace lodview {
+
+// ===========================================================================================
+// Cameras
+// ===========================================================================================
+
+/// The four views of the paper's Fig. 14.
+enum class View { AngledRight, Right, Left, AngledLeft };
+const char* view_name(View v);
+bool parse_view(const std::string& name, View* out);
+
+/// Turntable camera orbiting `target` (Y up). Angles in degrees, distance in model units.
+struct Camera {
+    float yaw = 35.0f;
+    float pitch = 15.0f;
+    float distance = 1.6f;
+    glm::vec3 target{0.0f};
+    float fov_y = 35.0f;
+    glm::vec3 eye() const;
+    glm::mat4 view() const;
+    glm::mat4 projection(float aspect) const;
+    /// Pixels per model unit at `depth` for a viewport `height` pixels high.
+    float pixels_per_unit(float depth, int height) const;
+};
+
+/// Fig. 14's views of a model normalised to a unit bounding-box diagonal.
+Camera camera_for_view(View v);
+
+// ===========================================================================================
+// Meshes on the GPU
+// ===========================================================================================
+
+struct DrawStyle {
+    bool smooth = false;        ///< smooth (vertex normals) or flat (face normals)
+    bool wireframe = false;     ///< overlay the edges
+    bool show_classes = false;  ///< colour by vertex class
+    glm::vec3 colour{0.85f, 0.82f, 0.76f};
+};
+
+/// One progressive sequence replayed on the GPU: moving the level uploads only the index range
+/// (and, for QEM, the vertex range) that changed.
+class GpuMesh {
+public:
+    GpuMesh() = default;
+    GpuMesh(const GpuMesh&) = delete;
+    GpuMesh& operator=(const GpuMesh&) = delete;
+    ~GpuMesh();
+
+    /// `base` and `seq` must outlive this object.
+    void create(const lod::Mesh& base, const lod::ProgressiveSequence& seq);
+    /// Returns the replay time in microseconds (CPU replay plus buffer upload calls).
+    double set_level(size_t level);
+    void set_smooth(bool smooth);
+    void draw() const;
+    void draw_boundary() const;
+
+    const lod::ProgressiveSequence& sequence() const { return *seq_; }
+    const lod::Replayer& replayer() const { return *replayer_; }
+    size_t level() const { return replayer_->level(); }
+    uint32_t triangle_count() const { return replayer_->triangle_count(); }
+    /// Model matrix that maps the mesh onto a unit bounding-box diagonal around the origin.
+    const glm::mat4& model() const { return model_; }
+    float diagonal() const { return diagonal_; }
+
+private:
+    void update_normals();
+    void update_boundary();
+    const lod::ProgressiveSequence* seq_ = nullptr;
+    std::unique_ptr<lod::Replayer> replayer_;
+    GLuint vao_ = 0, positions_ = 0, normals_ = 0, classes_ = 0, indices_ = 0;
+    GLuint boundary_vao_ = 0, boundary_buffer_ = 0;
+    GLsizei boundary_count_ = 0;
+    bool smooth_ = false;
+    glm::mat4 model_{1.0f};
+    float diagonal_ = 1.0f;
+};
+
+// ===========================================================================================
+// Shader and draw calls
+// ===========================================================================================
+
+class Renderer {
+public:
+    /// Compiles the shaders (sources are compiled into the binary from shaders/). Throws
+    /// std::runtime_error with the driver's log on failure.
+    void create();
+    ~Renderer();
+    void begin_frame(int x, int y, int width, int height, glm::vec3 clear = glm::vec3(0.16f, 0.17f, 0.19f),
+                     bool clear_all = true);
+    void draw(const GpuMesh& mesh, const Camera& camera, float aspect, const DrawStyle& style,
+              glm::vec3 offset = glm::vec3(0.0f));
+
+private:
+    GLuint program_ = 0;
+    GLint u_model_ = -1, u_view_projection_ = -1, u_offset_ = -1, u_smooth_ = -1, u_colour_mode_ = -1,
+          u_colour_ = -1, u_eye_ = -1;
+};
+
+/// Colour + depth framebuffer for headless capture and screenshots.
+class OffscreenTarget {
+public:
+    ~OffscreenTarget();
+    void create(int width, int height);
+    void bind() const;
+    /// RGB8 rows, top row first.
+    std::vector<unsigned char> read_rgb() const;
+    int width() const { return width_; }
+    int height() const { return height_; }
+
+private:
+    GLuint fbo_ = 0, colour_ = 0, depth_ = 0;
+    int width_ = 0, height_ = 0;
+};
+
+/// Throws std::runtime_error naming `where` when glGetError() reports anything.
+void check_gl(const char* where);
+
+} // namespace lodview

@@ -1,0 +1,366 @@
+// lodview window mode: GLFW + glad + Dear ImGui (set-up order as in ImGui's GLFW/OpenGL3
+// example: error callback, window, loader, backends; per frame poll, new frame, UI, render,
+// swap; shutdown in reverse).
+#include "viewer_app.h"
+
+#include "headless.h"
+#include "lod_select.h"
+
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+#include <imgui_impl_glfw.h>
+#include <imgui_impl_opengl3.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <mutex>
+#include <thread>
+
+namespace lodview {
+
+namespace {
+
+// A blend change rebuilds in a worker thread; the old sequence stays on screen meanwhile.
+struct Builder {
+    std::thread thread;
+    std::atomic<double> progress{0.0};
+    std::atomic<bool> done{false};
+    std::unique_ptr<lod::ProgressiveSequence> result;
+    std::string error;
+    void start(const lod::Mesh& base, lod::MethodDescriptor method) {
+        join();
+        done = false;
+        progress = 0;
+        result.reset();
+        thread = std::thread([this, &base, method] {
+            try {
+                lod::SimplifyOptions o;
+                o.method = method;
+                o.progress = [this](double f) {
+                    progress = f;
+                    return true;
+                };
+                result = std::make_unique<lod::ProgressiveSequence>(lod::build_sequence(base, o));
+            } catch (const std::exception& e) {
+                error = e.what();
+            }
+            done = true;
+        });
+    }
+    bool busy() const { return thread.joinable() && !done; }
+    void join() {
+        if (thread.joinable()) thread.join();
+    }
+    ~Builder() { join(); }
+};
+
+struct UiState {
+    int method = int(lod::Measure::PVLOD);
+    float weights[lod::kMeasureCount] = {45, 20, 60, 95, 0, 0, 0, 0};
+    int ratio_mode = 0;
+    float percent = 0;
+    int vertex_target = 0;
+    bool smooth = false, wireframe = false, classes = false;
+    int mode = 0; // 0 single, 1 compare, 2 field
+    int compare_count = 4;
+    int compare_methods[8] = {0, 1, 2, 3, 4, 5, 6, 7};
+    bool auto_lod = true;
+    float tau = 1.0f;
+    char path[512] = "";
+    std::string status;
+    double replay_us = 0, frame_ms = 0;
+    bool screenshot = false; // write the 3D view (without the panel) after this frame
+    Camera camera = camera_for_view(View::AngledRight);
+};
+
+struct Viewer {
+    Scene scene;
+    Renderer renderer;
+    std::vector<std::unique_ptr<GpuMesh>> meshes; // one per viewport (compare) or one (single)
+    const lod::ProgressiveSequence* current = nullptr;
+    std::vector<std::unique_ptr<GpuMesh>> field;
+    Builder builder;
+    UiState ui;
+
+    void open(const std::string& path) {
+        try {
+            Scene next;
+            next.load(path);
+            builder.join();
+            scene = std::move(next);
+            meshes.clear();
+            field.clear();
+            std::snprintf(ui.path, sizeof ui.path, "%s", path.c_str());
+            for (int m = 0; m < lod::kMeasureCount; ++m) scene.sequence_for(lod::MethodDescriptor::single(lod::Measure(m)));
+            select(lod::MethodDescriptor::single(lod::Measure(ui.method)));
+            ui.status = "opened " + path;
+        } catch (const std::exception& e) {
+            ui.status = e.what(); // the old model stays
+        }
+    }
+    void select(const lod::MethodDescriptor& method) {
+        current = &scene.sequence_for(method);
+        meshes.clear();
+        meshes.push_back(std::make_unique<GpuMesh>());
+        meshes.back()->create(scene.base, *current);
+        field.clear();
+        apply_level();
+    }
+    void apply_level() {
+        if (!current) return;
+        size_t level = current->level_for_percent(ui.percent);
+        ui.replay_us = 0;
+        for (auto& m : meshes) {
+            m->set_smooth(ui.smooth);
+            ui.replay_us += m->set_level(level);
+        }
+        ui.vertex_target = int(current->level_vertex_count(level));
+    }
+};
+
+Viewer* g_viewer = nullptr;
+
+void on_drop(GLFWwindow*, int count, const char** paths) {
+    if (count > 0 && g_viewer) g_viewer->open(paths[0]);
+}
+
+void draw_panel(Viewer& v) {
+    UiState& ui = v.ui;
+    ImGui::Begin("lodlab");
+    ImGui::InputText("file", ui.path, sizeof ui.path);
+    ImGui::SameLine();
+    if (ImGui::Button("Open")) v.open(ui.path);
+    const char* names[lod::kMeasureCount];
+    for (int m = 0; m < lod::kMeasureCount; ++m) names[m] = lod::measure_info(lod::Measure(m)).label;
+    if (ImGui::Combo("method", &ui.method, names, lod::kMeasureCount)) v.select(lod::MethodDescriptor::single(lod::Measure(ui.method)));
+    if (ImGui::CollapsingHeader("Blend (paper section 6)")) {
+        for (int m = 0; m < lod::kMeasureCount; ++m) ImGui::SliderFloat(lod::measure_info(lod::Measure(m)).name, &ui.weights[m], 0, 100);
+        ImGui::RadioButton("ratios: paper (Table 1)", &ui.ratio_mode, 0);
+        ImGui::SameLine();
+        ImGui::RadioButton("auto", &ui.ratio_mode, 1);
+        if (v.builder.busy()) {
+            ImGui::ProgressBar(float(v.builder.progress.load()), ImVec2(-1, 0), "building blend...");
+        } else if (ImGui::Button("Build blend")) {
+            lod::MethodDescriptor d;
+            for (int m = 0; m < lod::kMeasureCount; ++m) d.weights[m] = ui.weights[m];
+            d.ratio_mode = ui.ratio_mode ? lod::RatioMode::Auto : lod::RatioMode::Paper;
+            if (d.active_count() > 0) v.builder.start(v.scene.base, d);
+        }
+    }
+    if (ImGui::SliderFloat("percent removed", &ui.percent, 0, 99, "%.1f %%")) v.apply_level();
+    if (v.current && ImGui::InputInt("vertices", &ui.vertex_target)) {
+        int n = int(v.current->vertex_count);
+        ui.percent = std::max(0.0f, std::min(99.0f, 100.0f * float(n - ui.vertex_target) / float(n)));
+        v.apply_level();
+    }
+    if (v.current && !v.meshes.empty()) {
+        const GpuMesh& m = *v.meshes[0];
+        ImGui::Text("vertices %u  faces %u", m.replayer().vertex_count(), m.triangle_count());
+        ImGui::Text("build %.1f ms  replay %.1f us  frame %.2f ms", v.current->build_seconds * 1e3, ui.replay_us, ui.frame_ms);
+        ImGui::Text("error bound %.4f of the diagonal", m.replayer().error());
+    }
+    if (ImGui::Checkbox("smooth", &ui.smooth)) v.apply_level();
+    ImGui::SameLine();
+    ImGui::Checkbox("wireframe", &ui.wireframe);
+    ImGui::SameLine();
+    ImGui::Checkbox("classes / boundary", &ui.classes);
+    const View views[4] = {View::AngledRight, View::Right, View::Left, View::AngledLeft};
+    for (int i = 0; i < 4; ++i) {
+        if (i) ImGui::SameLine();
+        if (ImGui::Button(view_name(views[i]))) ui.camera = camera_for_view(views[i]);
+    }
+    ImGui::RadioButton("single", &ui.mode, 0);
+    ImGui::SameLine();
+    ImGui::RadioButton("compare", &ui.mode, 1);
+    ImGui::SameLine();
+    ImGui::RadioButton("field", &ui.mode, 2);
+    if (ui.mode == 1) ImGui::SliderInt("viewports", &ui.compare_count, 2, 8);
+    if (ui.mode == 2) {
+        ImGui::Checkbox("automatic LOD", &ui.auto_lod);
+        ImGui::SliderFloat("tau (pixels)", &ui.tau, 0.1f, 10.0f);
+    }
+    if (ImGui::Button("Screenshot")) ui.screenshot = true;
+    ImGui::TextWrapped("%s", ui.status.c_str());
+    ImGui::End();
+}
+
+} // namespace
+
+int run_window(const Options& options) {
+    bool display = std::getenv("DISPLAY") || std::getenv("WAYLAND_DISPLAY");
+    glfwSetErrorCallback([](int code, const char* text) { std::fprintf(stderr, "GLFW error %d: %s\n", code, text); });
+    if (!display || !glfwInit()) {
+        // No window system: do what the window would show first, as a headless screenshot.
+        Options h = options;
+        h.headless = true;
+        if (h.out.empty()) h.out = "lodview.png";
+        std::fprintf(stderr, "lodview: no display; writing a headless screenshot to %s\n", h.out.c_str());
+        Scene scene;
+        scene.load(h.mesh);
+        const lod::ProgressiveSequence& seq = scene.sequence_for(parse_method_or_blend(h.method, h.blend, h.ratios));
+        auto context = HeadlessContext::create(h.backend);
+        Renderer renderer;
+        renderer.create();
+        OffscreenTarget target;
+        int w = 640, hh = 480;
+        std::sscanf(h.size.c_str(), "%dx%d", &w, &hh);
+        target.create(w, hh);
+        GpuMesh mesh;
+        mesh.create(scene.base, seq);
+        mesh.set_level(seq.level_for_percent(h.percent));
+        View view = View::AngledRight;
+        parse_view(h.view, &view);
+        DrawStyle style;
+        style.smooth = h.smooth;
+        mesh.set_smooth(h.smooth);
+        style.wireframe = h.wireframe;
+        style.show_classes = h.classes;
+        write_png(h.out, render_tile(renderer, target, mesh, camera_for_view(view), style));
+        std::printf("wrote %s (%s, %s)\n", h.out.c_str(), seq.method.name().c_str(), context->description().c_str());
+        return 0;
+    }
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
+    glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+    GLFWwindow* window = glfwCreateWindow(1280, 800, "lodview", nullptr, nullptr);
+    if (!window) {
+        glfwTerminate();
+        throw std::runtime_error("cannot open an OpenGL 3.3 core window");
+    }
+    glfwMakeContextCurrent(window);
+    glfwSwapInterval(1);
+    if (!gladLoadGL(reinterpret_cast<GLADloadfunc>(glfwGetProcAddress))) throw std::runtime_error("cannot load OpenGL");
+    IMGUI_CHECKVERSION();
+    ImGui::CreateContext();
+    ImGui_ImplGlfw_InitForOpenGL(window, true);
+    ImGui_ImplOpenGL3_Init("#version 330 core");
+    {
+        Viewer viewer;
+        g_viewer = &viewer;
+        viewer.renderer.create();
+        viewer.ui.method = int(lod::Measure::PVLOD);
+        lod::Measure m;
+        if (lod::parse_measure(options.method, &m)) viewer.ui.method = int(m);
+        viewer.ui.percent = float(options.percent);
+        viewer.open(options.mesh);
+        glfwSetDropCallback(window, on_drop);
+        double last_x = 0, last_y = 0;
+        while (!glfwWindowShouldClose(window)) {
+            auto frame_start = std::chrono::steady_clock::now();
+            glfwPollEvents();
+            if (viewer.builder.done && viewer.builder.thread.joinable()) {
+                viewer.builder.join();
+                if (viewer.builder.result) {
+                    viewer.scene.sequences.push_back(std::move(viewer.builder.result));
+                    viewer.select(viewer.scene.sequences.back()->method);
+                    viewer.ui.status = "blend built";
+                } else {
+                    viewer.ui.status = viewer.builder.error;
+                }
+            }
+            ImGui_ImplOpenGL3_NewFrame();
+            ImGui_ImplGlfw_NewFrame();
+            ImGui::NewFrame();
+            draw_panel(viewer);
+            ImGuiIO& io = ImGui::GetIO();
+            double x, y;
+            glfwGetCursorPos(window, &x, &y);
+            Camera& cam = viewer.ui.camera;
+            if (!io.WantCaptureMouse) {
+                if (glfwGetMouseButton(window, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS) {
+                    cam.yaw -= float(x - last_x) * 0.4f;
+                    cam.pitch = std::max(-89.0f, std::min(89.0f, cam.pitch + float(y - last_y) * 0.4f));
+                }
+                if (glfwGetMouseButton(window, GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS) {
+                    glm::mat4 inv = glm::inverse(cam.view());
+                    glm::vec3 right(inv[0]), up(inv[1]);
+                    cam.target -= (right * float(x - last_x) - up * float(y - last_y)) * 0.002f * cam.distance;
+                }
+                if (io.MouseWheel != 0) cam.distance = std::max(0.05f, cam.distance * std::pow(0.9f, io.MouseWheel));
+            }
+            if (!io.WantCaptureKeyboard) {
+                const View views[4] = {View::AngledRight, View::Right, View::Left, View::AngledLeft};
+                for (int i = 0; i < 4; ++i)
+                    if (ImGui::IsKeyPressed(GLFW_KEY_1 + i)) cam = camera_for_view(views[i]);
+                if (ImGui::IsKeyPressed(GLFW_KEY_R)) cam = camera_for_view(View::AngledRight);
+                if (ImGui::IsKeyPressed(GLFW_KEY_W)) viewer.ui.wireframe = !viewer.ui.wireframe;
+            }
+            last_x = x;
+            last_y = y;
+            ImGui::Render();
+            int w, h;
+            glfwGetFramebufferSize(window, &w, &h);
+            glBindFramebuffer(GL_FRAMEBUFFER, 0);
+            DrawStyle style;
+            style.smooth = viewer.ui.smooth;
+            style.wireframe = viewer.ui.wireframe;
+            style.show_classes = viewer.ui.classes;
+            if (viewer.ui.mode == 0 && !viewer.meshes.empty()) {
+                viewer.renderer.begin_frame(0, 0, w, h);
+                viewer.renderer.draw(*viewer.meshes[0], cam, float(w) / float(std::max(h, 1)), style);
+            } else if (viewer.ui.mode == 1) {
+                // side by side: one method per viewport, cameras locked, same percentage
+                int n = viewer.ui.compare_count;
+                while (int(viewer.meshes.size()) < n) {
+                    viewer.meshes.push_back(std::make_unique<GpuMesh>());
+                    viewer.meshes.back()->create(viewer.scene.base, viewer.scene.sequence_for(lod::MethodDescriptor::single(
+                                                                        lod::Measure(viewer.meshes.size() - 1))));
+                    viewer.meshes.back()->set_level(viewer.meshes.back()->sequence().level_for_percent(viewer.ui.percent));
+                }
+                int cols = n <= 4 ? n : 4, rows = (n + cols - 1) / cols;
+                int tw = w / cols, th = h / rows;
+                glClearColor(0, 0, 0, 1);
+                glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+                for (int i = 0; i < n; ++i) {
+                    int cx = (i % cols) * tw, cy = h - (i / cols + 1) * th;
+                    viewer.renderer.begin_frame(cx + 1, cy + 1, tw - 2, th - 2);
+                    viewer.renderer.draw(*viewer.meshes[size_t(i)], cam, float(tw) / float(std::max(th, 1)), style);
+                    const GpuMesh& gm = *viewer.meshes[size_t(i)];
+                    ImGui::GetForegroundDrawList()->AddText(ImVec2(float(cx + 8), float(h - cy - th + 8)), IM_COL32_WHITE,
+                                                           (gm.sequence().method.name() + "  faces " + std::to_string(gm.triangle_count()) +
+                                                            "  err " + std::to_string(gm.replayer().error())).c_str());
+                }
+            } else if (viewer.ui.mode == 2 && viewer.current) {
+                FieldSettings fs;
+                fs.auto_lod = viewer.ui.auto_lod;
+                fs.tau_pixels = viewer.ui.tau;
+                FieldStats stats = run_field_frames(viewer.renderer, viewer.scene, *viewer.current, viewer.field, fs, w, h, 1);
+                viewer.ui.status = "field: " + std::to_string(stats.triangles) + " triangles drawn";
+            }
+            if (viewer.ui.screenshot) {
+                viewer.ui.screenshot = false;
+                Image img;
+                img.width = w;
+                img.height = h;
+                std::vector<unsigned char> rgba(size_t(w) * h * 4);
+                glPixelStorei(GL_PACK_ALIGNMENT, 1);
+                glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
+                img.rgb.resize(size_t(w) * h * 3);
+                for (int yy = 0; yy < h; ++yy)
+                    for (int xx = 0; xx < w; ++xx)
+                        for (int c = 0; c < 3; ++c)
+                            img.rgb[(size_t(yy) * w + xx) * 3 + c] = rgba[(size_t(h - 1 - yy) * w + xx) * 4 + c];
+                try {
+                    write_png("lodview_screenshot.png", img);
+                    viewer.ui.status = "wrote lodview_screenshot.png";
+                } catch (const std::exception& e) {
+                    viewer.ui.status = e.what();
+                }
+            }
+            ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+            glfwSwapBuffers(window);
+            viewer.ui.frame_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - frame_start).count();
+        }
+        g_viewer = nullptr;
+    }
+    ImGui_ImplOpenGL3_Shutdown();
+    ImGui_ImplGlfw_Shutdown();
+    ImGui::DestroyContext();
+    glfwDestroyWindow(window);
+    glfwTerminate();
+    return 0;
+}
+
+} // namespace lodview

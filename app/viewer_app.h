@@ -1,0 +1,79 @@
+// lodview: shared declarations of the window and headless modes.
+#pragma once
+
+#include "renderer.h"
+#include "sequence.h"
+
+#include <functional>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace lodview {
+
+struct UsageError : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+struct Options {
+    std::string mesh, method = "pvlod", blend, ratios = "paper";
+    double percent = 0;
+    long long faces = -1;
+    std::string view = "angled-right", views = "all", size = "640x480", out, compare, scene = "single", auto_lod = "on";
+    std::string backend = "auto";
+    double tau = 1.0;
+    int grid = 10;
+    int frames = 60;
+    bool headless = false, smooth = false, wireframe = false, classes = false, json = false;
+};
+
+/// The base mesh and the sequences built (or read from a .lodseq) so far.
+struct Scene {
+    std::string source;
+    lod::Mesh base;
+    lod::Classification classes;
+    std::vector<std::unique_ptr<lod::ProgressiveSequence>> sequences;
+    /// Throws lod::InputError.
+    void load(const std::string& path);
+    /// The sequence of `method`, built now if it is not there yet.
+    const lod::ProgressiveSequence& sequence_for(const lod::MethodDescriptor& method,
+                                                 const std::function<bool(double)>& progress = {});
+};
+
+struct Image {
+    int width = 0, height = 0;
+    std::vector<unsigned char> rgb; ///< top row first
+    void fill_rect(int x0, int y0, int x1, int y1, unsigned char r, unsigned char g, unsigned char b);
+    void text(int x, int y, const std::string& s, int scale);
+    void blit(const Image& tile, int x, int y);
+};
+
+void write_png(const std::string& path, const Image& image);
+Image render_tile(Renderer& renderer, OffscreenTarget& target, const GpuMesh& mesh, const Camera& camera,
+                  const DrawStyle& style);
+lod::MethodDescriptor parse_method_or_blend(const std::string& method, const std::string& blend, const std::string& ratios);
+
+/// The field scene: grid x grid instances receding into the distance.
+struct FieldSettings {
+    bool auto_lod = true;
+    double tau_pixels = 1.0;
+    int grid = 10;
+    float spacing = 1.2f;
+    std::vector<double> band_percent;          ///< classic mode (auto_lod off): 3 bands
+    float band_distance[2] = {4.0f, 8.0f};
+};
+struct FieldStats {
+    std::vector<double> frame_ms;
+    std::vector<size_t> levels;
+    size_t triangles = 0;
+};
+FieldStats run_field_frames(Renderer& renderer, const Scene& scene, const lod::ProgressiveSequence& seq,
+                            std::vector<std::unique_ptr<GpuMesh>>& instances, const FieldSettings& settings, int width,
+                            int height, int frames);
+
+/// The interactive window (GLFW + Dear ImGui). With no display it falls back to a headless
+/// screenshot of the same scene. Returns the process exit code.
+int run_window(const Options& options);
+
+} // namespace lodview

@@ -1,0 +1,21 @@
+// lodlab core: choosing a level by projected screen-space error (SPEC §6 automatic LOD).
+#pragma once
+
+#include "sequence.h"
+
+namespace lod {
+
+/// Coarsest level whose deviation estimate (ProgressiveSequence::deviation), projected to the
+/// screen, stays within `tau_pixels`. The conservative bound (`error`) is far too loose for
+/// this: on flat regions it counts every vertex slide as error. `pixels_per_diagonal`: how
+/// many pixels the object's bounding-box diagonal spans at its distance. O(log n).
+size_t coarsest_level_within(const ProgressiveSequence& seq, double pixels_per_diagonal, double tau_pixels);
+
+/// The same with hysteresis, so that a level never flickers: refine at once when the current
+/// level's projected error exceeds tau; coarsen only to a level whose error stays within
+/// tau / `hysteresis` (default 1.25). With a still camera the answer is a fixed point after
+/// one call.
+size_t select_level(const ProgressiveSequence& seq, double pixels_per_diagonal, double tau_pixels, size_t current_level,
+                    double hysteresis = 1.25);
+
+} // namespace lod

@@ -1,0 +1,33 @@
+#version 330 core
+// Flat shading takes the face normal from screen-space derivatives (no per-face data needed);
+// smooth shading uses the interpolated vertex normal. Colour modes: 0 material, 1 vertex class
+// (Centre grey, Boundary orange, Locked red), 2 a flat colour (wireframe overlay).
+in vec3 v_world;
+in vec3 v_normal;
+in float v_class;
+
+uniform int u_smooth;
+uniform int u_colour_mode;
+uniform vec3 u_colour;
+uniform vec3 u_eye;
+
+out vec4 frag_colour;
+
+void main() {
+    if (u_colour_mode == 2) {
+        frag_colour = vec4(u_colour, 1.0);
+        return;
+    }
+    vec3 n = u_smooth == 1 ? normalize(v_normal) : normalize(cross(dFdx(v_world), dFdy(v_world)));
+    vec3 to_eye = normalize(u_eye - v_world);
+    if (dot(n, to_eye) < 0.0) n = -n; // two-sided lighting
+    vec3 key = normalize(vec3(0.4, 0.8, 0.6));
+    float diffuse = max(dot(n, key), 0.0);
+    float rim = max(dot(n, to_eye), 0.0);
+    vec3 base = u_colour;
+    if (u_colour_mode == 1) {
+        base = v_class < 0.5 ? vec3(0.75) : (v_class < 1.5 ? vec3(1.0, 0.55, 0.1) : vec3(0.9, 0.1, 0.1));
+    }
+    vec3 c = base * (0.18 + 0.62 * diffuse + 0.25 * rim);
+    frag_colour = vec4(pow(c, vec3(1.0 / 2.2)), 1.0);
+}

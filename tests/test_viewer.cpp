@@ -1,0 +1,148 @@
+// lodview headless capture (SPEC §6), run in CI through EGL surfaceless / llvmpipe.
+#include "test_util.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#define STB_IMAGE_IMPLEMENTATION
+#include <stb/stb_image.h>
+
+namespace {
+
+struct Picture {
+    int w = 0, h = 0;
+    std::vector<unsigned char> rgb;
+    bool ok() const { return w > 0; }
+    // object pixels: anything that is not the background colour
+    std::vector<bool> mask() const {
+        std::vector<bool> m(size_t(w) * h);
+        const unsigned char* bg = &rgb[0];
+        for (size_t i = 0; i < m.size(); ++i)
+            m[i] = std::abs(rgb[3 * i] - bg[0]) + std::abs(rgb[3 * i + 1] - bg[1]) + std::abs(rgb[3 * i + 2] - bg[2]) > 12;
+        return m;
+    }
+};
+
+Picture load(const std::string& path) {
+    Picture p;
+    int n;
+    unsigned char* data = stbi_load(path.c_str(), &p.w, &p.h, &n, 3);
+    if (!data) return Picture();
+    p.rgb.assign(data, data + size_t(p.w) * p.h * 3);
+    stbi_image_free(data);
+    return p;
+}
+
+double iou(const Picture& a, const Picture& b) {
+    auto ma = a.mask(), mb = b.mask();
+    size_t inter = 0, uni = 0;
+    for (size_t i = 0; i < ma.size(); ++i) {
+        inter += ma[i] && mb[i];
+        uni += ma[i] || mb[i];
+    }
+    return uni ? double(inter) / double(uni) : 0.0;
+}
+
+double coverage(const Picture& p) {
+    auto m = p.mask();
+    return double(std::count(m.begin(), m.end(), true)) / double(m.size());
+}
+
+std::string lodview() { return LODVIEW_BINARY; }
+
+lodtest::CommandResult capture(const std::string& dir, const std::string& name, const std::string& args) {
+    return lodtest::run(lodview() + " --headless --mesh " + lodtest::asset("cow.off") + " --size 320x240 --out " + dir + "/" +
+                        name + ".png " + args);
+}
+
+} // namespace
+
+TEST(Viewer, CaptureWritesPictureAndSidecar) {
+    std::string dir = lodtest::temp_dir();
+    auto r = capture(dir, "full", "--method pvlod --percent 0 --view angled-right");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    Picture p = load(dir + "/full.png");
+    ASSERT_TRUE(p.ok());
+    EXPECT_EQ(p.w, 320);
+    EXPECT_EQ(p.h, 240);
+    double c = coverage(p);
+    EXPECT_GT(c, 0.08) << c;
+    EXPECT_LT(c, 0.8) << c;
+    std::ifstream sidecar(dir + "/full.json");
+    std::string json((std::istreambuf_iterator<char>(sidecar)), std::istreambuf_iterator<char>());
+    for (const char* key : {"\"mesh\"", "\"method\": \"pvlod\"", "\"blend\"", "\"level\": 0", "\"faces\": 5804", "\"error\"",
+                            "\"camera\"", "\"view\": \"angled-right\""})
+        EXPECT_NE(json.find(key), std::string::npos) << key << " in " << json;
+}
+
+TEST(Viewer, SilhouetteSurvivesModerateSimplification) {
+    std::string dir = lodtest::temp_dir();
+    ASSERT_EQ(capture(dir, "p0", "--method pvlod --percent 0").exit_code, 0);
+    ASSERT_EQ(capture(dir, "p50", "--method pvlod --percent 50").exit_code, 0);
+    ASSERT_EQ(capture(dir, "p99", "--method pvlod --percent 99").exit_code, 0);
+    Picture full = load(dir + "/p0.png"), half = load(dir + "/p50.png"), coarse = load(dir + "/p99.png");
+    double i50 = iou(full, half), i99 = iou(full, coarse);
+    EXPECT_GE(i50, 0.9) << i50;
+    EXPECT_LT(i99, i50) << i99 << " vs " << i50;
+}
+
+TEST(Viewer, ViewsDiffer) {
+    std::string dir = lodtest::temp_dir();
+    const char* views[] = {"angled-right", "right", "left", "angled-left"};
+    std::vector<Picture> pics;
+    for (const char* v : views) {
+        ASSERT_EQ(capture(dir, v, std::string("--view ") + v).exit_code, 0);
+        pics.push_back(load(dir + "/" + v + ".png"));
+    }
+    for (size_t i = 0; i < pics.size(); ++i)
+        for (size_t j = i + 1; j < pics.size(); ++j) EXPECT_NE(pics[i].rgb, pics[j].rgb) << views[i] << " vs " << views[j];
+}
+
+TEST(Viewer, CompareGridLayout) {
+    std::string dir = lodtest::temp_dir();
+    auto r = lodtest::run(lodview() + " --headless --mesh " + lodtest::asset("cow.off") +
+                          " --compare dclod,pvlod,qem --views all --percent 95 --size 160x120 --out " + dir + "/grid.png");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    Picture g = load(dir + "/grid.png");
+    EXPECT_EQ(g.w, 4 * 160); // four views
+    EXPECT_EQ(g.h, 4 * 120); // original + three methods
+    std::ifstream sidecar(dir + "/grid.json");
+    std::string json((std::istreambuf_iterator<char>(sidecar)), std::istreambuf_iterator<char>());
+    EXPECT_NE(json.find("\"method\": \"qem\""), std::string::npos) << json;
+}
+
+TEST(Viewer, FieldSceneAutoLodIsCoarserFarAway) {
+    auto on = lodtest::run(lodview() + " --headless --mesh " + lodtest::asset("cow.off") +
+                           " --scene field --grid 6 --auto-lod on --frames 3 --size 320x240 --json");
+    auto off = lodtest::run(lodview() + " --headless --mesh " + lodtest::asset("cow.off") +
+                            " --scene field --grid 6 --auto-lod off --frames 3 --size 320x240 --json");
+    ASSERT_EQ(on.exit_code, 0) << on.err;
+    ASSERT_EQ(off.exit_code, 0) << off.err;
+    auto number = [](const std::string& json, const std::string& key) {
+        size_t at = json.find("\"" + key + "\": ");
+        return at == std::string::npos ? -1.0 : std::atof(json.c_str() + at + key.size() + 4);
+    };
+    EXPECT_LT(number(on.out, "triangles_drawn"), number(off.out, "triangles_drawn"));
+    // levels per instance, row by row: the far rows are at least as coarse as the near ones
+    size_t at = on.out.find("\"levels\": [");
+    ASSERT_NE(at, std::string::npos);
+    std::vector<long> levels;
+    const char* p = on.out.c_str() + at + 11;
+    while (*p && *p != ']') {
+        levels.push_back(std::strtol(p, const_cast<char**>(&p), 10));
+        while (*p == ',' || *p == ' ') ++p;
+    }
+    ASSERT_EQ(levels.size(), 36u);
+    for (int row = 1; row < 6; ++row) EXPECT_GE(levels[size_t(row * 6 + 2)], levels[size_t((row - 1) * 6 + 2)]);
+    EXPECT_GT(levels[35], levels[2]);
+}
+
+TEST(Viewer, BadInputExitsOne) {
+    std::string dir = lodtest::temp_dir();
+    std::ofstream(dir + "/bad.off") << "OFF\n3 1 0\n0 0 0\n";
+    auto r = lodtest::run(lodview() + " --headless --mesh " + dir + "/bad.off --out " + dir + "/x.png");
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_FALSE(lodtest::file_exists(dir + "/x.png"));
+    EXPECT_EQ(lodtest::run(lodview() + " --headless --out " + dir + "/x.png --view sideways").exit_code, 2);
+}
