@@ -16,7 +16,8 @@ namespace {
 std::string renderer_string() {
     const GLubyte* r = glGetString(GL_RENDERER);
     const GLubyte* v = glGetString(GL_VERSION);
-    return std::string(r ? reinterpret_cast<const char*>(r) : "?") + ", " + (v ? reinterpret_cast<const char*>(v) : "?");
+    return std::string(r ? reinterpret_cast<const char*>(r) : "?") + ", " +
+           (v ? reinterpret_cast<const char*>(v) : "?");
 }
 
 class EglContext : public HeadlessContext {
@@ -24,13 +25,15 @@ public:
     EglContext() {
         auto get_platform_display =
             reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(eglGetProcAddress("eglGetPlatformDisplayEXT"));
-        if (get_platform_display) display_ = get_platform_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
+        if (get_platform_display)
+            display_ = get_platform_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
         if (display_ == EGL_NO_DISPLAY) display_ = eglGetDisplay(EGL_DEFAULT_DISPLAY);
         if (display_ == EGL_NO_DISPLAY) throw std::runtime_error("EGL: no display");
         EGLint major = 0, minor = 0;
         if (!eglInitialize(display_, &major, &minor)) throw std::runtime_error("EGL: eglInitialize failed");
         if (!eglBindAPI(EGL_OPENGL_API)) throw std::runtime_error("EGL: no desktop OpenGL");
-        const EGLint config_attribs[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};
+        const EGLint config_attribs[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT,
+                                         EGL_NONE};
         EGLConfig config = nullptr;
         EGLint count = 0;
         if (!eglChooseConfig(display_, config_attribs, &config, 1, &count) || count == 0) {
@@ -38,8 +41,9 @@ public:
             const EGLint any[] = {EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};
             if (!eglChooseConfig(display_, any, &config, 1, &count) || count == 0) config = nullptr;
         }
-        const EGLint context_attribs[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 3,
-                                          EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
+        const EGLint context_attribs[] = {
+            EGL_CONTEXT_MAJOR_VERSION,           3,       EGL_CONTEXT_MINOR_VERSION, 3, EGL_CONTEXT_OPENGL_PROFILE_MASK,
+            EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
         context_ = eglCreateContext(display_, config, EGL_NO_CONTEXT, context_attribs);
         if (context_ == EGL_NO_CONTEXT) throw std::runtime_error("EGL: cannot create an OpenGL 3.3 core context");
         if (!eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_))
@@ -66,8 +70,17 @@ private:
 class OsMesaContext : public HeadlessContext {
 public:
     OsMesaContext() {
-        const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 24, OSMESA_PROFILE, OSMESA_CORE_PROFILE,
-                               OSMESA_CONTEXT_MAJOR_VERSION, 3, OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
+        const int attribs[] = {OSMESA_FORMAT,
+                               OSMESA_RGBA,
+                               OSMESA_DEPTH_BITS,
+                               24,
+                               OSMESA_PROFILE,
+                               OSMESA_CORE_PROFILE,
+                               OSMESA_CONTEXT_MAJOR_VERSION,
+                               3,
+                               OSMESA_CONTEXT_MINOR_VERSION,
+                               3,
+                               0};
         context_ = OSMesaCreateContextAttribs(attribs, nullptr);
         if (!context_) throw std::runtime_error("OSMesa: cannot create an OpenGL 3.3 core context");
         buffer_.resize(16 * 16 * 4);

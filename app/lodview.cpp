@@ -31,7 +31,8 @@ namespace lodview {
 // Scene: a base mesh and the sequences of the methods asked for
 // ===========================================================================================
 
-lod::MethodDescriptor parse_method_or_blend(const std::string& method, const std::string& blend, const std::string& ratios) {
+lod::MethodDescriptor parse_method_or_blend(const std::string& method, const std::string& blend,
+                                            const std::string& ratios) {
     lod::MethodDescriptor d;
     d.ratio_mode = ratios == "auto" ? lod::RatioMode::Auto : lod::RatioMode::Paper;
     if (!blend.empty()) {
@@ -51,7 +52,8 @@ void Scene::load(const std::string& path) {
     if (lod::is_lodseq_file(path)) {
         lod::LodFile file = lod::read_lodseq(path);
         base = std::move(file.base);
-        for (auto& s : file.sequences) sequences.push_back(std::make_unique<lod::ProgressiveSequence>(std::move(s)));
+        for (auto& s : file.sequences)
+            sequences.push_back(std::make_unique<lod::ProgressiveSequence>(std::move(s)));
     } else {
         base = lod::read_mesh(path);
     }
@@ -96,10 +98,14 @@ void Image::text(int x, int y, const std::string& s, int scale) {
     const V* v = reinterpret_cast<const V*>(buffer);
     for (int pass = 0; pass < 2; ++pass)
         for (int q = 0; q < quads; ++q) {
-            int ax = x + int(v[4 * q].x * scale) + (pass == 0 ? 1 : 0), ay = y + int(v[4 * q].y * scale) + (pass == 0 ? 1 : 0);
-            int bx = x + int(v[4 * q + 2].x * scale) + (pass == 0 ? 1 : 0), by = y + int(v[4 * q + 2].y * scale) + (pass == 0 ? 1 : 0);
-            if (pass == 0) fill_rect(ax, ay, bx, by, 0, 0, 0);
-            else fill_rect(ax, ay, bx, by, 255, 255, 255);
+            int ax = x + int(v[4 * q].x * scale) + (pass == 0 ? 1 : 0),
+                ay = y + int(v[4 * q].y * scale) + (pass == 0 ? 1 : 0);
+            int bx = x + int(v[4 * q + 2].x * scale) + (pass == 0 ? 1 : 0),
+                by = y + int(v[4 * q + 2].y * scale) + (pass == 0 ? 1 : 0);
+            if (pass == 0)
+                fill_rect(ax, ay, bx, by, 0, 0, 0);
+            else
+                fill_rect(ax, ay, bx, by, 255, 255, 255);
         }
 }
 
@@ -151,7 +157,8 @@ std::vector<View> parse_views(const std::string& list) {
     std::string item;
     while (std::getline(ss, item, ',')) {
         View v;
-        if (!parse_view(item, &v)) throw UsageError("unknown view '" + item + "' (angled-right, right, left, angled-left, all)");
+        if (!parse_view(item, &v))
+            throw UsageError("unknown view '" + item + "' (angled-right, right, left, angled-left, all)");
         views.push_back(v);
     }
     if (views.empty()) throw UsageError("no view given");
@@ -216,8 +223,11 @@ int run_capture(const Options& o) {
         .integer("height", h)
         .str("backend", context->description());
     lod::write_file_atomic(sidecar, j.dump() + "\n");
-    if (o.json) std::cout << j.dump() << "\n";
-    else std::printf("wrote %s and %s (%s, %u faces)\n", o.out.c_str(), sidecar.c_str(), method.name().c_str(), mesh.triangle_count());
+    if (o.json)
+        std::cout << j.dump() << "\n";
+    else
+        std::printf("wrote %s and %s (%s, %u faces)\n", o.out.c_str(), sidecar.c_str(), method.name().c_str(),
+                    mesh.triangle_count());
     return 0;
 }
 
@@ -229,7 +239,8 @@ int run_compare(const Options& o) {
     std::vector<lod::MethodDescriptor> methods;
     std::stringstream ss(o.compare);
     std::string item;
-    while (std::getline(ss, item, ',')) methods.push_back(parse_method_or_blend(item, "", o.ratios));
+    while (std::getline(ss, item, ','))
+        methods.push_back(parse_method_or_blend(item, "", o.ratios));
     if (methods.empty() || methods.size() > 16) throw UsageError("--compare takes 1 to 16 methods");
     Scene scene;
     scene.load(o.mesh);
@@ -249,14 +260,17 @@ int run_compare(const Options& o) {
         const lod::ProgressiveSequence& seq = scene.sequence_for(r == 0 ? methods[0] : methods[r - 1]);
         GpuMesh mesh;
         mesh.create(scene.base, seq);
-        size_t level = r == 0 ? 0 : (o.faces >= 0 ? seq.level_for_faces(size_t(o.faces)) : seq.level_for_percent(o.percent));
+        size_t level =
+            r == 0 ? 0 : (o.faces >= 0 ? seq.level_for_faces(size_t(o.faces)) : seq.level_for_percent(o.percent));
         mesh.set_level(level);
         mesh.set_smooth(o.smooth);
         DrawStyle style;
         style.smooth = o.smooth;
         style.wireframe = o.wireframe;
-        std::string label = r == 0 ? std::string("original")
-                                   : (methods[r - 1].is_single() || methods[r - 1].fastest ? std::string(methods[r - 1].name()) : "blend");
+        std::string label =
+            r == 0
+                ? std::string("original")
+                : (methods[r - 1].is_single() || methods[r - 1].fastest ? std::string(methods[r - 1].name()) : "blend");
         char counts[96];
         std::snprintf(counts, sizeof counts, "Vn %u  Tn %u", mesh.replayer().vertex_count(), mesh.triangle_count());
         for (size_t c = 0; c < views.size(); ++c) {
@@ -276,15 +290,24 @@ int run_compare(const Options& o) {
     rows_json += "]";
     write_png(o.out, grid);
     std::string views_json = "[";
-    for (size_t c = 0; c < views.size(); ++c) views_json += std::string(c ? ", " : "") + "\"" + view_name(views[c]) + "\"";
+    for (size_t c = 0; c < views.size(); ++c)
+        views_json += std::string(c ? ", " : "") + "\"" + view_name(views[c]) + "\"";
     views_json += "]";
     Json j;
-    j.str("mesh", o.mesh).num("percent", o.percent).raw("rows", rows_json).raw("views", views_json)
-        .integer("tile_width", w).integer("tile_height", h).integer("width", grid.width).integer("height", grid.height)
+    j.str("mesh", o.mesh)
+        .num("percent", o.percent)
+        .raw("rows", rows_json)
+        .raw("views", views_json)
+        .integer("tile_width", w)
+        .integer("tile_height", h)
+        .integer("width", grid.width)
+        .integer("height", grid.height)
         .str("backend", context->description());
     lod::write_file_atomic(o.out.substr(0, o.out.size() - 4) + ".json", j.dump() + "\n");
-    if (o.json) std::cout << j.dump() << "\n";
-    else std::printf("wrote %s (%zu rows x %zu views)\n", o.out.c_str(), rows, views.size());
+    if (o.json)
+        std::cout << j.dump() << "\n";
+    else
+        std::printf("wrote %s (%zu rows x %zu views)\n", o.out.c_str(), rows, views.size());
     return 0;
 }
 
@@ -336,7 +359,8 @@ FieldStats run_field_frames(Renderer& renderer, const Scene& scene, const lod::P
         }
         glFinish();
         check_gl("frame");
-        stats.frame_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+        stats.frame_ms.push_back(
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
         stats.triangles = triangles;
     }
     return stats;
@@ -362,6 +386,14 @@ int run_field(const Options& o) {
     settings.auto_lod = o.auto_lod == "on";
     settings.tau_pixels = o.tau;
     settings.grid = o.grid;
+    if (!o.bands.empty()) {
+        std::stringstream bs(o.bands);
+        std::string item;
+        while (std::getline(bs, item, ','))
+            settings.band_percent.push_back(std::atof(item.c_str()));
+        if (settings.band_percent.size() != 3 || settings.auto_lod)
+            throw UsageError("--bands takes three percentages (near, middle, far) and needs --auto-lod off");
+    }
     std::vector<std::unique_ptr<GpuMesh>> instances;
     FieldStats stats = run_field_frames(renderer, scene, seq, instances, settings, w, h, o.frames);
     if (!o.out.empty()) {
@@ -374,7 +406,8 @@ int run_field(const Options& o) {
     std::vector<double> sorted = stats.frame_ms;
     std::sort(sorted.begin(), sorted.end());
     std::string levels = "[";
-    for (size_t i = 0; i < stats.levels.size(); ++i) levels += (i ? ", " : "") + std::to_string(stats.levels[i]);
+    for (size_t i = 0; i < stats.levels.size(); ++i)
+        levels += (i ? ", " : "") + std::to_string(stats.levels[i]);
     levels += "]";
     std::string frames = "[";
     for (size_t i = 0; i < stats.frame_ms.size(); ++i) {
@@ -384,13 +417,22 @@ int run_field(const Options& o) {
     }
     frames += "]";
     Json j;
-    j.str("scene", "field").str("mesh", o.mesh).str("method", method.name()).boolean("auto_lod", settings.auto_lod)
-        .num("tau_pixels", settings.tau_pixels).integer("instances", (long long)stats.levels.size())
-        .integer("frames", o.frames).num("frame_ms_median", sorted[sorted.size() / 2])
+    j.str("scene", "field")
+        .str("mesh", o.mesh)
+        .str("method", method.name())
+        .boolean("auto_lod", settings.auto_lod)
+        .str("bands", o.bands)
+        .num("tau_pixels", settings.tau_pixels)
+        .integer("instances", (long long)stats.levels.size())
+        .integer("frames", o.frames)
+        .num("frame_ms_median", sorted[sorted.size() / 2])
         .integer("triangles_drawn", (long long)stats.triangles)
         .integer("full_triangles", (long long)(stats.levels.size() * seq.triangle_count))
-        .raw("levels", levels).raw("frame_ms", frames).str("backend", context->description());
-    if (o.json) std::cout << j.dump() << "\n";
+        .raw("levels", levels)
+        .raw("frame_ms", frames)
+        .str("backend", context->description());
+    if (o.json)
+        std::cout << j.dump() << "\n";
     else
         std::printf("field %dx%d, auto LOD %s: median frame %.2f ms, %zu triangles drawn (of %zu)\n", settings.grid,
                     settings.grid, settings.auto_lod ? "on" : "off", sorted[sorted.size() / 2], stats.triangles,
@@ -419,12 +461,16 @@ int main(int argc, char** argv) {
     app.add_option("--size", o.size, "WIDTHxHEIGHT of the picture (of each tile with --compare)");
     app.add_option("--out", o.out, "Output PNG (a JSON sidecar is written beside it)");
     app.add_option("--compare", o.compare, "Comma list of methods: writes the Fig. 14 grid");
-    app.add_option("--scene", o.scene, "field: a grid of instances receding into the distance")->check(CLI::IsMember({"single", "field"}));
+    app.add_option("--scene", o.scene, "field: a grid of instances receding into the distance")
+        ->check(CLI::IsMember({"single", "field"}));
     app.add_option("--auto-lod", o.auto_lod, "on or off (field scene)")->check(CLI::IsMember({"on", "off"}));
     app.add_option("--tau", o.tau, "Automatic LOD: largest projected error in pixels")->check(CLI::Range(0.01, 1000.0));
     app.add_option("--grid", o.grid, "Field scene: instances per side")->check(CLI::Range(1, 32));
     app.add_option("--frames", o.frames, "Field scene: frames to render");
-    app.add_option("--backend", o.backend, "Headless backend: auto, egl, osmesa")->check(CLI::IsMember({"auto", "egl", "osmesa"}));
+    app.add_option("--bands", o.bands,
+                   "Field scene, classic LOD: percentages for distance bands <4, <8, beyond (e.g. 0,60,90)");
+    app.add_option("--backend", o.backend, "Headless backend: auto, egl, osmesa")
+        ->check(CLI::IsMember({"auto", "egl", "osmesa"}));
     app.add_flag("--smooth", o.smooth, "Smooth shading (default flat)");
     app.add_flag("--wireframe", o.wireframe, "Wireframe overlay");
     app.add_flag("--classes", o.classes, "Colour vertex classes, draw boundary edges");

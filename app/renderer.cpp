@@ -18,10 +18,14 @@ namespace lodview {
 
 const char* view_name(View v) {
     switch (v) {
-    case View::AngledRight: return "angled-right";
-    case View::Right: return "right";
-    case View::Left: return "left";
-    case View::AngledLeft: return "angled-left";
+    case View::AngledRight:
+        return "angled-right";
+    case View::Right:
+        return "right";
+    case View::Left:
+        return "left";
+    case View::AngledLeft:
+        return "angled-left";
     }
     return "?";
 }
@@ -55,10 +59,22 @@ Camera camera_for_view(View v) {
     // The bundled cow faces +x with +y up: its right flank is seen from +z.
     Camera c;
     switch (v) {
-    case View::AngledRight: c.yaw = 40.0f; c.pitch = 15.0f; break;
-    case View::Right: c.yaw = 0.0f; c.pitch = 5.0f; break;
-    case View::Left: c.yaw = 180.0f; c.pitch = 5.0f; break;
-    case View::AngledLeft: c.yaw = 140.0f; c.pitch = 15.0f; break;
+    case View::AngledRight:
+        c.yaw = 40.0f;
+        c.pitch = 15.0f;
+        break;
+    case View::Right:
+        c.yaw = 0.0f;
+        c.pitch = 5.0f;
+        break;
+    case View::Left:
+        c.yaw = 180.0f;
+        c.pitch = 5.0f;
+        break;
+    case View::AngledLeft:
+        c.yaw = 140.0f;
+        c.pitch = 15.0f;
+        break;
     }
     return c;
 }
@@ -86,19 +102,21 @@ void GpuMesh::create(const lod::Mesh& base, const lod::ProgressiveSequence& seq)
         hi = glm::max(hi, p);
     }
     diagonal_ = std::max(glm::length(hi - lo), 1e-30f);
-    model_ = glm::scale(glm::mat4(1.0f), glm::vec3(1.0f / diagonal_)) * glm::translate(glm::mat4(1.0f), -(lo + hi) * 0.5f);
+    model_ =
+        glm::scale(glm::mat4(1.0f), glm::vec3(1.0f / diagonal_)) * glm::translate(glm::mat4(1.0f), -(lo + hi) * 0.5f);
 
     // vertex classes in the sequence's vertex order
     lod::Classification classes = lod::classify_vertices(base);
     std::vector<float> class_of(seq.vertex_count);
-    for (uint32_t i = 0; i < seq.vertex_count; ++i) class_of[i] = float(int(classes.classes[seq.vertex_order[i]]));
+    for (uint32_t i = 0; i < seq.vertex_count; ++i)
+        class_of[i] = float(int(classes.classes[seq.vertex_order[i]]));
 
     glGenVertexArrays(1, &vao_);
     glBindVertexArray(vao_);
     glGenBuffers(1, &positions_);
     glBindBuffer(GL_ARRAY_BUFFER, positions_);
-    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(replayer_->positions().size() * sizeof(float)), replayer_->positions().data(),
-                 GL_DYNAMIC_DRAW);
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(replayer_->positions().size() * sizeof(float)),
+                 replayer_->positions().data(), GL_DYNAMIC_DRAW);
     glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 12, nullptr);
     glEnableVertexAttribArray(0);
     glGenBuffers(1, &normals_);
@@ -139,12 +157,14 @@ double GpuMesh::set_level(size_t level) {
     size_t b = replayer_->dirty_index_begin(), e = replayer_->dirty_index_end();
     if (b < e) {
         glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, indices_);
-        glBufferSubData(GL_ELEMENT_ARRAY_BUFFER, GLintptr(b * 4), GLsizeiptr((e - b) * 4), replayer_->indices().data() + b);
+        glBufferSubData(GL_ELEMENT_ARRAY_BUFFER, GLintptr(b * 4), GLsizeiptr((e - b) * 4),
+                        replayer_->indices().data() + b);
     }
     size_t vb = replayer_->dirty_vertex_begin(), ve = replayer_->dirty_vertex_end();
     if (vb < ve) {
         glBindBuffer(GL_ARRAY_BUFFER, positions_);
-        glBufferSubData(GL_ARRAY_BUFFER, GLintptr(vb * 12), GLsizeiptr((ve - vb) * 12), replayer_->positions().data() + 3 * vb);
+        glBufferSubData(GL_ARRAY_BUFFER, GLintptr(vb * 12), GLsizeiptr((ve - vb) * 12),
+                        replayer_->positions().data() + 3 * vb);
     }
     double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
     if (smooth_) update_normals();
@@ -171,7 +191,8 @@ void GpuMesh::update_normals() {
         glm::vec3 d(p[3 * c[2]], p[3 * c[2] + 1], p[3 * c[2] + 2]);
         glm::vec3 f = glm::cross(b - a, d - a);
         for (int k = 0; k < 3; ++k)
-            for (int j = 0; j < 3; ++j) n[3 * c[k] + j] += f[j];
+            for (int j = 0; j < 3; ++j)
+                n[3 * c[k] + j] += f[j];
     }
     glBindBuffer(GL_ARRAY_BUFFER, normals_);
     glBufferSubData(GL_ARRAY_BUFFER, 0, GLsizeiptr(n.size() * 4), n.data());
@@ -193,7 +214,8 @@ void GpuMesh::update_boundary() {
     std::vector<float> lines;
     for (size_t i = 0; i < edges.size();) {
         size_t j = i;
-        while (j < edges.size() && edges[j] == edges[i]) ++j;
+        while (j < edges.size() && edges[j] == edges[i])
+            ++j;
         if (j - i == 1) {
             uint32_t a = uint32_t(edges[i] >> 32), b = uint32_t(edges[i]);
             lines.insert(lines.end(), {p[3 * a], p[3 * a + 1], p[3 * a + 2], p[3 * b], p[3 * b + 1], p[3 * b + 2]});

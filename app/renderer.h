@@ -45,9 +45,9 @@ Camera camera_for_view(View v);
 // ===========================================================================================
 
 struct DrawStyle {
-    bool smooth = false;        ///< smooth (vertex normals) or flat (face normals)
-    bool wireframe = false;     ///< overlay the edges
-    bool show_classes = false;  ///< colour by vertex class
+    bool smooth = false;       ///< smooth (vertex normals) or flat (face normals)
+    bool wireframe = false;    ///< overlay the edges
+    bool show_classes = false; ///< colour by vertex class
     glm::vec3 colour{0.85f, 0.82f, 0.76f};
 };
 
@@ -106,8 +106,8 @@ public:
 
 private:
     GLuint program_ = 0;
-    GLint u_model_ = -1, u_view_projection_ = -1, u_offset_ = -1, u_smooth_ = -1, u_colour_mode_ = -1,
-          u_colour_ = -1, u_eye_ = -1;
+    GLint u_model_ = -1, u_view_projection_ = -1, u_offset_ = -1, u_smooth_ = -1, u_colour_mode_ = -1, u_colour_ = -1,
+          u_eye_ = -1;
 };
 
 /// Colour + depth framebuffer for headless capture and screenshots.

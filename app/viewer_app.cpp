@@ -67,6 +67,7 @@ struct UiState {
     int compare_count = 4;
     int compare_methods[8] = {0, 1, 2, 3, 4, 5, 6, 7};
     bool auto_lod = true;
+    bool bands = false; // classic mode: distance bands -> percentages
     float tau = 1.0f;
     char path[512] = "";
     std::string status;
@@ -93,7 +94,8 @@ struct Viewer {
             meshes.clear();
             field.clear();
             std::snprintf(ui.path, sizeof ui.path, "%s", path.c_str());
-            for (int m = 0; m < lod::kMeasureCount; ++m) scene.sequence_for(lod::MethodDescriptor::single(lod::Measure(m)));
+            for (int m = 0; m < lod::kMeasureCount; ++m)
+                scene.sequence_for(lod::MethodDescriptor::single(lod::Measure(m)));
             select(lod::MethodDescriptor::single(lod::Measure(ui.method)));
             ui.status = "opened " + path;
         } catch (const std::exception& e) {
@@ -133,10 +135,13 @@ void draw_panel(Viewer& v) {
     ImGui::SameLine();
     if (ImGui::Button("Open")) v.open(ui.path);
     const char* names[lod::kMeasureCount];
-    for (int m = 0; m < lod::kMeasureCount; ++m) names[m] = lod::measure_info(lod::Measure(m)).label;
-    if (ImGui::Combo("method", &ui.method, names, lod::kMeasureCount)) v.select(lod::MethodDescriptor::single(lod::Measure(ui.method)));
+    for (int m = 0; m < lod::kMeasureCount; ++m)
+        names[m] = lod::measure_info(lod::Measure(m)).label;
+    if (ImGui::Combo("method", &ui.method, names, lod::kMeasureCount))
+        v.select(lod::MethodDescriptor::single(lod::Measure(ui.method)));
     if (ImGui::CollapsingHeader("Blend (paper section 6)")) {
-        for (int m = 0; m < lod::kMeasureCount; ++m) ImGui::SliderFloat(lod::measure_info(lod::Measure(m)).name, &ui.weights[m], 0, 100);
+        for (int m = 0; m < lod::kMeasureCount; ++m)
+            ImGui::SliderFloat(lod::measure_info(lod::Measure(m)).name, &ui.weights[m], 0, 100);
         ImGui::RadioButton("ratios: paper (Table 1)", &ui.ratio_mode, 0);
         ImGui::SameLine();
         ImGui::RadioButton("auto", &ui.ratio_mode, 1);
@@ -144,7 +149,8 @@ void draw_panel(Viewer& v) {
             ImGui::ProgressBar(float(v.builder.progress.load()), ImVec2(-1, 0), "building blend...");
         } else if (ImGui::Button("Build blend")) {
             lod::MethodDescriptor d;
-            for (int m = 0; m < lod::kMeasureCount; ++m) d.weights[m] = ui.weights[m];
+            for (int m = 0; m < lod::kMeasureCount; ++m)
+                d.weights[m] = ui.weights[m];
             d.ratio_mode = ui.ratio_mode ? lod::RatioMode::Auto : lod::RatioMode::Paper;
             if (d.active_count() > 0) v.builder.start(v.scene.base, d);
         }
@@ -158,7 +164,8 @@ void draw_panel(Viewer& v) {
     if (v.current && !v.meshes.empty()) {
         const GpuMesh& m = *v.meshes[0];
         ImGui::Text("vertices %u  faces %u", m.replayer().vertex_count(), m.triangle_count());
-        ImGui::Text("build %.1f ms  replay %.1f us  frame %.2f ms", v.current->build_seconds * 1e3, ui.replay_us, ui.frame_ms);
+        ImGui::Text("build %.1f ms  replay %.1f us  frame %.2f ms", v.current->build_seconds * 1e3, ui.replay_us,
+                    ui.frame_ms);
         ImGui::Text("error bound %.4f of the diagonal", m.replayer().error());
     }
     if (ImGui::Checkbox("smooth", &ui.smooth)) v.apply_level();
@@ -180,6 +187,7 @@ void draw_panel(Viewer& v) {
     if (ui.mode == 2) {
         ImGui::Checkbox("automatic LOD", &ui.auto_lod);
         ImGui::SliderFloat("tau (pixels)", &ui.tau, 0.1f, 10.0f);
+        if (!ui.auto_lod) ImGui::Checkbox("distance bands 0 / 60 / 90 %", &ui.bands);
     }
     if (ImGui::Button("Screenshot")) ui.screenshot = true;
     ImGui::TextWrapped("%s", ui.status.c_str());
@@ -305,9 +313,11 @@ int run_window(const Options& options) {
                 int n = viewer.ui.compare_count;
                 while (int(viewer.meshes.size()) < n) {
                     viewer.meshes.push_back(std::make_unique<GpuMesh>());
-                    viewer.meshes.back()->create(viewer.scene.base, viewer.scene.sequence_for(lod::MethodDescriptor::single(
-                                                                        lod::Measure(viewer.meshes.size() - 1))));
-                    viewer.meshes.back()->set_level(viewer.meshes.back()->sequence().level_for_percent(viewer.ui.percent));
+                    viewer.meshes.back()->create(
+                        viewer.scene.base, viewer.scene.sequence_for(
+                                               lod::MethodDescriptor::single(lod::Measure(viewer.meshes.size() - 1))));
+                    viewer.meshes.back()->set_level(
+                        viewer.meshes.back()->sequence().level_for_percent(viewer.ui.percent));
                 }
                 int cols = n <= 4 ? n : 4, rows = (n + cols - 1) / cols;
                 int tw = w / cols, th = h / rows;
@@ -318,15 +328,19 @@ int run_window(const Options& options) {
                     viewer.renderer.begin_frame(cx + 1, cy + 1, tw - 2, th - 2);
                     viewer.renderer.draw(*viewer.meshes[size_t(i)], cam, float(tw) / float(std::max(th, 1)), style);
                     const GpuMesh& gm = *viewer.meshes[size_t(i)];
-                    ImGui::GetForegroundDrawList()->AddText(ImVec2(float(cx + 8), float(h - cy - th + 8)), IM_COL32_WHITE,
-                                                           (gm.sequence().method.name() + "  faces " + std::to_string(gm.triangle_count()) +
-                                                            "  err " + std::to_string(gm.replayer().error())).c_str());
+                    ImGui::GetForegroundDrawList()->AddText(
+                        ImVec2(float(cx + 8), float(h - cy - th + 8)), IM_COL32_WHITE,
+                        (gm.sequence().method.name() + "  faces " + std::to_string(gm.triangle_count()) + "  err " +
+                         std::to_string(gm.replayer().error()))
+                            .c_str());
                 }
             } else if (viewer.ui.mode == 2 && viewer.current) {
                 FieldSettings fs;
                 fs.auto_lod = viewer.ui.auto_lod;
                 fs.tau_pixels = viewer.ui.tau;
-                FieldStats stats = run_field_frames(viewer.renderer, viewer.scene, *viewer.current, viewer.field, fs, w, h, 1);
+                if (!fs.auto_lod && viewer.ui.bands) fs.band_percent = {0.0, 60.0, 90.0};
+                FieldStats stats =
+                    run_field_frames(viewer.renderer, viewer.scene, *viewer.current, viewer.field, fs, w, h, 1);
                 viewer.ui.status = "field: " + std::to_string(stats.triangles) + " triangles drawn";
             }
             if (viewer.ui.screenshot) {
@@ -351,7 +365,8 @@ int run_window(const Options& options) {
             }
             ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
             glfwSwapBuffers(window);
-            viewer.ui.frame_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - frame_start).count();
+            viewer.ui.frame_ms =
+                std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - frame_start).count();
         }
         g_viewer = nullptr;
     }

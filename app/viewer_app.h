@@ -22,6 +22,7 @@ struct Options {
     long long faces = -1;
     std::string view = "angled-right", views = "all", size = "640x480", out, compare, scene = "single", auto_lod = "on";
     std::string backend = "auto";
+    std::string bands; ///< field scene with --auto-lod off: "P0,P1,P2" percentages for 3 distance bands
     double tau = 1.0;
     int grid = 10;
     int frames = 60;
@@ -52,7 +53,8 @@ struct Image {
 void write_png(const std::string& path, const Image& image);
 Image render_tile(Renderer& renderer, OffscreenTarget& target, const GpuMesh& mesh, const Camera& camera,
                   const DrawStyle& style);
-lod::MethodDescriptor parse_method_or_blend(const std::string& method, const std::string& blend, const std::string& ratios);
+lod::MethodDescriptor parse_method_or_blend(const std::string& method, const std::string& blend,
+                                            const std::string& ratios);
 
 /// The field scene: grid x grid instances receding into the distance.
 struct FieldSettings {
@@ -60,7 +62,7 @@ struct FieldSettings {
     double tau_pixels = 1.0;
     int grid = 10;
     float spacing = 1.2f;
-    std::vector<double> band_percent;          ///< classic mode (auto_lod off): 3 bands
+    std::vector<double> band_percent; ///< classic mode (auto_lod off): 3 bands
     float band_distance[2] = {4.0f, 8.0f};
 };
 struct FieldStats {

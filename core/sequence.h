@@ -28,8 +28,8 @@ struct ProgressiveSequence {
     std::vector<uint32_t> triangles_after;      ///< per collapse: live triangles (prefix) afterwards
     std::vector<float> error;                   ///< per collapse: conservative error of the level,
                                                 ///< relative to the bounding-box diagonal
-    std::vector<float> deviation;         ///< per collapse: estimated deviation (not a bound),
-                                          ///< relative to the diagonal; drives automatic LOD
+    std::vector<float> deviation;               ///< per collapse: estimated deviation (not a bound),
+                                                ///< relative to the diagonal; drives automatic LOD
     std::vector<float> positions_before;        ///< 3 per collapse (pure QEM), target's old position
     std::vector<float> positions_after;         ///< 3 per collapse (pure QEM), target's new position
     double build_seconds = 0;

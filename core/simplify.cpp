@@ -391,7 +391,7 @@ private:
     double scale_ = 1; // file units per normalised unit
     std::vector<uint32_t> tri_;
     std::vector<uint8_t> tri_alive_;
-    std::vector<float> tri_error_; // accumulated displacement bound per triangle
+    std::vector<float> tri_error_;     // accumulated displacement bound per triangle
     std::vector<float> tri_deviation_; // accumulated plane-distance estimate per triangle
     double level_deviation_ = 0;
     Adjacency adj_;

@@ -43,18 +43,18 @@ struct SimplifyOptions {
 
 /// The collapses in the order they happened, in the input mesh's vertex and triangle ids.
 struct CollapseTrace {
-    std::vector<uint32_t> removed_vertex;       ///< per collapse
-    std::vector<uint32_t> target_vertex;        ///< per collapse: the vertex it collapsed onto
-    std::vector<uint32_t> dead_offsets;         ///< CSR, size collapse_count + 1
-    std::vector<uint32_t> dead_triangles;       ///< triangles that vanish in each collapse (1 or 2)
-    std::vector<uint32_t> corner_offsets;       ///< CSR, size collapse_count + 1
-    std::vector<uint32_t> corners;              ///< corners 3*t+c that switch from removed to target
-    std::vector<float> new_position;            ///< 3 per collapse: target's new position (pure QEM only)
-    std::vector<float> error;                   ///< per collapse: conservative Hausdorff bound of the
-                                                ///< level it yields, relative to the bbox diagonal
-    std::vector<float> deviation; ///< per collapse: estimated deviation of the level (removed vertex to the new
-                                  ///< planes, accumulated), relative to the diagonal; tighter, not a bound
-    std::vector<float> cost;                    ///< per collapse: the (blended) cost that chose it
+    std::vector<uint32_t> removed_vertex; ///< per collapse
+    std::vector<uint32_t> target_vertex;  ///< per collapse: the vertex it collapsed onto
+    std::vector<uint32_t> dead_offsets;   ///< CSR, size collapse_count + 1
+    std::vector<uint32_t> dead_triangles; ///< triangles that vanish in each collapse (1 or 2)
+    std::vector<uint32_t> corner_offsets; ///< CSR, size collapse_count + 1
+    std::vector<uint32_t> corners;        ///< corners 3*t+c that switch from removed to target
+    std::vector<float> new_position;      ///< 3 per collapse: target's new position (pure QEM only)
+    std::vector<float> error;             ///< per collapse: conservative Hausdorff bound of the
+                                          ///< level it yields, relative to the bbox diagonal
+    std::vector<float> deviation;         ///< per collapse: estimated deviation of the level (removed vertex to the new
+                                          ///< planes, accumulated), relative to the diagonal; tighter, not a bound
+    std::vector<float> cost;              ///< per collapse: the (blended) cost that chose it
     std::array<double, kMeasureCount> ratios{}; ///< blend ratios r_m that were used
     Classification classification;              ///< of the input mesh
     double seconds = 0;                         ///< wall time of the simplification

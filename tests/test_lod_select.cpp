@@ -33,7 +33,8 @@ TEST(LodSelect, HysteresisNeverOscillates) {
     // a still camera: after the first choice the level is a fixed point
     for (double pixels : {500.0, 120.0, 40.0}) {
         size_t k = select_level(s, pixels, 1.0, 0);
-        for (int frame = 0; frame < 20; ++frame) ASSERT_EQ(select_level(s, pixels, 1.0, k), k);
+        for (int frame = 0; frame < 20; ++frame)
+            ASSERT_EQ(select_level(s, pixels, 1.0, k), k);
     }
     // a camera jittering around one distance does not flip back and forth every frame
     size_t k = select_level(s, 100.0, 1.0, 0);

@@ -19,7 +19,8 @@ struct Picture {
         std::vector<bool> m(size_t(w) * h);
         const unsigned char* bg = &rgb[0];
         for (size_t i = 0; i < m.size(); ++i)
-            m[i] = std::abs(rgb[3 * i] - bg[0]) + std::abs(rgb[3 * i + 1] - bg[1]) + std::abs(rgb[3 * i + 2] - bg[2]) > 12;
+            m[i] =
+                std::abs(rgb[3 * i] - bg[0]) + std::abs(rgb[3 * i + 1] - bg[1]) + std::abs(rgb[3 * i + 2] - bg[2]) > 12;
         return m;
     }
 };
@@ -52,8 +53,8 @@ double coverage(const Picture& p) {
 std::string lodview() { return LODVIEW_BINARY; }
 
 lodtest::CommandResult capture(const std::string& dir, const std::string& name, const std::string& args) {
-    return lodtest::run(lodview() + " --headless --mesh " + lodtest::asset("cow.off") + " --size 320x240 --out " + dir + "/" +
-                        name + ".png " + args);
+    return lodtest::run(lodview() + " --headless --mesh " + lodtest::asset("cow.off") + " --size 320x240 --out " + dir +
+                        "/" + name + ".png " + args);
 }
 
 } // namespace
@@ -71,8 +72,8 @@ TEST(Viewer, CaptureWritesPictureAndSidecar) {
     EXPECT_LT(c, 0.8) << c;
     std::ifstream sidecar(dir + "/full.json");
     std::string json((std::istreambuf_iterator<char>(sidecar)), std::istreambuf_iterator<char>());
-    for (const char* key : {"\"mesh\"", "\"method\": \"pvlod\"", "\"blend\"", "\"level\": 0", "\"faces\": 5804", "\"error\"",
-                            "\"camera\"", "\"view\": \"angled-right\""})
+    for (const char* key : {"\"mesh\"", "\"method\": \"pvlod\"", "\"blend\"", "\"level\": 0", "\"faces\": 5804",
+                            "\"error\"", "\"camera\"", "\"view\": \"angled-right\""})
         EXPECT_NE(json.find(key), std::string::npos) << key << " in " << json;
 }
 
@@ -96,13 +97,15 @@ TEST(Viewer, ViewsDiffer) {
         pics.push_back(load(dir + "/" + v + ".png"));
     }
     for (size_t i = 0; i < pics.size(); ++i)
-        for (size_t j = i + 1; j < pics.size(); ++j) EXPECT_NE(pics[i].rgb, pics[j].rgb) << views[i] << " vs " << views[j];
+        for (size_t j = i + 1; j < pics.size(); ++j)
+            EXPECT_NE(pics[i].rgb, pics[j].rgb) << views[i] << " vs " << views[j];
 }
 
 TEST(Viewer, CompareGridLayout) {
     std::string dir = lodtest::temp_dir();
-    auto r = lodtest::run(lodview() + " --headless --mesh " + lodtest::asset("cow.off") +
-                          " --compare dclod,pvlod,qem --views all --percent 95 --size 160x120 --out " + dir + "/grid.png");
+    auto r =
+        lodtest::run(lodview() + " --headless --mesh " + lodtest::asset("cow.off") +
+                     " --compare dclod,pvlod,qem --views all --percent 95 --size 160x120 --out " + dir + "/grid.png");
     ASSERT_EQ(r.exit_code, 0) << r.err;
     Picture g = load(dir + "/grid.png");
     EXPECT_EQ(g.w, 4 * 160); // four views
@@ -124,6 +127,11 @@ TEST(Viewer, FieldSceneAutoLodIsCoarserFarAway) {
         return at == std::string::npos ? -1.0 : std::atof(json.c_str() + at + key.size() + 4);
     };
     EXPECT_LT(number(on.out, "triangles_drawn"), number(off.out, "triangles_drawn"));
+    auto bands =
+        lodtest::run(lodview() + " --headless --mesh " + lodtest::asset("cow.off") +
+                     " --scene field --grid 6 --auto-lod off --bands 0,60,90 --frames 2 --size 320x240 --json");
+    ASSERT_EQ(bands.exit_code, 0) << bands.err;
+    EXPECT_LT(number(bands.out, "triangles_drawn"), number(off.out, "triangles_drawn"));
     // levels per instance, row by row: the far rows are at least as coarse as the near ones
     size_t at = on.out.find("\"levels\": [");
     ASSERT_NE(at, std::string::npos);
@@ -131,10 +139,12 @@ TEST(Viewer, FieldSceneAutoLodIsCoarserFarAway) {
     const char* p = on.out.c_str() + at + 11;
     while (*p && *p != ']') {
         levels.push_back(std::strtol(p, const_cast<char**>(&p), 10));
-        while (*p == ',' || *p == ' ') ++p;
+        while (*p == ',' || *p == ' ')
+            ++p;
     }
     ASSERT_EQ(levels.size(), 36u);
-    for (int row = 1; row < 6; ++row) EXPECT_GE(levels[size_t(row * 6 + 2)], levels[size_t((row - 1) * 6 + 2)]);
+    for (int row = 1; row < 6; ++row)
+        EXPECT_GE(levels[size_t(row * 6 + 2)], levels[size_t((row - 1) * 6 + 2)]);
     EXPECT_GT(levels[35], levels[2]);
 }
 
