@@ -179,6 +179,8 @@ std::string camera_json(const Camera& c) {
     return j.dump();
 }
 
+} // namespace
+
 int run_capture(const Options& o) {
     int w, h;
     if (!parse_size(o.size, &w, &h)) throw UsageError("--size must be WIDTHxHEIGHT (16..8192)");
@@ -230,6 +232,8 @@ int run_capture(const Options& o) {
                     mesh.triangle_count());
     return 0;
 }
+
+namespace {
 
 int run_compare(const Options& o) {
     int w, h;
@@ -467,6 +471,8 @@ int main(int argc, char** argv) {
     app.add_option("--tau", o.tau, "Automatic LOD: largest projected error in pixels")->check(CLI::Range(0.01, 1000.0));
     app.add_option("--grid", o.grid, "Field scene: instances per side")->check(CLI::Range(1, 32));
     app.add_option("--frames", o.frames, "Field scene: frames to render");
+    app.add_option("--mode", o.mode, "Window: start in single, compare or field mode")
+        ->check(CLI::IsMember({"single", "compare", "field"}));
     app.add_option("--bands", o.bands,
                    "Field scene, classic LOD: percentages for distance bands <4, <8, beyond (e.g. 0,60,90)");
     app.add_option("--backend", o.backend, "Headless backend: auto, egl, osmesa")

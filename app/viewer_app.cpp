@@ -205,29 +205,7 @@ int run_window(const Options& options) {
         h.headless = true;
         if (h.out.empty()) h.out = "lodview.png";
         std::fprintf(stderr, "lodview: no display; writing a headless screenshot to %s\n", h.out.c_str());
-        Scene scene;
-        scene.load(h.mesh);
-        const lod::ProgressiveSequence& seq = scene.sequence_for(parse_method_or_blend(h.method, h.blend, h.ratios));
-        auto context = HeadlessContext::create(h.backend);
-        Renderer renderer;
-        renderer.create();
-        OffscreenTarget target;
-        int w = 640, hh = 480;
-        std::sscanf(h.size.c_str(), "%dx%d", &w, &hh);
-        target.create(w, hh);
-        GpuMesh mesh;
-        mesh.create(scene.base, seq);
-        mesh.set_level(seq.level_for_percent(h.percent));
-        View view = View::AngledRight;
-        parse_view(h.view, &view);
-        DrawStyle style;
-        style.smooth = h.smooth;
-        mesh.set_smooth(h.smooth);
-        style.wireframe = h.wireframe;
-        style.show_classes = h.classes;
-        write_png(h.out, render_tile(renderer, target, mesh, camera_for_view(view), style));
-        std::printf("wrote %s (%s, %s)\n", h.out.c_str(), seq.method.name().c_str(), context->description().c_str());
-        return 0;
+        return run_capture(h);
     }
     glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
     glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
@@ -252,6 +230,7 @@ int run_window(const Options& options) {
         lod::Measure m;
         if (lod::parse_measure(options.method, &m)) viewer.ui.method = int(m);
         viewer.ui.percent = float(options.percent);
+        viewer.ui.mode = options.mode == "compare" ? 1 : options.mode == "field" ? 2 : 0;
         viewer.open(options.mesh);
         glfwSetDropCallback(window, on_drop);
         double last_x = 0, last_y = 0;
@@ -297,7 +276,6 @@ int run_window(const Options& options) {
             }
             last_x = x;
             last_y = y;
-            ImGui::Render();
             int w, h;
             glfwGetFramebufferSize(window, &w, &h);
             glBindFramebuffer(GL_FRAMEBUFFER, 0);
@@ -319,7 +297,7 @@ int run_window(const Options& options) {
                     viewer.meshes.back()->set_level(
                         viewer.meshes.back()->sequence().level_for_percent(viewer.ui.percent));
                 }
-                int cols = n <= 4 ? n : 4, rows = (n + cols - 1) / cols;
+                int cols = n <= 2 ? n : (n <= 4 ? 2 : 4), rows = (n + cols - 1) / cols;
                 int tw = w / cols, th = h / rows;
                 glClearColor(0, 0, 0, 1);
                 glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
@@ -343,6 +321,7 @@ int run_window(const Options& options) {
                     run_field_frames(viewer.renderer, viewer.scene, *viewer.current, viewer.field, fs, w, h, 1);
                 viewer.ui.status = "field: " + std::to_string(stats.triangles) + " triangles drawn";
             }
+            ImGui::Render(); // after the 3D views: compare mode adds its labels to the foreground list
             if (viewer.ui.screenshot) {
                 viewer.ui.screenshot = false;
                 Image img;

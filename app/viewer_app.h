@@ -22,7 +22,8 @@ struct Options {
     long long faces = -1;
     std::string view = "angled-right", views = "all", size = "640x480", out, compare, scene = "single", auto_lod = "on";
     std::string backend = "auto";
-    std::string bands; ///< field scene with --auto-lod off: "P0,P1,P2" percentages for 3 distance bands
+    std::string mode = "single"; ///< window: start in single, compare or field mode
+    std::string bands;           ///< field scene with --auto-lod off: "P0,P1,P2" percentages for 3 distance bands
     double tau = 1.0;
     int grid = 10;
     int frames = 60;
@@ -73,6 +74,9 @@ struct FieldStats {
 FieldStats run_field_frames(Renderer& renderer, const Scene& scene, const lod::ProgressiveSequence& seq,
                             std::vector<std::unique_ptr<GpuMesh>>& instances, const FieldSettings& settings, int width,
                             int height, int frames);
+
+/// Headless single capture: PNG plus JSON sidecar. Returns the process exit code.
+int run_capture(const Options& options);
 
 /// The interactive window (GLFW + Dear ImGui). With no display it falls back to a headless
 /// screenshot of the same scene. Returns the process exit code.
