@@ -146,6 +146,18 @@ namespace {
 // Headless modes
 // ===========================================================================================
 
+// The GL context, shader and offscreen target every headless mode needs; the context is
+// declared first so that it is destroyed last.
+struct Headless {
+    std::unique_ptr<HeadlessContext> context;
+    Renderer renderer;
+    OffscreenTarget target;
+    Headless(const std::string& backend, int width, int height) : context(HeadlessContext::create(backend)) {
+        renderer.create();
+        target.create(width, height);
+    }
+};
+
 bool parse_size(const std::string& s, int* w, int* h) {
     return std::sscanf(s.c_str(), "%dx%d", w, h) == 2 && *w >= 16 && *h >= 16 && *w <= 8192 && *h <= 8192;
 }
@@ -191,11 +203,9 @@ int run_capture(const Options& o) {
     Scene scene;
     scene.load(o.mesh);
     const lod::ProgressiveSequence& seq = scene.sequence_for(method);
-    auto context = HeadlessContext::create(o.backend);
-    Renderer renderer;
-    renderer.create();
-    OffscreenTarget target;
-    target.create(w, h);
+    Headless gl(o.backend, w, h);
+    Renderer& renderer = gl.renderer;
+    OffscreenTarget& target = gl.target;
     GpuMesh mesh;
     mesh.create(scene.base, seq);
     size_t level = o.faces >= 0 ? seq.level_for_faces(size_t(o.faces)) : seq.level_for_percent(o.percent);
@@ -223,7 +233,7 @@ int run_capture(const Options& o) {
         .raw("camera", camera_json(camera))
         .integer("width", w)
         .integer("height", h)
-        .str("backend", context->description());
+        .str("backend", gl.context->description());
     lod::write_file_atomic(sidecar, j.dump() + "\n");
     if (o.json)
         std::cout << j.dump() << "\n";
@@ -248,11 +258,9 @@ int run_compare(const Options& o) {
     if (methods.empty() || methods.size() > 16) throw UsageError("--compare takes 1 to 16 methods");
     Scene scene;
     scene.load(o.mesh);
-    auto context = HeadlessContext::create(o.backend);
-    Renderer renderer;
-    renderer.create();
-    OffscreenTarget target;
-    target.create(w, h);
+    Headless gl(o.backend, w, h);
+    Renderer& renderer = gl.renderer;
+    OffscreenTarget& target = gl.target;
     // Rows: the original, then one per method (Fig. 14); columns: the views.
     size_t rows = methods.size() + 1;
     Image grid;
@@ -306,7 +314,7 @@ int run_compare(const Options& o) {
         .integer("tile_height", h)
         .integer("width", grid.width)
         .integer("height", grid.height)
-        .str("backend", context->description());
+        .str("backend", gl.context->description());
     lod::write_file_atomic(o.out.substr(0, o.out.size() - 4) + ".json", j.dump() + "\n");
     if (o.json)
         std::cout << j.dump() << "\n";
@@ -380,11 +388,9 @@ int run_field(const Options& o) {
     Scene scene;
     scene.load(o.mesh);
     const lod::ProgressiveSequence& seq = scene.sequence_for(method);
-    auto context = HeadlessContext::create(o.backend);
-    Renderer renderer;
-    renderer.create();
-    OffscreenTarget target;
-    target.create(w, h);
+    Headless gl(o.backend, w, h);
+    Renderer& renderer = gl.renderer;
+    OffscreenTarget& target = gl.target;
     target.bind();
     FieldSettings settings;
     settings.auto_lod = o.auto_lod == "on";
@@ -434,7 +440,7 @@ int run_field(const Options& o) {
         .integer("full_triangles", (long long)(stats.levels.size() * seq.triangle_count))
         .raw("levels", levels)
         .raw("frame_ms", frames)
-        .str("backend", context->description());
+        .str("backend", gl.context->description());
     if (o.json)
         std::cout << j.dump() << "\n";
     else
