@@ -57,25 +57,11 @@ float Camera::pixels_per_unit(float depth, int height) const {
 Camera camera_for_view(View v) {
     // Fig. 14: angled right side-view, right side-view, left side-view, angled left side-view.
     // The bundled cow faces +x with +y up: its right flank is seen from +z.
+    // yaw, pitch in degrees, indexed by View
+    static const float kAngles[4][2] = {{40.0f, 15.0f}, {0.0f, 5.0f}, {180.0f, 5.0f}, {140.0f, 15.0f}};
     Camera c;
-    switch (v) {
-    case View::AngledRight:
-        c.yaw = 40.0f;
-        c.pitch = 15.0f;
-        break;
-    case View::Right:
-        c.yaw = 0.0f;
-        c.pitch = 5.0f;
-        break;
-    case View::Left:
-        c.yaw = 180.0f;
-        c.pitch = 5.0f;
-        break;
-    case View::AngledLeft:
-        c.yaw = 140.0f;
-        c.pitch = 15.0f;
-        break;
-    }
+    c.yaw = kAngles[int(v)][0];
+    c.pitch = kAngles[int(v)][1];
     return c;
 }
 
