@@ -23,6 +23,7 @@ add_library(lodcore STATIC
   core/simplify.cpp
   core/sequence.cpp
   core/lod_select.cpp
+  core/metro.cpp
 )
 target_include_directories(lodcore PUBLIC core)
 target_link_libraries(lodcore PUBLIC tinyobjloader::tinyobjloader)
@@ -74,6 +75,7 @@ if(LODLAB_BUILD_TESTS)
     tests/test_simplify.cpp
     tests/test_sequence.cpp
     tests/test_lod_select.cpp
+    tests/test_metro.cpp
   )
   target_link_libraries(lodlab_tests PRIVATE lodcore GTest::gtest GTest::gtest_main)
   target_compile_definitions(lodlab_tests PRIVATE

@@ -1,9 +1,10 @@
-// lodlab: the command-line face of the core (simplify, build, extract, info, menu).
+// lodlab: the command-line face of the core (simplify, build, extract, info, metro, menu).
 //
 // Exit codes: 0 success, 1 bad input (one line "FILE: problem" on stderr, no output file),
 // 2 usage error.
 #include "cli_support.h"
 #include "mesh.h"
+#include "metro.h"
 #include "sequence.h"
 #include "simplify.h"
 
@@ -389,6 +390,74 @@ int run_info(const std::string& path, bool json) {
 }
 
 // ===========================================================================================
+// metro: sampled surface distance (Cignoni et al. 1998)
+// ===========================================================================================
+
+std::string direction_json(const MetroDirection& d) {
+    Json j;
+    j.num("mean", d.mean)
+        .num("max", d.max)
+        .num("rms", d.rms)
+        .integer("vertex_samples", (long long)d.vertex_samples)
+        .integer("edge_samples", (long long)d.edge_samples)
+        .integer("face_samples", (long long)d.face_samples)
+        .num("area", d.area);
+    return j.dump();
+}
+
+int run_metro(const std::string& original_path, const std::string& simplified_path, size_t samples, uint64_t seed,
+              bool json) {
+    Mesh original = read_mesh(original_path);
+    Mesh simplified = read_mesh(simplified_path);
+    MetroOptions options;
+    options.samples = samples;
+    options.seed = seed;
+    MetroResult r = metro(original, simplified, options);
+    double diag = r.diagonal > 0 ? r.diagonal : 1.0;
+    if (json) {
+        Json j;
+        j.str("original", original_path)
+            .str("simplified", simplified_path)
+            .num("mean", r.mean)
+            .num("max", r.max)
+            .num("rms", r.rms)
+            .num("diagonal", r.diagonal)
+            .num("mean_relative", r.mean / diag)
+            .num("max_relative", r.max / diag)
+            .num("rms_relative", r.rms / diag)
+            .raw("forward", direction_json(r.forward))
+            .raw("backward", direction_json(r.backward))
+            .integer("samples",
+                     (long long)(r.forward.vertex_samples + r.forward.edge_samples + r.forward.face_samples +
+                                 r.backward.vertex_samples + r.backward.edge_samples + r.backward.face_samples))
+            .str("face_samples_setting", samples ? std::to_string(samples) : "10 x faces")
+            .integer("seed", (long long)seed);
+        std::cout << j.dump() << "\n";
+        return 0;
+    }
+    std::printf("original   : %s (%zu vertices, %zu faces, area %.6g)\n", original_path.c_str(),
+                original.vertex_count(), original.triangle_count(), r.forward.area);
+    std::printf("simplified : %s (%zu vertices, %zu faces, area %.6g)\n", simplified_path.c_str(),
+                simplified.vertex_count(), simplified.triangle_count(), r.backward.area);
+    std::printf("settings   : face samples per direction %s, edge samples 1/4 of that, every vertex; seed %llu\n",
+                samples ? std::to_string(samples).c_str() : "10 x faces", (unsigned long long)seed);
+    std::printf("             mean and RMS over the area-uniform face samples, max over all samples\n");
+    std::printf("bbox diag  : %.6g\n", r.diagonal);
+    auto row = [&](const char* name, double mean, double max, double rms) {
+        std::printf("%-11s: mean %.6g  max %.6g  rms %.6g   (relative to diagonal: %.4e  %.4e  %.4e)\n", name, mean,
+                    max, rms, mean / diag, max / diag, rms / diag);
+    };
+    row("forward", r.forward.mean, r.forward.max, r.forward.rms);
+    std::printf("             (%zu vertex + %zu edge + %zu face samples on the original)\n", r.forward.vertex_samples,
+                r.forward.edge_samples, r.forward.face_samples);
+    row("backward", r.backward.mean, r.backward.max, r.backward.rms);
+    std::printf("             (%zu vertex + %zu edge + %zu face samples on the simplified mesh)\n",
+                r.backward.vertex_samples, r.backward.edge_samples, r.backward.face_samples);
+    row("symmetric", r.mean, r.max, r.rms);
+    return 0;
+}
+
+// ===========================================================================================
 // menu: the paper's Fig. 17 dialogue
 // ===========================================================================================
 
@@ -543,6 +612,19 @@ int main(int argc, char** argv) {
     info_cmd->add_option("file", info_path, "Mesh or .lodseq")->required();
     info_cmd->add_flag("--json", info_json, "Print one JSON object");
 
+    std::string metro_a, metro_b;
+    size_t metro_samples = 0;
+    uint64_t metro_seed = 1;
+    bool metro_json = false;
+    CLI::App* metro_cmd =
+        app.add_subcommand("metro", "Sampled symmetric surface distance between a mesh and its simplification");
+    metro_cmd->add_option("original", metro_a, "Original mesh")->required();
+    metro_cmd->add_option("simplified", metro_b, "Simplified mesh")->required();
+    metro_cmd->add_option("--samples", metro_samples, "Face samples per direction (default 10 x faces)")
+        ->check(CLI::Range(size_t(1), size_t(1) << 31));
+    metro_cmd->add_option("--seed", metro_seed, "Seed of the sample positions (default 1)");
+    metro_cmd->add_flag("--json", metro_json, "Print one JSON object");
+
     std::string menu_input, menu_output;
     CLI::App* menu_cmd = app.add_subcommand("menu", "The paper's Fig. 17 dialogue on stdin/stdout");
     menu_cmd->add_option("input", menu_input, "Input mesh (asked for when missing)");
@@ -559,6 +641,7 @@ int main(int argc, char** argv) {
         if (*build_cmd) return run_build(ba);
         if (*extract_cmd) return run_extract(ea);
         if (*info_cmd) return run_info(info_path, info_json);
+        if (*metro_cmd) return run_metro(metro_a, metro_b, metro_samples, metro_seed, metro_json);
         if (*menu_cmd) return run_menu(menu_input, menu_output);
     } catch (const UsageError& e) {
         std::fprintf(stderr, "lodlab: %s\n", e.what());

@@ -1,0 +1,76 @@
+// lodlab core: Metro-style surface distance between two meshes.
+//
+// Cignoni, Rocchini & Scopigno, "Metro: measuring error on simplified surfaces", Computer
+// Graphics Forum 17(2), 1998. The one-sided distance from A to B is sampled on A (its vertices,
+// points along its edges and area-uniform points on its faces); for each sample the distance to
+// the closest point of B is found through a bounding-volume hierarchy over B's triangles. The
+// symmetric (Hausdorff-style) figures are the larger of the two directions.
+//
+// Our reading of how the three kinds of sample combine: the mean and the RMS are surface
+// integrals, so they are estimated from the area-uniform face samples alone (vertex and edge
+// samples would over-weight small triangles); the maximum is taken over all samples, since
+// vertices and edges are where the largest deviations of a simplified mesh usually sit.
+#pragma once
+
+#include "mesh.h"
+
+#include <cstdint>
+
+namespace lod {
+
+struct MetroOptions {
+    /// Face samples per direction; 0: 10 x the triangle count of the sampled mesh (Metro's
+    /// default density). Edge samples are a quarter of it, spread by length; every vertex is a
+    /// sample too.
+    size_t samples = 0;
+    uint64_t seed = 1; ///< fixed seed: the same inputs always give the same figures
+};
+
+/// One direction: samples on `from`, distances to `to`.
+struct MetroDirection {
+    double mean = 0; ///< mean distance over the face samples (area-weighted)
+    double rms = 0;  ///< root mean square over the face samples
+    double max = 0;  ///< largest distance over all samples
+    size_t vertex_samples = 0;
+    size_t edge_samples = 0;
+    size_t face_samples = 0;
+    double area = 0; ///< surface area of the sampled mesh
+};
+
+struct MetroResult {
+    MetroDirection forward;  ///< samples on the original, distances to the simplified mesh
+    MetroDirection backward; ///< samples on the simplified mesh, distances to the original
+    double mean = 0;         ///< max(forward.mean, backward.mean)
+    double rms = 0;          ///< max(forward.rms, backward.rms)
+    double max = 0;          ///< max(forward.max, backward.max): the sampled Hausdorff distance
+    double diagonal = 0;     ///< bounding-box diagonal of the original (for relative figures)
+};
+
+/// One-sided sampled distance from `from` to `to`. Both meshes need at least one triangle.
+MetroDirection metro_direction(const Mesh& from, const Mesh& to, const MetroOptions& options = {});
+
+/// Symmetric comparison of a simplified mesh with its original.
+MetroResult metro(const Mesh& original, const Mesh& simplified, const MetroOptions& options = {});
+
+/// Closest-point queries against a fixed triangle mesh (a median-split AABB tree over the
+/// triangles, built in O(F log F)). Exposed for tests and tools.
+class ClosestPointTree {
+public:
+    explicit ClosestPointTree(const Mesh& mesh);
+    /// Squared distance from p to the mesh; `hint` (a triangle id, or UINT32_MAX) seeds the
+    /// search bound, and on return holds the triangle that was closest.
+    double squared_distance(const double p[3], uint32_t* hint = nullptr) const;
+
+private:
+    struct Node {
+        float lo[3], hi[3];
+        uint32_t first; ///< leaf: first triangle in order_; inner: right child (left is this+1)
+        uint32_t count; ///< leaf: triangle count; inner: 0
+    };
+    std::vector<Node> nodes_;
+    std::vector<uint32_t> order_;
+    std::vector<double> corners_; ///< 9 per triangle, in order_ order
+    uint32_t build(uint32_t first, uint32_t count, std::vector<float>& centroids);
+};
+
+} // namespace lod

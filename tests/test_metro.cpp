@@ -1,0 +1,262 @@
+// Metro-style distance: known answers (identical meshes, a plane against a shifted plane, a
+// sphere against a scaled sphere), the closest-point tree against brute force, determinism,
+// sample counts and the CLI.
+#include "metro.h"
+#include "test_util.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <map>
+#include <random>
+
+using namespace lod;
+using namespace lodtest;
+
+namespace {
+
+Mesh translated(Mesh m, float dx, float dy, float dz) {
+    for (size_t i = 0; i < m.vertex_count(); ++i) {
+        m.positions[3 * i] += dx;
+        m.positions[3 * i + 1] += dy;
+        m.positions[3 * i + 2] += dz;
+    }
+    return m;
+}
+
+Mesh scaled(Mesh m, float s) {
+    for (float& x : m.positions)
+        x *= s;
+    return m;
+}
+
+// Icosahedron subdivided `levels` times, vertices pushed onto the unit sphere.
+Mesh icosphere(int levels) {
+    const float t = (1.0f + std::sqrt(5.0f)) / 2.0f;
+    std::vector<float> p = {-1, t,  0,  1, t, 0,  -1, -t, 0,  1, -t, 0, 0,  -1, t,  0,  1, t,
+                            0,  -1, -t, 0, 1, -t, t,  0,  -1, t, 0,  1, -t, 0,  -1, -t, 0, 1};
+    std::vector<uint32_t> f = {0, 11, 5,  0, 5,  1, 0, 1, 7, 0, 7,  10, 0, 10, 11, 1, 5, 9, 5, 11,
+                               4, 11, 10, 2, 10, 7, 6, 7, 1, 8, 3,  9,  4, 3,  4,  2, 3, 2, 6, 3,
+                               6, 8,  3,  8, 9,  4, 9, 5, 2, 4, 11, 6,  2, 10, 8,  6, 7, 9, 8, 1};
+    auto normalise = [&](uint32_t v) {
+        float* q = &p[3 * v];
+        float l = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]);
+        for (int k = 0; k < 3; ++k)
+            q[k] /= l;
+    };
+    for (uint32_t v = 0; v < 12; ++v)
+        normalise(v);
+    for (int level = 0; level < levels; ++level) {
+        std::map<std::pair<uint32_t, uint32_t>, uint32_t> mid;
+        auto midpoint = [&](uint32_t a, uint32_t b) {
+            auto key = std::make_pair(std::min(a, b), std::max(a, b));
+            auto it = mid.find(key);
+            if (it != mid.end()) return it->second;
+            uint32_t v = uint32_t(p.size() / 3);
+            for (int k = 0; k < 3; ++k)
+                p.push_back(0.5f * (p[3 * a + k] + p[3 * b + k]));
+            normalise(v);
+            mid[key] = v;
+            return v;
+        };
+        std::vector<uint32_t> g;
+        for (size_t i = 0; i < f.size(); i += 3) {
+            uint32_t a = f[i], b = f[i + 1], c = f[i + 2];
+            uint32_t ab = midpoint(a, b), bc = midpoint(b, c), ca = midpoint(c, a);
+            g.insert(g.end(), {a, ab, ca, b, bc, ab, c, ca, bc, ab, bc, ca});
+        }
+        f.swap(g);
+    }
+    return make_mesh(p, f);
+}
+
+// Independent closest-point distance: projection onto the plane when it falls inside, else the
+// nearest of the three edges.
+double brute_sq(const Mesh& m, const double q[3]) {
+    auto P = [&](uint32_t i, int k) { return double(m.positions[3 * size_t(i) + k]); };
+    auto seg = [&](uint32_t a, uint32_t b) {
+        double d[3], w[3], dd = 0, dw = 0;
+        for (int k = 0; k < 3; ++k) {
+            d[k] = P(b, k) - P(a, k);
+            w[k] = q[k] - P(a, k);
+            dd += d[k] * d[k];
+            dw += d[k] * w[k];
+        }
+        double t = dd > 0 ? std::clamp(dw / dd, 0.0, 1.0) : 0.0, s = 0;
+        for (int k = 0; k < 3; ++k)
+            s += (w[k] - t * d[k]) * (w[k] - t * d[k]);
+        return s;
+    };
+    double best = INFINITY;
+    for (size_t t = 0; t < m.triangle_count(); ++t) {
+        uint32_t a = m.indices[3 * t], b = m.indices[3 * t + 1], c = m.indices[3 * t + 2];
+        double e1[3], e2[3], w[3], n[3];
+        for (int k = 0; k < 3; ++k) {
+            e1[k] = P(b, k) - P(a, k);
+            e2[k] = P(c, k) - P(a, k);
+            w[k] = q[k] - P(a, k);
+        }
+        n[0] = e1[1] * e2[2] - e1[2] * e2[1];
+        n[1] = e1[2] * e2[0] - e1[0] * e2[2];
+        n[2] = e1[0] * e2[1] - e1[1] * e2[0];
+        double nn = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
+        double d = std::min(seg(a, b), std::min(seg(b, c), seg(c, a)));
+        if (nn > 0) {
+            double h = (w[0] * n[0] + w[1] * n[1] + w[2] * n[2]) / nn;
+            double f[3] = {w[0] - h * n[0], w[1] - h * n[1], w[2] - h * n[2]}; // in-plane offset
+            // barycentric coordinates of the foot
+            double d00 = e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2];
+            double d01 = e1[0] * e2[0] + e1[1] * e2[1] + e1[2] * e2[2];
+            double d11 = e2[0] * e2[0] + e2[1] * e2[1] + e2[2] * e2[2];
+            double d20 = f[0] * e1[0] + f[1] * e1[1] + f[2] * e1[2];
+            double d21 = f[0] * e2[0] + f[1] * e2[1] + f[2] * e2[2];
+            double den = d00 * d11 - d01 * d01;
+            double v = (d11 * d20 - d01 * d21) / den, u = (d00 * d21 - d01 * d20) / den;
+            if (v >= 0 && u >= 0 && u + v <= 1) d = std::min(d, h * h * nn);
+        }
+        best = std::min(best, d);
+    }
+    return best;
+}
+
+} // namespace
+
+TEST(Metro, IdenticalMeshesGiveZero) {
+    Mesh cow = read_mesh(asset("cow.off"));
+    MetroResult r = metro(cow, cow);
+    double diag = r.diagonal;
+    EXPECT_GT(diag, 0);
+    EXPECT_LT(r.max, 1e-9 * diag);
+    EXPECT_LT(r.mean, 1e-9 * diag);
+    EXPECT_LT(r.rms, 1e-9 * diag);
+}
+
+TEST(Metro, PlaneAgainstShiftedPlane) {
+    // Two sheets over the same unit square, tessellated differently, 0.05 apart: every sample
+    // on either sheet has its closest point straight across, at exactly 0.05.
+    Mesh a = grid(20);
+    Mesh b = translated(grid(7), 0, 0, 0.05f);
+    MetroResult r = metro(a, b);
+    for (const MetroDirection& d : {r.forward, r.backward}) {
+        EXPECT_NEAR(d.mean, 0.05, 1e-6);
+        EXPECT_NEAR(d.max, 0.05, 1e-6);
+        EXPECT_NEAR(d.rms, 0.05, 1e-6);
+        EXPECT_NEAR(d.area, 1.0, 1e-6);
+    }
+    EXPECT_NEAR(r.max, 0.05, 1e-6);
+    EXPECT_NEAR(r.diagonal, std::sqrt(2.0), 1e-6);
+}
+
+TEST(Metro, PlaneAgainstSmallerPlaneIsAsymmetric) {
+    // B covers only x <= 0.5 of A: from A the far edge x = 1 is 0.5 away; from B everything is
+    // on A. Forward mean over the uniform face samples: the mean of max(0, x - 0.5) = 1/8.
+    Mesh a = grid(16);
+    Mesh b = grid(8);
+    for (size_t i = 0; i < b.vertex_count(); ++i)
+        b.positions[3 * i] *= 0.5f;
+    MetroResult r = metro(a, b);
+    EXPECT_NEAR(r.forward.max, 0.5, 1e-6);
+    EXPECT_NEAR(r.forward.mean, 0.125, 0.005);
+    EXPECT_NEAR(r.forward.rms, std::sqrt(1.0 / 24.0), 0.005); // sqrt of the mean of (x-0.5)^2 on [0.5,1]
+    EXPECT_LT(r.backward.max, 1e-9);
+    EXPECT_DOUBLE_EQ(r.max, r.forward.max);
+    EXPECT_DOUBLE_EQ(r.mean, r.forward.mean);
+}
+
+TEST(Metro, SphereAgainstScaledSphere) {
+    // A tessellated unit sphere against the same tessellation scaled by 1.1: each point p of A
+    // has 1.1 p on B, so no distance exceeds 0.1 |p| <= 0.1, and chords keep it close to 0.1.
+    Mesh a = icosphere(4);
+    Mesh b = scaled(a, 1.1f);
+    MetroResult r = metro(a, b);
+    EXPECT_LE(r.forward.max, 0.1 + 1e-6);
+    EXPECT_GT(r.forward.mean, 0.095);
+    EXPECT_LE(r.forward.mean, 0.1 + 1e-6);
+    EXPECT_NEAR(r.backward.mean, 0.1, 0.005);
+    EXPECT_NEAR(r.mean, 0.1, 0.005);
+    EXPECT_NEAR(r.forward.area, 4 * M_PI, 0.05 * 4 * M_PI);
+}
+
+TEST(Metro, TreeMatchesBruteForce) {
+    Mesh cow = read_mesh(asset("cow.off"));
+    ClosestPointTree tree(cow);
+    std::mt19937 gen(7);
+    std::uniform_real_distribution<double> u(-0.8, 0.8);
+    uint32_t hint = UINT32_MAX;
+    for (int i = 0; i < 300; ++i) {
+        double q[3] = {u(gen), u(gen), u(gen)};
+        double fast = tree.squared_distance(q, i % 2 ? &hint : nullptr);
+        double slow = brute_sq(cow, q);
+        ASSERT_NEAR(fast, slow, 1e-9 * (1 + slow)) << "query " << i;
+    }
+}
+
+TEST(Metro, PointTriangleRegions) {
+    Mesh t = make_mesh({0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, 1, 2});
+    ClosestPointTree tree(t);
+    auto d = [&](double x, double y, double z) {
+        double q[3] = {x, y, z};
+        return std::sqrt(tree.squared_distance(q));
+    };
+    EXPECT_NEAR(d(0.2, 0.2, 0.5), 0.5, 1e-12);        // above the face
+    EXPECT_NEAR(d(-1, -1, 0), std::sqrt(2.0), 1e-12); // beyond vertex 0
+    EXPECT_NEAR(d(2, -1, 0), std::sqrt(2.0), 1e-12);  // beyond vertex 1
+    EXPECT_NEAR(d(0.5, -2, 0), 2.0, 1e-12);           // beyond edge 01
+    EXPECT_NEAR(d(1, 1, 0), std::sqrt(0.5), 1e-12);   // beyond edge 12
+    EXPECT_NEAR(d(-3, 0.5, 4), 5.0, 1e-12);           // beyond edge 20, lifted
+}
+
+TEST(Metro, DeterministicForAFixedSeed) {
+    Mesh cow = read_mesh(asset("cow.off"));
+    Mesh bumpy = cow;
+    for (size_t i = 0; i < bumpy.positions.size(); ++i)
+        bumpy.positions[i] += 0.002f * float(std::sin(double(i)));
+    MetroOptions o;
+    o.seed = 42;
+    MetroResult a = metro(cow, bumpy, o), b = metro(cow, bumpy, o);
+    EXPECT_EQ(a.mean, b.mean);
+    EXPECT_EQ(a.max, b.max);
+    EXPECT_EQ(a.rms, b.rms);
+    o.seed = 43;
+    MetroResult c = metro(cow, bumpy, o);
+    EXPECT_NE(a.mean, c.mean);
+    EXPECT_NEAR(a.mean, c.mean, 0.05 * a.mean); // another seed, the same estimate
+}
+
+TEST(Metro, SampleCounts) {
+    Mesh cow = read_mesh(asset("cow.off"));
+    MetroDirection d = metro_direction(cow, cow);
+    EXPECT_EQ(d.vertex_samples, cow.vertex_count());
+    EXPECT_EQ(d.face_samples, 10 * cow.triangle_count());
+    EXPECT_EQ(d.edge_samples, 10 * cow.triangle_count() / 4);
+    MetroOptions o;
+    o.samples = 1000;
+    d = metro_direction(cow, cow, o);
+    EXPECT_EQ(d.face_samples, 1000u);
+    EXPECT_EQ(d.edge_samples, 250u);
+}
+
+TEST(MetroCli, JsonKeysAndErrors) {
+    std::string dir = temp_dir();
+    std::string simplified = dir + "/cow90.obj";
+    ASSERT_EQ(run(lodlab() + " simplify " + asset("cow.off") + " -o " + simplified + " --percent 90").exit_code, 0);
+    CommandResult r = run(lodlab() + " metro " + asset("cow.off") + " " + simplified + " --json");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    for (const char* key :
+         {"\"mean\"", "\"max\"", "\"rms\"", "\"diagonal\"", "\"forward\"", "\"backward\"", "\"samples\""})
+        EXPECT_NE(r.out.find(key), std::string::npos) << key;
+    Mesh cow = read_mesh(asset("cow.off"));
+    Mesh out = read_mesh(simplified);
+    MetroResult expect = metro(cow, out);
+    char mean[64];
+    std::snprintf(mean, sizeof mean, "\"mean\": %.9g", expect.mean);
+    EXPECT_NE(r.out.find(mean), std::string::npos) << r.out;
+    // 90 % of the cow's vertices removed: a small error, but not zero
+    EXPECT_GT(expect.mean, 1e-4 * expect.diagonal);
+    EXPECT_LT(expect.mean, 1e-2 * expect.diagonal);
+
+    r = run(lodlab() + " metro " + asset("cow.off") + " " + dir + "/missing.obj");
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_NE(r.err.find("missing.obj"), std::string::npos);
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1);
+}
