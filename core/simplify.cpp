@@ -377,6 +377,10 @@ private:
     void measure_costs(uint32_t v, uint32_t w, double phi_factor, CandidateCost* out);
     double evaluate(uint32_t v, uint32_t* target, Vec3* placement, std::array<double, kMeasureCount>* best_per);
     bool evaluate_candidate(uint32_t v, uint32_t w, double phi_factor, CandidateCost* out);
+    void candidate_cost(uint32_t v, uint32_t w, double phi_factor, CandidateCost* out);
+    void qem_cost(uint32_t v, uint32_t w, CandidateCost* out);
+    bool candidate_legal(uint32_t v, uint32_t w, Vec3 p);
+    void gather_fan(uint32_t v);
     double max_edge_angle_factor(uint32_t v);
     // --- mutation ---------------------------------------------------------------------------
     void collapse(uint32_t v, uint32_t w, Vec3 p, CollapseTrace& trace);
@@ -408,6 +412,21 @@ private:
     std::vector<uint32_t> slot_;
     uint32_t epoch_ = 0;
     std::vector<RingEntry> ring_v_, ring_w_, ring_tmp_;
+    struct FanEntry {
+        uint32_t a, b;   // T_k = (v, a, b), counter-clockwise
+        Vec3 pa, pb;     // their positions
+        Vec3 n_old;      // unit normal of T_k
+        double area_old; // area of T_k
+        double l_old;    // mean edge length of T_k (FMLOD only)
+    };
+    std::vector<FanEntry> fan_;
+    struct Candidate {
+        double cost;
+        uint32_t ring_index;
+        Vec3 placement;
+    };
+    std::vector<Candidate> candidates_;
+    std::vector<Vec3> unit_edges_;
     std::vector<uint32_t> scratch_;
     double level_error_ = 0;
     // checker state
@@ -560,32 +579,52 @@ bool Engine::geometry_legal(uint32_t v, uint32_t w, Vec3 p, bool full_collapse) 
 // the paper's order-4 Taylor polynomial (§4.4, Eq. 7). Our reading: phi is Low & Tan's
 // maximum angle between a pair of edges incident at the vertex.
 double Engine::max_edge_angle_factor(uint32_t v) {
+    unit_edges_.clear();
+    for (const RingEntry& r : ring_v_)
+        unit_edges_.push_back(normalized(pos_[r.vertex] - pos_[v]));
     double min_cos = 1.0;
-    for (size_t i = 0; i < ring_v_.size(); ++i) {
-        Vec3 ei = normalized(pos_[ring_v_[i].vertex] - pos_[v]);
-        for (size_t j = i + 1; j < ring_v_.size(); ++j) {
-            Vec3 ej = normalized(pos_[ring_v_[j].vertex] - pos_[v]);
-            min_cos = std::min(min_cos, dot(ei, ej));
-        }
-    }
+    for (size_t i = 0; i < unit_edges_.size(); ++i)
+        for (size_t j = i + 1; j < unit_edges_.size(); ++j)
+            min_cos = std::min(min_cos, dot(unit_edges_[i], unit_edges_[j]));
     double phi = std::acos(std::max(-1.0, std::min(1.0, min_cos)));
     return cos_taylor4(phi / 2.0);
+}
+
+// The parts of each triangle T_k = (v, a, b) of v's fan that do not depend on the target:
+// computed once per evaluation of v instead of once per candidate.
+void Engine::gather_fan(uint32_t v) {
+    fan_.clear();
+    Vec3 pv = pos_[v];
+    const uint32_t* tris = adj_.begin(v);
+    bool fm = (active_mask_ & (1u << int(Measure::FMLOD))) != 0;
+    for (uint32_t i = 0; i < adj_.count(v); ++i) {
+        const uint32_t* t = &tri_[3 * tris[i]];
+        int k = t[0] == v ? 0 : t[1] == v ? 1 : 2;
+        FanEntry f;
+        f.a = t[(k + 1) % 3];
+        f.b = t[(k + 2) % 3];
+        f.pa = pos_[f.a];
+        f.pb = pos_[f.b];
+        Vec3 c_old = cross(f.pa - pv, f.pb - pv);
+        f.area_old = 0.5 * length(c_old);
+        f.n_old = normalized(c_old);
+        f.l_old = fm ? (length(f.pa - pv) + length(f.pb - pv) + length(f.pb - f.pa)) / 3.0 : 0.0;
+        fan_.push_back(f);
+    }
 }
 
 // The measures of SPEC §3 for the half-edge collapse v -> w, summed over the surviving
 // triangles T_k = (v, a, b) -> T'_k = (w, a, b).
 void Engine::measure_costs(uint32_t v, uint32_t w, double phi_factor, CandidateCost* out) {
+    // Expects fan_ = gather_fan(v).
     Vec3 pv = pos_[v], pw = pos_[w];
     double s[kMeasureCount] = {};
-    const uint32_t* tris = adj_.begin(v);
-    for (uint32_t i = 0; i < adj_.count(v); ++i) {
-        const uint32_t* t = &tri_[3 * tris[i]];
-        if (t[0] == w || t[1] == w || t[2] == w) continue;
-        int k = t[0] == v ? 0 : t[1] == v ? 1 : 2;
-        Vec3 a = pos_[t[(k + 1) % 3]], b = pos_[t[(k + 2) % 3]];
-        Vec3 c_old = cross(a - pv, b - pv), c_new = cross(a - pw, b - pw);
-        double area_old = 0.5 * length(c_old), area_new = 0.5 * length(c_new);
-        Vec3 n_old = normalized(c_old), n_new = normalized(c_new);
+    for (const FanEntry& f : fan_) {
+        if (f.a == w || f.b == w) continue; // the triangle vanishes
+        Vec3 a = f.pa, b = f.pb;
+        Vec3 c_new = cross(a - pw, b - pw);
+        double area_old = f.area_old, area_new = 0.5 * length(c_new);
+        Vec3 n_old = f.n_old, n_new = normalized(c_new);
         // theta_k = 1 - n_k . n'_k, "borrowed from Hussain et al. (2003a)" (paper, below Eq. 1)
         double theta = 1.0 - dot(n_old, n_new);
         if (active_mask_ & (1u << int(Measure::DCLOD))) {
@@ -610,7 +649,7 @@ void Engine::measure_costs(uint32_t v, uint32_t w, double phi_factor, CandidateC
         if (active_mask_ & (1u << int(Measure::FMLOD))) {
             // Reconstruction of Hussain et al. 2003a: theta times the mean of the triangles'
             // mean edge lengths before and after.
-            double l_old = (length(a - pv) + length(b - pv) + length(b - a)) / 3.0;
+            double l_old = f.l_old;
             double l_new = (length(a - pw) + length(b - pw) + length(b - a)) / 3.0;
             s[int(Measure::FMLOD)] += theta * 0.5 * (l_old + l_new);
         }
@@ -653,76 +692,115 @@ void Engine::measure_costs(uint32_t v, uint32_t w, double phi_factor, CandidateC
     out->placement = pw;
 }
 
-bool Engine::evaluate_candidate(uint32_t v, uint32_t w, double phi_factor, CandidateCost* out) {
-    uint32_t n_opp = 0;
-    if (!topology_legal(v, w, &n_opp)) return false;
-    if (pure_qem_) {
-        // Full edge collapse with optimal placement (Garland & Heckbert 1997 §4). Where the
-        // target may not move (locked, or a Boundary target of a Centre vertex) p = w.
-        Quadric q = quadric_[v];
-        q += quadric_[w];
-        Vec3 p = pos_[w];
-        bool may_move = class_[w] != VertexClass::Locked &&
-                        !(class_[w] == VertexClass::Boundary && class_[v] != VertexClass::Boundary);
-        if (may_move) {
-            Vec3 candidates[3] = {pos_[w], pos_[v], 0.5 * (pos_[v] + pos_[w])};
-            double best = kInf;
-            Vec3 opt;
-            if (class_[v] == VertexClass::Boundary) {
-                // A boundary collapse keeps the outline on the old outline: the optimum is
-                // sought on the segment [w, v] only (SPEC §2: boundaries are kept).
-                if (q.segment_optimum(pos_[w], pos_[v], &opt)) {
-                    best = q.error(opt);
-                    p = opt;
-                }
-            } else if (q.optimum(&opt) &&
-                       length(opt - 0.5 * (pos_[v] + pos_[w])) < 2.0 * length(pos_[v] - pos_[w]) + 1e-12) {
+// Pure QEM: full edge collapse with optimal placement (Garland & Heckbert 1997 §4). Where the
+// target may not move (locked, or a Boundary target of a Centre vertex) p = w.
+void Engine::qem_cost(uint32_t v, uint32_t w, CandidateCost* out) {
+    Quadric q = quadric_[v];
+    q += quadric_[w];
+    Vec3 p = pos_[w];
+    bool may_move = class_[w] != VertexClass::Locked &&
+                    !(class_[w] == VertexClass::Boundary && class_[v] != VertexClass::Boundary);
+    if (may_move) {
+        Vec3 candidates[3] = {pos_[w], pos_[v], 0.5 * (pos_[v] + pos_[w])};
+        double best = kInf;
+        Vec3 opt;
+        if (class_[v] == VertexClass::Boundary) {
+            // A boundary collapse keeps the outline on the old outline: the optimum is
+            // sought on the segment [w, v] only (SPEC §2: boundaries are kept).
+            if (q.segment_optimum(pos_[w], pos_[v], &opt)) {
                 best = q.error(opt);
                 p = opt;
             }
-            for (Vec3 c : candidates) {
-                double e = q.error(c);
-                if (e < best) {
-                    best = e;
-                    p = c;
-                }
+        } else if (q.optimum(&opt) &&
+                   length(opt - 0.5 * (pos_[v] + pos_[w])) < 2.0 * length(pos_[v] - pos_[w]) + 1e-12) {
+            best = q.error(opt);
+            p = opt;
+        }
+        for (Vec3 c : candidates) {
+            double e = q.error(c);
+            if (e < best) {
+                best = e;
+                p = c;
             }
         }
-        if (!geometry_legal(v, w, p, true)) return false;
-        out->total = q.error(p);
-        out->per = {};
-        out->per[int(Measure::QEM)] = out->total;
-        out->placement = p;
-        return true;
     }
-    if (!geometry_legal(v, w, pos_[w], false)) return false;
-    measure_costs(v, w, phi_factor, out);
-    return true;
+    out->total = q.error(p);
+    out->per = {};
+    out->per[int(Measure::QEM)] = out->total;
+    out->placement = p;
 }
 
-// Paper §3 step (3): the vertex cost is the smallest cost over its legal collapses.
+// The cost of v -> w, legal or not. Expects ring_v_ (and, for the vertex measures, fan_) of v.
+void Engine::candidate_cost(uint32_t v, uint32_t w, double phi_factor, CandidateCost* out) {
+    if (pure_qem_)
+        qem_cost(v, w, out);
+    else
+        measure_costs(v, w, phi_factor, out);
+}
+
+bool Engine::candidate_legal(uint32_t v, uint32_t w, Vec3 p) {
+    uint32_t n_opp = 0;
+    return topology_legal(v, w, &n_opp) && geometry_legal(v, w, p, pure_qem_);
+}
+
+bool Engine::evaluate_candidate(uint32_t v, uint32_t w, double phi_factor, CandidateCost* out) {
+    if (!pure_qem_) gather_fan(v);
+    candidate_cost(v, w, phi_factor, out);
+    return candidate_legal(v, w, out->placement);
+}
+
+// Paper §3 step (3): the vertex cost is the smallest cost over its legal collapses. The costs
+// of all candidates come first (cheap, from the cached fan); legality, which is dearer, is
+// tested in cost order and stops at the first legal one. Ties go to the earlier neighbour, as
+// a plain scan would.
 double Engine::evaluate(uint32_t v, uint32_t* target, Vec3* placement, std::array<double, kMeasureCount>* best_per) {
     *target = kNone;
     if (class_[v] == VertexClass::Locked || !vertex_alive_[v]) return kInf;
     gather_ring(v, ring_v_);
+    if (!pure_qem_) gather_fan(v);
     double phi_factor = need_phi_ ? max_edge_angle_factor(v) : 1.0;
-    double best = kInf;
-    if (best_per) best_per->fill(kInf);
-    ring_tmp_ = ring_v_; // topology_legal reuses the marks; keep the candidate list stable
-    for (const RingEntry& r : ring_tmp_) {
-        if (class_[v] == VertexClass::Boundary && r.edge_triangles != 1) continue;
-        CandidateCost c;
-        if (!evaluate_candidate(v, r.vertex, phi_factor, &c)) continue;
-        if (best_per)
+    bool boundary = class_[v] == VertexClass::Boundary;
+    if (best_per) {
+        // --ratios auto wants every legal candidate's per-measure costs.
+        best_per->fill(kInf);
+        double best = kInf;
+        for (const RingEntry& r : ring_v_) {
+            if (boundary && r.edge_triangles != 1) continue;
+            CandidateCost c;
+            candidate_cost(v, r.vertex, phi_factor, &c);
+            if (!candidate_legal(v, r.vertex, c.placement)) continue;
             for (int m = 0; m < kMeasureCount; ++m)
                 (*best_per)[m] = std::min((*best_per)[m], c.per[m]);
-        if (c.total < best) {
-            best = c.total;
-            *target = r.vertex;
-            *placement = c.placement;
+            if (c.total < best) {
+                best = c.total;
+                *target = r.vertex;
+                *placement = c.placement;
+            }
         }
+        return best;
     }
-    return best;
+    candidates_.clear();
+    for (uint32_t i = 0; i < ring_v_.size(); ++i) {
+        const RingEntry& r = ring_v_[i];
+        // An interior edge has two triangles, a boundary edge one (anything else is refused by
+        // topology_legal anyway).
+        if (r.edge_triangles != (boundary ? 1u : 2u)) continue;
+        CandidateCost c;
+        candidate_cost(v, r.vertex, phi_factor, &c);
+        if (!(c.total < kInf)) continue; // NaN or infinite: never chosen
+        candidates_.push_back({c.total, i, c.placement});
+    }
+    std::sort(candidates_.begin(), candidates_.end(), [](const Candidate& a, const Candidate& b) {
+        return a.cost < b.cost || (a.cost == b.cost && a.ring_index < b.ring_index);
+    });
+    for (const Candidate& c : candidates_) {
+        uint32_t w = ring_v_[c.ring_index].vertex;
+        if (!candidate_legal(v, w, c.placement)) continue;
+        *target = w;
+        *placement = c.placement;
+        return c.cost;
+    }
+    return kInf;
 }
 
 void Engine::setup_quadrics() {
@@ -1076,13 +1154,20 @@ CollapseTrace Engine::run() {
         uint32_t w = target_[v];
         double cost = heap.key(v);
         // Lazy validation: the neighbourhood of w may have changed since v was evaluated.
+        // A vertex measure's cost of v -> w depends on v's fan only, which has not changed
+        // (v would have been re-evaluated), so legality is all there is to check; QEM's
+        // placement is recomputed.
         CandidateCost check;
         gather_ring(v, ring_v_);
         bool still_legal = w != kNone && vertex_alive_[w];
         if (still_legal) {
             ring_tmp_ = ring_v_;
-            double phi = need_phi_ ? max_edge_angle_factor(v) : 1.0;
-            still_legal = evaluate_candidate(v, w, phi, &check);
+            if (pure_qem_) {
+                still_legal = evaluate_candidate(v, w, 1.0, &check);
+            } else {
+                check.placement = pos_[w];
+                still_legal = candidate_legal(v, w, pos_[w]);
+            }
         }
         if (!still_legal) {
             refresh(v);
