@@ -790,15 +790,22 @@ double Engine::evaluate(uint32_t v, uint32_t* target, Vec3* placement, std::arra
         if (!(c.total < kInf)) continue; // NaN or infinite: never chosen
         candidates_.push_back({c.total, i, c.placement});
     }
-    std::sort(candidates_.begin(), candidates_.end(), [](const Candidate& a, const Candidate& b) {
-        return a.cost < b.cost || (a.cost == b.cost && a.ring_index < b.ring_index);
-    });
-    for (const Candidate& c : candidates_) {
+    // Selection rather than a sort: the cheapest candidate is nearly always legal.
+    while (!candidates_.empty()) {
+        size_t m = 0;
+        for (size_t i = 1; i < candidates_.size(); ++i)
+            if (candidates_[i].cost < candidates_[m].cost ||
+                (candidates_[i].cost == candidates_[m].cost && candidates_[i].ring_index < candidates_[m].ring_index))
+                m = i;
+        Candidate c = candidates_[m];
         uint32_t w = ring_v_[c.ring_index].vertex;
-        if (!candidate_legal(v, w, c.placement)) continue;
-        *target = w;
-        *placement = c.placement;
-        return c.cost;
+        if (candidate_legal(v, w, c.placement)) {
+            *target = w;
+            *placement = c.placement;
+            return c.cost;
+        }
+        candidates_[m] = candidates_.back();
+        candidates_.pop_back();
     }
     return kInf;
 }
@@ -1133,6 +1140,16 @@ CollapseTrace Engine::run() {
                 normalized(cross(pos_[tri_[3 * t + 1]] - pos_[tri_[3 * t]], pos_[tri_[3 * t + 2]] - pos_[tri_[3 * t]]));
     }
 
+    // Every vertex but a handful goes: room for all collapses up front (no regrowth copies).
+    trace.removed_vertex.reserve(vertex_count_);
+    trace.target_vertex.reserve(vertex_count_);
+    trace.dead_offsets.reserve(vertex_count_ + 1);
+    trace.corner_offsets.reserve(vertex_count_ + 1);
+    trace.dead_triangles.reserve(nt);
+    trace.corners.reserve(2 * nt);
+    trace.error.reserve(vertex_count_);
+    trace.deviation.reserve(vertex_count_);
+    trace.cost.reserve(vertex_count_);
     trace.dead_offsets.push_back(0);
     trace.corner_offsets.push_back(0);
     size_t progress_step = std::max<size_t>(1, vertex_count_ / 100);
