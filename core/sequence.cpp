@@ -200,7 +200,7 @@ Mesh extract_level(const Mesh& base, const ProgressiveSequence& seq, size_t leve
 namespace {
 
 const char kMagic[8] = {'L', 'O', 'D', 'S', 'E', 'Q', '\r', '\n'};
-constexpr uint32_t kVersion = 2; // 2: per-level deviation estimate
+constexpr uint32_t kVersion = 3; // 2: per-level deviation estimate; 3: compact per-collapse counts
 
 uint64_t fnv1a(const void* data, size_t size, uint64_t h = 1469598103934665603ull) {
     const unsigned char* p = static_cast<const unsigned char*>(data);
@@ -306,9 +306,22 @@ std::string encode_lodseq(const LodFile& file) {
         w.array(s.vertex_order);
         w.array(s.triangle_order);
         w.array(s.target);
-        w.array(s.corner_offsets);
+        // Per collapse, the number of corners that switch (uint16: a fan is at most
+        // 2 x 512 triangles) and of triangles that vanish (uint8: 1 or 2) instead of the
+        // 32-bit prefix sums the replayer uses: 5 bytes less per collapse.
+        std::vector<uint16_t> corner_counts(s.collapse_count());
+        std::vector<uint8_t> dead_counts(s.collapse_count());
+        uint32_t live = s.triangle_count;
+        for (size_t i = 0; i < s.collapse_count(); ++i) {
+            uint32_t c = s.corner_offsets[i + 1] - s.corner_offsets[i], d = live - s.triangles_after[i];
+            if (c > UINT16_MAX || d > UINT8_MAX) throw std::logic_error("collapse record too large for .lodseq");
+            corner_counts[i] = uint16_t(c);
+            dead_counts[i] = uint8_t(d);
+            live = s.triangles_after[i];
+        }
+        w.array(corner_counts);
         w.array(s.corners);
-        w.array(s.triangles_after);
+        w.array(dead_counts);
         w.array(s.error);
         w.array(s.deviation);
         w.array(s.positions_before);
@@ -385,9 +398,21 @@ LodFile decode_lodseq(const std::string& bytes, const std::string& name) {
         s.vertex_order = rd.array<uint32_t>("vertex order", n);
         s.triangle_order = rd.array<uint32_t>("triangle order", f);
         s.target = rd.array<uint32_t>("targets", k);
-        s.corner_offsets = rd.array<uint32_t>("corner offsets", k + 1);
+        std::vector<uint16_t> corner_counts = rd.array<uint16_t>("corner counts", k);
         s.corners = rd.array_any<uint32_t>("corners", uint64_t(f) * 3 * (k + 1));
-        s.triangles_after = rd.array<uint32_t>("triangle counts", k);
+        std::vector<uint8_t> dead_counts = rd.array<uint8_t>("triangle counts", k);
+        s.corner_offsets.resize(k + 1);
+        s.corner_offsets[0] = 0;
+        s.triangles_after.resize(k);
+        uint64_t corner_sum = 0, live = f;
+        for (uint64_t i = 0; i < k; ++i) {
+            corner_sum += corner_counts[i];
+            if (corner_sum > s.corners.size()) rd.fail("bad corner counts");
+            s.corner_offsets[i + 1] = uint32_t(corner_sum);
+            if (dead_counts[i] == 0 || dead_counts[i] > live) rd.fail("bad triangle counts");
+            live -= dead_counts[i];
+            s.triangles_after[i] = uint32_t(live);
+        }
         s.error = rd.array<float>("errors", k);
         s.deviation = rd.array<float>("deviations", k);
         s.positions_before = rd.array_any<float>("positions before", 3 * k);
