@@ -64,6 +64,21 @@ if(LODLAB_BUILD_VIEWER)
   target_link_libraries(lodview PRIVATE lodcore glad PkgConfig::VIEWER_DEPS CLI11::CLI11 Threads::Threads ${CMAKE_DL_LIBS})
 endif()
 
+# ---- benchmark (lodlab bench): meshoptimizer and Google Benchmark are linked here only ----
+option(LODLAB_BUILD_BENCH "Build lodlab_bench (needs libmeshoptimizer-dev, libbenchmark-dev)" ON)
+if(LODLAB_BUILD_BENCH)
+  find_package(meshoptimizer QUIET)
+  find_package(benchmark QUIET)
+  if(meshoptimizer_FOUND AND benchmark_FOUND)
+    add_executable(lodlab_bench app/bench.cpp)
+    target_link_libraries(lodlab_bench PRIVATE lodcore meshoptimizer::meshoptimizer benchmark::benchmark CLI11::CLI11)
+    target_compile_definitions(lodlab_bench PRIVATE LODLAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                               LODLAB_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  else()
+    message(STATUS "lodlab bench not built: libmeshoptimizer-dev or libbenchmark-dev missing")
+  endif()
+endif()
+
 # ---- tests ------------------------------------------------------------------------------
 if(LODLAB_BUILD_TESTS)
   enable_testing()
@@ -82,6 +97,10 @@ if(LODLAB_BUILD_TESTS)
     LODLAB_ASSETS="${CMAKE_SOURCE_DIR}/assets"
     LODLAB_BINARY="$<TARGET_FILE:lodlab>")
   add_dependencies(lodlab_tests lodlab)
+  if(TARGET lodlab_bench)
+    target_compile_definitions(lodlab_tests PRIVATE LODLAB_HAVE_BENCH=1)
+    add_dependencies(lodlab_tests lodlab_bench)
+  endif()
   if(LODLAB_BUILD_VIEWER)
     target_sources(lodlab_tests PRIVATE tests/test_viewer.cpp)
     target_compile_definitions(lodlab_tests PRIVATE LODVIEW_BINARY="$<TARGET_FILE:lodview>")

@@ -10,8 +10,10 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <iostream>
 #include <sstream>
 #include <unistd.h>
@@ -565,9 +567,28 @@ int run_menu(std::string input, const std::string& output) {
     return 0;
 }
 
+// `lodlab bench ...` runs lodlab_bench from the same directory (it links meshoptimizer and
+// Google Benchmark, which lodlab itself does not).
+int exec_bench(int argc, char** argv) {
+    char buf[4096];
+    ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
+    std::string dir = n > 0 ? std::string(buf, size_t(n)) : std::string(argv[0]);
+    dir = dir.substr(0, dir.find_last_of('/') + 1);
+    std::string bench = dir + "lodlab_bench";
+    std::vector<char*> args = {bench.data()};
+    for (int i = 2; i < argc; ++i)
+        args.push_back(argv[i]);
+    args.push_back(nullptr);
+    execv(bench.c_str(), args.data());
+    std::fprintf(stderr, "%s: cannot run (%s); install libmeshoptimizer-dev and libbenchmark-dev and rebuild\n",
+                 bench.c_str(), std::strerror(errno));
+    return 1;
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
+    if (argc > 1 && std::string(argv[1]) == "bench") return exec_bench(argc, argv);
     CLI::App app{"lodlab: level-of-detail simplification lab (Ng & Wong's measures, their blend, QEM)"};
     app.require_subcommand(1);
 
@@ -624,6 +645,9 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(size_t(1), size_t(1) << 31));
     metro_cmd->add_option("--seed", metro_seed, "Seed of the sample positions (default 1)");
     metro_cmd->add_flag("--json", metro_json, "Print one JSON object");
+
+    app.add_subcommand("bench", "The paper's experiments beside meshoptimizer, speed figures (lodlab bench --help)")
+        ->allow_extras();
 
     std::string menu_input, menu_output;
     CLI::App* menu_cmd = app.add_subcommand("menu", "The paper's Fig. 17 dialogue on stdin/stdout");

@@ -3,14 +3,17 @@
 #   bootstrap.sh run   runs the main job: the viewer on the bundled cow (with no display, a
 #                      headless screenshot) after the paper's cow reference run (Fig. 17)
 #   bootstrap.sh test  runs the test suite (ctest prints its summary)
+#   bootstrap.sh bench fetches the large meshes and runs `lodlab bench` (several minutes)
 set -euo pipefail
 mode=${1:-run}
 here=$(cd "$(dirname "$0")/.." && pwd)
 build=${LODLAB_BUILD_DIR:-$here/build}
 
 packages=(cmake ninja-build g++ pkg-config libtinyobjloader-dev libcli11-dev libgtest-dev
+          libbenchmark-dev libmeshoptimizer-dev
           libglfw3-dev libglm-dev libimgui-dev python3-glad libstb-dev libegl-dev libosmesa6-dev
           libegl-mesa0 libgl1-mesa-dri)
+[ "$mode" = bench ] && packages+=(gnuplot-nox)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -42,8 +45,12 @@ case "$mode" in
   test)
     cd "$build" && ctest --output-on-failure -j "$(nproc)"
     ;;
+  bench)
+    [ -f "$build/meshes/bunny.obj" ] || bash "$here/scripts/fetch-meshes.sh" "$build/meshes"
+    "$build/lodlab" bench --out "$build/bench-results" "${@:2}"
+    ;;
   *)
-    echo "usage: $0 run|test" >&2
+    echo "usage: $0 run|test|bench" >&2
     exit 2
     ;;
 esac

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <map>
 #include <random>
+#include <sstream>
 
 using namespace lod;
 using namespace lodtest;
@@ -260,3 +261,39 @@ TEST(MetroCli, JsonKeysAndErrors) {
     EXPECT_NE(r.err.find("missing.obj"), std::string::npos);
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1);
 }
+
+#ifdef LODLAB_HAVE_BENCH
+TEST(BenchCli, SweepWritesCsvAndPeerTable) {
+    std::string dir = temp_dir();
+    CommandResult r = run(lodlab() + " bench --mesh " + asset("cow.off") +
+                          " --percents 50,90 --no-speed --no-scale --no-figure --out " + dir);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    std::string csv = read_file(dir + "/sweep.csv");
+    std::vector<std::string> lines;
+    std::stringstream ss(csv);
+    for (std::string line; std::getline(ss, line);)
+        lines.push_back(line);
+    ASSERT_EQ(lines.size(), 1u + 2 * 9); // header + 2 percentages x (8 methods + meshopt)
+    for (const char* m : {"dclod", "tclod", "vollod", "pvlod", "fmlod", "melod", "fmslod", "qem", "meshopt"})
+        EXPECT_NE(csv.find(std::string(",") + m + ",90.0,"), std::string::npos) << m;
+    // each row: the same level as `lodlab simplify`, a positive error below 1 % of the diagonal
+    for (size_t i = 1; i < lines.size(); ++i) {
+        std::vector<std::string> f;
+        std::stringstream ls(lines[i]);
+        for (std::string x; std::getline(ls, x, ',');)
+            f.push_back(x);
+        ASSERT_EQ(f.size(), 13u) << lines[i];
+        double percent = std::stod(f[2]), faces = std::stod(f[4]), mean_rel = std::stod(f[10]);
+        // 50 %: 1451 interior collapses, 2 triangles each, from 5804; 90 %: the paper's 580
+        double expect = percent == 90 ? 580 : 5804 - 2 * 1451;
+        if (f[1] != "meshopt")
+            EXPECT_EQ(faces, expect) << lines[i];
+        else
+            EXPECT_LE(faces, expect) << lines[i];
+        EXPECT_GT(mean_rel, 0) << lines[i];
+        EXPECT_LT(mean_rel, 0.01) << lines[i];
+    }
+    EXPECT_TRUE(file_exists(dir + "/peer_table.md"));
+    EXPECT_NE(read_file(dir + "/peer_table.md").find("| cow | 90 | qem | 580 |"), std::string::npos);
+}
+#endif

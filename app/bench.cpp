@@ -1,0 +1,592 @@
+// lodlab_bench (run as `lodlab bench`): the paper's experiments (§5, Figs. 10-14) beside a peer,
+// and the speed figures.
+//
+//  1. Sweep: for each mesh, every measure and QEM, percentages 10 ... 95: time to simplify
+//     that far, output counts, Metro mean / max / RMS (Cignoni et al. 1998); meshoptimizer's
+//     meshopt_simplify to the same triangle counts in the same run. CSV + gnuplot PNGs in the
+//     style of Figs. 10-13 + a Markdown peer table at 90 % and 95 %.
+//  2. Speed (Google Benchmark, medians of repetitions, ratios against meshoptimizer measured in
+//     the same process): full progressive build per measure against one meshopt_simplify to
+//     5 %; replay cost per collapse record; a 1 % slider step on a 1 M-triangle mesh.
+//  3. Scale: `lodlab build` on 1 M and 10 M triangle meshes (a subdivided, slightly displaced
+//     bunny made here) as child processes: wall time, peak memory, .lodseq size.
+//  4. Fig. 14 grid through `lodview --headless --compare` when the viewer is built.
+//
+// meshoptimizer and Google Benchmark are linked into this program only, never into the core.
+#include "metro.h"
+#include "sequence.h"
+#include "simplify.h"
+
+#include <CLI/CLI.hpp>
+#include <benchmark/benchmark.h>
+#include <meshoptimizer.h>
+
+#include <algorithm>
+#include <cfloat>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <spawn.h>
+#include <sstream>
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <unordered_map>
+
+extern char** environ;
+
+using namespace lod;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
+std::string executable_dir() {
+    char buf[4096];
+    ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
+    if (n <= 0) return ".";
+    std::string p(buf, size_t(n));
+    return p.substr(0, p.find_last_of('/'));
+}
+
+std::string stem(const std::string& path) {
+    std::string name = path.substr(path.find_last_of('/') + 1);
+    return name.substr(0, name.find('.'));
+}
+
+const std::vector<Measure> kMethods = {Measure::DCLOD, Measure::TCLOD, Measure::VolLOD, Measure::PVLOD,
+                                       Measure::FMLOD, Measure::MELOD, Measure::FMSLOD, Measure::QEM};
+
+// meshopt_simplify to at most `triangles` triangles: no error limit, so the count decides.
+Mesh meshopt_to(const Mesh& m, size_t triangles, double* seconds) {
+    std::vector<uint32_t> out(m.indices.size());
+    auto t0 = Clock::now();
+    float error = 0;
+    size_t n = meshopt_simplify(out.data(), m.indices.data(), m.indices.size(), m.positions.data(), m.vertex_count(),
+                                3 * sizeof(float), 3 * triangles, FLT_MAX, 0, &error);
+    *seconds = seconds_since(t0);
+    Mesh r;
+    r.positions = m.positions;
+    r.indices.assign(out.begin(), out.begin() + n);
+    return r;
+}
+
+size_t used_vertices(const Mesh& m) {
+    std::vector<uint8_t> used(m.vertex_count(), 0);
+    size_t n = 0;
+    for (uint32_t i : m.indices)
+        if (!used[i]) used[i] = 1, ++n;
+    return n;
+}
+
+// ===========================================================================================
+// 1. The sweep (Figs. 10-13)
+// ===========================================================================================
+
+struct Row {
+    std::string mesh, method;
+    double percent;
+    size_t vertices, faces;
+    double seconds;
+    MetroResult metro;
+};
+
+std::vector<Row> sweep(const std::string& path, const Mesh& mesh, const std::vector<double>& percents) {
+    std::vector<Row> rows;
+    std::string name = stem(path);
+    int repeats = mesh.triangle_count() < 20000 ? 3 : 1;
+    for (Measure m : kMethods) {
+        SimplifyOptions o;
+        o.method = MethodDescriptor::single(m);
+        ProgressiveSequence seq = build_sequence(mesh, o);
+        for (double p : percents) {
+            size_t level = seq.level_for_percent(p);
+            std::vector<double> t;
+            for (int r = 0; r < repeats; ++r) {
+                SimplifyOptions partial = o;
+                partial.max_collapses = level;
+                t.push_back(simplify(mesh, partial).seconds);
+            }
+            Mesh out = extract_level(mesh, seq, level);
+            Row row{name,      measure_info(m).name, p, out.vertex_count(), out.triangle_count(),
+                    median(t), metro(mesh, out)};
+            rows.push_back(row);
+            // the peer at the same triangle count, measured in the same run
+            if (m == Measure::QEM) {
+                std::vector<double> tp;
+                Mesh peer;
+                for (int r = 0; r < repeats; ++r) {
+                    double s;
+                    peer = meshopt_to(mesh, out.triangle_count(), &s);
+                    tp.push_back(s);
+                }
+                rows.push_back(
+                    Row{name, "meshopt", p, used_vertices(peer), peer.triangle_count(), median(tp), metro(mesh, peer)});
+            }
+            if (isatty(2)) std::fprintf(stderr, "\r  %s %-8s %5.1f %%", name.c_str(), measure_info(m).name, p);
+        }
+    }
+    if (isatty(2)) std::fprintf(stderr, "\n");
+    return rows;
+}
+
+void write_csv(const std::string& path, const std::vector<Row>& rows) {
+    std::ostringstream s;
+    s << "mesh,method,percent,vertices,faces,seconds,mean,max,rms,diagonal,mean_relative,max_relative,rms_relative\n";
+    for (const Row& r : rows) {
+        char line[512];
+        double d = r.metro.diagonal > 0 ? r.metro.diagonal : 1;
+        std::snprintf(line, sizeof line, "%s,%s,%.1f,%zu,%zu,%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", r.mesh.c_str(),
+                      r.method.c_str(), r.percent, r.vertices, r.faces, r.seconds, r.metro.mean, r.metro.max,
+                      r.metro.rms, r.metro.diagonal, r.metro.mean / d, r.metro.max / d, r.metro.rms / d);
+        s << line;
+    }
+    write_file_atomic(path, s.str());
+}
+
+// One data file per (mesh, method) for gnuplot, and a script drawing Figs. 10-13's two plots.
+bool plot(const std::string& dir, const std::vector<Row>& rows, std::vector<std::string>* pngs) {
+    std::map<std::string, std::map<std::string, std::vector<const Row*>>> by;
+    for (const Row& r : rows)
+        by[r.mesh][r.method].push_back(&r);
+    std::ostringstream g;
+    g << "set terminal pngcairo size 900,600 font 'sans,11'\nset datafile separator ' '\nset key outside right\n"
+         "set grid\nset xlabel 'vertices simplified (%)'\n";
+    for (auto& [mesh, methods] : by) {
+        for (auto& [method, list] : methods) {
+            std::ostringstream d;
+            for (const Row* r : list)
+                d << r->percent << " " << r->metro.mean / r->metro.diagonal << " " << r->seconds << " "
+                  << r->metro.max / r->metro.diagonal << "\n";
+            write_file_atomic(dir + "/" + mesh + "_" + method + ".dat", d.str());
+        }
+        for (int kind = 0; kind < 2; ++kind) {
+            std::string png = mesh + (kind == 0 ? "_error.png" : "_time.png");
+            pngs->push_back(dir + "/" + png);
+            g << "set output '" << dir << "/" << png << "'\n";
+            if (kind == 0)
+                g << "set logscale y\nset ylabel 'Metro mean error / bbox diagonal'\nset title '" << mesh
+                  << ": mean geometric error vs simplification (cf. Figs. 10, 12)'\n";
+            else
+                g << "unset logscale y\nset ylabel 'time to simplify (s)'\nset title '" << mesh
+                  << ": processing time vs simplification (cf. Figs. 11, 13)'\n";
+            g << "plot ";
+            bool first = true;
+            for (auto& [method, list] : methods) {
+                g << (first ? "" : ", ") << "'" << dir << "/" << mesh << "_" << method
+                  << ".dat' using 1:" << (kind == 0 ? 2 : 3) << " with linespoints title '" << method << "'"
+                  << (method == "meshopt" ? " dashtype 2 linewidth 2" : "");
+                first = false;
+            }
+            g << "\n";
+        }
+    }
+    write_file_atomic(dir + "/plots.gp", g.str());
+    return std::system(("gnuplot '" + dir + "/plots.gp'").c_str()) == 0;
+}
+
+std::string peer_table(const std::vector<Row>& rows) {
+    std::ostringstream t;
+    t << "| mesh | % | method | faces | Metro mean | Metro max | vs meshopt mean | time (s) |\n"
+         "|---|---|---|---|---|---|---|---|\n";
+    for (const Row& r : rows) {
+        if (r.percent != 90 && r.percent != 95) continue;
+        const Row* peer = nullptr;
+        for (const Row& q : rows)
+            if (q.mesh == r.mesh && q.percent == r.percent && q.method == "meshopt") peer = &q;
+        char line[512];
+        double d = r.metro.diagonal;
+        std::snprintf(line, sizeof line, "| %s | %.0f | %s | %zu | %.3e | %.3e | %s | %.4f |\n", r.mesh.c_str(),
+                      r.percent, r.method.c_str(), r.faces, r.metro.mean / d, r.metro.max / d,
+                      peer ? (std::to_string(r.metro.mean / peer->metro.mean).substr(0, 5) + "x").c_str() : "",
+                      r.seconds);
+        t << line;
+    }
+    t << "\nErrors relative to the original's bounding-box diagonal; `vs meshopt` is the mean error "
+         "divided by meshopt_simplify's at the same triangle count (below 1: lodlab is closer).\n";
+    return t.str();
+}
+
+// ===========================================================================================
+// 2. Speed (Google Benchmark)
+// ===========================================================================================
+
+class Capture : public benchmark::ConsoleReporter {
+public:
+    std::map<std::string, double> median_seconds;
+    std::map<std::string, std::map<std::string, double>> counters;
+    void ReportRuns(const std::vector<Run>& runs) override {
+        for (const Run& r : runs) {
+            if (r.aggregate_name != "median") continue;
+            std::string name = r.run_name.str();
+            median_seconds[name] = r.GetAdjustedRealTime() / benchmark::GetTimeUnitMultiplier(r.time_unit);
+            for (auto& [k, c] : r.counters)
+                counters[name][k] = c.value;
+        }
+        ConsoleReporter::ReportRuns(runs);
+    }
+};
+
+// Subdivides every triangle into n^2 (uniform barycentric grid, shared edge points welded) and
+// displaces every vertex by a smooth field of amplitude 1e-3 x the diagonal, so that the large
+// mesh is not flat between the bunny's vertices.
+Mesh subdivide(const Mesh& m, int n) {
+    Mesh r;
+    r.positions = m.positions;
+    double diag = bounding_box_diagonal(m.positions.data(), m.vertex_count());
+    std::unordered_map<uint64_t, uint32_t> edge_base;
+    auto add = [&](double x, double y, double z) {
+        r.positions.insert(r.positions.end(), {float(x), float(y), float(z)});
+        return uint32_t(r.positions.size() / 3 - 1);
+    };
+    auto P = [&](uint32_t v, int k) { return double(m.positions[3 * size_t(v) + k]); };
+    auto edge_point = [&](uint32_t p, uint32_t q, int k) { // k-th of n-1 points from p to q
+        uint32_t lo = std::min(p, q), hi = std::max(p, q);
+        uint64_t key = uint64_t(lo) << 32 | hi;
+        auto it = edge_base.find(key);
+        if (it == edge_base.end()) {
+            uint32_t base = uint32_t(r.positions.size() / 3);
+            for (int i = 1; i < n; ++i) {
+                double t = double(i) / n;
+                add(P(lo, 0) + t * (P(hi, 0) - P(lo, 0)), P(lo, 1) + t * (P(hi, 1) - P(lo, 1)),
+                    P(lo, 2) + t * (P(hi, 2) - P(lo, 2)));
+            }
+            it = edge_base.emplace(key, base).first;
+        }
+        return it->second + uint32_t(p == lo ? k - 1 : n - 1 - k);
+    };
+    std::vector<uint32_t> id(size_t(n + 1) * (n + 1));
+    for (size_t t = 0; t < m.triangle_count(); ++t) {
+        uint32_t a = m.indices[3 * t], b = m.indices[3 * t + 1], c = m.indices[3 * t + 2];
+        for (int j = 0; j <= n; ++j)
+            for (int i = 0; i + j <= n; ++i) {
+                uint32_t v;
+                if (i == 0 && j == 0)
+                    v = a;
+                else if (i == n)
+                    v = b;
+                else if (j == n)
+                    v = c;
+                else if (j == 0)
+                    v = edge_point(a, b, i);
+                else if (i == 0)
+                    v = edge_point(a, c, j);
+                else if (i + j == n)
+                    v = edge_point(b, c, j);
+                else {
+                    double u = double(i) / n, w = double(j) / n;
+                    v = add(P(a, 0) + u * (P(b, 0) - P(a, 0)) + w * (P(c, 0) - P(a, 0)),
+                            P(a, 1) + u * (P(b, 1) - P(a, 1)) + w * (P(c, 1) - P(a, 1)),
+                            P(a, 2) + u * (P(b, 2) - P(a, 2)) + w * (P(c, 2) - P(a, 2)));
+                }
+                id[size_t(j) * (n + 1) + i] = v;
+            }
+        auto at = [&](int i, int j) { return id[size_t(j) * (n + 1) + i]; };
+        for (int j = 0; j < n; ++j)
+            for (int i = 0; i + j < n; ++i) {
+                r.indices.insert(r.indices.end(), {at(i, j), at(i + 1, j), at(i, j + 1)});
+                if (i + j < n - 1) r.indices.insert(r.indices.end(), {at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)});
+            }
+    }
+    double f = 40.0 / diag, amp = 1e-3 * diag;
+    for (size_t v = 0; v < r.vertex_count(); ++v) {
+        float* p = &r.positions[3 * v];
+        double x = p[0] * f, y = p[1] * f, z = p[2] * f;
+        p[0] += float(amp * std::sin(x + 1.7 * std::sin(y)));
+        p[1] += float(amp * std::sin(y + 1.3 * std::sin(z)));
+        p[2] += float(amp * std::sin(z + 1.1 * std::sin(x)));
+    }
+    return r;
+}
+
+std::string speed_benchmarks(const Mesh& bunny, const Mesh& million, int repetitions, const std::string& filter) {
+    // Full progressive sequence (engine + layout) per measure, and the peer's single call.
+    for (Measure m : kMethods) {
+        benchmark::RegisterBenchmark((std::string("BuildFull/") + measure_info(m).name).c_str(),
+                                     [&bunny, m](benchmark::State& st) {
+                                         SimplifyOptions o;
+                                         o.method = MethodDescriptor::single(m);
+                                         for (auto _ : st)
+                                             benchmark::DoNotOptimize(build_sequence(bunny, o));
+                                     })
+            ->Unit(benchmark::kMillisecond)
+            ->Iterations(1)
+            ->UseRealTime();
+    }
+    benchmark::RegisterBenchmark("MeshoptSimplify5pct",
+                                 [&bunny](benchmark::State& st) {
+                                     for (auto _ : st) {
+                                         double s;
+                                         benchmark::DoNotOptimize(meshopt_to(bunny, bunny.triangle_count() / 20, &s));
+                                     }
+                                 })
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
+
+    // Replay: 100 % -> coarsest -> 100 %, per collapse record.
+    SimplifyOptions o;
+    ProgressiveSequence bunny_seq = build_sequence(bunny, o);
+    benchmark::RegisterBenchmark("ReplaySweep/bunny",
+                                 [&bunny, &bunny_seq](benchmark::State& st) {
+                                     Replayer r(bunny, bunny_seq);
+                                     size_t records = 0;
+                                     for (auto _ : st) {
+                                         records += r.set_level(bunny_seq.collapse_count());
+                                         records += r.set_level(0);
+                                         r.clear_dirty();
+                                     }
+                                     st.counters["records"] =
+                                         benchmark::Counter(double(records), benchmark::Counter::kAvgIterations);
+                                 })
+        ->Unit(benchmark::kMicrosecond)
+        ->UseRealTime();
+
+    // A 1 % slider step (1 % of the vertices) on the ~1 M-triangle mesh, around 50 %.
+    ProgressiveSequence million_seq = build_sequence(million, o);
+    benchmark::RegisterBenchmark("SliderStep1pct/1M",
+                                 [&million, &million_seq](benchmark::State& st) {
+                                     Replayer r(million, million_seq);
+                                     size_t a = million_seq.level_for_percent(50),
+                                            b = million_seq.level_for_percent(51);
+                                     r.set_level(a);
+                                     bool up = true;
+                                     for (auto _ : st) {
+                                         r.set_level(up ? b : a);
+                                         r.clear_dirty();
+                                         up = !up;
+                                     }
+                                 })
+        ->Unit(benchmark::kMicrosecond)
+        ->UseRealTime();
+
+    std::vector<std::string> args = {"lodlab_bench", "--benchmark_repetitions=" + std::to_string(repetitions),
+                                     "--benchmark_report_aggregates_only=true"};
+    if (!filter.empty()) args.push_back("--benchmark_filter=" + filter);
+    std::vector<char*> argv;
+    for (std::string& a : args)
+        argv.push_back(a.data());
+    int argc = int(argv.size());
+    benchmark::Initialize(&argc, argv.data());
+    Capture capture;
+    benchmark::RunSpecifiedBenchmarks(&capture);
+    benchmark::Shutdown();
+
+    std::ostringstream t;
+    double peer = capture.median_seconds["MeshoptSimplify5pct_median"];
+    char line[512];
+    t << "| benchmark (bunny, " << bunny.triangle_count()
+      << " triangles) | median | vs meshopt_simplify to 5 % | target |\n"
+      << "|---|---|---|---|\n";
+    std::snprintf(line, sizeof line, "| meshopt_simplify to 5 %% | %.1f ms | 1.00 | |\n", peer * 1e3);
+    t << line;
+    for (Measure m : kMethods) {
+        std::string key = std::string("BuildFull/") + measure_info(m).name + "/iterations:1/real_time_median";
+        auto it = capture.median_seconds.find(key);
+        if (it == capture.median_seconds.end()) continue;
+        double ratio = peer > 0 ? it->second / peer : 0;
+        double target = m == Measure::QEM ? 2.0 : 1.0;
+        std::snprintf(line, sizeof line, "| full sequence, %s | %.1f ms | %.2f | <= %.1f %s |\n", measure_info(m).name,
+                      it->second * 1e3, ratio, target, ratio <= target ? "met" : "**not met**");
+        t << line;
+    }
+    auto replay = capture.counters.find("ReplaySweep/bunny/real_time_median");
+    if (replay != capture.counters.end() && replay->second["records"] > 0) {
+        double ns = capture.median_seconds["ReplaySweep/bunny/real_time_median"] * 1e9 / replay->second["records"];
+        std::snprintf(line, sizeof line,
+                      "| replay 100 %% -> coarsest -> 100 %% | %.1f ns per record | | <= 20 ns %s |\n", ns,
+                      ns <= 20 ? "met" : "**not met**");
+        t << line;
+    }
+    auto step = capture.median_seconds.find("SliderStep1pct/1M/real_time_median");
+    if (step != capture.median_seconds.end()) {
+        std::snprintf(line, sizeof line, "| 1 %% slider step, %zu triangles | %.3f ms | | <= 0.5 ms %s |\n",
+                      million.triangle_count(), step->second * 1e3, step->second <= 5e-4 ? "met" : "**not met**");
+        t << line;
+    }
+    return t.str();
+}
+
+// ===========================================================================================
+// 3. Scale: `lodlab build` as a child process
+// ===========================================================================================
+
+struct ChildRun {
+    int status = -1;
+    double seconds = 0;
+    long max_rss_kb = 0;
+};
+
+ChildRun run_child(const std::vector<std::string>& args) {
+    std::vector<char*> argv;
+    std::vector<std::string> copy = args;
+    for (std::string& a : copy)
+        argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ChildRun r;
+    pid_t pid;
+    auto t0 = Clock::now();
+    if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return r;
+    int status = 0;
+    struct rusage usage {};
+    wait4(pid, &status, 0, &usage);
+    r.seconds = seconds_since(t0);
+    r.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    r.max_rss_kb = usage.ru_maxrss;
+    return r;
+}
+
+std::string scale_table(const Mesh& bunny, const std::string& dir, bool large) {
+    std::string lodlab = executable_dir() + "/lodlab";
+    std::ostringstream t;
+    t << "| mesh | triangles | `lodlab build --methods dclod` | peak memory | per triangle | .lodseq per triangle |\n"
+         "|---|---|---|---|---|---|\n";
+    double first_seconds = 0;
+    size_t first_tris = 0;
+    std::vector<int> factors = {4};
+    if (large) factors.push_back(12);
+    for (int n : factors) {
+        Mesh big = subdivide(bunny, n);
+        std::string ply = dir + "/bunny_x" + std::to_string(n * n) + ".ply";
+        std::string seq = dir + "/bunny_x" + std::to_string(n * n) + ".lodseq";
+        write_mesh(ply, big);
+        size_t tris = big.triangle_count();
+        big = Mesh(); // the child should not compete with us for memory
+        std::fprintf(stderr, "  lodlab build on %zu triangles ...\n", tris);
+        ChildRun r = run_child({lodlab, "build", ply, "--methods", "dclod", "-o", seq});
+        struct stat st {};
+        stat(seq.c_str(), &st);
+        char line[512];
+        std::snprintf(line, sizeof line, "| bunny x%d | %zu | %.1f s%s | %.0f MiB | %.0f B | %.1f B |\n", n * n, tris,
+                      r.seconds, r.status == 0 ? "" : " (failed)", r.max_rss_kb / 1024.0, r.max_rss_kb * 1024.0 / tris,
+                      double(st.st_size) / tris);
+        t << line;
+        if (first_tris == 0) {
+            first_tris = tris;
+            first_seconds = r.seconds;
+        } else {
+            double ratio = r.seconds / first_seconds, tri_ratio = double(tris) / first_tris;
+            double nlogn = tri_ratio * std::log(double(tris)) / std::log(double(first_tris));
+            std::snprintf(
+                line, sizeof line,
+                "\nTime ratio %.2f for %.2fx the triangles (n log n would give %.2f; target <= 12 for 10x).\n", ratio,
+                tri_ratio, nlogn);
+            t << line;
+        }
+        std::remove(ply.c_str());
+        std::remove(seq.c_str());
+    }
+    return t.str();
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"lodlab bench: the paper's experiments beside meshoptimizer, and the speed figures"};
+    std::vector<std::string> meshes;
+    std::string out = "bench-results";
+    std::string percents_text = "10,15,20,25,30,35,40,45,50,55,60,65,70,75,80,85,90,95";
+    std::string filter;
+    int repetitions = 5;
+    bool no_sweep = false, no_speed = false, no_scale = false, large = true, no_figure = false;
+    app.add_option("--mesh", meshes, "Meshes for the sweep (default: assets/cow.off and the fetched bunny)");
+    app.add_option("--out", out, "Directory for the CSV, plots and tables");
+    app.add_option("--percents", percents_text, "Comma list of percentages of vertices removed");
+    app.add_option("--repetitions", repetitions, "Google Benchmark repetitions (median reported)")
+        ->check(CLI::Range(1, 50));
+    app.add_option("--benchmark-filter", filter, "Regex of the speed benchmarks to run");
+    app.add_flag("--no-sweep", no_sweep, "Skip the quality/time sweep");
+    app.add_flag("--no-speed", no_speed, "Skip the speed benchmarks");
+    app.add_flag("--no-scale", no_scale, "Skip the 1 M / 10 M triangle builds");
+    app.add_flag("!--no-10m", large, "Skip the 10 M triangle build only");
+    app.add_flag("--no-figure", no_figure, "Skip the Fig. 14 grid");
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        int code = app.exit(e);
+        return code == 0 ? 0 : 2;
+    }
+    try {
+        std::vector<double> percents;
+        std::stringstream ps(percents_text);
+        for (std::string item; std::getline(ps, item, ',');) {
+            char* end = nullptr;
+            double p = std::strtod(item.c_str(), &end);
+            if (end == item.c_str() || *end || !(p >= 0 && p <= 100)) {
+                std::fprintf(stderr, "lodlab bench: bad percentage '%s'\n", item.c_str());
+                return 2;
+            }
+            percents.push_back(p);
+        }
+        std::string root = LODLAB_SOURCE_DIR;
+        std::string bunny_path = std::string(LODLAB_BINARY_DIR) + "/meshes/bunny.obj";
+        if (meshes.empty()) meshes = {root + "/assets/cow.off", bunny_path};
+        for (const std::string& m : meshes)
+            if (access(m.c_str(), R_OK) != 0) {
+                std::fprintf(stderr, "%s: missing (scripts/fetch-meshes.sh fetches the bunny)\n", m.c_str());
+                return 1;
+            }
+        mkdir(out.c_str(), 0755);
+        std::string report;
+        if (!no_sweep) {
+            std::vector<Row> rows;
+            for (const std::string& m : meshes) {
+                std::fprintf(stderr, "sweep: %s\n", m.c_str());
+                Mesh mesh = read_mesh(m);
+                std::vector<Row> r = sweep(m, mesh, percents);
+                rows.insert(rows.end(), r.begin(), r.end());
+            }
+            write_csv(out + "/sweep.csv", rows);
+            std::vector<std::string> pngs;
+            bool plotted = plot(out, rows, &pngs);
+            std::string table = peer_table(rows);
+            write_file_atomic(out + "/peer_table.md", table);
+            report += "## Quality and time at 90 % and 95 %\n\n" + table + "\n";
+            std::printf("wrote %s/sweep.csv, %s/peer_table.md%s\n", out.c_str(), out.c_str(),
+                        plotted ? (", and " + std::to_string(pngs.size()) + " plots").c_str()
+                                : " (gnuplot failed: no plots)");
+        }
+        if (!no_speed || !no_scale) {
+            if (access(bunny_path.c_str(), R_OK) != 0) {
+                std::fprintf(stderr, "%s: missing (scripts/fetch-meshes.sh fetches it)\n", bunny_path.c_str());
+                return 1;
+            }
+            Mesh bunny = read_mesh(bunny_path);
+            if (!no_speed) {
+                Mesh million = subdivide(bunny, 4);
+                std::string table = speed_benchmarks(bunny, million, repetitions, filter);
+                write_file_atomic(out + "/speed.md", table);
+                report += "## Speed\n\n" + table + "\n";
+            }
+            if (!no_scale) {
+                std::string table = scale_table(bunny, out, large);
+                write_file_atomic(out + "/scale.md", table);
+                report += "## Scale\n\n" + table + "\n";
+            }
+        }
+        std::string lodview = executable_dir() + "/lodview";
+        if (!no_figure && access(lodview.c_str(), X_OK) == 0) {
+            ChildRun r = run_child({lodview, "--headless", "--mesh", root + "/assets/cow.off", "--compare",
+                                    "fmlod,melod,fmslod,dclod,tclod,vollod,pvlod,qem", "--views", "all", "--percent",
+                                    "95", "--size", "200x150", "--out", out + "/fig14_cow.png"});
+            report +=
+                std::string("\nFig. 14 grid: ") + (r.status == 0 ? out + "/fig14_cow.png" : "lodview failed") + "\n";
+        }
+        write_file_atomic(out + "/report.md", report);
+        std::printf("%s", report.c_str());
+        return 0;
+    } catch (const InputError& e) {
+        std::fprintf(stderr, "%s\n", e.what());
+        return 1;
+    }
+}
