@@ -10,8 +10,19 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(LODLAB_BUILD_TESTS "Build the GoogleTest suite" ON)
+# AddressSanitizer + UndefinedBehaviorSanitizer over everything (CI's second build).
+option(LODLAB_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(LODLAB_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+# libFuzzer targets (clang only): scripts/fuzz.sh configures a build with this on.
+option(LODLAB_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+if(LODLAB_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
-find_package(tinyobjloader REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 
@@ -26,7 +37,6 @@ add_library(lodcore STATIC
   core/metro.cpp
 )
 target_include_directories(lodcore PUBLIC core)
-target_link_libraries(lodcore PUBLIC tinyobjloader::tinyobjloader)
 target_compile_options(lodcore PRIVATE -Wall -Wextra)
 
 # ---- app: the lodlab CLI ----------------------------------------------------------------
@@ -91,10 +101,12 @@ if(LODLAB_BUILD_TESTS)
     tests/test_sequence.cpp
     tests/test_lod_select.cpp
     tests/test_metro.cpp
+    tests/test_robustness.cpp
   )
   target_link_libraries(lodlab_tests PRIVATE lodcore GTest::gtest GTest::gtest_main)
   target_compile_definitions(lodlab_tests PRIVATE
     LODLAB_ASSETS="${CMAKE_SOURCE_DIR}/assets"
+    LODLAB_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data"
     LODLAB_BINARY="$<TARGET_FILE:lodlab>")
   add_dependencies(lodlab_tests lodlab)
   if(TARGET lodlab_bench)
@@ -108,4 +120,15 @@ if(LODLAB_BUILD_TESTS)
   endif()
   include(GoogleTest)
   gtest_discover_tests(lodlab_tests DISCOVERY_TIMEOUT 60)
+endif()
+
+# ---- fuzz targets -------------------------------------------------------------------------
+if(LODLAB_FUZZ)
+  foreach(format obj off ply)
+    add_executable(fuzz_${format} tests/fuzz/fuzz_mesh.cpp)
+    target_compile_definitions(fuzz_${format} PRIVATE LODLAB_FUZZ_FORMAT="${format}")
+    target_link_libraries(fuzz_${format} PRIVATE lodcore -fsanitize=fuzzer)
+  endforeach()
+  add_executable(fuzz_lodseq tests/fuzz/fuzz_lodseq.cpp)
+  target_link_libraries(fuzz_lodseq PRIVATE lodcore -fsanitize=fuzzer)
 endif()

@@ -229,7 +229,7 @@ public:
     void ReportRuns(const std::vector<Run>& runs) override {
         for (const Run& r : runs) {
             if (r.aggregate_name != "median") continue;
-            std::string name = r.run_name.str();
+            std::string name = r.run_name.str(); // e.g. "BuildFull/dclod/iterations:1/real_time"
             median_seconds[name] = r.GetAdjustedRealTime() / benchmark::GetTimeUnitMultiplier(r.time_unit);
             for (auto& [k, c] : r.counters)
                 counters[name][k] = c.value;
@@ -383,7 +383,7 @@ std::string speed_benchmarks(const Mesh& bunny, const Mesh& million, int repetit
     benchmark::Shutdown();
 
     std::ostringstream t;
-    double peer = capture.median_seconds["MeshoptSimplify5pct_median"];
+    double peer = capture.median_seconds["MeshoptSimplify5pct/real_time"];
     char line[512];
     t << "| benchmark (bunny, " << bunny.triangle_count()
       << " triangles) | median | vs meshopt_simplify to 5 % | target |\n"
@@ -391,7 +391,7 @@ std::string speed_benchmarks(const Mesh& bunny, const Mesh& million, int repetit
     std::snprintf(line, sizeof line, "| meshopt_simplify to 5 %% | %.1f ms | 1.00 | |\n", peer * 1e3);
     t << line;
     for (Measure m : kMethods) {
-        std::string key = std::string("BuildFull/") + measure_info(m).name + "/iterations:1/real_time_median";
+        std::string key = std::string("BuildFull/") + measure_info(m).name + "/iterations:1/real_time";
         auto it = capture.median_seconds.find(key);
         if (it == capture.median_seconds.end()) continue;
         double ratio = peer > 0 ? it->second / peer : 0;
@@ -400,15 +400,15 @@ std::string speed_benchmarks(const Mesh& bunny, const Mesh& million, int repetit
                       it->second * 1e3, ratio, target, ratio <= target ? "met" : "**not met**");
         t << line;
     }
-    auto replay = capture.counters.find("ReplaySweep/bunny/real_time_median");
+    auto replay = capture.counters.find("ReplaySweep/bunny/real_time");
     if (replay != capture.counters.end() && replay->second["records"] > 0) {
-        double ns = capture.median_seconds["ReplaySweep/bunny/real_time_median"] * 1e9 / replay->second["records"];
+        double ns = capture.median_seconds["ReplaySweep/bunny/real_time"] * 1e9 / replay->second["records"];
         std::snprintf(line, sizeof line,
                       "| replay 100 %% -> coarsest -> 100 %% | %.1f ns per record | | <= 20 ns %s |\n", ns,
                       ns <= 20 ? "met" : "**not met**");
         t << line;
     }
-    auto step = capture.median_seconds.find("SliderStep1pct/1M/real_time_median");
+    auto step = capture.median_seconds.find("SliderStep1pct/1M/real_time");
     if (step != capture.median_seconds.end()) {
         std::snprintf(line, sizeof line, "| 1 %% slider step, %zu triangles | %.3f ms | | <= 0.5 ms %s |\n",
                       million.triangle_count(), step->second * 1e3, step->second <= 5e-4 ? "met" : "**not met**");

@@ -1,4 +1,4 @@
-// lodlab core: mesh readers (OBJ through tinyobjloader, OFF, PLY) and writers.
+// lodlab core: mesh readers (OBJ, OFF, PLY) and writers.
 //
 // Every reader checks what it is given before it trusts it: header counts are compared with
 // the bytes that are really there before anything is allocated, every index is range-checked
@@ -501,79 +501,51 @@ RawMesh parse_ply(const std::string& bytes, const std::string& name) {
 }
 
 // ===========================================================================================
-// OBJ (tinyobjloader, polygons kept so that all formats are triangulated the same way)
+// OBJ: `v` and `f` (with v, v/vt, v//vn, v/vt/vn corners, negative = relative indices), `l` and
+// `p` counted as noise; everything else (vt, vn, o, g, s, usemtl, mtllib, ...) is ignored.
 // ===========================================================================================
 
 RawMesh parse_obj(const std::string& bytes, const std::string& name) {
     if (bytes.empty()) throw InputError(name, "empty file");
     require_text(bytes, 0, name);
-    tinyobj::ObjReaderConfig config;
-    config.triangulate = false;
-    config.vertex_color = false;
-    tinyobj::ObjReader reader;
-    if (!reader.ParseFromString(bytes, "", config)) {
-        std::string err = reader.Error();
-        while (!err.empty() && (err.back() == '\n' || err.back() == '\r'))
-            err.pop_back();
-        std::replace(err.begin(), err.end(), '\n', ' ');
-        throw InputError(name, err.empty() ? "cannot parse OBJ" : err);
-    }
-    const tinyobj::attrib_t& attrib = reader.GetAttrib();
     RawMesh raw;
-    size_t vertex_count = attrib.vertices.size() / 3;
-    raw.positions.resize(vertex_count * 3);
-    for (size_t i = 0; i < vertex_count * 3; ++i) {
-        check_finite(attrib.vertices[i], i / 3, name);
-        raw.positions[i] = float(attrib.vertices[i]);
-    }
     raw.face_offsets.push_back(0);
-    // tinyobjloader silently drops `f` lines with fewer than 3 corners: count them here. It
-    // also stores each face's corner count in an unsigned char, so a face of more than 255
-    // corners comes back with its count modulo 256: the sizes seen here repair that.
-    std::vector<size_t> face_sizes;
-    for (size_t pos = 0; pos < bytes.size();) {
-        size_t end = bytes.find_first_of("\r\n", pos);
-        if (end == std::string::npos) end = bytes.size();
-        size_t i = pos;
-        while (i < end && (bytes[i] == ' ' || bytes[i] == '\t'))
-            ++i;
-        if (i + 1 < end && bytes[i] == 'f' && (bytes[i + 1] == ' ' || bytes[i + 1] == '\t')) {
-            size_t tokens = 0;
-            for (size_t j = i + 1; j < end;) {
-                while (j < end && (bytes[j] == ' ' || bytes[j] == '\t'))
-                    ++j;
-                if (j < end && bytes[j] != '#')
-                    ++tokens;
-                else
-                    break;
-                while (j < end && bytes[j] != ' ' && bytes[j] != '\t')
-                    ++j;
+    TextScanner sc(bytes, 0, name);
+    std::vector<std::string_view> tokens;
+    while (sc.next_line(tokens)) {
+        std::string_view kind = tokens[0];
+        if (kind == "v") {
+            // x y z, optionally followed by w or a colour: the first three are the position
+            if (tokens.size() < 4) sc.fail("vertex with fewer than 3 coordinates");
+            for (int k = 0; k < 3; ++k) {
+                double c;
+                if (!parse_double(tokens[1 + k], &c)) sc.fail("bad coordinate '" + std::string(tokens[1 + k]) + "'");
+                if (!std::isfinite(c) || std::fabs(c) > 3.0e38) sc.fail("non-finite coordinate");
+                raw.positions.push_back(float(c));
             }
-            if (tokens < 3)
-                ++raw.line_count;
-            else
-                face_sizes.push_back(tokens);
-        }
-        pos = end + 1;
-    }
-    size_t face = 0;
-    for (const tinyobj::shape_t& shape : reader.GetShapes()) {
-        size_t corner = 0;
-        for (unsigned int n : shape.mesh.num_face_vertices) {
-            if (face < face_sizes.size() && face_sizes[face] > 255 && (face_sizes[face] & 255) == n)
-                n = unsigned(face_sizes[face]);
-            if (corner + n > shape.mesh.indices.size()) throw InputError(name, "inconsistent face data");
-            for (unsigned int k = 0; k < n; ++k) {
-                int idx = shape.mesh.indices[corner + k].vertex_index;
-                check_index(idx, vertex_count, face, name);
-                raw.face_indices.push_back(uint32_t(idx));
+        } else if (kind == "f") {
+            if (tokens.size() < 4) {
+                ++raw.line_count; // 0-2 corners: not a surface (paper §3: noise)
+                continue;
             }
-            corner += n;
+            long long count = (long long)raw.vertex_count();
+            for (size_t i = 1; i < tokens.size(); ++i) {
+                std::string_view t = tokens[i].substr(0, tokens[i].find('/'));
+                long long idx;
+                if (!parse_int(t, &idx)) sc.fail("bad vertex index '" + std::string(tokens[i]) + "'");
+                long long resolved = idx > 0 ? idx - 1 : count + idx; // OBJ counts from 1; -1 = last
+                if (idx == 0 || resolved < 0 || resolved >= count)
+                    sc.fail("vertex index " + std::to_string(idx) + " outside the " + std::to_string(count) +
+                            " vertices defined so far");
+                raw.face_indices.push_back(uint32_t(resolved));
+            }
+            if (raw.face_indices.size() > UINT32_MAX) sc.fail("too many face corners");
             raw.face_offsets.push_back(uint32_t(raw.face_indices.size()));
-            ++face;
+        } else if (kind == "l") {
+            ++raw.line_count;
+        } else if (kind == "p") {
+            raw.point_count += tokens.size() - 1;
         }
-        raw.line_count += shape.lines.num_line_vertices.size();
-        raw.point_count += shape.points.indices.size();
     }
     return raw;
 }

@@ -1,6 +1,6 @@
 // lodlab core: triangle meshes, input and the noise filter of Ng & Wong §3 step (1).
 //
-// Everything that enters lodlab passes through read_mesh(): it reads OBJ (tinyobjloader),
+// Everything that enters lodlab passes through read_mesh(): it reads OBJ,
 // OFF and PLY (ASCII, binary little and big endian), triangulates polygons, and drops the
 // "noise" the paper's first step talks about. Errors a user can act on are thrown as
 // lod::InputError whose what() is one line: "FILE: problem".

@@ -698,8 +698,8 @@ void Engine::qem_cost(uint32_t v, uint32_t w, CandidateCost* out) {
     Quadric q = quadric_[v];
     q += quadric_[w];
     Vec3 p = pos_[w];
-    bool may_move = class_[w] != VertexClass::Locked &&
-                    !(class_[w] == VertexClass::Boundary && class_[v] != VertexClass::Boundary);
+    bool may_move =
+        class_[w] != VertexClass::Locked && !(class_[w] == VertexClass::Boundary && class_[v] != VertexClass::Boundary);
     if (may_move) {
         Vec3 candidates[3] = {pos_[w], pos_[v], 0.5 * (pos_[v] + pos_[w])};
         double best = kInf;
@@ -988,7 +988,13 @@ void Engine::validate(size_t index) const {
         for (int k = 0; k < 3; ++k)
             if (!vertex_alive_[c[k]]) fail("triangle " + std::to_string(t) + " uses a removed vertex");
         Vec3 n = cross(pos_[c[1]] - pos_[c[0]], pos_[c[2]] - pos_[c[0]]);
-        if (!(length(n) > 0)) fail("triangle " + std::to_string(t) + " is degenerate");
+        if (!(length(n) > 0)) {
+            // Only a collapse that makes a triangle degenerate is a fault: with an extreme
+            // coordinate range (1e17 beside 1) the unit-diagonal normalisation can leave input
+            // triangles degenerate from the start.
+            if (dot(tri_normal_[t], tri_normal_[t]) > 0) fail("triangle " + std::to_string(t) + " became degenerate");
+            continue;
+        }
         if (dot(normalized(n), tri_normal_[t]) < cos_max_angle_ - 1e-9)
             fail("triangle " + std::to_string(t) + " flipped");
     }

@@ -9,7 +9,7 @@ mode=${1:-run}
 here=$(cd "$(dirname "$0")/.." && pwd)
 build=${LODLAB_BUILD_DIR:-$here/build}
 
-packages=(cmake ninja-build g++ pkg-config libtinyobjloader-dev libcli11-dev libgtest-dev
+packages=(cmake ninja-build g++ pkg-config libcli11-dev libgtest-dev
           libbenchmark-dev libmeshoptimizer-dev
           libglfw3-dev libglm-dev libimgui-dev python3-glad libstb-dev libegl-dev libosmesa6-dev
           libegl-mesa0 libgl1-mesa-dri)
