@@ -454,6 +454,14 @@ int run_field(const Options& o) {
 
 } // namespace lodview
 
+#if defined(__SANITIZE_ADDRESS__)
+// Sanitizer build (LODLAB_SANITIZE): Mesa's llvmpipe leaks a few small blocks per GL context
+// from its JIT-compiled code, where LeakSanitizer can neither unwind nor suppress them by
+// library name. Leak checking is therefore off for lodview only; every other AddressSanitizer
+// check and UBSan stay on, and lodlab and the tests keep leak checking.
+extern "C" const char* __asan_default_options() { return "detect_leaks=0"; }
+#endif
+
 int main(int argc, char** argv) {
     using namespace lodview;
     CLI::App app{"lodview: real-time level-of-detail viewer (window, or headless capture with --headless)"};

@@ -2,7 +2,9 @@
 # lodlab set-up on Debian 12: installs what is missing (Debian packages only), builds, and
 #   bootstrap.sh run   runs the main job: the viewer on the bundled cow (with no display, a
 #                      headless screenshot) after the paper's cow reference run (Fig. 17)
-#   bootstrap.sh test  runs the test suite (ctest prints its summary)
+#   bootstrap.sh test  runs the test suite (ctest prints its summary), then the same suite built
+#                      with AddressSanitizer + UndefinedBehaviorSanitizer in build-asan/
+#                      (LODLAB_SANITIZE=0 skips that second pass)
 #   bootstrap.sh bench fetches the large meshes and runs `lodlab bench` (several minutes)
 set -euo pipefail
 mode=${1:-run}
@@ -43,7 +45,15 @@ case "$mode" in
     fi
     ;;
   test)
-    cd "$build" && ctest --output-on-failure -j "$(nproc)"
+    (cd "$build" && ctest --output-on-failure -j "$(nproc)")
+    if [ "${LODLAB_SANITIZE:-1}" != 0 ]; then
+      asan=${LODLAB_ASAN_BUILD_DIR:-$here/build-asan}
+      echo "== the same suite under AddressSanitizer + UndefinedBehaviorSanitizer ($asan)"
+      cmake -S "$here" -B "$asan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLODLAB_SANITIZE=ON \
+        -DLODLAB_BUILD_BENCH=OFF >/dev/null
+      cmake --build "$asan" -j "$(nproc)"
+      (cd "$asan" && UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure -j "$(nproc)")
+    fi
     ;;
   bench)
     [ -f "$build/meshes/bunny.obj" ] || bash "$here/scripts/fetch-meshes.sh" "$build/meshes"
