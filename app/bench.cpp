@@ -176,10 +176,10 @@ bool plot(const std::string& dir, const std::vector<Row>& rows, std::vector<std:
             pngs->push_back(dir + "/" + png);
             g << "set output '" << dir << "/" << png << "'\n";
             if (kind == 0)
-                g << "set logscale y\nset ylabel 'Metro mean error / bbox diagonal'\nset title '" << mesh
-                  << ": mean geometric error vs simplification (cf. Figs. 10, 12)'\n";
+                g << "set logscale y\nset format y '%.0e'\nset ylabel 'Metro mean error / bbox diagonal'\nset title '"
+                  << mesh << ": mean geometric error vs simplification (cf. Figs. 10, 12)'\n";
             else
-                g << "unset logscale y\nset ylabel 'time to simplify (s)'\nset title '" << mesh
+                g << "unset logscale y\nset format y '%g'\nset ylabel 'time to simplify (s)'\nset title '" << mesh
                   << ": processing time vs simplification (cf. Figs. 11, 13)'\n";
             g << "plot ";
             bool first = true;
@@ -446,7 +446,7 @@ ChildRun run_child(const std::vector<std::string>& args) {
     return r;
 }
 
-std::string scale_table(const Mesh& bunny, const std::string& dir, bool large) {
+std::string scale_table(const Mesh& bunny, const std::string& dir, bool large, bool keep) {
     std::string lodlab = executable_dir() + "/lodlab";
     std::ostringstream t;
     t << "| mesh | triangles | `lodlab build --methods dclod` | peak memory | per triangle | .lodseq per triangle |\n"
@@ -483,7 +483,7 @@ std::string scale_table(const Mesh& bunny, const std::string& dir, bool large) {
                 tri_ratio, nlogn);
             t << line;
         }
-        std::remove(ply.c_str());
+        if (!keep) std::remove(ply.c_str());
         std::remove(seq.c_str());
     }
     return t.str();
@@ -498,7 +498,7 @@ int main(int argc, char** argv) {
     std::string percents_text = "10,15,20,25,30,35,40,45,50,55,60,65,70,75,80,85,90,95";
     std::string filter;
     int repetitions = 5;
-    bool no_sweep = false, no_speed = false, no_scale = false, large = true, no_figure = false;
+    bool no_sweep = false, no_speed = false, no_scale = false, large = true, no_figure = false, keep = false;
     app.add_option("--mesh", meshes, "Meshes for the sweep (default: assets/cow.off and the fetched bunny)");
     app.add_option("--out", out, "Directory for the CSV, plots and tables");
     app.add_option("--percents", percents_text, "Comma list of percentages of vertices removed");
@@ -510,6 +510,7 @@ int main(int argc, char** argv) {
     app.add_flag("--no-scale", no_scale, "Skip the 1 M / 10 M triangle builds");
     app.add_flag("!--no-10m", large, "Skip the 10 M triangle build only");
     app.add_flag("--no-figure", no_figure, "Skip the Fig. 14 grid");
+    app.add_flag("--keep-meshes", keep, "Keep the generated 1 M / 10 M triangle PLY files in --out");
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -569,7 +570,7 @@ int main(int argc, char** argv) {
                 report += "## Speed\n\n" + table + "\n";
             }
             if (!no_scale) {
-                std::string table = scale_table(bunny, out, large);
+                std::string table = scale_table(bunny, out, large, keep);
                 write_file_atomic(out + "/scale.md", table);
                 report += "## Scale\n\n" + table + "\n";
             }

@@ -13,7 +13,7 @@ CC=clang CXX=clang++ cmake -S "$here" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Re
 cmake --build "$build" -j "$(nproc)" --target fuzz_obj fuzz_off fuzz_ply fuzz_lodseq lodlab
 found=$here/tests/data/fuzz-found
 crashed=0
-for format in obj off ply lodseq; do
+for format in ${LODLAB_FUZZ_TARGETS:-obj off ply lodseq}; do
   corpus=$build/corpus/$format
   mkdir -p "$corpus" "$build/artifacts"
   cp "$here"/tests/data/bad/*."$format" "$corpus"/ 2>/dev/null || true
