@@ -198,23 +198,26 @@ bool plot(const std::string& dir, const std::vector<Row>& rows, std::vector<std:
 
 std::string peer_table(const std::vector<Row>& rows) {
     std::ostringstream t;
-    t << "| mesh | % | method | faces | Metro mean | Metro max | vs meshopt mean | time (s) |\n"
-         "|---|---|---|---|---|---|---|---|\n";
+    t << "| mesh | % | method | faces | Metro mean | Metro max | mean vs meshopt | time (s) | time vs meshopt |\n"
+         "|---|---|---|---|---|---|---|---|---|\n";
     for (const Row& r : rows) {
         if (r.percent != 90 && r.percent != 95) continue;
         const Row* peer = nullptr;
         for (const Row& q : rows)
             if (q.mesh == r.mesh && q.percent == r.percent && q.method == "meshopt") peer = &q;
-        char line[512];
+        char line[512], error_ratio[32] = "", time_ratio[32] = "";
         double d = r.metro.diagonal;
-        std::snprintf(line, sizeof line, "| %s | %.0f | %s | %zu | %.3e | %.3e | %s | %.4f |\n", r.mesh.c_str(),
-                      r.percent, r.method.c_str(), r.faces, r.metro.mean / d, r.metro.max / d,
-                      peer ? (std::to_string(r.metro.mean / peer->metro.mean).substr(0, 5) + "x").c_str() : "",
-                      r.seconds);
+        if (peer && peer->metro.mean > 0)
+            std::snprintf(error_ratio, sizeof error_ratio, "%.3fx", r.metro.mean / peer->metro.mean);
+        if (peer && peer->seconds > 0) std::snprintf(time_ratio, sizeof time_ratio, "%.1fx", r.seconds / peer->seconds);
+        std::snprintf(line, sizeof line, "| %s | %.0f | %s | %zu | %.3e | %.3e | %s | %.4f | %s |\n", r.mesh.c_str(),
+                      r.percent, r.method.c_str(), r.faces, r.metro.mean / d, r.metro.max / d, error_ratio, r.seconds,
+                      time_ratio);
         t << line;
     }
-    t << "\nErrors relative to the original's bounding-box diagonal; `vs meshopt` is the mean error "
-         "divided by meshopt_simplify's at the same triangle count (below 1: lodlab is closer).\n";
+    t << "\nErrors relative to the original's bounding-box diagonal; `mean vs meshopt` is the mean error "
+         "divided by meshopt_simplify's at the same triangle count (below 1: lodlab is closer); `time vs "
+         "meshopt` is the time to simplify that far divided by meshopt_simplify's, measured in the same run.\n";
     return t.str();
 }
 

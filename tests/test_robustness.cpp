@@ -85,8 +85,9 @@ struct Outcome {
 };
 
 Outcome attempt(const std::string& command, const std::string& out_dir) {
-    // `timeout` turns a hang into exit 124, which no check below accepts.
-    CommandResult r = run("timeout 60 " + command);
+    // `timeout` turns a hang (or anything slower than a few seconds, with sanitizer headroom) into exit 124, which no
+    // check below accepts.
+    CommandResult r = run("timeout 20 " + command);
     return {r.exit_code, r.err, list_dir(out_dir)};
 }
 
