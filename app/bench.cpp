@@ -13,6 +13,7 @@
 //  4. Fig. 14 grid through `lodview --headless --compare` when the viewer is built.
 //
 // meshoptimizer and Google Benchmark are linked into this program only, never into the core.
+#include "cli_support.h"
 #include "metro.h"
 #include "sequence.h"
 #include "simplify.h"
@@ -50,14 +51,6 @@ double seconds_since(Clock::time_point t) { return std::chrono::duration<double>
 double median(std::vector<double> v) {
     std::sort(v.begin(), v.end());
     return v.empty() ? 0.0 : v[v.size() / 2];
-}
-
-std::string executable_dir() {
-    char buf[4096];
-    ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
-    if (n <= 0) return ".";
-    std::string p(buf, size_t(n));
-    return p.substr(0, p.find_last_of('/'));
 }
 
 std::string stem(const std::string& path) {
@@ -450,7 +443,7 @@ ChildRun run_child(const std::vector<std::string>& args) {
 }
 
 std::string scale_table(const Mesh& bunny, const std::string& dir, bool large, bool keep) {
-    std::string lodlab = executable_dir() + "/lodlab";
+    std::string lodlab = lodapp::executable_dir() + "/lodlab";
     std::ostringstream t;
     t << "| mesh | triangles | `lodlab build --methods dclod` | peak memory | per triangle | .lodseq per triangle |\n"
          "|---|---|---|---|---|---|\n";
@@ -578,7 +571,7 @@ int main(int argc, char** argv) {
                 report += "## Scale\n\n" + table + "\n";
             }
         }
-        std::string lodview = executable_dir() + "/lodview";
+        std::string lodview = lodapp::executable_dir() + "/lodview";
         if (!no_figure && access(lodview.c_str(), X_OK) == 0) {
             ChildRun r = run_child({lodview, "--headless", "--mesh", root + "/assets/cow.off", "--compare",
                                     "fmlod,melod,fmslod,dclod,tclod,vollod,pvlod,qem", "--views", "all", "--percent",

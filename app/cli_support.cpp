@@ -25,6 +25,14 @@ Progress::~Progress() {
 
 bool Progress::interrupted() { return g_interrupted; }
 
+std::string executable_dir() {
+    char buf[4096];
+    ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
+    if (n <= 0) return ".";
+    std::string p(buf, size_t(n));
+    return p.substr(0, p.find_last_of('/'));
+}
+
 std::function<bool(double)> Progress::callback() {
     return [this](double fraction) {
         if (tty_) {

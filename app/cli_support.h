@@ -26,6 +26,10 @@ private:
     bool drawn_ = false;
 };
 
+/// Directory of the running executable (from /proc/self/exe), without the trailing '/';
+/// "." when it cannot be read. Used to find the sibling programs (lodlab_bench, lodview).
+std::string executable_dir();
+
 /// Builds one JSON object, keys in insertion order.
 class Json {
 public:

@@ -570,11 +570,7 @@ int run_menu(std::string input, const std::string& output) {
 // `lodlab bench ...` runs lodlab_bench from the same directory (it links meshoptimizer and
 // Google Benchmark, which lodlab itself does not).
 int exec_bench(int argc, char** argv) {
-    char buf[4096];
-    ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
-    std::string dir = n > 0 ? std::string(buf, size_t(n)) : std::string(argv[0]);
-    dir = dir.substr(0, dir.find_last_of('/') + 1);
-    std::string bench = dir + "lodlab_bench";
+    std::string bench = lodapp::executable_dir() + "/lodlab_bench";
     std::vector<char*> args = {bench.data()};
     for (int i = 2; i < argc; ++i)
         args.push_back(argv[i]);
