@@ -67,7 +67,7 @@ std::string lodseq_cases_dir() {
 std::vector<std::string> corpus() {
     std::vector<std::string> files;
     for (const std::string& n : list_dir(data_dir() + "/bad"))
-        if (n.find('.') != std::string::npos && n.substr(n.size() - 3) != ".py")
+        if (n.find('.') != std::string::npos && file_extension(n) != "py")
             files.push_back(data_dir() + "/bad/" + n);
     for (const std::string& n : list_dir(data_dir() + "/fuzz-found"))
         if (n.find('.') != std::string::npos) files.push_back(data_dir() + "/fuzz-found/" + n);
