@@ -1,5 +1,6 @@
 // lodlab core: Metro-style sampled surface distance (Cignoni et al. 1998), see metro.h.
 #include "metro.h"
+#include "vec3.h"
 
 #include <algorithm>
 #include <cmath>
@@ -11,54 +12,49 @@ namespace {
 
 constexpr uint32_t kLeafSize = 4;
 
-struct P3 {
-    double x, y, z;
-};
-inline P3 sub(P3 a, P3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-inline double dot3(P3 a, P3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-inline P3 cross3(P3 a, P3 b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
-inline P3 lerp3(P3 a, P3 b, double t) { return {a.x + t * (b.x - a.x), a.y + t * (b.y - a.y), a.z + t * (b.z - a.z)}; }
+using detail::Vec3;
+inline Vec3 lerp(Vec3 a, Vec3 b, double t) { return a + t * (b - a); }
 
 // Squared distance from p to triangle (a, b, c): the Voronoi-region walk of Ericson,
 // "Real-Time Collision Detection" §5.1.5, written with barycentric parameters.
-double point_triangle_sq(P3 p, P3 a, P3 b, P3 c) {
-    P3 ab = sub(b, a), ac = sub(c, a), ap = sub(p, a);
-    double d1 = dot3(ab, ap), d2 = dot3(ac, ap);
-    P3 q;
+double point_triangle_sq(Vec3 p, Vec3 a, Vec3 b, Vec3 c) {
+    Vec3 ab = b - a, ac = c - a, ap = p - a;
+    double d1 = dot(ab, ap), d2 = dot(ac, ap);
+    Vec3 q;
     if (d1 <= 0 && d2 <= 0) {
         q = a; // vertex region A
     } else {
-        P3 bp = sub(p, b);
-        double d3 = dot3(ab, bp), d4 = dot3(ac, bp);
+        Vec3 bp = p - b;
+        double d3 = dot(ab, bp), d4 = dot(ac, bp);
         if (d3 >= 0 && d4 <= d3) {
             q = b; // vertex region B
         } else {
             double vc = d1 * d4 - d3 * d2;
             if (vc <= 0 && d1 >= 0 && d3 <= 0) {
-                q = lerp3(a, b, d1 / (d1 - d3)); // edge AB
+                q = lerp(a, b, d1 / (d1 - d3)); // edge AB
             } else {
-                P3 cp = sub(p, c);
-                double d5 = dot3(ab, cp), d6 = dot3(ac, cp);
+                Vec3 cp = p - c;
+                double d5 = dot(ab, cp), d6 = dot(ac, cp);
                 if (d6 >= 0 && d5 <= d6) {
                     q = c; // vertex region C
                 } else {
                     double vb = d5 * d2 - d1 * d6;
                     if (vb <= 0 && d2 >= 0 && d6 <= 0) {
-                        q = lerp3(a, c, d2 / (d2 - d6)); // edge AC
+                        q = lerp(a, c, d2 / (d2 - d6)); // edge AC
                     } else {
                         double va = d3 * d6 - d5 * d4;
                         if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
-                            q = lerp3(b, c, (d4 - d3) / ((d4 - d3) + (d5 - d6))); // edge BC
+                            q = lerp(b, c, (d4 - d3) / ((d4 - d3) + (d5 - d6))); // edge BC
                         } else {
                             double denom = va + vb + vc;
                             if (!(denom > 0)) {
                                 // degenerate triangle: the closest of its three edges
-                                auto seg = [&](P3 s, P3 e) {
-                                    P3 d = sub(e, s);
-                                    double len = dot3(d, d);
-                                    double t = len > 0 ? std::clamp(dot3(sub(p, s), d) / len, 0.0, 1.0) : 0.0;
-                                    P3 r = sub(p, lerp3(s, e, t));
-                                    return dot3(r, r);
+                                auto seg = [&](Vec3 s, Vec3 e) {
+                                    Vec3 d = e - s;
+                                    double len = dot(d, d);
+                                    double t = len > 0 ? std::clamp(dot(p - s, d) / len, 0.0, 1.0) : 0.0;
+                                    Vec3 r = p - lerp(s, e, t);
+                                    return dot(r, r);
                                 };
                                 return std::min(seg(a, b), std::min(seg(b, c), seg(a, c)));
                             }
@@ -70,8 +66,8 @@ double point_triangle_sq(P3 p, P3 a, P3 b, P3 c) {
             }
         }
     }
-    P3 r = sub(p, q);
-    return dot3(r, r);
+    Vec3 r = p - q;
+    return dot(r, r);
 }
 
 // SplitMix64 (Steele, Lea & Flood 2014): tiny, seedable, identical on every platform.
@@ -86,7 +82,7 @@ struct Random {
     }
 };
 
-P3 vertex(const Mesh& m, uint32_t i) {
+Vec3 vertex(const Mesh& m, uint32_t i) {
     return {m.positions[3 * size_t(i)], m.positions[3 * size_t(i) + 1], m.positions[3 * size_t(i) + 2]};
 }
 
@@ -193,7 +189,7 @@ uint32_t ClosestPointTree::build(uint32_t first, uint32_t count, std::vector<flo
 
 double ClosestPointTree::squared_distance(const double q[3], uint32_t* hint) const {
     if (nodes_.empty()) return std::numeric_limits<double>::infinity();
-    P3 p{q[0], q[1], q[2]};
+    Vec3 p{q[0], q[1], q[2]};
     auto tri = [&](uint32_t i) {
         const double* c = &corners_[9 * size_t(i)];
         return point_triangle_sq(p, {c[0], c[1], c[2]}, {c[3], c[4], c[5]}, {c[6], c[7], c[8]});
@@ -252,7 +248,7 @@ MetroDirection metro_direction(const Mesh& from, const Mesh& to, const MetroOpti
     Random rng{options.seed};
     uint32_t hint = UINT32_MAX;
     double max_sq = 0;
-    auto measure = [&](P3 p) {
+    auto measure = [&](Vec3 p) {
         double q[3] = {p.x, p.y, p.z};
         double d = tree.squared_distance(q, &hint);
         max_sq = std::max(max_sq, d);
@@ -282,13 +278,13 @@ MetroDirection metro_direction(const Mesh& from, const Mesh& to, const MetroOpti
     edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
     std::vector<double> weight(edges.size());
     for (size_t e = 0; e < edges.size(); ++e) {
-        P3 d = sub(vertex(from, edges[e].second), vertex(from, edges[e].first));
-        weight[e] = std::sqrt(dot3(d, d));
+        Vec3 d = vertex(from, edges[e].second) - vertex(from, edges[e].first);
+        weight[e] = std::sqrt(dot(d, d));
     }
     distribute(weight, face_budget / 4, [&](size_t e, size_t n) {
-        P3 a = vertex(from, edges[e].first), b = vertex(from, edges[e].second);
+        Vec3 a = vertex(from, edges[e].first), b = vertex(from, edges[e].second);
         for (size_t i = 0; i < n; ++i)
-            measure(lerp3(a, b, (double(i) + 0.5) / double(n)));
+            measure(lerp(a, b, (double(i) + 0.5) / double(n)));
         out.edge_samples += n;
     });
 
@@ -296,20 +292,20 @@ MetroDirection metro_direction(const Mesh& from, const Mesh& to, const MetroOpti
     // (Turk 1990 / Osada et al. 2002: p = (1 - sqrt r1) a + sqrt r1 (1 - r2) b + sqrt r1 r2 c).
     weight.assign(nt, 0);
     for (size_t t = 0; t < nt; ++t) {
-        P3 a = vertex(from, from.indices[3 * t]), b = vertex(from, from.indices[3 * t + 1]),
-           c = vertex(from, from.indices[3 * t + 2]);
-        P3 n = cross3(sub(b, a), sub(c, a));
-        weight[t] = 0.5 * std::sqrt(dot3(n, n));
+        Vec3 a = vertex(from, from.indices[3 * t]), b = vertex(from, from.indices[3 * t + 1]),
+             c = vertex(from, from.indices[3 * t + 2]);
+        Vec3 n = cross(b - a, c - a);
+        weight[t] = 0.5 * std::sqrt(dot(n, n));
         out.area += weight[t];
     }
     double sum = 0, sum_sq = 0;
     distribute(weight, face_budget, [&](size_t t, size_t n) {
-        P3 a = vertex(from, from.indices[3 * t]), b = vertex(from, from.indices[3 * t + 1]),
-           c = vertex(from, from.indices[3 * t + 2]);
+        Vec3 a = vertex(from, from.indices[3 * t]), b = vertex(from, from.indices[3 * t + 1]),
+             c = vertex(from, from.indices[3 * t + 2]);
         for (size_t i = 0; i < n; ++i) {
             double r1 = std::sqrt(rng.next()), r2 = rng.next();
             double wa = 1 - r1, wb = r1 * (1 - r2), wc = r1 * r2;
-            P3 p{wa * a.x + wb * b.x + wc * c.x, wa * a.y + wb * b.y + wc * c.y, wa * a.z + wb * b.z + wc * c.z};
+            Vec3 p{wa * a.x + wb * b.x + wc * c.x, wa * a.y + wb * b.y + wc * c.y, wa * a.z + wb * b.z + wc * c.z};
             double d2 = measure(p);
             sum += std::sqrt(d2);
             sum_sq += d2;

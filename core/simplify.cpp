@@ -21,6 +21,7 @@
 // Pure QEM (Garland & Heckbert 1997) runs a full edge collapse instead: w moves to the optimal
 // position p of the summed quadric.
 #include "simplify.h"
+#include "vec3.h"
 
 #include <algorithm>
 #include <chrono>
@@ -32,23 +33,7 @@ namespace lod {
 
 namespace {
 
-// ===========================================================================================
-// Small vector maths (double: the sums of the measures want it)
-// ===========================================================================================
-
-struct Vec3 {
-    double x = 0, y = 0, z = 0;
-};
-inline Vec3 operator+(Vec3 a, Vec3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-inline Vec3 operator-(Vec3 a, Vec3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-inline Vec3 operator*(double s, Vec3 a) { return {s * a.x, s * a.y, s * a.z}; }
-inline double dot(Vec3 a, Vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-inline Vec3 cross(Vec3 a, Vec3 b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
-inline double length(Vec3 a) { return std::sqrt(dot(a, a)); }
-inline Vec3 normalized(Vec3 a) {
-    double l = length(a);
-    return l > 0 ? (1.0 / l) * a : Vec3{};
-}
+using detail::Vec3;
 
 // Symmetric 4x4 quadric (Garland & Heckbert 1997, Eq. 2), upper triangle.
 struct Quadric {
