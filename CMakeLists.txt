@@ -23,7 +23,13 @@ if(LODLAB_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# One warning set for every target, lodlab's own and the sources it compiles from packages
+# (glad's generated loader, ImGui's backends): the build must stay free of warnings.
+add_library(lodlab_warnings INTERFACE)
+target_compile_options(lodlab_warnings INTERFACE -Wall -Wextra)
+
 find_package(CLI11 REQUIRED)
+find_package(tinyobjloader REQUIRED) # Debian: libtinyobjloader-dev (float build, libtinyobjloader.so)
 find_package(Threads REQUIRED)
 
 # ---- core: no GL, GLFW or ImGui ---------------------------------------------------------
@@ -37,13 +43,14 @@ add_library(lodcore STATIC
   core/metro.cpp
 )
 target_include_directories(lodcore PUBLIC core)
-target_compile_options(lodcore PRIVATE -Wall -Wextra)
+target_link_libraries(lodcore PRIVATE tinyobjloader::tinyobjloader)
+target_link_libraries(lodcore PRIVATE lodlab_warnings)
 
 # ---- app: the lodlab CLI ----------------------------------------------------------------
 add_executable(lodlab app/lodlab.cpp app/cli_support.cpp)
 target_link_libraries(lodlab PRIVATE lodcore Threads::Threads)
 target_link_libraries(lodlab PRIVATE CLI11::CLI11)
-target_compile_options(lodlab PRIVATE -Wall -Wextra)
+target_link_libraries(lodlab PRIVATE lodlab_warnings)
 
 # ---- app: the lodview viewer (OpenGL 3.3 core, GLFW, Dear ImGui, EGL / OSMesa) ----------
 option(LODLAB_BUILD_VIEWER "Build lodview" ON)
@@ -59,6 +66,7 @@ if(LODLAB_BUILD_VIEWER)
     COMMENT "glad: generating the OpenGL 3.3 core loader")
   add_library(glad STATIC ${GLAD_DIR}/src/gl.c)
   target_include_directories(glad PUBLIC ${GLAD_DIR}/include)
+  target_link_libraries(glad PRIVATE lodlab_warnings)
   # The shaders in shaders/ are compiled into the binary.
   add_custom_command(
     OUTPUT ${CMAKE_BINARY_DIR}/generated/shader_sources.h
@@ -71,7 +79,7 @@ if(LODLAB_BUILD_VIEWER)
                  ${CMAKE_BINARY_DIR}/generated/shader_sources.h)
   target_include_directories(lodview PRIVATE app ${CMAKE_BINARY_DIR}/generated /usr/include/imgui/backends)
   target_compile_definitions(lodview PRIVATE LODLAB_DEFAULT_MESH="${CMAKE_SOURCE_DIR}/assets/cow.off")
-  target_link_libraries(lodview PRIVATE lodcore glad PkgConfig::VIEWER_DEPS CLI11::CLI11 Threads::Threads ${CMAKE_DL_LIBS})
+  target_link_libraries(lodview PRIVATE lodlab_warnings lodcore glad PkgConfig::VIEWER_DEPS CLI11::CLI11 Threads::Threads ${CMAKE_DL_LIBS})
 endif()
 
 # ---- benchmark (lodlab bench): meshoptimizer and Google Benchmark are linked here only ----
@@ -82,7 +90,7 @@ if(LODLAB_BUILD_BENCH)
   if(meshoptimizer_FOUND AND benchmark_FOUND)
     add_executable(lodlab_bench app/bench.cpp app/cli_support.cpp)
     target_include_directories(lodlab_bench PRIVATE app)
-    target_link_libraries(lodlab_bench PRIVATE lodcore meshoptimizer::meshoptimizer benchmark::benchmark CLI11::CLI11)
+    target_link_libraries(lodlab_bench PRIVATE lodlab_warnings lodcore meshoptimizer::meshoptimizer benchmark::benchmark CLI11::CLI11)
     target_compile_definitions(lodlab_bench PRIVATE LODLAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                LODLAB_BINARY_DIR="${CMAKE_BINARY_DIR}")
   else()
@@ -104,7 +112,7 @@ if(LODLAB_BUILD_TESTS)
     tests/test_metro.cpp
     tests/test_robustness.cpp
   )
-  target_link_libraries(lodlab_tests PRIVATE lodcore GTest::gtest GTest::gtest_main)
+  target_link_libraries(lodlab_tests PRIVATE lodlab_warnings lodcore GTest::gtest GTest::gtest_main)
   target_compile_definitions(lodlab_tests PRIVATE
     LODLAB_ASSETS="${CMAKE_SOURCE_DIR}/assets"
     LODLAB_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data"
@@ -119,6 +127,9 @@ if(LODLAB_BUILD_TESTS)
     target_compile_definitions(lodlab_tests PRIVATE LODVIEW_BINARY="$<TARGET_FILE:lodview>")
     add_dependencies(lodlab_tests lodview)
   endif()
+  # the dependency check of scripts/check-deps.sh, on a fixture that reproduces issue 9's bug
+  add_test(NAME CheckDeps.CatchesUndeclaredPackages COMMAND bash ${CMAKE_SOURCE_DIR}/tests/deps/test_check_deps.sh)
+  set_tests_properties(CheckDeps.CatchesUndeclaredPackages PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
   include(GoogleTest)
   gtest_discover_tests(lodlab_tests DISCOVERY_TIMEOUT 60)
 endif()
@@ -128,8 +139,8 @@ if(LODLAB_FUZZ)
   foreach(format obj off ply)
     add_executable(fuzz_${format} tests/fuzz/fuzz_mesh.cpp)
     target_compile_definitions(fuzz_${format} PRIVATE LODLAB_FUZZ_FORMAT="${format}")
-    target_link_libraries(fuzz_${format} PRIVATE lodcore -fsanitize=fuzzer)
+    target_link_libraries(fuzz_${format} PRIVATE lodlab_warnings lodcore -fsanitize=fuzzer)
   endforeach()
   add_executable(fuzz_lodseq tests/fuzz/fuzz_lodseq.cpp)
-  target_link_libraries(fuzz_lodseq PRIVATE lodcore -fsanitize=fuzzer)
+  target_link_libraries(fuzz_lodseq PRIVATE lodlab_warnings lodcore -fsanitize=fuzzer)
 endif()

@@ -16,6 +16,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <mutex>
+#include <sys/stat.h>
 #include <thread>
 
 namespace lodview {
@@ -196,6 +197,23 @@ void draw_panel(Viewer& v) {
 
 } // namespace
 
+// $XDG_CONFIG_HOME/lodlab/imgui.ini, else ~/.config/lodlab/imgui.ini (created), else "".
+static std::string imgui_settings_path() {
+    std::string base;
+    if (const char* xdg = std::getenv("XDG_CONFIG_HOME"); xdg && *xdg)
+        base = xdg;
+    else if (const char* home = std::getenv("HOME"); home && *home)
+        base = std::string(home) + "/.config";
+    else
+        return "";
+    std::string dir = base + "/lodlab";
+    ::mkdir(base.c_str(), 0755); // either may exist already
+    ::mkdir(dir.c_str(), 0755);
+    struct stat st;
+    if (::stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode)) return "";
+    return dir + "/imgui.ini";
+}
+
 int run_window(const Options& options) {
     bool display = std::getenv("DISPLAY") || std::getenv("WAYLAND_DISPLAY");
     glfwSetErrorCallback([](int code, const char* text) { std::fprintf(stderr, "GLFW error %d: %s\n", code, text); });
@@ -220,6 +238,10 @@ int run_window(const Options& options) {
     if (!gladLoadGL(reinterpret_cast<GLADloadfunc>(glfwGetProcAddress))) throw std::runtime_error("cannot load OpenGL");
     IMGUI_CHECKVERSION();
     ImGui::CreateContext();
+    // ImGui keeps window positions in the user's config directory, never in the working
+    // directory (which may be the source tree); with no home at all it keeps none.
+    const std::string ini_path = imgui_settings_path();
+    ImGui::GetIO().IniFilename = ini_path.empty() ? nullptr : ini_path.c_str();
     ImGui_ImplGlfw_InitForOpenGL(window, true);
     ImGui_ImplOpenGL3_Init("#version 330 core");
     {

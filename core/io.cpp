@@ -348,6 +348,32 @@ private:
     const std::string& name_;
 };
 
+// One strip (s0 s1 s2 ... with -1 restarts) as triangles (s_k, s_k+1, s_k+2), every other one
+// reversed so that the whole strip keeps the winding of its first triangle. The triangles with
+// a repeated index that strips use to turn corners are kept here: the noise filter drops them
+// and counts them as degenerate (paper §3).
+void append_strip_triangles(const std::vector<double>& strip, size_t vertex_count, size_t& face_number,
+                            const std::string& name, RawMesh& raw) {
+    size_t run = 0; // indices since the last restart
+    for (size_t k = 0; k < strip.size(); ++k) {
+        double v = strip[k];
+        if (v == -1) {
+            run = 0;
+            continue;
+        }
+        if (v != std::floor(v))
+            throw InputError(name, "strip triangle " + std::to_string(face_number) + " has a non-integer index");
+        check_index((long long)std::max(-2.0, std::min(v, 9e18)), vertex_count, face_number, name);
+        if (++run < 3) continue;
+        uint32_t a = uint32_t(strip[k - 2]), b = uint32_t(strip[k - 1]), c = uint32_t(v);
+        if (run % 2 == 0) std::swap(a, b); // odd triangle of the run
+        raw.face_indices.insert(raw.face_indices.end(), {a, b, c});
+        if (raw.face_indices.size() > UINT32_MAX) throw InputError(name, "too many face corners");
+        raw.face_offsets.push_back(uint32_t(raw.face_indices.size()));
+        ++face_number;
+    }
+}
+
 RawMesh parse_ply(const std::string& bytes, const std::string& name) {
     if (bytes.empty()) throw InputError(name, "empty file");
     if (bytes.compare(0, 3, "ply") != 0) throw InputError(name, "not a PLY file (missing 'ply' magic)");
@@ -442,7 +468,10 @@ RawMesh parse_ply(const std::string& bytes, const std::string& name) {
     size_t face_number = 0;
     for (const PlyElement& e : elements) {
         bool is_vertex = e.name == "vertex";
-        bool is_face = e.name == "face";
+        // Stanford's scans (igea.ply, ...) store faces as `element tristrips` with one list of
+        // strip indices per element and -1 as the strip restart.
+        bool is_strips = e.name == "tristrips";
+        bool is_face = e.name == "face" || is_strips;
         int face_prop = -1;
         if (is_face)
             for (size_t i = 0; i < e.properties.size(); ++i)
@@ -468,12 +497,16 @@ RawMesh parse_ply(const std::string& bytes, const std::string& name) {
                 const PlyProperty& p = e.properties[i];
                 if (p.is_list()) {
                     double n = next_value(p.count_type);
-                    if (n < 0 || n != std::floor(n) || n > 1e6)
+                    // a list can be no longer than the data left (strips run to millions of indices)
+                    double most = ascii ? double(line.size() - cursor) : double(bc.remaining() / ply_size(p.type));
+                    if (n < 0 || n != std::floor(n) || n > most)
                         throw InputError(name, "bad list length in " + e.name + " element " + std::to_string(r));
                     list_values.resize(size_t(n));
                     for (size_t k = 0; k < size_t(n); ++k)
                         list_values[k] = next_value(p.type);
-                    if (is_face && int(i) == face_prop) {
+                    if (is_strips && int(i) == face_prop) {
+                        append_strip_triangles(list_values, vertex_count, face_number, name, raw);
+                    } else if (is_face && int(i) == face_prop) {
                         for (double v : list_values) {
                             if (v != std::floor(v))
                                 throw InputError(name,
@@ -501,51 +534,89 @@ RawMesh parse_ply(const std::string& bytes, const std::string& name) {
 }
 
 // ===========================================================================================
-// OBJ: `v` and `f` (with v, v/vt, v//vn, v/vt/vn corners, negative = relative indices), `l` and
-// `p` counted as noise; everything else (vt, vn, o, g, s, usemtl, mtllib, ...) is ignored.
+// OBJ, through tinyobjloader (Debian's libtinyobjloader-dev, 2.0 rc10)
+//
+// tinyobjloader parses; this wrapper holds lodlab's promises on what it returns. What the
+// library accepts silently is caught here, after parsing or from its warning text:
+//   - coordinates must be finite (its own number parser turns 1e999 into inf);
+//   - every corner index must name a vertex (it resolves relative indices but never checks the
+//     range, and only warns once, with the last line of the file);
+//   - faces with fewer than 3 corners are dropped with a "Degenerated face" warning: counted
+//     here as noise (paper §3), like `l` and `p` elements;
+//   - it stores each face's corner count in an unsigned char, so a face of more than 255
+//     corners would come back with its count modulo 256: the counts no longer add up to the
+//     corners, and the file is refused rather than read wrong.
+// What it cannot tell us at all (README, "What lodlab accepts and refuses"): a coordinate it
+// cannot parse (`nan`, `abc`) or one that is missing (`v 1 2`) becomes 0, and an index beyond
+// the range of int wraps inside its atoi() before we see it.
 // ===========================================================================================
+
+// tinyobjloader's messages end in "\n" or "\n." and may hold several lines: one line here.
+std::string one_line(std::string text) {
+    for (char& c : text)
+        if (c == '\n' || c == '\r') c = ' ';
+    while (!text.empty() && (text.back() == ' ' || text.back() == '.'))
+        text.pop_back();
+    return text;
+}
+
+size_t count_occurrences(const std::string& text, const std::string& what) {
+    size_t n = 0;
+    for (size_t pos = text.find(what); pos != std::string::npos; pos = text.find(what, pos + what.size()))
+        ++n;
+    return n;
+}
 
 RawMesh parse_obj(const std::string& bytes, const std::string& name) {
     if (bytes.empty()) throw InputError(name, "empty file");
-    require_text(bytes, 0, name);
+    require_text(bytes, 0, name); // tinyobjloader would read UTF-16 or binary garbage as "no data"
+    tinyobj::ObjReaderConfig config;
+    config.triangulate = false; // polygons stay polygons: every format is triangulated alike
+    config.vertex_color = false;
+    tinyobj::ObjReader reader;
+    if (!reader.ParseFromString(bytes, "", config)) {
+        std::string err = one_line(reader.Error());
+        throw InputError(name, err.empty() ? "cannot parse OBJ" : err);
+    }
+    const tinyobj::attrib_t& attrib = reader.GetAttrib();
     RawMesh raw;
+    const size_t vertex_count = attrib.vertices.size() / 3;
+    raw.positions.resize(vertex_count * 3);
+    for (size_t i = 0; i < vertex_count * 3; ++i) {
+        check_finite(attrib.vertices[i], i / 3, name);
+        raw.positions[i] = float(attrib.vertices[i]);
+    }
+    raw.line_count = count_occurrences(reader.Warning(), "Degenerated face found");
     raw.face_offsets.push_back(0);
-    TextScanner sc(bytes, 0, name);
-    std::vector<std::string_view> tokens;
-    while (sc.next_line(tokens)) {
-        std::string_view kind = tokens[0];
-        if (kind == "v") {
-            // x y z, optionally followed by w or a colour: the first three are the position
-            if (tokens.size() < 4) sc.fail("vertex with fewer than 3 coordinates");
-            for (int k = 0; k < 3; ++k) {
-                double c;
-                if (!parse_double(tokens[1 + k], &c)) sc.fail("bad coordinate '" + std::string(tokens[1 + k]) + "'");
-                if (!std::isfinite(c) || std::fabs(c) > 3.0e38) sc.fail("non-finite coordinate");
-                raw.positions.push_back(float(c));
+    size_t face = 0;
+    for (const tinyobj::shape_t& shape : reader.GetShapes()) {
+        const tinyobj::mesh_t& mesh = shape.mesh;
+        size_t corner_sum = 0;
+        for (unsigned char n : mesh.num_face_vertices)
+            corner_sum += n;
+        if (corner_sum != mesh.indices.size())
+            throw InputError(name, "a face has more than 255 corners, which tinyobjloader cannot represent "
+                                   "(convert the file to OFF or PLY)");
+        size_t corner = 0;
+        for (unsigned char n : mesh.num_face_vertices) {
+            for (unsigned k = 0; k < n; ++k) {
+                int index = mesh.indices[corner + k].vertex_index; // 0-based, relative ones resolved
+                if (index < 0)
+                    throw InputError(name, "face " + std::to_string(face + 1) +
+                                               " has a relative index that reaches before the first vertex");
+                if (size_t(index) >= vertex_count)
+                    throw InputError(name, "face " + std::to_string(face + 1) + " refers to vertex " +
+                                               std::to_string(index + 1) + ", outside 1.." +
+                                               std::to_string(vertex_count));
+                raw.face_indices.push_back(uint32_t(index));
             }
-        } else if (kind == "f") {
-            if (tokens.size() < 4) {
-                ++raw.line_count; // 0-2 corners: not a surface (paper §3: noise)
-                continue;
-            }
-            long long count = (long long)raw.vertex_count();
-            for (size_t i = 1; i < tokens.size(); ++i) {
-                std::string_view t = tokens[i].substr(0, tokens[i].find('/'));
-                long long idx;
-                if (!parse_int(t, &idx)) sc.fail("bad vertex index '" + std::string(tokens[i]) + "'");
-                long long resolved = idx > 0 ? idx - 1 : count + idx; // OBJ counts from 1; -1 = last
-                if (idx == 0 || resolved < 0 || resolved >= count)
-                    sc.fail("vertex index " + std::to_string(idx) + " outside the " + std::to_string(count) +
-                            " vertices defined so far");
-                raw.face_indices.push_back(uint32_t(resolved));
-            }
-            if (raw.face_indices.size() > UINT32_MAX) sc.fail("too many face corners");
+            corner += n;
+            if (raw.face_indices.size() > UINT32_MAX) throw InputError(name, "too many face corners");
             raw.face_offsets.push_back(uint32_t(raw.face_indices.size()));
-        } else if (kind == "l") {
-            ++raw.line_count;
-        } else if (kind == "p") {
-            raw.point_count += tokens.size() - 1;
+            ++face;
         }
+        raw.line_count += shape.lines.num_line_vertices.size();
+        raw.point_count += shape.points.indices.size();
     }
     return raw;
 }

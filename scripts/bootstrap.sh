@@ -2,7 +2,9 @@
 # lodlab set-up on Debian 12: installs what is missing (Debian packages only), builds, and
 #   bootstrap.sh run   runs the main job: the viewer on the bundled cow (with no display, a
 #                      headless screenshot) after the paper's cow reference run (Fig. 17)
-#   bootstrap.sh test  runs the test suite (ctest prints its summary), then the same suite built
+#   bootstrap.sh test  checks that every header, library and tool the build used comes from the
+#                      packages below (scripts/check-deps.sh), runs the test suite (ctest
+#                      prints its summary), then the same suite built
 #                      with AddressSanitizer + UndefinedBehaviorSanitizer in build-asan/
 #                      (LODLAB_SANITIZE=0 skips that second pass)
 #   bootstrap.sh bench fetches the large meshes and runs `lodlab bench` (several minutes)
@@ -11,7 +13,7 @@ mode=${1:-run}
 here=$(cd "$(dirname "$0")/.." && pwd)
 build=${LODLAB_BUILD_DIR:-$here/build}
 
-packages=(cmake ninja-build g++ pkg-config libcli11-dev libgtest-dev
+packages=(cmake ninja-build g++ pkg-config libcli11-dev libgtest-dev libgmock-dev libtinyobjloader-dev
           libbenchmark-dev libmeshoptimizer-dev
           libglfw3-dev libglm-dev libimgui-dev python3-glad libstb-dev libegl-dev libosmesa6-dev
           libegl-mesa0 libgl1-mesa-dri)
@@ -45,6 +47,7 @@ case "$mode" in
     fi
     ;;
   test)
+    bash "$here/scripts/check-deps.sh" "$build" "${packages[@]}"
     (cd "$build" && ctest --output-on-failure -j "$(nproc)")
     if [ "${LODLAB_SANITIZE:-1}" != 0 ]; then
       asan=${LODLAB_ASAN_BUILD_DIR:-$here/build-asan}

@@ -167,8 +167,11 @@ TEST(Io, WritersRoundTrip) {
     EXPECT_FALSE(lodtest::file_exists(dir + "/no/such/dir/x.obj"));
 }
 
-TEST(Io, ObjPolygonWithMoreThan255Corners) {
-    // tinyobjloader keeps corner counts in an unsigned char; lodlab repairs them.
+// OBJ goes through tinyobjloader (issue 9); these pin down what lodlab's wrapper adds to it.
+
+TEST(Io, ObjPolygonWithMoreThan255CornersIsRefusedNotMisread) {
+    // tinyobjloader keeps corner counts in an unsigned char: a 300-gon would come back as a
+    // 44-gon followed by garbage. The wrapper sees the counts no longer add up and refuses.
     std::string obj;
     const int n = 300;
     for (int k = 0; k < n; ++k)
@@ -177,9 +180,108 @@ TEST(Io, ObjPolygonWithMoreThan255Corners) {
     obj += "f";
     for (int k = 1; k <= n; ++k)
         obj += " " + std::to_string(k);
-    obj += "\n";
+    obj += "\nf 1 2 3\n";
+    try {
+        parse_raw_mesh(obj, "obj", "p.obj");
+        ADD_FAILURE() << "a 300-corner face was accepted";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("more than 255 corners"), std::string::npos) << e.what();
+    }
+    // 255 corners is the most it can hold, and that still reads as written
+    std::string ok;
+    for (int k = 0; k < 255; ++k)
+        ok += "v " + std::to_string(std::cos(2 * M_PI * k / 255)) + " " + std::to_string(std::sin(2 * M_PI * k / 255)) +
+              " 0\n";
+    ok += "f";
+    for (int k = 1; k <= 255; ++k)
+        ok += " " + std::to_string(k);
+    ok += "\n";
     FilterReport r;
-    Mesh m = filter_mesh(parse_raw_mesh(obj, "obj", "p.obj"), "p.obj", &r);
-    EXPECT_EQ(m.triangle_count(), size_t(n - 2));
+    Mesh m = filter_mesh(parse_raw_mesh(ok, "obj", "q.obj"), "q.obj", &r);
+    EXPECT_EQ(m.triangle_count(), 253u);
     EXPECT_EQ(r.polygon_count, 1u);
+}
+
+TEST(Io, ObjWrapperCatchesWhatTinyobjloaderLetsThrough) {
+    struct Case {
+        std::string bytes;
+        const char* expect;
+    };
+    const std::string tri = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+    std::vector<Case> cases = {
+        {tri + "f 1 2 4\n", "face 1 refers to vertex 4, outside 1..3"}, // it never range-checks
+        {tri + "f 1 2 3\nf -1 -2 -9\n", "face 2 has a relative index that reaches before the first vertex"},
+        {tri + "v 1e999 0 0\nf 1 2 4\n", "vertex 3 has a non-finite coordinate"}, // its parser gives inf
+        {tri + "f 1 2 3\nf 0 1 2\n", "line 5"}, // its own error, with its line number
+    };
+    for (const Case& c : cases) {
+        try {
+            parse_raw_mesh(c.bytes, "obj", "w.obj");
+            ADD_FAILURE() << "accepted: " << c.bytes;
+        } catch (const InputError& e) {
+            std::string what = e.what();
+            EXPECT_EQ(what.rfind("w.obj: ", 0), 0u) << what;
+            EXPECT_NE(what.find(c.expect), std::string::npos) << what;
+            EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+        }
+    }
+}
+
+TEST(Io, ObjCornersNoiseAndRelativeIndicesAsWritten) {
+    // quads and a pentagon keep their corner order; v//vn and v/vt/vn corners; a relative face;
+    // `l`, `p` and a 2-corner `f` are noise (tinyobjloader drops the last with a warning).
+    std::string obj = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0.5 1.5 0\nvn 0 0 1\nvt 0 0\n"
+                      "f 1//1 2//1 3//1 4//1\nf 4/1/1 3/1/1 5/1/1\nf -5 -4 -1\nl 1 2 3\np 4\nf 1 3\n";
+    RawMesh raw = parse_raw_mesh(obj, "obj", "c.obj");
+    ASSERT_EQ(raw.face_count(), 3u);
+    EXPECT_EQ(raw.face_offsets, (std::vector<uint32_t>{0, 4, 7, 10}));
+    EXPECT_EQ(raw.face_indices, (std::vector<uint32_t>{0, 1, 2, 3, 3, 2, 4, 0, 1, 4}));
+    EXPECT_EQ(raw.line_count, 2u); // the `l` element and the 2-corner face
+    EXPECT_EQ(raw.point_count, 1u);
+    EXPECT_FLOAT_EQ(raw.positions[3 * 4 + 1], 1.5f);
+}
+
+TEST(Io, ObjWhatTinyobjloaderHidesIsDocumented) {
+    // README "What lodlab accepts and refuses": tinyobjloader turns a coordinate it cannot parse
+    // or that is missing into 0 and wraps an index beyond int in atoi(); nothing after parsing
+    // can tell. This test pins the documented behaviour, so a library change that starts to
+    // report them is noticed.
+    const std::string tri = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+    RawMesh nan = parse_raw_mesh(tri + "v nan 1 1\nv 2 2\nf 1 2 3\n", "obj", "h.obj");
+    ASSERT_EQ(nan.vertex_count(), 5u);
+    EXPECT_EQ(nan.positions[9], 0.0f);
+    EXPECT_EQ(nan.positions[14], 0.0f);
+    RawMesh wrap = parse_raw_mesh(tri + "f 1 2 99999999999999999999\n", "obj", "h.obj");
+    ASSERT_EQ(wrap.face_indices.size(), 3u);
+    EXPECT_EQ(wrap.face_indices[2], 2u); // LONG_MAX -> (int)-1 -> the last vertex
+}
+
+TEST(Io, PlyTriangleStripsAsTheStanfordRepositoryWritesThem) {
+    // A 3×3 grid of vertices as strips: rows joined once by a -1 restart, once by the repeated
+    // indices that stitch strips together (those make degenerate triangles, dropped as noise).
+    std::string head = "ply\nformat ascii 1.0\nelement vertex 9\nproperty float x\nproperty float y\n"
+                       "property float z\nelement tristrips 1\nproperty list int int vertex_indices\nend_header\n";
+    std::string verts;
+    for (int y = 0; y < 3; ++y)
+        for (int x = 0; x < 3; ++x)
+            verts += std::to_string(x) + " " + std::to_string(y) + " 0\n";
+    for (const char* strip : {"13 0 3 1 4 2 5 -1 3 6 4 7 5 8\n", "16 0 3 1 4 2 5 5 3 3 6 4 7 5 8 8 8\n"}) {
+        SCOPED_TRACE(strip);
+        FilterReport r;
+        Mesh m = filter_mesh(parse_raw_mesh(head + verts + strip, "ply", "s.ply"), "s.ply", &r);
+        ASSERT_EQ(m.triangle_count(), 8u);
+        // every other triangle of a strip is reversed, so all 8 face the same way (here -z)
+        for (size_t t = 0; t < 8; ++t) {
+            const float* a = &m.positions[3 * m.indices[3 * t]];
+            const float* b = &m.positions[3 * m.indices[3 * t + 1]];
+            const float* c = &m.positions[3 * m.indices[3 * t + 2]];
+            float nz = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+            EXPECT_LT(nz, 0.0f) << "triangle " << t;
+        }
+        EXPECT_EQ(r.degenerate_count, std::string(strip).find("-1") == std::string::npos ? 6u : 0u);
+    }
+    // a strip index outside the vertices is refused like a face index
+    EXPECT_THROW(parse_raw_mesh(head + verts + "4 0 1 2 9\n", "ply", "s.ply"), InputError);
+    // a strip longer than the data left is refused before anything is allocated
+    EXPECT_THROW(parse_raw_mesh(head + verts + "2000000000 0 1 2\n", "ply", "s.ply"), InputError);
 }

@@ -22,7 +22,9 @@ TEST(LodSelect, FartherIsCoarserAndWithinTau) {
         size_t k = coarsest_level_within(s, pixels, 1.0);
         EXPECT_GE(k, previous) << pixels;
         EXPECT_LE(s.level_deviation(k) * pixels, 1.0 + 1e-6);
-        if (k < s.collapse_count()) EXPECT_GT(s.level_deviation(k + 1) * pixels, 1.0); // the coarsest such
+        if (k < s.collapse_count()) { // the coarsest such
+            EXPECT_GT(s.level_deviation(k + 1) * pixels, 1.0);
+        }
         previous = k;
     }
     EXPECT_GT(previous, s.collapse_count() / 2);

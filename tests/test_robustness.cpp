@@ -67,8 +67,7 @@ std::string lodseq_cases_dir() {
 std::vector<std::string> corpus() {
     std::vector<std::string> files;
     for (const std::string& n : list_dir(data_dir() + "/bad"))
-        if (n.find('.') != std::string::npos && file_extension(n) != "py")
-            files.push_back(data_dir() + "/bad/" + n);
+        if (n.find('.') != std::string::npos && file_extension(n) != "py") files.push_back(data_dir() + "/bad/" + n);
     for (const std::string& n : list_dir(data_dir() + "/fuzz-found"))
         if (n.find('.') != std::string::npos) files.push_back(data_dir() + "/fuzz-found/" + n);
     for (const std::string& n : list_dir(lodseq_cases_dir()))
@@ -117,32 +116,48 @@ TEST_P(BadInput, EveryCommandAnswersCleanly) {
     std::string dir = temp_dir();
     Outcome info = attempt(lodlab() + " info " + file, dir);
     check(info, file, "info", "");
-    if (must_work) EXPECT_EQ(info.code, 0) << info.err;
+    if (must_work) {
+        EXPECT_EQ(info.code, 0) << info.err;
+    }
 
     if (!is_lodseq) {
         Outcome s = attempt(lodlab() + " simplify " + file + " --percent 50 -o " + dir + "/out.obj", dir);
         check(s, file, "simplify", "out.obj");
-        if (s.code == 0) EXPECT_NO_THROW(read_mesh(dir + "/out.obj"));
-        if (must_work) EXPECT_EQ(s.code, 0) << s.err;
+        if (s.code == 0) {
+            EXPECT_NO_THROW(read_mesh(dir + "/out.obj"));
+        }
+        if (must_work) {
+            EXPECT_EQ(s.code, 0) << s.err;
+        }
         std::remove((dir + "/out.obj").c_str());
 
         Outcome b = attempt(lodlab() + " build " + file + " --methods dclod,qem -o " + dir + "/out.lodseq", dir);
         check(b, file, "build", "out.lodseq");
-        if (b.code == 0) EXPECT_NO_THROW(read_lodseq(dir + "/out.lodseq"));
-        if (must_work) EXPECT_EQ(b.code, 0) << b.err;
+        if (b.code == 0) {
+            EXPECT_NO_THROW(read_lodseq(dir + "/out.lodseq"));
+        }
+        if (must_work) {
+            EXPECT_EQ(b.code, 0) << b.err;
+        }
         std::remove((dir + "/out.lodseq").c_str());
 
         Outcome m = attempt(lodlab() + " metro " + file + " " + file, dir);
         check(m, file, "metro", "");
-        if (must_work) EXPECT_EQ(m.code, 0) << m.err;
+        if (must_work) {
+            EXPECT_EQ(m.code, 0) << m.err;
+        }
         Outcome m2 = attempt(lodlab() + " metro " + asset("cow.off") + " " + file, dir);
         check(m2, file, "metro against the cow", "");
     }
 
     Outcome e = attempt(lodlab() + " extract " + file + " --percent 50 -o " + dir + "/level.obj", dir);
     check(e, file, "extract", "level.obj");
-    if (is_lodseq && must_work) EXPECT_EQ(e.code, 0) << e.err;
-    if (!is_lodseq) EXPECT_EQ(e.code, 1) << "extract takes a .lodseq";
+    if (is_lodseq && must_work) {
+        EXPECT_EQ(e.code, 0) << e.err;
+    }
+    if (!is_lodseq) {
+        EXPECT_EQ(e.code, 1) << "extract takes a .lodseq";
+    }
     std::remove((dir + "/level.obj").c_str());
 
 #ifdef LODVIEW_BINARY
@@ -154,7 +169,9 @@ TEST_P(BadInput, EveryCommandAnswersCleanly) {
         v.left.clear();
     }
     check(v, file, "lodview --headless", "");
-    if (must_work) EXPECT_EQ(v.code, 0) << v.err;
+    if (must_work) {
+        EXPECT_EQ(v.code, 0) << v.err;
+    }
 #endif
 }
 

@@ -116,6 +116,24 @@ put("ok_relative_indices.obj", "".join("v %s %s %s\n" % v for v in cube_v[:3]) +
 put("ok_big_endian.ply", ply_binary(cube_v, cube_f, endian=">", fmt="binary_big_endian"))
 put("ok_polygons.off", off(cube_v, [(0, 3, 2, 1), (4, 5, 6, 7), (0, 1, 5, 4), (1, 2, 6, 5), (2, 3, 7, 6), (3, 0, 4, 7)]))
 
+# Stanford-style triangle strips (igea.ply, ...): one `tristrips` element, int counts and
+# indices, -1 restarts; the last three quads are stitched into one strip by repeating an index,
+# which gives the 4 degenerate triangles per stitch that the noise filter drops and counts.
+def quad_strip(q):
+    a, b, c, d = q
+    return [b, c, a, d]  # (b,c,a) then (c,a,d) reversed = the quad's two triangles, same winding
+
+
+cube_quads = [(0, 3, 2, 1), (4, 5, 6, 7), (0, 1, 5, 4), (1, 2, 6, 5), (2, 3, 7, 6), (3, 0, 4, 7)]
+strips = quad_strip(cube_quads[0]) + [-1] + quad_strip(cube_quads[1]) + [-1] + quad_strip(cube_quads[2]) + [-1]
+tail = [quad_strip(q) for q in cube_quads[3:]]
+strips += tail[0] + [tail[0][-1], tail[1][0]] + tail[1] + [tail[1][-1], tail[2][0]] + tail[2]
+strip_head = ("ply\nformat binary_little_endian 1.0\ncomment triangle strips as the Stanford repository writes them\n"
+              "element vertex %d\nproperty float x\nproperty float y\nproperty float z\n"
+              "element tristrips 1\nproperty list int int vertex_indices\nend_header\n" % len(cube_v))
+put("ok_tristrips.ply", strip_head.encode() + b"".join(struct.pack("<3f", *v) for v in cube_v) +
+    struct.pack("<i", len(strips)) + struct.pack("<%di" % len(strips), *strips))
+
 # --- all degenerate, UTF-16 ----------------------------------------------------------------------
 put("all_degenerate.off", off([(0, 0, 0), (1, 0, 0), (2, 0, 0), (3, 0, 0)], [(0, 1, 2), (1, 2, 3), (0, 0, 1)]))
 put("utf16.obj", b"\xff\xfe" + cube_obj.encode("utf-16-le"))
