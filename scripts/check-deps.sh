@@ -54,6 +54,7 @@ trap 'rm -rf "$work"' EXIT
             --out "$work/frame.png" 2>&1 >/dev/null | sed -n 's/.*calling init: \(\/.*\)$/\1/p' || true
     fi
 } | sed 's|//*|/|g' | sort -u | while IFS= read -r path; do
+    case "$path" in /*) ;; *) path="$build/$path" ;; esac # ninja's paths are relative to the build
     [ -e "$path" ] || continue
     case "$path" in "$source_dir"/* | "$build"/*) continue ;; esac
     real=$(realpath -e "$path" 2>/dev/null || echo "$path")
