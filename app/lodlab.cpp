@@ -40,8 +40,7 @@ struct MethodArgs {
 
 void add_method_options(CLI::App* cmd, MethodArgs& a) {
     cmd->add_option("--method", a.method,
-                    "Measure: dclod, tclod, vollod, pvlod, fmlod, melod, fmslod, qem, or fastest "
-                    "(PVLOD evaluated once, paper Fig. 17 choice 5)");
+                    "Measure: " + measure_names() + ", or fastest (PVLOD evaluated once, paper Fig. 17 choice 5)");
     cmd->add_option("--blend", a.blend, "Blend of measures with weights, e.g. dclod=95,tclod=60,vollod=20,pvlod=45");
     cmd->add_option("--ratios", a.ratios, "Blend ratios: paper (Table 1) or auto (1/median of initial costs)")
         ->check(CLI::IsMember({"paper", "auto"}));
@@ -186,8 +185,8 @@ struct BuildArgs {
 int run_build(const BuildArgs& a) {
     if (file_extension(a.output) != "lodseq") throw UsageError(a.output + ": output must end in .lodseq");
     std::vector<MethodDescriptor> methods;
-    if (a.methods == "all") {
-        for (int m = 0; m < kMeasureCount; ++m)
+    if (a.methods == "all") { // the 8 canonical methods; other readings by name
+        for (int m = 0; m < kCanonicalMeasureCount; ++m)
             methods.push_back(MethodDescriptor::single(Measure(m)));
     } else if (!a.methods.empty() && a.methods != "none") {
         std::stringstream ss(a.methods);
@@ -604,7 +603,8 @@ int main(int argc, char** argv) {
     CLI::App* build_cmd = app.add_subcommand("build", "Precompute progressive sequences into a .lodseq file");
     build_cmd->add_option("input", ba.input, "Input mesh")->required();
     build_cmd->add_option("-o,--output", ba.output, "Output .lodseq")->required();
-    build_cmd->add_option("--methods", ba.methods, "all, none, or a comma list of measures (and 'fastest')");
+    build_cmd->add_option("--methods", ba.methods,
+                          "all (the 8 canonical methods), none, or a comma list of: " + measure_names() + " fastest");
     build_cmd->add_option("--blend", ba.blends, "Add a blended sequence (repeatable), e.g. pvlod=95,vollod=60");
     build_cmd->add_option("--ratios", ba.ratios, "Ratios for blends: paper or auto")
         ->check(CLI::IsMember({"paper", "auto"}));

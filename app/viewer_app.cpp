@@ -95,7 +95,8 @@ struct Viewer {
             meshes.clear();
             field.clear();
             std::snprintf(ui.path, sizeof ui.path, "%s", path.c_str());
-            for (int m = 0; m < lod::kMeasureCount; ++m)
+            // the 8 canonical methods now; the other readings when first chosen
+            for (int m = 0; m < lod::kCanonicalMeasureCount; ++m)
                 scene.sequence_for(lod::MethodDescriptor::single(lod::Measure(m)));
             select(lod::MethodDescriptor::single(lod::Measure(ui.method)));
             ui.status = "opened " + path;
@@ -141,8 +142,11 @@ void draw_panel(Viewer& v) {
     if (ImGui::Combo("method", &ui.method, names, lod::kMeasureCount))
         v.select(lod::MethodDescriptor::single(lod::Measure(ui.method)));
     if (ImGui::CollapsingHeader("Blend (paper section 6)")) {
-        for (int m = 0; m < lod::kMeasureCount; ++m)
+        for (int m = 0; m < lod::kMeasureCount; ++m) {
+            if (m == lod::kCanonicalMeasureCount && !ImGui::TreeNode("other readings")) break;
             ImGui::SliderFloat(lod::measure_info(lod::Measure(m)).name, &ui.weights[m], 0, 100);
+            if (m == lod::kMeasureCount - 1) ImGui::TreePop();
+        }
         ImGui::RadioButton("ratios: paper (Table 1)", &ui.ratio_mode, 0);
         ImGui::SameLine();
         ImGui::RadioButton("auto", &ui.ratio_mode, 1);

@@ -10,15 +10,33 @@ namespace lod {
 namespace {
 // Table 1 of the paper gives DCLOD 1, TCLOD 15, VolLOD 16000, PVLOD 2. The paper gives no
 // ratio for the three older measures or QSlim: 1 is our choice (use --ratios auto to balance).
+// The formulas themselves are in simplify.cpp (measure_costs), beside their equation numbers.
 const MeasureInfo kInfo[kMeasureCount] = {
-    {"dclod", "DCLOD", "Ng & Wong Eq. 1 (Centre), Eq. 2 (Boundary)", false, 1.0},
-    {"tclod", "TCLOD", "Ng & Wong Eq. 3 (Centre), Eq. 4 (Boundary)", false, 15.0},
-    {"vollod", "VolLOD", "Ng & Wong Eq. 5 (Centre), Eq. 6 (Boundary)", false, 16000.0},
-    {"pvlod", "PVLOD", "Ng & Wong Eq. 7 (Centre), Eq. 8 (Boundary)", false, 2.0},
-    {"fmlod", "FMLOD (reconstruction)", "Hussain et al. 2003a, reconstructed", true, 1.0},
-    {"melod", "MELOD (reconstruction)", "Hussain et al. 2004, reconstructed", true, 1.0},
-    {"fmslod", "FMSLOD (reconstruction)", "Hussain et al. 2003b, reconstructed", true, 1.0},
-    {"qem", "QEM (QSlim)", "Garland & Heckbert 1997", false, 1.0},
+    {"dclod", "DCLOD", "Ng & Wong Eq. 1 (Centre), Eq. 2 (Boundary)",
+     "sum theta_k (0.5(|u1|+|u2|) + |u3|): the prose, 'average length of the triangle plus the edge'", false, 1.0,
+     Measure::DCLOD},
+    {"tclod", "TCLOD", "Ng & Wong Eq. 3 (Centre), Eq. 4 (Boundary)",
+     "sum theta_k |v - c'_k|, c'_k the centroid of the base triangle (w+a+b)/3 (Fig. 6)", false, 15.0, Measure::TCLOD},
+    {"vollod", "VolLOD", "Ng & Wong Eq. 5 (Centre), Eq. 6 (Boundary)",
+     "sum theta_k |((w-a) x (b-a)) . (v-a)| (6 x the tetrahedron's volume)", false, 16000.0, Measure::VolLOD},
+    {"pvlod", "PVLOD", "Ng & Wong Eq. 7 (Centre), Eq. 8 (Boundary)",
+     "C(phi_v/2) sum d_k, phi_v Low & Tan's largest angle between two edges at v", false, 2.0, Measure::PVLOD},
+    {"fmlod", "FMLOD (reconstruction)", "Hussain et al. 2003a, reconstructed",
+     "sum theta_k (L_k + L'_k)/2, L the mean edge length", true, 1.0, Measure::FMLOD},
+    {"melod", "MELOD (reconstruction)", "Hussain et al. 2004, reconstructed", "sum theta_k (A_k + A'_k)/2", true, 1.0,
+     Measure::MELOD},
+    {"fmslod", "FMSLOD (reconstruction)", "Hussain et al. 2003b, reconstructed", "sum theta_k A'_k", true, 1.0,
+     Measure::FMSLOD},
+    {"qem", "QEM (QSlim)", "Garland & Heckbert 1997", "quadric error, full edge collapse, optimal placement", false,
+     1.0, Measure::QEM},
+    {"dclod-printed", "DCLOD (printed)", "Ng & Wong Eq. 1 as printed",
+     "sum theta_k |0.5(u1+u2) + u3| = |w - (a+b)/2|: v drops out", false, 1.0, Measure::DCLOD},
+    {"tclod-printed", "TCLOD (printed)", "Ng & Wong Eq. 3 as printed", "sum theta_k |v - (v+a+b)/3|", false, 15.0,
+     Measure::TCLOD},
+    {"pvlod-theta", "PVLOD (theta)", "Ng & Wong Eq. 7, theta of Eq. 1",
+     "sum d_k C(theta_k/2), theta_k = 1 - n_k . n'_k", false, 2.0, Measure::PVLOD},
+    {"pvlod-corner", "PVLOD (corner)", "Ng & Wong Eq. 7, corner angle",
+     "sum d_k C(alpha_k/2), alpha_k the angle of T_k at v", false, 2.0, Measure::PVLOD},
 };
 } // namespace
 
@@ -34,6 +52,13 @@ bool parse_measure(const std::string& name, Measure* out) {
             return true;
         }
     return false;
+}
+
+std::string measure_names() {
+    std::string names;
+    for (const MeasureInfo& i : kInfo)
+        names += std::string(names.empty() ? "" : " ") + i.name;
+    return names;
 }
 
 MethodDescriptor MethodDescriptor::single(Measure m) {
@@ -56,8 +81,7 @@ bool MethodDescriptor::parse_blend(const std::string& list, MethodDescriptor* ou
         size_t eq = item.find('=');
         Measure m;
         if (eq == std::string::npos || !parse_measure(item.substr(0, eq), &m)) {
-            *error = "bad blend item '" + item +
-                     "' (expected NAME=WEIGHT, NAME one of dclod tclod vollod pvlod fmlod melod fmslod qem)";
+            *error = "bad blend item '" + item + "' (expected NAME=WEIGHT, NAME one of " + measure_names() + ")";
             return false;
         }
         char* end = nullptr;

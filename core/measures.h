@@ -7,23 +7,44 @@
 
 namespace lod {
 
-/// The eight measures. The first four are the paper's own; FMLOD, MELOD and FMSLOD are our
-/// reconstructions of Hussain et al.'s measures from the paper's one-line descriptions (the
-/// primary papers were not at hand); QEM is Garland & Heckbert 1997 (QSlim).
-enum class Measure : uint8_t { DCLOD, TCLOD, VolLOD, PVLOD, FMLOD, MELOD, FMSLOD, QEM };
-constexpr int kMeasureCount = 8;
+/// The eight measures, then the other readings of the paper's ambiguous formulas as measures of
+/// their own (SPEC §3, "Readings as named variants"). The first four are the paper's own;
+/// FMLOD, MELOD and FMSLOD are our reconstructions of Hussain et al.'s measures from the paper's
+/// one-line descriptions (the primary papers were not at hand); QEM is Garland & Heckbert 1997
+/// (QSlim). The ids are stable: they are stored in `.lodseq` files.
+enum class Measure : uint8_t {
+    DCLOD,
+    TCLOD,
+    VolLOD,
+    PVLOD,
+    FMLOD,
+    MELOD,
+    FMSLOD,
+    QEM,          // the 8 canonical methods ("all")
+    DCLODPrinted, // Eq. 1 as printed
+    TCLODPrinted, // Eq. 3 with the printed centroid
+    PVLODTheta,   // Eq. 7 with theta_k of Eq. 1
+    PVLODCorner,  // Eq. 7 with the fan's corner angle at v
+};
+constexpr int kMeasureCount = 12;
+/// Measures 0 .. kCanonicalMeasureCount-1 are what `--methods all` and the bench sweep mean.
+constexpr int kCanonicalMeasureCount = 8;
 
 struct MeasureInfo {
-    const char* name;    ///< CLI name, lower case ("dclod")
-    const char* label;   ///< display name ("DCLOD")
+    const char* name;    ///< CLI name, lower case ("dclod", "pvlod-theta")
+    const char* label;   ///< display name ("DCLOD", "PVLOD (theta)")
     const char* source;  ///< paper and equation
+    const char* reading; ///< the formula as lodlab reads it
     bool reconstruction; ///< true for FMLOD, MELOD, FMSLOD
-    double paper_ratio;  ///< Table 1 ratio (1 where the paper gives none)
+    double paper_ratio;  ///< Table 1 ratio (1 where the paper gives none; a variant has its base's)
+    Measure base;        ///< the canonical measure this is a reading of (itself when canonical)
 };
 
 const MeasureInfo& measure_info(Measure m);
 /// Parses a CLI name (case-insensitive). Returns false when unknown.
 bool parse_measure(const std::string& name, Measure* out);
+/// "dclod tclod ... pvlod-corner": every name parse_measure() takes, for help and errors.
+std::string measure_names();
 
 enum class RatioMode : uint8_t { Paper, Auto };
 

@@ -200,7 +200,8 @@ Mesh extract_level(const Mesh& base, const ProgressiveSequence& seq, size_t leve
 namespace {
 
 const char kMagic[8] = {'L', 'O', 'D', 'S', 'E', 'Q', '\r', '\n'};
-constexpr uint32_t kVersion = 3; // 2: per-level deviation estimate; 3: compact per-collapse counts
+constexpr uint32_t kVersion = 4; // 2: per-level deviation estimate; 3: compact per-collapse counts;
+                                 // 4: 12 method weights (the named readings of issue 10)
 
 uint64_t fnv1a(const void* data, size_t size, uint64_t h = 1469598103934665603ull) {
     const unsigned char* p = static_cast<const unsigned char*>(data);

@@ -343,6 +343,7 @@ struct CandidateCost {
     double total = kInf;                     // blended cost
     std::array<double, kMeasureCount> per{}; // each measure's raw cost (for --ratios auto)
     Vec3 placement;                          // QEM: where w goes
+    double outline_turn = 0;                 // Boundary vertex: Phi of Eqs. 2, 4, 6, 8 (radians)
 };
 
 class Engine {
@@ -403,13 +404,26 @@ private:
         Vec3 n_old;      // unit normal of T_k
         double area_old; // area of T_k
         double l_old;    // mean edge length of T_k (FMLOD only)
+        double corner;   // C(alpha_k / 2), alpha_k the angle of T_k at v (pvlod-corner only)
     };
     std::vector<FanEntry> fan_;
     struct Candidate {
         double cost;
+        double turn; // Boundary vertex: Phi, which picks the target before the cost does
         uint32_t ring_index;
         Vec3 placement;
     };
+    // Paper §4.1 on a Boundary vertex: "Vertex v1 can either be collapsed onto v2 or v9. We will
+    // choose the smaller Phi value": Phi first, then the cost. Everything else: the cost.
+    bool phi_first(uint32_t v) const {
+        return class_[v] == VertexClass::Boundary && !pure_qem_ &&
+               options_.boundary_target == BoundaryTarget::SmallerTurn;
+    }
+    static bool precedes(const Candidate& x, const Candidate& y, bool by_turn) {
+        if (by_turn && x.turn != y.turn) return x.turn < y.turn;
+        if (x.cost != y.cost) return x.cost < y.cost;
+        return x.ring_index < y.ring_index;
+    }
     std::vector<Candidate> candidates_;
     std::vector<Vec3> unit_edges_;
     std::vector<uint32_t> scratch_;
@@ -582,6 +596,7 @@ void Engine::gather_fan(uint32_t v) {
     Vec3 pv = pos_[v];
     const uint32_t* tris = adj_.begin(v);
     bool fm = (active_mask_ & (1u << int(Measure::FMLOD))) != 0;
+    bool corner = (active_mask_ & (1u << int(Measure::PVLODCorner))) != 0;
     for (uint32_t i = 0; i < adj_.count(v); ++i) {
         const uint32_t* t = &tri_[3 * tris[i]];
         int k = t[0] == v ? 0 : t[1] == v ? 1 : 2;
@@ -594,6 +609,12 @@ void Engine::gather_fan(uint32_t v) {
         f.area_old = 0.5 * length(c_old);
         f.n_old = normalized(c_old);
         f.l_old = fm ? (length(f.pa - pv) + length(f.pb - pv) + length(f.pb - f.pa)) / 3.0 : 0.0;
+        if (corner) {
+            double c = dot(normalized(f.pa - pv), normalized(f.pb - pv));
+            f.corner = cos_taylor4(0.5 * std::acos(std::max(-1.0, std::min(1.0, c))));
+        } else {
+            f.corner = 1.0;
+        }
         fan_.push_back(f);
     }
 }
@@ -612,25 +633,39 @@ void Engine::measure_costs(uint32_t v, uint32_t w, double phi_factor, CandidateC
         Vec3 n_old = f.n_old, n_new = normalized(c_new);
         // theta_k = 1 - n_k . n'_k, "borrowed from Hussain et al. (2003a)" (paper, below Eq. 1)
         double theta = 1.0 - dot(n_old, n_new);
-        if (active_mask_ & (1u << int(Measure::DCLOD))) {
-            // Eq. 1: theta |0.5 (u1 + u2) + u3|, u1 = v1 - v2, u2 = v1 - v3, u3 = v6 - v1
-            Vec3 u1 = pv - a, u2 = pv - b, u3 = pw - pv;
-            s[int(Measure::DCLOD)] += theta * length(0.5 * (u1 + u2) + u3);
+        auto active = [&](Measure m) { return (active_mask_ & (1u << int(m))) != 0; };
+        // u1 = v1 - v2, u2 = v1 - v3, u3 = v6 - v1 in the paper's names (Fig. 3): v1 = v, v6 = w
+        Vec3 u1 = pv - a, u2 = pv - b, u3 = pw - pv;
+        if (active(Measure::DCLOD)) {
+            // Eq. 1 as the prose of §4.1 reads it: "the summation of the average length of the
+            // triangle t132 and the length of the edge e16" (our default reading)
+            s[int(Measure::DCLOD)] += theta * (0.5 * (length(u1) + length(u2)) + length(u3));
         }
-        if (active_mask_ & (1u << int(Measure::TCLOD))) {
+        if (active(Measure::DCLODPrinted)) {
+            // Eq. 1 as printed, |0.5 (u1 + u2) + u3|, which equals |w - (a + b)/2|: v drops out
+            s[int(Measure::DCLODPrinted)] += theta * length(0.5 * (u1 + u2) + u3);
+        }
+        if (active(Measure::TCLOD)) {
             // Eq. 3: theta |v1 - c|; our reading: c is the centroid of the base triangle
             // T'_k = (w, a, b) (Fig. 6), since the printed (v1+v2+v3)/3 ignores the target.
             Vec3 c = (1.0 / 3.0) * (pw + a + b);
             s[int(Measure::TCLOD)] += theta * length(pv - c);
         }
-        if (active_mask_ & (1u << int(Measure::VolLOD))) {
+        if (active(Measure::TCLODPrinted)) {
+            // Eq. 3 as printed: c = (v1 + v2 + v3)/3, the centroid of the old triangle
+            Vec3 c = (1.0 / 3.0) * (pv + a + b);
+            s[int(Measure::TCLODPrinted)] += theta * length(pv - c);
+        }
+        if (active(Measure::VolLOD)) {
             // Eq. 5: theta |(u1 x u2) . w|, u1 = v6 - v2, u2 = v3 - v2, w = v1 - v2 (6 x volume)
             s[int(Measure::VolLOD)] += theta * std::fabs(dot(cross(pw - a, b - a), pv - a));
         }
-        if (active_mask_ & (1u << int(Measure::PVLOD))) {
-            // Eq. 7: d = |v . n|, distance from v1 to the plane of the new triangle
-            s[int(Measure::PVLOD)] += std::fabs(dot(pv - a, n_new));
-        }
+        // Eq. 7: d_k = |v . n|, the distance from v1 to the plane of the new triangle; the three
+        // readings differ only in the silhouette weight C(x/2) and where it applies
+        double d = std::fabs(dot(pv - a, n_new));
+        if (active(Measure::PVLOD)) s[int(Measure::PVLOD)] += d; // times C(phi_v/2) below
+        if (active(Measure::PVLODTheta)) s[int(Measure::PVLODTheta)] += d * cos_taylor4(0.5 * theta);
+        if (active(Measure::PVLODCorner)) s[int(Measure::PVLODCorner)] += d * f.corner;
         if (active_mask_ & (1u << int(Measure::FMLOD))) {
             // Reconstruction of Hussain et al. 2003a: theta times the mean of the triangles'
             // mean edge lengths before and after.
@@ -660,8 +695,9 @@ void Engine::measure_costs(uint32_t v, uint32_t w, double phi_factor, CandidateC
             phi = std::acos(std::max(-1.0, std::min(1.0, dot(e_old, e_new))));
         }
         double outline = 50.0 * phi * length(pv - pw);
-        for (int m = 0; m < int(Measure::QEM); ++m)
-            s[m] = outline + 2.0 * s[m];
+        for (int m = 0; m < kMeasureCount; ++m)
+            if (m != int(Measure::QEM)) s[m] = outline + 2.0 * s[m];
+        out->outline_turn = phi;
     }
     if (active_mask_ & (1u << int(Measure::QEM))) {
         Quadric q = quadric_[v];
@@ -745,24 +781,27 @@ double Engine::evaluate(uint32_t v, uint32_t* target, Vec3* placement, std::arra
     if (!pure_qem_) gather_fan(v);
     double phi_factor = need_phi_ ? max_edge_angle_factor(v) : 1.0;
     bool boundary = class_[v] == VertexClass::Boundary;
+    const bool by_turn = phi_first(v);
     if (best_per) {
         // --ratios auto wants every legal candidate's per-measure costs.
         best_per->fill(kInf);
-        double best = kInf;
-        for (const RingEntry& r : ring_v_) {
+        Candidate best{kInf, kInf, 0, Vec3()};
+        for (uint32_t i = 0; i < ring_v_.size(); ++i) {
+            const RingEntry& r = ring_v_[i];
             if (boundary && r.edge_triangles != 1) continue;
             CandidateCost c;
             candidate_cost(v, r.vertex, phi_factor, &c);
             if (!candidate_legal(v, r.vertex, c.placement)) continue;
             for (int m = 0; m < kMeasureCount; ++m)
                 (*best_per)[m] = std::min((*best_per)[m], c.per[m]);
-            if (c.total < best) {
-                best = c.total;
+            Candidate here{c.total, c.outline_turn, i, c.placement};
+            if (c.total < kInf && (!(best.cost < kInf) || precedes(here, best, by_turn))) {
+                best = here;
                 *target = r.vertex;
                 *placement = c.placement;
             }
         }
-        return best;
+        return best.cost;
     }
     candidates_.clear();
     for (uint32_t i = 0; i < ring_v_.size(); ++i) {
@@ -773,15 +812,13 @@ double Engine::evaluate(uint32_t v, uint32_t* target, Vec3* placement, std::arra
         CandidateCost c;
         candidate_cost(v, r.vertex, phi_factor, &c);
         if (!(c.total < kInf)) continue; // NaN or infinite: never chosen
-        candidates_.push_back({c.total, i, c.placement});
+        candidates_.push_back({c.total, c.outline_turn, i, c.placement});
     }
     // Selection rather than a sort: the cheapest candidate is nearly always legal.
     while (!candidates_.empty()) {
         size_t m = 0;
         for (size_t i = 1; i < candidates_.size(); ++i)
-            if (candidates_[i].cost < candidates_[m].cost ||
-                (candidates_[i].cost == candidates_[m].cost && candidates_[i].ring_index < candidates_[m].ring_index))
-                m = i;
+            if (precedes(candidates_[i], candidates_[m], by_turn)) m = i;
         Candidate c = candidates_[m];
         uint32_t w = ring_v_[c.ring_index].vertex;
         if (candidate_legal(v, w, c.placement)) {
@@ -1067,7 +1104,10 @@ CandidateReport Engine::probe(uint32_t v, uint32_t w) {
         report.per_measure = c.per;
         report.placement = {float(scale_ * c.placement.x + centre_.x), float(scale_ * c.placement.y + centre_.y),
                             float(scale_ * c.placement.z + centre_.z)};
+        report.outline_turn = c.outline_turn;
     }
+    Vec3 chosen_placement;
+    evaluate(v, &report.chosen_target, &chosen_placement, nullptr);
     return report;
 }
 

@@ -26,10 +26,17 @@ struct Classification {
 /// O(V + F). Classifies every vertex of a filtered mesh.
 Classification classify_vertices(const Mesh& mesh);
 
+/// How a Boundary vertex picks between its two boundary neighbours.
+enum class BoundaryTarget : uint8_t {
+    SmallerTurn, ///< the paper (§4.1): the smaller Phi, then the smaller cost (default)
+    Cheaper,     ///< the smaller total cost (lodlab before issue 10; kept for comparison)
+};
+
 struct SimplifyOptions {
     MethodDescriptor method = MethodDescriptor::single(Measure::DCLOD);
     /// A collapse is illegal when a surviving triangle's normal turns by more than this (SPEC §2).
     double max_normal_angle_degrees = 90.0;
+    BoundaryTarget boundary_target = BoundaryTarget::SmallerTurn;
     /// Stop after this many collapses; the default runs until no legal collapse remains.
     size_t max_collapses = SIZE_MAX;
     /// Also stop as soon as at most this many triangles are left (0: no such bound).
@@ -70,6 +77,8 @@ struct CandidateReport {
     std::array<double, kMeasureCount> per_measure{}; ///< raw cost of each active measure
     std::array<double, kMeasureCount> ratios{};      ///< r_m (paper mode; auto needs the whole run)
     std::array<float, 3> placement{};                ///< where the target ends up (file units)
+    double outline_turn = 0; ///< Boundary vertex: Phi of Eqs. 2, 4, 6, 8 for this target (radians)
+    uint32_t chosen_target = UINT32_MAX; ///< the target the engine's evaluation of v picks (UINT32_MAX: none)
 };
 
 /// Evaluates the collapse removed_vertex -> target_vertex with options.method, as the engine's

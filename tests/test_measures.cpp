@@ -21,8 +21,19 @@ V crossp(V a, V b) { return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2
 double len(V a) { return std::sqrt(dotp(a, a)); }
 V unit(V a) { return mul(1.0 / len(a), a); }
 
-// Reference: the seven vertex measures' Centre sums for v -> w, on unit-diagonal coordinates.
-std::array<double, 7> reference_sums(const Mesh& m, uint32_t v, uint32_t w, double* phi_factor) {
+// The vertex measures: every measure but QEM, canonical and named readings.
+std::vector<Measure> vertex_measures() {
+    std::vector<Measure> all;
+    for (int k = 0; k < kMeasureCount; ++k)
+        if (Measure(k) != Measure::QEM) all.push_back(Measure(k));
+    return all;
+}
+
+double C(double x) { return 1 - x * x / 2 + x * x * x * x / 24; } // the paper's order-4 cos
+
+// Reference: the vertex measures' Centre sums for v -> w, on unit-diagonal coordinates,
+// indexed by Measure (the QEM slot is unused).
+std::array<double, kMeasureCount> reference_sums(const Mesh& m, uint32_t v, uint32_t w, double* phi_factor) {
     double lo[3] = {1e30, 1e30, 1e30}, hi[3] = {-1e30, -1e30, -1e30};
     for (size_t i = 0; i < m.vertex_count(); ++i)
         for (int k = 0; k < 3; ++k) {
@@ -37,7 +48,7 @@ std::array<double, 7> reference_sums(const Mesh& m, uint32_t v, uint32_t w, doub
             p[k] = (m.positions[3 * i + k] - 0.5 * (lo[k] + hi[k])) / diag;
         return p;
     };
-    std::array<double, 7> s{};
+    std::array<double, kMeasureCount> s{};
     V pv = P(v), pw = P(w);
     std::vector<uint32_t> ring;
     for (size_t t = 0; t < m.triangle_count(); ++t) {
@@ -50,25 +61,29 @@ std::array<double, 7> reference_sums(const Mesh& m, uint32_t v, uint32_t w, doub
         V a = P(c[(k + 1) % 3]), b = P(c[(k + 2) % 3]);
         V n = unit(crossp(sub(a, pv), sub(b, pv))), n2 = unit(crossp(sub(a, pw), sub(b, pw)));
         double theta = 1 - dotp(n, n2);
-        s[0] += theta * len(add(mul(0.5, add(sub(pv, a), sub(pv, b))), sub(pw, pv)));
-        s[1] += theta * len(sub(pv, mul(1.0 / 3, add(pw, add(a, b)))));
-        s[2] += theta * std::fabs(dotp(crossp(sub(pw, a), sub(b, a)), sub(pv, a)));
-        s[3] += std::fabs(dotp(sub(pv, a), n2));
+        double d = std::fabs(dotp(sub(pv, a), n2));
+        s[int(Measure::DCLOD)] += theta * (0.5 * (len(sub(pv, a)) + len(sub(pv, b))) + len(sub(pw, pv)));
+        s[int(Measure::DCLODPrinted)] += theta * len(add(mul(0.5, add(sub(pv, a), sub(pv, b))), sub(pw, pv)));
+        s[int(Measure::TCLOD)] += theta * len(sub(pv, mul(1.0 / 3, add(pw, add(a, b)))));
+        s[int(Measure::TCLODPrinted)] += theta * len(sub(pv, mul(1.0 / 3, add(pv, add(a, b)))));
+        s[int(Measure::VolLOD)] += theta * std::fabs(dotp(crossp(sub(pw, a), sub(b, a)), sub(pv, a)));
+        s[int(Measure::PVLOD)] += d;
+        s[int(Measure::PVLODTheta)] += d * C(theta / 2);
+        s[int(Measure::PVLODCorner)] += d * C(std::acos(dotp(unit(sub(a, pv)), unit(sub(b, pv)))) / 2);
         double l1 = (len(sub(a, pv)) + len(sub(b, pv)) + len(sub(b, a))) / 3;
         double l2 = (len(sub(a, pw)) + len(sub(b, pw)) + len(sub(b, a))) / 3;
-        s[4] += theta * 0.5 * (l1 + l2);
+        s[int(Measure::FMLOD)] += theta * 0.5 * (l1 + l2);
         double a1 = 0.5 * len(crossp(sub(a, pv), sub(b, pv))), a2 = 0.5 * len(crossp(sub(a, pw), sub(b, pw)));
-        s[5] += theta * 0.5 * (a1 + a2);
-        s[6] += theta * a2;
+        s[int(Measure::MELOD)] += theta * 0.5 * (a1 + a2);
+        s[int(Measure::FMSLOD)] += theta * a2;
     }
     double min_cos = 1;
     for (size_t i = 0; i < ring.size(); ++i)
         for (size_t j = 0; j < ring.size(); ++j)
             if (ring[i] != ring[j])
                 min_cos = std::min(min_cos, dotp(unit(sub(P(ring[i]), pv)), unit(sub(P(ring[j]), pv))));
-    double x = std::acos(min_cos) / 2;
-    *phi_factor = 1 - x * x / 2 + x * x * x * x / 24;
-    s[3] *= *phi_factor;
+    *phi_factor = C(std::acos(min_cos) / 2);
+    s[int(Measure::PVLOD)] *= *phi_factor;
     return s;
 }
 
@@ -86,15 +101,20 @@ TEST(Measures, SquareBipyramidByHand) {
     Mesh m = lodtest::bipyramid(4, 1.0f);
     const double diag = 2 * std::sqrt(3.0);      // bounding box [-1,1]^3
     const double theta = 1 - 1 / std::sqrt(3.0); // 1 - n.n', n = (-1,1,1)/sqrt(3), n' = (0,0,1)
-    const double c = 1 - std::pow(M_PI / 4, 2) / 2 + std::pow(M_PI / 4, 4) / 24; // C(phi/2), phi = 90 deg
+    const double c = C(M_PI / 4);                // C(phi/2), phi = 90 deg between opposite... adjacent ring edges
     struct Expect {
         Measure m;
         double value;
     } expect[] = {
-        {Measure::DCLOD, 2 * theta * std::sqrt(2.5) / diag},      // |(1.5, -0.5, 0)|
-        {Measure::TCLOD, 2 * theta * std::sqrt(10.0) / 3 / diag}, // |v - (0, 1/3, 0)|
-        {Measure::VolLOD, 2 * theta * 2 / std::pow(diag, 3)},     // |(0,0,-2) . (0,-1,1)|
-        {Measure::PVLOD, c * 2 / diag},                           // distance 1 to z = 0, twice
+        // prose: 0.5 (|v-a| + |v-b|) + |w-v| = 0.5 (sqrt 2 + sqrt 2) + sqrt 2, in both triangles
+        {Measure::DCLOD, 2 * theta * 2 * std::sqrt(2.0) / diag},
+        {Measure::DCLODPrinted, 2 * theta * std::sqrt(2.5) / diag},     // |(1.5, -0.5, 0)|
+        {Measure::TCLOD, 2 * theta * std::sqrt(10.0) / 3 / diag},       // |v - (0, 1/3, 0)|
+        {Measure::TCLODPrinted, 2 * theta * std::sqrt(6.0) / 3 / diag}, // |(2v - a - b) / 3| = |(1, -1, 2)| / 3
+        {Measure::VolLOD, 2 * theta * 2 / std::pow(diag, 3)},           // |(0,0,-2) . (0,-1,1)|
+        {Measure::PVLOD, c * 2 / diag},                                 // distance 1 to z = 0, twice
+        {Measure::PVLODTheta, C(theta / 2) * 2 / diag},                 // the same distances, weighted by C(theta/2)
+        {Measure::PVLODCorner, C(M_PI / 6) * 2 / diag},                 // corner angle at the apex: 60 degrees
         {Measure::FMLOD, 2 * theta * 0.5 * (std::sqrt(2.0) + (2 * std::sqrt(2.0) + 2) / 3) / diag},
         {Measure::MELOD, 2 * theta * 0.5 * (std::sqrt(3.0) / 2 + 1) / (diag * diag)},
         {Measure::FMSLOD, 2 * theta * 1.0 / (diag * diag)},
@@ -125,10 +145,11 @@ TEST(Measures, MatchReferenceOnIrregularFan) {
     for (uint32_t w = 1; w <= 7; ++w) {
         double phi;
         auto ref = reference_sums(m, 0, w, &phi);
-        for (int k = 0; k < 7; ++k) {
-            CandidateReport r = probe(m, 0, w, Measure(k));
+        for (Measure k : vertex_measures()) {
+            CandidateReport r = probe(m, 0, w, k);
             if (!r.legal) continue;
-            EXPECT_NEAR(r.per_measure[k], ref[k], 1e-9 + 1e-6 * ref[k]) << measure_info(Measure(k)).name << " w=" << w;
+            EXPECT_NEAR(r.per_measure[int(k)], ref[int(k)], 1e-9 + 1e-6 * ref[int(k)])
+                << measure_info(k).name << " w=" << w;
         }
     }
 }
@@ -147,21 +168,45 @@ TEST(Measures, BoundaryFormAddsOutlineTerm) {
     auto P = [&](uint32_t i) { return V{m.positions[3 * i], m.positions[3 * i + 1], m.positions[3 * i + 2]}; };
     double Phi = std::acos(dotp(unit(sub(P(v), P(w))), unit(sub(P(other), P(w)))));
     double outline = 50 * Phi * len(sub(P(v), P(w))) / diag;
-    for (int k = 0; k < 7; ++k) {
-        CandidateReport r = probe(m, v, w, Measure(k));
-        ASSERT_TRUE(r.legal) << measure_info(Measure(k)).name;
-        EXPECT_NEAR(r.per_measure[k], outline + 2 * ref[k], 1e-6 * (outline + 2 * ref[k]))
-            << measure_info(Measure(k)).name;
+    for (Measure k : vertex_measures()) {
+        CandidateReport r = probe(m, v, w, k);
+        ASSERT_TRUE(r.legal) << measure_info(k).name;
+        EXPECT_NEAR(r.per_measure[int(k)], outline + 2 * ref[int(k)], 1e-6 * (outline + 2 * ref[int(k)]))
+            << measure_info(k).name;
+        EXPECT_NEAR(r.outline_turn, Phi, 1e-9);
     }
     // a Boundary vertex may not collapse onto an interior neighbour
     EXPECT_FALSE(probe(m, 0, 3, Measure::DCLOD).legal);
 }
 
+TEST(Measures, BoundaryTargetIsTheSmallerTurn) {
+    // Paper §4.1: "Vertex v1 can either be collapsed onto v2 or v9. We will choose the smaller
+    // Phi value." A half fan whose rim is squashed on one side: towards w = 1 the outline turns
+    // less (smaller Phi) but the Centre sum is larger, so the two rules disagree.
+    Mesh m = lodtest::open_fan(4, 0.6f);
+    m.positions[3 * 1 + 0] = 1.3f; // rim vertex 1 further out along +x: a straighter outline there
+    m.positions[3 * 2 + 2] = 0.2f; // and a bump next to it
+    for (Measure k : {Measure::DCLOD, Measure::TCLOD, Measure::VolLOD, Measure::PVLOD}) {
+        SCOPED_TRACE(measure_info(k).name);
+        CandidateReport to1 = probe(m, 0, 1, k), to5 = probe(m, 0, 5, k);
+        ASSERT_TRUE(to1.legal && to5.legal);
+        ASSERT_LT(to1.outline_turn, to5.outline_turn - 0.05);
+        uint32_t cheaper = to1.total < to5.total ? 1 : 5;
+        EXPECT_EQ(to1.chosen_target, 1u); // the smaller turn, whatever the costs
+        SimplifyOptions o;
+        o.method = MethodDescriptor::single(k);
+        o.boundary_target = BoundaryTarget::Cheaper;
+        EXPECT_EQ(evaluate_collapse(m, 0, 1, o).chosen_target, cheaper);
+        if (k == Measure::DCLOD) {
+            EXPECT_EQ(cheaper, 5u) << "the fixture no longer separates the two rules";
+        }
+    }
+}
+
 TEST(Measures, FlatFanCostsNothingForThetaMeasures) {
     Mesh m = lodtest::grid(4); // flat: theta = 0 everywhere
     uint32_t centre = 2 * 5 + 2, neighbour = centre + 1;
-    for (Measure k : {Measure::DCLOD, Measure::TCLOD, Measure::VolLOD, Measure::FMLOD, Measure::MELOD, Measure::FMSLOD,
-                      Measure::PVLOD}) {
+    for (Measure k : vertex_measures()) {
         CandidateReport r = probe(m, centre, neighbour, k);
         ASSERT_TRUE(r.legal);
         EXPECT_NEAR(r.per_measure[int(k)], 0.0, 1e-12) << measure_info(k).name;
