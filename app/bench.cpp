@@ -60,6 +60,23 @@ std::string stem(const std::string& path) {
 
 const std::vector<Measure> kMethods = {Measure::DCLOD, Measure::TCLOD, Measure::VolLOD, Measure::PVLOD,
                                        Measure::FMLOD, Measure::MELOD, Measure::FMSLOD, Measure::QEM};
+// The other readings (issue 10), swept at kReadingPercents only, for the readings table.
+const std::vector<Measure> kReadings = {Measure::DCLODPrinted, Measure::TCLODPrinted, Measure::PVLODTheta,
+                                        Measure::PVLODCorner};
+const std::vector<double> kReadingPercents = {50, 80, 90, 95};
+
+// The paper's orderings, roughest to smoothest, of its seven vertex measures (§5): Fig. 10 for
+// the cow, Fig. 12 for the bunny (the Stanford bunny with its holes).
+const std::map<std::string, std::vector<Measure>> kPaperOrder = {
+    {"cow",
+     {Measure::DCLOD, Measure::TCLOD, Measure::FMLOD, Measure::FMSLOD, Measure::VolLOD, Measure::MELOD,
+      Measure::PVLOD}},
+    {"stanford_bunny",
+     {Measure::DCLOD, Measure::FMSLOD, Measure::MELOD, Measure::VolLOD, Measure::TCLOD, Measure::FMLOD,
+      Measure::PVLOD}},
+};
+
+size_t g_metro_samples = 200000; // --metro-samples: the sweep's face samples per direction
 
 // meshopt_simplify to at most `triangles` triangles: no error limit, so the count decides.
 Mesh meshopt_to(const Mesh& m, size_t triangles, double* seconds) {
@@ -99,11 +116,16 @@ std::vector<Row> sweep(const std::string& path, const Mesh& mesh, const std::vec
     std::vector<Row> rows;
     std::string name = stem(path);
     int repeats = mesh.triangle_count() < 20000 ? 3 : 1;
-    for (Measure m : kMethods) {
+    MetroOptions mo;
+    mo.samples = g_metro_samples;
+    std::vector<Measure> methods = kMethods;
+    if (kPaperOrder.count(name)) methods.insert(methods.end(), kReadings.begin(), kReadings.end());
+    for (Measure m : methods) {
         SimplifyOptions o;
         o.method = MethodDescriptor::single(m);
         ProgressiveSequence seq = build_sequence(mesh, o);
-        for (double p : percents) {
+        bool reading = std::find(kReadings.begin(), kReadings.end(), m) != kReadings.end();
+        for (double p : reading ? kReadingPercents : percents) {
             size_t level = seq.level_for_percent(p);
             std::vector<double> t;
             for (int r = 0; r < repeats; ++r) {
@@ -113,7 +135,7 @@ std::vector<Row> sweep(const std::string& path, const Mesh& mesh, const std::vec
             }
             Mesh out = extract_level(mesh, seq, level);
             Row row{name,      measure_info(m).name, p, out.vertex_count(), out.triangle_count(),
-                    median(t), metro(mesh, out)};
+                    median(t), metro(mesh, out, mo)};
             rows.push_back(row);
             // the peer at the same triangle count, measured in the same run
             if (m == Measure::QEM) {
@@ -124,8 +146,8 @@ std::vector<Row> sweep(const std::string& path, const Mesh& mesh, const std::vec
                     peer = meshopt_to(mesh, out.triangle_count(), &s);
                     tp.push_back(s);
                 }
-                rows.push_back(
-                    Row{name, "meshopt", p, used_vertices(peer), peer.triangle_count(), median(tp), metro(mesh, peer)});
+                rows.push_back(Row{name, "meshopt", p, used_vertices(peer), peer.triangle_count(), median(tp),
+                                   metro(mesh, peer, mo)});
             }
             if (isatty(2)) std::fprintf(stderr, "\r  %s %-8s %5.1f %%", name.c_str(), measure_info(m).name, p);
         }
@@ -136,13 +158,15 @@ std::vector<Row> sweep(const std::string& path, const Mesh& mesh, const std::vec
 
 void write_csv(const std::string& path, const std::vector<Row>& rows) {
     std::ostringstream s;
-    s << "mesh,method,percent,vertices,faces,seconds,mean,max,rms,diagonal,mean_relative,max_relative,rms_relative\n";
+    s << "mesh,method,percent,vertices,faces,seconds,mean,max,rms,diagonal,mean_relative,max_relative,rms_relative,"
+         "folded_area\n";
     for (const Row& r : rows) {
         char line[512];
         double d = r.metro.diagonal > 0 ? r.metro.diagonal : 1;
-        std::snprintf(line, sizeof line, "%s,%s,%.1f,%zu,%zu,%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", r.mesh.c_str(),
-                      r.method.c_str(), r.percent, r.vertices, r.faces, r.seconds, r.metro.mean, r.metro.max,
-                      r.metro.rms, r.metro.diagonal, r.metro.mean / d, r.metro.max / d, r.metro.rms / d);
+        std::snprintf(line, sizeof line, "%s,%s,%.1f,%zu,%zu,%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.6f\n",
+                      r.mesh.c_str(), r.method.c_str(), r.percent, r.vertices, r.faces, r.seconds, r.metro.mean,
+                      r.metro.max, r.metro.rms, r.metro.diagonal, r.metro.mean / d, r.metro.max / d, r.metro.rms / d,
+                      r.metro.folded_area);
         s << line;
     }
     write_file_atomic(path, s.str());
@@ -151,8 +175,11 @@ void write_csv(const std::string& path, const std::vector<Row>& rows) {
 // One data file per (mesh, method) for gnuplot, and a script drawing Figs. 10-13's two plots.
 bool plot(const std::string& dir, const std::vector<Row>& rows, std::vector<std::string>* pngs) {
     std::map<std::string, std::map<std::string, std::vector<const Row*>>> by;
-    for (const Row& r : rows)
+    for (const Row& r : rows) {
+        Measure m;
+        if (parse_measure(r.method, &m) && int(m) >= kCanonicalMeasureCount) continue; // readings: their own table
         by[r.mesh][r.method].push_back(&r);
+    }
     std::ostringstream g;
     g << "set terminal pngcairo size 900,600 font 'sans,11'\nset datafile separator ' '\nset key outside right\n"
          "set grid\nset xlabel 'vertices simplified (%)'\n";
@@ -191,10 +218,12 @@ bool plot(const std::string& dir, const std::vector<Row>& rows, std::vector<std:
 
 std::string peer_table(const std::vector<Row>& rows) {
     std::ostringstream t;
-    t << "| mesh | % | method | faces | Metro mean | Metro max | mean vs meshopt | time (s) | time vs meshopt |\n"
-         "|---|---|---|---|---|---|---|---|---|\n";
+    t << "| mesh | % | method | faces | Metro mean | Metro max | mean vs meshopt | folded | time (s) | time vs meshopt "
+         "|\n|---|---|---|---|---|---|---|---|---|---|\n";
     for (const Row& r : rows) {
         if (r.percent != 90 && r.percent != 95) continue;
+        Measure m;
+        if (parse_measure(r.method, &m) && int(m) >= kCanonicalMeasureCount) continue;
         const Row* peer = nullptr;
         for (const Row& q : rows)
             if (q.mesh == r.mesh && q.percent == r.percent && q.method == "meshopt") peer = &q;
@@ -203,14 +232,159 @@ std::string peer_table(const std::vector<Row>& rows) {
         if (peer && peer->metro.mean > 0)
             std::snprintf(error_ratio, sizeof error_ratio, "%.3fx", r.metro.mean / peer->metro.mean);
         if (peer && peer->seconds > 0) std::snprintf(time_ratio, sizeof time_ratio, "%.1fx", r.seconds / peer->seconds);
-        std::snprintf(line, sizeof line, "| %s | %.0f | %s | %zu | %.3e | %.3e | %s | %.4f | %s |\n", r.mesh.c_str(),
-                      r.percent, r.method.c_str(), r.faces, r.metro.mean / d, r.metro.max / d, error_ratio, r.seconds,
-                      time_ratio);
+        std::snprintf(line, sizeof line, "| %s | %.0f | %s | %zu | %.3e | %.3e | %s | %.2f %% | %.4f | %s |\n",
+                      r.mesh.c_str(), r.percent, r.method.c_str(), r.faces, r.metro.mean / d, r.metro.max / d,
+                      error_ratio, 100 * r.metro.folded_area, r.seconds, time_ratio);
         t << line;
     }
     t << "\nErrors relative to the original's bounding-box diagonal; `mean vs meshopt` is the mean error "
          "divided by meshopt_simplify's at the same triangle count (below 1: lodlab is closer); `time vs "
-         "meshopt` is the time to simplify that far divided by meshopt_simplify's, measured in the same run.\n";
+         "meshopt` is the time to simplify that far divided by meshopt_simplify's, measured in the same run; "
+         "`folded` is the share of the output's area that faces away from the nearest original triangle. A "
+         "mesh that cannot be simplified that far (locked vertices, many small pieces) shows its last level.\n";
+    return t.str();
+}
+
+// ===========================================================================================
+// 1b. Readings and agreement with the paper (issue 10)
+// ===========================================================================================
+
+const Row* find_row(const std::vector<Row>& rows, const std::string& mesh, const std::string& method, double p) {
+    for (const Row& r : rows)
+        if (r.mesh == mesh && r.method == method && r.percent == p) return &r;
+    return nullptr;
+}
+
+double relative_mean(const Row& r) { return r.metro.mean / (r.metro.diagonal > 0 ? r.metro.diagonal : 1); }
+
+// The seven vertex measures with `reading` standing in for its base measure.
+std::vector<Measure> vertex_set(Measure reading) {
+    std::vector<Measure> set;
+    for (Measure m : kPaperOrder.at("cow")) // the seven, in any order
+        set.push_back(m == measure_info(reading).base ? reading : m);
+    return set;
+}
+
+// Kendall's tau-a between two orderings of the same items: (concordant - discordant) / pairs.
+double kendall_tau(const std::vector<Measure>& a, const std::vector<Measure>& b) {
+    auto pos = [](const std::vector<Measure>& v, Measure m) { return std::find(v.begin(), v.end(), m) - v.begin(); };
+    int c = 0, d = 0;
+    for (size_t i = 0; i < a.size(); ++i)
+        for (size_t j = i + 1; j < a.size(); ++j) {
+            long x = pos(b, a[i]) - pos(b, a[j]); // a ranks a[i] before a[j]
+            (x < 0 ? c : d) += 1;
+        }
+    return double(c - d) / double(c + d);
+}
+
+std::string readings_table(const std::vector<Row>& rows) {
+    std::ostringstream t;
+    std::vector<Measure> readings = {Measure::DCLOD, Measure::DCLODPrinted, Measure::TCLOD,      Measure::TCLODPrinted,
+                                     Measure::PVLOD, Measure::PVLODTheta,   Measure::PVLODCorner};
+    t << "Metro mean error (relative to the diagonal) of each reading, and its rank among the seven vertex measures "
+         "with it standing in for its base measure (1 = smoothest, 7 = roughest).\n\n";
+    t << "| mesh | reading |";
+    for (double p : kReadingPercents)
+        t << " " << p << " % |";
+    t << "\n|---|---|";
+    for (size_t i = 0; i < kReadingPercents.size(); ++i)
+        t << "---|";
+    t << "\n";
+    for (auto& [mesh, order] : kPaperOrder) {
+        (void)order;
+        if (!find_row(rows, mesh, "dclod", 90)) continue;
+        for (Measure reading : readings) {
+            t << "| " << mesh << " | " << measure_info(reading).name << " |";
+            for (double p : kReadingPercents) {
+                const Row* r = find_row(rows, mesh, measure_info(reading).name, p);
+                if (!r) {
+                    t << " |";
+                    continue;
+                }
+                int rank = 1;
+                for (Measure other : vertex_set(reading)) {
+                    const Row* o = find_row(rows, mesh, measure_info(other).name, p);
+                    if (other != reading && o && relative_mean(*o) < relative_mean(*r)) ++rank;
+                }
+                char cell[64];
+                std::snprintf(cell, sizeof cell, " %.3e (%d) |", relative_mean(*r), rank);
+                t << cell;
+            }
+            t << "\n";
+        }
+    }
+    t << "\nAgreement with the paper's orderings (roughest to smoothest, Figs. 10 and 12): Kendall tau between "
+         "lodlab's order of the seven vertex measures, by their Metro mean error averaged over 50, 80, 90 and 95 %, "
+         "and the paper's (1: the same order, -1: reversed; 21 pairs).\n\n"
+         "| mesh | reading | lodlab, roughest to smoothest | tau |\n|---|---|---|---|\n";
+    for (auto& [mesh, paper] : kPaperOrder) {
+        if (!find_row(rows, mesh, "dclod", 90)) continue;
+        for (Measure reading : {Measure::DCLOD, Measure::DCLODPrinted, Measure::TCLODPrinted, Measure::PVLODTheta,
+                                Measure::PVLODCorner}) {
+            std::vector<Measure> set = vertex_set(reading);
+            std::vector<std::pair<double, Measure>> score;
+            for (Measure m : set) {
+                double sum = 0;
+                int n = 0;
+                for (double p : kReadingPercents)
+                    if (const Row* r = find_row(rows, mesh, measure_info(m).name, p)) sum += relative_mean(*r), ++n;
+                score.push_back({n ? -sum / n : 0.0, m}); // roughest first
+            }
+            std::sort(score.begin(), score.end(), [](auto& x, auto& y) { return x.first < y.first; });
+            std::vector<Measure> ours;
+            std::string names;
+            for (auto& [value, m] : score) {
+                (void)value;
+                ours.push_back(m);
+                names += std::string(names.empty() ? "" : ", ") + measure_info(m).name;
+            }
+            // the paper's order, with the reading in its base's place
+            std::vector<Measure> theirs;
+            for (Measure m : paper)
+                theirs.push_back(m == measure_info(reading).base ? reading : m);
+            char cell[32];
+            std::snprintf(cell, sizeof cell, "%+.3f", kendall_tau(ours, theirs));
+            t << "| " << mesh << " | " << (reading == Measure::DCLOD ? "defaults" : measure_info(reading).name) << " | "
+              << names << " | " << cell << " |\n";
+        }
+    }
+    return t.str();
+}
+
+// Metro's sampling density (issue 10 §6): the sampled maximum with the default and with 10
+// samples a face, each against a 2 M-sample run, on the 95 % outputs of the sweep's meshes.
+std::string sampling_table(const std::vector<std::pair<std::string, Mesh>>& meshes) {
+    std::ostringstream t;
+    t << "| mesh | outputs | default max vs 2 M, worst | mean of it | 10 x faces max vs 2 M, worst | default mean vs 2 "
+         "M, "
+         "worst |\n|---|---|---|---|---|---|\n";
+    for (auto& [name, mesh] : meshes) {
+        double worst_default = 0, sum_default = 0, worst_sparse = 0, worst_mean = 0;
+        int n = 0;
+        for (Measure m : kMethods) {
+            SimplifyOptions o;
+            o.method = MethodDescriptor::single(m);
+            ProgressiveSequence seq = build_sequence(mesh, o);
+            Mesh out = extract_level(mesh, seq, seq.level_for_percent(95));
+            MetroOptions dense, sparse;
+            dense.samples = 2000000;
+            sparse.samples = 10 * std::max(mesh.triangle_count(), out.triangle_count());
+            MetroResult ref = metro(mesh, out, dense), def = metro(mesh, out), few = metro(mesh, out, sparse);
+            double short_default = 1 - def.max / ref.max, short_sparse = 1 - few.max / ref.max;
+            worst_default = std::max(worst_default, short_default);
+            worst_sparse = std::max(worst_sparse, short_sparse);
+            worst_mean = std::max(worst_mean, std::fabs(def.mean / ref.mean - 1));
+            sum_default += short_default;
+            ++n;
+        }
+        char line[256];
+        std::snprintf(line, sizeof line, "| %s | %d (95 %%) | %.2f %% low | %.2f %% low | %.2f %% low | %.2f %% |\n",
+                      name.c_str(), n, 100 * worst_default, 100 * sum_default / n, 100 * worst_sparse,
+                      100 * worst_mean);
+        t << line;
+    }
+    t << "\nDefault: max(1 M, 10 x faces) face samples per direction plus a quarter of that along the edges and "
+         "every vertex; `lodlab metro` uses it, the sweep passes --metro-samples.\n";
     return t.str();
 }
 
@@ -495,7 +669,13 @@ int main(int argc, char** argv) {
     std::string filter;
     int repetitions = 5;
     bool no_sweep = false, no_speed = false, no_scale = false, large = true, no_figure = false, keep = false;
-    app.add_option("--mesh", meshes, "Meshes for the sweep (default: assets/cow.off and the fetched bunny)");
+    bool no_sampling = false;
+    app.add_option("--mesh", meshes,
+                   "Meshes for the sweep (default: assets/cow.off, assets/stanford_bunny.obj with its holes, and "
+                   "the fetched closed bunny)");
+    app.add_option("--metro-samples", g_metro_samples, "Face samples per direction for the sweep's Metro runs")
+        ->check(CLI::Range(1000, 100000000));
+    app.add_flag("--no-sampling", no_sampling, "Skip the Metro sampling-density table");
     app.add_option("--out", out, "Directory for the CSV, plots and tables");
     app.add_option("--percents", percents_text, "Comma list of percentages of vertices removed");
     app.add_option("--repetitions", repetitions, "Google Benchmark repetitions (median reported)")
@@ -527,7 +707,7 @@ int main(int argc, char** argv) {
         }
         std::string root = LODLAB_SOURCE_DIR;
         std::string bunny_path = std::string(LODLAB_BINARY_DIR) + "/meshes/bunny.obj";
-        if (meshes.empty()) meshes = {root + "/assets/cow.off", bunny_path};
+        if (meshes.empty()) meshes = {root + "/assets/cow.off", root + "/assets/stanford_bunny.obj", bunny_path};
         for (const std::string& m : meshes)
             if (access(m.c_str(), R_OK) != 0) {
                 std::fprintf(stderr, "%s: missing (scripts/fetch-meshes.sh fetches the bunny)\n", m.c_str());
@@ -537,11 +717,13 @@ int main(int argc, char** argv) {
         std::string report;
         if (!no_sweep) {
             std::vector<Row> rows;
+            std::vector<std::pair<std::string, Mesh>> loaded;
             for (const std::string& m : meshes) {
                 std::fprintf(stderr, "sweep: %s\n", m.c_str());
                 Mesh mesh = read_mesh(m);
                 std::vector<Row> r = sweep(m, mesh, percents);
                 rows.insert(rows.end(), r.begin(), r.end());
+                if (kPaperOrder.count(stem(m))) loaded.emplace_back(stem(m), std::move(mesh));
             }
             write_csv(out + "/sweep.csv", rows);
             std::vector<std::string> pngs;
@@ -549,6 +731,15 @@ int main(int argc, char** argv) {
             std::string table = peer_table(rows);
             write_file_atomic(out + "/peer_table.md", table);
             report += "## Quality and time at 90 % and 95 %\n\n" + table + "\n";
+            std::string readings = readings_table(rows);
+            write_file_atomic(out + "/readings.md", readings);
+            report += "## Readings and agreement with the paper\n\n" + readings + "\n";
+            if (!no_sampling) {
+                std::fprintf(stderr, "metro sampling density\n");
+                std::string sampling = sampling_table(loaded);
+                write_file_atomic(out + "/metro_sampling.md", sampling);
+                report += "## Metro sampling\n\n" + sampling + "\n";
+            }
             std::printf("wrote %s/sweep.csv, %s/peer_table.md%s\n", out.c_str(), out.c_str(),
                         plotted ? (", and " + std::to_string(pngs.size()) + " plots").c_str()
                                 : " (gnuplot failed: no plots)");

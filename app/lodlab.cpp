@@ -107,6 +107,7 @@ struct SimplifyArgs {
     double percent = -1;
     long long faces = -1;
     double angle = 90;
+    double deviation = 0;
     bool json = false;
 };
 
@@ -121,6 +122,7 @@ int run_simplify(const SimplifyArgs& a) {
     SimplifyOptions options;
     options.method = method;
     options.max_normal_angle_degrees = a.angle;
+    options.max_normal_deviation_degrees = a.deviation;
     size_t n = mesh.vertex_count();
     if (a.faces >= 0)
         options.min_triangles = size_t(a.faces);
@@ -179,6 +181,7 @@ struct BuildArgs {
     std::vector<std::string> blends;
     std::string ratios = "paper";
     double angle = 90;
+    double deviation = 0;
     bool json = false;
 };
 
@@ -205,6 +208,8 @@ int run_build(const BuildArgs& a) {
         SimplifyOptions options;
         options.method = m;
         options.max_normal_angle_degrees = a.angle;
+        options.max_normal_deviation_degrees = a.deviation;
+        options.max_normal_deviation_degrees = a.deviation;
         Progress progress(m.name());
         options.progress = progress.callback();
         CollapseTrace trace = simplify(file.base, options);
@@ -402,7 +407,8 @@ std::string direction_json(const MetroDirection& d) {
         .integer("vertex_samples", (long long)d.vertex_samples)
         .integer("edge_samples", (long long)d.edge_samples)
         .integer("face_samples", (long long)d.face_samples)
-        .num("area", d.area);
+        .num("area", d.area)
+        .num("facing_away", d.facing_away);
     return j.dump();
 }
 
@@ -415,6 +421,7 @@ int run_metro(const std::string& original_path, const std::string& simplified_pa
     options.seed = seed;
     MetroResult r = metro(original, simplified, options);
     double diag = r.diagonal > 0 ? r.diagonal : 1.0;
+    const std::string default_setting = "max(" + std::to_string(kDefaultMetroSamples) + ", 10 x faces)";
     if (json) {
         Json j;
         j.str("original", original_path)
@@ -426,12 +433,13 @@ int run_metro(const std::string& original_path, const std::string& simplified_pa
             .num("mean_relative", r.mean / diag)
             .num("max_relative", r.max / diag)
             .num("rms_relative", r.rms / diag)
+            .num("folded_area", r.folded_area)
             .raw("forward", direction_json(r.forward))
             .raw("backward", direction_json(r.backward))
             .integer("samples",
                      (long long)(r.forward.vertex_samples + r.forward.edge_samples + r.forward.face_samples +
                                  r.backward.vertex_samples + r.backward.edge_samples + r.backward.face_samples))
-            .str("face_samples_setting", samples ? std::to_string(samples) : "10 x faces")
+            .str("face_samples_setting", samples ? std::to_string(samples) : default_setting)
             .integer("seed", (long long)seed);
         std::cout << j.dump() << "\n";
         return 0;
@@ -441,8 +449,9 @@ int run_metro(const std::string& original_path, const std::string& simplified_pa
     std::printf("simplified : %s (%zu vertices, %zu faces, area %.6g)\n", simplified_path.c_str(),
                 simplified.vertex_count(), simplified.triangle_count(), r.backward.area);
     std::printf("settings   : face samples per direction %s, edge samples 1/4 of that, every vertex; seed %llu\n",
-                samples ? std::to_string(samples).c_str() : "10 x faces", (unsigned long long)seed);
-    std::printf("             mean and RMS over the area-uniform face samples, max over all samples\n");
+                samples ? std::to_string(samples).c_str() : default_setting.c_str(), (unsigned long long)seed);
+    std::printf("             mean and RMS over the area-uniform face samples only (MeshLab's default mean also\n"
+                "             mixes in its vertex and edge samples), max over all samples\n");
     std::printf("bbox diag  : %.6g\n", r.diagonal);
     auto row = [&](const char* name, double mean, double max, double rms) {
         std::printf("%-11s: mean %.6g  max %.6g  rms %.6g   (relative to diagonal: %.4e  %.4e  %.4e)\n", name, mean,
@@ -455,6 +464,8 @@ int run_metro(const std::string& original_path, const std::string& simplified_pa
     std::printf("             (%zu vertex + %zu edge + %zu face samples on the simplified mesh)\n",
                 r.backward.vertex_samples, r.backward.edge_samples, r.backward.face_samples);
     row("symmetric", r.mean, r.max, r.rms);
+    std::printf("folded     : %.3f %% of the simplified surface faces away from the nearest original triangle\n",
+                100 * r.folded_area);
     return 0;
 }
 
@@ -597,6 +608,11 @@ int main(int argc, char** argv) {
     simplify_cmd->add_option("--faces", sa.faces, "Stop at this many triangles instead")->check(CLI::NonNegativeNumber);
     simplify_cmd->add_option("--angle", sa.angle, "Largest legal turn of a triangle normal, degrees (default 90)")
         ->check(CLI::Range(1.0, 180.0));
+    simplify_cmd
+        ->add_option("--max-deviation", sa.deviation,
+                     "Refuse a collapse that turns a triangle more than this many degrees from any original "
+                     "normal it stands for (a normal cone per triangle; 0, the default: off)")
+        ->check(CLI::Range(0.0, 180.0));
     simplify_cmd->add_flag("--json", sa.json, "Print one JSON object instead of the paper's summary");
 
     BuildArgs ba;
@@ -610,6 +626,11 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({"paper", "auto"}));
     build_cmd->add_option("--angle", ba.angle, "Largest legal turn of a triangle normal, degrees")
         ->check(CLI::Range(1.0, 180.0));
+    build_cmd
+        ->add_option("--max-deviation", ba.deviation,
+                     "Refuse a collapse that turns a triangle more than this many degrees from any original "
+                     "normal it stands for (a normal cone per triangle; 0, the default: off)")
+        ->check(CLI::Range(0.0, 180.0));
     build_cmd->add_flag("--json", ba.json, "Print one JSON object");
 
     ExtractArgs ea;
@@ -637,7 +658,7 @@ int main(int argc, char** argv) {
         app.add_subcommand("metro", "Sampled symmetric surface distance between a mesh and its simplification");
     metro_cmd->add_option("original", metro_a, "Original mesh")->required();
     metro_cmd->add_option("simplified", metro_b, "Simplified mesh")->required();
-    metro_cmd->add_option("--samples", metro_samples, "Face samples per direction (default 10 x faces)")
+    metro_cmd->add_option("--samples", metro_samples, "Face samples per direction (default max(1000000, 10 x faces))")
         ->check(CLI::Range(size_t(1), size_t(1) << 31));
     metro_cmd->add_option("--seed", metro_seed, "Seed of the sample positions (default 1)");
     metro_cmd->add_flag("--json", metro_json, "Print one JSON object");

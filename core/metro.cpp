@@ -236,6 +236,15 @@ double ClosestPointTree::squared_distance(const double q[3], uint32_t* hint) con
     return best;
 }
 
+void ClosestPointTree::unit_normal(uint32_t slot, double n[3]) const {
+    n[0] = n[1] = n[2] = 0;
+    if (slot >= order_.size()) return;
+    const double* c = &corners_[9 * size_t(slot)];
+    Vec3 e = cross(Vec3{c[3] - c[0], c[4] - c[1], c[5] - c[2]}, Vec3{c[6] - c[0], c[7] - c[1], c[8] - c[2]});
+    double l = std::sqrt(dot(e, e));
+    if (l > 0) n[0] = e.x / l, n[1] = e.y / l, n[2] = e.z / l;
+}
+
 // ===========================================================================================
 // Sampling
 // ===========================================================================================
@@ -244,7 +253,7 @@ MetroDirection metro_direction(const Mesh& from, const Mesh& to, const MetroOpti
     MetroDirection out;
     ClosestPointTree tree(to);
     size_t nt = from.triangle_count();
-    size_t face_budget = options.samples > 0 ? options.samples : 10 * nt;
+    size_t face_budget = options.samples > 0 ? options.samples : std::max(kDefaultMetroSamples, 10 * nt);
     Random rng{options.seed};
     uint32_t hint = UINT32_MAX;
     double max_sq = 0;
@@ -299,9 +308,11 @@ MetroDirection metro_direction(const Mesh& from, const Mesh& to, const MetroOpti
         out.area += weight[t];
     }
     double sum = 0, sum_sq = 0;
+    size_t away = 0;
     distribute(weight, face_budget, [&](size_t t, size_t n) {
         Vec3 a = vertex(from, from.indices[3 * t]), b = vertex(from, from.indices[3 * t + 1]),
              c = vertex(from, from.indices[3 * t + 2]);
+        Vec3 face = cross(b - a, c - a);
         for (size_t i = 0; i < n; ++i) {
             double r1 = std::sqrt(rng.next()), r2 = rng.next();
             double wa = 1 - r1, wb = r1 * (1 - r2), wc = r1 * r2;
@@ -309,12 +320,16 @@ MetroDirection metro_direction(const Mesh& from, const Mesh& to, const MetroOpti
             double d2 = measure(p);
             sum += std::sqrt(d2);
             sum_sq += d2;
+            double nearest[3];
+            tree.unit_normal(hint, nearest);
+            if (face.x * nearest[0] + face.y * nearest[1] + face.z * nearest[2] < 0) ++away;
         }
         out.face_samples += n;
     });
     if (out.face_samples > 0) {
         out.mean = sum / double(out.face_samples);
         out.rms = std::sqrt(sum_sq / double(out.face_samples));
+        out.facing_away = double(away) / double(out.face_samples);
     }
     out.max = std::sqrt(max_sq);
     return out;
@@ -328,6 +343,7 @@ MetroResult metro(const Mesh& original, const Mesh& simplified, const MetroOptio
     r.rms = std::max(r.forward.rms, r.backward.rms);
     r.max = std::max(r.forward.max, r.backward.max);
     r.diagonal = bounding_box_diagonal(original.positions.data(), original.vertex_count());
+    r.folded_area = r.backward.facing_away;
     return r;
 }
 

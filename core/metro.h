@@ -18,10 +18,15 @@
 
 namespace lod {
 
+/// Dense enough that the sampled maximum (Hausdorff) is within 2 % of a 2 M-sample run on
+/// meshes up to 100 k triangles (issue 10: 10 samples a face came out up to 18.6 % low against
+/// MeshLab's Hausdorff filter). The mean converges far sooner; `lodlab bench` passes fewer.
+constexpr size_t kDefaultMetroSamples = 1000000;
+
 struct MetroOptions {
-    /// Face samples per direction; 0: 10 x the triangle count of the sampled mesh (Metro's
-    /// default density). Edge samples are a quarter of it, spread by length; every vertex is a
-    /// sample too.
+    /// Face samples per direction; 0: the default, max(kDefaultMetroSamples, 10 x the triangle
+    /// count of the sampled mesh). Edge samples are a quarter of it, spread by length; every
+    /// vertex is a sample too.
     size_t samples = 0;
     uint64_t seed = 1; ///< fixed seed: the same inputs always give the same figures
 };
@@ -35,6 +40,10 @@ struct MetroDirection {
     size_t edge_samples = 0;
     size_t face_samples = 0;
     double area = 0; ///< surface area of the sampled mesh
+    /// Fraction of the sampled area (face samples) whose face points away from the nearest
+    /// triangle of the other mesh (negative dot product of the two unit normals): folded or
+    /// flipped surface. lodlab's own check (issue 10), not a Metro figure.
+    double facing_away = 0;
 };
 
 struct MetroResult {
@@ -44,6 +53,7 @@ struct MetroResult {
     double rms = 0;          ///< max(forward.rms, backward.rms)
     double max = 0;          ///< max(forward.max, backward.max): the sampled Hausdorff distance
     double diagonal = 0;     ///< bounding-box diagonal of the original (for relative figures)
+    double folded_area = 0;  ///< backward.facing_away: share of the simplified surface that is folded
 };
 
 /// One-sided sampled distance from `from` to `to`. Both meshes need at least one triangle.
@@ -60,6 +70,8 @@ public:
     /// Squared distance from p to the mesh; `hint` (a triangle id, or UINT32_MAX) seeds the
     /// search bound, and on return holds the triangle that was closest.
     double squared_distance(const double p[3], uint32_t* hint = nullptr) const;
+    /// Unit normal of the triangle a query left in `hint` (zero for a degenerate one).
+    void unit_normal(uint32_t hint, double n[3]) const;
 
 private:
     struct Node {

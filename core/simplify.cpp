@@ -109,6 +109,38 @@ constexpr uint32_t kNone = UINT32_MAX;
 constexpr uint32_t kMaxFanTriangles = 512;
 
 // Taylor polynomial of cos to order 4 (paper §4.4: "Cos(X) = 1 - X^2/2 + X^4/24").
+// A cone of unit normals: every normal within `angle` (radians) of `axis`. pmp-library's
+// normal-deviation idea (after Sander et al. 2000's normal cones): each triangle keeps the cone of
+// the original normals of the surface it has come to stand for, so that a collapse can be refused
+// when a triangle would face too far from any of them. Floats: 16 bytes a triangle.
+struct NormalCone {
+    float x = 0, y = 0, z = 1, angle = 0;
+    Vec3 axis() const { return {x, y, z}; }
+};
+
+inline double angle_between(Vec3 a, Vec3 b) { return std::acos(std::max(-1.0, std::min(1.0, dot(a, b)))); }
+
+// The smallest cone holding both (exact for two cones on the sphere).
+inline NormalCone merge_cones(const NormalCone& a, const NormalCone& b) {
+    Vec3 axis_a = a.axis(), axis_b = b.axis();
+    double between = angle_between(axis_a, axis_b);
+    if (between + b.angle <= a.angle) return a;
+    if (between + a.angle <= b.angle) return b;
+    double angle = 0.5 * (between + a.angle + b.angle);
+    NormalCone c;
+    if (angle >= M_PI || between < 1e-12) {
+        c = a;
+        c.angle = float(std::min(angle, M_PI));
+        return c;
+    }
+    // rotate axis_a towards axis_b by (angle - a.angle), in the plane of the two axes
+    double t = angle - a.angle;
+    Vec3 ortho = normalized(axis_b - dot(axis_a, axis_b) * axis_a);
+    Vec3 axis = std::cos(t) * axis_a + std::sin(t) * ortho;
+    c.x = float(axis.x), c.y = float(axis.y), c.z = float(axis.z), c.angle = float(angle);
+    return c;
+}
+
 inline double cos_taylor4(double x) {
     double x2 = x * x;
     return 1.0 - x2 / 2.0 + x2 * x2 / 24.0;
@@ -366,6 +398,7 @@ private:
     void candidate_cost(uint32_t v, uint32_t w, double phi_factor, CandidateCost* out);
     void qem_cost(uint32_t v, uint32_t w, CandidateCost* out);
     bool candidate_legal(uint32_t v, uint32_t w, Vec3 p);
+    NormalCone absorbed_cone(uint32_t t, const uint32_t* vanishing, uint32_t n_vanishing) const;
     void gather_fan(uint32_t v);
     double max_edge_angle_factor(uint32_t v);
     // --- mutation ---------------------------------------------------------------------------
@@ -394,6 +427,9 @@ private:
     bool pure_qem_ = false;
     bool need_phi_ = false;
     double cos_max_angle_ = 0;
+    bool use_cones_ = false;
+    double max_deviation_ = M_PI;  // radians
+    std::vector<NormalCone> cone_; // per triangle: the original normals it stands for
     std::vector<uint32_t> mark_;
     std::vector<uint32_t> slot_;
     uint32_t epoch_ = 0;
@@ -554,6 +590,12 @@ bool Engine::topology_legal(uint32_t v, uint32_t w, uint32_t* opposite_count) {
 bool Engine::geometry_legal(uint32_t v, uint32_t w, Vec3 p, bool full_collapse) {
     auto check = [&](uint32_t moving, uint32_t other) {
         const uint32_t* tris = adj_.begin(moving);
+        uint32_t vanishing[2] = {kNone, kNone}, n_vanishing = 0;
+        if (use_cones_)
+            for (uint32_t i = 0; i < adj_.count(moving) && n_vanishing < 2; ++i) {
+                const uint32_t* t = &tri_[3 * tris[i]];
+                if (t[0] == other || t[1] == other || t[2] == other) vanishing[n_vanishing++] = tris[i];
+            }
         for (uint32_t i = 0; i < adj_.count(moving); ++i) {
             const uint32_t* t = &tri_[3 * tris[i]];
             if (t[0] == other || t[1] == other || t[2] == other) continue; // vanishes
@@ -566,12 +608,33 @@ bool Engine::geometry_legal(uint32_t v, uint32_t w, Vec3 p, bool full_collapse) 
             double longest = std::max(dot(e0, e0), std::max(dot(e1, e1), dot(e2, e2)));
             if (!(len_new > 1e-10 * longest)) return false; // degenerate sliver
             if (dot(n_old, n_new) < cos_max_angle_ * len_old * len_new) return false;
+            if (use_cones_) {
+                // SPEC §2: the new normal must stay within the deviation limit of every original
+                // normal the triangle will stand for, its own cone's and those of the vanishing
+                // triangles it takes over (the ones it shares an edge with).
+                NormalCone cone = absorbed_cone(tris[i], vanishing, n_vanishing);
+                if (angle_between((1.0 / len_new) * n_new, cone.axis()) + cone.angle > max_deviation_) return false;
+            }
         }
         return true;
     };
     if (!check(v, w)) return false;
     if (full_collapse && !check(w, v)) return false;
     return true;
+}
+
+// The cone of triangle t once the vanishing triangles next to it (sharing an edge) are merged in.
+NormalCone Engine::absorbed_cone(uint32_t t, const uint32_t* vanishing, uint32_t n_vanishing) const {
+    NormalCone cone = cone_[t];
+    const uint32_t* c = &tri_[3 * t];
+    for (uint32_t j = 0; j < n_vanishing; ++j) {
+        const uint32_t* d = &tri_[3 * vanishing[j]];
+        int shared = 0;
+        for (int x = 0; x < 3; ++x)
+            shared += (d[x] == c[0]) + (d[x] == c[1]) + (d[x] == c[2]);
+        if (shared == 2) cone = merge_cones(cone, cone_[vanishing[j]]);
+    }
+    return cone;
 }
 
 // Largest angle between two edges at v -> Low & Tan's silhouette weight cos(phi/2), through
@@ -890,6 +953,24 @@ void Engine::collapse(uint32_t v, uint32_t w, Vec3 p, CollapseTrace& trace) {
         step = std::max(step, std::fabs(dot(pv - a, n)));
         if (pure_qem_) step = std::max(step, std::fabs(dot(pw - a, n)));
     }
+    if (use_cones_) {
+        // the survivors next to the two vanishing triangles take over their original normals
+        uint32_t vanishing[2] = {kNone, kNone}, n_vanishing = 0;
+        for (uint32_t t : scratch_) {
+            const uint32_t* c = &tri_[3 * t];
+            if ((c[0] == w || c[1] == w || c[2] == w) && n_vanishing < 2) vanishing[n_vanishing++] = t;
+        }
+        for (uint32_t t : scratch_) {
+            const uint32_t* c = &tri_[3 * t];
+            if (!(c[0] == w || c[1] == w || c[2] == w)) cone_[t] = absorbed_cone(t, vanishing, n_vanishing);
+        }
+        if (pure_qem_) // w moves too: its survivors next to the vanishing pair, as geometry_legal merged them
+            for (uint32_t i = 0; i < adj_.count(w); ++i) {
+                uint32_t t = adj_.begin(w)[i];
+                const uint32_t* c = &tri_[3 * t];
+                if (!(c[0] == v || c[1] == v || c[2] == v)) cone_[t] = absorbed_cone(t, vanishing, n_vanishing);
+            }
+    }
     float worst_dev = float(level_deviation_);
     float dead_dev = 0;
     for (uint32_t t : scratch_) {
@@ -1049,6 +1130,8 @@ void Engine::init(CollapseTrace& trace) {
     slot_.assign(vertex_count_, 0);
     target_.assign(vertex_count_, kNone);
     cos_max_angle_ = std::cos(options_.max_normal_angle_degrees * M_PI / 180.0);
+    use_cones_ = options_.max_normal_deviation_degrees > 0;
+    max_deviation_ = options_.max_normal_deviation_degrees * M_PI / 180.0;
 
     // SPEC §4: costs are computed on the mesh scaled to a unit bounding-box diagonal.
     double lo[3] = {kInf, kInf, kInf}, hi[3] = {-kInf, -kInf, -kInf};
@@ -1067,6 +1150,14 @@ void Engine::init(CollapseTrace& trace) {
         pos_[i] = (1.0 / scale_) * (p - centre_);
     }
     adj_.build(tri_, vertex_count_);
+    if (use_cones_) {
+        cone_.resize(nt);
+        for (size_t t = 0; t < nt; ++t) {
+            Vec3 n =
+                normalized(cross(pos_[tri_[3 * t + 1]] - pos_[tri_[3 * t]], pos_[tri_[3 * t + 2]] - pos_[tri_[3 * t]]));
+            cone_[t] = {float(n.x), float(n.y), float(n.z), 0.0f};
+        }
+    }
     trace.classification = classify_vertices(mesh_);
     class_ = trace.classification.classes;
 

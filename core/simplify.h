@@ -37,6 +37,10 @@ struct SimplifyOptions {
     /// A collapse is illegal when a surviving triangle's normal turns by more than this (SPEC §2).
     double max_normal_angle_degrees = 90.0;
     BoundaryTarget boundary_target = BoundaryTarget::SmallerTurn;
+    /// SPEC §2, against folds that build up over many collapses: a collapse is illegal when a
+    /// surviving triangle's normal would lie more than this from any original normal of the
+    /// surface it stands for (a cone of normals per triangle; 0 turns the test off).
+    double max_normal_deviation_degrees = 0.0;
     /// Stop after this many collapses; the default runs until no legal collapse remains.
     size_t max_collapses = SIZE_MAX;
     /// Also stop as soon as at most this many triangles are left (0: no such bound).
@@ -77,7 +81,7 @@ struct CandidateReport {
     std::array<double, kMeasureCount> per_measure{}; ///< raw cost of each active measure
     std::array<double, kMeasureCount> ratios{};      ///< r_m (paper mode; auto needs the whole run)
     std::array<float, 3> placement{};                ///< where the target ends up (file units)
-    double outline_turn = 0; ///< Boundary vertex: Phi of Eqs. 2, 4, 6, 8 for this target (radians)
+    double outline_turn = 0;             ///< Boundary vertex: Phi of Eqs. 2, 4, 6, 8 for this target (radians)
     uint32_t chosen_target = UINT32_MAX; ///< the target the engine's evaluation of v picks (UINT32_MAX: none)
 };
 

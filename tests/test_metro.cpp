@@ -228,13 +228,46 @@ TEST(Metro, SampleCounts) {
     Mesh cow = read_mesh(asset("cow.off"));
     MetroDirection d = metro_direction(cow, cow);
     EXPECT_EQ(d.vertex_samples, cow.vertex_count());
-    EXPECT_EQ(d.face_samples, 10 * cow.triangle_count());
-    EXPECT_EQ(d.edge_samples, 10 * cow.triangle_count() / 4);
+    // the default: at least kDefaultMetroSamples (issue 10: 10 a face left the max up to 18.6 % low)
+    EXPECT_EQ(d.face_samples, kDefaultMetroSamples);
+    EXPECT_EQ(d.edge_samples, kDefaultMetroSamples / 4);
+    EXPECT_EQ(d.facing_away, 0.0);
     MetroOptions o;
     o.samples = 1000;
     d = metro_direction(cow, cow, o);
     EXPECT_EQ(d.face_samples, 1000u);
     EXPECT_EQ(d.edge_samples, 250u);
+}
+
+TEST(Metro, FoldedAreaIsTheShareFacingAway) {
+    Mesh a = icosphere(3);
+    MetroOptions o;
+    o.samples = 20000;
+    EXPECT_EQ(metro(a, a, o).folded_area, 0.0);
+    // every triangle reversed: all of it faces away
+    Mesh flipped = a;
+    for (size_t t = 0; t < flipped.triangle_count(); ++t)
+        std::swap(flipped.indices[3 * t + 1], flipped.indices[3 * t + 2]);
+    EXPECT_EQ(metro(a, flipped, o).folded_area, 1.0);
+    // the triangles of the upper half (by centroid) reversed: about half the area
+    Mesh half = a;
+    double flipped_area = 0, area = 0;
+    for (size_t t = 0; t < half.triangle_count(); ++t) {
+        const float* p[3];
+        for (int c = 0; c < 3; ++c)
+            p[c] = &half.positions[3 * half.indices[3 * t + c]];
+        double e1[3], e2[3];
+        for (int k = 0; k < 3; ++k)
+            e1[k] = p[1][k] - p[0][k], e2[k] = p[2][k] - p[0][k];
+        double n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+        double ta = 0.5 * std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+        area += ta;
+        if (p[0][2] + p[1][2] + p[2][2] > 0) {
+            std::swap(half.indices[3 * t + 1], half.indices[3 * t + 2]);
+            flipped_area += ta;
+        }
+    }
+    EXPECT_NEAR(metro(a, half, o).folded_area, flipped_area / area, 0.01);
 }
 
 TEST(MetroCli, JsonKeysAndErrors) {
@@ -243,8 +276,8 @@ TEST(MetroCli, JsonKeysAndErrors) {
     ASSERT_EQ(run(lodlab() + " simplify " + asset("cow.off") + " -o " + simplified + " --percent 90").exit_code, 0);
     CommandResult r = run(lodlab() + " metro " + asset("cow.off") + " " + simplified + " --json");
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    for (const char* key :
-         {"\"mean\"", "\"max\"", "\"rms\"", "\"diagonal\"", "\"forward\"", "\"backward\"", "\"samples\""})
+    for (const char* key : {"\"mean\"", "\"max\"", "\"rms\"", "\"diagonal\"", "\"forward\"", "\"backward\"",
+                            "\"samples\"", "\"folded_area\""})
         EXPECT_NE(r.out.find(key), std::string::npos) << key;
     Mesh cow = read_mesh(asset("cow.off"));
     Mesh out = read_mesh(simplified);
@@ -266,14 +299,15 @@ TEST(MetroCli, JsonKeysAndErrors) {
 TEST(BenchCli, SweepWritesCsvAndPeerTable) {
     std::string dir = temp_dir();
     CommandResult r = run(lodlab() + " bench --mesh " + asset("cow.off") +
-                          " --percents 50,90 --no-speed --no-scale --no-figure --out " + dir);
+                          " --percents 50,90 --no-speed --no-scale --no-figure --no-sampling --out " + dir);
     ASSERT_EQ(r.exit_code, 0) << r.err;
     std::string csv = read_file(dir + "/sweep.csv");
     std::vector<std::string> lines;
     std::stringstream ss(csv);
     for (std::string line; std::getline(ss, line);)
         lines.push_back(line);
-    ASSERT_EQ(lines.size(), 1u + 2 * 9); // header + 2 percentages x (8 methods + meshopt)
+    // header + 2 percentages x (8 methods + meshopt) + the 4 other readings at 50, 80, 90, 95 %
+    ASSERT_EQ(lines.size(), 1u + 2 * 9 + 4 * 4);
     for (const char* m : {"dclod", "tclod", "vollod", "pvlod", "fmlod", "melod", "fmslod", "qem", "meshopt"})
         EXPECT_NE(csv.find(std::string(",") + m + ",90.0,"), std::string::npos) << m;
     // each row: the same level as `lodlab simplify`, a positive error below 1 % of the diagonal
@@ -282,8 +316,12 @@ TEST(BenchCli, SweepWritesCsvAndPeerTable) {
         std::stringstream ls(lines[i]);
         for (std::string x; std::getline(ls, x, ',');)
             f.push_back(x);
-        ASSERT_EQ(f.size(), 13u) << lines[i];
+        ASSERT_EQ(f.size(), 14u) << lines[i];
         double percent = std::stod(f[2]), faces = std::stod(f[4]), mean_rel = std::stod(f[10]);
+        double folded = std::stod(f[13]);
+        EXPECT_GE(folded, 0.0);
+        EXPECT_LE(folded, 1.0);
+        if (percent != 50 && percent != 90) continue; // a reading's extra levels
         // 50 %: 1451 interior collapses, 2 triangles each, from 5804; 90 %: the paper's 580
         double expect = percent == 90 ? 580 : 5804 - 2 * 1451;
         if (f[1] != "meshopt")
@@ -295,5 +333,10 @@ TEST(BenchCli, SweepWritesCsvAndPeerTable) {
     }
     EXPECT_TRUE(file_exists(dir + "/peer_table.md"));
     EXPECT_NE(read_file(dir + "/peer_table.md").find("| cow | 90 | qem | 580 |"), std::string::npos);
+    // the readings table and Kendall's tau against Fig. 10's order, for every reading
+    std::string readings = read_file(dir + "/readings.md");
+    for (const char* reading : {"| cow | defaults |", "| cow | dclod-printed |", "| cow | tclod-printed |",
+                                "| cow | pvlod-theta |", "| cow | pvlod-corner |"})
+        EXPECT_NE(readings.find(reading), std::string::npos) << reading;
 }
 #endif

@@ -189,3 +189,45 @@ TEST(Simplify, HighValenceHubIsLockedNotAStall) {
     for (uint32_t v : tr.removed_vertex)
         ASSERT_NE(v, 0u);
 }
+
+TEST(Simplify, NormalConeBoundsTheDeviationFromTheOriginalNormals) {
+    // A flat sheet: every original normal is the same, so even a 1 degree cone refuses nothing.
+    Mesh sheet = lodtest::grid(12);
+    SimplifyOptions o;
+    o.method = MethodDescriptor::single(Measure::DCLOD);
+    o.check_invariants = true;
+    size_t free_run = simplify(sheet, o).collapse_count();
+    o.max_normal_deviation_degrees = 1.0;
+    EXPECT_EQ(simplify(sheet, o).collapse_count(), free_run);
+
+    // The cow: the tighter the cone, the earlier the sequence stops; each run stays valid.
+    Mesh cow = read_mesh(lodtest::asset("cow.off"));
+    size_t previous = SIZE_MAX;
+    for (double limit : {0.0, 120.0, 60.0, 20.0}) {
+        o.max_normal_deviation_degrees = limit;
+        o.check_invariants = limit == 60.0;
+        size_t n = simplify(cow, o).collapse_count();
+        EXPECT_LT(n, previous) << limit;
+        previous = n;
+    }
+    // a height field with a 20 degree cone: every output triangle stays within 20 degrees of the
+    // normals of the sheet below it, so none faces more than 20 + the field's own spread away
+    Mesh bumpy = lodtest::grid(16, 0.05f);
+    o.max_normal_deviation_degrees = 20.0;
+    o.check_invariants = false;
+    ProgressiveSequence seq = build_sequence(bumpy, o);
+    Mesh out = extract_level(bumpy, seq, seq.collapse_count());
+    double spread = 0; // largest angle of an original normal from +z
+    auto normal_angle = [](const Mesh& m, size_t t) {
+        const float* a = &m.positions[3 * m.indices[3 * t]];
+        const float* b = &m.positions[3 * m.indices[3 * t + 1]];
+        const float* c = &m.positions[3 * m.indices[3 * t + 2]];
+        double e1[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, e2[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+        double n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+        return std::acos(n[2] / std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2])) * 180 / M_PI;
+    };
+    for (size_t t = 0; t < bumpy.triangle_count(); ++t)
+        spread = std::max(spread, normal_angle(bumpy, t));
+    for (size_t t = 0; t < out.triangle_count(); ++t)
+        EXPECT_LE(normal_angle(out, t), 20.0 + spread + 1e-3) << t;
+}
