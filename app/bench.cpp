@@ -351,6 +351,63 @@ std::string readings_table(const std::vector<Row>& rows) {
     return t.str();
 }
 
+// Folded output (issue 10 §5): the share of each output's area that faces away from the nearest
+// original triangle, for the default legality and the two stricter criteria, beside meshopt.
+std::string folds_table(const std::vector<std::pair<std::string, Mesh>>& meshes) {
+    struct Setting {
+        const char* name;
+        double deviation;
+        bool refuse;
+    };
+    const Setting settings[] = {{"default", 0, false}, {"--max-deviation 90", 90, false}, {"--refuse-folds", 0, true}};
+    MetroOptions mo;
+    mo.samples = g_metro_samples;
+    std::ostringstream t;
+    t << "| mesh | legality | lowest reach | folded at 90 %, worst (median) | folded at 95 %, worst (median) | "
+         "Metro mean at 95 % vs default, median (worst) |\n|---|---|---|---|---|---|\n";
+    for (auto& [name, mesh] : meshes) {
+        std::vector<double> default_mean(kMethods.size(), 0);
+        for (const Setting& setting : settings) {
+            std::vector<double> f90, f95, ratio;
+            double reach = 100;
+            for (size_t i = 0; i < kMethods.size(); ++i) {
+                SimplifyOptions o;
+                o.method = MethodDescriptor::single(kMethods[i]);
+                o.max_normal_deviation_degrees = setting.deviation;
+                o.refuse_folds = setting.refuse;
+                ProgressiveSequence seq = build_sequence(mesh, o);
+                reach = std::min(reach, 100.0 * double(seq.collapse_count()) / double(mesh.vertex_count()));
+                MetroResult r90 = metro(mesh, extract_level(mesh, seq, seq.level_for_percent(90)), mo);
+                MetroResult r95 = metro(mesh, extract_level(mesh, seq, seq.level_for_percent(95)), mo);
+                f90.push_back(r90.folded_area);
+                f95.push_back(r95.folded_area);
+                if (setting.deviation == 0 && !setting.refuse) default_mean[i] = r95.mean;
+                ratio.push_back(default_mean[i] > 0 ? r95.mean / default_mean[i] : 1.0);
+            }
+            auto worst = [](const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); };
+            char line[320];
+            std::snprintf(line, sizeof line,
+                          "| %s | %s | %.1f %% | %.2f %% (%.2f %%) | %.2f %% (%.2f %%) | %.3fx (%.3fx) |\n",
+                          name.c_str(), setting.name, reach, 100 * worst(f90), 100 * median(f90), 100 * worst(f95),
+                          100 * median(f95), median(ratio), worst(ratio));
+            t << line;
+        }
+        // the peer at 10 % and 5 % of the triangles
+        char line[320];
+        double s;
+        MetroResult p90 = metro(mesh, meshopt_to(mesh, mesh.triangle_count() / 10, &s), mo);
+        MetroResult p95 = metro(mesh, meshopt_to(mesh, mesh.triangle_count() / 20, &s), mo);
+        std::snprintf(line, sizeof line, "| %s | meshopt (10 %% / 5 %% of the triangles) | | %.2f %% | %.2f %% | |\n",
+                      name.c_str(), 100 * p90.folded_area, 100 * p95.folded_area);
+        t << line;
+    }
+    t << "\nEight methods each (the seven vertex measures and QEM); a mesh that cannot reach 90 or 95 % shows its "
+         "last level. `folded`: the share of the output's area whose face points away from the nearest original "
+         "triangle (`lodlab metro` prints it). `--max-deviation 90`: a normal cone per triangle; `--refuse-folds`: "
+         "the nearest-input test at 4 points of every changed triangle.\n";
+    return t.str();
+}
+
 // Metro's sampling density (issue 10 §6): the sampled maximum with the default and with 10
 // samples a face, each against a 2 M-sample run, on the 95 % outputs of the sweep's meshes.
 std::string sampling_table(const std::vector<std::pair<std::string, Mesh>>& meshes) {
@@ -669,13 +726,14 @@ int main(int argc, char** argv) {
     std::string filter;
     int repetitions = 5;
     bool no_sweep = false, no_speed = false, no_scale = false, large = true, no_figure = false, keep = false;
-    bool no_sampling = false;
+    bool no_sampling = false, no_folds = false;
     app.add_option("--mesh", meshes,
                    "Meshes for the sweep (default: assets/cow.off, assets/stanford_bunny.obj with its holes, and "
                    "the fetched closed bunny)");
     app.add_option("--metro-samples", g_metro_samples, "Face samples per direction for the sweep's Metro runs")
         ->check(CLI::Range(1000, 100000000));
     app.add_flag("--no-sampling", no_sampling, "Skip the Metro sampling-density table");
+    app.add_flag("--no-folds", no_folds, "Skip the folded-area table");
     app.add_option("--out", out, "Directory for the CSV, plots and tables");
     app.add_option("--percents", percents_text, "Comma list of percentages of vertices removed");
     app.add_option("--repetitions", repetitions, "Google Benchmark repetitions (median reported)")
@@ -734,6 +792,16 @@ int main(int argc, char** argv) {
             std::string readings = readings_table(rows);
             write_file_atomic(out + "/readings.md", readings);
             report += "## Readings and agreement with the paper\n\n" + readings + "\n";
+            if (!no_folds) {
+                std::fprintf(stderr, "folded area\n");
+                std::vector<std::pair<std::string, Mesh>> fold_meshes;
+                for (const char* extra : {"bunny_holes.ply", "spider.obj"})
+                    fold_meshes.emplace_back(stem(extra), read_mesh(root + "/assets/" + extra));
+                fold_meshes.insert(fold_meshes.end(), loaded.begin(), loaded.end());
+                std::string folds = folds_table(fold_meshes);
+                write_file_atomic(out + "/folds.md", folds);
+                report += "## Folded area\n\n" + folds + "\n";
+            }
             if (!no_sampling) {
                 std::fprintf(stderr, "metro sampling density\n");
                 std::string sampling = sampling_table(loaded);

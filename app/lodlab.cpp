@@ -108,6 +108,7 @@ struct SimplifyArgs {
     long long faces = -1;
     double angle = 90;
     double deviation = 0;
+    bool refuse_folds = false;
     bool json = false;
 };
 
@@ -123,6 +124,7 @@ int run_simplify(const SimplifyArgs& a) {
     options.method = method;
     options.max_normal_angle_degrees = a.angle;
     options.max_normal_deviation_degrees = a.deviation;
+    options.refuse_folds = a.refuse_folds;
     size_t n = mesh.vertex_count();
     if (a.faces >= 0)
         options.min_triangles = size_t(a.faces);
@@ -182,6 +184,7 @@ struct BuildArgs {
     std::string ratios = "paper";
     double angle = 90;
     double deviation = 0;
+    bool refuse_folds = false;
     bool json = false;
 };
 
@@ -209,7 +212,7 @@ int run_build(const BuildArgs& a) {
         options.method = m;
         options.max_normal_angle_degrees = a.angle;
         options.max_normal_deviation_degrees = a.deviation;
-        options.max_normal_deviation_degrees = a.deviation;
+        options.refuse_folds = a.refuse_folds;
         Progress progress(m.name());
         options.progress = progress.callback();
         CollapseTrace trace = simplify(file.base, options);
@@ -613,6 +616,9 @@ int main(int argc, char** argv) {
                      "Refuse a collapse that turns a triangle more than this many degrees from any original "
                      "normal it stands for (a normal cone per triangle; 0, the default: off)")
         ->check(CLI::Range(0.0, 180.0));
+    simplify_cmd->add_flag("--refuse-folds", sa.refuse_folds,
+                           "Refuse a collapse after which a triangle would face away from the nearest input triangle "
+                           "(fewer folds, a larger mean error; see README)");
     simplify_cmd->add_flag("--json", sa.json, "Print one JSON object instead of the paper's summary");
 
     BuildArgs ba;
@@ -631,6 +637,9 @@ int main(int argc, char** argv) {
                      "Refuse a collapse that turns a triangle more than this many degrees from any original "
                      "normal it stands for (a normal cone per triangle; 0, the default: off)")
         ->check(CLI::Range(0.0, 180.0));
+    build_cmd->add_flag("--refuse-folds", ba.refuse_folds,
+                        "Refuse a collapse after which a triangle would face away from the nearest input triangle "
+                        "(fewer folds, a larger mean error; see README)");
     build_cmd->add_flag("--json", ba.json, "Print one JSON object");
 
     ExtractArgs ea;

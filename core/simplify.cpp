@@ -21,12 +21,14 @@
 // Pure QEM (Garland & Heckbert 1997) runs a full edge collapse instead: w moves to the optimal
 // position p of the summed quadric.
 #include "simplify.h"
+#include "metro.h"
 #include "vec3.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <sstream>
 
 namespace lod {
@@ -399,6 +401,7 @@ private:
     void qem_cost(uint32_t v, uint32_t w, CandidateCost* out);
     bool candidate_legal(uint32_t v, uint32_t w, Vec3 p);
     NormalCone absorbed_cone(uint32_t t, const uint32_t* vanishing, uint32_t n_vanishing) const;
+    bool faces_original(uint32_t v, uint32_t w, Vec3 p);
     void gather_fan(uint32_t v);
     double max_edge_angle_factor(uint32_t v);
     // --- mutation ---------------------------------------------------------------------------
@@ -428,8 +431,11 @@ private:
     bool need_phi_ = false;
     double cos_max_angle_ = 0;
     bool use_cones_ = false;
-    double max_deviation_ = M_PI;  // radians
-    std::vector<NormalCone> cone_; // per triangle: the original normals it stands for
+    double max_deviation_ = M_PI;                // radians
+    std::vector<NormalCone> cone_;               // per triangle: the original normals it stands for
+    std::unique_ptr<ClosestPointTree> original_; // fold check: the input surface (normalised)
+    std::vector<uint32_t> fold_hint_;            // per triangle: its last nearest original triangle
+    std::vector<uint32_t> banned_;               // per vertex: a target the fold check refused
     std::vector<uint32_t> mark_;
     std::vector<uint32_t> slot_;
     uint32_t epoch_ = 0;
@@ -635,6 +641,36 @@ NormalCone Engine::absorbed_cone(uint32_t t, const uint32_t* vanishing, uint32_t
         if (shared == 2) cone = merge_cones(cone, cone_[vanishing[j]]);
     }
     return cone;
+}
+
+// SPEC §2 / issue 10: no surviving triangle may end up facing away from the original surface
+// nearest to it (the fold that a chain of per-collapse normal tests lets through: thin parts whose
+// two sides pass each other, folds that build up). Tested at the centroid of each triangle the
+// collapse changes, against the closest original triangle. O(log F) per triangle.
+bool Engine::faces_original(uint32_t v, uint32_t w, Vec3 p) {
+    auto check = [&](uint32_t moving, uint32_t other) {
+        const uint32_t* tris = adj_.begin(moving);
+        for (uint32_t i = 0; i < adj_.count(moving); ++i) {
+            uint32_t t = tris[i];
+            const uint32_t* c = &tri_[3 * t];
+            if (c[0] == other || c[1] == other || c[2] == other) continue; // vanishes
+            Vec3 q[3];
+            for (int k = 0; k < 3; ++k)
+                q[k] = c[k] == moving ? p : pos_[c[k]];
+            Vec3 n = cross(q[1] - q[0], q[2] - q[0]);
+            // the centroid and a point towards each corner (barycentric 2/3, 1/6, 1/6)
+            for (int s = 0; s < 4; ++s) {
+                Vec3 at = s == 0 ? (1.0 / 3.0) * (q[0] + q[1] + q[2])
+                                 : (2.0 / 3.0) * q[s - 1] + (1.0 / 6.0) * (q[s % 3] + q[(s + 1) % 3]);
+                double xyz[3] = {at.x, at.y, at.z}, nearest[3];
+                original_->squared_distance(xyz, &fold_hint_[t]);
+                original_->unit_normal(fold_hint_[t], nearest);
+                if (n.x * nearest[0] + n.y * nearest[1] + n.z * nearest[2] < 0) return false;
+            }
+        }
+        return true;
+    };
+    return check(v, w) && (!pure_qem_ || check(w, v));
 }
 
 // Largest angle between two edges at v -> Low & Tan's silhouette weight cos(phi/2), through
@@ -875,6 +911,7 @@ double Engine::evaluate(uint32_t v, uint32_t* target, Vec3* placement, std::arra
         CandidateCost c;
         candidate_cost(v, r.vertex, phi_factor, &c);
         if (!(c.total < kInf)) continue; // NaN or infinite: never chosen
+        if (!banned_.empty() && r.vertex == banned_[v]) continue;
         candidates_.push_back({c.total, c.outline_turn, i, c.placement});
     }
     // Selection rather than a sort: the cheapest candidate is nearly always legal.
@@ -1150,6 +1187,19 @@ void Engine::init(CollapseTrace& trace) {
         pos_[i] = (1.0 / scale_) * (p - centre_);
     }
     adj_.build(tri_, vertex_count_);
+    if (options_.refuse_folds) {
+        Mesh normalised;
+        normalised.indices = tri_;
+        normalised.positions.resize(3 * vertex_count_);
+        for (size_t i = 0; i < vertex_count_; ++i) {
+            normalised.positions[3 * i] = float(pos_[i].x);
+            normalised.positions[3 * i + 1] = float(pos_[i].y);
+            normalised.positions[3 * i + 2] = float(pos_[i].z);
+        }
+        original_ = std::make_unique<ClosestPointTree>(normalised);
+        fold_hint_.assign(nt, UINT32_MAX);
+        banned_.assign(vertex_count_, kNone);
+    }
     if (use_cones_) {
         cone_.resize(nt);
         for (size_t t = 0; t < nt; ++t) {
@@ -1308,6 +1358,19 @@ CollapseTrace Engine::run() {
                 still_legal = candidate_legal(v, w, pos_[w]);
             }
         }
+        if (still_legal && original_ && !faces_original(v, w, check.placement)) {
+            // Tested here, once per collapse, rather than for every candidate of every
+            // evaluation: v is evaluated again without w until its neighbourhood changes. A
+            // second refusal before then takes v out of the queue until a neighbour's collapse
+            // re-evaluates it (not into `stuck`: the retry when the queue runs dry would pick the
+            // same targets again, forever).
+            if (banned_[v] != kNone) {
+                heap.erase(v);
+                continue;
+            }
+            banned_[v] = w;
+            still_legal = false;
+        }
         if (!still_legal) {
             refresh(v);
             continue;
@@ -1346,7 +1409,10 @@ CollapseTrace Engine::run() {
             std::sort(affected.begin(), affected.end());
             affected.erase(std::unique(affected.begin(), affected.end()), affected.end());
             for (uint32_t x : affected)
-                if (vertex_alive_[x]) refresh(x);
+                if (vertex_alive_[x]) {
+                    if (!banned_.empty()) banned_[x] = kNone; // its neighbourhood changed
+                    refresh(x);
+                }
         }
         if (options_.progress && trace.collapse_count() % progress_step == 0) {
             if (!options_.progress(double(trace.collapse_count()) / double(vertex_count_))) {

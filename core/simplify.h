@@ -41,6 +41,9 @@ struct SimplifyOptions {
     /// surviving triangle's normal would lie more than this from any original normal of the
     /// surface it stands for (a cone of normals per triangle; 0 turns the test off).
     double max_normal_deviation_degrees = 0.0;
+    /// SPEC §2: refuse a collapse after which a surviving triangle would face away from the
+    /// nearest triangle of the input (tested at its centroid through an AABB tree of the input).
+    bool refuse_folds = false;
     /// Stop after this many collapses; the default runs until no legal collapse remains.
     size_t max_collapses = SIZE_MAX;
     /// Also stop as soon as at most this many triangles are left (0: no such bound).

@@ -1,5 +1,6 @@
 // Mesh input, the noise filter (SPEC §1) and output.
 #include "mesh.h"
+#include "simplify.h"
 #include "test_util.h"
 
 #include <gtest/gtest.h>
@@ -47,6 +48,21 @@ TEST(Io, CowReferenceCounts) {
     EXPECT_EQ(m.triangle_count(), 5804u);
     EXPECT_EQ(r.welded_vertex_count, 1u);
     EXPECT_EQ(r.standalone_vertex_count, 0u);
+}
+
+TEST(Io, StanfordBunnyWithItsHoles) {
+    // The paper's bunny (issue 10), through tinyobjloader: 35,947 vertices of which 1,113 are
+    // referenced by no triangle, 69,451 triangles, 223 boundary edges around its holes.
+    FilterReport r;
+    Mesh m = read_mesh(asset("stanford_bunny.obj"), &r);
+    EXPECT_EQ(r.input_vertex_count, 35947u);
+    EXPECT_EQ(r.standalone_vertex_count, 1113u);
+    EXPECT_EQ(m.vertex_count(), 34834u);
+    EXPECT_EQ(m.triangle_count(), 69451u);
+    Classification c = classify_vertices(m);
+    EXPECT_EQ(c.boundary_edge_count, 223u);
+    EXPECT_EQ(c.boundary_count, 223u);
+    EXPECT_EQ(c.locked_count, 0u);
 }
 
 TEST(Io, AssetsLoad) {

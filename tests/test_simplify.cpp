@@ -1,5 +1,6 @@
 // The collapse engine: legality (SPEC §2), every measure on every asset with the invariant
 // checker after every collapse, and the paper's cow reference run (Fig. 17).
+#include "metro.h"
 #include "sequence.h"
 #include "simplify.h"
 #include "test_util.h"
@@ -230,4 +231,23 @@ TEST(Simplify, NormalConeBoundsTheDeviationFromTheOriginalNormals) {
         spread = std::max(spread, normal_angle(bumpy, t));
     for (size_t t = 0; t < out.triangle_count(); ++t)
         EXPECT_LE(normal_angle(out, t), 20.0 + spread + 1e-3) << t;
+}
+
+TEST(Simplify, RefuseFoldsKeepsTheOutputFacingTheInput) {
+    // The cow at 95 %: the nearest-input test leaves less of the surface facing away from the
+    // original than the per-collapse normal test alone, and every collapse keeps the invariants.
+    Mesh cow = read_mesh(lodtest::asset("cow.off"));
+    MetroOptions mo;
+    mo.samples = 100000;
+    double folded[2];
+    for (int refuse = 0; refuse < 2; ++refuse) {
+        SimplifyOptions o;
+        o.method = MethodDescriptor::single(Measure::PVLOD);
+        o.refuse_folds = refuse == 1;
+        o.check_invariants = refuse == 1;
+        ProgressiveSequence seq = build_sequence(cow, o);
+        folded[refuse] = metro(cow, extract_level(cow, seq, seq.level_for_percent(95)), mo).folded_area;
+    }
+    EXPECT_GT(folded[0], 0.02);
+    EXPECT_LT(folded[1], 0.5 * folded[0]);
 }
