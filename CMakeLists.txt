@@ -41,9 +41,10 @@ add_library(lodcore STATIC
   core/sequence.cpp
   core/lod_select.cpp
   core/metro.cpp
+  core/parallel.cpp
 )
 target_include_directories(lodcore PUBLIC core)
-target_link_libraries(lodcore PRIVATE tinyobjloader::tinyobjloader)
+target_link_libraries(lodcore PRIVATE tinyobjloader::tinyobjloader PUBLIC Threads::Threads)
 target_link_libraries(lodcore PRIVATE lodlab_warnings)
 
 # ---- app: the lodlab CLI ----------------------------------------------------------------

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <string>
 #include <unistd.h>
 
 namespace lodapp {
@@ -48,6 +49,53 @@ std::function<bool(double)> Progress::callback() {
         }
         return !g_interrupted;
     };
+}
+
+MultiProgress::MultiProgress(std::vector<std::string> labels)
+    : labels_(std::move(labels)), percent_(labels_.size(), 0), tty_(::isatty(2) != 0) {
+    g_interrupted = false;
+    std::signal(SIGINT, on_sigint);
+}
+
+MultiProgress::~MultiProgress() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (drawn_) {
+        std::fprintf(stderr, "\r\033[K");
+        std::fflush(stderr);
+    }
+    std::signal(SIGINT, SIG_DFL);
+}
+
+std::function<bool(double)> MultiProgress::callback(size_t job) {
+    return [this, job](double fraction) {
+        if (tty_) {
+            std::lock_guard<std::mutex> lock(mutex_);
+            percent_[job] = int(std::lround(std::min(1.0, std::max(0.0, fraction)) * 100));
+            draw();
+        }
+        return !g_interrupted;
+    };
+}
+
+void MultiProgress::done(size_t job) {
+    if (!tty_) return;
+    std::lock_guard<std::mutex> lock(mutex_);
+    percent_[job] = 100;
+    draw();
+}
+
+void MultiProgress::draw() {
+    auto now = std::chrono::steady_clock::now();
+    if (drawn_ && now - last_draw_ < std::chrono::milliseconds(100)) return;
+    last_draw_ = now;
+    std::string line;
+    for (size_t i = 0; i < labels_.size(); ++i) {
+        std::string label = labels_[i].size() > 12 ? labels_[i].substr(0, 11) + "~" : labels_[i];
+        line += (i ? "  " : "") + label + " " + std::to_string(percent_[i]) + "%";
+    }
+    std::fprintf(stderr, "\r\033[K%s", line.c_str());
+    std::fflush(stderr);
+    drawn_ = true;
 }
 
 void Progress::finish() {

@@ -1,8 +1,10 @@
 // lodlab CLI helpers: a terminal progress bar and a small JSON object writer.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <functional>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -24,6 +26,25 @@ private:
     bool tty_;
     int last_percent_ = -1;
     bool drawn_ = false;
+};
+
+/// Progress of several jobs at once (lodlab build's methods on the thread pool): one line on a
+/// terminal, "label NN%" per job; Ctrl-C makes every callback return false. Thread-safe.
+class MultiProgress {
+public:
+    explicit MultiProgress(std::vector<std::string> labels);
+    ~MultiProgress();
+    std::function<bool(double)> callback(size_t job);
+    void done(size_t job);
+
+private:
+    void draw(); // with mutex_ held
+    std::vector<std::string> labels_;
+    std::vector<int> percent_;
+    std::mutex mutex_;
+    bool tty_;
+    bool drawn_ = false;
+    std::chrono::steady_clock::time_point last_draw_{};
 };
 
 /// Directory of the running executable (from /proc/self/exe), without the trailing '/';

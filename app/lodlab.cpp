@@ -5,6 +5,7 @@
 #include "cli_support.h"
 #include "mesh.h"
 #include "metro.h"
+#include "parallel.h"
 #include "sequence.h"
 #include "simplify.h"
 
@@ -20,6 +21,7 @@
 
 using namespace lod;
 using lodapp::Json;
+using lodapp::MultiProgress;
 using lodapp::Progress;
 
 namespace {
@@ -185,6 +187,7 @@ struct BuildArgs {
     double angle = 90;
     double deviation = 0;
     bool refuse_folds = false;
+    unsigned threads = 0;
     bool json = false;
 };
 
@@ -207,24 +210,46 @@ int run_build(const BuildArgs& a) {
     LodFile file;
     file.source_name = a.input;
     file.base = read_mesh(a.input, &file.filter);
-    for (const MethodDescriptor& m : methods) {
-        SimplifyOptions options;
-        options.method = m;
-        options.max_normal_angle_degrees = a.angle;
-        options.max_normal_deviation_degrees = a.deviation;
-        options.refuse_folds = a.refuse_folds;
-        Progress progress(m.name());
-        options.progress = progress.callback();
-        CollapseTrace trace = simplify(file.base, options);
-        progress.finish();
-        if (trace.cancelled) throw InputError(a.input, "interrupted; nothing written");
-        file.sequences.push_back(build_sequence(file.base, trace, m));
-        if (!a.json)
-            std::printf("%-28s %7zu collapses, coarsest %7u faces, %.3f s\n", m.name().c_str(),
-                        file.sequences.back().collapse_count(),
-                        file.sequences.back().level_triangle_count(file.sequences.back().collapse_count()),
-                        trace.seconds);
+    // Issue 11 §3: the methods are built concurrently, one thread per method from start to end,
+    // so each sequence is exactly what a serial build gives. The slow ones (pure QEM, blends)
+    // start first so that the threads run out of work together.
+    std::vector<size_t> order(methods.size());
+    for (size_t i = 0; i < order.size(); ++i)
+        order[i] = i;
+    std::stable_sort(order.begin(), order.end(), [&](size_t x, size_t y) {
+        auto slow = [&](size_t i) { return methods[i].is_pure_qem() || methods[i].active_count() > 1; };
+        return slow(x) && !slow(y);
+    });
+    std::vector<std::string> labels;
+    for (const MethodDescriptor& m : methods)
+        labels.push_back(m.name());
+    file.sequences.resize(methods.size());
+    std::vector<char> cancelled(methods.size(), 0);
+    {
+        MultiProgress progress(labels);
+        parallel_for(order.size(), a.threads, [&](size_t k) {
+            size_t i = order[k];
+            SimplifyOptions options;
+            options.method = methods[i];
+            options.max_normal_angle_degrees = a.angle;
+            options.max_normal_deviation_degrees = a.deviation;
+            options.refuse_folds = a.refuse_folds;
+            options.progress = progress.callback(i);
+            CollapseTrace trace = simplify(file.base, options);
+            progress.done(i);
+            if (trace.cancelled) {
+                cancelled[i] = 1;
+                return;
+            }
+            file.sequences[i] = build_sequence(file.base, trace, methods[i]);
+        });
     }
+    if (std::find(cancelled.begin(), cancelled.end(), 1) != cancelled.end() || Progress::interrupted())
+        throw InputError(a.input, "interrupted; nothing written");
+    if (!a.json)
+        for (const ProgressiveSequence& s : file.sequences)
+            std::printf("%-28s %7zu collapses, coarsest %7u faces, %.3f s\n", s.method.name().c_str(),
+                        s.collapse_count(), s.level_triangle_count(s.collapse_count()), s.build_seconds);
     std::string bytes = encode_lodseq(file);
     write_file_atomic(a.output, bytes);
     if (a.json) {
@@ -340,8 +365,7 @@ int run_info(const std::string& path, bool json) {
                     .integer("collapses", (long long)s.collapse_count())
                     .integer("coarsest_vertices", s.level_vertex_count(s.collapse_count()))
                     .integer("coarsest_faces", s.level_triangle_count(s.collapse_count()))
-                    .num("coarsest_error", s.level_error(s.collapse_count()))
-                    .num("seconds", s.build_seconds);
+                    .num("coarsest_error", s.level_error(s.collapse_count()));
                 list += (i ? ", " : "") + j.dump();
             }
             list += "]";
@@ -365,9 +389,9 @@ int run_info(const std::string& path, bool json) {
                     c.locked_count);
         std::printf("methods       : %zu\n", file.sequences.size());
         for (const ProgressiveSequence& s : file.sequences)
-            std::printf("  %-34s %7zu collapses -> %7u vertices, %7u faces, error %.4g, built in %.3f s\n",
-                        s.method.name().c_str(), s.collapse_count(), s.level_vertex_count(s.collapse_count()),
-                        s.level_triangle_count(s.collapse_count()), s.level_error(s.collapse_count()), s.build_seconds);
+            std::printf("  %-34s %7zu collapses -> %7u vertices, %7u faces, error %.4g\n", s.method.name().c_str(),
+                        s.collapse_count(), s.level_vertex_count(s.collapse_count()),
+                        s.level_triangle_count(s.collapse_count()), s.level_error(s.collapse_count()));
         return 0;
     }
     FilterReport r;
@@ -640,6 +664,8 @@ int main(int argc, char** argv) {
     build_cmd->add_flag("--refuse-folds", ba.refuse_folds,
                         "Refuse a collapse after which a triangle would face away from the nearest input triangle "
                         "(fewer folds, a larger mean error; see README)");
+    build_cmd->add_option("--threads", ba.threads, "Methods built at once (default: the hardware's threads)")
+        ->check(CLI::Range(1, 1024));
     build_cmd->add_flag("--json", ba.json, "Print one JSON object");
 
     ExtractArgs ea;

@@ -201,7 +201,8 @@ namespace {
 
 const char kMagic[8] = {'L', 'O', 'D', 'S', 'E', 'Q', '\r', '\n'};
 constexpr uint32_t kVersion = 4; // 2: per-level deviation estimate; 3: compact per-collapse counts;
-                                 // 4: 12 method weights (the named readings of issue 10)
+                                 // 4: 12 method weights (the named readings of issue 10), no build
+                                 //    time (the bytes depend on the input and options only)
 
 uint64_t fnv1a(const void* data, size_t size, uint64_t h = 1469598103934665603ull) {
     const unsigned char* p = static_cast<const unsigned char*>(data);
@@ -302,7 +303,6 @@ std::string encode_lodseq(const LodFile& file) {
         w.pod(uint8_t(s.method.fastest));
         for (double x : s.ratios)
             w.pod(x);
-        w.pod(s.build_seconds);
         w.pod(uint64_t(s.collapse_count()));
         w.array(s.vertex_order);
         w.array(s.triangle_order);
@@ -393,7 +393,7 @@ LodFile decode_lodseq(const std::string& bytes, const std::string& name) {
         s.method.fastest = fastest != 0;
         for (double& x : s.ratios)
             x = rd.pod<double>("ratios");
-        s.build_seconds = rd.pod<double>("build time");
+        s.build_seconds = 0; // not stored: a file is the same bytes however and wherever it was built
         uint64_t k = rd.pod<uint64_t>("collapse count");
         if (k >= n) rd.fail("collapse count " + std::to_string(k) + " not below vertex count");
         s.vertex_order = rd.array<uint32_t>("vertex order", n);

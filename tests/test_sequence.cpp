@@ -1,10 +1,13 @@
 // Progressive sequence layout, replay and the .lodseq format (SPEC §5), and the CLI.
+#include "parallel.h"
 #include "sequence.h"
 #include "test_util.h"
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <fstream>
+#include <stdexcept>
 
 using namespace lod;
 using lodtest::asset;
@@ -289,4 +292,42 @@ TEST(Cli, MenuDialogueFromAPipe) {
     EXPECT_EQ(cut.exit_code, 2);
     auto bad = lodtest::run(lodtest::lodlab() + " menu " + asset("cow.off"), "9\n");
     EXPECT_EQ(bad.exit_code, 2);
+}
+
+TEST(Parallel, EveryIndexOnceAndTheLowestFailureRethrown) {
+    for (unsigned threads : {1u, 2u, 5u}) {
+        std::vector<std::atomic<int>> runs(37);
+        parallel_for(runs.size(), threads, [&](size_t i) { ++runs[i]; });
+        for (auto& r : runs)
+            EXPECT_EQ(r.load(), 1) << threads;
+        try {
+            parallel_for(20, threads, [&](size_t i) {
+                if (i == 3 || i == 11) throw std::runtime_error("job " + std::to_string(i));
+            });
+            ADD_FAILURE() << "no exception";
+        } catch (const std::runtime_error& e) {
+            // with one thread, job 3 stops the loop; with more, job 3 fails before or after 11
+            // starts, and the lower index wins either way
+            EXPECT_EQ(std::string(e.what()), "job 3") << threads;
+        }
+    }
+}
+
+TEST(Cli, BuildIsByteIdenticalWhateverTheThreadCount) {
+    // issue 11 §3: each method is built by one thread from start to end
+    using namespace lodtest;
+    std::string dir = temp_dir();
+    std::string files[3];
+    unsigned threads[3] = {1, 2, 4};
+    for (int k = 0; k < 3; ++k) {
+        files[k] = dir + "/t" + std::to_string(threads[k]) + ".lodseq";
+        CommandResult r = run(lodlab() + " build " + asset("bunny_holes.ply") +
+                              " --methods dclod,qem,pvlod-theta,fastest --blend pvlod=95,vollod=60,tclod=20,dclod=45" +
+                              " --threads " + std::to_string(threads[k]) + " -o " + files[k]);
+        ASSERT_EQ(r.exit_code, 0) << r.err;
+    }
+    std::string first = read_file(files[0]);
+    EXPECT_EQ(read_lodseq(files[0]).sequences.size(), 5u);
+    EXPECT_EQ(read_file(files[1]), first);
+    EXPECT_EQ(read_file(files[2]), first);
 }
