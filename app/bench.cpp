@@ -15,6 +15,7 @@
 // meshoptimizer and Google Benchmark are linked into this program only, never into the core.
 #include "cli_support.h"
 #include "metro.h"
+#include "parallel.h"
 #include "sequence.h"
 #include "simplify.h"
 
@@ -181,7 +182,8 @@ bool plot(const std::string& dir, const std::vector<Row>& rows, std::vector<std:
         by[r.mesh][r.method].push_back(&r);
     }
     std::ostringstream g;
-    g << "set terminal pngcairo size 900,600 font 'sans,11'\nset datafile separator ' '\nset key outside right\n"
+    g << "set terminal pngcairo noenhanced size 900,600 font 'sans,11'\nset datafile separator ' '\nset key outside "
+         "right\n"
          "set grid\nset xlabel 'vertices simplified (%)'\n";
     for (auto& [mesh, methods] : by) {
         for (auto& [method, list] : methods) {
@@ -561,6 +563,27 @@ std::string speed_benchmarks(const Mesh& bunny, const Mesh& million, int repetit
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime();
 
+    // All 8 canonical methods, as `lodlab build --methods all` builds them: one thread, and the
+    // hardware's threads (issue 11 §3: <= 0.6 x the serial time on 2 cores).
+    for (unsigned threads : {1u, default_thread_count()}) {
+        benchmark::RegisterBenchmark(("BuildAll8/threads:" + std::to_string(threads)).c_str(),
+                                     [&bunny, threads](benchmark::State& st) {
+                                         for (auto _ : st) {
+                                             std::vector<ProgressiveSequence> out(kMethods.size());
+                                             parallel_for(kMethods.size(), threads, [&](size_t i) {
+                                                 SimplifyOptions o;
+                                                 o.method = MethodDescriptor::single(kMethods[kMethods.size() - 1 - i]);
+                                                 out[i] = build_sequence(bunny, o);
+                                             });
+                                             benchmark::DoNotOptimize(out);
+                                         }
+                                     })
+            ->Unit(benchmark::kMillisecond)
+            ->Iterations(1)
+            ->UseRealTime();
+        if (default_thread_count() == 1) break;
+    }
+
     // Replay: 100 % -> coarsest -> 100 %, per collapse record.
     SimplifyOptions o;
     ProgressiveSequence bunny_seq = build_sequence(bunny, o);
@@ -622,9 +645,20 @@ std::string speed_benchmarks(const Mesh& bunny, const Mesh& million, int repetit
         auto it = capture.median_seconds.find(key);
         if (it == capture.median_seconds.end()) continue;
         double ratio = peer > 0 ? it->second / peer : 0;
-        double target = m == Measure::QEM ? 2.0 : 1.0;
+        double target = m == Measure::QEM ? 6.0 : 4.0; // issue 11's exact-greedy targets
         std::snprintf(line, sizeof line, "| full sequence, %s | %.1f ms | %.2f | <= %.1f %s |\n", measure_info(m).name,
                       it->second * 1e3, ratio, target, ratio <= target ? "met" : "**not met**");
+        t << line;
+    }
+    auto serial = capture.median_seconds.find("BuildAll8/threads:1/iterations:1/real_time");
+    auto pooled = capture.median_seconds.find("BuildAll8/threads:" + std::to_string(default_thread_count()) +
+                                              "/iterations:1/real_time");
+    if (serial != capture.median_seconds.end() && pooled != capture.median_seconds.end() && pooled != serial) {
+        double ratio = pooled->second / serial->second;
+        std::snprintf(line, sizeof line,
+                      "| all 8 methods on %u threads (1 thread: %.0f ms) | %.0f ms | | <= 0.6 x 1 thread: %.2f %s |\n",
+                      default_thread_count(), serial->second * 1e3, pooled->second * 1e3, ratio,
+                      ratio <= 0.6 ? "met" : "**not met**");
         t << line;
     }
     auto replay = capture.counters.find("ReplaySweep/bunny/real_time");

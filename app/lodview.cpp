@@ -8,6 +8,7 @@
 
 #include "cli_support.h"
 #include "mesh.h"
+#include "parallel.h"
 #include "sequence.h"
 
 #include <CLI/CLI.hpp>
@@ -69,6 +70,26 @@ const lod::ProgressiveSequence& Scene::sequence_for(const lod::MethodDescriptor&
     o.progress = progress;
     sequences.push_back(std::make_unique<lod::ProgressiveSequence>(lod::build_sequence(base, o)));
     return *sequences.back();
+}
+
+void Scene::prebuild(const std::vector<lod::MethodDescriptor>& methods, unsigned threads) {
+    std::vector<lod::MethodDescriptor> missing;
+    for (const lod::MethodDescriptor& m : methods) {
+        bool have = false;
+        for (auto& s : sequences)
+            have |= s->method.name() == m.name();
+        for (auto& s : missing)
+            have |= s.name() == m.name();
+        if (!have) missing.push_back(m);
+    }
+    std::vector<std::unique_ptr<lod::ProgressiveSequence>> built(missing.size());
+    lod::parallel_for(missing.size(), threads, [&](size_t i) {
+        lod::SimplifyOptions o;
+        o.method = missing[i];
+        built[i] = std::make_unique<lod::ProgressiveSequence>(lod::build_sequence(base, o));
+    });
+    for (auto& b : built)
+        sequences.push_back(std::move(b));
 }
 
 // ===========================================================================================
@@ -258,6 +279,7 @@ int run_compare(const Options& o) {
     if (methods.empty() || methods.size() > 16) throw UsageError("--compare takes 1 to 16 methods");
     Scene scene;
     scene.load(o.mesh);
+    scene.prebuild(methods); // all rows' sequences at once, on the thread pool
     Headless gl(o.backend, w, h);
     Renderer& renderer = gl.renderer;
     OffscreenTarget& target = gl.target;

@@ -95,9 +95,11 @@ struct Viewer {
             meshes.clear();
             field.clear();
             std::snprintf(ui.path, sizeof ui.path, "%s", path.c_str());
-            // the 8 canonical methods now; the other readings when first chosen
+            // the 8 canonical methods now, on the thread pool; the other readings when first chosen
+            std::vector<lod::MethodDescriptor> canonical;
             for (int m = 0; m < lod::kCanonicalMeasureCount; ++m)
-                scene.sequence_for(lod::MethodDescriptor::single(lod::Measure(m)));
+                canonical.push_back(lod::MethodDescriptor::single(lod::Measure(m)));
+            scene.prebuild(canonical);
             select(lod::MethodDescriptor::single(lod::Measure(ui.method)));
             ui.status = "opened " + path;
         } catch (const std::exception& e) {

@@ -41,6 +41,9 @@ struct Scene {
     /// The sequence of `method`, built now if it is not there yet.
     const lod::ProgressiveSequence& sequence_for(const lod::MethodDescriptor& method,
                                                  const std::function<bool(double)>& progress = {});
+    /// Builds the missing sequences of `methods` concurrently (lod::parallel_for, one thread per
+    /// method; 0 threads: the hardware's). The results are what sequence_for would build.
+    void prebuild(const std::vector<lod::MethodDescriptor>& methods, unsigned threads = 0);
 };
 
 struct Image {
