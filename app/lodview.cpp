@@ -500,13 +500,17 @@ int main(int argc, char** argv) {
     app.add_option("--views", o.views, "With --compare: all or a comma list of views");
     app.add_option("--size", o.size, "WIDTHxHEIGHT of the picture (of each tile with --compare)");
     app.add_option("--out", o.out, "Output PNG (a JSON sidecar is written beside it)");
-    app.add_option("--compare", o.compare, "Comma list of methods: writes the Fig. 14 grid");
+    app.add_option("--compare", o.compare,
+                   "Comma list of methods: headless, writes the Fig. 14 grid; window: one viewport each");
     app.add_option("--scene", o.scene, "field: a grid of instances receding into the distance")
         ->check(CLI::IsMember({"single", "field"}));
     app.add_option("--auto-lod", o.auto_lod, "on or off (field scene)")->check(CLI::IsMember({"on", "off"}));
     app.add_option("--tau", o.tau, "Automatic LOD: largest projected error in pixels")->check(CLI::Range(0.01, 1000.0));
     app.add_option("--grid", o.grid, "Field scene: instances per side")->check(CLI::Range(1, 32));
     app.add_option("--frames", o.frames, "Field scene: frames to render");
+    app.add_option("--screenshot-after", o.screenshot_after,
+                   "Window: after this many frames write --out (PNG and JSON sidecar) and exit")
+        ->check(CLI::Range(1, 100000));
     app.add_option("--mode", o.mode, "Window: start in single, compare or field mode")
         ->check(CLI::IsMember({"single", "compare", "field"}));
     app.add_option("--bands", o.bands,

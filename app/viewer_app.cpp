@@ -3,6 +3,7 @@
 // swap; shutdown in reverse).
 #include "viewer_app.h"
 
+#include "cli_support.h"
 #include "headless.h"
 #include "lod_select.h"
 
@@ -16,6 +17,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <mutex>
+#include <sstream>
 #include <sys/stat.h>
 #include <thread>
 
@@ -57,8 +59,26 @@ struct Builder {
     ~Builder() { join(); }
 };
 
+// What the method combos offer: every measure and reading, "fastest", then each blend built in
+// this session ("blend 1", ...), so a blend stays selectable after another method is picked.
+struct MethodEntry {
+    lod::MethodDescriptor method;
+    std::string label;   // short: it heads a compare viewport
+    std::string tooltip; // the full descriptor (a blend's weights and ratio mode)
+};
+
+std::vector<MethodEntry> base_entries() {
+    std::vector<MethodEntry> list;
+    for (int m = 0; m < lod::kMeasureCount; ++m) {
+        auto d = lod::MethodDescriptor::single(lod::Measure(m));
+        list.push_back({d, lod::measure_info(lod::Measure(m)).label, lod::measure_info(lod::Measure(m)).reading});
+    }
+    list.push_back({lod::MethodDescriptor::fastest_pvlod(), "Fastest", "PVLOD evaluated once (Fig. 17, choice 5)"});
+    return list;
+}
+
 struct UiState {
-    int method = int(lod::Measure::PVLOD);
+    int method = int(lod::Measure::PVLOD); // index into Viewer::entries
     float weights[lod::kMeasureCount] = {45, 20, 60, 95, 0, 0, 0, 0};
     int ratio_mode = 0;
     float percent = 0;
@@ -66,7 +86,8 @@ struct UiState {
     bool smooth = false, wireframe = false, classes = false;
     int mode = 0; // 0 single, 1 compare, 2 field
     int compare_count = 4;
-    int compare_methods[8] = {0, 1, 2, 3, 4, 5, 6, 7};
+    int compare_methods[8] = {0, 1, 2, 3, 4, 5, 6, 7}; // indices into Viewer::entries, one per viewport
+    bool help = false;
     bool auto_lod = true;
     bool bands = false; // classic mode: distance bands -> percentages
     float tau = 1.0f;
@@ -85,6 +106,29 @@ struct Viewer {
     std::vector<std::unique_ptr<GpuMesh>> field;
     Builder builder;
     UiState ui;
+    std::vector<MethodEntry> entries = base_entries();
+    int blend_count = 0;
+
+    int add_blend(const lod::MethodDescriptor& d) {
+        for (size_t i = 0; i < entries.size(); ++i)
+            if (entries[i].method.name() == d.name()) return int(i);
+        entries.push_back({d, "blend " + std::to_string(++blend_count), d.name()});
+        return int(entries.size() - 1);
+    }
+    int entry_of(const lod::MethodDescriptor& d) {
+        for (size_t i = 0; i < entries.size(); ++i)
+            if (entries[i].method.name() == d.name()) return int(i);
+        return add_blend(d);
+    }
+    // Issue 12: step the level by whole collapses (+/-) or by percent (PageUp/PageDown).
+    void step_level(long long collapses) {
+        if (!current) return;
+        long long n = (long long)current->vertex_count;
+        long long level = (long long)current->level_for_percent(ui.percent) + collapses;
+        level = std::max(0LL, std::min(level, (long long)current->collapse_count()));
+        ui.percent = float(std::min(99.999, (double(level) + 0.5) * 100.0 / double(n)));
+        apply_level();
+    }
 
     void open(const std::string& path) {
         try {
@@ -100,13 +144,14 @@ struct Viewer {
             for (int m = 0; m < lod::kCanonicalMeasureCount; ++m)
                 canonical.push_back(lod::MethodDescriptor::single(lod::Measure(m)));
             scene.prebuild(canonical);
-            select(lod::MethodDescriptor::single(lod::Measure(ui.method)));
+            select(entries[size_t(ui.method)].method);
             ui.status = "opened " + path;
         } catch (const std::exception& e) {
             ui.status = e.what(); // the old model stays
         }
     }
     void select(const lod::MethodDescriptor& method) {
+        ui.method = entry_of(method);
         current = &scene.sequence_for(method);
         meshes.clear();
         meshes.push_back(std::make_unique<GpuMesh>());
@@ -116,15 +161,112 @@ struct Viewer {
     }
     void apply_level() {
         if (!current) return;
-        size_t level = current->level_for_percent(ui.percent);
         ui.replay_us = 0;
-        for (auto& m : meshes) {
+        for (auto& m : meshes) { // each viewport's own sequence, at the same percentage
             m->set_smooth(ui.smooth);
-            ui.replay_us += m->set_level(level);
+            ui.replay_us += m->set_level(m->sequence().level_for_percent(ui.percent));
         }
-        ui.vertex_target = int(current->level_vertex_count(level));
+        ui.vertex_target = int(current->level_vertex_count(current->level_for_percent(ui.percent)));
+    }
+    // Compare mode: viewport i shows entries[ui.compare_methods[i]] (issue 12, bug 1).
+    std::vector<int> shown; // the entry each of `meshes` shows
+    void sync_compare() {
+        size_t n = size_t(ui.compare_count);
+        if (shown.size() != meshes.size()) shown.assign(meshes.size(), -1);
+        std::vector<lod::MethodDescriptor> wanted;
+        for (size_t i = 0; i < n; ++i)
+            wanted.push_back(entries[size_t(ui.compare_methods[i])].method);
+        scene.prebuild(wanted);
+        for (size_t i = 0; i < n; ++i) {
+            int e = ui.compare_methods[i];
+            if (i < meshes.size() && shown[i] == e) continue;
+            auto mesh = std::make_unique<GpuMesh>();
+            mesh->create(scene.base, scene.sequence_for(entries[size_t(e)].method));
+            mesh->set_smooth(ui.smooth);
+            mesh->set_level(mesh->sequence().level_for_percent(ui.percent));
+            if (i < meshes.size()) {
+                meshes[i] = std::move(mesh);
+                shown[i] = e;
+            } else {
+                meshes.push_back(std::move(mesh));
+                shown.push_back(e);
+            }
+        }
     }
 };
+
+// The framebuffer as an Image (top row first).
+Image read_framebuffer(int w, int h) {
+    Image img;
+    img.width = w;
+    img.height = h;
+    std::vector<unsigned char> rgba(size_t(w) * h * 4);
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
+    img.rgb.resize(size_t(w) * h * 3);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+            for (int c = 0; c < 3; ++c)
+                img.rgb[(size_t(y) * w + x) * 3 + c] = rgba[(size_t(h - 1 - y) * w + x) * 4 + c];
+    return img;
+}
+
+void write_window_capture(const std::string& path, Viewer& v, const Options& o, int w, int h) {
+    write_png(path, read_framebuffer(w, h));
+    std::string list = "[";
+    size_t n =
+        v.ui.mode == 1 ? std::min(v.meshes.size(), size_t(v.ui.compare_count)) : std::min<size_t>(1, v.meshes.size());
+    for (size_t i = 0; i < n; ++i) {
+        const GpuMesh& m = *v.meshes[i];
+        int e = v.ui.mode == 1 ? v.shown[i] : v.ui.method;
+        lodapp::Json j;
+        j.str("method", v.entries[size_t(e)].method.name())
+            .str("label", v.entries[size_t(e)].label)
+            .integer("level", (long long)m.level())
+            .integer("faces", m.triangle_count())
+            .num("error", m.replayer().error());
+        list += (i ? ", " : "") + j.dump();
+    }
+    list += "]";
+    lodapp::Json j;
+    j.str("mesh", o.mesh)
+        .str("mode", v.ui.mode == 1   ? "compare"
+                     : v.ui.mode == 2 ? "field"
+                                      : "single")
+        .integer("width", w)
+        .integer("height", h)
+        .num("percent", v.ui.percent)
+        .boolean("wireframe", v.ui.wireframe)
+        .boolean("classes", v.ui.classes)
+        .boolean("smooth", v.ui.smooth)
+        .raw("viewports", list);
+    std::string sidecar = path.substr(0, path.size() - 4) + ".json";
+    lod::write_file_atomic(sidecar, j.dump() + "\n");
+}
+
+void draw_help(bool* open) {
+    if (!*open) return;
+    ImGui::SetNextWindowPos(ImVec2(360, 20), ImGuiCond_FirstUseEver);
+    ImGui::Begin("Keys and mouse (F1)", open, ImGuiWindowFlags_AlwaysAutoResize);
+    const char* rows[][2] = {{"left drag", "orbit"},
+                             {"right drag", "pan"},
+                             {"wheel", "zoom"},
+                             {"1 2 3 4", "the four views of Fig. 14"},
+                             {"R", "reset the camera"},
+                             {"W", "wireframe on/off"},
+                             {"+ / -", "one collapse coarser / finer"},
+                             {"PageDown / PageUp", "1 % of the vertices coarser / finer"},
+                             {"End / Home", "the coarsest level / full resolution"},
+                             {"F1 or ?", "this help"},
+                             {"Esc", "quit"},
+                             {"drop a file", "open it"}};
+    for (auto& r : rows) {
+        ImGui::TextUnformatted(r[0]);
+        ImGui::SameLine(150);
+        ImGui::TextUnformatted(r[1]);
+    }
+    ImGui::End();
+}
 
 Viewer* g_viewer = nullptr;
 
@@ -138,11 +280,22 @@ void draw_panel(Viewer& v) {
     ImGui::InputText("file", ui.path, sizeof ui.path);
     ImGui::SameLine();
     if (ImGui::Button("Open")) v.open(ui.path);
-    const char* names[lod::kMeasureCount];
-    for (int m = 0; m < lod::kMeasureCount; ++m)
-        names[m] = lod::measure_info(lod::Measure(m)).label;
-    if (ImGui::Combo("method", &ui.method, names, lod::kMeasureCount))
-        v.select(lod::MethodDescriptor::single(lod::Measure(ui.method)));
+    auto method_combo = [&](const char* label, int* index) {
+        bool changed = false;
+        if (ImGui::BeginCombo(label, v.entries[size_t(*index)].label.c_str())) {
+            for (size_t i = 0; i < v.entries.size(); ++i) {
+                if (ImGui::Selectable(v.entries[i].label.c_str(), int(i) == *index)) {
+                    *index = int(i);
+                    changed = true;
+                }
+                if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", v.entries[i].tooltip.c_str());
+            }
+            ImGui::EndCombo();
+        }
+        if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", v.entries[size_t(*index)].tooltip.c_str());
+        return changed;
+    };
+    if (method_combo("method", &ui.method)) v.select(v.entries[size_t(ui.method)].method);
     if (ImGui::CollapsingHeader("Blend (paper section 6)")) {
         for (int m = 0; m < lod::kMeasureCount; ++m) {
             if (m == lod::kCanonicalMeasureCount && !ImGui::TreeNode("other readings")) break;
@@ -190,13 +343,21 @@ void draw_panel(Viewer& v) {
     ImGui::RadioButton("compare", &ui.mode, 1);
     ImGui::SameLine();
     ImGui::RadioButton("field", &ui.mode, 2);
-    if (ui.mode == 1) ImGui::SliderInt("viewports", &ui.compare_count, 2, 8);
+    if (ui.mode == 1) {
+        ImGui::SliderInt("viewports", &ui.compare_count, 2, 8);
+        for (int i = 0; i < ui.compare_count; ++i) {
+            std::string label = "viewport " + std::to_string(i + 1);
+            if (method_combo(label.c_str(), &ui.compare_methods[i])) v.meshes.clear(); // rebuilt at the next frame
+        }
+    }
     if (ui.mode == 2) {
         ImGui::Checkbox("automatic LOD", &ui.auto_lod);
         ImGui::SliderFloat("tau (pixels)", &ui.tau, 0.1f, 10.0f);
         if (!ui.auto_lod) ImGui::Checkbox("distance bands 0 / 60 / 90 %", &ui.bands);
     }
     if (ImGui::Button("Screenshot")) ui.screenshot = true;
+    ImGui::SameLine();
+    ImGui::TextDisabled("F1: keys");
     ImGui::TextWrapped("%s", ui.status.c_str());
     ImGui::End();
 }
@@ -254,17 +415,39 @@ int run_window(const Options& options) {
         Viewer viewer;
         g_viewer = &viewer;
         viewer.renderer.create();
-        viewer.ui.method = int(lod::Measure::PVLOD);
-        lod::Measure m;
-        if (lod::parse_measure(options.method, &m)) viewer.ui.method = int(m);
+        // Issue 12, bug 6: the window takes the same options as the headless modes.
+        viewer.ui.method = viewer.entry_of(parse_method_or_blend(options.method, options.blend, options.ratios));
         viewer.ui.percent = float(options.percent);
         viewer.ui.mode = options.mode == "compare" ? 1 : options.mode == "field" ? 2 : 0;
+        viewer.ui.smooth = options.smooth;
+        viewer.ui.wireframe = options.wireframe;
+        viewer.ui.classes = options.classes;
+        View start_view;
+        if (!parse_view(options.view, &start_view)) throw UsageError("unknown view '" + options.view + "'");
+        viewer.ui.camera = camera_for_view(start_view);
+        if (!options.compare.empty()) {
+            std::stringstream list(options.compare);
+            int n = 0;
+            for (std::string item; std::getline(list, item, ',');) {
+                if (n == 8) throw UsageError("--compare takes at most 8 methods in a window");
+                viewer.ui.compare_methods[n++] = viewer.entry_of(parse_method_or_blend(item, "", options.ratios));
+            }
+            if (n < 2) throw UsageError("--compare takes 2 to 8 methods in a window");
+            viewer.ui.compare_count = n;
+            viewer.ui.mode = 1;
+        }
         viewer.open(options.mesh);
+        int last_mode = viewer.ui.mode, frame = 0;
         glfwSetDropCallback(window, on_drop);
         double last_x = 0, last_y = 0;
         while (!glfwWindowShouldClose(window)) {
             auto frame_start = std::chrono::steady_clock::now();
-            glfwPollEvents();
+            // Issue 12, bug 10: an idle window waits for events instead of redrawing flat out.
+            bool animating = viewer.builder.busy() || viewer.ui.mode == 2 || options.screenshot_after > 0;
+            if (animating)
+                glfwPollEvents();
+            else
+                glfwWaitEventsTimeout(0.5);
             if (viewer.builder.done && viewer.builder.thread.joinable()) {
                 viewer.builder.join();
                 if (viewer.builder.result) {
@@ -279,6 +462,7 @@ int run_window(const Options& options) {
             ImGui_ImplGlfw_NewFrame();
             ImGui::NewFrame();
             draw_panel(viewer);
+            draw_help(&viewer.ui.help);
             ImGuiIO& io = ImGui::GetIO();
             double x, y;
             glfwGetCursorPos(window, &x, &y);
@@ -301,6 +485,20 @@ int run_window(const Options& options) {
                     if (ImGui::IsKeyPressed(GLFW_KEY_1 + i)) cam = camera_for_view(views[i]);
                 if (ImGui::IsKeyPressed(GLFW_KEY_R)) cam = camera_for_view(View::AngledRight);
                 if (ImGui::IsKeyPressed(GLFW_KEY_W)) viewer.ui.wireframe = !viewer.ui.wireframe;
+                // ProgViewer's keys: one collapse, 1 % of the vertices, the ends of the sequence
+                bool shift = io.KeyShift;
+                long long one_percent = viewer.current ? std::max<long long>(1, viewer.current->vertex_count / 100) : 1;
+                if (ImGui::IsKeyPressed(GLFW_KEY_KP_ADD) || (ImGui::IsKeyPressed(GLFW_KEY_EQUAL) && shift))
+                    viewer.step_level(1);
+                if (ImGui::IsKeyPressed(GLFW_KEY_MINUS) || ImGui::IsKeyPressed(GLFW_KEY_KP_SUBTRACT))
+                    viewer.step_level(-1);
+                if (ImGui::IsKeyPressed(GLFW_KEY_PAGE_DOWN)) viewer.step_level(one_percent);
+                if (ImGui::IsKeyPressed(GLFW_KEY_PAGE_UP)) viewer.step_level(-one_percent);
+                if (ImGui::IsKeyPressed(GLFW_KEY_END)) viewer.step_level(1LL << 40);
+                if (ImGui::IsKeyPressed(GLFW_KEY_HOME)) viewer.step_level(-(1LL << 40));
+                if (ImGui::IsKeyPressed(GLFW_KEY_F1) || (ImGui::IsKeyPressed(GLFW_KEY_SLASH) && shift))
+                    viewer.ui.help = !viewer.ui.help;
+                if (ImGui::IsKeyPressed(GLFW_KEY_ESCAPE)) glfwSetWindowShouldClose(window, GLFW_TRUE);
             }
             last_x = x;
             last_y = y;
@@ -311,20 +509,17 @@ int run_window(const Options& options) {
             style.smooth = viewer.ui.smooth;
             style.wireframe = viewer.ui.wireframe;
             style.show_classes = viewer.ui.classes;
+            if (viewer.ui.mode != last_mode) {
+                if (viewer.ui.mode == 0 && viewer.current) viewer.select(viewer.current->method);
+                last_mode = viewer.ui.mode;
+            }
             if (viewer.ui.mode == 0 && !viewer.meshes.empty()) {
                 viewer.renderer.begin_frame(0, 0, w, h);
                 viewer.renderer.draw(*viewer.meshes[0], cam, float(w) / float(std::max(h, 1)), style);
             } else if (viewer.ui.mode == 1) {
                 // side by side: one method per viewport, cameras locked, same percentage
                 int n = viewer.ui.compare_count;
-                while (int(viewer.meshes.size()) < n) {
-                    viewer.meshes.push_back(std::make_unique<GpuMesh>());
-                    viewer.meshes.back()->create(
-                        viewer.scene.base, viewer.scene.sequence_for(
-                                               lod::MethodDescriptor::single(lod::Measure(viewer.meshes.size() - 1))));
-                    viewer.meshes.back()->set_level(
-                        viewer.meshes.back()->sequence().level_for_percent(viewer.ui.percent));
-                }
+                viewer.sync_compare();
                 int cols = n <= 2 ? n : (n <= 4 ? 2 : 4), rows = (n + cols - 1) / cols;
                 int tw = w / cols, th = h / rows;
                 glClearColor(0, 0, 0, 1);
@@ -334,11 +529,12 @@ int run_window(const Options& options) {
                     viewer.renderer.begin_frame(cx + 1, cy + 1, tw - 2, th - 2);
                     viewer.renderer.draw(*viewer.meshes[size_t(i)], cam, float(tw) / float(std::max(th, 1)), style);
                     const GpuMesh& gm = *viewer.meshes[size_t(i)];
-                    ImGui::GetForegroundDrawList()->AddText(
-                        ImVec2(float(cx + 8), float(h - cy - th + 8)), IM_COL32_WHITE,
-                        (gm.sequence().method.name() + "  faces " + std::to_string(gm.triangle_count()) + "  err " +
-                         std::to_string(gm.replayer().error()))
-                            .c_str());
+                    char label[160];
+                    std::snprintf(label, sizeof label, "%s  %u faces  err %.3g",
+                                  viewer.entries[size_t(viewer.shown[size_t(i)])].label.c_str(), gm.triangle_count(),
+                                  gm.replayer().error());
+                    ImGui::GetForegroundDrawList()->AddText(ImVec2(float(cx + 8), float(h - cy - th + 8)),
+                                                            IM_COL32_WHITE, label);
                 }
             } else if (viewer.ui.mode == 2 && viewer.current) {
                 FieldSettings fs;
@@ -352,25 +548,20 @@ int run_window(const Options& options) {
             ImGui::Render(); // after the 3D views: compare mode adds its labels to the foreground list
             if (viewer.ui.screenshot) {
                 viewer.ui.screenshot = false;
-                Image img;
-                img.width = w;
-                img.height = h;
-                std::vector<unsigned char> rgba(size_t(w) * h * 4);
-                glPixelStorei(GL_PACK_ALIGNMENT, 1);
-                glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
-                img.rgb.resize(size_t(w) * h * 3);
-                for (int yy = 0; yy < h; ++yy)
-                    for (int xx = 0; xx < w; ++xx)
-                        for (int c = 0; c < 3; ++c)
-                            img.rgb[(size_t(yy) * w + xx) * 3 + c] = rgba[(size_t(h - 1 - yy) * w + xx) * 4 + c];
                 try {
-                    write_png("lodview_screenshot.png", img);
+                    write_png("lodview_screenshot.png", read_framebuffer(w, h));
                     viewer.ui.status = "wrote lodview_screenshot.png";
                 } catch (const std::exception& e) {
                     viewer.ui.status = e.what();
                 }
             }
             ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+            if (options.screenshot_after > 0 && ++frame >= options.screenshot_after) {
+                // Scripted capture (issue 12 §3): the whole window, panel and labels included,
+                // and what each viewport shows.
+                write_window_capture(options.out.empty() ? "lodview_window.png" : options.out, viewer, options, w, h);
+                glfwSetWindowShouldClose(window, GLFW_TRUE);
+            }
             glfwSwapBuffers(window);
             viewer.ui.frame_ms =
                 std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - frame_start).count();

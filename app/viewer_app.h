@@ -28,6 +28,8 @@ struct Options {
     int grid = 10;
     int frames = 60;
     bool headless = false, smooth = false, wireframe = false, classes = false, json = false;
+    /// Window: write --out (PNG + JSON sidecar) after this many frames and exit 0 (0: never).
+    int screenshot_after = 0;
 };
 
 /// The base mesh and the sequences built (or read from a .lodseq) so far.

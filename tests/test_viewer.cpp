@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <unistd.h>
 
 #define STB_IMAGE_IMPLEMENTATION
 #include <stb/stb_image.h>
@@ -155,4 +156,66 @@ TEST(Viewer, BadInputExitsOne) {
     EXPECT_EQ(r.exit_code, 1);
     EXPECT_FALSE(lodtest::file_exists(dir + "/x.png"));
     EXPECT_EQ(lodtest::run(lodview() + " --headless --out " + dir + "/x.png --view sideways").exit_code, 2);
+}
+
+// ===========================================================================================
+// The real window (issue 12 §3), under Xvfb: bootstrap installs xvfb and xauth, so CI runs it.
+// --screenshot-after writes the whole window (panel and labels included) and a JSON sidecar.
+// ===========================================================================================
+
+namespace {
+
+bool have_xvfb() { return lodtest::run("command -v xvfb-run").exit_code == 0; }
+
+lodtest::CommandResult window(const std::string& args, const std::string& png) {
+    // -n from the pid: two tests started at once (ctest -j) do not race for the same display
+    std::string server = std::to_string(100 + ::getpid() % 700);
+    return lodtest::run("timeout 120 xvfb-run -a -n " + server + " -s '-screen 0 1280x800x24' " +
+                        std::string(LODVIEW_BINARY) + " " + args + " --screenshot-after 3 --out " + png);
+}
+
+} // namespace
+
+TEST(Window, CompareViewportsShowTheChosenMethods) {
+    if (!have_xvfb()) GTEST_SKIP() << "xvfb-run missing (bootstrap installs it)";
+    std::string dir = lodtest::temp_dir(), png = dir + "/compare.png";
+    auto r = window(lodtest::asset("cow.off") + " --compare pvlod,dclod,qem,pvlod-theta,fastest --percent 90", png);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    Picture p = load(png);
+    ASSERT_TRUE(p.ok());
+    EXPECT_EQ(p.w, 1280);
+    EXPECT_EQ(p.h, 800);
+    std::string json = lod::read_file(dir + "/compare.json");
+    EXPECT_NE(json.find("\"mode\": \"compare\""), std::string::npos) << json;
+    // viewport i shows method i of --compare (it used to show measure i whatever was chosen)
+    size_t at = 0;
+    for (const char* m : {"pvlod", "dclod", "qem", "pvlod-theta", "fastest"}) {
+        size_t next = json.find("\"method\": \"" + std::string(m) + "\"", at);
+        ASSERT_NE(next, std::string::npos) << m << " in " << json;
+        at = next + 1;
+    }
+    // every viewport at 90 %: the paper's 580 faces
+    size_t faces = 0;
+    for (size_t pos = json.find("\"faces\": 580"); pos != std::string::npos; pos = json.find("\"faces\": 580", pos + 1))
+        ++faces;
+    EXPECT_EQ(faces, 5u) << json;
+}
+
+TEST(Window, TakesTheCommandLineOptions) {
+    if (!have_xvfb()) GTEST_SKIP() << "xvfb-run missing (bootstrap installs it)";
+    std::string dir = lodtest::temp_dir();
+    auto r = window(lodtest::asset("cow.off") + " --method fastest --wireframe --classes --view right --percent 50",
+                    dir + "/single.png");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    std::string json = lod::read_file(dir + "/single.json");
+    for (const char* expect : {"\"mode\": \"single\"", "\"method\": \"fastest\"", "\"wireframe\": true",
+                               "\"classes\": true", "\"faces\": 2902"}) // 5804 - 2 x 1451
+        EXPECT_NE(json.find(expect), std::string::npos) << expect << " in " << json;
+    // a blend given on the command line is built and becomes a method of its own, "blend 1"
+    r = window(lodtest::asset("cow.off") + " --blend pvlod=95,vollod=60,tclod=20,dclod=45 --percent 90",
+               dir + "/blend.png");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    json = lod::read_file(dir + "/blend.json");
+    EXPECT_NE(json.find("\"label\": \"blend 1\""), std::string::npos) << json;
+    EXPECT_NE(json.find("\"method\": \"blend(dclod=0.204545"), std::string::npos) << json;
 }
