@@ -888,6 +888,7 @@ double Engine::evaluate(uint32_t v, uint32_t* target, Vec3* placement, std::arra
         for (uint32_t i = 0; i < ring_v_.size(); ++i) {
             const RingEntry& r = ring_v_[i];
             if (boundary && r.edge_triangles != 1) continue;
+            if (!banned_.empty() && r.vertex == banned_[v]) continue; // the fold check refused it
             CandidateCost c;
             candidate_cost(v, r.vertex, phi_factor, &c);
             if (!candidate_legal(v, r.vertex, c.placement)) continue;
