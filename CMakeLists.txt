@@ -78,6 +78,12 @@ if(LODLAB_BUILD_VIEWER)
   add_executable(lodview app/lodview.cpp app/viewer_app.cpp app/renderer.cpp app/headless.cpp app/cli_support.cpp
                  ${IMGUI_BACKENDS}/imgui_impl_glfw.cpp ${IMGUI_BACKENDS}/imgui_impl_opengl3.cpp
                  ${CMAKE_BINARY_DIR}/generated/shader_sources.h)
+  # ImGui's OpenGL 3 backend loads GL through glad too, not through its bundled imgl3w loader:
+  # one loader for the program, and 1.86's imgl3w writes one pointer past its table (54 names,
+  # 53 slots), which UndefinedBehaviorSanitizer stops on.
+  set_source_files_properties(${IMGUI_BACKENDS}/imgui_impl_opengl3.cpp PROPERTIES
+    COMPILE_DEFINITIONS IMGUI_IMPL_OPENGL_LOADER_CUSTOM
+    COMPILE_OPTIONS "-include;glad/gl.h")
   target_include_directories(lodview PRIVATE app ${CMAKE_BINARY_DIR}/generated /usr/include/imgui/backends)
   target_compile_definitions(lodview PRIVATE LODLAB_DEFAULT_MESH="${CMAKE_SOURCE_DIR}/assets/cow.off")
   target_link_libraries(lodview PRIVATE lodlab_warnings lodcore glad PkgConfig::VIEWER_DEPS CLI11::CLI11 Threads::Threads ${CMAKE_DL_LIBS})

@@ -49,19 +49,9 @@ void add_method_options(CLI::App* cmd, MethodArgs& a) {
 }
 
 MethodDescriptor parse_method(const std::string& method, const std::string& blend, const std::string& ratios) {
-    if (!method.empty() && !blend.empty()) throw UsageError("give --method or --blend, not both");
     MethodDescriptor d;
-    d.ratio_mode = ratios == "auto" ? RatioMode::Auto : RatioMode::Paper;
-    if (!blend.empty()) {
-        std::string error;
-        if (!MethodDescriptor::parse_blend(blend, &d, &error)) throw UsageError("--blend: " + error);
-        return d;
-    }
-    std::string m = method.empty() ? "dclod" : method;
-    if (m == "fastest") return MethodDescriptor::fastest_pvlod();
-    Measure measure;
-    if (!parse_measure(m, &measure)) throw UsageError("unknown method '" + m + "'");
-    d = MethodDescriptor::single(measure);
+    std::string error;
+    if (!lod::parse_method(method, blend, ratios, &d, &error)) throw UsageError(error);
     return d;
 }
 
@@ -131,7 +121,7 @@ int run_simplify(const SimplifyArgs& a) {
     if (a.faces >= 0)
         options.min_triangles = size_t(a.faces);
     else
-        options.max_collapses = size_t(std::floor(percent * double(n) / 100.0 + 1e-9));
+        options.max_collapses = collapses_for_percent(percent, n);
     Progress progress("simplify");
     options.progress = progress.callback();
     CollapseTrace trace = simplify(mesh, options);
@@ -593,7 +583,7 @@ int run_menu(std::string input, const std::string& output) {
     std::cout << "Simplification started!\n";
     SimplifyOptions options;
     options.method = method;
-    options.max_collapses = size_t(std::floor(percent * double(mesh.vertex_count()) / 100.0 + 1e-9));
+    options.max_collapses = collapses_for_percent(percent, mesh.vertex_count());
     CollapseTrace trace = simplify(mesh, options);
     ProgressiveSequence seq = build_sequence(mesh, trace, method);
     Mesh out = extract_level(mesh, seq, seq.collapse_count());

@@ -34,17 +34,11 @@ namespace lodview {
 
 lod::MethodDescriptor parse_method_or_blend(const std::string& method, const std::string& blend,
                                             const std::string& ratios) {
+    // lodview's --method has a default (pvlod), so a --blend simply takes its place
     lod::MethodDescriptor d;
-    d.ratio_mode = ratios == "auto" ? lod::RatioMode::Auto : lod::RatioMode::Paper;
-    if (!blend.empty()) {
-        std::string error;
-        if (!lod::MethodDescriptor::parse_blend(blend, &d, &error)) throw UsageError("--blend: " + error);
-        return d;
-    }
-    if (method == "fastest") return lod::MethodDescriptor::fastest_pvlod();
-    lod::Measure m;
-    if (!lod::parse_measure(method, &m)) throw UsageError("unknown method '" + method + "'");
-    return lod::MethodDescriptor::single(m);
+    std::string error;
+    if (!lod::parse_method(blend.empty() ? method : "", blend, ratios, &d, &error)) throw UsageError(error);
+    return d;
 }
 
 void Scene::load(const std::string& path) {

@@ -102,6 +102,46 @@ bool MethodDescriptor::parse_blend(const std::string& list, MethodDescriptor* ou
     return true;
 }
 
+bool parse_method(const std::string& method, const std::string& blend, const std::string& ratios, MethodDescriptor* out,
+                  std::string* error) {
+    if (!method.empty() && !blend.empty()) {
+        *error = "give a method or a blend, not both";
+        return false;
+    }
+    if (ratios != "paper" && ratios != "auto") {
+        *error = "ratios must be paper or auto, not '" + ratios + "'";
+        return false;
+    }
+    MethodDescriptor d;
+    d.ratio_mode = ratios == "auto" ? RatioMode::Auto : RatioMode::Paper;
+    if (!blend.empty()) {
+        std::string why;
+        if (!MethodDescriptor::parse_blend(blend, &d, &why)) {
+            *error = "--blend: " + why;
+            return false;
+        }
+        *out = d;
+        return true;
+    }
+    std::string name = method.empty() ? "dclod" : method;
+    if (name == "fastest") {
+        *out = MethodDescriptor::fastest_pvlod();
+        return true;
+    }
+    Measure m;
+    if (!parse_measure(name, &m)) {
+        *error = "unknown method '" + name + "' (one of " + measure_names() + ", fastest)";
+        return false;
+    }
+    *out = MethodDescriptor::single(m);
+    return true;
+}
+
+size_t collapses_for_percent(double percent, size_t vertex_count) {
+    // the 1e-9 keeps 90 % of 2903 at 2612 despite binary rounding
+    return size_t(std::floor(percent * double(vertex_count) / 100.0 + 1e-9));
+}
+
 std::array<double, kMeasureCount> MethodDescriptor::normalized_weights() const {
     double sum = 0;
     for (double w : weights)

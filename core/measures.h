@@ -2,6 +2,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 
@@ -70,5 +71,15 @@ struct MethodDescriptor {
     /// "dclod", "fastest", or "blend(dclod=0.4318,...;ratios=paper)".
     std::string name() const;
 };
+
+/// Parses what a user names as a method, for every front end (lodlab, lodview): `blend` (a
+/// "name=weight,..." list) when given, else `method` ("fastest", or a measure name; empty:
+/// dclod), with `ratios` "paper" or "auto". Returns false and sets *error on a bad name or list.
+bool parse_method(const std::string& method, const std::string& blend, const std::string& ratios, MethodDescriptor* out,
+                  std::string* error);
+
+/// The paper's percentage (Fig. 17): "Simplified 90% which is 2612 vertices" of 2903, i.e.
+/// floor(percent * vertex_count / 100) collapses. The one formula lodlab uses everywhere.
+size_t collapses_for_percent(double percent, size_t vertex_count);
 
 } // namespace lod

@@ -15,7 +15,7 @@ namespace lod {
 size_t ProgressiveSequence::level_for_percent(double percent) const {
     percent = std::max(0.0, std::min(100.0, percent));
     // floor with a little slack so that 90 % of 2903 (2612.7) gives 2612 and 50 % of 2 gives 1
-    size_t k = size_t(std::floor(percent * double(vertex_count) / 100.0 + 1e-9));
+    size_t k = collapses_for_percent(percent, vertex_count);
     return std::min(k, collapse_count());
 }
 

@@ -141,12 +141,14 @@ TEST_P(BadInput, EveryCommandAnswersCleanly) {
         }
         std::remove((dir + "/out.lodseq").c_str());
 
-        Outcome m = attempt(lodlab() + " metro " + file + " " + file, dir);
+        // few samples: this is about answering cleanly, not about the distance (the default,
+        // 1 M a direction, takes too long under the sanitizers)
+        Outcome m = attempt(lodlab() + " metro " + file + " " + file + " --samples 20000", dir);
         check(m, file, "metro", "");
         if (must_work) {
             EXPECT_EQ(m.code, 0) << m.err;
         }
-        Outcome m2 = attempt(lodlab() + " metro " + asset("cow.off") + " " + file, dir);
+        Outcome m2 = attempt(lodlab() + " metro " + asset("cow.off") + " " + file + " --samples 20000", dir);
         check(m2, file, "metro against the cow", "");
     }
 
