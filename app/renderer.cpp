@@ -132,7 +132,7 @@ void GpuMesh::create(const lod::Mesh& base, const lod::ProgressiveSequence& seq)
     glBindVertexArray(0);
     replayer_->clear_dirty();
     update_normals();
-    update_boundary();
+    boundary_dirty_ = true;
     check_gl("GpuMesh::create");
 }
 
@@ -154,7 +154,7 @@ double GpuMesh::set_level(size_t level) {
     }
     double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
     if (smooth_) update_normals();
-    update_boundary();
+    boundary_dirty_ = true; // extracted when next drawn, not on every level change
     return us;
 }
 
@@ -184,7 +184,7 @@ void GpuMesh::update_normals() {
     glBufferSubData(GL_ARRAY_BUFFER, 0, GLsizeiptr(n.size() * 4), n.data());
 }
 
-void GpuMesh::update_boundary() {
+void GpuMesh::update_boundary() const {
     // Boundary edges of the current level (edges held by one triangle), as line segments.
     const std::vector<float>& p = replayer_->positions();
     const std::vector<uint32_t>& idx = replayer_->indices();
@@ -209,6 +209,7 @@ void GpuMesh::update_boundary() {
         i = j;
     }
     boundary_count_ = GLsizei(lines.size() / 3);
+    boundary_dirty_ = false;
     glBindBuffer(GL_ARRAY_BUFFER, boundary_buffer_);
     glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(lines.size() * 4), lines.data(), GL_DYNAMIC_DRAW);
 }
@@ -220,6 +221,7 @@ void GpuMesh::draw() const {
 }
 
 void GpuMesh::draw_boundary() const {
+    if (boundary_dirty_) update_boundary();
     if (!boundary_count_) return;
     glBindVertexArray(boundary_vao_);
     glDrawArrays(GL_LINES, 0, boundary_count_);

@@ -78,12 +78,13 @@ public:
 
 private:
     void update_normals();
-    void update_boundary();
+    void update_boundary() const; // O(F log F): only when the boundary is drawn (issue 12, bug 11)
     const lod::ProgressiveSequence* seq_ = nullptr;
     std::unique_ptr<lod::Replayer> replayer_;
     GLuint vao_ = 0, positions_ = 0, normals_ = 0, classes_ = 0, indices_ = 0;
     GLuint boundary_vao_ = 0, boundary_buffer_ = 0;
-    GLsizei boundary_count_ = 0;
+    mutable GLsizei boundary_count_ = 0;
+    mutable bool boundary_dirty_ = true; // the level changed since the boundary was extracted
     bool smooth_ = false;
     glm::mat4 model_{1.0f};
     float diagonal_ = 1.0f;
