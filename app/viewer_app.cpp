@@ -12,6 +12,7 @@
 #include <imgui_impl_glfw.h>
 #include <imgui_impl_opengl3.h>
 
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -94,6 +95,8 @@ struct UiState {
     char path[512] = "";
     std::string status;
     double replay_us = 0, frame_ms = 0;
+    std::string field_stats; // field mode's own line: the status keeps messages and errors (bug 3)
+    std::vector<std::pair<std::array<int, 2>, std::string>> tile_labels; // compare: top-left corner, text
     bool screenshot = false; // write the 3D view (without the panel) after this frame
     Camera camera = camera_for_view(View::AngledRight);
 };
@@ -239,6 +242,7 @@ void write_window_capture(const std::string& path, Viewer& v, const Options& o, 
         .boolean("wireframe", v.ui.wireframe)
         .boolean("classes", v.ui.classes)
         .boolean("smooth", v.ui.smooth)
+        .str("status", v.ui.status)
         .raw("viewports", list);
     std::string sidecar = path.substr(0, path.size() - 4) + ".json";
     lod::write_file_atomic(sidecar, j.dump() + "\n");
@@ -358,6 +362,7 @@ void draw_panel(Viewer& v) {
     if (ImGui::Button("Screenshot")) ui.screenshot = true;
     ImGui::SameLine();
     ImGui::TextDisabled("F1: keys");
+    if (ui.mode == 2 && !ui.field_stats.empty()) ImGui::TextUnformatted(ui.field_stats.c_str());
     ImGui::TextWrapped("%s", ui.status.c_str());
     ImGui::End();
 }
@@ -524,6 +529,7 @@ int run_window(const Options& options) {
                 int tw = w / cols, th = h / rows;
                 glClearColor(0, 0, 0, 1);
                 glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+                viewer.ui.tile_labels.clear();
                 for (int i = 0; i < n; ++i) {
                     int cx = (i % cols) * tw, cy = h - (i / cols + 1) * th;
                     viewer.renderer.begin_frame(cx + 1, cy + 1, tw - 2, th - 2);
@@ -535,6 +541,7 @@ int run_window(const Options& options) {
                                   gm.replayer().error());
                     ImGui::GetForegroundDrawList()->AddText(ImVec2(float(cx + 8), float(h - cy - th + 8)),
                                                             IM_COL32_WHITE, label);
+                    viewer.ui.tile_labels.push_back({{cx + 8, h - cy - th + 8}, label});
                 }
             } else if (viewer.ui.mode == 2 && viewer.current) {
                 FieldSettings fs;
@@ -543,13 +550,19 @@ int run_window(const Options& options) {
                 if (!fs.auto_lod && viewer.ui.bands) fs.band_percent = {0.0, 60.0, 90.0};
                 FieldStats stats =
                     run_field_frames(viewer.renderer, viewer.scene, *viewer.current, viewer.field, fs, w, h, 1);
-                viewer.ui.status = "field: " + std::to_string(stats.triangles) + " triangles drawn";
+                viewer.ui.field_stats = "field: " + std::to_string(stats.triangles) + " triangles drawn";
             }
             ImGui::Render(); // after the 3D views: compare mode adds its labels to the foreground list
             if (viewer.ui.screenshot) {
                 viewer.ui.screenshot = false;
                 try {
-                    write_png("lodview_screenshot.png", read_framebuffer(w, h));
+                    // the 3D view without the panel; in compare mode each tile labelled with its
+                    // method, faces and error, as the headless grid is (bug 9)
+                    Image shot = read_framebuffer(w, h);
+                    if (viewer.ui.mode == 1)
+                        for (auto& [at, text] : viewer.ui.tile_labels)
+                            shot.text(at[0], at[1], text, 2);
+                    write_png("lodview_screenshot.png", shot);
                     viewer.ui.status = "wrote lodview_screenshot.png";
                 } catch (const std::exception& e) {
                     viewer.ui.status = e.what();

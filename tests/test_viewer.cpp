@@ -219,3 +219,20 @@ TEST(Window, TakesTheCommandLineOptions) {
     EXPECT_NE(json.find("\"label\": \"blend 1\""), std::string::npos) << json;
     EXPECT_NE(json.find("\"method\": \"blend(dclod=0.204545"), std::string::npos) << json;
 }
+
+TEST(Window, FieldModeKeepsItsMessages) {
+    // issue 12, bug 3: field mode used to overwrite the status line every frame with its
+    // triangle count, so an error or "wrote screenshot" was never seen; it has its own line now
+    if (!have_xvfb()) GTEST_SKIP() << "xvfb-run missing (bootstrap installs it)";
+    std::string dir = lodtest::temp_dir();
+    auto r = window(lodtest::asset("cow.off") + " --mode field", dir + "/field.png");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    std::string json = lod::read_file(dir + "/field.json");
+    EXPECT_NE(json.find("\"mode\": \"field\""), std::string::npos) << json;
+    EXPECT_NE(json.find("\"status\": \"opened "), std::string::npos) << json;
+    // and a file that cannot be read says so, in any mode
+    r = window(dir + "/missing.obj --mode field", dir + "/missing.png");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    json = lod::read_file(dir + "/missing.json");
+    EXPECT_NE(json.find("missing.obj: cannot open"), std::string::npos) << json;
+}
