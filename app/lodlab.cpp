@@ -93,14 +93,37 @@ void print_paper_summary(std::ostream& out, size_t vertices, size_t faces, doubl
 // simplify
 // ===========================================================================================
 
+// The legality options that simplify and build share (SPEC §2; issue 10's fold tests).
+struct LegalityArgs {
+    double angle = 90;
+    double deviation = 0;
+    bool refuse_folds = false;
+
+    void apply(SimplifyOptions& o) const {
+        o.max_normal_angle_degrees = angle;
+        o.max_normal_deviation_degrees = deviation;
+        o.refuse_folds = refuse_folds;
+    }
+};
+
+void add_legality_options(CLI::App* cmd, LegalityArgs& a) {
+    cmd->add_option("--angle", a.angle, "Largest legal turn of a triangle normal, degrees (default 90)")
+        ->check(CLI::Range(1.0, 180.0));
+    cmd->add_option("--max-deviation", a.deviation,
+                    "Refuse a collapse that turns a triangle more than this many degrees from any original "
+                    "normal it stands for (a normal cone per triangle; 0, the default: off)")
+        ->check(CLI::Range(0.0, 180.0));
+    cmd->add_flag("--refuse-folds", a.refuse_folds,
+                  "Refuse a collapse after which a triangle would face away from the nearest input triangle "
+                  "(fewer folds, a larger mean error; see README)");
+}
+
 struct SimplifyArgs {
     std::string input, output;
     MethodArgs method;
     double percent = -1;
     long long faces = -1;
-    double angle = 90;
-    double deviation = 0;
-    bool refuse_folds = false;
+    LegalityArgs legality;
     bool json = false;
 };
 
@@ -114,9 +137,7 @@ int run_simplify(const SimplifyArgs& a) {
 
     SimplifyOptions options;
     options.method = method;
-    options.max_normal_angle_degrees = a.angle;
-    options.max_normal_deviation_degrees = a.deviation;
-    options.refuse_folds = a.refuse_folds;
+    a.legality.apply(options);
     size_t n = mesh.vertex_count();
     if (a.faces >= 0)
         options.min_triangles = size_t(a.faces);
@@ -174,9 +195,7 @@ struct BuildArgs {
     std::string methods = "all";
     std::vector<std::string> blends;
     std::string ratios = "paper";
-    double angle = 90;
-    double deviation = 0;
-    bool refuse_folds = false;
+    LegalityArgs legality;
     unsigned threads = 0;
     bool json = false;
 };
@@ -221,9 +240,7 @@ int run_build(const BuildArgs& a) {
             size_t i = order[k];
             SimplifyOptions options;
             options.method = methods[i];
-            options.max_normal_angle_degrees = a.angle;
-            options.max_normal_deviation_degrees = a.deviation;
-            options.refuse_folds = a.refuse_folds;
+            a.legality.apply(options);
             options.progress = progress.callback(i);
             CollapseTrace trace = simplify(file.base, options);
             progress.done(i);
@@ -623,16 +640,7 @@ int main(int argc, char** argv) {
     simplify_cmd->add_option("--percent", sa.percent, "Percentage of vertices to remove (default 90)")
         ->check(CLI::Range(0.0, 100.0));
     simplify_cmd->add_option("--faces", sa.faces, "Stop at this many triangles instead")->check(CLI::NonNegativeNumber);
-    simplify_cmd->add_option("--angle", sa.angle, "Largest legal turn of a triangle normal, degrees (default 90)")
-        ->check(CLI::Range(1.0, 180.0));
-    simplify_cmd
-        ->add_option("--max-deviation", sa.deviation,
-                     "Refuse a collapse that turns a triangle more than this many degrees from any original "
-                     "normal it stands for (a normal cone per triangle; 0, the default: off)")
-        ->check(CLI::Range(0.0, 180.0));
-    simplify_cmd->add_flag("--refuse-folds", sa.refuse_folds,
-                           "Refuse a collapse after which a triangle would face away from the nearest input triangle "
-                           "(fewer folds, a larger mean error; see README)");
+    add_legality_options(simplify_cmd, sa.legality);
     simplify_cmd->add_flag("--json", sa.json, "Print one JSON object instead of the paper's summary");
 
     BuildArgs ba;
@@ -644,16 +652,7 @@ int main(int argc, char** argv) {
     build_cmd->add_option("--blend", ba.blends, "Add a blended sequence (repeatable), e.g. pvlod=95,vollod=60");
     build_cmd->add_option("--ratios", ba.ratios, "Ratios for blends: paper or auto")
         ->check(CLI::IsMember({"paper", "auto"}));
-    build_cmd->add_option("--angle", ba.angle, "Largest legal turn of a triangle normal, degrees")
-        ->check(CLI::Range(1.0, 180.0));
-    build_cmd
-        ->add_option("--max-deviation", ba.deviation,
-                     "Refuse a collapse that turns a triangle more than this many degrees from any original "
-                     "normal it stands for (a normal cone per triangle; 0, the default: off)")
-        ->check(CLI::Range(0.0, 180.0));
-    build_cmd->add_flag("--refuse-folds", ba.refuse_folds,
-                        "Refuse a collapse after which a triangle would face away from the nearest input triangle "
-                        "(fewer folds, a larger mean error; see README)");
+    add_legality_options(build_cmd, ba.legality);
     build_cmd->add_option("--threads", ba.threads, "Methods built at once (default: the hardware's threads)")
         ->check(CLI::Range(1, 1024));
     build_cmd->add_flag("--json", ba.json, "Print one JSON object");

@@ -57,8 +57,7 @@ void Scene::load(const std::string& path) {
 
 const lod::ProgressiveSequence& Scene::sequence_for(const lod::MethodDescriptor& method,
                                                     const std::function<bool(double)>& progress) {
-    for (auto& s : sequences)
-        if (s->method.name() == method.name()) return *s;
+    if (const lod::ProgressiveSequence* have = find(method)) return *have;
     lod::SimplifyOptions o;
     o.method = method;
     o.progress = progress;
@@ -66,15 +65,19 @@ const lod::ProgressiveSequence& Scene::sequence_for(const lod::MethodDescriptor&
     return *sequences.back();
 }
 
+const lod::ProgressiveSequence* Scene::find(const lod::MethodDescriptor& method) const {
+    for (auto& s : sequences)
+        if (s->method.name() == method.name()) return s.get();
+    return nullptr;
+}
+
 void Scene::prebuild(const std::vector<lod::MethodDescriptor>& methods, unsigned threads) {
     std::vector<lod::MethodDescriptor> missing;
     for (const lod::MethodDescriptor& m : methods) {
-        bool have = false;
-        for (auto& s : sequences)
-            have |= s->method.name() == m.name();
-        for (auto& s : missing)
-            have |= s.name() == m.name();
-        if (!have) missing.push_back(m);
+        bool queued = false;
+        for (auto& q : missing)
+            queued |= q.name() == m.name();
+        if (!queued && !find(m)) missing.push_back(m);
     }
     std::vector<std::unique_ptr<lod::ProgressiveSequence>> built(missing.size());
     lod::parallel_for(missing.size(), threads, [&](size_t i) {

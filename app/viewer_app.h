@@ -40,6 +40,8 @@ struct Scene {
     std::vector<std::unique_ptr<lod::ProgressiveSequence>> sequences;
     /// Throws lod::InputError.
     void load(const std::string& path);
+    /// The sequence of `method` if it is there, else nullptr.
+    const lod::ProgressiveSequence* find(const lod::MethodDescriptor& method) const;
     /// The sequence of `method`, built now if it is not there yet.
     const lod::ProgressiveSequence& sequence_for(const lod::MethodDescriptor& method,
                                                  const std::function<bool(double)>& progress = {});

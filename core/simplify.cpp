@@ -401,6 +401,7 @@ private:
     void qem_cost(uint32_t v, uint32_t w, CandidateCost* out);
     bool candidate_legal(uint32_t v, uint32_t w, Vec3 p);
     NormalCone absorbed_cone(uint32_t t, const uint32_t* vanishing, uint32_t n_vanishing) const;
+    uint32_t vanishing_triangles(uint32_t moving, uint32_t other, uint32_t out[2]) const;
     bool faces_original(uint32_t v, uint32_t w, Vec3 p);
     void gather_fan(uint32_t v);
     double max_edge_angle_factor(uint32_t v);
@@ -596,12 +597,8 @@ bool Engine::topology_legal(uint32_t v, uint32_t w, uint32_t* opposite_count) {
 bool Engine::geometry_legal(uint32_t v, uint32_t w, Vec3 p, bool full_collapse) {
     auto check = [&](uint32_t moving, uint32_t other) {
         const uint32_t* tris = adj_.begin(moving);
-        uint32_t vanishing[2] = {kNone, kNone}, n_vanishing = 0;
-        if (use_cones_)
-            for (uint32_t i = 0; i < adj_.count(moving) && n_vanishing < 2; ++i) {
-                const uint32_t* t = &tri_[3 * tris[i]];
-                if (t[0] == other || t[1] == other || t[2] == other) vanishing[n_vanishing++] = tris[i];
-            }
+        uint32_t vanishing[2] = {kNone, kNone};
+        uint32_t n_vanishing = use_cones_ ? vanishing_triangles(moving, other, vanishing) : 0;
         for (uint32_t i = 0; i < adj_.count(moving); ++i) {
             const uint32_t* t = &tri_[3 * tris[i]];
             if (t[0] == other || t[1] == other || t[2] == other) continue; // vanishes
@@ -627,6 +624,18 @@ bool Engine::geometry_legal(uint32_t v, uint32_t w, Vec3 p, bool full_collapse) 
     if (!check(v, w)) return false;
     if (full_collapse && !check(w, v)) return false;
     return true;
+}
+
+// The (at most two) triangles of `moving`'s fan that hold the edge (moving, other): the ones a
+// collapse along that edge removes.
+uint32_t Engine::vanishing_triangles(uint32_t moving, uint32_t other, uint32_t out[2]) const {
+    uint32_t n = 0;
+    const uint32_t* tris = adj_.begin(moving);
+    for (uint32_t i = 0; i < adj_.count(moving) && n < 2; ++i) {
+        const uint32_t* t = &tri_[3 * tris[i]];
+        if (t[0] == other || t[1] == other || t[2] == other) out[n++] = tris[i];
+    }
+    return n;
 }
 
 // The cone of triangle t once the vanishing triangles next to it (sharing an edge) are merged in.
@@ -993,11 +1002,8 @@ void Engine::collapse(uint32_t v, uint32_t w, Vec3 p, CollapseTrace& trace) {
     }
     if (use_cones_) {
         // the survivors next to the two vanishing triangles take over their original normals
-        uint32_t vanishing[2] = {kNone, kNone}, n_vanishing = 0;
-        for (uint32_t t : scratch_) {
-            const uint32_t* c = &tri_[3 * t];
-            if ((c[0] == w || c[1] == w || c[2] == w) && n_vanishing < 2) vanishing[n_vanishing++] = t;
-        }
+        uint32_t vanishing[2] = {kNone, kNone};
+        uint32_t n_vanishing = vanishing_triangles(v, w, vanishing);
         for (uint32_t t : scratch_) {
             const uint32_t* c = &tri_[3 * t];
             if (!(c[0] == w || c[1] == w || c[2] == w)) cone_[t] = absorbed_cone(t, vanishing, n_vanishing);
