@@ -118,6 +118,7 @@ if(LODLAB_BUILD_TESTS)
     tests/test_lod_select.cpp
     tests/test_metro.cpp
     tests/test_robustness.cpp
+    tests/test_quality_reference.cpp
   )
   target_link_libraries(lodlab_tests PRIVATE lodlab_warnings lodcore GTest::gtest GTest::gtest_main)
   target_compile_definitions(lodlab_tests PRIVATE
