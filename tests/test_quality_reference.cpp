@@ -17,6 +17,7 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <tuple>
 
 using namespace lod;
 
@@ -35,13 +36,13 @@ std::map<Key, Reading> load_reference(const std::string& path) {
     std::string line;
     std::getline(in, line); // header
     while (std::getline(in, line)) {
-        std::istringstream ss(line);
-        std::string mesh, method, percent, faces, mean;
-        std::getline(ss, mesh, ',');
-        std::getline(ss, method, ',');
-        std::getline(ss, percent, ',');
-        std::getline(ss, faces, ',');
-        std::getline(ss, mean, ',');
+        // mesh,method,percent,faces,mean; a blend's name has commas of its own
+        size_t first = line.find(','), c3 = line.rfind(','), c2 = line.rfind(',', c3 - 1),
+               c1 = line.rfind(',', c2 - 1);
+        if (first == std::string::npos || c1 <= first) continue;
+        std::string mesh = line.substr(0, first), method = line.substr(first + 1, c1 - first - 1);
+        std::string percent = line.substr(c1 + 1, c2 - c1 - 1), faces = line.substr(c2 + 1, c3 - c2 - 1),
+                    mean = line.substr(c3 + 1);
         out[{mesh, method, std::stoi(percent)}] = {size_t(std::stoul(faces)), std::stod(mean)};
     }
     return out;
