@@ -37,7 +37,13 @@ add_library(lodcore STATIC
   core/io.cpp
   core/mesh.cpp
   core/measures.cpp
-  core/simplify.cpp
+  core/classify.cpp
+  core/checker.cpp
+  core/live_mesh.cpp
+  core/legality.cpp
+  core/measure_terms.cpp
+  core/qem.cpp
+  core/engine.cpp
   core/sequence.cpp
   core/lod_select.cpp
   core/metro.cpp
@@ -47,9 +53,14 @@ target_include_directories(lodcore PUBLIC core)
 target_link_libraries(lodcore PRIVATE tinyobjloader::tinyobjloader PUBLIC Threads::Threads)
 target_link_libraries(lodcore PRIVATE lodlab_warnings)
 
+# ---- app: what lodlab, lodview and lodlab bench share (progress, JSON, paths) -------------
+add_library(lodapp STATIC app/cli_support.cpp)
+target_include_directories(lodapp PUBLIC app)
+target_link_libraries(lodapp PUBLIC lodcore PRIVATE lodlab_warnings)
+
 # ---- app: the lodlab CLI ----------------------------------------------------------------
-add_executable(lodlab app/lodlab.cpp app/cli_support.cpp)
-target_link_libraries(lodlab PRIVATE lodcore Threads::Threads)
+add_executable(lodlab app/lodlab.cpp)
+target_link_libraries(lodlab PRIVATE lodapp lodcore Threads::Threads)
 target_link_libraries(lodlab PRIVATE CLI11::CLI11)
 target_link_libraries(lodlab PRIVATE lodlab_warnings)
 
@@ -75,7 +86,7 @@ if(LODLAB_BUILD_VIEWER)
             -P ${CMAKE_SOURCE_DIR}/cmake/embed_shaders.cmake
     DEPENDS ${CMAKE_SOURCE_DIR}/shaders/mesh.vert ${CMAKE_SOURCE_DIR}/shaders/mesh.frag ${CMAKE_SOURCE_DIR}/cmake/embed_shaders.cmake)
   set(IMGUI_BACKENDS /usr/share/doc/libimgui-dev/examples/backends)
-  add_executable(lodview app/lodview.cpp app/viewer_app.cpp app/renderer.cpp app/headless.cpp app/cli_support.cpp
+  add_executable(lodview app/lodview.cpp app/viewer_app.cpp app/renderer.cpp app/headless.cpp
                  ${IMGUI_BACKENDS}/imgui_impl_glfw.cpp ${IMGUI_BACKENDS}/imgui_impl_opengl3.cpp
                  ${CMAKE_BINARY_DIR}/generated/shader_sources.h)
   # ImGui's OpenGL 3 backend loads GL through glad too, not through its bundled imgl3w loader:
@@ -86,7 +97,7 @@ if(LODLAB_BUILD_VIEWER)
     COMPILE_OPTIONS "-include;glad/gl.h")
   target_include_directories(lodview PRIVATE app ${CMAKE_BINARY_DIR}/generated /usr/include/imgui/backends)
   target_compile_definitions(lodview PRIVATE LODLAB_DEFAULT_MESH="${CMAKE_SOURCE_DIR}/assets/cow.off")
-  target_link_libraries(lodview PRIVATE lodlab_warnings lodcore glad PkgConfig::VIEWER_DEPS CLI11::CLI11 Threads::Threads ${CMAKE_DL_LIBS})
+  target_link_libraries(lodview PRIVATE lodlab_warnings lodapp lodcore glad PkgConfig::VIEWER_DEPS CLI11::CLI11 Threads::Threads ${CMAKE_DL_LIBS})
 endif()
 
 # ---- benchmark (lodlab bench): meshoptimizer and Google Benchmark are linked here only ----
@@ -95,9 +106,9 @@ if(LODLAB_BUILD_BENCH)
   find_package(meshoptimizer QUIET)
   find_package(benchmark QUIET)
   if(meshoptimizer_FOUND AND benchmark_FOUND)
-    add_executable(lodlab_bench app/bench.cpp app/cli_support.cpp)
+    add_executable(lodlab_bench app/bench.cpp)
     target_include_directories(lodlab_bench PRIVATE app)
-    target_link_libraries(lodlab_bench PRIVATE lodlab_warnings lodcore meshoptimizer::meshoptimizer benchmark::benchmark CLI11::CLI11)
+    target_link_libraries(lodlab_bench PRIVATE lodlab_warnings lodapp lodcore meshoptimizer::meshoptimizer benchmark::benchmark CLI11::CLI11)
     target_compile_definitions(lodlab_bench PRIVATE LODLAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                LODLAB_BINARY_DIR="${CMAKE_BINARY_DIR}")
   else()
@@ -109,37 +120,48 @@ endif()
 if(LODLAB_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
-  add_executable(lodlab_tests
+  # Core tests: the library alone, no executable (issue 11 §1).
+  add_executable(lodlab_core_tests
     tests/test_io.cpp
     tests/test_classify.cpp
     tests/test_measures.cpp
     tests/test_simplify.cpp
+    tests/test_engine_parts.cpp
     tests/test_sequence.cpp
     tests/test_lod_select.cpp
     tests/test_metro.cpp
-    tests/test_robustness.cpp
     tests/test_quality_reference.cpp
   )
-  target_link_libraries(lodlab_tests PRIVATE lodlab_warnings lodcore GTest::gtest GTest::gtest_main)
-  target_compile_definitions(lodlab_tests PRIVATE
+  target_link_libraries(lodlab_core_tests PRIVATE lodlab_warnings lodcore GTest::gtest GTest::gtest_main)
+  target_compile_definitions(lodlab_core_tests PRIVATE
+    LODLAB_ASSETS="${CMAKE_SOURCE_DIR}/assets"
+    LODLAB_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data")
+  # CLI and viewer tests: lodlab, lodview and lodlab bench end to end.
+  add_executable(lodlab_cli_tests
+    tests/test_cli.cpp
+    tests/test_robustness.cpp
+  )
+  target_link_libraries(lodlab_cli_tests PRIVATE lodlab_warnings lodcore GTest::gtest GTest::gtest_main)
+  target_compile_definitions(lodlab_cli_tests PRIVATE
     LODLAB_ASSETS="${CMAKE_SOURCE_DIR}/assets"
     LODLAB_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data"
     LODLAB_BINARY="$<TARGET_FILE:lodlab>")
-  add_dependencies(lodlab_tests lodlab)
+  add_dependencies(lodlab_cli_tests lodlab)
   if(TARGET lodlab_bench)
-    target_compile_definitions(lodlab_tests PRIVATE LODLAB_HAVE_BENCH=1)
-    add_dependencies(lodlab_tests lodlab_bench)
+    target_compile_definitions(lodlab_cli_tests PRIVATE LODLAB_HAVE_BENCH=1)
+    add_dependencies(lodlab_cli_tests lodlab_bench)
   endif()
   if(LODLAB_BUILD_VIEWER)
-    target_sources(lodlab_tests PRIVATE tests/test_viewer.cpp)
-    target_compile_definitions(lodlab_tests PRIVATE LODVIEW_BINARY="$<TARGET_FILE:lodview>")
-    add_dependencies(lodlab_tests lodview)
+    target_sources(lodlab_cli_tests PRIVATE tests/test_viewer.cpp)
+    target_compile_definitions(lodlab_cli_tests PRIVATE LODVIEW_BINARY="$<TARGET_FILE:lodview>")
+    add_dependencies(lodlab_cli_tests lodview)
   endif()
   # the dependency check of scripts/check-deps.sh, on a fixture that reproduces issue 9's bug
   add_test(NAME CheckDeps.CatchesUndeclaredPackages COMMAND bash ${CMAKE_SOURCE_DIR}/tests/deps/test_check_deps.sh)
   set_tests_properties(CheckDeps.CatchesUndeclaredPackages PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
   include(GoogleTest)
-  gtest_discover_tests(lodlab_tests DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(lodlab_core_tests DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(lodlab_cli_tests DISCOVERY_TIMEOUT 60)
 endif()
 
 # ---- fuzz targets -------------------------------------------------------------------------

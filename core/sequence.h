@@ -32,7 +32,7 @@ struct ProgressiveSequence {
                                                 ///< relative to the diagonal; drives automatic LOD
     std::vector<float> positions_before;        ///< 3 per collapse (pure QEM), target's old position
     std::vector<float> positions_after;         ///< 3 per collapse (pure QEM), target's new position
-    double build_seconds = 0; ///< wall time of the build; 0 for a sequence read from a .lodseq
+    double build_seconds = 0;                   ///< wall time of the build; 0 for a sequence read from a .lodseq
 
     size_t collapse_count() const { return target.size(); }
     bool moves_vertices() const { return !positions_after.empty(); }

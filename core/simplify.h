@@ -1,30 +1,14 @@
-// lodlab core: vertex classification and the one half-edge-collapse engine that every
-// measure drives (Ng & Wong §3 steps 2-6).
+// lodlab core: the one half-edge-collapse engine that every measure drives (Ng & Wong §3
+// steps 2-6). Its pieces are listed at the top of engine.cpp.
 #pragma once
 
+#include "classify.h"
 #include "measures.h"
 #include "mesh.h"
 
 #include <functional>
 
 namespace lod {
-
-/// Paper §3: "Each Centre vertex is surrounded by a complete triangles-fan. The vertices with
-/// incomplete triangles-fan are classified as Boundary vertices." Anything else (pinched
-/// vertices, non-manifold edges, inconsistent orientation around the vertex) is Locked: never
-/// removed.
-enum class VertexClass : uint8_t { Centre = 0, Boundary = 1, Locked = 2 };
-
-struct Classification {
-    std::vector<VertexClass> classes; ///< one per vertex
-    size_t centre_count = 0;
-    size_t boundary_count = 0;
-    size_t locked_count = 0;
-    size_t boundary_edge_count = 0;
-};
-
-/// O(V + F). Classifies every vertex of a filtered mesh.
-Classification classify_vertices(const Mesh& mesh);
 
 /// How a Boundary vertex picks between its two boundary neighbours.
 enum class BoundaryTarget : uint8_t {

@@ -228,7 +228,7 @@ TEST(Io, ObjWrapperCatchesWhatTinyobjloaderLetsThrough) {
         {tri + "f 1 2 4\n", "face 1 refers to vertex 4, outside 1..3"}, // it never range-checks
         {tri + "f 1 2 3\nf -1 -2 -9\n", "face 2 has a relative index that reaches before the first vertex"},
         {tri + "v 1e999 0 0\nf 1 2 4\n", "vertex 3 has a non-finite coordinate"}, // its parser gives inf
-        {tri + "f 1 2 3\nf 0 1 2\n", "line 5"}, // its own error, with its line number
+        {tri + "f 1 2 3\nf 0 1 2\n", "line 5"},                                   // its own error, with its line number
     };
     for (const Case& c : cases) {
         try {

@@ -1,6 +1,6 @@
 // Metro-style distance: known answers (identical meshes, a plane against a shifted plane, a
 // sphere against a scaled sphere), the closest-point tree against brute force, determinism,
-// sample counts and the CLI.
+// and sample counts.
 #include "metro.h"
 #include "test_util.h"
 
@@ -269,74 +269,3 @@ TEST(Metro, FoldedAreaIsTheShareFacingAway) {
     }
     EXPECT_NEAR(metro(a, half, o).folded_area, flipped_area / area, 0.01);
 }
-
-TEST(MetroCli, JsonKeysAndErrors) {
-    std::string dir = temp_dir();
-    std::string simplified = dir + "/cow90.obj";
-    ASSERT_EQ(run(lodlab() + " simplify " + asset("cow.off") + " -o " + simplified + " --percent 90").exit_code, 0);
-    CommandResult r = run(lodlab() + " metro " + asset("cow.off") + " " + simplified + " --json");
-    ASSERT_EQ(r.exit_code, 0) << r.err;
-    for (const char* key : {"\"mean\"", "\"max\"", "\"rms\"", "\"diagonal\"", "\"forward\"", "\"backward\"",
-                            "\"samples\"", "\"folded_area\""})
-        EXPECT_NE(r.out.find(key), std::string::npos) << key;
-    Mesh cow = read_mesh(asset("cow.off"));
-    Mesh out = read_mesh(simplified);
-    MetroResult expect = metro(cow, out);
-    char mean[64];
-    std::snprintf(mean, sizeof mean, "\"mean\": %.9g", expect.mean);
-    EXPECT_NE(r.out.find(mean), std::string::npos) << r.out;
-    // 90 % of the cow's vertices removed: a small error, but not zero
-    EXPECT_GT(expect.mean, 1e-4 * expect.diagonal);
-    EXPECT_LT(expect.mean, 1e-2 * expect.diagonal);
-
-    r = run(lodlab() + " metro " + asset("cow.off") + " " + dir + "/missing.obj");
-    EXPECT_EQ(r.exit_code, 1);
-    EXPECT_NE(r.err.find("missing.obj"), std::string::npos);
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1);
-}
-
-#ifdef LODLAB_HAVE_BENCH
-TEST(BenchCli, SweepWritesCsvAndPeerTable) {
-    std::string dir = temp_dir();
-    CommandResult r = run(lodlab() + " bench --mesh " + asset("cow.off") +
-                          " --percents 50,90 --no-speed --no-scale --no-figure --no-sampling --no-folds --out " + dir);
-    ASSERT_EQ(r.exit_code, 0) << r.err;
-    std::string csv = read_file(dir + "/sweep.csv");
-    std::vector<std::string> lines;
-    std::stringstream ss(csv);
-    for (std::string line; std::getline(ss, line);)
-        lines.push_back(line);
-    // header + 2 percentages x (8 methods + meshopt) + the 4 other readings at 50, 80, 90, 95 %
-    ASSERT_EQ(lines.size(), 1u + 2 * 9 + 4 * 4);
-    for (const char* m : {"dclod", "tclod", "vollod", "pvlod", "fmlod", "melod", "fmslod", "qem", "meshopt"})
-        EXPECT_NE(csv.find(std::string(",") + m + ",90.0,"), std::string::npos) << m;
-    // each row: the same level as `lodlab simplify`, a positive error below 1 % of the diagonal
-    for (size_t i = 1; i < lines.size(); ++i) {
-        std::vector<std::string> f;
-        std::stringstream ls(lines[i]);
-        for (std::string x; std::getline(ls, x, ',');)
-            f.push_back(x);
-        ASSERT_EQ(f.size(), 14u) << lines[i];
-        double percent = std::stod(f[2]), faces = std::stod(f[4]), mean_rel = std::stod(f[10]);
-        double folded = std::stod(f[13]);
-        EXPECT_GE(folded, 0.0);
-        EXPECT_LE(folded, 1.0);
-        if (percent != 50 && percent != 90) continue; // a reading's extra levels
-        // 50 %: 1451 interior collapses, 2 triangles each, from 5804; 90 %: the paper's 580
-        double expect = percent == 90 ? 580 : 5804 - 2 * 1451;
-        if (f[1] != "meshopt")
-            EXPECT_EQ(faces, expect) << lines[i];
-        else
-            EXPECT_LE(faces, expect) << lines[i];
-        EXPECT_GT(mean_rel, 0) << lines[i];
-        EXPECT_LT(mean_rel, 0.01) << lines[i];
-    }
-    EXPECT_TRUE(file_exists(dir + "/peer_table.md"));
-    EXPECT_NE(read_file(dir + "/peer_table.md").find("| cow | 90 | qem | 580 |"), std::string::npos);
-    // the readings table and Kendall's tau against Fig. 10's order, for every reading
-    std::string readings = read_file(dir + "/readings.md");
-    for (const char* reading : {"| cow | defaults |", "| cow | dclod-printed |", "| cow | tclod-printed |",
-                                "| cow | pvlod-theta |", "| cow | pvlod-corner |"})
-        EXPECT_NE(readings.find(reading), std::string::npos) << reading;
-}
-#endif

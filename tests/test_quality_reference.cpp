@@ -5,7 +5,7 @@
 //
 // To re-record after a change that is meant to move the figures (and say why in the commit):
 //   LODLAB_WRITE_QUALITY_REFERENCE=$PWD/tests/data/quality_reference.csv
-//   build/lodlab_tests --gtest_filter='QualityReference.*'
+//   build/lodlab_core_tests --gtest_filter='QualityReference.*'
 #include "metro.h"
 #include "sequence.h"
 #include "simplify.h"
@@ -37,8 +37,7 @@ std::map<Key, Reading> load_reference(const std::string& path) {
     std::getline(in, line); // header
     while (std::getline(in, line)) {
         // mesh,method,percent,faces,mean; a blend's name has commas of its own
-        size_t first = line.find(','), c3 = line.rfind(','), c2 = line.rfind(',', c3 - 1),
-               c1 = line.rfind(',', c2 - 1);
+        size_t first = line.find(','), c3 = line.rfind(','), c2 = line.rfind(',', c3 - 1), c1 = line.rfind(',', c2 - 1);
         if (first == std::string::npos || c1 <= first) continue;
         std::string mesh = line.substr(0, first), method = line.substr(first + 1, c1 - first - 1);
         std::string percent = line.substr(c1 + 1, c2 - c1 - 1), faces = line.substr(c2 + 1, c3 - c2 - 1),
@@ -96,8 +95,8 @@ TEST(QualityReference, MetroMeanWithinOnePercentOfTheStoredReading) {
                 ++compared;
                 EXPECT_LE(now.mean, 1.01 * it->second.mean)
                     << mesh_name << " " << method.name() << " at " << percent << " %: Metro mean " << now.mean
-                    << " against the stored " << it->second.mean << " (+"
-                    << 100.0 * (now.mean / it->second.mean - 1.0) << " %)";
+                    << " against the stored " << it->second.mean << " (+" << 100.0 * (now.mean / it->second.mean - 1.0)
+                    << " %)";
             }
         }
     }

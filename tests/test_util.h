@@ -3,6 +3,8 @@
 
 #include "mesh.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -111,7 +113,9 @@ inline CommandResult run(const std::string& command, const std::string& stdin_te
     return r;
 }
 
+#ifdef LODLAB_BINARY // CLI tests only: the core tests use the library alone
 inline std::string lodlab() { return LODLAB_BINARY; }
+#endif
 
 inline bool file_exists(const std::string& path) { return access(path.c_str(), F_OK) == 0; }
 
@@ -119,6 +123,28 @@ inline bool file_exists(const std::string& path) { return access(path.c_str(), F
 inline std::string temp_dir() {
     char path[] = "/tmp/lodlab_test_XXXXXX";
     return mkdtemp(path);
+}
+
+// Same triangles (as position triples), whatever the vertex numbering.
+inline std::vector<std::array<float, 9>> triangle_soup(const lod::Mesh& m) {
+    std::vector<std::array<float, 9>> soup;
+    for (size_t t = 0; t < m.triangle_count(); ++t) {
+        std::array<std::array<float, 3>, 3> c;
+        for (int k = 0; k < 3; ++k)
+            for (int j = 0; j < 3; ++j)
+                c[k][j] = m.positions[3 * m.indices[3 * t + k] + j];
+        // rotate so the smallest corner comes first (keeps orientation)
+        int s = 0;
+        for (int k = 1; k < 3; ++k)
+            if (c[k] < c[s]) s = k;
+        std::array<float, 9> f;
+        for (int k = 0; k < 3; ++k)
+            for (int j = 0; j < 3; ++j)
+                f[3 * k + j] = c[(s + k) % 3][j];
+        soup.push_back(f);
+    }
+    std::sort(soup.begin(), soup.end());
+    return soup;
 }
 
 } // namespace lodtest

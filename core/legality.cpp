@@ -1,0 +1,192 @@
+// lodlab core: which collapses are allowed (SPEC §2; see legality.h).
+#include "legality.h"
+
+namespace lod {
+namespace detail {
+
+void Legality::init(const LiveMesh& mesh, const SimplifyOptions& options, bool full_collapse) {
+    full_collapse_ = full_collapse;
+    cos_max_angle_ = std::cos(options.max_normal_angle_degrees * M_PI / 180.0);
+    use_cones_ = options.max_normal_deviation_degrees > 0;
+    max_deviation_ = options.max_normal_deviation_degrees * M_PI / 180.0;
+    size_t nt = mesh.triangle_count();
+    if (options.refuse_folds) {
+        Mesh normalised;
+        normalised.indices = mesh.tri;
+        normalised.positions.resize(3 * mesh.vertex_count);
+        for (size_t i = 0; i < mesh.vertex_count; ++i) {
+            normalised.positions[3 * i] = float(mesh.pos[i].x);
+            normalised.positions[3 * i + 1] = float(mesh.pos[i].y);
+            normalised.positions[3 * i + 2] = float(mesh.pos[i].z);
+        }
+        original_ = std::make_unique<ClosestPointTree>(normalised);
+        fold_hint_.assign(nt, UINT32_MAX);
+    }
+    if (use_cones_) {
+        cone_.resize(nt);
+        for (size_t t = 0; t < nt; ++t) {
+            Vec3 n = mesh.unit_normal(uint32_t(t));
+            cone_[t] = {float(n.x), float(n.y), float(n.z), 0.0f};
+        }
+    }
+}
+
+bool Legality::topology_legal(LiveMesh& mesh, uint32_t v, uint32_t w, const std::vector<RingEntry>& rv) const {
+    const Adjacency& adj = mesh.adj;
+    if (adj.count(w) + adj.count(v) > 2 * kMaxFanTriangles) return false; // keeps every fan bounded
+    uint32_t vw_triangles = 0;
+    uint32_t other_boundary = kNone; // v's other boundary neighbour
+    for (const RingEntry& r : rv) {
+        if (r.vertex == w)
+            vw_triangles = r.edge_triangles;
+        else if (r.edge_triangles == 1)
+            other_boundary = r.vertex;
+    }
+    if (mesh.cls[v] == VertexClass::Boundary) {
+        if (vw_triangles != 1) return false; // a Boundary vertex moves along its boundary only
+        // Onto a locked (non-manifold) vertex, a boundary collapse can join boundary loops
+        // that meet there: refused, the outline around a pinch stays as it is.
+        if (mesh.cls[w] == VertexClass::Locked) return false;
+    } else if (vw_triangles != 2) {
+        return false;
+    }
+    // Opposite vertices of the triangles on edge (v, w).
+    uint32_t opposite[2] = {kNone, kNone};
+    uint32_t n_opp = 0;
+    const uint32_t* tris = adj.begin(v);
+    for (uint32_t i = 0; i < adj.count(v); ++i) {
+        const uint32_t* t = mesh.corners(tris[i]);
+        if (!holds(t, w)) continue;
+        uint32_t o = t[0] != v && t[0] != w ? t[0] : t[1] != v && t[1] != w ? t[1] : t[2];
+        if (n_opp < 2) opposite[n_opp] = o;
+        ++n_opp;
+    }
+    if (n_opp != vw_triangles) return false;
+    // Link condition (Dey et al. 1999; Hoppe 1996): ring(v) ∩ ring(w) == the opposite vertices.
+    uint32_t e = mesh.marks.next();
+    std::vector<uint32_t>& mark = mesh.marks.mark;
+    for (const RingEntry& r : rv)
+        mark[r.vertex] = e;
+    const uint32_t* wt = adj.begin(w);
+    for (uint32_t i = 0; i < adj.count(w); ++i) {
+        const uint32_t* t = mesh.corners(wt[i]);
+        for (int k = 0; k < 3; ++k) {
+            uint32_t x = t[k];
+            if (x != w && x != v && mark[x] == e && x != opposite[0] && x != opposite[1]) return false;
+        }
+    }
+    // Both opposites must indeed be common (they are, by construction). A 3-edge boundary loop
+    // (v, w, other) must not vanish: w's edge to v's other boundary neighbour must not be a
+    // boundary edge as well.
+    if (mesh.cls[v] == VertexClass::Boundary && other_boundary != kNone) {
+        uint32_t held = 0;
+        for (uint32_t i = 0; i < adj.count(w); ++i)
+            held += holds(mesh.corners(wt[i]), other_boundary);
+        if (held == 1) return false;
+    }
+    // A surviving triangle (v, o1, o2) would become (w, o1, o2): refuse if w already has it.
+    if (n_opp == 2) {
+        auto has_both = [&](uint32_t x) {
+            const uint32_t* xt = adj.begin(x);
+            for (uint32_t i = 0; i < adj.count(x); ++i) {
+                const uint32_t* t = mesh.corners(xt[i]);
+                if (holds(t, opposite[0]) && holds(t, opposite[1])) return true;
+            }
+            return false;
+        };
+        if (has_both(v) && has_both(w)) return false;
+    }
+    return true;
+}
+
+bool Legality::geometry_legal(const LiveMesh& mesh, uint32_t v, uint32_t w, Vec3 p) const {
+    auto check = [&](uint32_t moving, uint32_t other) {
+        const uint32_t* tris = mesh.adj.begin(moving);
+        uint32_t vanishing[2] = {kNone, kNone};
+        uint32_t n_vanishing = use_cones_ ? mesh.vanishing_triangles(moving, other, vanishing) : 0;
+        for (uint32_t i = 0; i < mesh.adj.count(moving); ++i) {
+            const uint32_t* t = mesh.corners(tris[i]);
+            if (holds(t, other)) continue; // vanishes
+            int k = corner_of(t, moving);
+            Vec3 a = mesh.pos[t[(k + 1) % 3]], b = mesh.pos[t[(k + 2) % 3]], m = mesh.pos[moving];
+            Vec3 n_old = cross(a - m, b - m);
+            Vec3 n_new = cross(a - p, b - p);
+            double len_new = length(n_new), len_old = length(n_old);
+            Vec3 e0 = a - p, e1 = b - p, e2 = b - a;
+            double longest = std::max(dot(e0, e0), std::max(dot(e1, e1), dot(e2, e2)));
+            if (!(len_new > 1e-10 * longest)) return false; // degenerate sliver
+            if (dot(n_old, n_new) < cos_max_angle_ * len_old * len_new) return false;
+            if (use_cones_) {
+                // SPEC §2: the new normal must stay within the deviation limit of every original
+                // normal the triangle will stand for, its own cone's and those of the vanishing
+                // triangles it takes over (the ones it shares an edge with).
+                NormalCone cone = absorbed_cone(mesh, tris[i], vanishing, n_vanishing);
+                if (angle_between((1.0 / len_new) * n_new, cone.axis()) + cone.angle > max_deviation_) return false;
+            }
+        }
+        return true;
+    };
+    if (!check(v, w)) return false;
+    if (full_collapse_ && !check(w, v)) return false;
+    return true;
+}
+
+NormalCone Legality::absorbed_cone(const LiveMesh& mesh, uint32_t t, const uint32_t* vanishing,
+                                   uint32_t n_vanishing) const {
+    NormalCone cone = cone_[t];
+    const uint32_t* c = mesh.corners(t);
+    for (uint32_t j = 0; j < n_vanishing; ++j) {
+        const uint32_t* d = mesh.corners(vanishing[j]);
+        int shared = 0;
+        for (int x = 0; x < 3; ++x)
+            shared += (d[x] == c[0]) + (d[x] == c[1]) + (d[x] == c[2]);
+        if (shared == 2) cone = merge_cones(cone, cone_[vanishing[j]]);
+    }
+    return cone;
+}
+
+void Legality::absorb_cones(const LiveMesh& mesh, uint32_t v, uint32_t w) {
+    if (!use_cones_) return;
+    uint32_t vanishing[2] = {kNone, kNone};
+    uint32_t n_vanishing = mesh.vanishing_triangles(v, w, vanishing);
+    auto absorb = [&](uint32_t moving, uint32_t other) {
+        for (uint32_t i = 0; i < mesh.adj.count(moving); ++i) {
+            uint32_t t = mesh.adj.begin(moving)[i];
+            if (!holds(mesh.corners(t), other)) cone_[t] = absorbed_cone(mesh, t, vanishing, n_vanishing);
+        }
+    };
+    absorb(v, w);
+    if (full_collapse_) absorb(w, v); // w moves too: its survivors next to the vanishing pair
+}
+
+bool Legality::faces_original(const LiveMesh& mesh, uint32_t v, uint32_t w, Vec3 p) {
+    // The fold that a chain of per-collapse normal tests lets through: thin parts whose two sides
+    // pass each other, folds that build up. Tested at four points of each triangle the collapse
+    // changes, against the closest original triangle.
+    auto check = [&](uint32_t moving, uint32_t other) {
+        const uint32_t* tris = mesh.adj.begin(moving);
+        for (uint32_t i = 0; i < mesh.adj.count(moving); ++i) {
+            uint32_t t = tris[i];
+            const uint32_t* c = mesh.corners(t);
+            if (holds(c, other)) continue; // vanishes
+            Vec3 q[3];
+            for (int k = 0; k < 3; ++k)
+                q[k] = c[k] == moving ? p : mesh.pos[c[k]];
+            Vec3 n = cross(q[1] - q[0], q[2] - q[0]);
+            // the centroid and a point towards each corner (barycentric 2/3, 1/6, 1/6)
+            for (int s = 0; s < 4; ++s) {
+                Vec3 at = s == 0 ? (1.0 / 3.0) * (q[0] + q[1] + q[2])
+                                 : (2.0 / 3.0) * q[s - 1] + (1.0 / 6.0) * (q[s % 3] + q[(s + 1) % 3]);
+                double xyz[3] = {at.x, at.y, at.z}, nearest[3];
+                original_->squared_distance(xyz, &fold_hint_[t]);
+                original_->unit_normal(fold_hint_[t], nearest);
+                if (n.x * nearest[0] + n.y * nearest[1] + n.z * nearest[2] < 0) return false;
+            }
+        }
+        return true;
+    };
+    return check(v, w) && (!full_collapse_ || check(w, v));
+}
+
+} // namespace detail
+} // namespace lod

@@ -1,0 +1,57 @@
+// lodlab core, internal: which collapses are allowed (SPEC §2; include only from core/*.cpp).
+//
+// Topology: the link condition, a boundary vertex moves along its boundary only, no 3-edge
+// boundary loop vanishes, no duplicate triangle. Geometry: no surviving triangle turns by more
+// than the configured angle or becomes a sliver; optionally (issue 10) no triangle leaves the cone
+// of original normals it stands for, and no triangle faces away from the nearest input triangle.
+#pragma once
+
+#include "live_mesh.h"
+#include "metro.h"
+#include "normal_cone.h"
+#include "simplify.h"
+
+#include <memory>
+
+namespace lod {
+namespace detail {
+
+class Legality {
+public:
+    /// Reads the limits from `options`; `full_collapse`: the target moves too (pure QEM).
+    void init(const LiveMesh& mesh, const SimplifyOptions& options, bool full_collapse);
+
+    /// Expects `ring_v` = the ring of v. Uses the mesh's vertex marks.
+    bool topology_legal(LiveMesh& mesh, uint32_t v, uint32_t w, const std::vector<RingEntry>& ring_v) const;
+    /// v -> w with the target at p (w's position unless the target moves).
+    bool geometry_legal(const LiveMesh& mesh, uint32_t v, uint32_t w, Vec3 p) const;
+    bool legal(LiveMesh& mesh, uint32_t v, uint32_t w, Vec3 p, const std::vector<RingEntry>& ring_v) const {
+        return topology_legal(mesh, v, w, ring_v) && geometry_legal(mesh, v, w, p);
+    }
+
+    /// --refuse-folds is on.
+    bool checks_folds() const { return original_ != nullptr; }
+    /// SPEC §2 / issue 10: false when a triangle the collapse changes would face away from the
+    /// input surface nearest to it. O(log F) per triangle.
+    bool faces_original(const LiveMesh& mesh, uint32_t v, uint32_t w, Vec3 p);
+
+    /// Before the collapse v -> w changes the mesh: the survivors next to the vanishing triangles
+    /// take over their cones (a no-op without --max-deviation).
+    void absorb_cones(const LiveMesh& mesh, uint32_t v, uint32_t w);
+
+    double cos_max_angle() const { return cos_max_angle_; }
+
+private:
+    NormalCone absorbed_cone(const LiveMesh& mesh, uint32_t t, const uint32_t* vanishing, uint32_t n_vanishing) const;
+
+    bool full_collapse_ = false;
+    double cos_max_angle_ = 0;
+    bool use_cones_ = false;
+    double max_deviation_ = M_PI;                // radians
+    std::vector<NormalCone> cone_;               // per triangle: the original normals it stands for
+    std::unique_ptr<ClosestPointTree> original_; // fold check: the input surface (normalised)
+    std::vector<uint32_t> fold_hint_;            // per triangle: its last nearest original triangle
+};
+
+} // namespace detail
+} // namespace lod

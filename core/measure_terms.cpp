@@ -1,0 +1,198 @@
+// lodlab core: each measure's term (Ng & Wong §4, SPEC §3) and the blended cost (§6).
+#include "measure_terms.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace lod {
+namespace detail {
+
+namespace {
+
+// In the paper's names (Fig. 3): v1 = v (removed), v6 = w (target), v2 = a, v3 = b;
+// u1 = v1 - v2, u2 = v1 - v3, u3 = v6 - v1.
+
+// Eq. 1 as the prose of §4.1 reads it: "the summation of the average length of the triangle t132
+// and the length of the edge e16" (our default reading).
+double dclod(const Survivor& s) {
+    Vec3 u1 = s.pv - s.fan->pa, u2 = s.pv - s.fan->pb, u3 = s.pw - s.pv;
+    return s.theta * (0.5 * (length(u1) + length(u2)) + length(u3));
+}
+
+// Eq. 1 as printed, |0.5 (u1 + u2) + u3|, which equals |w - (a + b)/2|: v drops out.
+double dclod_printed(const Survivor& s) {
+    Vec3 u1 = s.pv - s.fan->pa, u2 = s.pv - s.fan->pb, u3 = s.pw - s.pv;
+    return s.theta * length(0.5 * (u1 + u2) + u3);
+}
+
+// Eq. 3: theta |v1 - c|; our reading: c is the centroid of the base triangle T'_k = (w, a, b)
+// (Fig. 6), since the printed (v1 + v2 + v3)/3 ignores the target.
+double tclod(const Survivor& s) {
+    Vec3 c = (1.0 / 3.0) * (s.pw + s.fan->pa + s.fan->pb);
+    return s.theta * length(s.pv - c);
+}
+
+// Eq. 3 as printed: c = (v1 + v2 + v3)/3, the centroid of the old triangle.
+double tclod_printed(const Survivor& s) {
+    Vec3 c = (1.0 / 3.0) * (s.pv + s.fan->pa + s.fan->pb);
+    return s.theta * length(s.pv - c);
+}
+
+// Eq. 5: theta |(u1 x u2) . w|, u1 = v6 - v2, u2 = v3 - v2, w = v1 - v2 (6 x the volume).
+double vollod(const Survivor& s) {
+    Vec3 a = s.fan->pa, b = s.fan->pb;
+    return s.theta * std::fabs(dot(cross(s.pw - a, b - a), s.pv - a));
+}
+
+// Eq. 7: d_k = |v . n|, the distance from v1 to the plane of the new triangle. The three readings
+// differ only in the silhouette weight C(x/2) and where it applies.
+double plane_distance(const Survivor& s) { return std::fabs(dot(s.pv - s.fan->pa, s.n_new)); }
+// ... times C(phi_v / 2) of the vertex, applied to the sum (MeasureTerm::silhouette_weight)
+double pvlod(const Survivor& s) { return plane_distance(s); }
+// ... with x = theta_k of Eq. 1, per triangle
+double pvlod_theta(const Survivor& s) { return plane_distance(s) * cos_taylor4(0.5 * s.theta); }
+// ... with x = the fan's corner angle at v, per triangle
+double pvlod_corner(const Survivor& s) { return plane_distance(s) * s.fan->corner; }
+
+// Reconstruction of Hussain et al. 2003a: theta times the mean of the triangles' mean edge
+// lengths before and after.
+double fmlod(const Survivor& s) {
+    Vec3 a = s.fan->pa, b = s.fan->pb;
+    double l_new = (length(a - s.pw) + length(b - s.pw) + length(b - a)) / 3.0;
+    return s.theta * 0.5 * (s.fan->l_old + l_new);
+}
+
+// Reconstruction of Hussain et al. 2004: theta times the mean area before and after.
+double melod(const Survivor& s) { return s.theta * 0.5 * (s.fan->area_old + s.area_new); }
+
+// Reconstruction of Hussain et al. 2003b: theta times the area of the new triangle.
+double fmslod(const Survivor& s) { return s.theta * s.area_new; }
+
+// In Measure id order.
+const MeasureTerm kMeasureTerms[] = {
+    {Measure::DCLOD, dclod, false, 0},
+    {Measure::TCLOD, tclod, false, 0},
+    {Measure::VolLOD, vollod, false, 0},
+    {Measure::PVLOD, pvlod, true, 0},
+    {Measure::FMLOD, fmlod, false, kNeedsMeanEdge},
+    {Measure::MELOD, melod, false, 0},
+    {Measure::FMSLOD, fmslod, false, 0},
+    {Measure::QEM, nullptr, false, 0}, // Garland & Heckbert's quadric: see CostModel::costs
+    {Measure::DCLODPrinted, dclod_printed, false, 0},
+    {Measure::TCLODPrinted, tclod_printed, false, 0},
+    {Measure::PVLODTheta, pvlod_theta, false, 0},
+    {Measure::PVLODCorner, pvlod_corner, false, kNeedsCornerAngle},
+};
+static_assert(sizeof(kMeasureTerms) / sizeof(kMeasureTerms[0]) == kMeasureCount, "a term for every measure");
+
+} // namespace
+
+const MeasureTerm& measure_term(Measure m) { return kMeasureTerms[int(m)]; }
+
+void CostModel::init(const std::array<double, kMeasureCount>& weights, const std::vector<Quadric>* quadrics) {
+    weight_ = weights;
+    quadrics_ = quadrics;
+    active_mask_ = 0;
+    terms_.clear();
+    needs_ = 0;
+    for (int m = 0; m < kMeasureCount; ++m) {
+        if (!(weights[m] > 0)) continue;
+        active_mask_ |= 1u << m;
+        if (kMeasureTerms[m].term) terms_.push_back(&kMeasureTerms[m]);
+        needs_ |= kMeasureTerms[m].needs;
+    }
+}
+
+void CostModel::gather_fan(const LiveMesh& mesh, uint32_t v) {
+    fan_.clear();
+    Vec3 pv = mesh.pos[v];
+    const uint32_t* tris = mesh.adj.begin(v);
+    for (uint32_t i = 0; i < mesh.adj.count(v); ++i) {
+        const uint32_t* t = mesh.corners(tris[i]);
+        int k = corner_of(t, v);
+        FanEntry f;
+        f.a = t[(k + 1) % 3];
+        f.b = t[(k + 2) % 3];
+        f.pa = mesh.pos[f.a];
+        f.pb = mesh.pos[f.b];
+        Vec3 c_old = cross(f.pa - pv, f.pb - pv);
+        f.area_old = 0.5 * length(c_old);
+        f.n_old = normalized(c_old);
+        f.l_old = (needs_ & kNeedsMeanEdge) ? (length(f.pa - pv) + length(f.pb - pv) + length(f.pb - f.pa)) / 3.0 : 0.0;
+        if (needs_ & kNeedsCornerAngle) {
+            double c = dot(normalized(f.pa - pv), normalized(f.pb - pv));
+            f.corner = cos_taylor4(0.5 * std::acos(std::max(-1.0, std::min(1.0, c))));
+        } else {
+            f.corner = 1.0;
+        }
+        fan_.push_back(f);
+    }
+}
+
+void CostModel::costs(const LiveMesh& mesh, const std::vector<RingEntry>& ring_v, uint32_t v, uint32_t w,
+                      double phi_factor, CandidateCost* out) const {
+    Vec3 pv = mesh.pos[v], pw = mesh.pos[w];
+    double s[kMeasureCount] = {};
+    for (const FanEntry& f : fan_) {
+        if (f.a == w || f.b == w) continue; // the triangle vanishes
+        Vec3 c_new = cross(f.pa - pw, f.pb - pw);
+        Survivor sv;
+        sv.fan = &f;
+        sv.pv = pv;
+        sv.pw = pw;
+        sv.area_new = 0.5 * length(c_new);
+        sv.n_new = normalized(c_new);
+        sv.theta = 1.0 - dot(f.n_old, sv.n_new);
+        for (const MeasureTerm* t : terms_)
+            s[int(t->measure)] += t->term(sv);
+    }
+    for (const MeasureTerm* t : terms_)
+        if (t->silhouette_weight) s[int(t->measure)] *= phi_factor;
+    if (mesh.cls[v] == VertexClass::Boundary) {
+        // Eqs. 2, 4, 6, 8: 50 Phi |v1 - v2| + 2 sum(...). Our reading of Phi (Fig. 4): the angle
+        // at w between the old boundary edge (w, v) and the new one (w, v_other).
+        uint32_t other = kNone;
+        for (const RingEntry& r : ring_v)
+            if (r.edge_triangles == 1 && r.vertex != w) other = r.vertex;
+        double phi = 0;
+        if (other != kNone) {
+            Vec3 e_old = normalized(pv - pw), e_new = normalized(mesh.pos[other] - pw);
+            phi = std::acos(std::max(-1.0, std::min(1.0, dot(e_old, e_new))));
+        }
+        double outline = 50.0 * phi * length(pv - pw);
+        for (int m = 0; m < kMeasureCount; ++m)
+            if (m != int(Measure::QEM)) s[m] = outline + 2.0 * s[m];
+        out->outline_turn = phi;
+    }
+    if (active(Measure::QEM)) {
+        // QEM inside a blend: the quadric error of the half-edge collapse, at w's position.
+        Quadric q = (*quadrics_)[v];
+        q += (*quadrics_)[w];
+        s[int(Measure::QEM)] = q.error(pw);
+    }
+    double total = 0;
+    for (int m = 0; m < kMeasureCount; ++m) {
+        out->per[m] = s[m];
+        if (active_mask_ & (1u << m)) total += weight_[m] * s[m];
+    }
+    out->total = total;
+    out->placement = pw;
+}
+
+double CostModel::max_edge_angle_factor(const LiveMesh& mesh, const std::vector<RingEntry>& ring_v, uint32_t v) {
+    // The largest angle between two edges at v -> Low & Tan's silhouette weight cos(phi/2),
+    // through the paper's order-4 Taylor polynomial (§4.4, Eq. 7). Our reading: phi is Low &
+    // Tan's maximum angle between a pair of edges incident at the vertex.
+    unit_edges_.clear();
+    for (const RingEntry& r : ring_v)
+        unit_edges_.push_back(normalized(mesh.pos[r.vertex] - mesh.pos[v]));
+    double min_cos = 1.0;
+    for (size_t i = 0; i < unit_edges_.size(); ++i)
+        for (size_t j = i + 1; j < unit_edges_.size(); ++j)
+            min_cos = std::min(min_cos, dot(unit_edges_[i], unit_edges_[j]));
+    double phi = std::acos(std::max(-1.0, std::min(1.0, min_cos)));
+    return cos_taylor4(phi / 2.0);
+}
+
+} // namespace detail
+} // namespace lod

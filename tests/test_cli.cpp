@@ -1,0 +1,214 @@
+// The command-line tools end to end: lodlab's commands, its exit codes and messages, the
+// reference summary of the paper's cow, byte-identical builds whatever the thread count, and
+// lodlab bench. These run the executables; the core tests (lodlab_core_tests) do not.
+#include "metro.h"
+#include "sequence.h"
+#include "test_util.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <fstream>
+
+using namespace lod;
+using namespace lodtest;
+
+TEST(Cli, CowReferenceSummary) {
+    std::string dir = lodtest::temp_dir();
+    auto r =
+        lodtest::run(lodtest::lodlab() + " simplify " + asset("cow.off") + " -o " + dir + "/cow90.obj --percent 90");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("Total vertices used : 2903"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("Total faces displayed : 5804"), std::string::npos);
+    EXPECT_NE(r.out.find("Simplified 90% which is 2612 vertices."), std::string::npos);
+    EXPECT_NE(r.out.find("Amount of time used was "), std::string::npos);
+    size_t at = r.out.find("Faces left is : ");
+    ASSERT_NE(at, std::string::npos);
+    int faces = std::atoi(r.out.c_str() + at + 16);
+    EXPECT_NEAR(faces, 581, 4);
+    Mesh out = read_mesh(dir + "/cow90.obj");
+    EXPECT_EQ(out.vertex_count(), 291u);
+    EXPECT_EQ(int(out.triangle_count()), faces);
+}
+
+TEST(Cli, JsonAndBlend) {
+    std::string dir = lodtest::temp_dir();
+    auto r = lodtest::run(lodtest::lodlab() + " simplify " + asset("cow.off") + " -o " + dir +
+                          "/b.ply --blend dclod=95,tclod=60,vollod=20,pvlod=45 --ratios auto --faces 1000 --json");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    for (const char* key : {"\"method\"", "\"input_vertices\": 2903", "\"input_faces\": 5804", "\"removed_vertices\"",
+                            "\"output_vertices\"", "\"output_faces\"", "\"seconds\""})
+        EXPECT_NE(r.out.find(key), std::string::npos) << key << " in " << r.out;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1);
+    EXPECT_LE(read_mesh(dir + "/b.ply").triangle_count(), 1000u);
+}
+
+TEST(Cli, BuildExtractInfo) {
+    std::string dir = lodtest::temp_dir();
+    std::string seq = dir + "/cow.lodseq";
+    auto b = lodtest::run(lodtest::lodlab() + " build " + asset("cow.off") + " -o " + seq +
+                          " --methods all --blend pvlod=95,vollod=60,tclod=20,dclod=45");
+    ASSERT_EQ(b.exit_code, 0) << b.err;
+    auto i = lodtest::run(lodtest::lodlab() + " info " + seq);
+    ASSERT_EQ(i.exit_code, 0) << i.err;
+    for (const char* m : {"dclod", "tclod", "vollod", "pvlod", "fmlod", "melod", "fmslod", "qem", "blend("})
+        EXPECT_NE(i.out.find(m), std::string::npos) << m;
+    for (const char* m : {"pvlod", "qem", "blend"}) {
+        auto e = lodtest::run(lodtest::lodlab() + " extract " + seq + " --method " + m + " --percent 90 -o " + dir +
+                              "/e.off --json");
+        ASSERT_EQ(e.exit_code, 0) << e.err;
+        EXPECT_NE(e.out.find("\"output_vertices\": 291"), std::string::npos) << e.out;
+    }
+    // extract at P equals simplify at P, through the files
+    auto s = lodtest::run(lodtest::lodlab() + " simplify " + asset("cow.off") + " --method vollod --percent 75 -o " +
+                          dir + "/s.obj");
+    auto e = lodtest::run(lodtest::lodlab() + " extract " + seq + " --method vollod --percent 75 -o " + dir + "/x.obj");
+    ASSERT_EQ(s.exit_code | e.exit_code, 0);
+    Mesh a = read_mesh(dir + "/s.obj"), c = read_mesh(dir + "/x.obj");
+    EXPECT_EQ(triangle_soup(a), triangle_soup(c));
+    auto missing =
+        lodtest::run(lodtest::lodlab() + " extract " + seq + " --method nosuch --percent 5 -o " + dir + "/n.obj");
+    EXPECT_EQ(missing.exit_code, 1);
+    EXPECT_FALSE(lodtest::file_exists(dir + "/n.obj"));
+}
+
+TEST(Cli, BadInputExitsOneWithOneLineAndNoOutput) {
+    std::string dir = lodtest::temp_dir();
+    std::ofstream(dir + "/trunc.off") << "OFF\n10 10 0\n0 0 0\n";
+    std::ofstream(dir + "/garbage.ply") << "ply\n\x01\x02\x03 nonsense";
+    std::ofstream(dir + "/bad.lodseq") << "LODSEQ\r\nxxxxxxxxxxxxxxxxxxxxxxxxxx";
+    for (const std::string& in : {dir + "/trunc.off", dir + "/garbage.ply", dir + "/missing.obj"}) {
+        auto r = lodtest::run(lodtest::lodlab() + " simplify " + in + " -o " + dir + "/out.obj");
+        EXPECT_EQ(r.exit_code, 1) << in;
+        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+        EXPECT_EQ(r.err.rfind(in, 0), 0u) << r.err;
+        EXPECT_FALSE(lodtest::file_exists(dir + "/out.obj"));
+    }
+    auto r = lodtest::run(lodtest::lodlab() + " extract " + dir + "/bad.lodseq --percent 5 -o " + dir + "/out.obj");
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_NE(r.err.find("bad.lodseq"), std::string::npos);
+    auto i = lodtest::run(lodtest::lodlab() + " info " + dir + "/bad.lodseq");
+    EXPECT_EQ(i.exit_code, 1);
+}
+
+TEST(Cli, UsageErrorsExitTwo) {
+    EXPECT_EQ(lodtest::run(lodtest::lodlab()).exit_code, 2);
+    EXPECT_EQ(lodtest::run(lodtest::lodlab() + " simplify " + asset("cow.off")).exit_code, 2);
+    EXPECT_EQ(
+        lodtest::run(lodtest::lodlab() + " simplify " + asset("cow.off") + " -o /tmp/x.obj --method nosuch").exit_code,
+        2);
+    EXPECT_EQ(lodtest::run(lodtest::lodlab() + " simplify " + asset("cow.off") + " -o /tmp/x.xyz").exit_code, 2);
+    EXPECT_EQ(
+        lodtest::run(lodtest::lodlab() + " simplify " + asset("cow.off") + " -o /tmp/x.obj --percent 120").exit_code,
+        2);
+}
+
+TEST(Cli, MenuDialogueFromAPipe) {
+    // The paper's Fig. 17 session: combine choices 1-4 with weights 95, 60, 20, 45, 90 %.
+    std::string dir = lodtest::temp_dir();
+    auto r = lodtest::run(lodtest::lodlab() + " menu " + asset("cow.off") + " -o " + dir + "/m.obj",
+                          "6\n4\n1 2 3 4\n1\n95\n60\n20\n45\n90\n");
+    ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+    for (const char* line :
+         {"choice 1 is 0.431818", "choice 2 is 0.272727", "choice 3 is 0.0909091", "choice 4 is 0.204545",
+          "Simplification started!", "Total vertices used : 2903", "Simplified 90% which is 2612 vertices."})
+        EXPECT_NE(r.out.find(line), std::string::npos) << line << "\n" << r.out;
+    EXPECT_EQ(read_mesh(dir + "/m.obj").vertex_count(), 291u);
+    auto fast = lodtest::run(lodtest::lodlab() + " menu " + asset("cow.off"), "5\n50\n");
+    EXPECT_EQ(fast.exit_code, 0) << fast.err;
+    EXPECT_NE(fast.out.find("Simplified 50% which is 1451 vertices."), std::string::npos) << fast.out;
+    auto cut = lodtest::run(lodtest::lodlab() + " menu " + asset("cow.off"), "6\n");
+    EXPECT_EQ(cut.exit_code, 2);
+    auto bad = lodtest::run(lodtest::lodlab() + " menu " + asset("cow.off"), "9\n");
+    EXPECT_EQ(bad.exit_code, 2);
+}
+
+TEST(Cli, BuildIsByteIdenticalWhateverTheThreadCount) {
+    // issue 11 §3: each method is built by one thread from start to end
+    using namespace lodtest;
+    std::string dir = temp_dir();
+    std::string files[3];
+    unsigned threads[3] = {1, 2, 4};
+    for (int k = 0; k < 3; ++k) {
+        files[k] = dir + "/t" + std::to_string(threads[k]) + ".lodseq";
+        CommandResult r = run(lodlab() + " build " + asset("bunny_holes.ply") +
+                              " --methods dclod,qem,pvlod-theta,fastest --blend pvlod=95,vollod=60,tclod=20,dclod=45" +
+                              " --threads " + std::to_string(threads[k]) + " -o " + files[k]);
+        ASSERT_EQ(r.exit_code, 0) << r.err;
+    }
+    std::string first = read_file(files[0]);
+    EXPECT_EQ(read_lodseq(files[0]).sequences.size(), 5u);
+    EXPECT_EQ(read_file(files[1]), first);
+    EXPECT_EQ(read_file(files[2]), first);
+}
+
+TEST(MetroCli, JsonKeysAndErrors) {
+    std::string dir = temp_dir();
+    std::string simplified = dir + "/cow90.obj";
+    ASSERT_EQ(run(lodlab() + " simplify " + asset("cow.off") + " -o " + simplified + " --percent 90").exit_code, 0);
+    CommandResult r = run(lodlab() + " metro " + asset("cow.off") + " " + simplified + " --json");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    for (const char* key : {"\"mean\"", "\"max\"", "\"rms\"", "\"diagonal\"", "\"forward\"", "\"backward\"",
+                            "\"samples\"", "\"folded_area\""})
+        EXPECT_NE(r.out.find(key), std::string::npos) << key;
+    Mesh cow = read_mesh(asset("cow.off"));
+    Mesh out = read_mesh(simplified);
+    MetroResult expect = metro(cow, out);
+    char mean[64];
+    std::snprintf(mean, sizeof mean, "\"mean\": %.9g", expect.mean);
+    EXPECT_NE(r.out.find(mean), std::string::npos) << r.out;
+    // 90 % of the cow's vertices removed: a small error, but not zero
+    EXPECT_GT(expect.mean, 1e-4 * expect.diagonal);
+    EXPECT_LT(expect.mean, 1e-2 * expect.diagonal);
+
+    r = run(lodlab() + " metro " + asset("cow.off") + " " + dir + "/missing.obj");
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_NE(r.err.find("missing.obj"), std::string::npos);
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1);
+}
+
+#ifdef LODLAB_HAVE_BENCH
+TEST(BenchCli, SweepWritesCsvAndPeerTable) {
+    std::string dir = temp_dir();
+    CommandResult r = run(lodlab() + " bench --mesh " + asset("cow.off") +
+                          " --percents 50,90 --no-speed --no-scale --no-figure --no-sampling --no-folds --out " + dir);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    std::string csv = read_file(dir + "/sweep.csv");
+    std::vector<std::string> lines;
+    std::stringstream ss(csv);
+    for (std::string line; std::getline(ss, line);)
+        lines.push_back(line);
+    // header + 2 percentages x (8 methods + meshopt) + the 4 other readings at 50, 80, 90, 95 %
+    ASSERT_EQ(lines.size(), 1u + 2 * 9 + 4 * 4);
+    for (const char* m : {"dclod", "tclod", "vollod", "pvlod", "fmlod", "melod", "fmslod", "qem", "meshopt"})
+        EXPECT_NE(csv.find(std::string(",") + m + ",90.0,"), std::string::npos) << m;
+    // each row: the same level as `lodlab simplify`, a positive error below 1 % of the diagonal
+    for (size_t i = 1; i < lines.size(); ++i) {
+        std::vector<std::string> f;
+        std::stringstream ls(lines[i]);
+        for (std::string x; std::getline(ls, x, ',');)
+            f.push_back(x);
+        ASSERT_EQ(f.size(), 14u) << lines[i];
+        double percent = std::stod(f[2]), faces = std::stod(f[4]), mean_rel = std::stod(f[10]);
+        double folded = std::stod(f[13]);
+        EXPECT_GE(folded, 0.0);
+        EXPECT_LE(folded, 1.0);
+        if (percent != 50 && percent != 90) continue; // a reading's extra levels
+        // 50 %: 1451 interior collapses, 2 triangles each, from 5804; 90 %: the paper's 580
+        double expect = percent == 90 ? 580 : 5804 - 2 * 1451;
+        if (f[1] != "meshopt")
+            EXPECT_EQ(faces, expect) << lines[i];
+        else
+            EXPECT_LE(faces, expect) << lines[i];
+        EXPECT_GT(mean_rel, 0) << lines[i];
+        EXPECT_LT(mean_rel, 0.01) << lines[i];
+    }
+    EXPECT_TRUE(file_exists(dir + "/peer_table.md"));
+    EXPECT_NE(read_file(dir + "/peer_table.md").find("| cow | 90 | qem | 580 |"), std::string::npos);
+    // the readings table and Kendall's tau against Fig. 10's order, for every reading
+    std::string readings = read_file(dir + "/readings.md");
+    for (const char* reading : {"| cow | defaults |", "| cow | dclod-printed |", "| cow | tclod-printed |",
+                                "| cow | pvlod-theta |", "| cow | pvlod-corner |"})
+        EXPECT_NE(readings.find(reading), std::string::npos) << reading;
+}
+#endif

@@ -1,0 +1,262 @@
+// The pieces of the collapse engine, each on its own (issue 11 §1): the heap, the live mesh and
+// its adjacency, the quadric, normal cones, legality, the measure table and the connectivity
+// checker. These are core tests: they use the library only, no executable.
+#include "checker.h"
+#include "legality.h"
+#include "live_mesh.h"
+#include "measure_terms.h"
+#include "normal_cone.h"
+#include "qem.h"
+#include "quadric.h"
+#include "sequence.h"
+#include "simplify.h"
+#include "test_util.h"
+#include "vertex_heap.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+using namespace lod;
+using namespace lod::detail;
+
+TEST(VertexHeap, PopsByCostThenIdAndFollowsUpdates) {
+    VertexHeap heap(6);
+    heap.update(4, 2.0);
+    heap.update(1, 2.0);
+    heap.update(3, 0.5);
+    heap.update(5, 9.0);
+    EXPECT_EQ(heap.top(), 3u);
+    heap.update(3, 7.0);       // moves down
+    EXPECT_EQ(heap.top(), 1u); // a tie goes to the smaller id
+    heap.erase(1);
+    EXPECT_FALSE(heap.contains(1));
+    EXPECT_EQ(heap.top(), 4u);
+    heap.update(5, -1.0); // moves up
+    std::vector<uint32_t> order;
+    while (!heap.empty()) {
+        order.push_back(heap.top());
+        heap.erase(heap.top());
+    }
+    EXPECT_EQ(order, (std::vector<uint32_t>{5, 4, 3}));
+}
+
+TEST(VertexHeap, AgreesWithASortOnRandomKeys) {
+    std::mt19937 rng(7);
+    std::uniform_int_distribution<int> key(0, 20); // many ties
+    const uint32_t n = 500;
+    VertexHeap heap(n);
+    std::vector<double> k(n);
+    for (uint32_t v = 0; v < n; ++v)
+        heap.update(v, k[v] = key(rng));
+    for (uint32_t v = 0; v < n; v += 3)
+        heap.update(v, k[v] = key(rng));
+    for (uint32_t v = 1; v < n; v += 7)
+        heap.erase(v);
+    std::vector<std::pair<double, uint32_t>> expect;
+    for (uint32_t v = 0; v < n; ++v)
+        if (v % 7 != 1) expect.push_back({k[v], v});
+    std::sort(expect.begin(), expect.end());
+    for (const auto& e : expect) {
+        ASSERT_EQ(heap.top(), e.second);
+        heap.erase(heap.top());
+    }
+    EXPECT_TRUE(heap.empty());
+}
+
+TEST(LiveMesh, RingsAndAdjacencyFollowEdits) {
+    Mesh g = lodtest::grid(3); // 4 x 4 vertices, vertex 5 is interior
+    LiveMesh m;
+    m.init(g, classify_vertices(g).classes);
+    EXPECT_NEAR(length(m.pos[15] - m.pos[0]), 1.0, 1e-12); // unit diagonal
+    std::vector<RingEntry> ring;
+    m.gather_ring(5, ring);
+    ASSERT_EQ(ring.size(), 6u); // the grid's diagonals give interior valence 6
+    for (const RingEntry& r : ring)
+        EXPECT_EQ(r.edge_triangles, 2u) << r.vertex;
+    m.gather_ring(0, ring); // a corner: edges to 1 and 4 lie on the boundary
+    size_t boundary_edges = 0;
+    for (const RingEntry& r : ring)
+        boundary_edges += r.edge_triangles == 1;
+    EXPECT_EQ(boundary_edges, 2u);
+    // the adjacency follows removal and appends, however many there are
+    uint32_t first = m.adj.begin(5)[0];
+    uint32_t before = m.adj.count(5);
+    m.adj.remove(5, first);
+    EXPECT_EQ(m.adj.count(5), before - 1);
+    for (int i = 0; i < 40; ++i)
+        m.adj.append(5, first);
+    EXPECT_EQ(m.adj.count(5), before + 39);
+    uint32_t out[2];
+    m.gather_ring(5, ring);
+    EXPECT_EQ(m.vanishing_triangles(5, ring[0].vertex, out), 2u);
+}
+
+TEST(Quadric, ErrorIsSquaredPlaneDistanceAndOptimumIsTheCorner) {
+    Quadric q;
+    q += Quadric::plane({1, 0, 0}, -1, 1); // x = 1
+    q += Quadric::plane({0, 1, 0}, -2, 1); // y = 2
+    EXPECT_NEAR(q.error({3, 2, 5}), 4.0, 1e-12);
+    Vec3 p;
+    EXPECT_FALSE(q.optimum(&p));          // two planes: a line of minima, ill-conditioned
+    q += Quadric::plane({0, 0, 1}, 3, 2); // z = -3, weight 2
+    ASSERT_TRUE(q.optimum(&p));
+    EXPECT_NEAR(p.x, 1, 1e-12);
+    EXPECT_NEAR(p.y, 2, 1e-12);
+    EXPECT_NEAR(p.z, -3, 1e-12);
+    EXPECT_NEAR(q.error({1, 2, -2}), 2.0, 1e-12);
+    // on a segment the minimiser is the closest point of the segment to the corner
+    ASSERT_TRUE(q.segment_optimum({1, 2, 0}, {1, 2, -10}, &p));
+    EXPECT_NEAR(p.z, -3, 1e-12);
+    ASSERT_TRUE(q.segment_optimum({1, 2, 0}, {1, 2, 10}, &p));
+    EXPECT_NEAR(p.z, 0, 1e-12); // clamped at the end nearer the corner
+}
+
+TEST(NormalCone, MergeHoldsBothCones) {
+    std::mt19937 rng(3);
+    std::normal_distribution<double> n(0, 1);
+    for (int i = 0; i < 200; ++i) {
+        Vec3 a = normalized({n(rng), n(rng), n(rng)}), b = normalized({n(rng), n(rng), n(rng)});
+        NormalCone ca{float(a.x), float(a.y), float(a.z), float(std::fabs(n(rng)) * 0.3)};
+        NormalCone cb{float(b.x), float(b.y), float(b.z), float(std::fabs(n(rng)) * 0.3)};
+        NormalCone m = merge_cones(ca, cb);
+        // the angle through atan2 (acos loses digits near 0, where a cone meets itself)
+        auto angle = [](Vec3 x, Vec3 y) { return std::atan2(length(cross(x, y)), dot(x, y)); };
+        // each input cone lies inside the merged one (float storage: a little slack)
+        EXPECT_LE(angle(m.axis(), ca.axis()) + ca.angle, m.angle + 1e-5) << i;
+        EXPECT_LE(angle(m.axis(), cb.axis()) + cb.angle, m.angle + 1e-5) << i;
+        // and is no wider than the larger one, or the two side by side
+        double side_by_side = 0.5 * (angle(ca.axis(), cb.axis()) + ca.angle + cb.angle);
+        EXPECT_LE(m.angle, std::max({double(ca.angle), double(cb.angle), side_by_side}) + 1e-5) << i;
+    }
+}
+
+TEST(Legality, LinkConditionBoundaryRuleAndFlips) {
+    SimplifyOptions o;
+    {
+        // Every edge of a tetrahedron fails the link condition: the result would be two
+        // triangles glued back to back.
+        Mesh tet = lodtest::tetrahedron();
+        LiveMesh m;
+        m.init(tet, classify_vertices(tet).classes);
+        Legality legality;
+        legality.init(m, o, false);
+        std::vector<RingEntry> ring;
+        m.gather_ring(0, ring);
+        for (const RingEntry& r : ring)
+            EXPECT_FALSE(legality.topology_legal(m, 0, r.vertex, ring)) << r.vertex;
+    }
+    Mesh g = lodtest::grid(3);
+    LiveMesh m;
+    m.init(g, classify_vertices(g).classes);
+    Legality legality;
+    legality.init(m, o, false);
+    std::vector<RingEntry> ring;
+    // vertex 1 lies on the boundary: along it (to 0 or 2) yes, inwards (to 5) no
+    m.gather_ring(1, ring);
+    EXPECT_TRUE(legality.legal(m, 1, 0, m.pos[0], ring));
+    EXPECT_TRUE(legality.legal(m, 1, 2, m.pos[2], ring));
+    EXPECT_FALSE(legality.topology_legal(m, 1, 5, ring));
+    // interior vertex 5 onto a neighbour: legal; with the target dragged across the fan, the
+    // surviving triangles flip and the geometry test refuses it
+    m.gather_ring(5, ring);
+    EXPECT_TRUE(legality.legal(m, 5, 6, m.pos[6], ring));
+    Vec3 far = m.pos[5] + 3.0 * (m.pos[5] - m.pos[6]);
+    EXPECT_FALSE(legality.geometry_legal(m, 5, 6, far));
+}
+
+TEST(MeasureTerms, EveryMeasureHasItsRowAndTheTermsMatchTheEquations) {
+    for (int k = 0; k < kMeasureCount; ++k) {
+        EXPECT_EQ(int(measure_term(Measure(k)).measure), k);
+        EXPECT_EQ(measure_term(Measure(k)).term == nullptr, Measure(k) == Measure::QEM);
+    }
+    // one survivor: v = (0,0,1) over the triangle a = (1,0,0), b = (0,1,0); target w = origin
+    FanEntry f{};
+    f.pa = {1, 0, 0};
+    f.pb = {0, 1, 0};
+    Vec3 pv{0, 0, 1}, pw{0, 0, 0};
+    Vec3 c_old = cross(f.pa - pv, f.pb - pv);
+    f.n_old = normalized(c_old);
+    f.area_old = 0.5 * length(c_old);
+    f.l_old = (length(f.pa - pv) + length(f.pb - pv) + length(f.pb - f.pa)) / 3.0;
+    f.corner = 0.75;
+    Survivor s{&f, pv, pw, {0, 0, 1}, 0.5, 1.0 - dot(f.n_old, Vec3{0, 0, 1})};
+    double theta = 1.0 - 1.0 / std::sqrt(3.0);
+    ASSERT_NEAR(s.theta, theta, 1e-15);
+    auto term = [&](Measure m) { return measure_term(m).term(s); };
+    EXPECT_NEAR(term(Measure::DCLOD), theta * (std::sqrt(2.0) + 1.0), 1e-12); // Eq. 1, prose
+    EXPECT_NEAR(term(Measure::DCLODPrinted), theta * std::sqrt(0.5), 1e-12);  // |w - (a+b)/2|
+    EXPECT_NEAR(term(Measure::TCLOD), theta * std::sqrt(2.0 / 9.0 + 1.0), 1e-12);
+    EXPECT_NEAR(term(Measure::TCLODPrinted), theta * std::sqrt(2.0 / 9.0 + 4.0 / 9.0), 1e-12);
+    EXPECT_NEAR(term(Measure::VolLOD), theta * 1.0, 1e-12); // 6 x the unit corner tetrahedron
+    EXPECT_NEAR(term(Measure::PVLOD), 1.0, 1e-12);          // v is 1 above the new plane
+    EXPECT_NEAR(term(Measure::PVLODTheta), cos_taylor4(0.5 * theta), 1e-12);
+    EXPECT_NEAR(term(Measure::PVLODCorner), 0.75, 1e-12);
+    double l_new = (1.0 + 1.0 + std::sqrt(2.0)) / 3.0;
+    EXPECT_NEAR(term(Measure::FMLOD), theta * 0.5 * (f.l_old + l_new), 1e-12);
+    EXPECT_NEAR(term(Measure::MELOD), theta * 0.5 * (f.area_old + 0.5), 1e-12);
+    EXPECT_NEAR(term(Measure::FMSLOD), theta * 0.5, 1e-12);
+    EXPECT_TRUE(measure_term(Measure::PVLOD).silhouette_weight);
+    EXPECT_FALSE(measure_term(Measure::PVLODTheta).silhouette_weight);
+}
+
+TEST(Qem, BoundaryQuadricsHoldTheOutline) {
+    // On a flat open grid every face quadric is zero at any point of the plane; only the boundary
+    // planes make sliding a boundary vertex off its outline cost anything.
+    Mesh g = lodtest::grid(4);
+    LiveMesh m;
+    m.init(g, classify_vertices(g).classes);
+    std::vector<Quadric> q = vertex_quadrics(m);
+    Vec3 along = m.pos[2], inwards = m.pos[2] + 0.1 * (m.pos[7] - m.pos[2]);
+    EXPECT_NEAR(q[2].error(along), 0.0, 1e-15);
+    EXPECT_GT(q[2].error(inwards), 0.0);
+    EXPECT_NEAR(q[12].error(m.pos[12] + Vec3{0.05, 0.05, 0}), 0.0, 1e-15); // interior, in plane
+    CandidateCost c;
+    qem_collapse_cost(m, q, 12, 13, &c); // interior onto interior: anywhere on the plane is free
+    EXPECT_NEAR(c.total, 0.0, 1e-15);
+    qem_collapse_cost(m, q, 1, 2, &c); // along the boundary: stays on the outline segment
+    EXPECT_NEAR(c.placement.y, m.pos[1].y, 1e-12);
+}
+
+TEST(Checker, SummariesOfKnownShapes) {
+    TopologySummary tet = summarize_topology(lodtest::tetrahedron());
+    EXPECT_EQ(tet.euler, 2);
+    EXPECT_EQ(tet.boundary_loops, 0u);
+    EXPECT_EQ(tet.nonmanifold_vertices, 0u);
+    TopologySummary grid = summarize_topology(lodtest::grid(5));
+    EXPECT_EQ(grid.euler, 1);
+    EXPECT_EQ(grid.boundary_loops, 1u);
+    EXPECT_EQ(grid.vertices, 36u);
+    // a bow-tie: one pinched vertex
+    Mesh bow = lodtest::make_mesh({0, 0, 0, 1, 0, 0, 1, 1, 0, -1, 0, 0, -1, -1, 0}, {0, 1, 2, 0, 3, 4});
+    EXPECT_EQ(summarize_topology(bow).nonmanifold_vertices, 1u);
+    EXPECT_EQ(summarize_topology(bow).boundary_loops, 1u); // the two outlines meet at the pinch
+}
+
+TEST(Checker, EveryReplayedLevelOfEveryMethodIsSound) {
+    for (const char* name : {"cow.off", "bunny_holes.ply"}) {
+        Mesh mesh = read_mesh(lodtest::asset(name));
+        ASSERT_EQ(check_level(mesh, mesh), "");
+        for (int k = 0; k < kCanonicalMeasureCount; ++k) {
+            SimplifyOptions o;
+            o.method = MethodDescriptor::single(Measure(k));
+            ProgressiveSequence seq = build_sequence(mesh, o);
+            for (double percent : {50.0, 90.0, 95.0, 100.0}) {
+                size_t level = std::min(collapses_for_percent(percent, mesh.vertex_count()), seq.collapse_count());
+                EXPECT_EQ(check_level(mesh, extract_level(mesh, seq, level)), "")
+                    << name << " " << measure_info(Measure(k)).name << " at " << percent << " %";
+            }
+        }
+    }
+}
+
+TEST(Checker, CatchesABrokenLevel) {
+    Mesh cow = read_mesh(lodtest::asset("cow.off"));
+    Mesh holed = cow;
+    holed.indices.resize(holed.indices.size() - 3); // one triangle less: a new hole
+    EXPECT_NE(check_level(cow, holed).find("Euler characteristic changed"), std::string::npos)
+        << check_level(cow, holed);
+    Mesh repeated = cow;
+    repeated.indices[1] = repeated.indices[0];
+    EXPECT_NE(check_level(cow, repeated).find("repeated vertex"), std::string::npos);
+}
