@@ -62,11 +62,19 @@ bool Legality::topology_legal(LiveMesh& mesh, uint32_t v, uint32_t w, const std:
         ++n_opp;
     }
     if (n_opp != vw_triangles) return false;
-    // Link condition (Dey et al. 1999; Hoppe 1996): ring(v) ∩ ring(w) == the opposite vertices.
+    // One walk over w's fan for the rest:
+    // - the link condition (Dey et al. 1999; Hoppe 1996): ring(v) ∩ ring(w) == the opposite
+    //   vertices;
+    // - a 3-edge boundary loop (v, w, other) must not vanish: w's edge to v's other boundary
+    //   neighbour must not be a boundary edge as well (held by one triangle only);
+    // - a surviving triangle (v, o1, o2) would become (w, o1, o2): refused if w already has it.
     uint32_t e = mesh.marks.next();
     std::vector<uint32_t>& mark = mesh.marks.mark;
     for (const RingEntry& r : rv)
         mark[r.vertex] = e;
+    bool check_loop = mesh.cls[v] == VertexClass::Boundary && other_boundary != kNone;
+    uint32_t held = 0;
+    bool w_has_both = false;
     const uint32_t* wt = adj.begin(w);
     for (uint32_t i = 0; i < adj.count(w); ++i) {
         const uint32_t* t = mesh.corners(wt[i]);
@@ -74,27 +82,16 @@ bool Legality::topology_legal(LiveMesh& mesh, uint32_t v, uint32_t w, const std:
             uint32_t x = t[k];
             if (x != w && x != v && mark[x] == e && x != opposite[0] && x != opposite[1]) return false;
         }
+        if (check_loop) held += holds(t, other_boundary);
+        if (n_opp == 2 && holds(t, opposite[0]) && holds(t, opposite[1])) w_has_both = true;
     }
-    // Both opposites must indeed be common (they are, by construction). A 3-edge boundary loop
-    // (v, w, other) must not vanish: w's edge to v's other boundary neighbour must not be a
-    // boundary edge as well.
-    if (mesh.cls[v] == VertexClass::Boundary && other_boundary != kNone) {
-        uint32_t held = 0;
-        for (uint32_t i = 0; i < adj.count(w); ++i)
-            held += holds(mesh.corners(wt[i]), other_boundary);
-        if (held == 1) return false;
-    }
-    // A surviving triangle (v, o1, o2) would become (w, o1, o2): refuse if w already has it.
-    if (n_opp == 2) {
-        auto has_both = [&](uint32_t x) {
-            const uint32_t* xt = adj.begin(x);
-            for (uint32_t i = 0; i < adj.count(x); ++i) {
-                const uint32_t* t = mesh.corners(xt[i]);
-                if (holds(t, opposite[0]) && holds(t, opposite[1])) return true;
-            }
-            return false;
-        };
-        if (has_both(v) && has_both(w)) return false;
+    if (check_loop && held == 1) return false;
+    if (w_has_both) {
+        // rare: does v have the triangle (v, o1, o2) too?
+        for (uint32_t i = 0; i < adj.count(v); ++i) {
+            const uint32_t* t = mesh.corners(tris[i]);
+            if (holds(t, opposite[0]) && holds(t, opposite[1])) return false;
+        }
     }
     return true;
 }

@@ -14,10 +14,8 @@ namespace {
 
 // Eq. 1 as the prose of §4.1 reads it: "the summation of the average length of the triangle t132
 // and the length of the edge e16" (our default reading).
-double dclod(const Survivor& s) {
-    Vec3 u1 = s.pv - s.fan->pa, u2 = s.pv - s.fan->pb, u3 = s.pw - s.pv;
-    return s.theta * (0.5 * (length(u1) + length(u2)) + length(u3));
-}
+// |u1|, |u2| do not depend on the target and |u3| not on the triangle: all three are cached.
+double dclod(const Survivor& s) { return s.theta * (0.5 * (s.fan->l_va + s.fan->l_vb) + s.l_vw); }
 
 // Eq. 1 as printed, |0.5 (u1 + u2) + u3|, which equals |w - (a + b)/2|: v drops out.
 double dclod_printed(const Survivor& s) {
@@ -57,9 +55,10 @@ double pvlod_corner(const Survivor& s) { return plane_distance(s) * s.fan->corne
 // Reconstruction of Hussain et al. 2003a: theta times the mean of the triangles' mean edge
 // lengths before and after.
 double fmlod(const Survivor& s) {
-    Vec3 a = s.fan->pa, b = s.fan->pb;
-    double l_new = (length(a - s.pw) + length(b - s.pw) + length(b - a)) / 3.0;
-    return s.theta * 0.5 * (s.fan->l_old + l_new);
+    const FanEntry& f = *s.fan;
+    double l_old = (f.l_va + f.l_vb + f.l_ab) / 3.0;
+    double l_new = (length(f.pa - s.pw) + length(f.pb - s.pw) + f.l_ab) / 3.0;
+    return s.theta * 0.5 * (l_old + l_new);
 }
 
 // Reconstruction of Hussain et al. 2004: theta times the mean area before and after.
@@ -70,11 +69,11 @@ double fmslod(const Survivor& s) { return s.theta * s.area_new; }
 
 // In Measure id order.
 const MeasureTerm kMeasureTerms[] = {
-    {Measure::DCLOD, dclod, false, 0},
+    {Measure::DCLOD, dclod, false, kNeedsEdgeLengths},
     {Measure::TCLOD, tclod, false, 0},
     {Measure::VolLOD, vollod, false, 0},
     {Measure::PVLOD, pvlod, true, 0},
-    {Measure::FMLOD, fmlod, false, kNeedsMeanEdge},
+    {Measure::FMLOD, fmlod, false, kNeedsEdgeLengths},
     {Measure::MELOD, melod, false, 0},
     {Measure::FMSLOD, fmslod, false, 0},
     {Measure::QEM, nullptr, false, 0}, // Garland & Heckbert's quadric: see CostModel::costs
@@ -118,7 +117,13 @@ void CostModel::gather_fan(const LiveMesh& mesh, uint32_t v) {
         Vec3 c_old = cross(f.pa - pv, f.pb - pv);
         f.area_old = 0.5 * length(c_old);
         f.n_old = normalized(c_old);
-        f.l_old = (needs_ & kNeedsMeanEdge) ? (length(f.pa - pv) + length(f.pb - pv) + length(f.pb - f.pa)) / 3.0 : 0.0;
+        if (needs_ & kNeedsEdgeLengths) {
+            f.l_va = length(pv - f.pa);
+            f.l_vb = length(pv - f.pb);
+            f.l_ab = length(f.pb - f.pa);
+        } else {
+            f.l_va = f.l_vb = f.l_ab = 0;
+        }
         if (needs_ & kNeedsCornerAngle) {
             double c = dot(normalized(f.pa - pv), normalized(f.pb - pv));
             f.corner = cos_taylor4(0.5 * std::acos(std::max(-1.0, std::min(1.0, c))));
@@ -133,15 +138,17 @@ void CostModel::costs(const LiveMesh& mesh, const std::vector<RingEntry>& ring_v
                       double phi_factor, CandidateCost* out) const {
     Vec3 pv = mesh.pos[v], pw = mesh.pos[w];
     double s[kMeasureCount] = {};
+    Survivor sv;
+    sv.pv = pv;
+    sv.pw = pw;
+    sv.l_vw = length(pw - pv);
     for (const FanEntry& f : fan_) {
         if (f.a == w || f.b == w) continue; // the triangle vanishes
         Vec3 c_new = cross(f.pa - pw, f.pb - pw);
-        Survivor sv;
+        double len = length(c_new); // one square root for the area and the normal
         sv.fan = &f;
-        sv.pv = pv;
-        sv.pw = pw;
-        sv.area_new = 0.5 * length(c_new);
-        sv.n_new = normalized(c_new);
+        sv.area_new = 0.5 * len;
+        sv.n_new = len > 0 ? (1.0 / len) * c_new : Vec3{};
         sv.theta = 1.0 - dot(f.n_old, sv.n_new);
         for (const MeasureTerm* t : terms_)
             s[int(t->measure)] += t->term(sv);

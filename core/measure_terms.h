@@ -21,18 +21,20 @@ namespace detail {
 /// The parts of a triangle T_k = (v, a, b) of v's fan that do not depend on the target:
 /// computed once per evaluation of v instead of once per candidate.
 struct FanEntry {
-    uint32_t a, b;   ///< T_k = (v, a, b), counter-clockwise
-    Vec3 pa, pb;     ///< their positions
-    Vec3 n_old;      ///< unit normal of T_k
-    double area_old; ///< area of T_k
-    double l_old;    ///< mean edge length of T_k (measures with kNeedsMeanEdge only)
-    double corner;   ///< C(alpha_k / 2), alpha_k the angle of T_k at v (kNeedsCornerAngle only)
+    uint32_t a, b;     ///< T_k = (v, a, b), counter-clockwise
+    Vec3 pa, pb;       ///< their positions
+    Vec3 n_old;        ///< unit normal of T_k
+    double area_old;   ///< area of T_k
+    double l_va, l_vb; ///< |v - a|, |v - b| (kNeedsEdgeLengths only)
+    double l_ab;       ///< |b - a| (kNeedsEdgeLengths only)
+    double corner;     ///< C(alpha_k / 2), alpha_k the angle of T_k at v (kNeedsCornerAngle only)
 };
 
 /// One survivor T_k -> T'_k of the collapse v -> w, as every measure sees it.
 struct Survivor {
     const FanEntry* fan;
     Vec3 pv, pw;     ///< v1 and v6 in the paper's names (Fig. 3)
+    double l_vw;     ///< |w - v|, the edge that collapses
     Vec3 n_new;      ///< unit normal of T'_k
     double area_new; ///< area of T'_k
     /// theta_k = 1 - n_k . n'_k, "borrowed from Hussain et al. (2003a)" (paper, below Eq. 1)
@@ -42,7 +44,7 @@ struct Survivor {
 using TermFn = double (*)(const Survivor&);
 
 enum TermNeeds : uint8_t {
-    kNeedsMeanEdge = 1,    ///< FanEntry::l_old
+    kNeedsEdgeLengths = 1, ///< FanEntry::l_va, l_vb, l_ab
     kNeedsCornerAngle = 2, ///< FanEntry::corner
 };
 

@@ -178,9 +178,11 @@ TEST(MeasureTerms, EveryMeasureHasItsRowAndTheTermsMatchTheEquations) {
     Vec3 c_old = cross(f.pa - pv, f.pb - pv);
     f.n_old = normalized(c_old);
     f.area_old = 0.5 * length(c_old);
-    f.l_old = (length(f.pa - pv) + length(f.pb - pv) + length(f.pb - f.pa)) / 3.0;
+    f.l_va = length(pv - f.pa);
+    f.l_vb = length(pv - f.pb);
+    f.l_ab = length(f.pb - f.pa);
     f.corner = 0.75;
-    Survivor s{&f, pv, pw, {0, 0, 1}, 0.5, 1.0 - dot(f.n_old, Vec3{0, 0, 1})};
+    Survivor s{&f, pv, pw, length(pw - pv), {0, 0, 1}, 0.5, 1.0 - dot(f.n_old, Vec3{0, 0, 1})};
     double theta = 1.0 - 1.0 / std::sqrt(3.0);
     ASSERT_NEAR(s.theta, theta, 1e-15);
     auto term = [&](Measure m) { return measure_term(m).term(s); };
@@ -193,7 +195,8 @@ TEST(MeasureTerms, EveryMeasureHasItsRowAndTheTermsMatchTheEquations) {
     EXPECT_NEAR(term(Measure::PVLODTheta), cos_taylor4(0.5 * theta), 1e-12);
     EXPECT_NEAR(term(Measure::PVLODCorner), 0.75, 1e-12);
     double l_new = (1.0 + 1.0 + std::sqrt(2.0)) / 3.0;
-    EXPECT_NEAR(term(Measure::FMLOD), theta * 0.5 * (f.l_old + l_new), 1e-12);
+    double l_old = (std::sqrt(2.0) * 3.0) / 3.0;
+    EXPECT_NEAR(term(Measure::FMLOD), theta * 0.5 * (l_old + l_new), 1e-12);
     EXPECT_NEAR(term(Measure::MELOD), theta * 0.5 * (f.area_old + 0.5), 1e-12);
     EXPECT_NEAR(term(Measure::FMSLOD), theta * 0.5, 1e-12);
     EXPECT_TRUE(measure_term(Measure::PVLOD).silhouette_weight);
