@@ -410,6 +410,53 @@ std::string folds_table(const std::vector<std::pair<std::string, Mesh>>& meshes)
     return t.str();
 }
 
+// Issue 11 §4: --schedule batched against the exact greedy, every method, at 90 and 95 %: Metro
+// mean and engine time (CollapseTrace::seconds, median of 3) as ratios batched / exact.
+std::string schedule_table(const std::vector<std::pair<std::string, Mesh>>& meshes) {
+    MetroOptions mo;
+    mo.samples = g_metro_samples;
+    std::ostringstream t;
+    t << "| mesh | Metro mean at 90 %, batched / exact: median (worst, method) | at 95 % | engine time, batched / "
+         "exact: median (range) |\n|---|---|---|---|\n";
+    for (auto& [name, mesh] : meshes) {
+        std::vector<double> r90, r95, time;
+        std::string worst90, worst95;
+        double w90 = 0, w95 = 0;
+        for (Measure m : kMethods) {
+            double mean[2][2], seconds[2];
+            for (int b = 0; b < 2; ++b) {
+                SimplifyOptions o;
+                o.method = MethodDescriptor::single(m);
+                o.schedule = b ? Schedule::Batched : Schedule::Exact;
+                std::vector<double> secs;
+                CollapseTrace trace;
+                for (int r = 0; r < 3; ++r) {
+                    trace = simplify(mesh, o);
+                    secs.push_back(trace.seconds);
+                }
+                seconds[b] = median(secs);
+                ProgressiveSequence seq = build_sequence(mesh, trace, o.method);
+                mean[b][0] = metro(mesh, extract_level(mesh, seq, seq.level_for_percent(90)), mo).mean;
+                mean[b][1] = metro(mesh, extract_level(mesh, seq, seq.level_for_percent(95)), mo).mean;
+            }
+            double a = mean[1][0] / mean[0][0], c = mean[1][1] / mean[0][1];
+            r90.push_back(a);
+            r95.push_back(c);
+            time.push_back(seconds[1] / seconds[0]);
+            if (a > w90) w90 = a, worst90 = measure_info(m).name;
+            if (c > w95) w95 = c, worst95 = measure_info(m).name;
+        }
+        char line[320];
+        std::snprintf(line, sizeof line, "| %s | %.3f (%.3f, %s) | %.3f (%.3f, %s) | %.2f (%.2f-%.2f) |\n",
+                      name.c_str(), median(r90), w90, worst90.c_str(), median(r95), w95, worst95.c_str(), median(time),
+                      *std::min_element(time.begin(), time.end()), *std::max_element(time.begin(), time.end()));
+        t << line;
+    }
+    t << "\nEight methods each (the seven vertex measures and QEM); goal: Metro mean <= 1.10x the exact schedule's "
+         "at 90 and 95 %.\n";
+    return t.str();
+}
+
 // Metro's sampling density (issue 10 §6): the sampled maximum with the default and with 10
 // samples a face, each against a 2 M-sample run, on the 95 % outputs of the sweep's meshes.
 std::string sampling_table(const std::vector<std::pair<std::string, Mesh>>& meshes) {
@@ -553,6 +600,20 @@ std::string speed_benchmarks(const Mesh& bunny, const Mesh& million, int repetit
             ->Iterations(1)
             ->UseRealTime();
     }
+    // The same with --schedule batched (issue 11 §4).
+    for (Measure m : kMethods) {
+        benchmark::RegisterBenchmark((std::string("BuildFullBatched/") + measure_info(m).name).c_str(),
+                                     [&bunny, m](benchmark::State& st) {
+                                         SimplifyOptions o;
+                                         o.method = MethodDescriptor::single(m);
+                                         o.schedule = Schedule::Batched;
+                                         for (auto _ : st)
+                                             benchmark::DoNotOptimize(build_sequence(bunny, o));
+                                     })
+            ->Unit(benchmark::kMillisecond)
+            ->Iterations(1)
+            ->UseRealTime();
+    }
     benchmark::RegisterBenchmark("MeshoptSimplify5pct",
                                  [&bunny](benchmark::State& st) {
                                      for (auto _ : st) {
@@ -648,6 +709,15 @@ std::string speed_benchmarks(const Mesh& bunny, const Mesh& million, int repetit
         double target = m == Measure::QEM ? 6.0 : 4.0; // issue 11's exact-greedy targets
         std::snprintf(line, sizeof line, "| full sequence, %s | %.1f ms | %.2f | <= %.1f %s |\n", measure_info(m).name,
                       it->second * 1e3, ratio, target, ratio <= target ? "met" : "**not met**");
+        t << line;
+    }
+    for (Measure m : kMethods) {
+        std::string key = std::string("BuildFullBatched/") + measure_info(m).name + "/iterations:1/real_time";
+        auto it = capture.median_seconds.find(key);
+        if (it == capture.median_seconds.end()) continue;
+        double ratio = peer > 0 ? it->second / peer : 0;
+        std::snprintf(line, sizeof line, "| full sequence, %s, `--schedule batched` | %.1f ms | %.2f | <= 1.0 %s |\n",
+                      measure_info(m).name, it->second * 1e3, ratio, ratio <= 1.0 ? "met" : "**not met**");
         t << line;
     }
     auto serial = capture.median_seconds.find("BuildAll8/threads:1/iterations:1/real_time");
@@ -760,7 +830,7 @@ int main(int argc, char** argv) {
     std::string filter;
     int repetitions = 5;
     bool no_sweep = false, no_speed = false, no_scale = false, large = true, no_figure = false, keep = false;
-    bool no_sampling = false, no_folds = false;
+    bool no_sampling = false, no_folds = false, no_schedule = false;
     app.add_option("--mesh", meshes,
                    "Meshes for the sweep (default: assets/cow.off, assets/stanford_bunny.obj with its holes, and "
                    "the fetched closed bunny)");
@@ -768,6 +838,7 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(1000, 100000000));
     app.add_flag("--no-sampling", no_sampling, "Skip the Metro sampling-density table");
     app.add_flag("--no-folds", no_folds, "Skip the folded-area table");
+    app.add_flag("--no-schedule", no_schedule, "Skip the exact/batched schedule table");
     app.add_option("--out", out, "Directory for the CSV, plots and tables");
     app.add_option("--percents", percents_text, "Comma list of percentages of vertices removed");
     app.add_option("--repetitions", repetitions, "Google Benchmark repetitions (median reported)")
@@ -809,13 +880,14 @@ int main(int argc, char** argv) {
         std::string report;
         if (!no_sweep) {
             std::vector<Row> rows;
-            std::vector<std::pair<std::string, Mesh>> loaded;
+            std::vector<std::pair<std::string, Mesh>> loaded, all_loaded;
             for (const std::string& m : meshes) {
                 std::fprintf(stderr, "sweep: %s\n", m.c_str());
                 Mesh mesh = read_mesh(m);
                 std::vector<Row> r = sweep(m, mesh, percents);
                 rows.insert(rows.end(), r.begin(), r.end());
-                if (kPaperOrder.count(stem(m))) loaded.emplace_back(stem(m), std::move(mesh));
+                if (kPaperOrder.count(stem(m))) loaded.emplace_back(stem(m), mesh);
+                all_loaded.emplace_back(stem(m), std::move(mesh));
             }
             write_csv(out + "/sweep.csv", rows);
             std::vector<std::string> pngs;
@@ -835,6 +907,12 @@ int main(int argc, char** argv) {
                 std::string folds = folds_table(fold_meshes);
                 write_file_atomic(out + "/folds.md", folds);
                 report += "## Folded area\n\n" + folds + "\n";
+            }
+            if (!no_schedule) {
+                std::fprintf(stderr, "schedules\n");
+                std::string schedules = schedule_table(all_loaded);
+                write_file_atomic(out + "/schedule.md", schedules);
+                report += "## Exact and batched schedules\n\n" + schedules + "\n";
             }
             if (!no_sampling) {
                 std::fprintf(stderr, "metro sampling density\n");

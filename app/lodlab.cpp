@@ -93,16 +93,19 @@ void print_paper_summary(std::ostream& out, size_t vertices, size_t faces, doubl
 // simplify
 // ===========================================================================================
 
-// The legality options that simplify and build share (SPEC §2; issue 10's fold tests).
+// The engine options that simplify and build share: legality (SPEC §2; issue 10's fold tests)
+// and the schedule (issue 11 §4).
 struct LegalityArgs {
     double angle = 90;
     double deviation = 0;
     bool refuse_folds = false;
+    std::string schedule = "exact";
 
     void apply(SimplifyOptions& o) const {
         o.max_normal_angle_degrees = angle;
         o.max_normal_deviation_degrees = deviation;
         o.refuse_folds = refuse_folds;
+        o.schedule = schedule == "batched" ? Schedule::Batched : Schedule::Exact;
     }
 };
 
@@ -116,6 +119,10 @@ void add_legality_options(CLI::App* cmd, LegalityArgs& a) {
     cmd->add_flag("--refuse-folds", a.refuse_folds,
                   "Refuse a collapse after which a triangle would face away from the nearest input triangle "
                   "(fewer folds, a larger mean error; see README)");
+    cmd->add_option("--schedule", a.schedule,
+                    "exact: always the cheapest collapse, the paper's step 5 (default); batched: an independent "
+                    "set of the cheapest per pass, as meshoptimizer does (faster, a little coarser)")
+        ->check(CLI::IsMember({"exact", "batched"}));
 }
 
 struct SimplifyArgs {

@@ -43,6 +43,9 @@ namespace {
 
 using namespace detail;
 
+// Schedule::Batched: the share of the ranked collapses one pass may take at most.
+constexpr double kBatchShare = 0.2;
+
 class Engine {
 public:
     Engine(const Mesh& mesh, const SimplifyOptions& options) : input_(mesh), options_(options) {}
@@ -67,6 +70,12 @@ private:
         return candidate_legal(v, w, out->placement);
     }
     double evaluate(uint32_t v, uint32_t* target, Vec3* placement, std::array<double, kMeasureCount>* best_per);
+    void auto_ratios(CollapseTrace& trace);
+    void run_exact(CollapseTrace& trace);
+    void run_batched(CollapseTrace& trace);
+    /// Runs v -> w and its bookkeeping (trace, checker, progress); false once cancelled.
+    bool commit(uint32_t v, uint32_t w, Vec3 p, double cost, CollapseTrace& trace);
+    bool more_wanted(const CollapseTrace& trace) const;
     void collapse(uint32_t v, uint32_t w, Vec3 p, CollapseTrace& trace);
     void validate(size_t collapse_index) const;
 
@@ -93,6 +102,8 @@ private:
     };
     std::vector<Candidate> candidates_;
     std::vector<uint32_t> scratch_;
+    size_t live_triangles_ = 0;
+    size_t progress_step_ = 1;
     // checker state
     TopologySummary topology_;
     std::vector<Vec3> tri_normal_;
@@ -212,6 +223,7 @@ void Engine::collapse(uint32_t v, uint32_t w, Vec3 p, CollapseTrace& trace) {
         }
         int k = corner_of(c, v);
         c[k] = w;
+        mesh_.update_triangle(t);
         trace.corners.push_back(uint32_t(3 * t + k));
         adj.append(w, t);
         tri_error_[t] = float(tri_error_[t] + move_v);
@@ -235,6 +247,8 @@ void Engine::collapse(uint32_t v, uint32_t w, Vec3 p, CollapseTrace& trace) {
             worst_dev = std::max(worst_dev, tri_deviation_[t]);
         }
         pos[w] = p;
+        for (uint32_t i = 0; i < adj.count(w); ++i)
+            mesh_.update_triangle(adj.begin(w)[i]);
         quadric_[w] += quadric_[v];
         Vec3 file = mesh_.file_position(p);
         trace.new_position.push_back(float(file.x));
@@ -343,70 +357,80 @@ CandidateReport Engine::probe(uint32_t v, uint32_t w) {
     return report;
 }
 
+void Engine::auto_ratios(CollapseTrace& trace) {
+    // With --ratios auto the per-measure costs are collected first and r_m = 1 / median(initial
+    // costs of m) (SPEC §4).
+    const MethodDescriptor& method = options_.method;
+    auto p = method.normalized_weights();
+    std::array<double, kMeasureCount> unit{};
+    for (int m = 0; m < kMeasureCount; ++m)
+        unit[m] = model_.active(Measure(m)) ? 1.0 : 0.0;
+    model_.set_weights(unit);
+    std::vector<std::vector<double>> per(kMeasureCount);
+    for (uint32_t v = 0; v < mesh_.vertex_count; ++v) {
+        uint32_t t;
+        Vec3 pl;
+        std::array<double, kMeasureCount> best_per;
+        evaluate(v, &t, &pl, &best_per);
+        if (t == kNone) continue;
+        for (int m = 0; m < kMeasureCount; ++m)
+            if (model_.active(Measure(m)) && std::isfinite(best_per[m]) && best_per[m] > 0)
+                per[m].push_back(best_per[m]);
+    }
+    for (int m = 0; m < kMeasureCount; ++m) {
+        double r = 1.0;
+        if (!per[m].empty()) {
+            std::nth_element(per[m].begin(), per[m].begin() + per[m].size() / 2, per[m].end());
+            r = 1.0 / per[m][per[m].size() / 2];
+        }
+        trace.ratios[m] = model_.active(Measure(m)) ? r : 1.0;
+        weight_[m] = p[m] * trace.ratios[m];
+    }
+    model_.set_weights(weight_);
+}
+
+bool Engine::commit(uint32_t v, uint32_t w, Vec3 p, double cost, CollapseTrace& trace) {
+    collapse(v, w, p, trace);
+    trace.cost.push_back(float(cost));
+    size_t n = trace.collapse_count();
+    live_triangles_ -= trace.dead_offsets[n] - trace.dead_offsets[n - 1];
+    if (options_.check_invariants) {
+        validate(n - 1);
+        for (size_t i = trace.corner_offsets[n - 1]; i < trace.corners.size(); ++i) {
+            uint32_t t = trace.corners[i] / 3;
+            tri_normal_[t] = mesh_.unit_normal(t);
+        }
+        if (pure_qem_) {
+            const uint32_t* tris = mesh_.adj.begin(w);
+            for (uint32_t i = 0; i < mesh_.adj.count(w); ++i)
+                tri_normal_[tris[i]] = mesh_.unit_normal(tris[i]);
+        }
+    }
+    if (options_.progress && n % progress_step_ == 0 && !options_.progress(double(n) / double(mesh_.vertex_count))) {
+        trace.cancelled = true;
+        return false;
+    }
+    return true;
+}
+
+bool Engine::more_wanted(const CollapseTrace& trace) const {
+    return trace.collapse_count() < options_.max_collapses && live_triangles_ > options_.min_triangles;
+}
+
 CollapseTrace Engine::run() {
     auto start = std::chrono::steady_clock::now();
     CollapseTrace trace;
     init(trace);
     const MethodDescriptor& method = options_.method;
-    auto p = method.normalized_weights();
-    bool single = method.active_count() == 1;
+    if (method.active_count() != 1 && method.ratio_mode == RatioMode::Auto) auto_ratios(trace);
     size_t nt = mesh_.triangle_count();
     size_t vertex_count = mesh_.vertex_count;
-    const std::vector<uint8_t>& alive = mesh_.vertex_alive;
-
-    // Initial evaluation (step 3). With --ratios auto the per-measure costs are collected
-    // first and r_m = 1 / median(initial costs of m) (SPEC §4).
-    VertexHeap heap(vertex_count);
-    std::vector<Vec3> placement(pure_qem_ ? vertex_count : 0);
-    if (!single && method.ratio_mode == RatioMode::Auto) {
-        std::array<double, kMeasureCount> unit{};
-        for (int m = 0; m < kMeasureCount; ++m)
-            unit[m] = model_.active(Measure(m)) ? 1.0 : 0.0;
-        model_.set_weights(unit);
-        std::vector<std::vector<double>> per(kMeasureCount);
-        for (uint32_t v = 0; v < vertex_count; ++v) {
-            uint32_t t;
-            Vec3 pl;
-            std::array<double, kMeasureCount> best_per;
-            evaluate(v, &t, &pl, &best_per);
-            if (t == kNone) continue;
-            for (int m = 0; m < kMeasureCount; ++m)
-                if (model_.active(Measure(m)) && std::isfinite(best_per[m]) && best_per[m] > 0)
-                    per[m].push_back(best_per[m]);
-        }
-        for (int m = 0; m < kMeasureCount; ++m) {
-            double r = 1.0;
-            if (!per[m].empty()) {
-                std::nth_element(per[m].begin(), per[m].begin() + per[m].size() / 2, per[m].end());
-                r = 1.0 / per[m][per[m].size() / 2];
-            }
-            trace.ratios[m] = model_.active(Measure(m)) ? r : 1.0;
-            weight_[m] = p[m] * trace.ratios[m];
-        }
-        model_.set_weights(weight_);
-    }
-    std::vector<uint32_t> stuck; // alive, unlocked vertices with no legal collapse right now
-    auto refresh = [&](uint32_t v) {
-        Vec3 pl;
-        double c = evaluate(v, &target_[v], &pl, nullptr);
-        if (pure_qem_) placement[v] = pl;
-        if (target_[v] == kNone) {
-            heap.erase(v);
-            if (alive[v] && mesh_.cls[v] != VertexClass::Locked) stuck.push_back(v);
-        } else {
-            heap.update(v, c);
-        }
-    };
-    for (uint32_t v = 0; v < vertex_count; ++v)
-        refresh(v);
-
     if (options_.check_invariants) {
         topology_ = summarize_topology(mesh_.tri, vertex_count, mesh_.tri_alive.data(), false);
         tri_normal_.resize(nt);
         for (size_t t = 0; t < nt; ++t)
             tri_normal_[t] = mesh_.unit_normal(uint32_t(t));
     }
-
     // Every vertex but a handful goes: room for all collapses up front (no regrowth copies).
     trace.removed_vertex.reserve(vertex_count);
     trace.target_vertex.reserve(vertex_count);
@@ -419,10 +443,38 @@ CollapseTrace Engine::run() {
     trace.cost.reserve(vertex_count);
     trace.dead_offsets.push_back(0);
     trace.corner_offsets.push_back(0);
-    size_t progress_step = std::max<size_t>(1, vertex_count / 100);
+    progress_step_ = std::max<size_t>(1, vertex_count / 100);
+    live_triangles_ = nt;
+    if (options_.schedule == Schedule::Batched)
+        run_batched(trace);
+    else
+        run_exact(trace);
+    trace.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return trace;
+}
+
+void Engine::run_exact(CollapseTrace& trace) {
+    const MethodDescriptor& method = options_.method;
+    size_t vertex_count = mesh_.vertex_count;
+    const std::vector<uint8_t>& alive = mesh_.vertex_alive;
+    // Initial evaluation (step 3) into the priority queue (step 4).
+    VertexHeap heap(vertex_count);
+    std::vector<uint32_t> stuck; // alive, unlocked vertices with no legal collapse right now
+    auto refresh = [&](uint32_t v) {
+        Vec3 pl;
+        double c = evaluate(v, &target_[v], &pl, nullptr);
+        if (target_[v] == kNone) {
+            heap.erase(v);
+            if (alive[v] && mesh_.cls[v] != VertexClass::Locked) stuck.push_back(v);
+        } else {
+            heap.update(v, c);
+        }
+    };
+    for (uint32_t v = 0; v < vertex_count; ++v)
+        refresh(v);
+
     std::vector<uint32_t> affected;
-    size_t live_triangles = nt;
-    while (trace.collapse_count() < options_.max_collapses && live_triangles > options_.min_triangles) {
+    while (more_wanted(trace)) {
         if (heap.empty()) {
             // No queued collapse: re-test the stuck vertices once, their neighbourhoods may
             // have changed in ways their own fans did not show (the link condition looks at w).
@@ -476,21 +528,7 @@ CollapseTrace Engine::run() {
         affected.clear();
         for (const RingEntry& r : ring_tmp_)
             affected.push_back(r.vertex);
-        collapse(v, w, pure_qem_ ? check.placement : mesh_.pos[w], trace);
-        trace.cost.push_back(float(cost));
-        live_triangles -= trace.dead_offsets[trace.collapse_count()] - trace.dead_offsets[trace.collapse_count() - 1];
-        if (options_.check_invariants) {
-            validate(trace.collapse_count() - 1);
-            for (size_t i = trace.corner_offsets[trace.collapse_count() - 1]; i < trace.corners.size(); ++i) {
-                uint32_t t = trace.corners[i] / 3;
-                tri_normal_[t] = mesh_.unit_normal(t);
-            }
-            if (pure_qem_) {
-                const uint32_t* tris = mesh_.adj.begin(w);
-                for (uint32_t i = 0; i < mesh_.adj.count(w); ++i)
-                    tri_normal_[tris[i]] = mesh_.unit_normal(tris[i]);
-            }
-        }
+        if (!commit(v, w, pure_qem_ ? check.placement : mesh_.pos[w], cost, trace)) break;
         if (pure_qem_) {
             mesh_.gather_ring(w, ring_w_);
             for (const RingEntry& r : ring_w_)
@@ -505,15 +543,87 @@ CollapseTrace Engine::run() {
                     refresh(x);
                 }
         }
-        if (options_.progress && trace.collapse_count() % progress_step == 0) {
-            if (!options_.progress(double(trace.collapse_count()) / double(vertex_count))) {
-                trace.cancelled = true;
-                break;
+    }
+}
+
+// Issue 11 §4, after meshoptimizer's simplifier: each pass ranks the best collapse of every
+// vertex, then runs the cheapest ones that touch no fan an earlier collapse of the pass touched.
+// Such a collapse meets exactly the neighbourhood it was evaluated on, so it is legal and costs
+// what it was ranked at; the queue of the exact schedule and its re-evaluation after every
+// collapse are gone. A vertex is evaluated again at the next pass only when its fan or its
+// target's fan changed.
+void Engine::run_batched(CollapseTrace& trace) {
+    size_t vertex_count = mesh_.vertex_count;
+    const std::vector<uint8_t>& alive = mesh_.vertex_alive;
+    std::vector<double> cost(vertex_count, kInf);
+    std::vector<Vec3> placement(vertex_count);
+    std::vector<uint8_t> dirty(vertex_count, 1);    // fan changed since the last evaluation
+    std::vector<uint32_t> touched(vertex_count, 0); // pass number that last touched the fan
+    std::vector<std::pair<double, uint32_t>> ranked;
+    bool retried = false;
+    for (uint32_t pass = 1; more_wanted(trace); ++pass) {
+        // A vertex whose target's fan changed is evaluated again too (the link condition and the
+        // duplicate test look at the target's fan).
+        for (uint32_t v = 0; v < vertex_count; ++v)
+            if (alive[v] && !dirty[v] && target_[v] != kNone && dirty[target_[v]]) dirty[v] = 2;
+        ranked.clear();
+        for (uint32_t v = 0; v < vertex_count; ++v) {
+            if (!alive[v] || mesh_.cls[v] == VertexClass::Locked) continue;
+            if (dirty[v]) {
+                cost[v] = evaluate(v, &target_[v], &placement[v], nullptr);
+                if (!banned_.empty() && dirty[v] == 1) banned_[v] = kNone;
             }
+            if (target_[v] != kNone) ranked.push_back({cost[v], v});
+        }
+        std::fill(dirty.begin(), dirty.end(), 0);
+        if (ranked.empty()) break;
+        // The cheapest kBatchShare of the ranked collapses, and none dearer than 1.5 times the
+        // last of those (meshoptimizer's error goal), in cost order, ties by vertex id.
+        size_t goal = std::max<size_t>(1, size_t(double(ranked.size()) * kBatchShare));
+        std::nth_element(ranked.begin(), ranked.begin() + (goal - 1), ranked.end());
+        double limit = 1.5 * ranked[goal - 1].first;
+        size_t keep = 0;
+        for (const auto& r : ranked)
+            if (r.first <= limit) ranked[keep++] = r;
+        ranked.resize(keep);
+        std::sort(ranked.begin(), ranked.end());
+        size_t done = 0;
+        for (const auto& r : ranked) {
+            if (done >= goal || !more_wanted(trace)) break;
+            uint32_t v = r.second, w = target_[v];
+            if (touched[v] == pass || touched[w] == pass) continue; // its neighbourhood changed
+            if (legality_.checks_folds() && !legality_.faces_original(mesh_, v, w, placement[v])) {
+                banned_[v] = w;
+                dirty[v] = 2; // evaluated again next pass, without w
+                continue;
+            }
+            // Every vertex whose fan this collapse changes: v's ring (its triangles on v move to w)
+            // and, when w moves (pure QEM), w's new ring too. A vertex next to w only keeps its fan;
+            // if w is its target, the target rule above has it evaluated again.
+            mesh_.gather_ring(v, ring_v_);
+            for (const RingEntry& e : ring_v_)
+                touched[e.vertex] = pass, dirty[e.vertex] = 1;
+            touched[v] = touched[w] = pass;
+            if (!commit(v, w, placement[v], r.first, trace)) return;
+            ++done;
+            if (pure_qem_) {
+                mesh_.gather_ring(w, ring_w_);
+                for (const RingEntry& e : ring_w_)
+                    touched[e.vertex] = pass, dirty[e.vertex] = 1;
+            }
+            dirty[w] = 1;
+        }
+        if (done == 0) {
+            // Nothing went (every candidate refused by the fold test): try every vertex once more,
+            // as the exact schedule retries its stuck vertices.
+            if (retried) break;
+            retried = true;
+            for (uint32_t v = 0; v < vertex_count; ++v)
+                dirty[v] = alive[v];
+        } else {
+            retried = false;
         }
     }
-    trace.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    return trace;
 }
 
 } // namespace

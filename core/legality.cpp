@@ -105,14 +105,15 @@ bool Legality::geometry_legal(const LiveMesh& mesh, uint32_t v, uint32_t w, Vec3
             const uint32_t* t = mesh.corners(tris[i]);
             if (holds(t, other)) continue; // vanishes
             int k = corner_of(t, moving);
-            Vec3 a = mesh.pos[t[(k + 1) % 3]], b = mesh.pos[t[(k + 2) % 3]], m = mesh.pos[moving];
-            Vec3 n_old = cross(a - m, b - m);
+            Vec3 a = mesh.pos[t[(k + 1) % 3]], b = mesh.pos[t[(k + 2) % 3]];
             Vec3 n_new = cross(a - p, b - p);
-            double len_new = length(n_new), len_old = length(n_old);
+            double len_new = length(n_new);
             Vec3 e0 = a - p, e1 = b - p, e2 = b - a;
             double longest = std::max(dot(e0, e0), std::max(dot(e1, e1), dot(e2, e2)));
             if (!(len_new > 1e-10 * longest)) return false; // degenerate sliver
-            if (dot(n_old, n_new) < cos_max_angle_ * len_old * len_new) return false;
+            // the turn against the memoised unit normal (a degenerate old triangle has none)
+            const Vec3& n_old = mesh.tri_normal[tris[i]];
+            if (mesh.tri_cross_length[tris[i]] > 0 && dot(n_old, n_new) < cos_max_angle_ * len_new) return false;
             if (use_cones_) {
                 // SPEC §2: the new normal must stay within the deviation limit of every original
                 // normal the triangle will stand for, its own cone's and those of the vanishing

@@ -95,13 +95,27 @@ struct LiveMesh {
     std::vector<VertexClass> cls;
     Adjacency adj;
     VertexMarks marks;
+    /// Memoised per triangle: its unit normal (zero when degenerate) and |cross| (twice its area),
+    /// in the corner order of `tri`. Whoever changes a triangle calls update_triangle (32 B a
+    /// triangle; saves the fan gather a cross product, a square root and a division per
+    /// triangle of every evaluation).
+    std::vector<Vec3> tri_normal;
+    std::vector<double> tri_cross_length;
+
+    void update_triangle(uint32_t t) {
+        const uint32_t* c = corners(t);
+        Vec3 cr = cross(pos[c[1]] - pos[c[0]], pos[c[2]] - pos[c[0]]);
+        double l = length(cr);
+        tri_cross_length[t] = l;
+        tri_normal[t] = l > 0 ? (1.0 / l) * cr : Vec3{};
+    }
 
     /// Copies and normalises `mesh`, builds the adjacency; `classes` from classify_vertices.
     void init(const Mesh& mesh, std::vector<VertexClass> classes);
     size_t triangle_count() const { return tri.size() / 3; }
     const uint32_t* corners(uint32_t t) const { return &tri[3 * size_t(t)]; }
     Vec3 file_position(Vec3 p) const { return scale * p + centre; }
-    /// Unit normal of live triangle t (zero when degenerate).
+    /// Unit normal of live triangle t (zero when degenerate), computed afresh.
     Vec3 unit_normal(uint32_t t) const {
         const uint32_t* c = corners(t);
         return normalized(cross(pos[c[1]] - pos[c[0]], pos[c[2]] - pos[c[0]]));

@@ -114,9 +114,8 @@ void CostModel::gather_fan(const LiveMesh& mesh, uint32_t v) {
         f.b = t[(k + 2) % 3];
         f.pa = mesh.pos[f.a];
         f.pb = mesh.pos[f.b];
-        Vec3 c_old = cross(f.pa - pv, f.pb - pv);
-        f.area_old = 0.5 * length(c_old);
-        f.n_old = normalized(c_old);
+        f.area_old = 0.5 * mesh.tri_cross_length[tris[i]];
+        f.n_old = mesh.tri_normal[tris[i]];
         if (needs_ & kNeedsEdgeLengths) {
             f.l_va = length(pv - f.pa);
             f.l_vb = length(pv - f.pb);

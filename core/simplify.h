@@ -16,11 +16,23 @@ enum class BoundaryTarget : uint8_t {
     Cheaper,     ///< the smaller total cost (lodlab before issue 10; kept for comparison)
 };
 
+/// In what order collapses are taken (issue 11 §4).
+enum class Schedule : uint8_t {
+    /// The paper's step (5): always the cheapest legal collapse of the whole mesh, neighbours
+    /// re-evaluated after each one (default).
+    Exact,
+    /// meshoptimizer's scheme: rank every vertex's best collapse once per pass, collapse an
+    /// independent set of the cheapest (no two touching one fan), repeat. Each collapse is still
+    /// exactly as evaluated; only the order is coarser.
+    Batched,
+};
+
 struct SimplifyOptions {
     MethodDescriptor method = MethodDescriptor::single(Measure::DCLOD);
     /// A collapse is illegal when a surviving triangle's normal turns by more than this (SPEC §2).
     double max_normal_angle_degrees = 90.0;
     BoundaryTarget boundary_target = BoundaryTarget::SmallerTurn;
+    Schedule schedule = Schedule::Exact;
     /// SPEC §2, against folds that build up over many collapses: a collapse is illegal when a
     /// surviving triangle's normal would lie more than this from any original normal of the
     /// surface it stands for (a cone of normals per triangle; 0 turns the test off).

@@ -251,3 +251,76 @@ TEST(Simplify, RefuseFoldsKeepsTheOutputFacingTheInput) {
     EXPECT_GT(folded[0], 0.02);
     EXPECT_LT(folded[1], 0.5 * folded[0]);
 }
+
+// ===========================================================================================
+// Schedule::Batched (issue 11 §4)
+// ===========================================================================================
+
+TEST(Batched, EveryMethodKeepsTheInvariantsAndReachesAsFarAsExact) {
+    // every measure on the cow; on the holed bunny (the checker is O(V + F) per collapse) the
+    // three kinds: a theta measure, the plane distance, the full edge collapse
+    for (const char* name : {"cow.off", "bunny_holes.ply"}) {
+        Mesh mesh = read_mesh(lodtest::asset(name));
+        bool cow = std::string(name) == "cow.off";
+        for (int k = 0; k < kCanonicalMeasureCount; ++k) {
+            Measure which = Measure(k);
+            if (!cow && which != Measure::DCLOD && which != Measure::PVLOD && which != Measure::QEM) continue;
+            MethodDescriptor m = MethodDescriptor::single(which);
+            SimplifyOptions o = options_for(m);
+            o.schedule = Schedule::Batched;
+            CollapseTrace batched;
+            ASSERT_NO_THROW(batched = simplify(mesh, o)) << name << " " << m.name();
+            CollapseTrace exact = simplify(mesh, options_for(m, false));
+            // both run until no legal collapse remains; the order differs, where they end barely
+            EXPECT_GE(double(batched.collapse_count()), 0.995 * double(exact.collapse_count()))
+                << name << " " << m.name();
+            for (size_t i = 1; i < batched.error.size(); ++i)
+                ASSERT_GE(batched.error[i], batched.error[i - 1]);
+        }
+    }
+}
+
+TEST(Batched, DeterministicPrefixAndCancellable) {
+    Mesh cow = read_mesh(lodtest::asset("cow.off"));
+    SimplifyOptions o = options_for(MethodDescriptor::single(Measure::PVLOD), false);
+    o.schedule = Schedule::Batched;
+    CollapseTrace a = simplify(cow, o), b = simplify(cow, o);
+    EXPECT_EQ(a.removed_vertex, b.removed_vertex);
+    EXPECT_EQ(a.target_vertex, b.target_vertex);
+    // its own order, not the exact schedule's
+    CollapseTrace exact = simplify(cow, options_for(MethodDescriptor::single(Measure::PVLOD), false));
+    EXPECT_NE(a.removed_vertex, exact.removed_vertex);
+    SimplifyOptions part = o;
+    part.max_collapses = 1234;
+    CollapseTrace c = simplify(cow, part);
+    ASSERT_EQ(c.collapse_count(), 1234u);
+    EXPECT_TRUE(std::equal(c.removed_vertex.begin(), c.removed_vertex.end(), a.removed_vertex.begin()));
+    SimplifyOptions faces = o;
+    faces.min_triangles = 1000;
+    CollapseTrace d = simplify(cow, faces);
+    ProgressiveSequence s = build_sequence(cow, d, o.method);
+    EXPECT_LE(s.level_triangle_count(d.collapse_count()), 1000u);
+    EXPECT_GE(s.level_triangle_count(d.collapse_count()), 998u);
+    int calls = 0;
+    o.progress = [&](double) { return ++calls < 5; };
+    CollapseTrace e = simplify(cow, o);
+    EXPECT_TRUE(e.cancelled);
+    EXPECT_LT(e.collapse_count(), cow.vertex_count() / 2);
+}
+
+TEST(Batched, QemAndTheFoldTestsToo) {
+    Mesh mesh = read_mesh(lodtest::asset("bunny_holes.ply"));
+    for (bool qem : {false, true}) {
+        SimplifyOptions o = options_for(MethodDescriptor::single(qem ? Measure::QEM : Measure::VolLOD));
+        o.schedule = Schedule::Batched;
+        o.max_normal_deviation_degrees = 60;
+        o.refuse_folds = true;
+        o.max_collapses = size_t(0.9 * double(mesh.vertex_count()));
+        CollapseTrace t;
+        ASSERT_NO_THROW(t = simplify(mesh, o)) << qem;
+        EXPECT_GT(double(t.collapse_count()), 0.6 * double(mesh.vertex_count())) << qem;
+        if (qem) {
+            EXPECT_EQ(t.new_position.size(), 3 * t.collapse_count());
+        }
+    }
+}
