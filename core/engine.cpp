@@ -57,16 +57,16 @@ private:
     void init(CollapseTrace& trace);
     /// The cost of v -> w, legal or not. Expects ring_v_ (and, for the vertex measures, the
     /// cost model's fan) of v.
-    void candidate_cost(uint32_t v, uint32_t w, double phi_factor, CandidateCost* out) {
+    void candidate_cost(uint32_t v, uint32_t w, double phi_factor, CandidateCost* out, bool with_per = false) {
         if (pure_qem_)
             qem_collapse_cost(mesh_, quadric_, v, w, out);
         else
-            model_.costs(mesh_, ring_v_, v, w, phi_factor, out);
+            model_.costs(mesh_, ring_v_, v, w, phi_factor, out, with_per);
     }
     bool candidate_legal(uint32_t v, uint32_t w, Vec3 p) { return legality_.legal(mesh_, v, w, p, ring_v_); }
     bool evaluate_candidate(uint32_t v, uint32_t w, double phi_factor, CandidateCost* out) {
         if (!pure_qem_) model_.gather_fan(mesh_, v);
-        candidate_cost(v, w, phi_factor, out);
+        candidate_cost(v, w, phi_factor, out, true);
         return candidate_legal(v, w, out->placement);
     }
     double evaluate(uint32_t v, uint32_t* target, Vec3* placement, std::array<double, kMeasureCount>* best_per);
@@ -142,7 +142,7 @@ double Engine::evaluate(uint32_t v, uint32_t* target, Vec3* placement, std::arra
             if (boundary && r.edge_triangles != 1) continue;
             if (!banned_.empty() && r.vertex == banned_[v]) continue; // the fold check refused it
             CandidateCost c;
-            candidate_cost(v, r.vertex, phi_factor, &c);
+            candidate_cost(v, r.vertex, phi_factor, &c, true);
             if (!candidate_legal(v, r.vertex, c.placement)) continue;
             for (int m = 0; m < kMeasureCount; ++m)
                 (*best_per)[m] = std::min((*best_per)[m], c.per[m]);
@@ -156,12 +156,12 @@ double Engine::evaluate(uint32_t v, uint32_t* target, Vec3* placement, std::arra
         return best.cost;
     }
     candidates_.clear();
+    CandidateCost c;
     for (uint32_t i = 0; i < ring_v_.size(); ++i) {
         const RingEntry& r = ring_v_[i];
         // An interior edge has two triangles, a boundary edge one (anything else is refused by
         // topology_legal anyway).
         if (r.edge_triangles != (boundary ? 1u : 2u)) continue;
-        CandidateCost c;
         candidate_cost(v, r.vertex, phi_factor, &c);
         if (!(c.total < kInf)) continue; // NaN or infinite: never chosen
         if (!banned_.empty() && r.vertex == banned_[v]) continue;

@@ -67,21 +67,44 @@ double melod(const Survivor& s) { return s.theta * 0.5 * (s.fan->area_old + s.ar
 // Reconstruction of Hussain et al. 2003b: theta times the area of the new triangle.
 double fmslod(const Survivor& s) { return s.theta * s.area_new; }
 
+// The terms every measure shares, of the survivor T_k -> T'_k = (w, a, b).
+inline void fill_survivor(const FanEntry& f, Survivor& sv) {
+    Vec3 c_new = cross(f.pa - sv.pw, f.pb - sv.pw);
+    double len = length(c_new); // one square root for the area and the normal
+    sv.fan = &f;
+    sv.area_new = 0.5 * len;
+    sv.n_new = len > 0 ? (1.0 / len) * c_new : Vec3{};
+    sv.theta = 1.0 - dot(f.n_old, sv.n_new);
+}
+
+template <TermFn Term> double fan_sum(const FanEntry* f, const FanEntry* end, Survivor& sv, uint32_t w) {
+    double s = 0;
+    for (; f != end; ++f) {
+        if (f->a == w || f->b == w) continue; // the triangle vanishes
+        fill_survivor(*f, sv);
+        s += Term(sv);
+    }
+    return s;
+}
+
+#define LODLAB_TERM(fn) fn, &fan_sum<fn>
+
 // In Measure id order.
 const MeasureTerm kMeasureTerms[] = {
-    {Measure::DCLOD, dclod, false, kNeedsEdgeLengths},
-    {Measure::TCLOD, tclod, false, 0},
-    {Measure::VolLOD, vollod, false, 0},
-    {Measure::PVLOD, pvlod, true, 0},
-    {Measure::FMLOD, fmlod, false, kNeedsEdgeLengths},
-    {Measure::MELOD, melod, false, 0},
-    {Measure::FMSLOD, fmslod, false, 0},
-    {Measure::QEM, nullptr, false, 0}, // Garland & Heckbert's quadric: see CostModel::costs
-    {Measure::DCLODPrinted, dclod_printed, false, 0},
-    {Measure::TCLODPrinted, tclod_printed, false, 0},
-    {Measure::PVLODTheta, pvlod_theta, false, 0},
-    {Measure::PVLODCorner, pvlod_corner, false, kNeedsCornerAngle},
+    {Measure::DCLOD, LODLAB_TERM(dclod), false, kNeedsEdgeLengths},
+    {Measure::TCLOD, LODLAB_TERM(tclod), false, 0},
+    {Measure::VolLOD, LODLAB_TERM(vollod), false, 0},
+    {Measure::PVLOD, LODLAB_TERM(pvlod), true, 0},
+    {Measure::FMLOD, LODLAB_TERM(fmlod), false, kNeedsEdgeLengths},
+    {Measure::MELOD, LODLAB_TERM(melod), false, 0},
+    {Measure::FMSLOD, LODLAB_TERM(fmslod), false, 0},
+    {Measure::QEM, nullptr, nullptr, false, 0}, // Garland & Heckbert's quadric: see CostModel::costs
+    {Measure::DCLODPrinted, LODLAB_TERM(dclod_printed), false, 0},
+    {Measure::TCLODPrinted, LODLAB_TERM(tclod_printed), false, 0},
+    {Measure::PVLODTheta, LODLAB_TERM(pvlod_theta), false, 0},
+    {Measure::PVLODCorner, LODLAB_TERM(pvlod_corner), false, kNeedsCornerAngle},
 };
+#undef LODLAB_TERM
 static_assert(sizeof(kMeasureTerms) / sizeof(kMeasureTerms[0]) == kMeasureCount, "a term for every measure");
 
 } // namespace
@@ -93,10 +116,12 @@ void CostModel::init(const std::array<double, kMeasureCount>& weights, const std
     quadrics_ = quadrics;
     active_mask_ = 0;
     terms_.clear();
+    active_.clear();
     needs_ = 0;
     for (int m = 0; m < kMeasureCount; ++m) {
         if (!(weights[m] > 0)) continue;
         active_mask_ |= 1u << m;
+        active_.push_back(m);
         if (kMeasureTerms[m].term) terms_.push_back(&kMeasureTerms[m]);
         needs_ |= kMeasureTerms[m].needs;
     }
@@ -134,23 +159,23 @@ void CostModel::gather_fan(const LiveMesh& mesh, uint32_t v) {
 }
 
 void CostModel::costs(const LiveMesh& mesh, const std::vector<RingEntry>& ring_v, uint32_t v, uint32_t w,
-                      double phi_factor, CandidateCost* out) const {
+                      double phi_factor, CandidateCost* out, bool with_per) const {
     Vec3 pv = mesh.pos[v], pw = mesh.pos[w];
     double s[kMeasureCount] = {};
     Survivor sv;
     sv.pv = pv;
     sv.pw = pw;
     sv.l_vw = length(pw - pv);
-    for (const FanEntry& f : fan_) {
-        if (f.a == w || f.b == w) continue; // the triangle vanishes
-        Vec3 c_new = cross(f.pa - pw, f.pb - pw);
-        double len = length(c_new); // one square root for the area and the normal
-        sv.fan = &f;
-        sv.area_new = 0.5 * len;
-        sv.n_new = len > 0 ? (1.0 / len) * c_new : Vec3{};
-        sv.theta = 1.0 - dot(f.n_old, sv.n_new);
-        for (const MeasureTerm* t : terms_)
-            s[int(t->measure)] += t->term(sv);
+    if (terms_.size() == 1) {
+        s[int(terms_[0]->measure)] = terms_[0]->fan_sum(fan_.data(), fan_.data() + fan_.size(), sv, w);
+    } else {
+        // a blend: the shared terms once per survivor, then each active measure's term
+        for (const FanEntry& f : fan_) {
+            if (f.a == w || f.b == w) continue; // the triangle vanishes
+            fill_survivor(f, sv);
+            for (const MeasureTerm* t : terms_)
+                s[int(t->measure)] += t->term(sv);
+        }
     }
     for (const MeasureTerm* t : terms_)
         if (t->silhouette_weight) s[int(t->measure)] *= phi_factor;
@@ -177,10 +202,9 @@ void CostModel::costs(const LiveMesh& mesh, const std::vector<RingEntry>& ring_v
         s[int(Measure::QEM)] = q.error(pw);
     }
     double total = 0;
-    for (int m = 0; m < kMeasureCount; ++m) {
-        out->per[m] = s[m];
-        if (active_mask_ & (1u << m)) total += weight_[m] * s[m];
-    }
+    for (int m : active_)
+        total += weight_[m] * s[m];
+    if (with_per) std::copy(s, s + kMeasureCount, out->per.begin());
     out->total = total;
     out->placement = pw;
 }

@@ -42,6 +42,9 @@ struct Survivor {
 };
 
 using TermFn = double (*)(const Survivor&);
+/// A measure's sum over v's fan for the candidate w (sv holds pv, pw and l_vw): the loop with the
+/// term inlined, for the common case of one active measure.
+using FanSumFn = double (*)(const FanEntry* begin, const FanEntry* end, Survivor& sv, uint32_t w);
 
 enum TermNeeds : uint8_t {
     kNeedsEdgeLengths = 1, ///< FanEntry::l_va, l_vb, l_ab
@@ -51,6 +54,7 @@ enum TermNeeds : uint8_t {
 struct MeasureTerm {
     Measure measure;
     TermFn term;            ///< null for QEM (a quadric, not a sum over the fan)
+    FanSumFn fan_sum;       ///< sum over the survivors of `term`; null for QEM
     bool silhouette_weight; ///< the sum is multiplied by C(phi_v / 2) (PVLOD, Eq. 7)
     uint8_t needs;          ///< TermNeeds
 };
@@ -86,9 +90,9 @@ public:
 
     /// Caches v's fan; the costs of v's candidates then read it.
     void gather_fan(const LiveMesh& mesh, uint32_t v);
-    /// Expects gather_fan(v) and `ring_v` = the ring of v.
+    /// Expects gather_fan(v) and `ring_v` = the ring of v. Fills out->per only `with_per`.
     void costs(const LiveMesh& mesh, const std::vector<RingEntry>& ring_v, uint32_t v, uint32_t w, double phi_factor,
-               CandidateCost* out) const;
+               CandidateCost* out, bool with_per) const;
     /// Low & Tan's silhouette weight C(phi_v / 2) of v (Eq. 7), from its ring.
     double max_edge_angle_factor(const LiveMesh& mesh, const std::vector<RingEntry>& ring_v, uint32_t v);
 
@@ -96,6 +100,7 @@ private:
     std::array<double, kMeasureCount> weight_{};
     uint32_t active_mask_ = 0;
     std::vector<const MeasureTerm*> terms_; // the active vertex measures, in id order
+    std::vector<int> active_;               // every active measure, QEM included, in id order
     uint8_t needs_ = 0;
     const std::vector<Quadric>* quadrics_ = nullptr;
     std::vector<FanEntry> fan_;
