@@ -53,8 +53,8 @@ target_include_directories(lodcore PUBLIC core)
 target_link_libraries(lodcore PRIVATE tinyobjloader::tinyobjloader PUBLIC Threads::Threads)
 target_link_libraries(lodcore PRIVATE lodlab_warnings)
 
-# ---- app: what lodlab, lodview and lodlab bench share (progress, JSON, paths) -------------
-add_library(lodapp STATIC app/cli_support.cpp)
+# ---- app: what lodlab, lodview and lodlab bench share (progress, JSON, paths, background builds)
+add_library(lodapp STATIC app/cli_support.cpp app/build_queue.cpp)
 target_include_directories(lodapp PUBLIC app)
 target_link_libraries(lodapp PUBLIC lodcore PRIVATE lodlab_warnings)
 
@@ -140,8 +140,9 @@ if(LODLAB_BUILD_TESTS)
   add_executable(lodlab_cli_tests
     tests/test_cli.cpp
     tests/test_robustness.cpp
+    tests/test_build_queue.cpp
   )
-  target_link_libraries(lodlab_cli_tests PRIVATE lodlab_warnings lodcore GTest::gtest GTest::gtest_main)
+  target_link_libraries(lodlab_cli_tests PRIVATE lodlab_warnings lodapp lodcore GTest::gtest GTest::gtest_main)
   target_compile_definitions(lodlab_cli_tests PRIVATE
     LODLAB_ASSETS="${CMAKE_SOURCE_DIR}/assets"
     LODLAB_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data"

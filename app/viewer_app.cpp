@@ -3,6 +3,7 @@
 // swap; shutdown in reverse).
 #include "viewer_app.h"
 
+#include "build_queue.h"
 #include "cli_support.h"
 #include "headless.h"
 #include "lod_select.h"
@@ -25,40 +26,6 @@
 namespace lodview {
 
 namespace {
-
-// A blend change rebuilds in a worker thread; the old sequence stays on screen meanwhile.
-struct Builder {
-    std::thread thread;
-    std::atomic<double> progress{0.0};
-    std::atomic<bool> done{false};
-    std::unique_ptr<lod::ProgressiveSequence> result;
-    std::string error;
-    void start(const lod::Mesh& base, lod::MethodDescriptor method) {
-        join();
-        done = false;
-        progress = 0;
-        result.reset();
-        thread = std::thread([this, &base, method] {
-            try {
-                lod::SimplifyOptions o;
-                o.method = method;
-                o.progress = [this](double f) {
-                    progress = f;
-                    return true;
-                };
-                result = std::make_unique<lod::ProgressiveSequence>(lod::build_sequence(base, o));
-            } catch (const std::exception& e) {
-                error = e.what();
-            }
-            done = true;
-        });
-    }
-    bool busy() const { return thread.joinable() && !done; }
-    void join() {
-        if (thread.joinable()) thread.join();
-    }
-    ~Builder() { join(); }
-};
 
 // What the method combos offer: every measure and reading, "fastest", then each blend built in
 // this session ("blend 1", ...), so a blend stays selectable after another method is picked.
@@ -107,7 +74,11 @@ struct Viewer {
     std::vector<std::unique_ptr<GpuMesh>> meshes; // one per viewport (compare) or one (single)
     const lod::ProgressiveSequence* current = nullptr;
     std::vector<std::unique_ptr<GpuMesh>> field;
-    Builder builder;
+    // Issue 12, bug 7: every sequence is built in the background; until a method's sequence is
+    // there, its views show the full-resolution mesh (a sequence of no collapses).
+    lodapp::BuildQueue builds;
+    std::unique_ptr<lod::ProgressiveSequence> placeholder;
+    std::string pending_select; // a blend being built: shown once it is there
     UiState ui;
     std::vector<MethodEntry> entries = base_entries();
     int blend_count = 0;
@@ -133,29 +104,82 @@ struct Viewer {
         apply_level();
     }
 
+    // The sequence of `method` if built, else the placeholder, with the build queued.
+    const lod::ProgressiveSequence& sequence_or_placeholder(const lod::MethodDescriptor& method) {
+        if (const lod::ProgressiveSequence* have = scene.find(method)) return *have;
+        if (!builds.pending(method)) builds.enqueue({method});
+        return *placeholder;
+    }
+    bool showing_placeholder() const { return current == placeholder.get(); }
+
+    // Shows the full-resolution mesh at once and builds the sequences behind it: the method on
+    // screen first, then the compare viewports', then the canonical eight. A second Open
+    // cancels the builds of the first; a file that cannot be read leaves the old mesh up.
     void open(const std::string& path) {
         try {
             Scene next;
             next.load(path);
-            builder.join();
+            builds.reset(std::make_shared<const lod::Mesh>(next.base));
             scene = std::move(next);
             meshes.clear();
             field.clear();
+            shown.clear();
+            pending_select.clear();
+            lod::SimplifyOptions none;
+            none.max_collapses = 0;
+            placeholder = std::make_unique<lod::ProgressiveSequence>(lod::build_sequence(scene.base, none));
             std::snprintf(ui.path, sizeof ui.path, "%s", path.c_str());
-            // the 8 canonical methods now, on the thread pool; the other readings when first chosen
-            std::vector<lod::MethodDescriptor> canonical;
+            std::vector<lod::MethodDescriptor> wanted = {entries[size_t(ui.method)].method};
+            if (ui.mode == 1)
+                for (int i = 0; i < ui.compare_count; ++i)
+                    wanted.push_back(entries[size_t(ui.compare_methods[i])].method);
             for (int m = 0; m < lod::kCanonicalMeasureCount; ++m)
-                canonical.push_back(lod::MethodDescriptor::single(lod::Measure(m)));
-            scene.prebuild(canonical);
+                wanted.push_back(lod::MethodDescriptor::single(lod::Measure(m)));
+            std::vector<lod::MethodDescriptor> missing;
+            for (const lod::MethodDescriptor& m : wanted)
+                if (!scene.find(m)) missing.push_back(m);
+            opened_at = std::chrono::steady_clock::now();
+            builds.enqueue(missing);
             select(entries[size_t(ui.method)].method);
             ui.status = "opened " + path;
         } catch (const std::exception& e) {
             ui.status = e.what(); // the old model stays
         }
     }
+    // Each frame: takes the sequences finished since the last one and swaps them in.
+    void poll_builds() {
+        std::vector<std::string> errors;
+        std::vector<std::unique_ptr<lod::ProgressiveSequence>> done = builds.take_finished(&errors);
+        for (const std::string& e : errors)
+            ui.status = e;
+        if (done.empty()) return;
+        for (auto& seq : done)
+            if (!scene.find(seq->method)) scene.sequences.push_back(std::move(seq));
+        if (!pending_select.empty()) {
+            for (auto& seq : scene.sequences)
+                if (seq->method.name() == pending_select) {
+                    pending_select.clear();
+                    select(seq->method);
+                    ui.status = "blend built";
+                    break;
+                }
+        }
+        if (showing_placeholder() && scene.find(entries[size_t(ui.method)].method))
+            select(entries[size_t(ui.method)].method);
+        meshes_stale = true; // compare viewports pick up what arrived at the next sync
+        if (!builds.busy() && pending_select.empty()) {
+            char line[600];
+            std::snprintf(line, sizeof line, "opened %s: %zu sequences built in the background in %.1f s",
+                          scene.source.c_str(), scene.sequences.size(),
+                          std::chrono::duration<double>(std::chrono::steady_clock::now() - opened_at).count());
+            ui.status = line;
+        }
+    }
+    bool meshes_stale = false;
+    std::chrono::steady_clock::time_point opened_at;
     void select(const lod::MethodDescriptor& method) {
         ui.method = entry_of(method);
-        current = &scene.sequence_for(method);
+        current = &sequence_or_placeholder(method);
         meshes.clear();
         meshes.push_back(std::make_unique<GpuMesh>());
         meshes.back()->create(scene.base, *current);
@@ -172,27 +196,37 @@ struct Viewer {
         ui.vertex_target = int(current->level_vertex_count(current->level_for_percent(ui.percent)));
     }
     // Compare mode: viewport i shows entries[ui.compare_methods[i]] (issue 12, bug 1).
-    std::vector<int> shown; // the entry each of `meshes` shows
+    std::vector<int> shown;          // the entry each of `meshes` shows
+    std::vector<char> shown_pending; // ... still as the placeholder
     void sync_compare() {
         size_t n = size_t(ui.compare_count);
         if (shown.size() != meshes.size()) shown.assign(meshes.size(), -1);
-        std::vector<lod::MethodDescriptor> wanted;
-        for (size_t i = 0; i < n; ++i)
-            wanted.push_back(entries[size_t(ui.compare_methods[i])].method);
-        scene.prebuild(wanted);
+        shown_pending.resize(shown.size(), 0);
+        bool stale = meshes_stale;
+        meshes_stale = false;
+        std::vector<lod::MethodDescriptor> missing;
+        for (size_t i = 0; i < n; ++i) {
+            const lod::MethodDescriptor& m = entries[size_t(ui.compare_methods[i])].method;
+            if (!scene.find(m) && !builds.pending(m)) missing.push_back(m);
+        }
+        builds.enqueue(missing); // one batch, so they build side by side
         for (size_t i = 0; i < n; ++i) {
             int e = ui.compare_methods[i];
-            if (i < meshes.size() && shown[i] == e) continue;
+            if (i < meshes.size() && shown[i] == e && !(stale && shown_pending[i])) continue;
+            const lod::ProgressiveSequence& seq = sequence_or_placeholder(entries[size_t(e)].method);
             auto mesh = std::make_unique<GpuMesh>();
-            mesh->create(scene.base, scene.sequence_for(entries[size_t(e)].method));
+            mesh->create(scene.base, seq);
             mesh->set_smooth(ui.smooth);
             mesh->set_level(mesh->sequence().level_for_percent(ui.percent));
+            char pending = &seq == placeholder.get();
             if (i < meshes.size()) {
                 meshes[i] = std::move(mesh);
                 shown[i] = e;
+                shown_pending[i] = pending;
             } else {
                 meshes.push_back(std::move(mesh));
                 shown.push_back(e);
+                shown_pending.push_back(pending);
             }
         }
     }
@@ -214,7 +248,8 @@ Image read_framebuffer(int w, int h) {
     return img;
 }
 
-void write_window_capture(const std::string& path, Viewer& v, const Options& o, int w, int h) {
+void write_window_capture(const std::string& path, Viewer& v, const Options& o, int w, int h,
+                          long long frames_while_building) {
     write_png(path, read_framebuffer(w, h));
     std::string list = "[";
     size_t n =
@@ -243,6 +278,7 @@ void write_window_capture(const std::string& path, Viewer& v, const Options& o, 
         .boolean("classes", v.ui.classes)
         .boolean("smooth", v.ui.smooth)
         .str("status", v.ui.status)
+        .integer("frames_while_building", frames_while_building)
         .raw("viewports", list);
     std::string sidecar = path.substr(0, path.size() - 4) + ".json";
     lod::write_file_atomic(sidecar, j.dump() + "\n");
@@ -281,9 +317,24 @@ void on_drop(GLFWwindow*, int count, const char** paths) {
 void draw_panel(Viewer& v) {
     UiState& ui = v.ui;
     ImGui::Begin("lodlab");
-    ImGui::InputText("file", ui.path, sizeof ui.path);
+    bool enter = ImGui::InputText("file", ui.path, sizeof ui.path, ImGuiInputTextFlags_EnterReturnsTrue);
     ImGui::SameLine();
-    if (ImGui::Button("Open")) v.open(ui.path);
+    if (ImGui::Button("Open") || enter) v.open(ui.path);
+    if (v.builds.busy()) {
+        // per-method progress of the background builds (bug 7)
+        for (auto& job : v.builds.jobs()) {
+            auto state = job->state.load();
+            if (state != lodapp::BuildQueue::State::Queued && state != lodapp::BuildQueue::State::Running) continue;
+            std::string label = job->method.name();
+            if (label.size() > 24) label = label.substr(0, 21) + "...";
+            label += state == lodapp::BuildQueue::State::Queued ? " (queued)" : "";
+            ImGui::ProgressBar(float(job->progress.load()), ImVec2(-1, 0), label.c_str());
+        }
+        if (ImGui::Button("Cancel builds")) {
+            v.builds.cancel();
+            ui.status = "builds cancelled; the full-resolution mesh stays where a sequence is missing";
+        }
+    }
     auto method_combo = [&](const char* label, int* index) {
         bool changed = false;
         if (ImGui::BeginCombo(label, v.entries[size_t(*index)].label.c_str())) {
@@ -309,14 +360,22 @@ void draw_panel(Viewer& v) {
         ImGui::RadioButton("ratios: paper (Table 1)", &ui.ratio_mode, 0);
         ImGui::SameLine();
         ImGui::RadioButton("auto", &ui.ratio_mode, 1);
-        if (v.builder.busy()) {
-            ImGui::ProgressBar(float(v.builder.progress.load()), ImVec2(-1, 0), "building blend...");
+        if (!v.pending_select.empty()) {
+            ImGui::TextDisabled("building the blend...");
         } else if (ImGui::Button("Build blend")) {
             lod::MethodDescriptor d;
             for (int m = 0; m < lod::kMeasureCount; ++m)
                 d.weights[m] = ui.weights[m];
             d.ratio_mode = ui.ratio_mode ? lod::RatioMode::Auto : lod::RatioMode::Paper;
-            if (d.active_count() > 0) v.builder.start(v.scene.base, d);
+            if (d.active_count() > 0) {
+                if (v.scene.find(d)) {
+                    v.select(d);
+                } else {
+                    v.builds.enqueue({d});
+                    v.pending_select = d.name();
+                    ui.status = "building the blend in the background";
+                }
+            }
         }
     }
     if (ImGui::SliderFloat("percent removed", &ui.percent, 0, 99, "%.1f %%")) v.apply_level();
@@ -328,8 +387,11 @@ void draw_panel(Viewer& v) {
     if (v.current && !v.meshes.empty()) {
         const GpuMesh& m = *v.meshes[0];
         ImGui::Text("vertices %u  faces %u", m.replayer().vertex_count(), m.triangle_count());
-        ImGui::Text("build %.1f ms  replay %.1f us  frame %.2f ms", v.current->build_seconds * 1e3, ui.replay_us,
-                    ui.frame_ms);
+        if (v.showing_placeholder())
+            ImGui::Text("full resolution: the sequence is building  frame %.2f ms", ui.frame_ms);
+        else
+            ImGui::Text("build %.1f ms  replay %.1f us  frame %.2f ms", v.current->build_seconds * 1e3, ui.replay_us,
+                        ui.frame_ms);
         ImGui::Text("error bound %.4f of the diagonal", m.replayer().error());
     }
     if (ImGui::Checkbox("smooth", &ui.smooth)) v.apply_level();
@@ -443,26 +505,20 @@ int run_window(const Options& options) {
         }
         viewer.open(options.mesh);
         int last_mode = viewer.ui.mode, frame = 0;
+        long long frames_while_building = 0;
         glfwSetDropCallback(window, on_drop);
         double last_x = 0, last_y = 0;
         while (!glfwWindowShouldClose(window)) {
             auto frame_start = std::chrono::steady_clock::now();
             // Issue 12, bug 10: an idle window waits for events instead of redrawing flat out.
-            bool animating = viewer.builder.busy() || viewer.ui.mode == 2 || options.screenshot_after > 0;
+            bool building = viewer.builds.busy();
+            bool animating = building || viewer.ui.mode == 2 || options.screenshot_after > 0;
             if (animating)
                 glfwPollEvents();
             else
                 glfwWaitEventsTimeout(0.5);
-            if (viewer.builder.done && viewer.builder.thread.joinable()) {
-                viewer.builder.join();
-                if (viewer.builder.result) {
-                    viewer.scene.sequences.push_back(std::move(viewer.builder.result));
-                    viewer.select(viewer.scene.sequences.back()->method);
-                    viewer.ui.status = "blend built";
-                } else {
-                    viewer.ui.status = viewer.builder.error;
-                }
-            }
+            viewer.poll_builds();
+            if (building) ++frames_while_building;
             ImGui_ImplOpenGL3_NewFrame();
             ImGui_ImplGlfw_NewFrame();
             ImGui::NewFrame();
@@ -515,7 +571,8 @@ int run_window(const Options& options) {
             style.wireframe = viewer.ui.wireframe;
             style.show_classes = viewer.ui.classes;
             if (viewer.ui.mode != last_mode) {
-                if (viewer.ui.mode == 0 && viewer.current) viewer.select(viewer.current->method);
+                if (viewer.ui.mode == 0 && viewer.current)
+                    viewer.select(viewer.entries[size_t(viewer.ui.method)].method);
                 last_mode = viewer.ui.mode;
             }
             if (viewer.ui.mode == 0 && !viewer.meshes.empty()) {
@@ -569,10 +626,12 @@ int run_window(const Options& options) {
                 }
             }
             ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
-            if (options.screenshot_after > 0 && ++frame >= options.screenshot_after) {
-                // Scripted capture (issue 12 §3): the whole window, panel and labels included,
-                // and what each viewport shows.
-                write_window_capture(options.out.empty() ? "lodview_window.png" : options.out, viewer, options, w, h);
+            // Scripted capture (issue 12 §3): the whole window, panel and labels included, and what
+            // each viewport shows; the frames count once every background build is over.
+            if (options.screenshot_after > 0 && !building && !viewer.builds.busy() &&
+                ++frame >= options.screenshot_after) {
+                write_window_capture(options.out.empty() ? "lodview_window.png" : options.out, viewer, options, w, h,
+                                     frames_while_building);
                 glfwSetWindowShouldClose(window, GLFW_TRUE);
             }
             glfwSwapBuffers(window);

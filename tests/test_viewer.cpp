@@ -236,3 +236,26 @@ TEST(Window, FieldModeKeepsItsMessages) {
     json = lod::read_file(dir + "/missing.json");
     EXPECT_NE(json.find("missing.obj: cannot open"), std::string::npos) << json;
 }
+
+TEST(Window, OpeningDoesNotBlockTheWindow) {
+    // issue 12, bug 7: the full-resolution mesh is on screen at once and frames keep coming while
+    // the eight sequences build in the background; the capture waits for them, then shows the
+    // chosen method at its level
+    if (!have_xvfb()) GTEST_SKIP() << "xvfb-run missing (bootstrap installs it)";
+    std::string dir = lodtest::temp_dir();
+    auto r = window(lodtest::asset("stanford_bunny.obj") + " --method vollod --percent 90", dir + "/open.png");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    std::string json = lod::read_file(dir + "/open.json");
+    size_t at = json.find("\"frames_while_building\": ");
+    ASSERT_NE(at, std::string::npos) << json;
+    long long frames = std::atoll(json.c_str() + at + 25);
+    EXPECT_GE(frames, 3) << json; // a blocking build draws no frame until it is over
+    EXPECT_NE(json.find("\"method\": \"vollod\""), std::string::npos) << json;
+    EXPECT_NE(json.find("sequences built in the background"), std::string::npos) << json;
+    // 90 % of the bunny's 34,834 vertices removed: about 6,970 faces, not the full 69,451
+    at = json.find("\"faces\": ");
+    ASSERT_NE(at, std::string::npos);
+    long long faces = std::atoll(json.c_str() + at + 9);
+    EXPECT_GT(faces, 6000) << json;
+    EXPECT_LT(faces, 8000) << json;
+}
