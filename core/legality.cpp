@@ -112,8 +112,8 @@ bool Legality::geometry_legal(const LiveMesh& mesh, uint32_t v, uint32_t w, Vec3
             double longest = std::max(dot(e0, e0), std::max(dot(e1, e1), dot(e2, e2)));
             if (!(len_new > 1e-10 * longest)) return false; // degenerate sliver
             // the turn against the memoised unit normal (a degenerate old triangle has none)
-            const Vec3& n_old = mesh.tri_normal[tris[i]];
-            if (mesh.tri_cross_length[tris[i]] > 0 && dot(n_old, n_new) < cos_max_angle_ * len_new) return false;
+            const LiveMesh::TriangleGeometry& old = mesh.tri_geometry[tris[i]];
+            if (old.cross_length > 0 && dot(old.normal, n_new) < cos_max_angle_ * len_new) return false;
             if (use_cones_) {
                 // SPEC §2: the new normal must stay within the deviation limit of every original
                 // normal the triangle will stand for, its own cone's and those of the vanishing

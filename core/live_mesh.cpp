@@ -87,8 +87,7 @@ void LiveMesh::init(const Mesh& mesh, std::vector<VertexClass> classes) {
         pos[i] = (1.0 / scale) * (p - centre);
     }
     adj.build(tri, vertex_count);
-    tri_normal.resize(triangle_count());
-    tri_cross_length.resize(triangle_count());
+    tri_geometry.resize(triangle_count());
     for (size_t t = 0; t < triangle_count(); ++t)
         update_triangle(uint32_t(t));
 }

@@ -99,15 +99,17 @@ struct LiveMesh {
     /// in the corner order of `tri`. Whoever changes a triangle calls update_triangle (32 B a
     /// triangle; saves the fan gather a cross product, a square root and a division per
     /// triangle of every evaluation).
-    std::vector<Vec3> tri_normal;
-    std::vector<double> tri_cross_length;
+    struct TriangleGeometry {
+        Vec3 normal;
+        double cross_length;
+    };
+    std::vector<TriangleGeometry> tri_geometry; // one 32-byte record: normal and length together
 
     void update_triangle(uint32_t t) {
         const uint32_t* c = corners(t);
         Vec3 cr = cross(pos[c[1]] - pos[c[0]], pos[c[2]] - pos[c[0]]);
         double l = length(cr);
-        tri_cross_length[t] = l;
-        tri_normal[t] = l > 0 ? (1.0 / l) * cr : Vec3{};
+        tri_geometry[t] = {l > 0 ? (1.0 / l) * cr : Vec3{}, l};
     }
 
     /// Copies and normalises `mesh`, builds the adjacency; `classes` from classify_vertices.

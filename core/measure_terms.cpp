@@ -139,8 +139,9 @@ void CostModel::gather_fan(const LiveMesh& mesh, uint32_t v) {
         f.b = t[(k + 2) % 3];
         f.pa = mesh.pos[f.a];
         f.pb = mesh.pos[f.b];
-        f.area_old = 0.5 * mesh.tri_cross_length[tris[i]];
-        f.n_old = mesh.tri_normal[tris[i]];
+        const LiveMesh::TriangleGeometry& g = mesh.tri_geometry[tris[i]];
+        f.area_old = 0.5 * g.cross_length;
+        f.n_old = g.normal;
         if (needs_ & kNeedsEdgeLengths) {
             f.l_va = length(pv - f.pa);
             f.l_vb = length(pv - f.pb);
