@@ -86,7 +86,7 @@ if(LODLAB_BUILD_VIEWER)
             -P ${CMAKE_SOURCE_DIR}/cmake/embed_shaders.cmake
     DEPENDS ${CMAKE_SOURCE_DIR}/shaders/mesh.vert ${CMAKE_SOURCE_DIR}/shaders/mesh.frag ${CMAKE_SOURCE_DIR}/cmake/embed_shaders.cmake)
   set(IMGUI_BACKENDS /usr/share/doc/libimgui-dev/examples/backends)
-  add_executable(lodview app/lodview.cpp app/viewer_app.cpp app/renderer.cpp app/headless.cpp
+  add_executable(lodview app/lodview.cpp app/viewer_app.cpp app/input_queue.cpp app/renderer.cpp app/headless.cpp
                  ${IMGUI_BACKENDS}/imgui_impl_glfw.cpp ${IMGUI_BACKENDS}/imgui_impl_opengl3.cpp
                  ${CMAKE_BINARY_DIR}/generated/shader_sources.h)
   # ImGui's OpenGL 3 backend loads GL through glad too, not through its bundled imgl3w loader:

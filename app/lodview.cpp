@@ -508,6 +508,10 @@ int main(int argc, char** argv) {
     app.add_option("--screenshot-after", o.screenshot_after,
                    "Window: after this many frames write --out (PNG and JSON sidecar) and exit")
         ->check(CLI::Range(1, 100000));
+    app.add_option("--events", o.events,
+                   "Window: a scripted event file (FRAME key NAME press|release|tap, FRAME char C, FRAME button "
+                   "left press, FRAME scroll DY), fed through the same input queue as GLFW's callbacks")
+        ->check(CLI::ExistingFile);
     app.add_option("--mode", o.mode, "Window: start in single, compare or field mode")
         ->check(CLI::IsMember({"single", "compare", "field"}));
     app.add_option("--bands", o.bands,

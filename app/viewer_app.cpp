@@ -6,6 +6,7 @@
 #include "build_queue.h"
 #include "cli_support.h"
 #include "headless.h"
+#include "input_queue.h"
 #include "lod_select.h"
 
 #include <GLFW/glfw3.h>
@@ -449,6 +450,8 @@ static std::string imgui_settings_path() {
 }
 
 int run_window(const Options& options) {
+    InputQueue input;
+    if (!options.events.empty()) input.load_script(options.events); // a bad script: before any window
     bool display = std::getenv("DISPLAY") || std::getenv("WAYLAND_DISPLAY");
     glfwSetErrorCallback([](int code, const char* text) { std::fprintf(stderr, "GLFW error %d: %s\n", code, text); });
     if (!display || !glfwInit()) {
@@ -476,7 +479,10 @@ int run_window(const Options& options) {
     // directory (which may be the source tree); with no home at all it keeps none.
     const std::string ini_path = imgui_settings_path();
     ImGui::GetIO().IniFilename = ini_path.empty() ? nullptr : ini_path.c_str();
-    ImGui_ImplGlfw_InitForOpenGL(window, true);
+    // The backend's callbacks are not installed: InputQueue takes GLFW's and hands every event
+    // to the backend in order, one transition per key per frame (issue 12, bug 5).
+    ImGui_ImplGlfw_InitForOpenGL(window, false);
+    input.install(window);
     ImGui_ImplOpenGL3_Init("#version 330 core");
     {
         Viewer viewer;
@@ -505,20 +511,24 @@ int run_window(const Options& options) {
         }
         viewer.open(options.mesh);
         int last_mode = viewer.ui.mode, frame = 0;
-        long long frames_while_building = 0;
+        long long frames_while_building = 0, script_frame = 0;
         glfwSetDropCallback(window, on_drop);
         double last_x = 0, last_y = 0;
         while (!glfwWindowShouldClose(window)) {
             auto frame_start = std::chrono::steady_clock::now();
             // Issue 12, bug 10: an idle window waits for events instead of redrawing flat out.
             bool building = viewer.builds.busy();
-            bool animating = building || viewer.ui.mode == 2 || options.screenshot_after > 0;
+            bool scripted = !input.script_done() || !input.empty();
+            bool animating = building || scripted || viewer.ui.mode == 2 || options.screenshot_after > 0;
             if (animating)
                 glfwPollEvents();
             else
                 glfwWaitEventsTimeout(0.5);
             viewer.poll_builds();
             if (building) ++frames_while_building;
+            // a script's frames count once the builds are over, so that it acts on the sequences
+            if (!building) input.feed_script(script_frame++);
+            input.drain();
             ImGui_ImplOpenGL3_NewFrame();
             ImGui_ImplGlfw_NewFrame();
             ImGui::NewFrame();
@@ -628,7 +638,7 @@ int run_window(const Options& options) {
             ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
             // Scripted capture (issue 12 §3): the whole window, panel and labels included, and what
             // each viewport shows; the frames count once every background build is over.
-            if (options.screenshot_after > 0 && !building && !viewer.builds.busy() &&
+            if (options.screenshot_after > 0 && !building && !viewer.builds.busy() && !scripted &&
                 ++frame >= options.screenshot_after) {
                 write_window_capture(options.out.empty() ? "lodview_window.png" : options.out, viewer, options, w, h,
                                      frames_while_building);

@@ -30,6 +30,8 @@ struct Options {
     bool headless = false, smooth = false, wireframe = false, classes = false, json = false;
     /// Window: write --out (PNG + JSON sidecar) after this many frames and exit 0 (0: never).
     int screenshot_after = 0;
+    /// Window: scripted input (app/input_queue.h); its frames count once the builds are over.
+    std::string events;
 };
 
 /// The base mesh and the sequences built (or read from a .lodseq) so far.

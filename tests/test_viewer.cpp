@@ -259,3 +259,32 @@ TEST(Window, OpeningDoesNotBlockTheWindow) {
     EXPECT_GT(faces, 6000) << json;
     EXPECT_LT(faces, 8000) << json;
 }
+
+TEST(Window, EveryKeyPressCountsEvenWithinOneFrame) {
+    // issue 12, bug 5: ImGui 1.86 compares key state once per frame, so a key pressed and released
+    // within one frame was lost. The events go through the same queue as GLFW's callbacks: five
+    // presses in one frame are five steps.
+    if (!have_xvfb()) GTEST_SKIP() << "xvfb-run missing (bootstrap installs it)";
+    std::string dir = lodtest::temp_dir();
+    std::ofstream(dir + "/keys.txt") << "# all in the same frame\n"
+                                        "1 key page_down tap\n1 key page_down tap\n1 key page_down tap\n"
+                                        "1 key minus tap\n1 key minus tap\n";
+    auto r = window(lodtest::asset("cow.off") + " --method pvlod --percent 50 --events " + dir + "/keys.txt",
+                    dir + "/keys.png");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    std::string json = lod::read_file(dir + "/keys.json");
+    // 50 % of 2903 is level 1451; three times 1 % (29 collapses) coarser, two collapses finer
+    EXPECT_NE(json.find("\"level\": 1536"), std::string::npos) << json;
+    // End and Home: the ends of the sequence; shift+equal is '+', one collapse coarser
+    std::ofstream(dir + "/ends.txt") << "1 key end tap\n2 key home tap\n2 key shift+equal tap\n";
+    r = window(lodtest::asset("cow.off") + " --events " + dir + "/ends.txt", dir + "/ends.png");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    json = lod::read_file(dir + "/ends.json");
+    EXPECT_NE(json.find("\"level\": 1,"), std::string::npos) << json;
+    // a bad script is refused before any window opens, in one line naming the file and line
+    std::ofstream(dir + "/bad.txt") << "1 key page_down tap\n2 key hyper tap\n";
+    r = window(lodtest::asset("cow.off") + " --events " + dir + "/bad.txt", dir + "/bad.png");
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_NE(r.err.find("bad.txt:2: unknown key 'hyper'"), std::string::npos) << r.err;
+    EXPECT_FALSE(lodtest::file_exists(dir + "/bad.png"));
+}

@@ -1,0 +1,157 @@
+// lodview window: queued input (see input_queue.h).
+#include "input_queue.h"
+
+#include <GLFW/glfw3.h>
+#include <imgui_impl_glfw.h>
+
+#include <algorithm>
+#include <cctype>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+namespace lodview {
+
+namespace {
+
+InputQueue* g_queue = nullptr;
+
+void on_key(GLFWwindow*, int key, int, int action, int mods) {
+    if (g_queue) g_queue->push({InputQueue::Kind::Key, key, action, mods});
+}
+void on_char(GLFWwindow*, unsigned int c) {
+    if (g_queue) g_queue->push({InputQueue::Kind::Char, int(c)});
+}
+void on_button(GLFWwindow*, int button, int action, int mods) {
+    if (g_queue) g_queue->push({InputQueue::Kind::Button, button, action, mods});
+}
+void on_scroll(GLFWwindow*, double dx, double dy) {
+    if (g_queue) g_queue->push({InputQueue::Kind::Scroll, 0, 0, 0, dx, dy});
+}
+
+int key_code(const std::string& name) {
+    static const std::map<std::string, int> named = {{"minus", GLFW_KEY_MINUS},
+                                                     {"equal", GLFW_KEY_EQUAL},
+                                                     {"slash", GLFW_KEY_SLASH},
+                                                     {"kp_add", GLFW_KEY_KP_ADD},
+                                                     {"kp_subtract", GLFW_KEY_KP_SUBTRACT},
+                                                     {"page_up", GLFW_KEY_PAGE_UP},
+                                                     {"page_down", GLFW_KEY_PAGE_DOWN},
+                                                     {"home", GLFW_KEY_HOME},
+                                                     {"end", GLFW_KEY_END},
+                                                     {"f1", GLFW_KEY_F1},
+                                                     {"escape", GLFW_KEY_ESCAPE},
+                                                     {"enter", GLFW_KEY_ENTER},
+                                                     {"shift", GLFW_KEY_LEFT_SHIFT}};
+    auto it = named.find(name);
+    if (it != named.end()) return it->second;
+    if (name.size() == 1 && std::isalpha((unsigned char)name[0])) return GLFW_KEY_A + (std::toupper(name[0]) - 'A');
+    if (name.size() == 1 && std::isdigit((unsigned char)name[0])) return GLFW_KEY_0 + (name[0] - '0');
+    return -1;
+}
+
+} // namespace
+
+void InputQueue::install(GLFWwindow* window) {
+    window_ = window;
+    g_queue = this;
+    glfwSetKeyCallback(window, on_key);
+    glfwSetCharCallback(window, on_char);
+    glfwSetMouseButtonCallback(window, on_button);
+    glfwSetScrollCallback(window, on_scroll);
+    // focus and cursor-enter go straight to the backend: they are states, not presses
+    glfwSetWindowFocusCallback(window, ImGui_ImplGlfw_WindowFocusCallback);
+    glfwSetCursorEnterCallback(window, ImGui_ImplGlfw_CursorEnterCallback);
+}
+
+void InputQueue::drain() {
+    std::set<int> flipped_keys, flipped_buttons;
+    while (!queue_.empty()) {
+        const Event& e = queue_.front();
+        if (e.kind == Kind::Key && e.action != GLFW_REPEAT) {
+            if (!flipped_keys.insert(e.code).second) break; // its next transition: next frame
+        } else if (e.kind == Kind::Button) {
+            if (!flipped_buttons.insert(e.code).second) break;
+        }
+        switch (e.kind) {
+        case Kind::Key:
+            ImGui_ImplGlfw_KeyCallback(window_, e.code, 0, e.action, e.mods);
+            break;
+        case Kind::Char:
+            ImGui_ImplGlfw_CharCallback(window_, (unsigned int)e.code);
+            break;
+        case Kind::Button:
+            ImGui_ImplGlfw_MouseButtonCallback(window_, e.code, e.action, e.mods);
+            break;
+        case Kind::Scroll:
+            ImGui_ImplGlfw_ScrollCallback(window_, e.dx, e.dy);
+            break;
+        }
+        queue_.pop_front();
+    }
+}
+
+void InputQueue::load_script(const std::string& path) {
+    std::ifstream in(path);
+    if (!in) throw std::runtime_error(path + ": cannot open the event script");
+    std::string line;
+    for (int number = 1; std::getline(in, line); ++number) {
+        if (size_t hash = line.find('#'); hash != std::string::npos) line.resize(hash);
+        std::istringstream ss(line);
+        long long frame;
+        std::string kind;
+        if (!(ss >> frame)) {
+            if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+            throw std::runtime_error(path + ":" + std::to_string(number) + ": expected a frame number");
+        }
+        auto bad = [&](const std::string& what) {
+            return std::runtime_error(path + ":" + std::to_string(number) + ": " + what);
+        };
+        if (!(ss >> kind) || frame < 0) throw bad("expected FRAME key|char|button|scroll ...");
+        if (kind == "key") {
+            std::string name, action;
+            if (!(ss >> name >> action)) throw bad("expected key NAME press|release|tap");
+            int mods = 0;
+            if (name.rfind("shift+", 0) == 0) {
+                mods = GLFW_MOD_SHIFT;
+                name = name.substr(6);
+            }
+            int code = key_code(name);
+            if (code < 0) throw bad("unknown key '" + name + "'");
+            if (action != "press" && action != "release" && action != "tap")
+                throw bad("unknown action '" + action + "'");
+            if (mods) script_.push_back({frame, {Kind::Key, GLFW_KEY_LEFT_SHIFT, GLFW_PRESS, 0}});
+            if (action != "release") script_.push_back({frame, {Kind::Key, code, GLFW_PRESS, mods}});
+            if (action != "press") script_.push_back({frame, {Kind::Key, code, GLFW_RELEASE, mods}});
+            if (mods) script_.push_back({frame, {Kind::Key, GLFW_KEY_LEFT_SHIFT, GLFW_RELEASE, 0}});
+        } else if (kind == "char") {
+            std::string c;
+            if (!(ss >> c) || c.size() != 1) throw bad("expected char C");
+            script_.push_back({frame, {Kind::Char, (unsigned char)c[0]}});
+        } else if (kind == "button") {
+            std::string which, action;
+            if (!(ss >> which >> action)) throw bad("expected button left|right|middle press|release");
+            int b = which == "left" ? 0 : which == "right" ? 1 : which == "middle" ? 2 : -1;
+            if (b < 0 || (action != "press" && action != "release")) throw bad("bad button event");
+            script_.push_back({frame, {Kind::Button, b, action == "press" ? GLFW_PRESS : GLFW_RELEASE, 0}});
+        } else if (kind == "scroll") {
+            double dy;
+            if (!(ss >> dy)) throw bad("expected scroll DY");
+            script_.push_back({frame, {Kind::Scroll, 0, 0, 0, 0.0, dy}});
+        } else {
+            throw bad("unknown event '" + kind + "'");
+        }
+    }
+    std::stable_sort(script_.begin(), script_.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+}
+
+void InputQueue::feed_script(long long frame) {
+    while (!script_.empty() && script_.front().first <= frame) {
+        push(script_.front().second);
+        script_.pop_front();
+    }
+}
+
+} // namespace lodview

@@ -1,0 +1,55 @@
+// lodview window: input from GLFW's callbacks, queued and handed to Dear ImGui one transition
+// per key or button per frame (issue 12, bug 5).
+//
+// ImGui 1.86's GLFW backend writes key state straight into io.KeysDown from the callbacks, and
+// ImGui compares that state once per frame: a key pressed and released within one slow frame
+// (1-4 s on llvmpipe with a large field) is never seen. Here the callbacks only append to a
+// queue; at the start of each frame the queue is drained into the backend's own callbacks in
+// order, stopping before an event that would flip a key or button already flipped in this
+// frame. Every press reaches ImGui, at the price of one frame per transition.
+#pragma once
+
+#include <deque>
+#include <string>
+
+struct GLFWwindow;
+
+namespace lodview {
+
+class InputQueue {
+public:
+    enum class Kind { Key, Char, Button, Scroll };
+    struct Event {
+        Kind kind;
+        int code = 0;   ///< GLFW key, button, or the character
+        int action = 0; ///< GLFW_PRESS / GLFW_RELEASE / GLFW_REPEAT
+        int mods = 0;
+        double dx = 0, dy = 0; ///< scroll
+    };
+
+    /// Takes over GLFW's key, char, mouse-button and scroll callbacks of `window` (ImGui's backend
+    /// must be initialised with install_callbacks = false; this forwards to it).
+    void install(GLFWwindow* window);
+    void push(const Event& e) { queue_.push_back(e); }
+    /// Hands the events of this frame to ImGui's backend. Call before ImGui_ImplGlfw_NewFrame.
+    void drain();
+    bool empty() const { return queue_.empty(); }
+
+    /// Reads a scripted event file: one event a line, `FRAME key NAME press|release|tap`
+    /// (`tap`: press and release in the same frame), `FRAME char C`, `FRAME button
+    /// left|right|middle press|release`, `FRAME scroll DY`; `#` starts a comment. NAME: a letter
+    /// or digit, minus, equal, slash, kp_add, kp_subtract, page_up, page_down, home, end, f1,
+    /// escape, optionally after `shift+`. The events enter the queue at their frame, as if the
+    /// callbacks had delivered them then. Throws std::runtime_error naming the file and line.
+    void load_script(const std::string& path);
+    /// Moves the scripted events of `frame` into the queue.
+    void feed_script(long long frame);
+    bool script_done() const { return script_.empty(); }
+
+private:
+    GLFWwindow* window_ = nullptr;
+    std::deque<Event> queue_;
+    std::deque<std::pair<long long, Event>> script_;
+};
+
+} // namespace lodview
