@@ -234,6 +234,7 @@ int run_capture(const Options& o) {
     style.wireframe = o.wireframe;
     style.show_classes = o.classes;
     Camera camera = camera_for_view(view);
+    camera.z_up = o.up == "z";
     Image img = render_tile(renderer, target, mesh, camera, style);
     write_png(o.out, img);
     std::string sidecar = o.out.substr(0, o.out.size() - 4) + ".json";
@@ -305,7 +306,9 @@ int run_compare(const Options& o) {
         char counts[96];
         std::snprintf(counts, sizeof counts, "Vn %u  Tn %u", mesh.replayer().vertex_count(), mesh.triangle_count());
         for (size_t c = 0; c < views.size(); ++c) {
-            Image tile = render_tile(renderer, target, mesh, camera_for_view(views[c]), style);
+            Camera camera = camera_for_view(views[c]);
+            camera.z_up = o.up == "z";
+            Image tile = render_tile(renderer, target, mesh, camera, style);
             tile.text(6, 6, label, 2);
             tile.text(6, h - 22, counts, 2);
             if (r == 0) tile.text(6, 26, view_name(views[c]), 1);
@@ -344,15 +347,20 @@ int run_compare(const Options& o) {
 
 } // namespace
 
-FieldStats run_field_frames(Renderer& renderer, const Scene& scene, const lod::ProgressiveSequence& seq,
-                            std::vector<std::unique_ptr<GpuMesh>>& instances, const FieldSettings& settings, int width,
-                            int height, int frames) {
-    FieldStats stats;
+Camera field_camera() {
     Camera camera;
     camera.yaw = 0;
     camera.pitch = 12;
     camera.distance = 1.8f;
     camera.target = glm::vec3(0, 0, 0);
+    return camera;
+}
+
+FieldStats run_field_frames(Renderer& renderer, const Scene& scene, const lod::ProgressiveSequence& seq,
+                            std::vector<std::unique_ptr<GpuMesh>>& instances, const FieldSettings& settings, int width,
+                            int height, int frames) {
+    FieldStats stats;
+    Camera camera = settings.camera ? *settings.camera : field_camera();
     int n = settings.grid;
     if (instances.size() != size_t(n * n)) {
         instances.clear();
@@ -381,12 +389,21 @@ FieldStats run_field_frames(Renderer& renderer, const Scene& scene, const lod::P
                 float depth = glm::length(offset - eye);
                 int band = depth < settings.band_distance[0] ? 0 : depth < settings.band_distance[1] ? 1 : 2;
                 level = seq.level_for_percent(settings.band_percent[size_t(band)]);
+            } else {
+                level = seq.level_for_percent(settings.fixed_percent);
             }
+            m.set_smooth(settings.style.smooth);
             if (level != m.level()) m.set_level(level);
-            DrawStyle style;
-            renderer.draw(m, camera, float(width) / float(height), style, offset);
+            renderer.draw(m, camera, float(width) / float(height), settings.style, offset);
             triangles += m.triangle_count();
             stats.levels[size_t(i)] = level;
+        }
+        if (settings.count_pixels && f == frames - 1) {
+            // covered pixels: depth written, from the frame just drawn
+            std::vector<float> depth(size_t(width) * height);
+            glPixelStorei(GL_PACK_ALIGNMENT, 4);
+            glReadPixels(0, 0, width, height, GL_DEPTH_COMPONENT, GL_FLOAT, depth.data());
+            stats.covered_pixels = size_t(std::count_if(depth.begin(), depth.end(), [](float d) { return d < 1.0f; }));
         }
         glFinish();
         check_gl("frame");
@@ -415,6 +432,10 @@ int run_field(const Options& o) {
     settings.auto_lod = o.auto_lod == "on";
     settings.tau_pixels = o.tau;
     settings.grid = o.grid;
+    settings.fixed_percent = o.percent; // auto LOD off, no bands: every instance at --percent
+    settings.count_pixels = true;
+    settings.style.smooth = o.smooth;
+    settings.style.wireframe = o.wireframe;
     if (!o.bands.empty()) {
         std::stringstream bs(o.bands);
         std::string item;
@@ -456,6 +477,9 @@ int run_field(const Options& o) {
         .integer("frames", o.frames)
         .num("frame_ms_median", sorted[sorted.size() / 2])
         .integer("triangles_drawn", (long long)stats.triangles)
+        .integer("covered_pixels", (long long)stats.covered_pixels)
+        .num("triangles_per_covered_pixel",
+             stats.covered_pixels ? double(stats.triangles) / double(stats.covered_pixels) : 0.0)
         .integer("full_triangles", (long long)(stats.levels.size() * seq.triangle_count))
         .raw("levels", levels)
         .raw("frame_ms", frames)
@@ -512,6 +536,8 @@ int main(int argc, char** argv) {
                    "Window: a scripted event file (FRAME key NAME press|release|tap, FRAME char C, FRAME button "
                    "left press, FRAME scroll DY), fed through the same input queue as GLFW's callbacks")
         ->check(CLI::ExistingFile);
+    app.add_option("--up", o.up, "The model's up axis: y (default) or z (scans such as bunny_holes)")
+        ->check(CLI::IsMember({"y", "z"}));
     app.add_option("--mode", o.mode, "Window: start in single, compare or field mode")
         ->check(CLI::IsMember({"single", "compare", "field"}));
     app.add_option("--bands", o.bands,

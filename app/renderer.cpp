@@ -46,6 +46,17 @@ glm::vec3 Camera::eye() const {
 
 glm::mat4 Camera::view() const { return glm::lookAt(eye(), target, glm::vec3(0, 1, 0)); }
 
+glm::mat4 Camera::upright() const {
+    // z up: the model turns by -90 degrees about x, so that its +z points along +y
+    return z_up ? glm::rotate(glm::mat4(1.0f), glm::radians(-90.0f), glm::vec3(1, 0, 0)) : glm::mat4(1.0f);
+}
+
+float Camera::fit_distance(float aspect) const {
+    float half_y = glm::radians(fov_y) / 2.0f;
+    float half_x = std::atan(std::tan(half_y) * std::max(aspect, 1e-3f));
+    return 0.5f / std::sin(std::min(half_x, half_y)) * 1.05f; // 5 % margin
+}
+
 glm::mat4 Camera::projection(float aspect) const {
     return glm::perspective(glm::radians(fov_y), aspect, 0.01f, 1000.0f);
 }
@@ -294,7 +305,8 @@ void Renderer::begin_frame(int x, int y, int width, int height, glm::vec3 clear,
 void Renderer::draw(const GpuMesh& mesh, const Camera& camera, float aspect, const DrawStyle& style, glm::vec3 offset) {
     glUseProgram(program_);
     glm::mat4 vp = camera.projection(aspect) * camera.view();
-    glUniformMatrix4fv(u_model_, 1, GL_FALSE, glm::value_ptr(mesh.model()));
+    glm::mat4 model = camera.upright() * mesh.model();
+    glUniformMatrix4fv(u_model_, 1, GL_FALSE, glm::value_ptr(model));
     glUniformMatrix4fv(u_view_projection_, 1, GL_FALSE, glm::value_ptr(vp));
     glUniform3fv(u_offset_, 1, glm::value_ptr(offset));
     glm::vec3 eye = camera.eye();

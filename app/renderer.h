@@ -30,7 +30,14 @@ struct Camera {
     float distance = 1.6f;
     glm::vec3 target{0.0f};
     float fov_y = 35.0f;
+    /// The model's up axis is +z (scans such as bunny_holes), not +y: the view turns it upright.
+    bool z_up = false;
     glm::vec3 eye() const;
+    /// The turn applied to every model before its offset (identity unless z_up).
+    glm::mat4 upright() const;
+    /// Distance at which a model of unit diagonal (a sphere of radius 0.5) fits a viewport of
+    /// this aspect ratio, both ways (fit-to-view; issue 12, bug 8).
+    float fit_distance(float aspect) const;
     glm::mat4 view() const;
     glm::mat4 projection(float aspect) const;
     /// Pixels per model unit at `depth` for a viewport `height` pixels high.

@@ -14,8 +14,10 @@
 #include <imgui_impl_glfw.h>
 #include <imgui_impl_opengl3.h>
 
+#include <algorithm>
 #include <array>
 #include <atomic>
+#include <cfloat>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -57,6 +59,9 @@ struct UiState {
     int compare_count = 4;
     int compare_methods[8] = {0, 1, 2, 3, 4, 5, 6, 7}; // indices into Viewer::entries, one per viewport
     bool help = false;
+    int up_axis = 0;                        // 0: +y up, 1: +z up (bug 8)
+    std::array<float, 4> panel{0, 0, 0, 0}; // the panel's x, y, width, height this frame
+    bool fit_request = false;               // fit the model to the free area
     bool auto_lod = true;
     bool bands = false; // classic mode: distance bands -> percentages
     float tau = 1.0f;
@@ -64,6 +69,12 @@ struct UiState {
     std::string status;
     double replay_us = 0, frame_ms = 0;
     std::string field_stats; // field mode's own line: the status keeps messages and errors (bug 3)
+    // Issue 12, bug 4: field mode has its own camera and its own stats.
+    Camera field_camera = lodview::field_camera();
+    std::vector<float> field_histogram; // instances per tenth of the percentage removed
+    std::vector<double> field_frame_ms; // the last 60 frames
+    size_t field_triangles = 0, field_pixels = 0;
+    long long field_frames = 0;
     std::vector<std::pair<std::array<int, 2>, std::string>> tile_labels; // compare: top-left corner, text
     bool screenshot = false; // write the 3D view (without the panel) after this frame
     Camera camera = camera_for_view(View::AngledRight);
@@ -278,9 +289,22 @@ void write_window_capture(const std::string& path, Viewer& v, const Options& o, 
         .boolean("wireframe", v.ui.wireframe)
         .boolean("classes", v.ui.classes)
         .boolean("smooth", v.ui.smooth)
+        .str("up", v.ui.up_axis == 1 ? "z" : "y")
         .str("status", v.ui.status)
-        .integer("frames_while_building", frames_while_building)
-        .raw("viewports", list);
+        .integer("frames_while_building", frames_while_building);
+    if (v.ui.mode == 2) {
+        const Camera& c = v.ui.field_camera;
+        char camera[160];
+        std::snprintf(camera, sizeof camera, "{\"yaw\": %.3f, \"pitch\": %.3f, \"distance\": %.4f}", c.yaw, c.pitch,
+                      c.distance);
+        j.integer("triangles_drawn", (long long)v.ui.field_triangles)
+            .integer("covered_pixels", (long long)v.ui.field_pixels)
+            .num("triangles_per_covered_pixel",
+                 v.ui.field_pixels ? double(v.ui.field_triangles) / double(v.ui.field_pixels) : 0.0)
+            .boolean("auto_lod", v.ui.auto_lod)
+            .raw("field_camera", camera);
+    }
+    j.raw("viewports", list);
     std::string sidecar = path.substr(0, path.size() - 4) + ".json";
     lod::write_file_atomic(sidecar, j.dump() + "\n");
 }
@@ -317,7 +341,12 @@ void on_drop(GLFWwindow*, int count, const char** paths) {
 
 void draw_panel(Viewer& v) {
     UiState& ui = v.ui;
+    // Issue 12, bug 8: a wider panel at first use; it can be resized (its corner) and collapsed
+    // (its title bar), and the 3D view takes the area right of it.
+    ImGui::SetNextWindowPos(ImVec2(10, 10), ImGuiCond_FirstUseEver);
+    ImGui::SetNextWindowSize(ImVec2(430, 0), ImGuiCond_FirstUseEver);
     ImGui::Begin("lodlab");
+    ImGui::PushItemWidth(-150); // room for every label
     bool enter = ImGui::InputText("file", ui.path, sizeof ui.path, ImGuiInputTextFlags_EnterReturnsTrue);
     ImGui::SameLine();
     if (ImGui::Button("Open") || enter) v.open(ui.path);
@@ -403,8 +432,18 @@ void draw_panel(Viewer& v) {
     const View views[4] = {View::AngledRight, View::Right, View::Left, View::AngledLeft};
     for (int i = 0; i < 4; ++i) {
         if (i) ImGui::SameLine();
-        if (ImGui::Button(view_name(views[i]))) ui.camera = camera_for_view(views[i]);
+        if (ImGui::Button(view_name(views[i]))) {
+            ui.camera = camera_for_view(views[i]);
+            ui.fit_request = true;
+        }
     }
+    ImGui::TextUnformatted("up");
+    ImGui::SameLine();
+    ImGui::RadioButton("+y", &ui.up_axis, 0);
+    ImGui::SameLine();
+    ImGui::RadioButton("+z", &ui.up_axis, 1);
+    ImGui::SameLine();
+    if (ImGui::Button("fit")) ui.fit_request = true;
     ImGui::RadioButton("single", &ui.mode, 0);
     ImGui::SameLine();
     ImGui::RadioButton("compare", &ui.mode, 1);
@@ -421,12 +460,22 @@ void draw_panel(Viewer& v) {
         ImGui::Checkbox("automatic LOD", &ui.auto_lod);
         ImGui::SliderFloat("tau (pixels)", &ui.tau, 0.1f, 10.0f);
         if (!ui.auto_lod) ImGui::Checkbox("distance bands 0 / 60 / 90 %", &ui.bands);
+        if (!ui.auto_lod && !ui.bands) ImGui::TextDisabled("every instance at the percentage above");
+        if (ImGui::Button("reset field camera")) ui.field_camera = field_camera();
     }
     if (ImGui::Button("Screenshot")) ui.screenshot = true;
     ImGui::SameLine();
     ImGui::TextDisabled("F1: keys");
-    if (ui.mode == 2 && !ui.field_stats.empty()) ImGui::TextUnformatted(ui.field_stats.c_str());
+    if (ui.mode == 2 && !ui.field_stats.empty()) {
+        ImGui::TextWrapped("%s", ui.field_stats.c_str());
+        if (!ui.field_histogram.empty())
+            ImGui::PlotHistogram("levels", ui.field_histogram.data(), int(ui.field_histogram.size()), 0,
+                                 "instances by % removed, 0-100", 0.0f, FLT_MAX, ImVec2(0, 60));
+    }
     ImGui::TextWrapped("%s", ui.status.c_str());
+    ImGui::PopItemWidth();
+    ImVec2 at = ImGui::GetWindowPos(), size = ImGui::GetWindowSize();
+    ui.panel = {at.x, at.y, size.x, size.y};
     ImGui::End();
 }
 
@@ -495,9 +544,13 @@ int run_window(const Options& options) {
         viewer.ui.smooth = options.smooth;
         viewer.ui.wireframe = options.wireframe;
         viewer.ui.classes = options.classes;
+        viewer.ui.auto_lod = options.auto_lod == "on";
+        viewer.ui.tau = float(options.tau);
         View start_view;
         if (!parse_view(options.view, &start_view)) throw UsageError("unknown view '" + options.view + "'");
         viewer.ui.camera = camera_for_view(start_view);
+        viewer.ui.up_axis = options.up == "z" ? 1 : 0;
+        viewer.ui.fit_request = true;
         if (!options.compare.empty()) {
             std::stringstream list(options.compare);
             int n = 0;
@@ -537,7 +590,7 @@ int run_window(const Options& options) {
             ImGuiIO& io = ImGui::GetIO();
             double x, y;
             glfwGetCursorPos(window, &x, &y);
-            Camera& cam = viewer.ui.camera;
+            Camera& cam = viewer.ui.mode == 2 ? viewer.ui.field_camera : viewer.ui.camera;
             if (!io.WantCaptureMouse) {
                 if (glfwGetMouseButton(window, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS) {
                     cam.yaw -= float(x - last_x) * 0.4f;
@@ -554,7 +607,8 @@ int run_window(const Options& options) {
                 const View views[4] = {View::AngledRight, View::Right, View::Left, View::AngledLeft};
                 for (int i = 0; i < 4; ++i)
                     if (ImGui::IsKeyPressed(GLFW_KEY_1 + i)) cam = camera_for_view(views[i]);
-                if (ImGui::IsKeyPressed(GLFW_KEY_R)) cam = camera_for_view(View::AngledRight);
+                if (ImGui::IsKeyPressed(GLFW_KEY_R))
+                    cam = viewer.ui.mode == 2 ? field_camera() : camera_for_view(View::AngledRight);
                 if (ImGui::IsKeyPressed(GLFW_KEY_W)) viewer.ui.wireframe = !viewer.ui.wireframe;
                 // ProgViewer's keys: one collapse, 1 % of the vertices, the ends of the sequence
                 bool shift = io.KeyShift;
@@ -576,6 +630,18 @@ int run_window(const Options& options) {
             int w, h;
             glfwGetFramebufferSize(window, &w, &h);
             glBindFramebuffer(GL_FRAMEBUFFER, 0);
+            // The 3D view: the area right of the panel when the panel sits on the left (bug 8).
+            int x0 = 0;
+            const auto& panel = viewer.ui.panel;
+            if (panel[2] > 0 && panel[0] < 0.5f * float(w) && panel[0] + panel[2] < 0.75f * float(w))
+                x0 = std::max(0, int(panel[0] + panel[2]) + 4);
+            int vw = std::max(1, w - x0);
+            viewer.ui.camera.z_up = viewer.ui.field_camera.z_up = viewer.ui.up_axis == 1;
+            if (viewer.ui.fit_request) {
+                viewer.ui.fit_request = false;
+                viewer.ui.camera.target = glm::vec3(0.0f);
+                viewer.ui.camera.distance = viewer.ui.camera.fit_distance(float(vw) / float(std::max(h, 1)));
+            }
             DrawStyle style;
             style.smooth = viewer.ui.smooth;
             style.wireframe = viewer.ui.wireframe;
@@ -585,39 +651,72 @@ int run_window(const Options& options) {
                     viewer.select(viewer.entries[size_t(viewer.ui.method)].method);
                 last_mode = viewer.ui.mode;
             }
+            glClearColor(0.16f, 0.17f, 0.2f, 1);
+            glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
             if (viewer.ui.mode == 0 && !viewer.meshes.empty()) {
-                viewer.renderer.begin_frame(0, 0, w, h);
-                viewer.renderer.draw(*viewer.meshes[0], cam, float(w) / float(std::max(h, 1)), style);
+                viewer.renderer.begin_frame(x0, 0, vw, h);
+                viewer.renderer.draw(*viewer.meshes[0], cam, float(vw) / float(std::max(h, 1)), style);
             } else if (viewer.ui.mode == 1) {
                 // side by side: one method per viewport, cameras locked, same percentage
                 int n = viewer.ui.compare_count;
                 viewer.sync_compare();
                 int cols = n <= 2 ? n : (n <= 4 ? 2 : 4), rows = (n + cols - 1) / cols;
-                int tw = w / cols, th = h / rows;
+                int tw = vw / cols, th = h / rows;
                 glClearColor(0, 0, 0, 1);
                 glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
                 viewer.ui.tile_labels.clear();
+                // each tile fits the model as the whole free area would (bug 8: 8 tiles clipped it)
+                Camera tile_cam = cam;
+                float full_aspect = float(vw) / float(std::max(h, 1)), tile_aspect = float(tw) / float(std::max(th, 1));
+                tile_cam.distance *= cam.fit_distance(tile_aspect) / cam.fit_distance(full_aspect);
                 for (int i = 0; i < n; ++i) {
-                    int cx = (i % cols) * tw, cy = h - (i / cols + 1) * th;
+                    int cx = x0 + (i % cols) * tw, cy = h - (i / cols + 1) * th;
                     viewer.renderer.begin_frame(cx + 1, cy + 1, tw - 2, th - 2);
-                    viewer.renderer.draw(*viewer.meshes[size_t(i)], cam, float(tw) / float(std::max(th, 1)), style);
+                    viewer.renderer.draw(*viewer.meshes[size_t(i)], tile_cam, tile_aspect, style);
                     const GpuMesh& gm = *viewer.meshes[size_t(i)];
                     char label[160];
-                    std::snprintf(label, sizeof label, "%s  %u faces  err %.3g",
-                                  viewer.entries[size_t(viewer.shown[size_t(i)])].label.c_str(), gm.triangle_count(),
-                                  gm.replayer().error());
-                    ImGui::GetForegroundDrawList()->AddText(ImVec2(float(cx + 8), float(h - cy - th + 8)),
-                                                            IM_COL32_WHITE, label);
+                    // two short lines, clipped to the tile, so that 8 tiles' labels never overlap
+                    std::snprintf(
+                        label, sizeof label, "%s\n%u faces  err %.3g%s",
+                        viewer.entries[size_t(viewer.shown[size_t(i)])].label.c_str(), gm.triangle_count(),
+                        gm.replayer().error(),
+                        i < int(viewer.shown_pending.size()) && viewer.shown_pending[size_t(i)] ? "  (building)" : "");
+                    ImVec4 clip(float(cx + 2), float(h - cy - th), float(cx + tw - 2), float(h - cy));
+                    ImGui::GetForegroundDrawList()->AddText(ImGui::GetFont(), ImGui::GetFontSize(),
+                                                            ImVec2(float(cx + 8), float(h - cy - th + 8)),
+                                                            IM_COL32_WHITE, label, nullptr, 0.0f, &clip);
                     viewer.ui.tile_labels.push_back({{cx + 8, h - cy - th + 8}, label});
                 }
             } else if (viewer.ui.mode == 2 && viewer.current) {
+                UiState& ui = viewer.ui;
                 FieldSettings fs;
-                fs.auto_lod = viewer.ui.auto_lod;
-                fs.tau_pixels = viewer.ui.tau;
-                if (!fs.auto_lod && viewer.ui.bands) fs.band_percent = {0.0, 60.0, 90.0};
-                FieldStats stats =
-                    run_field_frames(viewer.renderer, viewer.scene, *viewer.current, viewer.field, fs, w, h, 1);
-                viewer.ui.field_stats = "field: " + std::to_string(stats.triangles) + " triangles drawn";
+                fs.auto_lod = ui.auto_lod;
+                fs.tau_pixels = ui.tau;
+                if (!fs.auto_lod && ui.bands) fs.band_percent = {0.0, 60.0, 90.0};
+                fs.fixed_percent = ui.percent; // auto LOD off, no bands: the slider sets every instance
+                fs.camera = &ui.field_camera;
+                fs.style = style;
+                // a depth read-back now and then, and on every frame of a scripted capture
+                fs.count_pixels = ui.field_frames++ % 15 == 0 || options.screenshot_after > 0;
+                FieldStats stats = run_field_frames(viewer.renderer, viewer.scene, *viewer.current, viewer.field, fs, w,
+                                                    h, 1); // the field fills the window: a backdrop
+                ui.field_triangles = stats.triangles;
+                if (fs.count_pixels) ui.field_pixels = stats.covered_pixels;
+                ui.field_frame_ms.push_back(ui.frame_ms);
+                if (ui.field_frame_ms.size() > 60) ui.field_frame_ms.erase(ui.field_frame_ms.begin());
+                ui.field_histogram.assign(10, 0.0f);
+                double n = double(viewer.current->vertex_count);
+                for (size_t level : stats.levels)
+                    ui.field_histogram[std::min<size_t>(9, size_t(10.0 * double(level) / n))] += 1.0f;
+                std::vector<double> sorted = ui.field_frame_ms;
+                std::sort(sorted.begin(), sorted.end());
+                char line[200];
+                std::snprintf(line, sizeof line,
+                              "field: %zu triangles drawn, %.2f per covered pixel (%zu px), frame median %.1f ms",
+                              ui.field_triangles,
+                              ui.field_pixels ? double(ui.field_triangles) / double(ui.field_pixels) : 0.0,
+                              ui.field_pixels, sorted.empty() ? 0.0 : sorted[sorted.size() / 2]);
+                ui.field_stats = line;
             }
             ImGui::Render(); // after the 3D views: compare mode adds its labels to the foreground list
             if (viewer.ui.screenshot) {

@@ -23,6 +23,7 @@ struct Options {
     std::string view = "angled-right", views = "all", size = "640x480", out, compare, scene = "single", auto_lod = "on";
     std::string backend = "auto";
     std::string mode = "single"; ///< window: start in single, compare or field mode
+    std::string up = "y";        ///< the model's up axis: y, or z for scans such as bunny_holes
     std::string bands;           ///< field scene with --auto-lod off: "P0,P1,P2" percentages for 3 distance bands
     double tau = 1.0;
     int grid = 10;
@@ -74,11 +75,18 @@ struct FieldSettings {
     float spacing = 1.2f;
     std::vector<double> band_percent; ///< classic mode (auto_lod off): 3 bands
     float band_distance[2] = {4.0f, 8.0f};
+    double fixed_percent = 0;       ///< auto_lod off, no bands: every instance at this percentage
+    const Camera* camera = nullptr; ///< the field's own camera (null: field_camera())
+    DrawStyle style;
+    bool count_pixels = false; ///< FieldStats::covered_pixels from the last frame's depth buffer
 };
+/// Where the field scene looks from unless told otherwise: low over the first row.
+Camera field_camera();
 struct FieldStats {
     std::vector<double> frame_ms;
     std::vector<size_t> levels;
     size_t triangles = 0;
+    size_t covered_pixels = 0; ///< pixels the instances cover (count_pixels only)
 };
 FieldStats run_field_frames(Renderer& renderer, const Scene& scene, const lod::ProgressiveSequence& seq,
                             std::vector<std::unique_ptr<GpuMesh>>& instances, const FieldSettings& settings, int width,

@@ -288,3 +288,57 @@ TEST(Window, EveryKeyPressCountsEvenWithinOneFrame) {
     EXPECT_NE(r.err.find("bad.txt:2: unknown key 'hyper'"), std::string::npos) << r.err;
     EXPECT_FALSE(lodtest::file_exists(dir + "/bad.png"));
 }
+
+TEST(Window, FieldModeHasItsOwnControlsAndStats) {
+    // issue 12, bug 4: the percentage, the wireframe and the stats act in field mode too
+    if (!have_xvfb()) GTEST_SKIP() << "xvfb-run missing (bootstrap installs it)";
+    std::string dir = lodtest::temp_dir();
+    long long drawn[2] = {0, 0};
+    const char* percents[2] = {"0", "90"};
+    for (int k = 0; k < 2; ++k) {
+        std::string png = dir + "/field" + percents[k] + ".png";
+        auto r = window(lodtest::asset("cow.off") + " --mode field --auto-lod off --wireframe --percent " + percents[k],
+                        png);
+        ASSERT_EQ(r.exit_code, 0) << r.err;
+        std::string json = lod::read_file(dir + "/field" + percents[k] + ".json");
+        size_t at = json.find("\"triangles_drawn\": ");
+        ASSERT_NE(at, std::string::npos) << json;
+        drawn[k] = std::atoll(json.c_str() + at + 19);
+        at = json.find("\"covered_pixels\": ");
+        ASSERT_NE(at, std::string::npos) << json;
+        EXPECT_GT(std::atoll(json.c_str() + at + 18), 10000) << json;
+        EXPECT_NE(json.find("\"triangles_per_covered_pixel\""), std::string::npos);
+        EXPECT_NE(json.find("\"field_camera\""), std::string::npos);
+    }
+    EXPECT_EQ(drawn[0], 100 * 5804); // 10 x 10 cows at full resolution
+    EXPECT_EQ(drawn[1], 100 * 580);  // ... and all at 90 %: the slider reaches field mode
+}
+
+TEST(Viewer, UpAxisTurnsAZUpScanUpright) {
+    // issue 12, bug 8: --up z turns a +z-up scan upright. The bundled assets are all +y up, so the
+    // scan is made here: the holed bunny turned so that its +y points along +z.
+    std::string dir = lodtest::temp_dir();
+    lod::Mesh bunny = lod::read_mesh(lodtest::asset("bunny_holes.ply"));
+    for (size_t i = 0; i < bunny.vertex_count(); ++i) {
+        float y = bunny.positions[3 * i + 1], z = bunny.positions[3 * i + 2];
+        bunny.positions[3 * i + 1] = -z; // (x, y, z) -> (x, -z, y): +y becomes +z
+        bunny.positions[3 * i + 2] = y;
+    }
+    lod::write_mesh(dir + "/zup.off", bunny);
+    auto shot = [&](const std::string& mesh, const char* up, const std::string& png) {
+        auto r = lodtest::run(lodview() + " --headless --mesh " + mesh + " --size 240x240 --view right --up " + up +
+                              " --out " + png);
+        EXPECT_EQ(r.exit_code, 0) << r.err;
+        return load(png);
+    };
+    Picture original = shot(lodtest::asset("bunny_holes.ply"), "y", dir + "/original.png");
+    Picture upright = shot(dir + "/zup.off", "z", dir + "/upright.png");
+    Picture lying = shot(dir + "/zup.off", "y", dir + "/lying.png");
+    ASSERT_TRUE(original.ok() && upright.ok() && lying.ok());
+    EXPECT_GT(iou(original, upright), 0.97); // the same picture as the +y original
+    EXPECT_LT(iou(original, lying), 0.8);    // without --up z it lies on its back
+    EXPECT_EQ(lodtest::run(lodview() + " --headless --mesh " + lodtest::asset("bunny_holes.ply") + " --up x --out " +
+                           dir + "/x.png")
+                  .exit_code,
+              2);
+}
