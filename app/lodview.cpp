@@ -13,6 +13,7 @@
 
 #include <CLI/CLI.hpp>
 #include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/matrix_access.hpp>
 #include <stb_easy_font.h>
 #include <stb_image_write.h>
 
@@ -371,10 +372,25 @@ FieldStats run_field_frames(Renderer& renderer, const Scene& scene, const lod::P
     }
     stats.levels.assign(instances.size(), 0);
     glm::vec3 eye = camera.eye();
+    // Frustum culling (issue 12 §4): the planes of projection * view (Gribb & Hartmann's
+    // extraction), each instance a sphere of radius 0.5 (the unit diagonal) around its offset.
+    glm::mat4 vp = camera.projection(float(width) / float(height)) * camera.view();
+    glm::vec4 planes[6];
+    for (int k = 0; k < 3; ++k) {
+        planes[2 * k] = glm::row(vp, 3) + glm::row(vp, k);
+        planes[2 * k + 1] = glm::row(vp, 3) - glm::row(vp, k);
+    }
+    for (glm::vec4& p : planes)
+        p /= glm::length(glm::vec3(p));
+    auto visible = [&](glm::vec3 c) {
+        for (const glm::vec4& p : planes)
+            if (glm::dot(glm::vec3(p), c) + p.w < -0.5f) return false;
+        return true;
+    };
     for (int f = 0; f < frames; ++f) {
         auto start = std::chrono::steady_clock::now();
         renderer.begin_frame(0, 0, width, height);
-        size_t triangles = 0;
+        size_t triangles = 0, culled = 0;
         for (int i = 0; i < n * n; ++i) {
             // rows recede into the distance: row r sits at z = -r * spacing
             glm::vec3 offset(float(i % n - (n - 1) / 2.0) * settings.spacing, 0.0f, -float(i / n) * settings.spacing);
@@ -392,11 +408,15 @@ FieldStats run_field_frames(Renderer& renderer, const Scene& scene, const lod::P
             } else {
                 level = seq.level_for_percent(settings.fixed_percent);
             }
+            stats.levels[size_t(i)] = level;
+            if (settings.cull && !visible(offset)) {
+                ++culled;
+                continue; // off screen: neither replayed nor drawn
+            }
             m.set_smooth(settings.style.smooth);
             if (level != m.level()) m.set_level(level);
             renderer.draw(m, camera, float(width) / float(height), settings.style, offset);
             triangles += m.triangle_count();
-            stats.levels[size_t(i)] = level;
         }
         if (settings.count_pixels && f == frames - 1) {
             // covered pixels: depth written, from the frame just drawn
@@ -410,6 +430,7 @@ FieldStats run_field_frames(Renderer& renderer, const Scene& scene, const lod::P
         stats.frame_ms.push_back(
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
         stats.triangles = triangles;
+        stats.culled = culled;
     }
     return stats;
 }
@@ -434,6 +455,7 @@ int run_field(const Options& o) {
     settings.grid = o.grid;
     settings.fixed_percent = o.percent; // auto LOD off, no bands: every instance at --percent
     settings.count_pixels = true;
+    settings.cull = o.cull == "on";
     settings.style.smooth = o.smooth;
     settings.style.wireframe = o.wireframe;
     if (!o.bands.empty()) {
@@ -478,6 +500,7 @@ int run_field(const Options& o) {
         .num("frame_ms_median", sorted[sorted.size() / 2])
         .integer("triangles_drawn", (long long)stats.triangles)
         .integer("covered_pixels", (long long)stats.covered_pixels)
+        .integer("culled_instances", (long long)stats.culled)
         .num("triangles_per_covered_pixel",
              stats.covered_pixels ? double(stats.triangles) / double(stats.covered_pixels) : 0.0)
         .integer("full_triangles", (long long)(stats.levels.size() * seq.triangle_count))
@@ -526,6 +549,8 @@ int main(int argc, char** argv) {
     app.add_option("--scene", o.scene, "field: a grid of instances receding into the distance")
         ->check(CLI::IsMember({"single", "field"}));
     app.add_option("--auto-lod", o.auto_lod, "on or off (field scene)")->check(CLI::IsMember({"on", "off"}));
+    app.add_option("--cull", o.cull, "Field scene: frustum culling on (default) or off")
+        ->check(CLI::IsMember({"on", "off"}));
     app.add_option("--tau", o.tau, "Automatic LOD: largest projected error in pixels")->check(CLI::Range(0.01, 1000.0));
     app.add_option("--grid", o.grid, "Field scene: instances per side")->check(CLI::Range(1, 32));
     app.add_option("--frames", o.frames, "Field scene: frames to render");

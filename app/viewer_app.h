@@ -22,6 +22,7 @@ struct Options {
     long long faces = -1;
     std::string view = "angled-right", views = "all", size = "640x480", out, compare, scene = "single", auto_lod = "on";
     std::string backend = "auto";
+    std::string cull = "on"; ///< field scene: frustum culling
     std::string mode = "single"; ///< window: start in single, compare or field mode
     std::string up = "y";        ///< the model's up axis: y, or z for scans such as bunny_holes
     std::string bands;           ///< field scene with --auto-lod off: "P0,P1,P2" percentages for 3 distance bands
@@ -79,6 +80,7 @@ struct FieldSettings {
     const Camera* camera = nullptr; ///< the field's own camera (null: field_camera())
     DrawStyle style;
     bool count_pixels = false; ///< FieldStats::covered_pixels from the last frame's depth buffer
+    bool cull = true;          ///< skip instances outside the view frustum
 };
 /// Where the field scene looks from unless told otherwise: low over the first row.
 Camera field_camera();
@@ -87,6 +89,7 @@ struct FieldStats {
     std::vector<size_t> levels;
     size_t triangles = 0;
     size_t covered_pixels = 0; ///< pixels the instances cover (count_pixels only)
+    size_t culled = 0;         ///< instances outside the view frustum, not drawn
 };
 FieldStats run_field_frames(Renderer& renderer, const Scene& scene, const lod::ProgressiveSequence& seq,
                             std::vector<std::unique_ptr<GpuMesh>>& instances, const FieldSettings& settings, int width,

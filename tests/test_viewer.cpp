@@ -342,3 +342,24 @@ TEST(Viewer, UpAxisTurnsAZUpScanUpright) {
                   .exit_code,
               2);
 }
+
+TEST(Viewer, FieldCullsWhatIsOffScreenAndNothingElse) {
+    // issue 12 §4: instances outside the view frustum are neither replayed nor drawn; the picture
+    // (its covered pixels) is the same
+    auto field = [&](const char* cull) {
+        return lodtest::run(lodview() + " --headless --mesh " + lodtest::asset("cow.off") +
+                            " --scene field --auto-lod on --frames 2 --size 320x240 --json --cull " + cull);
+    };
+    auto on = field("on"), off = field("off");
+    ASSERT_EQ(on.exit_code, 0) << on.err;
+    ASSERT_EQ(off.exit_code, 0) << off.err;
+    auto number = [](const std::string& json, const std::string& key) {
+        size_t at = json.find("\"" + key + "\": ");
+        return at == std::string::npos ? -1.0 : std::atof(json.c_str() + at + key.size() + 4);
+    };
+    EXPECT_GT(number(on.out, "culled_instances"), 10) << on.out;
+    EXPECT_EQ(number(off.out, "culled_instances"), 0) << off.out;
+    EXPECT_LT(number(on.out, "triangles_drawn"), 0.8 * number(off.out, "triangles_drawn"));
+    EXPECT_EQ(number(on.out, "covered_pixels"), number(off.out, "covered_pixels"));
+    EXPECT_GT(number(on.out, "covered_pixels"), 1000);
+}
