@@ -12,8 +12,8 @@
 #include "sequence.h"
 
 #include <CLI/CLI.hpp>
-#include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/matrix_access.hpp>
+#include <glm/gtc/matrix_transform.hpp>
 #include <stb_easy_font.h>
 #include <stb_image_write.h>
 

@@ -21,6 +21,8 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <mutex>
 #include <sstream>
 #include <sys/stat.h>
@@ -29,6 +31,37 @@
 namespace lodview {
 
 namespace {
+
+// Recently opened files: one path a line in the config directory beside imgui.ini.
+std::string config_file(const char* name);
+std::vector<std::string> load_recent() {
+    std::vector<std::string> list;
+    std::string path = config_file("recent.txt");
+    if (path.empty()) return list;
+    std::ifstream in(path);
+    for (std::string line; std::getline(in, line) && list.size() < 8;)
+        if (!line.empty()) list.push_back(line);
+    return list;
+}
+void remember(std::vector<std::string>& recent, const std::string& opened) {
+    std::string absolute = opened;
+    std::error_code ec;
+    auto canonical = std::filesystem::weakly_canonical(opened, ec);
+    if (!ec) absolute = canonical.string();
+    recent.erase(std::remove(recent.begin(), recent.end(), absolute), recent.end());
+    recent.insert(recent.begin(), absolute);
+    if (recent.size() > 8) recent.resize(8);
+    std::string path = config_file("recent.txt");
+    if (path.empty()) return;
+    std::string text;
+    for (const std::string& r : recent)
+        text += r + "\n";
+    try {
+        lod::write_file_atomic(path, text);
+    } catch (const std::exception&) {
+        // a read-only config directory: the list lives for this session only
+    }
+}
 
 // What the method combos offer: every measure and reading, "fastest", then each blend built in
 // this session ("blend 1", ...), so a blend stays selectable after another method is picked.
@@ -59,6 +92,10 @@ struct UiState {
     int compare_count = 4;
     int compare_methods[8] = {0, 1, 2, 3, 4, 5, 6, 7}; // indices into Viewer::entries, one per viewport
     bool help = false;
+    std::vector<float> frame_history;       // the last 120 frame times, ms (the frame graph)
+    std::vector<std::string> recent;        // recently opened files, newest first
+    bool browser = false;                   // the file browser is open
+    std::string browser_dir;                // ... and shows this directory
     int up_axis = 0;                        // 0: +y up, 1: +z up (bug 8)
     std::array<float, 4> panel{0, 0, 0, 0}; // the panel's x, y, width, height this frame
     bool fit_request = false;               // fit the model to the free area
@@ -154,6 +191,7 @@ struct Viewer {
             builds.enqueue(missing);
             select(entries[size_t(ui.method)].method);
             ui.status = "opened " + path;
+            remember(ui.recent, path);
         } catch (const std::exception& e) {
             ui.status = e.what(); // the old model stays
         }
@@ -339,6 +377,50 @@ void on_drop(GLFWwindow*, int count, const char** paths) {
     if (count > 0 && g_viewer) g_viewer->open(paths[0]);
 }
 
+// An ImGui-drawn file browser (issue 12 §2): directories, and the files lodview reads.
+void draw_browser(Viewer& v) {
+    UiState& ui = v.ui;
+    if (!ui.browser) return;
+    ImGui::SetNextWindowSize(ImVec2(520, 420), ImGuiCond_FirstUseEver);
+    if (!ImGui::Begin("Open a mesh", &ui.browser)) {
+        ImGui::End();
+        return;
+    }
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    fs::path dir(ui.browser_dir);
+    ImGui::TextWrapped("%s", dir.string().c_str());
+    if (ImGui::Button("..")) ui.browser_dir = dir.parent_path().string();
+    std::vector<fs::directory_entry> entries;
+    for (fs::directory_iterator it(dir, fs::directory_options::skip_permission_denied, ec), end; !ec && it != end;
+         it.increment(ec))
+        entries.push_back(*it);
+    std::sort(entries.begin(), entries.end(), [](const fs::directory_entry& a, const fs::directory_entry& b) {
+        std::error_code e1, e2;
+        bool da = a.is_directory(e1), db = b.is_directory(e2);
+        return da != db ? da : a.path().filename() < b.path().filename();
+    });
+    ImGui::BeginChild("entries", ImVec2(0, 0), true);
+    for (const fs::directory_entry& e : entries) {
+        std::error_code e1;
+        std::string name = e.path().filename().string();
+        if (e.is_directory(e1)) {
+            if (ImGui::Selectable((name + "/").c_str())) ui.browser_dir = e.path().string();
+            continue;
+        }
+        std::string ext = e.path().extension().string();
+        for (char& c : ext)
+            c = char(std::tolower((unsigned char)c));
+        if (ext != ".obj" && ext != ".off" && ext != ".ply" && ext != ".lodseq") continue;
+        if (ImGui::Selectable(name.c_str())) {
+            ui.browser = false;
+            v.open(e.path().string());
+        }
+    }
+    ImGui::EndChild();
+    ImGui::End();
+}
+
 void draw_panel(Viewer& v) {
     UiState& ui = v.ui;
     // Issue 12, bug 8: a wider panel at first use; it can be resized (its corner) and collapsed
@@ -350,6 +432,21 @@ void draw_panel(Viewer& v) {
     bool enter = ImGui::InputText("file", ui.path, sizeof ui.path, ImGuiInputTextFlags_EnterReturnsTrue);
     ImGui::SameLine();
     if (ImGui::Button("Open") || enter) v.open(ui.path);
+    ImGui::SameLine();
+    if (ImGui::Button("Browse...")) {
+        ui.browser = true;
+        std::error_code ec;
+        std::filesystem::path at = std::filesystem::absolute(ui.path, ec).parent_path();
+        ui.browser_dir =
+            !ec && std::filesystem::is_directory(at, ec) ? at.string() : std::filesystem::current_path(ec).string();
+    }
+    if (!ui.recent.empty() && ImGui::BeginCombo("recent", "recent files")) {
+        std::string chosen;
+        for (const std::string& r : ui.recent)
+            if (ImGui::Selectable(r.c_str())) chosen = r;
+        ImGui::EndCombo();
+        if (!chosen.empty()) v.open(chosen);
+    }
     if (v.builds.busy()) {
         // per-method progress of the background builds (bug 7)
         for (auto& job : v.builds.jobs()) {
@@ -424,11 +521,35 @@ void draw_panel(Viewer& v) {
                         ui.frame_ms);
         ImGui::Text("error bound %.4f of the diagonal", m.replayer().error());
     }
+    if (!ui.frame_history.empty()) {
+        float sum = 0;
+        for (float f : ui.frame_history)
+            sum += f;
+        float mean = sum / float(ui.frame_history.size());
+        char overlay[64];
+        std::snprintf(overlay, sizeof overlay, "%.1f ms, %.0f fps (mean of %zu)", mean,
+                      mean > 0 ? 1000.0f / mean : 0.0f, ui.frame_history.size());
+        ImGui::PlotLines("frame ms", ui.frame_history.data(), int(ui.frame_history.size()), 0, overlay, 0.0f, FLT_MAX,
+                         ImVec2(0, 40));
+    }
     if (ImGui::Checkbox("smooth", &ui.smooth)) v.apply_level();
     ImGui::SameLine();
     ImGui::Checkbox("wireframe", &ui.wireframe);
     ImGui::SameLine();
     ImGui::Checkbox("classes / boundary", &ui.classes);
+    if (ui.classes) {
+        // the legend: the shader's class colours (shaders/mesh.frag) and the boundary lines
+        const std::pair<ImVec4, const char*> legend[] = {{ImVec4(0.89f, 0.89f, 0.89f, 1), "Centre"},
+                                                         {ImVec4(1.0f, 0.77f, 0.35f, 1), "Boundary"},
+                                                         {ImVec4(0.95f, 0.35f, 0.35f, 1), "Locked"},
+                                                         {ImVec4(1.0f, 0.70f, 0.0f, 1), "boundary edges"}};
+        for (size_t i = 0; i < 4; ++i) {
+            if (i) ImGui::SameLine();
+            ImGui::ColorButton(legend[i].second, legend[i].first, ImGuiColorEditFlags_NoTooltip, ImVec2(12, 12));
+            ImGui::SameLine();
+            ImGui::TextUnformatted(legend[i].second);
+        }
+    }
     const View views[4] = {View::AngledRight, View::Right, View::Left, View::AngledLeft};
     for (int i = 0; i < 4; ++i) {
         if (i) ImGui::SameLine();
@@ -477,12 +598,14 @@ void draw_panel(Viewer& v) {
     ImVec2 at = ImGui::GetWindowPos(), size = ImGui::GetWindowSize();
     ui.panel = {at.x, at.y, size.x, size.y};
     ImGui::End();
+    draw_browser(v);
 }
 
 } // namespace
 
-// $XDG_CONFIG_HOME/lodlab/imgui.ini, else ~/.config/lodlab/imgui.ini (created), else "".
-static std::string imgui_settings_path() {
+namespace {
+// $XDG_CONFIG_HOME/lodlab/NAME, else ~/.config/lodlab/NAME (the directory created), else "".
+std::string config_file(const char* name) {
     std::string base;
     if (const char* xdg = std::getenv("XDG_CONFIG_HOME"); xdg && *xdg)
         base = xdg;
@@ -495,8 +618,11 @@ static std::string imgui_settings_path() {
     ::mkdir(dir.c_str(), 0755);
     struct stat st;
     if (::stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode)) return "";
-    return dir + "/imgui.ini";
+    return dir + "/" + name;
 }
+} // namespace
+
+static std::string imgui_settings_path() { return config_file("imgui.ini"); }
 
 int run_window(const Options& options) {
     InputQueue input;
@@ -545,6 +671,7 @@ int run_window(const Options& options) {
         viewer.ui.wireframe = options.wireframe;
         viewer.ui.classes = options.classes;
         viewer.ui.auto_lod = options.auto_lod == "on";
+        viewer.ui.recent = load_recent();
         viewer.ui.tau = float(options.tau);
         View start_view;
         if (!parse_view(options.view, &start_view)) throw UsageError("unknown view '" + options.view + "'");
@@ -746,6 +873,8 @@ int run_window(const Options& options) {
             glfwSwapBuffers(window);
             viewer.ui.frame_ms =
                 std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - frame_start).count();
+            viewer.ui.frame_history.push_back(float(viewer.ui.frame_ms));
+            if (viewer.ui.frame_history.size() > 120) viewer.ui.frame_history.erase(viewer.ui.frame_history.begin());
         }
         g_viewer = nullptr;
     }

@@ -22,7 +22,7 @@ struct Options {
     long long faces = -1;
     std::string view = "angled-right", views = "all", size = "640x480", out, compare, scene = "single", auto_lod = "on";
     std::string backend = "auto";
-    std::string cull = "on"; ///< field scene: frustum culling
+    std::string cull = "on";     ///< field scene: frustum culling
     std::string mode = "single"; ///< window: start in single, compare or field mode
     std::string up = "y";        ///< the model's up axis: y, or z for scans such as bunny_holes
     std::string bands;           ///< field scene with --auto-lod off: "P0,P1,P2" percentages for 3 distance bands

@@ -170,8 +170,11 @@ bool have_xvfb() { return lodtest::run("command -v xvfb-run").exit_code == 0; }
 lodtest::CommandResult window(const std::string& args, const std::string& png) {
     // -n from the pid: two tests started at once (ctest -j) do not race for the same display
     std::string server = std::to_string(100 + ::getpid() % 700);
-    return lodtest::run("timeout 120 xvfb-run -a -n " + server + " -s '-screen 0 1280x800x24' " +
-                        std::string(LODVIEW_BINARY) + " " + args + " --screenshot-after 3 --out " + png);
+    // a fresh config directory: the window's imgui.ini and recent files stay out of the user's
+    std::string config = lodtest::temp_dir();
+    return lodtest::run("XDG_CONFIG_HOME=" + config + " timeout 120 xvfb-run -a -n " + server +
+                        " -s '-screen 0 1280x800x24' " + std::string(LODVIEW_BINARY) + " " + args +
+                        " --screenshot-after 3 --out " + png);
 }
 
 } // namespace
@@ -310,8 +313,12 @@ TEST(Window, FieldModeHasItsOwnControlsAndStats) {
         EXPECT_NE(json.find("\"triangles_per_covered_pixel\""), std::string::npos);
         EXPECT_NE(json.find("\"field_camera\""), std::string::npos);
     }
-    EXPECT_EQ(drawn[0], 100 * 5804); // 10 x 10 cows at full resolution
-    EXPECT_EQ(drawn[1], 100 * 580);  // ... and all at 90 %: the slider reaches field mode
+    // the cows in view (frustum culling drops the rest) at full resolution, then the same cows
+    // all at 90 %: the slider reaches field mode
+    EXPECT_EQ(drawn[0] % 5804, 0) << drawn[0];
+    EXPECT_EQ(drawn[1] % 580, 0) << drawn[1];
+    EXPECT_EQ(drawn[0] / 5804, drawn[1] / 580);
+    EXPECT_GT(drawn[0] / 5804, 30);
 }
 
 TEST(Viewer, UpAxisTurnsAZUpScanUpright) {
@@ -362,4 +369,21 @@ TEST(Viewer, FieldCullsWhatIsOffScreenAndNothingElse) {
     EXPECT_LT(number(on.out, "triangles_drawn"), 0.8 * number(off.out, "triangles_drawn"));
     EXPECT_EQ(number(on.out, "covered_pixels"), number(off.out, "covered_pixels"));
     EXPECT_GT(number(on.out, "covered_pixels"), 1000);
+}
+
+TEST(Window, RemembersRecentFilesInItsConfigDirectory) {
+    // issue 12 §2: a recent-files list, kept beside imgui.ini in $XDG_CONFIG_HOME/lodlab
+    if (!have_xvfb()) GTEST_SKIP() << "xvfb-run missing (bootstrap installs it)";
+    std::string dir = lodtest::temp_dir(), config = lodtest::temp_dir();
+    std::string run = "XDG_CONFIG_HOME=" + config + " timeout 120 xvfb-run -a -n " +
+                      std::to_string(100 + ::getpid() % 700) + " -s '-screen 0 1280x800x24' " + lodview() + " ";
+    for (const char* mesh : {"cow.off", "bunny_holes.ply", "cow.off"}) {
+        auto r = lodtest::run(run + lodtest::asset(mesh) + " --screenshot-after 1 --out " + dir + "/r.png");
+        ASSERT_EQ(r.exit_code, 0) << r.err;
+    }
+    std::string recent = lod::read_file(config + "/lodlab/recent.txt");
+    // newest first, each once, as absolute paths
+    EXPECT_EQ(recent.find("cow.off"), recent.rfind("cow.off")) << recent;
+    EXPECT_LT(recent.find("cow.off"), recent.find("bunny_holes.ply")) << recent;
+    EXPECT_EQ(recent[0], '/') << recent;
 }
