@@ -44,7 +44,8 @@ int key_code(const std::string& name) {
                                                      {"f1", GLFW_KEY_F1},
                                                      {"escape", GLFW_KEY_ESCAPE},
                                                      {"enter", GLFW_KEY_ENTER},
-                                                     {"shift", GLFW_KEY_LEFT_SHIFT}};
+                                                     {"shift", GLFW_KEY_LEFT_SHIFT},
+                                                     {"backspace", GLFW_KEY_BACKSPACE}};
     auto it = named.find(name);
     if (it != named.end()) return it->second;
     if (name.size() == 1 && std::isalpha((unsigned char)name[0])) return GLFW_KEY_A + (std::toupper(name[0]) - 'A');
@@ -88,6 +89,9 @@ void InputQueue::drain() {
         case Kind::Scroll:
             ImGui_ImplGlfw_ScrollCallback(window_, e.dx, e.dy);
             break;
+        case Kind::Move: // the backend polls the cursor position each frame
+            glfwSetCursorPos(window_, e.dx, e.dy);
+            break;
         }
         queue_.pop_front();
     }
@@ -113,23 +117,35 @@ void InputQueue::load_script(const std::string& path) {
         if (kind == "key") {
             std::string name, action;
             if (!(ss >> name >> action)) throw bad("expected key NAME press|release|tap");
-            int mods = 0;
+            int mods = 0, modifier = 0;
             if (name.rfind("shift+", 0) == 0) {
-                mods = GLFW_MOD_SHIFT;
+                mods = GLFW_MOD_SHIFT, modifier = GLFW_KEY_LEFT_SHIFT;
                 name = name.substr(6);
+            } else if (name.rfind("ctrl+", 0) == 0) {
+                mods = GLFW_MOD_CONTROL, modifier = GLFW_KEY_LEFT_CONTROL;
+                name = name.substr(5);
             }
             int code = key_code(name);
             if (code < 0) throw bad("unknown key '" + name + "'");
             if (action != "press" && action != "release" && action != "tap")
                 throw bad("unknown action '" + action + "'");
-            if (mods) script_.push_back({frame, {Kind::Key, GLFW_KEY_LEFT_SHIFT, GLFW_PRESS, 0}});
+            if (mods) script_.push_back({frame, {Kind::Key, modifier, GLFW_PRESS, 0}});
             if (action != "release") script_.push_back({frame, {Kind::Key, code, GLFW_PRESS, mods}});
             if (action != "press") script_.push_back({frame, {Kind::Key, code, GLFW_RELEASE, mods}});
-            if (mods) script_.push_back({frame, {Kind::Key, GLFW_KEY_LEFT_SHIFT, GLFW_RELEASE, 0}});
+            if (mods) script_.push_back({frame, {Kind::Key, modifier, GLFW_RELEASE, 0}});
         } else if (kind == "char") {
             std::string c;
             if (!(ss >> c) || c.size() != 1) throw bad("expected char C");
             script_.push_back({frame, {Kind::Char, (unsigned char)c[0]}});
+        } else if (kind == "text") {
+            std::string text;
+            if (!(ss >> text)) throw bad("expected text STRING");
+            for (char c : text)
+                script_.push_back({frame, {Kind::Char, (unsigned char)c}});
+        } else if (kind == "move") {
+            double x, y;
+            if (!(ss >> x >> y)) throw bad("expected move X Y");
+            script_.push_back({frame, {Kind::Move, 0, 0, 0, x, y}});
         } else if (kind == "button") {
             std::string which, action;
             if (!(ss >> which >> action)) throw bad("expected button left|right|middle press|release");

@@ -18,13 +18,13 @@ namespace lodview {
 
 class InputQueue {
 public:
-    enum class Kind { Key, Char, Button, Scroll };
+    enum class Kind { Key, Char, Button, Scroll, Move };
     struct Event {
         Kind kind;
         int code = 0;   ///< GLFW key, button, or the character
         int action = 0; ///< GLFW_PRESS / GLFW_RELEASE / GLFW_REPEAT
         int mods = 0;
-        double dx = 0, dy = 0; ///< scroll
+        double dx = 0, dy = 0; ///< scroll; Move: the cursor's new window position
     };
 
     /// Takes over GLFW's key, char, mouse-button and scroll callbacks of `window` (ImGui's backend
@@ -36,11 +36,12 @@ public:
     bool empty() const { return queue_.empty(); }
 
     /// Reads a scripted event file: one event a line, `FRAME key NAME press|release|tap`
-    /// (`tap`: press and release in the same frame), `FRAME char C`, `FRAME button
-    /// left|right|middle press|release`, `FRAME scroll DY`; `#` starts a comment. NAME: a letter
+    /// (`tap`: press and release in the same frame), `FRAME char C`, `FRAME text STRING` (one
+    /// char event per character), `FRAME button left|right|middle press|release`, `FRAME scroll
+    /// DY`, `FRAME move X Y` (the cursor, in window pixels); `#` starts a comment. NAME: a letter
     /// or digit, minus, equal, slash, kp_add, kp_subtract, page_up, page_down, home, end, f1,
-    /// escape, optionally after `shift+`. The events enter the queue at their frame, as if the
-    /// callbacks had delivered them then. Throws std::runtime_error naming the file and line.
+    /// escape, enter, backspace, optionally after `shift+` or `ctrl+`. The events enter the queue at their frame, as if
+    /// the callbacks had delivered them then. Throws std::runtime_error naming the file and line.
     void load_script(const std::string& path);
     /// Moves the scripted events of `frame` into the queue.
     void feed_script(long long frame);

@@ -387,3 +387,30 @@ TEST(Window, RemembersRecentFilesInItsConfigDirectory) {
     EXPECT_LT(recent.find("cow.off"), recent.find("bunny_holes.ply")) << recent;
     EXPECT_EQ(recent[0], '/') << recent;
 }
+
+TEST(Window, OpenThroughThePathBoxKeepsTheOldMeshOnAnError) {
+    // issue 12 §3, through the real input path: click the path box, select all, type, Enter.
+    // A file that cannot be read shows its error and leaves the cow up; a good one replaces it.
+    if (!have_xvfb()) GTEST_SKIP() << "xvfb-run missing (bootstrap installs it)";
+    std::string dir = lodtest::temp_dir();
+    auto script = [&](const std::string& name, const std::string& path) {
+        // the path box of a panel at its first-use place (a fresh config directory per run)
+        std::ofstream(dir + "/" + name) << "1 move 120 46\n2 button left press\n3 button left release\n"
+                                           "4 key ctrl+a tap\n5 text "
+                                        << path << "\n6 key enter tap\n";
+        return dir + "/" + name;
+    };
+    auto r = window(lodtest::asset("cow.off") + " --percent 50 --events " + script("bad.txt", dir + "/missing.obj"),
+                    dir + "/bad.png");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    std::string json = lod::read_file(dir + "/bad.json");
+    EXPECT_NE(json.find("missing.obj: cannot open"), std::string::npos) << json;
+    EXPECT_NE(json.find("\"faces\": 2902"), std::string::npos) << json; // still the cow, at 50 %
+    r = window(lodtest::asset("cow.off") + " --percent 50 --events " +
+                   script("good.txt", lodtest::asset("bunny_holes.ply")),
+               dir + "/good.png");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    json = lod::read_file(dir + "/good.json");
+    EXPECT_NE(json.find("opened " + lodtest::asset("bunny_holes.ply")), std::string::npos) << json;
+    EXPECT_NE(json.find("\"level\": 943"), std::string::npos) << json; // 50 % of its 1887 vertices
+}
