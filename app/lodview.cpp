@@ -391,12 +391,31 @@ FieldStats run_field_frames(Renderer& renderer, const Scene& scene, const lod::P
         auto start = std::chrono::steady_clock::now();
         renderer.begin_frame(0, 0, width, height);
         size_t triangles = 0, culled = 0;
+        // Triangle budget (issue 12 §4): one tau for the instances in view, the smallest that fits
+        std::vector<size_t> budget_levels(size_t(n * n), 0);
+        if (settings.auto_lod && settings.budget > 0) {
+            std::vector<double> pixels;
+            std::vector<int> which;
+            for (int i = 0; i < n * n; ++i) {
+                glm::vec3 offset(float(i % n - (n - 1) / 2.0) * settings.spacing, 0.0f,
+                                 -float(i / n) * settings.spacing);
+                if (settings.cull && !visible(offset)) continue;
+                pixels.push_back(camera.pixels_per_unit(glm::length(offset - eye), height));
+                which.push_back(i);
+            }
+            std::vector<size_t> levels;
+            stats.tau_used = lod::levels_for_budget(seq, pixels, settings.budget, &levels);
+            for (size_t k = 0; k < which.size(); ++k)
+                budget_levels[size_t(which[k])] = levels[k];
+        }
         for (int i = 0; i < n * n; ++i) {
             // rows recede into the distance: row r sits at z = -r * spacing
             glm::vec3 offset(float(i % n - (n - 1) / 2.0) * settings.spacing, 0.0f, -float(i / n) * settings.spacing);
             GpuMesh& m = *instances[size_t(i)];
             size_t level = 0;
-            if (settings.auto_lod) {
+            if (settings.auto_lod && settings.budget > 0) {
+                level = budget_levels[size_t(i)];
+            } else if (settings.auto_lod) {
                 float depth = glm::length(offset - eye);
                 double pixels = camera.pixels_per_unit(depth, height); // unit diagonal -> pixels
                 level = lod::select_level(seq, pixels, settings.tau_pixels, m.level());
@@ -456,6 +475,8 @@ int run_field(const Options& o) {
     settings.fixed_percent = o.percent; // auto LOD off, no bands: every instance at --percent
     settings.count_pixels = true;
     settings.cull = o.cull == "on";
+    if (o.budget < 0) throw UsageError("--budget must be a number of triangles (0: off)");
+    settings.budget = size_t(o.budget);
     settings.style.smooth = o.smooth;
     settings.style.wireframe = o.wireframe;
     if (!o.bands.empty()) {
@@ -468,12 +489,40 @@ int run_field(const Options& o) {
     }
     std::vector<std::unique_ptr<GpuMesh>> instances;
     FieldStats stats = run_field_frames(renderer, scene, seq, instances, settings, w, h, o.frames);
+    std::vector<unsigned char> frame = target.read_rgb();
     if (!o.out.empty()) {
         Image img;
         img.width = w;
         img.height = h;
-        img.rgb = target.read_rgb();
+        img.rgb = frame;
         write_png(o.out, img);
+    }
+    // --reference (issue 12 §4): the same camera with every instance at full resolution; the share
+    // of the covered pixels (covered in either frame) that differ by more than 8/255 in a channel
+    double differing = -1;
+    if (o.reference) {
+        FieldSettings full = settings;
+        full.auto_lod = false;
+        full.band_percent.clear();
+        full.fixed_percent = 0;
+        std::vector<std::unique_ptr<GpuMesh>> reference_instances;
+        run_field_frames(renderer, scene, seq, reference_instances, full, w, h, 1);
+        std::vector<unsigned char> reference = target.read_rgb();
+        const unsigned char* bg = &reference[0]; // the top-left pixel: background
+        size_t covered = 0, differ = 0;
+        for (size_t i = 0; i + 2 < frame.size(); i += 3) {
+            auto is_bg = [&](const std::vector<unsigned char>& f) {
+                return std::abs(f[i] - bg[0]) + std::abs(f[i + 1] - bg[1]) + std::abs(f[i + 2] - bg[2]) == 0;
+            };
+            if (is_bg(frame) && is_bg(reference)) continue;
+            ++covered;
+            for (int c = 0; c < 3; ++c)
+                if (std::abs(int(frame[i + c]) - int(reference[i + c])) > 8) {
+                    ++differ;
+                    break;
+                }
+        }
+        differing = covered ? double(differ) / double(covered) : 0.0;
     }
     std::vector<double> sorted = stats.frame_ms;
     std::sort(sorted.begin(), sorted.end());
@@ -501,6 +550,9 @@ int run_field(const Options& o) {
         .integer("triangles_drawn", (long long)stats.triangles)
         .integer("covered_pixels", (long long)stats.covered_pixels)
         .integer("culled_instances", (long long)stats.culled)
+        .integer("budget", (long long)settings.budget)
+        .num("differing_pixels_fraction", differing)
+        .num("tau_used", settings.budget > 0 ? stats.tau_used : settings.tau_pixels)
         .num("triangles_per_covered_pixel",
              stats.covered_pixels ? double(stats.triangles) / double(stats.covered_pixels) : 0.0)
         .integer("full_triangles", (long long)(stats.levels.size() * seq.triangle_count))
@@ -549,6 +601,12 @@ int main(int argc, char** argv) {
     app.add_option("--scene", o.scene, "field: a grid of instances receding into the distance")
         ->check(CLI::IsMember({"single", "field"}));
     app.add_option("--auto-lod", o.auto_lod, "on or off (field scene)")->check(CLI::IsMember({"on", "off"}));
+    app.add_flag("--reference", o.reference,
+                 "Field scene: also render every instance at full resolution and report the share of covered "
+                 "pixels that differ by more than 8/255 (differing_pixels_fraction)");
+    app.add_option("--budget", o.budget,
+                   "Field scene, automatic LOD: at most this many triangles a frame, the smallest tau that fits "
+                   "(0, the default: tau decides)");
     app.add_option("--cull", o.cull, "Field scene: frustum culling on (default) or off")
         ->check(CLI::IsMember({"on", "off"}));
     app.add_option("--tau", o.tau, "Automatic LOD: largest projected error in pixels")->check(CLI::Range(0.01, 1000.0));

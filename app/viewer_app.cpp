@@ -96,6 +96,7 @@ struct UiState {
     std::vector<std::string> recent;        // recently opened files, newest first
     bool browser = false;                   // the file browser is open
     std::string browser_dir;                // ... and shows this directory
+    int budget = 0;                         // field: triangles a frame (0: tau rules)
     int up_axis = 0;                        // 0: +y up, 1: +z up (bug 8)
     std::array<float, 4> panel{0, 0, 0, 0}; // the panel's x, y, width, height this frame
     bool fit_request = false;               // fit the model to the free area
@@ -580,6 +581,7 @@ void draw_panel(Viewer& v) {
     if (ui.mode == 2) {
         ImGui::Checkbox("automatic LOD", &ui.auto_lod);
         ImGui::SliderFloat("tau (pixels)", &ui.tau, 0.1f, 10.0f);
+        if (ui.auto_lod) ImGui::SliderInt("triangle budget", &ui.budget, 0, 2000000, ui.budget ? "%d" : "off");
         if (!ui.auto_lod) ImGui::Checkbox("distance bands 0 / 60 / 90 %", &ui.bands);
         if (!ui.auto_lod && !ui.bands) ImGui::TextDisabled("every instance at the percentage above");
         if (ImGui::Button("reset field camera")) ui.field_camera = field_camera();
@@ -673,6 +675,7 @@ int run_window(const Options& options) {
         viewer.ui.auto_lod = options.auto_lod == "on";
         viewer.ui.recent = load_recent();
         viewer.ui.tau = float(options.tau);
+        viewer.ui.budget = int(std::min<long long>(options.budget, 2000000));
         View start_view;
         if (!parse_view(options.view, &start_view)) throw UsageError("unknown view '" + options.view + "'");
         viewer.ui.camera = camera_for_view(start_view);
@@ -819,6 +822,7 @@ int run_window(const Options& options) {
                 FieldSettings fs;
                 fs.auto_lod = ui.auto_lod;
                 fs.tau_pixels = ui.tau;
+                fs.budget = size_t(std::max(0, ui.budget));
                 if (!fs.auto_lod && ui.bands) fs.band_percent = {0.0, 60.0, 90.0};
                 fs.fixed_percent = ui.percent; // auto LOD off, no bands: the slider sets every instance
                 fs.camera = &ui.field_camera;

@@ -23,6 +23,8 @@ struct Options {
     std::string view = "angled-right", views = "all", size = "640x480", out, compare, scene = "single", auto_lod = "on";
     std::string backend = "auto";
     std::string cull = "on";     ///< field scene: frustum culling
+    long long budget = 0;        ///< field scene: triangle budget per frame (0: off)
+    bool reference = false;      ///< field scene: compare with a full-resolution frame
     std::string mode = "single"; ///< window: start in single, compare or field mode
     std::string up = "y";        ///< the model's up axis: y, or z for scans such as bunny_holes
     std::string bands;           ///< field scene with --auto-lod off: "P0,P1,P2" percentages for 3 distance bands
@@ -81,6 +83,7 @@ struct FieldSettings {
     DrawStyle style;
     bool count_pixels = false; ///< FieldStats::covered_pixels from the last frame's depth buffer
     bool cull = true;          ///< skip instances outside the view frustum
+    size_t budget = 0;         ///< auto LOD: at most this many triangles a frame (0: tau rules)
 };
 /// Where the field scene looks from unless told otherwise: low over the first row.
 Camera field_camera();
@@ -90,6 +93,7 @@ struct FieldStats {
     size_t triangles = 0;
     size_t covered_pixels = 0; ///< pixels the instances cover (count_pixels only)
     size_t culled = 0;         ///< instances outside the view frustum, not drawn
+    double tau_used = 0;       ///< budget mode: the tau the budget came to (pixels)
 };
 FieldStats run_field_frames(Renderer& renderer, const Scene& scene, const lod::ProgressiveSequence& seq,
                             std::vector<std::unique_ptr<GpuMesh>>& instances, const FieldSettings& settings, int width,

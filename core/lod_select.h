@@ -18,4 +18,12 @@ size_t coarsest_level_within(const ProgressiveSequence& seq, double pixels_per_d
 size_t select_level(const ProgressiveSequence& seq, double pixels_per_diagonal, double tau_pixels, size_t current_level,
                     double hysteresis = 1.25);
 
+/// Triangle-budget mode (issue 12 §4): the smallest tau for which the coarsest levels within tau
+/// of every instance draw at most `budget` triangles together, found by bisection on log tau
+/// (projected error and triangle counts are both monotone in the level). `pixels_per_diagonal`
+/// holds one entry per instance; `levels` gets each one's level. When even the coarsest levels
+/// exceed the budget, those are returned with tau = infinity. O(iterations x n log L).
+double levels_for_budget(const ProgressiveSequence& seq, const std::vector<double>& pixels_per_diagonal, size_t budget,
+                         std::vector<size_t>* levels);
+
 } // namespace lod

@@ -50,3 +50,37 @@ TEST(LodSelect, HysteresisNeverOscillates) {
     }
     EXPECT_LE(switches, 2);
 }
+
+TEST(LodSelect, TriangleBudgetIsMetWithTheSmallestTau) {
+    Mesh cow = read_mesh(lodtest::asset("cow.off"));
+    SimplifyOptions o;
+    ProgressiveSequence seq = build_sequence(cow, o);
+    std::vector<double> pixels;
+    for (int i = 0; i < 50; ++i)
+        pixels.push_back(40.0 + 20.0 * i); // near and far instances
+    auto total = [&](const std::vector<size_t>& levels) {
+        size_t t = 0;
+        for (size_t l : levels)
+            t += seq.level_triangle_count(l);
+        return t;
+    };
+    std::vector<size_t> levels;
+    for (size_t budget : {size_t(20000), size_t(60000), size_t(150000)}) {
+        double tau = levels_for_budget(seq, pixels, budget, &levels);
+        ASSERT_EQ(levels.size(), pixels.size());
+        EXPECT_LE(total(levels), budget) << budget;
+        EXPECT_TRUE(std::isfinite(tau));
+        // each level is the coarsest within tau, and a slightly smaller tau would not fit
+        for (size_t i = 0; i < pixels.size(); ++i)
+            EXPECT_EQ(levels[i], coarsest_level_within(seq, pixels[i], tau));
+        std::vector<size_t> finer(pixels.size());
+        for (size_t i = 0; i < pixels.size(); ++i)
+            finer[i] = coarsest_level_within(seq, pixels[i], 0.98 * tau);
+        EXPECT_GT(total(finer), budget) << budget;
+    }
+    // everything at full detail fits a large budget; nothing fits a budget of one triangle
+    EXPECT_EQ(levels_for_budget(seq, pixels, 50 * 5804, &levels), 0.0);
+    EXPECT_EQ(total(levels), 50u * 5804u);
+    EXPECT_TRUE(std::isinf(levels_for_budget(seq, pixels, 1, &levels)));
+    EXPECT_EQ(levels[0], seq.collapse_count());
+}

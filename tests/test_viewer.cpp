@@ -414,3 +414,30 @@ TEST(Window, OpenThroughThePathBoxKeepsTheOldMeshOnAnError) {
     EXPECT_NE(json.find("opened " + lodtest::asset("bunny_holes.ply")), std::string::npos) << json;
     EXPECT_NE(json.find("\"level\": 943"), std::string::npos) << json; // 50 % of its 1887 vertices
 }
+
+TEST(Viewer, FieldBudgetAndReferenceComparison) {
+    // issue 12 §4: --budget caps the triangles of a frame; --reference compares the frame with
+    // every instance at full resolution (identical frames: nothing differs)
+    auto field = [&](const std::string& args) {
+        auto r = lodtest::run(lodview() + " --headless --mesh " + lodtest::asset("cow.off") +
+                              " --scene field --frames 2 --size 320x240 --json --reference " + args);
+        EXPECT_EQ(r.exit_code, 0) << r.err;
+        return r.out;
+    };
+    auto number = [](const std::string& json, const std::string& key) {
+        size_t at = json.find("\"" + key + "\": ");
+        return at == std::string::npos ? -1.0 : std::atof(json.c_str() + at + key.size() + 4);
+    };
+    std::string full = field("--auto-lod off");
+    EXPECT_EQ(number(full, "differing_pixels_fraction"), 0.0) << full;
+    std::string budget = field("--auto-lod on --budget 30000");
+    EXPECT_LE(number(budget, "triangles_drawn"), 30000) << budget;
+    EXPECT_GT(number(budget, "triangles_drawn"), 20000) << budget; // the smallest tau that fits
+    EXPECT_GT(number(budget, "tau_used"), 1.0) << budget;
+    double differ = number(budget, "differing_pixels_fraction");
+    EXPECT_GT(differ, 0.0) << budget;
+    EXPECT_LT(differ, 1.0) << budget;
+    std::string tau = field("--auto-lod on");
+    EXPECT_GT(number(tau, "triangles_drawn"), number(budget, "triangles_drawn"));
+    EXPECT_LT(number(tau, "differing_pixels_fraction"), differ);
+}
