@@ -144,14 +144,27 @@ void GpuMesh::create(const lod::Mesh& base, const lod::ProgressiveSequence& seq)
     replayer_->clear_dirty();
     update_normals();
     boundary_dirty_ = true;
+    boundary_tracker_ = lodapp::BoundaryTracker(); // a new sequence: the first update takes every slot
+    boundary_lo_ = 0;
+    boundary_hi_ = SIZE_MAX;
     check_gl("GpuMesh::create");
 }
 
 double GpuMesh::set_level(size_t level) {
     auto start = std::chrono::steady_clock::now();
     replayer_->clear_dirty();
+    size_t live_before = replayer_->triangle_count();
     replayer_->set_level(level);
     size_t b = replayer_->dirty_index_begin(), e = replayer_->dirty_index_end();
+    size_t live_after = replayer_->triangle_count();
+    if (b < e) {
+        boundary_lo_ = std::min(boundary_lo_, b / 3);
+        boundary_hi_ = std::max(boundary_hi_ == SIZE_MAX ? 0 : boundary_hi_, (e + 2) / 3);
+    }
+    if (live_before != live_after) {
+        boundary_lo_ = std::min({boundary_lo_, live_before, live_after});
+        boundary_hi_ = std::max(boundary_hi_ == SIZE_MAX ? 0 : boundary_hi_, std::max(live_before, live_after));
+    }
     if (b < e) {
         glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, indices_);
         glBufferSubData(GL_ELEMENT_ARRAY_BUFFER, GLintptr(b * 4), GLsizeiptr((e - b) * 4),
@@ -196,28 +209,18 @@ void GpuMesh::update_normals() {
 }
 
 void GpuMesh::update_boundary() const {
-    // Boundary edges of the current level (edges held by one triangle), as line segments.
+    // Boundary edges of the current level (edges held by one triangle), as line segments: the
+    // tracker looks only at the slots the replay changed since the last time (issue 12, bug 11).
     const std::vector<float>& p = replayer_->positions();
-    const std::vector<uint32_t>& idx = replayer_->indices();
-    size_t nt = replayer_->triangle_count();
-    std::vector<uint64_t> edges;
-    edges.reserve(3 * nt);
-    for (size_t t = 0; t < nt; ++t)
-        for (int k = 0; k < 3; ++k) {
-            uint32_t a = idx[3 * t + k], b = idx[3 * t + (k + 1) % 3];
-            edges.push_back(uint64_t(std::min(a, b)) << 32 | std::max(a, b));
-        }
-    std::sort(edges.begin(), edges.end());
+    boundary_tracker_.update(replayer_->indices(), replayer_->triangle_count(), boundary_lo_,
+                             boundary_hi_ == SIZE_MAX ? replayer_->indices().size() / 3 : boundary_hi_);
+    boundary_lo_ = SIZE_MAX;
+    boundary_hi_ = 0;
     std::vector<float> lines;
-    for (size_t i = 0; i < edges.size();) {
-        size_t j = i;
-        while (j < edges.size() && edges[j] == edges[i])
-            ++j;
-        if (j - i == 1) {
-            uint32_t a = uint32_t(edges[i] >> 32), b = uint32_t(edges[i]);
-            lines.insert(lines.end(), {p[3 * a], p[3 * a + 1], p[3 * a + 2], p[3 * b], p[3 * b + 1], p[3 * b + 2]});
-        }
-        i = j;
+    lines.reserve(6 * boundary_tracker_.edges().size());
+    for (uint64_t edge : boundary_tracker_.edges()) {
+        uint32_t a = uint32_t(edge >> 32), b = uint32_t(edge);
+        lines.insert(lines.end(), {p[3 * a], p[3 * a + 1], p[3 * a + 2], p[3 * b], p[3 * b + 1], p[3 * b + 2]});
     }
     boundary_count_ = GLsizei(lines.size() / 3);
     boundary_dirty_ = false;

@@ -2,6 +2,7 @@
 // OpenGL 3.3 core through glad; the core library never sees any of this.
 #pragma once
 
+#include "boundary_tracker.h"
 #include "sequence.h"
 #include "simplify.h"
 
@@ -85,13 +86,16 @@ public:
 
 private:
     void update_normals();
-    void update_boundary() const; // O(F log F): only when the boundary is drawn (issue 12, bug 11)
+    void update_boundary() const; // only when the boundary is drawn, from the slots that changed (bug 11)
     const lod::ProgressiveSequence* seq_ = nullptr;
     std::unique_ptr<lod::Replayer> replayer_;
     GLuint vao_ = 0, positions_ = 0, normals_ = 0, classes_ = 0, indices_ = 0;
     GLuint boundary_vao_ = 0, boundary_buffer_ = 0;
     mutable GLsizei boundary_count_ = 0;
     mutable bool boundary_dirty_ = true; // the level changed since the boundary was extracted
+    // slots the replay changed since the boundary was last brought up to date (bug 11)
+    mutable size_t boundary_lo_ = 0, boundary_hi_ = SIZE_MAX;
+    mutable lodapp::BoundaryTracker boundary_tracker_;
     bool smooth_ = false;
     glm::mat4 model_{1.0f};
     float diagonal_ = 1.0f;
