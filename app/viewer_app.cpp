@@ -424,10 +424,14 @@ void draw_browser(Viewer& v) {
 
 void draw_panel(Viewer& v) {
     UiState& ui = v.ui;
-    // Issue 12, bug 8: a wider panel at first use; it can be resized (its corner) and collapsed
-    // (its title bar), and the 3D view takes the area right of it.
+    // Issue 12, bug 8: a wider panel at first use; it can be made wider or narrower (its corner)
+    // and collapsed (its title bar), and the 3D view takes the area right of it.
+    // Its height follows its content every frame (an expanded Blend section never pushes
+    // Screenshot behind a scrollbar); its width is the user's, 430 px at first.
     ImGui::SetNextWindowPos(ImVec2(10, 10), ImGuiCond_FirstUseEver);
-    ImGui::SetNextWindowSize(ImVec2(430, 0), ImGuiCond_FirstUseEver);
+    float width = ui.panel[2] > 0 ? ui.panel[2] : 430.0f;
+    ImGui::SetNextWindowSize(ImVec2(width, 0), ImGuiCond_Always);
+    ImGui::SetNextWindowSizeConstraints(ImVec2(300, 0), ImVec2(FLT_MAX, FLT_MAX));
     ImGui::Begin("lodlab");
     ImGui::PushItemWidth(-150); // room for every label
     bool enter = ImGui::InputText("file", ui.path, sizeof ui.path, ImGuiInputTextFlags_EnterReturnsTrue);

@@ -441,3 +441,22 @@ TEST(Viewer, FieldBudgetAndReferenceComparison) {
     EXPECT_GT(number(tau, "triangles_drawn"), number(budget, "triangles_drawn"));
     EXPECT_LT(number(tau, "differing_pixels_fraction"), differ);
 }
+
+TEST(Window, ClickingTheSliderChangesTheFaceCount) {
+    // issue 12 §3: the percentage slider, clicked through the real input path, sets the level
+    if (!have_xvfb()) GTEST_SKIP() << "xvfb-run missing (bootstrap installs it)";
+    std::string dir = lodtest::temp_dir();
+    // the "percent removed" slider of a panel at its first-use place, clicked near its right end
+    std::ofstream(dir + "/slider.txt") << "1 move 250 139\n2 button left press\n3 button left release\n";
+    auto r = window(lodtest::asset("cow.off") + " --events " + dir + "/slider.txt", dir + "/slider.png");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    std::string json = lod::read_file(dir + "/slider.json");
+    size_t at = json.find("\"percent\": ");
+    ASSERT_NE(at, std::string::npos) << json;
+    double percent = std::atof(json.c_str() + at + 11);
+    EXPECT_GT(percent, 80) << json;
+    EXPECT_LT(percent, 95) << json;
+    at = json.find("\"faces\": ");
+    ASSERT_NE(at, std::string::npos);
+    EXPECT_LT(std::atoll(json.c_str() + at + 9), 5804 / 4) << json;
+}
