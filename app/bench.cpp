@@ -93,6 +93,11 @@ Mesh meshopt_to(const Mesh& m, size_t triangles, double* seconds) {
     return r;
 }
 
+// Metro of a sequence's level at `percent` of the vertices removed, against the mesh.
+MetroResult metro_at(const Mesh& mesh, const ProgressiveSequence& seq, double percent, const MetroOptions& mo) {
+    return metro(mesh, extract_level(mesh, seq, seq.level_for_percent(percent)), mo);
+}
+
 size_t used_vertices(const Mesh& m) {
     std::vector<uint8_t> used(m.vertex_count(), 0);
     size_t n = 0;
@@ -379,8 +384,7 @@ std::string folds_table(const std::vector<std::pair<std::string, Mesh>>& meshes)
                 o.refuse_folds = setting.refuse;
                 ProgressiveSequence seq = build_sequence(mesh, o);
                 reach = std::min(reach, 100.0 * double(seq.collapse_count()) / double(mesh.vertex_count()));
-                MetroResult r90 = metro(mesh, extract_level(mesh, seq, seq.level_for_percent(90)), mo);
-                MetroResult r95 = metro(mesh, extract_level(mesh, seq, seq.level_for_percent(95)), mo);
+                MetroResult r90 = metro_at(mesh, seq, 90, mo), r95 = metro_at(mesh, seq, 95, mo);
                 f90.push_back(r90.folded_area);
                 f95.push_back(r95.folded_area);
                 if (setting.deviation == 0 && !setting.refuse) default_mean[i] = r95.mean;
@@ -436,8 +440,8 @@ std::string schedule_table(const std::vector<std::pair<std::string, Mesh>>& mesh
                 }
                 seconds[b] = median(secs);
                 ProgressiveSequence seq = build_sequence(mesh, trace, o.method);
-                mean[b][0] = metro(mesh, extract_level(mesh, seq, seq.level_for_percent(90)), mo).mean;
-                mean[b][1] = metro(mesh, extract_level(mesh, seq, seq.level_for_percent(95)), mo).mean;
+                mean[b][0] = metro_at(mesh, seq, 90, mo).mean;
+                mean[b][1] = metro_at(mesh, seq, 95, mo).mean;
             }
             double a = mean[1][0] / mean[0][0], c = mean[1][1] / mean[0][1];
             r90.push_back(a);

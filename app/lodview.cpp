@@ -387,38 +387,45 @@ FieldStats run_field_frames(Renderer& renderer, const Scene& scene, const lod::P
             if (glm::dot(glm::vec3(p), c) + p.w < -0.5f) return false;
         return true;
     };
+    // Where each instance sits, whether it is in view and how many pixels its diagonal spans: the
+    // camera does not move within one call, so once for all its frames.
+    std::vector<glm::vec3> offsets(size_t(n * n));
+    std::vector<char> in_view(size_t(n * n));
+    std::vector<double> pixels(size_t(n * n));
+    for (int i = 0; i < n * n; ++i) {
+        // rows recede into the distance: row r sits at z = -r * spacing
+        offsets[size_t(i)] =
+            glm::vec3(float(i % n - (n - 1) / 2.0) * settings.spacing, 0.0f, -float(i / n) * settings.spacing);
+        in_view[size_t(i)] = !settings.cull || visible(offsets[size_t(i)]);
+        pixels[size_t(i)] = camera.pixels_per_unit(glm::length(offsets[size_t(i)] - eye), height); // unit diagonal
+    }
+    // Triangle budget (issue 12 §4): one tau for the instances in view, the smallest that fits
+    std::vector<size_t> budget_levels(size_t(n * n), 0);
+    if (settings.auto_lod && settings.budget > 0) {
+        std::vector<double> shown;
+        std::vector<size_t> which;
+        for (size_t i = 0; i < in_view.size(); ++i)
+            if (in_view[i]) {
+                shown.push_back(pixels[i]);
+                which.push_back(i);
+            }
+        std::vector<size_t> levels;
+        stats.tau_used = lod::levels_for_budget(seq, shown, settings.budget, &levels);
+        for (size_t k = 0; k < which.size(); ++k)
+            budget_levels[which[k]] = levels[k];
+    }
     for (int f = 0; f < frames; ++f) {
         auto start = std::chrono::steady_clock::now();
         renderer.begin_frame(0, 0, width, height);
         size_t triangles = 0, culled = 0;
-        // Triangle budget (issue 12 §4): one tau for the instances in view, the smallest that fits
-        std::vector<size_t> budget_levels(size_t(n * n), 0);
-        if (settings.auto_lod && settings.budget > 0) {
-            std::vector<double> pixels;
-            std::vector<int> which;
-            for (int i = 0; i < n * n; ++i) {
-                glm::vec3 offset(float(i % n - (n - 1) / 2.0) * settings.spacing, 0.0f,
-                                 -float(i / n) * settings.spacing);
-                if (settings.cull && !visible(offset)) continue;
-                pixels.push_back(camera.pixels_per_unit(glm::length(offset - eye), height));
-                which.push_back(i);
-            }
-            std::vector<size_t> levels;
-            stats.tau_used = lod::levels_for_budget(seq, pixels, settings.budget, &levels);
-            for (size_t k = 0; k < which.size(); ++k)
-                budget_levels[size_t(which[k])] = levels[k];
-        }
         for (int i = 0; i < n * n; ++i) {
-            // rows recede into the distance: row r sits at z = -r * spacing
-            glm::vec3 offset(float(i % n - (n - 1) / 2.0) * settings.spacing, 0.0f, -float(i / n) * settings.spacing);
+            glm::vec3 offset = offsets[size_t(i)];
             GpuMesh& m = *instances[size_t(i)];
             size_t level = 0;
             if (settings.auto_lod && settings.budget > 0) {
                 level = budget_levels[size_t(i)];
             } else if (settings.auto_lod) {
-                float depth = glm::length(offset - eye);
-                double pixels = camera.pixels_per_unit(depth, height); // unit diagonal -> pixels
-                level = lod::select_level(seq, pixels, settings.tau_pixels, m.level());
+                level = lod::select_level(seq, pixels[size_t(i)], settings.tau_pixels, m.level());
             } else if (settings.band_percent.size() == 3) {
                 // classic mode: distance bands -> percentages
                 float depth = glm::length(offset - eye);
@@ -428,7 +435,7 @@ FieldStats run_field_frames(Renderer& renderer, const Scene& scene, const lod::P
                 level = seq.level_for_percent(settings.fixed_percent);
             }
             stats.levels[size_t(i)] = level;
-            if (settings.cull && !visible(offset)) {
+            if (!in_view[size_t(i)]) {
                 ++culled;
                 continue; // off screen: neither replayed nor drawn
             }

@@ -145,27 +145,21 @@ void GpuMesh::create(const lod::Mesh& base, const lod::ProgressiveSequence& seq)
     update_normals();
     boundary_dirty_ = true;
     boundary_tracker_ = lodapp::BoundaryTracker(); // a new sequence: the first update takes every slot
-    boundary_lo_ = 0;
-    boundary_hi_ = SIZE_MAX;
+    boundary_lo_ = SIZE_MAX;
+    boundary_hi_ = 0;
     check_gl("GpuMesh::create");
 }
 
 double GpuMesh::set_level(size_t level) {
     auto start = std::chrono::steady_clock::now();
     replayer_->clear_dirty();
-    size_t live_before = replayer_->triangle_count();
     replayer_->set_level(level);
     size_t b = replayer_->dirty_index_begin(), e = replayer_->dirty_index_end();
-    size_t live_after = replayer_->triangle_count();
     if (b < e) {
+        // the slots whose corners the replay wrote, for the boundary tracker (which adds the
+        // span between the live counts itself)
         boundary_lo_ = std::min(boundary_lo_, b / 3);
-        boundary_hi_ = std::max(boundary_hi_ == SIZE_MAX ? 0 : boundary_hi_, (e + 2) / 3);
-    }
-    if (live_before != live_after) {
-        boundary_lo_ = std::min({boundary_lo_, live_before, live_after});
-        boundary_hi_ = std::max(boundary_hi_ == SIZE_MAX ? 0 : boundary_hi_, std::max(live_before, live_after));
-    }
-    if (b < e) {
+        boundary_hi_ = std::max(boundary_hi_, (e + 2) / 3);
         glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, indices_);
         glBufferSubData(GL_ELEMENT_ARRAY_BUFFER, GLintptr(b * 4), GLsizeiptr((e - b) * 4),
                         replayer_->indices().data() + b);
@@ -212,8 +206,7 @@ void GpuMesh::update_boundary() const {
     // Boundary edges of the current level (edges held by one triangle), as line segments: the
     // tracker looks only at the slots the replay changed since the last time (issue 12, bug 11).
     const std::vector<float>& p = replayer_->positions();
-    boundary_tracker_.update(replayer_->indices(), replayer_->triangle_count(), boundary_lo_,
-                             boundary_hi_ == SIZE_MAX ? replayer_->indices().size() / 3 : boundary_hi_);
+    boundary_tracker_.update(replayer_->indices(), replayer_->triangle_count(), boundary_lo_, boundary_hi_);
     boundary_lo_ = SIZE_MAX;
     boundary_hi_ = 0;
     std::vector<float> lines;

@@ -94,7 +94,7 @@ private:
     mutable GLsizei boundary_count_ = 0;
     mutable bool boundary_dirty_ = true; // the level changed since the boundary was extracted
     // slots the replay changed since the boundary was last brought up to date (bug 11)
-    mutable size_t boundary_lo_ = 0, boundary_hi_ = SIZE_MAX;
+    mutable size_t boundary_lo_ = SIZE_MAX, boundary_hi_ = 0;
     mutable lodapp::BoundaryTracker boundary_tracker_;
     bool smooth_ = false;
     glm::mat4 model_{1.0f};

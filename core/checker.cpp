@@ -56,10 +56,7 @@ TopologySummary summarize_topology(const std::vector<uint32_t>& indices, size_t 
     return s;
 }
 
-std::string check_level(const Mesh& input, const Mesh& level) {
-    TopologySummary a = summarize_topology(input), b = summarize_topology(level);
-    if (b.repeated_vertex_triangles > 0)
-        return std::to_string(b.repeated_vertex_triangles) + " triangle(s) with a repeated vertex";
+std::string topology_change(const TopologySummary& a, const TopologySummary& b) {
     if (a.euler != b.euler)
         return "Euler characteristic changed from " + std::to_string(a.euler) + " to " + std::to_string(b.euler);
     if (a.boundary_loops != b.boundary_loops)
@@ -69,6 +66,13 @@ std::string check_level(const Mesh& input, const Mesh& level) {
         return "non-manifold vertices grew from " + std::to_string(a.nonmanifold_vertices) + " to " +
                std::to_string(b.nonmanifold_vertices);
     return "";
+}
+
+std::string check_level(const Mesh& input, const Mesh& level) {
+    TopologySummary a = summarize_topology(input), b = summarize_topology(level);
+    if (b.repeated_vertex_triangles > 0)
+        return std::to_string(b.repeated_vertex_triangles) + " triangle(s) with a repeated vertex";
+    return topology_change(a, b);
 }
 
 } // namespace lod

@@ -31,6 +31,11 @@ inline TopologySummary summarize_topology(const Mesh& mesh) {
     return summarize_topology(mesh.indices, mesh.vertex_count());
 }
 
+/// What differs between two summaries of one surface in the invariants a collapse must keep:
+/// empty when nothing does, else the first change in one line (Euler characteristic, boundary
+/// loops, more non-manifold vertices in `after`).
+std::string topology_change(const TopologySummary& before, const TopologySummary& after);
+
 /// A level of a lodlab sequence against its (filtered) input: empty when sound, else the first
 /// broken invariant in one line (a triangle with a repeated vertex, a changed Euler
 /// characteristic or boundary-loop count, more non-manifold vertices than the input has).

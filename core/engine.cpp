@@ -299,13 +299,10 @@ void Engine::validate(size_t index) const {
             fail("vertex " + std::to_string(v) + " changed class (fan no longer a single " +
                  (mesh_.cls[v] == VertexClass::Centre ? "cycle)" : "path)"));
     }
-    TopologySummary now = summarize_topology(mesh_.tri, mesh_.vertex_count, mesh_.tri_alive.data(), false);
-    if (now.euler != topology_.euler)
-        fail("Euler characteristic changed from " + std::to_string(topology_.euler) + " to " +
-             std::to_string(now.euler));
-    if (now.boundary_loops != topology_.boundary_loops)
-        fail("boundary loops changed from " + std::to_string(topology_.boundary_loops) + " to " +
-             std::to_string(now.boundary_loops));
+    // the fans were checked above, vertex by vertex: the summary skips them
+    std::string change =
+        topology_change(topology_, summarize_topology(mesh_.tri, mesh_.vertex_count, mesh_.tri_alive.data(), false));
+    if (!change.empty()) fail(change);
 }
 
 void Engine::init(CollapseTrace& trace) {

@@ -45,15 +45,17 @@ TEST(BoundaryTracker, EqualsAFullExtractionAlongAnyReplayPath) {
             std::mt19937 rng(5);
             std::uniform_int_distribution<size_t> level(0, seq.collapse_count());
             for (int step = 0; step < 40; ++step) {
-                size_t before = r.triangle_count();
-                r.clear_dirty();
-                r.set_level(step % 10 == 9 ? std::min(r.level() + 1, seq.collapse_count())
-                                           : level(rng)); // jumps, single steps
-                size_t now = r.triangle_count();
-                size_t lo = std::min(before, now), hi = std::max(before, now);
-                if (r.dirty_index_begin() < r.dirty_index_end()) {
-                    lo = std::min(lo, r.dirty_index_begin() / 3);
-                    hi = std::max(hi, (r.dirty_index_end() + 2) / 3);
+                // as GpuMesh does: the dirty ranges of one to three level changes (the boundary
+                // is drawn only now and then), nothing about the live counts
+                size_t lo = SIZE_MAX, hi = 0;
+                for (int change = 0; change <= step % 3; ++change) {
+                    r.clear_dirty();
+                    r.set_level(step % 10 == 9 ? std::min(r.level() + 1, seq.collapse_count())
+                                               : level(rng)); // jumps, single steps
+                    if (r.dirty_index_begin() < r.dirty_index_end()) {
+                        lo = std::min(lo, r.dirty_index_begin() / 3);
+                        hi = std::max(hi, (r.dirty_index_end() + 2) / 3);
+                    }
                 }
                 tracker.update(r.indices(), r.triangle_count(), lo, hi);
                 ASSERT_EQ(std::set<uint64_t>(tracker.edges().begin(), tracker.edges().end()),
@@ -72,11 +74,9 @@ TEST(BoundaryTracker, ASmallStepVisitsFewSlots) {
     r.set_level(seq.level_for_percent(50));
     lodapp::BoundaryTracker tracker;
     tracker.update(r.indices(), r.triangle_count(), 0, 0);
-    size_t before = r.triangle_count();
     r.clear_dirty();
     r.set_level(seq.level_for_percent(51));
-    tracker.update(r.indices(), r.triangle_count(), std::min(before, r.dirty_index_begin() / 3),
-                   std::max(before, (r.dirty_index_end() + 2) / 3));
+    tracker.update(r.indices(), r.triangle_count(), r.dirty_index_begin() / 3, (r.dirty_index_end() + 2) / 3);
     // a 1 % step re-counts a few percent of the live slots, not all of them
     EXPECT_LT(tracker.last_slots_changed(), r.triangle_count() / 10) << tracker.last_slots_changed();
     EXPECT_GT(tracker.last_slots_changed(), 0u);
