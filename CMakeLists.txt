@@ -47,6 +47,7 @@ add_library(lodcore STATIC
   core/sequence.cpp
   core/lod_select.cpp
   core/metro.cpp
+  core/level_error.cpp
   core/parallel.cpp
 )
 target_include_directories(lodcore PUBLIC core)
@@ -129,6 +130,7 @@ if(LODLAB_BUILD_TESTS)
     tests/test_engine_parts.cpp
     tests/test_sequence.cpp
     tests/test_lod_select.cpp
+    tests/test_level_error.cpp
     tests/test_metro.cpp
     tests/test_quality_reference.cpp
   )

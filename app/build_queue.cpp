@@ -1,6 +1,8 @@
 // lodview: sequences built in the background (see build_queue.h).
 #include "build_queue.h"
 
+#include "level_error.h"
+
 #include "parallel.h"
 #include "simplify.h"
 
@@ -29,7 +31,11 @@ void BuildQueue::enqueue(const std::vector<lod::MethodDescriptor>& methods, unsi
     if (batch.empty()) return;
     std::shared_ptr<const lod::Mesh> base = base_;
     std::shared_ptr<std::atomic<bool>> cancel = cancel_;
-    threads_.emplace_back([this, batch, base, cancel, threads] {
+    bool measure = measure_;
+    threads_.emplace_back([this, batch, base, cancel, threads, measure] {
+        // one meter (the base's samples and closest-point tree) for the whole batch
+        std::unique_ptr<lod::LevelErrorMeter> meter;
+        if (measure && !*cancel) meter = std::make_unique<lod::LevelErrorMeter>(*base);
         lod::parallel_for(batch.size(), threads, [&](size_t i) {
             Job& job = *batch[i];
             if (*cancel) {
@@ -40,8 +46,9 @@ void BuildQueue::enqueue(const std::vector<lod::MethodDescriptor>& methods, unsi
             try {
                 lod::SimplifyOptions o;
                 o.method = job.method;
-                o.progress = [&job, &cancel](double f) {
-                    job.progress = f;
+                const double share = meter ? 0.75 : 1.0; // of the progress bar
+                o.progress = [&job, &cancel, share](double f) {
+                    job.progress = share * f;
                     return !*cancel;
                 };
                 lod::CollapseTrace trace = lod::simplify(*base, o);
@@ -50,6 +57,13 @@ void BuildQueue::enqueue(const std::vector<lod::MethodDescriptor>& methods, unsi
                     return;
                 }
                 auto seq = std::make_unique<lod::ProgressiveSequence>(lod::build_sequence(*base, trace, job.method));
+                if (meter && !lod::measure_levels(*meter, *base, seq.get(), [&job, &cancel, share](double f) {
+                        job.progress = share + (1 - share) * f;
+                        return !*cancel;
+                    })) {
+                    job.state = State::Cancelled;
+                    return;
+                }
                 {
                     std::lock_guard<std::mutex> lock(mutex_);
                     job.result = std::move(seq);

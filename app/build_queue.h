@@ -20,7 +20,8 @@ public:
     enum class State { Queued, Running, Done, Failed, Cancelled };
     struct Job {
         lod::MethodDescriptor method;
-        std::atomic<double> progress{0.0}; ///< fraction of the vertices collapsed so far
+        /// fraction done: collapses up to 0.75, then the measured error (level_error.h)
+        std::atomic<double> progress{0.0};
         std::atomic<State> state{State::Queued};
         std::string error; ///< Failed: what went wrong (written before state)
         std::unique_ptr<lod::ProgressiveSequence> result;
@@ -40,6 +41,9 @@ public:
     /// True when `method` is queued or running.
     bool pending(const lod::MethodDescriptor& method) const;
     bool busy() const;
+    /// Measure each sequence's error at a few levels for automatic LOD (default on); batches
+    /// queued after the call follow it.
+    void set_measure(bool measure) { measure_ = measure; }
     /// Stops every build (within about 1 % of its collapses) and waits for the threads.
     void cancel();
     /// The sequences finished since the last call (UI thread), and the errors of failed builds.
@@ -49,6 +53,7 @@ public:
 
 private:
     std::shared_ptr<const lod::Mesh> base_;
+    bool measure_ = true;
     std::vector<std::unique_ptr<Job>> jobs_;
     std::vector<std::thread> threads_;
     std::shared_ptr<std::atomic<bool>> cancel_ = std::make_shared<std::atomic<bool>>(false);

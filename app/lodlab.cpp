@@ -3,6 +3,7 @@
 // Exit codes: 0 success, 1 bad input (one line "FILE: problem" on stderr, no output file),
 // 2 usage error.
 #include "cli_support.h"
+#include "level_error.h"
 #include "mesh.h"
 #include "metro.h"
 #include "parallel.h"
@@ -12,10 +13,12 @@
 #include <CLI/CLI.hpp>
 
 #include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <iostream>
+#include <memory>
 #include <sstream>
 #include <unistd.h>
 
@@ -204,6 +207,7 @@ struct BuildArgs {
     std::string ratios = "paper";
     LegalityArgs legality;
     unsigned threads = 0;
+    size_t measure_samples = LevelErrorOptions{}.samples;
     bool json = false;
 };
 
@@ -241,6 +245,15 @@ int run_build(const BuildArgs& a) {
         labels.push_back(m.name());
     file.sequences.resize(methods.size());
     std::vector<char> cancelled(methods.size(), 0);
+    std::vector<double> measure_seconds(methods.size(), 0.0);
+    // Issue 12 §4: the real surface distance at a few levels, for automatic LOD. One meter (the
+    // base's samples and tree) serves every method.
+    std::unique_ptr<LevelErrorMeter> meter;
+    if (a.measure_samples > 0) {
+        LevelErrorOptions lo;
+        lo.samples = a.measure_samples;
+        meter = std::make_unique<LevelErrorMeter>(file.base, lo);
+    }
     {
         MultiProgress progress(labels);
         parallel_for(order.size(), a.threads, [&](size_t k) {
@@ -256,14 +269,27 @@ int run_build(const BuildArgs& a) {
                 return;
             }
             file.sequences[i] = build_sequence(file.base, trace, methods[i]);
+            if (meter) {
+                auto start = std::chrono::steady_clock::now();
+                if (!measure_levels(*meter, file.base, &file.sequences[i],
+                                    [](double) { return !Progress::interrupted(); }))
+                    cancelled[i] = 1;
+                measure_seconds[i] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            }
         });
     }
     if (std::find(cancelled.begin(), cancelled.end(), 1) != cancelled.end() || Progress::interrupted())
         throw InputError(a.input, "interrupted; nothing written");
     if (!a.json)
-        for (const ProgressiveSequence& s : file.sequences)
-            std::printf("%-28s %7zu collapses, coarsest %7u faces, %.3f s\n", s.method.name().c_str(),
-                        s.collapse_count(), s.level_triangle_count(s.collapse_count()), s.build_seconds);
+        for (size_t i = 0; i < file.sequences.size(); ++i) {
+            const ProgressiveSequence& s = file.sequences[i];
+            std::printf("%-28s %7zu collapses, coarsest %7u faces, %.3f s", s.method.name().c_str(), s.collapse_count(),
+                        s.level_triangle_count(s.collapse_count()), s.build_seconds);
+            if (s.measured())
+                std::printf(" + %.3f s measuring %zu levels (coarsest: %.3g of the diagonal)", measure_seconds[i],
+                            s.measured_levels.size(), double(s.measured_max.back()));
+            std::printf("\n");
+        }
     std::string bytes = encode_lodseq(file);
     write_file_atomic(a.output, bytes);
     if (a.json) {
@@ -274,7 +300,9 @@ int run_build(const BuildArgs& a) {
             j.str("method", s.method.name())
                 .integer("collapses", (long long)s.collapse_count())
                 .integer("coarsest_faces", s.level_triangle_count(s.collapse_count()))
-                .num("seconds", s.build_seconds);
+                .num("seconds", s.build_seconds)
+                .integer("measured_levels", (long long)s.measured_levels.size())
+                .num("measure_seconds", measure_seconds[i]);
             list += (i ? ", " : "") + j.dump();
         }
         list += "]";
@@ -380,6 +408,19 @@ int run_info(const std::string& path, bool json) {
                     .integer("coarsest_vertices", s.level_vertex_count(s.collapse_count()))
                     .integer("coarsest_faces", s.level_triangle_count(s.collapse_count()))
                     .num("coarsest_error", s.level_error(s.collapse_count()));
+                // the measured error (issue 12 §4): level, faces, estimate, Hausdorff, mean
+                std::string measured = "[";
+                for (size_t m = 0; m < s.measured_levels.size(); ++m) {
+                    uint32_t level = s.measured_levels[m];
+                    Json r;
+                    r.integer("level", level)
+                        .integer("faces", s.level_triangle_count(level))
+                        .num("estimate", s.level_deviation(level))
+                        .num("max", s.measured_max[m])
+                        .num("mean", s.measured_mean[m]);
+                    measured += (m ? ", " : "") + r.dump();
+                }
+                j.raw("measured", measured + "]");
                 list += (i ? ", " : "") + j.dump();
             }
             list += "]";
@@ -406,6 +447,17 @@ int run_info(const std::string& path, bool json) {
             std::printf("  %-34s %7zu collapses -> %7u vertices, %7u faces, error %.4g\n", s.method.name().c_str(),
                         s.collapse_count(), s.level_vertex_count(s.collapse_count()),
                         s.level_triangle_count(s.collapse_count()), s.level_error(s.collapse_count()));
+        for (const ProgressiveSequence& s : file.sequences) {
+            if (!s.measured()) continue;
+            std::printf("measured error of %s (relative to the diagonal; --json lists every level):\n",
+                        s.method.name().c_str());
+            std::printf("  %9s %9s %11s %11s %11s\n", "level", "faces", "estimate", "hausdorff", "mean");
+            for (size_t m = 0; m < s.measured_levels.size(); m += std::max<size_t>(1, s.measured_levels.size() / 6)) {
+                uint32_t level = s.measured_levels[m];
+                std::printf("  %9u %9u %11.4g %11.4g %11.4g\n", level, s.level_triangle_count(level),
+                            double(s.level_deviation(level)), double(s.measured_max[m]), double(s.measured_mean[m]));
+            }
+        }
         return 0;
     }
     FilterReport r;
@@ -662,6 +714,9 @@ int main(int argc, char** argv) {
     add_legality_options(build_cmd, ba.legality);
     build_cmd->add_option("--threads", ba.threads, "Methods built at once (default: the hardware's threads)")
         ->check(CLI::Range(1, 1024));
+    build_cmd->add_option("--measure-samples", ba.measure_samples,
+                          "Face samples per level of the measured error that automatic LOD uses (default 20000; "
+                          "0: store none, the viewer then falls back to the estimate)");
     build_cmd->add_flag("--json", ba.json, "Print one JSON object");
 
     ExtractArgs ea;

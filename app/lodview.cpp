@@ -63,6 +63,7 @@ const lod::ProgressiveSequence& Scene::sequence_for(const lod::MethodDescriptor&
     o.method = method;
     o.progress = progress;
     sequences.push_back(std::make_unique<lod::ProgressiveSequence>(lod::build_sequence(base, o)));
+    if (measure) lod::measure_levels(lod::LevelErrorMeter(base), base, sequences.back().get());
     return *sequences.back();
 }
 
@@ -81,10 +82,13 @@ void Scene::prebuild(const std::vector<lod::MethodDescriptor>& methods, unsigned
         if (!queued && !find(m)) missing.push_back(m);
     }
     std::vector<std::unique_ptr<lod::ProgressiveSequence>> built(missing.size());
+    std::unique_ptr<lod::LevelErrorMeter> meter;
+    if (measure && !missing.empty()) meter = std::make_unique<lod::LevelErrorMeter>(base);
     lod::parallel_for(missing.size(), threads, [&](size_t i) {
         lod::SimplifyOptions o;
         o.method = missing[i];
         built[i] = std::make_unique<lod::ProgressiveSequence>(lod::build_sequence(base, o));
+        if (meter) lod::measure_levels(*meter, base, built[i].get());
     });
     for (auto& b : built)
         sequences.push_back(std::move(b));
@@ -229,9 +233,10 @@ int run_capture(const Options& o) {
     mesh.create(scene.base, seq);
     size_t level = o.faces >= 0 ? seq.level_for_faces(size_t(o.faces)) : seq.level_for_percent(o.percent);
     mesh.set_level(level);
-    mesh.set_smooth(o.smooth);
+    mesh.set_smooth(o.smooth, o.normals == "base");
     DrawStyle style;
     style.smooth = o.smooth;
+    style.base_normals = o.normals == "base";
     style.wireframe = o.wireframe;
     style.show_classes = o.classes;
     Camera camera = camera_for_view(view);
@@ -296,9 +301,11 @@ int run_compare(const Options& o) {
         size_t level =
             r == 0 ? 0 : (o.faces >= 0 ? seq.level_for_faces(size_t(o.faces)) : seq.level_for_percent(o.percent));
         mesh.set_level(level);
-        mesh.set_smooth(o.smooth);
+        mesh.set_smooth(o.smooth, o.normals == "base");
         DrawStyle style;
         style.smooth = o.smooth;
+        style.base_normals = o.normals == "base";
+        style.base_normals = o.normals == "base";
         style.wireframe = o.wireframe;
         std::string label =
             r == 0
@@ -372,6 +379,7 @@ FieldStats run_field_frames(Renderer& renderer, const Scene& scene, const lod::P
     }
     stats.levels.assign(instances.size(), 0);
     glm::vec3 eye = camera.eye();
+    const int ss = std::max(1, settings.supersample);
     // Frustum culling (issue 12 §4): the planes of projection * view (Gribb & Hartmann's
     // extraction), each instance a sphere of radius 0.5 (the unit diagonal) around its offset.
     glm::mat4 vp = camera.projection(float(width) / float(height)) * camera.view();
@@ -397,7 +405,8 @@ FieldStats run_field_frames(Renderer& renderer, const Scene& scene, const lod::P
         offsets[size_t(i)] =
             glm::vec3(float(i % n - (n - 1) / 2.0) * settings.spacing, 0.0f, -float(i / n) * settings.spacing);
         in_view[size_t(i)] = !settings.cull || visible(offsets[size_t(i)]);
-        pixels[size_t(i)] = camera.pixels_per_unit(glm::length(offsets[size_t(i)] - eye), height); // unit diagonal
+        // unit diagonal, in display pixels
+        pixels[size_t(i)] = camera.pixels_per_unit(glm::length(offsets[size_t(i)] - eye), height / ss);
     }
     // Triangle budget (issue 12 §4): one tau for the instances in view, the smallest that fits
     std::vector<size_t> budget_levels(size_t(n * n), 0);
@@ -410,7 +419,7 @@ FieldStats run_field_frames(Renderer& renderer, const Scene& scene, const lod::P
                 which.push_back(i);
             }
         std::vector<size_t> levels;
-        stats.tau_used = lod::levels_for_budget(seq, shown, settings.budget, &levels);
+        stats.tau_used = lod::levels_for_budget(seq, shown, settings.budget, &levels, settings.lod_error);
         for (size_t k = 0; k < which.size(); ++k)
             budget_levels[which[k]] = levels[k];
     }
@@ -425,7 +434,7 @@ FieldStats run_field_frames(Renderer& renderer, const Scene& scene, const lod::P
             if (settings.auto_lod && settings.budget > 0) {
                 level = budget_levels[size_t(i)];
             } else if (settings.auto_lod) {
-                level = lod::select_level(seq, pixels[size_t(i)], settings.tau_pixels, m.level());
+                level = lod::select_level(seq, pixels[size_t(i)], settings.tau_pixels, m.level(), settings.lod_error);
             } else if (settings.band_percent.size() == 3) {
                 // classic mode: distance bands -> percentages
                 float depth = glm::length(offset - eye);
@@ -439,7 +448,7 @@ FieldStats run_field_frames(Renderer& renderer, const Scene& scene, const lod::P
                 ++culled;
                 continue; // off screen: neither replayed nor drawn
             }
-            m.set_smooth(settings.style.smooth);
+            m.set_smooth(settings.style.smooth, settings.style.base_normals);
             if (level != m.level()) m.set_level(level);
             renderer.draw(m, camera, float(width) / float(height), settings.style, offset);
             triangles += m.triangle_count();
@@ -449,7 +458,17 @@ FieldStats run_field_frames(Renderer& renderer, const Scene& scene, const lod::P
             std::vector<float> depth(size_t(width) * height);
             glPixelStorei(GL_PACK_ALIGNMENT, 4);
             glReadPixels(0, 0, width, height, GL_DEPTH_COMPONENT, GL_FLOAT, depth.data());
-            stats.covered_pixels = size_t(std::count_if(depth.begin(), depth.end(), [](float d) { return d < 1.0f; }));
+            // a display pixel is covered when any of its ss x ss samples is
+            size_t covered = 0;
+            for (int y = 0; y + ss <= height; y += ss)
+                for (int x = 0; x + ss <= width; x += ss) {
+                    bool any = false;
+                    for (int dy = 0; dy < ss && !any; ++dy)
+                        for (int dx = 0; dx < ss && !any; ++dx)
+                            any = depth[size_t(y + dy) * size_t(width) + size_t(x + dx)] < 1.0f;
+                    covered += any;
+                }
+            stats.covered_pixels = covered;
         }
         glFinish();
         check_gl("frame");
@@ -463,19 +482,48 @@ FieldStats run_field_frames(Renderer& renderer, const Scene& scene, const lod::P
 
 namespace {
 
+// Measuring costs about as much as building again; only automatic LOD needs it.
+bool settings_need_measure(const Options& o, lod::LodError source) {
+    return o.auto_lod == "on" && source != lod::LodError::Estimate;
+}
+
 int run_field(const Options& o) {
     int w, h;
     if (!parse_size(o.size, &w, &h)) throw UsageError("--size must be WIDTHxHEIGHT (16..8192)");
     if (o.frames < 1 || o.frames > 100000) throw UsageError("--frames must be 1..100000");
     lod::MethodDescriptor method = parse_method_or_blend(o.method, o.blend, o.ratios);
+    lod::LodError lod_error;
+    if (!lod::parse_lod_error(o.lod_error, &lod_error))
+        throw UsageError("--lod-error must be measured, mean or estimate");
     Scene scene;
+    scene.measure = settings_need_measure(o, lod_error);
     scene.load(o.mesh);
     const lod::ProgressiveSequence& seq = scene.sequence_for(method);
-    Headless gl(o.backend, w, h);
+    if (o.supersample < 1 || o.supersample > 4) throw UsageError("--supersample must be 1..4");
+    const int ss = o.supersample;
+    Headless gl(o.backend, w * ss, h * ss);
     Renderer& renderer = gl.renderer;
     OffscreenTarget& target = gl.target;
     target.bind();
+    // ss x ss samples averaged into one display pixel (a box filter)
+    auto read_display = [&]() {
+        std::vector<unsigned char> big = target.read_rgb();
+        if (ss == 1) return big;
+        std::vector<unsigned char> out(size_t(w) * size_t(h) * 3);
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x)
+                for (int c = 0; c < 3; ++c) {
+                    int sum = 0;
+                    for (int dy = 0; dy < ss; ++dy)
+                        for (int dx = 0; dx < ss; ++dx)
+                            sum += big[(size_t(y * ss + dy) * size_t(w * ss) + size_t(x * ss + dx)) * 3 + size_t(c)];
+                    out[(size_t(y) * size_t(w) + size_t(x)) * 3 + size_t(c)] =
+                        (unsigned char)((sum + ss * ss / 2) / (ss * ss));
+                }
+        return out;
+    };
     FieldSettings settings;
+    settings.supersample = ss;
     settings.auto_lod = o.auto_lod == "on";
     settings.tau_pixels = o.tau;
     settings.grid = o.grid;
@@ -484,7 +532,9 @@ int run_field(const Options& o) {
     settings.cull = o.cull == "on";
     if (o.budget < 0) throw UsageError("--budget must be a number of triangles (0: off)");
     settings.budget = size_t(o.budget);
+    settings.lod_error = lod_error;
     settings.style.smooth = o.smooth;
+    settings.style.base_normals = o.normals == "base";
     settings.style.wireframe = o.wireframe;
     if (!o.bands.empty()) {
         std::stringstream bs(o.bands);
@@ -495,8 +545,8 @@ int run_field(const Options& o) {
             throw UsageError("--bands takes three percentages (near, middle, far) and needs --auto-lod off");
     }
     std::vector<std::unique_ptr<GpuMesh>> instances;
-    FieldStats stats = run_field_frames(renderer, scene, seq, instances, settings, w, h, o.frames);
-    std::vector<unsigned char> frame = target.read_rgb();
+    FieldStats stats = run_field_frames(renderer, scene, seq, instances, settings, w * ss, h * ss, o.frames);
+    std::vector<unsigned char> frame = read_display();
     if (!o.out.empty()) {
         Image img;
         img.width = w;
@@ -513,8 +563,8 @@ int run_field(const Options& o) {
         full.band_percent.clear();
         full.fixed_percent = 0;
         std::vector<std::unique_ptr<GpuMesh>> reference_instances;
-        run_field_frames(renderer, scene, seq, reference_instances, full, w, h, 1);
-        std::vector<unsigned char> reference = target.read_rgb();
+        run_field_frames(renderer, scene, seq, reference_instances, full, w * ss, h * ss, 1);
+        std::vector<unsigned char> reference = read_display();
         const unsigned char* bg = &reference[0]; // the top-left pixel: background
         size_t covered = 0, differ = 0;
         for (size_t i = 0; i + 2 < frame.size(); i += 3) {
@@ -530,6 +580,22 @@ int run_field(const Options& o) {
                 }
         }
         differing = covered ? double(differ) / double(covered) : 0.0;
+        if (!o.out.empty()) {
+            // where they differ: the reference dimmed, the differing pixels red (F.diff.png)
+            Image diff;
+            diff.width = w;
+            diff.height = h;
+            diff.rgb = reference;
+            for (size_t i = 0; i + 2 < frame.size(); i += 3) {
+                bool differs = false;
+                for (int c = 0; c < 3; ++c)
+                    differs |= std::abs(int(frame[i + c]) - int(reference[i + c])) > 8;
+                for (int c = 0; c < 3; ++c)
+                    diff.rgb[i + c] = differs ? (c == 0 ? 255 : 0) : (unsigned char)(reference[i + c] / 3);
+            }
+            std::string stem = o.out.substr(0, o.out.size() - 4);
+            write_png(stem + ".diff.png", diff);
+        }
     }
     std::vector<double> sorted = stats.frame_ms;
     std::sort(sorted.begin(), sorted.end());
@@ -551,6 +617,9 @@ int run_field(const Options& o) {
         .boolean("auto_lod", settings.auto_lod)
         .str("bands", o.bands)
         .num("tau_pixels", settings.tau_pixels)
+        .str("lod_error", lod::lod_error_name(settings.lod_error))
+        .integer("supersample", ss)
+        .boolean("measured", seq.measured())
         .integer("instances", (long long)stats.levels.size())
         .integer("frames", o.frames)
         .num("frame_ms_median", sorted[sorted.size() / 2])
@@ -614,6 +683,14 @@ int main(int argc, char** argv) {
     app.add_option("--budget", o.budget,
                    "Field scene, automatic LOD: at most this many triangles a frame, the smallest tau that fits "
                    "(0, the default: tau decides)");
+    app.add_option("--lod-error", o.lod_error,
+                   "Automatic LOD's per-level error: measured (Metro's Hausdorff distance at a few levels, the "
+                   "default), mean (its mean distance) or estimate (the engine's accumulated estimate)")
+        ->check(CLI::IsMember({"measured", "mean", "estimate"}));
+    app.add_option("--supersample", o.supersample,
+                   "Field scene: render at N x N samples a pixel and average them (1..4; levels are still chosen "
+                   "for the display's pixels), so that --reference compares filtered frames, not aliasing")
+        ->check(CLI::Range(1, 4));
     app.add_option("--cull", o.cull, "Field scene: frustum culling on (default) or off")
         ->check(CLI::IsMember({"on", "off"}));
     app.add_option("--tau", o.tau, "Automatic LOD: largest projected error in pixels")->check(CLI::Range(0.01, 1000.0));
@@ -635,6 +712,10 @@ int main(int argc, char** argv) {
     app.add_option("--backend", o.backend, "Headless backend: auto, egl, osmesa")
         ->check(CLI::IsMember({"auto", "egl", "osmesa"}));
     app.add_flag("--smooth", o.smooth, "Smooth shading (default flat)");
+    app.add_option("--normals", o.normals,
+                   "Smooth shading's vertex normals: level (recomputed from each level's faces, the default) or "
+                   "base (the full-resolution mesh's, kept at every level)")
+        ->check(CLI::IsMember({"level", "base"}));
     app.add_flag("--wireframe", o.wireframe, "Wireframe overlay");
     app.add_flag("--classes", o.classes, "Colour vertex classes, draw boundary edges");
     app.add_flag("--json", o.json, "Print one JSON object");

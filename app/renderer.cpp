@@ -142,6 +142,7 @@ void GpuMesh::create(const lod::Mesh& base, const lod::ProgressiveSequence& seq)
     glVertexAttrib1f(2, 1);
     glBindVertexArray(0);
     replayer_->clear_dirty();
+    base_normal_data_ = level_normals(); // the replayer is at level 0: kept for DrawStyle::base_normals
     update_normals();
     boundary_dirty_ = true;
     boundary_tracker_ = lodapp::BoundaryTracker(); // a new sequence: the first update takes every slot
@@ -171,19 +172,20 @@ double GpuMesh::set_level(size_t level) {
                         replayer_->positions().data() + 3 * vb);
     }
     double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
-    if (smooth_) update_normals();
+    if (smooth_ && !base_normals_) update_normals();
     boundary_dirty_ = true; // extracted when next drawn, not on every level change
     return us;
 }
 
-void GpuMesh::set_smooth(bool smooth) {
-    if (smooth == smooth_) return;
+void GpuMesh::set_smooth(bool smooth, bool base_normals) {
+    if (smooth == smooth_ && base_normals == base_normals_) return;
     smooth_ = smooth;
+    base_normals_ = base_normals;
     if (smooth_) update_normals();
 }
 
-void GpuMesh::update_normals() {
-    // Area-weighted vertex normals of the current level: O(F), only when smooth shading is on.
+std::vector<float> GpuMesh::level_normals() const {
+    // Area-weighted vertex normals of the current level: O(F).
     const std::vector<float>& p = replayer_->positions();
     const std::vector<uint32_t>& idx = replayer_->indices();
     std::vector<float> n(p.size(), 0.0f);
@@ -198,6 +200,14 @@ void GpuMesh::update_normals() {
             for (int j = 0; j < 3; ++j)
                 n[3 * c[k] + j] += f[j];
     }
+    return n;
+}
+
+void GpuMesh::update_normals() {
+    // only when smooth shading is on; the base normals never change
+    std::vector<float> level;
+    if (!base_normals_) level = level_normals();
+    const std::vector<float>& n = base_normals_ ? base_normal_data_ : level;
     glBindBuffer(GL_ARRAY_BUFFER, normals_);
     glBufferSubData(GL_ARRAY_BUFFER, 0, GLsizeiptr(n.size() * 4), n.data());
 }

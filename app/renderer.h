@@ -53,7 +53,11 @@ Camera camera_for_view(View v);
 // ===========================================================================================
 
 struct DrawStyle {
-    bool smooth = false;       ///< smooth (vertex normals) or flat (face normals)
+    bool smooth = false; ///< smooth (vertex normals) or flat (face normals)
+    /// Smooth shading with the full-resolution mesh's vertex normals at every level (the
+    /// progressive-mesh practice of keeping the original's attributes, Hoppe 1996), instead of
+    /// normals recomputed from the level's own faces.
+    bool base_normals = false;
     bool wireframe = false;    ///< overlay the edges
     bool show_classes = false; ///< colour by vertex class
     glm::vec3 colour{0.85f, 0.82f, 0.76f};
@@ -72,7 +76,8 @@ public:
     void create(const lod::Mesh& base, const lod::ProgressiveSequence& seq);
     /// Returns the replay time in microseconds (CPU replay plus buffer upload calls).
     double set_level(size_t level);
-    void set_smooth(bool smooth);
+    /// `base_normals`: see DrawStyle::base_normals.
+    void set_smooth(bool smooth, bool base_normals = false);
     void draw() const;
     void draw_boundary() const;
 
@@ -86,6 +91,7 @@ public:
 
 private:
     void update_normals();
+    std::vector<float> level_normals() const;
     void update_boundary() const; // only when the boundary is drawn, from the slots that changed (bug 11)
     const lod::ProgressiveSequence* seq_ = nullptr;
     std::unique_ptr<lod::Replayer> replayer_;
@@ -96,7 +102,8 @@ private:
     // slots the replay changed since the boundary was last brought up to date (bug 11)
     mutable size_t boundary_lo_ = SIZE_MAX, boundary_hi_ = 0;
     mutable lodapp::BoundaryTracker boundary_tracker_;
-    bool smooth_ = false;
+    bool smooth_ = false, base_normals_ = false;
+    std::vector<float> base_normal_data_; // area-weighted vertex normals of level 0, sequence order
     glm::mat4 model_{1.0f};
     float diagonal_ = 1.0f;
 };

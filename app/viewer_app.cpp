@@ -88,7 +88,9 @@ struct UiState {
     float percent = 0;
     int vertex_target = 0;
     bool smooth = false, wireframe = false, classes = false;
-    int mode = 0; // 0 single, 1 compare, 2 field
+    bool base_normals = false; // smooth shading with the full-resolution normals at every level
+    int lod_error = 0;         // field: 0 measured, 1 mean, 2 estimate (lod::LodError's order)
+    int mode = 0;              // 0 single, 1 compare, 2 field
     int compare_count = 4;
     int compare_methods[8] = {0, 1, 2, 3, 4, 5, 6, 7}; // indices into Viewer::entries, one per viewport
     bool help = false;
@@ -241,7 +243,7 @@ struct Viewer {
         if (!current) return;
         ui.replay_us = 0;
         for (auto& m : meshes) { // each viewport's own sequence, at the same percentage
-            m->set_smooth(ui.smooth);
+            m->set_smooth(ui.smooth, ui.base_normals);
             ui.replay_us += m->set_level(m->sequence().level_for_percent(ui.percent));
         }
         ui.vertex_target = int(current->level_vertex_count(current->level_for_percent(ui.percent)));
@@ -267,7 +269,7 @@ struct Viewer {
             const lod::ProgressiveSequence& seq = sequence_or_placeholder(entries[size_t(e)].method);
             auto mesh = std::make_unique<GpuMesh>();
             mesh->create(scene.base, seq);
-            mesh->set_smooth(ui.smooth);
+            mesh->set_smooth(ui.smooth, ui.base_normals);
             mesh->set_level(mesh->sequence().level_for_percent(ui.percent));
             char pending = &seq == placeholder.get();
             if (i < meshes.size()) {
@@ -328,6 +330,7 @@ void write_window_capture(const std::string& path, Viewer& v, const Options& o, 
         .boolean("wireframe", v.ui.wireframe)
         .boolean("classes", v.ui.classes)
         .boolean("smooth", v.ui.smooth)
+        .str("normals", v.ui.base_normals ? "base" : "level")
         .str("up", v.ui.up_axis == 1 ? "z" : "y")
         .str("status", v.ui.status)
         .integer("frames_while_building", frames_while_building);
@@ -341,6 +344,8 @@ void write_window_capture(const std::string& path, Viewer& v, const Options& o, 
             .num("triangles_per_covered_pixel",
                  v.ui.field_pixels ? double(v.ui.field_triangles) / double(v.ui.field_pixels) : 0.0)
             .boolean("auto_lod", v.ui.auto_lod)
+            .str("lod_error", lod::lod_error_name(lod::LodError(v.ui.lod_error)))
+            .boolean("measured", v.current && v.current->measured())
             .raw("field_camera", camera);
     }
     j.raw("viewports", list);
@@ -538,6 +543,13 @@ void draw_panel(Viewer& v) {
                          ImVec2(0, 40));
     }
     if (ImGui::Checkbox("smooth", &ui.smooth)) v.apply_level();
+    if (ui.smooth) {
+        ImGui::SameLine();
+        if (ImGui::Checkbox("full-res normals", &ui.base_normals)) v.apply_level();
+        if (ImGui::IsItemHovered())
+            ImGui::SetTooltip("Shade every level with the full-resolution mesh's vertex normals\n"
+                              "(kept as attributes, as progressive meshes do) instead of the level's own");
+    }
     ImGui::SameLine();
     ImGui::Checkbox("wireframe", &ui.wireframe);
     ImGui::SameLine();
@@ -585,6 +597,11 @@ void draw_panel(Viewer& v) {
     if (ui.mode == 2) {
         ImGui::Checkbox("automatic LOD", &ui.auto_lod);
         ImGui::SliderFloat("tau (pixels)", &ui.tau, 0.1f, 10.0f);
+        const char* sources[] = {"measured (Hausdorff)", "measured mean", "estimate"};
+        ImGui::Combo("LOD error", &ui.lod_error, sources, 3);
+        if (ImGui::IsItemHovered())
+            ImGui::SetTooltip("The per-level error tau is compared with: Metro's distance measured at a few\n"
+                              "levels when the sequence was built, or the engine's accumulated estimate");
         if (ui.auto_lod) ImGui::SliderInt("triangle budget", &ui.budget, 0, 2000000, ui.budget ? "%d" : "off");
         if (!ui.auto_lod) ImGui::Checkbox("distance bands 0 / 60 / 90 %", &ui.bands);
         if (!ui.auto_lod && !ui.bands) ImGui::TextDisabled("every instance at the percentage above");
@@ -674,6 +691,13 @@ int run_window(const Options& options) {
         viewer.ui.percent = float(options.percent);
         viewer.ui.mode = options.mode == "compare" ? 1 : options.mode == "field" ? 2 : 0;
         viewer.ui.smooth = options.smooth;
+        viewer.ui.base_normals = options.normals == "base";
+        {
+            lod::LodError source;
+            if (!lod::parse_lod_error(options.lod_error, &source))
+                throw UsageError("--lod-error must be measured, mean or estimate");
+            viewer.ui.lod_error = int(source);
+        }
         viewer.ui.wireframe = options.wireframe;
         viewer.ui.classes = options.classes;
         viewer.ui.auto_lod = options.auto_lod == "on";
@@ -778,6 +802,7 @@ int run_window(const Options& options) {
             }
             DrawStyle style;
             style.smooth = viewer.ui.smooth;
+            style.base_normals = viewer.ui.base_normals;
             style.wireframe = viewer.ui.wireframe;
             style.show_classes = viewer.ui.classes;
             if (viewer.ui.mode != last_mode) {
@@ -827,6 +852,7 @@ int run_window(const Options& options) {
                 fs.auto_lod = ui.auto_lod;
                 fs.tau_pixels = ui.tau;
                 fs.budget = size_t(std::max(0, ui.budget));
+                fs.lod_error = lod::LodError(ui.lod_error);
                 if (!fs.auto_lod && ui.bands) fs.band_percent = {0.0, 60.0, 90.0};
                 fs.fixed_percent = ui.percent; // auto LOD off, no bands: the slider sets every instance
                 fs.camera = &ui.field_camera;

@@ -1,6 +1,8 @@
 // lodview: shared declarations of the window and headless modes.
 #pragma once
 
+#include "level_error.h"
+#include "lod_select.h"
 #include "renderer.h"
 #include "sequence.h"
 
@@ -22,15 +24,18 @@ struct Options {
     long long faces = -1;
     std::string view = "angled-right", views = "all", size = "640x480", out, compare, scene = "single", auto_lod = "on";
     std::string backend = "auto";
-    std::string cull = "on";     ///< field scene: frustum culling
-    long long budget = 0;        ///< field scene: triangle budget per frame (0: off)
-    bool reference = false;      ///< field scene: compare with a full-resolution frame
-    std::string mode = "single"; ///< window: start in single, compare or field mode
-    std::string up = "y";        ///< the model's up axis: y, or z for scans such as bunny_holes
-    std::string bands;           ///< field scene with --auto-lod off: "P0,P1,P2" percentages for 3 distance bands
+    std::string cull = "on";            ///< field scene: frustum culling
+    std::string lod_error = "measured"; ///< automatic LOD: measured, mean or estimate
+    long long budget = 0;               ///< field scene: triangle budget per frame (0: off)
+    bool reference = false;             ///< field scene: compare with a full-resolution frame
+    std::string mode = "single";        ///< window: start in single, compare or field mode
+    std::string up = "y";               ///< the model's up axis: y, or z for scans such as bunny_holes
+    std::string bands; ///< field scene with --auto-lod off: "P0,P1,P2" percentages for 3 distance bands
     double tau = 1.0;
     int grid = 10;
     int frames = 60;
+    int supersample = 1;           ///< field scene: samples per pixel along each axis (1..4)
+    std::string normals = "level"; ///< smooth shading's normals: level (recomputed) or base (full resolution's)
     bool headless = false, smooth = false, wireframe = false, classes = false, json = false;
     /// Window: write --out (PNG + JSON sidecar) after this many frames and exit 0 (0: never).
     int screenshot_after = 0;
@@ -44,6 +49,9 @@ struct Scene {
     lod::Mesh base;
     lod::Classification classes;
     std::vector<std::unique_ptr<lod::ProgressiveSequence>> sequences;
+    /// Measure each sequence built here (level_error.h) for automatic LOD. Sequences read from a
+    /// .lodseq keep what the file holds.
+    bool measure = false;
     /// Throws lod::InputError.
     void load(const std::string& path);
     /// The sequence of `method` if it is there, else nullptr.
@@ -84,6 +92,10 @@ struct FieldSettings {
     bool count_pixels = false; ///< FieldStats::covered_pixels from the last frame's depth buffer
     bool cull = true;          ///< skip instances outside the view frustum
     size_t budget = 0;         ///< auto LOD: at most this many triangles a frame (0: tau rules)
+    lod::LodError lod_error = lod::LodError::Measured; ///< auto LOD: which per-level error
+    /// Samples per pixel along each axis: the frame is width x height at supersample times the
+    /// display's resolution, while levels are chosen and pixels counted at the display's.
+    int supersample = 1;
 };
 /// Where the field scene looks from unless told otherwise: low over the first row.
 Camera field_camera();

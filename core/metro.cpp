@@ -249,20 +249,9 @@ void ClosestPointTree::unit_normal(uint32_t slot, double n[3]) const {
 // Sampling
 // ===========================================================================================
 
-MetroDirection metro_direction(const Mesh& from, const Mesh& to, const MetroOptions& options) {
-    MetroDirection out;
-    ClosestPointTree tree(to);
+void sample_surface(const Mesh& from, size_t face_samples, uint64_t seed, const SampleVisitor& visit) {
     size_t nt = from.triangle_count();
-    size_t face_budget = options.samples > 0 ? options.samples : std::max(kDefaultMetroSamples, 10 * nt);
-    Random rng{options.seed};
-    uint32_t hint = UINT32_MAX;
-    double max_sq = 0;
-    auto measure = [&](Vec3 p) {
-        double q[3] = {p.x, p.y, p.z};
-        double d = tree.squared_distance(q, &hint);
-        max_sq = std::max(max_sq, d);
-        return d;
-    };
+    Random rng{seed};
 
     // Vertex samples: every vertex used by a triangle.
     std::vector<uint8_t> used(from.vertex_count(), 0);
@@ -270,8 +259,9 @@ MetroDirection metro_direction(const Mesh& from, const Mesh& to, const MetroOpti
         used[i] = 1;
     for (uint32_t v = 0; v < from.vertex_count(); ++v)
         if (used[v]) {
-            measure(vertex(from, v));
-            ++out.vertex_samples;
+            Vec3 p = vertex(from, v);
+            double q[3] = {p.x, p.y, p.z};
+            visit(q, SampleKind::Vertex, nullptr);
         }
 
     // Edge samples: each undirected edge once, equally spaced points strictly inside it, as
@@ -290,11 +280,13 @@ MetroDirection metro_direction(const Mesh& from, const Mesh& to, const MetroOpti
         Vec3 d = vertex(from, edges[e].second) - vertex(from, edges[e].first);
         weight[e] = std::sqrt(dot(d, d));
     }
-    distribute(weight, face_budget / 4, [&](size_t e, size_t n) {
+    distribute(weight, face_samples / 4, [&](size_t e, size_t n) {
         Vec3 a = vertex(from, edges[e].first), b = vertex(from, edges[e].second);
-        for (size_t i = 0; i < n; ++i)
-            measure(lerp(a, b, (double(i) + 0.5) / double(n)));
-        out.edge_samples += n;
+        for (size_t i = 0; i < n; ++i) {
+            Vec3 p = lerp(a, b, (double(i) + 0.5) / double(n));
+            double q[3] = {p.x, p.y, p.z};
+            visit(q, SampleKind::Edge, nullptr);
+        }
     });
 
     // Face samples: area-proportional counts, uniform points inside each triangle
@@ -305,26 +297,50 @@ MetroDirection metro_direction(const Mesh& from, const Mesh& to, const MetroOpti
              c = vertex(from, from.indices[3 * t + 2]);
         Vec3 n = cross(b - a, c - a);
         weight[t] = 0.5 * std::sqrt(dot(n, n));
-        out.area += weight[t];
     }
-    double sum = 0, sum_sq = 0;
-    size_t away = 0;
-    distribute(weight, face_budget, [&](size_t t, size_t n) {
+    distribute(weight, face_samples, [&](size_t t, size_t n) {
         Vec3 a = vertex(from, from.indices[3 * t]), b = vertex(from, from.indices[3 * t + 1]),
              c = vertex(from, from.indices[3 * t + 2]);
         Vec3 face = cross(b - a, c - a);
+        double normal[3] = {face.x, face.y, face.z};
         for (size_t i = 0; i < n; ++i) {
             double r1 = std::sqrt(rng.next()), r2 = rng.next();
             double wa = 1 - r1, wb = r1 * (1 - r2), wc = r1 * r2;
-            Vec3 p{wa * a.x + wb * b.x + wc * c.x, wa * a.y + wb * b.y + wc * c.y, wa * a.z + wb * b.z + wc * c.z};
-            double d2 = measure(p);
+            double q[3] = {wa * a.x + wb * b.x + wc * c.x, wa * a.y + wb * b.y + wc * c.y,
+                           wa * a.z + wb * b.z + wc * c.z};
+            visit(q, SampleKind::Face, normal);
+        }
+    });
+}
+
+MetroDirection metro_direction(const Mesh& from, const ClosestPointTree& tree, const MetroOptions& options) {
+    MetroDirection out;
+    size_t nt = from.triangle_count();
+    size_t face_budget = options.samples > 0 ? options.samples : std::max(kDefaultMetroSamples, 10 * nt);
+    for (size_t t = 0; t < nt; ++t) {
+        Vec3 a = vertex(from, from.indices[3 * t]), b = vertex(from, from.indices[3 * t + 1]),
+             c = vertex(from, from.indices[3 * t + 2]);
+        Vec3 n = cross(b - a, c - a);
+        out.area += 0.5 * std::sqrt(dot(n, n));
+    }
+    uint32_t hint = UINT32_MAX;
+    double max_sq = 0, sum = 0, sum_sq = 0;
+    size_t away = 0;
+    sample_surface(from, face_budget, options.seed, [&](const double p[3], SampleKind kind, const double* face) {
+        double d2 = tree.squared_distance(p, &hint);
+        max_sq = std::max(max_sq, d2);
+        if (kind == SampleKind::Vertex) {
+            ++out.vertex_samples;
+        } else if (kind == SampleKind::Edge) {
+            ++out.edge_samples;
+        } else {
+            ++out.face_samples;
             sum += std::sqrt(d2);
             sum_sq += d2;
             double nearest[3];
             tree.unit_normal(hint, nearest);
-            if (face.x * nearest[0] + face.y * nearest[1] + face.z * nearest[2] < 0) ++away;
+            if (face[0] * nearest[0] + face[1] * nearest[1] + face[2] * nearest[2] < 0) ++away;
         }
-        out.face_samples += n;
     });
     if (out.face_samples > 0) {
         out.mean = sum / double(out.face_samples);
@@ -333,6 +349,10 @@ MetroDirection metro_direction(const Mesh& from, const Mesh& to, const MetroOpti
     }
     out.max = std::sqrt(max_sq);
     return out;
+}
+
+MetroDirection metro_direction(const Mesh& from, const Mesh& to, const MetroOptions& options) {
+    return metro_direction(from, ClosestPointTree(to), options);
 }
 
 MetroResult metro(const Mesh& original, const Mesh& simplified, const MetroOptions& options) {

@@ -15,6 +15,7 @@
 #include "mesh.h"
 
 #include <cstdint>
+#include <functional>
 
 namespace lod {
 
@@ -56,8 +57,21 @@ struct MetroResult {
     double folded_area = 0;  ///< backward.facing_away: share of the simplified surface that is folded
 };
 
+class ClosestPointTree;
+
 /// One-sided sampled distance from `from` to `to`. Both meshes need at least one triangle.
 MetroDirection metro_direction(const Mesh& from, const Mesh& to, const MetroOptions& options = {});
+/// The same against a tree built once (for many meshes measured against one).
+MetroDirection metro_direction(const Mesh& from, const ClosestPointTree& to, const MetroOptions& options = {});
+
+enum class SampleKind { Vertex, Edge, Face };
+/// Receives one sample point; `face_normal` (unnormalised) is given for face samples only.
+using SampleVisitor = std::function<void(const double p[3], SampleKind kind, const double* face_normal)>;
+
+/// Metro's sample set on `from`, in a fixed order: every vertex used by a triangle, then
+/// face_samples / 4 points along the edges (spread by length), then `face_samples` area-uniform
+/// points on the faces (drawn from `seed`). The same inputs always give the same points.
+void sample_surface(const Mesh& from, size_t face_samples, uint64_t seed, const SampleVisitor& visit);
 
 /// Symmetric comparison of a simplified mesh with its original.
 MetroResult metro(const Mesh& original, const Mesh& simplified, const MetroOptions& options = {});

@@ -1,6 +1,8 @@
 // lodlab core: progressive sequence layout, replay and the .lodseq format (SPEC §5).
 #include "sequence.h"
 
+#include "level_error.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -200,9 +202,10 @@ Mesh extract_level(const Mesh& base, const ProgressiveSequence& seq, size_t leve
 namespace {
 
 const char kMagic[8] = {'L', 'O', 'D', 'S', 'E', 'Q', '\r', '\n'};
-constexpr uint32_t kVersion = 4; // 2: per-level deviation estimate; 3: compact per-collapse counts;
+constexpr uint32_t kVersion = 5; // 2: per-level deviation estimate; 3: compact per-collapse counts;
                                  // 4: 12 method weights (the named readings of issue 10), no build
-                                 //    time (the bytes depend on the input and options only)
+                                 //    time (the bytes depend on the input and options only);
+                                 // 5: measured error at a few levels (issue 12 §4)
 
 uint64_t fnv1a(const void* data, size_t size, uint64_t h = 1469598103934665603ull) {
     const unsigned char* p = static_cast<const unsigned char*>(data);
@@ -325,6 +328,9 @@ std::string encode_lodseq(const LodFile& file) {
         w.array(dead_counts);
         w.array(s.error);
         w.array(s.deviation);
+        w.array(s.measured_levels);
+        w.array(s.measured_max);
+        w.array(s.measured_mean);
         w.array(s.positions_before);
         w.array(s.positions_after);
     }
@@ -416,6 +422,17 @@ LodFile decode_lodseq(const std::string& bytes, const std::string& name) {
         }
         s.error = rd.array<float>("errors", k);
         s.deviation = rd.array<float>("deviations", k);
+        s.measured_levels = rd.array_any<uint32_t>("measured levels", k);
+        s.measured_max = rd.array<float>("measured errors", s.measured_levels.size());
+        s.measured_mean = rd.array<float>("measured errors", s.measured_levels.size());
+        for (size_t j = 0; j < s.measured_levels.size(); ++j) {
+            uint32_t level = s.measured_levels[j];
+            if (level == 0 || level > k || (j > 0 && level <= s.measured_levels[j - 1]))
+                rd.fail("measured levels are not increasing levels of the sequence");
+            if (!std::isfinite(s.measured_max[j]) || s.measured_max[j] < 0 || !std::isfinite(s.measured_mean[j]) ||
+                s.measured_mean[j] < 0)
+                rd.fail("bad measured error");
+        }
         s.positions_before = rd.array_any<float>("positions before", 3 * k);
         s.positions_after = rd.array<float>("positions after", s.positions_before.size());
         if (!s.positions_before.empty() && s.positions_before.size() != 3 * k) rd.fail("bad QEM position arrays");
@@ -463,6 +480,7 @@ LodFile decode_lodseq(const std::string& bytes, const std::string& name) {
             for (size_t j = 0; j < 3 * size_t(k == 0 ? f : s.triangles_after[k - 1]); ++j)
                 if (idx[j] >= n - k) rd.fail("coarsest level references a removed vertex");
         }
+        derive_level_errors(&s);
         file.sequences.push_back(std::move(s));
     }
     if (rd.position() != body) rd.fail("trailing bytes");

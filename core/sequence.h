@@ -30,9 +30,16 @@ struct ProgressiveSequence {
                                                 ///< relative to the bounding-box diagonal
     std::vector<float> deviation;               ///< per collapse: estimated deviation (not a bound),
                                                 ///< relative to the diagonal; drives automatic LOD
-    std::vector<float> positions_before;        ///< 3 per collapse (pure QEM), target's old position
-    std::vector<float> positions_after;         ///< 3 per collapse (pure QEM), target's new position
-    double build_seconds = 0;                   ///< wall time of the build; 0 for a sequence read from a .lodseq
+    /// Measured error (issue 12 §4, level_error.h): Metro's sampled symmetric distance between the
+    /// base mesh and a few levels, relative to the diagonal. Empty when not measured.
+    std::vector<uint32_t> measured_levels; ///< increasing, each in [1, collapse_count()]
+    std::vector<float> measured_max;       ///< sampled Hausdorff distance at each measured level
+    std::vector<float> measured_mean;      ///< mean distance at each measured level
+    /// Derived from the readings (derive_level_errors; not stored): per collapse, non-decreasing.
+    std::vector<float> lod_max, lod_mean;
+    std::vector<float> positions_before; ///< 3 per collapse (pure QEM), target's old position
+    std::vector<float> positions_after;  ///< 3 per collapse (pure QEM), target's new position
+    double build_seconds = 0;            ///< wall time of the build; 0 for a sequence read from a .lodseq
 
     size_t collapse_count() const { return target.size(); }
     bool moves_vertices() const { return !positions_after.empty(); }
@@ -41,6 +48,7 @@ struct ProgressiveSequence {
     uint32_t level_triangle_count(size_t k) const { return k == 0 ? triangle_count : triangles_after[k - 1]; }
     float level_error(size_t k) const { return k == 0 ? 0.0f : error[k - 1]; }
     float level_deviation(size_t k) const { return k == 0 ? 0.0f : deviation[k - 1]; }
+    bool measured() const { return !measured_levels.empty(); }
     /// Level for "remove P % of the vertices" (paper Fig. 17: 90 % of 2903 -> 2612): floor(P n / 100),
     /// capped at collapse_count().
     size_t level_for_percent(double percent) const;

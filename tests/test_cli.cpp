@@ -72,6 +72,38 @@ TEST(Cli, BuildExtractInfo) {
     EXPECT_FALSE(lodtest::file_exists(dir + "/n.obj"));
 }
 
+TEST(Cli, BuildStoresTheMeasuredErrorUnlessAskedNot) {
+    // issue 12 §4: automatic LOD's measured error is made at build time and kept in the file
+    std::string dir = lodtest::temp_dir();
+    auto b = lodtest::run(lodtest::lodlab() + " build " + asset("cow.off") + " -o " + dir +
+                          "/m.lodseq --methods pvlod,qem --json");
+    ASSERT_EQ(b.exit_code, 0) << b.err;
+    EXPECT_NE(b.out.find("\"measured_levels\": "), std::string::npos) << b.out;
+    LodFile f = read_lodseq(dir + "/m.lodseq");
+    ASSERT_EQ(f.sequences.size(), 2u);
+    for (const ProgressiveSequence& s : f.sequences) {
+        ASSERT_TRUE(s.measured()) << s.method.name();
+        EXPECT_EQ(s.measured_levels.back(), s.collapse_count());
+        EXPECT_EQ(s.lod_max.size(), s.collapse_count()); // derived when read
+        // the measured Hausdorff distance is below the accumulated estimate at the coarser levels
+        size_t below = 0;
+        for (size_t j = 0; j < s.measured_levels.size(); ++j)
+            below += s.measured_max[j] < s.level_deviation(s.measured_levels[j]);
+        EXPECT_GE(below, s.measured_levels.size() - 1) << s.method.name();
+    }
+    auto i = lodtest::run(lodtest::lodlab() + " info " + dir + "/m.lodseq");
+    ASSERT_EQ(i.exit_code, 0) << i.err;
+    EXPECT_NE(i.out.find("measured error of pvlod"), std::string::npos) << i.out;
+    auto j = lodtest::run(lodtest::lodlab() + " info --json " + dir + "/m.lodseq");
+    EXPECT_NE(j.out.find("\"measured\": [{\"level\": "), std::string::npos) << j.out;
+    auto none = lodtest::run(lodtest::lodlab() + " build " + asset("cow.off") + " -o " + dir +
+                             "/n.lodseq --methods pvlod --measure-samples 0");
+    ASSERT_EQ(none.exit_code, 0) << none.err;
+    EXPECT_FALSE(read_lodseq(dir + "/n.lodseq").sequences[0].measured());
+    // the same sequence otherwise
+    EXPECT_EQ(read_lodseq(dir + "/n.lodseq").sequences[0].corners, f.sequences[0].corners);
+}
+
 TEST(Cli, BadInputExitsOneWithOneLineAndNoOutput) {
     std::string dir = lodtest::temp_dir();
     std::ofstream(dir + "/trunc.off") << "OFF\n10 10 0\n0 0 0\n";

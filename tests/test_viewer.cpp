@@ -58,6 +58,19 @@ lodtest::CommandResult capture(const std::string& dir, const std::string& name, 
                         "/" + name + ".png " + args);
 }
 
+double json_number(const std::string& json, const std::string& key) {
+    size_t at = json.find("\"" + key + "\": ");
+    return at == std::string::npos ? -1.0 : std::atof(json.c_str() + at + key.size() + 4);
+}
+
+/// A headless cow field (320x240, 2 frames) with `args`; its JSON.
+std::string cow_field(const std::string& args) {
+    auto r = lodtest::run(lodview() + " --headless --mesh " + lodtest::asset("cow.off") +
+                          " --scene field --frames 2 --size 320x240 --json " + args);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return r.out;
+}
+
 } // namespace
 
 TEST(Viewer, CaptureWritesPictureAndSidecar) {
@@ -312,6 +325,8 @@ TEST(Window, FieldModeHasItsOwnControlsAndStats) {
         EXPECT_GT(std::atoll(json.c_str() + at + 18), 10000) << json;
         EXPECT_NE(json.find("\"triangles_per_covered_pixel\""), std::string::npos);
         EXPECT_NE(json.find("\"field_camera\""), std::string::npos);
+        // the background builds measure each sequence's error for automatic LOD (issue 12 §4)
+        EXPECT_NE(json.find("\"lod_error\": \"measured\", \"measured\": true"), std::string::npos) << json;
     }
     // the cows in view (frustum culling drops the rest) at full resolution, then the same cows
     // all at 90 %: the slider reaches field mode
@@ -418,16 +433,8 @@ TEST(Window, OpenThroughThePathBoxKeepsTheOldMeshOnAnError) {
 TEST(Viewer, FieldBudgetAndReferenceComparison) {
     // issue 12 §4: --budget caps the triangles of a frame; --reference compares the frame with
     // every instance at full resolution (identical frames: nothing differs)
-    auto field = [&](const std::string& args) {
-        auto r = lodtest::run(lodview() + " --headless --mesh " + lodtest::asset("cow.off") +
-                              " --scene field --frames 2 --size 320x240 --json --reference " + args);
-        EXPECT_EQ(r.exit_code, 0) << r.err;
-        return r.out;
-    };
-    auto number = [](const std::string& json, const std::string& key) {
-        size_t at = json.find("\"" + key + "\": ");
-        return at == std::string::npos ? -1.0 : std::atof(json.c_str() + at + key.size() + 4);
-    };
+    auto field = [](const std::string& args) { return cow_field("--reference " + args); };
+    auto number = json_number;
     std::string full = field("--auto-lod off");
     EXPECT_EQ(number(full, "differing_pixels_fraction"), 0.0) << full;
     std::string budget = field("--auto-lod on --budget 30000");
@@ -440,6 +447,41 @@ TEST(Viewer, FieldBudgetAndReferenceComparison) {
     std::string tau = field("--auto-lod on");
     EXPECT_GT(number(tau, "triangles_drawn"), number(budget, "triangles_drawn"));
     EXPECT_LT(number(tau, "differing_pixels_fraction"), differ);
+}
+
+TEST(Viewer, FieldMeasuredErrorSupersamplingAndDifferenceImage) {
+    // issue 12 §4: the measured error lets automatic LOD draw fewer triangles than the estimate
+    // at the same tau; --supersample compares filtered frames; --reference with --out writes
+    // where the frames differ
+    std::string dir = lodtest::temp_dir();
+    auto field = [](const std::string& args) { return cow_field("--auto-lod on " + args); };
+    auto number = json_number;
+    std::string estimate = field("--lod-error estimate");
+    std::string measured = field("--reference --out " + dir + "/m.png");
+    std::string mean = field("--lod-error mean");
+    EXPECT_NE(estimate.find("\"measured\": false"), std::string::npos) << estimate;
+    EXPECT_NE(measured.find("\"measured\": true"), std::string::npos) << measured;
+    EXPECT_NE(measured.find("\"lod_error\": \"measured\""), std::string::npos) << measured;
+    EXPECT_LT(number(measured, "triangles_drawn"), 0.8 * number(estimate, "triangles_drawn")) << measured << estimate;
+    EXPECT_LT(number(mean, "triangles_drawn"), number(measured, "triangles_drawn")) << mean;
+    Picture diff = load(dir + "/m.diff.png");
+    ASSERT_TRUE(diff.ok());
+    EXPECT_EQ(diff.w, 320);
+    size_t red = 0; // the differing pixels, pure red
+    for (size_t i = 0; i < diff.rgb.size(); i += 3)
+        red += diff.rgb[i] == 255 && diff.rgb[i + 1] == 0 && diff.rgb[i + 2] == 0;
+    double covered = number(measured, "covered_pixels"), fraction = number(measured, "differing_pixels_fraction");
+    EXPECT_GT(fraction, 0.0);
+    EXPECT_NEAR(double(red), fraction * covered, 0.02 * covered + 2) << measured;
+    // supersampled: the same levels (chosen for the display's pixels), nearly the same coverage
+    std::string ss = field("--supersample 3 --reference");
+    EXPECT_EQ(number(ss, "supersample"), 3.0);
+    EXPECT_EQ(number(ss, "triangles_drawn"), number(measured, "triangles_drawn")) << ss;
+    EXPECT_NEAR(number(ss, "covered_pixels"), covered, 0.05 * covered) << ss;
+    EXPECT_GE(number(ss, "differing_pixels_fraction"), 0.0);
+    auto bad = lodtest::run(lodview() + " --headless --mesh " + lodtest::asset("cow.off") +
+                            " --scene field --lod-error max --frames 1");
+    EXPECT_EQ(bad.exit_code, 2) << bad.err;
 }
 
 TEST(Window, ClickingTheSliderChangesTheFaceCount) {
