@@ -14,6 +14,7 @@
 //
 // meshoptimizer and Google Benchmark are linked into this program only, never into the core.
 #include "cli_support.h"
+#include "level_error.h"
 #include "metro.h"
 #include "parallel.h"
 #include "sequence.h"
@@ -781,6 +782,133 @@ ChildRun run_child(const std::vector<std::string>& args) {
     return r;
 }
 
+// ===========================================================================================
+// 4. Automatic LOD (issue 12 §4): the measured error, and the field scene through lodview
+// ===========================================================================================
+
+// What the measured error costs and how close it comes: per method, the build and measuring
+// times, the estimate's ratio to the measured Hausdorff distance, and the measured distance
+// against a 1 M-sample Metro run at every other measured level.
+std::string level_error_table(const std::vector<std::pair<std::string, Mesh>>& meshes) {
+    std::ostringstream t;
+    t << "| mesh | method | measured levels | build s | measuring s | estimate / measured, median (range) | measured / "
+         "1 M-sample Metro, median (range) |\n|---|---|---|---|---|---|---|\n";
+    for (auto& [name, mesh] : meshes) {
+        LevelErrorMeter meter(mesh);
+        double diagonal = bounding_box_diagonal(mesh.positions.data(), mesh.vertex_count());
+        std::vector<double> all_dense;
+        for (Measure m : kMethods) {
+            SimplifyOptions o;
+            o.method = MethodDescriptor::single(m);
+            ProgressiveSequence seq = build_sequence(mesh, o);
+            auto t0 = Clock::now();
+            measure_levels(meter, mesh, &seq);
+            double measuring = seconds_since(t0);
+            std::vector<double> ratio, dense;
+            for (size_t j = 0; j < seq.measured_levels.size(); ++j) {
+                size_t level = seq.measured_levels[j];
+                if (seq.measured_max[j] > 0) ratio.push_back(seq.level_deviation(level) / seq.measured_max[j]);
+                if (j % 2 == 1 || j + 1 == seq.measured_levels.size()) {
+                    MetroOptions mo;
+                    mo.samples = 1000000;
+                    MetroResult r = metro(mesh, extract_level(mesh, seq, level), mo);
+                    if (r.max > 0) dense.push_back(seq.measured_max[j] * diagonal / r.max);
+                }
+            }
+            all_dense.insert(all_dense.end(), dense.begin(), dense.end());
+            char line[320];
+            std::snprintf(line, sizeof line, "| %s | %s | %zu | %.3f | %.3f | %.1f (%.1f-%.1f) | %.3f (%.3f-%.3f) |\n",
+                          name.c_str(), measure_info(m).name, seq.measured_levels.size(), seq.build_seconds, measuring,
+                          median(ratio), *std::min_element(ratio.begin(), ratio.end()),
+                          *std::max_element(ratio.begin(), ratio.end()), median(dense),
+                          *std::min_element(dense.begin(), dense.end()), *std::max_element(dense.begin(), dense.end()));
+            t << line;
+        }
+        char line[200];
+        std::snprintf(line, sizeof line, "| %s | all | | | | | %.3f (%.3f-%.3f) |\n", name.c_str(), median(all_dense),
+                      *std::min_element(all_dense.begin(), all_dense.end()),
+                      *std::max_element(all_dense.begin(), all_dense.end()));
+        t << line;
+    }
+    t << "\nMeasured: Metro's sampled symmetric Hausdorff distance at the levels whose triangle counts fall by 2, "
+         "10,000 face samples a level (lod::LevelErrorOptions). A sampled maximum is never above the true one.\n";
+    return t.str();
+}
+
+// Runs a command and returns its standard output ("" when it fails).
+std::string command_output(const std::string& command) {
+    std::string out;
+    FILE* f = popen(command.c_str(), "r");
+    if (!f) return out;
+    char buf[4096];
+    for (size_t n; (n = fread(buf, 1, sizeof buf, f)) > 0;)
+        out.append(buf, n);
+    return pclose(f) == 0 ? out : std::string();
+}
+
+double json_number(const std::string& json, const std::string& key) {
+    size_t at = json.find("\"" + key + "\": ");
+    return at == std::string::npos ? NAN : std::atof(json.c_str() + at + key.size() + 4);
+}
+
+// The 10 x 10 field of issue 12 §4 at 640x480 (lodview --headless --scene field): triangles per
+// covered pixel and the share of covered pixels that differ from full resolution, with one
+// sample a pixel and with 4 x 4, for each per-level error and a few tolerances.
+std::string field_table(const std::vector<std::string>& meshes) {
+    std::string lodview = lodapp::executable_dir() + "/lodview";
+    std::ostringstream t;
+    t << "| field | LOD error | tau (px) | triangles | per covered pixel | differing, 1 sample a pixel | differing, 4 "
+         "x 4 "
+         "samples |\n|---|---|---|---|---|---|---|\n";
+    struct Setting {
+        const char* source;
+        const char* tau;
+        const char* budget;
+    };
+    const Setting settings[] = {{"estimate", "1", ""},   {"estimate", "2", ""},      {"measured", "1", ""},
+                                {"measured", "0.5", ""}, {"measured", "0.35", ""},   {"measured", "0.25", ""},
+                                {"mean", "1", ""},       {"measured", "1", "100000"}};
+    std::ostringstream summary;
+    for (const std::string& mesh : meshes) {
+        std::map<std::string, std::pair<double, std::string>> best; // source -> lowest per-pixel within 1 %
+        for (const Setting& s : settings) {
+            std::string base = "'" + lodview + "' --headless --scene field --mesh '" + mesh +
+                               "' --auto-lod on --frames 3 --reference --json --lod-error " + s.source + " --tau " +
+                               s.tau + (*s.budget ? std::string(" --budget ") + s.budget : std::string());
+            std::string one = command_output(base), four = command_output(base + " --supersample 4");
+            if (one.empty() || four.empty()) {
+                t << "| " << stem(mesh) << " | " << s.source << " | lodview failed | | | | |\n";
+                continue;
+            }
+            double per_pixel = json_number(one, "triangles_per_covered_pixel");
+            double d1 = json_number(one, "differing_pixels_fraction"),
+                   d4 = json_number(four, "differing_pixels_fraction");
+            char tau[64];
+            if (*s.budget)
+                std::snprintf(tau, sizeof tau, "budget %s (tau -> %.2f)", s.budget, json_number(one, "tau_used"));
+            else
+                std::snprintf(tau, sizeof tau, "%s", s.tau);
+            char line[320];
+            std::snprintf(line, sizeof line, "| %s | %s | %s | %.0f | %.2f | %.2f %% | %.2f %% |\n", stem(mesh).c_str(),
+                          s.source, tau, json_number(one, "triangles_drawn"), per_pixel, 100 * d1, 100 * d4);
+            t << line;
+            if (!*s.budget && d4 <= 0.01) {
+                auto& b = best[s.source];
+                if (b.second.empty() || per_pixel < b.first) b = {per_pixel, s.tau};
+            }
+        }
+        summary << "- " << stem(mesh) << ": lowest triangles per covered pixel with at most 1 % differing (4 x 4):";
+        for (auto& [source, b] : best)
+            summary << " " << source << " " << std::to_string(b.first).substr(0, 4) << " (tau " << b.second << ")";
+        summary << "\n";
+    }
+    t << "\n"
+      << summary.str()
+      << "\nGoal (issue 12 §4) at tau = 1 px: <= 1.5 triangles per covered pixel and <= 1 % of the covered pixels "
+         "differing by more than 8/255.\n";
+    return t.str();
+}
+
 std::string scale_table(const Mesh& bunny, const std::string& dir, bool large, bool keep) {
     std::string lodlab = lodapp::executable_dir() + "/lodlab";
     std::ostringstream t;
@@ -834,7 +962,7 @@ int main(int argc, char** argv) {
     std::string filter;
     int repetitions = 5;
     bool no_sweep = false, no_speed = false, no_scale = false, large = true, no_figure = false, keep = false;
-    bool no_sampling = false, no_folds = false, no_schedule = false;
+    bool no_sampling = false, no_folds = false, no_schedule = false, no_lod = false;
     app.add_option("--mesh", meshes,
                    "Meshes for the sweep (default: assets/cow.off, assets/stanford_bunny.obj with its holes, and "
                    "the fetched closed bunny)");
@@ -843,6 +971,7 @@ int main(int argc, char** argv) {
     app.add_flag("--no-sampling", no_sampling, "Skip the Metro sampling-density table");
     app.add_flag("--no-folds", no_folds, "Skip the folded-area table");
     app.add_flag("--no-schedule", no_schedule, "Skip the exact/batched schedule table");
+    app.add_flag("--no-lod", no_lod, "Skip the automatic-LOD tables (measured error, lodview's field scene)");
     app.add_option("--out", out, "Directory for the CSV, plots and tables");
     app.add_option("--percents", percents_text, "Comma list of percentages of vertices removed");
     app.add_option("--repetitions", repetitions, "Google Benchmark repetitions (median reported)")
@@ -947,6 +1076,21 @@ int main(int argc, char** argv) {
             }
         }
         std::string lodview = lodapp::executable_dir() + "/lodview";
+        if (!no_lod) {
+            std::fprintf(stderr, "measured error per level\n");
+            std::vector<std::pair<std::string, Mesh>> lod_meshes;
+            for (const char* m : {"cow.off", "stanford_bunny.obj"})
+                lod_meshes.emplace_back(stem(m), read_mesh(root + "/assets/" + m));
+            std::string table = level_error_table(lod_meshes);
+            write_file_atomic(out + "/level_error.md", table);
+            report += "## Measured error per level\n\n" + table + "\n";
+            if (access(lodview.c_str(), X_OK) == 0) {
+                std::fprintf(stderr, "field scene\n");
+                std::string field = field_table({root + "/assets/cow.off", root + "/assets/stanford_bunny.obj"});
+                write_file_atomic(out + "/field.md", field);
+                report += "## Automatic LOD in the field scene\n\n" + field + "\n";
+            }
+        }
         if (!no_figure && access(lodview.c_str(), X_OK) == 0) {
             ChildRun r = run_child({lodview, "--headless", "--mesh", root + "/assets/cow.off", "--compare",
                                     "fmlod,melod,fmslod,dclod,tclod,vollod,pvlod,qem", "--views", "all", "--percent",

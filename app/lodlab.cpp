@@ -246,14 +246,6 @@ int run_build(const BuildArgs& a) {
     file.sequences.resize(methods.size());
     std::vector<char> cancelled(methods.size(), 0);
     std::vector<double> measure_seconds(methods.size(), 0.0);
-    // Issue 12 §4: the real surface distance at a few levels, for automatic LOD. One meter (the
-    // base's samples and tree) serves every method.
-    std::unique_ptr<LevelErrorMeter> meter;
-    if (a.measure_samples > 0) {
-        LevelErrorOptions lo;
-        lo.samples = a.measure_samples;
-        meter = std::make_unique<LevelErrorMeter>(file.base, lo);
-    }
     {
         MultiProgress progress(labels);
         parallel_for(order.size(), a.threads, [&](size_t k) {
@@ -269,13 +261,20 @@ int run_build(const BuildArgs& a) {
                 return;
             }
             file.sequences[i] = build_sequence(file.base, trace, methods[i]);
-            if (meter) {
-                auto start = std::chrono::steady_clock::now();
-                if (!measure_levels(*meter, file.base, &file.sequences[i],
-                                    [](double) { return !Progress::interrupted(); }))
-                    cancelled[i] = 1;
-                measure_seconds[i] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-            }
+        });
+    }
+    // Issue 12 §4: the real surface distance at a few levels, for automatic LOD, once every
+    // engine's working memory is gone. One meter (the base's samples and tree) serves every method.
+    if (a.measure_samples > 0 && std::find(cancelled.begin(), cancelled.end(), 1) == cancelled.end()) {
+        LevelErrorOptions lo;
+        lo.samples = a.measure_samples;
+        LevelErrorMeter meter(file.base, lo);
+        parallel_for(order.size(), a.threads, [&](size_t k) {
+            size_t i = order[k];
+            auto start = std::chrono::steady_clock::now();
+            if (!measure_levels(meter, file.base, &file.sequences[i], [](double) { return !Progress::interrupted(); }))
+                cancelled[i] = 1;
+            measure_seconds[i] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         });
     }
     if (std::find(cancelled.begin(), cancelled.end(), 1) != cancelled.end() || Progress::interrupted())

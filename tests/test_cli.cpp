@@ -204,7 +204,7 @@ TEST(BenchCli, SweepWritesCsvAndPeerTable) {
     std::string dir = temp_dir();
     CommandResult r =
         run(lodlab() + " bench --mesh " + asset("cow.off") +
-            " --percents 50,90 --no-speed --no-scale --no-figure --no-sampling --no-folds --no-schedule --out " + dir);
+            " --percents 50,90 --no-speed --no-scale --no-figure --no-sampling --no-folds --no-schedule --no-lod --out " + dir);
     ASSERT_EQ(r.exit_code, 0) << r.err;
     std::string csv = read_file(dir + "/sweep.csv");
     std::vector<std::string> lines;
