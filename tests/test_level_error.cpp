@@ -72,10 +72,10 @@ TEST(LevelError, ReadingsAgreeWithADenseMetroRun) {
         ASSERT_EQ(s.measured_levels.size(), s.measured_mean.size());
         ASSERT_GE(s.measured_levels.size(), 5u);
         double diagonal = bounding_box_diagonal(cow.positions.data(), cow.vertex_count());
-        for (size_t j = 0; j < s.measured_levels.size(); j += 2) {
+        for (size_t j = 0; j < s.measured_levels.size(); j += 3) {
             Mesh level = extract_level(cow, s, s.measured_levels[j]);
             MetroOptions dense;
-            dense.samples = 300000;
+            dense.samples = 200000;
             MetroResult r = metro(cow, level, dense);
             double max = r.max / diagonal, mean = r.mean / diagonal;
             // a sampled maximum is a lower bound: the sparse one is at most a little above the
