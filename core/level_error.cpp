@@ -34,7 +34,10 @@ LevelErrorMeter::~LevelErrorMeter() = default;
 
 LevelErrorMeter::Reading LevelErrorMeter::measure(const Mesh& level, bool vertices_on_base) const {
     Reading r;
-    if (level.triangle_count() == 0) return r;
+    if (level.triangle_count() == 0) { // nothing left: call it the whole diagonal
+        r.max = r.mean = 1.0;
+        return r;
+    }
     // Forward: the base's samples against the level.
     ClosestPointTree tree(level);
     uint32_t hint = UINT32_MAX;
