@@ -222,8 +222,12 @@ struct Viewer {
         meshes_stale = true; // compare viewports pick up what arrived at the next sync
         if (!builds.busy() && pending_select.empty()) {
             char line[600];
-            std::snprintf(line, sizeof line, "opened %s: %zu sequences built in the background in %.1f s",
-                          scene.source.c_str(), scene.sequences.size(),
+            size_t built = 0; // the rest came with a .lodseq
+            for (const auto& job : builds.jobs())
+                built += job->state == lodapp::BuildQueue::State::Done;
+            std::snprintf(line, sizeof line,
+                          "opened %s: %zu sequences, %zu built and measured in the background in %.1f s",
+                          scene.source.c_str(), scene.sequences.size(), built,
                           std::chrono::duration<double>(std::chrono::steady_clock::now() - opened_at).count());
             ui.status = line;
         }
@@ -878,6 +882,10 @@ int run_window(const Options& options) {
                               ui.field_pixels ? double(ui.field_triangles) / double(ui.field_pixels) : 0.0,
                               ui.field_pixels, sorted.empty() ? 0.0 : sorted[sorted.size() / 2]);
                 ui.field_stats = line;
+                // a sequence without readings (a .lodseq built with --measure-samples 0) is chosen by
+                // the estimate: say so rather than let "measured" mislead
+                if (fs.auto_lod && fs.lod_error != lod::LodError::Estimate && !viewer.current->measured())
+                    ui.field_stats += "; LOD by the estimate: this sequence holds no measured error";
             }
             ImGui::Render(); // after the 3D views: compare mode adds its labels to the foreground list
             if (viewer.ui.screenshot) {

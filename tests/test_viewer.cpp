@@ -267,7 +267,7 @@ TEST(Window, OpeningDoesNotBlockTheWindow) {
     long long frames = std::atoll(json.c_str() + at + 25);
     EXPECT_GE(frames, 3) << json; // a blocking build draws no frame until it is over
     EXPECT_NE(json.find("\"method\": \"vollod\""), std::string::npos) << json;
-    EXPECT_NE(json.find("sequences built in the background"), std::string::npos) << json;
+    EXPECT_NE(json.find("8 sequences, 8 built and measured in the background"), std::string::npos) << json;
     // 90 % of the bunny's 34,834 vertices removed: about 6,970 faces, not the full 69,451
     at = json.find("\"faces\": ");
     ASSERT_NE(at, std::string::npos);
@@ -501,4 +501,26 @@ TEST(Window, ClickingTheSliderChangesTheFaceCount) {
     at = json.find("\"faces\": ");
     ASSERT_NE(at, std::string::npos);
     EXPECT_LT(std::atoll(json.c_str() + at + 9), 5804 / 4) << json;
+}
+
+TEST(Window, FieldUsesTheMeasuredErrorAndSaysWhenASequenceHasNone) {
+    // issue 12 §4: a .lodseq built with the measured error drives the field by it; one built with
+    // --measure-samples 0 falls back to the estimate (more triangles), and the sidecar says so
+    if (!have_xvfb()) GTEST_SKIP() << "xvfb-run missing (bootstrap installs it)";
+    std::string dir = lodtest::temp_dir();
+    long long drawn[2] = {0, 0};
+    for (int k = 0; k < 2; ++k) {
+        std::string seq = dir + "/cow" + std::to_string(k) + ".lodseq";
+        auto b = lodtest::run(lodtest::lodlab() + " build " + lodtest::asset("cow.off") + " --methods pvlod -o " + seq +
+                              (k ? " --measure-samples 0" : ""));
+        ASSERT_EQ(b.exit_code, 0) << b.err;
+        std::string png = dir + "/f" + std::to_string(k) + ".png";
+        auto r = window(seq + " --mode field", png);
+        ASSERT_EQ(r.exit_code, 0) << r.err;
+        std::string json = lod::read_file(dir + "/f" + std::to_string(k) + ".json");
+        EXPECT_NE(json.find(k ? "\"measured\": false" : "\"measured\": true"), std::string::npos) << json;
+        drawn[k] = (long long)json_number(json, "triangles_drawn");
+    }
+    EXPECT_GT(drawn[0], 0);
+    EXPECT_GT(drawn[1], drawn[0] * 3 / 2) << drawn[0] << " " << drawn[1];
 }
