@@ -1,7 +1,6 @@
 // lodlab core: measured per-level error (see level_error.h).
 #include "level_error.h"
 
-#include "vec3.h"
 
 #include <algorithm>
 #include <cmath>
@@ -12,7 +11,7 @@ LevelErrorMeter::LevelErrorMeter(const Mesh& base, const LevelErrorOptions& opti
     : options_(options), base_tree_(std::make_unique<ClosestPointTree>(base)) {
     diagonal_ = bounding_box_diagonal(base.positions.data(), base.vertex_count());
     if (!(diagonal_ > 0)) diagonal_ = 1;
-    // The base's samples, once: its vertices (every k-th when there are more than 4 x samples),
+    // The base's samples, once: its vertices (every k-th when there are more than `samples`),
     // then edge and face samples. Only face samples count for the mean, as in metro().
     size_t cap = std::max<size_t>(1, options_.samples);
     size_t stride = (base.vertex_count() + cap - 1) / cap;
