@@ -1,7 +1,6 @@
 // lodlab core: measured per-level error (see level_error.h).
 #include "level_error.h"
 
-
 #include <algorithm>
 #include <cmath>
 
