@@ -31,11 +31,12 @@ void BuildQueue::enqueue(const std::vector<lod::MethodDescriptor>& methods, unsi
     if (batch.empty()) return;
     std::shared_ptr<const lod::Mesh> base = base_;
     std::shared_ptr<std::atomic<bool>> cancel = cancel_;
-    bool measure = measure_;
-    threads_.emplace_back([this, batch, base, cancel, threads, measure] {
-        // one meter (the base's samples and closest-point tree) for the whole batch
+    threads_.emplace_back([this, batch, base, cancel, threads] {
+        // every sequence is measured for automatic LOD (level_error.h), with one meter (the
+        // base's samples and closest-point tree) for the whole batch; none when already cancelled
+        // (the flag never clears, so then no job runs)
         std::unique_ptr<lod::LevelErrorMeter> meter;
-        if (measure && !*cancel) meter = std::make_unique<lod::LevelErrorMeter>(*base);
+        if (!*cancel) meter = std::make_unique<lod::LevelErrorMeter>(*base);
         lod::parallel_for(batch.size(), threads, [&](size_t i) {
             Job& job = *batch[i];
             if (*cancel) {
@@ -46,7 +47,7 @@ void BuildQueue::enqueue(const std::vector<lod::MethodDescriptor>& methods, unsi
             try {
                 lod::SimplifyOptions o;
                 o.method = job.method;
-                const double share = meter ? 0.75 : 1.0; // of the progress bar
+                const double share = 0.75; // of the progress bar: collapses, then measuring
                 o.progress = [&job, &cancel, share](double f) {
                     job.progress = share * f;
                     return !*cancel;
@@ -57,7 +58,7 @@ void BuildQueue::enqueue(const std::vector<lod::MethodDescriptor>& methods, unsi
                     return;
                 }
                 auto seq = std::make_unique<lod::ProgressiveSequence>(lod::build_sequence(*base, trace, job.method));
-                if (meter && !lod::measure_levels(*meter, *base, seq.get(), [&job, &cancel, share](double f) {
+                if (!lod::measure_levels(*meter, *base, seq.get(), [&job, &cancel, share](double f) {
                         job.progress = share + (1 - share) * f;
                         return !*cancel;
                     })) {

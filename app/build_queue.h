@@ -41,9 +41,6 @@ public:
     /// True when `method` is queued or running.
     bool pending(const lod::MethodDescriptor& method) const;
     bool busy() const;
-    /// Measure each sequence's error at a few levels for automatic LOD (default on); batches
-    /// queued after the call follow it.
-    void set_measure(bool measure) { measure_ = measure; }
     /// Stops every build (within about 1 % of its collapses) and waits for the threads.
     void cancel();
     /// The sequences finished since the last call (UI thread), and the errors of failed builds.
@@ -53,7 +50,6 @@ public:
 
 private:
     std::shared_ptr<const lod::Mesh> base_;
-    bool measure_ = true;
     std::vector<std::unique_ptr<Job>> jobs_;
     std::vector<std::thread> threads_;
     std::shared_ptr<std::atomic<bool>> cancel_ = std::make_shared<std::atomic<bool>>(false);

@@ -714,8 +714,9 @@ int main(int argc, char** argv) {
     build_cmd->add_option("--threads", ba.threads, "Methods built at once (default: the hardware's threads)")
         ->check(CLI::Range(1, 1024));
     build_cmd->add_option("--measure-samples", ba.measure_samples,
-                          "Face samples per level of the measured error that automatic LOD uses (default 20000; "
-                          "0: store none, the viewer then falls back to the estimate)");
+                          "Face samples per level of the measured error that automatic LOD uses (default " +
+                              std::to_string(LevelErrorOptions{}.samples) +
+                              "; 0: store none, the viewer then falls back to the estimate)");
     build_cmd->add_flag("--json", ba.json, "Print one JSON object");
 
     ExtractArgs ea;

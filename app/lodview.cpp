@@ -305,7 +305,6 @@ int run_compare(const Options& o) {
         DrawStyle style;
         style.smooth = o.smooth;
         style.base_normals = o.normals == "base";
-        style.base_normals = o.normals == "base";
         style.wireframe = o.wireframe;
         std::string label =
             r == 0
@@ -566,36 +565,26 @@ int run_field(const Options& o) {
         run_field_frames(renderer, scene, seq, reference_instances, full, w * ss, h * ss, 1);
         std::vector<unsigned char> reference = read_display();
         const unsigned char* bg = &reference[0]; // the top-left pixel: background
+        // and where they differ: the reference dimmed, the differing pixels red (F.diff.png)
+        Image diff;
+        diff.width = w;
+        diff.height = h;
+        diff.rgb.resize(reference.size());
         size_t covered = 0, differ = 0;
         for (size_t i = 0; i + 2 < frame.size(); i += 3) {
             auto is_bg = [&](const std::vector<unsigned char>& f) {
                 return std::abs(f[i] - bg[0]) + std::abs(f[i + 1] - bg[1]) + std::abs(f[i + 2] - bg[2]) == 0;
             };
-            if (is_bg(frame) && is_bg(reference)) continue;
-            ++covered;
+            bool differs = false;
             for (int c = 0; c < 3; ++c)
-                if (std::abs(int(frame[i + c]) - int(reference[i + c])) > 8) {
-                    ++differ;
-                    break;
-                }
+                differs |= std::abs(int(frame[i + c]) - int(reference[i + c])) > 8;
+            covered += !(is_bg(frame) && is_bg(reference));
+            differ += differs;
+            for (int c = 0; c < 3; ++c)
+                diff.rgb[i + c] = differs ? (c == 0 ? 255 : 0) : (unsigned char)(reference[i + c] / 3);
         }
         differing = covered ? double(differ) / double(covered) : 0.0;
-        if (!o.out.empty()) {
-            // where they differ: the reference dimmed, the differing pixels red (F.diff.png)
-            Image diff;
-            diff.width = w;
-            diff.height = h;
-            diff.rgb = reference;
-            for (size_t i = 0; i + 2 < frame.size(); i += 3) {
-                bool differs = false;
-                for (int c = 0; c < 3; ++c)
-                    differs |= std::abs(int(frame[i + c]) - int(reference[i + c])) > 8;
-                for (int c = 0; c < 3; ++c)
-                    diff.rgb[i + c] = differs ? (c == 0 ? 255 : 0) : (unsigned char)(reference[i + c] / 3);
-            }
-            std::string stem = o.out.substr(0, o.out.size() - 4);
-            write_png(stem + ".diff.png", diff);
-        }
+        if (!o.out.empty()) write_png(o.out.substr(0, o.out.size() - 4) + ".diff.png", diff);
     }
     std::vector<double> sorted = stats.frame_ms;
     std::sort(sorted.begin(), sorted.end());

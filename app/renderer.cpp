@@ -89,6 +89,7 @@ GpuMesh::~GpuMesh() {
 }
 
 void GpuMesh::create(const lod::Mesh& base, const lod::ProgressiveSequence& seq) {
+    base_ = &base;
     seq_ = &seq;
     replayer_ = std::make_unique<lod::Replayer>(base, seq);
     // normalise to a unit diagonal around the origin (SPEC §4 uses the same frame for costs)
@@ -142,7 +143,6 @@ void GpuMesh::create(const lod::Mesh& base, const lod::ProgressiveSequence& seq)
     glVertexAttrib1f(2, 1);
     glBindVertexArray(0);
     replayer_->clear_dirty();
-    base_normal_data_ = level_normals(); // the replayer is at level 0: kept for DrawStyle::base_normals
     update_normals();
     boundary_dirty_ = true;
     boundary_tracker_ = lodapp::BoundaryTracker(); // a new sequence: the first update takes every slot
@@ -184,12 +184,17 @@ void GpuMesh::set_smooth(bool smooth, bool base_normals) {
     if (smooth_) update_normals();
 }
 
-std::vector<float> GpuMesh::level_normals() const {
-    // Area-weighted vertex normals of the current level: O(F).
-    const std::vector<float>& p = replayer_->positions();
-    const std::vector<uint32_t>& idx = replayer_->indices();
+void GpuMesh::update_normals() {
+    // Area-weighted vertex normals, O(F): of the current level, or of level 0 (the full
+    // resolution's, DrawStyle::base_normals; made again only when the shading changes, never per
+    // level, since they never change).
+    std::vector<float> level0_positions;
+    std::vector<uint32_t> level0_indices;
+    if (base_normals_) lod::initial_buffers(*base_, *seq_, &level0_positions, &level0_indices);
+    const std::vector<float>& p = base_normals_ ? level0_positions : replayer_->positions();
+    const std::vector<uint32_t>& idx = base_normals_ ? level0_indices : replayer_->indices();
+    size_t nt = base_normals_ ? seq_->triangle_count : replayer_->triangle_count();
     std::vector<float> n(p.size(), 0.0f);
-    size_t nt = replayer_->triangle_count();
     for (size_t t = 0; t < nt; ++t) {
         const uint32_t* c = &idx[3 * t];
         glm::vec3 a(p[3 * c[0]], p[3 * c[0] + 1], p[3 * c[0] + 2]);
@@ -200,14 +205,6 @@ std::vector<float> GpuMesh::level_normals() const {
             for (int j = 0; j < 3; ++j)
                 n[3 * c[k] + j] += f[j];
     }
-    return n;
-}
-
-void GpuMesh::update_normals() {
-    // only when smooth shading is on; the base normals never change
-    std::vector<float> level;
-    if (!base_normals_) level = level_normals();
-    const std::vector<float>& n = base_normals_ ? base_normal_data_ : level;
     glBindBuffer(GL_ARRAY_BUFFER, normals_);
     glBufferSubData(GL_ARRAY_BUFFER, 0, GLsizeiptr(n.size() * 4), n.data());
 }

@@ -91,8 +91,8 @@ public:
 
 private:
     void update_normals();
-    std::vector<float> level_normals() const;
     void update_boundary() const; // only when the boundary is drawn, from the slots that changed (bug 11)
+    const lod::Mesh* base_ = nullptr;
     const lod::ProgressiveSequence* seq_ = nullptr;
     std::unique_ptr<lod::Replayer> replayer_;
     GLuint vao_ = 0, positions_ = 0, normals_ = 0, classes_ = 0, indices_ = 0;
@@ -103,7 +103,6 @@ private:
     mutable size_t boundary_lo_ = SIZE_MAX, boundary_hi_ = 0;
     mutable lodapp::BoundaryTracker boundary_tracker_;
     bool smooth_ = false, base_normals_ = false;
-    std::vector<float> base_normal_data_; // area-weighted vertex normals of level 0, sequence order
     glm::mat4 model_{1.0f};
     float diagonal_ = 1.0f;
 };

@@ -249,7 +249,7 @@ void ClosestPointTree::unit_normal(uint32_t slot, double n[3]) const {
 // Sampling
 // ===========================================================================================
 
-void sample_surface(const Mesh& from, size_t face_samples, uint64_t seed, const SampleVisitor& visit) {
+double sample_surface(const Mesh& from, size_t face_samples, uint64_t seed, const SampleVisitor& visit) {
     size_t nt = from.triangle_count();
     Random rng{seed};
 
@@ -292,11 +292,13 @@ void sample_surface(const Mesh& from, size_t face_samples, uint64_t seed, const 
     // Face samples: area-proportional counts, uniform points inside each triangle
     // (Turk 1990 / Osada et al. 2002: p = (1 - sqrt r1) a + sqrt r1 (1 - r2) b + sqrt r1 r2 c).
     weight.assign(nt, 0);
+    double area = 0;
     for (size_t t = 0; t < nt; ++t) {
         Vec3 a = vertex(from, from.indices[3 * t]), b = vertex(from, from.indices[3 * t + 1]),
              c = vertex(from, from.indices[3 * t + 2]);
         Vec3 n = cross(b - a, c - a);
         weight[t] = 0.5 * std::sqrt(dot(n, n));
+        area += weight[t];
     }
     distribute(weight, face_samples, [&](size_t t, size_t n) {
         Vec3 a = vertex(from, from.indices[3 * t]), b = vertex(from, from.indices[3 * t + 1]),
@@ -311,37 +313,33 @@ void sample_surface(const Mesh& from, size_t face_samples, uint64_t seed, const 
             visit(q, SampleKind::Face, normal);
         }
     });
+    return area;
 }
 
 MetroDirection metro_direction(const Mesh& from, const ClosestPointTree& tree, const MetroOptions& options) {
     MetroDirection out;
     size_t nt = from.triangle_count();
     size_t face_budget = options.samples > 0 ? options.samples : std::max(kDefaultMetroSamples, 10 * nt);
-    for (size_t t = 0; t < nt; ++t) {
-        Vec3 a = vertex(from, from.indices[3 * t]), b = vertex(from, from.indices[3 * t + 1]),
-             c = vertex(from, from.indices[3 * t + 2]);
-        Vec3 n = cross(b - a, c - a);
-        out.area += 0.5 * std::sqrt(dot(n, n));
-    }
     uint32_t hint = UINT32_MAX;
     double max_sq = 0, sum = 0, sum_sq = 0;
     size_t away = 0;
-    sample_surface(from, face_budget, options.seed, [&](const double p[3], SampleKind kind, const double* face) {
-        double d2 = tree.squared_distance(p, &hint);
-        max_sq = std::max(max_sq, d2);
-        if (kind == SampleKind::Vertex) {
-            ++out.vertex_samples;
-        } else if (kind == SampleKind::Edge) {
-            ++out.edge_samples;
-        } else {
-            ++out.face_samples;
-            sum += std::sqrt(d2);
-            sum_sq += d2;
-            double nearest[3];
-            tree.unit_normal(hint, nearest);
-            if (face[0] * nearest[0] + face[1] * nearest[1] + face[2] * nearest[2] < 0) ++away;
-        }
-    });
+    out.area =
+        sample_surface(from, face_budget, options.seed, [&](const double p[3], SampleKind kind, const double* face) {
+            double d2 = tree.squared_distance(p, &hint);
+            max_sq = std::max(max_sq, d2);
+            if (kind == SampleKind::Vertex) {
+                ++out.vertex_samples;
+            } else if (kind == SampleKind::Edge) {
+                ++out.edge_samples;
+            } else {
+                ++out.face_samples;
+                sum += std::sqrt(d2);
+                sum_sq += d2;
+                double nearest[3];
+                tree.unit_normal(hint, nearest);
+                if (face[0] * nearest[0] + face[1] * nearest[1] + face[2] * nearest[2] < 0) ++away;
+            }
+        });
     if (out.face_samples > 0) {
         out.mean = sum / double(out.face_samples);
         out.rms = std::sqrt(sum_sq / double(out.face_samples));

@@ -71,7 +71,8 @@ using SampleVisitor = std::function<void(const double p[3], SampleKind kind, con
 /// Metro's sample set on `from`, in a fixed order: every vertex used by a triangle, then
 /// face_samples / 4 points along the edges (spread by length), then `face_samples` area-uniform
 /// points on the faces (drawn from `seed`). The same inputs always give the same points.
-void sample_surface(const Mesh& from, size_t face_samples, uint64_t seed, const SampleVisitor& visit);
+/// Returns the surface area of `from`.
+double sample_surface(const Mesh& from, size_t face_samples, uint64_t seed, const SampleVisitor& visit);
 
 /// Symmetric comparison of a simplified mesh with its original.
 MetroResult metro(const Mesh& original, const Mesh& simplified, const MetroOptions& options = {});
