@@ -360,43 +360,52 @@ std::string readings_table(const std::vector<Row>& rows) {
 }
 
 // Folded output (issue 10 §5): the share of each output's area that faces away from the nearest
-// original triangle, for the default legality and the two stricter criteria, beside meshopt.
+// original triangle, for the default legality and the three stricter criteria, beside meshopt;
+// and what each costs in Metro mean error against the default, per method, at 90 and 95 %.
 std::string folds_table(const std::vector<std::pair<std::string, Mesh>>& meshes) {
     struct Setting {
         const char* name;
         double deviation;
         bool refuse;
+        double budget;
     };
-    const Setting settings[] = {{"default", 0, false}, {"--max-deviation 90", 90, false}, {"--refuse-folds", 0, true}};
+    const Setting settings[] = {{"default", 0, false, 0},
+                                {"--max-deviation 90", 90, false, 0},
+                                {"--refuse-folds", 0, true, 0},
+                                {"--fold-budget 0.8", 0, false, 0.8}};
     MetroOptions mo;
     mo.samples = g_metro_samples;
     std::ostringstream t;
     t << "| mesh | legality | lowest reach | folded at 90 %, worst (median) | folded at 95 %, worst (median) | "
-         "Metro mean at 95 % vs default, median (worst) |\n|---|---|---|---|---|---|\n";
+         "Metro mean vs default at 90 %, median (worst) | at 95 % |\n|---|---|---|---|---|---|---|\n";
     for (auto& [name, mesh] : meshes) {
-        std::vector<double> default_mean(kMethods.size(), 0);
+        std::vector<double> default_mean[2];
         for (const Setting& setting : settings) {
-            std::vector<double> f90, f95, ratio;
+            std::vector<double> folded[2], ratio[2];
             double reach = 100;
             for (size_t i = 0; i < kMethods.size(); ++i) {
                 SimplifyOptions o;
                 o.method = MethodDescriptor::single(kMethods[i]);
                 o.max_normal_deviation_degrees = setting.deviation;
                 o.refuse_folds = setting.refuse;
+                o.fold_budget_percent = setting.budget;
                 ProgressiveSequence seq = build_sequence(mesh, o);
                 reach = std::min(reach, 100.0 * double(seq.collapse_count()) / double(mesh.vertex_count()));
-                MetroResult r90 = metro_at(mesh, seq, 90, mo), r95 = metro_at(mesh, seq, 95, mo);
-                f90.push_back(r90.folded_area);
-                f95.push_back(r95.folded_area);
-                if (setting.deviation == 0 && !setting.refuse) default_mean[i] = r95.mean;
-                ratio.push_back(default_mean[i] > 0 ? r95.mean / default_mean[i] : 1.0);
+                for (int k = 0; k < 2; ++k) {
+                    MetroResult r = metro_at(mesh, seq, k ? 95 : 90, mo);
+                    folded[k].push_back(r.folded_area);
+                    if (&setting == &settings[0]) default_mean[k].push_back(r.mean);
+                    ratio[k].push_back(default_mean[k][i] > 0 ? r.mean / default_mean[k][i] : 1.0);
+                }
             }
             auto worst = [](const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); };
-            char line[320];
-            std::snprintf(line, sizeof line,
-                          "| %s | %s | %.1f %% | %.2f %% (%.2f %%) | %.2f %% (%.2f %%) | %.3fx (%.3fx) |\n",
-                          name.c_str(), setting.name, reach, 100 * worst(f90), 100 * median(f90), 100 * worst(f95),
-                          100 * median(f95), median(ratio), worst(ratio));
+            char line[400];
+            std::snprintf(
+                line, sizeof line,
+                "| %s | %s | %.1f %% | %.2f %% (%.2f %%) | %.2f %% (%.2f %%) | %.3fx (%.3fx) | %.3fx (%.3fx) |\n",
+                name.c_str(), setting.name, reach, 100 * worst(folded[0]), 100 * median(folded[0]),
+                100 * worst(folded[1]), 100 * median(folded[1]), median(ratio[0]), worst(ratio[0]), median(ratio[1]),
+                worst(ratio[1]));
             t << line;
         }
         // the peer at 10 % and 5 % of the triangles
@@ -404,14 +413,16 @@ std::string folds_table(const std::vector<std::pair<std::string, Mesh>>& meshes)
         double s;
         MetroResult p90 = metro(mesh, meshopt_to(mesh, mesh.triangle_count() / 10, &s), mo);
         MetroResult p95 = metro(mesh, meshopt_to(mesh, mesh.triangle_count() / 20, &s), mo);
-        std::snprintf(line, sizeof line, "| %s | meshopt (10 %% / 5 %% of the triangles) | | %.2f %% | %.2f %% | |\n",
+        std::snprintf(line, sizeof line, "| %s | meshopt (10 %% / 5 %% of the triangles) | | %.2f %% | %.2f %% | | |\n",
                       name.c_str(), 100 * p90.folded_area, 100 * p95.folded_area);
         t << line;
     }
     t << "\nEight methods each (the seven vertex measures and QEM); a mesh that cannot reach 90 or 95 % shows its "
          "last level. `folded`: the share of the output's area whose face points away from the nearest original "
          "triangle (`lodlab metro` prints it). `--max-deviation 90`: a normal cone per triangle; `--refuse-folds`: "
-         "the nearest-input test at 4 points of every changed triangle.\n";
+         "the nearest-input test at 4 points of every changed triangle; `--fold-budget 0.8`: a collapse that adds "
+         "folded area is refused only when the engine's estimate of the folded share (36 jittered points a "
+         "triangle) would pass 0.8 %.\n";
     return t.str();
 }
 
@@ -1031,16 +1042,6 @@ int main(int argc, char** argv) {
             std::string readings = readings_table(rows);
             write_file_atomic(out + "/readings.md", readings);
             report += "## Readings and agreement with the paper\n\n" + readings + "\n";
-            if (!no_folds) {
-                std::fprintf(stderr, "folded area\n");
-                std::vector<std::pair<std::string, Mesh>> fold_meshes;
-                for (const char* extra : {"bunny_holes.ply", "spider.obj"})
-                    fold_meshes.emplace_back(stem(extra), read_mesh(root + "/assets/" + extra));
-                fold_meshes.insert(fold_meshes.end(), loaded.begin(), loaded.end());
-                std::string folds = folds_table(fold_meshes);
-                write_file_atomic(out + "/folds.md", folds);
-                report += "## Folded area\n\n" + folds + "\n";
-            }
             if (!no_schedule) {
                 std::fprintf(stderr, "schedules\n");
                 std::string schedules = schedule_table(all_loaded);
@@ -1056,6 +1057,17 @@ int main(int argc, char** argv) {
             std::printf("wrote %s/sweep.csv, %s/peer_table.md%s\n", out.c_str(), out.c_str(),
                         plotted ? (", and " + std::to_string(pngs.size()) + " plots").c_str()
                                 : " (gnuplot failed: no plots)");
+        }
+        if (!no_folds) {
+            std::fprintf(stderr, "folded area\n");
+            std::vector<std::pair<std::string, Mesh>> fold_meshes;
+            for (const char* extra : {"bunny_holes.ply", "spider.obj"})
+                fold_meshes.emplace_back(stem(extra), read_mesh(root + "/assets/" + extra));
+            for (const std::string& m : meshes)
+                fold_meshes.emplace_back(stem(m), read_mesh(m));
+            std::string folds = folds_table(fold_meshes);
+            write_file_atomic(out + "/folds.md", folds);
+            report += "## Folded area\n\n" + folds + "\n";
         }
         if (!no_speed || !no_scale) {
             if (access(bunny_path.c_str(), R_OK) != 0) {

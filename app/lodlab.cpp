@@ -102,12 +102,14 @@ struct LegalityArgs {
     double angle = 90;
     double deviation = 0;
     bool refuse_folds = false;
+    double fold_budget = 0;
     std::string schedule = "exact";
 
     void apply(SimplifyOptions& o) const {
         o.max_normal_angle_degrees = angle;
         o.max_normal_deviation_degrees = deviation;
         o.refuse_folds = refuse_folds;
+        o.fold_budget_percent = fold_budget;
         o.schedule = schedule == "batched" ? Schedule::Batched : Schedule::Exact;
     }
 };
@@ -122,6 +124,10 @@ void add_legality_options(CLI::App* cmd, LegalityArgs& a) {
     cmd->add_flag("--refuse-folds", a.refuse_folds,
                   "Refuse a collapse after which a triangle would face away from the nearest input triangle "
                   "(fewer folds, a larger mean error; see README)");
+    cmd->add_option("--fold-budget", a.fold_budget,
+                    "Let folds through while at most this many percent of the surface faces away from the nearest "
+                    "input triangle; past it, refuse a collapse that adds folded area (0, the default: off)")
+        ->check(CLI::Range(0.0, 100.0));
     cmd->add_option("--schedule", a.schedule,
                     "exact: always the cheapest collapse, the paper's step 5 (default); batched: an independent "
                     "set of the cheapest per pass, as meshoptimizer does (faster, a little coarser)")

@@ -318,7 +318,7 @@ void Engine::init(CollapseTrace& trace) {
     auto p = method.normalized_weights();
     pure_qem_ = method.is_pure_qem();
     legality_.init(mesh_, options_, pure_qem_);
-    if (options_.refuse_folds) banned_.assign(mesh_.vertex_count, kNone);
+    if (legality_.checks_folds()) banned_.assign(mesh_.vertex_count, kNone);
     bool single = method.active_count() == 1;
     for (int m = 0; m < kMeasureCount; ++m) {
         trace.ratios[m] = single ? 1.0 : measure_info(Measure(m)).paper_ratio;
@@ -387,6 +387,7 @@ void Engine::auto_ratios(CollapseTrace& trace) {
 }
 
 bool Engine::commit(uint32_t v, uint32_t w, Vec3 p, double cost, CollapseTrace& trace) {
+    if (legality_.checks_folds()) legality_.commit_folds(); // the fold check just passed it
     collapse(v, w, p, trace);
     trace.cost.push_back(float(cost));
     size_t n = trace.collapse_count();

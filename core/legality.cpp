@@ -10,7 +10,8 @@ void Legality::init(const LiveMesh& mesh, const SimplifyOptions& options, bool f
     use_cones_ = options.max_normal_deviation_degrees > 0;
     max_deviation_ = options.max_normal_deviation_degrees * M_PI / 180.0;
     size_t nt = mesh.triangle_count();
-    if (options.refuse_folds) {
+    fold_budget_ = options.fold_budget_percent / 100.0;
+    if (options.refuse_folds || fold_budget_ > 0) {
         Mesh normalised;
         normalised.indices = mesh.tri;
         normalised.positions.resize(3 * mesh.vertex_count);
@@ -21,6 +22,15 @@ void Legality::init(const LiveMesh& mesh, const SimplifyOptions& options, bool f
         }
         original_ = std::make_unique<ClosestPointTree>(normalised);
         fold_hint_.assign(nt, UINT32_MAX);
+        if (fold_budget_ > 0) {
+            folded_share_.assign(nt, 0.0f); // the input faces itself
+            folded_area_ = 0;
+            total_area_ = 0;
+            live_triangles_ = 0;
+            since_refresh_ = 0;
+            for (size_t t = 0; t < nt; ++t)
+                if (mesh.tri_alive[t]) total_area_ += 0.5 * mesh.tri_geometry[t].cross_length, ++live_triangles_;
+        }
     }
     if (use_cones_) {
         cone_.resize(nt);
@@ -158,6 +168,7 @@ void Legality::absorb_cones(const LiveMesh& mesh, uint32_t v, uint32_t w) {
 }
 
 bool Legality::faces_original(const LiveMesh& mesh, uint32_t v, uint32_t w, Vec3 p) {
+    if (fold_budget_ > 0) return within_budget(mesh, v, w, p);
     // The fold that a chain of per-collapse normal tests lets through: thin parts whose two sides
     // pass each other, folds that build up. Tested at four points of each triangle the collapse
     // changes, against the closest original triangle.
@@ -184,6 +195,148 @@ bool Legality::faces_original(const LiveMesh& mesh, uint32_t v, uint32_t w, Vec3
         return true;
     };
     return check(v, w) && (!full_collapse_ || check(w, v));
+}
+
+float Legality::facing_away_share(uint32_t t, const Vec3 q[3], int split) {
+    // Jittered stratified samples: one uniform point in each of the split^2 equal triangles of a
+    // regular subdivision. A fixed pattern would be gamed: the engine keeps the collapses
+    // whose folds fall between its points (measured on the spider at 90 %: a 4 x 4 pattern of
+    // sub-triangle centroids read 0.63 % of the output folded where 1,024 uniform points a
+    // triangle read 1.46 %).
+    Vec3 n = cross(q[1] - q[0], q[2] - q[0]);
+    int away = 0;
+    for (int i = 0; i < split; ++i)
+        for (int j = 0; j + i < split; ++j)
+            for (int up = 0; up < (i + j + 1 < split ? 2 : 1); ++up) {
+                // a uniform point of the unit triangle, then into sub-triangle (i, j), upright or
+                // (up) the inverted one beside it
+                double r1 = fold_random_.next(), r2 = fold_random_.next();
+                if (r1 + r2 > 1) r1 = 1 - r1, r2 = 1 - r2;
+                double bi = up ? (i + 1 - r1) / split : (i + r1) / split;
+                double bj = up ? (j + 1 - r2) / split : (j + r2) / split;
+                Vec3 at = (1.0 - bi - bj) * q[0] + bi * q[1] + bj * q[2];
+                double xyz[3] = {at.x, at.y, at.z}, nearest[3];
+                original_->squared_distance(xyz, &fold_hint_[t]);
+                original_->unit_normal(fold_hint_[t], nearest);
+                away += n.x * nearest[0] + n.y * nearest[1] + n.z * nearest[2] < 0;
+            }
+    return float(away) / float(split * split);
+}
+
+// Each triangle's folded share is an estimate, and which estimate a decision rests on matters.
+// The collapses that pass are partly those whose samples happened to miss their folds, so the
+// estimate a check passed reads low; booking it would let the total drift low. What is booked
+// when a collapse is committed is a second, independent estimate. The decisions still rest on
+// the booked shares of the triangles a collapse replaces, which favours replacing triangles
+// booked too high and keeping those booked too low; so near the budget every live triangle is
+// estimated afresh each time the collapses since the last time number a sixteenth of them.
+// Measured (issue 10 §5, `lodlab metro --samples 200000` on the outputs): with 16 jittered points
+// and no refresh, the spider at 90 % (DCLOD) had 0.62 % booked where Metro found 0.99 %; with 36
+// points and the refresh, a 0.6 % budget leaves at most 0.62 % (cow, 90 %), 0.70 % (cow, 95 %)
+// and 0.79 % (spider) over the eight methods.
+bool Legality::within_budget(const LiveMesh& mesh, uint32_t v, uint32_t w, Vec3 p) {
+    if (since_refresh_ >= std::max<size_t>(32, live_triangles_ / 16) &&
+        folded_area_ > 0.25 * fold_budget_ * total_area_)
+        refresh_folds(mesh);
+    pending_.clear();
+    double d_folded = 0, d_area = 0;
+    // Far from the budget, a collapse passes even if all it makes were folded: no estimate then.
+    double made = 0, unmade = 0; // area of the triangles it makes, and of those it replaces
+    auto tally = [&](uint32_t moving, uint32_t other) {
+        const uint32_t* tris = mesh.adj.begin(moving);
+        for (uint32_t i = 0; i < mesh.adj.count(moving); ++i) {
+            const uint32_t* c = mesh.corners(tris[i]);
+            unmade += 0.5 * mesh.tri_geometry[tris[i]].cross_length;
+            if (holds(c, other)) continue; // vanishes
+            Vec3 q[3];
+            for (int k = 0; k < 3; ++k)
+                q[k] = c[k] == moving ? p : mesh.pos[c[k]];
+            made += 0.5 * length(cross(q[1] - q[0], q[2] - q[0]));
+        }
+    };
+    tally(v, w);
+    if (full_collapse_) {
+        // w's triangles move too; the vanishing pair is v's and w's both: counted once
+        const uint32_t* tris = mesh.adj.begin(w);
+        for (uint32_t i = 0; i < mesh.adj.count(w); ++i) {
+            const uint32_t* c = mesh.corners(tris[i]);
+            if (holds(c, v)) continue;
+            unmade += 0.5 * mesh.tri_geometry[tris[i]].cross_length;
+            Vec3 q[3];
+            for (int k = 0; k < 3; ++k)
+                q[k] = c[k] == w ? p : mesh.pos[c[k]];
+            made += 0.5 * length(cross(q[1] - q[0], q[2] - q[0]));
+        }
+    }
+    bool estimated = folded_area_ + made > fold_budget_ * (total_area_ + made - unmade);
+    auto vanish = [&](uint32_t moving, uint32_t other) {
+        uint32_t gone[2];
+        uint32_t n = mesh.vanishing_triangles(moving, other, gone);
+        for (uint32_t j = 0; j < n; ++j) {
+            double a = 0.5 * mesh.tri_geometry[gone[j]].cross_length;
+            d_folded -= folded_share_[gone[j]] * a;
+            d_area -= a;
+            pending_.push_back({gone[j], true, {}, 0.0, a, folded_share_[gone[j]] * a});
+        }
+    };
+    auto change = [&](uint32_t moving, uint32_t other) {
+        const uint32_t* tris = mesh.adj.begin(moving);
+        for (uint32_t i = 0; i < mesh.adj.count(moving); ++i) {
+            uint32_t t = tris[i];
+            const uint32_t* c = mesh.corners(t);
+            if (holds(c, other)) continue;
+            PendingTriangle x{t, false, {}, 0.0, 0.5 * mesh.tri_geometry[t].cross_length, 0.0};
+            for (int k = 0; k < 3; ++k)
+                x.q[k] = c[k] == moving ? p : mesh.pos[c[k]];
+            x.area = 0.5 * length(cross(x.q[1] - x.q[0], x.q[2] - x.q[0]));
+            x.old_folded = folded_share_[t] * x.old_area;
+            if (estimated) d_folded += facing_away_share(t, x.q, kFoldSplit) * x.area;
+            d_folded -= x.old_folded;
+            d_area += x.area - x.old_area;
+            pending_.push_back(x);
+        }
+    };
+    vanish(v, w);
+    change(v, w);
+    if (full_collapse_) change(w, v); // w's own triangles move with it (their vanishing ones are v's)
+    if (!estimated) return true;
+    // within the budget, or no larger a share than before: so no level's share passes it (a
+    // collapse can remove folded area and raise the share, when it removes more of the rest)
+    double folded = folded_area_ + d_folded, area = total_area_ + d_area;
+    return folded <= fold_budget_ * area || folded * total_area_ <= folded_area_ * area;
+}
+
+void Legality::refresh_folds(const LiveMesh& mesh) {
+    folded_area_ = total_area_ = 0;
+    live_triangles_ = 0;
+    for (uint32_t t = 0; t < mesh.triangle_count(); ++t) {
+        if (!mesh.tri_alive[t]) continue;
+        const uint32_t* c = mesh.corners(t);
+        Vec3 q[3] = {mesh.pos[c[0]], mesh.pos[c[1]], mesh.pos[c[2]]};
+        double area = 0.5 * mesh.tri_geometry[t].cross_length;
+        folded_share_[t] = facing_away_share(t, q, kFoldSplit);
+        folded_area_ += folded_share_[t] * area;
+        total_area_ += area;
+        ++live_triangles_;
+    }
+    since_refresh_ = 0;
+}
+
+void Legality::commit_folds() {
+    if (fold_budget_ <= 0) return;
+    ++since_refresh_;
+    // booked with fresh samples, not with the estimate the check decided on (see within_budget)
+    for (const PendingTriangle& x : pending_) {
+        live_triangles_ -= x.vanishes;
+        // booked coarsely far from the budget (unbiased, only noisier; the refresh estimates
+        // everything finely once the total comes within a quarter of the budget)
+        int split = folded_area_ > 0.25 * fold_budget_ * total_area_ ? kFoldSplit : 2;
+        double share = x.vanishes ? 0.0 : facing_away_share(x.t, x.q, split);
+        folded_share_[x.t] = float(share);
+        folded_area_ += share * x.area - x.old_folded;
+        total_area_ += x.area - x.old_area;
+    }
+    pending_.clear();
 }
 
 } // namespace detail

@@ -3,12 +3,14 @@
 // Topology: the link condition, a boundary vertex moves along its boundary only, no 3-edge
 // boundary loop vanishes, no duplicate triangle. Geometry: no surviving triangle turns by more
 // than the configured angle or becomes a sliver; optionally (issue 10) no triangle leaves the cone
-// of original normals it stands for, and no triangle faces away from the nearest input triangle.
+// of original normals it stands for, and no triangle faces away from the nearest input triangle
+// (strictly, or only once the folded share of the whole surface has reached a budget).
 #pragma once
 
 #include "live_mesh.h"
 #include "metro.h"
 #include "normal_cone.h"
+#include "random.h"
 #include "simplify.h"
 
 #include <memory>
@@ -29,11 +31,15 @@ public:
         return topology_legal(mesh, v, w, ring_v) && geometry_legal(mesh, v, w, p);
     }
 
-    /// --refuse-folds is on.
+    /// --refuse-folds or --fold-budget is on.
     bool checks_folds() const { return original_ != nullptr; }
     /// SPEC §2 / issue 10: false when a triangle the collapse changes would face away from the
-    /// input surface nearest to it. O(log F) per triangle.
+    /// input surface nearest to it. O(log F) per triangle. With --fold-budget: false only when the
+    /// collapse adds folded area and the surface's folded share would then pass the budget.
     bool faces_original(const LiveMesh& mesh, uint32_t v, uint32_t w, Vec3 p);
+    /// With --fold-budget: books the folded area of the collapse faces_original() last passed
+    /// (call it when that collapse is committed, before the next check).
+    void commit_folds();
 
     /// Before the collapse v -> w changes the mesh: the survivors next to the vanishing triangles
     /// take over their cones (a no-op without --max-deviation).
@@ -51,6 +57,25 @@ private:
     std::vector<NormalCone> cone_;               // per triangle: the original normals it stands for
     std::unique_ptr<ClosestPointTree> original_; // fold check: the input surface (normalised)
     std::vector<uint32_t> fold_hint_;            // per triangle: its last nearest original triangle
+    // --fold-budget: per triangle, the share of its area that faces away; the live sums
+    double fold_budget_ = 0;             // fraction; 0: strict refusal
+    static constexpr int kFoldSplit = 6; // 36 jittered samples a triangle
+    Random fold_random_{7};
+    std::vector<float> folded_share_;
+    double folded_area_ = 0, total_area_ = 0;
+    size_t live_triangles_ = 0, since_refresh_ = 0; // collapses booked since the last refresh
+    struct PendingTriangle {
+        uint32_t t;
+        bool vanishes;
+        Vec3 q[3];         // after the collapse
+        double area;       // after the collapse
+        double old_area;   // before
+        double old_folded; // before: share x area
+    };
+    std::vector<PendingTriangle> pending_;
+    bool within_budget(const LiveMesh& mesh, uint32_t v, uint32_t w, Vec3 p);
+    float facing_away_share(uint32_t t, const Vec3 q[3], int split);
+    void refresh_folds(const LiveMesh& mesh);
 };
 
 } // namespace detail

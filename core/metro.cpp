@@ -1,5 +1,6 @@
 // lodlab core: Metro-style sampled surface distance (Cignoni et al. 1998), see metro.h.
 #include "metro.h"
+#include "random.h"
 #include "vec3.h"
 
 #include <algorithm>
@@ -12,6 +13,7 @@ namespace {
 
 constexpr uint32_t kLeafSize = 4;
 
+using detail::Random;
 using detail::Vec3;
 inline Vec3 lerp(Vec3 a, Vec3 b, double t) { return a + t * (b - a); }
 
@@ -69,18 +71,6 @@ double point_triangle_sq(Vec3 p, Vec3 a, Vec3 b, Vec3 c) {
     Vec3 r = p - q;
     return dot(r, r);
 }
-
-// SplitMix64 (Steele, Lea & Flood 2014): tiny, seedable, identical on every platform.
-struct Random {
-    uint64_t state;
-    double next() {
-        uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-        z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-        z ^= z >> 31;
-        return double(z >> 11) * (1.0 / 9007199254740992.0); // [0, 1)
-    }
-};
 
 Vec3 vertex(const Mesh& m, uint32_t i) {
     return {m.positions[3 * size_t(i)], m.positions[3 * size_t(i) + 1], m.positions[3 * size_t(i) + 2]};

@@ -40,6 +40,11 @@ struct SimplifyOptions {
     /// SPEC §2: refuse a collapse after which a surviving triangle would face away from the
     /// nearest triangle of the input (tested at its centroid through an AABB tree of the input).
     bool refuse_folds = false;
+    /// SPEC §2 / issue 10 §5, a softer --refuse-folds: let folds through while the folded share
+    /// of the current surface (facing away from the nearest input triangle, estimated at 7
+    /// points of every triangle) stays at most this many percent; past it, refuse a collapse
+    /// only if it would add folded area. 0: off.
+    double fold_budget_percent = 0.0;
     /// Stop after this many collapses; the default runs until no legal collapse remains.
     size_t max_collapses = SIZE_MAX;
     /// Also stop as soon as at most this many triangles are left (0: no such bound).

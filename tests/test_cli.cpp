@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <fstream>
 
 using namespace lod;
@@ -123,6 +124,31 @@ TEST(Cli, BadInputExitsOneWithOneLineAndNoOutput) {
     EXPECT_EQ(i.exit_code, 1);
 }
 
+TEST(Cli, FoldBudgetReachesTheEngineAndMetroReadsIt) {
+    // issue 10 §5: the same PVLOD run on the cow at 95 % with and without --fold-budget; metro's
+    // folded share tells them apart (4.6 % and about 0.6 %)
+    std::string dir = lodtest::temp_dir();
+    double folded[2];
+    for (int budget = 0; budget < 2; ++budget) {
+        std::string out = dir + "/f" + std::to_string(budget) + ".obj";
+        auto s = lodtest::run(lodtest::lodlab() + " simplify " + asset("cow.off") + " -o " + out +
+                              " --method pvlod --percent 95 --json" + (budget ? " --fold-budget 0.6" : ""));
+        ASSERT_EQ(s.exit_code, 0) << s.err;
+        auto m =
+            lodtest::run(lodtest::lodlab() + " metro " + asset("cow.off") + " " + out + " --samples 100000 --json");
+        ASSERT_EQ(m.exit_code, 0) << m.err;
+        size_t at = m.out.find("\"folded_area\": ");
+        ASSERT_NE(at, std::string::npos) << m.out;
+        folded[budget] = std::strtod(m.out.c_str() + at + 15, nullptr);
+    }
+    EXPECT_GT(folded[0], 0.03);
+    EXPECT_LT(folded[1], 0.01);
+    EXPECT_EQ(
+        lodtest::run(lodtest::lodlab() + " simplify " + asset("cow.off") + " -o " + dir + "/x.obj --fold-budget -1")
+            .exit_code,
+        2);
+}
+
 TEST(Cli, UsageErrorsExitTwo) {
     EXPECT_EQ(lodtest::run(lodtest::lodlab()).exit_code, 2);
     EXPECT_EQ(lodtest::run(lodtest::lodlab() + " simplify " + asset("cow.off")).exit_code, 2);
@@ -202,9 +228,10 @@ TEST(MetroCli, JsonKeysAndErrors) {
 #ifdef LODLAB_HAVE_BENCH
 TEST(BenchCli, SweepWritesCsvAndPeerTable) {
     std::string dir = temp_dir();
-    CommandResult r =
-        run(lodlab() + " bench --mesh " + asset("cow.off") +
-            " --percents 50,90 --no-speed --no-scale --no-figure --no-sampling --no-folds --no-schedule --no-lod --out " + dir);
+    CommandResult r = run(
+        lodlab() + " bench --mesh " + asset("cow.off") +
+        " --percents 50,90 --no-speed --no-scale --no-figure --no-sampling --no-folds --no-schedule --no-lod --out " +
+        dir);
     ASSERT_EQ(r.exit_code, 0) << r.err;
     std::string csv = read_file(dir + "/sweep.csv");
     std::vector<std::string> lines;

@@ -252,6 +252,45 @@ TEST(Simplify, RefuseFoldsKeepsTheOutputFacingTheInput) {
     EXPECT_LT(folded[1], 0.5 * folded[0]);
 }
 
+TEST(Simplify, FoldBudgetKeepsEveryLevelNearItsBudgetAndChangesNothingBefore) {
+    // The cow, where the defaults leave 4.6 % (PVLOD) and 1.9 % (QEM, the full edge collapse)
+    // folded at 95 %. With a 0.8 % budget on the engine's estimate, Metro's sampled share stays
+    // under 1 % at 90 and 95 % (measured 0.79-0.87 %) with the reach kept, and the sequence is
+    // the default's until the estimate first reaches the budget.
+    Mesh cow = read_mesh(lodtest::asset("cow.off"));
+    MetroOptions mo;
+    mo.samples = 100000;
+    for (Measure which : {Measure::PVLOD, Measure::QEM}) {
+        SimplifyOptions o;
+        o.method = MethodDescriptor::single(which);
+        CollapseTrace plain = simplify(cow, o);
+        o.fold_budget_percent = 0.8; // (Batched.QemAndTheFoldTestsToo runs the checker with it)
+        CollapseTrace budget = simplify(cow, o);
+        ProgressiveSequence seq = build_sequence(cow, budget, o.method);
+        ProgressiveSequence plain_seq = build_sequence(cow, plain, o.method);
+        double plain95 = metro(cow, extract_level(cow, plain_seq, plain_seq.level_for_percent(95)), mo).folded_area;
+        EXPECT_GT(plain95, 0.015) << measure_info(which).name;
+        for (double percent : {90.0, 95.0}) {
+            size_t level = seq.level_for_percent(percent);
+            ASSERT_GE(100.0 * double(level) / double(cow.vertex_count()), percent - 0.1) << "reach";
+            double folded = metro(cow, extract_level(cow, seq, level), mo).folded_area;
+            EXPECT_LT(folded, 0.01) << measure_info(which).name << " " << percent;
+        }
+        // the same collapses until the first refusal, which comes late
+        size_t same = 0;
+        while (same < plain.collapse_count() && same < budget.collapse_count() &&
+               plain.removed_vertex[same] == budget.removed_vertex[same] &&
+               plain.target_vertex[same] == budget.target_vertex[same])
+            ++same;
+        EXPECT_GT(double(same), 0.5 * double(cow.vertex_count())) << measure_info(which).name;
+        EXPECT_LT(same, budget.collapse_count()) << measure_info(which).name;
+        // deterministic: the estimate's jitter is seeded
+        CollapseTrace again = simplify(cow, o);
+        EXPECT_EQ(again.removed_vertex, budget.removed_vertex);
+        EXPECT_EQ(again.target_vertex, budget.target_vertex);
+    }
+}
+
 // ===========================================================================================
 // Schedule::Batched (issue 11 §4)
 // ===========================================================================================
@@ -322,5 +361,12 @@ TEST(Batched, QemAndTheFoldTestsToo) {
         if (qem) {
             EXPECT_EQ(t.new_position.size(), 3 * t.collapse_count());
         }
+        // the fold budget instead of the strict refusal
+        o.max_normal_deviation_degrees = 0;
+        o.refuse_folds = false;
+        o.fold_budget_percent = 0.6;
+        o.check_invariants = true;
+        ASSERT_NO_THROW(t = simplify(mesh, o)) << qem;
+        EXPECT_GT(double(t.collapse_count()), 0.8 * double(mesh.vertex_count())) << qem;
     }
 }
