@@ -121,13 +121,15 @@ void add_legality_options(CLI::App* cmd, LegalityArgs& a) {
                     "Refuse a collapse that turns a triangle more than this many degrees from any original "
                     "normal it stands for (a normal cone per triangle; 0, the default: off)")
         ->check(CLI::Range(0.0, 180.0));
-    cmd->add_flag("--refuse-folds", a.refuse_folds,
-                  "Refuse a collapse after which a triangle would face away from the nearest input triangle "
-                  "(fewer folds, a larger mean error; see README)");
+    CLI::Option* refuse =
+        cmd->add_flag("--refuse-folds", a.refuse_folds,
+                      "Refuse a collapse after which a triangle would face away from the nearest input triangle "
+                      "(fewer folds, a larger mean error; see README)");
     cmd->add_option("--fold-budget", a.fold_budget,
-                    "Let folds through while at most this many percent of the surface faces away from the nearest "
-                    "input triangle; past it, refuse a collapse that adds folded area (0, the default: off)")
-        ->check(CLI::Range(0.0, 100.0));
+                    "Refuse a collapse only when it would take the share of the surface that faces away from the "
+                    "nearest input triangle past this many percent (the engine's estimate; 0, the default: off)")
+        ->check(CLI::Range(0.0, 100.0))
+        ->excludes(refuse);
     cmd->add_option("--schedule", a.schedule,
                     "exact: always the cheapest collapse, the paper's step 5 (default); batched: an independent "
                     "set of the cheapest per pass, as meshoptimizer does (faster, a little coarser)")

@@ -40,10 +40,11 @@ struct SimplifyOptions {
     /// SPEC §2: refuse a collapse after which a surviving triangle would face away from the
     /// nearest triangle of the input (tested at its centroid through an AABB tree of the input).
     bool refuse_folds = false;
-    /// SPEC §2 / issue 10 §5, a softer --refuse-folds: let folds through while the folded share
-    /// of the current surface (facing away from the nearest input triangle, estimated at 7
-    /// points of every triangle) stays at most this many percent; past it, refuse a collapse
-    /// only if it would add folded area. 0: off.
+    /// SPEC §2 / issue 10 §5, a softer --refuse-folds: refuse a collapse only when it would take
+    /// the share of the surface that faces away from the nearest input triangle past this many
+    /// percent, and raise it (the engine's estimate, 36 jittered points a triangle; see
+    /// legality.cpp). No level's estimated share passes it. 0: off. Set, it takes the place of
+    /// refuse_folds.
     double fold_budget_percent = 0.0;
     /// Stop after this many collapses; the default runs until no legal collapse remains.
     size_t max_collapses = SIZE_MAX;

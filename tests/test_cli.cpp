@@ -147,6 +147,11 @@ TEST(Cli, FoldBudgetReachesTheEngineAndMetroReadsIt) {
         lodtest::run(lodtest::lodlab() + " simplify " + asset("cow.off") + " -o " + dir + "/x.obj --fold-budget -1")
             .exit_code,
         2);
+    // one fold test at a time
+    EXPECT_EQ(lodtest::run(lodtest::lodlab() + " simplify " + asset("cow.off") + " -o " + dir +
+                           "/x.obj --fold-budget 1 --refuse-folds")
+                  .exit_code,
+              2);
 }
 
 TEST(Cli, UsageErrorsExitTwo) {
