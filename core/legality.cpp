@@ -238,68 +238,40 @@ bool Legality::within_budget(const LiveMesh& mesh, uint32_t v, uint32_t w, Vec3 
     if (since_refresh_ >= std::max<size_t>(32, live_triangles_ / 16) &&
         folded_area_ > 0.25 * fold_budget_ * total_area_)
         refresh_folds(mesh);
+    // What the collapse removes and what it makes.
     pending_.clear();
-    double d_folded = 0, d_area = 0;
-    // Far from the budget, a collapse passes even if all it makes were folded: no estimate then.
-    double made = 0, unmade = 0; // area of the triangles it makes, and of those it replaces
-    auto tally = [&](uint32_t moving, uint32_t other) {
-        const uint32_t* tris = mesh.adj.begin(moving);
-        for (uint32_t i = 0; i < mesh.adj.count(moving); ++i) {
-            const uint32_t* c = mesh.corners(tris[i]);
-            unmade += 0.5 * mesh.tri_geometry[tris[i]].cross_length;
-            if (holds(c, other)) continue; // vanishes
-            Vec3 q[3];
-            for (int k = 0; k < 3; ++k)
-                q[k] = c[k] == moving ? p : mesh.pos[c[k]];
-            made += 0.5 * length(cross(q[1] - q[0], q[2] - q[0]));
-        }
-    };
-    tally(v, w);
-    if (full_collapse_) {
-        // w's triangles move too; the vanishing pair is v's and w's both: counted once
-        const uint32_t* tris = mesh.adj.begin(w);
-        for (uint32_t i = 0; i < mesh.adj.count(w); ++i) {
-            const uint32_t* c = mesh.corners(tris[i]);
-            if (holds(c, v)) continue;
-            unmade += 0.5 * mesh.tri_geometry[tris[i]].cross_length;
-            Vec3 q[3];
-            for (int k = 0; k < 3; ++k)
-                q[k] = c[k] == w ? p : mesh.pos[c[k]];
-            made += 0.5 * length(cross(q[1] - q[0], q[2] - q[0]));
-        }
+    uint32_t gone[2];
+    uint32_t n_gone = mesh.vanishing_triangles(v, w, gone);
+    for (uint32_t j = 0; j < n_gone; ++j) {
+        double a = 0.5 * mesh.tri_geometry[gone[j]].cross_length;
+        pending_.push_back({gone[j], true, {}, 0.0, a, folded_share_[gone[j]] * a});
     }
-    bool estimated = folded_area_ + made > fold_budget_ * (total_area_ + made - unmade);
-    auto vanish = [&](uint32_t moving, uint32_t other) {
-        uint32_t gone[2];
-        uint32_t n = mesh.vanishing_triangles(moving, other, gone);
-        for (uint32_t j = 0; j < n; ++j) {
-            double a = 0.5 * mesh.tri_geometry[gone[j]].cross_length;
-            d_folded -= folded_share_[gone[j]] * a;
-            d_area -= a;
-            pending_.push_back({gone[j], true, {}, 0.0, a, folded_share_[gone[j]] * a});
-        }
-    };
     auto change = [&](uint32_t moving, uint32_t other) {
         const uint32_t* tris = mesh.adj.begin(moving);
         for (uint32_t i = 0; i < mesh.adj.count(moving); ++i) {
             uint32_t t = tris[i];
             const uint32_t* c = mesh.corners(t);
-            if (holds(c, other)) continue;
+            if (holds(c, other)) continue; // vanishes
             PendingTriangle x{t, false, {}, 0.0, 0.5 * mesh.tri_geometry[t].cross_length, 0.0};
             for (int k = 0; k < 3; ++k)
                 x.q[k] = c[k] == moving ? p : mesh.pos[c[k]];
             x.area = 0.5 * length(cross(x.q[1] - x.q[0], x.q[2] - x.q[0]));
             x.old_folded = folded_share_[t] * x.old_area;
-            if (estimated) d_folded += facing_away_share(t, x.q, kFoldSplit) * x.area;
-            d_folded -= x.old_folded;
-            d_area += x.area - x.old_area;
             pending_.push_back(x);
         }
     };
-    vanish(v, w);
     change(v, w);
     if (full_collapse_) change(w, v); // w's own triangles move with it (their vanishing ones are v's)
-    if (!estimated) return true;
+    double made = 0, d_folded = 0, d_area = 0;
+    for (const PendingTriangle& x : pending_) {
+        made += x.area;
+        d_folded -= x.old_folded;
+        d_area += x.area - x.old_area;
+    }
+    // Far from the budget, a collapse passes even if all it makes were folded: no estimate then.
+    if (folded_area_ + made <= fold_budget_ * (total_area_ + d_area)) return true;
+    for (const PendingTriangle& x : pending_)
+        if (!x.vanishes) d_folded += facing_away_share(x.t, x.q, kFoldSplit) * x.area;
     // within the budget, or no larger a share than before: so no level's share passes it (a
     // collapse can remove folded area and raise the share, when it removes more of the rest)
     double folded = folded_area_ + d_folded, area = total_area_ + d_area;
