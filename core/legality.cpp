@@ -167,6 +167,24 @@ void Legality::absorb_cones(const LiveMesh& mesh, uint32_t v, uint32_t w) {
     if (full_collapse_) absorb(w, v); // w moves too: its survivors next to the vanishing pair
 }
 
+namespace {
+
+// Triangle t's corners once `moving` is at p (its other corners stay).
+void corners_after(const LiveMesh& mesh, uint32_t t, uint32_t moving, Vec3 p, Vec3 q[3]) {
+    const uint32_t* c = mesh.corners(t);
+    for (int k = 0; k < 3; ++k)
+        q[k] = c[k] == moving ? p : mesh.pos[c[k]];
+}
+
+} // namespace
+
+bool Legality::faces_away(uint32_t t, Vec3 at, Vec3 n) {
+    double xyz[3] = {at.x, at.y, at.z}, nearest[3];
+    original_->squared_distance(xyz, &fold_hint_[t]);
+    original_->unit_normal(fold_hint_[t], nearest);
+    return n.x * nearest[0] + n.y * nearest[1] + n.z * nearest[2] < 0;
+}
+
 bool Legality::faces_original(const LiveMesh& mesh, uint32_t v, uint32_t w, Vec3 p) {
     if (fold_budget_ > 0) return within_budget(mesh, v, w, p);
     // The fold that a chain of per-collapse normal tests lets through: thin parts whose two sides
@@ -176,20 +194,15 @@ bool Legality::faces_original(const LiveMesh& mesh, uint32_t v, uint32_t w, Vec3
         const uint32_t* tris = mesh.adj.begin(moving);
         for (uint32_t i = 0; i < mesh.adj.count(moving); ++i) {
             uint32_t t = tris[i];
-            const uint32_t* c = mesh.corners(t);
-            if (holds(c, other)) continue; // vanishes
+            if (holds(mesh.corners(t), other)) continue; // vanishes
             Vec3 q[3];
-            for (int k = 0; k < 3; ++k)
-                q[k] = c[k] == moving ? p : mesh.pos[c[k]];
+            corners_after(mesh, t, moving, p, q);
             Vec3 n = cross(q[1] - q[0], q[2] - q[0]);
             // the centroid and a point towards each corner (barycentric 2/3, 1/6, 1/6)
             for (int s = 0; s < 4; ++s) {
                 Vec3 at = s == 0 ? (1.0 / 3.0) * (q[0] + q[1] + q[2])
                                  : (2.0 / 3.0) * q[s - 1] + (1.0 / 6.0) * (q[s % 3] + q[(s + 1) % 3]);
-                double xyz[3] = {at.x, at.y, at.z}, nearest[3];
-                original_->squared_distance(xyz, &fold_hint_[t]);
-                original_->unit_normal(fold_hint_[t], nearest);
-                if (n.x * nearest[0] + n.y * nearest[1] + n.z * nearest[2] < 0) return false;
+                if (faces_away(t, at, n)) return false;
             }
         }
         return true;
@@ -214,11 +227,7 @@ float Legality::facing_away_share(uint32_t t, const Vec3 q[3], int split) {
                 if (r1 + r2 > 1) r1 = 1 - r1, r2 = 1 - r2;
                 double bi = up ? (i + 1 - r1) / split : (i + r1) / split;
                 double bj = up ? (j + 1 - r2) / split : (j + r2) / split;
-                Vec3 at = (1.0 - bi - bj) * q[0] + bi * q[1] + bj * q[2];
-                double xyz[3] = {at.x, at.y, at.z}, nearest[3];
-                original_->squared_distance(xyz, &fold_hint_[t]);
-                original_->unit_normal(fold_hint_[t], nearest);
-                away += n.x * nearest[0] + n.y * nearest[1] + n.z * nearest[2] < 0;
+                away += faces_away(t, (1.0 - bi - bj) * q[0] + bi * q[1] + bj * q[2], n);
             }
     return float(away) / float(split * split);
 }
@@ -250,11 +259,9 @@ bool Legality::within_budget(const LiveMesh& mesh, uint32_t v, uint32_t w, Vec3 
         const uint32_t* tris = mesh.adj.begin(moving);
         for (uint32_t i = 0; i < mesh.adj.count(moving); ++i) {
             uint32_t t = tris[i];
-            const uint32_t* c = mesh.corners(t);
-            if (holds(c, other)) continue; // vanishes
+            if (holds(mesh.corners(t), other)) continue; // vanishes
             PendingTriangle x{t, false, {}, 0.0, 0.5 * mesh.tri_geometry[t].cross_length, 0.0};
-            for (int k = 0; k < 3; ++k)
-                x.q[k] = c[k] == moving ? p : mesh.pos[c[k]];
+            corners_after(mesh, t, moving, p, x.q);
             x.area = 0.5 * length(cross(x.q[1] - x.q[0], x.q[2] - x.q[0]));
             x.old_folded = folded_share_[t] * x.old_area;
             pending_.push_back(x);
@@ -283,8 +290,8 @@ void Legality::refresh_folds(const LiveMesh& mesh) {
     live_triangles_ = 0;
     for (uint32_t t = 0; t < mesh.triangle_count(); ++t) {
         if (!mesh.tri_alive[t]) continue;
-        const uint32_t* c = mesh.corners(t);
-        Vec3 q[3] = {mesh.pos[c[0]], mesh.pos[c[1]], mesh.pos[c[2]]};
+        Vec3 q[3];
+        corners_after(mesh, t, kNone, {}, q);
         double area = 0.5 * mesh.tri_geometry[t].cross_length;
         folded_share_[t] = facing_away_share(t, q, kFoldSplit);
         folded_area_ += folded_share_[t] * area;

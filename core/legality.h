@@ -74,6 +74,9 @@ private:
     };
     std::vector<PendingTriangle> pending_;
     bool within_budget(const LiveMesh& mesh, uint32_t v, uint32_t w, Vec3 p);
+    /// Does a triangle with normal n (any length) at `at` face away from the input triangle
+    /// nearest there? `t`: the live triangle it belongs to (its search hint).
+    bool faces_away(uint32_t t, Vec3 at, Vec3 n);
     float facing_away_share(uint32_t t, const Vec3 q[3], int split);
     void refresh_folds(const LiveMesh& mesh);
 };

@@ -6,18 +6,6 @@
 
 namespace lod {
 
-bool parse_lod_error(const std::string& text, LodError* out) {
-    if (text == "measured")
-        *out = LodError::Measured;
-    else if (text == "mean")
-        *out = LodError::MeasuredMean;
-    else if (text == "estimate")
-        *out = LodError::Estimate;
-    else
-        return false;
-    return true;
-}
-
 const char* lod_error_name(LodError source) {
     switch (source) {
     case LodError::Measured:
@@ -28,6 +16,15 @@ const char* lod_error_name(LodError source) {
         return "estimate";
     }
     return "measured";
+}
+
+bool parse_lod_error(const std::string& text, LodError* out) {
+    for (LodError e : {LodError::Measured, LodError::MeasuredMean, LodError::Estimate})
+        if (text == lod_error_name(e)) {
+            *out = e;
+            return true;
+        }
+    return false;
 }
 
 const std::vector<float>& lod_errors(const ProgressiveSequence& seq, LodError source) {
