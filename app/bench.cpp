@@ -13,6 +13,7 @@
 //  4. Fig. 14 grid through `lodview --headless --compare` when the viewer is built.
 //
 // meshoptimizer and Google Benchmark are linked into this program only, never into the core.
+#include "classify.h"
 #include "cli_support.h"
 #include "level_error.h"
 #include "metro.h"
@@ -359,6 +360,86 @@ std::string readings_table(const std::vector<Row>& rows) {
     return t.str();
 }
 
+// The mesh with every coordinate moved by a uniform amount in [-scale, scale] times its bounding
+// box's diagonal: the same surface for any practical purpose (1e-6 of the diagonal), a different
+// sequence wherever two collapses were close in cost. Its own generator (SplitMix64) so that the
+// copies are the same on every platform.
+Mesh jittered(const Mesh& mesh, uint64_t seed, double scale) {
+    float lo[3] = {FLT_MAX, FLT_MAX, FLT_MAX}, hi[3] = {-FLT_MAX, -FLT_MAX, -FLT_MAX};
+    for (size_t i = 0; i < mesh.positions.size(); ++i)
+        lo[i % 3] = std::min(lo[i % 3], mesh.positions[i]), hi[i % 3] = std::max(hi[i % 3], mesh.positions[i]);
+    double diagonal = std::sqrt(double(hi[0] - lo[0]) * (hi[0] - lo[0]) + double(hi[1] - lo[1]) * (hi[1] - lo[1]) +
+                                double(hi[2] - lo[2]) * (hi[2] - lo[2]));
+    uint64_t state = seed;
+    auto uniform = [&state] { // [-1, 1)
+        uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+        z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+        z ^= z >> 31;
+        return 2.0 * double(z >> 11) * (1.0 / 9007199254740992.0) - 1.0;
+    };
+    Mesh out = mesh;
+    for (float& x : out.positions)
+        x = float(double(x) + uniform() * scale * diagonal);
+    return out;
+}
+
+// Issue 10 §5's error half ("no measure worse than it is today on closed meshes, Metro mean
+// within +2 %") against the default's own spread: the default and --fold-budget 0.8 on the mesh
+// and on kJitterCopies copies jittered by 1e-6 of the diagonal, per method, at 90 and 95 %, as
+// ratios to the default's Metro mean on the mesh itself. Each copy is measured against the mesh.
+constexpr int kJitterCopies = 4;
+
+std::string fold_noise_table(const std::string& name, const Mesh& mesh) {
+    MetroOptions mo;
+    mo.samples = g_metro_samples;
+    std::vector<Mesh> inputs = {mesh};
+    for (int s = 1; s <= kJitterCopies; ++s)
+        inputs.push_back(jittered(mesh, uint64_t(s), 1e-6));
+    const double percents[2] = {90, 95};
+    std::ostringstream t;
+    char cell[200];
+    int beyond[2] = {0, 0};
+    t << "\n| mesh | method | default at 90 %, range | budget at 90 %, median (range) | default at 95 %, range | "
+         "budget at 95 %, median (range) |\n|---|---|---|---|---|---|\n";
+    for (Measure m : kMethods) {
+        // ratio[k][budget?]: per input, Metro mean over the default's on the mesh itself
+        std::vector<double> ratio[2][2];
+        double reference[2] = {0, 0};
+        for (int budget = 0; budget < 2; ++budget)
+            for (const Mesh& input : inputs) {
+                SimplifyOptions o;
+                o.method = MethodDescriptor::single(m);
+                o.fold_budget_percent = budget ? 0.8 : 0.0;
+                ProgressiveSequence seq = build_sequence(input, o);
+                for (int k = 0; k < 2; ++k) {
+                    double mean = metro(mesh, extract_level(input, seq, seq.level_for_percent(percents[k])), mo).mean;
+                    if (!budget && &input == &inputs[0]) reference[k] = mean;
+                    ratio[k][budget].push_back(reference[k] > 0 ? mean / reference[k] : 1.0);
+                }
+            }
+        t << "| " << name << " | " << measure_info(m).name << " |";
+        for (int k = 0; k < 2; ++k) {
+            const std::vector<double>& d = ratio[k][0];
+            const std::vector<double>& b = ratio[k][1];
+            double d_hi = *std::max_element(d.begin(), d.end());
+            double b_med = median(b);
+            if (b_med > d_hi) ++beyond[k];
+            std::snprintf(cell, sizeof cell, " %.3f–%.3f | %.3f (%.3f–%.3f)%s |", *std::min_element(d.begin(), d.end()),
+                          d_hi, b_med, *std::min_element(b.begin(), b.end()), *std::max_element(b.begin(), b.end()),
+                          b_med > d_hi ? " **beyond**" : "");
+            t << cell;
+        }
+        t << "\n";
+    }
+    std::snprintf(cell, sizeof cell,
+                  "\n%s: the budget's median lies beyond the default's whole spread for %d of %zu methods at 90 %% and "
+                  "%d at 95 %%.\n",
+                  name.c_str(), beyond[0], kMethods.size(), beyond[1]);
+    t << cell;
+    return t.str();
+}
+
 // Folded output (issue 10 §5): the share of each output's area that faces away from the nearest
 // original triangle, for the default legality and the three stricter criteria, beside meshopt;
 // and what each costs in Metro mean error against the default, per method, at 90 and 95 %.
@@ -378,7 +459,9 @@ std::string folds_table(const std::vector<std::pair<std::string, Mesh>>& meshes)
     std::ostringstream t;
     t << "| mesh | legality | lowest reach | folded at 90 %, worst (median) | folded at 95 %, worst (median) | "
          "Metro mean vs default at 90 %, median (worst) | at 95 % |\n|---|---|---|---|---|---|---|\n";
-    for (auto& [name, mesh] : meshes) {
+    std::vector<const std::pair<std::string, Mesh>*> noisy; // closed, and the budget costs over 2 %
+    for (auto& entry : meshes) {
+        const auto& [name, mesh] = entry;
         std::vector<double> default_mean[2];
         for (const Setting& setting : settings) {
             std::vector<double> folded[2], ratio[2];
@@ -399,6 +482,9 @@ std::string folds_table(const std::vector<std::pair<std::string, Mesh>>& meshes)
                 }
             }
             auto worst = [](const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); };
+            if (setting.budget > 0 && std::max(worst(ratio[0]), worst(ratio[1])) > 1.02 &&
+                classify_vertices(mesh).boundary_edge_count == 0)
+                noisy.push_back(&entry);
             char line[400];
             std::snprintf(
                 line, sizeof line,
@@ -423,6 +509,18 @@ std::string folds_table(const std::vector<std::pair<std::string, Mesh>>& meshes)
          "the nearest-input test at 4 points of every changed triangle; `--fold-budget 0.8`: a collapse that adds "
          "folded area is refused only when the engine's estimate of the folded share (36 jittered points a "
          "triangle) would pass 0.8 %.\n";
+    if (!noisy.empty()) {
+        t << "\nThe budget's Metro cost on a closed mesh where it exceeds 2 %, against the default's own spread: the "
+             "default and `--fold-budget 0.8` on the mesh and on "
+          << kJitterCopies
+          << " copies whose coordinates are jittered by up to 1e-6 of the diagonal, each level measured against the "
+             "mesh itself, as ratios to the default's Metro mean on the mesh (`beyond`: the budget's median is above "
+             "the default's whole range).\n";
+        for (const auto* entry : noisy) {
+            std::fprintf(stderr, "folded area: %s, the budget against jittered copies\n", entry->first.c_str());
+            t << fold_noise_table(entry->first, entry->second);
+        }
+    }
     return t.str();
 }
 
