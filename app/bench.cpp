@@ -385,10 +385,11 @@ Mesh jittered(const Mesh& mesh, uint64_t seed, double scale) {
 }
 
 // Issue 10 §5's error half ("no measure worse than it is today on closed meshes, Metro mean
-// within +2 %") against the default's own spread: the default and --fold-budget 0.8 on the mesh
-// and on kJitterCopies copies jittered by 1e-6 of the diagonal, per method, at 90 and 95 %, as
-// ratios to the default's Metro mean on the mesh itself. Each copy is measured against the mesh.
-constexpr int kJitterCopies = 4;
+// within +2 %") against the default's own spread: the default and --fold-budget 0.8, with its
+// penalty and without, on the mesh and on kJitterCopies copies jittered by 1e-6 of the diagonal,
+// per method, at 90 and 95 %, as ratios to the default's Metro mean on the mesh itself. Each copy
+// is measured against the mesh.
+constexpr int kJitterCopies = 8;
 
 std::string fold_noise_table(const std::string& name, const Mesh& mesh) {
     MetroOptions mo;
@@ -397,46 +398,60 @@ std::string fold_noise_table(const std::string& name, const Mesh& mesh) {
     for (int s = 1; s <= kJitterCopies; ++s)
         inputs.push_back(jittered(mesh, uint64_t(s), 1e-6));
     const double percents[2] = {90, 95};
+    const double penalties[3] = {-1, 0, SimplifyOptions().fold_penalty}; // -1: no budget
     std::ostringstream t;
-    char cell[200];
-    int beyond[2] = {0, 0};
-    t << "\n| mesh | method | default at 90 %, range | budget at 90 %, median (range) | default at 95 %, range | "
-         "budget at 95 %, median (range) |\n|---|---|---|---|---|---|\n";
+    char cell[400];
+    int beyond[2][3] = {}, within[2][3] = {};
+    double folded_worst[3] = {0, 0, 0};
+    t << "\n| mesh | method | default at 90 %, range | hard budget at 90 %, median (range) | budget with penalty "
+         "at 90 % | default at 95 %, range | hard budget at 95 % | budget with penalty at 95 % |\n"
+         "|---|---|---|---|---|---|---|---|\n";
     for (Measure m : kMethods) {
-        // ratio[k][budget?]: per input, Metro mean over the default's on the mesh itself
-        std::vector<double> ratio[2][2];
+        // ratio[k][setting]: per input, Metro mean over the default's on the mesh itself
+        std::vector<double> ratio[2][3];
         double reference[2] = {0, 0};
-        for (int budget = 0; budget < 2; ++budget)
+        for (int setting = 0; setting < 3; ++setting)
             for (const Mesh& input : inputs) {
                 SimplifyOptions o;
                 o.method = MethodDescriptor::single(m);
-                o.fold_budget_percent = budget ? 0.8 : 0.0;
+                o.fold_budget_percent = setting ? 0.8 : 0.0;
+                if (setting) o.fold_penalty = penalties[setting];
                 ProgressiveSequence seq = build_sequence(input, o);
                 for (int k = 0; k < 2; ++k) {
-                    double mean = metro(mesh, extract_level(input, seq, seq.level_for_percent(percents[k])), mo).mean;
-                    if (!budget && &input == &inputs[0]) reference[k] = mean;
-                    ratio[k][budget].push_back(reference[k] > 0 ? mean / reference[k] : 1.0);
+                    MetroResult r = metro(mesh, extract_level(input, seq, seq.level_for_percent(percents[k])), mo);
+                    if (!setting && &input == &inputs[0]) reference[k] = r.mean;
+                    ratio[k][setting].push_back(reference[k] > 0 ? r.mean / reference[k] : 1.0);
+                    folded_worst[setting] = std::max(folded_worst[setting], r.folded_area);
                 }
             }
         t << "| " << name << " | " << measure_info(m).name << " |";
         for (int k = 0; k < 2; ++k) {
             const std::vector<double>& d = ratio[k][0];
-            const std::vector<double>& b = ratio[k][1];
-            double d_hi = *std::max_element(d.begin(), d.end());
-            double b_med = median(b);
-            if (b_med > d_hi) ++beyond[k];
-            std::snprintf(cell, sizeof cell, " %.3f–%.3f | %.3f (%.3f–%.3f)%s |", *std::min_element(d.begin(), d.end()),
-                          d_hi, b_med, *std::min_element(b.begin(), b.end()), *std::max_element(b.begin(), b.end()),
-                          b_med > d_hi ? " **beyond**" : "");
+            double d_hi = *std::max_element(d.begin(), d.end()), d_med = median(d);
+            std::snprintf(cell, sizeof cell, " %.3f–%.3f |", *std::min_element(d.begin(), d.end()), d_hi);
             t << cell;
+            for (int setting = 1; setting < 3; ++setting) {
+                const std::vector<double>& b = ratio[k][setting];
+                double b_med = median(b);
+                beyond[k][setting] += b_med > d_hi;
+                within[k][setting] += b_med <= 1.02 * d_med;
+                std::snprintf(cell, sizeof cell, " %.3f (%.3f–%.3f)%s |", b_med, *std::min_element(b.begin(), b.end()),
+                              *std::max_element(b.begin(), b.end()), b_med > d_hi ? " **beyond**" : "");
+                t << cell;
+            }
         }
         t << "\n";
     }
-    std::snprintf(cell, sizeof cell,
-                  "\n%s: the budget's median lies beyond the default's whole spread for %d of %zu methods at 90 %% and "
-                  "%d at 95 %%.\n",
-                  name.c_str(), beyond[0], kMethods.size(), beyond[1]);
-    t << cell;
+    for (int setting = 1; setting < 3; ++setting) {
+        std::snprintf(cell, sizeof cell,
+                      "\n%s, %s: the median over the %d inputs is within +2 %% of the default's median for %d of %zu "
+                      "methods at 90 %% and %d at 95 %%; beyond the default's whole range for %d and %d; folded "
+                      "at most %.2f %% (the default: %.2f %%).\n",
+                      name.c_str(), setting == 1 ? "hard budget (`--fold-penalty 0`)" : "budget with its penalty",
+                      kJitterCopies + 1, within[0][setting], kMethods.size(), within[1][setting], beyond[0][setting],
+                      beyond[1][setting], 100 * folded_worst[setting], 100 * folded_worst[0]);
+        t << cell;
+    }
     return t.str();
 }
 
@@ -449,11 +464,14 @@ std::string folds_table(const std::vector<std::pair<std::string, Mesh>>& meshes)
         double deviation;
         bool refuse;
         double budget;
+        double penalty;
     };
-    const Setting settings[] = {{"default", 0, false, 0},
-                                {"--max-deviation 90", 90, false, 0},
-                                {"--refuse-folds", 0, true, 0},
-                                {"--fold-budget 0.8", 0, false, 0.8}};
+    const double penalty = SimplifyOptions().fold_penalty;
+    const Setting settings[] = {{"default", 0, false, 0, 0},
+                                {"--max-deviation 90", 90, false, 0, 0},
+                                {"--refuse-folds", 0, true, 0, 0},
+                                {"--fold-budget 0.8 --fold-penalty 0", 0, false, 0.8, 0},
+                                {"--fold-budget 0.8", 0, false, 0.8, penalty}};
     MetroOptions mo;
     mo.samples = g_metro_samples;
     std::ostringstream t;
@@ -472,6 +490,7 @@ std::string folds_table(const std::vector<std::pair<std::string, Mesh>>& meshes)
                 o.max_normal_deviation_degrees = setting.deviation;
                 o.refuse_folds = setting.refuse;
                 o.fold_budget_percent = setting.budget;
+                o.fold_penalty = setting.penalty;
                 ProgressiveSequence seq = build_sequence(mesh, o);
                 reach = std::min(reach, 100.0 * double(seq.collapse_count()) / double(mesh.vertex_count()));
                 for (int k = 0; k < 2; ++k) {
@@ -483,7 +502,7 @@ std::string folds_table(const std::vector<std::pair<std::string, Mesh>>& meshes)
             }
             auto worst = [](const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); };
             if (setting.budget > 0 && std::max(worst(ratio[0]), worst(ratio[1])) > 1.02 &&
-                classify_vertices(mesh).boundary_edge_count == 0)
+                (noisy.empty() || noisy.back() != &entry) && classify_vertices(mesh).boundary_edge_count == 0)
                 noisy.push_back(&entry);
             char line[400];
             std::snprintf(
@@ -506,16 +525,19 @@ std::string folds_table(const std::vector<std::pair<std::string, Mesh>>& meshes)
     t << "\nEight methods each (the seven vertex measures and QEM); a mesh that cannot reach 90 or 95 % shows its "
          "last level. `folded`: the share of the output's area whose face points away from the nearest original "
          "triangle (`lodlab metro` prints it). `--max-deviation 90`: a normal cone per triangle; `--refuse-folds`: "
-         "the nearest-input test at 4 points of every changed triangle; `--fold-budget 0.8`: a collapse that adds "
-         "folded area is refused only when the engine's estimate of the folded share (36 jittered points a "
-         "triangle) would pass 0.8 %.\n";
+         "the nearest-input test at 4 points of every changed triangle; `--fold-budget 0.8 --fold-penalty 0`: a "
+         "collapse that adds folded area is refused only when the engine's estimate of the folded share (36 "
+         "jittered points a triangle) would pass 0.8 %; `--fold-budget 0.8`: the same, and once the share has "
+         "passed a quarter of the budget a collapse that adds folded area goes back into the queue once, its cost "
+         "raised in proportion to the share of the budget it would use (the default penalty, 16).\n";
     if (!noisy.empty()) {
         t << "\nThe budget's Metro cost on a closed mesh where it exceeds 2 %, against the default's own spread: the "
-             "default and `--fold-budget 0.8` on the mesh and on "
+             "default, the hard budget (`--fold-budget 0.8 --fold-penalty 0`) and the budget with its penalty "
+             "(`--fold-budget 0.8`) on the mesh and on "
           << kJitterCopies
           << " copies whose coordinates are jittered by up to 1e-6 of the diagonal, each level measured against the "
-             "mesh itself, as ratios to the default's Metro mean on the mesh (`beyond`: the budget's median is above "
-             "the default's whole range).\n";
+             "mesh itself, as ratios to the default's Metro mean on the mesh (`beyond`: the median is above the "
+             "default's whole range).\n";
         for (const auto* entry : noisy) {
             std::fprintf(stderr, "folded area: %s, the budget against jittered copies\n", entry->first.c_str());
             t << fold_noise_table(entry->first, entry->second);

@@ -103,6 +103,7 @@ struct LegalityArgs {
     double deviation = 0;
     bool refuse_folds = false;
     double fold_budget = 0;
+    double fold_penalty = 16;
     std::string schedule = "exact";
 
     void apply(SimplifyOptions& o) const {
@@ -110,6 +111,7 @@ struct LegalityArgs {
         o.max_normal_deviation_degrees = deviation;
         o.refuse_folds = refuse_folds;
         o.fold_budget_percent = fold_budget;
+        o.fold_penalty = fold_penalty;
         o.schedule = schedule == "batched" ? Schedule::Batched : Schedule::Exact;
     }
 };
@@ -125,11 +127,17 @@ void add_legality_options(CLI::App* cmd, LegalityArgs& a) {
         cmd->add_flag("--refuse-folds", a.refuse_folds,
                       "Refuse a collapse after which a triangle would face away from the nearest input triangle "
                       "(fewer folds, a larger mean error; see README)");
-    cmd->add_option("--fold-budget", a.fold_budget,
-                    "Refuse a collapse only when it would take the share of the surface that faces away from the "
-                    "nearest input triangle past this many percent (the engine's estimate; 0, the default: off)")
-        ->check(CLI::Range(0.0, 100.0))
-        ->excludes(refuse);
+    CLI::Option* budget =
+        cmd->add_option("--fold-budget", a.fold_budget,
+                        "Refuse a collapse only when it would take the share of the surface that faces away from the "
+                        "nearest input triangle past this many percent (the engine's estimate; 0, the default: off)")
+            ->check(CLI::Range(0.0, 100.0))
+            ->excludes(refuse);
+    cmd->add_option("--fold-penalty", a.fold_penalty,
+                    "With --fold-budget: a collapse that adds folded area d (a share of the surface) goes back into "
+                    "the queue once at its cost times 1 + K d / budget (default 16; 0: the hard budget alone)")
+        ->check(CLI::Range(0.0, 1e6))
+        ->needs(budget);
     cmd->add_option("--schedule", a.schedule,
                     "exact: always the cheapest collapse, the paper's step 5 (default); batched: an independent "
                     "set of the cheapest per pass, as meshoptimizer does (faster, a little coarser)")

@@ -93,6 +93,24 @@ private:
     double level_error_ = 0;
     double level_deviation_ = 0;
     std::vector<uint32_t> banned_; // --refuse-folds: per vertex, a target the fold check refused
+    // The fold budget's penalty (SimplifyOptions::fold_penalty): per vertex, whether its current
+    // collapse was sent back already, and its cost before the penalty (the cost recorded).
+    std::vector<uint8_t> deferred_;
+    std::vector<double> unpenalised_cost_;
+    /// After faces_original() passed v's collapse at `cost`: true when it is to go back into the
+    /// queue at *penalised instead (once per evaluation of v).
+    bool defer(uint32_t v, double cost, double* penalised) {
+        if (deferred_.empty() || deferred_[v] || !(cost > 0)) return false;
+        double factor = legality_.fold_penalty_factor();
+        if (!(factor > 1)) return false;
+        deferred_[v] = 1;
+        unpenalised_cost_[v] = cost;
+        *penalised = cost * factor;
+        return true;
+    }
+    double recorded_cost(uint32_t v, double cost) const {
+        return !deferred_.empty() && deferred_[v] ? unpenalised_cost_[v] : cost;
+    }
     std::vector<RingEntry> ring_v_, ring_w_, ring_tmp_;
     struct Candidate {
         double cost;
@@ -319,6 +337,10 @@ void Engine::init(CollapseTrace& trace) {
     pure_qem_ = method.is_pure_qem();
     legality_.init(mesh_, options_, pure_qem_);
     if (legality_.checks_folds()) banned_.assign(mesh_.vertex_count, kNone);
+    if (options_.fold_budget_percent > 0 && options_.fold_penalty > 0) {
+        deferred_.assign(mesh_.vertex_count, 0);
+        unpenalised_cost_.assign(mesh_.vertex_count, 0.0);
+    }
     bool single = method.active_count() == 1;
     for (int m = 0; m < kMeasureCount; ++m) {
         trace.ratios[m] = single ? 1.0 : measure_info(Measure(m)).paper_ratio;
@@ -460,6 +482,7 @@ void Engine::run_exact(CollapseTrace& trace) {
     std::vector<uint32_t> stuck; // alive, unlocked vertices with no legal collapse right now
     auto refresh = [&](uint32_t v) {
         Vec3 pl;
+        if (!deferred_.empty()) deferred_[v] = 0;
         double c = evaluate(v, &target_[v], &pl, nullptr);
         if (target_[v] == kNone) {
             heap.erase(v);
@@ -520,13 +543,18 @@ void Engine::run_exact(CollapseTrace& trace) {
             refresh(v);
             continue;
         }
+        double penalised;
+        if (legality_.checks_folds() && defer(v, cost, &penalised)) {
+            heap.update(v, penalised); // it adds folded area: back into the queue, dearer
+            continue;
+        }
         heap.erase(v);
         // Neighbours to re-evaluate (step 5): the target and v's former neighbours; for QEM,
         // whose target moves, the whole new ring of w.
         affected.clear();
         for (const RingEntry& r : ring_tmp_)
             affected.push_back(r.vertex);
-        if (!commit(v, w, pure_qem_ ? check.placement : mesh_.pos[w], cost, trace)) break;
+        if (!commit(v, w, pure_qem_ ? check.placement : mesh_.pos[w], recorded_cost(v, cost), trace)) break;
         if (pure_qem_) {
             mesh_.gather_ring(w, ring_w_);
             for (const RingEntry& r : ring_w_)
@@ -568,6 +596,7 @@ void Engine::run_batched(CollapseTrace& trace) {
         for (uint32_t v = 0; v < vertex_count; ++v) {
             if (!alive[v] || mesh_.cls[v] == VertexClass::Locked) continue;
             if (dirty[v]) {
+                if (!deferred_.empty()) deferred_[v] = 0;
                 cost[v] = evaluate(v, &target_[v], &placement[v], nullptr);
                 if (!banned_.empty() && dirty[v] == 1) banned_[v] = kNone;
             }
@@ -585,7 +614,7 @@ void Engine::run_batched(CollapseTrace& trace) {
             if (r.first <= limit) ranked[keep++] = r;
         ranked.resize(keep);
         std::sort(ranked.begin(), ranked.end());
-        size_t done = 0;
+        size_t done = 0, sent_back = 0;
         for (const auto& r : ranked) {
             if (done >= goal || !more_wanted(trace)) break;
             uint32_t v = r.second, w = target_[v];
@@ -595,6 +624,10 @@ void Engine::run_batched(CollapseTrace& trace) {
                 dirty[v] = 2; // evaluated again next pass, without w
                 continue;
             }
+            if (legality_.checks_folds() && defer(v, r.first, &cost[v])) {
+                ++sent_back; // it adds folded area: ranked again next pass, dearer
+                continue;
+            }
             // Every vertex whose fan this collapse changes: v's ring (its triangles on v move to w)
             // and, when w moves (pure QEM), w's new ring too. A vertex next to w only keeps its fan;
             // if w is its target, the target rule above has it evaluated again.
@@ -602,7 +635,7 @@ void Engine::run_batched(CollapseTrace& trace) {
             for (const RingEntry& e : ring_v_)
                 touched[e.vertex] = pass, dirty[e.vertex] = 1;
             touched[v] = touched[w] = pass;
-            if (!commit(v, w, placement[v], r.first, trace)) return;
+            if (!commit(v, w, placement[v], recorded_cost(v, r.first), trace)) return;
             ++done;
             if (pure_qem_) {
                 mesh_.gather_ring(w, ring_w_);
@@ -611,7 +644,7 @@ void Engine::run_batched(CollapseTrace& trace) {
             }
             dirty[w] = 1;
         }
-        if (done == 0) {
+        if (done == 0 && sent_back == 0) {
             // Nothing went (every candidate refused by the fold test): try every vertex once more,
             // as the exact schedule retries its stuck vertices.
             if (retried) break;

@@ -11,6 +11,7 @@ void Legality::init(const LiveMesh& mesh, const SimplifyOptions& options, bool f
     max_deviation_ = options.max_normal_deviation_degrees * M_PI / 180.0;
     size_t nt = mesh.triangle_count();
     fold_budget_ = options.fold_budget_percent / 100.0;
+    fold_penalty_ = fold_budget_ > 0 ? std::max(0.0, options.fold_penalty) : 0.0;
     if (options.refuse_folds || fold_budget_ > 0) {
         Mesh normalised;
         normalised.indices = mesh.tri;
@@ -243,10 +244,19 @@ float Legality::facing_away_share(uint32_t t, const Vec3 q[3], int split) {
 // and no refresh, the spider at 90 % (DCLOD) had 0.62 % booked where Metro found 0.99 %; with 36
 // points and the refresh, a 0.6 % budget leaves at most 0.62 % (cow, 90 %), 0.70 % (cow, 95 %)
 // and 0.79 % (spider) over the eight methods.
+//
+// The penalty (SimplifyOptions::fold_penalty): without it the budget goes to the first folding
+// collapses in cost order, and once it is spent every collapse that adds any folded area is
+// refused, cheap ones included. With it, once the share has passed a quarter of the budget, each
+// collapse that adds folded area is estimated and sent back once at a cost raised in proportion
+// to the share of the budget it would use. Measured on the cow and eight copies jittered by 1e-6
+// of the diagonal (README, *Folded area*): at 90 % the median Metro mean stays within +2 % of the
+// default's for 7 of 8 methods (5 without the penalty); at 95 % the excess falls for 7 of 8
+// (TCLOD +45 % -> +26 %, PVLOD +30 % -> +15 %); the cow's reach goes from 94.2 % to 96.6 %.
 bool Legality::within_budget(const LiveMesh& mesh, uint32_t v, uint32_t w, Vec3 p) {
-    if (since_refresh_ >= std::max<size_t>(32, live_triangles_ / 16) &&
-        folded_area_ > 0.25 * fold_budget_ * total_area_)
-        refresh_folds(mesh);
+    penalty_factor_ = 1;
+    bool near = folded_area_ > kFoldNear * fold_budget_ * total_area_;
+    if (since_refresh_ >= std::max<size_t>(32, live_triangles_ / 16) && near) refresh_folds(mesh);
     // What the collapse removes and what it makes.
     pending_.clear();
     uint32_t gone[2];
@@ -275,13 +285,31 @@ bool Legality::within_budget(const LiveMesh& mesh, uint32_t v, uint32_t w, Vec3 
         d_folded -= x.old_folded;
         d_area += x.area - x.old_area;
     }
-    // Far from the budget, a collapse passes even if all it makes were folded: no estimate then.
-    if (folded_area_ + made <= fold_budget_ * (total_area_ + d_area)) return true;
+    // Far from the budget, a collapse passes even if all it makes were folded: no estimate then
+    // (nor, below a quarter of the budget, a penalty).
+    bool penalise = fold_penalty_ > 0 && near;
+    if (!penalise && folded_area_ + made <= fold_budget_ * (total_area_ + d_area)) return true;
     for (const PendingTriangle& x : pending_)
         if (!x.vanishes) d_folded += facing_away_share(x.t, x.q, kFoldSplit) * x.area;
     // within the budget, or no larger a share than before: so no level's share passes it (a
     // collapse can remove folded area and raise the share, when it removes more of the rest)
     double folded = folded_area_ + d_folded, area = total_area_ + d_area;
+    if (penalise) {
+        // The change the collapse makes, from fresh estimates of what it removes as well as of
+        // what it makes: ordering by the booked shares of the triangles it removes would favour
+        // replacing triangles booked too high and keep those booked too low, and the booked total
+        // would drift below the surface's (measured: PVLOD on the cow at 95 % ended 0.96 % folded
+        // on a 0.8 % budget, Metro with 10^6 samples; 0.85 % with the fresh estimates).
+        double removed = 0, made_folded = folded - folded_area_;
+        for (const PendingTriangle& x : pending_) {
+            Vec3 q[3];
+            corners_after(mesh, x.t, kNone, {}, q);
+            removed += facing_away_share(x.t, q, kFoldSplit) * x.old_area;
+            made_folded += x.old_folded; // back to what it makes alone
+        }
+        double added = (folded_area_ + made_folded - removed) / area - folded_area_ / total_area_;
+        if (added > 0) penalty_factor_ = 1 + fold_penalty_ * added / fold_budget_;
+    }
     return folded <= fold_budget_ * area || folded * total_area_ <= folded_area_ * area;
 }
 
@@ -309,7 +337,7 @@ void Legality::commit_folds() {
         live_triangles_ -= x.vanishes;
         // booked coarsely far from the budget (unbiased, only noisier; the refresh estimates
         // everything finely once the total comes within a quarter of the budget)
-        int split = folded_area_ > 0.25 * fold_budget_ * total_area_ ? kFoldSplit : 2;
+        int split = folded_area_ > kFoldNear * fold_budget_ * total_area_ ? kFoldSplit : 2;
         double share = x.vanishes ? 0.0 : facing_away_share(x.t, x.q, split);
         folded_share_[x.t] = float(share);
         folded_area_ += share * x.area - x.old_folded;

@@ -40,6 +40,10 @@ public:
     /// With --fold-budget: books the folded area of the collapse faces_original() last passed
     /// (call it when that collapse is committed, before the next check).
     void commit_folds();
+    /// With --fold-budget and a penalty (SimplifyOptions::fold_penalty): the factor the cost of
+    /// the collapse faces_original() last passed is to be multiplied by, 1 when it adds no folded
+    /// area or the folded share is still below a quarter of the budget.
+    double fold_penalty_factor() const { return penalty_factor_; }
 
     /// Before the collapse v -> w changes the mesh: the survivors next to the vanishing triangles
     /// take over their cones (a no-op without --max-deviation).
@@ -59,7 +63,11 @@ private:
     std::vector<uint32_t> fold_hint_;            // per triangle: its last nearest original triangle
     // --fold-budget: per triangle, the share of its area that faces away; the live sums
     double fold_budget_ = 0;             // fraction; 0: strict refusal
+    double fold_penalty_ = 0;            // SimplifyOptions::fold_penalty
+    double penalty_factor_ = 1;          // of the last collapse checked
     static constexpr int kFoldSplit = 6; // 36 jittered samples a triangle
+    // Within this share of the budget, the estimates are made finely and the penalty applies.
+    static constexpr double kFoldNear = 0.25;
     Random fold_random_{7};
     std::vector<float> folded_share_;
     double folded_area_ = 0, total_area_ = 0;

@@ -46,6 +46,13 @@ struct SimplifyOptions {
     /// legality.cpp). No level's estimated share passes it. 0: off. Set, it takes the place of
     /// refuse_folds.
     double fold_budget_percent = 0.0;
+    /// With fold_budget_percent, once the estimated folded share has passed a quarter of the
+    /// budget: a collapse that would add a share d of folded surface goes back into the queue,
+    /// once, its cost multiplied by 1 + fold_penalty * d / budget, so that the budget goes to the
+    /// folds that are cheapest by the measure instead of to the first in line (issue 10 §5;
+    /// measured in README, *Folded area*). The cost recorded is the measure's own. 0: the hard
+    /// budget alone.
+    double fold_penalty = 16.0;
     /// Stop after this many collapses; the default runs until no legal collapse remains.
     size_t max_collapses = SIZE_MAX;
     /// Also stop as soon as at most this many triangles are left (0: no such bound).

@@ -125,14 +125,16 @@ TEST(Cli, BadInputExitsOneWithOneLineAndNoOutput) {
 }
 
 TEST(Cli, FoldBudgetReachesTheEngineAndMetroReadsIt) {
-    // issue 10 §5: the same PVLOD run on the cow at 95 % with and without --fold-budget; metro's
-    // folded share tells them apart (4.6 % and about 0.6 %)
+    // issue 10 §5: the same PVLOD run on the cow at 95 % without --fold-budget, with it, and with
+    // it but no penalty; metro's folded share tells the first apart (4.6 % and under 1 %), the
+    // outputs the last two
     std::string dir = lodtest::temp_dir();
-    double folded[2];
-    for (int budget = 0; budget < 2; ++budget) {
+    const char* settings[3] = {"", " --fold-budget 0.6", " --fold-budget 0.6 --fold-penalty 0"};
+    double folded[3];
+    for (int budget = 0; budget < 3; ++budget) {
         std::string out = dir + "/f" + std::to_string(budget) + ".obj";
         auto s = lodtest::run(lodtest::lodlab() + " simplify " + asset("cow.off") + " -o " + out +
-                              " --method pvlod --percent 95 --json" + (budget ? " --fold-budget 0.6" : ""));
+                              " --method pvlod --percent 95 --json" + settings[budget]);
         ASSERT_EQ(s.exit_code, 0) << s.err;
         auto m =
             lodtest::run(lodtest::lodlab() + " metro " + asset("cow.off") + " " + out + " --samples 100000 --json");
@@ -143,6 +145,13 @@ TEST(Cli, FoldBudgetReachesTheEngineAndMetroReadsIt) {
     }
     EXPECT_GT(folded[0], 0.03);
     EXPECT_LT(folded[1], 0.01);
+    EXPECT_LT(folded[2], 0.01);
+    EXPECT_NE(read_file(dir + "/f1.obj"), read_file(dir + "/f2.obj"));
+    for (const char* bad : {" --fold-penalty 4", " --fold-budget 1 --fold-penalty -1"})
+        EXPECT_EQ(
+            lodtest::run(lodtest::lodlab() + " simplify " + asset("cow.off") + " -o " + dir + "/x.obj" + bad).exit_code,
+            2)
+            << bad;
     EXPECT_EQ(
         lodtest::run(lodtest::lodlab() + " simplify " + asset("cow.off") + " -o " + dir + "/x.obj --fold-budget -1")
             .exit_code,

@@ -255,8 +255,8 @@ TEST(Simplify, RefuseFoldsKeepsTheOutputFacingTheInput) {
 TEST(Simplify, FoldBudgetKeepsEveryLevelNearItsBudgetAndChangesNothingBefore) {
     // The cow, where the defaults leave 4.6 % (PVLOD) and 1.9 % (QEM, the full edge collapse)
     // folded at 95 %. With a 0.8 % budget on the engine's estimate, Metro's sampled share stays
-    // under 1 % at 90 and 95 % (measured 0.79-0.87 %) with the reach kept, and the sequence is
-    // the default's until the estimate first reaches the budget.
+    // under 1 % at 90 and 95 % with the reach kept, and the sequence is the default's until the
+    // estimate first passes a quarter of the budget (where the penalty starts).
     Mesh cow = read_mesh(lodtest::asset("cow.off"));
     MetroOptions mo;
     mo.samples = 100000;
@@ -288,6 +288,35 @@ TEST(Simplify, FoldBudgetKeepsEveryLevelNearItsBudgetAndChangesNothingBefore) {
         CollapseTrace again = simplify(cow, o);
         EXPECT_EQ(again.removed_vertex, budget.removed_vertex);
         EXPECT_EQ(again.target_vertex, budget.target_vertex);
+    }
+}
+
+TEST(Simplify, FoldPenaltyOnlyReordersAndRecordsTheMeasuresOwnCost) {
+    // The penalty sends a collapse that adds folded area back into the queue at a higher cost;
+    // the cost recorded must still be the measure's. With a penalty so large that a penalised
+    // key would stand out by orders of magnitude, no recorded cost passes twice the default
+    // run's largest; the order changes, the budget still holds, on both schedules.
+    Mesh cow = read_mesh(lodtest::asset("cow.off"));
+    MetroOptions mo;
+    mo.samples = 100000;
+    for (Schedule schedule : {Schedule::Exact, Schedule::Batched}) {
+        SimplifyOptions o;
+        o.method = MethodDescriptor::single(Measure::PVLOD);
+        o.schedule = schedule;
+        CollapseTrace plain = simplify(cow, o);
+        o.fold_budget_percent = 0.8;
+        o.fold_penalty = 0;
+        CollapseTrace hard = simplify(cow, o);
+        o.fold_penalty = 1e6;
+        CollapseTrace penalised = simplify(cow, o);
+        float plain_max = *std::max_element(plain.cost.begin(), plain.cost.end());
+        float penalised_max = *std::max_element(penalised.cost.begin(), penalised.cost.end());
+        EXPECT_LE(penalised_max, 2 * plain_max) << int(schedule);
+        EXPECT_NE(penalised.removed_vertex, hard.removed_vertex) << int(schedule);
+        ProgressiveSequence seq = build_sequence(cow, penalised, o.method);
+        ASSERT_GE(100.0 * double(seq.collapse_count()) / double(cow.vertex_count()), 90.0) << int(schedule);
+        EXPECT_LT(metro(cow, extract_level(cow, seq, seq.level_for_percent(90)), mo).folded_area, 0.01)
+            << int(schedule);
     }
 }
 
