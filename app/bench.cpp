@@ -402,6 +402,7 @@ std::string fold_noise_table(const std::string& name, const Mesh& mesh) {
     std::ostringstream t;
     char cell[400];
     int beyond[2][3] = {}, within[2][3] = {};
+    std::string outside[2][3]; // the methods not within +2 %
     double folded_worst[3] = {0, 0, 0};
     t << "\n| mesh | method | default at 90 %, range | hard budget at 90 %, median (range) | budget with penalty "
          "at 90 % | default at 95 %, range | hard budget at 95 % | budget with penalty at 95 % |\n"
@@ -435,6 +436,12 @@ std::string fold_noise_table(const std::string& name, const Mesh& mesh) {
                 double b_med = median(b);
                 beyond[k][setting] += b_med > d_hi;
                 within[k][setting] += b_med <= 1.02 * d_med;
+                if (b_med > 1.02 * d_med) {
+                    char excess[64];
+                    std::snprintf(excess, sizeof excess, "%s%s +%.1f %%", outside[k][setting].empty() ? "" : ", ",
+                                  measure_info(m).name, 100 * (b_med / d_med - 1));
+                    outside[k][setting] += excess;
+                }
                 std::snprintf(cell, sizeof cell, " %.3f (%.3f–%.3f)%s |", b_med, *std::min_element(b.begin(), b.end()),
                               *std::max_element(b.begin(), b.end()), b_med > d_hi ? " **beyond**" : "");
                 t << cell;
@@ -446,11 +453,13 @@ std::string fold_noise_table(const std::string& name, const Mesh& mesh) {
         std::snprintf(cell, sizeof cell,
                       "\n%s, %s: the median over the %d inputs is within +2 %% of the default's median for %d of %zu "
                       "methods at 90 %% and %d at 95 %%; beyond the default's whole range for %d and %d; folded "
-                      "at most %.2f %% (the default: %.2f %%).\n",
+                      "at most %.2f %% (the default: %.2f %%).",
                       name.c_str(), setting == 1 ? "hard budget (`--fold-penalty 0`)" : "budget with its penalty",
                       kJitterCopies + 1, within[0][setting], kMethods.size(), within[1][setting], beyond[0][setting],
                       beyond[1][setting], 100 * folded_worst[setting], 100 * folded_worst[0]);
-        t << cell;
+        t << cell << " Median over the default's median, past +2 %: at 90 % "
+          << (outside[0][setting].empty() ? "none" : outside[0][setting]) << "; at 95 % "
+          << (outside[1][setting].empty() ? "none" : outside[1][setting]) << ".\n";
     }
     return t.str();
 }
