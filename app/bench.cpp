@@ -18,6 +18,7 @@
 #include "level_error.h"
 #include "metro.h"
 #include "parallel.h"
+#include "random.h"
 #include "sequence.h"
 #include "simplify.h"
 
@@ -362,25 +363,14 @@ std::string readings_table(const std::vector<Row>& rows) {
 
 // The mesh with every coordinate moved by a uniform amount in [-scale, scale] times its bounding
 // box's diagonal: the same surface for any practical purpose (1e-6 of the diagonal), a different
-// sequence wherever two collapses were close in cost. Its own generator (SplitMix64) so that the
+// sequence wherever two collapses were close in cost. The core's seedable generator, so that the
 // copies are the same on every platform.
 Mesh jittered(const Mesh& mesh, uint64_t seed, double scale) {
-    float lo[3] = {FLT_MAX, FLT_MAX, FLT_MAX}, hi[3] = {-FLT_MAX, -FLT_MAX, -FLT_MAX};
-    for (size_t i = 0; i < mesh.positions.size(); ++i)
-        lo[i % 3] = std::min(lo[i % 3], mesh.positions[i]), hi[i % 3] = std::max(hi[i % 3], mesh.positions[i]);
-    double diagonal = std::sqrt(double(hi[0] - lo[0]) * (hi[0] - lo[0]) + double(hi[1] - lo[1]) * (hi[1] - lo[1]) +
-                                double(hi[2] - lo[2]) * (hi[2] - lo[2]));
-    uint64_t state = seed;
-    auto uniform = [&state] { // [-1, 1)
-        uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-        z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-        z ^= z >> 31;
-        return 2.0 * double(z >> 11) * (1.0 / 9007199254740992.0) - 1.0;
-    };
+    double diagonal = bounding_box_diagonal(mesh.positions.data(), mesh.vertex_count());
+    detail::Random random{seed};
     Mesh out = mesh;
     for (float& x : out.positions)
-        x = float(double(x) + uniform() * scale * diagonal);
+        x = float(double(x) + (2.0 * random.next() - 1.0) * scale * diagonal);
     return out;
 }
 
@@ -398,7 +388,7 @@ std::string fold_noise_table(const std::string& name, const Mesh& mesh) {
     for (int s = 1; s <= kJitterCopies; ++s)
         inputs.push_back(jittered(mesh, uint64_t(s), 1e-6));
     const double percents[2] = {90, 95};
-    const double penalties[3] = {-1, 0, SimplifyOptions().fold_penalty}; // -1: no budget
+    const double penalties[3] = {0, 0, SimplifyOptions().fold_penalty}; // (no budget, hard, penalty)
     std::ostringstream t;
     char cell[400];
     int beyond[2][3] = {}, within[2][3] = {};
@@ -416,7 +406,7 @@ std::string fold_noise_table(const std::string& name, const Mesh& mesh) {
                 SimplifyOptions o;
                 o.method = MethodDescriptor::single(m);
                 o.fold_budget_percent = setting ? 0.8 : 0.0;
-                if (setting) o.fold_penalty = penalties[setting];
+                o.fold_penalty = penalties[setting];
                 ProgressiveSequence seq = build_sequence(input, o);
                 for (int k = 0; k < 2; ++k) {
                     MetroResult r = metro(mesh, extract_level(input, seq, seq.level_for_percent(percents[k])), mo);

@@ -103,7 +103,7 @@ struct LegalityArgs {
     double deviation = 0;
     bool refuse_folds = false;
     double fold_budget = 0;
-    double fold_penalty = 16;
+    double fold_penalty = SimplifyOptions().fold_penalty;
     std::string schedule = "exact";
 
     void apply(SimplifyOptions& o) const {

@@ -93,23 +93,25 @@ private:
     double level_error_ = 0;
     double level_deviation_ = 0;
     std::vector<uint32_t> banned_; // --refuse-folds: per vertex, a target the fold check refused
-    // The fold budget's penalty (SimplifyOptions::fold_penalty): per vertex, whether its current
-    // collapse was sent back already, and its cost before the penalty (the cost recorded).
-    std::vector<uint8_t> deferred_;
-    std::vector<double> unpenalised_cost_;
+    // The fold budget's penalty (SimplifyOptions::fold_penalty): per vertex, the cost before the
+    // penalty (the cost recorded) once its current collapse was sent back, else 0 (only collapses
+    // of positive cost are sent back).
+    std::vector<double> deferred_cost_;
     /// After faces_original() passed v's collapse at `cost`: true when it is to go back into the
     /// queue at *penalised instead (once per evaluation of v).
     bool defer(uint32_t v, double cost, double* penalised) {
-        if (deferred_.empty() || deferred_[v] || !(cost > 0)) return false;
+        if (deferred_cost_.empty() || deferred_cost_[v] > 0 || !(cost > 0)) return false;
         double factor = legality_.fold_penalty_factor();
         if (!(factor > 1)) return false;
-        deferred_[v] = 1;
-        unpenalised_cost_[v] = cost;
+        deferred_cost_[v] = cost;
         *penalised = cost * factor;
         return true;
     }
     double recorded_cost(uint32_t v, double cost) const {
-        return !deferred_.empty() && deferred_[v] ? unpenalised_cost_[v] : cost;
+        return !deferred_cost_.empty() && deferred_cost_[v] > 0 ? deferred_cost_[v] : cost;
+    }
+    void forget_deferral(uint32_t v) {
+        if (!deferred_cost_.empty()) deferred_cost_[v] = 0;
     }
     std::vector<RingEntry> ring_v_, ring_w_, ring_tmp_;
     struct Candidate {
@@ -337,10 +339,7 @@ void Engine::init(CollapseTrace& trace) {
     pure_qem_ = method.is_pure_qem();
     legality_.init(mesh_, options_, pure_qem_);
     if (legality_.checks_folds()) banned_.assign(mesh_.vertex_count, kNone);
-    if (options_.fold_budget_percent > 0 && options_.fold_penalty > 0) {
-        deferred_.assign(mesh_.vertex_count, 0);
-        unpenalised_cost_.assign(mesh_.vertex_count, 0.0);
-    }
+    if (legality_.penalises()) deferred_cost_.assign(mesh_.vertex_count, 0.0);
     bool single = method.active_count() == 1;
     for (int m = 0; m < kMeasureCount; ++m) {
         trace.ratios[m] = single ? 1.0 : measure_info(Measure(m)).paper_ratio;
@@ -482,7 +481,7 @@ void Engine::run_exact(CollapseTrace& trace) {
     std::vector<uint32_t> stuck; // alive, unlocked vertices with no legal collapse right now
     auto refresh = [&](uint32_t v) {
         Vec3 pl;
-        if (!deferred_.empty()) deferred_[v] = 0;
+        forget_deferral(v);
         double c = evaluate(v, &target_[v], &pl, nullptr);
         if (target_[v] == kNone) {
             heap.erase(v);
@@ -544,7 +543,7 @@ void Engine::run_exact(CollapseTrace& trace) {
             continue;
         }
         double penalised;
-        if (legality_.checks_folds() && defer(v, cost, &penalised)) {
+        if (defer(v, cost, &penalised)) {
             heap.update(v, penalised); // it adds folded area: back into the queue, dearer
             continue;
         }
@@ -596,7 +595,7 @@ void Engine::run_batched(CollapseTrace& trace) {
         for (uint32_t v = 0; v < vertex_count; ++v) {
             if (!alive[v] || mesh_.cls[v] == VertexClass::Locked) continue;
             if (dirty[v]) {
-                if (!deferred_.empty()) deferred_[v] = 0;
+                forget_deferral(v);
                 cost[v] = evaluate(v, &target_[v], &placement[v], nullptr);
                 if (!banned_.empty() && dirty[v] == 1) banned_[v] = kNone;
             }
@@ -624,7 +623,7 @@ void Engine::run_batched(CollapseTrace& trace) {
                 dirty[v] = 2; // evaluated again next pass, without w
                 continue;
             }
-            if (legality_.checks_folds() && defer(v, r.first, &cost[v])) {
+            if (defer(v, r.first, &cost[v])) {
                 ++sent_back; // it adds folded area: ranked again next pass, dearer
                 continue;
             }

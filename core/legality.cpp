@@ -289,8 +289,10 @@ bool Legality::within_budget(const LiveMesh& mesh, uint32_t v, uint32_t w, Vec3 
     // (nor, below a quarter of the budget, a penalty).
     bool penalise = fold_penalty_ > 0 && near;
     if (!penalise && folded_area_ + made <= fold_budget_ * (total_area_ + d_area)) return true;
+    double made_folded = 0;
     for (const PendingTriangle& x : pending_)
-        if (!x.vanishes) d_folded += facing_away_share(x.t, x.q, kFoldSplit) * x.area;
+        if (!x.vanishes) made_folded += facing_away_share(x.t, x.q, kFoldSplit) * x.area;
+    d_folded += made_folded;
     // within the budget, or no larger a share than before: so no level's share passes it (a
     // collapse can remove folded area and raise the share, when it removes more of the rest)
     double folded = folded_area_ + d_folded, area = total_area_ + d_area;
@@ -300,17 +302,19 @@ bool Legality::within_budget(const LiveMesh& mesh, uint32_t v, uint32_t w, Vec3 
         // replacing triangles booked too high and keep those booked too low, and the booked total
         // would drift below the surface's (measured: PVLOD on the cow at 95 % ended 0.96 % folded
         // on a 0.8 % budget, Metro with 10^6 samples; 0.85 % with the fresh estimates).
-        double removed = 0, made_folded = folded - folded_area_;
-        for (const PendingTriangle& x : pending_) {
-            Vec3 q[3];
-            corners_after(mesh, x.t, kNone, {}, q);
-            removed += facing_away_share(x.t, q, kFoldSplit) * x.old_area;
-            made_folded += x.old_folded; // back to what it makes alone
-        }
+        double removed = 0;
+        for (const PendingTriangle& x : pending_)
+            removed += current_share(mesh, x.t) * x.old_area;
         double added = (folded_area_ + made_folded - removed) / area - folded_area_ / total_area_;
         if (added > 0) penalty_factor_ = 1 + fold_penalty_ * added / fold_budget_;
     }
     return folded <= fold_budget_ * area || folded * total_area_ <= folded_area_ * area;
+}
+
+float Legality::current_share(const LiveMesh& mesh, uint32_t t) {
+    Vec3 q[3];
+    corners_after(mesh, t, kNone, {}, q);
+    return facing_away_share(t, q, kFoldSplit);
 }
 
 void Legality::refresh_folds(const LiveMesh& mesh) {
@@ -318,10 +322,8 @@ void Legality::refresh_folds(const LiveMesh& mesh) {
     live_triangles_ = 0;
     for (uint32_t t = 0; t < mesh.triangle_count(); ++t) {
         if (!mesh.tri_alive[t]) continue;
-        Vec3 q[3];
-        corners_after(mesh, t, kNone, {}, q);
         double area = 0.5 * mesh.tri_geometry[t].cross_length;
-        folded_share_[t] = facing_away_share(t, q, kFoldSplit);
+        folded_share_[t] = current_share(mesh, t);
         folded_area_ += folded_share_[t] * area;
         total_area_ += area;
         ++live_triangles_;

@@ -44,6 +44,8 @@ public:
     /// the collapse faces_original() last passed is to be multiplied by, 1 when it adds no folded
     /// area or the folded share is still below a quarter of the budget.
     double fold_penalty_factor() const { return penalty_factor_; }
+    /// --fold-budget with a penalty: collapses may be sent back (fold_penalty_factor()).
+    bool penalises() const { return fold_penalty_ > 0; }
 
     /// Before the collapse v -> w changes the mesh: the survivors next to the vanishing triangles
     /// take over their cones (a no-op without --max-deviation).
@@ -86,6 +88,8 @@ private:
     /// nearest there? `t`: the live triangle it belongs to (its search hint).
     bool faces_away(uint32_t t, Vec3 at, Vec3 n);
     float facing_away_share(uint32_t t, const Vec3 q[3], int split);
+    /// A fresh fine estimate of live triangle t as it stands.
+    float current_share(const LiveMesh& mesh, uint32_t t);
     void refresh_folds(const LiveMesh& mesh);
 };
 

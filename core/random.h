@@ -1,4 +1,5 @@
-// lodlab core, internal: a small seedable random source (include only from core/*.cpp).
+// lodlab core, internal: a small seedable random source (include only from core/*.cpp and the
+// bench, which jitters its test meshes with it).
 #pragma once
 
 #include <cstdint>
