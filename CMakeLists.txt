@@ -55,7 +55,7 @@ target_link_libraries(lodcore PRIVATE tinyobjloader::tinyobjloader PUBLIC Thread
 target_link_libraries(lodcore PRIVATE lodlab_warnings)
 
 # ---- app: what lodlab, lodview and lodlab bench share (progress, JSON, paths, background builds)
-add_library(lodapp STATIC app/cli_support.cpp app/build_queue.cpp app/boundary_tracker.cpp)
+add_library(lodapp STATIC app/cli_support.cpp app/build_queue.cpp app/boundary_tracker.cpp app/bench_stats.cpp)
 target_include_directories(lodapp PUBLIC app)
 target_link_libraries(lodapp PUBLIC lodcore PRIVATE lodlab_warnings)
 
@@ -144,6 +144,7 @@ if(LODLAB_BUILD_TESTS)
     tests/test_robustness.cpp
     tests/test_build_queue.cpp
     tests/test_boundary_tracker.cpp
+    tests/test_bench_stats.cpp
   )
   target_link_libraries(lodlab_cli_tests PRIVATE lodlab_warnings lodapp lodcore GTest::gtest GTest::gtest_main)
   target_compile_definitions(lodlab_cli_tests PRIVATE

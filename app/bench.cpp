@@ -13,6 +13,7 @@
 //  4. Fig. 14 grid through `lodview --headless --compare` when the viewer is built.
 //
 // meshoptimizer and Google Benchmark are linked into this program only, never into the core.
+#include "bench_stats.h"
 #include "classify.h"
 #include "cli_support.h"
 #include "level_error.h"
@@ -45,6 +46,9 @@
 extern char** environ;
 
 using namespace lod;
+using lodapp::median_of;
+using lodapp::median_ratio_interval;
+using lodapp::RatioInterval;
 
 namespace {
 
@@ -377,9 +381,12 @@ Mesh jittered(const Mesh& mesh, uint64_t seed, double scale) {
 // Issue 10 §5's error half ("no measure worse than it is today on closed meshes, Metro mean
 // within +2 %") against the default's own spread: the default and --fold-budget 0.8, with its
 // penalty and without, on the mesh and on kJitterCopies copies jittered by 1e-6 of the diagonal,
-// per method, at 90 and 95 %, as ratios to the default's Metro mean on the mesh itself. Each copy
-// is measured against the mesh.
-constexpr int kJitterCopies = 8;
+// per method, at 90 and 95 %, each copy's levels measured against the mesh itself. A budget's
+// excess is the ratio of its median Metro mean over the inputs to the default's, with a paired
+// bootstrap interval: the budgets' outputs are a chaotic function of the order, and with 9 inputs
+// a method's median moved by over 10 % between draws of the copies (DCLOD at 95 %: +12.1 % over 9
+// inputs, +0.5 % over 25).
+constexpr int kJitterCopies = 24;
 
 std::string fold_noise_table(const std::string& name, const Mesh& mesh) {
     MetroOptions mo;
@@ -387,69 +394,80 @@ std::string fold_noise_table(const std::string& name, const Mesh& mesh) {
     std::vector<Mesh> inputs = {mesh};
     for (int s = 1; s <= kJitterCopies; ++s)
         inputs.push_back(jittered(mesh, uint64_t(s), 1e-6));
+    const size_t n = inputs.size();
     const double percents[2] = {90, 95};
     const double penalties[3] = {0, 0, SimplifyOptions().fold_penalty}; // (no budget, hard, penalty)
     std::ostringstream t;
     char cell[400];
-    int beyond[2][3] = {}, within[2][3] = {};
+    int within[2][3] = {}, past[2][3] = {};
     std::string outside[2][3]; // the methods not within +2 %
     double folded_worst[3] = {0, 0, 0};
-    t << "\n| mesh | method | default at 90 %, range | hard budget at 90 %, median (range) | budget with penalty "
-         "at 90 % | default at 95 %, range | hard budget at 95 % | budget with penalty at 95 % |\n"
-         "|---|---|---|---|---|---|---|---|\n";
+    t << "\n| mesh | method | default at 90 %, spread | hard budget at 90 % | budget with penalty at 90 % | default "
+         "at 95 %, spread | hard budget at 95 % | budget with penalty at 95 % |\n|---|---|---|---|---|---|---|---|\n";
     for (Measure m : kMethods) {
-        // ratio[k][setting]: per input, Metro mean over the default's on the mesh itself
-        std::vector<double> ratio[2][3];
-        double reference[2] = {0, 0};
-        for (int setting = 0; setting < 3; ++setting)
-            for (const Mesh& input : inputs) {
-                SimplifyOptions o;
-                o.method = MethodDescriptor::single(m);
-                o.fold_budget_percent = setting ? 0.8 : 0.0;
-                o.fold_penalty = penalties[setting];
-                ProgressiveSequence seq = build_sequence(input, o);
-                for (int k = 0; k < 2; ++k) {
-                    MetroResult r = metro(mesh, extract_level(input, seq, seq.level_for_percent(percents[k])), mo);
-                    if (!setting && &input == &inputs[0]) reference[k] = r.mean;
-                    ratio[k][setting].push_back(reference[k] > 0 ? r.mean / reference[k] : 1.0);
-                    folded_worst[setting] = std::max(folded_worst[setting], r.folded_area);
-                }
+        // mean[setting][k][input], folded[setting][k][input]; every build is a serial run's
+        std::vector<double> mean[3][2], folded[3][2];
+        for (auto& per_setting : mean)
+            for (auto& v : per_setting)
+                v.assign(n, 0.0);
+        for (auto& per_setting : folded)
+            for (auto& v : per_setting)
+                v.assign(n, 0.0);
+        parallel_for(3 * n, 0, [&](size_t job) {
+            size_t setting = job / n, i = job % n;
+            SimplifyOptions o;
+            o.method = MethodDescriptor::single(m);
+            o.fold_budget_percent = setting ? 0.8 : 0.0;
+            o.fold_penalty = penalties[setting];
+            ProgressiveSequence seq = build_sequence(inputs[i], o);
+            for (int k = 0; k < 2; ++k) {
+                MetroResult r = metro(mesh, extract_level(inputs[i], seq, seq.level_for_percent(percents[k])), mo);
+                mean[setting][k][i] = r.mean;
+                folded[setting][k][i] = r.folded_area;
             }
+        });
         t << "| " << name << " | " << measure_info(m).name << " |";
         for (int k = 0; k < 2; ++k) {
-            const std::vector<double>& d = ratio[k][0];
-            double d_hi = *std::max_element(d.begin(), d.end()), d_med = median(d);
-            std::snprintf(cell, sizeof cell, " %.3f–%.3f |", *std::min_element(d.begin(), d.end()), d_hi);
+            const std::vector<double>& d = mean[0][k];
+            double d_med = median_of(d);
+            std::snprintf(cell, sizeof cell, " %.3f–%.3f |", *std::min_element(d.begin(), d.end()) / d_med,
+                          *std::max_element(d.begin(), d.end()) / d_med);
             t << cell;
             for (int setting = 1; setting < 3; ++setting) {
-                const std::vector<double>& b = ratio[k][setting];
-                double b_med = median(b);
-                beyond[k][setting] += b_med > d_hi;
-                within[k][setting] += b_med <= 1.02 * d_med;
-                if (b_med > 1.02 * d_med) {
-                    char excess[64];
-                    std::snprintf(excess, sizeof excess, "%s%s +%.1f %%", outside[k][setting].empty() ? "" : ", ",
-                                  measure_info(m).name, 100 * (b_med / d_med - 1));
+                for (double f : folded[setting][k])
+                    folded_worst[setting] = std::max(folded_worst[setting], f);
+                RatioInterval r = median_ratio_interval(d, mean[setting][k]);
+                bool clearly = r.low > 1.02;
+                within[k][setting] += r.ratio <= 1.02;
+                past[k][setting] += clearly;
+                auto pct = [](double x) { return 100 * (x - 1); };
+                if (r.ratio > 1.02) {
+                    char excess[96];
+                    std::snprintf(excess, sizeof excess, "%s%s %+.1f %% (%+.1f to %+.1f)",
+                                  outside[k][setting].empty() ? "" : ", ", measure_info(m).name, pct(r.ratio),
+                                  pct(r.low), pct(r.high));
                     outside[k][setting] += excess;
                 }
-                std::snprintf(cell, sizeof cell, " %.3f (%.3f–%.3f)%s |", b_med, *std::min_element(b.begin(), b.end()),
-                              *std::max_element(b.begin(), b.end()), b_med > d_hi ? " **beyond**" : "");
+                std::snprintf(cell, sizeof cell, " %+.1f %% (%+.1f to %+.1f)%s |", pct(r.ratio), pct(r.low),
+                              pct(r.high), clearly ? " **past**" : "");
                 t << cell;
             }
         }
+        for (int k = 0; k < 2; ++k)
+            for (double f : folded[0][k])
+                folded_worst[0] = std::max(folded_worst[0], f);
         t << "\n";
     }
     for (int setting = 1; setting < 3; ++setting) {
         std::snprintf(cell, sizeof cell,
-                      "\n%s, %s: the median over the %d inputs is within +2 %% of the default's median for %d of %zu "
-                      "methods at 90 %% and %d at 95 %%; beyond the default's whole range for %d and %d; folded "
+                      "\n%s, %s: the median over the %zu inputs is within +2 %% of the default's median for %d of %zu "
+                      "methods at 90 %% and %d at 95 %%; past +2 %% with its whole interval for %d and %d; folded "
                       "at most %.2f %% (the default: %.2f %%).",
-                      name.c_str(), setting == 1 ? "hard budget (`--fold-penalty 0`)" : "budget with its penalty",
-                      kJitterCopies + 1, within[0][setting], kMethods.size(), within[1][setting], beyond[0][setting],
-                      beyond[1][setting], 100 * folded_worst[setting], 100 * folded_worst[0]);
-        t << cell << " Median over the default's median, past +2 %: at 90 % "
-          << (outside[0][setting].empty() ? "none" : outside[0][setting]) << "; at 95 % "
-          << (outside[1][setting].empty() ? "none" : outside[1][setting]) << ".\n";
+                      name.c_str(), setting == 1 ? "hard budget (`--fold-penalty 0`)" : "budget with its penalty", n,
+                      within[0][setting], kMethods.size(), within[1][setting], past[0][setting], past[1][setting],
+                      100 * folded_worst[setting], 100 * folded_worst[0]);
+        t << cell << " Past +2 %: at 90 % " << (outside[0][setting].empty() ? "none" : outside[0][setting])
+          << "; at 95 % " << (outside[1][setting].empty() ? "none" : outside[1][setting]) << ".\n";
     }
     return t.str();
 }
@@ -535,8 +553,9 @@ std::string folds_table(const std::vector<std::pair<std::string, Mesh>>& meshes)
              "(`--fold-budget 0.8`) on the mesh and on "
           << kJitterCopies
           << " copies whose coordinates are jittered by up to 1e-6 of the diagonal, each level measured against the "
-             "mesh itself, as ratios to the default's Metro mean on the mesh (`beyond`: the median is above the "
-             "default's whole range).\n";
+             "mesh itself. `spread`: the default's lowest and highest Metro mean over its median; a budget: its "
+             "median over the default's, as an excess, with a 90 % paired bootstrap interval (4,000 rounds); "
+             "`past`: the whole interval lies beyond +2 %.\n";
         for (const auto* entry : noisy) {
             std::fprintf(stderr, "folded area: %s, the budget against jittered copies\n", entry->first.c_str());
             t << fold_noise_table(entry->first, entry->second);

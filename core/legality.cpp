@@ -249,10 +249,11 @@ float Legality::facing_away_share(uint32_t t, const Vec3 q[3], int split) {
 // collapses in cost order, and once it is spent every collapse that adds any folded area is
 // refused, cheap ones included. With it, once the share has passed a quarter of the budget, each
 // collapse that adds folded area is estimated and sent back once at a cost raised in proportion
-// to the share of the budget it would use. Measured on the cow and eight copies jittered by 1e-6
-// of the diagonal (README, *Folded area*): at 90 % the median Metro mean stays within +2 % of the
-// default's for 7 of 8 methods (5 without the penalty); at 95 % the excess falls for 7 of 8
-// (TCLOD +45 % -> +26 %, PVLOD +36 % -> +20 %); the cow's reach goes from 94.2 % to 96.6 %.
+// to the share of the budget it would use. Measured on the cow and 24 copies jittered by 1e-6 of
+// the diagonal (README, *Folded area*): at 90 % the median Metro mean stays within +2 % of the
+// default's for 7 of 8 methods (4 without the penalty); at 95 % the excess falls for 7 of 8 and
+// stays for QEM (TCLOD +43 % -> +24 %, PVLOD +36 % -> +23 %); the worst output folded goes from
+// 1.07 % to 0.99 %; the cow's reach from 94.2 % to 96.6 %.
 bool Legality::within_budget(const LiveMesh& mesh, uint32_t v, uint32_t w, Vec3 p) {
     penalty_factor_ = 1;
     bool near = folded_area_ > kFoldNear * fold_budget_ * total_area_;

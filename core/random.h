@@ -1,5 +1,5 @@
 // lodlab core, internal: a small seedable random source (include only from core/*.cpp and the
-// bench, which jitters its test meshes with it).
+// bench, which jitters its test meshes and draws its bootstrap samples with it).
 #pragma once
 
 #include <cstdint>

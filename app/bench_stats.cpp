@@ -1,0 +1,49 @@
+// lodlab bench helpers: medians and a paired bootstrap of a ratio of medians.
+#include "bench_stats.h"
+
+#include "random.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace lodapp {
+
+double median_of(std::vector<double> values) {
+    if (values.empty()) return 0.0;
+    size_t half = values.size() / 2;
+    std::nth_element(values.begin(), values.begin() + half, values.end());
+    double upper = values[half];
+    if (values.size() % 2) return upper;
+    return 0.5 * (upper + *std::max_element(values.begin(), values.begin() + half));
+}
+
+RatioInterval median_ratio_interval(const std::vector<double>& a, const std::vector<double>& b, double level,
+                                    int resamples, uint64_t seed) {
+    if (a.empty() || a.size() != b.size() || resamples < 1 || !(level > 0 && level < 1))
+        throw std::invalid_argument("median_ratio_interval: needs two paired, non-empty samples");
+    size_t n = a.size();
+    RatioInterval out;
+    out.ratio = median_of(b) / median_of(a);
+    lod::detail::Random random{seed};
+    std::vector<double> ratios(static_cast<size_t>(resamples)), ra(n), rb(n);
+    for (double& r : ratios) {
+        for (size_t i = 0; i < n; ++i) {
+            size_t k = std::min(n - 1, size_t(random.next() * double(n)));
+            ra[i] = a[k];
+            rb[i] = b[k];
+        }
+        r = median_of(rb) / median_of(ra);
+    }
+    std::sort(ratios.begin(), ratios.end());
+    // the empirical quantile q: the value at rank ceil(q * R), 1-based
+    auto quantile = [&](double q) {
+        size_t rank = size_t(std::ceil(q * double(resamples)));
+        return ratios[std::min(ratios.size() - 1, rank == 0 ? 0 : rank - 1)];
+    };
+    out.low = quantile(0.5 * (1 - level));
+    out.high = quantile(0.5 * (1 + level));
+    return out;
+}
+
+} // namespace lodapp
