@@ -492,11 +492,12 @@ std::string folds_table(const std::vector<std::pair<std::string, Mesh>>& meshes)
     MetroOptions mo;
     mo.samples = g_metro_samples;
     std::ostringstream t;
-    t << "| mesh | legality | lowest reach | folded at 90 %, worst (median) | folded at 95 %, worst (median) | "
-         "Metro mean vs default at 90 %, median (worst) | at 95 % |\n|---|---|---|---|---|---|---|\n";
+    t << "| mesh | legality | reach bound | lowest reach | folded at 90 %, worst (median) | folded at 95 %, worst "
+         "(median) | Metro mean vs default at 90 %, median (worst) | at 95 % |\n|---|---|---|---|---|---|---|---|\n";
     std::vector<const std::pair<std::string, Mesh>*> noisy; // closed, and the budget costs over 2 %
     for (auto& entry : meshes) {
         const auto& [name, mesh] = entry;
+        const ReachBound bound = reach_bound(mesh, classify_vertices(mesh));
         std::vector<double> default_mean[2];
         for (const Setting& setting : settings) {
             std::vector<double> folded[2], ratio[2];
@@ -521,11 +522,12 @@ std::string folds_table(const std::vector<std::pair<std::string, Mesh>>& meshes)
             if (setting.budget > 0 && std::max(worst(ratio[0]), worst(ratio[1])) > 1.02 &&
                 (noisy.empty() || noisy.back() != &entry) && classify_vertices(mesh).boundary_edge_count == 0)
                 noisy.push_back(&entry);
-            char line[400];
+            char line[400], allowed[32] = "";
+            if (&setting == &settings[0]) std::snprintf(allowed, sizeof allowed, "%.1f %%", bound.max_percent);
             std::snprintf(
                 line, sizeof line,
-                "| %s | %s | %.1f %% | %.2f %% (%.2f %%) | %.2f %% (%.2f %%) | %.3fx (%.3fx) | %.3fx (%.3fx) |\n",
-                name.c_str(), setting.name, reach, 100 * worst(folded[0]), 100 * median(folded[0]),
+                "| %s | %s | %s | %.1f %% | %.2f %% (%.2f %%) | %.2f %% (%.2f %%) | %.3fx (%.3fx) | %.3fx (%.3fx) |\n",
+                name.c_str(), setting.name, allowed, reach, 100 * worst(folded[0]), 100 * median(folded[0]),
                 100 * worst(folded[1]), 100 * median(folded[1]), median(ratio[0]), worst(ratio[0]), median(ratio[1]),
                 worst(ratio[1]));
             t << line;
@@ -535,12 +537,15 @@ std::string folds_table(const std::vector<std::pair<std::string, Mesh>>& meshes)
         double s;
         MetroResult p90 = metro(mesh, meshopt_to(mesh, mesh.triangle_count() / 10, &s), mo);
         MetroResult p95 = metro(mesh, meshopt_to(mesh, mesh.triangle_count() / 20, &s), mo);
-        std::snprintf(line, sizeof line, "| %s | meshopt (10 %% / 5 %% of the triangles) | | %.2f %% | %.2f %% | | |\n",
-                      name.c_str(), 100 * p90.folded_area, 100 * p95.folded_area);
+        std::snprintf(line, sizeof line,
+                      "| %s | meshopt (10 %% / 5 %% of the triangles) | | | %.2f %% | %.2f %% | | |\n", name.c_str(),
+                      100 * p90.folded_area, 100 * p95.folded_area);
         t << line;
     }
     t << "\nEight methods each (the seven vertex measures and QEM); a mesh that cannot reach 90 or 95 % shows its "
-         "last level. `folded`: the share of the output's area whose face points away from the nearest original "
+         "last level. `reach bound`: the largest share of the vertices any method can remove under any legality "
+         "(`lodlab info`: every piece keeps 4 vertices if closed, 3 if open, and every locked vertex stays). "
+         "`folded`: the share of the output's area whose face points away from the nearest original "
          "triangle (`lodlab metro` prints it). `--max-deviation 90`: a normal cone per triangle; `--refuse-folds`: "
          "the nearest-input test at 4 points of every changed triangle; `--fold-budget 0.8 --fold-penalty 0`: a "
          "collapse that adds folded area is refused only when the engine's estimate of the folded share (36 "

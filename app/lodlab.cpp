@@ -478,6 +478,7 @@ int run_info(const std::string& path, bool json) {
     FilterReport r;
     Mesh mesh = read_mesh(path, &r);
     Classification c = classify_vertices(mesh);
+    ReachBound reach = reach_bound(mesh, c);
     double diag = bounding_box_diagonal(mesh.positions.data(), mesh.vertex_count());
     if (json) {
         Json j;
@@ -489,6 +490,9 @@ int run_info(const std::string& path, bool json) {
             .integer("boundary_vertices", (long long)c.boundary_count)
             .integer("locked_vertices", (long long)c.locked_count)
             .integer("boundary_edges", (long long)c.boundary_edge_count)
+            .integer("pieces", (long long)reach.pieces)
+            .integer("floor_vertices", (long long)reach.floor_vertices)
+            .num("max_reach_percent", reach.max_percent)
             .num("diagonal", diag)
             .raw("filter", filter_json(r));
         std::cout << j.dump() << "\n";
@@ -499,6 +503,9 @@ int run_info(const std::string& path, bool json) {
     std::printf("classes       : %zu Centre, %zu Boundary, %zu locked (non-manifold)\n", c.centre_count,
                 c.boundary_count, c.locked_count);
     std::printf("boundary edges: %zu\n", c.boundary_edge_count);
+    // what the mesh allows, whatever the method (SPEC §2: pieces and locked vertices stay)
+    std::printf("reach bound   : at most %.1f %% of the vertices can go (%zu piece%s, %zu vertices must stay)\n",
+                reach.max_percent, reach.pieces, reach.pieces == 1 ? "" : "s", reach.floor_vertices);
     std::printf("bbox diagonal : %.6g\n", diag);
     return 0;
 }

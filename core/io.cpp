@@ -70,6 +70,18 @@ double bounding_box_diagonal(const float* positions, size_t vertex_count) {
     return std::sqrt(dx * dx + dy * dy + dz * dz);
 }
 
+std::vector<std::pair<uint32_t, uint32_t>> sorted_edges(const Mesh& mesh) {
+    std::vector<std::pair<uint32_t, uint32_t>> edges;
+    edges.reserve(mesh.indices.size());
+    for (size_t t = 0; t < mesh.triangle_count(); ++t)
+        for (int k = 0; k < 3; ++k) {
+            uint32_t a = mesh.indices[3 * t + k], b = mesh.indices[3 * t + (k + 1) % 3];
+            edges.emplace_back(std::min(a, b), std::max(a, b));
+        }
+    std::sort(edges.begin(), edges.end());
+    return edges;
+}
+
 // ===========================================================================================
 // Text scanning shared by OFF and ASCII PLY
 // ===========================================================================================

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace lod {
@@ -87,5 +88,9 @@ std::string read_file(const std::string& path);
 
 /// Axis-aligned bounding box diagonal length of the vertices (0 for an empty mesh).
 double bounding_box_diagonal(const float* positions, size_t vertex_count);
+
+/// Every triangle's three edges as (smaller, larger) vertex pairs, sorted: an edge appears once
+/// per triangle that has it.
+std::vector<std::pair<uint32_t, uint32_t>> sorted_edges(const Mesh& mesh);
 
 } // namespace lod

@@ -256,14 +256,7 @@ double sample_surface(const Mesh& from, size_t face_samples, uint64_t seed, cons
 
     // Edge samples: each undirected edge once, equally spaced points strictly inside it, as
     // many as its share of the total length.
-    std::vector<std::pair<uint32_t, uint32_t>> edges;
-    edges.reserve(3 * nt);
-    for (size_t t = 0; t < nt; ++t)
-        for (int k = 0; k < 3; ++k) {
-            uint32_t a = from.indices[3 * t + k], b = from.indices[3 * t + (k + 1) % 3];
-            edges.emplace_back(std::min(a, b), std::max(a, b));
-        }
-    std::sort(edges.begin(), edges.end());
+    std::vector<std::pair<uint32_t, uint32_t>> edges = sorted_edges(from);
     edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
     std::vector<double> weight(edges.size());
     for (size_t e = 0; e < edges.size(); ++e) {

@@ -44,6 +44,19 @@ TEST(Cli, JsonAndBlend) {
     EXPECT_LE(read_mesh(dir + "/b.ply").triangle_count(), 1000u);
 }
 
+// issue 10 §5: how far a mesh can go at all, beside how far a criterion lets it
+TEST(Cli, InfoGivesTheReachBound) {
+    auto i = lodtest::run(lodtest::lodlab() + " info " + asset("spider.obj"));
+    ASSERT_EQ(i.exit_code, 0) << i.err;
+    EXPECT_NE(i.out.find("reach bound   : at most 89.8 % of the vertices can go (18 pieces, 74 vertices must stay)"),
+              std::string::npos)
+        << i.out;
+    auto j = lodtest::run(lodtest::lodlab() + " info --json " + asset("bunny_holes.ply"));
+    ASSERT_EQ(j.exit_code, 0) << j.err;
+    for (const char* key : {"\"pieces\": 1,", "\"floor_vertices\": 166,", "\"max_reach_percent\": 91.2"})
+        EXPECT_NE(j.out.find(key), std::string::npos) << key << " in " << j.out;
+}
+
 TEST(Cli, BuildExtractInfo) {
     std::string dir = lodtest::temp_dir();
     std::string seq = dir + "/cow.lodseq";
