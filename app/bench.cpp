@@ -56,6 +56,8 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
+// The upper median for an even count (the figures the README quotes use it); the jittered-copies
+// table's bootstrap uses lodapp::median_of, the mean of the two middle values.
 double median(std::vector<double> v) {
     std::sort(v.begin(), v.end());
     return v.empty() ? 0.0 : v[v.size() / 2];
@@ -407,12 +409,11 @@ std::string fold_noise_table(const std::string& name, const Mesh& mesh) {
     for (Measure m : kMethods) {
         // mean[setting][k][input], folded[setting][k][input]; every build is a serial run's
         std::vector<double> mean[3][2], folded[3][2];
-        for (auto& per_setting : mean)
-            for (auto& v : per_setting)
-                v.assign(n, 0.0);
-        for (auto& per_setting : folded)
-            for (auto& v : per_setting)
-                v.assign(n, 0.0);
+        for (int setting = 0; setting < 3; ++setting)
+            for (int k = 0; k < 2; ++k) {
+                mean[setting][k].assign(n, 0.0);
+                folded[setting][k].assign(n, 0.0);
+            }
         parallel_for(3 * n, 0, [&](size_t job) {
             size_t setting = job / n, i = job % n;
             SimplifyOptions o;
@@ -426,6 +427,10 @@ std::string fold_noise_table(const std::string& name, const Mesh& mesh) {
                 folded[setting][k][i] = r.folded_area;
             }
         });
+        for (int setting = 0; setting < 3; ++setting)
+            for (int k = 0; k < 2; ++k)
+                for (double f : folded[setting][k])
+                    folded_worst[setting] = std::max(folded_worst[setting], f);
         t << "| " << name << " | " << measure_info(m).name << " |";
         for (int k = 0; k < 2; ++k) {
             const std::vector<double>& d = mean[0][k];
@@ -434,8 +439,6 @@ std::string fold_noise_table(const std::string& name, const Mesh& mesh) {
                           *std::max_element(d.begin(), d.end()) / d_med);
             t << cell;
             for (int setting = 1; setting < 3; ++setting) {
-                for (double f : folded[setting][k])
-                    folded_worst[setting] = std::max(folded_worst[setting], f);
                 RatioInterval r = median_ratio_interval(d, mean[setting][k]);
                 bool clearly = r.low > 1.02;
                 within[k][setting] += r.ratio <= 1.02;
@@ -453,9 +456,6 @@ std::string fold_noise_table(const std::string& name, const Mesh& mesh) {
                 t << cell;
             }
         }
-        for (int k = 0; k < 2; ++k)
-            for (double f : folded[0][k])
-                folded_worst[0] = std::max(folded_worst[0], f);
         t << "\n";
     }
     for (int setting = 1; setting < 3; ++setting) {
@@ -497,7 +497,8 @@ std::string folds_table(const std::vector<std::pair<std::string, Mesh>>& meshes)
     std::vector<const std::pair<std::string, Mesh>*> noisy; // closed, and the budget costs over 2 %
     for (auto& entry : meshes) {
         const auto& [name, mesh] = entry;
-        const ReachBound bound = reach_bound(mesh, classify_vertices(mesh));
+        const Classification classes = classify_vertices(mesh);
+        const ReachBound bound = reach_bound(mesh, classes);
         std::vector<double> default_mean[2];
         for (const Setting& setting : settings) {
             std::vector<double> folded[2], ratio[2];
@@ -520,7 +521,7 @@ std::string folds_table(const std::vector<std::pair<std::string, Mesh>>& meshes)
             }
             auto worst = [](const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); };
             if (setting.budget > 0 && std::max(worst(ratio[0]), worst(ratio[1])) > 1.02 &&
-                (noisy.empty() || noisy.back() != &entry) && classify_vertices(mesh).boundary_edge_count == 0)
+                (noisy.empty() || noisy.back() != &entry) && classes.boundary_edge_count == 0)
                 noisy.push_back(&entry);
             char line[400], allowed[32] = "";
             if (&setting == &settings[0]) std::snprintf(allowed, sizeof allowed, "%.1f %%", bound.max_percent);

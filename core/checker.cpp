@@ -3,8 +3,6 @@
 #include "classify.h"
 #include "live_mesh.h"
 
-#include <numeric>
-
 namespace lod {
 
 TopologySummary summarize_topology(const std::vector<uint32_t>& indices, size_t vertex_count, const uint8_t* alive,
@@ -23,13 +21,7 @@ TopologySummary summarize_topology(const std::vector<uint32_t>& indices, size_t 
     s.faces = live.size() / 3;
     detail::Adjacency adj;
     adj.build(live, vertex_count);
-    std::vector<uint32_t> parent(vertex_count);
-    std::iota(parent.begin(), parent.end(), 0u);
-    auto find = [&](uint32_t x) {
-        while (parent[x] != x)
-            x = parent[x] = parent[parent[x]];
-        return x;
-    };
+    detail::DisjointSets loops(vertex_count);
     std::vector<uint8_t> on_boundary(vertex_count, 0);
     std::vector<detail::RingEntry> ring;
     detail::VertexMarks marks;
@@ -43,15 +35,14 @@ TopologySummary summarize_topology(const std::vector<uint32_t>& indices, size_t 
             if (r.vertex > v) ++s.edges;
             if (r.edge_triangles == 1) {
                 on_boundary[v] = 1;
-                uint32_t a = find(v), b = find(r.vertex);
-                if (a != b) parent[a] = b;
+                loops.unite(v, r.vertex);
             }
         }
         if (fans && classify_fan(v, adj.begin(v), adj.count(v), live, links, UINT32_MAX) == VertexClass::Locked)
             ++s.nonmanifold_vertices;
     }
     for (uint32_t v = 0; v < vertex_count; ++v)
-        if (on_boundary[v] && find(v) == v) ++s.boundary_loops;
+        if (on_boundary[v] && loops.find(v) == v) ++s.boundary_loops;
     s.euler = (long long)s.vertices - (long long)s.edges + (long long)s.faces;
     return s;
 }

@@ -89,22 +89,14 @@ ReachBound reach_bound(const Mesh& mesh, const Classification& classes) {
     ReachBound out;
     size_t nv = mesh.vertex_count(), nt = mesh.triangle_count();
     if (nv == 0) return out;
-    // pieces: union-find over the corners of each triangle
-    std::vector<uint32_t> parent(nv);
-    for (uint32_t v = 0; v < nv; ++v)
-        parent[v] = v;
-    auto find = [&](uint32_t x) {
-        while (parent[x] != x)
-            x = parent[x] = parent[parent[x]];
-        return x;
-    };
+    detail::DisjointSets pieces(nv); // through the corners of each triangle
     std::vector<uint8_t> used(nv, 0);
     for (size_t t = 0; t < nt; ++t) {
         const uint32_t* c = &mesh.indices[3 * t];
         for (int k = 0; k < 3; ++k)
             used[c[k]] = 1;
-        parent[find(c[1])] = find(c[0]);
-        parent[find(c[2])] = find(c[0]);
+        pieces.unite(c[1], c[0]);
+        pieces.unite(c[2], c[0]);
     }
     // a piece is open when one of its edges lies in a single triangle
     std::vector<std::pair<uint32_t, uint32_t>> edges = sorted_edges(mesh);
@@ -113,7 +105,7 @@ ReachBound reach_bound(const Mesh& mesh, const Classification& classes) {
         size_t j = i;
         while (j < edges.size() && edges[j] == edges[i])
             ++j;
-        if (j - i == 1) open[find(edges[i].first)] = 1;
+        if (j - i == 1) open[pieces.find(edges[i].first)] = 1;
         i = j;
     }
     std::vector<size_t> size(nv, 0), locked(nv, 0);
@@ -122,7 +114,7 @@ ReachBound reach_bound(const Mesh& mesh, const Classification& classes) {
             ++out.floor_vertices; // in no triangle: never removed
             continue;
         }
-        uint32_t r = find(v);
+        uint32_t r = pieces.find(v);
         ++size[r];
         locked[r] += classes.classes[v] == VertexClass::Locked;
     }

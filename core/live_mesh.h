@@ -75,6 +75,26 @@ struct VertexMarks {
     }
 };
 
+/// Disjoint sets of vertex ids (union-find with path halving): the checker's boundary loops and
+/// reach_bound's pieces.
+struct DisjointSets {
+    std::vector<uint32_t> parent;
+
+    explicit DisjointSets(size_t n) : parent(n) {
+        for (size_t i = 0; i < n; ++i)
+            parent[i] = uint32_t(i);
+    }
+    uint32_t find(uint32_t x) {
+        while (parent[x] != x)
+            x = parent[x] = parent[parent[x]];
+        return x;
+    }
+    void unite(uint32_t a, uint32_t b) {
+        a = find(a), b = find(b);
+        if (a != b) parent[a] = b;
+    }
+};
+
 /// The distinct neighbours of v, each with the number of live triangles on the edge to it.
 /// O(valence).
 void collect_ring(const Adjacency& adj, const std::vector<uint32_t>& tri, uint32_t v, VertexMarks& marks,
