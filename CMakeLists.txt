@@ -34,30 +34,41 @@ find_package(Threads REQUIRED)
 
 # ---- core: no GL, GLFW or ImGui ---------------------------------------------------------
 add_library(lodcore STATIC
-  core/io.cpp
-  core/mesh.cpp
-  core/measures.cpp
-  core/classify.cpp
-  core/checker.cpp
-  core/live_mesh.cpp
-  core/legality.cpp
-  core/measure_terms.cpp
-  core/qem.cpp
-  core/engine.cpp
-  core/sequence.cpp
-  core/lod_select.cpp
-  core/metro.cpp
-  core/level_error.cpp
-  core/parallel.cpp
+  core/util/parallel.cpp
+  core/io/mesh.cpp
+  core/io/files.cpp
+  core/io/formats.cpp
+  core/io/obj.cpp
+  core/io/off.cpp
+  core/io/ply.cpp
+  core/eval/closest_point.cpp
+  core/eval/metro.cpp
+  core/simplify/measures.cpp
+  core/simplify/classify.cpp
+  core/simplify/adjacency.cpp
+  core/simplify/checker.cpp
+  core/simplify/live_mesh.cpp
+  core/simplify/legality.cpp
+  core/simplify/measure_terms.cpp
+  core/simplify/qem.cpp
+  core/simplify/engine.cpp
+  core/sequence/sequence.cpp
+  core/sequence/lodseq.cpp
+  core/sequence/lod_select.cpp
+  core/sequence/level_error.cpp
 )
-target_include_directories(lodcore PUBLIC core)
+target_include_directories(lodcore PUBLIC core/include PRIVATE core)
 target_link_libraries(lodcore PRIVATE tinyobjloader::tinyobjloader PUBLIC Threads::Threads)
+# What the bench and the white-box tests see beyond the public headers: core's private modules.
+add_library(lodcore_internal INTERFACE)
+target_include_directories(lodcore_internal INTERFACE core)
+target_link_libraries(lodcore_internal INTERFACE lodcore)
 target_link_libraries(lodcore PRIVATE lodlab_warnings)
 
 # ---- app: what lodlab, lodview and lodlab bench share (progress, JSON, paths, background builds)
 add_library(lodapp STATIC app/cli_support.cpp app/build_queue.cpp app/boundary_tracker.cpp app/bench_stats.cpp)
 target_include_directories(lodapp PUBLIC app)
-target_link_libraries(lodapp PUBLIC lodcore PRIVATE lodlab_warnings)
+target_link_libraries(lodapp PUBLIC lodcore PRIVATE lodcore_internal lodlab_warnings)
 
 # ---- app: the lodlab CLI ----------------------------------------------------------------
 add_executable(lodlab app/lodlab.cpp)
@@ -109,7 +120,7 @@ if(LODLAB_BUILD_BENCH)
   if(meshoptimizer_FOUND AND benchmark_FOUND)
     add_executable(lodlab_bench app/bench.cpp)
     target_include_directories(lodlab_bench PRIVATE app)
-    target_link_libraries(lodlab_bench PRIVATE lodlab_warnings lodapp lodcore meshoptimizer::meshoptimizer benchmark::benchmark CLI11::CLI11)
+    target_link_libraries(lodlab_bench PRIVATE lodlab_warnings lodapp lodcore_internal meshoptimizer::meshoptimizer benchmark::benchmark CLI11::CLI11)
     target_compile_definitions(lodlab_bench PRIVATE LODLAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                LODLAB_BINARY_DIR="${CMAKE_BINARY_DIR}")
   else()
@@ -134,7 +145,7 @@ if(LODLAB_BUILD_TESTS)
     tests/test_metro.cpp
     tests/test_quality_reference.cpp
   )
-  target_link_libraries(lodlab_core_tests PRIVATE lodlab_warnings lodcore GTest::gtest GTest::gtest_main)
+  target_link_libraries(lodlab_core_tests PRIVATE lodlab_warnings lodcore_internal GTest::gtest GTest::gtest_main)
   target_compile_definitions(lodlab_core_tests PRIVATE
     LODLAB_ASSETS="${CMAKE_SOURCE_DIR}/assets"
     LODLAB_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data")
@@ -146,7 +157,7 @@ if(LODLAB_BUILD_TESTS)
     tests/test_boundary_tracker.cpp
     tests/test_bench_stats.cpp
   )
-  target_link_libraries(lodlab_cli_tests PRIVATE lodlab_warnings lodapp lodcore GTest::gtest GTest::gtest_main)
+  target_link_libraries(lodlab_cli_tests PRIVATE lodlab_warnings lodapp lodcore_internal GTest::gtest GTest::gtest_main)
   target_compile_definitions(lodlab_cli_tests PRIVATE
     LODLAB_ASSETS="${CMAKE_SOURCE_DIR}/assets"
     LODLAB_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data"
@@ -174,8 +185,8 @@ if(LODLAB_FUZZ)
   foreach(format obj off ply)
     add_executable(fuzz_${format} tests/fuzz/fuzz_mesh.cpp)
     target_compile_definitions(fuzz_${format} PRIVATE LODLAB_FUZZ_FORMAT="${format}")
-    target_link_libraries(fuzz_${format} PRIVATE lodlab_warnings lodcore -fsanitize=fuzzer)
+    target_link_libraries(fuzz_${format} PRIVATE lodlab_warnings lodcore_internal -fsanitize=fuzzer)
   endforeach()
   add_executable(fuzz_lodseq tests/fuzz/fuzz_lodseq.cpp)
-  target_link_libraries(fuzz_lodseq PRIVATE lodlab_warnings lodcore -fsanitize=fuzzer)
+  target_link_libraries(fuzz_lodseq PRIVATE lodlab_warnings lodcore_internal -fsanitize=fuzzer)
 endif()

@@ -14,14 +14,15 @@
 //
 // meshoptimizer and Google Benchmark are linked into this program only, never into the core.
 #include "bench_stats.h"
-#include "classify.h"
+#include "lodlab/io.h"
+#include "lodlab/classify.h"
 #include "cli_support.h"
-#include "level_error.h"
-#include "metro.h"
-#include "parallel.h"
-#include "random.h"
-#include "sequence.h"
-#include "simplify.h"
+#include "lodlab/level_error.h"
+#include "lodlab/metro.h"
+#include "lodlab/parallel.h"
+#include "util/random.h"
+#include "lodlab/sequence.h"
+#include "lodlab/simplify.h"
 
 #include <CLI/CLI.hpp>
 #include <benchmark/benchmark.h>

@@ -1,7 +1,7 @@
 // lodlab bench helpers: medians and a paired bootstrap of a ratio of medians.
 #include "bench_stats.h"
 
-#include "random.h"
+#include "util/random.h"
 
 #include <algorithm>
 #include <cmath>

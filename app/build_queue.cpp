@@ -1,10 +1,10 @@
 // lodview: sequences built in the background (see build_queue.h).
 #include "build_queue.h"
 
-#include "level_error.h"
+#include "lodlab/level_error.h"
 
-#include "parallel.h"
-#include "simplify.h"
+#include "lodlab/parallel.h"
+#include "lodlab/simplify.h"
 
 namespace lodapp {
 

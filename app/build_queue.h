@@ -1,7 +1,7 @@
 // lodview: sequences built in the background while the window keeps drawing (issue 12, bug 7).
 #pragma once
 
-#include "sequence.h"
+#include "lodlab/sequence.h"
 
 #include <atomic>
 #include <memory>

@@ -3,12 +3,14 @@
 // Exit codes: 0 success, 1 bad input (one line "FILE: problem" on stderr, no output file),
 // 2 usage error.
 #include "cli_support.h"
-#include "level_error.h"
-#include "mesh.h"
-#include "metro.h"
-#include "parallel.h"
-#include "sequence.h"
-#include "simplify.h"
+#include "lodlab/io.h"
+#include "lodlab/level_error.h"
+#include "lodlab/mesh.h"
+#include "lodlab/metro.h"
+#include "lodlab/parallel.h"
+#include "lodlab/lodseq.h"
+#include "lodlab/sequence.h"
+#include "lodlab/simplify.h"
 
 #include <CLI/CLI.hpp>
 
@@ -66,9 +68,8 @@ std::string method_label(const MethodDescriptor& d) {
 }
 
 void require_output_format(const std::string& path) {
-    std::string ext = file_extension(path);
-    if (ext != "obj" && ext != "off" && ext != "ply")
-        throw UsageError(path + ": unknown output format (expected .obj, .off or .ply)");
+    if (!is_mesh_extension(file_extension(path)))
+        throw UsageError(path + ": unknown output format (expected " + mesh_extension_list() + ")");
 }
 
 std::string weights_json(const MethodDescriptor& d) {
@@ -625,7 +626,7 @@ private:
 int run_menu(std::string input, const std::string& output) {
     if (!output.empty()) require_output_format(output);
     Dialogue d(std::cin);
-    if (input.empty()) input = d.word("Enter the model file (.obj, .off, .ply): ");
+    if (input.empty()) input = d.word(("Enter the model file (" + mesh_extension_list(", ") + "): ").c_str());
     FilterReport report;
     Mesh mesh = read_mesh(input, &report); // read first: a bad file fails before the questions
     std::cout << "In this program, you can choose\n"
@@ -715,8 +716,8 @@ int main(int argc, char** argv) {
 
     SimplifyArgs sa;
     CLI::App* simplify_cmd = app.add_subcommand("simplify", "Simplify a mesh and write the result");
-    simplify_cmd->add_option("input", sa.input, "Input mesh (.obj .off .ply)")->required();
-    simplify_cmd->add_option("-o,--output", sa.output, "Output mesh (.obj .off .ply)")->required();
+    simplify_cmd->add_option("input", sa.input, "Input mesh (" + mesh_extension_list() + ")")->required();
+    simplify_cmd->add_option("-o,--output", sa.output, "Output mesh (" + mesh_extension_list() + ")")->required();
     add_method_options(simplify_cmd, sa.method);
     simplify_cmd->add_option("--percent", sa.percent, "Percentage of vertices to remove (default 90)")
         ->check(CLI::Range(0.0, 100.0));

@@ -2,14 +2,16 @@
 // window and headless modes, and the headless modes: a single capture (PNG + JSON sidecar),
 // the Fig. 14 comparison grid, and the "field" scene for automatic LOD by distance.
 #include "headless.h"
-#include "lod_select.h"
+#include "lodlab/io.h"
+#include "lodlab/lod_select.h"
 #include "renderer.h"
 #include "viewer_app.h"
 
 #include "cli_support.h"
-#include "mesh.h"
-#include "parallel.h"
-#include "sequence.h"
+#include "lodlab/mesh.h"
+#include "lodlab/parallel.h"
+#include "lodlab/lodseq.h"
+#include "lodlab/sequence.h"
 
 #include <CLI/CLI.hpp>
 #include <glm/gtc/matrix_access.hpp>
@@ -649,7 +651,7 @@ int main(int argc, char** argv) {
     using namespace lodview;
     CLI::App app{"lodview: real-time level-of-detail viewer (window, or headless capture with --headless)"};
     Options o;
-    app.add_option("file", o.mesh, "Mesh (.obj .off .ply) or .lodseq; default the bundled cow");
+    app.add_option("file", o.mesh, "Mesh (" + lod::mesh_extension_list(", ") + ") or .lodseq; default the bundled cow");
     app.add_flag("--headless", o.headless, "Render offscreen (EGL surfaceless, OSMesa fallback); no window");
     app.add_option("--mesh", o.mesh, "Mesh or .lodseq (same as the positional argument)");
     app.add_option("--method", o.method, lod::measure_names() + " fastest");

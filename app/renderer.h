@@ -3,8 +3,8 @@
 #pragma once
 
 #include "boundary_tracker.h"
-#include "sequence.h"
-#include "simplify.h"
+#include "lodlab/sequence.h"
+#include "lodlab/simplify.h"
 
 #include <glad/gl.h>
 #include <glm/glm.hpp>

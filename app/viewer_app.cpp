@@ -7,7 +7,8 @@
 #include "cli_support.h"
 #include "headless.h"
 #include "input_queue.h"
-#include "lod_select.h"
+#include "lodlab/io.h"
+#include "lodlab/lod_select.h"
 
 #include <GLFW/glfw3.h>
 #include <imgui.h>
@@ -418,10 +419,8 @@ void draw_browser(Viewer& v) {
             if (ImGui::Selectable((name + "/").c_str())) ui.browser_dir = e.path().string();
             continue;
         }
-        std::string ext = e.path().extension().string();
-        for (char& c : ext)
-            c = char(std::tolower((unsigned char)c));
-        if (ext != ".obj" && ext != ".off" && ext != ".ply" && ext != ".lodseq") continue;
+        std::string ext = lod::file_extension(name);
+        if (!lod::is_mesh_extension(ext) && ext != "lodseq") continue;
         if (ImGui::Selectable(name.c_str())) {
             ui.browser = false;
             v.open(e.path().string());

@@ -1,10 +1,10 @@
 // lodview: shared declarations of the window and headless modes.
 #pragma once
 
-#include "level_error.h"
-#include "lod_select.h"
+#include "lodlab/level_error.h"
+#include "lodlab/lod_select.h"
 #include "renderer.h"
-#include "sequence.h"
+#include "lodlab/sequence.h"
 
 #include <functional>
 #include <memory>

@@ -1,8 +1,9 @@
 // Issue 12, bug 11: the viewer's boundary edges, kept up to date from the slots a replay
 // changed, always equal a full extraction, and a small step looks at few slots.
 #include "boundary_tracker.h"
-#include "sequence.h"
-#include "simplify.h"
+#include "lodlab/io.h"
+#include "lodlab/sequence.h"
+#include "lodlab/simplify.h"
 #include "test_util.h"
 
 #include <gtest/gtest.h>

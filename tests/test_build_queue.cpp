@@ -1,7 +1,8 @@
 // lodview's background builds (issue 12, bug 7): results equal a direct build, whatever runs
 // beside them, and a cancel stops every build early and leaves nothing half made.
 #include "build_queue.h"
-#include "simplify.h"
+#include "lodlab/io.h"
+#include "lodlab/simplify.h"
 #include "test_util.h"
 
 #include <gtest/gtest.h>

@@ -1,5 +1,6 @@
 // Vertex classification (paper §3, SPEC §1 step 2).
-#include "simplify.h"
+#include "lodlab/io.h"
+#include "lodlab/simplify.h"
 #include "test_util.h"
 
 #include <gtest/gtest.h>

@@ -1,8 +1,10 @@
 // The command-line tools end to end: lodlab's commands, its exit codes and messages, the
 // reference summary of the paper's cow, byte-identical builds whatever the thread count, and
 // lodlab bench. These run the executables; the core tests (lodlab_core_tests) do not.
-#include "metro.h"
-#include "sequence.h"
+#include "lodlab/io.h"
+#include "lodlab/metro.h"
+#include "lodlab/lodseq.h"
+#include "lodlab/sequence.h"
 #include "test_util.h"
 
 #include <gtest/gtest.h>

@@ -1,17 +1,18 @@
 // The pieces of the collapse engine, each on its own (issue 11 §1): the heap, the live mesh and
 // its adjacency, the quadric, normal cones, legality, the measure table and the connectivity
 // checker. These are core tests: they use the library only, no executable.
-#include "checker.h"
-#include "legality.h"
-#include "live_mesh.h"
-#include "measure_terms.h"
-#include "normal_cone.h"
-#include "qem.h"
-#include "quadric.h"
-#include "sequence.h"
-#include "simplify.h"
+#include "simplify/checker.h"
+#include "simplify/legality.h"
+#include "simplify/live_mesh.h"
+#include "simplify/measure_terms.h"
+#include "simplify/normal_cone.h"
+#include "simplify/qem.h"
+#include "simplify/quadric.h"
+#include "lodlab/io.h"
+#include "lodlab/sequence.h"
+#include "lodlab/simplify.h"
 #include "test_util.h"
-#include "vertex_heap.h"
+#include "simplify/vertex_heap.h"
 
 #include <gtest/gtest.h>
 

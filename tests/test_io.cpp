@@ -1,6 +1,7 @@
 // Mesh input, the noise filter (SPEC §1) and output.
-#include "mesh.h"
-#include "simplify.h"
+#include "lodlab/io.h"
+#include "lodlab/mesh.h"
+#include "lodlab/simplify.h"
 #include "test_util.h"
 
 #include <gtest/gtest.h>

@@ -1,8 +1,10 @@
 // The measured per-level error for automatic LOD (issue 12 §4): what is measured, how it is
 // interpolated, that it survives the .lodseq, and that the selector uses it.
-#include "level_error.h"
-#include "lod_select.h"
-#include "metro.h"
+#include "lodlab/io.h"
+#include "lodlab/level_error.h"
+#include "lodlab/lodseq.h"
+#include "lodlab/lod_select.h"
+#include "lodlab/metro.h"
 #include "test_util.h"
 
 #include <gtest/gtest.h>

@@ -1,5 +1,6 @@
 // Automatic LOD by projected error (SPEC §6): coarser when farther, no flicker.
-#include "lod_select.h"
+#include "lodlab/io.h"
+#include "lodlab/lod_select.h"
 #include "test_util.h"
 
 #include <gtest/gtest.h>

@@ -1,6 +1,7 @@
 // The measures (SPEC §3, paper Eqs. 1-8) and the blend (SPEC §4, paper §6) against values
 // computed by hand and by an independent, straightforward re-implementation of the formulas.
-#include "simplify.h"
+#include "lodlab/io.h"
+#include "lodlab/simplify.h"
 #include "test_util.h"
 
 #include <gtest/gtest.h>

@@ -1,7 +1,8 @@
 // Metro-style distance: known answers (identical meshes, a plane against a shifted plane, a
 // sphere against a scaled sphere), the closest-point tree against brute force, determinism,
 // and sample counts.
-#include "metro.h"
+#include "lodlab/io.h"
+#include "lodlab/metro.h"
 #include "test_util.h"
 
 #include <gtest/gtest.h>

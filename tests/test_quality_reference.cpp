@@ -6,9 +6,10 @@
 // To re-record after a change that is meant to move the figures (and say why in the commit):
 //   LODLAB_WRITE_QUALITY_REFERENCE=$PWD/tests/data/quality_reference.csv
 //   build/lodlab_core_tests --gtest_filter='QualityReference.*'
-#include "metro.h"
-#include "sequence.h"
-#include "simplify.h"
+#include "lodlab/io.h"
+#include "lodlab/metro.h"
+#include "lodlab/sequence.h"
+#include "lodlab/simplify.h"
 #include "test_util.h"
 
 #include <gtest/gtest.h>

@@ -3,7 +3,9 @@
 // either succeeds with a valid result or exits 1 with one line naming the file; never a
 // signal, never a partial or temporary file left behind, never a hang. Damaged, truncated and
 // version-mismatched .lodseq files are made here from a real one.
-#include "sequence.h"
+#include "lodlab/io.h"
+#include "lodlab/lodseq.h"
+#include "lodlab/sequence.h"
 #include "test_util.h"
 
 #include <gtest/gtest.h>

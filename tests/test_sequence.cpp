@@ -1,6 +1,8 @@
 // Progressive sequence layout, replay and the .lodseq format (SPEC §5), and the thread pool.
-#include "parallel.h"
-#include "sequence.h"
+#include "lodlab/io.h"
+#include "lodlab/parallel.h"
+#include "lodlab/lodseq.h"
+#include "lodlab/sequence.h"
 #include "test_util.h"
 
 #include <gtest/gtest.h>

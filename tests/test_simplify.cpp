@@ -1,8 +1,9 @@
 // The collapse engine: legality (SPEC §2), every measure on every asset with the invariant
 // checker after every collapse, and the paper's cow reference run (Fig. 17).
-#include "metro.h"
-#include "sequence.h"
-#include "simplify.h"
+#include "lodlab/io.h"
+#include "lodlab/metro.h"
+#include "lodlab/sequence.h"
+#include "lodlab/simplify.h"
 #include "test_util.h"
 
 #include <gtest/gtest.h>

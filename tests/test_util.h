@@ -1,7 +1,8 @@
 // Shared helpers for the lodlab tests: tiny inline meshes and running the CLI.
 #pragma once
 
-#include "mesh.h"
+#include "lodlab/io.h"
+#include "lodlab/mesh.h"
 
 #include <algorithm>
 #include <array>

@@ -1,9 +1,11 @@
 // Shared by the libFuzzer targets: what is done with a mesh that a reader accepted.
 #pragma once
 
-#include "metro.h"
-#include "sequence.h"
-#include "simplify.h"
+#include "lodlab/io.h"
+#include "lodlab/metro.h"
+#include "lodlab/lodseq.h"
+#include "lodlab/sequence.h"
+#include "lodlab/simplify.h"
 
 namespace lodfuzz {
 

@@ -1,0 +1,73 @@
+// lodlab core: a measured surface distance per level, for automatic LOD (issue 12 §4).
+//
+// The engine's per-collapse deviation (ProgressiveSequence::deviation) is an accumulated
+// estimate; against Metro it comes out several times too high, so a screen-space tolerance of
+// τ pixels chose levels far finer than τ needed. Here the real distance is measured at a few
+// levels when a sequence is built — Metro's sampled symmetric Hausdorff distance and its mean
+// (Cignoni et al. 1998, see metro.h), between the base mesh and the replayed level — and stored
+// in the .lodseq. Between two measured levels the error follows the shape of the estimate,
+// rescaled to pass through both measurements (our construction; see README *Automatic LOD*).
+#pragma once
+
+#include "lodlab/metro.h"
+#include "lodlab/sequence.h"
+
+#include <functional>
+#include <memory>
+
+namespace lod {
+
+struct LevelErrorOptions {
+    /// Face samples per direction and level; edges get a quarter of it; every vertex of the
+    /// level is a sample, and of the base mesh up to this many (every k-th vertex). On the
+    /// Stanford bunny the default's sampled maximum came out 0.71-1.00 (median 0.95) of a
+    /// 1 M-sample `lodlab metro` run (README *Automatic LOD*); a sampled maximum is never high.
+    size_t samples = 10000;
+    /// Measured levels: the first whose triangle count falls below base / step^j, j = 1, 2, ...,
+    /// and the last level.
+    double step = 2.0;
+    uint64_t seed = 1;
+};
+
+/// Measures levels of any sequence of one base mesh: the base's samples and its closest-point
+/// tree are made once. measure() is const and may run on several threads at once.
+class LevelErrorMeter {
+public:
+    explicit LevelErrorMeter(const Mesh& base, const LevelErrorOptions& options = {});
+    ~LevelErrorMeter();
+
+    struct Reading {
+        double max = 0;  ///< sampled symmetric Hausdorff distance, relative to the base's diagonal
+        double mean = 0; ///< larger of the two directions' face-sample means, relative too
+    };
+    /// `vertices_on_base`: every vertex of `level` is a vertex of the base (true of every
+    /// measure's levels but pure QEM's), so its vertex samples are at distance 0 and skipped.
+    Reading measure(const Mesh& level, bool vertices_on_base = false) const;
+    const LevelErrorOptions& options() const { return options_; }
+
+private:
+    LevelErrorOptions options_;
+    std::unique_ptr<ClosestPointTree> base_tree_;
+    std::vector<double> base_points_; ///< 3 per sample of the base mesh
+    size_t base_face_begin_ = 0;      ///< first face sample (the ones that count for the mean)
+    double diagonal_ = 1;
+};
+
+/// The levels measure_levels() measures, increasing, ending with the last level (none when the
+/// sequence has no collapse).
+std::vector<size_t> levels_to_measure(const ProgressiveSequence& seq, double step);
+
+/// Replays `seq` through its measured levels and stores the readings (measured_levels,
+/// measured_max, measured_mean) and the per-level errors derived from them. `progress` gets the
+/// fraction done after each level; returning false stops and leaves `seq` unmeasured (returns
+/// false).
+bool measure_levels(const LevelErrorMeter& meter, const Mesh& base, ProgressiveSequence* seq,
+                    const std::function<bool(double)>& progress = {});
+
+/// Fills seq->lod_max and seq->lod_mean (one entry per collapse) from the stored readings: the
+/// readings made non-decreasing (a running maximum), level 0 at zero, and between two measured
+/// levels the deviation estimate's shape rescaled through both (linear in the level where the
+/// estimate is flat). Clears them when the sequence holds no reading. decode_lodseq() calls it.
+void derive_level_errors(ProgressiveSequence* seq);
+
+} // namespace lod

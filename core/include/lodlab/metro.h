@@ -1,0 +1,79 @@
+// lodlab core: Metro-style surface distance between two meshes.
+//
+// Cignoni, Rocchini & Scopigno, "Metro: measuring error on simplified surfaces", Computer
+// Graphics Forum 17(2), 1998. The one-sided distance from A to B is sampled on A (its vertices,
+// points along its edges and area-uniform points on its faces); for each sample the distance to
+// the closest point of B is found through a bounding-volume hierarchy over B's triangles. The
+// symmetric (Hausdorff-style) figures are the larger of the two directions.
+//
+// Our reading of how the three kinds of sample combine: the mean and the RMS are surface
+// integrals, so they are estimated from the area-uniform face samples alone (vertex and edge
+// samples would over-weight small triangles); the maximum is taken over all samples, since
+// vertices and edges are where the largest deviations of a simplified mesh usually sit.
+#pragma once
+
+#include "lodlab/closest_point.h"
+#include "lodlab/mesh.h"
+
+#include <cstdint>
+#include <functional>
+
+namespace lod {
+
+/// Dense enough that the sampled maximum (Hausdorff) is within 2 % of a 2 M-sample run on
+/// meshes up to 100 k triangles (issue 10: 10 samples a face came out up to 18.6 % low against
+/// MeshLab's Hausdorff filter). The mean converges far sooner; `lodlab bench` passes fewer.
+constexpr size_t kDefaultMetroSamples = 1000000;
+
+struct MetroOptions {
+    /// Face samples per direction; 0: the default, max(kDefaultMetroSamples, 10 x the triangle
+    /// count of the sampled mesh). Edge samples are a quarter of it, spread by length; every
+    /// vertex is a sample too.
+    size_t samples = 0;
+    uint64_t seed = 1; ///< fixed seed: the same inputs always give the same figures
+};
+
+/// One direction: samples on `from`, distances to `to`.
+struct MetroDirection {
+    double mean = 0; ///< mean distance over the face samples (area-weighted)
+    double rms = 0;  ///< root mean square over the face samples
+    double max = 0;  ///< largest distance over all samples
+    size_t vertex_samples = 0;
+    size_t edge_samples = 0;
+    size_t face_samples = 0;
+    double area = 0; ///< surface area of the sampled mesh
+    /// Fraction of the sampled area (face samples) whose face points away from the nearest
+    /// triangle of the other mesh (negative dot product of the two unit normals): folded or
+    /// flipped surface. lodlab's own check (issue 10), not a Metro figure.
+    double facing_away = 0;
+};
+
+struct MetroResult {
+    MetroDirection forward;  ///< samples on the original, distances to the simplified mesh
+    MetroDirection backward; ///< samples on the simplified mesh, distances to the original
+    double mean = 0;         ///< max(forward.mean, backward.mean)
+    double rms = 0;          ///< max(forward.rms, backward.rms)
+    double max = 0;          ///< max(forward.max, backward.max): the sampled Hausdorff distance
+    double diagonal = 0;     ///< bounding-box diagonal of the original (for relative figures)
+    double folded_area = 0;  ///< backward.facing_away: share of the simplified surface that is folded
+};
+
+/// One-sided sampled distance from `from` to `to`. Both meshes need at least one triangle.
+MetroDirection metro_direction(const Mesh& from, const Mesh& to, const MetroOptions& options = {});
+/// The same against a tree built once (for many meshes measured against one).
+MetroDirection metro_direction(const Mesh& from, const ClosestPointTree& to, const MetroOptions& options = {});
+
+enum class SampleKind { Vertex, Edge, Face };
+/// Receives one sample point; `face_normal` (unnormalised) is given for face samples only.
+using SampleVisitor = std::function<void(const double p[3], SampleKind kind, const double* face_normal)>;
+
+/// Metro's sample set on `from`, in a fixed order: every vertex used by a triangle, then
+/// face_samples / 4 points along the edges (spread by length), then `face_samples` area-uniform
+/// points on the faces (drawn from `seed`). The same inputs always give the same points.
+/// Returns the surface area of `from`.
+double sample_surface(const Mesh& from, size_t face_samples, uint64_t seed, const SampleVisitor& visit);
+
+/// Symmetric comparison of a simplified mesh with its original.
+MetroResult metro(const Mesh& original, const Mesh& simplified, const MetroOptions& options = {});
+
+} // namespace lod

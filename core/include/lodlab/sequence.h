@@ -1,0 +1,105 @@
+// lodlab core: the progressive sequence (SPEC §5), its replay, and the .lodseq file.
+//
+// Layout, so that replay costs only what changes:
+//  - vertices are permuted into reverse removal order: level k uses vertices [0, n - k);
+//    collapse i removes vertex n - 1 - i;
+//  - triangles are permuted so that those that vanish first are last: a level is a prefix
+//    of the index buffer;
+//  - per collapse, the corners (3 * slot + c) that switch from the removed vertex to its
+//    target, CSR-compressed; for pure QEM also the target's position before and after.
+#pragma once
+
+#include "lodlab/measures.h"
+#include "lodlab/mesh.h"
+#include "lodlab/simplify.h"
+
+namespace lod {
+
+struct ProgressiveSequence {
+    MethodDescriptor method;
+    std::array<double, kMeasureCount> ratios{}; ///< r_m used by the engine
+    uint32_t vertex_count = 0;                  ///< of the base mesh
+    uint32_t triangle_count = 0;                ///< of the base mesh
+    std::vector<uint32_t> vertex_order;         ///< new id -> base vertex id (size vertex_count)
+    std::vector<uint32_t> triangle_order;       ///< slot -> base triangle id (size triangle_count)
+    std::vector<uint32_t> target;               ///< per collapse: target vertex (new id)
+    std::vector<uint32_t> corner_offsets;       ///< CSR, size collapse_count + 1
+    std::vector<uint32_t> corners;              ///< slot corners 3 * slot + c
+    std::vector<uint32_t> triangles_after;      ///< per collapse: live triangles (prefix) afterwards
+    std::vector<float> error;                   ///< per collapse: conservative error of the level,
+                                                ///< relative to the bounding-box diagonal
+    std::vector<float> deviation;               ///< per collapse: estimated deviation (not a bound),
+                                                ///< relative to the diagonal; drives automatic LOD
+    /// Measured error (issue 12 §4, level_error.h): Metro's sampled symmetric distance between the
+    /// base mesh and a few levels, relative to the diagonal. Empty when not measured.
+    std::vector<uint32_t> measured_levels; ///< increasing, each in [1, collapse_count()]
+    std::vector<float> measured_max;       ///< sampled Hausdorff distance at each measured level
+    std::vector<float> measured_mean;      ///< mean distance at each measured level
+    /// Derived from the readings (derive_level_errors; not stored): per collapse, non-decreasing.
+    std::vector<float> lod_max, lod_mean;
+    std::vector<float> positions_before; ///< 3 per collapse (pure QEM), target's old position
+    std::vector<float> positions_after;  ///< 3 per collapse (pure QEM), target's new position
+    double build_seconds = 0;            ///< wall time of the build; 0 for a sequence read from a .lodseq
+
+    size_t collapse_count() const { return target.size(); }
+    bool moves_vertices() const { return !positions_after.empty(); }
+    /// Vertices and triangles of level k (k collapses applied), 0 <= k <= collapse_count().
+    uint32_t level_vertex_count(size_t k) const { return vertex_count - uint32_t(k); }
+    uint32_t level_triangle_count(size_t k) const { return k == 0 ? triangle_count : triangles_after[k - 1]; }
+    float level_error(size_t k) const { return k == 0 ? 0.0f : error[k - 1]; }
+    float level_deviation(size_t k) const { return k == 0 ? 0.0f : deviation[k - 1]; }
+    bool measured() const { return !measured_levels.empty(); }
+    /// Level for "remove P % of the vertices" (paper Fig. 17: 90 % of 2903 -> 2612): floor(P n / 100),
+    /// capped at collapse_count().
+    size_t level_for_percent(double percent) const;
+    /// Coarsest level with at most `faces` triangles that the sequence reaches; when no level
+    /// goes that low, the last one.
+    size_t level_for_faces(size_t faces) const;
+};
+
+/// Lays a trace out as a progressive sequence.
+ProgressiveSequence build_sequence(const Mesh& base, const CollapseTrace& trace, const MethodDescriptor& method);
+
+/// Runs the engine to the end and lays the result out.
+ProgressiveSequence build_sequence(const Mesh& base, const SimplifyOptions& options);
+
+/// Positions and indices of the base mesh in the sequence's order (level 0).
+void initial_buffers(const Mesh& base, const ProgressiveSequence& seq, std::vector<float>* positions,
+                     std::vector<uint32_t>* indices);
+
+/// Moves between any two levels touching only what changes (SPEC §5).
+class Replayer {
+public:
+    Replayer(const Mesh& base, const ProgressiveSequence& seq);
+
+    /// Applies or undoes |level - current| records. Returns the number of records touched.
+    size_t set_level(size_t level);
+    size_t level() const { return level_; }
+    const std::vector<float>& positions() const { return positions_; }
+    /// Full index buffer; the first 3 * triangle_count() entries are the current level.
+    const std::vector<uint32_t>& indices() const { return indices_; }
+    uint32_t vertex_count() const { return seq_->level_vertex_count(level_); }
+    uint32_t triangle_count() const { return seq_->level_triangle_count(level_); }
+    float error() const { return seq_->level_error(level_); }
+    /// Range of index entries [begin, end) written since the last clear_dirty(); empty when begin >= end.
+    size_t dirty_index_begin() const { return dirty_begin_; }
+    size_t dirty_index_end() const { return dirty_end_; }
+    /// Same for vertices whose positions changed (pure QEM only).
+    size_t dirty_vertex_begin() const { return dirty_vbegin_; }
+    size_t dirty_vertex_end() const { return dirty_vend_; }
+    void clear_dirty();
+    /// The current level as a compact mesh.
+    Mesh mesh() const;
+
+private:
+    const ProgressiveSequence* seq_;
+    std::vector<float> positions_;
+    std::vector<uint32_t> indices_;
+    size_t level_ = 0;
+    size_t dirty_begin_ = SIZE_MAX, dirty_end_ = 0, dirty_vbegin_ = SIZE_MAX, dirty_vend_ = 0;
+};
+
+/// The level of `seq` as a compact mesh (one-shot; no Replayer kept).
+Mesh extract_level(const Mesh& base, const ProgressiveSequence& seq, size_t level);
+
+} // namespace lod

@@ -1,0 +1,75 @@
+// lodlab core: the mesh format registry. Every front end (lodlab, lodview's file browser, the
+// help texts and the error messages) asks this table which formats there are.
+//
+// Every reader checks what it is given before it trusts it: header counts are compared with the
+// bytes that are really there before anything is allocated, every index is range-checked and
+// every coordinate must be finite. Errors are one line, "FILE: problem".
+#include "io/formats.h"
+
+namespace lod {
+
+namespace {
+
+struct FormatEntry {
+    MeshFormat info;
+    RawMesh (*parse)(const std::string& bytes, const std::string& name);
+    std::string (*encode)(const Mesh& mesh, const std::string& path);
+};
+
+const FormatEntry kFormats[] = {
+    {{"obj", "Wavefront OBJ"}, detail::parse_obj, detail::encode_obj},
+    {{"off", "Object File Format"}, detail::parse_off, detail::encode_off},
+    {{"ply", "Stanford PLY (ASCII and binary)"}, detail::parse_ply, detail::encode_ply},
+};
+
+const FormatEntry* find_format(const std::string& extension) {
+    for (const FormatEntry& f : kFormats)
+        if (extension == f.info.extension) return &f;
+    return nullptr;
+}
+
+} // namespace
+
+const std::vector<MeshFormat>& mesh_formats() {
+    static const std::vector<MeshFormat> formats = [] {
+        std::vector<MeshFormat> v;
+        for (const FormatEntry& f : kFormats)
+            v.push_back(f.info);
+        return v;
+    }();
+    return formats;
+}
+
+bool is_mesh_extension(const std::string& extension) { return find_format(extension) != nullptr; }
+
+std::string mesh_extension_list(const char* last_separator) {
+    std::string out;
+    const size_t n = sizeof kFormats / sizeof kFormats[0];
+    for (size_t i = 0; i < n; ++i) {
+        if (i > 0) out += i + 1 == n ? last_separator : ", ";
+        out += std::string(".") + kFormats[i].info.extension;
+    }
+    return out;
+}
+
+RawMesh parse_raw_mesh(const std::string& bytes, const std::string& format, const std::string& name) {
+    const FormatEntry* f = find_format(format);
+    if (!f) throw InputError(name, "unknown mesh format '" + format + "' (expected " + mesh_extension_list() + ")");
+    return f->parse(bytes, name);
+}
+
+RawMesh read_raw_mesh(const std::string& path) {
+    const FormatEntry* f = find_format(file_extension(path));
+    if (!f) throw InputError(path, "unknown mesh format (expected " + mesh_extension_list() + ")");
+    return f->parse(read_file(path), path);
+}
+
+Mesh read_mesh(const std::string& path, FilterReport* report) { return filter_mesh(read_raw_mesh(path), path, report); }
+
+void write_mesh(const std::string& path, const Mesh& mesh) {
+    const FormatEntry* f = find_format(file_extension(path));
+    if (!f) throw InputError(path, "unknown output format (expected " + mesh_extension_list() + ")");
+    write_file_atomic(path, f->encode(mesh, path));
+}
+
+} // namespace lod

@@ -1,0 +1,178 @@
+// lodlab core: the noise filter of Ng & Wong §3 step (1).
+//
+// "We first filter the noise while reading the input data ... the noise is referred to
+// standalone vertices and edges in the model. Only triangles are maintained in the storage."
+// We also drop degenerate and duplicate triangles and weld exactly equal positions (OBJ seams,
+// and the cow's vertices 44 and 2903), which is what makes the paper's cow report 2903 vertices.
+#include "lodlab/mesh.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <unordered_map>
+
+namespace lod {
+
+namespace {
+
+struct PositionKey {
+    uint32_t bits[3];
+    bool operator==(const PositionKey& o) const { return std::memcmp(bits, o.bits, sizeof bits) == 0; }
+};
+
+struct PositionHash {
+    size_t operator()(const PositionKey& k) const {
+        uint64_t h = 1469598103934665603ull;
+        for (uint32_t b : k.bits)
+            h = (h ^ b) * 1099511628211ull;
+        return size_t(h ^ (h >> 29));
+    }
+};
+
+PositionKey position_key(const float* p) {
+    PositionKey k;
+    for (int i = 0; i < 3; ++i) {
+        float v = p[i] == 0.0f ? 0.0f : p[i]; // -0 and +0 are the same position
+        std::memcpy(&k.bits[i], &v, 4);
+    }
+    return k;
+}
+
+struct TriangleKey {
+    uint32_t v[3]; // sorted
+    bool operator==(const TriangleKey& o) const { return v[0] == o.v[0] && v[1] == o.v[1] && v[2] == o.v[2]; }
+};
+
+struct TriangleHash {
+    size_t operator()(const TriangleKey& k) const {
+        uint64_t h = (uint64_t(k.v[0]) * 0x9E3779B97F4A7C15ull) ^ (uint64_t(k.v[1]) * 0xC2B2AE3D27D4EB4Full) ^
+                     (uint64_t(k.v[2]) * 0x165667B19E3779F9ull);
+        return size_t(h ^ (h >> 31));
+    }
+};
+
+} // namespace
+
+Mesh filter_mesh(const RawMesh& raw, const std::string& name, FilterReport* report_out) {
+    FilterReport report;
+    size_t nv = raw.vertex_count();
+    report.input_vertex_count = nv;
+    report.input_face_count = raw.face_count() + raw.line_count + raw.point_count;
+    report.line_count = raw.line_count + raw.point_count;
+
+    // Weld exactly equal positions onto their first occurrence.
+    std::vector<uint32_t> weld(nv);
+    {
+        std::unordered_map<PositionKey, uint32_t, PositionHash> first;
+        first.reserve(nv);
+        for (size_t i = 0; i < nv; ++i) {
+            auto it = first.emplace(position_key(&raw.positions[3 * i]), uint32_t(i));
+            weld[i] = it.first->second;
+        }
+    }
+
+    // Triangulate (fan) and drop lines, degenerate and duplicate triangles.
+    std::vector<uint32_t> triangles;
+    triangles.reserve(raw.face_indices.size());
+    std::unordered_map<TriangleKey, uint32_t, TriangleHash> seen;
+    seen.reserve(raw.face_indices.size());
+    for (size_t f = 0; f < raw.face_count(); ++f) {
+        uint32_t begin = raw.face_offsets[f], end = raw.face_offsets[f + 1];
+        uint32_t n = end - begin;
+        if (n < 3) {
+            ++report.line_count;
+            continue;
+        }
+        if (n > 3) ++report.polygon_count;
+        for (uint32_t k = 1; k + 1 < n; ++k) {
+            uint32_t a = weld[raw.face_indices[begin]];
+            uint32_t b = weld[raw.face_indices[begin + k]];
+            uint32_t c = weld[raw.face_indices[begin + k + 1]];
+            if (a == b || b == c || a == c) {
+                ++report.degenerate_count;
+                continue;
+            }
+            const float* pa = &raw.positions[3 * a];
+            const float* pb = &raw.positions[3 * b];
+            const float* pc = &raw.positions[3 * c];
+            double e1[3], e2[3];
+            for (int i = 0; i < 3; ++i) {
+                e1[i] = double(pb[i]) - pa[i];
+                e2[i] = double(pc[i]) - pa[i];
+            }
+            double cx = e1[1] * e2[2] - e1[2] * e2[1];
+            double cy = e1[2] * e2[0] - e1[0] * e2[2];
+            double cz = e1[0] * e2[1] - e1[1] * e2[0];
+            if (cx == 0.0 && cy == 0.0 && cz == 0.0) {
+                ++report.degenerate_count;
+                continue;
+            }
+            TriangleKey key{{a, b, c}};
+            std::sort(key.v, key.v + 3);
+            if (!seen.emplace(key, uint32_t(triangles.size() / 3)).second) {
+                ++report.duplicate_count;
+                continue;
+            }
+            triangles.push_back(a);
+            triangles.push_back(b);
+            triangles.push_back(c);
+        }
+    }
+
+    // Compact: keep referenced vertices in their original order.
+    std::vector<uint32_t> remap(nv, UINT32_MAX);
+    for (uint32_t v : triangles)
+        remap[v] = 0;
+    Mesh mesh;
+    uint32_t next = 0;
+    for (size_t i = 0; i < nv; ++i) {
+        if (remap[i] == UINT32_MAX) {
+            if (weld[i] != i)
+                ++report.welded_vertex_count;
+            else
+                ++report.standalone_vertex_count;
+            continue;
+        }
+        remap[i] = next++;
+        mesh.positions.insert(mesh.positions.end(), &raw.positions[3 * i], &raw.positions[3 * i + 3]);
+    }
+    mesh.indices.resize(triangles.size());
+    for (size_t i = 0; i < triangles.size(); ++i)
+        mesh.indices[i] = remap[triangles[i]];
+
+    report.output_vertex_count = mesh.vertex_count();
+    report.output_triangle_count = mesh.triangle_count();
+    if (report_out) *report_out = report;
+    if (mesh.triangle_count() == 0)
+        throw InputError(name, "no valid triangles after filtering (" + std::to_string(report.input_face_count) +
+                                   " faces read, " + std::to_string(report.degenerate_count) + " degenerate, " +
+                                   std::to_string(report.line_count) + " lines)");
+    return mesh;
+}
+
+double bounding_box_diagonal(const float* positions, size_t vertex_count) {
+    if (vertex_count == 0) return 0.0;
+    double lo[3] = {positions[0], positions[1], positions[2]};
+    double hi[3] = {lo[0], lo[1], lo[2]};
+    for (size_t i = 1; i < vertex_count; ++i)
+        for (int k = 0; k < 3; ++k) {
+            lo[k] = std::min(lo[k], double(positions[3 * i + k]));
+            hi[k] = std::max(hi[k], double(positions[3 * i + k]));
+        }
+    double dx = hi[0] - lo[0], dy = hi[1] - lo[1], dz = hi[2] - lo[2];
+    return std::sqrt(dx * dx + dy * dy + dz * dz);
+}
+
+std::vector<std::pair<uint32_t, uint32_t>> sorted_edges(const Mesh& mesh) {
+    std::vector<std::pair<uint32_t, uint32_t>> edges;
+    edges.reserve(mesh.indices.size());
+    for (size_t t = 0; t < mesh.triangle_count(); ++t)
+        for (int k = 0; k < 3; ++k) {
+            uint32_t a = mesh.indices[3 * t + k], b = mesh.indices[3 * t + (k + 1) % 3];
+            edges.emplace_back(std::min(a, b), std::max(a, b));
+        }
+    std::sort(edges.begin(), edges.end());
+    return edges;
+}
+
+} // namespace lod

@@ -1,0 +1,147 @@
+// lodlab core: measured per-level error (see level_error.h).
+#include "lodlab/level_error.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace lod {
+
+LevelErrorMeter::LevelErrorMeter(const Mesh& base, const LevelErrorOptions& options)
+    : options_(options), base_tree_(std::make_unique<ClosestPointTree>(base)) {
+    diagonal_ = bounding_box_diagonal(base.positions.data(), base.vertex_count());
+    if (!(diagonal_ > 0)) diagonal_ = 1;
+    // The base's samples, once: its vertices (every k-th when there are more than `samples`),
+    // then edge and face samples. Only face samples count for the mean, as in metro().
+    size_t cap = std::max<size_t>(1, options_.samples);
+    size_t stride = (base.vertex_count() + cap - 1) / cap;
+    stride = std::max<size_t>(1, stride);
+    size_t vertex_index = 0;
+    bool faces_started = false;
+    sample_surface(base, options_.samples, options_.seed, [&](const double p[3], SampleKind kind, const double*) {
+        if (kind == SampleKind::Vertex && vertex_index++ % stride != 0) return;
+        if (kind == SampleKind::Face && !faces_started) {
+            faces_started = true;
+            base_face_begin_ = base_points_.size() / 3;
+        }
+        base_points_.insert(base_points_.end(), p, p + 3);
+    });
+    if (!faces_started) base_face_begin_ = base_points_.size() / 3;
+}
+
+LevelErrorMeter::~LevelErrorMeter() = default;
+
+LevelErrorMeter::Reading LevelErrorMeter::measure(const Mesh& level, bool vertices_on_base) const {
+    Reading r;
+    if (level.triangle_count() == 0) { // nothing left: call it the whole diagonal
+        r.max = r.mean = 1.0;
+        return r;
+    }
+    // Forward: the base's samples against the level.
+    ClosestPointTree tree(level);
+    uint32_t hint = UINT32_MAX;
+    double max_sq = 0, sum = 0;
+    size_t n = base_points_.size() / 3;
+    for (size_t i = 0; i < n; ++i) {
+        double d2 = tree.squared_distance(&base_points_[3 * i], &hint);
+        max_sq = std::max(max_sq, d2);
+        if (i >= base_face_begin_) sum += std::sqrt(d2);
+    }
+    double forward_mean = n > base_face_begin_ ? sum / double(n - base_face_begin_) : 0.0;
+    // Backward: the level's own samples against the base. A level whose vertices are base
+    // vertices (every measure but pure QEM) has its vertex samples at distance 0: skipped.
+    double back_max_sq = 0, back_sum = 0;
+    size_t back_faces = 0;
+    hint = UINT32_MAX;
+    sample_surface(level, options_.samples, options_.seed, [&](const double p[3], SampleKind kind, const double*) {
+        if (kind == SampleKind::Vertex && vertices_on_base) return;
+        double d2 = base_tree_->squared_distance(p, &hint);
+        back_max_sq = std::max(back_max_sq, d2);
+        if (kind == SampleKind::Face) {
+            back_sum += std::sqrt(d2);
+            ++back_faces;
+        }
+    });
+    double back_mean = back_faces > 0 ? back_sum / double(back_faces) : 0.0;
+    r.max = std::sqrt(std::max(max_sq, back_max_sq)) / diagonal_;
+    r.mean = std::max(forward_mean, back_mean) / diagonal_;
+    return r;
+}
+
+std::vector<size_t> levels_to_measure(const ProgressiveSequence& seq, double step) {
+    std::vector<size_t> levels;
+    size_t k = seq.collapse_count();
+    if (k == 0) return levels;
+    step = std::max(step, 1.01);
+    double goal = double(seq.triangle_count) / step;
+    // triangles_after is non-increasing: walk it once
+    for (size_t i = 0; i < k; ++i) {
+        if (double(seq.triangles_after[i]) > goal) continue;
+        levels.push_back(i + 1);
+        while (goal >= double(seq.triangles_after[i]))
+            goal /= step;
+    }
+    if (levels.empty() || levels.back() != k) levels.push_back(k);
+    return levels;
+}
+
+bool measure_levels(const LevelErrorMeter& meter, const Mesh& base, ProgressiveSequence* seq,
+                    const std::function<bool(double)>& progress) {
+    std::vector<size_t> levels = levels_to_measure(*seq, meter.options().step);
+    std::vector<uint32_t> at;
+    std::vector<float> max, mean;
+    Replayer replay(base, *seq);
+    for (size_t j = 0; j < levels.size(); ++j) {
+        replay.set_level(levels[j]);
+        LevelErrorMeter::Reading r = meter.measure(replay.mesh(), !seq->moves_vertices());
+        at.push_back(uint32_t(levels[j]));
+        max.push_back(float(r.max));
+        mean.push_back(float(r.mean));
+        if (progress && !progress(double(j + 1) / double(levels.size()))) return false;
+    }
+    seq->measured_levels = std::move(at);
+    seq->measured_max = std::move(max);
+    seq->measured_mean = std::move(mean);
+    derive_level_errors(seq);
+    return true;
+}
+
+namespace {
+
+void derive(const ProgressiveSequence& seq, const std::vector<float>& reading, std::vector<float>* out) {
+    size_t k = seq.collapse_count();
+    out->assign(k, 0.0f);
+    size_t prev_level = 0;
+    double prev_value = 0;
+    for (size_t j = 0; j < seq.measured_levels.size(); ++j) {
+        size_t level = seq.measured_levels[j];
+        double value = std::max(prev_value, double(reading[j])); // running maximum
+        double d0 = seq.level_deviation(prev_level), d1 = seq.level_deviation(level);
+        for (size_t l = prev_level + 1; l <= level; ++l) {
+            double t = d1 > d0 ? (double(seq.level_deviation(l)) - d0) / (d1 - d0)
+                               : double(l - prev_level) / double(level - prev_level);
+            (*out)[l - 1] = float(prev_value + std::clamp(t, 0.0, 1.0) * (value - prev_value));
+        }
+        prev_level = level;
+        prev_value = value;
+    }
+    // past the last measured level (a file written by another tool): hold the last value
+    for (size_t l = prev_level + 1; l <= k; ++l)
+        (*out)[l - 1] = float(prev_value);
+    // float rounding must not break monotonicity
+    for (size_t i = 1; i < k; ++i)
+        (*out)[i] = std::max((*out)[i], (*out)[i - 1]);
+}
+
+} // namespace
+
+void derive_level_errors(ProgressiveSequence* seq) {
+    if (seq->measured_levels.empty()) {
+        seq->lod_max.clear();
+        seq->lod_mean.clear();
+        return;
+    }
+    derive(*seq, seq->measured_max, &seq->lod_max);
+    derive(*seq, seq->measured_mean, &seq->lod_mean);
+}
+
+} // namespace lod

@@ -1,0 +1,65 @@
+// lodlab core: per-vertex triangle lists and rings (see adjacency.h).
+#include "simplify/adjacency.h"
+
+#include <cmath>
+#include <limits>
+
+namespace lod {
+namespace detail {
+
+void Adjacency::build(const std::vector<uint32_t>& tri, size_t vertex_count) {
+    tri_ = &tri;
+    begin_.assign(vertex_count, 0);
+    count_.assign(vertex_count, 0);
+    capacity_.assign(vertex_count, 0);
+    where_.assign(tri.size(), 0);
+    for (uint32_t v : tri)
+        ++capacity_[v];
+    size_t offset = 0;
+    for (size_t v = 0; v < vertex_count; ++v) {
+        begin_[v] = offset;
+        offset += capacity_[v];
+    }
+    arena_.assign(offset + vertex_count / 4 + 16, 0);
+    for (size_t c = 0; c < tri.size(); ++c) {
+        uint32_t v = tri[c];
+        where_[c] = count_[v];
+        arena_[begin_[v] + count_[v]++] = uint32_t(c / 3);
+    }
+}
+
+void Adjacency::append(uint32_t v, uint32_t t) {
+    if (count_[v] == capacity_[v]) {
+        uint32_t cap = std::max<uint32_t>(4, capacity_[v] * 2);
+        size_t at = arena_.size();
+        arena_.resize(at + cap);
+        std::copy(arena_.begin() + begin_[v], arena_.begin() + begin_[v] + count_[v], arena_.begin() + at);
+        begin_[v] = at;
+        capacity_[v] = cap;
+    }
+    where_[corner(t, v)] = count_[v];
+    arena_[begin_[v] + count_[v]++] = t;
+}
+
+void collect_ring(const Adjacency& adj, const std::vector<uint32_t>& tri, uint32_t v, VertexMarks& marks,
+                  std::vector<RingEntry>& ring) {
+    ring.clear();
+    uint32_t e = marks.next();
+    const uint32_t* tris = adj.begin(v);
+    for (uint32_t i = 0; i < adj.count(v); ++i) {
+        const uint32_t* t = &tri[3 * tris[i]];
+        for (int k = 0; k < 3; ++k) {
+            uint32_t x = t[k];
+            if (x == v) continue;
+            if (marks.mark[x] != e) {
+                marks.mark[x] = e;
+                marks.slot[x] = uint32_t(ring.size());
+                ring.push_back({x, 0});
+            }
+            ++ring[marks.slot[x]].edge_triangles;
+        }
+    }
+}
+
+} // namespace detail
+} // namespace lod

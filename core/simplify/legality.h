@@ -1,0 +1,97 @@
+// lodlab core, internal: which collapses are allowed (SPEC §2; include only from core/*.cpp).
+//
+// Topology: the link condition, a boundary vertex moves along its boundary only, no 3-edge
+// boundary loop vanishes, no duplicate triangle. Geometry: no surviving triangle turns by more
+// than the configured angle or becomes a sliver; optionally (issue 10) no triangle leaves the cone
+// of original normals it stands for, and no triangle faces away from the nearest input triangle
+// (strictly, or only once the folded share of the whole surface has reached a budget).
+#pragma once
+
+#include "simplify/live_mesh.h"
+#include "lodlab/closest_point.h"
+#include "simplify/normal_cone.h"
+#include "util/random.h"
+#include "lodlab/simplify.h"
+
+#include <memory>
+
+namespace lod {
+namespace detail {
+
+class Legality {
+public:
+    /// Reads the limits from `options`; `full_collapse`: the target moves too (pure QEM).
+    void init(const LiveMesh& mesh, const SimplifyOptions& options, bool full_collapse);
+
+    /// Expects `ring_v` = the ring of v. Uses the mesh's vertex marks.
+    bool topology_legal(LiveMesh& mesh, uint32_t v, uint32_t w, const std::vector<RingEntry>& ring_v) const;
+    /// v -> w with the target at p (w's position unless the target moves).
+    bool geometry_legal(const LiveMesh& mesh, uint32_t v, uint32_t w, Vec3 p) const;
+    bool legal(LiveMesh& mesh, uint32_t v, uint32_t w, Vec3 p, const std::vector<RingEntry>& ring_v) const {
+        return topology_legal(mesh, v, w, ring_v) && geometry_legal(mesh, v, w, p);
+    }
+
+    /// --refuse-folds or --fold-budget is on.
+    bool checks_folds() const { return original_ != nullptr; }
+    /// SPEC §2 / issue 10: false when a triangle the collapse changes would face away from the
+    /// input surface nearest to it. O(log F) per triangle. With --fold-budget: false only when the
+    /// collapse adds folded area and the surface's folded share would then pass the budget.
+    bool faces_original(const LiveMesh& mesh, uint32_t v, uint32_t w, Vec3 p);
+    /// With --fold-budget: books the folded area of the collapse faces_original() last passed
+    /// (call it when that collapse is committed, before the next check).
+    void commit_folds();
+    /// With --fold-budget and a penalty (SimplifyOptions::fold_penalty): the factor the cost of
+    /// the collapse faces_original() last passed is to be multiplied by, 1 when it adds no folded
+    /// area or the folded share is still below a quarter of the budget.
+    double fold_penalty_factor() const { return penalty_factor_; }
+    /// --fold-budget with a penalty: collapses may be sent back (fold_penalty_factor()).
+    bool penalises() const { return fold_penalty_ > 0; }
+
+    /// Before the collapse v -> w changes the mesh: the survivors next to the vanishing triangles
+    /// take over their cones (a no-op without --max-deviation).
+    void absorb_cones(const LiveMesh& mesh, uint32_t v, uint32_t w);
+
+    double cos_max_angle() const { return cos_max_angle_; }
+
+private:
+    NormalCone absorbed_cone(const LiveMesh& mesh, uint32_t t, const uint32_t* vanishing, uint32_t n_vanishing) const;
+
+    bool full_collapse_ = false;
+    double cos_max_angle_ = 0;
+    bool use_cones_ = false;
+    double max_deviation_ = M_PI;                // radians
+    std::vector<NormalCone> cone_;               // per triangle: the original normals it stands for
+    std::unique_ptr<ClosestPointTree> original_; // fold check: the input surface (normalised)
+    std::vector<uint32_t> fold_hint_;            // per triangle: its last nearest original triangle
+    // --fold-budget: per triangle, the share of its area that faces away; the live sums
+    double fold_budget_ = 0;             // fraction; 0: strict refusal
+    double fold_penalty_ = 0;            // SimplifyOptions::fold_penalty
+    double penalty_factor_ = 1;          // of the last collapse checked
+    static constexpr int kFoldSplit = 6; // 36 jittered samples a triangle
+    // Within this share of the budget, the estimates are made finely and the penalty applies.
+    static constexpr double kFoldNear = 0.25;
+    Random fold_random_{7};
+    std::vector<float> folded_share_;
+    double folded_area_ = 0, total_area_ = 0;
+    size_t live_triangles_ = 0, since_refresh_ = 0; // collapses booked since the last refresh
+    struct PendingTriangle {
+        uint32_t t;
+        bool vanishes;
+        Vec3 q[3];         // after the collapse
+        double area;       // after the collapse
+        double old_area;   // before
+        double old_folded; // before: share x area
+    };
+    std::vector<PendingTriangle> pending_;
+    bool within_budget(const LiveMesh& mesh, uint32_t v, uint32_t w, Vec3 p);
+    /// Does a triangle with normal n (any length) at `at` face away from the input triangle
+    /// nearest there? `t`: the live triangle it belongs to (its search hint).
+    bool faces_away(uint32_t t, Vec3 at, Vec3 n);
+    float facing_away_share(uint32_t t, const Vec3 q[3], int split);
+    /// A fresh fine estimate of live triangle t as it stands.
+    float current_share(const LiveMesh& mesh, uint32_t t);
+    void refresh_folds(const LiveMesh& mesh);
+};
+
+} // namespace detail
+} // namespace lod

@@ -1,0 +1,25 @@
+// lodlab core, internal: the QSlim baseline (Garland & Heckbert 1997): vertex quadrics and the
+// placement of a full edge collapse (include only from core/*.cpp).
+#pragma once
+
+#include "simplify/live_mesh.h"
+#include "simplify/measure_terms.h"
+#include "simplify/quadric.h"
+
+#include <vector>
+
+namespace lod {
+namespace detail {
+
+/// Area-weighted face quadrics, plus a heavy plane through every boundary edge, perpendicular to
+/// its face (§6.1 "boundary constraints"), so that the outline is preserved.
+std::vector<Quadric> vertex_quadrics(LiveMesh& mesh);
+
+/// Pure QEM: the full edge collapse v -> w with its optimal placement (§4), the cost its quadric
+/// error. Where the target may not move (locked, or a Boundary target of a Centre vertex) p = w;
+/// a Boundary vertex's target stays on the segment [w, v].
+void qem_collapse_cost(const LiveMesh& mesh, const std::vector<Quadric>& quadrics, uint32_t v, uint32_t w,
+                       CandidateCost* out);
+
+} // namespace detail
+} // namespace lod
