@@ -41,7 +41,7 @@ add_library(lodcore STATIC
   core/io/obj.cpp
   core/io/off.cpp
   core/io/ply.cpp
-  core/eval/closest_point.cpp
+  core/spatial/closest_point.cpp
   core/eval/metro.cpp
   core/simplify/measures.cpp
   core/simplify/classify.cpp

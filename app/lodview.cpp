@@ -49,6 +49,7 @@ void Scene::load(const std::string& path) {
     sequences.clear();
     if (lod::is_lodseq_file(path)) {
         lod::LodFile file = lod::read_lodseq(path);
+        lod::derive_level_errors(&file); // automatic LOD reads the measured error per level
         base = std::move(file.base);
         for (auto& s : file.sequences)
             sequences.push_back(std::make_unique<lod::ProgressiveSequence>(std::move(s)));

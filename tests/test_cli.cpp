@@ -2,6 +2,7 @@
 // reference summary of the paper's cow, byte-identical builds whatever the thread count, and
 // lodlab bench. These run the executables; the core tests (lodlab_core_tests) do not.
 #include "lodlab/io.h"
+#include "lodlab/level_error.h"
 #include "lodlab/metro.h"
 #include "lodlab/lodseq.h"
 #include "lodlab/sequence.h"
@@ -97,10 +98,11 @@ TEST(Cli, BuildStoresTheMeasuredErrorUnlessAskedNot) {
     EXPECT_NE(b.out.find("\"measured_levels\": "), std::string::npos) << b.out;
     LodFile f = read_lodseq(dir + "/m.lodseq");
     ASSERT_EQ(f.sequences.size(), 2u);
+    derive_level_errors(&f);
     for (const ProgressiveSequence& s : f.sequences) {
         ASSERT_TRUE(s.measured()) << s.method.name();
         EXPECT_EQ(s.measured_levels.back(), s.collapse_count());
-        EXPECT_EQ(s.lod_max.size(), s.collapse_count()); // derived when read
+        EXPECT_EQ(s.lod_max.size(), s.collapse_count()); // derived from the stored readings
         // the measured Hausdorff distance is below the accumulated estimate at the coarser levels
         size_t below = 0;
         for (size_t j = 0; j < s.measured_levels.size(); ++j)

@@ -155,6 +155,8 @@ TEST(LevelError, StoredInTheLodseqAndValidated) {
     ASSERT_TRUE(measure_levels(LevelErrorMeter(f.base), f.base, &f.sequences[0]));
     // the second stays unmeasured: a file may mix both
     LodFile g = decode_lodseq(encode_lodseq(f), "x.lodseq");
+    EXPECT_TRUE(g.sequences[0].lod_max.empty()); // the decoder returns what is stored
+    derive_level_errors(&g);
     EXPECT_EQ(g.sequences[0].measured_levels, f.sequences[0].measured_levels);
     EXPECT_EQ(g.sequences[0].measured_max, f.sequences[0].measured_max);
     EXPECT_EQ(g.sequences[0].measured_mean, f.sequences[0].measured_mean);

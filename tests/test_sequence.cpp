@@ -1,5 +1,6 @@
 // Progressive sequence layout, replay and the .lodseq format (SPEC §5), and the thread pool.
 #include "lodlab/io.h"
+#include "lodlab/level_error.h"
 #include "lodlab/parallel.h"
 #include "lodlab/lodseq.h"
 #include "lodlab/sequence.h"
@@ -8,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cstring>
 #include <fstream>
 #include <stdexcept>
 
@@ -152,7 +154,7 @@ TEST(LodSeq, RoundTripsAndRefusesDamage) {
         refuses(flipped, "flipped byte");
     }
     std::string version = bytes;
-    version[8] = 7; // neither 1 nor the current 2
+    version[8] = 7; // newer than this lodlab reads
     try {
         decode_lodseq(version, "x.lodseq");
         ADD_FAILURE();
@@ -177,5 +179,128 @@ TEST(Parallel, EveryIndexOnceAndTheLowestFailureRethrown) {
             // starts, and the lower index wins either way
             EXPECT_EQ(std::string(e.what()), "job 3") << threads;
         }
+    }
+}
+
+namespace {
+
+// Every stored array of two sequences, bit for bit.
+void expect_same_sequence(const ProgressiveSequence& a, const ProgressiveSequence& b) {
+    EXPECT_EQ(a.method.name(), b.method.name());
+    EXPECT_EQ(a.method.weights, b.method.weights);
+    EXPECT_EQ(a.method.fastest, b.method.fastest);
+    EXPECT_EQ(a.ratios, b.ratios);
+    EXPECT_EQ(a.vertex_order, b.vertex_order);
+    EXPECT_EQ(a.triangle_order, b.triangle_order);
+    EXPECT_EQ(a.target, b.target);
+    EXPECT_EQ(a.corner_offsets, b.corner_offsets);
+    EXPECT_EQ(a.corners, b.corners);
+    EXPECT_EQ(a.triangles_after, b.triangles_after);
+    EXPECT_EQ(a.error, b.error);
+    EXPECT_EQ(a.deviation, b.deviation);
+    EXPECT_EQ(a.measured_levels, b.measured_levels);
+    EXPECT_EQ(a.measured_max, b.measured_max);
+    EXPECT_EQ(a.measured_mean, b.measured_mean);
+    EXPECT_EQ(a.positions_before, b.positions_before);
+    EXPECT_EQ(a.positions_after, b.positions_after);
+}
+
+std::string fixture(const std::string& name) { return std::string(LODLAB_TEST_DATA) + "/lodseq/" + name; }
+
+} // namespace
+
+TEST(LodSeq, ReadsVersion5FilesAsTheSequencesTheyHeld) {
+    // Written by the last lodlab that wrote version 5 (one weight and ratio slot per measure):
+    // `lodlab build bumpy_sphere.off --methods dclod,qem --blend dclod=95,tclod=60,vollod=20,pvlod=45`
+    // and `... --methods pvlod,fastest --blend (the same) --ratios auto --measure-samples 0`.
+    Mesh base = read_mesh(fixture("bumpy_sphere.off"));
+    MethodDescriptor blend;
+    std::string error;
+    ASSERT_TRUE(MethodDescriptor::parse_blend("dclod=95,tclod=60,vollod=20,pvlod=45", &blend, &error)) << error;
+    MethodDescriptor auto_blend = blend;
+    auto_blend.ratio_mode = RatioMode::Auto;
+    struct Case {
+        const char* file;
+        std::vector<MethodDescriptor> methods;
+        bool measured;
+    } cases[] = {
+        {"v5.lodseq", {MethodDescriptor::single(Measure::DCLOD), MethodDescriptor::single(Measure::QEM), blend}, true},
+        {"v5_blend.lodseq", {MethodDescriptor::single(Measure::PVLOD), MethodDescriptor::fastest_pvlod(), auto_blend},
+         false},
+    };
+    for (const Case& c : cases) {
+        SCOPED_TRACE(c.file);
+        LodFile old = read_lodseq(fixture(c.file));
+        ASSERT_EQ(old.base.positions, base.positions);
+        ASSERT_EQ(old.base.indices, base.indices);
+        ASSERT_EQ(old.sequences.size(), c.methods.size());
+        LodFile now;
+        now.base = base;
+        now.source_name = old.source_name;
+        now.filter = old.filter;
+        for (size_t i = 0; i < c.methods.size(); ++i) {
+            SimplifyOptions o;
+            o.method = c.methods[i];
+            ProgressiveSequence s = build_sequence(base, o);
+            if (c.measured) ASSERT_TRUE(measure_levels(LevelErrorMeter(base), base, &s));
+            expect_same_sequence(old.sequences[i], s);
+            now.sequences.push_back(std::move(s));
+        }
+        // Written again, it is version 6 and reads back the same.
+        std::string bytes = encode_lodseq(old);
+        uint32_t version;
+        std::memcpy(&version, bytes.data() + 8, 4);
+        EXPECT_EQ(version, 6u);
+        EXPECT_EQ(bytes, encode_lodseq(now));
+        LodFile again = decode_lodseq(bytes, "again.lodseq");
+        for (size_t i = 0; i < c.methods.size(); ++i)
+            expect_same_sequence(again.sequences[i], old.sequences[i]);
+    }
+}
+
+namespace {
+
+// Splices a section in before the trailing checksum and recomputes it (FNV-1a, 64 bit, as
+// docs/lodseq.md gives it).
+std::string with_section(const std::string& bytes, const char tag[4], const std::string& payload) {
+    std::string out = bytes.substr(0, bytes.size() - 8);
+    out.append(tag, 4);
+    uint64_t length = payload.size();
+    out.append(reinterpret_cast<const char*>(&length), 8);
+    out += payload;
+    uint64_t h = 1469598103934665603ull;
+    for (unsigned char ch : out)
+        h = (h ^ ch) * 1099511628211ull;
+    out.append(reinterpret_cast<const char*>(&h), 8);
+    return out;
+}
+
+} // namespace
+
+TEST(LodSeq, SkipsOptionalSectionsAndRefusesUnknownRequiredOnes) {
+    LodFile f = read_lodseq(fixture("v5.lodseq"));
+    std::string bytes = encode_lodseq(f);
+    LodFile g = decode_lodseq(with_section(bytes, "note", "written by a newer lodlab"), "x.lodseq");
+    ASSERT_EQ(g.sequences.size(), f.sequences.size());
+    expect_same_sequence(g.sequences[2], f.sequences[2]);
+    try {
+        decode_lodseq(with_section(bytes, "ATTR", "needed to draw it"), "x.lodseq");
+        ADD_FAILURE() << "accepted an unknown required section";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("unknown required section 'ATTR'"), std::string::npos) << e.what();
+    }
+    try {
+        decode_lodseq(with_section(bytes, "note", ""), "x.lodseq"); // empty is fine
+        std::string past = with_section(bytes, "note", "abc");
+        uint64_t huge = 1000;
+        std::memcpy(&past[past.size() - 8 - 3 - 8], &huge, 8);
+        uint64_t h = 1469598103934665603ull;
+        for (size_t i = 0; i + 8 < past.size(); ++i)
+            h = (h ^ (unsigned char)past[i]) * 1099511628211ull;
+        std::memcpy(&past[past.size() - 8], &h, 8);
+        decode_lodseq(past, "x.lodseq");
+        ADD_FAILURE() << "accepted a section that runs past the end";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("runs past the end"), std::string::npos) << e.what();
     }
 }

@@ -144,4 +144,9 @@ void derive_level_errors(ProgressiveSequence* seq) {
     derive(*seq, seq->measured_mean, &seq->lod_mean);
 }
 
+void derive_level_errors(LodFile* file) {
+    for (ProgressiveSequence& s : file->sequences)
+        derive_level_errors(&s);
+}
+
 } // namespace lod

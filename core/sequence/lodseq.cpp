@@ -1,7 +1,13 @@
-// lodlab core: reading and writing .lodseq files (docs/lodseq.md).
+// lodlab core: reading and writing .lodseq files. The byte layout is docs/lodseq.md.
+//
+// Version 6 is a header followed by tagged sections, each with its length, so that a reader
+// can skip what it does not know: a section whose tag starts with a lower-case letter is
+// optional (an older reader skips it), one with an upper-case letter is required (an older
+// reader refuses the file). The method is stored as the measures it uses, by name, so adding a
+// measure changes no layout. Version 5 files (one slot per measure, measured error inline) are
+// still read.
 #include "lodlab/io.h"
 #include "lodlab/lodseq.h"
-#include "lodlab/level_error.h"
 
 #include <cmath>
 #include <cstring>
@@ -9,14 +15,17 @@
 
 namespace lod {
 
-
 namespace {
 
 const char kMagic[8] = {'L', 'O', 'D', 'S', 'E', 'Q', '\r', '\n'};
-constexpr uint32_t kVersion = 5; // 2: per-level deviation estimate; 3: compact per-collapse counts;
-                                 // 4: 12 method weights (the named readings of issue 10), no build
-                                 //    time (the bytes depend on the input and options only);
-                                 // 5: measured error at a few levels (issue 12 §4)
+constexpr uint32_t kVersion = 6;
+constexpr uint32_t kOldestVersion = 5;
+constexpr int kVersion5MeasureCount = 12; // version 5 held one weight and one ratio per measure
+
+// Section tags (docs/lodseq.md).
+constexpr char kTagMesh[4] = {'M', 'E', 'S', 'H'};     // the filtered base mesh (required, first)
+constexpr char kTagSequence[4] = {'S', 'E', 'Q', 'N'}; // one progressive sequence (required)
+constexpr char kTagMeasured[4] = {'l', 'e', 'r', 'r'}; // measured error of one sequence (optional)
 
 uint64_t fnv1a(const void* data, size_t size, uint64_t h = 1469598103934665603ull) {
     const unsigned char* p = static_cast<const unsigned char*>(data);
@@ -70,6 +79,9 @@ public:
     }
     [[noreturn]] void fail(const std::string& problem) const { throw InputError(name_, "damaged .lodseq: " + problem); }
     size_t position() const { return pos_; }
+    void skip_to(size_t pos) { pos_ = pos; }
+    void set_end(size_t end) { end_ = end; }
+    size_t end() const { return end_; }
 
 private:
     template <typename T> std::vector<T> raw(const char* what, uint64_t n) {
@@ -85,6 +97,320 @@ private:
     const std::string& name_;
 };
 
+
+constexpr size_t kFilterFields = 10;
+
+void write_filter_report(Writer& w, const FilterReport& r) {
+    const uint64_t report[kFilterFields] = {r.input_vertex_count,  r.input_face_count,        r.polygon_count,
+                                            r.line_count,          r.degenerate_count,        r.duplicate_count,
+                                            r.welded_vertex_count, r.standalone_vertex_count, r.output_vertex_count,
+                                            r.output_triangle_count};
+    for (uint64_t x : report)
+        w.pod(x);
+}
+
+void read_filter_report(Reader& rd, FilterReport* r) {
+    size_t* fields[kFilterFields] = {&r->input_vertex_count,  &r->input_face_count,        &r->polygon_count,
+                                     &r->line_count,          &r->degenerate_count,        &r->duplicate_count,
+                                     &r->welded_vertex_count, &r->standalone_vertex_count, &r->output_vertex_count,
+                                     &r->output_triangle_count};
+    for (size_t* f : fields)
+        *f = size_t(rd.pod<uint64_t>("filter report"));
+}
+
+// The per-collapse arrays, the same in versions 5 and 6: the count, the orders, the targets,
+// corner and vanished-triangle counts per collapse (uint16 and uint8 instead of the replayer's
+// 32-bit prefix sums), the corners, and the error estimates.
+void write_collapses(Writer& w, const ProgressiveSequence& s) {
+    w.pod(uint64_t(s.collapse_count()));
+    w.array(s.vertex_order);
+    w.array(s.triangle_order);
+    w.array(s.target);
+    std::vector<uint16_t> corner_counts(s.collapse_count());
+    std::vector<uint8_t> dead_counts(s.collapse_count());
+    uint32_t live = s.triangle_count;
+    for (size_t i = 0; i < s.collapse_count(); ++i) {
+        uint32_t c = s.corner_offsets[i + 1] - s.corner_offsets[i], d = live - s.triangles_after[i];
+        // A fan is at most 2 x kMaxFanTriangles triangles, and a collapse removes 1 or 2.
+        if (c > UINT16_MAX || d > UINT8_MAX) throw std::logic_error("collapse record too large for .lodseq");
+        corner_counts[i] = uint16_t(c);
+        dead_counts[i] = uint8_t(d);
+        live = s.triangles_after[i];
+    }
+    w.array(corner_counts);
+    w.array(s.corners);
+    w.array(dead_counts);
+    w.array(s.error);
+    w.array(s.deviation);
+}
+
+void read_collapses(Reader& rd, uint32_t n, uint32_t f, ProgressiveSequence* out) {
+    ProgressiveSequence& s = *out;
+    uint64_t k = rd.pod<uint64_t>("collapse count");
+    if (k >= n) rd.fail("collapse count " + std::to_string(k) + " not below vertex count");
+    s.vertex_order = rd.array<uint32_t>("vertex order", n);
+    s.triangle_order = rd.array<uint32_t>("triangle order", f);
+    s.target = rd.array<uint32_t>("targets", k);
+    std::vector<uint16_t> corner_counts = rd.array<uint16_t>("corner counts", k);
+    s.corners = rd.array_any<uint32_t>("corners", uint64_t(f) * 3 * (k + 1));
+    std::vector<uint8_t> dead_counts = rd.array<uint8_t>("triangle counts", k);
+    s.corner_offsets.resize(k + 1);
+    s.corner_offsets[0] = 0;
+    s.triangles_after.resize(k);
+    uint64_t corner_sum = 0, live = f;
+    for (uint64_t i = 0; i < k; ++i) {
+        corner_sum += corner_counts[i];
+        if (corner_sum > s.corners.size()) rd.fail("bad corner counts");
+        s.corner_offsets[i + 1] = uint32_t(corner_sum);
+        if (dead_counts[i] == 0 || dead_counts[i] > live) rd.fail("bad triangle counts");
+        live -= dead_counts[i];
+        s.triangles_after[i] = uint32_t(live);
+    }
+    s.error = rd.array<float>("errors", k);
+    s.deviation = rd.array<float>("deviations", k);
+}
+
+void write_measured(Writer& w, const ProgressiveSequence& s) {
+    w.array(s.measured_levels);
+    w.array(s.measured_max);
+    w.array(s.measured_mean);
+}
+
+void read_measured(Reader& rd, ProgressiveSequence* s) {
+    s->measured_levels = rd.array_any<uint32_t>("measured levels", s->collapse_count());
+    s->measured_max = rd.array<float>("measured errors", s->measured_levels.size());
+    s->measured_mean = rd.array<float>("measured errors", s->measured_levels.size());
+}
+
+void write_positions(Writer& w, const ProgressiveSequence& s) {
+    w.array(s.positions_before);
+    w.array(s.positions_after);
+}
+
+void read_positions(Reader& rd, ProgressiveSequence* s) {
+    s->positions_before = rd.array_any<float>("positions before", 3 * uint64_t(s->collapse_count()));
+    s->positions_after = rd.array<float>("positions after", s->positions_before.size());
+    if (!s->positions_before.empty() && s->positions_before.size() != 3 * s->collapse_count())
+        rd.fail("bad QEM position arrays");
+}
+
+// Version 6's method: ratio mode, the Fastest flag, then each measure it uses by name with its
+// weight and ratio. The ratio of a measure with weight 0 never enters a cost; it is set back to
+// the value the engine leaves it at.
+void write_method(Writer& w, const ProgressiveSequence& s) {
+    w.pod(uint8_t(s.method.ratio_mode));
+    w.pod(uint8_t(s.method.fastest));
+    w.pod(uint32_t(s.method.active_count()));
+    for (int m = 0; m < kMeasureCount; ++m) {
+        if (!(s.method.weights[m] > 0)) continue;
+        w.string(measure_info(Measure(m)).name);
+        w.pod(s.method.weights[m]);
+        w.pod(s.ratios[m]);
+    }
+}
+
+void read_method(Reader& rd, ProgressiveSequence* s) {
+    uint8_t mode = rd.pod<uint8_t>("method"), fastest = rd.pod<uint8_t>("method");
+    if (mode > 1 || fastest > 1) rd.fail("bad method descriptor");
+    s->method.ratio_mode = RatioMode(mode);
+    s->method.fastest = fastest != 0;
+    uint32_t count = rd.pod<uint32_t>("method");
+    if (count == 0 || count > uint32_t(kMeasureCount)) rd.fail("bad method descriptor");
+    for (uint32_t i = 0; i < count; ++i) {
+        std::string name = rd.string("method");
+        Measure m;
+        if (!parse_measure(name, &m)) rd.fail("unknown measure '" + name + "' (written by a newer lodlab?)");
+        double weight = rd.pod<double>("method"), ratio = rd.pod<double>("method");
+        if (!std::isfinite(weight) || !(weight > 0) || s->method.weights[int(m)] > 0) rd.fail("bad method weight");
+        if (!std::isfinite(ratio)) rd.fail("bad method ratio");
+        s->method.weights[int(m)] = weight;
+        s->ratios[int(m)] = ratio;
+    }
+    for (int m = 0; m < kMeasureCount; ++m)
+        if (!(s->method.weights[m] > 0)) s->ratios[m] = unused_measure_ratio(s->method, Measure(m));
+}
+
+// Version 5's method: a weight and a ratio for each of its 12 measures, in Measure order.
+void read_method_v5(Reader& rd, ProgressiveSequence* s) {
+    static_assert(kMeasureCount >= kVersion5MeasureCount, "version 5 measures must keep their ids");
+    for (int m = 0; m < kVersion5MeasureCount; ++m) {
+        double x = rd.pod<double>("method");
+        if (!std::isfinite(x) || x < 0) rd.fail("bad method weight");
+        s->method.weights[m] = x;
+    }
+    uint8_t mode = rd.pod<uint8_t>("method"), fastest = rd.pod<uint8_t>("method");
+    if (mode > 1 || fastest > 1 || s->method.active_count() == 0) rd.fail("bad method descriptor");
+    s->method.ratio_mode = RatioMode(mode);
+    s->method.fastest = fastest != 0;
+    for (int m = 0; m < kVersion5MeasureCount; ++m)
+        s->ratios[m] = rd.pod<double>("ratios");
+}
+
+// Every count and index of a decoded sequence against its base mesh: permutations, targets
+// below the removed vertex, monotone counts, corners inside the live triangles, and one replay
+// to the coarsest level.
+void validate_sequence(const Mesh& base, const ProgressiveSequence& s, const Reader& rd) {
+    const uint32_t n = s.vertex_count, f = s.triangle_count;
+    const uint64_t k = s.collapse_count();
+    for (size_t j = 0; j < s.measured_levels.size(); ++j) {
+        uint32_t level = s.measured_levels[j];
+        if (level == 0 || level > k || (j > 0 && level <= s.measured_levels[j - 1]))
+            rd.fail("measured levels are not increasing levels of the sequence");
+        if (!std::isfinite(s.measured_max[j]) || s.measured_max[j] < 0 || !std::isfinite(s.measured_mean[j]) ||
+            s.measured_mean[j] < 0)
+            rd.fail("bad measured error");
+    }
+    std::vector<uint8_t> seen(std::max(n, f), 0);
+    for (uint32_t v : s.vertex_order) {
+        if (v >= n || seen[v]) rd.fail("vertex order is not a permutation");
+        seen[v] = 1;
+    }
+    std::fill(seen.begin(), seen.end(), 0);
+    for (uint32_t t : s.triangle_order) {
+        if (t >= f || seen[t]) rd.fail("triangle order is not a permutation");
+        seen[t] = 1;
+    }
+    if (s.corner_offsets[0] != 0 || s.corner_offsets[k] != s.corners.size()) rd.fail("bad corner offsets");
+    uint32_t prev_tri = f;
+    for (uint64_t i = 0; i < k; ++i) {
+        uint32_t removed = n - 1 - uint32_t(i);
+        if (s.target[i] >= removed)
+            rd.fail("collapse " + std::to_string(i) + " targets a vertex that is already removed");
+        if (s.corner_offsets[i + 1] < s.corner_offsets[i]) rd.fail("bad corner offsets");
+        if (s.triangles_after[i] > prev_tri) rd.fail("triangle counts increase");
+        prev_tri = s.triangles_after[i];
+        if (!std::isfinite(s.error[i]) || s.error[i] < 0 || !std::isfinite(s.deviation[i]) || s.deviation[i] < 0 ||
+            (i > 0 && (s.error[i] < s.error[i - 1] || s.deviation[i] < s.deviation[i - 1])))
+            rd.fail("bad error value");
+        for (uint32_t c = s.corner_offsets[i]; c < s.corner_offsets[i + 1]; ++c)
+            if (s.corners[c] >= 3 * s.triangles_after[i]) rd.fail("corner outside the live triangles");
+    }
+    for (float x : s.positions_after)
+        if (!std::isfinite(x)) rd.fail("non-finite position");
+    // Replaying to the coarsest level must only reference live vertices.
+    std::vector<float> pos;
+    std::vector<uint32_t> idx;
+    initial_buffers(base, s, &pos, &idx);
+    for (uint64_t i = 0; i < k; ++i) {
+        uint32_t removed = n - 1 - uint32_t(i);
+        for (uint32_t c = s.corner_offsets[i]; c < s.corner_offsets[i + 1]; ++c) {
+            if (idx[s.corners[c]] != removed)
+                rd.fail("collapse " + std::to_string(i) + " rewrites a corner of another vertex");
+            idx[s.corners[c]] = s.target[i];
+        }
+    }
+    for (size_t j = 0; j < 3 * size_t(k == 0 ? f : s.triangles_after[k - 1]); ++j)
+        if (idx[j] >= n - k) rd.fail("coarsest level references a removed vertex");
+}
+
+// The base mesh and what came with it: counts, hash, source name, filter report, arrays.
+void write_base(Writer& w, const LodFile& file) {
+    w.pod(uint32_t(file.base.vertex_count()));
+    w.pod(uint32_t(file.base.triangle_count()));
+    w.pod(mesh_hash(file.base));
+    w.string(file.source_name);
+    write_filter_report(w, file.filter);
+    w.array(file.base.positions);
+    w.array(file.base.indices);
+}
+
+void read_base_arrays(Reader& rd, uint32_t n, uint32_t f, uint64_t hash, LodFile* file) {
+    file->base.positions = rd.array<float>("positions", uint64_t(n) * 3);
+    file->base.indices = rd.array<uint32_t>("indices", uint64_t(f) * 3);
+    for (uint32_t i : file->base.indices)
+        if (i >= n) rd.fail("base mesh index out of range");
+    for (float x : file->base.positions)
+        if (!std::isfinite(x)) rd.fail("non-finite position");
+    if (mesh_hash(file->base) != hash) rd.fail("base mesh hash mismatch");
+}
+
+void begin_section(Writer& w, const char tag[4], size_t* length_at) {
+    w.bytes.append(tag, 4);
+    *length_at = w.bytes.size();
+    w.pod(uint64_t(0));
+}
+
+void end_section(Writer& w, size_t length_at) {
+    uint64_t length = w.bytes.size() - length_at - 8;
+    std::memcpy(&w.bytes[length_at], &length, 8);
+}
+
+LodFile decode_v5(Reader& rd) {
+    LodFile file;
+    uint32_t n = rd.pod<uint32_t>("header");
+    uint32_t f = rd.pod<uint32_t>("header");
+    uint32_t methods = rd.pod<uint32_t>("header");
+    uint64_t hash = rd.pod<uint64_t>("header");
+    if (methods > 64) rd.fail("absurd method count " + std::to_string(methods));
+    file.source_name = rd.string("source name");
+    read_filter_report(rd, &file.filter);
+    read_base_arrays(rd, n, f, hash, &file);
+    for (uint32_t m = 0; m < methods; ++m) {
+        ProgressiveSequence s;
+        s.vertex_count = n;
+        s.triangle_count = f;
+        read_method_v5(rd, &s);
+        read_collapses(rd, n, f, &s);
+        read_measured(rd, &s);
+        read_positions(rd, &s);
+        validate_sequence(file.base, s, rd);
+        file.sequences.push_back(std::move(s));
+    }
+    return file;
+}
+
+LodFile decode_v6(Reader& rd) {
+    LodFile file;
+    bool have_base = false;
+    uint32_t n = 0, f = 0;
+    size_t body = rd.end();
+    while (rd.position() < body) {
+        char tag[4];
+        for (char& c : tag)
+            c = char(rd.pod<uint8_t>("section tag"));
+        uint64_t length = rd.pod<uint64_t>("section length");
+        if (length > body - rd.position()) rd.fail("section '" + std::string(tag, 4) + "' runs past the end");
+        size_t end = rd.position() + size_t(length);
+        rd.set_end(end);
+        if (std::memcmp(tag, kTagMesh, 4) == 0) {
+            if (have_base) rd.fail("two base meshes");
+            n = rd.pod<uint32_t>("base mesh");
+            f = rd.pod<uint32_t>("base mesh");
+            uint64_t hash = rd.pod<uint64_t>("base mesh");
+            file.source_name = rd.string("source name");
+            read_filter_report(rd, &file.filter);
+            read_base_arrays(rd, n, f, hash, &file);
+            have_base = true;
+        } else if (!have_base) {
+            rd.fail("the base mesh is not the first section");
+        } else if (std::memcmp(tag, kTagSequence, 4) == 0) {
+            if (file.sequences.size() >= 64) rd.fail("absurd method count");
+            ProgressiveSequence s;
+            s.vertex_count = n;
+            s.triangle_count = f;
+            read_method(rd, &s);
+            read_collapses(rd, n, f, &s);
+            read_positions(rd, &s);
+            file.sequences.push_back(std::move(s));
+        } else if (std::memcmp(tag, kTagMeasured, 4) == 0) {
+            uint32_t which = rd.pod<uint32_t>("measured error");
+            if (which >= file.sequences.size() || file.sequences[which].measured())
+                rd.fail("measured error for no sequence");
+            read_measured(rd, &file.sequences[which]);
+        } else if (std::islower((unsigned char)tag[0])) {
+            rd.skip_to(end); // optional, from a newer lodlab
+        } else {
+            rd.fail("unknown required section '" + std::string(tag, 4) + "' (written by a newer lodlab?)");
+        }
+        if (rd.position() != end) rd.fail("section '" + std::string(tag, 4) + "' has trailing bytes");
+        rd.set_end(body);
+    }
+    if (!have_base) rd.fail("no base mesh");
+    for (const ProgressiveSequence& s : file.sequences)
+        validate_sequence(file.base, s, rd);
+    return file;
+}
+
 } // namespace
 
 uint64_t mesh_hash(const Mesh& mesh) {
@@ -96,54 +422,23 @@ std::string encode_lodseq(const LodFile& file) {
     Writer w;
     w.bytes.append(kMagic, 8);
     w.pod(kVersion);
-    w.pod(uint32_t(file.base.vertex_count()));
-    w.pod(uint32_t(file.base.triangle_count()));
-    w.pod(uint32_t(file.sequences.size()));
-    w.pod(mesh_hash(file.base));
-    w.string(file.source_name);
-    const FilterReport& r = file.filter;
-    uint64_t report[10] = {r.input_vertex_count,   r.input_face_count,        r.polygon_count,
-                           r.line_count,           r.degenerate_count,        r.duplicate_count,
-                           r.welded_vertex_count,  r.standalone_vertex_count, r.output_vertex_count,
-                           r.output_triangle_count};
-    for (uint64_t x : report)
-        w.pod(x);
-    w.array(file.base.positions);
-    w.array(file.base.indices);
+    size_t length_at;
+    begin_section(w, kTagMesh, &length_at);
+    write_base(w, file);
+    end_section(w, length_at);
     for (const ProgressiveSequence& s : file.sequences) {
-        for (double x : s.method.weights)
-            w.pod(x);
-        w.pod(uint8_t(s.method.ratio_mode));
-        w.pod(uint8_t(s.method.fastest));
-        for (double x : s.ratios)
-            w.pod(x);
-        w.pod(uint64_t(s.collapse_count()));
-        w.array(s.vertex_order);
-        w.array(s.triangle_order);
-        w.array(s.target);
-        // Per collapse, the number of corners that switch (uint16: a fan is at most
-        // 2 x 512 triangles) and of triangles that vanish (uint8: 1 or 2) instead of the
-        // 32-bit prefix sums the replayer uses: 5 bytes less per collapse.
-        std::vector<uint16_t> corner_counts(s.collapse_count());
-        std::vector<uint8_t> dead_counts(s.collapse_count());
-        uint32_t live = s.triangle_count;
-        for (size_t i = 0; i < s.collapse_count(); ++i) {
-            uint32_t c = s.corner_offsets[i + 1] - s.corner_offsets[i], d = live - s.triangles_after[i];
-            if (c > UINT16_MAX || d > UINT8_MAX) throw std::logic_error("collapse record too large for .lodseq");
-            corner_counts[i] = uint16_t(c);
-            dead_counts[i] = uint8_t(d);
-            live = s.triangles_after[i];
-        }
-        w.array(corner_counts);
-        w.array(s.corners);
-        w.array(dead_counts);
-        w.array(s.error);
-        w.array(s.deviation);
-        w.array(s.measured_levels);
-        w.array(s.measured_max);
-        w.array(s.measured_mean);
-        w.array(s.positions_before);
-        w.array(s.positions_after);
+        begin_section(w, kTagSequence, &length_at);
+        write_method(w, s);
+        write_collapses(w, s);
+        write_positions(w, s);
+        end_section(w, length_at);
+    }
+    for (size_t i = 0; i < file.sequences.size(); ++i) {
+        if (!file.sequences[i].measured()) continue;
+        begin_section(w, kTagMeasured, &length_at);
+        w.pod(uint32_t(i));
+        write_measured(w, file.sequences[i]);
+        end_section(w, length_at);
     }
     uint64_t checksum = fnv1a(w.bytes.data(), w.bytes.size());
     w.pod(checksum);
@@ -156,9 +451,9 @@ LodFile decode_lodseq(const std::string& bytes, const std::string& name) {
     if (bytes.size() < 8 + 4 + 8) throw InputError(name, "damaged .lodseq: truncated header");
     uint32_t version;
     std::memcpy(&version, bytes.data() + 8, 4);
-    if (version != kVersion)
-        throw InputError(name, ".lodseq version " + std::to_string(version) +
-                                   " is not supported (this lodlab reads version " + std::to_string(kVersion) + ")");
+    if (version < kOldestVersion || version > kVersion)
+        throw InputError(name, ".lodseq version " + std::to_string(version) + " is not supported (this lodlab reads " +
+                                   std::to_string(kOldestVersion) + " to " + std::to_string(kVersion) + ")");
     size_t body = bytes.size() - 8;
     uint64_t stored;
     std::memcpy(&stored, bytes.data() + body, 8);
@@ -168,132 +463,7 @@ LodFile decode_lodseq(const std::string& bytes, const std::string& name) {
     Reader rd(bytes, body, name);
     rd.pod<uint64_t>("magic");
     rd.pod<uint32_t>("version");
-    LodFile file;
-    uint32_t n = rd.pod<uint32_t>("header");
-    uint32_t f = rd.pod<uint32_t>("header");
-    uint32_t methods = rd.pod<uint32_t>("header");
-    uint64_t hash = rd.pod<uint64_t>("header");
-    if (methods > 64) rd.fail("absurd method count " + std::to_string(methods));
-    file.source_name = rd.string("source name");
-    uint64_t report[10];
-    for (uint64_t& x : report)
-        x = rd.pod<uint64_t>("filter report");
-    FilterReport& r = file.filter;
-    r.input_vertex_count = report[0];
-    r.input_face_count = report[1];
-    r.polygon_count = report[2];
-    r.line_count = report[3];
-    r.degenerate_count = report[4];
-    r.duplicate_count = report[5];
-    r.welded_vertex_count = report[6];
-    r.standalone_vertex_count = report[7];
-    r.output_vertex_count = report[8];
-    r.output_triangle_count = report[9];
-    file.base.positions = rd.array<float>("positions", uint64_t(n) * 3);
-    file.base.indices = rd.array<uint32_t>("indices", uint64_t(f) * 3);
-    for (uint32_t i : file.base.indices)
-        if (i >= n) rd.fail("base mesh index out of range");
-    for (float x : file.base.positions)
-        if (!std::isfinite(x)) rd.fail("non-finite position");
-    if (mesh_hash(file.base) != hash) rd.fail("base mesh hash mismatch");
-    for (uint32_t m = 0; m < methods; ++m) {
-        ProgressiveSequence s;
-        s.vertex_count = n;
-        s.triangle_count = f;
-        for (double& x : s.method.weights) {
-            x = rd.pod<double>("method");
-            if (!std::isfinite(x) || x < 0) rd.fail("bad method weight");
-        }
-        uint8_t mode = rd.pod<uint8_t>("method"), fastest = rd.pod<uint8_t>("method");
-        if (mode > 1 || fastest > 1 || s.method.active_count() == 0) rd.fail("bad method descriptor");
-        s.method.ratio_mode = RatioMode(mode);
-        s.method.fastest = fastest != 0;
-        for (double& x : s.ratios)
-            x = rd.pod<double>("ratios");
-        s.build_seconds = 0; // not stored: a file is the same bytes however and wherever it was built
-        uint64_t k = rd.pod<uint64_t>("collapse count");
-        if (k >= n) rd.fail("collapse count " + std::to_string(k) + " not below vertex count");
-        s.vertex_order = rd.array<uint32_t>("vertex order", n);
-        s.triangle_order = rd.array<uint32_t>("triangle order", f);
-        s.target = rd.array<uint32_t>("targets", k);
-        std::vector<uint16_t> corner_counts = rd.array<uint16_t>("corner counts", k);
-        s.corners = rd.array_any<uint32_t>("corners", uint64_t(f) * 3 * (k + 1));
-        std::vector<uint8_t> dead_counts = rd.array<uint8_t>("triangle counts", k);
-        s.corner_offsets.resize(k + 1);
-        s.corner_offsets[0] = 0;
-        s.triangles_after.resize(k);
-        uint64_t corner_sum = 0, live = f;
-        for (uint64_t i = 0; i < k; ++i) {
-            corner_sum += corner_counts[i];
-            if (corner_sum > s.corners.size()) rd.fail("bad corner counts");
-            s.corner_offsets[i + 1] = uint32_t(corner_sum);
-            if (dead_counts[i] == 0 || dead_counts[i] > live) rd.fail("bad triangle counts");
-            live -= dead_counts[i];
-            s.triangles_after[i] = uint32_t(live);
-        }
-        s.error = rd.array<float>("errors", k);
-        s.deviation = rd.array<float>("deviations", k);
-        s.measured_levels = rd.array_any<uint32_t>("measured levels", k);
-        s.measured_max = rd.array<float>("measured errors", s.measured_levels.size());
-        s.measured_mean = rd.array<float>("measured errors", s.measured_levels.size());
-        for (size_t j = 0; j < s.measured_levels.size(); ++j) {
-            uint32_t level = s.measured_levels[j];
-            if (level == 0 || level > k || (j > 0 && level <= s.measured_levels[j - 1]))
-                rd.fail("measured levels are not increasing levels of the sequence");
-            if (!std::isfinite(s.measured_max[j]) || s.measured_max[j] < 0 || !std::isfinite(s.measured_mean[j]) ||
-                s.measured_mean[j] < 0)
-                rd.fail("bad measured error");
-        }
-        s.positions_before = rd.array_any<float>("positions before", 3 * k);
-        s.positions_after = rd.array<float>("positions after", s.positions_before.size());
-        if (!s.positions_before.empty() && s.positions_before.size() != 3 * k) rd.fail("bad QEM position arrays");
-        // Validate: permutations, targets below the removed vertex, monotone counts, corners.
-        std::vector<uint8_t> seen(std::max(n, f), 0);
-        for (uint32_t v : s.vertex_order) {
-            if (v >= n || seen[v]) rd.fail("vertex order is not a permutation");
-            seen[v] = 1;
-        }
-        std::fill(seen.begin(), seen.end(), 0);
-        for (uint32_t t : s.triangle_order) {
-            if (t >= f || seen[t]) rd.fail("triangle order is not a permutation");
-            seen[t] = 1;
-        }
-        if (s.corner_offsets[0] != 0 || s.corner_offsets[k] != s.corners.size()) rd.fail("bad corner offsets");
-        uint32_t prev_tri = f;
-        for (uint64_t i = 0; i < k; ++i) {
-            uint32_t removed = n - 1 - uint32_t(i);
-            if (s.target[i] >= removed)
-                rd.fail("collapse " + std::to_string(i) + " targets a vertex that is already removed");
-            if (s.corner_offsets[i + 1] < s.corner_offsets[i]) rd.fail("bad corner offsets");
-            if (s.triangles_after[i] > prev_tri) rd.fail("triangle counts increase");
-            prev_tri = s.triangles_after[i];
-            if (!std::isfinite(s.error[i]) || s.error[i] < 0 || !std::isfinite(s.deviation[i]) || s.deviation[i] < 0 ||
-                (i > 0 && (s.error[i] < s.error[i - 1] || s.deviation[i] < s.deviation[i - 1])))
-                rd.fail("bad error value");
-            for (uint32_t c = s.corner_offsets[i]; c < s.corner_offsets[i + 1]; ++c)
-                if (s.corners[c] >= 3 * s.triangles_after[i]) rd.fail("corner outside the live triangles");
-        }
-        for (float x : s.positions_after)
-            if (!std::isfinite(x)) rd.fail("non-finite position");
-        // Replaying to the coarsest level must only reference live vertices; check once.
-        {
-            std::vector<float> pos;
-            std::vector<uint32_t> idx;
-            initial_buffers(file.base, s, &pos, &idx);
-            for (uint64_t i = 0; i < k; ++i) {
-                uint32_t removed = n - 1 - uint32_t(i);
-                for (uint32_t c = s.corner_offsets[i]; c < s.corner_offsets[i + 1]; ++c) {
-                    if (idx[s.corners[c]] != removed)
-                        rd.fail("collapse " + std::to_string(i) + " rewrites a corner of another vertex");
-                    idx[s.corners[c]] = s.target[i];
-                }
-            }
-            for (size_t j = 0; j < 3 * size_t(k == 0 ? f : s.triangles_after[k - 1]); ++j)
-                if (idx[j] >= n - k) rd.fail("coarsest level references a removed vertex");
-        }
-        derive_level_errors(&s);
-        file.sequences.push_back(std::move(s));
-    }
+    LodFile file = version == 5 ? decode_v5(rd) : decode_v6(rd);
     if (rd.position() != body) rd.fail("trailing bytes");
     return file;
 }

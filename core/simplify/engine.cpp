@@ -340,9 +340,8 @@ void Engine::init(CollapseTrace& trace) {
     legality_.init(mesh_, options_, pure_qem_);
     if (legality_.checks_folds()) banned_.assign(mesh_.vertex_count, kNone);
     if (legality_.penalises()) deferred_cost_.assign(mesh_.vertex_count, 0.0);
-    bool single = method.active_count() == 1;
     for (int m = 0; m < kMeasureCount; ++m) {
-        trace.ratios[m] = single ? 1.0 : measure_info(Measure(m)).paper_ratio;
+        trace.ratios[m] = initial_ratio(method, Measure(m));
         weight_[m] = p[m] * trace.ratios[m];
     }
     if (p[int(Measure::QEM)] > 0) quadric_ = vertex_quadrics(mesh_);

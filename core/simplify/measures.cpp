@@ -102,6 +102,15 @@ bool MethodDescriptor::parse_blend(const std::string& list, MethodDescriptor* ou
     return true;
 }
 
+double initial_ratio(const MethodDescriptor& method, Measure m) {
+    return method.active_count() == 1 ? 1.0 : measure_info(m).paper_ratio;
+}
+
+double unused_measure_ratio(const MethodDescriptor& method, Measure m) {
+    // engine.cpp's auto_ratios() sets the unused measures' ratios to 1.
+    return method.ratio_mode == RatioMode::Auto && method.active_count() != 1 ? 1.0 : initial_ratio(method, m);
+}
+
 bool parse_method(const std::string& method, const std::string& blend, const std::string& ratios, MethodDescriptor* out,
                   std::string* error) {
     if (!method.empty() && !blend.empty()) {

@@ -9,6 +9,7 @@
 // rescaled to pass through both measurements (our construction; see README *Automatic LOD*).
 #pragma once
 
+#include "lodlab/lodseq.h"
 #include "lodlab/metro.h"
 #include "lodlab/sequence.h"
 
@@ -67,7 +68,10 @@ bool measure_levels(const LevelErrorMeter& meter, const Mesh& base, ProgressiveS
 /// Fills seq->lod_max and seq->lod_mean (one entry per collapse) from the stored readings: the
 /// readings made non-decreasing (a running maximum), level 0 at zero, and between two measured
 /// levels the deviation estimate's shape rescaled through both (linear in the level where the
-/// estimate is flat). Clears them when the sequence holds no reading. decode_lodseq() calls it.
+/// estimate is flat). Clears them when the sequence holds no reading. measure_levels() calls it;
+/// call it after reading a .lodseq.
 void derive_level_errors(ProgressiveSequence* seq);
+/// The same for every sequence of a file.
+void derive_level_errors(LodFile* file);
 
 } // namespace lod

@@ -21,10 +21,13 @@ struct LodFile {
 /// 64-bit FNV-1a of the base mesh's arrays; stored in .lodseq to tie sequences to their mesh.
 uint64_t mesh_hash(const Mesh& mesh);
 
-/// Serialises: magic "LODSEQ\r\n", version, counts, the base mesh and its hash, per method the
-/// descriptor and arrays, and a trailing FNV-1a checksum of everything before it.
+/// Serialises (version 6, docs/lodseq.md): magic "LODSEQ\r\n", version, then tagged sections
+/// (the base mesh and its hash, one per sequence, the measured errors), and a trailing FNV-1a
+/// checksum of everything before it.
 std::string encode_lodseq(const LodFile& file);
-/// Parses and validates every count and index; throws InputError("NAME: problem").
+/// Parses and validates every count and index; throws InputError("NAME: problem"). Reads
+/// versions 5 and 6. Returns the stored data only: the per-level errors that automatic LOD uses
+/// are derived from it by derive_level_errors() (lodlab/level_error.h).
 LodFile decode_lodseq(const std::string& bytes, const std::string& name);
 
 void write_lodseq(const std::string& path, const LodFile& file);

@@ -72,6 +72,13 @@ struct MethodDescriptor {
     std::string name() const;
 };
 
+/// r_m as the engine starts from it (paper §6, Table 1): 1 for a single measure, Table 1's
+/// ratio in a blend. `--ratios auto` then replaces it for the measures the blend uses.
+double initial_ratio(const MethodDescriptor& method, Measure m);
+/// r_m of a measure `method` does not use (weight 0) as the engine leaves it: it never enters a
+/// cost, and .lodseq stores only the ratios of the measures used.
+double unused_measure_ratio(const MethodDescriptor& method, Measure m);
+
 /// Parses what a user names as a method, for every front end (lodlab, lodview): `blend` (a
 /// "name=weight,..." list) when given, else `method` ("fastest", or a measure name; empty:
 /// dclod), with `ratios` "paper" or "auto". Returns false and sets *error on a bad name or list.
