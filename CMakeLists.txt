@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.16)
-project(lodlab VERSION 0.1.0 LANGUAGES C CXX)
+project(lodlab VERSION 0.2.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -24,16 +24,27 @@ if(LODLAB_FUZZ)
 endif()
 
 # One warning set for every target, lodlab's own and the sources it compiles from packages
-# (glad's generated loader, ImGui's backends): the build must stay free of warnings.
+# (glad's generated loader, ImGui's backends): the build must stay free of warnings, and CI
+# builds with LODLAB_WERROR=ON.
+option(LODLAB_WERROR "Treat warnings as errors" OFF)
 add_library(lodlab_warnings INTERFACE)
-target_compile_options(lodlab_warnings INTERFACE -Wall -Wextra)
+target_compile_options(lodlab_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                       $<$<BOOL:${LODLAB_WERROR}>:-Werror>)
+# The sources compiled from packages (glad's loader, ImGui's backends) get all but -Wconversion,
+# which ImGui 1.86's backends trip (int to float in their mouse and viewport code).
+add_library(lodlab_package_warnings INTERFACE)
+target_compile_options(lodlab_package_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+                       $<$<BOOL:${LODLAB_WERROR}>:-Werror>)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
 
 find_package(CLI11 REQUIRED)
 find_package(tinyobjloader REQUIRED) # Debian: libtinyobjloader-dev (float build, libtinyobjloader.so)
 find_package(Threads REQUIRED)
 
 # ---- core: no GL, GLFW or ImGui ---------------------------------------------------------
-add_library(lodcore STATIC
+set(LODLAB_CORE_SOURCES
   core/util/parallel.cpp
   core/io/mesh.cpp
   core/io/files.cpp
@@ -57,18 +68,38 @@ add_library(lodcore STATIC
   core/sequence/lod_select.cpp
   core/sequence/level_error.cpp
 )
-target_include_directories(lodcore PUBLIC core/include PRIVATE core)
-target_link_libraries(lodcore PRIVATE tinyobjloader::tinyobjloader PUBLIC Threads::Threads)
+# The version header, generated into the build tree and installed with the public headers.
+configure_file(core/include/lodlab/version.h.in ${CMAKE_BINARY_DIR}/generated/include/lodlab/version.h @ONLY)
+# Compiled once (position-independent), linked twice: lodlab::core (static, what lodlab and
+# lodview link) and lodlab::core_shared, both liblodlab.
+add_library(lodcore_objects OBJECT ${LODLAB_CORE_SOURCES})
+set_target_properties(lodcore_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(lodcore_objects PUBLIC core/include ${CMAKE_BINARY_DIR}/generated/include PRIVATE core)
+target_link_libraries(lodcore_objects PRIVATE lodlab_warnings)
+target_link_libraries(lodcore_objects PRIVATE tinyobjloader::tinyobjloader Threads::Threads)
+add_library(lodcore STATIC $<TARGET_OBJECTS:lodcore_objects>)
+add_library(lodcore_shared SHARED $<TARGET_OBJECTS:lodcore_objects>)
+foreach(lib lodcore lodcore_shared)
+  target_include_directories(${lib} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/core/include> $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(${lib} PRIVATE tinyobjloader::tinyobjloader PUBLIC Threads::Threads)
+  target_compile_features(${lib} PUBLIC cxx_std_17)
+endforeach()
+set_target_properties(lodcore PROPERTIES OUTPUT_NAME lodlab EXPORT_NAME core)
+set_target_properties(lodcore_shared PROPERTIES OUTPUT_NAME lodlab EXPORT_NAME core_shared
+                      VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+add_library(lodlab::core ALIAS lodcore)
+add_library(lodlab::core_shared ALIAS lodcore_shared)
 # What the bench and the white-box tests see beyond the public headers: core's private modules.
 add_library(lodcore_internal INTERFACE)
 target_include_directories(lodcore_internal INTERFACE core)
 target_link_libraries(lodcore_internal INTERFACE lodcore)
-target_link_libraries(lodcore PRIVATE lodlab_warnings)
 
 # ---- app: what lodlab, lodview and lodlab bench share (progress, JSON, paths, background builds)
 add_library(lodapp STATIC app/cli_support.cpp app/build_queue.cpp app/boundary_tracker.cpp app/bench_stats.cpp)
 target_include_directories(lodapp PUBLIC app)
-target_link_libraries(lodapp PUBLIC lodcore PRIVATE lodcore_internal lodlab_warnings)
+target_link_libraries(lodapp PUBLIC lodcore CLI11::CLI11 PRIVATE lodcore_internal lodlab_warnings)
 
 # ---- app: the lodlab CLI ----------------------------------------------------------------
 add_executable(lodlab app/lodlab.cpp)
@@ -90,26 +121,32 @@ if(LODLAB_BUILD_VIEWER)
     COMMENT "glad: generating the OpenGL 3.3 core loader")
   add_library(glad STATIC ${GLAD_DIR}/src/gl.c)
   target_include_directories(glad PUBLIC ${GLAD_DIR}/include)
-  target_link_libraries(glad PRIVATE lodlab_warnings)
+  target_link_libraries(glad PRIVATE lodlab_package_warnings)
   # The shaders in shaders/ are compiled into the binary.
   add_custom_command(
     OUTPUT ${CMAKE_BINARY_DIR}/generated/shader_sources.h
     COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_BINARY_DIR}/generated/shader_sources.h -DDIR=${CMAKE_SOURCE_DIR}/shaders
             -P ${CMAKE_SOURCE_DIR}/cmake/embed_shaders.cmake
     DEPENDS ${CMAKE_SOURCE_DIR}/shaders/mesh.vert ${CMAKE_SOURCE_DIR}/shaders/mesh.frag ${CMAKE_SOURCE_DIR}/cmake/embed_shaders.cmake)
+  # Dear ImGui's GLFW and OpenGL 3 backends: Debian's libimgui-dev ships them as sources only.
   set(IMGUI_BACKENDS /usr/share/doc/libimgui-dev/examples/backends)
-  add_executable(lodview app/lodview.cpp app/viewer_app.cpp app/input_queue.cpp app/renderer.cpp app/headless.cpp
-                 ${IMGUI_BACKENDS}/imgui_impl_glfw.cpp ${IMGUI_BACKENDS}/imgui_impl_opengl3.cpp
-                 ${CMAKE_BINARY_DIR}/generated/shader_sources.h)
+  foreach(backend imgui_impl_glfw.cpp imgui_impl_opengl3.cpp)
+    if(NOT EXISTS ${IMGUI_BACKENDS}/${backend})
+      message(FATAL_ERROR "lodview: ${IMGUI_BACKENDS}/${backend} is missing; install libimgui-dev (bash scripts/bootstrap.sh does), or configure with -DLODLAB_BUILD_VIEWER=OFF")
+    endif()
+  endforeach()
+  add_library(imgui_backends STATIC ${IMGUI_BACKENDS}/imgui_impl_glfw.cpp ${IMGUI_BACKENDS}/imgui_impl_opengl3.cpp)
+  target_include_directories(imgui_backends PUBLIC /usr/include/imgui/backends)
   # ImGui's OpenGL 3 backend loads GL through glad too, not through its bundled imgl3w loader:
   # one loader for the program, and 1.86's imgl3w writes one pointer past its table (54 names,
   # 53 slots), which UndefinedBehaviorSanitizer stops on.
-  set_source_files_properties(${IMGUI_BACKENDS}/imgui_impl_opengl3.cpp PROPERTIES
-    COMPILE_DEFINITIONS IMGUI_IMPL_OPENGL_LOADER_CUSTOM
-    COMPILE_OPTIONS "-include;glad/gl.h")
-  target_include_directories(lodview PRIVATE app ${CMAKE_BINARY_DIR}/generated /usr/include/imgui/backends)
-  target_compile_definitions(lodview PRIVATE LODLAB_DEFAULT_MESH="${CMAKE_SOURCE_DIR}/assets/cow.off")
-  target_link_libraries(lodview PRIVATE lodlab_warnings lodapp lodcore glad PkgConfig::VIEWER_DEPS CLI11::CLI11 Threads::Threads ${CMAKE_DL_LIBS})
+  target_compile_definitions(imgui_backends PRIVATE IMGUI_IMPL_OPENGL_LOADER_CUSTOM)
+  set_source_files_properties(${IMGUI_BACKENDS}/imgui_impl_opengl3.cpp PROPERTIES COMPILE_OPTIONS "-include;glad/gl.h")
+  target_link_libraries(imgui_backends PUBLIC PkgConfig::VIEWER_DEPS PRIVATE glad lodlab_package_warnings)
+  add_executable(lodview app/lodview.cpp app/viewer_app.cpp app/input_queue.cpp app/renderer.cpp app/headless.cpp
+                 ${CMAKE_BINARY_DIR}/generated/shader_sources.h)
+  target_include_directories(lodview PRIVATE app ${CMAKE_BINARY_DIR}/generated)
+  target_link_libraries(lodview PRIVATE lodlab_warnings lodapp lodcore glad imgui_backends PkgConfig::VIEWER_DEPS CLI11::CLI11 Threads::Threads ${CMAKE_DL_LIBS})
 endif()
 
 # ---- benchmark (lodlab bench): meshoptimizer and Google Benchmark are linked here only ----
@@ -127,6 +164,34 @@ if(LODLAB_BUILD_BENCH)
     message(STATUS "lodlab bench not built: libmeshoptimizer-dev or libbenchmark-dev missing")
   endif()
 endif()
+
+# ---- data and install ---------------------------------------------------------------------
+# The build tree holds share/lodlab/ as an installed prefix does, so the programs find the
+# bundled assets relative to themselves in both (no source path is compiled in).
+set(LODLAB_ASSETS cow.off spider.obj bunny_holes.ply stanford_bunny.obj SOURCES.md)
+foreach(asset ${LODLAB_ASSETS})
+  configure_file(assets/${asset} ${CMAKE_BINARY_DIR}/share/lodlab/assets/${asset} COPYONLY)
+endforeach()
+install(TARGETS lodlab RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(TARGET lodview)
+  install(TARGETS lodview RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+install(TARGETS lodcore lodcore_shared EXPORT lodlabTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY core/include/lodlab DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
+install(FILES ${CMAKE_BINARY_DIR}/generated/include/lodlab/version.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/lodlab)
+list(TRANSFORM LODLAB_ASSETS PREPEND assets/ OUTPUT_VARIABLE LODLAB_ASSET_FILES)
+install(FILES ${LODLAB_ASSET_FILES} DESTINATION ${CMAKE_INSTALL_DATADIR}/lodlab/assets)
+install(DIRECTORY shaders/ DESTINATION ${CMAKE_INSTALL_DATADIR}/lodlab/shaders)
+install(FILES LICENSE README.md DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/lodlab)
+set(LODLAB_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/lodlab)
+install(EXPORT lodlabTargets NAMESPACE lodlab:: DESTINATION ${LODLAB_CMAKE_DIR})
+configure_package_config_file(cmake/lodlabConfig.cmake.in ${CMAKE_BINARY_DIR}/lodlabConfig.cmake
+                              INSTALL_DESTINATION ${LODLAB_CMAKE_DIR})
+# 0.x: a minor version may change the API, so only the same major.minor is compatible.
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/lodlabConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/lodlabConfig.cmake ${CMAKE_BINARY_DIR}/lodlabConfigVersion.cmake
+        DESTINATION ${LODLAB_CMAKE_DIR})
 
 # ---- tests ------------------------------------------------------------------------------
 if(LODLAB_BUILD_TESTS)
@@ -172,12 +237,45 @@ if(LODLAB_BUILD_TESTS)
     target_compile_definitions(lodlab_cli_tests PRIVATE LODVIEW_BINARY="$<TARGET_FILE:lodview>")
     add_dependencies(lodlab_cli_tests lodview)
   endif()
-  # the dependency check of scripts/check-deps.sh, on a fixture that reproduces issue 9's bug
-  add_test(NAME CheckDeps.CatchesUndeclaredPackages COMMAND bash ${CMAKE_SOURCE_DIR}/tests/deps/test_check_deps.sh)
-  set_tests_properties(CheckDeps.CatchesUndeclaredPackages PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+  # Labels: core (the library alone), cli (lodlab end to end, the build checks), viewer (lodview,
+  # headless and in a window), each _fast or _slow (over about 3 s each). ctest -L takes a
+  # regular expression: `ctest -L fast` is core and cli without the slow ones, the
+  # edit-compile-test loop; `ctest -L core`, `-L slow` and so on select as their names say.
+  # (One label a test: gtest_discover_tests cannot pass a list of labels through.)
+  set(LODLAB_SLOW_CORE_TESTS
+    Simplify.EveryMethodOnEveryAssetWithInvariantChecks Batched.EveryMethodKeepsTheInvariantsAndReachesAsFarAsExact
+    Batched.QemAndTheFoldTestsToo QualityReference.MetroMeanWithinOnePercentOfTheStoredReading
+    Simplify.FoldBudgetKeepsEveryLevelNearItsBudgetAndChangesNothingBefore
+    Simplify.FoldPenaltyOnlyReordersAndRecordsTheMeasuresOwnCost Metro.DeterministicForAFixedSeed
+    LevelError.ReadingsAgreeWithADenseMetroRun)
+  set(LODLAB_SLOW_CLI_TESTS BenchCli.* Interrupt.CtrlCLeavesNoPartialFile MetroCli.JsonKeysAndErrors
+    Cli.FoldBudgetReachesTheEngineAndMetroReadsIt)
+  list(JOIN LODLAB_SLOW_CORE_TESTS ":" slow_core)
+  list(JOIN LODLAB_SLOW_CLI_TESTS ":" slow_cli)
   include(GoogleTest)
-  gtest_discover_tests(lodlab_core_tests DISCOVERY_TIMEOUT 60)
-  gtest_discover_tests(lodlab_cli_tests DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(lodlab_core_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-${slow_core}" PROPERTIES LABELS core_fast)
+  gtest_discover_tests(lodlab_core_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "${slow_core}" PROPERTIES LABELS core_slow)
+  gtest_discover_tests(lodlab_cli_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-${slow_cli}:Viewer.*:Window.*"
+                       PROPERTIES LABELS cli_fast)
+  gtest_discover_tests(lodlab_cli_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "${slow_cli}" PROPERTIES LABELS cli_slow)
+  if(LODLAB_BUILD_VIEWER)
+    gtest_discover_tests(lodlab_cli_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "Viewer.*:Window.*"
+                         PROPERTIES LABELS viewer_slow)
+  endif()
+  # The dependency check of scripts/check-deps.sh, on a fixture with an undeclared package.
+  add_test(NAME CheckDeps.CatchesUndeclaredPackages COMMAND bash ${CMAKE_SOURCE_DIR}/tests/deps/test_check_deps.sh)
+  set_tests_properties(CheckDeps.CatchesUndeclaredPackages PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS cli_slow)
+  # The include graph: no module cycle, no back edge between core's stages.
+  add_test(NAME CheckIncludes.NoCycleNoBackEdge COMMAND python3 ${CMAKE_SOURCE_DIR}/scripts/check-includes.py ${CMAKE_SOURCE_DIR})
+  add_test(NAME CheckIncludes.CatchesEachDefect COMMAND bash ${CMAKE_SOURCE_DIR}/tests/includes/test_check_includes.sh)
+  set_tests_properties(CheckIncludes.NoCycleNoBackEdge CheckIncludes.CatchesEachDefect PROPERTIES LABELS cli_fast)
+  # cmake --install, then a project outside the tree finds and links the library. Not under the
+  # sanitizers: the installed library would need the consumer built with them too.
+  if(NOT LODLAB_SANITIZE AND NOT LODLAB_FUZZ)
+    add_test(NAME Install.ConsumerFindsLinksAndRuns COMMAND bash ${CMAKE_SOURCE_DIR}/tests/consumer/run.sh
+             ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+    set_tests_properties(Install.ConsumerFindsLinksAndRuns PROPERTIES LABELS cli_slow TIMEOUT 300)
+  endif()
 endif()
 
 # ---- fuzz targets -------------------------------------------------------------------------

@@ -16,6 +16,7 @@
 #include "bench_stats.h"
 #include "lodlab/io.h"
 #include "lodlab/classify.h"
+#include "cli_main.h"
 #include "cli_support.h"
 #include "lodlab/level_error.h"
 #include "lodlab/metro.h"
@@ -1087,14 +1088,14 @@ std::string scale_table(const Mesh& bunny, const std::string& dir, bool large, b
         stat(seq.c_str(), &st);
         char line[512];
         std::snprintf(line, sizeof line, "| bunny x%d | %zu | %.1f s%s | %.0f MiB | %.0f B | %.1f B |\n", n * n, tris,
-                      r.seconds, r.status == 0 ? "" : " (failed)", r.max_rss_kb / 1024.0, r.max_rss_kb * 1024.0 / tris,
-                      double(st.st_size) / tris);
+                      r.seconds, r.status == 0 ? "" : " (failed)", double(r.max_rss_kb) / 1024.0, double(r.max_rss_kb) * 1024.0 / double(tris),
+                      double(st.st_size) / double(tris));
         t << line;
         if (first_tris == 0) {
             first_tris = tris;
             first_seconds = r.seconds;
         } else {
-            double ratio = r.seconds / first_seconds, tri_ratio = double(tris) / first_tris;
+            double ratio = r.seconds / first_seconds, tri_ratio = double(tris) / double(first_tris);
             double nlogn = tri_ratio * std::log(double(tris)) / std::log(double(first_tris));
             std::snprintf(
                 line, sizeof line,
@@ -1139,13 +1140,10 @@ int main(int argc, char** argv) {
     app.add_flag("!--no-10m", large, "Skip the 10 M triangle build only");
     app.add_flag("--no-figure", no_figure, "Skip the Fig. 14 grid");
     app.add_flag("--keep-meshes", keep, "Keep the generated 1 M / 10 M triangle PLY files in --out");
-    try {
-        app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-        int code = app.exit(e);
-        return code == 0 ? 0 : 2;
-    }
-    try {
+    lodapp::add_version_flag(app, "lodlab bench");
+    int exit_code = 0;
+    if (!lodapp::parse_command_line(app, argc, argv, &exit_code)) return exit_code;
+    return lodapp::run_reporting_errors("lodlab bench", [&] {
         std::vector<double> percents;
         std::stringstream ps(percents_text);
         for (std::string item; std::getline(ps, item, ',');) {
@@ -1258,8 +1256,5 @@ int main(int argc, char** argv) {
         write_file_atomic(out + "/report.md", report);
         std::printf("%s", report.c_str());
         return 0;
-    } catch (const InputError& e) {
-        std::fprintf(stderr, "%s\n", e.what());
-        return 1;
-    }
+    });
 }

@@ -34,6 +34,18 @@ std::string executable_dir() {
     return p.substr(0, p.find_last_of('/'));
 }
 
+std::string find_data_file(const std::string& relative) {
+    const std::string dir = executable_dir();
+    for (const std::string& root : {dir + "/share/lodlab/", dir + "/../share/lodlab/"}) {
+        std::string path = root + relative;
+        if (FILE* f = std::fopen(path.c_str(), "rb")) {
+            std::fclose(f);
+            return path;
+        }
+    }
+    return "";
+}
+
 std::function<bool(double)> Progress::callback() {
     return [this](double fraction) {
         if (tty_) {

@@ -51,6 +51,12 @@ private:
 /// "." when it cannot be read. Used to find the sibling programs (lodlab_bench, lodview).
 std::string executable_dir();
 
+/// lodlab's data (the bundled assets, the shaders) for a path below share/lodlab ("assets/cow.off"),
+/// found relative to the running executable: `<dir>/share/lodlab/` (a build tree) or
+/// `<dir>/../share/lodlab/` (an installed prefix). Empty when neither has it. The binaries
+/// hold no source-tree path, so an installed lodview keeps working when the checkout moves.
+std::string find_data_file(const std::string& relative);
+
 /// Builds one JSON object, keys in insertion order.
 class Json {
 public:

@@ -2,6 +2,7 @@
 //
 // Exit codes: 0 success, 1 bad input (one line "FILE: problem" on stderr, no output file),
 // 2 usage error.
+#include "cli_main.h"
 #include "cli_support.h"
 #include "lodlab/io.h"
 #include "lodlab/level_error.h"
@@ -31,9 +32,7 @@ using lodapp::Progress;
 
 namespace {
 
-struct UsageError : std::runtime_error {
-    using std::runtime_error::runtime_error;
-};
+using lodapp::UsageError;
 
 // ===========================================================================================
 // Shared option handling
@@ -712,6 +711,7 @@ int exec_bench(int argc, char** argv) {
 int main(int argc, char** argv) {
     if (argc > 1 && std::string(argv[1]) == "bench") return exec_bench(argc, argv);
     CLI::App app{"lodlab: level-of-detail simplification lab (Ng & Wong's measures, their blend, QEM)"};
+    lodapp::add_version_flag(app, "lodlab");
     app.require_subcommand(1);
 
     SimplifyArgs sa;
@@ -781,31 +781,15 @@ int main(int argc, char** argv) {
     menu_cmd->add_option("input", menu_input, "Input mesh (asked for when missing)");
     menu_cmd->add_option("-o,--output", menu_output, "Write the simplified mesh here");
 
-    try {
-        app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-        int code = app.exit(e);
-        return code == 0 ? 0 : 2;
-    }
-    try {
+    int exit_code = 0;
+    if (!lodapp::parse_command_line(app, argc, argv, &exit_code)) return exit_code;
+    return lodapp::run_reporting_errors("lodlab", [&] {
         if (*simplify_cmd) return run_simplify(sa);
         if (*build_cmd) return run_build(ba);
         if (*extract_cmd) return run_extract(ea);
         if (*info_cmd) return run_info(info_path, info_json);
         if (*metro_cmd) return run_metro(metro_a, metro_b, metro_samples, metro_seed, metro_json);
         if (*menu_cmd) return run_menu(menu_input, menu_output);
-    } catch (const UsageError& e) {
-        std::fprintf(stderr, "lodlab: %s\n", e.what());
         return 2;
-    } catch (const InputError& e) {
-        std::fprintf(stderr, "%s\n", e.what());
-        return 1;
-    } catch (const std::bad_alloc&) {
-        std::fprintf(stderr, "lodlab: out of memory\n");
-        return 1;
-    } catch (const std::exception& e) {
-        std::fprintf(stderr, "lodlab: internal error: %s\n", e.what());
-        return 1;
-    }
-    return 2;
+    });
 }

@@ -7,6 +7,7 @@
 #include "renderer.h"
 #include "viewer_app.h"
 
+#include "cli_main.h"
 #include "cli_support.h"
 #include "lodlab/mesh.h"
 #include "lodlab/parallel.h"
@@ -124,10 +125,10 @@ void Image::text(int x, int y, const std::string& s, int scale) {
     const V* v = reinterpret_cast<const V*>(buffer);
     for (int pass = 0; pass < 2; ++pass)
         for (int q = 0; q < quads; ++q) {
-            int ax = x + int(v[4 * q].x * scale) + (pass == 0 ? 1 : 0),
-                ay = y + int(v[4 * q].y * scale) + (pass == 0 ? 1 : 0);
-            int bx = x + int(v[4 * q + 2].x * scale) + (pass == 0 ? 1 : 0),
-                by = y + int(v[4 * q + 2].y * scale) + (pass == 0 ? 1 : 0);
+            const float fs = float(scale);
+            int ax = x + int(v[4 * q].x * fs) + (pass == 0 ? 1 : 0), ay = y + int(v[4 * q].y * fs) + (pass == 0 ? 1 : 0);
+            int bx = x + int(v[4 * q + 2].x * fs) + (pass == 0 ? 1 : 0),
+                by = y + int(v[4 * q + 2].y * fs) + (pass == 0 ? 1 : 0);
             if (pass == 0)
                 fill_rect(ax, ay, bx, by, 0, 0, 0);
             else
@@ -648,9 +649,18 @@ int run_field(const Options& o) {
 extern "C" const char* __asan_default_options() { return "detect_leaks=0"; }
 #endif
 
+// The bundled cow, from the build tree or the installed prefix.
+std::string default_mesh() {
+    std::string path = lodapp::find_data_file("assets/cow.off");
+    if (path.empty())
+        throw lodapp::UsageError("no mesh given, and the bundled cow is not beside this lodview (share/lodlab/assets/cow.off)");
+    return path;
+}
+
 int main(int argc, char** argv) {
     using namespace lodview;
     CLI::App app{"lodview: real-time level-of-detail viewer (window, or headless capture with --headless)"};
+    lodapp::add_version_flag(app, "lodview");
     Options o;
     app.add_option("file", o.mesh, "Mesh (" + lod::mesh_extension_list(", ") + ") or .lodseq; default the bundled cow");
     app.add_flag("--headless", o.headless, "Render offscreen (EGL surfaceless, OSMesa fallback); no window");
@@ -711,27 +721,14 @@ int main(int argc, char** argv) {
     app.add_flag("--wireframe", o.wireframe, "Wireframe overlay");
     app.add_flag("--classes", o.classes, "Colour vertex classes, draw boundary edges");
     app.add_flag("--json", o.json, "Print one JSON object");
-    try {
-        app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-        int code = app.exit(e);
-        return code == 0 ? 0 : 2;
-    }
-    if (o.mesh.empty()) o.mesh = LODLAB_DEFAULT_MESH;
-    try {
+    int exit_code = 0;
+    if (!lodapp::parse_command_line(app, argc, argv, &exit_code)) return exit_code;
+    return lodapp::run_reporting_errors("lodview", [&] {
+        if (o.mesh.empty()) o.mesh = default_mesh();
         if (!o.headless) return run_window(o);
         if (!o.compare.empty()) return run_compare(o);
         if (o.scene == "field") return run_field(o);
         if (o.out.empty()) throw UsageError("--headless needs --out FILE.png (or --scene field)");
         return run_capture(o);
-    } catch (const UsageError& e) {
-        std::fprintf(stderr, "lodview: %s\n", e.what());
-        return 2;
-    } catch (const lod::InputError& e) {
-        std::fprintf(stderr, "%s\n", e.what());
-        return 1;
-    } catch (const std::exception& e) {
-        std::fprintf(stderr, "lodview: %s\n", e.what());
-        return 1;
-    }
+    });
 }

@@ -1,6 +1,7 @@
 // lodview: shared declarations of the window and headless modes.
 #pragma once
 
+#include "cli_main.h"
 #include "lodlab/level_error.h"
 #include "lodlab/lod_select.h"
 #include "renderer.h"
@@ -14,9 +15,7 @@
 
 namespace lodview {
 
-struct UsageError : std::runtime_error {
-    using std::runtime_error::runtime_error;
-};
+using lodapp::UsageError;
 
 struct Options {
     std::string mesh, method = "pvlod", blend, ratios = "paper";

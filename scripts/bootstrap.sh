@@ -13,7 +13,7 @@ mode=${1:-run}
 here=$(cd "$(dirname "$0")/.." && pwd)
 build=${LODLAB_BUILD_DIR:-$here/build}
 
-packages=(cmake ninja-build g++ pkg-config xvfb xauth libcli11-dev libgtest-dev libgmock-dev libtinyobjloader-dev
+packages=(cmake ninja-build g++ pkg-config python3 xvfb xauth libcli11-dev libgtest-dev libgmock-dev libtinyobjloader-dev
           libbenchmark-dev libmeshoptimizer-dev
           libglfw3-dev libglm-dev libimgui-dev python3-glad libstb-dev libegl-dev libosmesa6-dev
           libegl-mesa0 libgl1-mesa-dri)
@@ -30,7 +30,9 @@ if [ ${#missing[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-cmake -S "$here" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+# CI builds with warnings as errors (LODLAB_WERROR=ON); elsewhere they are only shown.
+werror=${LODLAB_WERROR:-$([ "${CI:-}" = true ] && echo ON || echo OFF)}
+cmake -S "$here" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLODLAB_WERROR="$werror" >/dev/null
 cmake --build "$build" -j "$(nproc)"
 
 case "$mode" in
@@ -53,7 +55,7 @@ case "$mode" in
       asan=${LODLAB_ASAN_BUILD_DIR:-$here/build-asan}
       echo "== the same suite under AddressSanitizer + UndefinedBehaviorSanitizer ($asan)"
       cmake -S "$here" -B "$asan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLODLAB_SANITIZE=ON \
-        -DLODLAB_BUILD_BENCH=OFF >/dev/null
+        -DLODLAB_BUILD_BENCH=OFF -DLODLAB_WERROR="$werror" >/dev/null
       cmake --build "$asan" -j "$(nproc)"
       (cd "$asan" && UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure -j "$(nproc)")
     fi

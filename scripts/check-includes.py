@@ -61,7 +61,7 @@ def resolve(repo, including, name, generated):
 
 def module_of(path):
     """(module name, stage or None) of a tree path."""
-    stem = os.path.splitext(path)[0]
+    stem = path.split(".")[0]  # version.h.in is version.h's template
     parts = stem.split(os.sep)
     if parts[:3] == ["core", "include", "lodlab"]:
         name = parts[3]

@@ -141,7 +141,7 @@ TEST(Measures, MatchReferenceOnIrregularFan) {
     // A closed, irregular bipyramid with a bumpy ring: every candidate of the apex.
     Mesh m = lodtest::bipyramid(7, 0.8f, -0.6f);
     for (size_t i = 1; i <= 7; ++i)
-        m.positions[3 * i + 2] = 0.15f * float(std::sin(3.0 * i));
+        m.positions[3 * i + 2] = 0.15f * float(std::sin(3.0 * double(i)));
     m.positions[3 * 2 + 0] *= 1.3f;
     for (uint32_t w = 1; w <= 7; ++w) {
         double phi;

@@ -60,7 +60,7 @@ TEST(Sequence, ExtractEqualsSimplifyForEveryMethod) {
         ProgressiveSequence full = build_sequence(cow, o);
         for (double percent : {30.0, 90.0}) {
             SimplifyOptions part = o;
-            part.max_collapses = size_t(percent * cow.vertex_count() / 100);
+            part.max_collapses = size_t(percent * double(cow.vertex_count()) / 100);
             ProgressiveSequence direct = build_sequence(cow, simplify(cow, part), m);
             Mesh a = extract_level(cow, direct, direct.collapse_count());
             Mesh b = extract_level(cow, full, full.level_for_percent(percent));
@@ -242,7 +242,9 @@ TEST(LodSeq, ReadsVersion5FilesAsTheSequencesTheyHeld) {
             SimplifyOptions o;
             o.method = c.methods[i];
             ProgressiveSequence s = build_sequence(base, o);
-            if (c.measured) ASSERT_TRUE(measure_levels(LevelErrorMeter(base), base, &s));
+            if (c.measured) {
+                ASSERT_TRUE(measure_levels(LevelErrorMeter(base), base, &s));
+            }
             expect_same_sequence(old.sequences[i], s);
             now.sequences.push_back(std::move(s));
         }

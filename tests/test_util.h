@@ -64,7 +64,7 @@ inline lod::Mesh grid(int n, float bump = 0.0f) {
     std::vector<float> p;
     for (int j = 0; j <= n; ++j)
         for (int i = 0; i <= n; ++i) {
-            float x = float(i) / n, y = float(j) / n;
+            float x = float(i) / float(n), y = float(j) / float(n);
             p.insert(p.end(), {x, y, bump * std::sin(3.0f * x) * std::cos(2.0f * y)});
         }
     std::vector<uint32_t> t;

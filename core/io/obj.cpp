@@ -102,7 +102,7 @@ RawMesh parse_obj(const std::string& bytes, const std::string& name) {
     return raw;
 }
 
-std::string encode_obj(const Mesh& mesh, const std::string& path) {
+std::string encode_obj(const Mesh& mesh, const std::string& /*path*/) {
     std::string out;
     char buf[128];
     size_t nv = mesh.vertex_count(), nt = mesh.triangle_count();

@@ -308,7 +308,6 @@ RawMesh parse_ply(const std::string& bytes, const std::string& name) {
 
 std::string encode_ply(const Mesh& mesh, const std::string& path) {
     std::string out;
-    char buf[128];
     size_t nv = mesh.vertex_count(), nt = mesh.triangle_count();
     out += "ply\nformat binary_little_endian 1.0\ncomment written by lodlab\nelement vertex " + std::to_string(nv) +
            "\nproperty float x\nproperty float y\nproperty float z\nelement face " + std::to_string(nt) +

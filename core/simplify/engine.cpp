@@ -192,12 +192,12 @@ double Engine::evaluate(uint32_t v, uint32_t* target, Vec3* placement, std::arra
         size_t m = 0;
         for (size_t i = 1; i < candidates_.size(); ++i)
             if (precedes(candidates_[i], candidates_[m], by_turn)) m = i;
-        Candidate c = candidates_[m];
-        uint32_t w = ring_v_[c.ring_index].vertex;
-        if (candidate_legal(v, w, c.placement)) {
+        Candidate best = candidates_[m];
+        uint32_t w = ring_v_[best.ring_index].vertex;
+        if (candidate_legal(v, w, best.placement)) {
             *target = w;
-            *placement = c.placement;
-            return c.cost;
+            *placement = best.placement;
+            return best.cost;
         }
         candidates_[m] = candidates_.back();
         candidates_.pop_back();
