@@ -197,7 +197,7 @@ install(FILES ${CMAKE_BINARY_DIR}/lodlabConfig.cmake ${CMAKE_BINARY_DIR}/lodlabC
 if(LODLAB_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
-  # Core tests: the library alone, no executable (issue 11 §1).
+  # Core tests: the library alone, no executable.
   add_executable(lodlab_core_tests
     tests/test_io.cpp
     tests/test_classify.cpp

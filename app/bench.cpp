@@ -58,7 +58,7 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-// The upper median for an even count (the figures the README quotes use it); the jittered-copies
+// The upper median for an even count (every figure of docs/results.md uses it); the jittered-copies
 // table's bootstrap uses lodapp::median_of, the mean of the two middle values.
 double median(std::vector<double> v) {
     std::sort(v.begin(), v.end());
@@ -72,7 +72,7 @@ std::string stem(const std::string& path) {
 
 const std::vector<Measure> kMethods = {Measure::DCLOD, Measure::TCLOD, Measure::VolLOD, Measure::PVLOD,
                                        Measure::FMLOD, Measure::MELOD, Measure::FMSLOD, Measure::QEM};
-// The other readings (issue 10), swept at kReadingPercents only, for the readings table.
+// The other readings, swept at kReadingPercents only, for the readings table.
 const std::vector<Measure> kReadings = {Measure::DCLODPrinted, Measure::TCLODPrinted, Measure::PVLODTheta,
                                         Measure::PVLODCorner};
 const std::vector<double> kReadingPercents = {50, 80, 90, 95};
@@ -264,7 +264,7 @@ std::string peer_table(const std::vector<Row>& rows) {
 }
 
 // ===========================================================================================
-// 1b. Readings and agreement with the paper (issue 10)
+// 1b. Readings and agreement with the paper
 // ===========================================================================================
 
 const Row* find_row(const std::vector<Row>& rows, const std::string& mesh, const std::string& method, double p) {
@@ -382,14 +382,13 @@ Mesh jittered(const Mesh& mesh, uint64_t seed, double scale) {
     return out;
 }
 
-// Issue 10 §5's error half ("no measure worse than it is today on closed meshes, Metro mean
-// within +2 %") against the default's own spread: the default and --fold-budget 0.8, with its
+// The fold budgets' cost in Metro mean error (within +2 % of the default's is the goal) against
+// the default's own spread: the default and --fold-budget 0.8, with its
 // penalty and without, on the mesh and on kJitterCopies copies jittered by 1e-6 of the diagonal,
 // per method, at 90 and 95 %, each copy's levels measured against the mesh itself. A budget's
 // excess is the ratio of its median Metro mean over the inputs to the default's, with a paired
 // bootstrap interval: the budgets' outputs are a chaotic function of the order, and with 9 inputs
-// a method's median moved by over 10 % between draws of the copies (DCLOD at 95 %: +12.1 % over 9
-// inputs, +0.5 % over 25).
+// a method's median moved by over 10 % between draws of the copies.
 constexpr int kJitterCopies = 24;
 
 std::string fold_noise_table(const std::string& name, const Mesh& mesh) {
@@ -474,7 +473,7 @@ std::string fold_noise_table(const std::string& name, const Mesh& mesh) {
     return t.str();
 }
 
-// Folded output (issue 10 §5): the share of each output's area that faces away from the nearest
+// Folded output: the share of each output's area that faces away from the nearest
 // original triangle, for the default legality and the three stricter criteria, beside meshopt;
 // and what each costs in Metro mean error against the default, per method, at 90 and 95 %.
 std::string folds_table(const std::vector<std::pair<std::string, Mesh>>& meshes) {
@@ -572,7 +571,7 @@ std::string folds_table(const std::vector<std::pair<std::string, Mesh>>& meshes)
     return t.str();
 }
 
-// Issue 11 §4: --schedule batched against the exact greedy, every method, at 90 and 95 %: Metro
+// --schedule batched against the exact greedy, every method, at 90 and 95 %: Metro
 // mean and engine time (CollapseTrace::seconds, median of 3) as ratios batched / exact.
 std::string schedule_table(const std::vector<std::pair<std::string, Mesh>>& meshes) {
     MetroOptions mo;
@@ -619,7 +618,7 @@ std::string schedule_table(const std::vector<std::pair<std::string, Mesh>>& mesh
     return t.str();
 }
 
-// Metro's sampling density (issue 10 §6): the sampled maximum with the default and with 10
+// Metro's sampling density: the sampled maximum with the default and with 10
 // samples a face, each against a 2 M-sample run, on the 95 % outputs of the sweep's meshes.
 std::string sampling_table(const std::vector<std::pair<std::string, Mesh>>& meshes) {
     std::ostringstream t;
@@ -762,7 +761,7 @@ std::string speed_benchmarks(const Mesh& bunny, const Mesh& million, int repetit
             ->Iterations(1)
             ->UseRealTime();
     }
-    // The same with --schedule batched (issue 11 §4).
+    // The same with --schedule batched.
     for (Measure m : kMethods) {
         benchmark::RegisterBenchmark((std::string("BuildFullBatched/") + measure_info(m).name).c_str(),
                                      [&bunny, m](benchmark::State& st) {
@@ -787,7 +786,7 @@ std::string speed_benchmarks(const Mesh& bunny, const Mesh& million, int repetit
         ->UseRealTime();
 
     // All 8 canonical methods, as `lodlab build --methods all` builds them: one thread, and the
-    // hardware's threads (issue 11 §3: <= 0.6 x the serial time on 2 cores).
+    // hardware's threads (<= 0.6 x the serial time on 2 cores).
     for (unsigned threads : {1u, default_thread_count()}) {
         benchmark::RegisterBenchmark(("BuildAll8/threads:" + std::to_string(threads)).c_str(),
                                      [&bunny, threads](benchmark::State& st) {
@@ -868,7 +867,7 @@ std::string speed_benchmarks(const Mesh& bunny, const Mesh& million, int repetit
         auto it = capture.median_seconds.find(key);
         if (it == capture.median_seconds.end()) continue;
         double ratio = peer > 0 ? it->second / peer : 0;
-        double target = m == Measure::QEM ? 6.0 : 4.0; // issue 11's exact-greedy targets
+        double target = m == Measure::QEM ? 6.0 : 4.0; // the exact schedule's targets (docs/results.md)
         std::snprintf(line, sizeof line, "| full sequence, %s | %.1f ms | %.2f | <= %.1f %s |\n", measure_info(m).name,
                       it->second * 1e3, ratio, target, ratio <= target ? "met" : "**not met**");
         t << line;
@@ -940,7 +939,7 @@ ChildRun run_child(const std::vector<std::string>& args) {
 }
 
 // ===========================================================================================
-// 4. Automatic LOD (issue 12 §4): the measured error, and the field scene through lodview
+// 4. Automatic LOD: the measured error, and the field scene through lodview
 // ===========================================================================================
 
 // What the measured error costs and how close it comes: per method, the build and measuring
@@ -1008,7 +1007,7 @@ double json_number(const std::string& json, const std::string& key) {
     return at == std::string::npos ? NAN : std::atof(json.c_str() + at + key.size() + 4);
 }
 
-// The 10 x 10 field of issue 12 §4 at 640x480 (lodview --headless --scene field): triangles per
+// The 10 x 10 field at 640x480 (lodview --headless --scene field): triangles per
 // covered pixel and the share of covered pixels that differ from full resolution, with one
 // sample a pixel and with 4 x 4, for each per-level error and a few tolerances.
 std::string field_table(const std::vector<std::string>& meshes) {
@@ -1061,7 +1060,7 @@ std::string field_table(const std::vector<std::string>& meshes) {
     }
     t << "\n"
       << summary.str()
-      << "\nGoal (issue 12 §4) at tau = 1 px: <= 1.5 triangles per covered pixel and <= 1 % of the covered pixels "
+      << "\nGoal at tau = 1 px: <= 1.5 triangles per covered pixel and <= 1 % of the covered pixels "
          "differing by more than 8/255.\n";
     return t.str();
 }

@@ -1,5 +1,5 @@
 // lodview: the boundary edges of a replayed level, kept up to date from what the replay changed
-// (issue 12, bug 11). No GL here: GpuMesh turns edges() into line segments.
+//. No GL here: GpuMesh turns edges() into line segments.
 #pragma once
 
 #include <cstddef>

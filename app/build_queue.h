@@ -1,4 +1,4 @@
-// lodview: sequences built in the background while the window keeps drawing (issue 12, bug 7).
+// lodview: sequences built in the background while the window keeps drawing.
 #pragma once
 
 #include "lodlab/sequence.h"

@@ -1,5 +1,5 @@
 // lodview window: input from GLFW's callbacks, queued and handed to Dear ImGui one transition
-// per key or button per frame (issue 12, bug 5).
+// per key or button per frame.
 //
 // ImGui 1.86's GLFW backend writes key state straight into io.KeysDown from the callbacks, and
 // ImGui compares that state once per frame: a key pressed and released within one slow frame

@@ -96,8 +96,8 @@ void print_paper_summary(std::ostream& out, size_t vertices, size_t faces, doubl
 // simplify
 // ===========================================================================================
 
-// The engine options that simplify and build share: legality (SPEC §2; issue 10's fold tests)
-// and the schedule (issue 11 §4).
+// The engine options that simplify and build share: legality (docs/engine.md: the fold tests)
+// and the schedule.
 struct LegalityArgs {
     double angle = 90;
     double deviation = 0;
@@ -126,7 +126,7 @@ void add_legality_options(CLI::App* cmd, LegalityArgs& a) {
     CLI::Option* refuse =
         cmd->add_flag("--refuse-folds", a.refuse_folds,
                       "Refuse a collapse after which a triangle would face away from the nearest input triangle "
-                      "(fewer folds, a larger mean error; see README)");
+                      "(fewer folds, a larger mean error; see docs/engine.md)");
     CLI::Option* budget =
         cmd->add_option("--fold-budget", a.fold_budget,
                         "Refuse a collapse only when it would take the share of the surface that faces away from the "
@@ -246,7 +246,7 @@ int run_build(const BuildArgs& a) {
     LodFile file;
     file.source_name = a.input;
     file.base = read_mesh(a.input, &file.filter);
-    // Issue 11 §3: the methods are built concurrently, one thread per method from start to end,
+    // the methods are built concurrently, one thread per method from start to end,
     // so each sequence is exactly what a serial build gives. The slow ones (pure QEM, blends)
     // start first so that the threads run out of work together.
     std::vector<size_t> order(methods.size());
@@ -279,7 +279,7 @@ int run_build(const BuildArgs& a) {
             file.sequences[i] = build_sequence(file.base, trace, methods[i]);
         });
     }
-    // Issue 12 §4: the real surface distance at a few levels, for automatic LOD, once every
+    // the real surface distance at a few levels, for automatic LOD, once every
     // engine's working memory is gone. One meter (the base's samples and tree) serves every method.
     if (a.measure_samples > 0 && std::find(cancelled.begin(), cancelled.end(), 1) == cancelled.end()) {
         LevelErrorOptions lo;
@@ -423,7 +423,7 @@ int run_info(const std::string& path, bool json) {
                     .integer("coarsest_vertices", s.level_vertex_count(s.collapse_count()))
                     .integer("coarsest_faces", s.level_triangle_count(s.collapse_count()))
                     .num("coarsest_error", s.level_error(s.collapse_count()));
-                // the measured error (issue 12 §4): level, faces, estimate, Hausdorff, mean
+                // the measured error: level, faces, estimate, Hausdorff, mean
                 std::string measured = "[";
                 for (size_t m = 0; m < s.measured_levels.size(); ++m) {
                     uint32_t level = s.measured_levels[m];
@@ -503,7 +503,7 @@ int run_info(const std::string& path, bool json) {
     std::printf("classes       : %zu Centre, %zu Boundary, %zu locked (non-manifold)\n", c.centre_count,
                 c.boundary_count, c.locked_count);
     std::printf("boundary edges: %zu\n", c.boundary_edge_count);
-    // what the mesh allows, whatever the method (SPEC §2: pieces and locked vertices stay)
+    // what the mesh allows, whatever the method (docs/engine.md, legality: pieces and locked vertices stay)
     std::printf("reach bound   : at most %.1f %% of the vertices can go (%zu piece%s, %zu vertices must stay)\n",
                 reach.max_percent, reach.pieces, reach.pieces == 1 ? "" : "s", reach.floor_vertices);
     std::printf("bbox diagonal : %.6g\n", diag);

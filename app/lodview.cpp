@@ -1,4 +1,4 @@
-// lodview: the real-time viewer (SPEC §6). This file holds the scene set-up shared by the
+// lodview: the real-time viewer (docs/viewer.md). This file holds the scene set-up shared by the
 // window and headless modes, and the headless modes: a single capture (PNG + JSON sidecar),
 // the Fig. 14 comparison grid, and the "field" scene for automatic LOD by distance.
 #include "headless.h"
@@ -383,7 +383,7 @@ FieldStats run_field_frames(Renderer& renderer, const Scene& scene, const lod::P
     stats.levels.assign(instances.size(), 0);
     glm::vec3 eye = camera.eye();
     const int ss = std::max(1, settings.supersample);
-    // Frustum culling (issue 12 §4): the planes of projection * view (Gribb & Hartmann's
+    // Frustum culling: the planes of projection * view (Gribb & Hartmann's
     // extraction), each instance a sphere of radius 0.5 (the unit diagonal) around its offset.
     glm::mat4 vp = camera.projection(float(width) / float(height)) * camera.view();
     glm::vec4 planes[6];
@@ -411,7 +411,7 @@ FieldStats run_field_frames(Renderer& renderer, const Scene& scene, const lod::P
         // unit diagonal, in display pixels
         pixels[size_t(i)] = camera.pixels_per_unit(glm::length(offsets[size_t(i)] - eye), height / ss);
     }
-    // Triangle budget (issue 12 §4): one tau for the instances in view, the smallest that fits
+    // Triangle budget: one tau for the instances in view, the smallest that fits
     std::vector<size_t> budget_levels(size_t(n * n), 0);
     if (settings.auto_lod && settings.budget > 0) {
         std::vector<double> shown;
@@ -557,7 +557,7 @@ int run_field(const Options& o) {
         img.rgb = frame;
         write_png(o.out, img);
     }
-    // --reference (issue 12 §4): the same camera with every instance at full resolution; the share
+    // --reference: the same camera with every instance at full resolution; the share
     // of the covered pixels (covered in either frame) that differ by more than 8/255 in a channel
     double differing = -1;
     if (o.reference) {

@@ -92,7 +92,7 @@ void GpuMesh::create(const lod::Mesh& base, const lod::ProgressiveSequence& seq)
     base_ = &base;
     seq_ = &seq;
     replayer_ = std::make_unique<lod::Replayer>(base, seq);
-    // normalise to a unit diagonal around the origin (SPEC §4 uses the same frame for costs)
+    // normalise to a unit diagonal around the origin (docs/measures.md, the blend, uses the same frame for costs)
     glm::vec3 lo(1e30f), hi(-1e30f);
     for (size_t i = 0; i < base.vertex_count(); ++i) {
         glm::vec3 p(base.positions[3 * i], base.positions[3 * i + 1], base.positions[3 * i + 2]);
@@ -211,7 +211,7 @@ void GpuMesh::update_normals() {
 
 void GpuMesh::update_boundary() const {
     // Boundary edges of the current level (edges held by one triangle), as line segments: the
-    // tracker looks only at the slots the replay changed since the last time (issue 12, bug 11).
+    // tracker looks only at the slots the replay changed since the last time.
     const std::vector<float>& p = replayer_->positions();
     boundary_tracker_.update(replayer_->indices(), replayer_->triangle_count(), boundary_lo_, boundary_hi_);
     boundary_lo_ = SIZE_MAX;

@@ -37,7 +37,7 @@ struct Camera {
     /// The turn applied to every model before its offset (identity unless z_up).
     glm::mat4 upright() const;
     /// Distance at which a model of unit diagonal (a sphere of radius 0.5) fits a viewport of
-    /// this aspect ratio, both ways (fit-to-view; issue 12, bug 8).
+    /// this aspect ratio, both ways (fit-to-view).
     float fit_distance(float aspect) const;
     glm::mat4 view() const;
     glm::mat4 projection(float aspect) const;
@@ -91,7 +91,7 @@ public:
 
 private:
     void update_normals();
-    void update_boundary() const; // only when the boundary is drawn, from the slots that changed (bug 11)
+    void update_boundary() const; // only when the boundary is drawn, from the slots that changed
     const lod::Mesh* base_ = nullptr;
     const lod::ProgressiveSequence* seq_ = nullptr;
     std::unique_ptr<lod::Replayer> replayer_;
@@ -99,7 +99,7 @@ private:
     GLuint boundary_vao_ = 0, boundary_buffer_ = 0;
     mutable GLsizei boundary_count_ = 0;
     mutable bool boundary_dirty_ = true; // the level changed since the boundary was extracted
-    // slots the replay changed since the boundary was last brought up to date (bug 11)
+    // slots the replay changed since the boundary was last brought up to date
     mutable size_t boundary_lo_ = SIZE_MAX, boundary_hi_ = 0;
     mutable lodapp::BoundaryTracker boundary_tracker_;
     bool smooth_ = false, base_normals_ = false;

@@ -100,7 +100,7 @@ struct UiState {
     bool browser = false;                   // the file browser is open
     std::string browser_dir;                // ... and shows this directory
     int budget = 0;                         // field: triangles a frame (0: tau rules)
-    int up_axis = 0;                        // 0: +y up, 1: +z up (bug 8)
+    int up_axis = 0;                        // 0: +y up, 1: +z up
     std::array<float, 4> panel{0, 0, 0, 0}; // the panel's x, y, width, height this frame
     bool fit_request = false;               // fit the model to the free area
     bool auto_lod = true;
@@ -109,8 +109,8 @@ struct UiState {
     char path[512] = "";
     std::string status;
     double replay_us = 0, frame_ms = 0;
-    std::string field_stats; // field mode's own line: the status keeps messages and errors (bug 3)
-    // Issue 12, bug 4: field mode has its own camera and its own stats.
+    std::string field_stats; // field mode's own line: the status keeps messages and errors
+    // field mode has its own camera and its own stats.
     Camera field_camera = lodview::field_camera();
     std::vector<float> field_histogram; // instances per tenth of the percentage removed
     std::vector<double> field_frame_ms; // the last 60 frames
@@ -127,7 +127,7 @@ struct Viewer {
     std::vector<std::unique_ptr<GpuMesh>> meshes; // one per viewport (compare) or one (single)
     const lod::ProgressiveSequence* current = nullptr;
     std::vector<std::unique_ptr<GpuMesh>> field;
-    // Issue 12, bug 7: every sequence is built in the background; until a method's sequence is
+    // every sequence is built in the background; until a method's sequence is
     // there, its views show the full-resolution mesh (a sequence of no collapses).
     lodapp::BuildQueue builds;
     std::unique_ptr<lod::ProgressiveSequence> placeholder;
@@ -147,7 +147,7 @@ struct Viewer {
             if (entries[i].method.name() == d.name()) return int(i);
         return add_blend(d);
     }
-    // Issue 12: step the level by whole collapses (+/-) or by percent (PageUp/PageDown).
+    // step the level by whole collapses (+/-) or by percent (PageUp/PageDown).
     void step_level(long long collapses) {
         if (!current) return;
         long long n = (long long)current->vertex_count;
@@ -253,7 +253,7 @@ struct Viewer {
         }
         ui.vertex_target = int(current->level_vertex_count(current->level_for_percent(ui.percent)));
     }
-    // Compare mode: viewport i shows entries[ui.compare_methods[i]] (issue 12, bug 1).
+    // Compare mode: viewport i shows entries[ui.compare_methods[i]].
     std::vector<int> shown;          // the entry each of `meshes` shows
     std::vector<char> shown_pending; // ... still as the placeholder
     void sync_compare() {
@@ -388,7 +388,7 @@ void on_drop(GLFWwindow*, int count, const char** paths) {
     if (count > 0 && g_viewer) g_viewer->open(paths[0]);
 }
 
-// An ImGui-drawn file browser (issue 12 §2): directories, and the files lodview reads.
+// An ImGui-drawn file browser: directories, and the files lodview reads.
 void draw_browser(Viewer& v) {
     UiState& ui = v.ui;
     if (!ui.browser) return;
@@ -432,7 +432,7 @@ void draw_browser(Viewer& v) {
 
 void draw_panel(Viewer& v) {
     UiState& ui = v.ui;
-    // Issue 12, bug 8: a wider panel at first use; it can be made wider or narrower (its corner)
+    // a wider panel at first use; it can be made wider or narrower (its corner)
     // and collapsed (its title bar), and the 3D view takes the area right of it.
     // Its height follows its content every frame (an expanded Blend section never pushes
     // Screenshot behind a scrollbar); its width is the user's, 430 px at first.
@@ -461,7 +461,7 @@ void draw_panel(Viewer& v) {
         if (!chosen.empty()) v.open(chosen);
     }
     if (v.builds.busy()) {
-        // per-method progress of the background builds (bug 7)
+        // per-method progress of the background builds
         for (auto& job : v.builds.jobs()) {
             auto state = job->state.load();
             if (state != lodapp::BuildQueue::State::Queued && state != lodapp::BuildQueue::State::Running) continue;
@@ -681,7 +681,7 @@ int run_window(const Options& options) {
     const std::string ini_path = imgui_settings_path();
     ImGui::GetIO().IniFilename = ini_path.empty() ? nullptr : ini_path.c_str();
     // The backend's callbacks are not installed: InputQueue takes GLFW's and hands every event
-    // to the backend in order, one transition per key per frame (issue 12, bug 5).
+    // to the backend in order, one transition per key per frame.
     ImGui_ImplGlfw_InitForOpenGL(window, false);
     input.install(window);
     ImGui_ImplOpenGL3_Init("#version 330 core");
@@ -689,7 +689,7 @@ int run_window(const Options& options) {
         Viewer viewer;
         g_viewer = &viewer;
         viewer.renderer.create();
-        // Issue 12, bug 6: the window takes the same options as the headless modes.
+        // the window takes the same options as the headless modes.
         viewer.ui.method = viewer.entry_of(parse_method_or_blend(options.method, options.blend, options.ratios));
         viewer.ui.percent = float(options.percent);
         viewer.ui.mode = options.mode == "compare" ? 1 : options.mode == "field" ? 2 : 0;
@@ -730,7 +730,7 @@ int run_window(const Options& options) {
         double last_x = 0, last_y = 0;
         while (!glfwWindowShouldClose(window)) {
             auto frame_start = std::chrono::steady_clock::now();
-            // Issue 12, bug 10: an idle window waits for events instead of redrawing flat out.
+            // an idle window waits for events instead of redrawing flat out.
             bool building = viewer.builds.busy();
             bool scripted = !input.script_done() || !input.empty();
             bool animating = building || scripted || viewer.ui.mode == 2 || options.screenshot_after > 0;
@@ -791,7 +791,7 @@ int run_window(const Options& options) {
             int w, h;
             glfwGetFramebufferSize(window, &w, &h);
             glBindFramebuffer(GL_FRAMEBUFFER, 0);
-            // The 3D view: the area right of the panel when the panel sits on the left (bug 8).
+            // The 3D view: the area right of the panel when the panel sits on the left.
             int x0 = 0;
             const auto& panel = viewer.ui.panel;
             if (panel[2] > 0 && panel[0] < 0.5f * float(w) && panel[0] + panel[2] < 0.75f * float(w))
@@ -827,7 +827,7 @@ int run_window(const Options& options) {
                 glClearColor(0, 0, 0, 1);
                 glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
                 viewer.ui.tile_labels.clear();
-                // each tile fits the model as the whole free area would (bug 8: 8 tiles clipped it)
+                // each tile fits the model as the whole free area would
                 Camera tile_cam = cam;
                 float full_aspect = float(vw) / float(std::max(h, 1)), tile_aspect = float(tw) / float(std::max(th, 1));
                 tile_cam.distance *= cam.fit_distance(tile_aspect) / cam.fit_distance(full_aspect);
@@ -891,7 +891,7 @@ int run_window(const Options& options) {
                 viewer.ui.screenshot = false;
                 try {
                     // the 3D view without the panel; in compare mode each tile labelled with its
-                    // method, faces and error, as the headless grid is (bug 9)
+                    // method, faces and error, as the headless grid is
                     Image shot = read_framebuffer(w, h);
                     if (viewer.ui.mode == 1)
                         for (auto& [at, text] : viewer.ui.tile_labels)
@@ -903,7 +903,7 @@ int run_window(const Options& options) {
                 }
             }
             ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
-            // Scripted capture (issue 12 §3): the whole window, panel and labels included, and what
+            // Scripted capture: the whole window, panel and labels included, and what
             // each viewport shows; the frames count once every background build is over.
             if (options.screenshot_after > 0 && !building && !viewer.builds.busy() && !scripted &&
                 ++frame >= options.screenshot_after) {

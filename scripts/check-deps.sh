@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Dependency check (issue 9): every file the build and the built programs use from outside the
+# Dependency check: every file the build and the built programs use from outside the
 # source and build trees must come from a Debian package that bootstrap installs, or that one
 # of those packages pulls in (the Depends/PreDepends closure). A header left on this machine by
 # some other package, or by hand, is exactly what broke a newcomer's first build once; this

@@ -1,4 +1,4 @@
-// Issue 12, bug 11: the viewer's boundary edges, kept up to date from the slots a replay
+// the viewer's boundary edges, kept up to date from the slots a replay
 // changed, always equal a full extraction, and a small step looks at few slots.
 #include "boundary_tracker.h"
 #include "lodlab/io.h"

@@ -1,4 +1,4 @@
-// lodview's background builds (issue 12, bug 7): results equal a direct build, whatever runs
+// lodview's background builds: results equal a direct build, whatever runs
 // beside them, and a cancel stops every build early and leaves nothing half made.
 #include "build_queue.h"
 #include "lodlab/io.h"

@@ -1,4 +1,4 @@
-// Vertex classification (paper §3, SPEC §1 step 2).
+// Vertex classification (paper §3, step 2; docs/engine.md).
 #include "lodlab/io.h"
 #include "lodlab/simplify.h"
 #include "test_util.h"
@@ -52,13 +52,13 @@ TEST(Classify, InconsistentOrientationIsLocked) {
 }
 
 TEST(Classify, CowHasOnePinchedVertex) {
-    // SPEC §1: welding the cow's vertices 44 and 2903 leaves one pinched vertex.
+    // Welding the cow's vertices 44 and 2903 leaves one pinched vertex.
     Classification c = classify_vertices(read_mesh(lodtest::asset("cow.off")));
     EXPECT_EQ(c.locked_count, 1u);
     EXPECT_EQ(c.classes[44], VertexClass::Locked);
 }
 
-// reach_bound (issue 10 §5: what a mesh allows before any criterion costs reach)
+// reach_bound (what a mesh allows before any criterion costs reach)
 namespace {
 
 // b's triangles appended to a's, b's vertices after a's

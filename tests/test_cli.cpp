@@ -47,7 +47,7 @@ TEST(Cli, JsonAndBlend) {
     EXPECT_LE(read_mesh(dir + "/b.ply").triangle_count(), 1000u);
 }
 
-// issue 10 §5: how far a mesh can go at all, beside how far a criterion lets it
+// How far a mesh can go at all, beside how far a criterion lets it.
 TEST(Cli, InfoGivesTheReachBound) {
     auto i = lodtest::run(lodtest::lodlab() + " info " + asset("spider.obj"));
     ASSERT_EQ(i.exit_code, 0) << i.err;
@@ -90,7 +90,7 @@ TEST(Cli, BuildExtractInfo) {
 }
 
 TEST(Cli, BuildStoresTheMeasuredErrorUnlessAskedNot) {
-    // issue 12 §4: automatic LOD's measured error is made at build time and kept in the file
+    // automatic LOD's measured error is made at build time and kept in the file
     std::string dir = lodtest::temp_dir();
     auto b = lodtest::run(lodtest::lodlab() + " build " + asset("cow.off") + " -o " + dir +
                           "/m.lodseq --methods pvlod,qem --json");
@@ -142,7 +142,7 @@ TEST(Cli, BadInputExitsOneWithOneLineAndNoOutput) {
 }
 
 TEST(Cli, FoldBudgetReachesTheEngineAndMetroReadsIt) {
-    // issue 10 §5: the same PVLOD run on the cow at 95 % without --fold-budget, with it, and with
+    // the same PVLOD run on the cow at 95 % without --fold-budget, with it, and with
     // it but no penalty; metro's folded share tells the first apart (4.6 % and under 1 %), the
     // outputs the last two
     std::string dir = lodtest::temp_dir();
@@ -213,7 +213,7 @@ TEST(Cli, MenuDialogueFromAPipe) {
 }
 
 TEST(Cli, BuildIsByteIdenticalWhateverTheThreadCount) {
-    // issue 11 §3: each method is built by one thread from start to end
+    // each method is built by one thread from start to end
     using namespace lodtest;
     std::string dir = temp_dir();
     std::string files[3];

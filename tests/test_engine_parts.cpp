@@ -1,4 +1,4 @@
-// The pieces of the collapse engine, each on its own (issue 11 §1): the heap, the live mesh and
+// The pieces of the collapse engine, each on its own: the heap, the live mesh and
 // its adjacency, the quadric, normal cones, legality, the measure table and the connectivity
 // checker. These are core tests: they use the library only, no executable.
 #include "simplify/checker.h"

@@ -1,4 +1,4 @@
-// Mesh input, the noise filter (SPEC §1) and output.
+// Mesh input, the noise filter (paper §3 step 1; docs/formats.md) and output.
 #include "lodlab/io.h"
 #include "lodlab/mesh.h"
 #include "lodlab/simplify.h"
@@ -41,7 +41,7 @@ std::string binary_ply(bool big_endian) {
 } // namespace
 
 TEST(Io, CowReferenceCounts) {
-    // SPEC §1: the paper's program reports 2903 vertices and 5804 faces for cow.off.
+    // The paper's program (Fig. 17) reports 2903 vertices and 5804 faces for cow.off.
     FilterReport r;
     Mesh m = read_mesh(asset("cow.off"), &r);
     EXPECT_EQ(r.input_vertex_count, 2904u);
@@ -52,7 +52,7 @@ TEST(Io, CowReferenceCounts) {
 }
 
 TEST(Io, StanfordBunnyWithItsHoles) {
-    // The paper's bunny (issue 10), through tinyobjloader: 35,947 vertices of which 1,113 are
+    // The paper's bunny, through tinyobjloader: 35,947 vertices of which 1,113 are
     // referenced by no triangle, 69,451 triangles, 223 boundary edges around its holes.
     FilterReport r;
     Mesh m = read_mesh(asset("stanford_bunny.obj"), &r);
@@ -184,7 +184,7 @@ TEST(Io, WritersRoundTrip) {
     EXPECT_FALSE(lodtest::file_exists(dir + "/no/such/dir/x.obj"));
 }
 
-// OBJ goes through tinyobjloader (issue 9); these pin down what lodlab's wrapper adds to it.
+// OBJ goes through tinyobjloader; these pin down what lodlab's wrapper adds to it.
 
 TEST(Io, ObjPolygonWithMoreThan255CornersIsRefusedNotMisread) {
     // tinyobjloader keeps corner counts in an unsigned char: a 300-gon would come back as a

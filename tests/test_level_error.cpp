@@ -1,4 +1,4 @@
-// The measured per-level error for automatic LOD (issue 12 §4): what is measured, how it is
+// The measured per-level error for automatic LOD: what is measured, how it is
 // interpolated, that it survives the .lodseq, and that the selector uses it.
 #include "lodlab/io.h"
 #include "lodlab/level_error.h"

@@ -1,4 +1,4 @@
-// Automatic LOD by projected error (SPEC §6): coarser when farther, no flicker.
+// Automatic LOD by projected error (docs/viewer.md): coarser when farther, no flicker.
 #include "lodlab/io.h"
 #include "lodlab/lod_select.h"
 #include "test_util.h"

@@ -1,4 +1,4 @@
-// The measures (SPEC §3, paper Eqs. 1-8) and the blend (SPEC §4, paper §6) against values
+// The measures (docs/measures.md, paper Eqs. 1-8) and the blend (docs/measures.md, paper §6) against values
 // computed by hand and by an independent, straightforward re-implementation of the formulas.
 #include "lodlab/io.h"
 #include "lodlab/simplify.h"

@@ -229,7 +229,7 @@ TEST(Metro, SampleCounts) {
     Mesh cow = read_mesh(asset("cow.off"));
     MetroDirection d = metro_direction(cow, cow);
     EXPECT_EQ(d.vertex_samples, cow.vertex_count());
-    // the default: at least kDefaultMetroSamples (issue 10: 10 a face left the max up to 18.6 % low)
+    // the default: at least kDefaultMetroSamples (10 a face read the maximum too low; docs/evaluation.md)
     EXPECT_EQ(d.face_samples, kDefaultMetroSamples);
     EXPECT_EQ(d.edge_samples, kDefaultMetroSamples / 4);
     EXPECT_EQ(d.facing_away, 0.0);

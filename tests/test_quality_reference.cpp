@@ -1,4 +1,4 @@
-// Issue 11 §2: the engine may get faster and its outputs may change bit for bit (float rounding,
+// the engine may get faster and its outputs may change bit for bit (float rounding,
 // tie order), but its quality must not regress. Every method's Metro mean at 50/90/95 % on the
 // cow and the paper's holed bunny is compared with the reading stored before the engine was
 // reworked (tests/data/quality_reference.csv): each must stay within +1 % of it.

@@ -1,4 +1,4 @@
-// Issue 5 / SPEC §8: every command on every file of the bad-input corpus (tests/data/bad, made
+// docs/formats.md, bad input: every command on every file of the bad-input corpus (tests/data/bad, made
 // by tests/data/make_bad_corpus.py, plus whatever the fuzzers found, tests/data/fuzz-found)
 // either succeeds with a valid result or exits 1 with one line naming the file; never a
 // signal, never a partial or temporary file left behind, never a hang. Damaged, truncated and
@@ -189,7 +189,7 @@ std::string param_name(const ::testing::TestParamInfo<std::string>& info) {
 INSTANTIATE_TEST_SUITE_P(Corpus, BadInput, ::testing::ValuesIn(corpus()), param_name);
 
 TEST(BadInputCorpus, IsLargeEnough) {
-    // issue 5: at least 30 files, covering each kind of damage
+    // at least 30 files, covering each kind of damage
     EXPECT_GE(list_dir(data_dir() + "/bad").size(), 30u);
     EXPECT_GE(list_dir(lodseq_cases_dir()).size(), 8u);
 }

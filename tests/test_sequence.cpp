@@ -1,4 +1,4 @@
-// Progressive sequence layout, replay and the .lodseq format (SPEC §5), and the thread pool.
+// Progressive sequence layout, replay and the .lodseq format (docs/engine.md, the sequence), and the thread pool.
 #include "lodlab/io.h"
 #include "lodlab/level_error.h"
 #include "lodlab/parallel.h"

@@ -1,4 +1,4 @@
-// The collapse engine: legality (SPEC §2), every measure on every asset with the invariant
+// The collapse engine: legality (docs/engine.md, legality), every measure on every asset with the invariant
 // checker after every collapse, and the paper's cow reference run (Fig. 17).
 #include "lodlab/io.h"
 #include "lodlab/metro.h"
@@ -322,7 +322,7 @@ TEST(Simplify, FoldPenaltyOnlyReordersAndRecordsTheMeasuresOwnCost) {
 }
 
 // ===========================================================================================
-// Schedule::Batched (issue 11 §4)
+// Schedule::Batched
 // ===========================================================================================
 
 TEST(Batched, EveryMethodKeepsTheInvariantsAndReachesAsFarAsExact) {

@@ -1,4 +1,4 @@
-// lodview headless capture (SPEC §6), run in CI through EGL surfaceless / llvmpipe.
+// lodview headless capture (docs/viewer.md), run in CI through EGL surfaceless / llvmpipe.
 #include "test_util.h"
 
 #include <gtest/gtest.h>
@@ -172,7 +172,7 @@ TEST(Viewer, BadInputExitsOne) {
 }
 
 // ===========================================================================================
-// The real window (issue 12 §3), under Xvfb: bootstrap installs xvfb and xauth, so CI runs it.
+// The real window, under Xvfb: bootstrap installs xvfb and xauth, so CI runs it.
 // --screenshot-after writes the whole window (panel and labels included) and a JSON sidecar.
 // ===========================================================================================
 
@@ -237,7 +237,7 @@ TEST(Window, TakesTheCommandLineOptions) {
 }
 
 TEST(Window, FieldModeKeepsItsMessages) {
-    // issue 12, bug 3: field mode used to overwrite the status line every frame with its
+    // field mode used to overwrite the status line every frame with its
     // triangle count, so an error or "wrote screenshot" was never seen; it has its own line now
     if (!have_xvfb()) GTEST_SKIP() << "xvfb-run missing (bootstrap installs it)";
     std::string dir = lodtest::temp_dir();
@@ -254,7 +254,7 @@ TEST(Window, FieldModeKeepsItsMessages) {
 }
 
 TEST(Window, OpeningDoesNotBlockTheWindow) {
-    // issue 12, bug 7: the full-resolution mesh is on screen at once and frames keep coming while
+    // the full-resolution mesh is on screen at once and frames keep coming while
     // the eight sequences build in the background; the capture waits for them, then shows the
     // chosen method at its level
     if (!have_xvfb()) GTEST_SKIP() << "xvfb-run missing (bootstrap installs it)";
@@ -277,7 +277,7 @@ TEST(Window, OpeningDoesNotBlockTheWindow) {
 }
 
 TEST(Window, EveryKeyPressCountsEvenWithinOneFrame) {
-    // issue 12, bug 5: ImGui 1.86 compares key state once per frame, so a key pressed and released
+    // ImGui 1.86 compares key state once per frame, so a key pressed and released
     // within one frame was lost. The events go through the same queue as GLFW's callbacks: five
     // presses in one frame are five steps.
     if (!have_xvfb()) GTEST_SKIP() << "xvfb-run missing (bootstrap installs it)";
@@ -306,7 +306,7 @@ TEST(Window, EveryKeyPressCountsEvenWithinOneFrame) {
 }
 
 TEST(Window, FieldModeHasItsOwnControlsAndStats) {
-    // issue 12, bug 4: the percentage, the wireframe and the stats act in field mode too
+    // the percentage, the wireframe and the stats act in field mode too
     if (!have_xvfb()) GTEST_SKIP() << "xvfb-run missing (bootstrap installs it)";
     std::string dir = lodtest::temp_dir();
     long long drawn[2] = {0, 0};
@@ -325,7 +325,7 @@ TEST(Window, FieldModeHasItsOwnControlsAndStats) {
         EXPECT_GT(std::atoll(json.c_str() + at + 18), 10000) << json;
         EXPECT_NE(json.find("\"triangles_per_covered_pixel\""), std::string::npos);
         EXPECT_NE(json.find("\"field_camera\""), std::string::npos);
-        // the background builds measure each sequence's error for automatic LOD (issue 12 §4)
+        // the background builds measure each sequence's error for automatic LOD
         EXPECT_NE(json.find("\"lod_error\": \"measured\", \"measured\": true"), std::string::npos) << json;
     }
     // the cows in view (frustum culling drops the rest) at full resolution, then the same cows
@@ -337,7 +337,7 @@ TEST(Window, FieldModeHasItsOwnControlsAndStats) {
 }
 
 TEST(Viewer, UpAxisTurnsAZUpScanUpright) {
-    // issue 12, bug 8: --up z turns a +z-up scan upright. The bundled assets are all +y up, so the
+    // --up z turns a +z-up scan upright. The bundled assets are all +y up, so the
     // scan is made here: the holed bunny turned so that its +y points along +z.
     std::string dir = lodtest::temp_dir();
     lod::Mesh bunny = lod::read_mesh(lodtest::asset("bunny_holes.ply"));
@@ -366,7 +366,7 @@ TEST(Viewer, UpAxisTurnsAZUpScanUpright) {
 }
 
 TEST(Viewer, FieldCullsWhatIsOffScreenAndNothingElse) {
-    // issue 12 §4: instances outside the view frustum are neither replayed nor drawn; the picture
+    // instances outside the view frustum are neither replayed nor drawn; the picture
     // (its covered pixels) is the same
     auto field = [&](const char* cull) {
         return lodtest::run(lodview() + " --headless --mesh " + lodtest::asset("cow.off") +
@@ -387,7 +387,7 @@ TEST(Viewer, FieldCullsWhatIsOffScreenAndNothingElse) {
 }
 
 TEST(Window, RemembersRecentFilesInItsConfigDirectory) {
-    // issue 12 §2: a recent-files list, kept beside imgui.ini in $XDG_CONFIG_HOME/lodlab
+    // a recent-files list, kept beside imgui.ini in $XDG_CONFIG_HOME/lodlab
     if (!have_xvfb()) GTEST_SKIP() << "xvfb-run missing (bootstrap installs it)";
     std::string dir = lodtest::temp_dir(), config = lodtest::temp_dir();
     std::string run = "XDG_CONFIG_HOME=" + config + " timeout 120 xvfb-run -a -n " +
@@ -404,7 +404,7 @@ TEST(Window, RemembersRecentFilesInItsConfigDirectory) {
 }
 
 TEST(Window, OpenThroughThePathBoxKeepsTheOldMeshOnAnError) {
-    // issue 12 §3, through the real input path: click the path box, select all, type, Enter.
+    // Through the real input path: click the path box, select all, type, Enter.
     // A file that cannot be read shows its error and leaves the cow up; a good one replaces it.
     if (!have_xvfb()) GTEST_SKIP() << "xvfb-run missing (bootstrap installs it)";
     std::string dir = lodtest::temp_dir();
@@ -431,7 +431,7 @@ TEST(Window, OpenThroughThePathBoxKeepsTheOldMeshOnAnError) {
 }
 
 TEST(Viewer, FieldBudgetAndReferenceComparison) {
-    // issue 12 §4: --budget caps the triangles of a frame; --reference compares the frame with
+    // --budget caps the triangles of a frame; --reference compares the frame with
     // every instance at full resolution (identical frames: nothing differs)
     auto field = [](const std::string& args) { return cow_field("--reference " + args); };
     auto number = json_number;
@@ -450,7 +450,7 @@ TEST(Viewer, FieldBudgetAndReferenceComparison) {
 }
 
 TEST(Viewer, FieldMeasuredErrorSupersamplingAndDifferenceImage) {
-    // issue 12 §4: the measured error lets automatic LOD draw fewer triangles than the estimate
+    // the measured error lets automatic LOD draw fewer triangles than the estimate
     // at the same tau; --supersample compares filtered frames; --reference with --out writes
     // where the frames differ
     std::string dir = lodtest::temp_dir();
@@ -485,7 +485,7 @@ TEST(Viewer, FieldMeasuredErrorSupersamplingAndDifferenceImage) {
 }
 
 TEST(Window, ClickingTheSliderChangesTheFaceCount) {
-    // issue 12 §3: the percentage slider, clicked through the real input path, sets the level
+    // the percentage slider, clicked through the real input path, sets the level
     if (!have_xvfb()) GTEST_SKIP() << "xvfb-run missing (bootstrap installs it)";
     std::string dir = lodtest::temp_dir();
     // the "percent removed" slider of a panel at its first-use place, clicked near its right end
@@ -504,7 +504,7 @@ TEST(Window, ClickingTheSliderChangesTheFaceCount) {
 }
 
 TEST(Window, FieldUsesTheMeasuredErrorAndSaysWhenASequenceHasNone) {
-    // issue 12 §4: a .lodseq built with the measured error drives the field by it; one built with
+    // a .lodseq built with the measured error drives the field by it; one built with
     // --measure-samples 0 falls back to the estimate (more triangles), and the sidecar says so
     if (!have_xvfb()) GTEST_SKIP() << "xvfb-run missing (bootstrap installs it)";
     std::string dir = lodtest::temp_dir();

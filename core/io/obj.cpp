@@ -25,7 +25,7 @@ namespace {
 //   - it stores each face's corner count in an unsigned char, so a face of more than 255
 //     corners would come back with its count modulo 256: the counts no longer add up to the
 //     corners, and the file is refused rather than read wrong.
-// What it cannot tell us at all (README, "What lodlab accepts and refuses"): a coordinate it
+// What it cannot tell us at all (docs/formats.md, OBJ): a coordinate it
 // cannot parse (`nan`, `abc`) or one that is missing (`v 1 2`) becomes 0, and an index beyond
 // the range of int wraps inside its atoi() before we see it.
 // ===========================================================================================

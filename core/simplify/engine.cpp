@@ -21,8 +21,8 @@
 // Pure QEM (Garland & Heckbert 1997) runs a full edge collapse instead: w moves to the optimal
 // position p of the summed quadric.
 //
-// The pieces: live_mesh.h (the mesh and its adjacency), classify.h (step 1), legality.h (SPEC
-// §2), measure_terms.h (the measures, §4, and their blend, §6), qem.h (QSlim), vertex_heap.h
+// The pieces: live_mesh.h (the mesh and its adjacency), classify.h (step 1), legality.h
+// (docs/engine.md), measure_terms.h (the measures, paper §4, and their blend, §6), qem.h (QSlim), vertex_heap.h
 // (step 4), checker.h (the invariants the tests check after every collapse). This file is the
 // loop: evaluation (step 3), the queue, the collapse and its bookkeeping (step 5).
 #include "simplify/checker.h"
@@ -376,7 +376,7 @@ CandidateReport Engine::probe(uint32_t v, uint32_t w) {
 
 void Engine::auto_ratios(CollapseTrace& trace) {
     // With --ratios auto the per-measure costs are collected first and r_m = 1 / median(initial
-    // costs of m) (SPEC §4).
+    // costs of m) (docs/measures.md, the blend).
     const MethodDescriptor& method = options_.method;
     auto p = method.normalized_weights();
     std::array<double, kMeasureCount> unit{};
@@ -570,7 +570,7 @@ void Engine::run_exact(CollapseTrace& trace) {
     }
 }
 
-// Issue 11 §4, after meshoptimizer's simplifier: each pass ranks the best collapse of every
+// After meshoptimizer's simplifier: each pass ranks the best collapse of every
 // vertex, then runs the cheapest ones that touch no fan an earlier collapse of the pass touched.
 // Such a collapse meets exactly the neighbourhood it was evaluated on, so it is legal and costs
 // what it was ranked at; the queue of the exact schedule and its re-evaluation after every

@@ -1,4 +1,4 @@
-// lodlab core: which collapses are allowed (SPEC §2; see legality.h).
+// lodlab core: which collapses are allowed (docs/engine.md; see legality.h).
 #include "simplify/legality.h"
 
 namespace lod {
@@ -126,7 +126,7 @@ bool Legality::geometry_legal(const LiveMesh& mesh, uint32_t v, uint32_t w, Vec3
             const LiveMesh::TriangleGeometry& old = mesh.tri_geometry[tris[i]];
             if (old.cross_length > 0 && dot(old.normal, n_new) < cos_max_angle_ * len_new) return false;
             if (use_cones_) {
-                // SPEC §2: the new normal must stay within the deviation limit of every original
+                // docs/engine.md, legality: the new normal must stay within the deviation limit of every original
                 // normal the triangle will stand for, its own cone's and those of the vanishing
                 // triangles it takes over (the ones it shares an edge with).
                 NormalCone cone = absorbed_cone(mesh, tris[i], vanishing, n_vanishing);
@@ -214,9 +214,8 @@ bool Legality::faces_original(const LiveMesh& mesh, uint32_t v, uint32_t w, Vec3
 float Legality::facing_away_share(uint32_t t, const Vec3 q[3], int split) {
     // Jittered stratified samples: one uniform point in each of the split^2 equal triangles of a
     // regular subdivision. A fixed pattern would be gamed: the engine keeps the collapses
-    // whose folds fall between its points (measured on the spider at 90 %: a 4 x 4 pattern of
-    // sub-triangle centroids read 0.63 % of the output folded where 1,024 uniform points a
-    // triangle read 1.46 %).
+    // whose folds fall between its points (a 4 x 4 pattern of sub-triangle centroids read less
+    // than half the folded share that dense uniform sampling found; docs/engine.md).
     Vec3 n = cross(q[1] - q[0], q[2] - q[0]);
     int away = 0;
     for (int i = 0; i < split; ++i)
@@ -240,20 +239,15 @@ float Legality::facing_away_share(uint32_t t, const Vec3 q[3], int split) {
 // the booked shares of the triangles a collapse replaces, which favours replacing triangles
 // booked too high and keeping those booked too low; so near the budget every live triangle is
 // estimated afresh each time the collapses since the last time number a sixteenth of them.
-// Measured (issue 10 §5, `lodlab metro --samples 200000` on the outputs): with 16 jittered points
-// and no refresh, the spider at 90 % (DCLOD) had 0.62 % booked where Metro found 0.99 %; with 36
-// points and the refresh, a 0.6 % budget leaves at most 0.62 % (cow, 90 %), 0.70 % (cow, 95 %)
-// and 0.79 % (spider) over the eight methods.
+// With fewer sample points (16) and no refresh, the booked total read well below what Metro
+// finds on the output; docs/engine.md gives the figures, docs/results.md the current ones.
 //
 // The penalty (SimplifyOptions::fold_penalty): without it the budget goes to the first folding
 // collapses in cost order, and once it is spent every collapse that adds any folded area is
 // refused, cheap ones included. With it, once the share has passed a quarter of the budget, each
 // collapse that adds folded area is estimated and sent back once at a cost raised in proportion
-// to the share of the budget it would use. Measured on the cow and 24 copies jittered by 1e-6 of
-// the diagonal (README, *Folded area*): at 90 % the median Metro mean stays within +2 % of the
-// default's for 7 of 8 methods (4 without the penalty); at 95 % the excess falls for 7 of 8 and
-// stays for QEM (TCLOD +43 % -> +24 %, PVLOD +36 % -> +23 %); the worst output folded goes from
-// 1.07 % to 0.99 %; the cow's reach from 94.2 % to 96.6 %.
+// to the share of the budget it would use. What it costs and gains in Metro error and reach is
+// measured by `lodlab bench` (docs/results.md, folded area).
 bool Legality::within_budget(const LiveMesh& mesh, uint32_t v, uint32_t w, Vec3 p) {
     penalty_factor_ = 1;
     bool near = folded_area_ > kFoldNear * fold_budget_ * total_area_;
@@ -301,8 +295,7 @@ bool Legality::within_budget(const LiveMesh& mesh, uint32_t v, uint32_t w, Vec3 
         // The change the collapse makes, from fresh estimates of what it removes as well as of
         // what it makes: ordering by the booked shares of the triangles it removes would favour
         // replacing triangles booked too high and keep those booked too low, and the booked total
-        // would drift below the surface's (measured: PVLOD on the cow at 95 % ended 0.96 % folded
-        // on a 0.8 % budget, Metro with 10^6 samples; 0.85 % with the fresh estimates).
+        // would drift below the surface's, and the output would end past its budget.
         double removed = 0;
         for (const PendingTriangle& x : pending_)
             removed += current_share(mesh, x.t) * x.old_area;

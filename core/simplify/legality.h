@@ -1,8 +1,8 @@
-// lodlab core, internal: which collapses are allowed (SPEC §2; include only from core/*.cpp).
+// lodlab core, internal: which collapses are allowed (docs/engine.md; include only from core/*.cpp).
 //
 // Topology: the link condition, a boundary vertex moves along its boundary only, no 3-edge
 // boundary loop vanishes, no duplicate triangle. Geometry: no surviving triangle turns by more
-// than the configured angle or becomes a sliver; optionally (issue 10) no triangle leaves the cone
+// than the configured angle or becomes a sliver; optionally no triangle leaves the cone
 // of original normals it stands for, and no triangle faces away from the nearest input triangle
 // (strictly, or only once the folded share of the whole surface has reached a budget).
 #pragma once
@@ -33,7 +33,7 @@ public:
 
     /// --refuse-folds or --fold-budget is on.
     bool checks_folds() const { return original_ != nullptr; }
-    /// SPEC §2 / issue 10: false when a triangle the collapse changes would face away from the
+    /// docs/engine.md, folds: false when a triangle the collapse changes would face away from the
     /// input surface nearest to it. O(log F) per triangle. With --fold-budget: false only when the
     /// collapse adds folded area and the surface's folded share would then pass the budget.
     bool faces_original(const LiveMesh& mesh, uint32_t v, uint32_t w, Vec3 p);

@@ -15,7 +15,7 @@ void LiveMesh::init(const Mesh& mesh, std::vector<VertexClass> classes) {
     cls = std::move(classes);
     marks.resize(vertex_count);
 
-    // SPEC §4: costs are computed on the mesh scaled to a unit bounding-box diagonal.
+    // docs/measures.md, the blend: costs are computed on the mesh scaled to a unit bounding-box diagonal.
     constexpr double kInf = std::numeric_limits<double>::infinity();
     double lo[3] = {kInf, kInf, kInf}, hi[3] = {-kInf, -kInf, -kInf};
     for (size_t i = 0; i < vertex_count; ++i)

@@ -2,7 +2,7 @@
 // from core/*.cpp).
 //
 // Flat arrays in the style of meshoptimizer: positions normalised to a unit bounding-box diagonal
-// (SPEC §4), the triangle corners, alive flags, the class of every vertex, and per vertex the list
+// (docs/measures.md, the blend), the triangle corners, alive flags, the class of every vertex, and per vertex the list
 // of its incident triangles. A half-edge collapse v -> w kills the (one or two) triangles on the
 // edge (v, w) and moves every other triangle of v's fan to w.
 #pragma once

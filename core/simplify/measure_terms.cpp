@@ -1,4 +1,4 @@
-// lodlab core: each measure's term (Ng & Wong §4, SPEC §3) and the blended cost (§6).
+// lodlab core: each measure's term (Ng & Wong §4, docs/measures.md) and the blended cost (§6).
 #include "simplify/measure_terms.h"
 
 #include <algorithm>

@@ -1,5 +1,5 @@
 // lodlab core, internal: the cost of a half-edge collapse under each measure (Ng & Wong §4,
-// SPEC §3; include only from core/*.cpp).
+// docs/measures.md; include only from core/*.cpp).
 //
 // Every vertex measure is a sum over the surviving triangles T_k = (v, a, b) -> T'_k = (w, a, b)
 // of v's fan. Each is one small function of the terms of one survivor (kMeasureTerms in

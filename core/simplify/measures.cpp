@@ -10,7 +10,7 @@ namespace lod {
 namespace {
 // Table 1 of the paper gives DCLOD 1, TCLOD 15, VolLOD 16000, PVLOD 2. The paper gives no
 // ratio for the three older measures or QSlim: 1 is our choice (use --ratios auto to balance).
-// The formulas themselves are in simplify.cpp (measure_costs), beside their equation numbers.
+// The formulas themselves are in measure_terms.cpp, beside their equation numbers.
 const MeasureInfo kInfo[kMeasureCount] = {
     {"dclod", "DCLOD", "Ng & Wong Eq. 1 (Centre), Eq. 2 (Boundary)",
      "sum theta_k (0.5(|u1|+|u2|) + |u3|): the prose, 'average length of the triangle plus the edge'", false, 1.0,

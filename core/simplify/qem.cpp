@@ -58,7 +58,7 @@ void qem_collapse_cost(const LiveMesh& mesh, const std::vector<Quadric>& quadric
         Vec3 opt;
         if (cv == VertexClass::Boundary) {
             // A boundary collapse keeps the outline on the old outline: the optimum is sought on
-            // the segment [w, v] only (SPEC §2: boundaries are kept).
+            // the segment [w, v] only (docs/engine.md, legality: boundaries are kept).
             if (q.segment_optimum(pos[w], pos[v], &opt)) {
                 best = q.error(opt);
                 p = opt;

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Writes the bad-input corpus of tests/data/bad/ (issue 5, SPEC section 8).
+"""Writes the bad-input corpus of tests/data/bad/ (docs/formats.md, bad input).
 
 Every file is small and deterministic; the corpus test runs every lodlab command on each of
 them. Files named ok_* are odd but valid: the commands must succeed on them. The others must

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The test of scripts/check-deps.sh itself (issue 9). It builds tests/deps/fixture, which uses
+# The test of scripts/check-deps.sh itself. It builds tests/deps/fixture, which uses
 # tinyobjloader, and checks that the dependency check
 #   1. fails, naming tiny_obj_loader.h and libtinyobjloader-dev, when the package is not
 #      declared although it is installed (last round's leftover header);

@@ -32,7 +32,7 @@ constexpr uint32_t kMaxFanTriangles = 512;
 Classification classify_vertices(const Mesh& mesh);
 
 /// How far the engine's collapses can go on a mesh, whatever the measure or the legality options
-/// (SPEC §2). No collapse removes a Locked vertex or joins or splits pieces; a closed piece keeps
+/// (docs/engine.md, legality). No collapse removes a Locked vertex or joins or splits pieces; a closed piece keeps
 /// at least 4 vertices (the link condition refuses every collapse of a tetrahedron) and a piece
 /// with a boundary at least 3 (no 3-edge boundary loop vanishes); a vertex in no triangle stays.
 /// An upper bound on the reach: geometry and topology may stop a run sooner.

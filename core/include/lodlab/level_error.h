@@ -1,4 +1,4 @@
-// lodlab core: a measured surface distance per level, for automatic LOD (issue 12 §4).
+// lodlab core: a measured surface distance per level, for automatic LOD.
 //
 // The engine's per-collapse deviation (ProgressiveSequence::deviation) is an accumulated
 // estimate; against Metro it comes out several times too high, so a screen-space tolerance of
@@ -6,7 +6,7 @@
 // levels when a sequence is built — Metro's sampled symmetric Hausdorff distance and its mean
 // (Cignoni et al. 1998, see metro.h), between the base mesh and the replayed level — and stored
 // in the .lodseq. Between two measured levels the error follows the shape of the estimate,
-// rescaled to pass through both measurements (our construction; see README *Automatic LOD*).
+// rescaled to pass through both measurements (our construction; docs/viewer.md, automatic LOD).
 #pragma once
 
 #include "lodlab/lodseq.h"
@@ -22,7 +22,7 @@ struct LevelErrorOptions {
     /// Face samples per direction and level; edges get a quarter of it; every vertex of the
     /// level is a sample, and of the base mesh up to this many (every k-th vertex). On the
     /// Stanford bunny the default's sampled maximum came out 0.71-1.00 (median 0.95) of a
-    /// 1 M-sample `lodlab metro` run (README *Automatic LOD*); a sampled maximum is never high.
+    /// 1 M-sample `lodlab metro` run (docs/results.md); a sampled maximum is never high.
     size_t samples = 10000;
     /// Measured levels: the first whose triangle count falls below base / step^j, j = 1, 2, ...,
     /// and the last level.

@@ -1,4 +1,4 @@
-// lodlab core: choosing a level by projected screen-space error (SPEC §6 automatic LOD).
+// lodlab core: choosing a level by projected screen-space error (docs/viewer.md, automatic LOD).
 #pragma once
 
 #include "lodlab/sequence.h"
@@ -35,7 +35,7 @@ size_t coarsest_level_within(const ProgressiveSequence& seq, double pixels_per_d
 size_t select_level(const ProgressiveSequence& seq, double pixels_per_diagonal, double tau_pixels, size_t current_level,
                     LodError source = LodError::Measured, double hysteresis = 1.25);
 
-/// Triangle-budget mode (issue 12 §4): the smallest tau for which the coarsest levels within tau
+/// Triangle-budget mode: the smallest tau for which the coarsest levels within tau
 /// of every instance draw at most `budget` triangles together, found by bisection on log tau
 /// (projected error and triangle counts are both monotone in the level). `pixels_per_diagonal`
 /// holds one entry per instance; `levels` gets each one's level. When even the coarsest levels

@@ -9,7 +9,7 @@
 namespace lod {
 
 /// The eight measures, then the other readings of the paper's ambiguous formulas as measures of
-/// their own (SPEC §3, "Readings as named variants"). The first four are the paper's own;
+/// their own (docs/measures.md, "Readings as named variants"). The first four are the paper's own;
 /// FMLOD, MELOD and FMSLOD are our reconstructions of Hussain et al.'s measures from the paper's
 /// one-line descriptions (the primary papers were not at hand); QEM is Garland & Heckbert 1997
 /// (QSlim). The ids are stable: they are stored in `.lodseq` files.

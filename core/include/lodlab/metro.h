@@ -21,8 +21,8 @@
 namespace lod {
 
 /// Dense enough that the sampled maximum (Hausdorff) is within 2 % of a 2 M-sample run on
-/// meshes up to 100 k triangles (issue 10: 10 samples a face came out up to 18.6 % low against
-/// MeshLab's Hausdorff filter). The mean converges far sooner; `lodlab bench` passes fewer.
+/// meshes up to 100 k triangles (10 samples a face read the maximum well below MeshLab's
+/// Hausdorff filter; docs/evaluation.md). The mean converges far sooner; `lodlab bench` passes fewer.
 constexpr size_t kDefaultMetroSamples = 1000000;
 
 struct MetroOptions {
@@ -44,7 +44,7 @@ struct MetroDirection {
     double area = 0; ///< surface area of the sampled mesh
     /// Fraction of the sampled area (face samples) whose face points away from the nearest
     /// triangle of the other mesh (negative dot product of the two unit normals): folded or
-    /// flipped surface. lodlab's own check (issue 10), not a Metro figure.
+    /// flipped surface. lodlab's own check, not a Metro figure.
     double facing_away = 0;
 };
 

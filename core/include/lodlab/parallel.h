@@ -1,4 +1,4 @@
-// lodlab core: a minimal work-sharing loop for building several sequences at once (issue 11 §3).
+// lodlab core: a minimal work-sharing loop for building several sequences at once.
 //
 // Each method's sequence is built by one thread from start to end, so the output of every job is
 // what a serial run gives, whatever the thread count: parallelism only changes when a job runs,

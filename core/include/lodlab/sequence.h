@@ -1,4 +1,4 @@
-// lodlab core: the progressive sequence (SPEC §5), its replay, and the .lodseq file.
+// lodlab core: the progressive sequence (docs/engine.md, the sequence), its replay, and the .lodseq file.
 //
 // Layout, so that replay costs only what changes:
 //  - vertices are permuted into reverse removal order: level k uses vertices [0, n - k);
@@ -30,7 +30,7 @@ struct ProgressiveSequence {
                                                 ///< relative to the bounding-box diagonal
     std::vector<float> deviation;               ///< per collapse: estimated deviation (not a bound),
                                                 ///< relative to the diagonal; drives automatic LOD
-    /// Measured error (issue 12 §4, level_error.h): Metro's sampled symmetric distance between the
+    /// Measured error (lodlab/level_error.h): Metro's sampled symmetric distance between the
     /// base mesh and a few levels, relative to the diagonal. Empty when not measured.
     std::vector<uint32_t> measured_levels; ///< increasing, each in [1, collapse_count()]
     std::vector<float> measured_max;       ///< sampled Hausdorff distance at each measured level
@@ -67,7 +67,7 @@ ProgressiveSequence build_sequence(const Mesh& base, const SimplifyOptions& opti
 void initial_buffers(const Mesh& base, const ProgressiveSequence& seq, std::vector<float>* positions,
                      std::vector<uint32_t>* indices);
 
-/// Moves between any two levels touching only what changes (SPEC §5).
+/// Moves between any two levels touching only what changes (docs/engine.md, the sequence).
 class Replayer {
 public:
     Replayer(const Mesh& base, const ProgressiveSequence& seq);

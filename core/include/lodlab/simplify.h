@@ -13,10 +13,10 @@ namespace lod {
 /// How a Boundary vertex picks between its two boundary neighbours.
 enum class BoundaryTarget : uint8_t {
     SmallerTurn, ///< the paper (§4.1): the smaller Phi, then the smaller cost (default)
-    Cheaper,     ///< the smaller total cost (lodlab before issue 10; kept for comparison)
+    Cheaper,     ///< the smaller total cost (lodlab 0.1 before the paper's §4.1 reading; kept for comparison)
 };
 
-/// In what order collapses are taken (issue 11 §4).
+/// In what order collapses are taken.
 enum class Schedule : uint8_t {
     /// The paper's step (5): always the cheapest legal collapse of the whole mesh, neighbours
     /// re-evaluated after each one (default).
@@ -29,18 +29,18 @@ enum class Schedule : uint8_t {
 
 struct SimplifyOptions {
     MethodDescriptor method = MethodDescriptor::single(Measure::DCLOD);
-    /// A collapse is illegal when a surviving triangle's normal turns by more than this (SPEC §2).
+    /// A collapse is illegal when a surviving triangle's normal turns by more than this (docs/engine.md, legality).
     double max_normal_angle_degrees = 90.0;
     BoundaryTarget boundary_target = BoundaryTarget::SmallerTurn;
     Schedule schedule = Schedule::Exact;
-    /// SPEC §2, against folds that build up over many collapses: a collapse is illegal when a
+    /// docs/engine.md, legality: against folds that build up over many collapses: a collapse is illegal when a
     /// surviving triangle's normal would lie more than this from any original normal of the
     /// surface it stands for (a cone of normals per triangle; 0 turns the test off).
     double max_normal_deviation_degrees = 0.0;
-    /// SPEC §2: refuse a collapse after which a surviving triangle would face away from the
+    /// docs/engine.md, legality: refuse a collapse after which a surviving triangle would face away from the
     /// nearest triangle of the input (tested at its centroid through an AABB tree of the input).
     bool refuse_folds = false;
-    /// SPEC §2 / issue 10 §5, a softer --refuse-folds: refuse a collapse only when it would take
+    /// docs/engine.md, folds: a softer --refuse-folds: refuse a collapse only when it would take
     /// the share of the surface that faces away from the nearest input triangle past this many
     /// percent, and raise it (the engine's estimate, 36 jittered points a triangle; see
     /// legality.cpp). No level's estimated share passes it. 0: off. Set, it takes the place of
@@ -49,8 +49,8 @@ struct SimplifyOptions {
     /// With fold_budget_percent, once the estimated folded share has passed a quarter of the
     /// budget: a collapse that would add a share d of folded surface goes back into the queue,
     /// once, its cost multiplied by 1 + fold_penalty * d / budget, so that the budget goes to the
-    /// folds that are cheapest by the measure instead of to the first in line (issue 10 §5;
-    /// measured in README, *Folded area*). The cost recorded is the measure's own. 0: the hard
+    /// folds that are cheapest by the measure instead of to the first in line
+    /// (docs/engine.md; measured in docs/results.md). The cost recorded is the measure's own. 0: the hard
     /// budget alone.
     double fold_penalty = 16.0;
     /// Stop after this many collapses; the default runs until no legal collapse remains.
@@ -98,7 +98,7 @@ struct CandidateReport {
 };
 
 /// Evaluates the collapse removed_vertex -> target_vertex with options.method, as the engine's
-/// first evaluation would (costs on the unit-diagonal mesh, SPEC §4). For tests and tools.
+/// first evaluation would (costs on the unit-diagonal mesh, docs/measures.md). For tests and tools.
 CandidateReport evaluate_collapse(const Mesh& mesh, uint32_t removed_vertex, uint32_t target_vertex,
                                   const SimplifyOptions& options);
 
