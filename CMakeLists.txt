@@ -143,8 +143,20 @@ if(LODLAB_BUILD_VIEWER)
   target_compile_definitions(imgui_backends PRIVATE IMGUI_IMPL_OPENGL_LOADER_CUSTOM)
   set_source_files_properties(${IMGUI_BACKENDS}/imgui_impl_opengl3.cpp PROPERTIES COMPILE_OPTIONS "-include;glad/gl.h")
   target_link_libraries(imgui_backends PUBLIC PkgConfig::VIEWER_DEPS PRIVATE glad lodlab_package_warnings)
-  add_executable(lodview app/lodview.cpp app/viewer_app.cpp app/input_queue.cpp app/renderer.cpp app/headless.cpp
-                 ${CMAKE_BINARY_DIR}/generated/shader_sources.h)
+  add_executable(lodview
+    app/lodview/main.cpp       # the command line
+    app/lodview/options.cpp    # option values
+    app/lodview/scene.cpp      # the base mesh and its sequences
+    app/lodview/image.cpp      # images, labels, PNG
+    app/lodview/gl_context.cpp # headless OpenGL: EGL, OSMesa
+    app/lodview/renderer.cpp   # shaders, GPU meshes, cameras
+    app/lodview/capture.cpp    # headless single capture and the Fig. 14 grid
+    app/lodview/field.cpp      # the field scene and automatic LOD
+    app/lodview/input_queue.cpp
+    app/lodview/viewer.cpp     # the window's state
+    app/lodview/panels.cpp     # the window's panels
+    app/lodview/window.cpp     # the window's loop
+    ${CMAKE_BINARY_DIR}/generated/shader_sources.h)
   target_include_directories(lodview PRIVATE app ${CMAKE_BINARY_DIR}/generated)
   target_link_libraries(lodview PRIVATE lodlab_warnings lodapp lodcore glad imgui_backends PkgConfig::VIEWER_DEPS CLI11::CLI11 Threads::Threads ${CMAKE_DL_LIBS})
 endif()

@@ -14,16 +14,16 @@
 //
 // meshoptimizer and Google Benchmark are linked into this program only, never into the core.
 #include "bench_stats.h"
-#include "lodlab/io.h"
-#include "lodlab/classify.h"
 #include "cli_main.h"
 #include "cli_support.h"
+#include "lodlab/classify.h"
+#include "lodlab/io.h"
 #include "lodlab/level_error.h"
 #include "lodlab/metro.h"
 #include "lodlab/parallel.h"
-#include "util/random.h"
 #include "lodlab/sequence.h"
 #include "lodlab/simplify.h"
+#include "util/random.h"
 
 #include <CLI/CLI.hpp>
 #include <benchmark/benchmark.h>
@@ -88,7 +88,8 @@ const std::map<std::string, std::vector<Measure>> kPaperOrder = {
       Measure::PVLOD}},
 };
 
-size_t g_metro_samples = 200000; // --metro-samples: the sweep's face samples per direction
+// The sweep's default Metro face samples per direction (--metro-samples).
+constexpr size_t kDefaultSweepMetroSamples = 200000;
 
 // meshopt_simplify to at most `triangles` triangles: no error limit, so the count decides.
 Mesh meshopt_to(const Mesh& m, size_t triangles, double* seconds) {
@@ -129,12 +130,13 @@ struct Row {
     MetroResult metro;
 };
 
-std::vector<Row> sweep(const std::string& path, const Mesh& mesh, const std::vector<double>& percents) {
+std::vector<Row> sweep(const std::string& path, const Mesh& mesh, const std::vector<double>& percents,
+                       size_t metro_samples) {
     std::vector<Row> rows;
     std::string name = stem(path);
     int repeats = mesh.triangle_count() < 20000 ? 3 : 1;
     MetroOptions mo;
-    mo.samples = g_metro_samples;
+    mo.samples = metro_samples;
     std::vector<Measure> methods = kMethods;
     if (kPaperOrder.count(name)) methods.insert(methods.end(), kReadings.begin(), kReadings.end());
     for (Measure m : methods) {
@@ -391,9 +393,9 @@ Mesh jittered(const Mesh& mesh, uint64_t seed, double scale) {
 // a method's median moved by over 10 % between draws of the copies.
 constexpr int kJitterCopies = 24;
 
-std::string fold_noise_table(const std::string& name, const Mesh& mesh) {
+std::string fold_noise_table(const std::string& name, const Mesh& mesh, size_t metro_samples) {
     MetroOptions mo;
-    mo.samples = g_metro_samples;
+    mo.samples = metro_samples;
     std::vector<Mesh> inputs = {mesh};
     for (int s = 1; s <= kJitterCopies; ++s)
         inputs.push_back(jittered(mesh, uint64_t(s), 1e-6));
@@ -476,7 +478,7 @@ std::string fold_noise_table(const std::string& name, const Mesh& mesh) {
 // Folded output: the share of each output's area that faces away from the nearest
 // original triangle, for the default legality and the three stricter criteria, beside meshopt;
 // and what each costs in Metro mean error against the default, per method, at 90 and 95 %.
-std::string folds_table(const std::vector<std::pair<std::string, Mesh>>& meshes) {
+std::string folds_table(const std::vector<std::pair<std::string, Mesh>>& meshes, size_t metro_samples) {
     struct Setting {
         const char* name;
         double deviation;
@@ -491,7 +493,7 @@ std::string folds_table(const std::vector<std::pair<std::string, Mesh>>& meshes)
                                 {"--fold-budget 0.8 --fold-penalty 0", 0, false, 0.8, 0},
                                 {"--fold-budget 0.8", 0, false, 0.8, penalty}};
     MetroOptions mo;
-    mo.samples = g_metro_samples;
+    mo.samples = metro_samples;
     std::ostringstream t;
     t << "| mesh | legality | reach bound | lowest reach | folded at 90 %, worst (median) | folded at 95 %, worst "
          "(median) | Metro mean vs default at 90 %, median (worst) | at 95 % |\n|---|---|---|---|---|---|---|---|\n";
@@ -565,7 +567,7 @@ std::string folds_table(const std::vector<std::pair<std::string, Mesh>>& meshes)
              "`past`: the whole interval lies beyond +2 %.\n";
         for (const auto* entry : noisy) {
             std::fprintf(stderr, "folded area: %s, the budget against jittered copies\n", entry->first.c_str());
-            t << fold_noise_table(entry->first, entry->second);
+            t << fold_noise_table(entry->first, entry->second, metro_samples);
         }
     }
     return t.str();
@@ -573,9 +575,9 @@ std::string folds_table(const std::vector<std::pair<std::string, Mesh>>& meshes)
 
 // --schedule batched against the exact greedy, every method, at 90 and 95 %: Metro
 // mean and engine time (CollapseTrace::seconds, median of 3) as ratios batched / exact.
-std::string schedule_table(const std::vector<std::pair<std::string, Mesh>>& meshes) {
+std::string schedule_table(const std::vector<std::pair<std::string, Mesh>>& meshes, size_t metro_samples) {
     MetroOptions mo;
-    mo.samples = g_metro_samples;
+    mo.samples = metro_samples;
     std::ostringstream t;
     t << "| mesh | Metro mean at 90 %, batched / exact: median (worst, method) | at 95 % | engine time, batched / "
          "exact: median (range) |\n|---|---|---|---|\n";
@@ -1087,8 +1089,8 @@ std::string scale_table(const Mesh& bunny, const std::string& dir, bool large, b
         stat(seq.c_str(), &st);
         char line[512];
         std::snprintf(line, sizeof line, "| bunny x%d | %zu | %.1f s%s | %.0f MiB | %.0f B | %.1f B |\n", n * n, tris,
-                      r.seconds, r.status == 0 ? "" : " (failed)", double(r.max_rss_kb) / 1024.0, double(r.max_rss_kb) * 1024.0 / double(tris),
-                      double(st.st_size) / double(tris));
+                      r.seconds, r.status == 0 ? "" : " (failed)", double(r.max_rss_kb) / 1024.0,
+                      double(r.max_rss_kb) * 1024.0 / double(tris), double(st.st_size) / double(tris));
         t << line;
         if (first_tris == 0) {
             first_tris = tris;
@@ -1117,12 +1119,13 @@ int main(int argc, char** argv) {
     std::string percents_text = "10,15,20,25,30,35,40,45,50,55,60,65,70,75,80,85,90,95";
     std::string filter;
     int repetitions = 5;
+    size_t metro_samples = kDefaultSweepMetroSamples;
     bool no_sweep = false, no_speed = false, no_scale = false, large = true, no_figure = false, keep = false;
     bool no_sampling = false, no_folds = false, no_schedule = false, no_lod = false;
     app.add_option("--mesh", meshes,
                    "Meshes for the sweep (default: assets/cow.off, assets/stanford_bunny.obj with its holes, and "
                    "the fetched closed bunny)");
-    app.add_option("--metro-samples", g_metro_samples, "Face samples per direction for the sweep's Metro runs")
+    app.add_option("--metro-samples", metro_samples, "Face samples per direction for the sweep's Metro runs")
         ->check(CLI::Range(1000, 100000000));
     app.add_flag("--no-sampling", no_sampling, "Skip the Metro sampling-density table");
     app.add_flag("--no-folds", no_folds, "Skip the folded-area table");
@@ -1170,7 +1173,7 @@ int main(int argc, char** argv) {
             for (const std::string& m : meshes) {
                 std::fprintf(stderr, "sweep: %s\n", m.c_str());
                 Mesh mesh = read_mesh(m);
-                std::vector<Row> r = sweep(m, mesh, percents);
+                std::vector<Row> r = sweep(m, mesh, percents, metro_samples);
                 rows.insert(rows.end(), r.begin(), r.end());
                 if (kPaperOrder.count(stem(m))) loaded.emplace_back(stem(m), mesh);
                 all_loaded.emplace_back(stem(m), std::move(mesh));
@@ -1186,7 +1189,7 @@ int main(int argc, char** argv) {
             report += "## Readings and agreement with the paper\n\n" + readings + "\n";
             if (!no_schedule) {
                 std::fprintf(stderr, "schedules\n");
-                std::string schedules = schedule_table(all_loaded);
+                std::string schedules = schedule_table(all_loaded, metro_samples);
                 write_file_atomic(out + "/schedule.md", schedules);
                 report += "## Exact and batched schedules\n\n" + schedules + "\n";
             }
@@ -1207,7 +1210,7 @@ int main(int argc, char** argv) {
                 fold_meshes.emplace_back(stem(extra), read_mesh(root + "/assets/" + extra));
             for (const std::string& m : meshes)
                 fold_meshes.emplace_back(stem(m), read_mesh(m));
-            std::string folds = folds_table(fold_meshes);
+            std::string folds = folds_table(fold_meshes, metro_samples);
             write_file_atomic(out + "/folds.md", folds);
             report += "## Folded area\n\n" + folds + "\n";
         }

@@ -169,4 +169,12 @@ std::string Json::dump() const {
     return out + "}";
 }
 
+std::string weights_json(const lod::MethodDescriptor& method) {
+    auto p = method.normalized_weights();
+    Json j;
+    for (int m = 0; m < lod::kMeasureCount; ++m)
+        if (p[m] > 0) j.num(lod::measure_info(lod::Measure(m)).name, p[m]);
+    return j.dump();
+}
+
 } // namespace lodapp

@@ -1,6 +1,8 @@
 // lodlab CLI helpers: a terminal progress bar and a small JSON object writer.
 #pragma once
 
+#include "lodlab/measures.h"
+
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -56,6 +58,9 @@ std::string executable_dir();
 /// `<dir>/../share/lodlab/` (an installed prefix). Empty when neither has it. The binaries
 /// hold no source-tree path, so an installed lodview keeps working when the checkout moves.
 std::string find_data_file(const std::string& relative);
+
+/// The method's normalised weights as a JSON object, {"dclod": 0.43, ...} (measures in use only).
+std::string weights_json(const lod::MethodDescriptor& method);
 
 /// Builds one JSON object, keys in insertion order.
 class Json {

@@ -6,10 +6,10 @@
 #include "cli_support.h"
 #include "lodlab/io.h"
 #include "lodlab/level_error.h"
+#include "lodlab/lodseq.h"
 #include "lodlab/mesh.h"
 #include "lodlab/metro.h"
 #include "lodlab/parallel.h"
-#include "lodlab/lodseq.h"
 #include "lodlab/sequence.h"
 #include "lodlab/simplify.h"
 
@@ -69,14 +69,6 @@ std::string method_label(const MethodDescriptor& d) {
 void require_output_format(const std::string& path) {
     if (!is_mesh_extension(file_extension(path)))
         throw UsageError(path + ": unknown output format (expected " + mesh_extension_list() + ")");
-}
-
-std::string weights_json(const MethodDescriptor& d) {
-    auto p = d.normalized_weights();
-    Json j;
-    for (int m = 0; m < kMeasureCount; ++m)
-        if (p[m] > 0) j.num(measure_info(Measure(m)).name, p[m]);
-    return j.dump();
 }
 
 void print_paper_summary(std::ostream& out, size_t vertices, size_t faces, double percent, size_t removed,
@@ -189,7 +181,7 @@ int run_simplify(const SimplifyArgs& a) {
     if (a.json) {
         Json j;
         j.str("method", method.name())
-            .raw("weights", weights_json(method))
+            .raw("weights", lodapp::weights_json(method))
             .str("ratio_mode", method.ratio_mode == RatioMode::Paper ? "paper" : "auto")
             .str("input", a.input)
             .str("output", a.output)

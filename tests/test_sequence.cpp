@@ -1,8 +1,8 @@
 // Progressive sequence layout, replay and the .lodseq format (docs/engine.md, the sequence), and the thread pool.
 #include "lodlab/io.h"
 #include "lodlab/level_error.h"
-#include "lodlab/parallel.h"
 #include "lodlab/lodseq.h"
+#include "lodlab/parallel.h"
 #include "lodlab/sequence.h"
 #include "test_util.h"
 
@@ -225,7 +225,8 @@ TEST(LodSeq, ReadsVersion5FilesAsTheSequencesTheyHeld) {
         bool measured;
     } cases[] = {
         {"v5.lodseq", {MethodDescriptor::single(Measure::DCLOD), MethodDescriptor::single(Measure::QEM), blend}, true},
-        {"v5_blend.lodseq", {MethodDescriptor::single(Measure::PVLOD), MethodDescriptor::fastest_pvlod(), auto_blend},
+        {"v5_blend.lodseq",
+         {MethodDescriptor::single(Measure::PVLOD), MethodDescriptor::fastest_pvlod(), auto_blend},
          false},
     };
     for (const Case& c : cases) {

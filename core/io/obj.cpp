@@ -108,8 +108,8 @@ std::string encode_obj(const Mesh& mesh, const std::string& /*path*/) {
     size_t nv = mesh.vertex_count(), nt = mesh.triangle_count();
     out += "# written by lodlab\n";
     for (size_t i = 0; i < nv; ++i) {
-        int n = std::snprintf(buf, sizeof buf, "v %.9g %.9g %.9g\n", mesh.positions[3 * i],
-                              mesh.positions[3 * i + 1], mesh.positions[3 * i + 2]);
+        int n = std::snprintf(buf, sizeof buf, "v %.9g %.9g %.9g\n", mesh.positions[3 * i], mesh.positions[3 * i + 1],
+                              mesh.positions[3 * i + 2]);
         out.append(buf, size_t(n));
     }
     for (size_t t = 0; t < nt; ++t) {

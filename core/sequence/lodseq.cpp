@@ -6,8 +6,8 @@
 // reader refuses the file). The method is stored as the measures it uses, by name, so adding a
 // measure changes no layout. Version 5 files (one slot per measure, measured error inline) are
 // still read.
-#include "lodlab/io.h"
 #include "lodlab/lodseq.h"
+#include "lodlab/io.h"
 
 #include <cmath>
 #include <cstring>
@@ -97,22 +97,21 @@ private:
     const std::string& name_;
 };
 
-
 constexpr size_t kFilterFields = 10;
 
 void write_filter_report(Writer& w, const FilterReport& r) {
-    const uint64_t report[kFilterFields] = {r.input_vertex_count,  r.input_face_count,        r.polygon_count,
-                                            r.line_count,          r.degenerate_count,        r.duplicate_count,
-                                            r.welded_vertex_count, r.standalone_vertex_count, r.output_vertex_count,
+    const uint64_t report[kFilterFields] = {r.input_vertex_count,   r.input_face_count,        r.polygon_count,
+                                            r.line_count,           r.degenerate_count,        r.duplicate_count,
+                                            r.welded_vertex_count,  r.standalone_vertex_count, r.output_vertex_count,
                                             r.output_triangle_count};
     for (uint64_t x : report)
         w.pod(x);
 }
 
 void read_filter_report(Reader& rd, FilterReport* r) {
-    size_t* fields[kFilterFields] = {&r->input_vertex_count,  &r->input_face_count,        &r->polygon_count,
-                                     &r->line_count,          &r->degenerate_count,        &r->duplicate_count,
-                                     &r->welded_vertex_count, &r->standalone_vertex_count, &r->output_vertex_count,
+    size_t* fields[kFilterFields] = {&r->input_vertex_count,   &r->input_face_count,        &r->polygon_count,
+                                     &r->line_count,           &r->degenerate_count,        &r->duplicate_count,
+                                     &r->welded_vertex_count,  &r->standalone_vertex_count, &r->output_vertex_count,
                                      &r->output_triangle_count};
     for (size_t* f : fields)
         *f = size_t(rd.pod<uint64_t>("filter report"));

@@ -25,12 +25,12 @@
 // (docs/engine.md), measure_terms.h (the measures, paper §4, and their blend, §6), qem.h (QSlim), vertex_heap.h
 // (step 4), checker.h (the invariants the tests check after every collapse). This file is the
 // loop: evaluation (step 3), the queue, the collapse and its bookkeeping (step 5).
+#include "lodlab/simplify.h"
 #include "simplify/checker.h"
 #include "simplify/legality.h"
 #include "simplify/live_mesh.h"
 #include "simplify/measure_terms.h"
 #include "simplify/qem.h"
-#include "lodlab/simplify.h"
 #include "simplify/vertex_heap.h"
 
 #include <algorithm>

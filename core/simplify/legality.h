@@ -7,11 +7,11 @@
 // (strictly, or only once the folded share of the whole surface has reached a budget).
 #pragma once
 
-#include "simplify/live_mesh.h"
 #include "lodlab/closest_point.h"
+#include "lodlab/simplify.h"
+#include "simplify/live_mesh.h"
 #include "simplify/normal_cone.h"
 #include "util/random.h"
-#include "lodlab/simplify.h"
 
 #include <memory>
 

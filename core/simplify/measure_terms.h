@@ -7,8 +7,8 @@
 // is an enum value and a MeasureInfo row (measures.h/.cpp) and a row of kMeasureTerms.
 #pragma once
 
-#include "simplify/live_mesh.h"
 #include "lodlab/measures.h"
+#include "simplify/live_mesh.h"
 #include "simplify/quadric.h"
 
 #include <array>

@@ -1,4 +1,5 @@
 #include <lodlab/lodlab.h>
+
 #include <cstdio>
 
 int main(int argc, char** argv) {

@@ -25,6 +25,6 @@ fresh; echo '#include "lodlab/level_error.h"' >>"$work/t/core/sequence/sequence.
 expect_fail "the sequence includes its level error, which includes the sequence" "include cycle: .*sequence"
 fresh; echo '#include "lodlab/metro.h"' >>"$work/t/core/simplify/legality.h"
 expect_fail "legality includes Metro" "stage simplify) includes lodlab/metro.h (stage eval): a back edge"
-fresh; echo '#include "renderer.h"' >>"$work/t/app/boundary_tracker.h"
+fresh; echo '#include "lodview/renderer.h"' >>"$work/t/app/boundary_tracker.h"
 expect_fail "a cycle between two files of app/" "include cycle: app/"
 echo "check-includes catches every defect"

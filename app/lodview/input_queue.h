@@ -29,7 +29,11 @@ public:
 
     /// Takes over GLFW's key, char, mouse-button and scroll callbacks of `window` (ImGui's backend
     /// must be initialised with install_callbacks = false; this forwards to it).
+    /// Takes GLFW's key, character, button and scroll callbacks; the window's user pointer
+    /// becomes this queue (the application's own data: `user`).
     void install(GLFWwindow* window);
+    /// What the application hangs on the window (lodview: its Viewer), for its other callbacks.
+    void* user = nullptr;
     void push(const Event& e) { queue_.push_back(e); }
     /// Hands the events of this frame to ImGui's backend. Call before ImGui_ImplGlfw_NewFrame.
     void drain();

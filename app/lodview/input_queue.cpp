@@ -1,5 +1,5 @@
 // lodview window: queued input (see input_queue.h).
-#include "input_queue.h"
+#include "lodview/input_queue.h"
 
 #include <GLFW/glfw3.h>
 #include <imgui_impl_glfw.h>
@@ -16,19 +16,20 @@ namespace lodview {
 
 namespace {
 
-InputQueue* g_queue = nullptr;
+// The window's user pointer is its InputQueue (install()).
+InputQueue* queue_of(GLFWwindow* window) { return static_cast<InputQueue*>(glfwGetWindowUserPointer(window)); }
 
-void on_key(GLFWwindow*, int key, int, int action, int mods) {
-    if (g_queue) g_queue->push({InputQueue::Kind::Key, key, action, mods});
+void on_key(GLFWwindow* window, int key, int, int action, int mods) {
+    if (InputQueue* q = queue_of(window)) q->push({InputQueue::Kind::Key, key, action, mods});
 }
-void on_char(GLFWwindow*, unsigned int c) {
-    if (g_queue) g_queue->push({InputQueue::Kind::Char, int(c)});
+void on_char(GLFWwindow* window, unsigned int c) {
+    if (InputQueue* q = queue_of(window)) q->push({InputQueue::Kind::Char, int(c)});
 }
-void on_button(GLFWwindow*, int button, int action, int mods) {
-    if (g_queue) g_queue->push({InputQueue::Kind::Button, button, action, mods});
+void on_button(GLFWwindow* window, int button, int action, int mods) {
+    if (InputQueue* q = queue_of(window)) q->push({InputQueue::Kind::Button, button, action, mods});
 }
-void on_scroll(GLFWwindow*, double dx, double dy) {
-    if (g_queue) g_queue->push({InputQueue::Kind::Scroll, 0, 0, 0, dx, dy});
+void on_scroll(GLFWwindow* window, double dx, double dy) {
+    if (InputQueue* q = queue_of(window)) q->push({InputQueue::Kind::Scroll, 0, 0, 0, dx, dy});
 }
 
 int key_code(const std::string& name) {
@@ -57,7 +58,7 @@ int key_code(const std::string& name) {
 
 void InputQueue::install(GLFWwindow* window) {
     window_ = window;
-    g_queue = this;
+    glfwSetWindowUserPointer(window, this);
     glfwSetKeyCallback(window, on_key);
     glfwSetCharCallback(window, on_char);
     glfwSetMouseButtonCallback(window, on_button);

@@ -1,4 +1,4 @@
-#include "headless.h"
+#include "lodview/gl_context.h"
 
 #include <glad/gl.h>
 

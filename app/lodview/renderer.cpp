@@ -1,4 +1,4 @@
-#include "renderer.h"
+#include "lodview/renderer.h"
 
 #include "shader_sources.h" // generated at build time from shaders/
 

@@ -1,0 +1,52 @@
+// lodview's field scene: a grid of instances receding into the distance, with automatic LOD
+// by projected error (lodlab/lod_select.h), frustum culling and a triangle budget.
+#pragma once
+
+#include "lodlab/lod_select.h"
+#include "lodview/options.h"
+#include "lodview/renderer.h"
+#include "lodview/scene.h"
+
+#include <memory>
+#include <vector>
+
+namespace lodview {
+
+/// The field scene: grid x grid instances receding into the distance.
+struct FieldSettings {
+    bool auto_lod = true;
+    double tau_pixels = 1.0;
+    int grid = 10;
+    float spacing = 1.2f;
+    std::vector<double> band_percent; ///< classic mode (auto_lod off): 3 bands
+    float band_distance[2] = {4.0f, 8.0f};
+    double fixed_percent = 0;       ///< auto_lod off, no bands: every instance at this percentage
+    const Camera* camera = nullptr; ///< the field's own camera (null: field_camera())
+    DrawStyle style;
+    bool count_pixels = false; ///< FieldStats::covered_pixels from the last frame's depth buffer
+    bool cull = true;          ///< skip instances outside the view frustum
+    size_t budget = 0;         ///< auto LOD: at most this many triangles a frame (0: tau rules)
+    lod::LodError lod_error = lod::LodError::Measured; ///< auto LOD: which per-level error
+    /// Samples per pixel along each axis: the frame is width x height at supersample times the
+    /// display's resolution, while levels are chosen and pixels counted at the display's.
+    int supersample = 1;
+};
+/// Where the field scene looks from unless told otherwise: low over the first row.
+Camera field_camera();
+struct FieldStats {
+    std::vector<double> frame_ms;
+    std::vector<size_t> levels;
+    size_t triangles = 0;
+    size_t covered_pixels = 0; ///< pixels the instances cover (count_pixels only)
+    size_t culled = 0;         ///< instances outside the view frustum, not drawn
+    double tau_used = 0;       ///< budget mode: the tau the budget came to (pixels)
+};
+FieldStats run_field_frames(Renderer& renderer, const Scene& scene, const lod::ProgressiveSequence& seq,
+                            std::vector<std::unique_ptr<GpuMesh>>& instances, const FieldSettings& settings, int width,
+                            int height, int frames);
+
+/// Headless field scene (--scene field): frame times, triangles, and with --reference the share of
+/// covered pixels that differ from full resolution. Returns the process exit code.
+int run_field(const Options& options);
+
+} // namespace lodview

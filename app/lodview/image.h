@@ -1,0 +1,19 @@
+// lodview's pictures in memory: an RGB image, labels drawn into it, PNG output.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace lodview {
+
+struct Image {
+    int width = 0, height = 0;
+    std::vector<unsigned char> rgb; ///< top row first
+    void fill_rect(int x0, int y0, int x1, int y1, unsigned char r, unsigned char g, unsigned char b);
+    void text(int x, int y, const std::string& s, int scale);
+    void blit(const Image& tile, int x, int y);
+};
+
+/// Writes an 8-bit RGB PNG (stb_image_write), atomically. Throws lod::InputError.
+void write_png(const std::string& path, const Image& image);
+} // namespace lodview

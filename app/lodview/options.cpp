@@ -1,0 +1,37 @@
+// lodview's option values.
+#include "lodview/options.h"
+
+#include <cstdio>
+#include <sstream>
+
+namespace lodview {
+
+lod::MethodDescriptor parse_method_or_blend(const std::string& method, const std::string& blend,
+                                            const std::string& ratios) {
+    // lodview's --method has a default (pvlod), so a --blend simply takes its place
+    lod::MethodDescriptor d;
+    std::string error;
+    if (!lod::parse_method(blend.empty() ? method : "", blend, ratios, &d, &error)) throw UsageError(error);
+    return d;
+}
+
+bool parse_size(const std::string& s, int* w, int* h) {
+    return std::sscanf(s.c_str(), "%dx%d", w, h) == 2 && *w >= 16 && *h >= 16 && *w <= 8192 && *h <= 8192;
+}
+
+std::vector<View> parse_views(const std::string& list) {
+    std::vector<View> views;
+    if (list == "all") return {View::AngledRight, View::Right, View::Left, View::AngledLeft};
+    std::stringstream ss(list);
+    std::string item;
+    while (std::getline(ss, item, ',')) {
+        View v;
+        if (!parse_view(item, &v))
+            throw UsageError("unknown view '" + item + "' (angled-right, right, left, angled-left, all)");
+        views.push_back(v);
+    }
+    if (views.empty()) throw UsageError("no view given");
+    return views;
+}
+
+} // namespace lodview

@@ -1,0 +1,49 @@
+// lodview's command-line options, shared by the window and the headless modes, and the
+// parsing of the values they take.
+#pragma once
+
+#include "cli_main.h"
+#include "lodlab/measures.h"
+#include "lodview/renderer.h"
+
+#include <string>
+#include <vector>
+
+namespace lodview {
+
+using lodapp::UsageError;
+
+struct Options {
+    std::string mesh, method = "pvlod", blend, ratios = "paper";
+    double percent = 0;
+    long long faces = -1;
+    std::string view = "angled-right", views = "all", size = "640x480", out, compare, scene = "single", auto_lod = "on";
+    std::string backend = "auto";
+    std::string cull = "on";            ///< field scene: frustum culling
+    std::string lod_error = "measured"; ///< automatic LOD: measured, mean or estimate
+    long long budget = 0;               ///< field scene: triangle budget per frame (0: off)
+    bool reference = false;             ///< field scene: compare with a full-resolution frame
+    std::string mode = "single";        ///< window: start in single, compare or field mode
+    std::string up = "y";               ///< the model's up axis: y, or z for scans such as bunny_holes
+    std::string bands; ///< field scene with --auto-lod off: "P0,P1,P2" percentages for 3 distance bands
+    double tau = 1.0;
+    int grid = 10;
+    int frames = 60;
+    int supersample = 1;           ///< field scene: samples per pixel along each axis (1..4)
+    std::string normals = "level"; ///< smooth shading's normals: level (recomputed) or base (full resolution's)
+    bool headless = false, smooth = false, wireframe = false, classes = false, json = false;
+    /// Window: write --out (PNG + JSON sidecar) after this many frames and exit 0 (0: never).
+    int screenshot_after = 0;
+    /// Window: scripted input (app/input_queue.h); its frames count once the builds are over.
+    std::string events;
+};
+
+/// --method, or --blend when given (lodview's --method has a default, pvlod). Throws UsageError.
+lod::MethodDescriptor parse_method_or_blend(const std::string& method, const std::string& blend,
+                                            const std::string& ratios);
+/// "WIDTHxHEIGHT", each 16..8192.
+bool parse_size(const std::string& text, int* width, int* height);
+/// "all" or a comma list of the paper's four views. Throws UsageError.
+std::vector<View> parse_views(const std::string& list);
+
+} // namespace lodview

@@ -1,0 +1,283 @@
+// lodview's panels (Dear ImGui): the help overlay, the file browser and the main panel, one
+// function each.
+#include "lodview/panels.h"
+
+#include "lodlab/io.h"
+#include "lodlab/lod_select.h"
+
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+
+#include <algorithm>
+#include <cfloat>
+#include <cstdio>
+#include <filesystem>
+
+namespace lodview {
+
+void draw_help(bool* open) {
+    if (!*open) return;
+    ImGui::SetNextWindowPos(ImVec2(360, 20), ImGuiCond_FirstUseEver);
+    ImGui::Begin("Keys and mouse (F1)", open, ImGuiWindowFlags_AlwaysAutoResize);
+    const char* rows[][2] = {{"left drag", "orbit"},
+                             {"right drag", "pan"},
+                             {"wheel", "zoom"},
+                             {"1 2 3 4", "the four views of Fig. 14"},
+                             {"R", "reset the camera"},
+                             {"W", "wireframe on/off"},
+                             {"+ / -", "one collapse coarser / finer"},
+                             {"PageDown / PageUp", "1 % of the vertices coarser / finer"},
+                             {"End / Home", "the coarsest level / full resolution"},
+                             {"F1 or ?", "this help"},
+                             {"Esc", "quit"},
+                             {"drop a file", "open it"}};
+    for (auto& r : rows) {
+        ImGui::TextUnformatted(r[0]);
+        ImGui::SameLine(150);
+        ImGui::TextUnformatted(r[1]);
+    }
+    ImGui::End();
+}
+
+// An ImGui-drawn file browser: directories, and the files lodview reads.
+void draw_browser(Viewer& v) {
+    UiState& ui = v.ui;
+    if (!ui.browser) return;
+    ImGui::SetNextWindowSize(ImVec2(520, 420), ImGuiCond_FirstUseEver);
+    if (!ImGui::Begin("Open a mesh", &ui.browser)) {
+        ImGui::End();
+        return;
+    }
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    fs::path dir(ui.browser_dir);
+    ImGui::TextWrapped("%s", dir.string().c_str());
+    if (ImGui::Button("..")) ui.browser_dir = dir.parent_path().string();
+    std::vector<fs::directory_entry> entries;
+    for (fs::directory_iterator it(dir, fs::directory_options::skip_permission_denied, ec), end; !ec && it != end;
+         it.increment(ec))
+        entries.push_back(*it);
+    std::sort(entries.begin(), entries.end(), [](const fs::directory_entry& a, const fs::directory_entry& b) {
+        std::error_code e1, e2;
+        bool da = a.is_directory(e1), db = b.is_directory(e2);
+        return da != db ? da : a.path().filename() < b.path().filename();
+    });
+    ImGui::BeginChild("entries", ImVec2(0, 0), true);
+    for (const fs::directory_entry& e : entries) {
+        std::error_code e1;
+        std::string name = e.path().filename().string();
+        if (e.is_directory(e1)) {
+            if (ImGui::Selectable((name + "/").c_str())) ui.browser_dir = e.path().string();
+            continue;
+        }
+        std::string ext = lod::file_extension(name);
+        if (!lod::is_mesh_extension(ext) && ext != "lodseq") continue;
+        if (ImGui::Selectable(name.c_str())) {
+            ui.browser = false;
+            v.open(e.path().string());
+        }
+    }
+    ImGui::EndChild();
+    ImGui::End();
+}
+
+void draw_panel(Viewer& v) {
+    UiState& ui = v.ui;
+    // a wider panel at first use; it can be made wider or narrower (its corner)
+    // and collapsed (its title bar), and the 3D view takes the area right of it.
+    // Its height follows its content every frame (an expanded Blend section never pushes
+    // Screenshot behind a scrollbar); its width is the user's, 430 px at first.
+    ImGui::SetNextWindowPos(ImVec2(10, 10), ImGuiCond_FirstUseEver);
+    float width = ui.panel[2] > 0 ? ui.panel[2] : 430.0f;
+    ImGui::SetNextWindowSize(ImVec2(width, 0), ImGuiCond_Always);
+    ImGui::SetNextWindowSizeConstraints(ImVec2(300, 0), ImVec2(FLT_MAX, FLT_MAX));
+    ImGui::Begin("lodlab");
+    ImGui::PushItemWidth(-150); // room for every label
+    bool enter = ImGui::InputText("file", ui.path, sizeof ui.path, ImGuiInputTextFlags_EnterReturnsTrue);
+    ImGui::SameLine();
+    if (ImGui::Button("Open") || enter) v.open(ui.path);
+    ImGui::SameLine();
+    if (ImGui::Button("Browse...")) {
+        ui.browser = true;
+        std::error_code ec;
+        std::filesystem::path at = std::filesystem::absolute(ui.path, ec).parent_path();
+        ui.browser_dir =
+            !ec && std::filesystem::is_directory(at, ec) ? at.string() : std::filesystem::current_path(ec).string();
+    }
+    if (!ui.recent.empty() && ImGui::BeginCombo("recent", "recent files")) {
+        std::string chosen;
+        for (const std::string& r : ui.recent)
+            if (ImGui::Selectable(r.c_str())) chosen = r;
+        ImGui::EndCombo();
+        if (!chosen.empty()) v.open(chosen);
+    }
+    if (v.builds.busy()) {
+        // per-method progress of the background builds
+        for (auto& job : v.builds.jobs()) {
+            auto state = job->state.load();
+            if (state != lodapp::BuildQueue::State::Queued && state != lodapp::BuildQueue::State::Running) continue;
+            std::string label = job->method.name();
+            if (label.size() > 24) label = label.substr(0, 21) + "...";
+            label += state == lodapp::BuildQueue::State::Queued ? " (queued)" : "";
+            ImGui::ProgressBar(float(job->progress.load()), ImVec2(-1, 0), label.c_str());
+        }
+        if (ImGui::Button("Cancel builds")) {
+            v.builds.cancel();
+            ui.status = "builds cancelled; the full-resolution mesh stays where a sequence is missing";
+        }
+    }
+    auto method_combo = [&](const char* label, int* index) {
+        bool changed = false;
+        if (ImGui::BeginCombo(label, v.entries[size_t(*index)].label.c_str())) {
+            for (size_t i = 0; i < v.entries.size(); ++i) {
+                if (ImGui::Selectable(v.entries[i].label.c_str(), int(i) == *index)) {
+                    *index = int(i);
+                    changed = true;
+                }
+                if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", v.entries[i].tooltip.c_str());
+            }
+            ImGui::EndCombo();
+        }
+        if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", v.entries[size_t(*index)].tooltip.c_str());
+        return changed;
+    };
+    if (method_combo("method", &ui.method)) v.select(v.entries[size_t(ui.method)].method);
+    if (ImGui::CollapsingHeader("Blend (paper section 6)")) {
+        for (int m = 0; m < lod::kMeasureCount; ++m) {
+            if (m == lod::kCanonicalMeasureCount && !ImGui::TreeNode("other readings")) break;
+            ImGui::SliderFloat(lod::measure_info(lod::Measure(m)).name, &ui.weights[m], 0, 100);
+            if (m == lod::kMeasureCount - 1) ImGui::TreePop();
+        }
+        ImGui::RadioButton("ratios: paper (Table 1)", &ui.ratio_mode, 0);
+        ImGui::SameLine();
+        ImGui::RadioButton("auto", &ui.ratio_mode, 1);
+        if (!v.pending_select.empty()) {
+            ImGui::TextDisabled("building the blend...");
+        } else if (ImGui::Button("Build blend")) {
+            lod::MethodDescriptor d;
+            for (int m = 0; m < lod::kMeasureCount; ++m)
+                d.weights[m] = ui.weights[m];
+            d.ratio_mode = ui.ratio_mode ? lod::RatioMode::Auto : lod::RatioMode::Paper;
+            if (d.active_count() > 0) {
+                if (v.scene.find(d)) {
+                    v.select(d);
+                } else {
+                    v.builds.enqueue({d});
+                    v.pending_select = d.name();
+                    ui.status = "building the blend in the background";
+                }
+            }
+        }
+    }
+    if (ImGui::SliderFloat("percent removed", &ui.percent, 0, 99, "%.1f %%")) v.apply_level();
+    if (v.current && ImGui::InputInt("vertices", &ui.vertex_target)) {
+        int n = int(v.current->vertex_count);
+        ui.percent = std::max(0.0f, std::min(99.0f, 100.0f * float(n - ui.vertex_target) / float(n)));
+        v.apply_level();
+    }
+    if (v.current && !v.meshes.empty()) {
+        const GpuMesh& m = *v.meshes[0];
+        ImGui::Text("vertices %u  faces %u", m.replayer().vertex_count(), m.triangle_count());
+        if (v.showing_placeholder())
+            ImGui::Text("full resolution: the sequence is building  frame %.2f ms", ui.frame_ms);
+        else
+            ImGui::Text("build %.1f ms  replay %.1f us  frame %.2f ms", v.current->build_seconds * 1e3, ui.replay_us,
+                        ui.frame_ms);
+        ImGui::Text("error bound %.4f of the diagonal", m.replayer().error());
+    }
+    if (!ui.frame_history.empty()) {
+        float sum = 0;
+        for (float f : ui.frame_history)
+            sum += f;
+        float mean = sum / float(ui.frame_history.size());
+        char overlay[64];
+        std::snprintf(overlay, sizeof overlay, "%.1f ms, %.0f fps (mean of %zu)", mean,
+                      mean > 0 ? 1000.0f / mean : 0.0f, ui.frame_history.size());
+        ImGui::PlotLines("frame ms", ui.frame_history.data(), int(ui.frame_history.size()), 0, overlay, 0.0f, FLT_MAX,
+                         ImVec2(0, 40));
+    }
+    if (ImGui::Checkbox("smooth", &ui.smooth)) v.apply_level();
+    if (ui.smooth) {
+        ImGui::SameLine();
+        if (ImGui::Checkbox("full-res normals", &ui.base_normals)) v.apply_level();
+        if (ImGui::IsItemHovered())
+            ImGui::SetTooltip("Shade every level with the full-resolution mesh's vertex normals\n"
+                              "(kept as attributes, as progressive meshes do) instead of the level's own");
+    }
+    ImGui::SameLine();
+    ImGui::Checkbox("wireframe", &ui.wireframe);
+    ImGui::SameLine();
+    ImGui::Checkbox("classes / boundary", &ui.classes);
+    if (ui.classes) {
+        // the legend: the shader's class colours (shaders/mesh.frag) and the boundary lines
+        const std::pair<ImVec4, const char*> legend[] = {{ImVec4(0.89f, 0.89f, 0.89f, 1), "Centre"},
+                                                         {ImVec4(1.0f, 0.77f, 0.35f, 1), "Boundary"},
+                                                         {ImVec4(0.95f, 0.35f, 0.35f, 1), "Locked"},
+                                                         {ImVec4(1.0f, 0.70f, 0.0f, 1), "boundary edges"}};
+        for (size_t i = 0; i < 4; ++i) {
+            if (i) ImGui::SameLine();
+            ImGui::ColorButton(legend[i].second, legend[i].first, ImGuiColorEditFlags_NoTooltip, ImVec2(12, 12));
+            ImGui::SameLine();
+            ImGui::TextUnformatted(legend[i].second);
+        }
+    }
+    const View views[4] = {View::AngledRight, View::Right, View::Left, View::AngledLeft};
+    for (int i = 0; i < 4; ++i) {
+        if (i) ImGui::SameLine();
+        if (ImGui::Button(view_name(views[i]))) {
+            ui.camera = camera_for_view(views[i]);
+            ui.fit_request = true;
+        }
+    }
+    ImGui::TextUnformatted("up");
+    ImGui::SameLine();
+    ImGui::RadioButton("+y", &ui.up_axis, 0);
+    ImGui::SameLine();
+    ImGui::RadioButton("+z", &ui.up_axis, 1);
+    ImGui::SameLine();
+    if (ImGui::Button("fit")) ui.fit_request = true;
+    int mode = int(ui.mode); // ImGui's radio buttons take an int
+    ImGui::RadioButton("single", &mode, 0);
+    ImGui::SameLine();
+    ImGui::RadioButton("compare", &mode, 1);
+    ImGui::SameLine();
+    ImGui::RadioButton("field", &mode, 2);
+    ui.mode = ViewerMode(mode);
+    if (ui.mode == ViewerMode::Compare) {
+        ImGui::SliderInt("viewports", &ui.compare_count, 2, 8);
+        for (int i = 0; i < ui.compare_count; ++i) {
+            std::string label = "viewport " + std::to_string(i + 1);
+            if (method_combo(label.c_str(), &ui.compare_methods[i])) v.meshes.clear(); // rebuilt at the next frame
+        }
+    }
+    if (ui.mode == ViewerMode::Field) {
+        ImGui::Checkbox("automatic LOD", &ui.auto_lod);
+        ImGui::SliderFloat("tau (pixels)", &ui.tau, 0.1f, 10.0f);
+        const char* sources[] = {"measured (Hausdorff)", "measured mean", "estimate"};
+        ImGui::Combo("LOD error", &ui.lod_error, sources, 3);
+        if (ImGui::IsItemHovered())
+            ImGui::SetTooltip("The per-level error tau is compared with: Metro's distance measured at a few\n"
+                              "levels when the sequence was built, or the engine's accumulated estimate");
+        if (ui.auto_lod) ImGui::SliderInt("triangle budget", &ui.budget, 0, 2000000, ui.budget ? "%d" : "off");
+        if (!ui.auto_lod) ImGui::Checkbox("distance bands 0 / 60 / 90 %", &ui.bands);
+        if (!ui.auto_lod && !ui.bands) ImGui::TextDisabled("every instance at the percentage above");
+        if (ImGui::Button("reset field camera")) ui.field_camera = field_camera();
+    }
+    if (ImGui::Button("Screenshot")) ui.screenshot = true;
+    ImGui::SameLine();
+    ImGui::TextDisabled("F1: keys");
+    if (ui.mode == ViewerMode::Field && !ui.field_stats.empty()) {
+        ImGui::TextWrapped("%s", ui.field_stats.c_str());
+        if (!ui.field_histogram.empty())
+            ImGui::PlotHistogram("levels", ui.field_histogram.data(), int(ui.field_histogram.size()), 0,
+                                 "instances by % removed, 0-100", 0.0f, FLT_MAX, ImVec2(0, 60));
+    }
+    ImGui::TextWrapped("%s", ui.status.c_str());
+    ImGui::PopItemWidth();
+    ImVec2 at = ImGui::GetWindowPos(), size = ImGui::GetWindowSize();
+    ui.panel = {at.x, at.y, size.x, size.y};
+    ImGui::End();
+    draw_browser(v);
+}
+
+} // namespace lodview

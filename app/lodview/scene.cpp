@@ -1,0 +1,64 @@
+// lodview's scene: loading a mesh or a .lodseq and building the sequences asked for.
+#include "lodview/scene.h"
+
+#include "lodlab/io.h"
+#include "lodlab/level_error.h"
+#include "lodlab/lodseq.h"
+#include "lodlab/parallel.h"
+
+namespace lodview {
+
+void Scene::load(const std::string& path) {
+    source = path;
+    sequences.clear();
+    if (lod::is_lodseq_file(path)) {
+        lod::LodFile file = lod::read_lodseq(path);
+        lod::derive_level_errors(&file); // automatic LOD reads the measured error per level
+        base = std::move(file.base);
+        for (auto& s : file.sequences)
+            sequences.push_back(std::make_unique<lod::ProgressiveSequence>(std::move(s)));
+    } else {
+        base = lod::read_mesh(path);
+    }
+    classes = lod::classify_vertices(base);
+}
+
+const lod::ProgressiveSequence& Scene::sequence_for(const lod::MethodDescriptor& method,
+                                                    const std::function<bool(double)>& progress) {
+    if (const lod::ProgressiveSequence* have = find(method)) return *have;
+    lod::SimplifyOptions o;
+    o.method = method;
+    o.progress = progress;
+    sequences.push_back(std::make_unique<lod::ProgressiveSequence>(lod::build_sequence(base, o)));
+    if (measure) lod::measure_levels(lod::LevelErrorMeter(base), base, sequences.back().get());
+    return *sequences.back();
+}
+
+const lod::ProgressiveSequence* Scene::find(const lod::MethodDescriptor& method) const {
+    for (auto& s : sequences)
+        if (s->method.name() == method.name()) return s.get();
+    return nullptr;
+}
+
+void Scene::prebuild(const std::vector<lod::MethodDescriptor>& methods, unsigned threads) {
+    std::vector<lod::MethodDescriptor> missing;
+    for (const lod::MethodDescriptor& m : methods) {
+        bool queued = false;
+        for (auto& q : missing)
+            queued |= q.name() == m.name();
+        if (!queued && !find(m)) missing.push_back(m);
+    }
+    std::vector<std::unique_ptr<lod::ProgressiveSequence>> built(missing.size());
+    std::unique_ptr<lod::LevelErrorMeter> meter;
+    if (measure && !missing.empty()) meter = std::make_unique<lod::LevelErrorMeter>(base);
+    lod::parallel_for(missing.size(), threads, [&](size_t i) {
+        lod::SimplifyOptions o;
+        o.method = missing[i];
+        built[i] = std::make_unique<lod::ProgressiveSequence>(lod::build_sequence(base, o));
+        if (meter) lod::measure_levels(*meter, base, built[i].get());
+    });
+    for (auto& b : built)
+        sequences.push_back(std::move(b));
+}
+
+} // namespace lodview

@@ -1,0 +1,36 @@
+// lodview's scene: the base mesh and the sequences built, or read from a .lodseq, so far.
+#pragma once
+
+#include "lodlab/classify.h"
+#include "lodlab/mesh.h"
+#include "lodlab/sequence.h"
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace lodview {
+
+/// The base mesh and the sequences built (or read from a .lodseq) so far.
+struct Scene {
+    std::string source;
+    lod::Mesh base;
+    lod::Classification classes;
+    std::vector<std::unique_ptr<lod::ProgressiveSequence>> sequences;
+    /// Measure each sequence built here (level_error.h) for automatic LOD. Sequences read from a
+    /// .lodseq keep what the file holds.
+    bool measure = false;
+    /// Throws lod::InputError.
+    void load(const std::string& path);
+    /// The sequence of `method` if it is there, else nullptr.
+    const lod::ProgressiveSequence* find(const lod::MethodDescriptor& method) const;
+    /// The sequence of `method`, built now if it is not there yet.
+    const lod::ProgressiveSequence& sequence_for(const lod::MethodDescriptor& method,
+                                                 const std::function<bool(double)>& progress = {});
+    /// Builds the missing sequences of `methods` concurrently (lod::parallel_for, one thread per
+    /// method; 0 threads: the hardware's). The results are what sequence_for would build.
+    void prebuild(const std::vector<lod::MethodDescriptor>& methods, unsigned threads = 0);
+};
+
+} // namespace lodview

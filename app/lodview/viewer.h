@@ -1,0 +1,248 @@
+// lodview's window: what it shows (Viewer: the scene, its sequences, the meshes on the GPU)
+// and the panel's state (UiState). window.cpp runs the loop, panels.cpp draws the panels.
+#pragma once
+
+#include "build_queue.h"
+#include "lodview/field.h"
+#include "lodview/options.h"
+#include "lodview/renderer.h"
+#include "lodview/scene.h"
+
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace lodview {
+
+/// The window's three modes.
+enum class ViewerMode : int { Single = 0, Compare = 1, Field = 2 };
+
+/// $XDG_CONFIG_HOME/lodlab/NAME, else ~/.config/lodlab/NAME (the directory created), else "".
+std::string config_file(const char* name);
+/// Recently opened files: one path a line in the config directory beside imgui.ini.
+std::vector<std::string> load_recent();
+/// Puts `opened` first in `recent` (at most 8) and saves the list.
+void remember(std::vector<std::string>& recent, const std::string& opened);
+
+// What the method combos offer: every measure and reading, "fastest", then each blend built in
+// this session ("blend 1", ...), so a blend stays selectable after another method is picked.
+struct MethodEntry {
+    lod::MethodDescriptor method;
+    std::string label;   // short: it heads a compare viewport
+    std::string tooltip; // the full descriptor (a blend's weights and ratio mode)
+};
+
+std::vector<MethodEntry> base_entries();
+
+struct UiState {
+    int method = int(lod::Measure::PVLOD); // index into Viewer::entries
+    float weights[lod::kMeasureCount] = {45, 20, 60, 95, 0, 0, 0, 0};
+    int ratio_mode = 0;
+    float percent = 0;
+    int vertex_target = 0;
+    bool smooth = false, wireframe = false, classes = false;
+    bool base_normals = false; // smooth shading with the full-resolution normals at every level
+    int lod_error = 0;         // field: 0 measured, 1 mean, 2 estimate (lod::LodError's order)
+    ViewerMode mode = ViewerMode::Single;
+    int compare_count = 4;
+    int compare_methods[8] = {0, 1, 2, 3, 4, 5, 6, 7}; // indices into Viewer::entries, one per viewport
+    bool help = false;
+    std::vector<float> frame_history;       // the last 120 frame times, ms (the frame graph)
+    std::vector<std::string> recent;        // recently opened files, newest first
+    bool browser = false;                   // the file browser is open
+    std::string browser_dir;                // ... and shows this directory
+    int budget = 0;                         // field: triangles a frame (0: tau rules)
+    int up_axis = 0;                        // 0: +y up, 1: +z up
+    std::array<float, 4> panel{0, 0, 0, 0}; // the panel's x, y, width, height this frame
+    bool fit_request = false;               // fit the model to the free area
+    bool auto_lod = true;
+    bool bands = false; // classic mode: distance bands -> percentages
+    float tau = 1.0f;
+    char path[512] = "";
+    std::string status;
+    double replay_us = 0, frame_ms = 0;
+    std::string field_stats; // field mode's own line: the status keeps messages and errors
+    // field mode has its own camera and its own stats.
+    Camera field_camera = lodview::field_camera();
+    std::vector<float> field_histogram; // instances per tenth of the percentage removed
+    std::vector<double> field_frame_ms; // the last 60 frames
+    size_t field_triangles = 0, field_pixels = 0;
+    long long field_frames = 0;
+    std::vector<std::pair<std::array<int, 2>, std::string>> tile_labels; // compare: top-left corner, text
+    bool screenshot = false; // write the 3D view (without the panel) after this frame
+    Camera camera = camera_for_view(View::AngledRight);
+};
+
+struct Viewer {
+    Scene scene;
+    Renderer renderer;
+    std::vector<std::unique_ptr<GpuMesh>> meshes; // one per viewport (compare) or one (single)
+    const lod::ProgressiveSequence* current = nullptr;
+    std::vector<std::unique_ptr<GpuMesh>> field;
+    // every sequence is built in the background; until a method's sequence is
+    // there, its views show the full-resolution mesh (a sequence of no collapses).
+    lodapp::BuildQueue builds;
+    std::unique_ptr<lod::ProgressiveSequence> placeholder;
+    std::string pending_select; // a blend being built: shown once it is there
+    UiState ui;
+    std::vector<MethodEntry> entries = base_entries();
+    int blend_count = 0;
+
+    int add_blend(const lod::MethodDescriptor& d) {
+        for (size_t i = 0; i < entries.size(); ++i)
+            if (entries[i].method.name() == d.name()) return int(i);
+        entries.push_back({d, "blend " + std::to_string(++blend_count), d.name()});
+        return int(entries.size() - 1);
+    }
+    int entry_of(const lod::MethodDescriptor& d) {
+        for (size_t i = 0; i < entries.size(); ++i)
+            if (entries[i].method.name() == d.name()) return int(i);
+        return add_blend(d);
+    }
+    // step the level by whole collapses (+/-) or by percent (PageUp/PageDown).
+    void step_level(long long collapses) {
+        if (!current) return;
+        long long n = (long long)current->vertex_count;
+        long long level = (long long)current->level_for_percent(ui.percent) + collapses;
+        level = std::max(0LL, std::min(level, (long long)current->collapse_count()));
+        ui.percent = float(std::min(99.999, (double(level) + 0.5) * 100.0 / double(n)));
+        apply_level();
+    }
+
+    // The sequence of `method` if built, else the placeholder, with the build queued.
+    const lod::ProgressiveSequence& sequence_or_placeholder(const lod::MethodDescriptor& method) {
+        if (const lod::ProgressiveSequence* have = scene.find(method)) return *have;
+        if (!builds.pending(method)) builds.enqueue({method});
+        return *placeholder;
+    }
+    bool showing_placeholder() const { return current == placeholder.get(); }
+
+    // Shows the full-resolution mesh at once and builds the sequences behind it: the method on
+    // screen first, then the compare viewports', then the canonical eight. A second Open
+    // cancels the builds of the first; a file that cannot be read leaves the old mesh up.
+    void open(const std::string& path) {
+        try {
+            Scene next;
+            next.load(path);
+            builds.reset(std::make_shared<const lod::Mesh>(next.base));
+            scene = std::move(next);
+            meshes.clear();
+            field.clear();
+            shown.clear();
+            pending_select.clear();
+            lod::SimplifyOptions none;
+            none.max_collapses = 0;
+            placeholder = std::make_unique<lod::ProgressiveSequence>(lod::build_sequence(scene.base, none));
+            std::snprintf(ui.path, sizeof ui.path, "%s", path.c_str());
+            std::vector<lod::MethodDescriptor> wanted = {entries[size_t(ui.method)].method};
+            if (ui.mode == ViewerMode::Compare)
+                for (int i = 0; i < ui.compare_count; ++i)
+                    wanted.push_back(entries[size_t(ui.compare_methods[i])].method);
+            for (int m = 0; m < lod::kCanonicalMeasureCount; ++m)
+                wanted.push_back(lod::MethodDescriptor::single(lod::Measure(m)));
+            std::vector<lod::MethodDescriptor> missing;
+            for (const lod::MethodDescriptor& m : wanted)
+                if (!scene.find(m)) missing.push_back(m);
+            opened_at = std::chrono::steady_clock::now();
+            builds.enqueue(missing);
+            select(entries[size_t(ui.method)].method);
+            ui.status = "opened " + path;
+            remember(ui.recent, path);
+        } catch (const std::exception& e) {
+            ui.status = e.what(); // the old model stays
+        }
+    }
+    // Each frame: takes the sequences finished since the last one and swaps them in.
+    void poll_builds() {
+        std::vector<std::string> errors;
+        std::vector<std::unique_ptr<lod::ProgressiveSequence>> done = builds.take_finished(&errors);
+        for (const std::string& e : errors)
+            ui.status = e;
+        if (done.empty()) return;
+        for (auto& seq : done)
+            if (!scene.find(seq->method)) scene.sequences.push_back(std::move(seq));
+        if (!pending_select.empty()) {
+            for (auto& seq : scene.sequences)
+                if (seq->method.name() == pending_select) {
+                    pending_select.clear();
+                    select(seq->method);
+                    ui.status = "blend built";
+                    break;
+                }
+        }
+        if (showing_placeholder() && scene.find(entries[size_t(ui.method)].method))
+            select(entries[size_t(ui.method)].method);
+        meshes_stale = true; // compare viewports pick up what arrived at the next sync
+        if (!builds.busy() && pending_select.empty()) {
+            char line[600];
+            size_t built = 0; // the rest came with a .lodseq
+            for (const auto& job : builds.jobs())
+                built += job->state == lodapp::BuildQueue::State::Done;
+            std::snprintf(line, sizeof line,
+                          "opened %s: %zu sequences, %zu built and measured in the background in %.1f s",
+                          scene.source.c_str(), scene.sequences.size(), built,
+                          std::chrono::duration<double>(std::chrono::steady_clock::now() - opened_at).count());
+            ui.status = line;
+        }
+    }
+    bool meshes_stale = false;
+    std::chrono::steady_clock::time_point opened_at;
+    void select(const lod::MethodDescriptor& method) {
+        ui.method = entry_of(method);
+        current = &sequence_or_placeholder(method);
+        meshes.clear();
+        meshes.push_back(std::make_unique<GpuMesh>());
+        meshes.back()->create(scene.base, *current);
+        field.clear();
+        apply_level();
+    }
+    void apply_level() {
+        if (!current) return;
+        ui.replay_us = 0;
+        for (auto& m : meshes) { // each viewport's own sequence, at the same percentage
+            m->set_smooth(ui.smooth, ui.base_normals);
+            ui.replay_us += m->set_level(m->sequence().level_for_percent(ui.percent));
+        }
+        ui.vertex_target = int(current->level_vertex_count(current->level_for_percent(ui.percent)));
+    }
+    // Compare mode: viewport i shows entries[ui.compare_methods[i]].
+    std::vector<int> shown;          // the entry each of `meshes` shows
+    std::vector<char> shown_pending; // ... still as the placeholder
+    void sync_compare() {
+        size_t n = size_t(ui.compare_count);
+        if (shown.size() != meshes.size()) shown.assign(meshes.size(), -1);
+        shown_pending.resize(shown.size(), 0);
+        bool stale = meshes_stale;
+        meshes_stale = false;
+        std::vector<lod::MethodDescriptor> missing;
+        for (size_t i = 0; i < n; ++i) {
+            const lod::MethodDescriptor& m = entries[size_t(ui.compare_methods[i])].method;
+            if (!scene.find(m) && !builds.pending(m)) missing.push_back(m);
+        }
+        builds.enqueue(missing); // one batch, so they build side by side
+        for (size_t i = 0; i < n; ++i) {
+            int e = ui.compare_methods[i];
+            if (i < meshes.size() && shown[i] == e && !(stale && shown_pending[i])) continue;
+            const lod::ProgressiveSequence& seq = sequence_or_placeholder(entries[size_t(e)].method);
+            auto mesh = std::make_unique<GpuMesh>();
+            mesh->create(scene.base, seq);
+            mesh->set_smooth(ui.smooth, ui.base_normals);
+            mesh->set_level(mesh->sequence().level_for_percent(ui.percent));
+            char pending = &seq == placeholder.get();
+            if (i < meshes.size()) {
+                meshes[i] = std::move(mesh);
+                shown[i] = e;
+                shown_pending[i] = pending;
+            } else {
+                meshes.push_back(std::move(mesh));
+                shown.push_back(e);
+                shown_pending.push_back(pending);
+            }
+        }
+    }
+};
+
+} // namespace lodview

@@ -1,0 +1,394 @@
+// lodview window mode: GLFW + glad + Dear ImGui (set-up order as in ImGui's GLFW/OpenGL3
+// example: error callback, window, loader, backends; per frame poll, new frame, UI, render,
+// swap; shutdown in reverse).
+#include "lodview/window.h"
+
+#include "cli_support.h"
+#include "lodlab/io.h"
+#include "lodlab/lod_select.h"
+#include "lodview/capture.h"
+#include "lodview/gl_context.h"
+#include "lodview/image.h"
+#include "lodview/input_queue.h"
+#include "lodview/panels.h"
+#include "lodview/viewer.h"
+
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+#include <imgui_impl_glfw.h>
+#include <imgui_impl_opengl3.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+#include <thread>
+
+namespace lodview {
+
+namespace {
+
+// The framebuffer as an Image (top row first).
+Image read_framebuffer(int w, int h) {
+    Image img;
+    img.width = w;
+    img.height = h;
+    std::vector<unsigned char> rgba(size_t(w) * h * 4);
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
+    img.rgb.resize(size_t(w) * h * 3);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+            for (int c = 0; c < 3; ++c)
+                img.rgb[(size_t(y) * w + x) * 3 + c] = rgba[(size_t(h - 1 - y) * w + x) * 4 + c];
+    return img;
+}
+
+void write_window_capture(const std::string& path, Viewer& v, const Options& o, int w, int h,
+                          long long frames_while_building) {
+    write_png(path, read_framebuffer(w, h));
+    std::string list = "[";
+    size_t n = v.ui.mode == ViewerMode::Compare ? std::min(v.meshes.size(), size_t(v.ui.compare_count))
+                                                : std::min<size_t>(1, v.meshes.size());
+    for (size_t i = 0; i < n; ++i) {
+        const GpuMesh& m = *v.meshes[i];
+        int e = v.ui.mode == ViewerMode::Compare ? v.shown[i] : v.ui.method;
+        lodapp::Json j;
+        j.str("method", v.entries[size_t(e)].method.name())
+            .str("label", v.entries[size_t(e)].label)
+            .integer("level", (long long)m.level())
+            .integer("faces", m.triangle_count())
+            .num("error", m.replayer().error());
+        list += (i ? ", " : "") + j.dump();
+    }
+    list += "]";
+    lodapp::Json j;
+    j.str("mesh", o.mesh)
+        .str("mode", v.ui.mode == ViewerMode::Compare ? "compare"
+                     : v.ui.mode == ViewerMode::Field ? "field"
+                                                      : "single")
+        .integer("width", w)
+        .integer("height", h)
+        .num("percent", v.ui.percent)
+        .boolean("wireframe", v.ui.wireframe)
+        .boolean("classes", v.ui.classes)
+        .boolean("smooth", v.ui.smooth)
+        .str("normals", v.ui.base_normals ? "base" : "level")
+        .str("up", v.ui.up_axis == 1 ? "z" : "y")
+        .str("status", v.ui.status)
+        .integer("frames_while_building", frames_while_building);
+    if (v.ui.mode == ViewerMode::Field) {
+        const Camera& c = v.ui.field_camera;
+        char camera[160];
+        std::snprintf(camera, sizeof camera, "{\"yaw\": %.3f, \"pitch\": %.3f, \"distance\": %.4f}", c.yaw, c.pitch,
+                      c.distance);
+        j.integer("triangles_drawn", (long long)v.ui.field_triangles)
+            .integer("covered_pixels", (long long)v.ui.field_pixels)
+            .num("triangles_per_covered_pixel",
+                 v.ui.field_pixels ? double(v.ui.field_triangles) / double(v.ui.field_pixels) : 0.0)
+            .boolean("auto_lod", v.ui.auto_lod)
+            .str("lod_error", lod::lod_error_name(lod::LodError(v.ui.lod_error)))
+            .boolean("measured", v.current && v.current->measured())
+            .raw("field_camera", camera);
+    }
+    j.raw("viewports", list);
+    std::string sidecar = path.substr(0, path.size() - 4) + ".json";
+    lod::write_file_atomic(sidecar, j.dump() + "\n");
+}
+
+// A file dropped on the window opens; the window's user pointer is its InputQueue, whose
+// `user` is the Viewer (run_window).
+void on_drop(GLFWwindow* window, int count, const char** paths) {
+    auto* input = static_cast<InputQueue*>(glfwGetWindowUserPointer(window));
+    auto* viewer = input ? static_cast<Viewer*>(input->user) : nullptr;
+    if (count > 0 && viewer) viewer->open(paths[0]);
+}
+
+std::string imgui_settings_path() { return config_file("imgui.ini"); }
+
+} // namespace
+
+int run_window(const Options& options) {
+    InputQueue input;
+    if (!options.events.empty()) input.load_script(options.events); // a bad script: before any window
+    bool display = std::getenv("DISPLAY") || std::getenv("WAYLAND_DISPLAY");
+    glfwSetErrorCallback([](int code, const char* text) { std::fprintf(stderr, "GLFW error %d: %s\n", code, text); });
+    if (!display || !glfwInit()) {
+        // No window system: do what the window would show first, as a headless screenshot.
+        Options h = options;
+        h.headless = true;
+        if (h.out.empty()) h.out = "lodview.png";
+        std::fprintf(stderr, "lodview: no display; writing a headless screenshot to %s\n", h.out.c_str());
+        return run_capture(h);
+    }
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
+    glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+    GLFWwindow* window = glfwCreateWindow(1280, 800, "lodview", nullptr, nullptr);
+    if (!window) {
+        glfwTerminate();
+        throw std::runtime_error("cannot open an OpenGL 3.3 core window");
+    }
+    glfwMakeContextCurrent(window);
+    glfwSwapInterval(1);
+    if (!gladLoadGL(reinterpret_cast<GLADloadfunc>(glfwGetProcAddress))) throw std::runtime_error("cannot load OpenGL");
+    IMGUI_CHECKVERSION();
+    ImGui::CreateContext();
+    // ImGui keeps window positions in the user's config directory, never in the working
+    // directory (which may be the source tree); with no home at all it keeps none.
+    const std::string ini_path = imgui_settings_path();
+    ImGui::GetIO().IniFilename = ini_path.empty() ? nullptr : ini_path.c_str();
+    // The backend's callbacks are not installed: InputQueue takes GLFW's and hands every event
+    // to the backend in order, one transition per key per frame.
+    ImGui_ImplGlfw_InitForOpenGL(window, false);
+    input.install(window);
+    ImGui_ImplOpenGL3_Init("#version 330 core");
+    {
+        Viewer viewer;
+        input.user = &viewer;
+        viewer.renderer.create();
+        // the window takes the same options as the headless modes.
+        viewer.ui.method = viewer.entry_of(parse_method_or_blend(options.method, options.blend, options.ratios));
+        viewer.ui.percent = float(options.percent);
+        viewer.ui.mode = options.mode == "compare" ? ViewerMode::Compare
+                         : options.mode == "field" ? ViewerMode::Field
+                                                   : ViewerMode::Single;
+        viewer.ui.smooth = options.smooth;
+        viewer.ui.base_normals = options.normals == "base";
+        {
+            lod::LodError source;
+            if (!lod::parse_lod_error(options.lod_error, &source))
+                throw UsageError("--lod-error must be measured, mean or estimate");
+            viewer.ui.lod_error = int(source);
+        }
+        viewer.ui.wireframe = options.wireframe;
+        viewer.ui.classes = options.classes;
+        viewer.ui.auto_lod = options.auto_lod == "on";
+        viewer.ui.recent = load_recent();
+        viewer.ui.tau = float(options.tau);
+        viewer.ui.budget = int(std::min<long long>(options.budget, 2000000));
+        View start_view;
+        if (!parse_view(options.view, &start_view)) throw UsageError("unknown view '" + options.view + "'");
+        viewer.ui.camera = camera_for_view(start_view);
+        viewer.ui.up_axis = options.up == "z" ? 1 : 0;
+        viewer.ui.fit_request = true;
+        if (!options.compare.empty()) {
+            std::stringstream list(options.compare);
+            int n = 0;
+            for (std::string item; std::getline(list, item, ',');) {
+                if (n == 8) throw UsageError("--compare takes at most 8 methods in a window");
+                viewer.ui.compare_methods[n++] = viewer.entry_of(parse_method_or_blend(item, "", options.ratios));
+            }
+            if (n < 2) throw UsageError("--compare takes 2 to 8 methods in a window");
+            viewer.ui.compare_count = n;
+            viewer.ui.mode = ViewerMode::Compare;
+        }
+        viewer.open(options.mesh);
+        ViewerMode last_mode = viewer.ui.mode;
+        int frame = 0;
+        long long frames_while_building = 0, script_frame = 0;
+        glfwSetDropCallback(window, on_drop);
+        double last_x = 0, last_y = 0;
+        while (!glfwWindowShouldClose(window)) {
+            auto frame_start = std::chrono::steady_clock::now();
+            // an idle window waits for events instead of redrawing flat out.
+            bool building = viewer.builds.busy();
+            bool scripted = !input.script_done() || !input.empty();
+            bool animating =
+                building || scripted || viewer.ui.mode == ViewerMode::Field || options.screenshot_after > 0;
+            if (animating)
+                glfwPollEvents();
+            else
+                glfwWaitEventsTimeout(0.5);
+            viewer.poll_builds();
+            if (building) ++frames_while_building;
+            // a script's frames count once the builds are over, so that it acts on the sequences
+            if (!building) input.feed_script(script_frame++);
+            input.drain();
+            ImGui_ImplOpenGL3_NewFrame();
+            ImGui_ImplGlfw_NewFrame();
+            ImGui::NewFrame();
+            draw_panel(viewer);
+            draw_help(&viewer.ui.help);
+            ImGuiIO& io = ImGui::GetIO();
+            double x, y;
+            glfwGetCursorPos(window, &x, &y);
+            Camera& cam = viewer.ui.mode == ViewerMode::Field ? viewer.ui.field_camera : viewer.ui.camera;
+            if (!io.WantCaptureMouse) {
+                if (glfwGetMouseButton(window, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS) {
+                    cam.yaw -= float(x - last_x) * 0.4f;
+                    cam.pitch = std::max(-89.0f, std::min(89.0f, cam.pitch + float(y - last_y) * 0.4f));
+                }
+                if (glfwGetMouseButton(window, GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS) {
+                    glm::mat4 inv = glm::inverse(cam.view());
+                    glm::vec3 right(inv[0]), up(inv[1]);
+                    cam.target -= (right * float(x - last_x) - up * float(y - last_y)) * 0.002f * cam.distance;
+                }
+                if (io.MouseWheel != 0) cam.distance = std::max(0.05f, cam.distance * std::pow(0.9f, io.MouseWheel));
+            }
+            if (!io.WantCaptureKeyboard) {
+                const View views[4] = {View::AngledRight, View::Right, View::Left, View::AngledLeft};
+                for (int i = 0; i < 4; ++i)
+                    if (ImGui::IsKeyPressed(GLFW_KEY_1 + i)) cam = camera_for_view(views[i]);
+                if (ImGui::IsKeyPressed(GLFW_KEY_R))
+                    cam = viewer.ui.mode == ViewerMode::Field ? field_camera() : camera_for_view(View::AngledRight);
+                if (ImGui::IsKeyPressed(GLFW_KEY_W)) viewer.ui.wireframe = !viewer.ui.wireframe;
+                // ProgViewer's keys: one collapse, 1 % of the vertices, the ends of the sequence
+                bool shift = io.KeyShift;
+                long long one_percent = viewer.current ? std::max<long long>(1, viewer.current->vertex_count / 100) : 1;
+                if (ImGui::IsKeyPressed(GLFW_KEY_KP_ADD) || (ImGui::IsKeyPressed(GLFW_KEY_EQUAL) && shift))
+                    viewer.step_level(1);
+                if (ImGui::IsKeyPressed(GLFW_KEY_MINUS) || ImGui::IsKeyPressed(GLFW_KEY_KP_SUBTRACT))
+                    viewer.step_level(-1);
+                if (ImGui::IsKeyPressed(GLFW_KEY_PAGE_DOWN)) viewer.step_level(one_percent);
+                if (ImGui::IsKeyPressed(GLFW_KEY_PAGE_UP)) viewer.step_level(-one_percent);
+                if (ImGui::IsKeyPressed(GLFW_KEY_END)) viewer.step_level(1LL << 40);
+                if (ImGui::IsKeyPressed(GLFW_KEY_HOME)) viewer.step_level(-(1LL << 40));
+                if (ImGui::IsKeyPressed(GLFW_KEY_F1) || (ImGui::IsKeyPressed(GLFW_KEY_SLASH) && shift))
+                    viewer.ui.help = !viewer.ui.help;
+                if (ImGui::IsKeyPressed(GLFW_KEY_ESCAPE)) glfwSetWindowShouldClose(window, GLFW_TRUE);
+            }
+            last_x = x;
+            last_y = y;
+            int w, h;
+            glfwGetFramebufferSize(window, &w, &h);
+            glBindFramebuffer(GL_FRAMEBUFFER, 0);
+            // The 3D view: the area right of the panel when the panel sits on the left.
+            int x0 = 0;
+            const auto& panel = viewer.ui.panel;
+            if (panel[2] > 0 && panel[0] < 0.5f * float(w) && panel[0] + panel[2] < 0.75f * float(w))
+                x0 = std::max(0, int(panel[0] + panel[2]) + 4);
+            int vw = std::max(1, w - x0);
+            viewer.ui.camera.z_up = viewer.ui.field_camera.z_up = viewer.ui.up_axis == 1;
+            if (viewer.ui.fit_request) {
+                viewer.ui.fit_request = false;
+                viewer.ui.camera.target = glm::vec3(0.0f);
+                viewer.ui.camera.distance = viewer.ui.camera.fit_distance(float(vw) / float(std::max(h, 1)));
+            }
+            DrawStyle style;
+            style.smooth = viewer.ui.smooth;
+            style.base_normals = viewer.ui.base_normals;
+            style.wireframe = viewer.ui.wireframe;
+            style.show_classes = viewer.ui.classes;
+            if (viewer.ui.mode != last_mode) {
+                if (viewer.ui.mode == ViewerMode::Single && viewer.current)
+                    viewer.select(viewer.entries[size_t(viewer.ui.method)].method);
+                last_mode = viewer.ui.mode;
+            }
+            glClearColor(0.16f, 0.17f, 0.2f, 1);
+            glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+            if (viewer.ui.mode == ViewerMode::Single && !viewer.meshes.empty()) {
+                viewer.renderer.begin_frame(x0, 0, vw, h);
+                viewer.renderer.draw(*viewer.meshes[0], cam, float(vw) / float(std::max(h, 1)), style);
+            } else if (viewer.ui.mode == ViewerMode::Compare) {
+                // side by side: one method per viewport, cameras locked, same percentage
+                int n = viewer.ui.compare_count;
+                viewer.sync_compare();
+                int cols = n <= 2 ? n : (n <= 4 ? 2 : 4), rows = (n + cols - 1) / cols;
+                int tw = vw / cols, th = h / rows;
+                glClearColor(0, 0, 0, 1);
+                glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+                viewer.ui.tile_labels.clear();
+                // each tile fits the model as the whole free area would
+                Camera tile_cam = cam;
+                float full_aspect = float(vw) / float(std::max(h, 1)), tile_aspect = float(tw) / float(std::max(th, 1));
+                tile_cam.distance *= cam.fit_distance(tile_aspect) / cam.fit_distance(full_aspect);
+                for (int i = 0; i < n; ++i) {
+                    int cx = x0 + (i % cols) * tw, cy = h - (i / cols + 1) * th;
+                    viewer.renderer.begin_frame(cx + 1, cy + 1, tw - 2, th - 2);
+                    viewer.renderer.draw(*viewer.meshes[size_t(i)], tile_cam, tile_aspect, style);
+                    const GpuMesh& gm = *viewer.meshes[size_t(i)];
+                    char label[160];
+                    // two short lines, clipped to the tile, so that 8 tiles' labels never overlap
+                    std::snprintf(
+                        label, sizeof label, "%s\n%u faces  err %.3g%s",
+                        viewer.entries[size_t(viewer.shown[size_t(i)])].label.c_str(), gm.triangle_count(),
+                        gm.replayer().error(),
+                        i < int(viewer.shown_pending.size()) && viewer.shown_pending[size_t(i)] ? "  (building)" : "");
+                    ImVec4 clip(float(cx + 2), float(h - cy - th), float(cx + tw - 2), float(h - cy));
+                    ImGui::GetForegroundDrawList()->AddText(ImGui::GetFont(), ImGui::GetFontSize(),
+                                                            ImVec2(float(cx + 8), float(h - cy - th + 8)),
+                                                            IM_COL32_WHITE, label, nullptr, 0.0f, &clip);
+                    viewer.ui.tile_labels.push_back({{cx + 8, h - cy - th + 8}, label});
+                }
+            } else if (viewer.ui.mode == ViewerMode::Field && viewer.current) {
+                UiState& ui = viewer.ui;
+                FieldSettings fs;
+                fs.auto_lod = ui.auto_lod;
+                fs.tau_pixels = ui.tau;
+                fs.budget = size_t(std::max(0, ui.budget));
+                fs.lod_error = lod::LodError(ui.lod_error);
+                if (!fs.auto_lod && ui.bands) fs.band_percent = {0.0, 60.0, 90.0};
+                fs.fixed_percent = ui.percent; // auto LOD off, no bands: the slider sets every instance
+                fs.camera = &ui.field_camera;
+                fs.style = style;
+                // a depth read-back now and then, and on every frame of a scripted capture
+                fs.count_pixels = ui.field_frames++ % 15 == 0 || options.screenshot_after > 0;
+                FieldStats stats = run_field_frames(viewer.renderer, viewer.scene, *viewer.current, viewer.field, fs, w,
+                                                    h, 1); // the field fills the window: a backdrop
+                ui.field_triangles = stats.triangles;
+                if (fs.count_pixels) ui.field_pixels = stats.covered_pixels;
+                ui.field_frame_ms.push_back(ui.frame_ms);
+                if (ui.field_frame_ms.size() > 60) ui.field_frame_ms.erase(ui.field_frame_ms.begin());
+                ui.field_histogram.assign(10, 0.0f);
+                double n = double(viewer.current->vertex_count);
+                for (size_t level : stats.levels)
+                    ui.field_histogram[std::min<size_t>(9, size_t(10.0 * double(level) / n))] += 1.0f;
+                std::vector<double> sorted = ui.field_frame_ms;
+                std::sort(sorted.begin(), sorted.end());
+                char line[200];
+                std::snprintf(line, sizeof line,
+                              "field: %zu triangles drawn, %.2f per covered pixel (%zu px), frame median %.1f ms",
+                              ui.field_triangles,
+                              ui.field_pixels ? double(ui.field_triangles) / double(ui.field_pixels) : 0.0,
+                              ui.field_pixels, sorted.empty() ? 0.0 : sorted[sorted.size() / 2]);
+                ui.field_stats = line;
+                // a sequence without readings (a .lodseq built with --measure-samples 0) is chosen by
+                // the estimate: say so rather than let "measured" mislead
+                if (fs.auto_lod && fs.lod_error != lod::LodError::Estimate && !viewer.current->measured())
+                    ui.field_stats += "; LOD by the estimate: this sequence holds no measured error";
+            }
+            ImGui::Render(); // after the 3D views: compare mode adds its labels to the foreground list
+            if (viewer.ui.screenshot) {
+                viewer.ui.screenshot = false;
+                try {
+                    // the 3D view without the panel; in compare mode each tile labelled with its
+                    // method, faces and error, as the headless grid is
+                    Image shot = read_framebuffer(w, h);
+                    if (viewer.ui.mode == ViewerMode::Compare)
+                        for (auto& [at, text] : viewer.ui.tile_labels)
+                            shot.text(at[0], at[1], text, 2);
+                    write_png("lodview_screenshot.png", shot);
+                    viewer.ui.status = "wrote lodview_screenshot.png";
+                } catch (const std::exception& e) {
+                    viewer.ui.status = e.what();
+                }
+            }
+            ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+            // Scripted capture: the whole window, panel and labels included, and what
+            // each viewport shows; the frames count once every background build is over.
+            if (options.screenshot_after > 0 && !building && !viewer.builds.busy() && !scripted &&
+                ++frame >= options.screenshot_after) {
+                write_window_capture(options.out.empty() ? "lodview_window.png" : options.out, viewer, options, w, h,
+                                     frames_while_building);
+                glfwSetWindowShouldClose(window, GLFW_TRUE);
+            }
+            glfwSwapBuffers(window);
+            viewer.ui.frame_ms =
+                std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - frame_start).count();
+            viewer.ui.frame_history.push_back(float(viewer.ui.frame_ms));
+            if (viewer.ui.frame_history.size() > 120) viewer.ui.frame_history.erase(viewer.ui.frame_history.begin());
+        }
+        input.user = nullptr;
+    }
+    ImGui_ImplOpenGL3_Shutdown();
+    ImGui_ImplGlfw_Shutdown();
+    ImGui::DestroyContext();
+    glfwDestroyWindow(window);
+    glfwTerminate();
+    return 0;
+}
+
+} // namespace lodview
