@@ -209,6 +209,7 @@ install(FILES ${CMAKE_BINARY_DIR}/lodlabConfig.cmake ${CMAKE_BINARY_DIR}/lodlabC
 if(LODLAB_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
+  find_package(nlohmann_json 3 REQUIRED) # the tests read JSON with a parser (Debian: nlohmann-json3-dev)
   # Core tests: the library alone, no executable.
   add_executable(lodlab_core_tests
     tests/test_io.cpp
@@ -234,7 +235,8 @@ if(LODLAB_BUILD_TESTS)
     tests/test_boundary_tracker.cpp
     tests/test_bench_stats.cpp
   )
-  target_link_libraries(lodlab_cli_tests PRIVATE lodlab_warnings lodapp lodcore_internal GTest::gtest GTest::gtest_main)
+  target_link_libraries(lodlab_cli_tests PRIVATE lodlab_warnings lodapp lodcore_internal nlohmann_json::nlohmann_json
+                        GTest::gtest GTest::gtest_main)
   target_compile_definitions(lodlab_cli_tests PRIVATE
     LODLAB_ASSETS="${CMAKE_SOURCE_DIR}/assets"
     LODLAB_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data"

@@ -177,4 +177,8 @@ std::string weights_json(const lod::MethodDescriptor& method) {
     return j.dump();
 }
 
+size_t level_for(const lod::ProgressiveSequence& seq, double percent, long long faces) {
+    return faces >= 0 ? seq.level_for_faces(size_t(faces)) : seq.level_for_percent(percent);
+}
+
 } // namespace lodapp

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "lodlab/measures.h"
+#include "lodlab/sequence.h"
 
 #include <chrono>
 #include <cstdint>
@@ -58,6 +59,9 @@ std::string executable_dir();
 /// `<dir>/../share/lodlab/` (an installed prefix). Empty when neither has it. The binaries
 /// hold no source-tree path, so an installed lodview keeps working when the checkout moves.
 std::string find_data_file(const std::string& relative);
+
+/// The level the front ends' `--faces N` (when faces >= 0) or else `--percent P` names.
+size_t level_for(const lod::ProgressiveSequence& seq, double percent, long long faces);
 
 /// The method's normalised weights as a JSON object, {"dclod": 0.43, ...} (measures in use only).
 std::string weights_json(const lod::MethodDescriptor& method);

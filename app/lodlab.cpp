@@ -358,7 +358,7 @@ int run_extract(const ExtractArgs& a) {
     if (a.percent < 0 && a.faces < 0) throw UsageError("give --percent or --faces");
     LodFile file = read_lodseq(a.input);
     const ProgressiveSequence& seq = find_sequence(file, a.input, a.method);
-    size_t level = a.faces >= 0 ? seq.level_for_faces(size_t(a.faces)) : seq.level_for_percent(a.percent);
+    size_t level = lodapp::level_for(seq, a.percent, a.faces);
     Mesh out = extract_level(file.base, seq, level);
     write_mesh(a.output, out);
     if (a.json) {

@@ -13,7 +13,7 @@ mode=${1:-run}
 here=$(cd "$(dirname "$0")/.." && pwd)
 build=${LODLAB_BUILD_DIR:-$here/build}
 
-packages=(cmake ninja-build g++ pkg-config python3 xvfb xauth libcli11-dev libgtest-dev libgmock-dev libtinyobjloader-dev
+packages=(cmake ninja-build g++ pkg-config python3 xvfb xauth libcli11-dev libgtest-dev libgmock-dev nlohmann-json3-dev libtinyobjloader-dev
           libbenchmark-dev libmeshoptimizer-dev
           libglfw3-dev libglm-dev libimgui-dev python3-glad libstb-dev libegl-dev libosmesa6-dev
           libegl-mesa0 libgl1-mesa-dri)

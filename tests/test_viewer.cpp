@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
+#include <cctype>
 #include <fstream>
 #include <unistd.h>
 
@@ -58,9 +61,33 @@ lodtest::CommandResult capture(const std::string& dir, const std::string& name, 
                         "/" + name + ".png " + args);
 }
 
+// JSON through a parser, its keys in the order written (a parse error fails the test).
+using Json = nlohmann::ordered_json;
+Json parse(const std::string& text) { return Json::parse(text); }
+Json read_json(const std::string& path) { return Json::parse(lod::read_file(path)); }
+
+// Every value of `key` anywhere in the document, in document order.
+void collect(const Json& j, const std::string& key, std::vector<Json>* out) {
+    if (j.is_object()) {
+        for (auto it = j.begin(); it != j.end(); ++it) {
+            if (it.key() == key) out->push_back(it.value());
+            collect(it.value(), key, out);
+        }
+    } else if (j.is_array()) {
+        for (const Json& e : j)
+            collect(e, key, out);
+    }
+}
+std::vector<Json> values_of(const Json& j, const std::string& key) {
+    std::vector<Json> out;
+    collect(j, key, &out);
+    return out;
+}
+
+// A top-level number of a JSON object (-1 when it is missing).
 double json_number(const std::string& json, const std::string& key) {
-    size_t at = json.find("\"" + key + "\": ");
-    return at == std::string::npos ? -1.0 : std::atof(json.c_str() + at + key.size() + 4);
+    Json j = parse(json);
+    return j.contains(key) && j[key].is_number() ? j[key].get<double>() : -1.0;
 }
 
 /// A headless cow field (320x240, 2 frames) with `args`; its JSON.
@@ -84,11 +111,13 @@ TEST(Viewer, CaptureWritesPictureAndSidecar) {
     double c = coverage(p);
     EXPECT_GT(c, 0.08) << c;
     EXPECT_LT(c, 0.8) << c;
-    std::ifstream sidecar(dir + "/full.json");
-    std::string json((std::istreambuf_iterator<char>(sidecar)), std::istreambuf_iterator<char>());
-    for (const char* key : {"\"mesh\"", "\"method\": \"pvlod\"", "\"blend\"", "\"level\": 0", "\"faces\": 5804",
-                            "\"error\"", "\"camera\"", "\"view\": \"angled-right\""})
-        EXPECT_NE(json.find(key), std::string::npos) << key << " in " << json;
+    Json j = read_json(dir + "/full.json");
+    for (const char* key : {"mesh", "blend", "error", "camera"})
+        EXPECT_TRUE(j.contains(key)) << key << " in " << j;
+    EXPECT_EQ(j["method"], "pvlod");
+    EXPECT_EQ(j["level"], 0);
+    EXPECT_EQ(j["faces"], 5804);
+    EXPECT_EQ(j["view"], "angled-right");
 }
 
 TEST(Viewer, SilhouetteSurvivesModerateSimplification) {
@@ -124,9 +153,8 @@ TEST(Viewer, CompareGridLayout) {
     Picture g = load(dir + "/grid.png");
     EXPECT_EQ(g.w, 4 * 160); // four views
     EXPECT_EQ(g.h, 4 * 120); // original + three methods
-    std::ifstream sidecar(dir + "/grid.json");
-    std::string json((std::istreambuf_iterator<char>(sidecar)), std::istreambuf_iterator<char>());
-    EXPECT_NE(json.find("\"method\": \"qem\""), std::string::npos) << json;
+    std::vector<Json> methods = values_of(read_json(dir + "/grid.json"), "method");
+    EXPECT_NE(std::find(methods.begin(), methods.end(), Json("qem")), methods.end());
 }
 
 TEST(Viewer, FieldSceneAutoLodIsCoarserFarAway) {
@@ -136,10 +164,7 @@ TEST(Viewer, FieldSceneAutoLodIsCoarserFarAway) {
                             " --scene field --grid 6 --auto-lod off --frames 3 --size 320x240 --json");
     ASSERT_EQ(on.exit_code, 0) << on.err;
     ASSERT_EQ(off.exit_code, 0) << off.err;
-    auto number = [](const std::string& json, const std::string& key) {
-        size_t at = json.find("\"" + key + "\": ");
-        return at == std::string::npos ? -1.0 : std::atof(json.c_str() + at + key.size() + 4);
-    };
+    auto number = json_number;
     EXPECT_LT(number(on.out, "triangles_drawn"), number(off.out, "triangles_drawn"));
     auto bands =
         lodtest::run(lodview() + " --headless --mesh " + lodtest::asset("cow.off") +
@@ -147,15 +172,7 @@ TEST(Viewer, FieldSceneAutoLodIsCoarserFarAway) {
     ASSERT_EQ(bands.exit_code, 0) << bands.err;
     EXPECT_LT(number(bands.out, "triangles_drawn"), number(off.out, "triangles_drawn"));
     // levels per instance, row by row: the far rows are at least as coarse as the near ones
-    size_t at = on.out.find("\"levels\": [");
-    ASSERT_NE(at, std::string::npos);
-    std::vector<long> levels;
-    const char* p = on.out.c_str() + at + 11;
-    while (*p && *p != ']') {
-        levels.push_back(std::strtol(p, const_cast<char**>(&p), 10));
-        while (*p == ',' || *p == ' ')
-            ++p;
-    }
+    std::vector<long> levels = parse(on.out).at("levels").get<std::vector<long>>();
     ASSERT_EQ(levels.size(), 36u);
     for (int row = 1; row < 6; ++row)
         EXPECT_GE(levels[size_t(row * 6 + 2)], levels[size_t((row - 1) * 6 + 2)]);
@@ -180,12 +197,13 @@ namespace {
 
 bool have_xvfb() { return lodtest::run("command -v xvfb-run").exit_code == 0; }
 
-lodtest::CommandResult window(const std::string& args, const std::string& png) {
+// The window under Xvfb, `cwd` its working directory (where its screenshots and saved levels go).
+lodtest::CommandResult window(const std::string& args, const std::string& png, const std::string& cwd = ".") {
     // -n from the pid: two tests started at once (ctest -j) do not race for the same display
     std::string server = std::to_string(100 + ::getpid() % 700);
     // a fresh config directory: the window's imgui.ini and recent files stay out of the user's
     std::string config = lodtest::temp_dir();
-    return lodtest::run("XDG_CONFIG_HOME=" + config + " timeout 120 xvfb-run -a -n " + server +
+    return lodtest::run("cd " + cwd + " && XDG_CONFIG_HOME=" + config + " timeout 120 xvfb-run -a -n " + server +
                         " -s '-screen 0 1280x800x24' " + std::string(LODVIEW_BINARY) + " " + args +
                         " --screenshot-after 3 --out " + png);
 }
@@ -201,20 +219,16 @@ TEST(Window, CompareViewportsShowTheChosenMethods) {
     ASSERT_TRUE(p.ok());
     EXPECT_EQ(p.w, 1280);
     EXPECT_EQ(p.h, 800);
-    std::string json = lod::read_file(dir + "/compare.json");
-    EXPECT_NE(json.find("\"mode\": \"compare\""), std::string::npos) << json;
+    Json json = read_json(dir + "/compare.json");
+    EXPECT_EQ(json["mode"], "compare");
     // viewport i shows method i of --compare (it used to show measure i whatever was chosen)
-    size_t at = 0;
-    for (const char* m : {"pvlod", "dclod", "qem", "pvlod-theta", "fastest"}) {
-        size_t next = json.find("\"method\": \"" + std::string(m) + "\"", at);
-        ASSERT_NE(next, std::string::npos) << m << " in " << json;
-        at = next + 1;
+    const Json& viewports = json.at("viewports");
+    ASSERT_EQ(viewports.size(), 5u) << json;
+    const char* methods[] = {"pvlod", "dclod", "qem", "pvlod-theta", "fastest"};
+    for (size_t i = 0; i < 5; ++i) {
+        EXPECT_EQ(viewports[i]["method"], methods[i]) << json;
+        EXPECT_EQ(viewports[i]["faces"], 580) << json; // every viewport at 90 %: the paper's 580 faces
     }
-    // every viewport at 90 %: the paper's 580 faces
-    size_t faces = 0;
-    for (size_t pos = json.find("\"faces\": 580"); pos != std::string::npos; pos = json.find("\"faces\": 580", pos + 1))
-        ++faces;
-    EXPECT_EQ(faces, 5u) << json;
 }
 
 TEST(Window, TakesTheCommandLineOptions) {
@@ -223,17 +237,19 @@ TEST(Window, TakesTheCommandLineOptions) {
     auto r = window(lodtest::asset("cow.off") + " --method fastest --wireframe --classes --view right --percent 50",
                     dir + "/single.png");
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    std::string json = lod::read_file(dir + "/single.json");
-    for (const char* expect : {"\"mode\": \"single\"", "\"method\": \"fastest\"", "\"wireframe\": true",
-                               "\"classes\": true", "\"faces\": 2902"}) // 5804 - 2 x 1451
-        EXPECT_NE(json.find(expect), std::string::npos) << expect << " in " << json;
+    Json json = read_json(dir + "/single.json");
+    EXPECT_EQ(json["mode"], "single");
+    EXPECT_EQ(json["wireframe"], true);
+    EXPECT_EQ(json["classes"], true);
+    EXPECT_EQ(json["viewports"][0]["method"], "fastest");
+    EXPECT_EQ(json["viewports"][0]["faces"], 2902); // 5804 - 2 x 1451
     // a blend given on the command line is built and becomes a method of its own, "blend 1"
     r = window(lodtest::asset("cow.off") + " --blend pvlod=95,vollod=60,tclod=20,dclod=45 --percent 90",
                dir + "/blend.png");
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    json = lod::read_file(dir + "/blend.json");
-    EXPECT_NE(json.find("\"label\": \"blend 1\""), std::string::npos) << json;
-    EXPECT_NE(json.find("\"method\": \"blend(dclod=0.204545"), std::string::npos) << json;
+    json = read_json(dir + "/blend.json");
+    EXPECT_EQ(json["viewports"][0]["label"], "blend 1") << json;
+    EXPECT_EQ(json["viewports"][0]["method"].get<std::string>().rfind("blend(dclod=0.204545", 0), 0u) << json;
 }
 
 TEST(Window, FieldModeKeepsItsMessages) {
@@ -243,14 +259,14 @@ TEST(Window, FieldModeKeepsItsMessages) {
     std::string dir = lodtest::temp_dir();
     auto r = window(lodtest::asset("cow.off") + " --mode field", dir + "/field.png");
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    std::string json = lod::read_file(dir + "/field.json");
-    EXPECT_NE(json.find("\"mode\": \"field\""), std::string::npos) << json;
-    EXPECT_NE(json.find("\"status\": \"opened "), std::string::npos) << json;
+    Json json = read_json(dir + "/field.json");
+    EXPECT_EQ(json["mode"], "field");
+    EXPECT_EQ(json["status"].get<std::string>().rfind("opened ", 0), 0u) << json;
     // and a file that cannot be read says so, in any mode
     r = window(dir + "/missing.obj --mode field", dir + "/missing.png");
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    json = lod::read_file(dir + "/missing.json");
-    EXPECT_NE(json.find("missing.obj: cannot open"), std::string::npos) << json;
+    json = read_json(dir + "/missing.json");
+    EXPECT_NE(json["status"].get<std::string>().find("missing.obj: cannot open"), std::string::npos) << json;
 }
 
 TEST(Window, OpeningDoesNotBlockTheWindow) {
@@ -261,17 +277,14 @@ TEST(Window, OpeningDoesNotBlockTheWindow) {
     std::string dir = lodtest::temp_dir();
     auto r = window(lodtest::asset("stanford_bunny.obj") + " --method vollod --percent 90", dir + "/open.png");
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    std::string json = lod::read_file(dir + "/open.json");
-    size_t at = json.find("\"frames_while_building\": ");
-    ASSERT_NE(at, std::string::npos) << json;
-    long long frames = std::atoll(json.c_str() + at + 25);
-    EXPECT_GE(frames, 3) << json; // a blocking build draws no frame until it is over
-    EXPECT_NE(json.find("\"method\": \"vollod\""), std::string::npos) << json;
-    EXPECT_NE(json.find("8 sequences, 8 built and measured in the background"), std::string::npos) << json;
+    Json json = read_json(dir + "/open.json");
+    EXPECT_GE(json.at("frames_while_building").get<long long>(), 3) << json; // a blocking build draws none
+    EXPECT_EQ(json["viewports"][0]["method"], "vollod") << json;
+    EXPECT_NE(json["status"].get<std::string>().find("8 sequences, 8 built and measured in the background"),
+              std::string::npos)
+        << json;
     // 90 % of the bunny's 34,834 vertices removed: about 6,970 faces, not the full 69,451
-    at = json.find("\"faces\": ");
-    ASSERT_NE(at, std::string::npos);
-    long long faces = std::atoll(json.c_str() + at + 9);
+    long long faces = json["viewports"][0].at("faces").get<long long>();
     EXPECT_GT(faces, 6000) << json;
     EXPECT_LT(faces, 8000) << json;
 }
@@ -288,15 +301,15 @@ TEST(Window, EveryKeyPressCountsEvenWithinOneFrame) {
     auto r = window(lodtest::asset("cow.off") + " --method pvlod --percent 50 --events " + dir + "/keys.txt",
                     dir + "/keys.png");
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    std::string json = lod::read_file(dir + "/keys.json");
+    Json json = read_json(dir + "/keys.json");
     // 50 % of 2903 is level 1451; three times 1 % (29 collapses) coarser, two collapses finer
-    EXPECT_NE(json.find("\"level\": 1536"), std::string::npos) << json;
+    EXPECT_EQ(json["viewports"][0]["level"], 1536) << json;
     // End and Home: the ends of the sequence; shift+equal is '+', one collapse coarser
     std::ofstream(dir + "/ends.txt") << "1 key end tap\n2 key home tap\n2 key shift+equal tap\n";
     r = window(lodtest::asset("cow.off") + " --events " + dir + "/ends.txt", dir + "/ends.png");
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    json = lod::read_file(dir + "/ends.json");
-    EXPECT_NE(json.find("\"level\": 1,"), std::string::npos) << json;
+    json = read_json(dir + "/ends.json");
+    EXPECT_EQ(json["viewports"][0]["level"], 1) << json;
     // a bad script is refused before any window opens, in one line naming the file and line
     std::ofstream(dir + "/bad.txt") << "1 key page_down tap\n2 key hyper tap\n";
     r = window(lodtest::asset("cow.off") + " --events " + dir + "/bad.txt", dir + "/bad.png");
@@ -316,17 +329,14 @@ TEST(Window, FieldModeHasItsOwnControlsAndStats) {
         auto r = window(lodtest::asset("cow.off") + " --mode field --auto-lod off --wireframe --percent " + percents[k],
                         png);
         ASSERT_EQ(r.exit_code, 0) << r.err;
-        std::string json = lod::read_file(dir + "/field" + percents[k] + ".json");
-        size_t at = json.find("\"triangles_drawn\": ");
-        ASSERT_NE(at, std::string::npos) << json;
-        drawn[k] = std::atoll(json.c_str() + at + 19);
-        at = json.find("\"covered_pixels\": ");
-        ASSERT_NE(at, std::string::npos) << json;
-        EXPECT_GT(std::atoll(json.c_str() + at + 18), 10000) << json;
-        EXPECT_NE(json.find("\"triangles_per_covered_pixel\""), std::string::npos);
-        EXPECT_NE(json.find("\"field_camera\""), std::string::npos);
+        Json json = read_json(dir + "/field" + percents[k] + ".json");
+        drawn[k] = json.at("triangles_drawn").get<long long>();
+        EXPECT_GT(json.at("covered_pixels").get<long long>(), 10000) << json;
+        EXPECT_TRUE(json.contains("triangles_per_covered_pixel"));
+        EXPECT_TRUE(json.contains("field_camera"));
         // the background builds measure each sequence's error for automatic LOD
-        EXPECT_NE(json.find("\"lod_error\": \"measured\", \"measured\": true"), std::string::npos) << json;
+        EXPECT_EQ(json["lod_error"], "measured") << json;
+        EXPECT_EQ(json["measured"], true) << json;
     }
     // the cows in view (frustum culling drops the rest) at full resolution, then the same cows
     // all at 90 %: the slider reaches field mode
@@ -375,10 +385,7 @@ TEST(Viewer, FieldCullsWhatIsOffScreenAndNothingElse) {
     auto on = field("on"), off = field("off");
     ASSERT_EQ(on.exit_code, 0) << on.err;
     ASSERT_EQ(off.exit_code, 0) << off.err;
-    auto number = [](const std::string& json, const std::string& key) {
-        size_t at = json.find("\"" + key + "\": ");
-        return at == std::string::npos ? -1.0 : std::atof(json.c_str() + at + key.size() + 4);
-    };
+    auto number = json_number;
     EXPECT_GT(number(on.out, "culled_instances"), 10) << on.out;
     EXPECT_EQ(number(off.out, "culled_instances"), 0) << off.out;
     EXPECT_LT(number(on.out, "triangles_drawn"), 0.8 * number(off.out, "triangles_drawn"));
@@ -418,16 +425,17 @@ TEST(Window, OpenThroughThePathBoxKeepsTheOldMeshOnAnError) {
     auto r = window(lodtest::asset("cow.off") + " --percent 50 --events " + script("bad.txt", dir + "/missing.obj"),
                     dir + "/bad.png");
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    std::string json = lod::read_file(dir + "/bad.json");
-    EXPECT_NE(json.find("missing.obj: cannot open"), std::string::npos) << json;
-    EXPECT_NE(json.find("\"faces\": 2902"), std::string::npos) << json; // still the cow, at 50 %
+    Json json = read_json(dir + "/bad.json");
+    EXPECT_NE(json["status"].get<std::string>().find("missing.obj: cannot open"), std::string::npos) << json;
+    EXPECT_EQ(json["viewports"][0]["faces"], 2902) << json; // still the cow, at 50 %
     r = window(lodtest::asset("cow.off") + " --percent 50 --events " +
                    script("good.txt", lodtest::asset("bunny_holes.ply")),
                dir + "/good.png");
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    json = lod::read_file(dir + "/good.json");
-    EXPECT_NE(json.find("opened " + lodtest::asset("bunny_holes.ply")), std::string::npos) << json;
-    EXPECT_NE(json.find("\"level\": 943"), std::string::npos) << json; // 50 % of its 1887 vertices
+    json = read_json(dir + "/good.json");
+    EXPECT_NE(json["status"].get<std::string>().find("opened " + lodtest::asset("bunny_holes.ply")), std::string::npos)
+        << json;
+    EXPECT_EQ(json["viewports"][0]["level"], 943) << json; // 50 % of its 1887 vertices
 }
 
 TEST(Viewer, FieldBudgetAndReferenceComparison) {
@@ -459,9 +467,9 @@ TEST(Viewer, FieldMeasuredErrorSupersamplingAndDifferenceImage) {
     std::string estimate = field("--lod-error estimate");
     std::string measured = field("--reference --out " + dir + "/m.png");
     std::string mean = field("--lod-error mean");
-    EXPECT_NE(estimate.find("\"measured\": false"), std::string::npos) << estimate;
-    EXPECT_NE(measured.find("\"measured\": true"), std::string::npos) << measured;
-    EXPECT_NE(measured.find("\"lod_error\": \"measured\""), std::string::npos) << measured;
+    EXPECT_EQ(parse(estimate)["measured"], false) << estimate;
+    EXPECT_EQ(parse(measured)["measured"], true) << measured;
+    EXPECT_EQ(parse(measured)["lod_error"], "measured") << measured;
     EXPECT_LT(number(measured, "triangles_drawn"), 0.8 * number(estimate, "triangles_drawn")) << measured << estimate;
     EXPECT_LT(number(mean, "triangles_drawn"), number(measured, "triangles_drawn")) << mean;
     Picture diff = load(dir + "/m.diff.png");
@@ -492,15 +500,11 @@ TEST(Window, ClickingTheSliderChangesTheFaceCount) {
     std::ofstream(dir + "/slider.txt") << "1 move 250 139\n2 button left press\n3 button left release\n";
     auto r = window(lodtest::asset("cow.off") + " --events " + dir + "/slider.txt", dir + "/slider.png");
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    std::string json = lod::read_file(dir + "/slider.json");
-    size_t at = json.find("\"percent\": ");
-    ASSERT_NE(at, std::string::npos) << json;
-    double percent = std::atof(json.c_str() + at + 11);
+    Json json = read_json(dir + "/slider.json");
+    double percent = json.at("percent").get<double>();
     EXPECT_GT(percent, 80) << json;
     EXPECT_LT(percent, 95) << json;
-    at = json.find("\"faces\": ");
-    ASSERT_NE(at, std::string::npos);
-    EXPECT_LT(std::atoll(json.c_str() + at + 9), 5804 / 4) << json;
+    EXPECT_LT(json["viewports"][0].at("faces").get<long long>(), 5804 / 4) << json;
 }
 
 TEST(Window, FieldUsesTheMeasuredErrorAndSaysWhenASequenceHasNone) {
@@ -517,10 +521,147 @@ TEST(Window, FieldUsesTheMeasuredErrorAndSaysWhenASequenceHasNone) {
         std::string png = dir + "/f" + std::to_string(k) + ".png";
         auto r = window(seq + " --mode field", png);
         ASSERT_EQ(r.exit_code, 0) << r.err;
-        std::string json = lod::read_file(dir + "/f" + std::to_string(k) + ".json");
-        EXPECT_NE(json.find(k ? "\"measured\": false" : "\"measured\": true"), std::string::npos) << json;
-        drawn[k] = (long long)json_number(json, "triangles_drawn");
+        Json json = read_json(dir + "/f" + std::to_string(k) + ".json");
+        EXPECT_EQ(json["measured"], k == 0) << json;
+        drawn[k] = json.at("triangles_drawn").get<long long>();
     }
     EXPECT_GT(drawn[0], 0);
     EXPECT_GT(drawn[1], drawn[0] * 3 / 2) << drawn[0] << " " << drawn[1];
+}
+
+// ===========================================================================================
+// The window as a user meets it: quitting, the title, the keys users bring, typing and clicks
+// ===========================================================================================
+
+TEST(Window, EventsNeedADisplay) {
+    // a script drives a window: without a display it is refused, not run as a headless capture
+    std::string dir = lodtest::temp_dir();
+    std::ofstream(dir + "/keys.txt") << "1 key end tap\n";
+    auto r = lodtest::run("env -u DISPLAY -u WAYLAND_DISPLAY " + lodview() + " " + lodtest::asset("cow.off") +
+                          " --events " + dir + "/keys.txt --screenshot-after 3 --out " + dir + "/x.png");
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find("--events drives a window, and there is no display"), std::string::npos) << r.err;
+    EXPECT_FALSE(lodtest::file_exists(dir + "/x.png"));
+}
+
+TEST(Window, EscapeClosesTheInnermostThingBeforeQuitting) {
+    if (!have_xvfb()) GTEST_SKIP() << "xvfb-run missing (bootstrap installs it)";
+    std::string dir = lodtest::temp_dir();
+    // F1 opens the help; Esc closes it and the window stays (its capture is written)
+    std::ofstream(dir + "/help.txt") << "1 key f1 tap\n";
+    std::ofstream(dir + "/close.txt") << "1 key f1 tap\n3 key escape tap\n";
+    std::ofstream(dir + "/quit.txt") << "1 key escape tap\n";
+    auto r = window(lodtest::asset("cow.off") + " --events " + dir + "/help.txt", dir + "/help.png");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(read_json(dir + "/help.json")["help"], true);
+    r = window(lodtest::asset("cow.off") + " --events " + dir + "/close.txt", dir + "/close.png");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    Json json = read_json(dir + "/close.json");
+    EXPECT_EQ(json["help"], false) << json;
+    EXPECT_EQ(json["quit_confirm"], false) << json;
+    // with nothing open and nothing building, Esc quits: no capture is ever written
+    r = window(lodtest::asset("cow.off") + " --events " + dir + "/quit.txt", dir + "/quit.png");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_FALSE(lodtest::file_exists(dir + "/quit.png"));
+}
+
+TEST(Window, TitleNamesTheOpenFile) {
+    if (!have_xvfb()) GTEST_SKIP() << "xvfb-run missing (bootstrap installs it)";
+    std::string dir = lodtest::temp_dir();
+    auto r = window(lodtest::asset("bunny_holes.ply"), dir + "/t.png");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(read_json(dir + "/t.json")["title"], "lodview - bunny_holes.ply");
+}
+
+TEST(Window, ScreenshotAndSaveKeysWriteNumberedFiles) {
+    // P: the 3D view as lodview_NNNN.png, never over an earlier one; S: the level on screen as
+    // a mesh, named after the file, the method and its faces
+    if (!have_xvfb()) GTEST_SKIP() << "xvfb-run missing (bootstrap installs it)";
+    std::string dir = lodtest::temp_dir();
+    std::ofstream(dir + "/keys.txt") << "1 key p tap\n2 key p tap\n3 key s tap\n";
+    auto r = window(lodtest::asset("cow.off") + " --method pvlod --percent 90 --events " + dir + "/keys.txt",
+                    dir + "/w.png", dir);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    for (const char* shot : {"/lodview_0001.png", "/lodview_0002.png"}) {
+        Picture p = load(dir + shot);
+        ASSERT_TRUE(p.ok()) << shot;
+        EXPECT_EQ(p.w, 1280);
+        EXPECT_GT(coverage(p), 0.02) << shot; // the cow is in it
+    }
+    lod::Mesh saved = lod::read_mesh(dir + "/cow_PVLOD_580_0001.obj");
+    EXPECT_EQ(saved.triangle_count(), 580u);
+    EXPECT_EQ(saved.vertex_count(), 291u); // the paper's 90 %: 2903 - 2612
+    EXPECT_NE(read_json(dir + "/w.json")["status"].get<std::string>().find("wrote cow_PVLOD_580_0001.obj"),
+              std::string::npos);
+}
+
+TEST(Window, OrthographicAndAnimateKeys) {
+    if (!have_xvfb()) GTEST_SKIP() << "xvfb-run missing (bootstrap installs it)";
+    std::string dir = lodtest::temp_dir();
+    std::ofstream(dir + "/keys.txt") << "1 key o tap\n2 key a tap\n";
+    auto r = window(lodtest::asset("cow.off") + " --percent 0 --events " + dir + "/keys.txt", dir + "/k.png");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    Json json = read_json(dir + "/k.json");
+    EXPECT_EQ(json["orthographic"], true) << json;
+    EXPECT_EQ(json["animate"], true) << json;
+    EXPECT_GT(json.at("percent").get<double>(), 0.0) << json; // the animation has moved the level
+    EXPECT_GT(json["viewports"][0].at("level").get<long long>(), 0) << json;
+    // the orthographic picture is not the perspective one
+    r = window(lodtest::asset("cow.off") + " --percent 0", dir + "/p.png");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    std::ofstream(dir + "/ortho.txt") << "1 key o tap\n";
+    r = window(lodtest::asset("cow.off") + " --percent 0 --events " + dir + "/ortho.txt", dir + "/o.png");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(load(dir + "/p.png").rgb, load(dir + "/o.png").rgb);
+}
+
+TEST(Window, AQuickPlusKeepsItsShift) {
+    // Shift released in the frame that '=' is pressed: the press still meant '+'
+    if (!have_xvfb()) GTEST_SKIP() << "xvfb-run missing (bootstrap installs it)";
+    std::string dir = lodtest::temp_dir();
+    std::ofstream(dir + "/plus.txt") << "1 key shift press\n2 key equal press\n2 key shift release\n"
+                                        "2 key equal release\n";
+    auto r = window(lodtest::asset("cow.off") + " --percent 0 --events " + dir + "/plus.txt", dir + "/plus.png");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(read_json(dir + "/plus.json")["viewports"][0]["level"], 1);
+}
+
+TEST(Window, TypingTakesAFrameNotAFramePerKey) {
+    // each typed letter is a key press, a character and a key release, as a keyboard sends
+    // them, all in one frame; the path is in the box and opened within a few frames
+    if (!have_xvfb()) GTEST_SKIP() << "xvfb-run missing (bootstrap installs it)";
+    std::string dir = lodtest::temp_dir();
+    std::string path = lodtest::asset("bunny_holes.ply");
+    std::ofstream script(dir + "/type.txt");
+    script << "1 move 120 46\n2 button left press\n3 button left release\n4 key ctrl+a tap\n";
+    size_t letters = 0;
+    for (char c : path) {
+        bool letter = std::isalpha((unsigned char)c);
+        if (letter) script << "6 key " << char(std::tolower((unsigned char)c)) << " press\n";
+        script << "6 char " << c << "\n";
+        if (letter) script << "6 key " << char(std::tolower((unsigned char)c)) << " release\n";
+        letters += letter;
+    }
+    script << "7 key enter tap\n";
+    script.close();
+    ASSERT_GT(letters, 20u);
+    auto r = window(lodtest::asset("cow.off") + " --events " + dir + "/type.txt", dir + "/type.png");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    Json json = read_json(dir + "/type.json");
+    EXPECT_NE(json["status"].get<std::string>().find("opened " + path), std::string::npos) << json;
+    // one frame per transition of the same key would take at least one frame per letter
+    EXPECT_LE(json.at("frames_scripted").get<long long>(), 12) << json;
+}
+
+TEST(Window, AClickFollowedByAMoveLandsWhereItWasMade) {
+    // the percentage slider clicked, and the cursor moved away within the same frame
+    if (!have_xvfb()) GTEST_SKIP() << "xvfb-run missing (bootstrap installs it)";
+    std::string dir = lodtest::temp_dir();
+    std::ofstream(dir + "/click.txt") << "1 move 250 139\n2 button left press\n2 move 900 700\n"
+                                         "3 button left release\n";
+    auto r = window(lodtest::asset("cow.off") + " --events " + dir + "/click.txt", dir + "/click.png");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    double percent = read_json(dir + "/click.json").at("percent").get<double>();
+    EXPECT_GT(percent, 80);
+    EXPECT_LT(percent, 95);
 }

@@ -50,14 +50,10 @@ int run_capture(const Options& o) {
     OffscreenTarget& target = gl.target;
     GpuMesh mesh;
     mesh.create(scene.base, seq);
-    size_t level = o.faces >= 0 ? seq.level_for_faces(size_t(o.faces)) : seq.level_for_percent(o.percent);
+    size_t level = lodapp::level_for(seq, o.percent, o.faces);
     mesh.set_level(level);
-    mesh.set_smooth(o.smooth, o.normals == "base");
-    DrawStyle style;
-    style.smooth = o.smooth;
-    style.base_normals = o.normals == "base";
-    style.wireframe = o.wireframe;
-    style.show_classes = o.classes;
+    DrawStyle style = draw_style(o);
+    mesh.set_smooth(style.smooth, style.base_normals);
     Camera camera = camera_for_view(view);
     camera.z_up = o.up == "z";
     Image img = render_tile(renderer, target, mesh, camera, style);
@@ -115,14 +111,10 @@ int run_compare(const Options& o) {
         const lod::ProgressiveSequence& seq = scene.sequence_for(r == 0 ? methods[0] : methods[r - 1]);
         GpuMesh mesh;
         mesh.create(scene.base, seq);
-        size_t level =
-            r == 0 ? 0 : (o.faces >= 0 ? seq.level_for_faces(size_t(o.faces)) : seq.level_for_percent(o.percent));
+        size_t level = r == 0 ? 0 : lodapp::level_for(seq, o.percent, o.faces);
         mesh.set_level(level);
-        mesh.set_smooth(o.smooth, o.normals == "base");
-        DrawStyle style;
-        style.smooth = o.smooth;
-        style.base_normals = o.normals == "base";
-        style.wireframe = o.wireframe;
+        DrawStyle style = draw_style(o);
+        mesh.set_smooth(style.smooth, style.base_normals);
         std::string label =
             r == 0
                 ? std::string("original")

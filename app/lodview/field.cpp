@@ -200,9 +200,7 @@ int run_field(const Options& o) {
     if (o.budget < 0) throw UsageError("--budget must be a number of triangles (0: off)");
     settings.budget = size_t(o.budget);
     settings.lod_error = lod_error;
-    settings.style.smooth = o.smooth;
-    settings.style.base_normals = o.normals == "base";
-    settings.style.wireframe = o.wireframe;
+    settings.style = draw_style(o);
     if (!o.bands.empty()) {
         std::stringstream bs(o.bands);
         std::string item;

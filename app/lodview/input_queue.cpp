@@ -68,14 +68,37 @@ void InputQueue::install(GLFWwindow* window) {
     glfwSetCursorEnterCallback(window, ImGui_ImplGlfw_CursorEnterCallback);
 }
 
-void InputQueue::drain() {
+namespace {
+
+bool is_modifier(int key) {
+    return key == GLFW_KEY_LEFT_SHIFT || key == GLFW_KEY_RIGHT_SHIFT || key == GLFW_KEY_LEFT_CONTROL ||
+           key == GLFW_KEY_RIGHT_CONTROL || key == GLFW_KEY_LEFT_ALT || key == GLFW_KEY_RIGHT_ALT ||
+           key == GLFW_KEY_LEFT_SUPER || key == GLFW_KEY_RIGHT_SUPER;
+}
+
+} // namespace
+
+void InputQueue::drain(bool typing) {
     std::set<int> flipped_keys, flipped_buttons;
+    bool key_pressed = false, button_flipped = false;
     while (!queue_.empty()) {
         const Event& e = queue_.front();
         if (e.kind == Kind::Key && e.action != GLFW_REPEAT) {
-            if (!flipped_keys.insert(e.code).second) break; // its next transition: next frame
+            // a printable key's text comes as a character; with Ctrl, Alt or Super it is a shortcut
+            bool printable = e.code >= GLFW_KEY_SPACE && e.code <= GLFW_KEY_GRAVE_ACCENT &&
+                             !(e.mods & (GLFW_MOD_CONTROL | GLFW_MOD_ALT | GLFW_MOD_SUPER));
+            if (is_modifier(e.code)) {
+                if (key_pressed) break; // what the press meant stays: the modifier changes next frame
+                if (!flipped_keys.insert(e.code).second) break;
+            } else if (!(typing && printable)) {
+                if (!flipped_keys.insert(e.code).second) break; // its next transition: next frame
+                key_pressed = key_pressed || e.action == GLFW_PRESS;
+            }
         } else if (e.kind == Kind::Button) {
             if (!flipped_buttons.insert(e.code).second) break;
+            button_flipped = true;
+        } else if (e.kind == Kind::Move && button_flipped) {
+            break; // the click lands where it was made
         }
         switch (e.kind) {
         case Kind::Key:

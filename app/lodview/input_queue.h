@@ -6,7 +6,12 @@
 // (1-4 s on llvmpipe with a large field) is never seen. Here the callbacks only append to a
 // queue; at the start of each frame the queue is drained into the backend's own callbacks in
 // order, stopping before an event that would flip a key or button already flipped in this
-// frame. Every press reaches ImGui, at the price of one frame per transition.
+// frame. Every press reaches ImGui, at the price of one frame per transition of the same key.
+// Three refinements keep that price off what needs no frame of its own, and keep what a press
+// means: while a text field has the keyboard, printable keys pass freely (their text comes as
+// characters, which always pass); a modifier that changes after a key press waits for the next
+// frame (Shift released with '=' would turn '+' into '='); and a cursor move after a button
+// transition waits too (a click is seen where it happened).
 #pragma once
 
 #include <deque>
@@ -28,15 +33,15 @@ public:
     };
 
     /// Takes over GLFW's key, char, mouse-button and scroll callbacks of `window` (ImGui's backend
-    /// must be initialised with install_callbacks = false; this forwards to it).
-    /// Takes GLFW's key, character, button and scroll callbacks; the window's user pointer
-    /// becomes this queue (the application's own data: `user`).
+    /// must be initialised with install_callbacks = false; this forwards to it). The window's
+    /// user pointer becomes this queue (the application's own data: `user`).
     void install(GLFWwindow* window);
     /// What the application hangs on the window (lodview: its Viewer), for its other callbacks.
     void* user = nullptr;
     void push(const Event& e) { queue_.push_back(e); }
-    /// Hands the events of this frame to ImGui's backend. Call before ImGui_ImplGlfw_NewFrame.
-    void drain();
+    /// Hands the events of this frame to ImGui's backend. Call before ImGui_ImplGlfw_NewFrame;
+    /// `typing`: a text field has the keyboard (ImGui's WantTextInput of the last frame).
+    void drain(bool typing = false);
     bool empty() const { return queue_.empty(); }
 
     /// Reads a scripted event file: one event a line, `FRAME key NAME press|release|tap`

@@ -6,6 +6,15 @@
 
 namespace lodview {
 
+DrawStyle draw_style(const Options& o) {
+    DrawStyle style;
+    style.smooth = o.smooth;
+    style.base_normals = o.normals == "base";
+    style.wireframe = o.wireframe;
+    style.show_classes = o.classes;
+    return style;
+}
+
 lod::MethodDescriptor parse_method_or_blend(const std::string& method, const std::string& blend,
                                             const std::string& ratios) {
     // lodview's --method has a default (pvlod), so a --blend simply takes its place

@@ -38,6 +38,9 @@ struct Options {
     std::string events;
 };
 
+/// The shading the options ask for (--smooth, --normals, --wireframe, --classes).
+DrawStyle draw_style(const Options& options);
+
 /// --method, or --blend when given (lodview's --method has a default, pvlod). Throws UsageError.
 lod::MethodDescriptor parse_method_or_blend(const std::string& method, const std::string& blend,
                                             const std::string& ratios);

@@ -17,19 +17,24 @@ namespace lodview {
 
 void draw_help(bool* open) {
     if (!*open) return;
-    ImGui::SetNextWindowPos(ImVec2(360, 20), ImGuiCond_FirstUseEver);
+    // at the top right, clear of the panel (which opens on the left)
+    ImGui::SetNextWindowPos(ImVec2(ImGui::GetIO().DisplaySize.x - 20, 20), ImGuiCond_Always, ImVec2(1, 0));
     ImGui::Begin("Keys and mouse (F1)", open, ImGuiWindowFlags_AlwaysAutoResize);
     const char* rows[][2] = {{"left drag", "orbit"},
                              {"right drag", "pan"},
                              {"wheel", "zoom"},
                              {"1 2 3 4", "the four views of Fig. 14"},
-                             {"R", "reset the camera"},
+                             {"R", "reset the camera (and fit the model)"},
                              {"W", "wireframe on/off"},
+                             {"O", "orthographic / perspective"},
+                             {"A", "animate: sweep the levels"},
+                             {"P", "screenshot (lodview_NNNN.png)"},
+                             {"S", "save the level on screen (the format chosen in the panel)"},
                              {"+ / -", "one collapse coarser / finer"},
                              {"PageDown / PageUp", "1 % of the vertices coarser / finer"},
                              {"End / Home", "the coarsest level / full resolution"},
                              {"F1 or ?", "this help"},
-                             {"Esc", "quit"},
+                             {"Esc", "close the innermost popup; else quit (asks while building)"},
                              {"drop a file", "open it"}};
     for (auto& r : rows) {
         ImGui::TextUnformatted(r[0]);
@@ -90,7 +95,9 @@ void draw_panel(Viewer& v) {
     ImGui::SetNextWindowPos(ImVec2(10, 10), ImGuiCond_FirstUseEver);
     float width = ui.panel[2] > 0 ? ui.panel[2] : 430.0f;
     ImGui::SetNextWindowSize(ImVec2(width, 0), ImGuiCond_Always);
-    ImGui::SetNextWindowSizeConstraints(ImVec2(300, 0), ImVec2(FLT_MAX, FLT_MAX));
+    // never taller than the window: past that, the panel scrolls
+    ImGui::SetNextWindowSizeConstraints(ImVec2(300, 0),
+                                        ImVec2(FLT_MAX, std::max(100.0f, ImGui::GetIO().DisplaySize.y - 20)));
     ImGui::Begin("lodlab");
     ImGui::PushItemWidth(-150); // room for every label
     bool enter = ImGui::InputText("file", ui.path, sizeof ui.path, ImGuiInputTextFlags_EnterReturnsTrue);
@@ -110,21 +117,6 @@ void draw_panel(Viewer& v) {
             if (ImGui::Selectable(r.c_str())) chosen = r;
         ImGui::EndCombo();
         if (!chosen.empty()) v.open(chosen);
-    }
-    if (v.builds.busy()) {
-        // per-method progress of the background builds
-        for (auto& job : v.builds.jobs()) {
-            auto state = job->state.load();
-            if (state != lodapp::BuildQueue::State::Queued && state != lodapp::BuildQueue::State::Running) continue;
-            std::string label = job->method.name();
-            if (label.size() > 24) label = label.substr(0, 21) + "...";
-            label += state == lodapp::BuildQueue::State::Queued ? " (queued)" : "";
-            ImGui::ProgressBar(float(job->progress.load()), ImVec2(-1, 0), label.c_str());
-        }
-        if (ImGui::Button("Cancel builds")) {
-            v.builds.cancel();
-            ui.status = "builds cancelled; the full-resolution mesh stays where a sequence is missing";
-        }
     }
     auto method_combo = [&](const char* label, int* index) {
         bool changed = false;
@@ -164,6 +156,7 @@ void draw_panel(Viewer& v) {
                 } else {
                     v.builds.enqueue({d});
                     v.pending_select = d.name();
+                    v.blend_asked_at = std::chrono::steady_clock::now();
                     ui.status = "building the blend in the background";
                 }
             }
@@ -197,13 +190,14 @@ void draw_panel(Viewer& v) {
                          ImVec2(0, 40));
     }
     if (ImGui::Checkbox("smooth", &ui.smooth)) v.apply_level();
-    if (ui.smooth) {
-        ImGui::SameLine();
-        if (ImGui::Checkbox("full-res normals", &ui.base_normals)) v.apply_level();
-        if (ImGui::IsItemHovered())
-            ImGui::SetTooltip("Shade every level with the full-resolution mesh's vertex normals\n"
-                              "(kept as attributes, as progressive meshes do) instead of the level's own");
-    }
+    // always there (greyed out without smooth), so that ticking smooth moves nothing
+    ImGui::SameLine();
+    ImGui::BeginDisabled(!ui.smooth);
+    if (ImGui::Checkbox("full-res normals", &ui.base_normals)) v.apply_level();
+    ImGui::EndDisabled();
+    if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
+        ImGui::SetTooltip("Smooth shading: every level with the full-resolution mesh's vertex normals\n"
+                          "(kept as attributes, as progressive meshes do) instead of the level's own");
     ImGui::SameLine();
     ImGui::Checkbox("wireframe", &ui.wireframe);
     ImGui::SameLine();
@@ -263,7 +257,21 @@ void draw_panel(Viewer& v) {
         if (!ui.auto_lod && !ui.bands) ImGui::TextDisabled("every instance at the percentage above");
         if (ImGui::Button("reset field camera")) ui.field_camera = field_camera();
     }
+    ImGui::Checkbox("orthographic", &ui.camera.orthographic);
+    ImGui::SameLine();
+    ImGui::Checkbox("animate", &ui.animate);
     if (ImGui::Button("Screenshot")) ui.screenshot = true;
+    ImGui::SameLine();
+    // the level on screen as a mesh file, in any format lodlab writes
+    const std::vector<lod::MeshFormat>& formats = lod::mesh_formats();
+    ImGui::SetNextItemWidth(70);
+    if (ImGui::BeginCombo("##format", formats[size_t(ui.save_format)].extension)) {
+        for (size_t i = 0; i < formats.size(); ++i)
+            if (ImGui::Selectable(formats[i].extension, int(i) == ui.save_format)) ui.save_format = int(i);
+        ImGui::EndCombo();
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("Save level")) ui.save_level = true;
     ImGui::SameLine();
     ImGui::TextDisabled("F1: keys");
     if (ui.mode == ViewerMode::Field && !ui.field_stats.empty()) {
@@ -273,6 +281,21 @@ void draw_panel(Viewer& v) {
                                  "instances by % removed, 0-100", 0.0f, FLT_MAX, ImVec2(0, 60));
     }
     ImGui::TextWrapped("%s", ui.status.c_str());
+    if (v.builds.busy()) {
+        // per-method progress of the background builds, last: as they finish, nothing above moves
+        for (auto& job : v.builds.jobs()) {
+            auto state = job->state.load();
+            if (state != lodapp::BuildQueue::State::Queued && state != lodapp::BuildQueue::State::Running) continue;
+            std::string label = job->method.name();
+            if (label.size() > 24) label = label.substr(0, 21) + "...";
+            label += state == lodapp::BuildQueue::State::Queued ? " (queued)" : "";
+            ImGui::ProgressBar(float(job->progress.load()), ImVec2(-1, 0), label.c_str());
+        }
+        if (ImGui::Button("Cancel builds")) {
+            v.builds.cancel();
+            ui.status = "builds cancelled; the full-resolution mesh stays where a sequence is missing";
+        }
+    }
     ImGui::PopItemWidth();
     ImVec2 at = ImGui::GetWindowPos(), size = ImGui::GetWindowSize();
     ui.panel = {at.x, at.y, size.x, size.y};

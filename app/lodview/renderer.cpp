@@ -58,11 +58,17 @@ float Camera::fit_distance(float aspect) const {
 }
 
 glm::mat4 Camera::projection(float aspect) const {
+    if (orthographic) {
+        float half = distance * std::tan(glm::radians(fov_y) / 2.0f);
+        return glm::ortho(-half * aspect, half * aspect, -half, half, 0.01f, 1000.0f);
+    }
     return glm::perspective(glm::radians(fov_y), aspect, 0.01f, 1000.0f);
 }
 
 float Camera::pixels_per_unit(float depth, int height) const {
-    return float(height) / (2.0f * std::tan(glm::radians(fov_y) / 2.0f) * std::max(depth, 1e-4f));
+    // orthographic: every depth is drawn at the scale of the target's
+    float at = orthographic ? distance : std::max(depth, 1e-4f);
+    return float(height) / (2.0f * std::tan(glm::radians(fov_y) / 2.0f) * at);
 }
 
 Camera camera_for_view(View v) {

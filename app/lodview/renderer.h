@@ -33,6 +33,9 @@ struct Camera {
     float fov_y = 35.0f;
     /// The model's up axis is +z (scans such as bunny_holes), not +y: the view turns it upright.
     bool z_up = false;
+    /// Orthographic projection: the view volume of the perspective one at `distance`, without
+    /// foreshortening.
+    bool orthographic = false;
     glm::vec3 eye() const;
     /// The turn applied to every model before its offset (identity unless z_up).
     glm::mat4 upright() const;

@@ -72,7 +72,12 @@ struct UiState {
     size_t field_triangles = 0, field_pixels = 0;
     long long field_frames = 0;
     std::vector<std::pair<std::array<int, 2>, std::string>> tile_labels; // compare: top-left corner, text
-    bool screenshot = false; // write the 3D view (without the panel) after this frame
+    bool screenshot = false;   // write the 3D view (without the panel) after this frame
+    bool save_level = false;   // write the level on screen as a mesh after this frame
+    int save_format = 0;       // index into lod::mesh_formats()
+    bool animate = false;      // the level sweeps from full resolution to the coarsest and back
+    float animate_step = 0.5f; // percent of the vertices a frame, signed
+    bool quit_confirm = false; // the "quit with work in flight?" question is open
     Camera camera = camera_for_view(View::AngledRight);
 };
 
@@ -137,6 +142,9 @@ struct Viewer {
             none.max_collapses = 0;
             placeholder = std::make_unique<lod::ProgressiveSequence>(lod::build_sequence(scene.base, none));
             std::snprintf(ui.path, sizeof ui.path, "%s", path.c_str());
+            ui.fit_request = true; // every newly opened model is framed
+            title_stale = true;
+            summary_pending = true;
             std::vector<lod::MethodDescriptor> wanted = {entries[size_t(ui.method)].method};
             if (ui.mode == ViewerMode::Compare)
                 for (int i = 0; i < ui.compare_count; ++i)
@@ -169,14 +177,20 @@ struct Viewer {
                 if (seq->method.name() == pending_select) {
                     pending_select.clear();
                     select(seq->method);
-                    ui.status = "blend built";
+                    char line[160];
+                    std::snprintf(
+                        line, sizeof line, "%s built in %.1f s", entries[size_t(ui.method)].label.c_str(),
+                        std::chrono::duration<double>(std::chrono::steady_clock::now() - blend_asked_at).count());
+                    ui.status = line;
                     break;
                 }
         }
         if (showing_placeholder() && scene.find(entries[size_t(ui.method)].method))
             select(entries[size_t(ui.method)].method);
         meshes_stale = true; // compare viewports pick up what arrived at the next sync
-        if (!builds.busy() && pending_select.empty()) {
+        // Once, when the builds an Open started are over: a later build (a blend) reports itself.
+        if (summary_pending && !builds.busy() && pending_select.empty()) {
+            summary_pending = false;
             char line[600];
             size_t built = 0; // the rest came with a .lodseq
             for (const auto& job : builds.jobs())
@@ -189,7 +203,10 @@ struct Viewer {
         }
     }
     bool meshes_stale = false;
-    std::chrono::steady_clock::time_point opened_at;
+    std::chrono::steady_clock::time_point opened_at, blend_asked_at;
+    bool summary_pending = false;  // the "opened ...: N sequences" line is still to come
+    bool title_stale = true;       // the window title does not name the file on screen yet
+    std::string title = "lodview"; // "lodview - FILE"
     void select(const lod::MethodDescriptor& method) {
         ui.method = entry_of(method);
         current = &sequence_or_placeholder(method);

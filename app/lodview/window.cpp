@@ -17,6 +17,7 @@
 #include <imgui.h>
 #include <imgui_impl_glfw.h>
 #include <imgui_impl_opengl3.h>
+#include <imgui_internal.h> // ClosePopupToLevel: Esc closes an open combo
 
 #include <algorithm>
 #include <array>
@@ -47,7 +48,7 @@ Image read_framebuffer(int w, int h) {
 }
 
 void write_window_capture(const std::string& path, Viewer& v, const Options& o, int w, int h,
-                          long long frames_while_building) {
+                          long long frames_while_building, long long frames_scripted) {
     write_png(path, read_framebuffer(w, h));
     std::string list = "[";
     size_t n = v.ui.mode == ViewerMode::Compare ? std::min(v.meshes.size(), size_t(v.ui.compare_count))
@@ -78,7 +79,15 @@ void write_window_capture(const std::string& path, Viewer& v, const Options& o, 
         .str("normals", v.ui.base_normals ? "base" : "level")
         .str("up", v.ui.up_axis == 1 ? "z" : "y")
         .str("status", v.ui.status)
-        .integer("frames_while_building", frames_while_building);
+        .str("title", v.title)
+        .boolean("orthographic", v.ui.camera.orthographic)
+        .boolean("animate", v.ui.animate)
+        .boolean("help", v.ui.help)
+        .boolean("browser", v.ui.browser)
+        .boolean("quit_confirm", v.ui.quit_confirm)
+        .num("camera_distance", v.ui.camera.distance)
+        .integer("frames_while_building", frames_while_building)
+        .integer("frames_scripted", frames_scripted);
     if (v.ui.mode == ViewerMode::Field) {
         const Camera& c = v.ui.field_camera;
         char camera[160];
@@ -108,7 +117,375 @@ void on_drop(GLFWwindow* window, int count, const char** paths) {
 
 std::string imgui_settings_path() { return config_file("imgui.ini"); }
 
+// ===========================================================================================
+// Set-up: the command line's choices into the viewer
+// ===========================================================================================
+
+void apply_options(Viewer& viewer, const Options& options) {
+    UiState& ui = viewer.ui;
+    ui.method = viewer.entry_of(parse_method_or_blend(options.method, options.blend, options.ratios));
+    ui.percent = float(options.percent);
+    ui.mode = options.mode == "compare" ? ViewerMode::Compare
+              : options.mode == "field" ? ViewerMode::Field
+                                        : ViewerMode::Single;
+    ui.smooth = options.smooth;
+    ui.base_normals = options.normals == "base";
+    lod::LodError source;
+    if (!lod::parse_lod_error(options.lod_error, &source))
+        throw UsageError("--lod-error must be measured, mean or estimate");
+    ui.lod_error = int(source);
+    ui.wireframe = options.wireframe;
+    ui.classes = options.classes;
+    ui.auto_lod = options.auto_lod == "on";
+    ui.recent = load_recent();
+    ui.tau = float(options.tau);
+    ui.budget = int(std::min<long long>(options.budget, 2000000));
+    View start_view;
+    if (!parse_view(options.view, &start_view)) throw UsageError("unknown view '" + options.view + "'");
+    ui.camera = camera_for_view(start_view);
+    ui.up_axis = options.up == "z" ? 1 : 0;
+    ui.fit_request = true;
+    if (!options.compare.empty()) {
+        std::stringstream list(options.compare);
+        int n = 0;
+        for (std::string item; std::getline(list, item, ',');) {
+            if (n == 8) throw UsageError("--compare takes at most 8 methods in a window");
+            ui.compare_methods[n++] = viewer.entry_of(parse_method_or_blend(item, "", options.ratios));
+        }
+        if (n < 2) throw UsageError("--compare takes 2 to 8 methods in a window");
+        ui.compare_count = n;
+        ui.mode = ViewerMode::Compare;
+    }
+}
+
+// ===========================================================================================
+// Quitting: never with work in flight without asking
+// ===========================================================================================
+
+void request_quit(Viewer& viewer, GLFWwindow* window) {
+    if (viewer.builds.busy())
+        viewer.ui.quit_confirm = true;
+    else
+        glfwSetWindowShouldClose(window, GLFW_TRUE);
+}
+
+// The window's close button: the same question while sequences build.
+void on_close(GLFWwindow* window) {
+    auto* input = static_cast<InputQueue*>(glfwGetWindowUserPointer(window));
+    auto* viewer = input ? static_cast<Viewer*>(input->user) : nullptr;
+    if (viewer && viewer->builds.busy()) {
+        glfwSetWindowShouldClose(window, GLFW_FALSE);
+        viewer->ui.quit_confirm = true;
+    }
+}
+
+void draw_quit_confirm(Viewer& viewer, GLFWwindow* window) {
+    if (viewer.ui.quit_confirm && !ImGui::IsPopupOpen("Quit lodview?")) ImGui::OpenPopup("Quit lodview?");
+    if (!ImGui::BeginPopupModal("Quit lodview?", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) return;
+    size_t running = 0;
+    for (const auto& job : viewer.builds.jobs()) {
+        auto state = job->state.load();
+        running += state == lodapp::BuildQueue::State::Queued || state == lodapp::BuildQueue::State::Running;
+    }
+    ImGui::Text("%zu sequences are still building; quitting loses them.", running);
+    if (ImGui::Button("Quit")) {
+        viewer.ui.quit_confirm = false;
+        ImGui::CloseCurrentPopup();
+        glfwSetWindowShouldClose(window, GLFW_TRUE);
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("Keep working")) {
+        viewer.ui.quit_confirm = false;
+        ImGui::CloseCurrentPopup();
+    }
+    ImGui::EndPopup();
+}
+
+// Esc closes the innermost thing open: the quit question, an ImGui popup (a combo), the file
+// browser, the help; only then does it quit (asking first while sequences build). In a text
+// field ImGui takes it (it ends the edit).
+void on_escape(Viewer& viewer, GLFWwindow* window) {
+    UiState& ui = viewer.ui;
+    if (ui.quit_confirm) {
+        ui.quit_confirm = false;
+        ImGui::ClosePopupToLevel(0, true);
+    } else if (ImGui::IsPopupOpen("", ImGuiPopupFlags_AnyPopupId)) {
+        ImGui::ClosePopupToLevel(0, true);
+    } else if (ui.browser) {
+        ui.browser = false;
+    } else if (ui.help) {
+        ui.help = false;
+    } else {
+        request_quit(viewer, window);
+    }
+}
+
+// ===========================================================================================
+// Input: the mouse moves the camera, the keys act (ProgViewer's level keys among them)
+// ===========================================================================================
+
+struct Cursor {
+    double x = 0, y = 0; // last frame's position
+};
+
+void handle_mouse(GLFWwindow* window, Camera& cam, Cursor& cursor) {
+    ImGuiIO& io = ImGui::GetIO();
+    double x, y;
+    glfwGetCursorPos(window, &x, &y);
+    if (!io.WantCaptureMouse) {
+        if (glfwGetMouseButton(window, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS) {
+            cam.yaw -= float(x - cursor.x) * 0.4f;
+            cam.pitch = std::max(-89.0f, std::min(89.0f, cam.pitch + float(y - cursor.y) * 0.4f));
+        }
+        if (glfwGetMouseButton(window, GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS) {
+            glm::mat4 inv = glm::inverse(cam.view());
+            glm::vec3 right(inv[0]), up(inv[1]);
+            cam.target -= (right * float(x - cursor.x) - up * float(y - cursor.y)) * 0.002f * cam.distance;
+        }
+        if (io.MouseWheel != 0) cam.distance = std::max(0.05f, cam.distance * std::pow(0.9f, io.MouseWheel));
+    }
+    cursor.x = x;
+    cursor.y = y;
+}
+
+void handle_keys(Viewer& viewer, GLFWwindow* window, Camera& cam) {
+    ImGuiIO& io = ImGui::GetIO();
+    UiState& ui = viewer.ui;
+    if (ImGui::IsKeyPressed(GLFW_KEY_ESCAPE) && !io.WantTextInput) on_escape(viewer, window);
+    if (io.WantCaptureKeyboard) return;
+    const View views[4] = {View::AngledRight, View::Right, View::Left, View::AngledLeft};
+    for (int i = 0; i < 4; ++i)
+        if (ImGui::IsKeyPressed(GLFW_KEY_1 + i)) {
+            bool ortho = cam.orthographic;
+            cam = camera_for_view(views[i]);
+            cam.orthographic = ortho;
+            ui.fit_request = ui.mode != ViewerMode::Field;
+        }
+    if (ImGui::IsKeyPressed(GLFW_KEY_R)) {
+        bool ortho = cam.orthographic;
+        cam = ui.mode == ViewerMode::Field ? field_camera() : camera_for_view(View::AngledRight);
+        cam.orthographic = ortho;
+        ui.fit_request = ui.mode != ViewerMode::Field;
+    }
+    if (ImGui::IsKeyPressed(GLFW_KEY_W)) ui.wireframe = !ui.wireframe;
+    if (ImGui::IsKeyPressed(GLFW_KEY_O)) cam.orthographic = !cam.orthographic;
+    if (ImGui::IsKeyPressed(GLFW_KEY_A)) ui.animate = !ui.animate;
+    if (ImGui::IsKeyPressed(GLFW_KEY_P)) ui.screenshot = true;
+    if (ImGui::IsKeyPressed(GLFW_KEY_S)) ui.save_level = true;
+    // ProgViewer's keys: one collapse, 1 % of the vertices, the ends of the sequence
+    bool shift = io.KeyShift;
+    long long one_percent = viewer.current ? std::max<long long>(1, viewer.current->vertex_count / 100) : 1;
+    if (ImGui::IsKeyPressed(GLFW_KEY_KP_ADD) || (ImGui::IsKeyPressed(GLFW_KEY_EQUAL) && shift)) viewer.step_level(1);
+    if (ImGui::IsKeyPressed(GLFW_KEY_MINUS) || ImGui::IsKeyPressed(GLFW_KEY_KP_SUBTRACT)) viewer.step_level(-1);
+    if (ImGui::IsKeyPressed(GLFW_KEY_PAGE_DOWN)) viewer.step_level(one_percent);
+    if (ImGui::IsKeyPressed(GLFW_KEY_PAGE_UP)) viewer.step_level(-one_percent);
+    if (ImGui::IsKeyPressed(GLFW_KEY_END)) viewer.step_level(1LL << 40);
+    if (ImGui::IsKeyPressed(GLFW_KEY_HOME)) viewer.step_level(-(1LL << 40));
+    if (ImGui::IsKeyPressed(GLFW_KEY_F1) || (ImGui::IsKeyPressed(GLFW_KEY_SLASH) && shift)) ui.help = !ui.help;
+}
+
+// ===========================================================================================
+// Update: what changes between frames without input
+// ===========================================================================================
+
+// The 3D view: the area right of the panel when the panel sits on the left.
+struct ViewArea {
+    int x0 = 0, width = 1, height = 1;
+    float aspect() const { return float(width) / float(std::max(height, 1)); }
+};
+
+ViewArea view_area(const UiState& ui, int w, int h) {
+    ViewArea a;
+    const auto& panel = ui.panel;
+    if (panel[2] > 0 && panel[0] < 0.5f * float(w) && panel[0] + panel[2] < 0.75f * float(w))
+        a.x0 = std::max(0, int(panel[0] + panel[2]) + 4);
+    a.width = std::max(1, w - a.x0);
+    a.height = h;
+    return a;
+}
+
+void update(Viewer& viewer, const ViewArea& area, ViewerMode* last_mode) {
+    UiState& ui = viewer.ui;
+    if (viewer.title_stale) {
+        viewer.title = "lodview - " + viewer.scene.source.substr(viewer.scene.source.find_last_of('/') + 1);
+        viewer.title_stale = false;
+    }
+    ui.camera.z_up = ui.field_camera.z_up = ui.up_axis == 1;
+    if (ui.fit_request) {
+        ui.fit_request = false;
+        ui.camera.target = glm::vec3(0.0f);
+        ui.camera.distance = ui.camera.fit_distance(area.aspect());
+    }
+    if (ui.mode != *last_mode) {
+        if (ui.mode == ViewerMode::Single && viewer.current) viewer.select(viewer.entries[size_t(ui.method)].method);
+        *last_mode = ui.mode;
+    }
+    if (ui.animate && viewer.current && !viewer.showing_placeholder()) {
+        // from full resolution to the coarsest level and back, half a percent a frame
+        double last = 100.0 * double(viewer.current->collapse_count()) / double(viewer.current->vertex_count);
+        ui.percent += ui.animate_step;
+        if (ui.percent >= last || ui.percent <= 0) {
+            ui.percent = float(std::max(0.0, std::min(last, double(ui.percent))));
+            ui.animate_step = -ui.animate_step;
+        }
+        viewer.apply_level();
+    }
+}
+
+// ===========================================================================================
+// Draw the scene
+// ===========================================================================================
+
+DrawStyle draw_style(const UiState& ui) {
+    DrawStyle style;
+    style.smooth = ui.smooth;
+    style.base_normals = ui.base_normals;
+    style.wireframe = ui.wireframe;
+    style.show_classes = ui.classes;
+    return style;
+}
+
+void draw_compare(Viewer& viewer, const ViewArea& area, const Camera& cam, const DrawStyle& style) {
+    // side by side: one method per viewport, cameras locked, same percentage
+    int n = viewer.ui.compare_count, h = area.height;
+    viewer.sync_compare();
+    int cols = n <= 2 ? n : (n <= 4 ? 2 : 4), rows = (n + cols - 1) / cols;
+    int tw = area.width / cols, th = h / rows;
+    glClearColor(0, 0, 0, 1);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    viewer.ui.tile_labels.clear();
+    // each tile fits the model as the whole free area would
+    Camera tile_cam = cam;
+    float tile_aspect = float(tw) / float(std::max(th, 1));
+    tile_cam.distance *= cam.fit_distance(tile_aspect) / cam.fit_distance(area.aspect());
+    const lod::LodError source = lod::LodError(viewer.ui.lod_error);
+    for (int i = 0; i < n; ++i) {
+        int cx = area.x0 + (i % cols) * tw, cy = h - (i / cols + 1) * th;
+        viewer.renderer.begin_frame(cx + 1, cy + 1, tw - 2, th - 2);
+        viewer.renderer.draw(*viewer.meshes[size_t(i)], tile_cam, tile_aspect, style);
+        const GpuMesh& gm = *viewer.meshes[size_t(i)];
+        // the error that selects levels: the measured one where the sequence holds it
+        const lod::ProgressiveSequence& seq = gm.sequence();
+        bool measured = seq.measured() && source != lod::LodError::Estimate;
+        double error = measured ? lod::lod_error_at(seq, gm.level(), source) : gm.replayer().error();
+        char label[160];
+        // two short lines, clipped to the tile, so that 8 tiles' labels never overlap
+        std::snprintf(label, sizeof label, "%s\n%u faces  %s %.3g%s",
+                      viewer.entries[size_t(viewer.shown[size_t(i)])].label.c_str(), gm.triangle_count(),
+                      measured ? "err" : "bound", error,
+                      i < int(viewer.shown_pending.size()) && viewer.shown_pending[size_t(i)] ? "  (building)" : "");
+        ImVec4 clip(float(cx + 2), float(h - cy - th), float(cx + tw - 2), float(h - cy));
+        ImGui::GetForegroundDrawList()->AddText(ImGui::GetFont(), ImGui::GetFontSize(),
+                                                ImVec2(float(cx + 8), float(h - cy - th + 8)), IM_COL32_WHITE, label,
+                                                nullptr, 0.0f, &clip);
+        viewer.ui.tile_labels.push_back({{cx + 8, h - cy - th + 8}, label});
+    }
+}
+
+void draw_field(Viewer& viewer, const DrawStyle& style, int w, int h, bool count_every_frame) {
+    UiState& ui = viewer.ui;
+    FieldSettings fs;
+    fs.auto_lod = ui.auto_lod;
+    fs.tau_pixels = ui.tau;
+    fs.budget = size_t(std::max(0, ui.budget));
+    fs.lod_error = lod::LodError(ui.lod_error);
+    if (!fs.auto_lod && ui.bands) fs.band_percent = {0.0, 60.0, 90.0};
+    fs.fixed_percent = ui.percent; // auto LOD off, no bands: the slider sets every instance
+    fs.camera = &ui.field_camera;
+    fs.style = style;
+    // a depth read-back now and then, and on every frame of a scripted capture
+    fs.count_pixels = ui.field_frames++ % 15 == 0 || count_every_frame;
+    FieldStats stats = run_field_frames(viewer.renderer, viewer.scene, *viewer.current, viewer.field, fs, w, h,
+                                        1); // the field fills the window: a backdrop
+    ui.field_triangles = stats.triangles;
+    if (fs.count_pixels) ui.field_pixels = stats.covered_pixels;
+    ui.field_frame_ms.push_back(ui.frame_ms);
+    if (ui.field_frame_ms.size() > 60) ui.field_frame_ms.erase(ui.field_frame_ms.begin());
+    ui.field_histogram.assign(10, 0.0f);
+    double n = double(viewer.current->vertex_count);
+    for (size_t level : stats.levels) // the instances drawn; the culled ones are not counted
+        ui.field_histogram[std::min<size_t>(9, size_t(10.0 * double(level) / n))] += 1.0f;
+    std::vector<double> sorted = ui.field_frame_ms;
+    std::sort(sorted.begin(), sorted.end());
+    char line[200];
+    std::snprintf(line, sizeof line,
+                  "field: %zu triangles drawn, %.2f per covered pixel (%zu px), frame median %.1f ms",
+                  ui.field_triangles, ui.field_pixels ? double(ui.field_triangles) / double(ui.field_pixels) : 0.0,
+                  ui.field_pixels, sorted.empty() ? 0.0 : sorted[sorted.size() / 2]);
+    ui.field_stats = line;
+    // a sequence without readings (a .lodseq built with --measure-samples 0) is chosen by the
+    // estimate: say so rather than let "measured" mislead
+    if (fs.auto_lod && fs.lod_error != lod::LodError::Estimate && !viewer.current->measured())
+        ui.field_stats += "; LOD by the estimate: this sequence holds no measured error";
+}
+
+void draw_scene(Viewer& viewer, const ViewArea& area, int w, int h, bool scripted_capture) {
+    UiState& ui = viewer.ui;
+    const Camera& cam = ui.mode == ViewerMode::Field ? ui.field_camera : ui.camera;
+    DrawStyle style = draw_style(ui);
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    glClearColor(0.16f, 0.17f, 0.2f, 1);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    if (ui.mode == ViewerMode::Single && !viewer.meshes.empty()) {
+        viewer.renderer.begin_frame(area.x0, 0, area.width, area.height);
+        viewer.renderer.draw(*viewer.meshes[0], cam, area.aspect(), style);
+    } else if (ui.mode == ViewerMode::Compare) {
+        draw_compare(viewer, area, cam, style);
+    } else if (ui.mode == ViewerMode::Field && viewer.current) {
+        draw_field(viewer, style, w, h, scripted_capture);
+    }
+}
+
+// ===========================================================================================
+// Files the user asks for: numbered screenshots, the level on screen as a mesh
+// ===========================================================================================
+
+// The first of STEM_0001.EXT, STEM_0002.EXT, ... in the working directory that does not exist.
+std::string numbered_file(const std::string& stem, const std::string& extension) {
+    for (int i = 1; i < 100000; ++i) {
+        char name[256];
+        std::snprintf(name, sizeof name, "%s_%04d.%s", stem.c_str(), i, extension.c_str());
+        if (FILE* f = std::fopen(name, "rb"))
+            std::fclose(f);
+        else
+            return name;
+    }
+    throw std::runtime_error("no free name for " + stem + "_NNNN." + extension);
+}
+
+void write_screenshot(Viewer& viewer, int w, int h) {
+    // the 3D view without the panel; in compare mode each tile labelled with its method, faces
+    // and error, as the headless grid is
+    Image shot = read_framebuffer(w, h);
+    if (viewer.ui.mode == ViewerMode::Compare)
+        for (auto& [at, text] : viewer.ui.tile_labels)
+            shot.text(at[0], at[1], text, 2);
+    std::string name = numbered_file("lodview", "png");
+    write_png(name, shot);
+    viewer.ui.status = "wrote " + name;
+}
+
+void save_level(Viewer& viewer) {
+    if (viewer.meshes.empty()) return;
+    const GpuMesh& m = *viewer.meshes[0];
+    const std::string& source = viewer.scene.source;
+    std::string stem = source.substr(source.find_last_of('/') + 1);
+    stem = stem.substr(0, stem.find_last_of('.'));
+    int e = viewer.ui.mode == ViewerMode::Compare && !viewer.shown.empty() ? viewer.shown[0] : viewer.ui.method;
+    std::string method = viewer.entries[size_t(e)].label;
+    for (char& c : method)
+        if (!std::isalnum((unsigned char)c)) c = '_';
+    std::string name = numbered_file(stem + "_" + method + "_" + std::to_string(m.triangle_count()),
+                                     lod::mesh_formats()[size_t(viewer.ui.save_format)].extension);
+    lod::write_mesh(name, m.replayer().mesh());
+    viewer.ui.status = "wrote " + name + " (" + std::to_string(m.triangle_count()) + " faces)";
+}
+
 } // namespace
+
+// ===========================================================================================
+// The loop: poll, build results, input, UI, update, draw the scene, draw the UI, swap
+// ===========================================================================================
 
 int run_window(const Options& options) {
     InputQueue input;
@@ -116,6 +493,10 @@ int run_window(const Options& options) {
     bool display = std::getenv("DISPLAY") || std::getenv("WAYLAND_DISPLAY");
     glfwSetErrorCallback([](int code, const char* text) { std::fprintf(stderr, "GLFW error %d: %s\n", code, text); });
     if (!display || !glfwInit()) {
+        // A scripted session needs the window it scripts: refuse rather than run something else.
+        if (!options.events.empty())
+            throw UsageError("--events drives a window, and there is no display (run it under xvfb-run, or use "
+                             "--headless)");
         // No window system: do what the window would show first, as a headless screenshot.
         Options h = options;
         h.headless = true;
@@ -141,7 +522,7 @@ int run_window(const Options& options) {
     const std::string ini_path = imgui_settings_path();
     ImGui::GetIO().IniFilename = ini_path.empty() ? nullptr : ini_path.c_str();
     // The backend's callbacks are not installed: InputQueue takes GLFW's and hands every event
-    // to the backend in order, one transition per key per frame.
+    // to the backend in order.
     ImGui_ImplGlfw_InitForOpenGL(window, false);
     input.install(window);
     ImGui_ImplOpenGL3_Init("#version 330 core");
@@ -149,232 +530,73 @@ int run_window(const Options& options) {
         Viewer viewer;
         input.user = &viewer;
         viewer.renderer.create();
-        // the window takes the same options as the headless modes.
-        viewer.ui.method = viewer.entry_of(parse_method_or_blend(options.method, options.blend, options.ratios));
-        viewer.ui.percent = float(options.percent);
-        viewer.ui.mode = options.mode == "compare" ? ViewerMode::Compare
-                         : options.mode == "field" ? ViewerMode::Field
-                                                   : ViewerMode::Single;
-        viewer.ui.smooth = options.smooth;
-        viewer.ui.base_normals = options.normals == "base";
-        {
-            lod::LodError source;
-            if (!lod::parse_lod_error(options.lod_error, &source))
-                throw UsageError("--lod-error must be measured, mean or estimate");
-            viewer.ui.lod_error = int(source);
-        }
-        viewer.ui.wireframe = options.wireframe;
-        viewer.ui.classes = options.classes;
-        viewer.ui.auto_lod = options.auto_lod == "on";
-        viewer.ui.recent = load_recent();
-        viewer.ui.tau = float(options.tau);
-        viewer.ui.budget = int(std::min<long long>(options.budget, 2000000));
-        View start_view;
-        if (!parse_view(options.view, &start_view)) throw UsageError("unknown view '" + options.view + "'");
-        viewer.ui.camera = camera_for_view(start_view);
-        viewer.ui.up_axis = options.up == "z" ? 1 : 0;
-        viewer.ui.fit_request = true;
-        if (!options.compare.empty()) {
-            std::stringstream list(options.compare);
-            int n = 0;
-            for (std::string item; std::getline(list, item, ',');) {
-                if (n == 8) throw UsageError("--compare takes at most 8 methods in a window");
-                viewer.ui.compare_methods[n++] = viewer.entry_of(parse_method_or_blend(item, "", options.ratios));
-            }
-            if (n < 2) throw UsageError("--compare takes 2 to 8 methods in a window");
-            viewer.ui.compare_count = n;
-            viewer.ui.mode = ViewerMode::Compare;
-        }
+        apply_options(viewer, options);
         viewer.open(options.mesh);
+        glfwSetDropCallback(window, on_drop);
+        glfwSetWindowCloseCallback(window, on_close);
         ViewerMode last_mode = viewer.ui.mode;
         int frame = 0;
-        long long frames_while_building = 0, script_frame = 0;
-        glfwSetDropCallback(window, on_drop);
-        double last_x = 0, last_y = 0;
+        long long frames_while_building = 0, script_frame = 0, frames_scripted = 0;
+        Cursor cursor;
+        std::string title_shown;
         while (!glfwWindowShouldClose(window)) {
-            auto frame_start = std::chrono::steady_clock::now();
-            // an idle window waits for events instead of redrawing flat out.
+            // Poll. Nothing moves on its own unless sequences build, a script runs, the level
+            // animates or a capture is due: then the window waits for input (while building,
+            // 50 ms at a time, so that the builds get the processor rather than the drawing).
             bool building = viewer.builds.busy();
             bool scripted = !input.script_done() || !input.empty();
-            bool animating =
-                building || scripted || viewer.ui.mode == ViewerMode::Field || options.screenshot_after > 0;
-            if (animating)
+            if (scripted || viewer.ui.animate || options.screenshot_after > 0)
                 glfwPollEvents();
             else
-                glfwWaitEventsTimeout(0.5);
+                glfwWaitEventsTimeout(building ? 0.05 : 0.5);
+            auto frame_start = std::chrono::steady_clock::now(); // the wait is not frame time
+            // Build results.
             viewer.poll_builds();
             if (building) ++frames_while_building;
-            // a script's frames count once the builds are over, so that it acts on the sequences
+            // Input: a script's frames count once the builds are over, so that it acts on the
+            // sequences.
             if (!building) input.feed_script(script_frame++);
-            input.drain();
+            input.drain(ImGui::GetIO().WantTextInput);
+            if (scripted) frames_scripted = script_frame; // the frames a script's events took to pass
             ImGui_ImplOpenGL3_NewFrame();
             ImGui_ImplGlfw_NewFrame();
             ImGui::NewFrame();
+            // UI.
             draw_panel(viewer);
             draw_help(&viewer.ui.help);
-            ImGuiIO& io = ImGui::GetIO();
-            double x, y;
-            glfwGetCursorPos(window, &x, &y);
+            draw_quit_confirm(viewer, window);
             Camera& cam = viewer.ui.mode == ViewerMode::Field ? viewer.ui.field_camera : viewer.ui.camera;
-            if (!io.WantCaptureMouse) {
-                if (glfwGetMouseButton(window, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS) {
-                    cam.yaw -= float(x - last_x) * 0.4f;
-                    cam.pitch = std::max(-89.0f, std::min(89.0f, cam.pitch + float(y - last_y) * 0.4f));
-                }
-                if (glfwGetMouseButton(window, GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS) {
-                    glm::mat4 inv = glm::inverse(cam.view());
-                    glm::vec3 right(inv[0]), up(inv[1]);
-                    cam.target -= (right * float(x - last_x) - up * float(y - last_y)) * 0.002f * cam.distance;
-                }
-                if (io.MouseWheel != 0) cam.distance = std::max(0.05f, cam.distance * std::pow(0.9f, io.MouseWheel));
-            }
-            if (!io.WantCaptureKeyboard) {
-                const View views[4] = {View::AngledRight, View::Right, View::Left, View::AngledLeft};
-                for (int i = 0; i < 4; ++i)
-                    if (ImGui::IsKeyPressed(GLFW_KEY_1 + i)) cam = camera_for_view(views[i]);
-                if (ImGui::IsKeyPressed(GLFW_KEY_R))
-                    cam = viewer.ui.mode == ViewerMode::Field ? field_camera() : camera_for_view(View::AngledRight);
-                if (ImGui::IsKeyPressed(GLFW_KEY_W)) viewer.ui.wireframe = !viewer.ui.wireframe;
-                // ProgViewer's keys: one collapse, 1 % of the vertices, the ends of the sequence
-                bool shift = io.KeyShift;
-                long long one_percent = viewer.current ? std::max<long long>(1, viewer.current->vertex_count / 100) : 1;
-                if (ImGui::IsKeyPressed(GLFW_KEY_KP_ADD) || (ImGui::IsKeyPressed(GLFW_KEY_EQUAL) && shift))
-                    viewer.step_level(1);
-                if (ImGui::IsKeyPressed(GLFW_KEY_MINUS) || ImGui::IsKeyPressed(GLFW_KEY_KP_SUBTRACT))
-                    viewer.step_level(-1);
-                if (ImGui::IsKeyPressed(GLFW_KEY_PAGE_DOWN)) viewer.step_level(one_percent);
-                if (ImGui::IsKeyPressed(GLFW_KEY_PAGE_UP)) viewer.step_level(-one_percent);
-                if (ImGui::IsKeyPressed(GLFW_KEY_END)) viewer.step_level(1LL << 40);
-                if (ImGui::IsKeyPressed(GLFW_KEY_HOME)) viewer.step_level(-(1LL << 40));
-                if (ImGui::IsKeyPressed(GLFW_KEY_F1) || (ImGui::IsKeyPressed(GLFW_KEY_SLASH) && shift))
-                    viewer.ui.help = !viewer.ui.help;
-                if (ImGui::IsKeyPressed(GLFW_KEY_ESCAPE)) glfwSetWindowShouldClose(window, GLFW_TRUE);
-            }
-            last_x = x;
-            last_y = y;
+            handle_mouse(window, cam, cursor);
+            handle_keys(viewer, window, cam);
+            // Update.
             int w, h;
             glfwGetFramebufferSize(window, &w, &h);
-            glBindFramebuffer(GL_FRAMEBUFFER, 0);
-            // The 3D view: the area right of the panel when the panel sits on the left.
-            int x0 = 0;
-            const auto& panel = viewer.ui.panel;
-            if (panel[2] > 0 && panel[0] < 0.5f * float(w) && panel[0] + panel[2] < 0.75f * float(w))
-                x0 = std::max(0, int(panel[0] + panel[2]) + 4);
-            int vw = std::max(1, w - x0);
-            viewer.ui.camera.z_up = viewer.ui.field_camera.z_up = viewer.ui.up_axis == 1;
-            if (viewer.ui.fit_request) {
-                viewer.ui.fit_request = false;
-                viewer.ui.camera.target = glm::vec3(0.0f);
-                viewer.ui.camera.distance = viewer.ui.camera.fit_distance(float(vw) / float(std::max(h, 1)));
+            ViewArea area = view_area(viewer.ui, w, h);
+            update(viewer, area, &last_mode);
+            if (viewer.title != title_shown) {
+                glfwSetWindowTitle(window, viewer.title.c_str());
+                title_shown = viewer.title;
             }
-            DrawStyle style;
-            style.smooth = viewer.ui.smooth;
-            style.base_normals = viewer.ui.base_normals;
-            style.wireframe = viewer.ui.wireframe;
-            style.show_classes = viewer.ui.classes;
-            if (viewer.ui.mode != last_mode) {
-                if (viewer.ui.mode == ViewerMode::Single && viewer.current)
-                    viewer.select(viewer.entries[size_t(viewer.ui.method)].method);
-                last_mode = viewer.ui.mode;
-            }
-            glClearColor(0.16f, 0.17f, 0.2f, 1);
-            glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-            if (viewer.ui.mode == ViewerMode::Single && !viewer.meshes.empty()) {
-                viewer.renderer.begin_frame(x0, 0, vw, h);
-                viewer.renderer.draw(*viewer.meshes[0], cam, float(vw) / float(std::max(h, 1)), style);
-            } else if (viewer.ui.mode == ViewerMode::Compare) {
-                // side by side: one method per viewport, cameras locked, same percentage
-                int n = viewer.ui.compare_count;
-                viewer.sync_compare();
-                int cols = n <= 2 ? n : (n <= 4 ? 2 : 4), rows = (n + cols - 1) / cols;
-                int tw = vw / cols, th = h / rows;
-                glClearColor(0, 0, 0, 1);
-                glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-                viewer.ui.tile_labels.clear();
-                // each tile fits the model as the whole free area would
-                Camera tile_cam = cam;
-                float full_aspect = float(vw) / float(std::max(h, 1)), tile_aspect = float(tw) / float(std::max(th, 1));
-                tile_cam.distance *= cam.fit_distance(tile_aspect) / cam.fit_distance(full_aspect);
-                for (int i = 0; i < n; ++i) {
-                    int cx = x0 + (i % cols) * tw, cy = h - (i / cols + 1) * th;
-                    viewer.renderer.begin_frame(cx + 1, cy + 1, tw - 2, th - 2);
-                    viewer.renderer.draw(*viewer.meshes[size_t(i)], tile_cam, tile_aspect, style);
-                    const GpuMesh& gm = *viewer.meshes[size_t(i)];
-                    char label[160];
-                    // two short lines, clipped to the tile, so that 8 tiles' labels never overlap
-                    std::snprintf(
-                        label, sizeof label, "%s\n%u faces  err %.3g%s",
-                        viewer.entries[size_t(viewer.shown[size_t(i)])].label.c_str(), gm.triangle_count(),
-                        gm.replayer().error(),
-                        i < int(viewer.shown_pending.size()) && viewer.shown_pending[size_t(i)] ? "  (building)" : "");
-                    ImVec4 clip(float(cx + 2), float(h - cy - th), float(cx + tw - 2), float(h - cy));
-                    ImGui::GetForegroundDrawList()->AddText(ImGui::GetFont(), ImGui::GetFontSize(),
-                                                            ImVec2(float(cx + 8), float(h - cy - th + 8)),
-                                                            IM_COL32_WHITE, label, nullptr, 0.0f, &clip);
-                    viewer.ui.tile_labels.push_back({{cx + 8, h - cy - th + 8}, label});
-                }
-            } else if (viewer.ui.mode == ViewerMode::Field && viewer.current) {
-                UiState& ui = viewer.ui;
-                FieldSettings fs;
-                fs.auto_lod = ui.auto_lod;
-                fs.tau_pixels = ui.tau;
-                fs.budget = size_t(std::max(0, ui.budget));
-                fs.lod_error = lod::LodError(ui.lod_error);
-                if (!fs.auto_lod && ui.bands) fs.band_percent = {0.0, 60.0, 90.0};
-                fs.fixed_percent = ui.percent; // auto LOD off, no bands: the slider sets every instance
-                fs.camera = &ui.field_camera;
-                fs.style = style;
-                // a depth read-back now and then, and on every frame of a scripted capture
-                fs.count_pixels = ui.field_frames++ % 15 == 0 || options.screenshot_after > 0;
-                FieldStats stats = run_field_frames(viewer.renderer, viewer.scene, *viewer.current, viewer.field, fs, w,
-                                                    h, 1); // the field fills the window: a backdrop
-                ui.field_triangles = stats.triangles;
-                if (fs.count_pixels) ui.field_pixels = stats.covered_pixels;
-                ui.field_frame_ms.push_back(ui.frame_ms);
-                if (ui.field_frame_ms.size() > 60) ui.field_frame_ms.erase(ui.field_frame_ms.begin());
-                ui.field_histogram.assign(10, 0.0f);
-                double n = double(viewer.current->vertex_count);
-                for (size_t level : stats.levels)
-                    ui.field_histogram[std::min<size_t>(9, size_t(10.0 * double(level) / n))] += 1.0f;
-                std::vector<double> sorted = ui.field_frame_ms;
-                std::sort(sorted.begin(), sorted.end());
-                char line[200];
-                std::snprintf(line, sizeof line,
-                              "field: %zu triangles drawn, %.2f per covered pixel (%zu px), frame median %.1f ms",
-                              ui.field_triangles,
-                              ui.field_pixels ? double(ui.field_triangles) / double(ui.field_pixels) : 0.0,
-                              ui.field_pixels, sorted.empty() ? 0.0 : sorted[sorted.size() / 2]);
-                ui.field_stats = line;
-                // a sequence without readings (a .lodseq built with --measure-samples 0) is chosen by
-                // the estimate: say so rather than let "measured" mislead
-                if (fs.auto_lod && fs.lod_error != lod::LodError::Estimate && !viewer.current->measured())
-                    ui.field_stats += "; LOD by the estimate: this sequence holds no measured error";
-            }
+            // Draw the scene, then the UI over it.
+            draw_scene(viewer, area, w, h, options.screenshot_after > 0);
             ImGui::Render(); // after the 3D views: compare mode adds its labels to the foreground list
-            if (viewer.ui.screenshot) {
-                viewer.ui.screenshot = false;
-                try {
-                    // the 3D view without the panel; in compare mode each tile labelled with its
-                    // method, faces and error, as the headless grid is
-                    Image shot = read_framebuffer(w, h);
-                    if (viewer.ui.mode == ViewerMode::Compare)
-                        for (auto& [at, text] : viewer.ui.tile_labels)
-                            shot.text(at[0], at[1], text, 2);
-                    write_png("lodview_screenshot.png", shot);
-                    viewer.ui.status = "wrote lodview_screenshot.png";
-                } catch (const std::exception& e) {
-                    viewer.ui.status = e.what();
-                }
+            try {
+                if (viewer.ui.screenshot) write_screenshot(viewer, w, h);
+                if (viewer.ui.save_level) save_level(viewer);
+            } catch (const std::exception& e) {
+                viewer.ui.status = e.what();
             }
+            viewer.ui.screenshot = viewer.ui.save_level = false;
             ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
-            // Scripted capture: the whole window, panel and labels included, and what
-            // each viewport shows; the frames count once every background build is over.
+            // Scripted capture: the whole window, panel and labels included, and what each
+            // viewport shows; the frames count once every background build is over.
             if (options.screenshot_after > 0 && !building && !viewer.builds.busy() && !scripted &&
                 ++frame >= options.screenshot_after) {
                 write_window_capture(options.out.empty() ? "lodview_window.png" : options.out, viewer, options, w, h,
-                                     frames_while_building);
+                                     frames_while_building, frames_scripted);
                 glfwSetWindowShouldClose(window, GLFW_TRUE);
             }
+            // Swap.
             glfwSwapBuffers(window);
             viewer.ui.frame_ms =
                 std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - frame_start).count();
