@@ -42,6 +42,7 @@ include(CMakePackageConfigHelpers)
 find_package(CLI11 REQUIRED)
 find_package(tinyobjloader REQUIRED) # Debian: libtinyobjloader-dev (float build, libtinyobjloader.so)
 find_package(Threads REQUIRED)
+find_package(nlohmann_json 3 REQUIRED) # every JSON the programs write, and the tests read (nlohmann-json3-dev)
 
 # ---- core: no GL, GLFW or ImGui ---------------------------------------------------------
 set(LODLAB_CORE_SOURCES
@@ -99,7 +100,7 @@ target_link_libraries(lodcore_internal INTERFACE lodcore)
 # ---- app: what lodlab, lodview and lodlab bench share (progress, JSON, paths, background builds)
 add_library(lodapp STATIC app/cli_support.cpp app/build_queue.cpp app/boundary_tracker.cpp app/bench_stats.cpp)
 target_include_directories(lodapp PUBLIC app)
-target_link_libraries(lodapp PUBLIC lodcore CLI11::CLI11 PRIVATE lodcore_internal lodlab_warnings)
+target_link_libraries(lodapp PUBLIC lodcore CLI11::CLI11 nlohmann_json::nlohmann_json PRIVATE lodcore_internal lodlab_warnings)
 
 # ---- app: the lodlab CLI ----------------------------------------------------------------
 add_executable(lodlab app/lodlab.cpp)
@@ -209,7 +210,6 @@ install(FILES ${CMAKE_BINARY_DIR}/lodlabConfig.cmake ${CMAKE_BINARY_DIR}/lodlabC
 if(LODLAB_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
-  find_package(nlohmann_json 3 REQUIRED) # the tests read JSON with a parser (Debian: nlohmann-json3-dev)
   # Core tests: the library alone, no executable.
   add_executable(lodlab_core_tests
     tests/test_io.cpp

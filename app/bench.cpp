@@ -1004,9 +1004,10 @@ std::string command_output(const std::string& command) {
     return pclose(f) == 0 ? out : std::string();
 }
 
+// A top-level number of lodview's JSON output (NaN when it is missing or the output is not JSON).
 double json_number(const std::string& json, const std::string& key) {
-    size_t at = json.find("\"" + key + "\": ");
-    return at == std::string::npos ? NAN : std::atof(json.c_str() + at + key.size() + 4);
+    lodapp::JsonValue j = lodapp::JsonValue::parse(json, nullptr, false);
+    return j.is_object() && j.contains(key) && j[key].is_number() ? j[key].get<double>() : NAN;
 }
 
 // The 10 x 10 field at 640x480 (lodview --headless --scene field): triangles per

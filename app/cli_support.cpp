@@ -118,63 +118,33 @@ void Progress::finish() {
     }
 }
 
-std::string Json::quote(const std::string& s) {
-    std::string out = "\"";
-    for (unsigned char c : s) {
-        if (c == '"' || c == '\\') {
-            out.push_back('\\');
-            out.push_back(char(c));
-        } else if (c < 0x20) {
-            char buf[8];
-            std::snprintf(buf, sizeof buf, "\\u%04x", c);
-            out += buf;
-        } else {
-            out.push_back(char(c));
-        }
-    }
-    return out + "\"";
-}
-
 Json& Json::num(const std::string& key, double v) {
-    char buf[64];
-    if (std::isfinite(v))
-        std::snprintf(buf, sizeof buf, "%.9g", v);
-    else
-        std::snprintf(buf, sizeof buf, "null");
-    items_.emplace_back(key, buf);
+    object_[key] = std::isfinite(v) ? JsonValue(v) : JsonValue(nullptr);
     return *this;
 }
 Json& Json::integer(const std::string& key, long long v) {
-    items_.emplace_back(key, std::to_string(v));
+    object_[key] = v;
     return *this;
 }
 Json& Json::str(const std::string& key, const std::string& v) {
-    items_.emplace_back(key, quote(v));
+    object_[key] = v;
     return *this;
 }
 Json& Json::boolean(const std::string& key, bool v) {
-    items_.emplace_back(key, v ? "true" : "false");
+    object_[key] = v;
     return *this;
 }
-Json& Json::raw(const std::string& key, const std::string& json) {
-    items_.emplace_back(key, json);
+Json& Json::value(const std::string& key, JsonValue v) {
+    object_[key] = std::move(v);
     return *this;
-}
-std::string Json::dump() const {
-    std::string out = "{";
-    for (size_t i = 0; i < items_.size(); ++i) {
-        if (i) out += ", ";
-        out += quote(items_[i].first) + ": " + items_[i].second;
-    }
-    return out + "}";
 }
 
-std::string weights_json(const lod::MethodDescriptor& method) {
+JsonValue weights_json(const lod::MethodDescriptor& method) {
     auto p = method.normalized_weights();
-    Json j;
+    JsonValue j = JsonValue::object();
     for (int m = 0; m < lod::kMeasureCount; ++m)
-        if (p[m] > 0) j.num(lod::measure_info(lod::Measure(m)).name, p[m]);
-    return j.dump();
+        if (p[m] > 0) j[lod::measure_info(lod::Measure(m)).name] = p[m];
+    return j;
 }
 
 size_t level_for(const lod::ProgressiveSequence& seq, double percent, long long faces) {

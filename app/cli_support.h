@@ -1,8 +1,10 @@
-// lodlab CLI helpers: a terminal progress bar and a small JSON object writer.
+// lodlab CLI helpers: a terminal progress bar, data paths and JSON output.
 #pragma once
 
 #include "lodlab/measures.h"
 #include "lodlab/sequence.h"
+
+#include <nlohmann/json.hpp>
 
 #include <chrono>
 #include <cstdint>
@@ -12,6 +14,9 @@
 #include <vector>
 
 namespace lodapp {
+
+/// A JSON document (nlohmann-json), its keys in the order written: every JSON lodlab writes.
+using JsonValue = nlohmann::ordered_json;
 
 /// A progress bar on stderr, drawn only when stderr is a terminal. Also turns SIGINT into a
 /// cancel request, so that long work stops cleanly and leaves no partial file.
@@ -64,21 +69,22 @@ std::string find_data_file(const std::string& relative);
 size_t level_for(const lod::ProgressiveSequence& seq, double percent, long long faces);
 
 /// The method's normalised weights as a JSON object, {"dclod": 0.43, ...} (measures in use only).
-std::string weights_json(const lod::MethodDescriptor& method);
+JsonValue weights_json(const lod::MethodDescriptor& method);
 
-/// Builds one JSON object, keys in insertion order.
+/// Builds one JSON object, keys in insertion order; a non-finite number is written as null.
 class Json {
 public:
     Json& num(const std::string& key, double v);
     Json& integer(const std::string& key, long long v);
     Json& str(const std::string& key, const std::string& v);
     Json& boolean(const std::string& key, bool v);
-    Json& raw(const std::string& key, const std::string& json);
-    std::string dump() const;
-    static std::string quote(const std::string& s);
+    /// Any value: an array, an object, ...
+    Json& value(const std::string& key, JsonValue v);
+    const JsonValue& json() const { return object_; }
+    std::string dump() const { return object_.dump(); }
 
 private:
-    std::vector<std::pair<std::string, std::string>> items_;
+    JsonValue object_ = JsonValue::object();
 };
 
 } // namespace lodapp

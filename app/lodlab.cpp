@@ -27,6 +27,7 @@
 
 using namespace lod;
 using lodapp::Json;
+using lodapp::JsonValue;
 using lodapp::MultiProgress;
 using lodapp::Progress;
 
@@ -181,7 +182,7 @@ int run_simplify(const SimplifyArgs& a) {
     if (a.json) {
         Json j;
         j.str("method", method.name())
-            .raw("weights", lodapp::weights_json(method))
+            .value("weights", lodapp::weights_json(method))
             .str("ratio_mode", method.ratio_mode == RatioMode::Paper ? "paper" : "auto")
             .str("input", a.input)
             .str("output", a.output)
@@ -300,7 +301,7 @@ int run_build(const BuildArgs& a) {
     std::string bytes = encode_lodseq(file);
     write_file_atomic(a.output, bytes);
     if (a.json) {
-        std::string list = "[";
+        JsonValue list = JsonValue::array();
         for (size_t i = 0; i < file.sequences.size(); ++i) {
             const ProgressiveSequence& s = file.sequences[i];
             Json j;
@@ -310,11 +311,10 @@ int run_build(const BuildArgs& a) {
                 .num("seconds", s.build_seconds)
                 .integer("measured_levels", (long long)s.measured_levels.size())
                 .num("measure_seconds", measure_seconds[i]);
-            list += (i ? ", " : "") + j.dump();
+            list.push_back(j.json());
         }
-        list += "]";
         Json j;
-        j.str("output", a.output).integer("bytes", (long long)bytes.size()).raw("methods", list);
+        j.str("output", a.output).integer("bytes", (long long)bytes.size()).value("methods", list);
         std::cout << j.dump() << "\n";
     } else {
         std::printf("wrote %s (%zu bytes, %.1f bytes per triangle)\n", a.output.c_str(), bytes.size(),
@@ -386,7 +386,7 @@ void print_filter(const FilterReport& r) {
     std::printf("kept          : %zu vertices, %zu triangles\n", r.output_vertex_count, r.output_triangle_count);
 }
 
-std::string filter_json(const FilterReport& r) {
+JsonValue filter_json(const FilterReport& r) {
     Json j;
     j.integer("input_vertices", (long long)r.input_vertex_count)
         .integer("input_faces", (long long)r.input_face_count)
@@ -398,7 +398,7 @@ std::string filter_json(const FilterReport& r) {
         .integer("duplicate_triangles", (long long)r.duplicate_count)
         .integer("vertices", (long long)r.output_vertex_count)
         .integer("faces", (long long)r.output_triangle_count);
-    return j.dump();
+    return j.json();
 }
 
 int run_info(const std::string& path, bool json) {
@@ -406,7 +406,7 @@ int run_info(const std::string& path, bool json) {
         LodFile file = read_lodseq(path);
         Classification c = classify_vertices(file.base);
         if (json) {
-            std::string list = "[";
+            JsonValue list = JsonValue::array();
             for (size_t i = 0; i < file.sequences.size(); ++i) {
                 const ProgressiveSequence& s = file.sequences[i];
                 Json j;
@@ -416,7 +416,7 @@ int run_info(const std::string& path, bool json) {
                     .integer("coarsest_faces", s.level_triangle_count(s.collapse_count()))
                     .num("coarsest_error", s.level_error(s.collapse_count()));
                 // the measured error: level, faces, estimate, Hausdorff, mean
-                std::string measured = "[";
+                JsonValue measured = JsonValue::array();
                 for (size_t m = 0; m < s.measured_levels.size(); ++m) {
                     uint32_t level = s.measured_levels[m];
                     Json r;
@@ -425,12 +425,11 @@ int run_info(const std::string& path, bool json) {
                         .num("estimate", s.level_deviation(level))
                         .num("max", s.measured_max[m])
                         .num("mean", s.measured_mean[m]);
-                    measured += (m ? ", " : "") + r.dump();
+                    measured.push_back(r.json());
                 }
-                j.raw("measured", measured + "]");
-                list += (i ? ", " : "") + j.dump();
+                j.value("measured", measured);
+                list.push_back(j.json());
             }
-            list += "]";
             Json j;
             j.str("file", path)
                 .str("kind", "lodseq")
@@ -440,8 +439,8 @@ int run_info(const std::string& path, bool json) {
                 .integer("centre_vertices", (long long)c.centre_count)
                 .integer("boundary_vertices", (long long)c.boundary_count)
                 .integer("locked_vertices", (long long)c.locked_count)
-                .raw("filter", filter_json(file.filter))
-                .raw("methods", list);
+                .value("filter", filter_json(file.filter))
+                .value("methods", list);
             std::cout << j.dump() << "\n";
             return 0;
         }
@@ -486,7 +485,7 @@ int run_info(const std::string& path, bool json) {
             .integer("floor_vertices", (long long)reach.floor_vertices)
             .num("max_reach_percent", reach.max_percent)
             .num("diagonal", diag)
-            .raw("filter", filter_json(r));
+            .value("filter", filter_json(r));
         std::cout << j.dump() << "\n";
         return 0;
     }
@@ -506,7 +505,7 @@ int run_info(const std::string& path, bool json) {
 // metro: sampled surface distance (Cignoni et al. 1998)
 // ===========================================================================================
 
-std::string direction_json(const MetroDirection& d) {
+JsonValue direction_json(const MetroDirection& d) {
     Json j;
     j.num("mean", d.mean)
         .num("max", d.max)
@@ -516,7 +515,7 @@ std::string direction_json(const MetroDirection& d) {
         .integer("face_samples", (long long)d.face_samples)
         .num("area", d.area)
         .num("facing_away", d.facing_away);
-    return j.dump();
+    return j.json();
 }
 
 int run_metro(const std::string& original_path, const std::string& simplified_path, size_t samples, uint64_t seed,
@@ -541,8 +540,8 @@ int run_metro(const std::string& original_path, const std::string& simplified_pa
             .num("max_relative", r.max / diag)
             .num("rms_relative", r.rms / diag)
             .num("folded_area", r.folded_area)
-            .raw("forward", direction_json(r.forward))
-            .raw("backward", direction_json(r.backward))
+            .value("forward", direction_json(r.forward))
+            .value("backward", direction_json(r.backward))
             .integer("samples",
                      (long long)(r.forward.vertex_samples + r.forward.edge_samples + r.forward.face_samples +
                                  r.backward.vertex_samples + r.backward.edge_samples + r.backward.face_samples))

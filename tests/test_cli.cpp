@@ -3,12 +3,13 @@
 // lodlab bench. These run the executables; the core tests (lodlab_core_tests) do not.
 #include "lodlab/io.h"
 #include "lodlab/level_error.h"
-#include "lodlab/metro.h"
 #include "lodlab/lodseq.h"
+#include "lodlab/metro.h"
 #include "lodlab/sequence.h"
 #include "test_util.h"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cstdlib>
@@ -40,9 +41,11 @@ TEST(Cli, JsonAndBlend) {
     auto r = lodtest::run(lodtest::lodlab() + " simplify " + asset("cow.off") + " -o " + dir +
                           "/b.ply --blend dclod=95,tclod=60,vollod=20,pvlod=45 --ratios auto --faces 1000 --json");
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    for (const char* key : {"\"method\"", "\"input_vertices\": 2903", "\"input_faces\": 5804", "\"removed_vertices\"",
-                            "\"output_vertices\"", "\"output_faces\"", "\"seconds\""})
-        EXPECT_NE(r.out.find(key), std::string::npos) << key << " in " << r.out;
+    nlohmann::json json = nlohmann::json::parse(r.out);
+    for (const char* key : {"method", "removed_vertices", "output_vertices", "output_faces", "seconds"})
+        EXPECT_TRUE(json.contains(key)) << key << " in " << r.out;
+    EXPECT_EQ(json["input_vertices"], 2903);
+    EXPECT_EQ(json["input_faces"], 5804);
     EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1);
     EXPECT_LE(read_mesh(dir + "/b.ply").triangle_count(), 1000u);
 }
@@ -56,8 +59,10 @@ TEST(Cli, InfoGivesTheReachBound) {
         << i.out;
     auto j = lodtest::run(lodtest::lodlab() + " info --json " + asset("bunny_holes.ply"));
     ASSERT_EQ(j.exit_code, 0) << j.err;
-    for (const char* key : {"\"pieces\": 1,", "\"floor_vertices\": 166,", "\"max_reach_percent\": 91.2"})
-        EXPECT_NE(j.out.find(key), std::string::npos) << key << " in " << j.out;
+    nlohmann::json json = nlohmann::json::parse(j.out);
+    EXPECT_EQ(json["pieces"], 1) << j.out;
+    EXPECT_EQ(json["floor_vertices"], 166) << j.out;
+    EXPECT_NEAR(json.at("max_reach_percent").get<double>(), 91.2, 0.05) << j.out;
 }
 
 TEST(Cli, BuildExtractInfo) {
@@ -74,7 +79,7 @@ TEST(Cli, BuildExtractInfo) {
         auto e = lodtest::run(lodtest::lodlab() + " extract " + seq + " --method " + m + " --percent 90 -o " + dir +
                               "/e.off --json");
         ASSERT_EQ(e.exit_code, 0) << e.err;
-        EXPECT_NE(e.out.find("\"output_vertices\": 291"), std::string::npos) << e.out;
+        EXPECT_EQ(nlohmann::json::parse(e.out)["output_vertices"], 291) << e.out;
     }
     // extract at P equals simplify at P, through the files
     auto s = lodtest::run(lodtest::lodlab() + " simplify " + asset("cow.off") + " --method vollod --percent 75 -o " +
@@ -95,7 +100,8 @@ TEST(Cli, BuildStoresTheMeasuredErrorUnlessAskedNot) {
     auto b = lodtest::run(lodtest::lodlab() + " build " + asset("cow.off") + " -o " + dir +
                           "/m.lodseq --methods pvlod,qem --json");
     ASSERT_EQ(b.exit_code, 0) << b.err;
-    EXPECT_NE(b.out.find("\"measured_levels\": "), std::string::npos) << b.out;
+    for (const auto& m : nlohmann::json::parse(b.out).at("methods"))
+        EXPECT_GT(m.at("measured_levels").get<int>(), 0) << b.out;
     LodFile f = read_lodseq(dir + "/m.lodseq");
     ASSERT_EQ(f.sequences.size(), 2u);
     derive_level_errors(&f);
@@ -113,7 +119,10 @@ TEST(Cli, BuildStoresTheMeasuredErrorUnlessAskedNot) {
     ASSERT_EQ(i.exit_code, 0) << i.err;
     EXPECT_NE(i.out.find("measured error of pvlod"), std::string::npos) << i.out;
     auto j = lodtest::run(lodtest::lodlab() + " info --json " + dir + "/m.lodseq");
-    EXPECT_NE(j.out.find("\"measured\": [{\"level\": "), std::string::npos) << j.out;
+    for (const auto& m : nlohmann::json::parse(j.out).at("methods")) {
+        ASSERT_FALSE(m.at("measured").empty()) << j.out;
+        EXPECT_TRUE(m["measured"][0].contains("level")) << j.out;
+    }
     auto none = lodtest::run(lodtest::lodlab() + " build " + asset("cow.off") + " -o " + dir +
                              "/n.lodseq --methods pvlod --measure-samples 0");
     ASSERT_EQ(none.exit_code, 0) << none.err;
@@ -156,9 +165,7 @@ TEST(Cli, FoldBudgetReachesTheEngineAndMetroReadsIt) {
         auto m =
             lodtest::run(lodtest::lodlab() + " metro " + asset("cow.off") + " " + out + " --samples 100000 --json");
         ASSERT_EQ(m.exit_code, 0) << m.err;
-        size_t at = m.out.find("\"folded_area\": ");
-        ASSERT_NE(at, std::string::npos) << m.out;
-        folded[budget] = std::strtod(m.out.c_str() + at + 15, nullptr);
+        folded[budget] = nlohmann::json::parse(m.out).at("folded_area").get<double>();
     }
     EXPECT_GT(folded[0], 0.03);
     EXPECT_LT(folded[1], 0.01);
@@ -237,15 +244,14 @@ TEST(MetroCli, JsonKeysAndErrors) {
     ASSERT_EQ(run(lodlab() + " simplify " + asset("cow.off") + " -o " + simplified + " --percent 90").exit_code, 0);
     CommandResult r = run(lodlab() + " metro " + asset("cow.off") + " " + simplified + " --json");
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    for (const char* key : {"\"mean\"", "\"max\"", "\"rms\"", "\"diagonal\"", "\"forward\"", "\"backward\"",
-                            "\"samples\"", "\"folded_area\""})
-        EXPECT_NE(r.out.find(key), std::string::npos) << key;
+    nlohmann::json json = nlohmann::json::parse(r.out);
+    for (const char* key : {"mean", "max", "rms", "diagonal", "forward", "backward", "samples", "folded_area"})
+        EXPECT_TRUE(json.contains(key)) << key;
     Mesh cow = read_mesh(asset("cow.off"));
     Mesh out = read_mesh(simplified);
     MetroResult expect = metro(cow, out);
-    char mean[64];
-    std::snprintf(mean, sizeof mean, "\"mean\": %.9g", expect.mean);
-    EXPECT_NE(r.out.find(mean), std::string::npos) << r.out;
+    // the command prints the library's figure (to 9 significant digits)
+    EXPECT_NEAR(json.at("mean").get<double>(), expect.mean, 1e-8 * expect.mean) << r.out;
     // 90 % of the cow's vertices removed: a small error, but not zero
     EXPECT_GT(expect.mean, 1e-4 * expect.diagonal);
     EXPECT_LT(expect.mean, 1e-2 * expect.diagonal);

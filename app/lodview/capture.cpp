@@ -29,10 +29,11 @@ Image render_tile(Renderer& renderer, OffscreenTarget& target, const GpuMesh& me
     return img;
 }
 
-std::string camera_json(const Camera& c) {
+lodapp::JsonValue camera_json(const Camera& c) {
     Json j;
     j.num("yaw", c.yaw).num("pitch", c.pitch).num("distance", c.distance).num("fov_y", c.fov_y);
-    return j.dump();
+    j.boolean("orthographic", c.orthographic);
+    return j.json();
 }
 
 int run_capture(const Options& o) {
@@ -62,7 +63,7 @@ int run_capture(const Options& o) {
     Json j;
     j.str("mesh", o.mesh)
         .str("method", method.name())
-        .raw("blend", lodapp::weights_json(method))
+        .value("blend", lodapp::weights_json(method))
         .str("ratio_mode", method.ratio_mode == lod::RatioMode::Paper ? "paper" : "auto")
         .num("percent", 100.0 * double(level) / double(seq.vertex_count))
         .integer("level", (long long)level)
@@ -70,7 +71,7 @@ int run_capture(const Options& o) {
         .integer("faces", mesh.triangle_count())
         .num("error", seq.level_error(level))
         .str("view", view_name(view))
-        .raw("camera", camera_json(camera))
+        .value("camera", camera_json(camera))
         .integer("width", w)
         .integer("height", h)
         .str("backend", gl.context->description());
@@ -106,7 +107,7 @@ int run_compare(const Options& o) {
     grid.width = int(views.size()) * w;
     grid.height = int(rows) * h;
     grid.rgb.assign(size_t(grid.width) * grid.height * 3, 0);
-    std::string rows_json = "[";
+    lodapp::JsonValue rows_json = lodapp::JsonValue::array();
     for (size_t r = 0; r < rows; ++r) {
         const lod::ProgressiveSequence& seq = scene.sequence_for(r == 0 ? methods[0] : methods[r - 1]);
         GpuMesh mesh;
@@ -135,19 +136,17 @@ int run_compare(const Options& o) {
             .integer("vertices", mesh.replayer().vertex_count())
             .integer("faces", mesh.triangle_count())
             .num("error", seq.level_error(level));
-        rows_json += (r ? ", " : "") + j.dump();
+        rows_json.push_back(j.json());
     }
-    rows_json += "]";
     write_png(o.out, grid);
-    std::string views_json = "[";
-    for (size_t c = 0; c < views.size(); ++c)
-        views_json += std::string(c ? ", " : "") + "\"" + view_name(views[c]) + "\"";
-    views_json += "]";
+    lodapp::JsonValue views_json = lodapp::JsonValue::array();
+    for (View view : views)
+        views_json.push_back(view_name(view));
     Json j;
     j.str("mesh", o.mesh)
         .num("percent", o.percent)
-        .raw("rows", rows_json)
-        .raw("views", views_json)
+        .value("rows", rows_json)
+        .value("views", views_json)
         .integer("tile_width", w)
         .integer("tile_height", h)
         .integer("width", grid.width)

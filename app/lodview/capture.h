@@ -2,6 +2,7 @@
 // methods by views.
 #pragma once
 
+#include "cli_support.h"
 #include "lodview/gl_context.h"
 #include "lodview/image.h"
 #include "lodview/options.h"
@@ -26,7 +27,7 @@ struct Headless {
 Image render_tile(Renderer& renderer, OffscreenTarget& target, const GpuMesh& mesh, const Camera& camera,
                   const DrawStyle& style);
 /// {"yaw": ..., "pitch": ..., "distance": ..., "fov_y": ...}
-std::string camera_json(const Camera& camera);
+lodapp::JsonValue camera_json(const Camera& camera);
 
 /// Headless single capture: PNG plus JSON sidecar. Returns the process exit code.
 int run_capture(const Options& options);

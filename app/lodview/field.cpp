@@ -254,17 +254,6 @@ int run_field(const Options& o) {
     }
     std::vector<double> sorted = stats.frame_ms;
     std::sort(sorted.begin(), sorted.end());
-    std::string levels = "[";
-    for (size_t i = 0; i < stats.levels.size(); ++i)
-        levels += (i ? ", " : "") + std::to_string(stats.levels[i]);
-    levels += "]";
-    std::string frames = "[";
-    for (size_t i = 0; i < stats.frame_ms.size(); ++i) {
-        char b[32];
-        std::snprintf(b, sizeof b, "%s%.3f", i ? ", " : "", stats.frame_ms[i]);
-        frames += b;
-    }
-    frames += "]";
     Json j;
     j.str("scene", "field")
         .str("mesh", o.mesh)
@@ -287,8 +276,8 @@ int run_field(const Options& o) {
         .num("triangles_per_covered_pixel",
              stats.covered_pixels ? double(stats.triangles) / double(stats.covered_pixels) : 0.0)
         .integer("full_triangles", (long long)(stats.levels.size() * seq.triangle_count))
-        .raw("levels", levels)
-        .raw("frame_ms", frames)
+        .value("levels", stats.levels)
+        .value("frame_ms", stats.frame_ms)
         .str("backend", gl.context->description());
     if (o.json)
         std::cout << j.dump() << "\n";

@@ -50,7 +50,7 @@ Image read_framebuffer(int w, int h) {
 void write_window_capture(const std::string& path, Viewer& v, const Options& o, int w, int h,
                           long long frames_while_building, long long frames_scripted) {
     write_png(path, read_framebuffer(w, h));
-    std::string list = "[";
+    lodapp::JsonValue list = lodapp::JsonValue::array();
     size_t n = v.ui.mode == ViewerMode::Compare ? std::min(v.meshes.size(), size_t(v.ui.compare_count))
                                                 : std::min<size_t>(1, v.meshes.size());
     for (size_t i = 0; i < n; ++i) {
@@ -62,9 +62,8 @@ void write_window_capture(const std::string& path, Viewer& v, const Options& o, 
             .integer("level", (long long)m.level())
             .integer("faces", m.triangle_count())
             .num("error", m.replayer().error());
-        list += (i ? ", " : "") + j.dump();
+        list.push_back(j.json());
     }
-    list += "]";
     lodapp::Json j;
     j.str("mesh", o.mesh)
         .str("mode", v.ui.mode == ViewerMode::Compare ? "compare"
@@ -89,10 +88,6 @@ void write_window_capture(const std::string& path, Viewer& v, const Options& o, 
         .integer("frames_while_building", frames_while_building)
         .integer("frames_scripted", frames_scripted);
     if (v.ui.mode == ViewerMode::Field) {
-        const Camera& c = v.ui.field_camera;
-        char camera[160];
-        std::snprintf(camera, sizeof camera, "{\"yaw\": %.3f, \"pitch\": %.3f, \"distance\": %.4f}", c.yaw, c.pitch,
-                      c.distance);
         j.integer("triangles_drawn", (long long)v.ui.field_triangles)
             .integer("covered_pixels", (long long)v.ui.field_pixels)
             .num("triangles_per_covered_pixel",
@@ -100,9 +95,9 @@ void write_window_capture(const std::string& path, Viewer& v, const Options& o, 
             .boolean("auto_lod", v.ui.auto_lod)
             .str("lod_error", lod::lod_error_name(lod::LodError(v.ui.lod_error)))
             .boolean("measured", v.current && v.current->measured())
-            .raw("field_camera", camera);
+            .value("field_camera", camera_json(v.ui.field_camera));
     }
-    j.raw("viewports", list);
+    j.value("viewports", list);
     std::string sidecar = path.substr(0, path.size() - 4) + ".json";
     lod::write_file_atomic(sidecar, j.dump() + "\n");
 }

@@ -27,7 +27,8 @@ fi
 if [ -x "$work/prefix/bin/lodview" ]; then
   # No mesh named: the installed lodview finds the bundled cow beside itself, not in the checkout.
   (cd "$work" && "$work/prefix/bin/lodview" --headless --out "$work/cow.png" --json >"$work/cow.json")
-  grep -q "\"mesh\": \"$work/prefix/bin/../share/lodlab/assets/cow.off\"" "$work/cow.json" ||
+  mesh=$(python3 -c 'import json, sys; print(json.load(open(sys.argv[1]))["mesh"])' "$work/cow.json")
+  [ "$mesh" = "$work/prefix/bin/../share/lodlab/assets/cow.off" ] ||
     { echo "FAIL: the installed lodview did not use its own cow:"; cat "$work/cow.json"; exit 1; }
   echo "installed lodview drew its bundled cow"
 fi
