@@ -58,13 +58,6 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-// The upper median for an even count (every figure of docs/results.md uses it); the jittered-copies
-// table's bootstrap uses lodapp::median_of, the mean of the two middle values.
-double median(std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v.empty() ? 0.0 : v[v.size() / 2];
-}
-
 std::string stem(const std::string& path) {
     std::string name = path.substr(path.find_last_of('/') + 1);
     return name.substr(0, name.find('.'));
@@ -153,8 +146,8 @@ std::vector<Row> sweep(const std::string& path, const Mesh& mesh, const std::vec
                 t.push_back(simplify(mesh, partial).seconds);
             }
             Mesh out = extract_level(mesh, seq, level);
-            Row row{name,      measure_info(m).name, p, out.vertex_count(), out.triangle_count(),
-                    median(t), metro(mesh, out, mo)};
+            Row row{name,         measure_info(m).name, p, out.vertex_count(), out.triangle_count(),
+                    median_of(t), metro(mesh, out, mo)};
             rows.push_back(row);
             // the peer at the same triangle count, measured in the same run
             if (m == Measure::QEM) {
@@ -165,7 +158,7 @@ std::vector<Row> sweep(const std::string& path, const Mesh& mesh, const std::vec
                     peer = meshopt_to(mesh, out.triangle_count(), &s);
                     tp.push_back(s);
                 }
-                rows.push_back(Row{name, "meshopt", p, used_vertices(peer), peer.triangle_count(), median(tp),
+                rows.push_back(Row{name, "meshopt", p, used_vertices(peer), peer.triangle_count(), median_of(tp),
                                    metro(mesh, peer, mo)});
             }
             if (isatty(2)) std::fprintf(stderr, "\r  %s %-8s %5.1f %%", name.c_str(), measure_info(m).name, p);
@@ -531,9 +524,9 @@ std::string folds_table(const std::vector<std::pair<std::string, Mesh>>& meshes,
             std::snprintf(
                 line, sizeof line,
                 "| %s | %s | %s | %.1f %% | %.2f %% (%.2f %%) | %.2f %% (%.2f %%) | %.3fx (%.3fx) | %.3fx (%.3fx) |\n",
-                name.c_str(), setting.name, allowed, reach, 100 * worst(folded[0]), 100 * median(folded[0]),
-                100 * worst(folded[1]), 100 * median(folded[1]), median(ratio[0]), worst(ratio[0]), median(ratio[1]),
-                worst(ratio[1]));
+                name.c_str(), setting.name, allowed, reach, 100 * worst(folded[0]), 100 * median_of(folded[0]),
+                100 * worst(folded[1]), 100 * median_of(folded[1]), median_of(ratio[0]), worst(ratio[0]),
+                median_of(ratio[1]), worst(ratio[1]));
             t << line;
         }
         // the peer at 10 % and 5 % of the triangles
@@ -597,7 +590,7 @@ std::string schedule_table(const std::vector<std::pair<std::string, Mesh>>& mesh
                     trace = simplify(mesh, o);
                     secs.push_back(trace.seconds);
                 }
-                seconds[b] = median(secs);
+                seconds[b] = median_of(secs);
                 ProgressiveSequence seq = build_sequence(mesh, trace, o.method);
                 mean[b][0] = metro_at(mesh, seq, 90, mo).mean;
                 mean[b][1] = metro_at(mesh, seq, 95, mo).mean;
@@ -611,8 +604,9 @@ std::string schedule_table(const std::vector<std::pair<std::string, Mesh>>& mesh
         }
         char line[320];
         std::snprintf(line, sizeof line, "| %s | %.3f (%.3f, %s) | %.3f (%.3f, %s) | %.2f (%.2f-%.2f) |\n",
-                      name.c_str(), median(r90), w90, worst90.c_str(), median(r95), w95, worst95.c_str(), median(time),
-                      *std::min_element(time.begin(), time.end()), *std::max_element(time.begin(), time.end()));
+                      name.c_str(), median_of(r90), w90, worst90.c_str(), median_of(r95), w95, worst95.c_str(),
+                      median_of(time), *std::min_element(time.begin(), time.end()),
+                      *std::max_element(time.begin(), time.end()));
         t << line;
     }
     t << "\nEight methods each (the seven vertex measures and QEM); goal: Metro mean <= 1.10x the exact schedule's "
@@ -977,14 +971,14 @@ std::string level_error_table(const std::vector<std::pair<std::string, Mesh>>& m
             char line[320];
             std::snprintf(line, sizeof line, "| %s | %s | %zu | %.3f | %.3f | %.1f (%.1f-%.1f) | %.3f (%.3f-%.3f) |\n",
                           name.c_str(), measure_info(m).name, seq.measured_levels.size(), seq.build_seconds, measuring,
-                          median(ratio), *std::min_element(ratio.begin(), ratio.end()),
-                          *std::max_element(ratio.begin(), ratio.end()), median(dense),
+                          median_of(ratio), *std::min_element(ratio.begin(), ratio.end()),
+                          *std::max_element(ratio.begin(), ratio.end()), median_of(dense),
                           *std::min_element(dense.begin(), dense.end()), *std::max_element(dense.begin(), dense.end()));
             t << line;
         }
         char line[200];
-        std::snprintf(line, sizeof line, "| %s | all | | | | | %.3f (%.3f-%.3f) |\n", name.c_str(), median(all_dense),
-                      *std::min_element(all_dense.begin(), all_dense.end()),
+        std::snprintf(line, sizeof line, "| %s | all | | | | | %.3f (%.3f-%.3f) |\n", name.c_str(),
+                      median_of(all_dense), *std::min_element(all_dense.begin(), all_dense.end()),
                       *std::max_element(all_dense.begin(), all_dense.end()));
         t << line;
     }

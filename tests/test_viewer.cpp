@@ -665,3 +665,19 @@ TEST(Window, AClickFollowedByAMoveLandsWhereItWasMade) {
     EXPECT_GT(percent, 80);
     EXPECT_LT(percent, 95);
 }
+
+TEST(Window, FieldHistogramCountsOnlyTheInstancesInView) {
+    // under a triangle budget the instances outside the view are neither drawn nor, here,
+    // counted as full resolution
+    if (!have_xvfb()) GTEST_SKIP() << "xvfb-run missing (bootstrap installs it)";
+    std::string dir = lodtest::temp_dir();
+    auto r = window(lodtest::asset("cow.off") + " --mode field --budget 100000", dir + "/h.png");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    Json json = read_json(dir + "/h.json");
+    long long culled = json.at("culled_instances").get<long long>();
+    EXPECT_GT(culled, 10) << json;
+    double counted = 0;
+    for (const Json& bin : json.at("level_histogram"))
+        counted += bin.get<double>();
+    EXPECT_EQ(counted, double(100 - culled)) << json;
+}

@@ -43,6 +43,7 @@ FieldStats run_field_frames(Renderer& renderer, const Scene& scene, const lod::P
         }
     }
     stats.levels.assign(instances.size(), 0);
+    stats.in_view.assign(instances.size(), 1);
     glm::vec3 eye = camera.eye();
     const int ss = std::max(1, settings.supersample);
     // Frustum culling: the planes of projection * view (Gribb & Hartmann's
@@ -109,6 +110,7 @@ FieldStats run_field_frames(Renderer& renderer, const Scene& scene, const lod::P
                 level = seq.level_for_percent(settings.fixed_percent);
             }
             stats.levels[size_t(i)] = level;
+            stats.in_view[size_t(i)] = in_view[size_t(i)];
             if (!in_view[size_t(i)]) {
                 ++culled;
                 continue; // off screen: neither replayed nor drawn

@@ -35,7 +35,8 @@ struct FieldSettings {
 Camera field_camera();
 struct FieldStats {
     std::vector<double> frame_ms;
-    std::vector<size_t> levels;
+    std::vector<size_t> levels; ///< per instance, the level chosen
+    std::vector<char> in_view;  ///< per instance: inside the view frustum (drawn)
     size_t triangles = 0;
     size_t covered_pixels = 0; ///< pixels the instances cover (count_pixels only)
     size_t culled = 0;         ///< instances outside the view frustum, not drawn

@@ -69,7 +69,7 @@ struct UiState {
     Camera field_camera = lodview::field_camera();
     std::vector<float> field_histogram; // instances per tenth of the percentage removed
     std::vector<double> field_frame_ms; // the last 60 frames
-    size_t field_triangles = 0, field_pixels = 0;
+    size_t field_triangles = 0, field_pixels = 0, field_culled = 0;
     long long field_frames = 0;
     std::vector<std::pair<std::array<int, 2>, std::string>> tile_labels; // compare: top-left corner, text
     bool screenshot = false;   // write the 3D view (without the panel) after this frame

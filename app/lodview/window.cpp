@@ -95,7 +95,9 @@ void write_window_capture(const std::string& path, Viewer& v, const Options& o, 
             .boolean("auto_lod", v.ui.auto_lod)
             .str("lod_error", lod::lod_error_name(lod::LodError(v.ui.lod_error)))
             .boolean("measured", v.current && v.current->measured())
-            .value("field_camera", camera_json(v.ui.field_camera));
+            .value("field_camera", camera_json(v.ui.field_camera))
+            .integer("culled_instances", (long long)v.ui.field_culled)
+            .value("level_histogram", v.ui.field_histogram);
     }
     j.value("viewports", list);
     std::string sidecar = path.substr(0, path.size() - 4) + ".json";
@@ -398,8 +400,10 @@ void draw_field(Viewer& viewer, const DrawStyle& style, int w, int h, bool count
     if (ui.field_frame_ms.size() > 60) ui.field_frame_ms.erase(ui.field_frame_ms.begin());
     ui.field_histogram.assign(10, 0.0f);
     double n = double(viewer.current->vertex_count);
-    for (size_t level : stats.levels) // the instances drawn; the culled ones are not counted
-        ui.field_histogram[std::min<size_t>(9, size_t(10.0 * double(level) / n))] += 1.0f;
+    ui.field_culled = stats.culled;
+    for (size_t i = 0; i < stats.levels.size(); ++i) // the instances drawn: the culled ones are not shown
+        if (stats.in_view[i])
+            ui.field_histogram[std::min<size_t>(9, size_t(10.0 * double(stats.levels[i]) / n))] += 1.0f;
     std::vector<double> sorted = ui.field_frame_ms;
     std::sort(sorted.begin(), sorted.end());
     char line[200];
