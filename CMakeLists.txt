@@ -98,12 +98,13 @@ target_include_directories(lodcore_internal INTERFACE core)
 target_link_libraries(lodcore_internal INTERFACE lodcore)
 
 # ---- app: what lodlab, lodview and lodlab bench share (progress, JSON, paths, background builds)
-add_library(lodapp STATIC app/cli_support.cpp app/build_queue.cpp app/boundary_tracker.cpp app/bench_stats.cpp)
+add_library(lodapp STATIC app/cli_support.cpp app/build_queue.cpp app/boundary_tracker.cpp app/bench/bench_stats.cpp)
 target_include_directories(lodapp PUBLIC app)
 target_link_libraries(lodapp PUBLIC lodcore CLI11::CLI11 nlohmann_json::nlohmann_json PRIVATE lodcore_internal lodlab_warnings)
 
 # ---- app: the lodlab CLI ----------------------------------------------------------------
-add_executable(lodlab app/lodlab.cpp)
+add_executable(lodlab app/lodlab/main.cpp app/lodlab/common.cpp app/lodlab/simplify.cpp app/lodlab/build.cpp
+               app/lodlab/extract.cpp app/lodlab/info.cpp app/lodlab/metro.cpp app/lodlab/menu.cpp)
 target_link_libraries(lodlab PRIVATE lodapp lodcore Threads::Threads)
 target_link_libraries(lodlab PRIVATE CLI11::CLI11)
 target_link_libraries(lodlab PRIVATE lodlab_warnings)
@@ -168,7 +169,7 @@ if(LODLAB_BUILD_BENCH)
   find_package(meshoptimizer QUIET)
   find_package(benchmark QUIET)
   if(meshoptimizer_FOUND AND benchmark_FOUND)
-    add_executable(lodlab_bench app/bench.cpp)
+    add_executable(lodlab_bench app/bench/bench.cpp)
     target_include_directories(lodlab_bench PRIVATE app)
     target_link_libraries(lodlab_bench PRIVATE lodlab_warnings lodapp lodcore_internal meshoptimizer::meshoptimizer benchmark::benchmark CLI11::CLI11)
     target_compile_definitions(lodlab_bench PRIVATE LODLAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}"

@@ -1,6 +1,6 @@
-// The bench's statistics (app/bench_stats.h): the median and the paired bootstrap interval of a
+// The bench's statistics (app/bench/bench_stats.h): the median and the paired bootstrap interval of a
 // ratio of medians that the folded-area table reads its verdicts from.
-#include "bench_stats.h"
+#include "bench/bench_stats.h"
 
 #include <gtest/gtest.h>
 

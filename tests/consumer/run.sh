@@ -20,10 +20,13 @@ for kind in OFF ON; do
   grep -Eq '^5804 -> 5[0-9]{2} triangles, mean error' <<<"$out" || { echo "FAIL: unexpected output"; exit 1; }
   [ "$(grep -c '^v ' "$work/cow_90.obj")" = 291 ] || { echo "FAIL: the written level does not have 291 vertices"; exit 1; }
 done
-if [ "$kind" = ON ] && ! ldd "$work/consumer-ON/simplify_cow" | grep -q 'liblodlab.so'; then
-  echo "FAIL: the shared consumer does not load liblodlab.so"; exit 1
-fi
-"$work/prefix/bin/lodlab" --version | grep -Eq '^lodlab [0-9]+\.[0-9]+\.[0-9]+$'
+# (ldd's output taken whole: grep -q would stop reading early, and pipefail would see ldd's SIGPIPE)
+libs=$(ldd "$work/consumer-ON/simplify_cow")
+grep -q 'liblodlab\.so' <<<"$libs" || { echo "FAIL: the shared consumer does not load liblodlab.so"; exit 1; }
+libs=$(ldd "$work/consumer-OFF/simplify_cow")
+if grep -q 'liblodlab\.so' <<<"$libs"; then echo "FAIL: the static consumer loads liblodlab.so"; exit 1; fi
+version=$("$work/prefix/bin/lodlab" --version)
+grep -Eq '^lodlab [0-9]+\.[0-9]+\.[0-9]+$' <<<"$version" || { echo "FAIL: lodlab --version printed '$version'"; exit 1; }
 if [ -x "$work/prefix/bin/lodview" ]; then
   # No mesh named: the installed lodview finds the bundled cow beside itself, not in the checkout.
   (cd "$work" && "$work/prefix/bin/lodview" --headless --out "$work/cow.png" --json >"$work/cow.json")

@@ -1,5 +1,5 @@
 // lodlab bench helpers: medians and a paired bootstrap of a ratio of medians.
-#include "bench_stats.h"
+#include "bench/bench_stats.h"
 
 #include "util/random.h"
 

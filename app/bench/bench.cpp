@@ -13,7 +13,7 @@
 //  4. Fig. 14 grid through `lodview --headless --compare` when the viewer is built.
 //
 // meshoptimizer and Google Benchmark are linked into this program only, never into the core.
-#include "bench_stats.h"
+#include "bench/bench_stats.h"
 #include "cli_main.h"
 #include "cli_support.h"
 #include "lodlab/classify.h"

@@ -1,0 +1,66 @@
+// lodlab's subcommands (docs/cli.md): one file each in app/lodlab/, and what they share.
+#pragma once
+
+#include "cli_main.h"
+#include "lodlab/measures.h"
+#include "lodlab/simplify.h"
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <iosfwd>
+#include <string>
+
+namespace lodcli {
+
+/// The body of the subcommand the command line chose; its exit code.
+using Command = std::function<int()>;
+
+// Each adds its subcommand and options to `app`; once parsed, `run` holds the chosen one's body.
+void add_simplify_command(CLI::App& app, Command* run);
+void add_build_command(CLI::App& app, Command* run);
+void add_extract_command(CLI::App& app, Command* run);
+void add_info_command(CLI::App& app, Command* run);
+void add_metro_command(CLI::App& app, Command* run);
+void add_menu_command(CLI::App& app, Command* run);
+
+// ---- shared by several subcommands -------------------------------------------------------
+
+/// --method, --blend and --ratios.
+struct MethodArgs {
+    std::string method;
+    std::string blend;
+    std::string ratios = "paper";
+};
+void add_method_options(CLI::App* cmd, MethodArgs& a);
+/// lod::parse_method, a bad name or list thrown as a UsageError.
+lod::MethodDescriptor parse_method(const std::string& method, const std::string& blend, const std::string& ratios);
+/// "DCLOD", "Fastest (PVLOD evaluated once)" or the blend's name.
+std::string method_label(const lod::MethodDescriptor& d);
+/// Throws a UsageError unless `path` ends in a writable mesh format.
+void require_output_format(const std::string& path);
+/// The paper's text program's summary (Fig. 17).
+void print_paper_summary(std::ostream& out, size_t vertices, size_t faces, double percent, size_t removed,
+                         double seconds, size_t faces_left);
+
+struct LegalityArgs {
+    double angle = 90;
+    double deviation = 0;
+    bool refuse_folds = false;
+    double fold_budget = 0;
+    double fold_penalty = lod::SimplifyOptions().fold_penalty;
+    std::string schedule = "exact";
+
+    void apply(lod::SimplifyOptions& o) const {
+        o.max_normal_angle_degrees = angle;
+        o.max_normal_deviation_degrees = deviation;
+        o.refuse_folds = refuse_folds;
+        o.fold_budget_percent = fold_budget;
+        o.fold_penalty = fold_penalty;
+        o.schedule = schedule == "batched" ? lod::Schedule::Batched : lod::Schedule::Exact;
+    }
+};
+/// --angle, --max-deviation, --refuse-folds, --fold-budget, --fold-penalty, --schedule.
+void add_legality_options(CLI::App* cmd, LegalityArgs& a);
+
+} // namespace lodcli

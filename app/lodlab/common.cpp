@@ -1,0 +1,103 @@
+// lodlab: what the subcommands share (method and legality options, the paper's summary).
+#include "cli_main.h"
+#include "cli_support.h"
+#include "commands.h"
+#include "lodlab/io.h"
+#include "lodlab/level_error.h"
+#include "lodlab/lodseq.h"
+#include "lodlab/mesh.h"
+#include "lodlab/metro.h"
+#include "lodlab/parallel.h"
+#include "lodlab/sequence.h"
+#include "lodlab/simplify.h"
+
+#include <CLI/CLI.hpp>
+
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <unistd.h>
+
+using namespace lod;
+using lodapp::Json;
+using lodapp::JsonValue;
+using lodapp::MultiProgress;
+using lodapp::Progress;
+using lodapp::UsageError;
+
+namespace lodcli {
+
+void add_method_options(CLI::App* cmd, MethodArgs& a) {
+    cmd->add_option("--method", a.method,
+                    "Measure: " + measure_names() + ", or fastest (PVLOD evaluated once, paper Fig. 17 choice 5)");
+    cmd->add_option("--blend", a.blend, "Blend of measures with weights, e.g. dclod=95,tclod=60,vollod=20,pvlod=45");
+    cmd->add_option("--ratios", a.ratios, "Blend ratios: paper (Table 1) or auto (1/median of initial costs)")
+        ->check(CLI::IsMember({"paper", "auto"}));
+}
+
+lod::MethodDescriptor parse_method(const std::string& method, const std::string& blend, const std::string& ratios) {
+    MethodDescriptor d;
+    std::string error;
+    if (!lod::parse_method(method, blend, ratios, &d, &error)) throw UsageError(error);
+    return d;
+}
+
+std::string method_label(const lod::MethodDescriptor& d) {
+    Measure m;
+    if (d.fastest) return "Fastest (PVLOD evaluated once)";
+    if (d.is_single(&m)) return measure_info(m).label;
+    return d.name();
+}
+
+void require_output_format(const std::string& path) {
+    if (!is_mesh_extension(file_extension(path)))
+        throw UsageError(path + ": unknown output format (expected " + mesh_extension_list() + ")");
+}
+
+void print_paper_summary(std::ostream& out, size_t vertices, size_t faces, double percent, size_t removed,
+                         double seconds, size_t faces_left) {
+    // The wording of the paper's text program (Fig. 17).
+    char buf[256];
+    out << "Total vertices used : " << vertices << "\n";
+    out << "Total faces displayed : " << faces << "\n";
+    std::snprintf(buf, sizeof buf, "Simplified %g%% which is %zu vertices.\n", percent, removed);
+    out << buf;
+    std::snprintf(buf, sizeof buf, "Amount of time used was %.3f seconds.\n", seconds);
+    out << buf;
+    out << "Faces left is : " << faces_left << "\n";
+}
+
+void add_legality_options(CLI::App* cmd, LegalityArgs& a) {
+    cmd->add_option("--angle", a.angle, "Largest legal turn of a triangle normal, degrees (default 90)")
+        ->check(CLI::Range(1.0, 180.0));
+    cmd->add_option("--max-deviation", a.deviation,
+                    "Refuse a collapse that turns a triangle more than this many degrees from any original "
+                    "normal it stands for (a normal cone per triangle; 0, the default: off)")
+        ->check(CLI::Range(0.0, 180.0));
+    CLI::Option* refuse =
+        cmd->add_flag("--refuse-folds", a.refuse_folds,
+                      "Refuse a collapse after which a triangle would face away from the nearest input triangle "
+                      "(fewer folds, a larger mean error; see docs/engine.md)");
+    CLI::Option* budget =
+        cmd->add_option("--fold-budget", a.fold_budget,
+                        "Refuse a collapse only when it would take the share of the surface that faces away from the "
+                        "nearest input triangle past this many percent (the engine's estimate; 0, the default: off)")
+            ->check(CLI::Range(0.0, 100.0))
+            ->excludes(refuse);
+    cmd->add_option("--fold-penalty", a.fold_penalty,
+                    "With --fold-budget: a collapse that adds folded area d (a share of the surface) goes back into "
+                    "the queue once at its cost times 1 + K d / budget (default 16; 0: the hard budget alone)")
+        ->check(CLI::Range(0.0, 1e6))
+        ->needs(budget);
+    cmd->add_option("--schedule", a.schedule,
+                    "exact: always the cheapest collapse, the paper's step 5 (default); batched: an independent "
+                    "set of the cheapest per pass, as meshoptimizer does (faster, a little coarser)")
+        ->check(CLI::IsMember({"exact", "batched"}));
+}
+
+} // namespace lodcli

@@ -1,0 +1,175 @@
+// lodlab info: counts, classes, the noise dropped, the reach bound, the methods a .lodseq holds.
+#include "cli_main.h"
+#include "cli_support.h"
+#include "commands.h"
+#include "lodlab/io.h"
+#include "lodlab/level_error.h"
+#include "lodlab/lodseq.h"
+#include "lodlab/mesh.h"
+#include "lodlab/metro.h"
+#include "lodlab/parallel.h"
+#include "lodlab/sequence.h"
+#include "lodlab/simplify.h"
+
+#include <CLI/CLI.hpp>
+
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <unistd.h>
+
+using namespace lod;
+using lodapp::Json;
+using lodapp::JsonValue;
+using lodapp::MultiProgress;
+using lodapp::Progress;
+using lodapp::UsageError;
+
+namespace lodcli {
+
+namespace {
+
+void print_filter(const FilterReport& r) {
+    std::printf("read          : %zu vertices, %zu faces (%zu polygons triangulated)\n", r.input_vertex_count,
+                r.input_face_count, r.polygon_count);
+    std::printf("noise dropped : %zu standalone vertices, %zu welded vertices, %zu lines/points/2-vertex faces,\n"
+                "                %zu degenerate triangles, %zu duplicate triangles\n",
+                r.standalone_vertex_count, r.welded_vertex_count, r.line_count, r.degenerate_count, r.duplicate_count);
+    std::printf("kept          : %zu vertices, %zu triangles\n", r.output_vertex_count, r.output_triangle_count);
+}
+
+JsonValue filter_json(const FilterReport& r) {
+    Json j;
+    j.integer("input_vertices", (long long)r.input_vertex_count)
+        .integer("input_faces", (long long)r.input_face_count)
+        .integer("polygons", (long long)r.polygon_count)
+        .integer("standalone_vertices", (long long)r.standalone_vertex_count)
+        .integer("welded_vertices", (long long)r.welded_vertex_count)
+        .integer("lines", (long long)r.line_count)
+        .integer("degenerate_triangles", (long long)r.degenerate_count)
+        .integer("duplicate_triangles", (long long)r.duplicate_count)
+        .integer("vertices", (long long)r.output_vertex_count)
+        .integer("faces", (long long)r.output_triangle_count);
+    return j.json();
+}
+
+int run_info(const std::string& path, bool json) {
+    if (is_lodseq_file(path)) {
+        LodFile file = read_lodseq(path);
+        Classification c = classify_vertices(file.base);
+        if (json) {
+            JsonValue list = JsonValue::array();
+            for (size_t i = 0; i < file.sequences.size(); ++i) {
+                const ProgressiveSequence& s = file.sequences[i];
+                Json j;
+                j.str("method", s.method.name())
+                    .integer("collapses", (long long)s.collapse_count())
+                    .integer("coarsest_vertices", s.level_vertex_count(s.collapse_count()))
+                    .integer("coarsest_faces", s.level_triangle_count(s.collapse_count()))
+                    .num("coarsest_error", s.level_error(s.collapse_count()));
+                // the measured error: level, faces, estimate, Hausdorff, mean
+                JsonValue measured = JsonValue::array();
+                for (size_t m = 0; m < s.measured_levels.size(); ++m) {
+                    uint32_t level = s.measured_levels[m];
+                    Json r;
+                    r.integer("level", level)
+                        .integer("faces", s.level_triangle_count(level))
+                        .num("estimate", s.level_deviation(level))
+                        .num("max", s.measured_max[m])
+                        .num("mean", s.measured_mean[m]);
+                    measured.push_back(r.json());
+                }
+                j.value("measured", measured);
+                list.push_back(j.json());
+            }
+            Json j;
+            j.str("file", path)
+                .str("kind", "lodseq")
+                .str("source", file.source_name)
+                .integer("vertices", (long long)file.base.vertex_count())
+                .integer("faces", (long long)file.base.triangle_count())
+                .integer("centre_vertices", (long long)c.centre_count)
+                .integer("boundary_vertices", (long long)c.boundary_count)
+                .integer("locked_vertices", (long long)c.locked_count)
+                .value("filter", filter_json(file.filter))
+                .value("methods", list);
+            std::cout << j.dump() << "\n";
+            return 0;
+        }
+        std::printf("%s: lodseq, base mesh from %s\n", path.c_str(), file.source_name.c_str());
+        print_filter(file.filter);
+        std::printf("classes       : %zu Centre, %zu Boundary, %zu locked\n", c.centre_count, c.boundary_count,
+                    c.locked_count);
+        std::printf("methods       : %zu\n", file.sequences.size());
+        for (const ProgressiveSequence& s : file.sequences)
+            std::printf("  %-34s %7zu collapses -> %7u vertices, %7u faces, error %.4g\n", s.method.name().c_str(),
+                        s.collapse_count(), s.level_vertex_count(s.collapse_count()),
+                        s.level_triangle_count(s.collapse_count()), s.level_error(s.collapse_count()));
+        for (const ProgressiveSequence& s : file.sequences) {
+            if (!s.measured()) continue;
+            std::printf("measured error of %s (relative to the diagonal; --json lists every level):\n",
+                        s.method.name().c_str());
+            std::printf("  %9s %9s %11s %11s %11s\n", "level", "faces", "estimate", "hausdorff", "mean");
+            for (size_t m = 0; m < s.measured_levels.size(); m += std::max<size_t>(1, s.measured_levels.size() / 6)) {
+                uint32_t level = s.measured_levels[m];
+                std::printf("  %9u %9u %11.4g %11.4g %11.4g\n", level, s.level_triangle_count(level),
+                            double(s.level_deviation(level)), double(s.measured_max[m]), double(s.measured_mean[m]));
+            }
+        }
+        return 0;
+    }
+    FilterReport r;
+    Mesh mesh = read_mesh(path, &r);
+    Classification c = classify_vertices(mesh);
+    ReachBound reach = reach_bound(mesh, c);
+    double diag = bounding_box_diagonal(mesh.positions.data(), mesh.vertex_count());
+    if (json) {
+        Json j;
+        j.str("file", path)
+            .str("kind", "mesh")
+            .integer("vertices", (long long)mesh.vertex_count())
+            .integer("faces", (long long)mesh.triangle_count())
+            .integer("centre_vertices", (long long)c.centre_count)
+            .integer("boundary_vertices", (long long)c.boundary_count)
+            .integer("locked_vertices", (long long)c.locked_count)
+            .integer("boundary_edges", (long long)c.boundary_edge_count)
+            .integer("pieces", (long long)reach.pieces)
+            .integer("floor_vertices", (long long)reach.floor_vertices)
+            .num("max_reach_percent", reach.max_percent)
+            .num("diagonal", diag)
+            .value("filter", filter_json(r));
+        std::cout << j.dump() << "\n";
+        return 0;
+    }
+    std::printf("%s: mesh\n", path.c_str());
+    print_filter(r);
+    std::printf("classes       : %zu Centre, %zu Boundary, %zu locked (non-manifold)\n", c.centre_count,
+                c.boundary_count, c.locked_count);
+    std::printf("boundary edges: %zu\n", c.boundary_edge_count);
+    // what the mesh allows, whatever the method (docs/engine.md, legality: pieces and locked vertices stay)
+    std::printf("reach bound   : at most %.1f %% of the vertices can go (%zu piece%s, %zu vertices must stay)\n",
+                reach.max_percent, reach.pieces, reach.pieces == 1 ? "" : "s", reach.floor_vertices);
+    std::printf("bbox diagonal : %.6g\n", diag);
+    return 0;
+}
+
+} // namespace
+
+void add_info_command(CLI::App& app, Command* run) {
+    struct InfoArgs {
+        std::string path;
+        bool json = false;
+    };
+    auto a = std::make_shared<InfoArgs>();
+    CLI::App* cmd = app.add_subcommand("info", "Counts, vertex classes, noise dropped, methods held");
+    cmd->add_option("file", a->path, "Mesh or .lodseq")->required();
+    cmd->add_flag("--json", a->json, "Print one JSON object");
+    cmd->callback([a, run] { *run = [a] { return run_info(a->path, a->json); }; });
+}
+
+} // namespace lodcli

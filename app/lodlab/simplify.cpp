@@ -1,0 +1,121 @@
+// lodlab simplify: one mesh in, one simplified mesh out (the paper's Fig. 17 run).
+#include "lodlab/simplify.h"
+#include "cli_main.h"
+#include "cli_support.h"
+#include "commands.h"
+#include "lodlab/io.h"
+#include "lodlab/level_error.h"
+#include "lodlab/lodseq.h"
+#include "lodlab/mesh.h"
+#include "lodlab/metro.h"
+#include "lodlab/parallel.h"
+#include "lodlab/sequence.h"
+
+#include <CLI/CLI.hpp>
+
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <unistd.h>
+
+using namespace lod;
+using lodapp::Json;
+using lodapp::JsonValue;
+using lodapp::MultiProgress;
+using lodapp::Progress;
+using lodapp::UsageError;
+
+namespace lodcli {
+
+namespace {
+
+struct SimplifyArgs {
+    std::string input, output;
+    MethodArgs method;
+    double percent = -1;
+    long long faces = -1;
+    LegalityArgs legality;
+    bool json = false;
+};
+
+int run_simplify(const SimplifyArgs& a) {
+    MethodDescriptor method = parse_method(a.method.method, a.method.blend, a.method.ratios);
+    require_output_format(a.output);
+    if (a.percent >= 0 && a.faces >= 0) throw UsageError("give --percent or --faces, not both");
+    double percent = a.percent < 0 && a.faces < 0 ? 90.0 : a.percent;
+    FilterReport report;
+    Mesh mesh = read_mesh(a.input, &report);
+
+    SimplifyOptions options;
+    options.method = method;
+    a.legality.apply(options);
+    size_t n = mesh.vertex_count();
+    if (a.faces >= 0)
+        options.min_triangles = size_t(a.faces);
+    else
+        options.max_collapses = collapses_for_percent(percent, n);
+    Progress progress("simplify");
+    options.progress = progress.callback();
+    CollapseTrace trace = simplify(mesh, options);
+    progress.finish();
+    if (trace.cancelled) throw InputError(a.input, "interrupted; nothing written");
+    ProgressiveSequence seq = build_sequence(mesh, trace, method);
+    size_t level = seq.collapse_count();
+    Mesh out = extract_level(mesh, seq, level);
+    write_mesh(a.output, out);
+
+    double achieved = 100.0 * double(level) / double(n);
+    if (a.faces < 0 && level < options.max_collapses)
+        std::fprintf(stderr, "%s: only %zu of %zu collapses are legal (%.2f%% of the vertices)\n", a.input.c_str(),
+                     level, options.max_collapses, achieved);
+    if (a.faces >= 0 && out.triangle_count() > size_t(a.faces))
+        std::fprintf(stderr, "%s: no legal collapse left at %zu faces (asked for %lld)\n", a.input.c_str(),
+                     out.triangle_count(), a.faces);
+    if (a.json) {
+        Json j;
+        j.str("method", method.name())
+            .value("weights", lodapp::weights_json(method))
+            .str("ratio_mode", method.ratio_mode == RatioMode::Paper ? "paper" : "auto")
+            .str("input", a.input)
+            .str("output", a.output)
+            .integer("input_vertices", (long long)n)
+            .integer("input_faces", (long long)mesh.triangle_count())
+            .integer("removed_vertices", (long long)level)
+            .integer("output_vertices", (long long)out.vertex_count())
+            .integer("output_faces", (long long)out.triangle_count())
+            .num("percent", achieved)
+            .num("error", seq.level_error(level))
+            .num("seconds", trace.seconds)
+            .integer("locked_vertices", (long long)trace.classification.locked_count);
+        std::cout << j.dump() << "\n";
+    } else {
+        std::cout << "Method : " << method_label(method) << "\n";
+        print_paper_summary(std::cout, n, mesh.triangle_count(),
+                            a.faces >= 0 ? std::round(achieved * 100) / 100 : percent, level, trace.seconds,
+                            out.triangle_count());
+    }
+    return 0;
+}
+
+} // namespace
+
+void add_simplify_command(CLI::App& app, Command* run) {
+    auto a = std::make_shared<SimplifyArgs>();
+    CLI::App* cmd = app.add_subcommand("simplify", "Simplify a mesh and write the result");
+    cmd->add_option("input", a->input, "Input mesh (" + mesh_extension_list() + ")")->required();
+    cmd->add_option("-o,--output", a->output, "Output mesh (" + mesh_extension_list() + ")")->required();
+    add_method_options(cmd, a->method);
+    cmd->add_option("--percent", a->percent, "Percentage of vertices to remove (default 90)")
+        ->check(CLI::Range(0.0, 100.0));
+    cmd->add_option("--faces", a->faces, "Stop at this many triangles instead")->check(CLI::NonNegativeNumber);
+    add_legality_options(cmd, a->legality);
+    cmd->add_flag("--json", a->json, "Print one JSON object instead of the paper's summary");
+    cmd->callback([a, run] { *run = [a] { return run_simplify(*a); }; });
+}
+
+} // namespace lodcli
