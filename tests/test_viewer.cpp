@@ -681,3 +681,20 @@ TEST(Window, FieldHistogramCountsOnlyTheInstancesInView) {
         counted += bin.get<double>();
     EXPECT_EQ(counted, double(100 - culled)) << json;
 }
+
+TEST(Window, ReadingAFileKeepsTheWindowDrawing) {
+    // the file is read on a thread of its own: frames keep coming while it is read, and the
+    // model arrives; a file that cannot be read says so and leaves the window up
+    if (!have_xvfb()) GTEST_SKIP() << "xvfb-run missing (bootstrap installs it)";
+    std::string dir = lodtest::temp_dir();
+    auto r = window(lodtest::asset("stanford_bunny.obj") + " --percent 50", dir + "/read.png");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    Json json = read_json(dir + "/read.json");
+    EXPECT_GE(json.at("frames_while_reading").get<long long>(), 1) << json;
+    EXPECT_EQ(json["title"], "lodview - stanford_bunny.obj") << json;
+    EXPECT_EQ(json["viewports"][0]["level"], 34834 / 2) << json; // 50 % of the bunny's vertices
+    r = window(dir + "/missing.obj", dir + "/missing.png");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    json = read_json(dir + "/missing.json");
+    EXPECT_NE(json["status"].get<std::string>().find("missing.obj: cannot open"), std::string::npos) << json;
+}

@@ -10,6 +10,8 @@
 
 #include <algorithm>
 #include <cfloat>
+#include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
@@ -281,6 +283,13 @@ void draw_panel(Viewer& v) {
                                  "instances by % removed, 0-100", 0.0f, FLT_MAX, ImVec2(0, 60));
     }
     ImGui::TextWrapped("%s", ui.status.c_str());
+    if (v.loading()) {
+        // a file is read on a thread of its own: how long so far (a reader cannot tell how far)
+        double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - v.reading_since).count();
+        char line[160];
+        std::snprintf(line, sizeof line, "reading %.1f s", seconds);
+        ImGui::ProgressBar(float(seconds - std::floor(seconds)), ImVec2(-1, 0), line);
+    }
     if (v.builds.busy()) {
         // per-method progress of the background builds, last: as they finish, nothing above moves
         for (auto& job : v.builds.jobs()) {

@@ -11,6 +11,7 @@
 #include <array>
 #include <chrono>
 #include <cstdio>
+#include <future>
 #include <memory>
 #include <string>
 #include <vector>
@@ -125,44 +126,76 @@ struct Viewer {
     }
     bool showing_placeholder() const { return current == placeholder.get(); }
 
-    // Shows the full-resolution mesh at once and builds the sequences behind it: the method on
-    // screen first, then the compare viewports', then the canonical eight. A second Open
-    // cancels the builds of the first; a file that cannot be read leaves the old mesh up.
+    // Reads the file on a thread of its own, so that the window keeps drawing (the old model
+    // stays on screen, and the panel says what is being read); poll_open() takes it over once
+    // read. A file that cannot be read leaves the old model up and shows the error.
     void open(const std::string& path) {
-        try {
-            Scene next;
-            next.load(path);
-            builds.reset(std::make_shared<const lod::Mesh>(next.base));
-            scene = std::move(next);
-            meshes.clear();
-            field.clear();
-            shown.clear();
-            pending_select.clear();
-            lod::SimplifyOptions none;
+        if (loading()) {
+            ui.status = "still reading " + reading_path + "; open " + path + " once it is read";
+            return;
+        }
+        reading_path = path;
+        reading_since = std::chrono::steady_clock::now();
+        reading = std::async(std::launch::async, [path] {
+            Opened next;
+            next.scene.load(path);
+            lod::SimplifyOptions none; // the full-resolution mesh, shown until a sequence is built
             none.max_collapses = 0;
-            placeholder = std::make_unique<lod::ProgressiveSequence>(lod::build_sequence(scene.base, none));
-            std::snprintf(ui.path, sizeof ui.path, "%s", path.c_str());
-            ui.fit_request = true; // every newly opened model is framed
-            title_stale = true;
-            summary_pending = true;
-            std::vector<lod::MethodDescriptor> wanted = {entries[size_t(ui.method)].method};
-            if (ui.mode == ViewerMode::Compare)
-                for (int i = 0; i < ui.compare_count; ++i)
-                    wanted.push_back(entries[size_t(ui.compare_methods[i])].method);
-            for (int m = 0; m < lod::kCanonicalMeasureCount; ++m)
-                wanted.push_back(lod::MethodDescriptor::single(lod::Measure(m)));
-            std::vector<lod::MethodDescriptor> missing;
-            for (const lod::MethodDescriptor& m : wanted)
-                if (!scene.find(m)) missing.push_back(m);
-            opened_at = std::chrono::steady_clock::now();
-            builds.enqueue(missing);
-            select(entries[size_t(ui.method)].method);
-            ui.status = "opened " + path;
-            remember(ui.recent, path);
+            next.placeholder = std::make_unique<lod::ProgressiveSequence>(lod::build_sequence(next.scene.base, none));
+            return next;
+        });
+        ui.status = "reading " + path;
+    }
+    bool loading() const { return reading.valid(); }
+    // Each frame: once the file is read, it replaces the model on screen and the sequences
+    // start building behind it: the method on screen first, then the compare viewports', then
+    // the canonical eight. This cancels the builds of the model it replaces.
+    void poll_open() {
+        if (!loading() || reading.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return;
+        Opened next;
+        try {
+            next = reading.get();
         } catch (const std::exception& e) {
             ui.status = e.what(); // the old model stays
+            return;
         }
+        const std::string path = reading_path;
+        builds.reset(std::make_shared<const lod::Mesh>(next.scene.base));
+        scene = std::move(next.scene);
+        placeholder = std::move(next.placeholder);
+        meshes.clear();
+        field.clear();
+        shown.clear();
+        pending_select.clear();
+        std::snprintf(ui.path, sizeof ui.path, "%s", path.c_str());
+        ui.fit_request = true; // every newly opened model is framed
+        title_stale = true;
+        summary_pending = true;
+        std::vector<lod::MethodDescriptor> wanted = {entries[size_t(ui.method)].method};
+        if (ui.mode == ViewerMode::Compare)
+            for (int i = 0; i < ui.compare_count; ++i)
+                wanted.push_back(entries[size_t(ui.compare_methods[i])].method);
+        for (int m = 0; m < lod::kCanonicalMeasureCount; ++m)
+            wanted.push_back(lod::MethodDescriptor::single(lod::Measure(m)));
+        std::vector<lod::MethodDescriptor> missing;
+        for (const lod::MethodDescriptor& m : wanted)
+            if (!scene.find(m)) missing.push_back(m);
+        opened_at = std::chrono::steady_clock::now();
+        builds.enqueue(missing);
+        select(entries[size_t(ui.method)].method);
+        char line[600];
+        std::snprintf(line, sizeof line, "opened %s (read in %.1f s)", path.c_str(),
+                      std::chrono::duration<double>(opened_at - reading_since).count());
+        ui.status = line;
+        remember(ui.recent, path);
     }
+    struct Opened {
+        Scene scene;
+        std::unique_ptr<lod::ProgressiveSequence> placeholder;
+    };
+    std::future<Opened> reading;
+    std::string reading_path;
+    std::chrono::steady_clock::time_point reading_since;
     // Each frame: takes the sequences finished since the last one and swaps them in.
     void poll_builds() {
         std::vector<std::string> errors;

@@ -48,7 +48,7 @@ Image read_framebuffer(int w, int h) {
 }
 
 void write_window_capture(const std::string& path, Viewer& v, const Options& o, int w, int h,
-                          long long frames_while_building, long long frames_scripted) {
+                          long long frames_while_building, long long frames_while_reading, long long frames_scripted) {
     write_png(path, read_framebuffer(w, h));
     lodapp::JsonValue list = lodapp::JsonValue::array();
     size_t n = v.ui.mode == ViewerMode::Compare ? std::min(v.meshes.size(), size_t(v.ui.compare_count))
@@ -86,6 +86,7 @@ void write_window_capture(const std::string& path, Viewer& v, const Options& o, 
         .boolean("quit_confirm", v.ui.quit_confirm)
         .num("camera_distance", v.ui.camera.distance)
         .integer("frames_while_building", frames_while_building)
+        .integer("frames_while_reading", frames_while_reading)
         .integer("frames_scripted", frames_scripted);
     if (v.ui.mode == ViewerMode::Field) {
         j.integer("triangles_drawn", (long long)v.ui.field_triangles)
@@ -425,6 +426,7 @@ void draw_scene(Viewer& viewer, const ViewArea& area, int w, int h, bool scripte
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     glClearColor(0.16f, 0.17f, 0.2f, 1);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    if (!viewer.placeholder) return; // the first file is still being read
     if (ui.mode == ViewerMode::Single && !viewer.meshes.empty()) {
         viewer.renderer.begin_frame(area.x0, 0, area.width, area.height);
         viewer.renderer.draw(*viewer.meshes[0], cam, area.aspect(), style);
@@ -535,21 +537,23 @@ int run_window(const Options& options) {
         glfwSetWindowCloseCallback(window, on_close);
         ViewerMode last_mode = viewer.ui.mode;
         int frame = 0;
-        long long frames_while_building = 0, script_frame = 0, frames_scripted = 0;
+        long long frames_while_building = 0, frames_while_reading = 0, script_frame = 0, frames_scripted = 0;
         Cursor cursor;
         std::string title_shown;
         while (!glfwWindowShouldClose(window)) {
             // Poll. Nothing moves on its own unless sequences build, a script runs, the level
             // animates or a capture is due: then the window waits for input (while building,
             // 50 ms at a time, so that the builds get the processor rather than the drawing).
-            bool building = viewer.builds.busy();
+            bool building = viewer.builds.busy() || viewer.loading();
             bool scripted = !input.script_done() || !input.empty();
             if (scripted || viewer.ui.animate || options.screenshot_after > 0)
                 glfwPollEvents();
             else
                 glfwWaitEventsTimeout(building ? 0.05 : 0.5);
             auto frame_start = std::chrono::steady_clock::now(); // the wait is not frame time
-            // Build results.
+            // Build results: the file read, the sequences built.
+            if (viewer.loading()) ++frames_while_reading;
+            viewer.poll_open();
             viewer.poll_builds();
             if (building) ++frames_while_building;
             // Input: a script's frames count once the builds are over, so that it acts on the
@@ -589,10 +593,10 @@ int run_window(const Options& options) {
             ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
             // Scripted capture: the whole window, panel and labels included, and what each
             // viewport shows; the frames count once every background build is over.
-            if (options.screenshot_after > 0 && !building && !viewer.builds.busy() && !scripted &&
+            if (options.screenshot_after > 0 && !building && !viewer.builds.busy() && !viewer.loading() && !scripted &&
                 ++frame >= options.screenshot_after) {
                 write_window_capture(options.out.empty() ? "lodview_window.png" : options.out, viewer, options, w, h,
-                                     frames_while_building, frames_scripted);
+                                     frames_while_building, frames_while_reading, frames_scripted);
                 glfwSetWindowShouldClose(window, GLFW_TRUE);
             }
             // Swap.
