@@ -28,8 +28,10 @@ endif()
 # builds with LODLAB_WERROR=ON.
 option(LODLAB_WERROR "Treat warnings as errors" OFF)
 add_library(lodlab_warnings INTERFACE)
+# (Clang's -Wconversion also turns on -Wsign-conversion, which GCC's does not in C++: off, so that
+# both compilers check the same.)
 target_compile_options(lodlab_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
-                       $<$<BOOL:${LODLAB_WERROR}>:-Werror>)
+                       $<$<CXX_COMPILER_ID:Clang>:-Wno-sign-conversion> $<$<BOOL:${LODLAB_WERROR}>:-Werror>)
 # The sources compiled from packages (glad's loader, ImGui's backends) get all but -Wconversion,
 # which ImGui 1.86's backends trip (int to float in their mouse and viewport code).
 add_library(lodlab_package_warnings INTERFACE)

@@ -249,7 +249,7 @@ int run_field(const Options& o) {
             covered += !(is_bg(frame) && is_bg(reference));
             differ += differs;
             for (int c = 0; c < 3; ++c)
-                diff.rgb[i + c] = differs ? (c == 0 ? 255 : 0) : (unsigned char)(reference[i + c] / 3);
+                diff.rgb[i + c] = (unsigned char)(differs ? (c == 0 ? 255 : 0) : reference[i + c] / 3);
         }
         differing = covered ? double(differ) / double(covered) : 0.0;
         if (!o.out.empty()) write_png(o.out.substr(0, o.out.size() - 4) + ".diff.png", diff);
