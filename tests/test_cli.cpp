@@ -100,7 +100,8 @@ TEST(Cli, BuildStoresTheMeasuredErrorUnlessAskedNot) {
     auto b = lodtest::run(lodtest::lodlab() + " build " + asset("cow.off") + " -o " + dir +
                           "/m.lodseq --methods pvlod,qem --json");
     ASSERT_EQ(b.exit_code, 0) << b.err;
-    for (const auto& m : nlohmann::json::parse(b.out).at("methods"))
+    const nlohmann::json built = nlohmann::json::parse(b.out); // kept: the loop reads into it
+    for (const auto& m : built.at("methods"))
         EXPECT_GT(m.at("measured_levels").get<int>(), 0) << b.out;
     LodFile f = read_lodseq(dir + "/m.lodseq");
     ASSERT_EQ(f.sequences.size(), 2u);
@@ -119,7 +120,8 @@ TEST(Cli, BuildStoresTheMeasuredErrorUnlessAskedNot) {
     ASSERT_EQ(i.exit_code, 0) << i.err;
     EXPECT_NE(i.out.find("measured error of pvlod"), std::string::npos) << i.out;
     auto j = lodtest::run(lodtest::lodlab() + " info --json " + dir + "/m.lodseq");
-    for (const auto& m : nlohmann::json::parse(j.out).at("methods")) {
+    const nlohmann::json info = nlohmann::json::parse(j.out);
+    for (const auto& m : info.at("methods")) {
         ASSERT_FALSE(m.at("measured").empty()) << j.out;
         EXPECT_TRUE(m["measured"][0].contains("level")) << j.out;
     }
