@@ -1,33 +1,10 @@
 // lodlab: what the subcommands share (method and legality options, the paper's summary).
-#include "cli_main.h"
-#include "cli_support.h"
 #include "commands.h"
 #include "lodlab/io.h"
-#include "lodlab/level_error.h"
-#include "lodlab/lodseq.h"
-#include "lodlab/mesh.h"
-#include "lodlab/metro.h"
-#include "lodlab/parallel.h"
-#include "lodlab/sequence.h"
-#include "lodlab/simplify.h"
 
-#include <CLI/CLI.hpp>
-
-#include <cerrno>
-#include <chrono>
-#include <cmath>
 #include <cstdio>
-#include <cstring>
-#include <iostream>
-#include <memory>
-#include <sstream>
-#include <unistd.h>
 
 using namespace lod;
-using lodapp::Json;
-using lodapp::JsonValue;
-using lodapp::MultiProgress;
-using lodapp::Progress;
 using lodapp::UsageError;
 
 namespace lodcli {
