@@ -57,6 +57,7 @@ set(LODLAB_CORE_SOURCES
   core/io/ply.cpp
   core/spatial/closest_point.cpp
   core/eval/metro.cpp
+  core/eval/deviation.cpp
   core/simplify/measures.cpp
   core/simplify/classify.cpp
   core/simplify/adjacency.cpp

@@ -1,15 +1,19 @@
 #version 330 core
 // Flat shading takes the face normal from screen-space derivatives (no per-face data needed);
 // smooth shading uses the interpolated vertex normal. Colour modes: 0 material, 1 vertex class
-// (Centre grey, Boundary orange, Locked red), 2 a flat colour (wireframe overlay).
+// (Centre grey, Boundary orange, Locked red), 2 a flat colour (wireframe overlay), 3 the error
+// map: the deviation from the original through a blue-green-yellow-red ramp, red at
+// u_error_scale and beyond.
 in vec3 v_world;
 in vec3 v_normal;
 in float v_class;
+in float v_deviation;
 
 uniform int u_smooth;
 uniform int u_colour_mode;
 uniform vec3 u_colour;
 uniform vec3 u_eye;
+uniform float u_error_scale;
 
 out vec4 frag_colour;
 
@@ -27,6 +31,12 @@ void main() {
     vec3 base = u_colour;
     if (u_colour_mode == 1) {
         base = v_class < 0.5 ? vec3(0.75) : (v_class < 1.5 ? vec3(1.0, 0.55, 0.1) : vec3(0.9, 0.1, 0.1));
+    }
+    if (u_colour_mode == 3) {
+        float t = clamp(v_deviation / u_error_scale, 0.0, 1.0);
+        base = t < 0.333 ? mix(vec3(0.1, 0.25, 0.9), vec3(0.1, 0.8, 0.3), t * 3.0)
+             : t < 0.667 ? mix(vec3(0.1, 0.8, 0.3), vec3(0.95, 0.85, 0.1), t * 3.0 - 1.0)
+                         : mix(vec3(0.95, 0.85, 0.1), vec3(0.9, 0.1, 0.1), t * 3.0 - 2.0);
     }
     vec3 c = base * (0.18 + 0.62 * diffuse + 0.25 * rim);
     frag_colour = vec4(pow(c, vec3(1.0 / 2.2)), 1.0);

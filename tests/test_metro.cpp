@@ -3,6 +3,8 @@
 // and sample counts.
 #include "lodlab/io.h"
 #include "lodlab/metro.h"
+#include "lodlab/sequence.h"
+#include "lodlab/simplify.h"
 #include "test_util.h"
 
 #include <gtest/gtest.h>
@@ -269,4 +271,63 @@ TEST(Metro, FoldedAreaIsTheShareFacingAway) {
         }
     }
     EXPECT_NEAR(metro(a, half, o).folded_area, flipped_area / area, 0.01);
+}
+
+// The apex of a square pyramid, dropped from the level, is carried to the corners of the base
+// triangle closest to it; the base vertices lie on the original (their own distance is 0).
+TEST(VertexDeviation, RemovedApexGoesToTheClosestTrianglesCorners) {
+    const float h = 0.75f;
+    Mesh original = make_mesh({0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 0.5f, 0.5f, h},
+                              {0, 2, 1, 0, 3, 2, 0, 1, 4, 1, 2, 4, 2, 3, 4, 3, 0, 4});
+    Mesh level = make_mesh(original.positions, {0, 2, 1, 0, 3, 2}); // apex unused
+    ClosestPointTree tree(original);
+    std::vector<float> d = vertex_deviation(original, tree, level);
+    ASSERT_EQ(d.size(), 5u);
+    EXPECT_EQ(d[4], 0.0f);    // unused by the level
+    EXPECT_FLOAT_EQ(d[0], h); // both base triangles hold the diagonal 0-2 under the apex
+    EXPECT_FLOAT_EQ(d[2], h);
+    EXPECT_FLOAT_EQ(*std::max_element(d.begin(), d.end()), h);
+    // exactly one of 1, 3 (the triangle the query chose) also gets it; the other stays 0
+    EXPECT_EQ((d[1] == 0.0f) + (d[3] == 0.0f), 1);
+}
+
+// A moved vertex (QEM's placement) has a distance of its own.
+TEST(VertexDeviation, MovedVertexCountsItsOwnDistance) {
+    Mesh original = grid(6);
+    Mesh level = original;
+    level.positions[3 * 10 + 2] += 0.25f; // lift one vertex off the plane
+    ClosestPointTree tree(original);
+    std::vector<float> d = vertex_deviation(original, tree, level);
+    EXPECT_NEAR(d[10], 0.25f, 1e-6);
+}
+
+// On real levels of the cow: zero at full resolution; above it, positive and never above
+// Metro's sampled maximum (which includes the original's vertices as forward samples).
+TEST(VertexDeviation, BoundedByMetroOnTheCow) {
+    Mesh cow = read_mesh(asset("cow.off"));
+    ClosestPointTree tree(cow);
+    for (Measure m : {Measure::PVLOD, Measure::QEM}) {
+        SimplifyOptions o;
+        o.method = MethodDescriptor::single(m);
+        ProgressiveSequence seq = build_sequence(cow, o);
+        Replayer r(cow, seq);
+        for (double percent : {0.0, 50.0, 90.0}) {
+            r.set_level(seq.level_for_percent(percent));
+            Mesh level = make_mesh(r.positions(), std::vector<uint32_t>(r.indices().begin(),
+                                                                        r.indices().begin() + 3 * r.triangle_count()));
+            std::vector<float> d = vertex_deviation(cow, tree, level);
+            float worst = *std::max_element(d.begin(), d.end());
+            if (percent == 0.0) {
+                EXPECT_EQ(worst, 0.0f) << measure_info(m).name;
+                continue;
+            }
+            MetroOptions few; // every vertex is a sample whatever the count: the bound holds
+            few.samples = 20000;
+            MetroResult metro_result = metro(cow, r.mesh(), few);
+            EXPECT_GT(worst, 0.0f) << measure_info(m).name << " " << percent;
+            EXPECT_LE(worst, metro_result.max * (1 + 1e-5) + 1e-7) << measure_info(m).name << " " << percent;
+            // ... and it reads a real part of it: the vertices are where the error is largest
+            EXPECT_GE(worst, 0.3 * metro_result.max) << measure_info(m).name << " " << percent;
+        }
+    }
 }

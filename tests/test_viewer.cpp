@@ -3,9 +3,12 @@
 
 #include <gtest/gtest.h>
 
+#include <glm/glm.hpp>
 #include <nlohmann/json.hpp>
 
+#include <array>
 #include <cctype>
+#include <cmath>
 #include <fstream>
 #include <unistd.h>
 
@@ -697,4 +700,151 @@ TEST(Window, ReadingAFileKeepsTheWindowDrawing) {
     ASSERT_EQ(r.exit_code, 0) << r.err;
     json = read_json(dir + "/missing.json");
     EXPECT_NE(json["status"].get<std::string>().find("missing.obj: cannot open"), std::string::npos) << json;
+}
+
+namespace {
+
+// The 3D view's centre in window pixels, from a capture's sidecar ("view": x, y, width, height).
+std::array<int, 2> view_centre(const Json& json) {
+    const Json& v = json.at("view");
+    return {v[0].get<int>() + v[2].get<int>() / 2, v[1].get<int>() + v[3].get<int>() / 2};
+}
+
+// A left drag from (x0, y) to (x1, y) in `steps` moves, one event a frame from `frame` on.
+std::string drag(int frame, int x0, int x1, int y, int steps) {
+    std::string s = std::to_string(frame) + " move " + std::to_string(x0) + " " + std::to_string(y) + "\n" +
+                    std::to_string(frame + 1) + " button left press\n";
+    for (int i = 1; i <= steps; ++i)
+        s += std::to_string(frame + 1 + i) + " move " + std::to_string(x0 + (x1 - x0) * i / steps) + " " +
+             std::to_string(y) + "\n";
+    return s + std::to_string(frame + 2 + steps) + " button left release\n";
+}
+
+} // namespace
+
+TEST(Window, TrackballRollsWhereTheTurntableStaysLevel) {
+    // the same drag along the top of the view: the turntable only yaws (its right axis stays
+    // level), Shoemake's arcball near its rim also rolls the view
+    if (!have_xvfb()) GTEST_SKIP() << "xvfb-run missing (bootstrap installs it)";
+    std::string dir = lodtest::temp_dir();
+    auto r = window(lodtest::asset("cow.off") + " --percent 0", dir + "/plain.png");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    std::array<int, 2> c = view_centre(read_json(dir + "/plain.json"));
+    std::string moves = drag(3, c[0] - 150, c[0] + 150, 40, 6);
+    std::ofstream(dir + "/turntable.txt") << moves;
+    std::ofstream(dir + "/trackball.txt") << "1 key t tap\n" << moves;
+    r = window(lodtest::asset("cow.off") + " --percent 0 --events " + dir + "/turntable.txt", dir + "/turn.png");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    Json turn = read_json(dir + "/turn.json").at("camera");
+    r = window(lodtest::asset("cow.off") + " --percent 0 --events " + dir + "/trackball.txt", dir + "/ball.png");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    Json ball = read_json(dir + "/ball.json").at("camera");
+    EXPECT_EQ(turn["trackball"], false);
+    EXPECT_EQ(ball["trackball"], true);
+    EXPECT_NE(turn.at("yaw").get<double>(), 40.0) << turn; // the drag reached the turntable
+    EXPECT_LT(std::abs(turn["right"][1].get<double>()), 1e-6) << turn;
+    EXPECT_GT(std::abs(ball["right"][1].get<double>()), 0.05) << ball;
+    // both kept the distance to the target
+    EXPECT_NEAR(ball.at("distance").get<double>(), turn.at("distance").get<double>(), 1e-6);
+}
+
+TEST(Window, DoubleClickSetsThePivotOnTheSurface) {
+    if (!have_xvfb()) GTEST_SKIP() << "xvfb-run missing (bootstrap installs it)";
+    std::string dir = lodtest::temp_dir();
+    auto r = window(lodtest::asset("cow.off") + " --percent 0", dir + "/plain.png");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    Json before = read_json(dir + "/plain.json");
+    std::array<int, 2> c = view_centre(before);
+    auto double_click = [](int x, int y) {
+        return "1 move " + std::to_string(x) + " " + std::to_string(y) +
+               "\n2 button left press\n3 button left release\n4 button left press\n5 button left release\n";
+    };
+    // at the view's centre: the cow's body. The pivot is the surface point on the line of sight
+    // through the old target (the origin), between it and the eye.
+    std::ofstream(dir + "/centre.txt") << double_click(c[0], c[1]);
+    r = window(lodtest::asset("cow.off") + " --percent 0 --events " + dir + "/centre.txt", dir + "/centre.png");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    Json after = read_json(dir + "/centre.json");
+    Json cam = after.at("camera"), cam0 = before.at("camera");
+    glm::vec3 t(cam["target"][0].get<float>(), cam["target"][1].get<float>(), cam["target"][2].get<float>());
+    glm::vec3 e0(cam0["eye"][0].get<float>(), cam0["eye"][1].get<float>(), cam0["eye"][2].get<float>());
+    EXPECT_NE(after.at("status").get<std::string>().find("pivot at"), std::string::npos) << after;
+    EXPECT_GT(glm::length(t), 0.01f) << after;
+    EXPECT_LT(glm::length(t), 0.5f) << after; // on the model, normalised to a unit diagonal
+    EXPECT_LT(glm::length(glm::cross(glm::normalize(t), glm::normalize(e0))), 0.01f) << after;
+    EXPECT_GT(glm::dot(t, e0), 0.0f) << after; // the near side
+    EXPECT_NEAR(cam.at("distance").get<double>(), cam0.at("distance").get<double>(), 1e-6);
+    // on the background (the view's top right corner): no pivot, the camera stays
+    const Json& v = before.at("view");
+    std::ofstream(dir + "/empty.txt") << double_click(v[0].get<int>() + v[2].get<int>() - 10, 10);
+    r = window(lodtest::asset("cow.off") + " --percent 0 --events " + dir + "/empty.txt", dir + "/empty.png");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    Json missed = read_json(dir + "/empty.json");
+    EXPECT_NE(missed.at("status").get<std::string>().find("no surface"), std::string::npos) << missed;
+    EXPECT_EQ(missed["camera"]["target"], cam0["target"]);
+}
+
+namespace {
+
+// Pixels whose colour is within `tolerance` of `rgb` on every channel.
+size_t pixels_near(const Picture& p, int r, int g, int b, int tolerance) {
+    size_t n = 0;
+    for (size_t i = 0; i + 2 < p.rgb.size(); i += 3)
+        n += std::abs(p.rgb[i] - r) <= tolerance && std::abs(p.rgb[i + 1] - g) <= tolerance &&
+             std::abs(p.rgb[i + 2] - b) <= tolerance;
+    return n;
+}
+
+// Pixels where one channel leads the other two by `margin`: 0 red, 2 blue.
+size_t dominant(const Picture& p, int channel, int margin) {
+    size_t n = 0;
+    for (size_t i = 0; i + 2 < p.rgb.size(); i += 3) {
+        int c = p.rgb[i + size_t(channel)], a = p.rgb[i + size_t((channel + 1) % 3)],
+            b = p.rgb[i + size_t((channel + 2) % 3)];
+        n += c > a + margin && c > b + margin;
+    }
+    return n;
+}
+
+} // namespace
+
+TEST(Window, ErrorMapColoursByTheDistanceToTheOriginal) {
+    if (!have_xvfb()) GTEST_SKIP() << "xvfb-run missing (bootstrap installs it)";
+    std::string dir = lodtest::temp_dir();
+    std::ofstream(dir + "/e.txt") << "1 key e tap\n";
+    // full resolution: no deviation anywhere, the whole model blue
+    auto r = window(lodtest::asset("cow.off") + " --percent 0 --events " + dir + "/e.txt", dir + "/full.png");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    Json full = read_json(dir + "/full.json");
+    EXPECT_EQ(full["error_map"], true);
+    EXPECT_EQ(full["viewports"][0].at("max_deviation").get<double>(), 0.0) << full;
+    Picture blue = load(dir + "/full.png");
+    EXPECT_GT(dominant(blue, 2, 60), 5000u);
+    EXPECT_LT(dominant(blue, 0, 60), 200u); // the panel's few red-ish pixels at most
+    // 95 % removed: a deviation, never above Metro's maximum (lodlab metro's figure for the
+    // same level), and the model mostly past yellow
+    r = window(lodtest::asset("cow.off") + " --percent 95 --method pvlod --events " + dir + "/e.txt",
+               dir + "/coarse.png");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    Json coarse = read_json(dir + "/coarse.json");
+    double worst = coarse["viewports"][0].at("max_deviation").get<double>();
+    EXPECT_GT(worst, 0.001) << coarse;
+    EXPECT_LT(worst, 0.2) << coarse;
+    Picture hot = load(dir + "/coarse.png");
+    EXPECT_GT(dominant(hot, 0, 60), dominant(blue, 0, 60) + 2000);
+}
+
+TEST(Window, OriginalOverlayDrawsTheFullResolutionEdges) {
+    if (!have_xvfb()) GTEST_SKIP() << "xvfb-run missing (bootstrap installs it)";
+    std::string dir = lodtest::temp_dir();
+    std::ofstream(dir + "/v.txt") << "1 key v tap\n";
+    auto r = window(lodtest::asset("cow.off") + " --percent 90", dir + "/plain.png");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    r = window(lodtest::asset("cow.off") + " --percent 90 --events " + dir + "/v.txt", dir + "/over.png");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(read_json(dir + "/over.json")["overlay"], true);
+    // the overlay's flat colour (shaders/mesh.frag mode 2: written as is) on many pixels
+    size_t plain = pixels_near(load(dir + "/plain.png"), 89, 191, 255, 12);
+    size_t over = pixels_near(load(dir + "/over.png"), 89, 191, 255, 12);
+    EXPECT_GT(over, plain + 2000) << plain << " " << over;
 }

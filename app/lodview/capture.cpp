@@ -32,7 +32,14 @@ Image render_tile(Renderer& renderer, OffscreenTarget& target, const GpuMesh& me
 lodapp::JsonValue camera_json(const Camera& c) {
     Json j;
     j.num("yaw", c.yaw).num("pitch", c.pitch).num("distance", c.distance).num("fov_y", c.fov_y);
-    j.boolean("orthographic", c.orthographic);
+    j.boolean("orthographic", c.orthographic).boolean("trackball", c.trackball);
+    // the view's axes in world space: a turntable's right axis is always level (y = 0)
+    glm::mat4 inv = glm::inverse(c.view());
+    glm::vec3 right(inv[0]), up(inv[1]), eye = c.eye();
+    j.value("target", std::vector<double>{c.target.x, c.target.y, c.target.z})
+        .value("eye", std::vector<double>{eye.x, eye.y, eye.z})
+        .value("right", std::vector<double>{right.x, right.y, right.z})
+        .value("up_on_screen", std::vector<double>{up.x, up.y, up.z});
     return j.json();
 }
 

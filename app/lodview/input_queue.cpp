@@ -109,6 +109,7 @@ void InputQueue::drain(bool typing) {
             break;
         case Kind::Button:
             ImGui_ImplGlfw_MouseButtonCallback(window_, e.code, e.action, e.mods);
+            if (e.code >= 0 && e.code < 8) held_[e.code] = e.action == GLFW_PRESS;
             break;
         case Kind::Scroll:
             ImGui_ImplGlfw_ScrollCallback(window_, e.dx, e.dy);
@@ -119,6 +120,12 @@ void InputQueue::drain(bool typing) {
         }
         queue_.pop_front();
     }
+}
+
+void InputQueue::hold_buttons() const {
+    ImGuiIO& io = ImGui::GetIO();
+    for (int b = 0; b < 5; ++b) // ImGuiIO::MouseDown's five
+        io.MouseDown[b] = io.MouseDown[b] || held_[b];
 }
 
 void InputQueue::load_script(const std::string& path) {

@@ -43,6 +43,11 @@ public:
     /// `typing`: a text field has the keyboard (ImGui's WantTextInput of the last frame).
     void drain(bool typing = false);
     bool empty() const { return queue_.empty(); }
+    /// Call between ImGui_ImplGlfw_NewFrame and ImGui::NewFrame: a button whose press has been
+    /// handed over and whose release has not is held down for ImGui. The 1.86 backend reads a
+    /// press from its callback for one frame only and otherwise asks the window system, which
+    /// knows nothing of a scripted press; without this a scripted drag would be a click.
+    void hold_buttons() const;
 
     /// Reads a scripted event file: one event a line, `FRAME key NAME press|release|tap`
     /// (`tap`: press and release in the same frame), `FRAME char C`, `FRAME text STRING` (one
@@ -59,6 +64,7 @@ public:
 private:
     GLFWwindow* window_ = nullptr;
     std::deque<Event> queue_;
+    bool held_[8] = {}; ///< buttons pressed and not yet released, as handed to ImGui
     std::deque<std::pair<long long, Event>> script_;
 };
 

@@ -22,13 +22,17 @@ void draw_help(bool* open) {
     // at the top right, clear of the panel (which opens on the left)
     ImGui::SetNextWindowPos(ImVec2(ImGui::GetIO().DisplaySize.x - 20, 20), ImGuiCond_Always, ImVec2(1, 0));
     ImGui::Begin("Keys and mouse (F1)", open, ImGuiWindowFlags_AlwaysAutoResize);
-    const char* rows[][2] = {{"left drag", "orbit"},
+    const char* rows[][2] = {{"left drag", "orbit (turntable, or trackball: T)"},
+                             {"double click", "turn about the point clicked (the pivot)"},
                              {"right drag", "pan"},
                              {"wheel", "zoom"},
                              {"1 2 3 4", "the four views of Fig. 14"},
                              {"R", "reset the camera (and fit the model)"},
                              {"W", "wireframe on/off"},
                              {"O", "orthographic / perspective"},
+                             {"T", "trackball / turntable"},
+                             {"E", "error map: distance to the original"},
+                             {"V", "the original's edges over the level"},
                              {"A", "animate: sweep the levels"},
                              {"P", "screenshot (lodview_NNNN.png)"},
                              {"S", "save the level on screen (the format chosen in the panel)"},
@@ -203,7 +207,8 @@ void draw_panel(Viewer& v) {
     ImGui::SameLine();
     ImGui::Checkbox("wireframe", &ui.wireframe);
     ImGui::SameLine();
-    ImGui::Checkbox("classes / boundary", &ui.classes);
+    ImGui::Checkbox("classes", &ui.classes);
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("Colour by vertex class, with the boundary edges drawn");
     if (ui.classes) {
         // the legend: the shader's class colours (shaders/mesh.frag) and the boundary lines
         const std::pair<ImVec4, const char*> legend[] = {{ImVec4(0.89f, 0.89f, 0.89f, 1), "Centre"},
@@ -221,7 +226,10 @@ void draw_panel(Viewer& v) {
     for (int i = 0; i < 4; ++i) {
         if (i) ImGui::SameLine();
         if (ImGui::Button(view_name(views[i]))) {
-            ui.camera = camera_for_view(views[i]);
+            Camera fresh = camera_for_view(views[i]);
+            fresh.orthographic = ui.camera.orthographic;
+            fresh.set_trackball(ui.camera.trackball);
+            ui.camera = fresh;
             ui.fit_request = true;
         }
     }
@@ -261,7 +269,36 @@ void draw_panel(Viewer& v) {
     }
     ImGui::Checkbox("orthographic", &ui.camera.orthographic);
     ImGui::SameLine();
+    bool trackball = ui.camera.trackball;
+    if (ImGui::Checkbox("trackball", &trackball)) ui.camera.set_trackball(trackball);
+    if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("Left drag turns the model freely (Shoemake's arcball); off, it orbits about +y");
+    ImGui::SameLine();
     ImGui::Checkbox("animate", &ui.animate);
+    // the error map and the overlay: always there (the scale greyed out), so nothing below moves
+    ImGui::Checkbox("error map", &ui.error_map);
+    if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("Each vertex coloured by its distance to the original (Metro's closest-point tree):\n"
+                          "its own, and that of the original vertices closest to its triangles");
+    ImGui::SameLine();
+    ImGui::BeginDisabled(!ui.error_map || ui.mode == ViewerMode::Field);
+    ImGui::SetNextItemWidth(110);
+    ImGui::SliderFloat("red at % diag", &ui.error_scale, 0.05f, 5.0f, "%.2f", ImGuiSliderFlags_Logarithmic);
+    ImGui::EndDisabled();
+    ImGui::SameLine();
+    ImGui::Checkbox("overlay", &ui.overlay);
+    if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("The full-resolution mesh's edges over the level: they show where the original\n"
+                          "lies outside the level (the rest is hidden behind it)");
+    if (ui.error_map && ui.mode != ViewerMode::Field && !v.meshes.empty()) {
+        char line[160];
+        std::snprintf(line, sizeof line, "blue 0 - red %.2f %% of the diagonal; largest %.3f %% (%.0f ms)",
+                      double(ui.error_scale), 100.0 * double(v.meshes[0]->max_deviation()), ui.deviation_ms);
+        ImGui::TextUnformatted(line);
+    } else {
+        ImGui::TextDisabled(ui.mode == ViewerMode::Field && ui.error_map ? "error map: single and compare views"
+                                                                         : "error map off");
+    }
     if (ImGui::Button("Screenshot")) ui.screenshot = true;
     ImGui::SameLine();
     // the level on screen as a mesh file, in any format lodlab writes

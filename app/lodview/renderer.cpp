@@ -1,5 +1,6 @@
 #include "lodview/renderer.h"
 
+#include "lodlab/metro.h"
 #include "shader_sources.h" // generated at build time from shaders/
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -40,11 +41,59 @@ bool parse_view(const std::string& name, View* out) {
 }
 
 glm::vec3 Camera::eye() const {
+    if (trackball) return target + distance * (orientation * glm::vec3(0, 0, 1));
     float y = glm::radians(yaw), p = glm::radians(pitch);
     return target + distance * glm::vec3(std::sin(y) * std::cos(p), std::sin(p), std::cos(y) * std::cos(p));
 }
 
-glm::mat4 Camera::view() const { return glm::lookAt(eye(), target, glm::vec3(0, 1, 0)); }
+glm::quat Camera::rotation() const {
+    if (trackball) return orientation;
+    // yaw about +y after pitch about x (by -pitch, so that +pitch lifts the eye): the same eye
+    // as eye()'s spherical angles
+    return glm::angleAxis(glm::radians(yaw), glm::vec3(0, 1, 0)) *
+           glm::angleAxis(glm::radians(-pitch), glm::vec3(1, 0, 0));
+}
+
+void Camera::set_trackball(bool on) {
+    if (on == trackball) return;
+    if (on) {
+        orientation = rotation();
+    } else {
+        glm::vec3 d = orientation * glm::vec3(0, 0, 1); // from the target to the eye
+        pitch = glm::degrees(std::asin(std::max(-1.0f, std::min(1.0f, d.y))));
+        pitch = std::max(-89.0f, std::min(89.0f, pitch));
+        yaw = glm::degrees(std::atan2(d.x, d.z));
+    }
+    trackball = on;
+}
+
+namespace {
+
+// A point of the view on Shoemake's arcball: inside the unit circle, on the front of the unit
+// sphere; outside, on its rim (so that a drag around the rim rolls the view).
+glm::vec3 on_ball(glm::vec2 p) {
+    float r2 = glm::dot(p, p);
+    if (r2 <= 1.0f) return glm::vec3(p, std::sqrt(1.0f - r2));
+    return glm::vec3(p / std::sqrt(r2), 0.0f);
+}
+
+} // namespace
+
+void Camera::arcball(glm::vec2 from, glm::vec2 to) {
+    glm::vec3 a = on_ball(from), b = on_ball(to);
+    glm::vec3 axis = glm::cross(a, b);
+    float len = glm::length(axis);
+    if (len < 1e-7f) return;
+    float angle = std::atan2(len, glm::dot(a, b));
+    // The model turns by (axis, angle) in view space; the camera turns the other way about the
+    // target: R' = R * q^-1.
+    orientation = glm::normalize(orientation * glm::angleAxis(-angle, axis / len));
+}
+
+glm::mat4 Camera::view() const {
+    glm::vec3 up = trackball ? orientation * glm::vec3(0, 1, 0) : glm::vec3(0, 1, 0);
+    return glm::lookAt(eye(), target, up);
+}
 
 glm::mat4 Camera::upright() const {
     // z up: the model turns by -90 degrees about x, so that its +z points along +y
@@ -89,7 +138,7 @@ Camera camera_for_view(View v) {
 GpuMesh::~GpuMesh() {
     if (vao_) glDeleteVertexArrays(1, &vao_);
     if (boundary_vao_) glDeleteVertexArrays(1, &boundary_vao_);
-    GLuint buffers[5] = {positions_, normals_, classes_, indices_, boundary_buffer_};
+    GLuint buffers[6] = {positions_, normals_, classes_, deviation_, indices_, boundary_buffer_};
     for (GLuint b : buffers)
         if (b) glDeleteBuffers(1, &b);
 }
@@ -133,6 +182,13 @@ void GpuMesh::create(const lod::Mesh& base, const lod::ProgressiveSequence& seq)
     glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(class_of.size() * sizeof(float)), class_of.data(), GL_STATIC_DRAW);
     glVertexAttribPointer(2, 1, GL_FLOAT, GL_FALSE, 4, nullptr);
     glEnableVertexAttribArray(2);
+    glGenBuffers(1, &deviation_); // filled by update_deviation, when the error map is shown
+    glBindBuffer(GL_ARRAY_BUFFER, deviation_);
+    std::vector<float> zeros(seq.vertex_count, 0.0f);
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(zeros.size() * sizeof(float)), zeros.data(), GL_DYNAMIC_DRAW);
+    glVertexAttribPointer(3, 1, GL_FLOAT, GL_FALSE, 4, nullptr);
+    glEnableVertexAttribArray(3);
+    deviation_level_ = SIZE_MAX;
     glGenBuffers(1, &indices_);
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, indices_);
     glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(replayer_->indices().size() * sizeof(uint32_t)),
@@ -147,6 +203,7 @@ void GpuMesh::create(const lod::Mesh& base, const lod::ProgressiveSequence& seq)
     glEnableVertexAttribArray(0);
     glVertexAttrib3f(1, 0, 1, 0);
     glVertexAttrib1f(2, 1);
+    glVertexAttrib1f(3, 0);
     glBindVertexArray(0);
     replayer_->clear_dirty();
     update_normals();
@@ -234,6 +291,27 @@ void GpuMesh::update_boundary() const {
     glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(lines.size() * 4), lines.data(), GL_DYNAMIC_DRAW);
 }
 
+double GpuMesh::update_deviation(const lod::Mesh& original, const lod::ClosestPointTree& tree) {
+    if (deviation_level_ == replayer_->level()) return 0;
+    auto start = std::chrono::steady_clock::now();
+    lod::Mesh level;
+    level.positions = replayer_->positions();
+    level.indices.assign(replayer_->indices().begin(),
+                         replayer_->indices().begin() + 3 * std::ptrdiff_t(replayer_->triangle_count()));
+    std::vector<float> d = lod::vertex_deviation(original, tree, level);
+    // in the frame the shader sees: the model normalised to a unit diagonal
+    float worst = 0;
+    for (float& x : d) {
+        x /= diagonal_;
+        worst = std::max(worst, x);
+    }
+    max_deviation_ = worst;
+    glBindBuffer(GL_ARRAY_BUFFER, deviation_);
+    glBufferSubData(GL_ARRAY_BUFFER, 0, GLsizeiptr(d.size() * 4), d.data());
+    deviation_level_ = replayer_->level();
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
 void GpuMesh::draw() const {
     glBindVertexArray(vao_);
     glDrawElements(GL_TRIANGLES, GLsizei(3 * replayer_->triangle_count()), GL_UNSIGNED_INT, nullptr);
@@ -293,6 +371,7 @@ void Renderer::create() {
     u_colour_mode_ = glGetUniformLocation(program_, "u_colour_mode");
     u_colour_ = glGetUniformLocation(program_, "u_colour");
     u_eye_ = glGetUniformLocation(program_, "u_eye");
+    u_error_scale_ = glGetUniformLocation(program_, "u_error_scale");
     check_gl("Renderer::create");
 }
 
@@ -321,7 +400,8 @@ void Renderer::draw(const GpuMesh& mesh, const Camera& camera, float aspect, con
     glm::vec3 eye = camera.eye();
     glUniform3fv(u_eye_, 1, glm::value_ptr(eye));
     glUniform1i(u_smooth_, style.smooth ? 1 : 0);
-    glUniform1i(u_colour_mode_, style.show_classes ? 1 : 0);
+    glUniform1i(u_colour_mode_, style.error_map ? 3 : style.show_classes ? 1 : 0);
+    glUniform1f(u_error_scale_, std::max(style.error_scale, 1e-9f));
     glUniform3fv(u_colour_, 1, glm::value_ptr(style.colour));
     glEnable(GL_POLYGON_OFFSET_FILL);
     glPolygonOffset(1.0f, 1.0f);
@@ -341,6 +421,21 @@ void Renderer::draw(const GpuMesh& mesh, const Camera& camera, float aspect, con
         glUniform3fv(u_colour_, 1, glm::value_ptr(orange));
         mesh.draw_boundary();
     }
+}
+
+void Renderer::draw_edges(const GpuMesh& mesh, const Camera& camera, float aspect, glm::vec3 colour) {
+    glUseProgram(program_);
+    glm::mat4 vp = camera.projection(aspect) * camera.view();
+    glm::mat4 model = camera.upright() * mesh.model();
+    glUniformMatrix4fv(u_model_, 1, GL_FALSE, glm::value_ptr(model));
+    glUniformMatrix4fv(u_view_projection_, 1, GL_FALSE, glm::value_ptr(vp));
+    glm::vec3 zero(0.0f);
+    glUniform3fv(u_offset_, 1, glm::value_ptr(zero));
+    glUniform1i(u_colour_mode_, 2);
+    glUniform3fv(u_colour_, 1, glm::value_ptr(colour));
+    glPolygonMode(GL_FRONT_AND_BACK, GL_LINE);
+    mesh.draw();
+    glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
 }
 
 // ===========================================================================================

@@ -3,11 +3,13 @@
 #pragma once
 
 #include "boundary_tracker.h"
+#include "lodlab/closest_point.h"
 #include "lodlab/sequence.h"
 #include "lodlab/simplify.h"
 
 #include <glad/gl.h>
 #include <glm/glm.hpp>
+#include <glm/gtc/quaternion.hpp>
 
 #include <memory>
 #include <string>
@@ -24,10 +26,16 @@ enum class View { AngledRight, Right, Left, AngledLeft };
 const char* view_name(View v);
 bool parse_view(const std::string& name, View* out);
 
-/// Turntable camera orbiting `target` (Y up). Angles in degrees, distance in model units.
+/// Camera orbiting `target`. Turntable (the default): yaw about +y and pitch, in degrees, with
+/// +y kept up on screen. Trackball: a free orientation (`trackball` set), turned by Shoemake's
+/// arcball (ARCBALL, Graphics Interface 1992), so the model can be rolled and turned over.
+/// Distance in model units.
 struct Camera {
     float yaw = 35.0f;
     float pitch = 15.0f;
+    bool trackball = false;
+    /// Trackball only: camera-to-world rotation (the eye sits at target + orientation * (0, 0, distance)).
+    glm::quat orientation{1.0f, 0.0f, 0.0f, 0.0f};
     float distance = 1.6f;
     glm::vec3 target{0.0f};
     float fov_y = 35.0f;
@@ -37,6 +45,14 @@ struct Camera {
     /// foreshortening.
     bool orthographic = false;
     glm::vec3 eye() const;
+    /// Camera-to-world rotation of either mode.
+    glm::quat rotation() const;
+    /// Switches between turntable and trackball, keeping the view (a trackball view that has
+    /// rolled comes back upright, with its direction of view kept).
+    void set_trackball(bool on);
+    /// Arcball turn for a drag from `from` to `to`, both in the view's normalised coordinates
+    /// (x right, y up, the unit circle inscribed in the view).
+    void arcball(glm::vec2 from, glm::vec2 to);
     /// The turn applied to every model before its offset (identity unless z_up).
     glm::mat4 upright() const;
     /// Distance at which a model of unit diagonal (a sphere of radius 0.5) fits a viewport of
@@ -63,6 +79,11 @@ struct DrawStyle {
     bool base_normals = false;
     bool wireframe = false;    ///< overlay the edges
     bool show_classes = false; ///< colour by vertex class
+    /// Colour by the per-vertex deviation from the original (GpuMesh::update_deviation), blue at
+    /// 0 through green and yellow to red at `error_scale` (a fraction of the bounding-box
+    /// diagonal) and beyond.
+    bool error_map = false;
+    float error_scale = 0.01f;
     glm::vec3 colour{0.85f, 0.82f, 0.76f};
 };
 
@@ -83,6 +104,12 @@ public:
     void set_smooth(bool smooth, bool base_normals = false);
     void draw() const;
     void draw_boundary() const;
+    /// The error map's values for the level on screen (lod::vertex_deviation against `original`
+    /// and its tree), computed again only when the level has changed since the last call.
+    /// Returns the time taken in milliseconds (0 when nothing was computed).
+    double update_deviation(const lod::Mesh& original, const lod::ClosestPointTree& tree);
+    /// The largest value of the last update, as a fraction of the bounding-box diagonal.
+    float max_deviation() const { return max_deviation_; }
 
     const lod::ProgressiveSequence& sequence() const { return *seq_; }
     const lod::Replayer& replayer() const { return *replayer_; }
@@ -98,7 +125,9 @@ private:
     const lod::Mesh* base_ = nullptr;
     const lod::ProgressiveSequence* seq_ = nullptr;
     std::unique_ptr<lod::Replayer> replayer_;
-    GLuint vao_ = 0, positions_ = 0, normals_ = 0, classes_ = 0, indices_ = 0;
+    GLuint vao_ = 0, positions_ = 0, normals_ = 0, classes_ = 0, deviation_ = 0, indices_ = 0;
+    size_t deviation_level_ = SIZE_MAX; // the level the deviation buffer holds
+    float max_deviation_ = 0;
     GLuint boundary_vao_ = 0, boundary_buffer_ = 0;
     mutable GLsizei boundary_count_ = 0;
     mutable bool boundary_dirty_ = true; // the level changed since the boundary was extracted
@@ -124,11 +153,14 @@ public:
                      bool clear_all = true);
     void draw(const GpuMesh& mesh, const Camera& camera, float aspect, const DrawStyle& style,
               glm::vec3 offset = glm::vec3(0.0f));
+    /// The mesh's edges alone, in one colour, depth-tested against what is drawn (the overlay of
+    /// the original over a level: where the original lies outside the level, its edges show).
+    void draw_edges(const GpuMesh& mesh, const Camera& camera, float aspect, glm::vec3 colour);
 
 private:
     GLuint program_ = 0;
     GLint u_model_ = -1, u_view_projection_ = -1, u_offset_ = -1, u_smooth_ = -1, u_colour_mode_ = -1, u_colour_ = -1,
-          u_eye_ = -1;
+          u_eye_ = -1, u_error_scale_ = -1;
 };
 
 /// Colour + depth framebuffer for headless capture and screenshots.

@@ -79,6 +79,13 @@ struct UiState {
     bool animate = false;      // the level sweeps from full resolution to the coarsest and back
     float animate_step = 0.5f; // percent of the vertices a frame, signed
     bool quit_confirm = false; // the "quit with work in flight?" question is open
+    // a left double click in the 3D view: the window pixel, to become the pivot once drawn
+    std::array<float, 2> pick{0, 0};
+    bool pick_request = false;
+    bool error_map = false;   // colour by the deviation from the original (single and compare)
+    float error_scale = 1.0f; // ... red at this percentage of the bounding-box diagonal
+    double deviation_ms = 0;  // the last error map's computation, all viewports
+    bool overlay = false;     // the original's edges over the level
     Camera camera = camera_for_view(View::AngledRight);
 };
 
@@ -167,6 +174,8 @@ struct Viewer {
         field.clear();
         shown.clear();
         pending_select.clear();
+        original_tree.reset();
+        original_mesh.reset();
         std::snprintf(ui.path, sizeof ui.path, "%s", path.c_str());
         ui.fit_request = true; // every newly opened model is framed
         title_stale = true;
@@ -240,6 +249,27 @@ struct Viewer {
     bool summary_pending = false;  // the "opened ...: N sequences" line is still to come
     bool title_stale = true;       // the window title does not name the file on screen yet
     std::string title = "lodview"; // "lodview - FILE"
+    // The error map (UiState::error_map): the original's closest-point tree, built once a file,
+    // and each viewport's deviation brought up to its level.
+    std::unique_ptr<lod::ClosestPointTree> original_tree;
+    void refresh_error_maps() {
+        if (!ui.error_map || ui.mode == ViewerMode::Field || meshes.empty()) return;
+        if (!original_tree) original_tree = std::make_unique<lod::ClosestPointTree>(scene.base);
+        double ms = 0;
+        for (auto& m : meshes)
+            ms += m->update_deviation(scene.base, *original_tree);
+        if (ms > 0) ui.deviation_ms = ms;
+    }
+    // The overlay (UiState::overlay): the original mesh, drawn as edges over the level.
+    std::unique_ptr<GpuMesh> original_mesh;
+    const GpuMesh* overlay_mesh() {
+        if (!ui.overlay || !placeholder) return nullptr;
+        if (!original_mesh) {
+            original_mesh = std::make_unique<GpuMesh>();
+            original_mesh->create(scene.base, *placeholder);
+        }
+        return original_mesh.get();
+    }
     void select(const lod::MethodDescriptor& method) {
         ui.method = entry_of(method);
         current = &sequence_or_placeholder(method);

@@ -14,6 +14,7 @@
 #include "lodview/viewer.h"
 
 #include <GLFW/glfw3.h>
+#include <glm/gtc/matrix_transform.hpp>
 #include <imgui.h>
 #include <imgui_impl_glfw.h>
 #include <imgui_impl_opengl3.h>
@@ -48,7 +49,8 @@ Image read_framebuffer(int w, int h) {
 }
 
 void write_window_capture(const std::string& path, Viewer& v, const Options& o, int w, int h,
-                          long long frames_while_building, long long frames_while_reading, long long frames_scripted) {
+                          const std::array<int, 3>& view, long long frames_while_building,
+                          long long frames_while_reading, long long frames_scripted) {
     write_png(path, read_framebuffer(w, h));
     lodapp::JsonValue list = lodapp::JsonValue::array();
     size_t n = v.ui.mode == ViewerMode::Compare ? std::min(v.meshes.size(), size_t(v.ui.compare_count))
@@ -62,6 +64,7 @@ void write_window_capture(const std::string& path, Viewer& v, const Options& o, 
             .integer("level", (long long)m.level())
             .integer("faces", m.triangle_count())
             .num("error", m.replayer().error());
+        if (v.ui.error_map) j.num("max_deviation", m.max_deviation());
         list.push_back(j.json());
     }
     lodapp::Json j;
@@ -71,6 +74,7 @@ void write_window_capture(const std::string& path, Viewer& v, const Options& o, 
                                                       : "single")
         .integer("width", w)
         .integer("height", h)
+        .value("view", std::vector<int>{view[0], 0, view[1], view[2]}) // the 3D view: x, y, width, height
         .num("percent", v.ui.percent)
         .boolean("wireframe", v.ui.wireframe)
         .boolean("classes", v.ui.classes)
@@ -85,6 +89,10 @@ void write_window_capture(const std::string& path, Viewer& v, const Options& o, 
         .boolean("browser", v.ui.browser)
         .boolean("quit_confirm", v.ui.quit_confirm)
         .num("camera_distance", v.ui.camera.distance)
+        .value("camera", camera_json(v.ui.camera))
+        .boolean("error_map", v.ui.error_map)
+        .num("error_scale_percent", v.ui.error_scale)
+        .boolean("overlay", v.ui.overlay)
         .integer("frames_while_building", frames_while_building)
         .integer("frames_while_reading", frames_while_reading)
         .integer("frames_scripted", frames_scripted);
@@ -226,24 +234,48 @@ struct Cursor {
     double x = 0, y = 0; // last frame's position
 };
 
-void handle_mouse(GLFWwindow* window, Camera& cam, Cursor& cursor) {
+// The mouse as ImGui sees it (so that a scripted button reaches the camera as a real one does):
+// left drag turns (turntable or trackball), right drag pans, the wheel zooms, a left double click
+// asks for a new pivot (pick_pivot, once the scene is drawn).
+void handle_mouse(UiState& ui, Camera& cam, Cursor& cursor, const std::array<float, 4>& view) {
     ImGuiIO& io = ImGui::GetIO();
-    double x, y;
-    glfwGetCursorPos(window, &x, &y);
-    if (!io.WantCaptureMouse) {
-        if (glfwGetMouseButton(window, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS) {
-            cam.yaw -= float(x - cursor.x) * 0.4f;
-            cam.pitch = std::max(-89.0f, std::min(89.0f, cam.pitch + float(y - cursor.y) * 0.4f));
+    double x = io.MousePos.x, y = io.MousePos.y;
+    bool valid = ImGui::IsMousePosValid();
+    if (!io.WantCaptureMouse && valid) {
+        float dx = float(x - cursor.x), dy = float(y - cursor.y);
+        if (ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left)) {
+            ui.pick = {float(x), float(y)};
+            ui.pick_request = true;
+        } else if (ImGui::IsMouseDown(ImGuiMouseButton_Left) && (dx != 0 || dy != 0)) {
+            if (cam.trackball) {
+                // the view's normalised coordinates: the unit circle inscribed in the 3D view
+                float cx = view[0] + 0.5f * view[2], cy = view[1] + 0.5f * view[3];
+                float r = 0.5f * std::max(1.0f, std::min(view[2], view[3]));
+                auto ball = [&](double px, double py) { return glm::vec2((float(px) - cx) / r, (cy - float(py)) / r); };
+                cam.arcball(ball(cursor.x, cursor.y), ball(x, y));
+            } else {
+                cam.yaw -= dx * 0.4f;
+                cam.pitch = std::max(-89.0f, std::min(89.0f, cam.pitch + dy * 0.4f));
+            }
         }
-        if (glfwGetMouseButton(window, GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS) {
+        if (ImGui::IsMouseDown(ImGuiMouseButton_Right) && (dx != 0 || dy != 0)) {
             glm::mat4 inv = glm::inverse(cam.view());
             glm::vec3 right(inv[0]), up(inv[1]);
-            cam.target -= (right * float(x - cursor.x) - up * float(y - cursor.y)) * 0.002f * cam.distance;
+            cam.target -= (right * dx - up * dy) * 0.002f * cam.distance;
         }
         if (io.MouseWheel != 0) cam.distance = std::max(0.05f, cam.distance * std::pow(0.9f, io.MouseWheel));
     }
-    cursor.x = x;
-    cursor.y = y;
+    if (valid) {
+        cursor.x = x;
+        cursor.y = y;
+    }
+}
+
+// A camera reset (R, 1-4) keeps the projection and the kind of rotation the user chose.
+void reset_camera(Camera& cam, Camera fresh) {
+    fresh.orthographic = cam.orthographic;
+    fresh.set_trackball(cam.trackball);
+    cam = fresh;
 }
 
 void handle_keys(Viewer& viewer, GLFWwindow* window, Camera& cam) {
@@ -254,17 +286,16 @@ void handle_keys(Viewer& viewer, GLFWwindow* window, Camera& cam) {
     const View views[4] = {View::AngledRight, View::Right, View::Left, View::AngledLeft};
     for (int i = 0; i < 4; ++i)
         if (ImGui::IsKeyPressed(GLFW_KEY_1 + i)) {
-            bool ortho = cam.orthographic;
-            cam = camera_for_view(views[i]);
-            cam.orthographic = ortho;
+            reset_camera(cam, camera_for_view(views[i]));
             ui.fit_request = ui.mode != ViewerMode::Field;
         }
     if (ImGui::IsKeyPressed(GLFW_KEY_R)) {
-        bool ortho = cam.orthographic;
-        cam = ui.mode == ViewerMode::Field ? field_camera() : camera_for_view(View::AngledRight);
-        cam.orthographic = ortho;
+        reset_camera(cam, ui.mode == ViewerMode::Field ? field_camera() : camera_for_view(View::AngledRight));
         ui.fit_request = ui.mode != ViewerMode::Field;
     }
+    if (ImGui::IsKeyPressed(GLFW_KEY_T)) cam.set_trackball(!cam.trackball);
+    if (ImGui::IsKeyPressed(GLFW_KEY_E)) ui.error_map = !ui.error_map;
+    if (ImGui::IsKeyPressed(GLFW_KEY_V)) ui.overlay = !ui.overlay;
     if (ImGui::IsKeyPressed(GLFW_KEY_W)) ui.wireframe = !ui.wireframe;
     if (ImGui::IsKeyPressed(GLFW_KEY_O)) cam.orthographic = !cam.orthographic;
     if (ImGui::IsKeyPressed(GLFW_KEY_A)) ui.animate = !ui.animate;
@@ -340,13 +371,26 @@ DrawStyle draw_style(const UiState& ui) {
     style.base_normals = ui.base_normals;
     style.wireframe = ui.wireframe;
     style.show_classes = ui.classes;
+    style.error_map = ui.error_map && ui.mode != ViewerMode::Field;
+    style.error_scale = ui.error_scale / 100.0f;
     return style;
 }
 
-void draw_compare(Viewer& viewer, const ViewArea& area, const Camera& cam, const DrawStyle& style) {
+// A view drawn this frame: where, and with which camera (a double click picks in it).
+struct DrawnView {
+    int x, y, width, height;
+    Camera camera;
+};
+
+const glm::vec3 kOverlayColour(0.35f, 0.75f, 1.0f);
+
+void draw_compare(Viewer& viewer, const ViewArea& area, const Camera& cam, const DrawStyle& style,
+                  std::vector<DrawnView>* drawn) {
     // side by side: one method per viewport, cameras locked, same percentage
     int n = viewer.ui.compare_count, h = area.height;
     viewer.sync_compare();
+    viewer.refresh_error_maps();
+    const GpuMesh* original = viewer.overlay_mesh();
     int cols = n <= 2 ? n : (n <= 4 ? 2 : 4), rows = (n + cols - 1) / cols;
     int tw = area.width / cols, th = h / rows;
     glClearColor(0, 0, 0, 1);
@@ -361,6 +405,8 @@ void draw_compare(Viewer& viewer, const ViewArea& area, const Camera& cam, const
         int cx = area.x0 + (i % cols) * tw, cy = h - (i / cols + 1) * th;
         viewer.renderer.begin_frame(cx + 1, cy + 1, tw - 2, th - 2);
         viewer.renderer.draw(*viewer.meshes[size_t(i)], tile_cam, tile_aspect, style);
+        if (original) viewer.renderer.draw_edges(*original, tile_cam, tile_aspect, kOverlayColour);
+        drawn->push_back({cx + 1, cy + 1, tw - 2, th - 2, tile_cam});
         const GpuMesh& gm = *viewer.meshes[size_t(i)];
         // the error that selects levels: the measured one where the sequence holds it
         const lod::ProgressiveSequence& seq = gm.sequence();
@@ -419,21 +465,57 @@ void draw_field(Viewer& viewer, const DrawStyle& style, int w, int h, bool count
         ui.field_stats += "; LOD by the estimate: this sequence holds no measured error";
 }
 
-void draw_scene(Viewer& viewer, const ViewArea& area, int w, int h, bool scripted_capture) {
+std::vector<DrawnView> draw_scene(Viewer& viewer, const ViewArea& area, int w, int h, bool scripted_capture) {
+    std::vector<DrawnView> drawn;
     UiState& ui = viewer.ui;
     const Camera& cam = ui.mode == ViewerMode::Field ? ui.field_camera : ui.camera;
     DrawStyle style = draw_style(ui);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     glClearColor(0.16f, 0.17f, 0.2f, 1);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-    if (!viewer.placeholder) return; // the first file is still being read
+    if (!viewer.placeholder) return drawn; // the first file is still being read
     if (ui.mode == ViewerMode::Single && !viewer.meshes.empty()) {
+        viewer.refresh_error_maps();
         viewer.renderer.begin_frame(area.x0, 0, area.width, area.height);
         viewer.renderer.draw(*viewer.meshes[0], cam, area.aspect(), style);
+        if (const GpuMesh* original = viewer.overlay_mesh())
+            viewer.renderer.draw_edges(*original, cam, area.aspect(), kOverlayColour);
+        drawn.push_back({area.x0, 0, area.width, area.height, cam});
     } else if (ui.mode == ViewerMode::Compare) {
-        draw_compare(viewer, area, cam, style);
+        draw_compare(viewer, area, cam, style, &drawn);
     } else if (ui.mode == ViewerMode::Field && viewer.current) {
         draw_field(viewer, style, w, h, scripted_capture);
+        drawn.push_back({0, 0, w, h, cam});
+    }
+    return drawn;
+}
+
+// A double click (UiState::pick): the surface point under the cursor, read back from the depth
+// buffer just drawn, becomes the camera's pivot; the camera moves with it, so the view turns
+// about that point from then on. A click on the background changes nothing.
+void pick_pivot(Viewer& viewer, const std::vector<DrawnView>& drawn, int h) {
+    UiState& ui = viewer.ui;
+    if (!ui.pick_request) return;
+    ui.pick_request = false;
+    ImVec2 scale = ImGui::GetIO().DisplayFramebufferScale;
+    int px = int(ui.pick[0] * scale.x), py = h - 1 - int(ui.pick[1] * scale.y); // GL's rows run upwards
+    for (const DrawnView& v : drawn) {
+        if (px < v.x || px >= v.x + v.width || py < v.y || py >= v.y + v.height) continue;
+        float depth = 1.0f;
+        glReadPixels(px, py, 1, 1, GL_DEPTH_COMPONENT, GL_FLOAT, &depth);
+        if (depth >= 1.0f) {
+            ui.status = "no surface under the cursor: double click on the model to turn about a point of it";
+            return;
+        }
+        float aspect = float(v.width) / float(std::max(v.height, 1));
+        glm::vec3 p = glm::unProject(glm::vec3(float(px) + 0.5f, float(py) + 0.5f, depth), v.camera.view(),
+                                     v.camera.projection(aspect), glm::vec4(v.x, v.y, v.width, v.height));
+        Camera& cam = ui.mode == ViewerMode::Field ? ui.field_camera : ui.camera;
+        cam.target = p; // the eye moves by as much: same direction and distance
+        char line[160];
+        std::snprintf(line, sizeof line, "pivot at (%.3f, %.3f, %.3f)", double(p.x), double(p.y), double(p.z));
+        ui.status = line;
+        return;
     }
 }
 
@@ -563,25 +645,34 @@ int run_window(const Options& options) {
             if (scripted) frames_scripted = script_frame; // the frames a script's events took to pass
             ImGui_ImplOpenGL3_NewFrame();
             ImGui_ImplGlfw_NewFrame();
+            input.hold_buttons();
             ImGui::NewFrame();
             // UI.
             draw_panel(viewer);
             draw_help(&viewer.ui.help);
             draw_quit_confirm(viewer, window);
-            Camera& cam = viewer.ui.mode == ViewerMode::Field ? viewer.ui.field_camera : viewer.ui.camera;
-            handle_mouse(window, cam, cursor);
-            handle_keys(viewer, window, cam);
-            // Update.
             int w, h;
             glfwGetFramebufferSize(window, &w, &h);
             ViewArea area = view_area(viewer.ui, w, h);
+            Camera& cam = viewer.ui.mode == ViewerMode::Field ? viewer.ui.field_camera : viewer.ui.camera;
+            {
+                // the 3D view in window coordinates (the mouse's)
+                ImVec2 scale = ImGui::GetIO().DisplayFramebufferScale;
+                std::array<float, 4> view = {float(area.x0) / scale.x, 0, float(area.width) / scale.x,
+                                             float(area.height) / scale.y};
+                if (viewer.ui.mode == ViewerMode::Field) view = {0, 0, float(w) / scale.x, float(h) / scale.y};
+                handle_mouse(viewer.ui, cam, cursor, view);
+            }
+            handle_keys(viewer, window, cam);
+            // Update.
             update(viewer, area, &last_mode);
             if (viewer.title != title_shown) {
                 glfwSetWindowTitle(window, viewer.title.c_str());
                 title_shown = viewer.title;
             }
             // Draw the scene, then the UI over it.
-            draw_scene(viewer, area, w, h, options.screenshot_after > 0);
+            std::vector<DrawnView> drawn = draw_scene(viewer, area, w, h, options.screenshot_after > 0);
+            pick_pivot(viewer, drawn, h);
             ImGui::Render(); // after the 3D views: compare mode adds its labels to the foreground list
             try {
                 if (viewer.ui.screenshot) write_screenshot(viewer, w, h);
@@ -596,7 +687,8 @@ int run_window(const Options& options) {
             if (options.screenshot_after > 0 && !building && !viewer.builds.busy() && !viewer.loading() && !scripted &&
                 ++frame >= options.screenshot_after) {
                 write_window_capture(options.out.empty() ? "lodview_window.png" : options.out, viewer, options, w, h,
-                                     frames_while_building, frames_while_reading, frames_scripted);
+                                     {area.x0, area.width, area.height}, frames_while_building, frames_while_reading,
+                                     frames_scripted);
                 glfwSetWindowShouldClose(window, GLFW_TRUE);
             }
             // Swap.

@@ -19,6 +19,8 @@ public:
     double squared_distance(const double p[3], uint32_t* hint = nullptr) const;
     /// Unit normal of the triangle a query left in `hint` (zero for a degenerate one).
     void unit_normal(uint32_t hint, double n[3]) const;
+    /// The mesh's triangle index of a hint a query returned (hints are the tree's own order).
+    uint32_t triangle_of(uint32_t hint) const { return order_[hint]; }
 
 private:
     struct Node {

@@ -17,6 +17,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <vector>
 
 namespace lod {
 
@@ -75,5 +76,18 @@ double sample_surface(const Mesh& from, size_t face_samples, uint64_t seed, cons
 
 /// Symmetric comparison of a simplified mesh with its original.
 MetroResult metro(const Mesh& original, const Mesh& simplified, const MetroOptions& options = {});
+
+/// Per-vertex deviation of a simplified level from its original, for an error colour map
+/// (lodview's). For each vertex u that a triangle of `level` uses, the largest of
+///   - u's own distance to the original surface (non-zero only where the vertex has moved,
+///     as QEM's do), and
+///   - the distance to the level's surface of each original vertex whose closest level
+///     triangle has u as a corner (the vertices a collapse removed, carried to the survivors
+///     around where they were).
+/// The second term is the forward direction of metro() sampled at the original's vertices
+/// only, so the largest value returned never exceeds metro()'s maximum by more than rounding.
+/// Vertices no triangle of `level` uses get 0. `original_tree` is a tree over `original`.
+/// `level` may keep unused vertices (a Replayer's buffers): only its triangles are read.
+std::vector<float> vertex_deviation(const Mesh& original, const ClosestPointTree& original_tree, const Mesh& level);
 
 } // namespace lod
