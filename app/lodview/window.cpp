@@ -628,10 +628,13 @@ int run_window(const Options& options) {
             // 50 ms at a time, so that the builds get the processor rather than the drawing).
             bool building = viewer.builds.busy() || viewer.loading();
             bool scripted = !input.script_done() || !input.empty();
-            if (scripted || viewer.ui.animate || options.screenshot_after > 0)
+            // A script and a scripted capture count frames only once the builds are over: until
+            // then they wait as a user's window does, so that a capture times what a user sees.
+            bool flat_out = (!building && (scripted || options.screenshot_after > 0)) || !input.empty();
+            if (flat_out || viewer.ui.animate)
                 glfwPollEvents();
             else
-                glfwWaitEventsTimeout(building ? 0.05 : 0.5);
+                glfwWaitEventsTimeout(building ? 0.25 : 0.5);
             auto frame_start = std::chrono::steady_clock::now(); // the wait is not frame time
             // Build results: the file read, the sequences built.
             if (viewer.loading()) ++frames_while_reading;
