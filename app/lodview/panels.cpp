@@ -92,20 +92,28 @@ void draw_browser(Viewer& v) {
     ImGui::End();
 }
 
-void draw_panel(Viewer& v) {
+namespace {
+
+// A combo over the method entries, each with its descriptor as a tooltip.
+bool method_combo(Viewer& v, const char* label, int* index) {
+    bool changed = false;
+    if (ImGui::BeginCombo(label, v.entries[size_t(*index)].label.c_str())) {
+        for (size_t i = 0; i < v.entries.size(); ++i) {
+            if (ImGui::Selectable(v.entries[i].label.c_str(), int(i) == *index)) {
+                *index = int(i);
+                changed = true;
+            }
+            if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", v.entries[i].tooltip.c_str());
+        }
+        ImGui::EndCombo();
+    }
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", v.entries[size_t(*index)].tooltip.c_str());
+    return changed;
+}
+
+// The file: the path box, Open, Browse and the recent files.
+void file_section(Viewer& v) {
     UiState& ui = v.ui;
-    // a wider panel at first use; it can be made wider or narrower (its corner)
-    // and collapsed (its title bar), and the 3D view takes the area right of it.
-    // Its height follows its content every frame (an expanded Blend section never pushes
-    // Screenshot behind a scrollbar); its width is the user's, 430 px at first.
-    ImGui::SetNextWindowPos(ImVec2(10, 10), ImGuiCond_FirstUseEver);
-    float width = ui.panel[2] > 0 ? ui.panel[2] : 430.0f;
-    ImGui::SetNextWindowSize(ImVec2(width, 0), ImGuiCond_Always);
-    // never taller than the window: past that, the panel scrolls
-    ImGui::SetNextWindowSizeConstraints(ImVec2(300, 0),
-                                        ImVec2(FLT_MAX, std::max(100.0f, ImGui::GetIO().DisplaySize.y - 20)));
-    ImGui::Begin("lodlab");
-    ImGui::PushItemWidth(-150); // room for every label
     bool enter = ImGui::InputText("file", ui.path, sizeof ui.path, ImGuiInputTextFlags_EnterReturnsTrue);
     ImGui::SameLine();
     if (ImGui::Button("Open") || enter) v.open(ui.path);
@@ -124,22 +132,12 @@ void draw_panel(Viewer& v) {
         ImGui::EndCombo();
         if (!chosen.empty()) v.open(chosen);
     }
-    auto method_combo = [&](const char* label, int* index) {
-        bool changed = false;
-        if (ImGui::BeginCombo(label, v.entries[size_t(*index)].label.c_str())) {
-            for (size_t i = 0; i < v.entries.size(); ++i) {
-                if (ImGui::Selectable(v.entries[i].label.c_str(), int(i) == *index)) {
-                    *index = int(i);
-                    changed = true;
-                }
-                if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", v.entries[i].tooltip.c_str());
-            }
-            ImGui::EndCombo();
-        }
-        if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", v.entries[size_t(*index)].tooltip.c_str());
-        return changed;
-    };
-    if (method_combo("method", &ui.method)) v.select(v.entries[size_t(ui.method)].method);
+}
+
+// The method on screen, and the blend of paper section 6 built from the weights.
+void method_section(Viewer& v) {
+    UiState& ui = v.ui;
+    if (method_combo(v, "method", &ui.method)) v.select(v.entries[size_t(ui.method)].method);
     if (ImGui::CollapsingHeader("Blend (paper section 6)")) {
         for (int m = 0; m < lod::kMeasureCount; ++m) {
             if (m == lod::kCanonicalMeasureCount && !ImGui::TreeNode("other readings")) break;
@@ -168,6 +166,11 @@ void draw_panel(Viewer& v) {
             }
         }
     }
+}
+
+// The level: percentage, vertex count, the level's figures and the frame graph.
+void level_section(Viewer& v) {
+    UiState& ui = v.ui;
     if (ImGui::SliderFloat("percent removed", &ui.percent, 0, 99, "%.1f %%")) v.apply_level();
     if (v.current && ImGui::InputInt("vertices", &ui.vertex_target)) {
         int n = int(v.current->vertex_count);
@@ -195,6 +198,11 @@ void draw_panel(Viewer& v) {
         ImGui::PlotLines("frame ms", ui.frame_history.data(), int(ui.frame_history.size()), 0, overlay, 0.0f, FLT_MAX,
                          ImVec2(0, 40));
     }
+}
+
+// Shading: smooth, normals, wireframe, the vertex classes and their legend.
+void shading_section(Viewer& v) {
+    UiState& ui = v.ui;
     if (ImGui::Checkbox("smooth", &ui.smooth)) v.apply_level();
     // always there (greyed out without smooth), so that ticking smooth moves nothing
     ImGui::SameLine();
@@ -222,6 +230,11 @@ void draw_panel(Viewer& v) {
             ImGui::TextUnformatted(legend[i].second);
         }
     }
+}
+
+// The camera: the four views of Fig. 14, the up axis, fit.
+void camera_section(Viewer& v) {
+    UiState& ui = v.ui;
     const View views[4] = {View::AngledRight, View::Right, View::Left, View::AngledLeft};
     for (int i = 0; i < 4; ++i) {
         if (i) ImGui::SameLine();
@@ -240,6 +253,11 @@ void draw_panel(Viewer& v) {
     ImGui::RadioButton("+z", &ui.up_axis, 1);
     ImGui::SameLine();
     if (ImGui::Button("fit")) ui.fit_request = true;
+}
+
+// The mode: single, compare (its viewports) or field (its automatic LOD).
+void mode_section(Viewer& v) {
+    UiState& ui = v.ui;
     int mode = int(ui.mode); // ImGui's radio buttons take an int
     ImGui::RadioButton("single", &mode, 0);
     ImGui::SameLine();
@@ -251,7 +269,7 @@ void draw_panel(Viewer& v) {
         ImGui::SliderInt("viewports", &ui.compare_count, 2, 8);
         for (int i = 0; i < ui.compare_count; ++i) {
             std::string label = "viewport " + std::to_string(i + 1);
-            if (method_combo(label.c_str(), &ui.compare_methods[i])) v.meshes.clear(); // rebuilt at the next frame
+            if (method_combo(v, label.c_str(), &ui.compare_methods[i])) v.meshes.clear(); // rebuilt at the next frame
         }
     }
     if (ui.mode == ViewerMode::Field) {
@@ -267,6 +285,11 @@ void draw_panel(Viewer& v) {
         if (!ui.auto_lod && !ui.bands) ImGui::TextDisabled("every instance at the percentage above");
         if (ImGui::Button("reset field camera")) ui.field_camera = field_camera();
     }
+}
+
+// Projection, trackball, animation, the error map and overlay; screenshot and save.
+void actions_section(Viewer& v) {
+    UiState& ui = v.ui;
     ImGui::Checkbox("orthographic", &ui.camera.orthographic);
     ImGui::SameLine();
     bool trackball = ui.camera.trackball;
@@ -313,6 +336,11 @@ void draw_panel(Viewer& v) {
     if (ImGui::Button("Save level")) ui.save_level = true;
     ImGui::SameLine();
     ImGui::TextDisabled("F1: keys");
+}
+
+// Messages: the field's figures, the status line, reading and build progress.
+void status_section(Viewer& v) {
+    UiState& ui = v.ui;
     if (ui.mode == ViewerMode::Field && !ui.field_stats.empty()) {
         ImGui::TextWrapped("%s", ui.field_stats.c_str());
         if (!ui.field_histogram.empty())
@@ -342,6 +370,32 @@ void draw_panel(Viewer& v) {
             ui.status = "builds cancelled; the full-resolution mesh stays where a sequence is missing";
         }
     }
+}
+
+} // namespace
+
+void draw_panel(Viewer& v) {
+    UiState& ui = v.ui;
+    // a wider panel at first use; it can be made wider or narrower (its corner)
+    // and collapsed (its title bar), and the 3D view takes the area right of it.
+    // Its height follows its content every frame (an expanded Blend section never pushes
+    // Screenshot behind a scrollbar); its width is the user's, 430 px at first.
+    ImGui::SetNextWindowPos(ImVec2(10, 10), ImGuiCond_FirstUseEver);
+    float width = ui.panel[2] > 0 ? ui.panel[2] : 430.0f;
+    ImGui::SetNextWindowSize(ImVec2(width, 0), ImGuiCond_Always);
+    // never taller than the window: past that, the panel scrolls
+    ImGui::SetNextWindowSizeConstraints(ImVec2(300, 0),
+                                        ImVec2(FLT_MAX, std::max(100.0f, ImGui::GetIO().DisplaySize.y - 20)));
+    ImGui::Begin("lodlab");
+    ImGui::PushItemWidth(-150); // room for every label
+    file_section(v);
+    method_section(v);
+    level_section(v);
+    shading_section(v);
+    camera_section(v);
+    mode_section(v);
+    actions_section(v);
+    status_section(v);
     ImGui::PopItemWidth();
     ImVec2 at = ImGui::GetWindowPos(), size = ImGui::GetWindowSize();
     ui.panel = {at.x, at.y, size.x, size.y};

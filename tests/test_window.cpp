@@ -1,217 +1,11 @@
-// lodview headless capture (docs/viewer.md), run in CI through EGL surfaceless / llvmpipe.
-#include "test_util.h"
+// lodview's window (docs/viewer.md), started under Xvfb with --screenshot-after and driven by
+// --events scripts: each defect a user met, and each habit users bring, with its test.
+#include "viewer_test_util.h"
 
-#include <gtest/gtest.h>
-
-#include <glm/glm.hpp>
-#include <nlohmann/json.hpp>
-
-#include <array>
 #include <cctype>
-#include <cmath>
 #include <fstream>
-#include <unistd.h>
 
-#define STB_IMAGE_IMPLEMENTATION
-#include <stb/stb_image.h>
-
-namespace {
-
-struct Picture {
-    int w = 0, h = 0;
-    std::vector<unsigned char> rgb;
-    bool ok() const { return w > 0; }
-    // object pixels: anything that is not the background colour
-    std::vector<bool> mask() const {
-        std::vector<bool> m(size_t(w) * h);
-        const unsigned char* bg = &rgb[0];
-        for (size_t i = 0; i < m.size(); ++i)
-            m[i] =
-                std::abs(rgb[3 * i] - bg[0]) + std::abs(rgb[3 * i + 1] - bg[1]) + std::abs(rgb[3 * i + 2] - bg[2]) > 12;
-        return m;
-    }
-};
-
-Picture load(const std::string& path) {
-    Picture p;
-    int n;
-    unsigned char* data = stbi_load(path.c_str(), &p.w, &p.h, &n, 3);
-    if (!data) return Picture();
-    p.rgb.assign(data, data + size_t(p.w) * p.h * 3);
-    stbi_image_free(data);
-    return p;
-}
-
-double iou(const Picture& a, const Picture& b) {
-    auto ma = a.mask(), mb = b.mask();
-    size_t inter = 0, uni = 0;
-    for (size_t i = 0; i < ma.size(); ++i) {
-        inter += ma[i] && mb[i];
-        uni += ma[i] || mb[i];
-    }
-    return uni ? double(inter) / double(uni) : 0.0;
-}
-
-double coverage(const Picture& p) {
-    auto m = p.mask();
-    return double(std::count(m.begin(), m.end(), true)) / double(m.size());
-}
-
-std::string lodview() { return LODVIEW_BINARY; }
-
-lodtest::CommandResult capture(const std::string& dir, const std::string& name, const std::string& args) {
-    return lodtest::run(lodview() + " --headless --mesh " + lodtest::asset("cow.off") + " --size 320x240 --out " + dir +
-                        "/" + name + ".png " + args);
-}
-
-// JSON through a parser, its keys in the order written (a parse error fails the test).
-using Json = nlohmann::ordered_json;
-Json parse(const std::string& text) { return Json::parse(text); }
-Json read_json(const std::string& path) { return Json::parse(lod::read_file(path)); }
-
-// Every value of `key` anywhere in the document, in document order.
-void collect(const Json& j, const std::string& key, std::vector<Json>* out) {
-    if (j.is_object()) {
-        for (auto it = j.begin(); it != j.end(); ++it) {
-            if (it.key() == key) out->push_back(it.value());
-            collect(it.value(), key, out);
-        }
-    } else if (j.is_array()) {
-        for (const Json& e : j)
-            collect(e, key, out);
-    }
-}
-std::vector<Json> values_of(const Json& j, const std::string& key) {
-    std::vector<Json> out;
-    collect(j, key, &out);
-    return out;
-}
-
-// A top-level number of a JSON object (-1 when it is missing).
-double json_number(const std::string& json, const std::string& key) {
-    Json j = parse(json);
-    return j.contains(key) && j[key].is_number() ? j[key].get<double>() : -1.0;
-}
-
-/// A headless cow field (320x240, 2 frames) with `args`; its JSON.
-std::string cow_field(const std::string& args) {
-    auto r = lodtest::run(lodview() + " --headless --mesh " + lodtest::asset("cow.off") +
-                          " --scene field --frames 2 --size 320x240 --json " + args);
-    EXPECT_EQ(r.exit_code, 0) << r.err;
-    return r.out;
-}
-
-} // namespace
-
-TEST(Viewer, CaptureWritesPictureAndSidecar) {
-    std::string dir = lodtest::temp_dir();
-    auto r = capture(dir, "full", "--method pvlod --percent 0 --view angled-right");
-    ASSERT_EQ(r.exit_code, 0) << r.err;
-    Picture p = load(dir + "/full.png");
-    ASSERT_TRUE(p.ok());
-    EXPECT_EQ(p.w, 320);
-    EXPECT_EQ(p.h, 240);
-    double c = coverage(p);
-    EXPECT_GT(c, 0.08) << c;
-    EXPECT_LT(c, 0.8) << c;
-    Json j = read_json(dir + "/full.json");
-    for (const char* key : {"mesh", "blend", "error", "camera"})
-        EXPECT_TRUE(j.contains(key)) << key << " in " << j;
-    EXPECT_EQ(j["method"], "pvlod");
-    EXPECT_EQ(j["level"], 0);
-    EXPECT_EQ(j["faces"], 5804);
-    EXPECT_EQ(j["view"], "angled-right");
-}
-
-TEST(Viewer, SilhouetteSurvivesModerateSimplification) {
-    std::string dir = lodtest::temp_dir();
-    ASSERT_EQ(capture(dir, "p0", "--method pvlod --percent 0").exit_code, 0);
-    ASSERT_EQ(capture(dir, "p50", "--method pvlod --percent 50").exit_code, 0);
-    ASSERT_EQ(capture(dir, "p99", "--method pvlod --percent 99").exit_code, 0);
-    Picture full = load(dir + "/p0.png"), half = load(dir + "/p50.png"), coarse = load(dir + "/p99.png");
-    double i50 = iou(full, half), i99 = iou(full, coarse);
-    EXPECT_GE(i50, 0.9) << i50;
-    EXPECT_LT(i99, i50) << i99 << " vs " << i50;
-}
-
-TEST(Viewer, ViewsDiffer) {
-    std::string dir = lodtest::temp_dir();
-    const char* views[] = {"angled-right", "right", "left", "angled-left"};
-    std::vector<Picture> pics;
-    for (const char* v : views) {
-        ASSERT_EQ(capture(dir, v, std::string("--view ") + v).exit_code, 0);
-        pics.push_back(load(dir + "/" + v + ".png"));
-    }
-    for (size_t i = 0; i < pics.size(); ++i)
-        for (size_t j = i + 1; j < pics.size(); ++j)
-            EXPECT_NE(pics[i].rgb, pics[j].rgb) << views[i] << " vs " << views[j];
-}
-
-TEST(Viewer, CompareGridLayout) {
-    std::string dir = lodtest::temp_dir();
-    auto r =
-        lodtest::run(lodview() + " --headless --mesh " + lodtest::asset("cow.off") +
-                     " --compare dclod,pvlod,qem --views all --percent 95 --size 160x120 --out " + dir + "/grid.png");
-    ASSERT_EQ(r.exit_code, 0) << r.err;
-    Picture g = load(dir + "/grid.png");
-    EXPECT_EQ(g.w, 4 * 160); // four views
-    EXPECT_EQ(g.h, 4 * 120); // original + three methods
-    std::vector<Json> methods = values_of(read_json(dir + "/grid.json"), "method");
-    EXPECT_NE(std::find(methods.begin(), methods.end(), Json("qem")), methods.end());
-}
-
-TEST(Viewer, FieldSceneAutoLodIsCoarserFarAway) {
-    auto on = lodtest::run(lodview() + " --headless --mesh " + lodtest::asset("cow.off") +
-                           " --scene field --grid 6 --auto-lod on --frames 3 --size 320x240 --json");
-    auto off = lodtest::run(lodview() + " --headless --mesh " + lodtest::asset("cow.off") +
-                            " --scene field --grid 6 --auto-lod off --frames 3 --size 320x240 --json");
-    ASSERT_EQ(on.exit_code, 0) << on.err;
-    ASSERT_EQ(off.exit_code, 0) << off.err;
-    auto number = json_number;
-    EXPECT_LT(number(on.out, "triangles_drawn"), number(off.out, "triangles_drawn"));
-    auto bands =
-        lodtest::run(lodview() + " --headless --mesh " + lodtest::asset("cow.off") +
-                     " --scene field --grid 6 --auto-lod off --bands 0,60,90 --frames 2 --size 320x240 --json");
-    ASSERT_EQ(bands.exit_code, 0) << bands.err;
-    EXPECT_LT(number(bands.out, "triangles_drawn"), number(off.out, "triangles_drawn"));
-    // levels per instance, row by row: the far rows are at least as coarse as the near ones
-    std::vector<long> levels = parse(on.out).at("levels").get<std::vector<long>>();
-    ASSERT_EQ(levels.size(), 36u);
-    for (int row = 1; row < 6; ++row)
-        EXPECT_GE(levels[size_t(row * 6 + 2)], levels[size_t((row - 1) * 6 + 2)]);
-    EXPECT_GT(levels[35], levels[2]);
-}
-
-TEST(Viewer, BadInputExitsOne) {
-    std::string dir = lodtest::temp_dir();
-    std::ofstream(dir + "/bad.off") << "OFF\n3 1 0\n0 0 0\n";
-    auto r = lodtest::run(lodview() + " --headless --mesh " + dir + "/bad.off --out " + dir + "/x.png");
-    EXPECT_EQ(r.exit_code, 1);
-    EXPECT_FALSE(lodtest::file_exists(dir + "/x.png"));
-    EXPECT_EQ(lodtest::run(lodview() + " --headless --out " + dir + "/x.png --view sideways").exit_code, 2);
-}
-
-// ===========================================================================================
-// The real window, under Xvfb: bootstrap installs xvfb and xauth, so CI runs it.
-// --screenshot-after writes the whole window (panel and labels included) and a JSON sidecar.
-// ===========================================================================================
-
-namespace {
-
-bool have_xvfb() { return lodtest::run("command -v xvfb-run").exit_code == 0; }
-
-// The window under Xvfb, `cwd` its working directory (where its screenshots and saved levels go).
-lodtest::CommandResult window(const std::string& args, const std::string& png, const std::string& cwd = ".") {
-    // -n from the pid: two tests started at once (ctest -j) do not race for the same display
-    std::string server = std::to_string(100 + ::getpid() % 700);
-    // a fresh config directory: the window's imgui.ini and recent files stay out of the user's
-    std::string config = lodtest::temp_dir();
-    return lodtest::run("cd " + cwd + " && XDG_CONFIG_HOME=" + config + " timeout 120 xvfb-run -a -n " + server +
-                        " -s '-screen 0 1280x800x24' " + std::string(LODVIEW_BINARY) + " " + args +
-                        " --screenshot-after 3 --out " + png);
-}
-
-} // namespace
+using namespace viewertest;
 
 TEST(Window, CompareViewportsShowTheChosenMethods) {
     if (!have_xvfb()) GTEST_SKIP() << "xvfb-run missing (bootstrap installs it)";
@@ -349,53 +143,6 @@ TEST(Window, FieldModeHasItsOwnControlsAndStats) {
     EXPECT_GT(drawn[0] / 5804, 30);
 }
 
-TEST(Viewer, UpAxisTurnsAZUpScanUpright) {
-    // --up z turns a +z-up scan upright. The bundled assets are all +y up, so the
-    // scan is made here: the holed bunny turned so that its +y points along +z.
-    std::string dir = lodtest::temp_dir();
-    lod::Mesh bunny = lod::read_mesh(lodtest::asset("bunny_holes.ply"));
-    for (size_t i = 0; i < bunny.vertex_count(); ++i) {
-        float y = bunny.positions[3 * i + 1], z = bunny.positions[3 * i + 2];
-        bunny.positions[3 * i + 1] = -z; // (x, y, z) -> (x, -z, y): +y becomes +z
-        bunny.positions[3 * i + 2] = y;
-    }
-    lod::write_mesh(dir + "/zup.off", bunny);
-    auto shot = [&](const std::string& mesh, const char* up, const std::string& png) {
-        auto r = lodtest::run(lodview() + " --headless --mesh " + mesh + " --size 240x240 --view right --up " + up +
-                              " --out " + png);
-        EXPECT_EQ(r.exit_code, 0) << r.err;
-        return load(png);
-    };
-    Picture original = shot(lodtest::asset("bunny_holes.ply"), "y", dir + "/original.png");
-    Picture upright = shot(dir + "/zup.off", "z", dir + "/upright.png");
-    Picture lying = shot(dir + "/zup.off", "y", dir + "/lying.png");
-    ASSERT_TRUE(original.ok() && upright.ok() && lying.ok());
-    EXPECT_GT(iou(original, upright), 0.97); // the same picture as the +y original
-    EXPECT_LT(iou(original, lying), 0.8);    // without --up z it lies on its back
-    EXPECT_EQ(lodtest::run(lodview() + " --headless --mesh " + lodtest::asset("bunny_holes.ply") + " --up x --out " +
-                           dir + "/x.png")
-                  .exit_code,
-              2);
-}
-
-TEST(Viewer, FieldCullsWhatIsOffScreenAndNothingElse) {
-    // instances outside the view frustum are neither replayed nor drawn; the picture
-    // (its covered pixels) is the same
-    auto field = [&](const char* cull) {
-        return lodtest::run(lodview() + " --headless --mesh " + lodtest::asset("cow.off") +
-                            " --scene field --auto-lod on --frames 2 --size 320x240 --json --cull " + cull);
-    };
-    auto on = field("on"), off = field("off");
-    ASSERT_EQ(on.exit_code, 0) << on.err;
-    ASSERT_EQ(off.exit_code, 0) << off.err;
-    auto number = json_number;
-    EXPECT_GT(number(on.out, "culled_instances"), 10) << on.out;
-    EXPECT_EQ(number(off.out, "culled_instances"), 0) << off.out;
-    EXPECT_LT(number(on.out, "triangles_drawn"), 0.8 * number(off.out, "triangles_drawn"));
-    EXPECT_EQ(number(on.out, "covered_pixels"), number(off.out, "covered_pixels"));
-    EXPECT_GT(number(on.out, "covered_pixels"), 1000);
-}
-
 TEST(Window, RemembersRecentFilesInItsConfigDirectory) {
     // a recent-files list, kept beside imgui.ini in $XDG_CONFIG_HOME/lodlab
     if (!have_xvfb()) GTEST_SKIP() << "xvfb-run missing (bootstrap installs it)";
@@ -441,60 +188,6 @@ TEST(Window, OpenThroughThePathBoxKeepsTheOldMeshOnAnError) {
     EXPECT_EQ(json["viewports"][0]["level"], 943) << json; // 50 % of its 1887 vertices
 }
 
-TEST(Viewer, FieldBudgetAndReferenceComparison) {
-    // --budget caps the triangles of a frame; --reference compares the frame with
-    // every instance at full resolution (identical frames: nothing differs)
-    auto field = [](const std::string& args) { return cow_field("--reference " + args); };
-    auto number = json_number;
-    std::string full = field("--auto-lod off");
-    EXPECT_EQ(number(full, "differing_pixels_fraction"), 0.0) << full;
-    std::string budget = field("--auto-lod on --budget 30000");
-    EXPECT_LE(number(budget, "triangles_drawn"), 30000) << budget;
-    EXPECT_GT(number(budget, "triangles_drawn"), 20000) << budget; // the smallest tau that fits
-    EXPECT_GT(number(budget, "tau_used"), 1.0) << budget;
-    double differ = number(budget, "differing_pixels_fraction");
-    EXPECT_GT(differ, 0.0) << budget;
-    EXPECT_LT(differ, 1.0) << budget;
-    std::string tau = field("--auto-lod on");
-    EXPECT_GT(number(tau, "triangles_drawn"), number(budget, "triangles_drawn"));
-    EXPECT_LT(number(tau, "differing_pixels_fraction"), differ);
-}
-
-TEST(Viewer, FieldMeasuredErrorSupersamplingAndDifferenceImage) {
-    // the measured error lets automatic LOD draw fewer triangles than the estimate
-    // at the same tau; --supersample compares filtered frames; --reference with --out writes
-    // where the frames differ
-    std::string dir = lodtest::temp_dir();
-    auto field = [](const std::string& args) { return cow_field("--auto-lod on " + args); };
-    auto number = json_number;
-    std::string estimate = field("--lod-error estimate");
-    std::string measured = field("--reference --out " + dir + "/m.png");
-    std::string mean = field("--lod-error mean");
-    EXPECT_EQ(parse(estimate)["measured"], false) << estimate;
-    EXPECT_EQ(parse(measured)["measured"], true) << measured;
-    EXPECT_EQ(parse(measured)["lod_error"], "measured") << measured;
-    EXPECT_LT(number(measured, "triangles_drawn"), 0.8 * number(estimate, "triangles_drawn")) << measured << estimate;
-    EXPECT_LT(number(mean, "triangles_drawn"), number(measured, "triangles_drawn")) << mean;
-    Picture diff = load(dir + "/m.diff.png");
-    ASSERT_TRUE(diff.ok());
-    EXPECT_EQ(diff.w, 320);
-    size_t red = 0; // the differing pixels, pure red
-    for (size_t i = 0; i < diff.rgb.size(); i += 3)
-        red += diff.rgb[i] == 255 && diff.rgb[i + 1] == 0 && diff.rgb[i + 2] == 0;
-    double covered = number(measured, "covered_pixels"), fraction = number(measured, "differing_pixels_fraction");
-    EXPECT_GT(fraction, 0.0);
-    EXPECT_NEAR(double(red), fraction * covered, 0.02 * covered + 2) << measured;
-    // supersampled: the same levels (chosen for the display's pixels), nearly the same coverage
-    std::string ss = field("--supersample 3 --reference");
-    EXPECT_EQ(number(ss, "supersample"), 3.0);
-    EXPECT_EQ(number(ss, "triangles_drawn"), number(measured, "triangles_drawn")) << ss;
-    EXPECT_NEAR(number(ss, "covered_pixels"), covered, 0.05 * covered) << ss;
-    EXPECT_GE(number(ss, "differing_pixels_fraction"), 0.0);
-    auto bad = lodtest::run(lodview() + " --headless --mesh " + lodtest::asset("cow.off") +
-                            " --scene field --lod-error max --frames 1");
-    EXPECT_EQ(bad.exit_code, 2) << bad.err;
-}
-
 TEST(Window, ClickingTheSliderChangesTheFaceCount) {
     // the percentage slider, clicked through the real input path, sets the level
     if (!have_xvfb()) GTEST_SKIP() << "xvfb-run missing (bootstrap installs it)";
@@ -535,7 +228,6 @@ TEST(Window, FieldUsesTheMeasuredErrorAndSaysWhenASequenceHasNone) {
 // ===========================================================================================
 // The window as a user meets it: quitting, the title, the keys users bring, typing and clicks
 // ===========================================================================================
-
 TEST(Window, EventsNeedADisplay) {
     // a script drives a window: without a display it is refused, not run as a headless capture
     std::string dir = lodtest::temp_dir();
@@ -702,26 +394,6 @@ TEST(Window, ReadingAFileKeepsTheWindowDrawing) {
     EXPECT_NE(json["status"].get<std::string>().find("missing.obj: cannot open"), std::string::npos) << json;
 }
 
-namespace {
-
-// The 3D view's centre in window pixels, from a capture's sidecar ("view": x, y, width, height).
-std::array<int, 2> view_centre(const Json& json) {
-    const Json& v = json.at("view");
-    return {v[0].get<int>() + v[2].get<int>() / 2, v[1].get<int>() + v[3].get<int>() / 2};
-}
-
-// A left drag from (x0, y) to (x1, y) in `steps` moves, one event a frame from `frame` on.
-std::string drag(int frame, int x0, int x1, int y, int steps) {
-    std::string s = std::to_string(frame) + " move " + std::to_string(x0) + " " + std::to_string(y) + "\n" +
-                    std::to_string(frame + 1) + " button left press\n";
-    for (int i = 1; i <= steps; ++i)
-        s += std::to_string(frame + 1 + i) + " move " + std::to_string(x0 + (x1 - x0) * i / steps) + " " +
-             std::to_string(y) + "\n";
-    return s + std::to_string(frame + 2 + steps) + " button left release\n";
-}
-
-} // namespace
-
 TEST(Window, TrackballRollsWhereTheTurntableStaysLevel) {
     // the same drag along the top of the view: the turntable only yaws (its right axis stays
     // level), Shoemake's arcball near its rim also rolls the view
@@ -783,30 +455,6 @@ TEST(Window, DoubleClickSetsThePivotOnTheSurface) {
     EXPECT_NE(missed.at("status").get<std::string>().find("no surface"), std::string::npos) << missed;
     EXPECT_EQ(missed["camera"]["target"], cam0["target"]);
 }
-
-namespace {
-
-// Pixels whose colour is within `tolerance` of `rgb` on every channel.
-size_t pixels_near(const Picture& p, int r, int g, int b, int tolerance) {
-    size_t n = 0;
-    for (size_t i = 0; i + 2 < p.rgb.size(); i += 3)
-        n += std::abs(p.rgb[i] - r) <= tolerance && std::abs(p.rgb[i + 1] - g) <= tolerance &&
-             std::abs(p.rgb[i + 2] - b) <= tolerance;
-    return n;
-}
-
-// Pixels where one channel leads the other two by `margin`: 0 red, 2 blue.
-size_t dominant(const Picture& p, int channel, int margin) {
-    size_t n = 0;
-    for (size_t i = 0; i + 2 < p.rgb.size(); i += 3) {
-        int c = p.rgb[i + size_t(channel)], a = p.rgb[i + size_t((channel + 1) % 3)],
-            b = p.rgb[i + size_t((channel + 2) % 3)];
-        n += c > a + margin && c > b + margin;
-    }
-    return n;
-}
-
-} // namespace
 
 TEST(Window, ErrorMapColoursByTheDistanceToTheOriginal) {
     if (!have_xvfb()) GTEST_SKIP() << "xvfb-run missing (bootstrap installs it)";
