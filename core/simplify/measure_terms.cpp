@@ -89,20 +89,86 @@ template <TermFn Term> double fan_sum(const FanEntry* f, const FanEntry* end, Su
 
 #define LODLAB_TERM(fn) fn, &fan_sum<fn>
 
-// In Measure id order.
+// One row a measure, in Measure id order: what it is called and where it comes from
+// (MeasureInfo), then its term. Table 1 of the paper gives DCLOD 1, TCLOD 15, VolLOD 16000,
+// PVLOD 2; it gives no ratio for the three older measures or QSlim: 1 is our choice (use
+// --ratios auto to balance). Adding a measure: its enum id in lodlab/measures.h, its function
+// above, its row here.
 const MeasureTerm kMeasureTerms[] = {
-    {Measure::DCLOD, LODLAB_TERM(dclod), false, kNeedsEdgeLengths},
-    {Measure::TCLOD, LODLAB_TERM(tclod), false, 0},
-    {Measure::VolLOD, LODLAB_TERM(vollod), false, 0},
-    {Measure::PVLOD, LODLAB_TERM(pvlod), true, 0},
-    {Measure::FMLOD, LODLAB_TERM(fmlod), false, kNeedsEdgeLengths},
-    {Measure::MELOD, LODLAB_TERM(melod), false, 0},
-    {Measure::FMSLOD, LODLAB_TERM(fmslod), false, 0},
-    {Measure::QEM, nullptr, nullptr, false, 0}, // Garland & Heckbert's quadric: see CostModel::costs
-    {Measure::DCLODPrinted, LODLAB_TERM(dclod_printed), false, 0},
-    {Measure::TCLODPrinted, LODLAB_TERM(tclod_printed), false, 0},
-    {Measure::PVLODTheta, LODLAB_TERM(pvlod_theta), false, 0},
-    {Measure::PVLODCorner, LODLAB_TERM(pvlod_corner), false, kNeedsCornerAngle},
+    {Measure::DCLOD,
+     {"dclod", "DCLOD", "Ng & Wong Eq. 1 (Centre), Eq. 2 (Boundary)",
+      "sum theta_k (0.5(|u1|+|u2|) + |u3|): the prose, 'average length of the triangle plus the edge'", false, 1.0,
+      Measure::DCLOD},
+     LODLAB_TERM(dclod),
+     false,
+     kNeedsEdgeLengths},
+    {Measure::TCLOD,
+     {"tclod", "TCLOD", "Ng & Wong Eq. 3 (Centre), Eq. 4 (Boundary)",
+      "sum theta_k |v - c'_k|, c'_k the centroid of the base triangle (w+a+b)/3 (Fig. 6)", false, 15.0, Measure::TCLOD},
+     LODLAB_TERM(tclod),
+     false,
+     0},
+    {Measure::VolLOD,
+     {"vollod", "VolLOD", "Ng & Wong Eq. 5 (Centre), Eq. 6 (Boundary)",
+      "sum theta_k |((w-a) x (b-a)) . (v-a)| (6 x the tetrahedron's volume)", false, 16000.0, Measure::VolLOD},
+     LODLAB_TERM(vollod),
+     false,
+     0},
+    {Measure::PVLOD,
+     {"pvlod", "PVLOD", "Ng & Wong Eq. 7 (Centre), Eq. 8 (Boundary)",
+      "C(phi_v/2) sum d_k, phi_v Low & Tan's largest angle between two edges at v", false, 2.0, Measure::PVLOD},
+     LODLAB_TERM(pvlod),
+     true,
+     0},
+    {Measure::FMLOD,
+     {"fmlod", "FMLOD (reconstruction)", "Hussain et al. 2003a, reconstructed",
+      "sum theta_k (L_k + L'_k)/2, L the mean edge length", true, 1.0, Measure::FMLOD},
+     LODLAB_TERM(fmlod),
+     false,
+     kNeedsEdgeLengths},
+    {Measure::MELOD,
+     {"melod", "MELOD (reconstruction)", "Hussain et al. 2004, reconstructed", "sum theta_k (A_k + A'_k)/2", true, 1.0,
+      Measure::MELOD},
+     LODLAB_TERM(melod),
+     false,
+     0},
+    {Measure::FMSLOD,
+     {"fmslod", "FMSLOD (reconstruction)", "Hussain et al. 2003b, reconstructed", "sum theta_k A'_k", true, 1.0,
+      Measure::FMSLOD},
+     LODLAB_TERM(fmslod),
+     false,
+     0},
+    {Measure::QEM,
+     {"qem", "QEM (QSlim)", "Garland & Heckbert 1997", "quadric error, full edge collapse, optimal placement", false,
+      1.0, Measure::QEM},
+     nullptr,
+     nullptr,
+     false,
+     0}, // Garland & Heckbert's quadric: see CostModel::costs
+    {Measure::DCLODPrinted,
+     {"dclod-printed", "DCLOD (printed)", "Ng & Wong Eq. 1 as printed",
+      "sum theta_k |0.5(u1+u2) + u3| = |w - (a+b)/2|: v drops out", false, 1.0, Measure::DCLOD},
+     LODLAB_TERM(dclod_printed),
+     false,
+     0},
+    {Measure::TCLODPrinted,
+     {"tclod-printed", "TCLOD (printed)", "Ng & Wong Eq. 3 as printed", "sum theta_k |v - (v+a+b)/3|", false, 15.0,
+      Measure::TCLOD},
+     LODLAB_TERM(tclod_printed),
+     false,
+     0},
+    {Measure::PVLODTheta,
+     {"pvlod-theta", "PVLOD (theta)", "Ng & Wong Eq. 7, theta of Eq. 1",
+      "sum d_k C(theta_k/2), theta_k = 1 - n_k . n'_k", false, 2.0, Measure::PVLOD},
+     LODLAB_TERM(pvlod_theta),
+     false,
+     0},
+    {Measure::PVLODCorner,
+     {"pvlod-corner", "PVLOD (corner)", "Ng & Wong Eq. 7, corner angle",
+      "sum d_k C(alpha_k/2), alpha_k the angle of T_k at v", false, 2.0, Measure::PVLOD},
+     LODLAB_TERM(pvlod_corner),
+     false,
+     kNeedsCornerAngle},
 };
 #undef LODLAB_TERM
 static_assert(sizeof(kMeasureTerms) / sizeof(kMeasureTerms[0]) == kMeasureCount, "a term for every measure");
@@ -110,6 +176,12 @@ static_assert(sizeof(kMeasureTerms) / sizeof(kMeasureTerms[0]) == kMeasureCount,
 } // namespace
 
 const MeasureTerm& measure_term(Measure m) { return kMeasureTerms[int(m)]; }
+
+} // namespace detail
+
+const MeasureInfo& measure_info(Measure m) { return detail::kMeasureTerms[int(m)].info; }
+
+namespace detail {
 
 void CostModel::init(const std::array<double, kMeasureCount>& weights, const std::vector<Quadric>* quadrics) {
     weight_ = weights;

@@ -53,6 +53,7 @@ enum TermNeeds : uint8_t {
 
 struct MeasureTerm {
     Measure measure;
+    MeasureInfo info;       ///< what measure_info() returns
     TermFn term;            ///< null for QEM (a quadric, not a sum over the fan)
     FanSumFn fan_sum;       ///< sum over the survivors of `term`; null for QEM
     bool silhouette_weight; ///< the sum is multiplied by C(phi_v / 2) (PVLOD, Eq. 7)

@@ -7,47 +7,15 @@
 
 namespace lod {
 
-namespace {
-// Table 1 of the paper gives DCLOD 1, TCLOD 15, VolLOD 16000, PVLOD 2. The paper gives no
-// ratio for the three older measures or QSlim: 1 is our choice (use --ratios auto to balance).
-// The formulas themselves are in measure_terms.cpp, beside their equation numbers.
-const MeasureInfo kInfo[kMeasureCount] = {
-    {"dclod", "DCLOD", "Ng & Wong Eq. 1 (Centre), Eq. 2 (Boundary)",
-     "sum theta_k (0.5(|u1|+|u2|) + |u3|): the prose, 'average length of the triangle plus the edge'", false, 1.0,
-     Measure::DCLOD},
-    {"tclod", "TCLOD", "Ng & Wong Eq. 3 (Centre), Eq. 4 (Boundary)",
-     "sum theta_k |v - c'_k|, c'_k the centroid of the base triangle (w+a+b)/3 (Fig. 6)", false, 15.0, Measure::TCLOD},
-    {"vollod", "VolLOD", "Ng & Wong Eq. 5 (Centre), Eq. 6 (Boundary)",
-     "sum theta_k |((w-a) x (b-a)) . (v-a)| (6 x the tetrahedron's volume)", false, 16000.0, Measure::VolLOD},
-    {"pvlod", "PVLOD", "Ng & Wong Eq. 7 (Centre), Eq. 8 (Boundary)",
-     "C(phi_v/2) sum d_k, phi_v Low & Tan's largest angle between two edges at v", false, 2.0, Measure::PVLOD},
-    {"fmlod", "FMLOD (reconstruction)", "Hussain et al. 2003a, reconstructed",
-     "sum theta_k (L_k + L'_k)/2, L the mean edge length", true, 1.0, Measure::FMLOD},
-    {"melod", "MELOD (reconstruction)", "Hussain et al. 2004, reconstructed", "sum theta_k (A_k + A'_k)/2", true, 1.0,
-     Measure::MELOD},
-    {"fmslod", "FMSLOD (reconstruction)", "Hussain et al. 2003b, reconstructed", "sum theta_k A'_k", true, 1.0,
-     Measure::FMSLOD},
-    {"qem", "QEM (QSlim)", "Garland & Heckbert 1997", "quadric error, full edge collapse, optimal placement", false,
-     1.0, Measure::QEM},
-    {"dclod-printed", "DCLOD (printed)", "Ng & Wong Eq. 1 as printed",
-     "sum theta_k |0.5(u1+u2) + u3| = |w - (a+b)/2|: v drops out", false, 1.0, Measure::DCLOD},
-    {"tclod-printed", "TCLOD (printed)", "Ng & Wong Eq. 3 as printed", "sum theta_k |v - (v+a+b)/3|", false, 15.0,
-     Measure::TCLOD},
-    {"pvlod-theta", "PVLOD (theta)", "Ng & Wong Eq. 7, theta of Eq. 1",
-     "sum d_k C(theta_k/2), theta_k = 1 - n_k . n'_k", false, 2.0, Measure::PVLOD},
-    {"pvlod-corner", "PVLOD (corner)", "Ng & Wong Eq. 7, corner angle",
-     "sum d_k C(alpha_k/2), alpha_k the angle of T_k at v", false, 2.0, Measure::PVLOD},
-};
-} // namespace
-
-const MeasureInfo& measure_info(Measure m) { return kInfo[int(m)]; }
+// The measures' names, sources, readings and ratios are in their table, one row each beside the
+// formula: simplify/measure_terms.cpp (measure_info() is defined there).
 
 bool parse_measure(const std::string& name, Measure* out) {
     std::string lower;
     for (char c : name)
         lower.push_back(char(std::tolower((unsigned char)c)));
     for (int i = 0; i < kMeasureCount; ++i)
-        if (lower == kInfo[i].name) {
+        if (lower == measure_info(Measure(i)).name) {
             *out = Measure(i);
             return true;
         }
@@ -56,8 +24,8 @@ bool parse_measure(const std::string& name, Measure* out) {
 
 std::string measure_names() {
     std::string names;
-    for (const MeasureInfo& i : kInfo)
-        names += std::string(names.empty() ? "" : " ") + i.name;
+    for (int i = 0; i < kMeasureCount; ++i)
+        names += std::string(names.empty() ? "" : " ") + measure_info(Measure(i)).name;
     return names;
 }
 
@@ -184,14 +152,14 @@ bool MethodDescriptor::is_pure_qem() const {
 std::string MethodDescriptor::name() const {
     Measure m = Measure::DCLOD;
     if (fastest) return "fastest";
-    if (is_single(&m)) return kInfo[int(m)].name;
+    if (is_single(&m)) return measure_info(m).name;
     std::string s = "blend(";
     auto p = normalized_weights();
     bool first = true;
     for (int i = 0; i < kMeasureCount; ++i) {
         if (p[i] <= 0) continue;
         char buf[64];
-        std::snprintf(buf, sizeof buf, "%s%s=%.6g", first ? "" : ",", kInfo[i].name, p[i]);
+        std::snprintf(buf, sizeof buf, "%s%s=%.6g", first ? "" : ",", measure_info(Measure(i)).name, p[i]);
         s += buf;
         first = false;
     }

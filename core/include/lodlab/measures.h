@@ -26,8 +26,10 @@ enum class Measure : uint8_t {
     TCLODPrinted, // Eq. 3 with the printed centroid
     PVLODTheta,   // Eq. 7 with theta_k of Eq. 1
     PVLODCorner,  // Eq. 7 with the fan's corner angle at v
+    Count         // not a measure: how many there are (a new measure goes above, its row in
+                  // simplify/measure_terms.cpp's table)
 };
-constexpr int kMeasureCount = 12;
+constexpr int kMeasureCount = int(Measure::Count);
 /// Measures 0 .. kCanonicalMeasureCount-1 are what `--methods all` and the bench sweep mean.
 constexpr int kCanonicalMeasureCount = 8;
 
