@@ -99,14 +99,23 @@ TEST(ReachBound, CountsEveryPieceALoneVertexAndTheLockedOnes) {
 }
 
 TEST(ReachBound, LockedVerticesSetTheFloorOfTheirPiece) {
-    // bunny_holes: one piece with 166 vertices locked (non-manifold), so at most 1721 of 1887 go
-    Mesh holes = read_mesh(lodtest::asset("bunny_holes.ply"));
+    // bunny_holes with its 69 stray back faces dropped (the paper's filter): one piece with 166
+    // vertices locked (non-manifold), so at most 1721 of 1887 go
+    FilterOptions paper;
+    paper.keep_double_sided = false;
+    Mesh holes = read_mesh(lodtest::asset("bunny_holes.ply"), nullptr, paper);
     Classification c = classify_vertices(holes);
     ReachBound b = reach_bound(holes, c);
     EXPECT_EQ(b.pieces, 1u);
     EXPECT_EQ(b.floor_vertices, c.locked_count);
     EXPECT_EQ(c.locked_count, 166u);
     EXPECT_LT(b.max_percent, 95.0);
+    // kept (the default), they are shells of their own, each with a floor of its own
+    Mesh kept = read_mesh(lodtest::asset("bunny_holes.ply"));
+    Classification ck = classify_vertices(kept);
+    ReachBound bk = reach_bound(kept, ck);
+    EXPECT_GT(bk.pieces, 1u);
+    EXPECT_GT(bk.floor_vertices, b.floor_vertices);
 }
 
 // The bound holds for every method on meshes that stop early, and a closed mesh reaches it.

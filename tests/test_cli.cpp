@@ -57,12 +57,21 @@ TEST(Cli, InfoGivesTheReachBound) {
     EXPECT_NE(i.out.find("reach bound   : at most 89.8 % of the vertices can go (18 pieces, 74 vertices must stay)"),
               std::string::npos)
         << i.out;
-    auto j = lodtest::run(lodtest::lodlab() + " info --json " + asset("bunny_holes.ply"));
+    // the scan's stray back faces dropped, as the paper's filter does
+    auto j = lodtest::run(lodtest::lodlab() + " info --json --double-sided drop " + asset("bunny_holes.ply"));
     ASSERT_EQ(j.exit_code, 0) << j.err;
     nlohmann::json json = nlohmann::json::parse(j.out);
     EXPECT_EQ(json["pieces"], 1) << j.out;
     EXPECT_EQ(json["floor_vertices"], 166) << j.out;
     EXPECT_NEAR(json.at("max_reach_percent").get<double>(), 91.2, 0.05) << j.out;
+    // kept (the default): counted, and said on stderr
+    auto k = lodtest::run(lodtest::lodlab() + " info --json " + asset("bunny_holes.ply"));
+    ASSERT_EQ(k.exit_code, 0) << k.err;
+    nlohmann::json kept = nlohmann::json::parse(k.out);
+    EXPECT_EQ(kept["filter"]["double_sided_triangles"], 69) << k.out;
+    EXPECT_NE(k.err.find("bunny_holes.ply: warning: 69 triangles are the back of double-sided geometry"),
+              std::string::npos)
+        << k.err;
 }
 
 TEST(Cli, BuildExtractInfo) {

@@ -112,18 +112,61 @@ TEST(Io, PlyAsciiAndBinaryBothEndians) {
 
 TEST(Io, NoiseFilterCountsEverything) {
     // v5 is standalone, v4 repeats v0's position (welded), a line, a 2-vertex face, a
-    // degenerate (repeated index), a zero-area (collinear) and a duplicate triangle.
+    // degenerate (repeated index), a zero-area (collinear) triangle, a duplicate (2 3 1: the
+    // first triangle turned, wound the same way) and a back face (3 2 1: wound the other way).
     std::string obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nv 0 0 0\nv 5 5 5\nv 2 0 0\n"
-                      "f 1 2 3\nf 2 4 3\nl 1 2\nf 1 2\nf 1 1 2\nf 1 2 7\nf 3 2 1\nf 5 2 4\n";
+                      "f 1 2 3\nf 2 4 3\nl 1 2\nf 1 2\nf 1 1 2\nf 1 2 7\nf 2 3 1\nf 3 2 1\nf 5 2 4\n";
     FilterReport r;
     Mesh m = filter_mesh(parse_raw_mesh(obj, "obj", "n.obj"), "n.obj", &r);
-    EXPECT_EQ(m.triangle_count(), 3u); // (1,2,3), (2,4,3), (5->1,2,4)
+    // (1,2,3), (2,4,3), (5->1,2,4), then the back face on copies of 3, 2, 1
+    EXPECT_EQ(m.triangle_count(), 4u);
     EXPECT_EQ(r.line_count, 2u);
     EXPECT_EQ(r.degenerate_count, 2u);
     EXPECT_EQ(r.duplicate_count, 1u);
+    EXPECT_EQ(r.double_sided_count, 1u);
     EXPECT_EQ(r.welded_vertex_count, 1u);
     EXPECT_EQ(r.standalone_vertex_count, 2u); // v6 (5,5,5) and v7 (only in the collinear triangle)
-    EXPECT_EQ(m.vertex_count(), 4u);
+    EXPECT_EQ(m.vertex_count(), 7u);          // 4 and the back face's own 3
+    // the back face is the last triangle, on vertices no other triangle uses, at the same places
+    const uint32_t* back = &m.indices[9];
+    for (int k = 0; k < 3; ++k)
+        EXPECT_GE(back[k], 4u);
+    EXPECT_EQ(m.positions[3 * back[0] + 1], 1.0f); // v3 = (0, 1, 0) first: its winding kept
+    ASSERT_EQ(r.warnings.size(), 1u);
+    EXPECT_NE(r.warnings[0].find("double-sided"), std::string::npos);
+    // dropped instead, as the paper's filter reads it: a duplicate like any other
+    FilterOptions drop;
+    drop.keep_double_sided = false;
+    Mesh d = filter_mesh(parse_raw_mesh(obj, "obj", "n.obj"), "n.obj", &r, drop);
+    EXPECT_EQ(d.triangle_count(), 3u);
+    EXPECT_EQ(d.vertex_count(), 4u);
+    EXPECT_EQ(r.duplicate_count, 2u);
+    EXPECT_EQ(r.double_sided_count, 0u);
+    EXPECT_TRUE(r.warnings.empty());
+}
+
+// A double-sided sheet (each triangle twice, wound both ways) keeps both sides as two shells;
+// each simplifies as the surface it is.
+TEST(Io, DoubleSidedSheetKeepsBothSides) {
+    Mesh front = lodtest::grid(8, 0.1f);
+    RawMesh raw;
+    raw.positions = front.positions;
+    raw.face_offsets.push_back(0);
+    for (int side = 0; side < 2; ++side)
+        for (size_t t = 0; t < front.triangle_count(); ++t) {
+            const uint32_t* c = &front.indices[3 * t];
+            if (side == 0)
+                raw.face_indices.insert(raw.face_indices.end(), {c[0], c[1], c[2]});
+            else
+                raw.face_indices.insert(raw.face_indices.end(), {c[0], c[2], c[1]});
+            raw.face_offsets.push_back(uint32_t(raw.face_indices.size()));
+        }
+    FilterReport r;
+    Mesh m = filter_mesh(raw, "sheet", &r);
+    EXPECT_EQ(m.triangle_count(), 2 * front.triangle_count());
+    EXPECT_EQ(m.vertex_count(), 2 * front.vertex_count());
+    EXPECT_EQ(r.double_sided_count, front.triangle_count());
+    EXPECT_EQ(r.duplicate_count, 0u);
 }
 
 TEST(Io, BadInputIsOneLineNamingTheFile) {

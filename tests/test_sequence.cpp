@@ -115,6 +115,23 @@ TEST(Sequence, LevelForPercentAndFaces) {
     EXPECT_EQ(b.seq.level_for_faces(1000000), 0u);
 }
 
+// The count of back faces kept travels in an optional section of its own, present only when
+// there are any: a mesh without them gives the bytes it gave before the section existed.
+TEST(LodSeq, DoubleSidedCountRoundTripsInAnOptionalSection) {
+    LodFile f;
+    f.base = read_mesh(asset("bunny_holes.ply"), &f.filter); // 69 stray back faces, kept
+    f.source_name = "bunny_holes.ply";
+    SimplifyOptions o;
+    o.method = MethodDescriptor::single(Measure::PVLOD);
+    f.sequences.push_back(build_sequence(f.base, o));
+    ASSERT_EQ(f.filter.double_sided_count, 69u);
+    std::string bytes = encode_lodseq(f);
+    EXPECT_NE(bytes.find("dbls"), std::string::npos);
+    EXPECT_EQ(decode_lodseq(bytes, "x.lodseq").filter.double_sided_count, 69u);
+    f.filter.double_sided_count = 0;
+    EXPECT_EQ(encode_lodseq(f).find("dbls"), std::string::npos);
+}
+
 TEST(LodSeq, RoundTripsAndRefusesDamage) {
     LodFile f;
     f.base = read_mesh(asset("spider.obj"), &f.filter);

@@ -496,3 +496,15 @@ TEST(Window, OriginalOverlayDrawsTheFullResolutionEdges) {
     size_t over = pixels_near(load(dir + "/over.png"), 89, 191, 255, 12);
     EXPECT_GT(over, plain + 2000) << plain << " " << over;
 }
+
+TEST(Window, StatusKeepsTheReadersWarnings) {
+    // bunny_holes has stray back faces: kept, and the status line says so once the builds end
+    if (!have_xvfb()) GTEST_SKIP() << "xvfb-run missing (bootstrap installs it)";
+    std::string dir = lodtest::temp_dir();
+    auto r = window(lodtest::asset("bunny_holes.ply") + " --up z", dir + "/w.png");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    Json json = read_json(dir + "/w.json");
+    EXPECT_NE(json.at("status").get<std::string>().find("warning: 69 triangles are the back of double-sided"),
+              std::string::npos)
+        << json;
+}

@@ -56,6 +56,17 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// The bench reproduces the paper: its noise filter drops a triangle on the same vertices as an
+// earlier one whichever way it is wound (lodlab's reading since 0.1). The commands keep such a
+// back face as a shell of its own by default; of the bench's meshes only bunny_holes has any
+// (73), in the fold table.
+lod::FilterOptions paper_filter() {
+    lod::FilterOptions o;
+    o.keep_double_sided = false;
+    return o;
+}
+const lod::FilterOptions kPaperFilter = paper_filter();
+
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 std::string stem(const std::string& path) {
@@ -1167,7 +1178,7 @@ int main(int argc, char** argv) {
             std::vector<std::pair<std::string, Mesh>> loaded, all_loaded;
             for (const std::string& m : meshes) {
                 std::fprintf(stderr, "sweep: %s\n", m.c_str());
-                Mesh mesh = read_mesh(m);
+                Mesh mesh = read_mesh(m, nullptr, kPaperFilter);
                 std::vector<Row> r = sweep(m, mesh, percents, metro_samples);
                 rows.insert(rows.end(), r.begin(), r.end());
                 if (kPaperOrder.count(stem(m))) loaded.emplace_back(stem(m), mesh);
@@ -1202,9 +1213,9 @@ int main(int argc, char** argv) {
             std::fprintf(stderr, "folded area\n");
             std::vector<std::pair<std::string, Mesh>> fold_meshes;
             for (const char* extra : {"bunny_holes.ply", "spider.obj"})
-                fold_meshes.emplace_back(stem(extra), read_mesh(root + "/assets/" + extra));
+                fold_meshes.emplace_back(stem(extra), read_mesh(root + "/assets/" + extra, nullptr, kPaperFilter));
             for (const std::string& m : meshes)
-                fold_meshes.emplace_back(stem(m), read_mesh(m));
+                fold_meshes.emplace_back(stem(m), read_mesh(m, nullptr, kPaperFilter));
             std::string folds = folds_table(fold_meshes, metro_samples);
             write_file_atomic(out + "/folds.md", folds);
             report += "## Folded area\n\n" + folds + "\n";
@@ -1214,7 +1225,7 @@ int main(int argc, char** argv) {
                 std::fprintf(stderr, "%s: missing (scripts/fetch-meshes.sh fetches it)\n", bunny_path.c_str());
                 return 1;
             }
-            Mesh bunny = read_mesh(bunny_path);
+            Mesh bunny = read_mesh(bunny_path, nullptr, kPaperFilter);
             if (!no_speed) {
                 Mesh million = subdivide(bunny, 4);
                 std::string table = speed_benchmarks(bunny, million, repetitions, filter);
@@ -1232,7 +1243,7 @@ int main(int argc, char** argv) {
             std::fprintf(stderr, "measured error per level\n");
             std::vector<std::pair<std::string, Mesh>> lod_meshes;
             for (const char* m : {"cow.off", "stanford_bunny.obj"})
-                lod_meshes.emplace_back(stem(m), read_mesh(root + "/assets/" + m));
+                lod_meshes.emplace_back(stem(m), read_mesh(root + "/assets/" + m, nullptr, kPaperFilter));
             std::string table = level_error_table(lod_meshes);
             write_file_atomic(out + "/level_error.md", table);
             report += "## Measured error per level\n\n" + table + "\n";

@@ -31,6 +31,7 @@ struct BuildArgs {
     std::vector<std::string> blends;
     std::string ratios = "paper";
     LegalityArgs legality;
+    InputArgs input_args;
     unsigned threads = 0;
     size_t measure_samples = LevelErrorOptions{}.samples;
     bool json = false;
@@ -54,7 +55,7 @@ int run_build(const BuildArgs& a) {
 
     LodFile file;
     file.source_name = a.input;
-    file.base = read_mesh(a.input, &file.filter);
+    file.base = read_input(a.input, a.input_args, &file.filter);
     // the methods are built concurrently, one thread per method from start to end,
     // so each sequence is exactly what a serial build gives. The slow ones (pure QEM, blends)
     // start first so that the threads run out of work together.
@@ -151,6 +152,7 @@ void add_build_command(CLI::App& app, Command* run) {
     cmd->add_option("--blend", a->blends, "Add a blended sequence (repeatable), e.g. pvlod=95,vollod=60");
     cmd->add_option("--ratios", a->ratios, "Ratios for blends: paper or auto")->check(CLI::IsMember({"paper", "auto"}));
     add_legality_options(cmd, a->legality);
+    add_input_options(cmd, a->input_args);
     cmd->add_option("--threads", a->threads, "Methods built at once (default: the hardware's threads)")
         ->check(CLI::Range(1, 1024));
     cmd->add_option("--measure-samples", a->measure_samples,

@@ -3,6 +3,7 @@
 
 #include "cli_main.h"
 #include "lodlab/measures.h"
+#include "lodlab/mesh.h"
 #include "lodlab/simplify.h"
 
 #include <CLI/CLI.hpp>
@@ -62,5 +63,19 @@ struct LegalityArgs {
 };
 /// --angle, --max-deviation, --refuse-folds, --fold-budget, --fold-penalty, --schedule.
 void add_legality_options(CLI::App* cmd, LegalityArgs& a);
+
+/// How an input mesh is read: --double-sided keep|drop.
+struct InputArgs {
+    std::string double_sided = "keep";
+    lod::FilterOptions filter() const {
+        lod::FilterOptions o;
+        o.keep_double_sided = double_sided == "keep";
+        return o;
+    }
+};
+void add_input_options(CLI::App* cmd, InputArgs& a);
+/// lod::read_mesh with the filter's options; each warning of the reader and the filter goes to
+/// stderr as "PATH: warning: ...".
+lod::Mesh read_input(const std::string& path, const InputArgs& a = {}, lod::FilterReport* report = nullptr);
 
 } // namespace lodcli

@@ -49,6 +49,22 @@ void print_paper_summary(std::ostream& out, size_t vertices, size_t faces, doubl
     out << "Faces left is : " << faces_left << "\n";
 }
 
+void add_input_options(CLI::App* cmd, InputArgs& a) {
+    cmd->add_option("--double-sided", a.double_sided,
+                    "A triangle on the same vertices as another, wound the other way: keep (default; a shell of "
+                    "its own) or drop (as a duplicate)")
+        ->check(CLI::IsMember({"keep", "drop"}));
+}
+
+lod::Mesh read_input(const std::string& path, const InputArgs& a, lod::FilterReport* report) {
+    lod::FilterReport r;
+    lod::Mesh mesh = lod::read_mesh(path, &r, a.filter());
+    for (const std::string& w : r.warnings)
+        std::fprintf(stderr, "%s: warning: %s\n", path.c_str(), w.c_str());
+    if (report) *report = std::move(r);
+    return mesh;
+}
+
 void add_legality_options(CLI::App* cmd, LegalityArgs& a) {
     cmd->add_option("--angle", a.angle, "Largest legal turn of a triangle normal, degrees (default 90)")
         ->check(CLI::Range(1.0, 180.0));

@@ -24,6 +24,8 @@ void print_filter(const FilterReport& r) {
     std::printf("noise dropped : %zu standalone vertices, %zu welded vertices, %zu lines/points/2-vertex faces,\n"
                 "                %zu degenerate triangles, %zu duplicate triangles\n",
                 r.standalone_vertex_count, r.welded_vertex_count, r.line_count, r.degenerate_count, r.duplicate_count);
+    if (r.double_sided_count)
+        std::printf("double-sided  : %zu back faces kept as a shell of their own\n", r.double_sided_count);
     std::printf("kept          : %zu vertices, %zu triangles\n", r.output_vertex_count, r.output_triangle_count);
 }
 
@@ -37,12 +39,13 @@ JsonValue filter_json(const FilterReport& r) {
         .integer("lines", (long long)r.line_count)
         .integer("degenerate_triangles", (long long)r.degenerate_count)
         .integer("duplicate_triangles", (long long)r.duplicate_count)
+        .integer("double_sided_triangles", (long long)r.double_sided_count)
         .integer("vertices", (long long)r.output_vertex_count)
         .integer("faces", (long long)r.output_triangle_count);
     return j.json();
 }
 
-int run_info(const std::string& path, bool json) {
+int run_info(const std::string& path, bool json, const InputArgs& input) {
     if (is_lodseq_file(path)) {
         LodFile file = read_lodseq(path);
         Classification c = classify_vertices(file.base);
@@ -108,7 +111,7 @@ int run_info(const std::string& path, bool json) {
         return 0;
     }
     FilterReport r;
-    Mesh mesh = read_mesh(path, &r);
+    Mesh mesh = read_input(path, input, &r);
     Classification c = classify_vertices(mesh);
     ReachBound reach = reach_bound(mesh, c);
     double diag = bounding_box_diagonal(mesh.positions.data(), mesh.vertex_count());
@@ -148,12 +151,14 @@ void add_info_command(CLI::App& app, Command* run) {
     struct InfoArgs {
         std::string path;
         bool json = false;
+        InputArgs input;
     };
     auto a = std::make_shared<InfoArgs>();
     CLI::App* cmd = app.add_subcommand("info", "Counts, vertex classes, noise dropped, methods held");
     cmd->add_option("file", a->path, "Mesh or .lodseq")->required();
     cmd->add_flag("--json", a->json, "Print one JSON object");
-    cmd->callback([a, run] { *run = [a] { return run_info(a->path, a->json); }; });
+    add_input_options(cmd, a->input);
+    cmd->callback([a, run] { *run = [a] { return run_info(a->path, a->json, a->input); }; });
 }
 
 } // namespace lodcli

@@ -32,8 +32,8 @@ JsonValue direction_json(const MetroDirection& d) {
 
 int run_metro(const std::string& original_path, const std::string& simplified_path, size_t samples, uint64_t seed,
               bool json) {
-    Mesh original = read_mesh(original_path);
-    Mesh simplified = read_mesh(simplified_path);
+    Mesh original = read_input(original_path);
+    Mesh simplified = read_input(simplified_path);
     MetroOptions options;
     options.samples = samples;
     options.seed = seed;

@@ -25,6 +25,7 @@ struct SimplifyArgs {
     double percent = -1;
     long long faces = -1;
     LegalityArgs legality;
+    InputArgs input_args;
     bool json = false;
 };
 
@@ -34,7 +35,7 @@ int run_simplify(const SimplifyArgs& a) {
     if (a.percent >= 0 && a.faces >= 0) throw UsageError("give --percent or --faces, not both");
     double percent = a.percent < 0 && a.faces < 0 ? 90.0 : a.percent;
     FilterReport report;
-    Mesh mesh = read_mesh(a.input, &report);
+    Mesh mesh = read_input(a.input, a.input_args, &report);
 
     SimplifyOptions options;
     options.method = method;
@@ -99,6 +100,7 @@ void add_simplify_command(CLI::App& app, Command* run) {
         ->check(CLI::Range(0.0, 100.0));
     cmd->add_option("--faces", a->faces, "Stop at this many triangles instead")->check(CLI::NonNegativeNumber);
     add_legality_options(cmd, a->legality);
+    add_input_options(cmd, a->input_args);
     cmd->add_flag("--json", a->json, "Print one JSON object instead of the paper's summary");
     cmd->callback([a, run] { *run = [a] { return run_simplify(*a); }; });
 }

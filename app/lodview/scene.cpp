@@ -11,6 +11,7 @@ namespace lodview {
 void Scene::load(const std::string& path) {
     source = path;
     sequences.clear();
+    warnings.clear();
     if (lod::is_lodseq_file(path)) {
         lod::LodFile file = lod::read_lodseq(path);
         lod::derive_level_errors(&file); // automatic LOD reads the measured error per level
@@ -18,7 +19,9 @@ void Scene::load(const std::string& path) {
         for (auto& s : file.sequences)
             sequences.push_back(std::make_unique<lod::ProgressiveSequence>(std::move(s)));
     } else {
-        base = lod::read_mesh(path);
+        lod::FilterReport report;
+        base = lod::read_mesh(path, &report);
+        warnings = report.warnings;
     }
     classes = lod::classify_vertices(base);
 }

@@ -18,6 +18,8 @@ struct Scene {
     lod::Mesh base;
     lod::Classification classes;
     std::vector<std::unique_ptr<lod::ProgressiveSequence>> sequences;
+    /// What the reader and the noise filter warned of (lod::FilterReport::warnings).
+    std::vector<std::string> warnings;
     /// Measure each sequence built here (level_error.h) for automatic LOD. Sequences read from a
     /// .lodseq keep what the file holds.
     bool measure = false;

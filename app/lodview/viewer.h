@@ -196,6 +196,8 @@ struct Viewer {
         std::snprintf(line, sizeof line, "opened %s (read in %.1f s)", path.c_str(),
                       std::chrono::duration<double>(opened_at - reading_since).count());
         ui.status = line;
+        for (const std::string& w : scene.warnings)
+            ui.status += "; warning: " + w;
         remember(ui.recent, path);
     }
     struct Opened {
@@ -242,6 +244,8 @@ struct Viewer {
                           scene.source.c_str(), scene.sequences.size(), built,
                           std::chrono::duration<double>(std::chrono::steady_clock::now() - opened_at).count());
             ui.status = line;
+            for (const std::string& w : scene.warnings) // kept in view: they concern what is on screen
+                ui.status += "; warning: " + w;
         }
     }
     bool meshes_stale = false;

@@ -64,7 +64,9 @@ RawMesh read_raw_mesh(const std::string& path) {
     return f->parse(read_file(path), path);
 }
 
-Mesh read_mesh(const std::string& path, FilterReport* report) { return filter_mesh(read_raw_mesh(path), path, report); }
+Mesh read_mesh(const std::string& path, FilterReport* report, const FilterOptions& options) {
+    return filter_mesh(read_raw_mesh(path), path, report, options);
+}
 
 void write_mesh(const std::string& path, const Mesh& mesh) {
     const FormatEntry* f = find_format(file_extension(path));

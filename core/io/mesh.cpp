@@ -53,8 +53,20 @@ struct TriangleHash {
 
 } // namespace
 
-Mesh filter_mesh(const RawMesh& raw, const std::string& name, FilterReport* report_out) {
+namespace {
+
+// Whether (a, b, c) runs the same way round as its sorted order (a rotation of it).
+bool wound_like_sorted(uint32_t a, uint32_t b, uint32_t c) {
+    if (a < b && a < c) return b < c;
+    if (b < a && b < c) return c < a;
+    return a < b;
+}
+
+} // namespace
+
+Mesh filter_mesh(const RawMesh& raw, const std::string& name, FilterReport* report_out, const FilterOptions& options) {
     FilterReport report;
+    report.warnings = raw.warnings;
     size_t nv = raw.vertex_count();
     report.input_vertex_count = nv;
     report.input_face_count = raw.face_count() + raw.line_count + raw.point_count;
@@ -74,7 +86,9 @@ Mesh filter_mesh(const RawMesh& raw, const std::string& name, FilterReport* repo
     // Triangulate (fan) and drop lines, degenerate and duplicate triangles.
     std::vector<uint32_t> triangles;
     triangles.reserve(raw.face_indices.size());
-    std::unordered_map<TriangleKey, uint32_t, TriangleHash> seen;
+    std::vector<uint32_t> back; // back faces of double-sided geometry, kept on vertex copies
+    // per vertex set: bit 0 the sorted winding seen, bit 1 the other
+    std::unordered_map<TriangleKey, uint8_t, TriangleHash> seen;
     seen.reserve(raw.face_indices.size());
     for (size_t f = 0; f < raw.face_count(); ++f) {
         uint32_t begin = raw.face_offsets[f], end = raw.face_offsets[f + 1];
@@ -109,8 +123,16 @@ Mesh filter_mesh(const RawMesh& raw, const std::string& name, FilterReport* repo
             }
             TriangleKey key{{a, b, c}};
             std::sort(key.v, key.v + 3);
-            if (!seen.emplace(key, uint32_t(triangles.size() / 3)).second) {
-                ++report.duplicate_count;
+            uint8_t winding = wound_like_sorted(a, b, c) ? 1 : 2;
+            auto [it, first] = seen.emplace(key, winding);
+            if (!first) {
+                if ((it->second & winding) || !options.keep_double_sided) {
+                    ++report.duplicate_count; // the same way round: noise
+                    continue;
+                }
+                it->second = uint8_t(it->second | winding);
+                ++report.double_sided_count;
+                back.insert(back.end(), {a, b, c});
                 continue;
             }
             triangles.push_back(a);
@@ -139,6 +161,21 @@ Mesh filter_mesh(const RawMesh& raw, const std::string& name, FilterReport* repo
     mesh.indices.resize(triangles.size());
     for (size_t i = 0; i < triangles.size(); ++i)
         mesh.indices[i] = remap[triangles[i]];
+    // The back faces: one shell on copies of their vertices (in order of first use), after
+    // everything else, so a file without any gives the same mesh as before.
+    if (!back.empty()) {
+        std::vector<uint32_t> copy(nv, UINT32_MAX);
+        for (uint32_t v : back) {
+            if (copy[v] == UINT32_MAX) {
+                copy[v] = uint32_t(mesh.vertex_count());
+                mesh.positions.insert(mesh.positions.end(), &raw.positions[3 * v], &raw.positions[3 * v + 3]);
+            }
+            mesh.indices.push_back(copy[v]);
+        }
+        report.warnings.push_back(std::to_string(report.double_sided_count) +
+                                  " triangles are the back of double-sided geometry (the same vertices wound the "
+                                  "other way): kept as a shell of their own");
+    }
 
     report.output_vertex_count = mesh.vertex_count();
     report.output_triangle_count = mesh.triangle_count();

@@ -26,6 +26,8 @@ constexpr int kVersion5MeasureCount = 12; // version 5 held one weight and one r
 constexpr char kTagMesh[4] = {'M', 'E', 'S', 'H'};     // the filtered base mesh (required, first)
 constexpr char kTagSequence[4] = {'S', 'E', 'Q', 'N'}; // one progressive sequence (required)
 constexpr char kTagMeasured[4] = {'l', 'e', 'r', 'r'}; // measured error of one sequence (optional)
+// the filter's count of back faces kept (optional; written only when there are any)
+constexpr char kTagDoubleSided[4] = {'d', 'b', 'l', 's'};
 
 uint64_t fnv1a(const void* data, size_t size, uint64_t h = 1469598103934665603ull) {
     const unsigned char* p = static_cast<const unsigned char*>(data);
@@ -391,6 +393,8 @@ LodFile decode_v6(Reader& rd) {
             read_collapses(rd, n, f, &s);
             read_positions(rd, &s);
             file.sequences.push_back(std::move(s));
+        } else if (std::memcmp(tag, kTagDoubleSided, 4) == 0) {
+            file.filter.double_sided_count = size_t(rd.pod<uint64_t>("double-sided count"));
         } else if (std::memcmp(tag, kTagMeasured, 4) == 0) {
             uint32_t which = rd.pod<uint32_t>("measured error");
             if (which >= file.sequences.size() || file.sequences[which].measured())
@@ -425,6 +429,11 @@ std::string encode_lodseq(const LodFile& file) {
     begin_section(w, kTagMesh, &length_at);
     write_base(w, file);
     end_section(w, length_at);
+    if (file.filter.double_sided_count > 0) {
+        begin_section(w, kTagDoubleSided, &length_at);
+        w.pod(uint64_t(file.filter.double_sided_count));
+        end_section(w, length_at);
+    }
     for (const ProgressiveSequence& s : file.sequences) {
         begin_section(w, kTagSequence, &length_at);
         write_method(w, s);

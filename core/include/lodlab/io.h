@@ -33,7 +33,7 @@ RawMesh read_raw_mesh(const std::string& path);
 RawMesh parse_raw_mesh(const std::string& bytes, const std::string& format, const std::string& name);
 
 /// read_raw_mesh + filter_mesh.
-Mesh read_mesh(const std::string& path, FilterReport* report = nullptr);
+Mesh read_mesh(const std::string& path, FilterReport* report = nullptr, const FilterOptions& options = {});
 
 /// Writes a mesh by its extension (PLY as binary little endian), atomically: the data goes to a
 /// temporary file beside `path` that is renamed over it only when complete. Throws InputError.
