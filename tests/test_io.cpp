@@ -345,3 +345,22 @@ TEST(Io, PlyTriangleStripsAsTheStanfordRepositoryWritesThem) {
     // a strip longer than the data left is refused before anything is allocated
     EXPECT_THROW(parse_raw_mesh(head + verts + "2000000000 0 1 2\n", "ply", "s.ply"), InputError);
 }
+
+// A header line PLY does not define ("Created by ..." from some exporters) is skipped with a
+// warning, as assimp and MeshLab read such files; the data are read as the header says.
+TEST(Io, PlyStrayHeaderLineIsSkippedWithAWarning) {
+    std::string ply = "ply\nformat ascii 1.0\nCreated by SomeExporter 2.1\nelement vertex 3\nproperty float x\n"
+                      "property float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+                      "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+    RawMesh raw = parse_raw_mesh(ply, "ply", "stray.ply");
+    EXPECT_EQ(raw.vertex_count(), 3u);
+    EXPECT_EQ(raw.face_count(), 1u);
+    ASSERT_EQ(raw.warnings.size(), 1u);
+    EXPECT_NE(raw.warnings[0].find("line 3"), std::string::npos) << raw.warnings[0];
+    FilterReport r;
+    filter_mesh(raw, "stray.ply", &r);
+    EXPECT_EQ(r.warnings, raw.warnings); // passed on to what the commands print
+    // what says how to read the data stays strict
+    std::string bad = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x y\nend_header\n";
+    EXPECT_THROW(parse_raw_mesh(bad, "ply", "bad.ply"), InputError);
+}

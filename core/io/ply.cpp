@@ -161,6 +161,7 @@ RawMesh parse_ply(const std::string& bytes, const std::string& name) {
     require_text(header, 0, name);
 
     std::vector<PlyElement> elements;
+    std::vector<std::string> stray; // warnings: header lines skipped
     std::string format;
     TextScanner hs(header, 0, name);
     std::vector<std::string_view> tok;
@@ -193,7 +194,11 @@ RawMesh parse_ply(const std::string& bytes, const std::string& name) {
             }
             elements.back().properties.push_back(p);
         } else {
-            hs.fail("unknown header keyword '" + std::string(tok[0]) + "'");
+            // A line the PLY header does not define ("Created by ..." from some exporters): assimp
+            // and MeshLab read past it, and so do we, saying so. The elements and properties, which
+            // say how to read the data, stay strict.
+            stray.push_back("PLY header line " + std::to_string(hs.line_number()) + " ('" + std::string(tok[0]) +
+                            "...') is no PLY keyword: skipped");
         }
     }
     bool ascii = format == "ascii";
@@ -202,6 +207,7 @@ RawMesh parse_ply(const std::string& bytes, const std::string& name) {
         throw InputError(name, "unsupported PLY format '" + format + "'");
 
     RawMesh raw;
+    raw.warnings = std::move(stray);
     raw.face_offsets.push_back(0);
     size_t remaining = bytes.size() - std::min(bytes.size(), data_begin);
     size_t vertex_count = 0;
