@@ -31,7 +31,8 @@ void BuildQueue::enqueue(const std::vector<lod::MethodDescriptor>& methods, unsi
     if (batch.empty()) return;
     std::shared_ptr<const lod::Mesh> base = base_;
     std::shared_ptr<std::atomic<bool>> cancel = cancel_;
-    threads_.emplace_back([this, batch, base, cancel, threads] {
+    const double fold_budget = fold_budget_percent;
+    threads_.emplace_back([this, batch, base, cancel, threads, fold_budget] {
         // every sequence is measured for automatic LOD (level_error.h), with one meter (the
         // base's samples and closest-point tree) for the whole batch; none when already cancelled
         // (the flag never clears, so then no job runs)
@@ -47,6 +48,7 @@ void BuildQueue::enqueue(const std::vector<lod::MethodDescriptor>& methods, unsi
             try {
                 lod::SimplifyOptions o;
                 o.method = job.method;
+                o.fold_budget_percent = fold_budget;
                 const double share = 0.75; // of the progress bar: collapses, then measuring
                 o.progress = [&job, &cancel, share](double f) {
                     job.progress = share * f;

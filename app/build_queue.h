@@ -2,6 +2,7 @@
 #pragma once
 
 #include "lodlab/sequence.h"
+#include "lodlab/simplify.h"
 
 #include <atomic>
 #include <memory>
@@ -33,6 +34,8 @@ public:
     BuildQueue& operator=(const BuildQueue&) = delete;
     ~BuildQueue() { cancel(); }
 
+    /// The fold budget of every build (lod::SimplifyOptions::fold_budget_percent; 0: off).
+    double fold_budget_percent = lod::kDefaultFoldBudgetPercent;
     /// A new base mesh: cancels and forgets everything queued for the old one.
     void reset(std::shared_ptr<const lod::Mesh> base);
     /// Queues the methods not built, queued or running yet, as one batch on `threads` threads (0:

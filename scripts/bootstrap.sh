@@ -39,8 +39,9 @@ case "$mode" in
   run)
     out=$build/out
     mkdir -p "$out"
-    "$build/lodlab" simplify "$here/assets/cow.off" --percent 90 -o "$out/cow_90.obj"
-    echo "wrote $out/cow_90.obj"
+    # the paper's run (Fig. 17) as the paper reads it: no fold budget
+    "$build/lodlab" simplify "$here/assets/cow.off" --percent 90 --fold-budget off -o "$out/cow_90.obj"
+    echo "wrote $out/cow_90.obj (the paper's reading: --fold-budget off)"
     if [ -n "${DISPLAY:-}${WAYLAND_DISPLAY:-}" ]; then
       "$build/lodview" "$here/assets/cow.off"
     else

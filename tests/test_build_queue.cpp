@@ -32,6 +32,8 @@ std::vector<std::unique_ptr<ProgressiveSequence>> wait_for(BuildQueue& q) {
 TEST(BuildQueue, ResultsEqualADirectBuild) {
     auto cow = std::make_shared<const Mesh>(read_mesh(lodtest::asset("cow.off")));
     BuildQueue q;
+    EXPECT_EQ(q.fold_budget_percent, kDefaultFoldBudgetPercent); // on, as in every command
+    q.fold_budget_percent = 0; // the plain reading here (quicker); the budget is checked below
     q.reset(cow);
     std::vector<MethodDescriptor> methods = {MethodDescriptor::single(Measure::PVLOD),
                                              MethodDescriptor::single(Measure::QEM),
@@ -52,6 +54,18 @@ TEST(BuildQueue, ResultsEqualADirectBuild) {
         EXPECT_EQ(s->collapse_count(), direct.collapse_count());
     }
     EXPECT_TRUE(q.take_finished().empty()); // each result is handed out once
+    // the default budget reaches the builds: a queue's PVLOD equals a direct build with it
+    BuildQueue with_budget;
+    with_budget.reset(cow);
+    with_budget.enqueue({methods[0]});
+    auto budgeted = wait_for(with_budget);
+    ASSERT_EQ(budgeted.size(), 1u);
+    SimplifyOptions o;
+    o.method = methods[0];
+    o.fold_budget_percent = kDefaultFoldBudgetPercent;
+    EXPECT_EQ(budgeted[0]->corners, build_sequence(*cow, o).corners);
+    o.fold_budget_percent = 0;
+    EXPECT_NE(budgeted[0]->corners, build_sequence(*cow, o).corners); // ... and it changes them
 }
 
 TEST(BuildQueue, CancelStopsEarlyAndANewMeshStartsClean) {

@@ -21,7 +21,9 @@ using namespace lodtest;
 TEST(Cli, CowReferenceSummary) {
     std::string dir = lodtest::temp_dir();
     auto r =
-        lodtest::run(lodtest::lodlab() + " simplify " + asset("cow.off") + " -o " + dir + "/cow90.obj --percent 90");
+        // the paper's Fig. 17 run, as the paper reads it: no fold budget
+        lodtest::run(lodtest::lodlab() + " simplify " + asset("cow.off") + " -o " + dir +
+                     "/cow90.obj --percent 90 --fold-budget off");
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_NE(r.out.find("Total vertices used : 2903"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("Total faces displayed : 5804"), std::string::npos);
@@ -78,7 +80,8 @@ TEST(Cli, BuildExtractInfo) {
     std::string dir = lodtest::temp_dir();
     std::string seq = dir + "/cow.lodseq";
     auto b = lodtest::run(lodtest::lodlab() + " build " + asset("cow.off") + " -o " + seq +
-                          " --methods all --blend pvlod=95,vollod=60,tclod=20,dclod=45");
+                          " --methods all --blend pvlod=95,vollod=60,tclod=20,dclod=45"
+                          " --fold-budget off"); // what is stored, not the budget (tested on its own), is checked here
     ASSERT_EQ(b.exit_code, 0) << b.err;
     auto i = lodtest::run(lodtest::lodlab() + " info " + seq);
     ASSERT_EQ(i.exit_code, 0) << i.err;
@@ -107,7 +110,7 @@ TEST(Cli, BuildStoresTheMeasuredErrorUnlessAskedNot) {
     // automatic LOD's measured error is made at build time and kept in the file
     std::string dir = lodtest::temp_dir();
     auto b = lodtest::run(lodtest::lodlab() + " build " + asset("cow.off") + " -o " + dir +
-                          "/m.lodseq --methods pvlod,qem --json");
+                          "/m.lodseq --methods pvlod,qem --json --fold-budget off");
     ASSERT_EQ(b.exit_code, 0) << b.err;
     const nlohmann::json built = nlohmann::json::parse(b.out); // kept: the loop reads into it
     for (const auto& m : built.at("methods"))
@@ -135,7 +138,7 @@ TEST(Cli, BuildStoresTheMeasuredErrorUnlessAskedNot) {
         EXPECT_TRUE(m["measured"][0].contains("level")) << j.out;
     }
     auto none = lodtest::run(lodtest::lodlab() + " build " + asset("cow.off") + " -o " + dir +
-                             "/n.lodseq --methods pvlod --measure-samples 0");
+                             "/n.lodseq --methods pvlod --measure-samples 0 --fold-budget off");
     ASSERT_EQ(none.exit_code, 0) << none.err;
     EXPECT_FALSE(read_lodseq(dir + "/n.lodseq").sequences[0].measured());
     // the same sequence otherwise
@@ -162,17 +165,21 @@ TEST(Cli, BadInputExitsOneWithOneLineAndNoOutput) {
 }
 
 TEST(Cli, FoldBudgetReachesTheEngineAndMetroReadsIt) {
-    // the same PVLOD run on the cow at 95 % without --fold-budget, with it, and with
-    // it but no penalty; metro's folded share tells the first apart (4.6 % and under 1 %), the
-    // outputs the last two
+    // the same PVLOD run on the cow at 95 % with the budget off (the paper's reading), at 0.6 %,
+    // at 0.6 % with no penalty, and as the command runs by default (1 %); metro's folded share
+    // tells the first apart (4.6 % against under 1 %), the outputs the middle two
     std::string dir = lodtest::temp_dir();
-    const char* settings[3] = {"", " --fold-budget 0.6", " --fold-budget 0.6 --fold-penalty 0"};
-    double folded[3];
-    for (int budget = 0; budget < 3; ++budget) {
+    const char* settings[4] = {" --fold-budget off", " --fold-budget 0.6", " --fold-budget 0.6 --fold-penalty 0", ""};
+    double folded[4];
+    for (int budget = 0; budget < 4; ++budget) {
         std::string out = dir + "/f" + std::to_string(budget) + ".obj";
         auto s = lodtest::run(lodtest::lodlab() + " simplify " + asset("cow.off") + " -o " + out +
                               " --method pvlod --percent 95 --json" + settings[budget]);
         ASSERT_EQ(s.exit_code, 0) << s.err;
+        EXPECT_EQ(nlohmann::json::parse(s.out).at("fold_budget_percent").get<double>(), budget == 0   ? 0.0
+                                                                                        : budget == 3 ? 1.0
+                                                                                                      : 0.6)
+            << s.out;
         auto m =
             lodtest::run(lodtest::lodlab() + " metro " + asset("cow.off") + " " + out + " --samples 100000 --json");
         ASSERT_EQ(m.exit_code, 0) << m.err;
@@ -181,21 +188,24 @@ TEST(Cli, FoldBudgetReachesTheEngineAndMetroReadsIt) {
     EXPECT_GT(folded[0], 0.03);
     EXPECT_LT(folded[1], 0.01);
     EXPECT_LT(folded[2], 0.01);
+    EXPECT_LT(folded[3], 0.015); // the default: the engine's estimate at most 1 %, Metro's reading near it
     EXPECT_NE(read_file(dir + "/f1.obj"), read_file(dir + "/f2.obj"));
-    for (const char* bad : {" --fold-penalty 4", " --fold-budget 1 --fold-penalty -1"})
+    for (const char* bad : {" --fold-budget off --fold-penalty 4", " --fold-penalty -1", " --fold-budget -1",
+                            " --fold-budget 101", " --fold-budget 1x", " --fold-budget on"})
         EXPECT_EQ(
             lodtest::run(lodtest::lodlab() + " simplify " + asset("cow.off") + " -o " + dir + "/x.obj" + bad).exit_code,
             2)
             << bad;
-    EXPECT_EQ(
-        lodtest::run(lodtest::lodlab() + " simplify " + asset("cow.off") + " -o " + dir + "/x.obj --fold-budget -1")
-            .exit_code,
-        2);
-    // one fold test at a time
+    // one fold test at a time: --refuse-folds alone takes the default budget's place, both given
+    // is an error
     EXPECT_EQ(lodtest::run(lodtest::lodlab() + " simplify " + asset("cow.off") + " -o " + dir +
                            "/x.obj --fold-budget 1 --refuse-folds")
                   .exit_code,
               2);
+    auto refuse = lodtest::run(lodtest::lodlab() + " simplify " + asset("cow.off") + " -o " + dir +
+                               "/x.obj --refuse-folds --json");
+    ASSERT_EQ(refuse.exit_code, 0) << refuse.err;
+    EXPECT_EQ(nlohmann::json::parse(refuse.out).at("fold_budget_percent").get<double>(), 0.0);
 }
 
 TEST(Cli, UsageErrorsExitTwo) {

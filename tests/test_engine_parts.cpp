@@ -1,6 +1,9 @@
 // The pieces of the collapse engine, each on its own: the heap, the live mesh and
 // its adjacency, the quadric, normal cones, legality, the measure table and the connectivity
 // checker. These are core tests: they use the library only, no executable.
+#include "lodlab/io.h"
+#include "lodlab/sequence.h"
+#include "lodlab/simplify.h"
 #include "simplify/checker.h"
 #include "simplify/legality.h"
 #include "simplify/live_mesh.h"
@@ -8,11 +11,8 @@
 #include "simplify/normal_cone.h"
 #include "simplify/qem.h"
 #include "simplify/quadric.h"
-#include "lodlab/io.h"
-#include "lodlab/sequence.h"
-#include "lodlab/simplify.h"
-#include "test_util.h"
 #include "simplify/vertex_heap.h"
+#include "test_util.h"
 
 #include <gtest/gtest.h>
 

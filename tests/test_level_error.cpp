@@ -2,8 +2,8 @@
 // interpolated, that it survives the .lodseq, and that the selector uses it.
 #include "lodlab/io.h"
 #include "lodlab/level_error.h"
-#include "lodlab/lodseq.h"
 #include "lodlab/lod_select.h"
+#include "lodlab/lodseq.h"
 #include "lodlab/metro.h"
 #include "test_util.h"
 

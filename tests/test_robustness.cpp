@@ -45,7 +45,10 @@ std::string lodseq_cases_dir() {
     static std::string dir = [] {
         std::string d = temp_dir();
         std::string good = d + "/good.lodseq";
-        CommandResult r = run(lodlab() + " build " + asset("cow.off") + " --methods dclod,qem -o " + good);
+        // built at every start of the test program (the corpus is listed then): the plain reading,
+        // quicker than the default fold budget, which these damaged files are not about
+        CommandResult r =
+            run(lodlab() + " build " + asset("cow.off") + " --methods dclod,qem --fold-budget off -o " + good);
         if (r.exit_code != 0) return d;
         std::string bytes = read_file(good);
         write_bytes(d + "/ok_good.lodseq", bytes);

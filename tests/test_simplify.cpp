@@ -104,9 +104,11 @@ TEST(Simplify, EveryMethodOnEveryAssetWithInvariantChecks) {
             CollapseTrace t;
             ASSERT_NO_THROW(t = simplify(mesh, o)) << name << " " << m.name();
             // the cow is nearly closed and clean: 95 % is reachable; the others have locked
-            // vertices and many small pieces, but most of them must still go
+            // vertices and many small pieces (bunny_holes' kept back faces among them), but most
+            // of what their reach bound lets go must still go
             double reached = double(t.collapse_count()) / double(mesh.vertex_count());
-            EXPECT_GT(reached, std::string(name) == "cow.off" ? 0.949 : 0.85) << name << " " << m.name();
+            double bound = reach_bound(mesh, classify_vertices(mesh)).max_percent / 100.0;
+            EXPECT_GT(reached, std::string(name) == "cow.off" ? 0.949 : 0.93 * bound) << name << " " << m.name();
             for (size_t i = 1; i < t.error.size(); ++i)
                 ASSERT_GE(t.error[i], t.error[i - 1]);
         }
@@ -378,7 +380,11 @@ TEST(Batched, DeterministicPrefixAndCancellable) {
 }
 
 TEST(Batched, QemAndTheFoldTestsToo) {
-    Mesh mesh = read_mesh(lodtest::asset("bunny_holes.ply"));
+    // the scan as the paper's filter reads it (its stray back faces dropped): the reach below is
+    // the surface's
+    FilterOptions paper;
+    paper.keep_double_sided = false;
+    Mesh mesh = read_mesh(lodtest::asset("bunny_holes.ply"), nullptr, paper);
     for (bool qem : {false, true}) {
         SimplifyOptions o = options_for(MethodDescriptor::single(qem ? Measure::QEM : Measure::VolLOD));
         o.schedule = Schedule::Batched;

@@ -185,7 +185,8 @@ TEST(Window, OpenThroughThePathBoxKeepsTheOldMeshOnAnError) {
     json = read_json(dir + "/good.json");
     EXPECT_NE(json["status"].get<std::string>().find("opened " + lodtest::asset("bunny_holes.ply")), std::string::npos)
         << json;
-    EXPECT_EQ(json["viewports"][0]["level"], 943) << json; // 50 % of its 1887 vertices
+    // 50 % of its 2079 vertices (1887 and the copies its 69 back faces are kept on)
+    EXPECT_EQ(json["viewports"][0]["level"], 1039) << json;
 }
 
 TEST(Window, ClickingTheSliderChangesTheFaceCount) {

@@ -1172,7 +1172,13 @@ int main(int argc, char** argv) {
                 return 1;
             }
         mkdir(out.c_str(), 0755);
-        std::string report;
+        // The bench reproduces the paper: every run below is the paper's plain reading, with no
+        // fold budget (the commands default to lod::kDefaultFoldBudgetPercent) and back faces
+        // dropped as duplicates, unless a table names its settings.
+        std::string report =
+            "Every table reproduces the paper as it reads it: no fold budget (the commands keep the folded share "
+            "under 1 % by default; here `--fold-budget off`) and back faces dropped as duplicates "
+            "(`--double-sided drop`), unless a table names its own settings.\n\n";
         if (!no_sweep) {
             std::vector<Row> rows;
             std::vector<std::pair<std::string, Mesh>> loaded, all_loaded;

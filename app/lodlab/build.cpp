@@ -39,6 +39,7 @@ struct BuildArgs {
 
 int run_build(const BuildArgs& a) {
     if (file_extension(a.output) != "lodseq") throw UsageError(a.output + ": output must end in .lodseq");
+    a.legality.fold_budget_percent(); // a bad value is a usage error before any work
     std::vector<MethodDescriptor> methods;
     if (a.methods == "all") { // the 8 canonical methods; other readings by name
         for (int m = 0; m < kCanonicalMeasureCount; ++m)

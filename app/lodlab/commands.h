@@ -48,16 +48,21 @@ struct LegalityArgs {
     double angle = 90;
     double deviation = 0;
     bool refuse_folds = false;
-    double fold_budget = 0;
-    double fold_penalty = lod::SimplifyOptions().fold_penalty;
+    /// "off", or a percentage; on by default (lod::kDefaultFoldBudgetPercent) in every command
+    /// that writes a mesh or a sequence
+    std::string fold_budget = "1";
+    double fold_penalty = -1; ///< -1: not given (the engine's default)
     std::string schedule = "exact";
 
+    /// The budget in percent, 0 when off (or when --refuse-folds takes its place). Throws a
+    /// UsageError for a bad value or a penalty without a budget.
+    double fold_budget_percent() const;
     void apply(lod::SimplifyOptions& o) const {
         o.max_normal_angle_degrees = angle;
         o.max_normal_deviation_degrees = deviation;
         o.refuse_folds = refuse_folds;
-        o.fold_budget_percent = fold_budget;
-        o.fold_penalty = fold_penalty;
+        o.fold_budget_percent = fold_budget_percent();
+        if (fold_penalty >= 0) o.fold_penalty = fold_penalty;
         o.schedule = schedule == "batched" ? lod::Schedule::Batched : lod::Schedule::Exact;
     }
 };

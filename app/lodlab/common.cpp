@@ -3,6 +3,7 @@
 #include "lodlab/io.h"
 
 #include <cstdio>
+#include <cstdlib>
 
 using namespace lod;
 using lodapp::UsageError;
@@ -65,6 +66,21 @@ lod::Mesh read_input(const std::string& path, const InputArgs& a, lod::FilterRep
     return mesh;
 }
 
+double LegalityArgs::fold_budget_percent() const {
+    double percent = 0;
+    if (fold_budget != "off") {
+        char* end = nullptr;
+        percent = std::strtod(fold_budget.c_str(), &end);
+        if (fold_budget.empty() || *end != '\0' || !(percent >= 0 && percent <= 100))
+            throw lodapp::UsageError("--fold-budget must be off or a percentage from 0 to 100, not '" + fold_budget +
+                                     "'");
+    }
+    if (refuse_folds) percent = 0; // the stricter test takes the budget's place
+    if (percent == 0 && fold_penalty >= 0 && !refuse_folds)
+        throw lodapp::UsageError("--fold-penalty needs the fold budget, which is off");
+    return percent;
+}
+
 void add_legality_options(CLI::App* cmd, LegalityArgs& a) {
     cmd->add_option("--angle", a.angle, "Largest legal turn of a triangle normal, degrees (default 90)")
         ->check(CLI::Range(1.0, 180.0));
@@ -79,14 +95,13 @@ void add_legality_options(CLI::App* cmd, LegalityArgs& a) {
     CLI::Option* budget =
         cmd->add_option("--fold-budget", a.fold_budget,
                         "Refuse a collapse only when it would take the share of the surface that faces away from the "
-                        "nearest input triangle past this many percent (the engine's estimate; 0, the default: off)")
-            ->check(CLI::Range(0.0, 100.0))
-            ->excludes(refuse);
+                        "nearest input triangle past this many percent (the engine's estimate; default 1; off: the "
+                        "paper's plain reading)");
+    budget->excludes(refuse);
     cmd->add_option("--fold-penalty", a.fold_penalty,
-                    "With --fold-budget: a collapse that adds folded area d (a share of the surface) goes back into "
-                    "the queue once at its cost times 1 + K d / budget (default 16; 0: the hard budget alone)")
-        ->check(CLI::Range(0.0, 1e6))
-        ->needs(budget);
+                    "With the fold budget: a collapse that adds folded area d (a share of the surface) goes back "
+                    "into the queue once at its cost times 1 + K d / budget (default 16; 0: the hard budget alone)")
+        ->check(CLI::Range(0.0, 1e6));
     cmd->add_option("--schedule", a.schedule,
                     "exact: always the cheapest collapse, the paper's step 5 (default); batched: an independent "
                     "set of the cheapest per pass, as meshoptimizer does (faster, a little coarser)")

@@ -32,6 +32,7 @@ struct SimplifyArgs {
 int run_simplify(const SimplifyArgs& a) {
     MethodDescriptor method = parse_method(a.method.method, a.method.blend, a.method.ratios);
     require_output_format(a.output);
+    a.legality.fold_budget_percent(); // a bad value is a usage error before any work
     if (a.percent >= 0 && a.faces >= 0) throw UsageError("give --percent or --faces, not both");
     double percent = a.percent < 0 && a.faces < 0 ? 90.0 : a.percent;
     FilterReport report;
@@ -77,10 +78,14 @@ int run_simplify(const SimplifyArgs& a) {
             .num("percent", achieved)
             .num("error", seq.level_error(level))
             .num("seconds", trace.seconds)
-            .integer("locked_vertices", (long long)trace.classification.locked_count);
+            .integer("locked_vertices", (long long)trace.classification.locked_count)
+            .num("fold_budget_percent", options.fold_budget_percent); // 0: off
         std::cout << j.dump() << "\n";
     } else {
         std::cout << "Method : " << method_label(method) << "\n";
+        if (options.fold_budget_percent > 0)
+            std::cout << "Folds  : at most " << options.fold_budget_percent
+                      << " % of the surface (--fold-budget off: the paper's plain reading)\n";
         print_paper_summary(std::cout, n, mesh.triangle_count(),
                             a.faces >= 0 ? std::round(achieved * 100) / 100 : percent, level, trace.seconds,
                             out.triangle_count());

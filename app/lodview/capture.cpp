@@ -51,6 +51,7 @@ int run_capture(const Options& o) {
     if (!parse_view(o.view, &view)) throw UsageError("unknown view '" + o.view + "'");
     lod::MethodDescriptor method = parse_method_or_blend(o.method, o.blend, o.ratios);
     Scene scene;
+    scene.fold_budget_percent = fold_budget_percent(o);
     scene.load(o.mesh);
     const lod::ProgressiveSequence& seq = scene.sequence_for(method);
     Headless gl(o.backend, w, h);
@@ -103,6 +104,7 @@ int run_compare(const Options& o) {
         methods.push_back(parse_method_or_blend(item, "", o.ratios));
     if (methods.empty() || methods.size() > 16) throw UsageError("--compare takes 1 to 16 methods");
     Scene scene;
+    scene.fold_budget_percent = fold_budget_percent(o);
     scene.load(o.mesh);
     scene.prebuild(methods); // all rows' sequences at once, on the thread pool
     Headless gl(o.backend, w, h);

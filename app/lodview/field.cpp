@@ -165,6 +165,7 @@ int run_field(const Options& o) {
     if (!lod::parse_lod_error(o.lod_error, &lod_error))
         throw UsageError("--lod-error must be measured, mean or estimate");
     Scene scene;
+    scene.fold_budget_percent = fold_budget_percent(o);
     scene.measure = settings_need_measure(o, lod_error);
     scene.load(o.mesh);
     const lod::ProgressiveSequence& seq = scene.sequence_for(method);

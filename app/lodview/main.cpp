@@ -91,6 +91,9 @@ int main(int argc, char** argv) {
     app.add_option("--backend", o.backend, "Headless backend: auto, egl, osmesa")
         ->check(CLI::IsMember({"auto", "egl", "osmesa"}));
     app.add_flag("--smooth", o.smooth, "Smooth shading (default flat)");
+    app.add_option("--fold-budget", o.fold_budget,
+                   "Sequences built here keep the folded share of the surface under this many percent (default 1; "
+                   "off: the paper's plain reading)");
     app.add_option("--normals", o.normals,
                    "Smooth shading's vertex normals: level (recomputed from each level's faces, the default) or "
                    "base (the full-resolution mesh's, kept at every level)")

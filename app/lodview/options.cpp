@@ -2,6 +2,7 @@
 #include "lodview/options.h"
 
 #include <cstdio>
+#include <cstdlib>
 #include <sstream>
 
 namespace lodview {
@@ -22,6 +23,15 @@ lod::MethodDescriptor parse_method_or_blend(const std::string& method, const std
     std::string error;
     if (!lod::parse_method(blend.empty() ? method : "", blend, ratios, &d, &error)) throw UsageError(error);
     return d;
+}
+
+double fold_budget_percent(const Options& o) {
+    if (o.fold_budget == "off") return 0;
+    char* end = nullptr;
+    double percent = std::strtod(o.fold_budget.c_str(), &end);
+    if (o.fold_budget.empty() || *end != '\0' || !(percent >= 0 && percent <= 100))
+        throw UsageError("--fold-budget must be off or a percentage from 0 to 100, not '" + o.fold_budget + "'");
+    return percent;
 }
 
 bool parse_size(const std::string& s, int* w, int* h) {

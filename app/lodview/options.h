@@ -30,6 +30,7 @@ struct Options {
     int grid = 10;
     int frames = 60;
     int supersample = 1;           ///< field scene: samples per pixel along each axis (1..4)
+    std::string fold_budget = "1"; ///< sequences built here: off, or a percentage (lod::kDefaultFoldBudgetPercent)
     std::string normals = "level"; ///< smooth shading's normals: level (recomputed) or base (full resolution's)
     bool headless = false, smooth = false, wireframe = false, classes = false, json = false;
     /// Window: write --out (PNG + JSON sidecar) after this many frames and exit 0 (0: never).
@@ -46,6 +47,8 @@ lod::MethodDescriptor parse_method_or_blend(const std::string& method, const std
                                             const std::string& ratios);
 /// "WIDTHxHEIGHT", each 16..8192.
 bool parse_size(const std::string& text, int* width, int* height);
+/// --fold-budget as a percentage, 0 when off; throws a UsageError for a bad value.
+double fold_budget_percent(const Options& o);
 /// "all" or a comma list of the paper's four views. Throws UsageError.
 std::vector<View> parse_views(const std::string& list);
 

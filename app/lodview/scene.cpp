@@ -31,6 +31,7 @@ const lod::ProgressiveSequence& Scene::sequence_for(const lod::MethodDescriptor&
     if (const lod::ProgressiveSequence* have = find(method)) return *have;
     lod::SimplifyOptions o;
     o.method = method;
+    o.fold_budget_percent = fold_budget_percent;
     o.progress = progress;
     sequences.push_back(std::make_unique<lod::ProgressiveSequence>(lod::build_sequence(base, o)));
     if (measure) lod::measure_levels(lod::LevelErrorMeter(base), base, sequences.back().get());
@@ -57,6 +58,7 @@ void Scene::prebuild(const std::vector<lod::MethodDescriptor>& methods, unsigned
     lod::parallel_for(missing.size(), threads, [&](size_t i) {
         lod::SimplifyOptions o;
         o.method = missing[i];
+        o.fold_budget_percent = fold_budget_percent;
         built[i] = std::make_unique<lod::ProgressiveSequence>(lod::build_sequence(base, o));
         if (meter) lod::measure_levels(*meter, base, built[i].get());
     });

@@ -4,6 +4,7 @@
 #include "lodlab/classify.h"
 #include "lodlab/mesh.h"
 #include "lodlab/sequence.h"
+#include "lodlab/simplify.h"
 
 #include <functional>
 #include <memory>
@@ -18,6 +19,8 @@ struct Scene {
     lod::Mesh base;
     lod::Classification classes;
     std::vector<std::unique_ptr<lod::ProgressiveSequence>> sequences;
+    /// The fold budget of the sequences built here (0: off).
+    double fold_budget_percent = lod::kDefaultFoldBudgetPercent;
     /// What the reader and the noise filter warned of (lod::FilterReport::warnings).
     std::vector<std::string> warnings;
     /// Measure each sequence built here (level_error.h) for automatic LOD. Sequences read from a

@@ -91,6 +91,8 @@ struct UiState {
 
 struct Viewer {
     Scene scene;
+    /// The fold budget of every sequence built in the window (--fold-budget; 0: off).
+    double fold_budget_percent = lod::kDefaultFoldBudgetPercent;
     Renderer renderer;
     std::vector<std::unique_ptr<GpuMesh>> meshes; // one per viewport (compare) or one (single)
     const lod::ProgressiveSequence* current = nullptr;
@@ -143,8 +145,10 @@ struct Viewer {
         }
         reading_path = path;
         reading_since = std::chrono::steady_clock::now();
-        reading = std::async(std::launch::async, [path] {
+        const double fold_budget = fold_budget_percent;
+        reading = std::async(std::launch::async, [path, fold_budget] {
             Opened next;
+            next.scene.fold_budget_percent = fold_budget;
             next.scene.load(path);
             lod::SimplifyOptions none; // the full-resolution mesh, shown until a sequence is built
             none.max_collapses = 0;

@@ -129,6 +129,7 @@ std::string imgui_settings_path() { return config_file("imgui.ini"); }
 
 void apply_options(Viewer& viewer, const Options& options) {
     UiState& ui = viewer.ui;
+    viewer.fold_budget_percent = viewer.builds.fold_budget_percent = fold_budget_percent(options);
     ui.method = viewer.entry_of(parse_method_or_blend(options.method, options.blend, options.ratios));
     ui.percent = float(options.percent);
     ui.mode = options.mode == "compare" ? ViewerMode::Compare

@@ -27,6 +27,11 @@ enum class Schedule : uint8_t {
     Batched,
 };
 
+/// The fold budget lodlab's commands and viewer use unless told otherwise (`--fold-budget off`):
+/// a folded triangle is a visible defect on a real asset. SimplifyOptions itself defaults to the
+/// paper's plain reading (no budget), which the bench's reproduction uses.
+constexpr double kDefaultFoldBudgetPercent = 1.0;
+
 struct SimplifyOptions {
     MethodDescriptor method = MethodDescriptor::single(Measure::DCLOD);
     /// A collapse is illegal when a surviving triangle's normal turns by more than this (docs/engine.md, legality).
