@@ -1,9 +1,12 @@
 #include "cli_support.h"
 
+#include "cli_main.h"
+
 #include <atomic>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <unistd.h>
 
@@ -145,6 +148,15 @@ JsonValue weights_json(const lod::MethodDescriptor& method) {
     for (int m = 0; m < lod::kMeasureCount; ++m)
         if (p[m] > 0) j[lod::measure_info(lod::Measure(m)).name] = p[m];
     return j;
+}
+
+double parse_fold_budget(const std::string& text) {
+    if (text == "off") return 0;
+    char* end = nullptr;
+    double percent = std::strtod(text.c_str(), &end);
+    if (text.empty() || *end != '\0' || !(percent >= 0 && percent <= 100))
+        throw UsageError("--fold-budget must be off or a percentage from 0 to 100, not '" + text + "'");
+    return percent;
 }
 
 size_t level_for(const lod::ProgressiveSequence& seq, double percent, long long faces) {

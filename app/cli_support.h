@@ -67,6 +67,9 @@ std::string find_data_file(const std::string& relative);
 
 /// The level the front ends' `--faces N` (when faces >= 0) or else `--percent P` names.
 size_t level_for(const lod::ProgressiveSequence& seq, double percent, long long faces);
+/// --fold-budget's value ("off", or a percentage from 0 to 100) as a percentage, 0 when off.
+/// Throws a UsageError for anything else.
+double parse_fold_budget(const std::string& text);
 
 /// The method's normalised weights as a JSON object, {"dclod": 0.43, ...} (measures in use only).
 JsonValue weights_json(const lod::MethodDescriptor& method);

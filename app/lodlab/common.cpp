@@ -1,9 +1,9 @@
 // lodlab: what the subcommands share (method and legality options, the paper's summary).
+#include "cli_support.h"
 #include "commands.h"
 #include "lodlab/io.h"
 
 #include <cstdio>
-#include <cstdlib>
 
 using namespace lod;
 using lodapp::UsageError;
@@ -67,14 +67,7 @@ lod::Mesh read_input(const std::string& path, const InputArgs& a, lod::FilterRep
 }
 
 double LegalityArgs::fold_budget_percent() const {
-    double percent = 0;
-    if (fold_budget != "off") {
-        char* end = nullptr;
-        percent = std::strtod(fold_budget.c_str(), &end);
-        if (fold_budget.empty() || *end != '\0' || !(percent >= 0 && percent <= 100))
-            throw lodapp::UsageError("--fold-budget must be off or a percentage from 0 to 100, not '" + fold_budget +
-                                     "'");
-    }
+    double percent = lodapp::parse_fold_budget(fold_budget);
     if (refuse_folds) percent = 0; // the stricter test takes the budget's place
     if (percent == 0 && fold_penalty >= 0 && !refuse_folds)
         throw lodapp::UsageError("--fold-penalty needs the fold budget, which is off");

@@ -1,8 +1,9 @@
 // lodview's option values.
 #include "lodview/options.h"
 
+#include "cli_support.h"
+
 #include <cstdio>
-#include <cstdlib>
 #include <sstream>
 
 namespace lodview {
@@ -25,14 +26,7 @@ lod::MethodDescriptor parse_method_or_blend(const std::string& method, const std
     return d;
 }
 
-double fold_budget_percent(const Options& o) {
-    if (o.fold_budget == "off") return 0;
-    char* end = nullptr;
-    double percent = std::strtod(o.fold_budget.c_str(), &end);
-    if (o.fold_budget.empty() || *end != '\0' || !(percent >= 0 && percent <= 100))
-        throw UsageError("--fold-budget must be off or a percentage from 0 to 100, not '" + o.fold_budget + "'");
-    return percent;
-}
+double fold_budget_percent(const Options& o) { return lodapp::parse_fold_budget(o.fold_budget); }
 
 bool parse_size(const std::string& s, int* w, int* h) {
     return std::sscanf(s.c_str(), "%dx%d", w, h) == 2 && *w >= 16 && *h >= 16 && *w <= 8192 && *h <= 8192;

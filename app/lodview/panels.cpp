@@ -239,10 +239,7 @@ void camera_section(Viewer& v) {
     for (int i = 0; i < 4; ++i) {
         if (i) ImGui::SameLine();
         if (ImGui::Button(view_name(views[i]))) {
-            Camera fresh = camera_for_view(views[i]);
-            fresh.orthographic = ui.camera.orthographic;
-            fresh.set_trackball(ui.camera.trackball);
-            ui.camera = fresh;
+            reset_camera(ui.camera, camera_for_view(views[i]));
             ui.fit_request = true;
         }
     }

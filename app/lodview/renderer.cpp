@@ -131,6 +131,12 @@ Camera camera_for_view(View v) {
     return c;
 }
 
+void reset_camera(Camera& cam, Camera fresh) {
+    fresh.orthographic = cam.orthographic;
+    fresh.set_trackball(cam.trackball);
+    cam = fresh;
+}
+
 // ===========================================================================================
 // GPU mesh
 // ===========================================================================================
@@ -390,7 +396,7 @@ void Renderer::begin_frame(int x, int y, int width, int height, glm::vec3 clear,
     glDepthFunc(GL_LEQUAL);
 }
 
-void Renderer::draw(const GpuMesh& mesh, const Camera& camera, float aspect, const DrawStyle& style, glm::vec3 offset) {
+void Renderer::use(const GpuMesh& mesh, const Camera& camera, float aspect, glm::vec3 offset) {
     glUseProgram(program_);
     glm::mat4 vp = camera.projection(aspect) * camera.view();
     glm::mat4 model = camera.upright() * mesh.model();
@@ -399,6 +405,10 @@ void Renderer::draw(const GpuMesh& mesh, const Camera& camera, float aspect, con
     glUniform3fv(u_offset_, 1, glm::value_ptr(offset));
     glm::vec3 eye = camera.eye();
     glUniform3fv(u_eye_, 1, glm::value_ptr(eye));
+}
+
+void Renderer::draw(const GpuMesh& mesh, const Camera& camera, float aspect, const DrawStyle& style, glm::vec3 offset) {
+    use(mesh, camera, aspect, offset);
     glUniform1i(u_smooth_, style.smooth ? 1 : 0);
     glUniform1i(u_colour_mode_, style.error_map ? 3 : style.show_classes ? 1 : 0);
     glUniform1f(u_error_scale_, std::max(style.error_scale, 1e-9f));
@@ -424,13 +434,7 @@ void Renderer::draw(const GpuMesh& mesh, const Camera& camera, float aspect, con
 }
 
 void Renderer::draw_edges(const GpuMesh& mesh, const Camera& camera, float aspect, glm::vec3 colour) {
-    glUseProgram(program_);
-    glm::mat4 vp = camera.projection(aspect) * camera.view();
-    glm::mat4 model = camera.upright() * mesh.model();
-    glUniformMatrix4fv(u_model_, 1, GL_FALSE, glm::value_ptr(model));
-    glUniformMatrix4fv(u_view_projection_, 1, GL_FALSE, glm::value_ptr(vp));
-    glm::vec3 zero(0.0f);
-    glUniform3fv(u_offset_, 1, glm::value_ptr(zero));
+    use(mesh, camera, aspect, glm::vec3(0.0f));
     glUniform1i(u_colour_mode_, 2);
     glUniform3fv(u_colour_, 1, glm::value_ptr(colour));
     glPolygonMode(GL_FRONT_AND_BACK, GL_LINE);

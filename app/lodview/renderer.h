@@ -66,6 +66,9 @@ struct Camera {
 
 /// Fig. 14's views of a model normalised to a unit bounding-box diagonal.
 Camera camera_for_view(View v);
+/// A camera reset (R, 1-4, the panel's view buttons): `fresh`, keeping the projection and the
+/// kind of rotation the user chose on `cam`.
+void reset_camera(Camera& cam, Camera fresh);
 
 // ===========================================================================================
 // Meshes on the GPU
@@ -158,6 +161,8 @@ public:
     void draw_edges(const GpuMesh& mesh, const Camera& camera, float aspect, glm::vec3 colour);
 
 private:
+    /// The program and the frame's uniforms: the mesh's model, the camera, the instance offset.
+    void use(const GpuMesh& mesh, const Camera& camera, float aspect, glm::vec3 offset);
     GLuint program_ = 0;
     GLint u_model_ = -1, u_view_projection_ = -1, u_offset_ = -1, u_smooth_ = -1, u_colour_mode_ = -1, u_colour_ = -1,
           u_eye_ = -1, u_error_scale_ = -1;

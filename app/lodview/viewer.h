@@ -199,10 +199,15 @@ struct Viewer {
         char line[600];
         std::snprintf(line, sizeof line, "opened %s (read in %.1f s)", path.c_str(),
                       std::chrono::duration<double>(opened_at - reading_since).count());
+        set_status_with_warnings(line);
+        remember(ui.recent, path);
+    }
+    // The status line, with the reader's warnings of the model on screen after it: they stay in
+    // view as long as the status concerns that model.
+    void set_status_with_warnings(const std::string& line) {
         ui.status = line;
         for (const std::string& w : scene.warnings)
             ui.status += "; warning: " + w;
-        remember(ui.recent, path);
     }
     struct Opened {
         Scene scene;
@@ -247,9 +252,7 @@ struct Viewer {
                           "opened %s: %zu sequences, %zu built and measured in the background in %.1f s",
                           scene.source.c_str(), scene.sequences.size(), built,
                           std::chrono::duration<double>(std::chrono::steady_clock::now() - opened_at).count());
-            ui.status = line;
-            for (const std::string& w : scene.warnings) // kept in view: they concern what is on screen
-                ui.status += "; warning: " + w;
+            set_status_with_warnings(line);
         }
     }
     bool meshes_stale = false;

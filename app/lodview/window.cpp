@@ -272,13 +272,6 @@ void handle_mouse(UiState& ui, Camera& cam, Cursor& cursor, const std::array<flo
     }
 }
 
-// A camera reset (R, 1-4) keeps the projection and the kind of rotation the user chose.
-void reset_camera(Camera& cam, Camera fresh) {
-    fresh.orthographic = cam.orthographic;
-    fresh.set_trackball(cam.trackball);
-    cam = fresh;
-}
-
 void handle_keys(Viewer& viewer, GLFWwindow* window, Camera& cam) {
     ImGuiIO& io = ImGui::GetIO();
     UiState& ui = viewer.ui;
