@@ -185,7 +185,8 @@ endif()
 # ---- data and install ---------------------------------------------------------------------
 # The build tree holds share/lodlab/ as an installed prefix does, so the programs find the
 # bundled assets relative to themselves in both (no source path is compiled in).
-set(LODLAB_ASSETS cow.off spider.obj bunny_holes.ply stanford_bunny.obj SOURCES.md)
+set(LODLAB_ASSETS cow.off spider.obj spider.mtl SpiderTex.jpg wal67ar_small.jpg wal69ar_small.jpg drkwood2.jpg
+    engineflare1.jpg bunny_holes.ply stanford_bunny.obj SOURCES.md)
 foreach(asset ${LODLAB_ASSETS})
   configure_file(assets/${asset} ${CMAKE_BINARY_DIR}/share/lodlab/assets/${asset} COPYONLY)
 endforeach()
@@ -226,6 +227,7 @@ if(LODLAB_BUILD_TESTS)
     tests/test_level_error.cpp
     tests/test_metro.cpp
     tests/test_quality_reference.cpp
+    tests/test_attributes.cpp
   )
   target_link_libraries(lodlab_core_tests PRIVATE lodlab_warnings lodcore_internal GTest::gtest GTest::gtest_main)
   target_compile_definitions(lodlab_core_tests PRIVATE

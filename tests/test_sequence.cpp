@@ -153,6 +153,14 @@ TEST(LodSeq, RoundTripsAndRefusesDamage) {
         Mesh a = extract_level(f.base, f.sequences[i], 500), b = extract_level(g.base, g.sequences[i], 500);
         EXPECT_EQ(a.indices, b.indices);
         EXPECT_EQ(a.positions, b.positions);
+        // the spider's UVs, normals and materials travel with the sequence
+        ASSERT_TRUE(b.has_attributes());
+        EXPECT_EQ(a.wedges.corner, b.wedges.corner);
+        EXPECT_EQ(a.wedges.uv, b.wedges.uv);
+        EXPECT_EQ(a.wedges.normal, b.wedges.normal);
+        EXPECT_EQ(a.wedges.material, b.wedges.material);
+        ASSERT_EQ(b.materials.size(), f.base.materials.size());
+        EXPECT_EQ(b.materials[0].base_color_texture, f.base.materials[0].base_color_texture);
     }
     auto refuses = [&](const std::string& damaged, const char* what) {
         try {
@@ -171,12 +179,12 @@ TEST(LodSeq, RoundTripsAndRefusesDamage) {
         refuses(flipped, "flipped byte");
     }
     std::string version = bytes;
-    version[8] = 7; // newer than this lodlab reads
+    version[8] = 8; // newer than this lodlab reads
     try {
         decode_lodseq(version, "x.lodseq");
         ADD_FAILURE();
     } catch (const InputError& e) {
-        EXPECT_NE(std::string(e.what()).find("version 7"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("version 8"), std::string::npos) << e.what();
     }
 }
 
@@ -266,11 +274,11 @@ TEST(LodSeq, ReadsVersion5FilesAsTheSequencesTheyHeld) {
             expect_same_sequence(old.sequences[i], s);
             now.sequences.push_back(std::move(s));
         }
-        // Written again, it is version 6 and reads back the same.
+        // Written again, it is version 7 and reads back the same.
         std::string bytes = encode_lodseq(old);
         uint32_t version;
         std::memcpy(&version, bytes.data() + 8, 4);
-        EXPECT_EQ(version, 6u);
+        EXPECT_EQ(version, 7u);
         EXPECT_EQ(bytes, encode_lodseq(now));
         LodFile again = decode_lodseq(bytes, "again.lodseq");
         for (size_t i = 0; i < c.methods.size(); ++i)
@@ -304,10 +312,10 @@ TEST(LodSeq, SkipsOptionalSectionsAndRefusesUnknownRequiredOnes) {
     ASSERT_EQ(g.sequences.size(), f.sequences.size());
     expect_same_sequence(g.sequences[2], f.sequences[2]);
     try {
-        decode_lodseq(with_section(bytes, "ATTR", "needed to draw it"), "x.lodseq");
+        decode_lodseq(with_section(bytes, "XTRA", "needed to draw it"), "x.lodseq");
         ADD_FAILURE() << "accepted an unknown required section";
     } catch (const InputError& e) {
-        EXPECT_NE(std::string(e.what()).find("unknown required section 'ATTR'"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("unknown required section 'XTRA'"), std::string::npos) << e.what();
     }
     try {
         decode_lodseq(with_section(bytes, "note", ""), "x.lodseq"); // empty is fine

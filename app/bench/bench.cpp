@@ -63,6 +63,7 @@ using Clock = std::chrono::steady_clock;
 lod::FilterOptions paper_filter() {
     lod::FilterOptions o;
     o.keep_double_sided = false;
+    o.keep_attributes = false; // the paper's models are bare geometry; the spider's UVs would constrain it
     return o;
 }
 const lod::FilterOptions kPaperFilter = paper_filter();

@@ -72,9 +72,11 @@ void add_legality_options(CLI::App* cmd, LegalityArgs& a);
 /// How an input mesh is read: --double-sided keep|drop.
 struct InputArgs {
     std::string double_sided = "keep";
+    bool geometry_only = false;
     lod::FilterOptions filter() const {
         lod::FilterOptions o;
         o.keep_double_sided = double_sided == "keep";
+        o.keep_attributes = !geometry_only;
         return o;
     }
 };
@@ -82,5 +84,7 @@ void add_input_options(CLI::App* cmd, InputArgs& a);
 /// lod::read_mesh with the filter's options; each warning of the reader and the filter goes to
 /// stderr as "PATH: warning: ...".
 lod::Mesh read_input(const std::string& path, const InputArgs& a = {}, lod::FilterReport* report = nullptr);
+/// lod::write_mesh, printing its warnings as "PATH: warning: ..." on stderr.
+void write_output(const std::string& path, const lod::Mesh& mesh);
 
 } // namespace lodcli

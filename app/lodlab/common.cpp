@@ -55,6 +55,9 @@ void add_input_options(CLI::App* cmd, InputArgs& a) {
                     "A triangle on the same vertices as another, wound the other way: keep (default; a shell of "
                     "its own) or drop (as a duplicate)")
         ->check(CLI::IsMember({"keep", "drop"}));
+    cmd->add_flag("--geometry-only", a.geometry_only,
+                  "Read positions and triangles only: drop the file's normals, texture coordinates, colours and "
+                  "materials (by default they are kept and seams are not crossed)");
 }
 
 lod::Mesh read_input(const std::string& path, const InputArgs& a, lod::FilterReport* report) {
@@ -64,6 +67,11 @@ lod::Mesh read_input(const std::string& path, const InputArgs& a, lod::FilterRep
         std::fprintf(stderr, "%s: warning: %s\n", path.c_str(), w.c_str());
     if (report) *report = std::move(r);
     return mesh;
+}
+
+void write_output(const std::string& path, const lod::Mesh& mesh) {
+    for (const std::string& w : lod::write_mesh(path, mesh))
+        std::fprintf(stderr, "%s: warning: %s\n", path.c_str(), w.c_str());
 }
 
 double LegalityArgs::fold_budget_percent() const {

@@ -54,7 +54,7 @@ int run_extract(const ExtractArgs& a) {
     const ProgressiveSequence& seq = find_sequence(file, a.input, a.method);
     size_t level = lodapp::level_for(seq, a.percent, a.faces);
     Mesh out = extract_level(file.base, seq, level);
-    write_mesh(a.output, out);
+    write_output(a.output, out);
     if (a.json) {
         Json j;
         j.str("method", seq.method.name())

@@ -129,6 +129,10 @@ int run_info(const std::string& path, bool json, const InputArgs& input) {
             .integer("floor_vertices", (long long)reach.floor_vertices)
             .num("max_reach_percent", reach.max_percent)
             .num("diagonal", diag)
+            .str("attributes", attribute_summary(mesh))
+            .integer("wedges", (long long)mesh.wedges.count())
+            .integer("seam_vertices", (long long)seam_vertex_count(mesh))
+            .integer("materials", (long long)mesh.materials.size())
             .value("filter", filter_json(r));
         std::cout << j.dump() << "\n";
         return 0;
@@ -142,6 +146,11 @@ int run_info(const std::string& path, bool json, const InputArgs& input) {
     std::printf("reach bound   : at most %.1f %% of the vertices can go (%zu piece%s, %zu vertices must stay)\n",
                 reach.max_percent, reach.pieces, reach.pieces == 1 ? "" : "s", reach.floor_vertices);
     std::printf("bbox diagonal : %.6g\n", diag);
+    std::printf("attributes    : %s", attribute_summary(mesh).c_str());
+    if (mesh.has_attributes())
+        std::printf("; %zu wedges, %zu seam vertices (moved along their seams only)", mesh.wedges.count(),
+                    seam_vertex_count(mesh));
+    std::printf("\n");
     return 0;
 }
 

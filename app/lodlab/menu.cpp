@@ -113,7 +113,7 @@ int run_menu(std::string input, const std::string& output) {
     CollapseTrace trace = simplify(mesh, options);
     ProgressiveSequence seq = build_sequence(mesh, trace, method);
     Mesh out = extract_level(mesh, seq, seq.collapse_count());
-    if (!output.empty()) write_mesh(output, out);
+    if (!output.empty()) write_output(output, out);
     print_paper_summary(std::cout, mesh.vertex_count(), mesh.triangle_count(), percent, seq.collapse_count(),
                         trace.seconds, out.triangle_count());
     if (!output.empty()) std::cout << "Written to " << output << "\n";

@@ -54,7 +54,7 @@ int run_simplify(const SimplifyArgs& a) {
     ProgressiveSequence seq = build_sequence(mesh, trace, method);
     size_t level = seq.collapse_count();
     Mesh out = extract_level(mesh, seq, level);
-    write_mesh(a.output, out);
+    write_output(a.output, out);
 
     double achieved = 100.0 * double(level) / double(n);
     if (a.faces < 0 && level < options.max_collapses)

@@ -554,8 +554,10 @@ void save_level(Viewer& viewer) {
         if (!std::isalnum((unsigned char)c)) c = '_';
     std::string name = numbered_file(stem + "_" + method + "_" + std::to_string(m.triangle_count()),
                                      lod::mesh_formats()[size_t(viewer.ui.save_format)].extension);
-    lod::write_mesh(name, m.replayer().mesh());
+    std::vector<std::string> warnings = lod::write_mesh(name, m.replayer().mesh());
     viewer.ui.status = "wrote " + name + " (" + std::to_string(m.triangle_count()) + " faces)";
+    for (const std::string& w : warnings)
+        viewer.ui.status += "; " + w;
 }
 
 } // namespace

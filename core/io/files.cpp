@@ -1,5 +1,6 @@
 // lodlab core: whole-file reads and atomic writes (temporary file + rename), shared by every
 // reader and writer and by .lodseq.
+#include "io/formats.h"
 #include "lodlab/io.h"
 
 #include <cctype>
@@ -8,6 +9,7 @@
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <sys/stat.h>
 #include <unistd.h>
 
 namespace lod {
@@ -45,4 +47,24 @@ void write_file_atomic(const std::string& path, const std::string& bytes) {
     }
 }
 
+namespace detail {
+
+bool is_regular_file(const std::string& path) {
+    struct stat st;
+    return ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode);
+}
+
+bool read_regular_file(const std::string& path, size_t max_bytes, std::string* bytes) {
+    struct stat st;
+    if (::stat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode) || size_t(st.st_size) > max_bytes) return false;
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return false;
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    if (in.bad()) return false;
+    *bytes = ss.str();
+    return true;
+}
+
+} // namespace detail
 } // namespace lod

@@ -12,14 +12,15 @@ namespace {
 
 struct FormatEntry {
     MeshFormat info;
-    RawMesh (*parse)(const std::string& bytes, const std::string& name);
-    std::string (*encode)(const Mesh& mesh, const std::string& path);
+    RawMesh (*parse)(const std::string& bytes, const std::string& name, const detail::ReadContext& context);
+    std::vector<detail::OutputFile> (*encode)(const Mesh& mesh, const std::string& path);
+    bool keeps_attributes; ///< false: the writer drops normals, UVs, colours and materials
 };
 
 const FormatEntry kFormats[] = {
-    {{"obj", "Wavefront OBJ"}, detail::parse_obj, detail::encode_obj},
-    {{"off", "Object File Format"}, detail::parse_off, detail::encode_off},
-    {{"ply", "Stanford PLY (ASCII and binary)"}, detail::parse_ply, detail::encode_ply},
+    {{"obj", "Wavefront OBJ"}, detail::parse_obj, detail::encode_obj, true},
+    {{"off", "Object File Format"}, detail::parse_off, detail::encode_off, false},
+    {{"ply", "Stanford PLY (ASCII and binary)"}, detail::parse_ply, detail::encode_ply, true},
 };
 
 const FormatEntry* find_format(const std::string& extension) {
@@ -55,23 +56,47 @@ std::string mesh_extension_list(const char* last_separator) {
 RawMesh parse_raw_mesh(const std::string& bytes, const std::string& format, const std::string& name) {
     const FormatEntry* f = find_format(format);
     if (!f) throw InputError(name, "unknown mesh format '" + format + "' (expected " + mesh_extension_list() + ")");
-    return f->parse(bytes, name);
+    return f->parse(bytes, name, detail::ReadContext{});
 }
 
 RawMesh read_raw_mesh(const std::string& path) {
     const FormatEntry* f = find_format(file_extension(path));
     if (!f) throw InputError(path, "unknown mesh format (expected " + mesh_extension_list() + ")");
-    return f->parse(read_file(path), path);
+    detail::ReadContext context;
+    context.read_companions = true;
+    return f->parse(read_file(path), path, context);
 }
 
 Mesh read_mesh(const std::string& path, FilterReport* report, const FilterOptions& options) {
     return filter_mesh(read_raw_mesh(path), path, report, options);
 }
 
-void write_mesh(const std::string& path, const Mesh& mesh) {
+std::vector<std::string> write_mesh(const std::string& path, const Mesh& mesh) {
     const FormatEntry* f = find_format(file_extension(path));
     if (!f) throw InputError(path, "unknown output format (expected " + mesh_extension_list() + ")");
-    write_file_atomic(path, f->encode(mesh, path));
+    std::vector<std::string> warnings;
+    if (!f->keeps_attributes && (mesh.has_attributes() || mesh.materials.size() > 1))
+        warnings.push_back(std::string(".") + f->info.extension +
+                           " holds positions only: the normals, texture coordinates, colours and materials are "
+                           "not written");
+    if (f->keeps_attributes && std::string(f->info.extension) == "ply" && !mesh.materials.empty())
+        warnings.push_back(".ply holds no materials: the vertices' attributes are written, the materials and "
+                           "textures are not");
+    std::vector<detail::OutputFile> files = f->encode(mesh, path);
+    for (const detail::OutputFile& file : files) {
+        if (file.copy_from.empty()) {
+            write_file_atomic(file.path, file.bytes);
+            continue;
+        }
+        std::string bytes;
+        if (file.copy_from == file.path) continue; // already there
+        if (!detail::read_regular_file(file.copy_from, size_t(1) << 30, &bytes)) {
+            warnings.push_back("texture " + file.copy_from + " cannot be read: not copied to " + file.path);
+            continue;
+        }
+        write_file_atomic(file.path, bytes);
+    }
+    return warnings;
 }
 
 } // namespace lod

@@ -5,19 +5,40 @@
 #include "lodlab/io.h"
 
 #include <string>
+#include <vector>
 
 namespace lod {
 namespace detail {
 
-// Readers: the whole file in memory; `name` is used in errors. Throw InputError.
-RawMesh parse_obj(const std::string& bytes, const std::string& name);
-RawMesh parse_off(const std::string& bytes, const std::string& name);
-RawMesh parse_ply(const std::string& bytes, const std::string& name);
+/// How a reader was called: from a file (whose companions, an OBJ's MTL and textures, are to be
+/// read from beside it) or from memory (they are not).
+struct ReadContext {
+    bool read_companions = false;
+};
+using ObjReadContext = ReadContext;
 
-// Writers: the file's bytes; `path` is used in errors. Throw InputError.
-std::string encode_obj(const Mesh& mesh, const std::string& path);
-std::string encode_off(const Mesh& mesh, const std::string& path);
-std::string encode_ply(const Mesh& mesh, const std::string& path);
+/// One file a writer produces: `bytes`, or a copy of the file `copy_from` (a texture).
+struct OutputFile {
+    std::string path;
+    std::string bytes;
+    std::string copy_from;
+};
+
+// Readers: the whole file in memory; `name` is used in errors (and, for a file, is its path).
+// Throw InputError.
+RawMesh parse_obj(const std::string& bytes, const std::string& name, const ReadContext& context);
+RawMesh parse_off(const std::string& bytes, const std::string& name, const ReadContext& context);
+RawMesh parse_ply(const std::string& bytes, const std::string& name, const ReadContext& context);
+
+// Writers: the files to write, the one at `path` last; `path` is used in errors. Throw InputError.
+std::vector<OutputFile> encode_obj(const Mesh& mesh, const std::string& path);
+std::vector<OutputFile> encode_off(const Mesh& mesh, const std::string& path);
+std::vector<OutputFile> encode_ply(const Mesh& mesh, const std::string& path);
+
+/// True when `path` is a regular file (not a directory or a device).
+bool is_regular_file(const std::string& path);
+/// Reads `path` when it is a regular file of at most `max_bytes`; false otherwise.
+bool read_regular_file(const std::string& path, size_t max_bytes, std::string* bytes);
 
 } // namespace detail
 } // namespace lod

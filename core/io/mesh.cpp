@@ -55,6 +55,81 @@ struct TriangleHash {
 
 namespace {
 
+// One corner's attributes and material, bit for bit: the key that groups corners into wedges.
+struct WedgeKey {
+    uint32_t vertex;
+    uint32_t material;
+    uint32_t bits[9]; // normal 3, uv 2, colour 4
+    bool operator==(const WedgeKey& o) const {
+        return vertex == o.vertex && material == o.material && std::memcmp(bits, o.bits, sizeof bits) == 0;
+    }
+};
+
+struct WedgeHash {
+    size_t operator()(const WedgeKey& k) const {
+        uint64_t h = (uint64_t(k.vertex) * 0x9E3779B97F4A7C15ull) ^ (uint64_t(k.material) * 0xC2B2AE3D27D4EB4Full);
+        for (uint32_t b : k.bits)
+            h = (h ^ b) * 1099511628211ull;
+        return size_t(h ^ (h >> 29));
+    }
+};
+
+uint32_t float_bits(float f) {
+    if (f == 0.0f) f = 0.0f; // -0 and +0 alike
+    uint32_t b;
+    std::memcpy(&b, &f, 4);
+    return b;
+}
+
+// The wedges of `mesh` (positions and indices final) from the raw file's per-corner attributes;
+// source[i] is the raw corner of mesh->indices[i]. A corner without a value takes the default
+// (normal 0, uv 0, colour white); docs/attributes.md.
+void build_wedges(const RawMesh& raw, const std::vector<uint32_t>& source, Mesh* mesh) {
+    const bool has_n = !raw.face_normal_indices.empty(), has_uv = !raw.face_uv_indices.empty();
+    const bool has_c = !raw.face_color_indices.empty(), has_m = !raw.materials.empty();
+    // the face of each raw corner, for its material
+    std::vector<uint32_t> face_of;
+    if (has_m && !raw.face_materials.empty()) {
+        face_of.resize(raw.face_indices.size());
+        for (size_t f = 0; f < raw.face_count(); ++f)
+            for (uint32_t c = raw.face_offsets[f]; c < raw.face_offsets[f + 1]; ++c)
+                face_of[c] = uint32_t(f);
+    }
+    Wedges& w = mesh->wedges;
+    w.corner.resize(mesh->indices.size());
+    std::unordered_map<WedgeKey, uint32_t, WedgeHash> ids;
+    ids.reserve(mesh->indices.size());
+    for (size_t i = 0; i < mesh->indices.size(); ++i) {
+        uint32_t rc = source[i];
+        WedgeKey key{mesh->indices[i], 0, {}};
+        float n[3] = {0, 0, 0}, uv[2] = {0, 0}, col[4] = {1, 1, 1, 1};
+        if (has_n && raw.face_normal_indices[rc] != RawMesh::kNone)
+            std::memcpy(n, &raw.normals[3 * size_t(raw.face_normal_indices[rc])], 12);
+        if (has_uv && raw.face_uv_indices[rc] != RawMesh::kNone)
+            std::memcpy(uv, &raw.uvs[2 * size_t(raw.face_uv_indices[rc])], 8);
+        if (has_c && raw.face_color_indices[rc] != RawMesh::kNone)
+            std::memcpy(col, &raw.colors[4 * size_t(raw.face_color_indices[rc])], 16);
+        if (!face_of.empty()) key.material = raw.face_materials[face_of[rc]];
+        for (int k = 0; k < 3; ++k)
+            key.bits[k] = float_bits(n[k]);
+        key.bits[3] = float_bits(uv[0]);
+        key.bits[4] = float_bits(uv[1]);
+        for (int k = 0; k < 4; ++k)
+            key.bits[5 + k] = float_bits(col[k]);
+        auto [it, fresh] = ids.emplace(key, uint32_t(w.vertex.size()));
+        if (fresh) {
+            w.vertex.push_back(key.vertex);
+            if (has_n) w.normal.insert(w.normal.end(), n, n + 3);
+            if (has_uv) w.uv.insert(w.uv.end(), uv, uv + 2);
+            if (has_c) w.color.insert(w.color.end(), col, col + 4);
+            if (has_m) w.material.push_back(key.material);
+        }
+        w.corner[i] = it->second;
+    }
+    mesh->materials = raw.materials;
+    if (has_m && mesh->materials.empty()) mesh->materials.emplace_back();
+}
+
 // Whether (a, b, c) runs the same way round as its sorted order (a rotation of it).
 bool wound_like_sorted(uint32_t a, uint32_t b, uint32_t c) {
     if (a < b && a < c) return b < c;
@@ -87,6 +162,11 @@ Mesh filter_mesh(const RawMesh& raw, const std::string& name, FilterReport* repo
     std::vector<uint32_t> triangles;
     triangles.reserve(raw.face_indices.size());
     std::vector<uint32_t> back; // back faces of double-sided geometry, kept on vertex copies
+    // per kept corner: its corner in raw.face_indices, for the attributes (triangles, then back)
+    std::vector<uint32_t> source, back_source;
+    const bool attributes =
+        options.keep_attributes && (!raw.face_normal_indices.empty() || !raw.face_uv_indices.empty() ||
+                                    !raw.face_color_indices.empty() || !raw.materials.empty());
     // per vertex set: bit 0 the sorted winding seen, bit 1 the other
     std::unordered_map<TriangleKey, uint8_t, TriangleHash> seen;
     seen.reserve(raw.face_indices.size());
@@ -133,11 +213,13 @@ Mesh filter_mesh(const RawMesh& raw, const std::string& name, FilterReport* repo
                 it->second = uint8_t(it->second | winding);
                 ++report.double_sided_count;
                 back.insert(back.end(), {a, b, c});
+                if (attributes) back_source.insert(back_source.end(), {begin, begin + k, begin + k + 1});
                 continue;
             }
             triangles.push_back(a);
             triangles.push_back(b);
             triangles.push_back(c);
+            if (attributes) source.insert(source.end(), {begin, begin + k, begin + k + 1});
         }
     }
 
@@ -177,6 +259,11 @@ Mesh filter_mesh(const RawMesh& raw, const std::string& name, FilterReport* repo
                                   "other way): kept as a shell of their own");
     }
 
+    if (attributes) {
+        source.insert(source.end(), back_source.begin(), back_source.end());
+        build_wedges(raw, source, &mesh);
+    }
+
     report.output_vertex_count = mesh.vertex_count();
     report.output_triangle_count = mesh.triangle_count();
     if (report_out) *report_out = report;
@@ -185,6 +272,30 @@ Mesh filter_mesh(const RawMesh& raw, const std::string& name, FilterReport* repo
                                    " faces read, " + std::to_string(report.degenerate_count) + " degenerate, " +
                                    std::to_string(report.line_count) + " lines)");
     return mesh;
+}
+
+size_t seam_vertex_count(const Mesh& mesh) {
+    if (!mesh.has_attributes()) return 0;
+    std::vector<uint32_t> wedges(mesh.vertex_count(), 0);
+    for (uint32_t v : mesh.wedges.vertex)
+        ++wedges[v];
+    return size_t(std::count_if(wedges.begin(), wedges.end(), [](uint32_t n) { return n > 1; }));
+}
+
+std::string attribute_summary(const Mesh& mesh) {
+    std::string out;
+    auto add = [&](const std::string& what) { out += (out.empty() ? "" : ", ") + what; };
+    const Wedges& w = mesh.wedges;
+    if (!w.normal.empty()) add("normals");
+    if (!w.uv.empty()) add("uv");
+    if (!w.color.empty()) add("colours");
+    if (!mesh.materials.empty()) {
+        size_t textured = size_t(std::count_if(mesh.materials.begin(), mesh.materials.end(),
+                                               [](const Material& m) { return !m.base_color_texture.empty(); }));
+        add(std::to_string(mesh.materials.size()) + " material" + (mesh.materials.size() == 1 ? "" : "s") + " (" +
+            std::to_string(textured) + " textured)");
+    }
+    return out.empty() ? "none" : out;
 }
 
 double bounding_box_diagonal(const float* positions, size_t vertex_count) {

@@ -7,7 +7,7 @@
 namespace lod {
 namespace detail {
 
-RawMesh parse_off(const std::string& bytes, const std::string& name) {
+RawMesh parse_off(const std::string& bytes, const std::string& name, const ReadContext& /*context*/) {
     RawMesh raw;
     require_text(bytes, 0, name);
     TextScanner sc(bytes, 0, name);
@@ -65,7 +65,7 @@ RawMesh parse_off(const std::string& bytes, const std::string& name) {
     return raw;
 }
 
-std::string encode_off(const Mesh& mesh, const std::string& /*path*/) {
+std::vector<OutputFile> encode_off(const Mesh& mesh, const std::string& path) {
     std::string out;
     char buf[128];
     size_t nv = mesh.vertex_count(), nt = mesh.triangle_count();
@@ -80,7 +80,7 @@ std::string encode_off(const Mesh& mesh, const std::string& /*path*/) {
                               mesh.indices[3 * t + 2]);
         out.append(buf, size_t(n));
     }
-    return out;
+    return {{path, std::move(out), ""}};
 }
 
 } // namespace detail

@@ -2,6 +2,8 @@
 #include "io/formats.h"
 #include "io/text_scan.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 
@@ -11,6 +13,21 @@ namespace detail {
 namespace {
 
 enum class PlyType { Int8, UInt8, Int16, UInt16, Int32, UInt32, Float32, Float64, Invalid };
+
+// A vertex property that is an attribute: 0-2 the normal, 3-4 the texture coordinate, 5-8 the
+// colour; -1 for anything else (x, y, z, and what lodlab does not read, like a scan's confidence).
+int attribute_slot(const std::string& n) {
+    if (n == "nx") return 0;
+    if (n == "ny") return 1;
+    if (n == "nz") return 2;
+    if (n == "u" || n == "s" || n == "texture_u" || n == "texture_s") return 3;
+    if (n == "v" || n == "t" || n == "texture_v" || n == "texture_t") return 4;
+    if (n == "red" || n == "r") return 5;
+    if (n == "green" || n == "g") return 6;
+    if (n == "blue" || n == "b") return 7;
+    if (n == "alpha" || n == "a") return 8;
+    return -1;
+}
 
 PlyType ply_type(std::string_view t) {
     if (t == "char" || t == "int8") return PlyType::Int8;
@@ -147,7 +164,7 @@ void append_strip_triangles(const std::vector<double>& strip, size_t vertex_coun
 
 } // namespace
 
-RawMesh parse_ply(const std::string& bytes, const std::string& name) {
+RawMesh parse_ply(const std::string& bytes, const std::string& name, const ReadContext& /*context*/) {
     if (bytes.empty()) throw InputError(name, "empty file");
     if (bytes.compare(0, 3, "ply") != 0) throw InputError(name, "not a PLY file (missing 'ply' magic)");
     // The header is text up to "end_header\n".
@@ -212,6 +229,7 @@ RawMesh parse_ply(const std::string& bytes, const std::string& name) {
     size_t remaining = bytes.size() - std::min(bytes.size(), data_begin);
     size_t vertex_count = 0;
     bool have_vertices = false;
+    bool has_normal = false, has_uv = false, has_color = false;
     for (const PlyElement& e : elements) {
         // Minimum bytes per element: 2 in ASCII ("0\n"), the fixed part in binary.
         size_t min_bytes = 0;
@@ -234,6 +252,16 @@ RawMesh parse_ply(const std::string& bytes, const std::string& name) {
             vertex_count = size_t(e.count);
             have_vertices = true;
             raw.positions.resize(vertex_count * 3);
+            for (const PlyProperty& p : e.properties) {
+                if (p.is_list()) continue;
+                int slot = attribute_slot(p.name);
+                if (slot >= 0 && slot < 3) has_normal = true;
+                if (slot >= 3 && slot < 5) has_uv = true;
+                if (slot >= 5) has_color = true;
+            }
+            if (has_normal) raw.normals.assign(vertex_count * 3, 0.0f);
+            if (has_uv) raw.uvs.assign(vertex_count * 2, 0.0f);
+            if (has_color) raw.colors.assign(vertex_count * 4, 1.0f);
         }
     }
     if (!have_vertices) throw InputError(name, "no vertex element");
@@ -303,31 +331,68 @@ RawMesh parse_ply(const std::string& bytes, const std::string& name) {
                         if (k >= 0) {
                             check_finite(v, size_t(r), name);
                             raw.positions[size_t(r) * 3 + k] = float(v);
+                        } else if (int slot = attribute_slot(p.name); slot >= 0) {
+                            if (!std::isfinite(v)) v = slot >= 5 ? 1.0 : 0.0; // an attribute need not stop the file
+                            if (slot < 3) {
+                                raw.normals[size_t(r) * 3 + slot] = float(v);
+                            } else if (slot < 5) {
+                                raw.uvs[size_t(r) * 2 + slot - 3] = float(v);
+                            } else {
+                                // integer colours are 0..255 (0..65535 for 16 bits), float ones 0..1
+                                double scale = p.type == PlyType::UInt8 || p.type == PlyType::Int8     ? 1.0 / 255
+                                               : p.type == PlyType::UInt16 || p.type == PlyType::Int16 ? 1.0 / 65535
+                                                                                                       : 1.0;
+                                raw.colors[size_t(r) * 4 + slot - 5] = float(std::max(0.0, std::min(1.0, v * scale)));
+                            }
                         }
                     }
                 }
             }
         }
     }
+    if (has_normal) raw.face_normal_indices = raw.face_indices;
+    if (has_uv) raw.face_uv_indices = raw.face_indices;
+    if (has_color) raw.face_color_indices = raw.face_indices;
     return raw;
 }
 
-std::string encode_ply(const Mesh& mesh, const std::string& path) {
-    std::string out;
-    size_t nv = mesh.vertex_count(), nt = mesh.triangle_count();
-    out += "ply\nformat binary_little_endian 1.0\ncomment written by lodlab\nelement vertex " + std::to_string(nv) +
-           "\nproperty float x\nproperty float y\nproperty float z\nelement face " + std::to_string(nt) +
-           "\nproperty list uchar uint vertex_indices\nend_header\n";
+std::vector<OutputFile> encode_ply(const Mesh& mesh, const std::string& path) {
     static_assert(sizeof(float) == 4, "");
     const uint16_t probe = 1;
     if (*reinterpret_cast<const uint8_t*>(&probe) != 1)
         throw InputError(path, "big-endian host not supported for PLY output");
-    out.append(reinterpret_cast<const char*>(mesh.positions.data()), nv * 12);
+    std::string out;
+    size_t nt = mesh.triangle_count();
+    const Wedges& w = mesh.wedges;
+    // PLY's attributes are per vertex: with attributes, a PLY vertex is a wedge, and a reader
+    // that welds by position (lodlab's) gets the same surface back.
+    const bool wedges = mesh.has_attributes() && (!w.normal.empty() || !w.uv.empty() || !w.color.empty());
+    size_t nv = wedges ? w.count() : mesh.vertex_count();
+    out += "ply\nformat binary_little_endian 1.0\ncomment written by lodlab\nelement vertex " + std::to_string(nv) +
+           "\nproperty float x\nproperty float y\nproperty float z\n";
+    if (wedges && !w.normal.empty()) out += "property float nx\nproperty float ny\nproperty float nz\n";
+    if (wedges && !w.uv.empty()) out += "property float s\nproperty float t\n";
+    if (wedges && !w.color.empty())
+        out += "property uchar red\nproperty uchar green\nproperty uchar blue\nproperty uchar alpha\n";
+    out += "element face " + std::to_string(nt) + "\nproperty list uchar uint vertex_indices\nend_header\n";
+    if (!wedges) {
+        out.append(reinterpret_cast<const char*>(mesh.positions.data()), nv * 12);
+    } else {
+        for (size_t i = 0; i < nv; ++i) {
+            out.append(reinterpret_cast<const char*>(&mesh.positions[3 * size_t(w.vertex[i])]), 12);
+            if (!w.normal.empty()) out.append(reinterpret_cast<const char*>(&w.normal[3 * i]), 12);
+            if (!w.uv.empty()) out.append(reinterpret_cast<const char*>(&w.uv[2 * i]), 8);
+            if (!w.color.empty())
+                for (int k = 0; k < 4; ++k)
+                    out.push_back(char(uint8_t(std::lround(std::max(0.0f, std::min(1.0f, w.color[4 * i + k])) * 255))));
+        }
+    }
+    const std::vector<uint32_t>& corners = wedges ? w.corner : mesh.indices;
     for (size_t t = 0; t < nt; ++t) {
         out.push_back(char(3));
-        out.append(reinterpret_cast<const char*>(&mesh.indices[3 * t]), 12);
+        out.append(reinterpret_cast<const char*>(&corners[3 * t]), 12);
     }
-    return out;
+    return {{path, std::move(out), ""}};
 }
 
 } // namespace detail

@@ -18,7 +18,7 @@ namespace lod {
 namespace {
 
 const char kMagic[8] = {'L', 'O', 'D', 'S', 'E', 'Q', '\r', '\n'};
-constexpr uint32_t kVersion = 6;
+constexpr uint32_t kVersion = 7; // 7: attributes (ATTR, SWDG); otherwise as 6
 constexpr uint32_t kOldestVersion = 5;
 constexpr int kVersion5MeasureCount = 12; // version 5 held one weight and one ratio per measure
 
@@ -26,6 +26,10 @@ constexpr int kVersion5MeasureCount = 12; // version 5 held one weight and one r
 constexpr char kTagMesh[4] = {'M', 'E', 'S', 'H'};     // the filtered base mesh (required, first)
 constexpr char kTagSequence[4] = {'S', 'E', 'Q', 'N'}; // one progressive sequence (required)
 constexpr char kTagMeasured[4] = {'l', 'e', 'r', 'r'}; // measured error of one sequence (optional)
+// the base mesh's wedges and materials (required when present; written only for a mesh with attributes)
+constexpr char kTagAttributes[4] = {'A', 'T', 'T', 'R'};
+// one sequence's wedge layout (required when present; follows the base's ATTR)
+constexpr char kTagSequenceWedges[4] = {'S', 'W', 'D', 'G'};
 // the filter's count of back faces kept (optional; written only when there are any)
 constexpr char kTagDoubleSided[4] = {'d', 'b', 'l', 's'};
 
@@ -250,6 +254,8 @@ void read_method_v5(Reader& rd, ProgressiveSequence* s) {
 // Every count and index of a decoded sequence against its base mesh: permutations, targets
 // below the removed vertex, monotone counts, corners inside the live triangles, and one replay
 // to the coarsest level.
+void validate_wedges(const Mesh& base, const ProgressiveSequence& s, const Reader& rd);
+
 void validate_sequence(const Mesh& base, const ProgressiveSequence& s, const Reader& rd) {
     const uint32_t n = s.vertex_count, f = s.triangle_count;
     const uint64_t k = s.collapse_count();
@@ -302,6 +308,45 @@ void validate_sequence(const Mesh& base, const ProgressiveSequence& s, const Rea
     }
     for (size_t j = 0; j < 3 * size_t(k == 0 ? f : s.triangles_after[k - 1]); ++j)
         if (idx[j] >= n - k) rd.fail("coarsest level references a removed vertex");
+    if (base.has_attributes() != s.has_wedges()) rd.fail("a sequence's wedges do not match its base mesh");
+    if (s.has_wedges()) validate_wedges(base, s, rd);
+}
+
+// A sequence's wedge layout: the order a permutation grouped by vertex, every target a wedge of
+// the collapse's target vertex, and each switched corner holding, before its collapse, the wedge
+// it says it held (so replay never reads past the arrays or mixes two vertices' wedges).
+void validate_wedges(const Mesh& base, const ProgressiveSequence& s, const Reader& rd) {
+    const uint32_t n = s.vertex_count, nw = uint32_t(base.wedges.count());
+    const uint64_t k = s.collapse_count();
+    if (s.wedge_offsets[0] != 0 || s.wedge_offsets[n] != nw) rd.fail("bad wedge offsets");
+    std::vector<uint32_t> new_id(n);
+    for (uint32_t i = 0; i < n; ++i)
+        new_id[s.vertex_order[i]] = i;
+    std::vector<uint32_t> owner(nw); // new wedge id -> new vertex id
+    std::vector<uint8_t> seen(nw, 0);
+    for (uint32_t v = 0; v < n; ++v) {
+        if (s.wedge_offsets[v + 1] < s.wedge_offsets[v]) rd.fail("bad wedge offsets");
+        for (uint32_t i = s.wedge_offsets[v]; i < s.wedge_offsets[v + 1]; ++i) {
+            uint32_t b = s.wedge_order[i];
+            if (b >= nw || seen[b] || new_id[base.wedges.vertex[b]] != v) rd.fail("wedge order is not by vertex");
+            seen[b] = 1;
+            owner[i] = v;
+        }
+    }
+    for (uint32_t x : s.corner_wedges)
+        if (x >= nw) rd.fail("corner wedge out of range");
+    std::vector<float> pos;
+    std::vector<uint32_t> idx, wedge;
+    initial_buffers(base, s, &pos, &idx, &wedge);
+    for (uint64_t i = 0; i < k; ++i) {
+        for (uint32_t c = s.corner_offsets[i]; c < s.corner_offsets[i + 1]; ++c) {
+            uint32_t before = s.corner_wedges[c];
+            uint32_t after = s.wedge_target[before];
+            if (wedge[s.corners[c]] != before || after >= nw || owner[after] != s.target[i])
+                rd.fail("collapse " + std::to_string(i) + " maps a wedge wrongly");
+            wedge[s.corners[c]] = after;
+        }
+    }
 }
 
 // The base mesh and what came with it: counts, hash, source name, filter report, arrays.
@@ -315,14 +360,89 @@ void write_base(Writer& w, const LodFile& file) {
     w.array(file.base.indices);
 }
 
-void read_base_arrays(Reader& rd, uint32_t n, uint32_t f, uint64_t hash, LodFile* file) {
+void read_base_arrays(Reader& rd, uint32_t n, uint32_t f, uint64_t hash, LodFile* file, bool check_hash = true) {
     file->base.positions = rd.array<float>("positions", uint64_t(n) * 3);
     file->base.indices = rd.array<uint32_t>("indices", uint64_t(f) * 3);
     for (uint32_t i : file->base.indices)
         if (i >= n) rd.fail("base mesh index out of range");
     for (float x : file->base.positions)
         if (!std::isfinite(x)) rd.fail("non-finite position");
-    if (mesh_hash(file->base) != hash) rd.fail("base mesh hash mismatch");
+    if (check_hash && mesh_hash(file->base) != hash) rd.fail("base mesh hash mismatch");
+}
+
+// The base mesh's wedges (Mesh::wedges) and materials.
+void write_attributes(Writer& w, const Mesh& m) {
+    w.array(m.wedges.vertex);
+    w.array(m.wedges.corner);
+    w.array(m.wedges.normal);
+    w.array(m.wedges.uv);
+    w.array(m.wedges.color);
+    w.array(m.wedges.material);
+    w.pod(uint32_t(m.materials.size()));
+    for (const Material& x : m.materials) {
+        w.string(x.name);
+        for (float c : x.base_color)
+            w.pod(c);
+        w.string(x.base_color_texture);
+        w.pod(uint8_t(x.double_sided));
+    }
+}
+
+void read_attributes(Reader& rd, Mesh* m) {
+    const uint64_t n = m->vertex_count(), corners = m->indices.size();
+    Wedges& w = m->wedges;
+    w.vertex = rd.array_any<uint32_t>("wedges", corners);
+    const uint64_t nw = w.vertex.size();
+    if (nw == 0) rd.fail("attribute section without wedges");
+    w.corner = rd.array<uint32_t>("wedge corners", corners);
+    auto optional = [&](std::vector<float>* v, uint64_t k, const char* what) {
+        uint64_t size = rd.pod<uint64_t>(what);
+        if (size != 0 && size != k * nw) rd.fail(std::string("bad length of ") + what);
+        rd.skip_to(rd.position() - 8);
+        *v = rd.array<float>(what, size);
+        for (float x : *v)
+            if (!std::isfinite(x)) rd.fail(std::string("non-finite ") + what);
+    };
+    optional(&w.normal, 3, "wedge normals");
+    optional(&w.uv, 2, "wedge texture coordinates");
+    optional(&w.color, 4, "wedge colours");
+    w.material = rd.array_any<uint32_t>("wedge materials", nw);
+    if (!w.material.empty() && w.material.size() != nw) rd.fail("bad length of wedge materials");
+    uint32_t count = rd.pod<uint32_t>("materials");
+    if (count > 65536) rd.fail("absurd material count");
+    for (uint32_t i = 0; i < count; ++i) {
+        Material x;
+        x.name = rd.string("material");
+        for (float& c : x.base_color) {
+            c = rd.pod<float>("material");
+            if (!std::isfinite(c)) rd.fail("non-finite material colour");
+        }
+        x.base_color_texture = rd.string("material");
+        x.double_sided = rd.pod<uint8_t>("material") != 0;
+        m->materials.push_back(x);
+    }
+    for (uint32_t v : w.vertex)
+        if (v >= n) rd.fail("wedge of no vertex");
+    for (uint64_t j = 0; j < corners; ++j)
+        if (w.corner[j] >= nw || w.vertex[w.corner[j]] != m->indices[j]) rd.fail("wedge corner on another vertex");
+    for (uint32_t x : w.material)
+        if (x >= m->materials.size()) rd.fail("wedge material out of range");
+}
+
+void write_sequence_wedges(Writer& w, uint32_t which, const ProgressiveSequence& s) {
+    w.pod(which);
+    w.array(s.wedge_order);
+    w.array(s.wedge_offsets);
+    w.array(s.wedge_target);
+    w.array(s.corner_wedges);
+}
+
+void read_sequence_wedges(Reader& rd, const Mesh& base, ProgressiveSequence* s) {
+    const uint64_t nw = base.wedges.count();
+    s->wedge_order = rd.array<uint32_t>("wedge order", nw);
+    s->wedge_offsets = rd.array<uint32_t>("wedge offsets", uint64_t(s->vertex_count) + 1);
+    s->wedge_target = rd.array<uint32_t>("wedge targets", nw);
+    s->corner_wedges = rd.array<uint32_t>("corner wedges", s->corners.size());
 }
 
 void begin_section(Writer& w, const char tag[4], size_t* length_at) {
@@ -360,8 +480,11 @@ LodFile decode_v5(Reader& rd) {
     return file;
 }
 
-LodFile decode_v6(Reader& rd) {
+// Versions 6 and 7 (7 adds the attribute sections); `with_attributes`: the file has an ATTR
+// section (found by a first look at the tags), so the base hash is checked after it.
+LodFile decode_v6(Reader& rd, bool with_attributes) {
     LodFile file;
+    uint64_t base_hash = 0;
     bool have_base = false;
     uint32_t n = 0, f = 0;
     size_t body = rd.end();
@@ -380,7 +503,9 @@ LodFile decode_v6(Reader& rd) {
             uint64_t hash = rd.pod<uint64_t>("base mesh");
             file.source_name = rd.string("source name");
             read_filter_report(rd, &file.filter);
-            read_base_arrays(rd, n, f, hash, &file);
+            // the hash covers the attributes too: checked once they are read
+            read_base_arrays(rd, n, f, with_attributes ? 0 : hash, &file, !with_attributes);
+            base_hash = hash;
             have_base = true;
         } else if (!have_base) {
             rd.fail("the base mesh is not the first section");
@@ -393,6 +518,15 @@ LodFile decode_v6(Reader& rd) {
             read_collapses(rd, n, f, &s);
             read_positions(rd, &s);
             file.sequences.push_back(std::move(s));
+        } else if (std::memcmp(tag, kTagAttributes, 4) == 0) {
+            if (file.base.has_attributes() || !file.sequences.empty()) rd.fail("misplaced attribute section");
+            read_attributes(rd, &file.base);
+            if (mesh_hash(file.base) != base_hash) rd.fail("base mesh hash mismatch");
+        } else if (std::memcmp(tag, kTagSequenceWedges, 4) == 0) {
+            uint32_t which = rd.pod<uint32_t>("sequence wedges");
+            if (!file.base.has_attributes() || which >= file.sequences.size() || file.sequences[which].has_wedges())
+                rd.fail("wedges for no sequence");
+            read_sequence_wedges(rd, file.base, &file.sequences[which]);
         } else if (std::memcmp(tag, kTagDoubleSided, 4) == 0) {
             file.filter.double_sided_count = size_t(rd.pod<uint64_t>("double-sided count"));
         } else if (std::memcmp(tag, kTagMeasured, 4) == 0) {
@@ -409,6 +543,7 @@ LodFile decode_v6(Reader& rd) {
         rd.set_end(body);
     }
     if (!have_base) rd.fail("no base mesh");
+    if (with_attributes != file.base.has_attributes()) rd.fail("no attribute section");
     for (const ProgressiveSequence& s : file.sequences)
         validate_sequence(file.base, s, rd);
     return file;
@@ -418,7 +553,15 @@ LodFile decode_v6(Reader& rd) {
 
 uint64_t mesh_hash(const Mesh& mesh) {
     uint64_t h = fnv1a(mesh.positions.data(), mesh.positions.size() * sizeof(float));
-    return fnv1a(mesh.indices.data(), mesh.indices.size() * sizeof(uint32_t), h);
+    h = fnv1a(mesh.indices.data(), mesh.indices.size() * sizeof(uint32_t), h);
+    if (!mesh.has_attributes()) return h; // bare geometry: the hash of versions 5 and 6
+    const Wedges& w = mesh.wedges;
+    h = fnv1a(w.vertex.data(), w.vertex.size() * 4, h);
+    h = fnv1a(w.corner.data(), w.corner.size() * 4, h);
+    h = fnv1a(w.normal.data(), w.normal.size() * 4, h);
+    h = fnv1a(w.uv.data(), w.uv.size() * 4, h);
+    h = fnv1a(w.color.data(), w.color.size() * 4, h);
+    return fnv1a(w.material.data(), w.material.size() * 4, h);
 }
 
 std::string encode_lodseq(const LodFile& file) {
@@ -429,6 +572,11 @@ std::string encode_lodseq(const LodFile& file) {
     begin_section(w, kTagMesh, &length_at);
     write_base(w, file);
     end_section(w, length_at);
+    if (file.base.has_attributes()) {
+        begin_section(w, kTagAttributes, &length_at);
+        write_attributes(w, file.base);
+        end_section(w, length_at);
+    }
     if (file.filter.double_sided_count > 0) {
         begin_section(w, kTagDoubleSided, &length_at);
         w.pod(uint64_t(file.filter.double_sided_count));
@@ -442,6 +590,12 @@ std::string encode_lodseq(const LodFile& file) {
         end_section(w, length_at);
     }
     for (size_t i = 0; i < file.sequences.size(); ++i) {
+        if (!file.sequences[i].has_wedges()) continue;
+        begin_section(w, kTagSequenceWedges, &length_at);
+        write_sequence_wedges(w, uint32_t(i), file.sequences[i]);
+        end_section(w, length_at);
+    }
+    for (size_t i = 0; i < file.sequences.size(); ++i) {
         if (!file.sequences[i].measured()) continue;
         begin_section(w, kTagMeasured, &length_at);
         w.pod(uint32_t(i));
@@ -451,6 +605,19 @@ std::string encode_lodseq(const LodFile& file) {
     uint64_t checksum = fnv1a(w.bytes.data(), w.bytes.size());
     w.pod(checksum);
     return w.bytes;
+}
+
+// Whether a version 6/7 body holds a section with `tag` (walks the section headers only).
+bool has_section(const std::string& bytes, size_t body, const char tag[4]) {
+    size_t pos = 12;
+    while (pos + 12 <= body) {
+        uint64_t length;
+        std::memcpy(&length, bytes.data() + pos + 4, 8);
+        if (std::memcmp(bytes.data() + pos, tag, 4) == 0) return true;
+        if (length > body - pos - 12) return false;
+        pos += 12 + size_t(length);
+    }
+    return false;
 }
 
 LodFile decode_lodseq(const std::string& bytes, const std::string& name) {
@@ -471,7 +638,7 @@ LodFile decode_lodseq(const std::string& bytes, const std::string& name) {
     Reader rd(bytes, body, name);
     rd.pod<uint64_t>("magic");
     rd.pod<uint32_t>("version");
-    LodFile file = version == 5 ? decode_v5(rd) : decode_v6(rd);
+    LodFile file = version == 5 ? decode_v5(rd) : decode_v6(rd, has_section(bytes, body, kTagAttributes));
     if (rd.position() != body) rd.fail("trailing bytes");
     return file;
 }

@@ -33,6 +33,46 @@ size_t ProgressiveSequence::level_for_faces(size_t faces) const {
 // Layout
 // ===========================================================================================
 
+namespace {
+
+// The wedges in the order of their vertices' new ids (docs/attributes.md), the map of each onto
+// its target, and for each corner a collapse switches the wedge it held before: replayed from
+// the trace's per-wedge targets, in the collapses' order.
+void layout_wedges(const Mesh& base, const CollapseTrace& trace, const std::vector<uint32_t>& new_id,
+                   const std::vector<uint32_t>& slot, ProgressiveSequence* seq) {
+    const Wedges& w = base.wedges;
+    const uint32_t n = seq->vertex_count, nw = uint32_t(w.count());
+    seq->wedge_offsets.assign(size_t(n) + 1, 0);
+    for (uint32_t i = 0; i < nw; ++i)
+        ++seq->wedge_offsets[new_id[w.vertex[i]] + 1];
+    for (uint32_t v = 0; v < n; ++v)
+        seq->wedge_offsets[v + 1] += seq->wedge_offsets[v];
+    std::vector<uint32_t> fill(seq->wedge_offsets.begin(), seq->wedge_offsets.end() - 1);
+    std::vector<uint32_t> new_wedge(nw);
+    seq->wedge_order.assign(nw, 0);
+    for (uint32_t i = 0; i < nw; ++i) { // stable: a vertex's wedges keep their order
+        uint32_t id = fill[new_id[w.vertex[i]]]++;
+        new_wedge[i] = id;
+        seq->wedge_order[id] = i;
+    }
+    seq->wedge_target.assign(nw, UINT32_MAX);
+    for (uint32_t i = 0; i < nw && i < trace.wedge_target.size(); ++i)
+        if (trace.wedge_target[i] != UINT32_MAX) seq->wedge_target[new_wedge[i]] = new_wedge[trace.wedge_target[i]];
+    // replay the corners' wedges to learn what each switched corner held
+    std::vector<uint32_t> current(w.corner.size());
+    for (size_t t = 0; t < base.triangle_count(); ++t)
+        for (int c = 0; c < 3; ++c)
+            current[3 * size_t(slot[t]) + c] = new_wedge[w.corner[3 * t + c]];
+    seq->corner_wedges.resize(seq->corners.size());
+    for (size_t j = 0; j < seq->corners.size(); ++j) {
+        uint32_t& wedge = current[seq->corners[j]];
+        seq->corner_wedges[j] = wedge;
+        wedge = seq->wedge_target[wedge];
+    }
+}
+
+} // namespace
+
 ProgressiveSequence build_sequence(const Mesh& base, const CollapseTrace& trace, const MethodDescriptor& method) {
     ProgressiveSequence seq;
     seq.method = method;
@@ -98,6 +138,7 @@ ProgressiveSequence build_sequence(const Mesh& base, const CollapseTrace& trace,
         }
     }
     if (seq.corner_offsets.empty()) seq.corner_offsets.push_back(0);
+    if (base.has_attributes()) layout_wedges(base, trace, new_id, slot, &seq);
     return seq;
 }
 
@@ -106,7 +147,7 @@ ProgressiveSequence build_sequence(const Mesh& base, const SimplifyOptions& opti
 }
 
 void initial_buffers(const Mesh& base, const ProgressiveSequence& seq, std::vector<float>* positions,
-                     std::vector<uint32_t>* indices) {
+                     std::vector<uint32_t>* indices, std::vector<uint32_t>* wedge_indices) {
     uint32_t n = seq.vertex_count, f = seq.triangle_count;
     std::vector<uint32_t> new_id(n);
     for (uint32_t i = 0; i < n; ++i)
@@ -118,14 +159,22 @@ void initial_buffers(const Mesh& base, const ProgressiveSequence& seq, std::vect
     for (uint32_t s = 0; s < f; ++s)
         for (int c = 0; c < 3; ++c)
             (*indices)[3 * size_t(s) + c] = new_id[base.indices[3 * size_t(seq.triangle_order[s]) + c]];
+    if (!wedge_indices || !seq.has_wedges() || !base.has_attributes()) return;
+    std::vector<uint32_t> new_wedge(seq.wedge_order.size());
+    for (uint32_t i = 0; i < seq.wedge_order.size(); ++i)
+        new_wedge[seq.wedge_order[i]] = i;
+    wedge_indices->resize(size_t(3) * f);
+    for (uint32_t s = 0; s < f; ++s)
+        for (int c = 0; c < 3; ++c)
+            (*wedge_indices)[3 * size_t(s) + c] = new_wedge[base.wedges.corner[3 * size_t(seq.triangle_order[s]) + c]];
 }
 
 // ===========================================================================================
 // Replay
 // ===========================================================================================
 
-Replayer::Replayer(const Mesh& base, const ProgressiveSequence& seq) : seq_(&seq) {
-    initial_buffers(base, seq, &positions_, &indices_);
+Replayer::Replayer(const Mesh& base, const ProgressiveSequence& seq) : base_(&base), seq_(&seq) {
+    initial_buffers(base, seq, &positions_, &indices_, &wedge_indices_);
 }
 
 void Replayer::clear_dirty() {
@@ -141,12 +190,16 @@ size_t Replayer::set_level(size_t level) {
     const uint32_t* corners = s.corners.data();
     uint32_t* idx = indices_.data();
     bool moves = s.moves_vertices();
+    uint32_t* wedge = wedge_indices_.empty() ? nullptr : wedge_indices_.data();
+    const uint32_t* before = s.corner_wedges.data();
+    const uint32_t* wedge_target = s.wedge_target.data();
     size_t lo = dirty_begin_, hi = dirty_end_;
     while (level_ < level) { // apply record level_
         size_t i = level_;
         uint32_t w = s.target[i];
         for (uint32_t c = offsets[i]; c < offsets[i + 1]; ++c) {
             idx[corners[c]] = w;
+            if (wedge) wedge[corners[c]] = wedge_target[before[c]];
             lo = std::min<size_t>(lo, corners[c]);
             hi = std::max<size_t>(hi, corners[c] + 1);
         }
@@ -163,6 +216,7 @@ size_t Replayer::set_level(size_t level) {
         uint32_t v = s.vertex_count - 1 - uint32_t(i);
         for (uint32_t c = offsets[i]; c < offsets[i + 1]; ++c) {
             idx[corners[c]] = v;
+            if (wedge) wedge[corners[c]] = before[c];
             lo = std::min<size_t>(lo, corners[c]);
             hi = std::max<size_t>(hi, corners[c] + 1);
         }
@@ -184,6 +238,54 @@ Mesh Replayer::mesh() const {
     Mesh m;
     m.positions.assign(positions_.begin(), positions_.begin() + 3 * size_t(vertex_count()));
     m.indices.assign(indices_.begin(), indices_.begin() + 3 * size_t(triangle_count()));
+    if (wedge_indices_.empty()) return m;
+    // the level's wedges are a prefix of the sequence's wedge order; each keeps its values
+    const ProgressiveSequence& s = *seq_;
+    const Wedges& bw = base_->wedges;
+    Wedges& w = m.wedges;
+    uint32_t nw = wedge_count(), nv = vertex_count();
+    w.vertex.resize(nw);
+    for (uint32_t v = 0; v < nv; ++v)
+        for (uint32_t i = s.wedge_offsets[v]; i < s.wedge_offsets[v + 1]; ++i)
+            w.vertex[i] = v;
+    auto copy = [&](const std::vector<float>& from, std::vector<float>& to, size_t k) {
+        if (from.empty()) return;
+        to.resize(k * nw);
+        for (uint32_t i = 0; i < nw; ++i)
+            std::memcpy(&to[k * i], &from[k * size_t(s.wedge_order[i])], 4 * k);
+    };
+    copy(bw.normal, w.normal, 3);
+    copy(bw.uv, w.uv, 2);
+    copy(bw.color, w.color, 4);
+    if (!bw.material.empty()) {
+        w.material.resize(nw);
+        for (uint32_t i = 0; i < nw; ++i)
+            w.material[i] = bw.material[s.wedge_order[i]];
+    }
+    w.corner.assign(wedge_indices_.begin(), wedge_indices_.begin() + 3 * size_t(triangle_count()));
+    m.materials = base_->materials;
+    // drop the wedges no corner of this level uses (their corners went with the vanished triangles)
+    std::vector<uint32_t> remap(nw, UINT32_MAX);
+    for (uint32_t c : w.corner)
+        remap[c] = 0;
+    uint32_t next = 0;
+    for (uint32_t i = 0; i < nw; ++i) {
+        if (remap[i] == UINT32_MAX) continue;
+        remap[i] = next;
+        w.vertex[next] = w.vertex[i];
+        if (!w.normal.empty()) std::memmove(&w.normal[3 * size_t(next)], &w.normal[3 * size_t(i)], 12);
+        if (!w.uv.empty()) std::memmove(&w.uv[2 * size_t(next)], &w.uv[2 * size_t(i)], 8);
+        if (!w.color.empty()) std::memmove(&w.color[4 * size_t(next)], &w.color[4 * size_t(i)], 16);
+        if (!w.material.empty()) w.material[next] = w.material[i];
+        ++next;
+    }
+    w.vertex.resize(next);
+    if (!w.normal.empty()) w.normal.resize(3 * size_t(next));
+    if (!w.uv.empty()) w.uv.resize(2 * size_t(next));
+    if (!w.color.empty()) w.color.resize(4 * size_t(next));
+    if (!w.material.empty()) w.material.resize(next);
+    for (uint32_t& c : w.corner)
+        c = remap[c];
     return m;
 }
 

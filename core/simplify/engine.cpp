@@ -31,6 +31,7 @@
 #include "simplify/live_mesh.h"
 #include "simplify/measure_terms.h"
 #include "simplify/qem.h"
+#include "simplify/seams.h"
 #include "simplify/vertex_heap.h"
 
 #include <algorithm>
@@ -63,7 +64,9 @@ private:
         else
             model_.costs(mesh_, ring_v_, v, w, phi_factor, out, with_per);
     }
-    bool candidate_legal(uint32_t v, uint32_t w, Vec3 p) { return legality_.legal(mesh_, v, w, p, ring_v_); }
+    bool candidate_legal(uint32_t v, uint32_t w, Vec3 p) {
+        return legality_.legal(mesh_, v, w, p, ring_v_) && seams_.allows(mesh_, v, w);
+    }
     bool evaluate_candidate(uint32_t v, uint32_t w, double phi_factor, CandidateCost* out) {
         if (!pure_qem_) model_.gather_fan(mesh_, v);
         candidate_cost(v, w, phi_factor, out, true);
@@ -83,6 +86,7 @@ private:
     const SimplifyOptions& options_;
     LiveMesh mesh_;
     Legality legality_;
+    SeamGuard seams_; // with attributes: seam vertices move along their seams only
     CostModel model_;
     std::vector<Quadric> quadric_;
     bool pure_qem_ = false;
@@ -228,6 +232,7 @@ void Engine::collapse(uint32_t v, uint32_t w, Vec3 p, CollapseTrace& trace) {
         if (pure_qem_) step = std::max(step, std::fabs(dot(pw - a, n)));
     }
     legality_.absorb_cones(mesh_, v, w);
+    seams_.commit(mesh_, v, w);
     float worst_dev = float(level_deviation_);
     float dead_dev = 0;
     for (uint32_t t : scratch_)
@@ -338,6 +343,7 @@ void Engine::init(CollapseTrace& trace) {
     auto p = method.normalized_weights();
     pure_qem_ = method.is_pure_qem();
     legality_.init(mesh_, options_, pure_qem_);
+    seams_.init(input_);
     if (legality_.checks_folds()) banned_.assign(mesh_.vertex_count, kNone);
     if (legality_.penalises()) deferred_cost_.assign(mesh_.vertex_count, 0.0);
     for (int m = 0; m < kMeasureCount; ++m) {
@@ -467,6 +473,7 @@ CollapseTrace Engine::run() {
         run_batched(trace);
     else
         run_exact(trace);
+    if (seams_.active()) trace.wedge_target = seams_.wedge_targets();
     trace.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return trace;
 }

@@ -36,8 +36,11 @@ RawMesh parse_raw_mesh(const std::string& bytes, const std::string& format, cons
 Mesh read_mesh(const std::string& path, FilterReport* report = nullptr, const FilterOptions& options = {});
 
 /// Writes a mesh by its extension (PLY as binary little endian), atomically: the data goes to a
-/// temporary file beside `path` that is renamed over it only when complete. Throws InputError.
-void write_mesh(const std::string& path, const Mesh& mesh);
+/// temporary file beside `path` that is renamed over it only when complete. An OBJ with
+/// materials gets its MTL beside it (named after it) and copies of its textures, written first.
+/// Returns warnings, one line each without the file name: attributes a format cannot hold
+/// (OFF), a texture that could not be copied. Throws InputError.
+std::vector<std::string> write_mesh(const std::string& path, const Mesh& mesh);
 
 /// Lower-case extension without the dot ("obj"), or "" when there is none.
 std::string file_extension(const std::string& path);

@@ -14,14 +14,51 @@
 
 namespace lod {
 
+/// A material as OBJ's MTL and glTF's metallic-roughness model share it: what lodlab needs to
+/// keep a primitive's look and to write it back. Texture paths are as the reader resolved them
+/// (relative to the current directory, or absolute); writers copy the files beside their output.
+struct Material {
+    std::string name;
+    float base_color[4] = {1, 1, 1, 1}; ///< linear RGBA (MTL: Kd and d)
+    std::string base_color_texture;     ///< path of the image, "" when none (MTL: map_Kd)
+    bool double_sided = false;
+};
+
+/// Per-corner attributes (Hoppe 1998, "Efficient implementation of progressive meshes": wedges).
+/// The mesh's vertices are welded by position, so the measures see one surface; a wedge is a
+/// group of a vertex's corners that share every attribute and the material. A vertex with more
+/// than one wedge is a seam vertex (a UV, normal or material seam). The collapse engine moves a
+/// seam vertex along its seam only and maps each of its wedges onto a wedge of its target, so a
+/// level uses the file's own attribute values (docs/attributes.md).
+struct Wedges {
+    std::vector<uint32_t> vertex;   ///< per wedge: its vertex (position)
+    std::vector<uint32_t> corner;   ///< 3 per triangle: the wedge at each corner; vertex[corner[i]] == indices[i]
+    std::vector<float> normal;      ///< 3 per wedge, or empty
+    std::vector<float> uv;          ///< 2 per wedge (TEXCOORD_0), or empty
+    std::vector<float> color;       ///< 4 per wedge, linear RGBA, or empty
+    std::vector<uint32_t> material; ///< per wedge: index into Mesh::materials, or empty (one material)
+
+    size_t count() const { return vertex.size(); }
+    bool empty() const { return vertex.empty(); }
+};
+
 /// An indexed triangle mesh: 3 floats per vertex, 3 indices per triangle (counter-clockwise
-/// seen from outside when the file is consistently oriented).
+/// seen from outside when the file is consistently oriented), and optionally the attributes of
+/// its corners (wedges) and its materials. A mesh without wedges is bare geometry, as the
+/// paper's models are.
 struct Mesh {
     std::vector<float> positions;  ///< x,y,z per vertex; size 3 * vertex_count()
     std::vector<uint32_t> indices; ///< 3 per triangle; every index < vertex_count()
+    Wedges wedges;                 ///< empty, or the attributes of every corner
+    std::vector<Material> materials;
 
     size_t vertex_count() const { return positions.size() / 3; }
     size_t triangle_count() const { return indices.size() / 3; }
+    bool has_attributes() const { return !wedges.empty(); }
+    /// The material of triangle t (0 when the mesh has one material).
+    uint32_t triangle_material(size_t t) const {
+        return wedges.material.empty() ? 0 : wedges.material[wedges.corner[3 * t]];
+    }
 };
 
 /// A mesh as read from a file, before filtering: polygons of any size, CSR layout.
@@ -29,8 +66,19 @@ struct RawMesh {
     std::vector<float> positions;       ///< x,y,z per vertex
     std::vector<uint32_t> face_offsets; ///< size face_count + 1
     std::vector<uint32_t> face_indices; ///< vertex indices of all faces, concatenated
-    size_t line_count = 0;              ///< OBJ `l` elements and the like (dropped as noise)
-    size_t point_count = 0;             ///< OBJ `p` elements (dropped as noise)
+    /// Attributes, each optional: a pool of values and, per corner (parallel to face_indices),
+    /// an index into it or kNone. Per-vertex attributes (PLY) index the pool by vertex.
+    static constexpr uint32_t kNone = UINT32_MAX;
+    std::vector<float> normals;                ///< 3 per entry
+    std::vector<float> uvs;                    ///< 2 per entry
+    std::vector<float> colors;                 ///< 4 per entry, linear RGBA
+    std::vector<uint32_t> face_normal_indices; ///< per corner, or empty
+    std::vector<uint32_t> face_uv_indices;     ///< per corner, or empty
+    std::vector<uint32_t> face_color_indices;  ///< per corner, or empty
+    std::vector<uint32_t> face_materials;      ///< per face: index into materials, or empty
+    std::vector<Material> materials;
+    size_t line_count = 0;  ///< OBJ `l` elements and the like (dropped as noise)
+    size_t point_count = 0; ///< OBJ `p` elements (dropped as noise)
     /// What the reader accepted but a user should know ("a stray header line ... skipped"),
     /// one line each, without the file name; filter_mesh passes them on in its report.
     std::vector<std::string> warnings;
@@ -64,6 +112,9 @@ struct FilterOptions {
     /// geometry) as a separate shell; false drops it as a duplicate, the paper's noise filter as
     /// lodlab first read it (`lodlab bench` reproduces the paper so).
     bool keep_double_sided = true;
+    /// Keep the file's normals, texture coordinates, colours and materials as wedges
+    /// (Mesh::wedges); false reads bare geometry, as the paper's models are (`lodlab bench`).
+    bool keep_attributes = true;
 };
 
 /// A problem with a file the user gave us. what() is "PATH: problem", one line.
@@ -78,6 +129,13 @@ public:
 /// Throws InputError when no triangle is left.
 Mesh filter_mesh(const RawMesh& raw, const std::string& name, FilterReport* report = nullptr,
                  const FilterOptions& options = {});
+
+/// Vertices with more than one wedge (UV, normal or material seams); 0 without attributes.
+size_t seam_vertex_count(const Mesh& mesh);
+
+/// "normals, uv, colours, 5 materials (5 textured)": what a mesh carries besides positions, or
+/// "none".
+std::string attribute_summary(const Mesh& mesh);
 
 /// Axis-aligned bounding box diagonal length of the vertices (0 for an empty mesh).
 double bounding_box_diagonal(const float* positions, size_t vertex_count);

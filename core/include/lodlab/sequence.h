@@ -40,9 +40,18 @@ struct ProgressiveSequence {
     std::vector<float> positions_before; ///< 3 per collapse (pure QEM), target's old position
     std::vector<float> positions_after;  ///< 3 per collapse (pure QEM), target's new position
     double build_seconds = 0;            ///< wall time of the build; 0 for a sequence read from a .lodseq
+    /// With attributes (Mesh::wedges; docs/attributes.md), the wedges laid out like the vertices:
+    /// sorted by their vertex's new id, so level k uses wedges [0, wedge_offsets[n - k]).
+    std::vector<uint32_t> wedge_order;   ///< new wedge id -> base wedge id
+    std::vector<uint32_t> wedge_offsets; ///< per new vertex id, CSR (size vertex_count + 1)
+    std::vector<uint32_t> wedge_target;  ///< per new wedge id: the wedge it maps onto when its vertex goes
+    std::vector<uint32_t> corner_wedges; ///< parallel to corners: the wedge (new id) the corner held before
 
     size_t collapse_count() const { return target.size(); }
     bool moves_vertices() const { return !positions_after.empty(); }
+    bool has_wedges() const { return !wedge_order.empty(); }
+    /// Wedges of level k (those of its vertices); 0 without attributes.
+    uint32_t level_wedge_count(size_t k) const { return has_wedges() ? wedge_offsets[level_vertex_count(k)] : 0; }
     /// Vertices and triangles of level k (k collapses applied), 0 <= k <= collapse_count().
     uint32_t level_vertex_count(size_t k) const { return vertex_count - uint32_t(k); }
     uint32_t level_triangle_count(size_t k) const { return k == 0 ? triangle_count : triangles_after[k - 1]; }
@@ -63,9 +72,10 @@ ProgressiveSequence build_sequence(const Mesh& base, const CollapseTrace& trace,
 /// Runs the engine to the end and lays the result out.
 ProgressiveSequence build_sequence(const Mesh& base, const SimplifyOptions& options);
 
-/// Positions and indices of the base mesh in the sequence's order (level 0).
+/// Positions and indices of the base mesh in the sequence's order (level 0); with attributes
+/// and `wedge_indices`, also each corner's wedge in the sequence's wedge order.
 void initial_buffers(const Mesh& base, const ProgressiveSequence& seq, std::vector<float>* positions,
-                     std::vector<uint32_t>* indices);
+                     std::vector<uint32_t>* indices, std::vector<uint32_t>* wedge_indices = nullptr);
 
 /// Moves between any two levels touching only what changes (docs/engine.md, the sequence).
 class Replayer {
@@ -84,17 +94,23 @@ public:
     /// Range of index entries [begin, end) written since the last clear_dirty(); empty when begin >= end.
     size_t dirty_index_begin() const { return dirty_begin_; }
     size_t dirty_index_end() const { return dirty_end_; }
+    /// With attributes: per corner of indices(), its wedge (ProgressiveSequence::wedge_order
+    /// numbering); the same dirty range applies. Empty without attributes.
+    const std::vector<uint32_t>& wedge_indices() const { return wedge_indices_; }
+    uint32_t wedge_count() const { return seq_->level_wedge_count(level_); }
     /// Same for vertices whose positions changed (pure QEM only).
     size_t dirty_vertex_begin() const { return dirty_vbegin_; }
     size_t dirty_vertex_end() const { return dirty_vend_; }
     void clear_dirty();
-    /// The current level as a compact mesh.
+    /// The current level as a compact mesh, with its wedges' attributes and the materials.
     Mesh mesh() const;
 
 private:
+    const Mesh* base_;
     const ProgressiveSequence* seq_;
     std::vector<float> positions_;
     std::vector<uint32_t> indices_;
+    std::vector<uint32_t> wedge_indices_;
     size_t level_ = 0;
     size_t dirty_begin_ = SIZE_MAX, dirty_end_ = 0, dirty_vbegin_ = SIZE_MAX, dirty_vend_ = 0;
 };

@@ -78,11 +78,15 @@ struct CollapseTrace {
     std::vector<uint32_t> corner_offsets; ///< CSR, size collapse_count + 1
     std::vector<uint32_t> corners;        ///< corners 3*t+c that switch from removed to target
     std::vector<float> new_position;      ///< 3 per collapse: target's new position (pure QEM only)
-    std::vector<float> error;             ///< per collapse: conservative Hausdorff bound of the
-                                          ///< level it yields, relative to the bbox diagonal
-    std::vector<float> deviation;         ///< per collapse: estimated deviation of the level (removed vertex to the new
-                                          ///< planes, accumulated), relative to the diagonal; tighter, not a bound
-    std::vector<float> cost;              ///< per collapse: the (blended) cost that chose it
+    /// With attributes (Mesh::wedges): per wedge of the input, the wedge of the target vertex it
+    /// was mapped onto when its vertex collapsed (UINT32_MAX for wedges of vertices that stay).
+    /// Each corner that switches takes the target of the wedge it held (docs/attributes.md).
+    std::vector<uint32_t> wedge_target;
+    std::vector<float> error;     ///< per collapse: conservative Hausdorff bound of the
+                                  ///< level it yields, relative to the bbox diagonal
+    std::vector<float> deviation; ///< per collapse: estimated deviation of the level (removed vertex to the new
+                                  ///< planes, accumulated), relative to the diagonal; tighter, not a bound
+    std::vector<float> cost;      ///< per collapse: the (blended) cost that chose it
     std::array<double, kMeasureCount> ratios{}; ///< blend ratios r_m that were used
     Classification classification;              ///< of the input mesh
     double seconds = 0;                         ///< wall time of the simplification

@@ -1,0 +1,322 @@
+// Attributes through the pipeline (docs/attributes.md): wedges from OBJ and PLY, the seam rule
+// of the collapse engine, levels over the file's own wedges, and the writers.
+#include "lodlab/io.h"
+#include "lodlab/lodseq.h"
+#include "lodlab/sequence.h"
+#include "lodlab/simplify.h"
+#include "test_util.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <map>
+#include <numeric>
+#include <set>
+
+using namespace lod;
+using lodtest::asset;
+
+namespace {
+
+// Texture charts of a mesh: triangles joined across an edge whose two corners on each side share
+// their wedges. Returns, per wedge, the charts its triangles belong to.
+std::vector<std::set<uint32_t>> wedge_charts(const Mesh& m) {
+    size_t nt = m.triangle_count();
+    std::vector<uint32_t> parent(nt);
+    std::iota(parent.begin(), parent.end(), 0u);
+    auto find = [&](uint32_t x) {
+        while (parent[x] != x)
+            x = parent[x] = parent[parent[x]];
+        return x;
+    };
+    // edge keyed by its two wedges (smaller first): triangles that hold it on both sides
+    std::map<std::pair<uint32_t, uint32_t>, uint32_t> first;
+    for (uint32_t t = 0; t < nt; ++t)
+        for (int c = 0; c < 3; ++c) {
+            uint32_t a = m.wedges.corner[3 * t + c], b = m.wedges.corner[3 * t + (c + 1) % 3];
+            auto key = std::minmax(a, b);
+            auto [it, fresh] = first.emplace(key, t);
+            if (!fresh) parent[find(t)] = find(it->second);
+        }
+    std::vector<std::set<uint32_t>> charts(m.wedges.count());
+    for (uint32_t t = 0; t < nt; ++t)
+        for (int c = 0; c < 3; ++c)
+            charts[m.wedges.corner[3 * t + c]].insert(find(t));
+    return charts;
+}
+
+// Output triangles of level `level` whose three wedges share no chart of the input (a torn or
+// stretched texture), and those whose corners have different materials.
+struct SeamCheck {
+    size_t torn = 0, mixed_material = 0, triangles = 0;
+};
+
+SeamCheck check_level(const Mesh& base, const ProgressiveSequence& seq, size_t level) {
+    auto charts = wedge_charts(base);
+    Replayer r(base, seq);
+    r.set_level(level);
+    SeamCheck out;
+    out.triangles = r.triangle_count();
+    const std::vector<uint32_t>& w = r.wedge_indices();
+    for (size_t t = 0; t < r.triangle_count(); ++t) {
+        uint32_t b[3];
+        for (int c = 0; c < 3; ++c)
+            b[c] = seq.wedge_order[w[3 * t + c]];
+        bool shared = false;
+        for (uint32_t chart : charts[b[0]])
+            shared = shared || (charts[b[1]].count(chart) && charts[b[2]].count(chart));
+        if (!shared) ++out.torn;
+        if (!base.wedges.material.empty() && (base.wedges.material[b[0]] != base.wedges.material[b[1]] ||
+                                              base.wedges.material[b[0]] != base.wedges.material[b[2]]))
+            ++out.mixed_material;
+    }
+    return out;
+}
+
+// A strip of 4 x 2 quads in the plane z = 0, cut by a UV seam down the middle column of
+// vertices (x = 2): the left half maps to u in [0, 0.5], the right half to its own chart.
+std::string seam_strip_obj() {
+    std::string s;
+    for (int y = 0; y <= 2; ++y)
+        for (int x = 0; x <= 4; ++x)
+            s += "v " + std::to_string(x) + " " + std::to_string(y) + " 0\n";
+    // vt: left chart for x <= 2, right chart (offset by 10) for x >= 2
+    for (int y = 0; y <= 2; ++y)
+        for (int x = 0; x <= 4; ++x)
+            s += "vt " + std::to_string(x * 0.1) + " " + std::to_string(y * 0.1) + "\n";
+    for (int y = 0; y <= 2; ++y)
+        s += "vt " + std::to_string(0.9) + " " + std::to_string(y * 0.1) + "\n"; // the seam's right side
+    auto v = [](int x, int y) { return y * 5 + x + 1; };
+    for (int y = 0; y < 2; ++y)
+        for (int x = 0; x < 4; ++x) {
+            // on the right of the seam, column x = 2 uses the seam's right-side UVs (16..18)
+            auto uv = [&](int cx, int cy) { return cx == 2 && x >= 2 ? 16 + cy : v(cx, cy); };
+            auto corner = [&](int cx, int cy) { return std::to_string(v(cx, cy)) + "/" + std::to_string(uv(cx, cy)); };
+            s += "f " + corner(x, y) + " " + corner(x + 1, y) + " " + corner(x + 1, y + 1) + "\n";
+            s += "f " + corner(x, y) + " " + corner(x + 1, y + 1) + " " + corner(x, y + 1) + "\n";
+        }
+    return s;
+}
+
+} // namespace
+
+TEST(Attributes, ObjKeepsUvsNormalsAndMaterialsAsWedges) {
+    FilterReport report;
+    Mesh spider = read_mesh(asset("spider.obj"), &report);
+    ASSERT_TRUE(spider.has_attributes());
+    EXPECT_EQ(spider.vertex_count(), 722u); // welded by position, as before
+    EXPECT_EQ(spider.triangle_count(), 1312u);
+    EXPECT_EQ(spider.wedges.uv.size(), 2 * spider.wedges.count());
+    EXPECT_EQ(spider.wedges.normal.size(), 3 * spider.wedges.count());
+    EXPECT_GT(spider.wedges.count(), spider.vertex_count());
+    EXPECT_GT(seam_vertex_count(spider), 100u);
+    ASSERT_EQ(spider.materials.size(), 5u); // spider.mtl defines five
+    EXPECT_EQ(spider.materials[0].name, "Skin");
+    // "map_Kd .\wal67ar_small.jpg": a Windows path, relative to the .mtl
+    EXPECT_EQ(spider.materials[0].base_color_texture, asset("wal67ar_small.jpg"));
+    EXPECT_NEAR(spider.materials[0].base_color[0], 0.827451f, 1e-6);
+    EXPECT_TRUE(report.warnings.empty()) << report.warnings[0];
+    for (size_t i = 0; i < spider.indices.size(); ++i)
+        ASSERT_EQ(spider.wedges.vertex[spider.wedges.corner[i]], spider.indices[i]);
+    // four materials are used by triangles, each triangle's corners in one
+    std::set<uint32_t> used;
+    for (size_t t = 0; t < spider.triangle_count(); ++t) {
+        used.insert(spider.triangle_material(t));
+        for (int c = 1; c < 3; ++c)
+            ASSERT_EQ(spider.wedges.material[spider.wedges.corner[3 * t + c]], spider.triangle_material(t));
+    }
+    EXPECT_EQ(used.size(), 4u);
+    // --geometry-only reads the same surface, bare
+    FilterOptions bare;
+    bare.keep_attributes = false;
+    Mesh plain = read_mesh(asset("spider.obj"), nullptr, bare);
+    EXPECT_FALSE(plain.has_attributes());
+    EXPECT_EQ(plain.positions, spider.positions);
+    EXPECT_EQ(plain.indices, spider.indices);
+    // a bare file has no wedges at all
+    EXPECT_FALSE(read_mesh(asset("cow.off")).has_attributes());
+}
+
+TEST(Attributes, MissingMaterialLibraryAndTextureAreWarnedNotFatal) {
+    std::string dir = lodtest::temp_dir();
+    std::string obj = "mtllib none.mtl\nmtllib here.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nvt 0 0\nvt 1 0\nvt 0 "
+                      "1\nusemtl Red\nf 1/1 2/2 3/3\nusemtl Lost\nf 2/2 4/1 3/3\n";
+    std::ofstream(dir + "/m.obj") << obj;
+    std::ofstream(dir + "/here.mtl") << "newmtl Red\nKd 1 0 0\nmap_Kd gone.png\n";
+    FilterReport report;
+    Mesh m = read_mesh(dir + "/m.obj", &report);
+    ASSERT_EQ(m.materials.size(), 2u);
+    EXPECT_EQ(m.materials[0].name, "Red");
+    EXPECT_EQ(m.materials[1].name, "Lost"); // named by usemtl, defined nowhere: kept, white
+    EXPECT_EQ(m.materials[1].base_color[0], 1.0f);
+    ASSERT_EQ(report.warnings.size(), 2u);
+    EXPECT_NE(report.warnings[0].find("none.mtl cannot be read"), std::string::npos) << report.warnings[0];
+    EXPECT_NE(report.warnings[1].find("gone.png of material 'Red' is missing"), std::string::npos)
+        << report.warnings[1];
+    // a vt index past the pool is an error naming the face
+    try {
+        parse_raw_mesh("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2/1 3/7\n", "obj", "bad.obj");
+        ADD_FAILURE();
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("face 1 refers to texture coordinate 7"), std::string::npos) << e.what();
+    }
+}
+
+TEST(Attributes, SeamVertexMovesOnlyAlongItsSeam) {
+    Mesh strip = filter_mesh(parse_raw_mesh(seam_strip_obj(), "obj", "strip.obj"), "strip.obj");
+    ASSERT_TRUE(strip.has_attributes());
+    EXPECT_EQ(strip.vertex_count(), 15u);
+    EXPECT_EQ(seam_vertex_count(strip), 3u); // the column x = 2
+    // the seam's middle vertex (2, 1) is vertex 7: onto (1, 1) it would pull the right chart
+    // across the seam; onto (2, 0), along the seam, both sides stay whole
+    SimplifyOptions o;
+    o.method = MethodDescriptor::single(Measure::DCLOD);
+    EXPECT_FALSE(evaluate_collapse(strip, 7, 6, o).legal);
+    EXPECT_FALSE(evaluate_collapse(strip, 7, 8, o).legal);
+    EXPECT_TRUE(evaluate_collapse(strip, 7, 2, o).legal);
+    // an interior vertex of the left chart moves freely inside it
+    EXPECT_TRUE(evaluate_collapse(strip, 6, 5, o).legal);
+    // and the geometry alone would allow the cross-seam collapse
+    FilterOptions bare;
+    bare.keep_attributes = false;
+    Mesh plain = filter_mesh(parse_raw_mesh(seam_strip_obj(), "obj", "strip.obj"), "strip.obj", nullptr, bare);
+    EXPECT_TRUE(evaluate_collapse(plain, 7, 6, o).legal);
+    // run to the end: no level tears the seam
+    for (Measure k : {Measure::DCLOD, Measure::PVLOD, Measure::QEM}) {
+        o.method = MethodDescriptor::single(k);
+        ProgressiveSequence s = build_sequence(strip, o);
+        for (size_t level = 0; level <= s.collapse_count(); ++level) {
+            SeamCheck c = check_level(strip, s, level);
+            EXPECT_EQ(c.torn, 0u) << measure_info(k).name << " level " << level;
+        }
+    }
+}
+
+TEST(Attributes, SpiderLevelsKeepEveryChartWholeAndUseTheFilesOwnValues) {
+    Mesh spider = read_mesh(asset("spider.obj"));
+    auto charts = wedge_charts(spider);
+    for (Measure k : {Measure::DCLOD, Measure::TCLOD, Measure::VolLOD, Measure::PVLOD, Measure::QEM}) {
+        SimplifyOptions o;
+        o.method = MethodDescriptor::single(k);
+        o.fold_budget_percent = kDefaultFoldBudgetPercent;
+        o.check_invariants = k == Measure::DCLOD;
+        ProgressiveSequence s = build_sequence(spider, o);
+        // seams cost reach, but not much of it on this model: close to half the vertices go
+        EXPECT_GT(s.collapse_count(), spider.vertex_count() * 4 / 10) << measure_info(k).name;
+        std::printf("%s: %zu of %zu vertices go\n", measure_info(k).name, s.collapse_count(), spider.vertex_count());
+        for (size_t level : {s.collapse_count() / 4, s.collapse_count() / 2, s.collapse_count()}) {
+            SeamCheck c = check_level(spider, s, level);
+            EXPECT_EQ(c.torn, 0u) << measure_info(k).name << " level " << level;
+            EXPECT_EQ(c.mixed_material, 0u) << measure_info(k).name << " level " << level;
+        }
+        // the extracted level's wedges carry the input's values: every uv is one of the input's
+        Mesh level = extract_level(spider, s, s.collapse_count() / 2);
+        ASSERT_TRUE(level.has_attributes());
+        std::set<std::pair<float, float>> input_uv;
+        for (size_t i = 0; i < spider.wedges.count(); ++i)
+            input_uv.emplace(spider.wedges.uv[2 * i], spider.wedges.uv[2 * i + 1]);
+        for (size_t i = 0; i < level.wedges.count(); ++i)
+            ASSERT_TRUE(input_uv.count({level.wedges.uv[2 * i], level.wedges.uv[2 * i + 1]}));
+        for (size_t i = 0; i < level.indices.size(); ++i)
+            ASSERT_EQ(level.wedges.vertex[level.wedges.corner[i]], level.indices[i]);
+    }
+}
+
+TEST(Attributes, ReplayingBackAndForthGivesTheSameWedges) {
+    Mesh spider = read_mesh(asset("spider.obj"));
+    SimplifyOptions o;
+    o.method = MethodDescriptor::single(Measure::PVLOD);
+    ProgressiveSequence s = build_sequence(spider, o);
+    Replayer walk(spider, s);
+    for (size_t level : {size_t(300), size_t(40), s.collapse_count(), size_t(0), size_t(123)}) {
+        walk.set_level(level);
+        Replayer direct(spider, s);
+        direct.set_level(level);
+        ASSERT_EQ(walk.wedge_indices(), direct.wedge_indices()) << level;
+        for (size_t i = 0; i < 3 * size_t(walk.triangle_count()); ++i) {
+            uint32_t wedge = walk.wedge_indices()[i];
+            ASSERT_LT(wedge, walk.wedge_count());
+            ASSERT_EQ(spider.wedges.vertex[s.wedge_order[wedge]], s.vertex_order[walk.indices()[i]]);
+        }
+    }
+}
+
+TEST(Attributes, ObjAndPlyWritersRoundTripTheAttributes) {
+    Mesh spider = read_mesh(asset("spider.obj"));
+    SimplifyOptions o;
+    ProgressiveSequence s = build_sequence(spider, o);
+    Mesh level = extract_level(spider, s, s.collapse_count() / 2);
+    std::string dir = lodtest::temp_dir();
+    EXPECT_TRUE(write_mesh(dir + "/half.obj", level).empty());
+    // the MTL beside it, named after it, and the textures copied
+    for (const char* f : {"half.mtl", "SpiderTex.jpg", "wal67ar_small.jpg", "drkwood2.jpg"})
+        EXPECT_TRUE(std::ifstream(dir + "/" + f).good()) << f;
+    FilterReport report;
+    Mesh back = read_mesh(dir + "/half.obj", &report);
+    EXPECT_TRUE(report.warnings.empty());
+    EXPECT_EQ(back.vertex_count(), level.vertex_count());
+    ASSERT_EQ(back.triangle_count(), level.triangle_count());
+    ASSERT_EQ(back.materials.size(), level.materials.size());
+    EXPECT_EQ(back.materials[2].base_color_texture, dir + "/SpiderTex.jpg");
+    // per corner, the same position, uv and material (the writer groups triangles by material)
+    auto corners = [](const Mesh& m) {
+        std::multiset<std::array<float, 6>> out;
+        for (size_t i = 0; i < m.indices.size(); ++i) {
+            const float* p = &m.positions[3 * size_t(m.indices[i])];
+            uint32_t w = m.wedges.corner[i];
+            out.insert({p[0], p[1], p[2], m.wedges.uv[2 * w], m.wedges.uv[2 * w + 1], float(m.wedges.material[w])});
+        }
+        return out;
+    };
+    EXPECT_EQ(corners(back), corners(level));
+    // PLY: per-vertex attributes, a vertex per wedge; read back and welded, the same corners
+    EXPECT_EQ(write_mesh(dir + "/half.ply", level).size(), 1u); // materials cannot go into PLY
+    Mesh ply = read_mesh(dir + "/half.ply");
+    ASSERT_TRUE(ply.has_attributes());
+    EXPECT_EQ(ply.vertex_count(), level.vertex_count());
+    EXPECT_EQ(ply.wedges.normal.size(), 3 * ply.wedges.count());
+    ASSERT_EQ(ply.triangle_count(), level.triangle_count());
+    for (size_t i = 0; i < ply.indices.size(); ++i) {
+        uint32_t a = ply.wedges.corner[i], b = level.wedges.corner[i];
+        ASSERT_EQ(ply.wedges.uv[2 * a], level.wedges.uv[2 * b]);
+        ASSERT_EQ(ply.wedges.normal[3 * a + 2], level.wedges.normal[3 * b + 2]);
+    }
+    // OFF holds positions only, and says so
+    std::vector<std::string> warnings = write_mesh(dir + "/half.off", level);
+    ASSERT_EQ(warnings.size(), 1u);
+    EXPECT_NE(warnings[0].find("positions only"), std::string::npos);
+}
+
+TEST(Attributes, PlyReadsNormalsColoursAndTextureCoordinates) {
+    std::string ply = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float "
+                      "z\nproperty float nx\nproperty float ny\nproperty float nz\nproperty uchar red\nproperty "
+                      "uchar green\nproperty uchar blue\nproperty float texture_u\nproperty float texture_v\n"
+                      "element face 1\nproperty list uchar int vertex_indices\nend_header\n"
+                      "0 0 0 0 0 1 255 0 0 0 0\n1 0 0 0 0 1 0 255 0 1 0\n0 1 0 0 0 1 0 0 51 0 1\n3 0 1 2\n";
+    Mesh m = filter_mesh(parse_raw_mesh(ply, "ply", "c.ply"), "c.ply");
+    ASSERT_TRUE(m.has_attributes());
+    ASSERT_EQ(m.wedges.count(), 3u);
+    EXPECT_EQ(m.wedges.normal[2], 1.0f);
+    EXPECT_EQ(m.wedges.color[0], 1.0f);
+    EXPECT_FLOAT_EQ(m.wedges.color[4 * 2 + 2], 0.2f);
+    EXPECT_EQ(m.wedges.color[3], 1.0f); // no alpha: opaque
+    EXPECT_EQ(m.wedges.uv[2], 1.0f);
+    EXPECT_EQ(attribute_summary(m), "normals, uv, colours");
+}
+
+TEST(Attributes, LodseqRefusesAWedgeMapThatMixesVertices) {
+    LodFile f;
+    f.base = read_mesh(asset("spider.obj"), &f.filter);
+    SimplifyOptions o;
+    f.sequences.push_back(build_sequence(f.base, o));
+    ProgressiveSequence& s = f.sequences[0];
+    // a corner that claims to have held a wedge of another vertex
+    size_t c = s.corners.size() / 2;
+    s.corner_wedges[c] = (s.corner_wedges[c] + 1) % uint32_t(s.wedge_order.size());
+    try {
+        decode_lodseq(encode_lodseq(f), "w.lodseq");
+        ADD_FAILURE();
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("maps a wedge wrongly"), std::string::npos) << e.what();
+    }
+}
