@@ -43,6 +43,7 @@ include(CMakePackageConfigHelpers)
 
 find_package(CLI11 REQUIRED)
 find_package(tinyobjloader REQUIRED) # Debian: libtinyobjloader-dev (float build, libtinyobjloader.so)
+find_package(TinyGLTF REQUIRED) # Debian: libtinygltf-dev (the glTF reader; libtinygltf.so)
 find_package(Threads REQUIRED)
 find_package(nlohmann_json 3 REQUIRED) # every JSON the programs write, and the tests read (nlohmann-json3-dev)
 
@@ -51,6 +52,7 @@ set(LODLAB_CORE_SOURCES
   core/util/parallel.cpp
   core/io/mesh.cpp
   core/io/files.cpp
+  core/io/gltf.cpp
   core/io/formats.cpp
   core/io/obj.cpp
   core/io/off.cpp
@@ -80,14 +82,15 @@ add_library(lodcore_objects OBJECT ${LODLAB_CORE_SOURCES})
 set_target_properties(lodcore_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(lodcore_objects PUBLIC core/include ${CMAKE_BINARY_DIR}/generated/include PRIVATE core)
 target_link_libraries(lodcore_objects PRIVATE lodlab_warnings)
-target_link_libraries(lodcore_objects PRIVATE tinyobjloader::tinyobjloader Threads::Threads)
+target_link_libraries(lodcore_objects PRIVATE tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json
+                      Threads::Threads)
 add_library(lodcore STATIC $<TARGET_OBJECTS:lodcore_objects>)
 add_library(lodcore_shared SHARED $<TARGET_OBJECTS:lodcore_objects>)
 foreach(lib lodcore lodcore_shared)
   target_include_directories(${lib} PUBLIC
     $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/core/include> $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-  target_link_libraries(${lib} PRIVATE tinyobjloader::tinyobjloader PUBLIC Threads::Threads)
+  target_link_libraries(${lib} PRIVATE tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF PUBLIC Threads::Threads)
   target_compile_features(${lib} PUBLIC cxx_std_17)
 endforeach()
 set_target_properties(lodcore PROPERTIES OUTPUT_NAME lodlab EXPORT_NAME core)
@@ -212,6 +215,8 @@ install(FILES ${CMAKE_BINARY_DIR}/lodlabConfig.cmake ${CMAKE_BINARY_DIR}/lodlabC
         DESTINATION ${LODLAB_CMAKE_DIR})
 
 # ---- tests ------------------------------------------------------------------------------
+set(LODLAB_NPM_DIR "${CMAKE_BINARY_DIR}/npm" CACHE PATH
+    "Where scripts/bootstrap.sh installs the npm packages the glTF tests run (gltf-validator)")
 if(LODLAB_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
@@ -246,7 +251,9 @@ if(LODLAB_BUILD_TESTS)
   target_compile_definitions(lodlab_cli_tests PRIVATE
     LODLAB_ASSETS="${CMAKE_SOURCE_DIR}/assets"
     LODLAB_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data"
-    LODLAB_BINARY="$<TARGET_FILE:lodlab>")
+    LODLAB_BINARY="$<TARGET_FILE:lodlab>"
+    LODLAB_SCRIPTS="${CMAKE_SOURCE_DIR}/scripts"
+    LODLAB_NPM_DIR="${LODLAB_NPM_DIR}")
   add_dependencies(lodlab_cli_tests lodlab)
   if(TARGET lodlab_bench)
     target_compile_definitions(lodlab_cli_tests PRIVATE LODLAB_HAVE_BENCH=1)

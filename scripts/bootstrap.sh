@@ -13,15 +13,20 @@ mode=${1:-run}
 here=$(cd "$(dirname "$0")/.." && pwd)
 build=${LODLAB_BUILD_DIR:-$here/build}
 
-packages=(cmake ninja-build g++ pkg-config python3 xvfb xauth libcli11-dev libgtest-dev libgmock-dev nlohmann-json3-dev libtinyobjloader-dev
+packages=(cmake ninja-build g++ pkg-config python3 xvfb xauth libcli11-dev libgtest-dev libgmock-dev nlohmann-json3-dev libtinyobjloader-dev libtinygltf-dev
           libbenchmark-dev libmeshoptimizer-dev
           libglfw3-dev libglm-dev libimgui-dev python3-glad libstb-dev libegl-dev libosmesa6-dev
           libegl-mesa0 libgl1-mesa-dri)
 [ "$mode" = bench ] && packages+=(gnuplot-nox)
+# the real glTF client the tests run (Khronos glTF-Validator, from npm): node from Debian's nodejs
+packages+=(nodejs)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
+# npm comes with some builds of nodejs; Debian's own is the npm package
+command -v npm >/dev/null 2>&1 || dpkg-query -W -f='${Status}' npm 2>/dev/null | grep -q "install ok installed" ||
+  missing+=(npm)
 if [ ${#missing[@]} -gt 0 ]; then
   echo "installing: ${missing[*]}"
   sudo=""
@@ -32,7 +37,16 @@ fi
 
 # CI builds with warnings as errors (LODLAB_WERROR=ON); elsewhere they are only shown.
 werror=${LODLAB_WERROR:-$([ "${CI:-}" = true ] && echo ON || echo OFF)}
-cmake -S "$here" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLODLAB_WERROR="$werror" >/dev/null
+# npm packages at pinned versions, into the build (the glTF tests need them; docs/development.md)
+npm_dir=${LODLAB_NPM_DIR:-$build/npm}
+gltf_validator=gltf-validator@2.0.0-dev.3.10
+if [ "$mode" = test ] && [ ! -f "$npm_dir/node_modules/gltf-validator/package.json" ]; then
+  mkdir -p "$npm_dir"
+  npm install --prefix "$npm_dir" --no-audit --no-fund --loglevel=error "$gltf_validator" ||
+    echo "npm: could not install $gltf_validator (is the npm registry reachable?); the glTF validation test will fail"
+fi
+cmake -S "$here" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLODLAB_WERROR="$werror" \
+  -DLODLAB_NPM_DIR="$npm_dir" >/dev/null
 cmake --build "$build" -j "$(nproc)"
 
 case "$mode" in
@@ -56,7 +70,7 @@ case "$mode" in
       asan=${LODLAB_ASAN_BUILD_DIR:-$here/build-asan}
       echo "== the same suite under AddressSanitizer + UndefinedBehaviorSanitizer ($asan)"
       cmake -S "$here" -B "$asan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLODLAB_SANITIZE=ON \
-        -DLODLAB_BUILD_BENCH=OFF -DLODLAB_WERROR="$werror" >/dev/null
+        -DLODLAB_BUILD_BENCH=OFF -DLODLAB_WERROR="$werror" -DLODLAB_NPM_DIR="$npm_dir" >/dev/null
       cmake --build "$asan" -j "$(nproc)"
       (cd "$asan" && UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure -j "$(nproc)")
     fi

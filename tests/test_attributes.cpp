@@ -320,3 +320,92 @@ TEST(Attributes, LodseqRefusesAWedgeMapThatMixesVertices) {
         EXPECT_NE(std::string(e.what()).find("maps a wedge wrongly"), std::string::npos) << e.what();
     }
 }
+
+TEST(Attributes, GltfRoundTripsTheSpidersLookInBothEncodings) {
+    Mesh spider = read_mesh(asset("spider.obj"));
+    SimplifyOptions o;
+    ProgressiveSequence s = build_sequence(spider, o);
+    Mesh level = extract_level(spider, s, s.collapse_count() / 2);
+    std::string dir = lodtest::temp_dir();
+    auto corners = [](const Mesh& m) {
+        std::multiset<std::array<float, 6>> out;
+        for (size_t i = 0; i < m.indices.size(); ++i) {
+            const float* p = &m.positions[3 * size_t(m.indices[i])];
+            uint32_t w = m.wedges.corner[i];
+            out.insert({p[0], p[1], p[2], m.wedges.uv[2 * w], m.wedges.uv[2 * w + 1], float(m.wedges.material[w])});
+        }
+        return out;
+    };
+    for (const char* name : {"half.gltf", "half.glb"}) {
+        SCOPED_TRACE(name);
+        EXPECT_TRUE(write_mesh(dir + "/" + name, level).empty());
+        FilterReport report;
+        Mesh back = read_mesh(dir + "/" + name, &report);
+        EXPECT_TRUE(report.warnings.empty()) << report.warnings[0];
+        EXPECT_EQ(back.vertex_count(), level.vertex_count());
+        ASSERT_EQ(back.triangle_count(), level.triangle_count());
+        ASSERT_EQ(back.materials.size(), level.materials.size());
+        EXPECT_EQ(back.materials[0].name, "Skin");
+        EXPECT_EQ(corners(back), corners(level));
+        // the texture: beside a .gltf, inside a .glb, byte for byte
+        std::string original = read_file(asset("SpiderTex.jpg"));
+        if (std::string(name) == "half.gltf") {
+            EXPECT_EQ(back.materials[2].base_color_texture, dir + "/SpiderTex.jpg");
+            EXPECT_EQ(read_file(dir + "/SpiderTex.jpg"), original);
+            EXPECT_TRUE(std::ifstream(dir + "/half.bin").good());
+        } else {
+            EXPECT_TRUE(back.materials[2].base_color_texture.empty());
+            EXPECT_EQ(back.materials[2].base_color_image, original);
+            EXPECT_EQ(back.materials[2].base_color_image_mime, "image/jpeg");
+        }
+    }
+    // an embedded image goes on: into a .glb again, or beside a .gltf as a file
+    Mesh glb = read_mesh(dir + "/half.glb");
+    EXPECT_TRUE(write_mesh(dir + "/again.gltf", glb).empty());
+    Mesh again = read_mesh(dir + "/again.gltf");
+    EXPECT_EQ(read_file(again.materials[2].base_color_texture), read_file(asset("SpiderTex.jpg")));
+}
+
+TEST(Attributes, GltfNodeTransformsStripsAndWarnings) {
+    const std::string bad = std::string(LODLAB_TEST_DATA) + "/bad/";
+    // KHR_mesh_quantization: 16-bit positions, the node's scale 0.001 and translation (5, 0, 0)
+    FilterReport report;
+    Mesh q = read_mesh(bad + "ok_gltf_quantized.gltf", &report);
+    EXPECT_TRUE(report.warnings.empty()) << report.warnings[0];
+    ASSERT_EQ(q.vertex_count(), 8u);
+    EXPECT_FLOAT_EQ(q.positions[0], 5.0f);
+    EXPECT_FLOAT_EQ(q.positions[3 * 6], 6.0f);
+    EXPECT_NEAR(bounding_box_diagonal(q.positions.data(), q.vertex_count()), std::sqrt(3.0), 1e-6);
+    // a strip of 8 indices is 6 triangles, all wound the same way round (+z)
+    Mesh strip = read_mesh(bad + "ok_gltf_strip.gltf");
+    ASSERT_EQ(strip.triangle_count(), 6u);
+    for (size_t t = 0; t < 6; ++t) {
+        const float* a = &strip.positions[3 * size_t(strip.indices[3 * t])];
+        const float* b = &strip.positions[3 * size_t(strip.indices[3 * t + 1])];
+        const float* c = &strip.positions[3 * size_t(strip.indices[3 * t + 2])];
+        float z = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+        EXPECT_GT(z, 0.0f) << t; // counter-clockwise seen from +z, every one
+    }
+    // sparse substitution lifts vertex 6 to z = 3; the line primitive is named, not read
+    Mesh sparse = read_mesh(bad + "ok_gltf_sparse_and_lines.gltf", &report);
+    EXPECT_FLOAT_EQ(sparse.positions[3 * 6 + 2], 3.0f);
+    ASSERT_EQ(report.warnings.size(), 1u);
+    EXPECT_NE(report.warnings[0].find("1 point or line primitives"), std::string::npos) << report.warnings[0];
+    // a missing image: a warning, and the material keeps its colour
+    std::string dir = lodtest::temp_dir();
+    std::string doc = read_file(bad + "ok_gltf_cube.gltf");
+    doc.insert(doc.rfind('}'),
+               ", \"materials\": [{\"name\": \"Painted\", \"pbrMetallicRoughness\": {\"baseColorFactor\": "
+               "[0.5, 0.25, 1, 1], \"baseColorTexture\": {\"index\": 0}}}], \"textures\": [{\"source\": "
+               "0}], \"images\": [{\"uri\": \"nowhere.png\"}]");
+    size_t prim = doc.find("\"indices\": 1");
+    doc.insert(prim, "\"material\": 0, ");
+    std::ofstream(dir + "/painted.gltf") << doc;
+    Mesh painted = read_mesh(dir + "/painted.gltf", &report);
+    ASSERT_EQ(painted.materials.size(), 1u);
+    EXPECT_EQ(painted.materials[0].base_color[1], 0.25f);
+    bool warned = false;
+    for (const std::string& w : report.warnings)
+        warned = warned || w.find("nowhere.png of material 'Painted' is missing") != std::string::npos;
+    EXPECT_TRUE(warned) << (report.warnings.empty() ? "" : report.warnings[0]);
+}

@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <fstream>
+#include <sstream>
 
 using namespace lod;
 using namespace lodtest;
@@ -330,3 +331,46 @@ TEST(BenchCli, SweepWritesCsvAndPeerTable) {
         EXPECT_NE(readings.find(reading), std::string::npos) << reading;
 }
 #endif
+
+// docs/attributes.md: the Khronos glTF-Validator (npm gltf-validator, installed by
+// scripts/bootstrap.sh) finds neither an error nor a warning in any glTF lodlab writes: the
+// textured spider simplified to .glb and .gltf, the bare cow, a .glb simplified again, and a
+// level extracted from a .lodseq. Without the validator the test fails and says why.
+TEST(Gltf, KhronosValidatorFindsNoIssueInWhatLodlabWrites) {
+    const std::string npm = LODLAB_NPM_DIR;
+    ASSERT_TRUE(lodtest::file_exists(npm + "/node_modules/gltf-validator/package.json"))
+        << "gltf-validator is not installed in " << npm
+        << " (scripts/bootstrap.sh test installs it from npm; was the npm registry reachable?)";
+    std::string dir = lodtest::temp_dir();
+    const std::string lodlab = lodtest::lodlab();
+    std::vector<std::string> outputs;
+    auto make = [&](const std::string& command, const std::string& out) {
+        auto r = lodtest::run(command);
+        ASSERT_EQ(r.exit_code, 0) << command << ": " << r.err;
+        outputs.push_back(out);
+    };
+    make(lodlab + " simplify " + asset("spider.obj") + " --percent 50 -o " + dir + "/spider.glb", dir + "/spider.glb");
+    make(lodlab + " simplify " + asset("spider.obj") + " --percent 75 -o " + dir + "/spider.gltf",
+         dir + "/spider.gltf");
+    make(lodlab + " simplify " + asset("cow.off") + " --percent 90 -o " + dir + "/cow.glb", dir + "/cow.glb");
+    make(lodlab + " simplify " + dir + "/spider.glb --percent 30 -o " + dir + "/again.glb", dir + "/again.glb");
+    make(lodlab + " build " + asset("spider.obj") + " --methods pvlod -o " + dir + "/s.lodseq", dir + "/spider.glb");
+    outputs.pop_back();
+    make(lodlab + " extract " + dir + "/s.lodseq --percent 60 -o " + dir + "/level.gltf", dir + "/level.gltf");
+    std::string command =
+        "NODE_PATH=" + npm + "/node_modules node " + std::string(LODLAB_SCRIPTS) + "/validate-gltf.js";
+    for (const std::string& o : outputs)
+        command += " " + o;
+    auto r = lodtest::run(command);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    std::istringstream lines(r.out);
+    std::string line;
+    size_t validated = 0;
+    while (std::getline(lines, line)) {
+        nlohmann::json j = nlohmann::json::parse(line);
+        EXPECT_EQ(j["errors"].get<int>(), 0) << line;
+        EXPECT_EQ(j["warnings"].get<int>(), 0) << line;
+        ++validated;
+    }
+    EXPECT_EQ(validated, outputs.size()) << r.out;
+}

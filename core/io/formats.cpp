@@ -21,6 +21,8 @@ const FormatEntry kFormats[] = {
     {{"obj", "Wavefront OBJ"}, detail::parse_obj, detail::encode_obj, true},
     {{"off", "Object File Format"}, detail::parse_off, detail::encode_off, false},
     {{"ply", "Stanford PLY (ASCII and binary)"}, detail::parse_ply, detail::encode_ply, true},
+    {{"gltf", "glTF 2.0"}, detail::parse_gltf, detail::encode_gltf, true},
+    {{"glb", "glTF 2.0 binary"}, detail::parse_gltf, detail::encode_gltf, true},
 };
 
 const FormatEntry* find_format(const std::string& extension) {
@@ -84,6 +86,10 @@ std::vector<std::string> write_mesh(const std::string& path, const Mesh& mesh) {
                            "textures are not");
     std::vector<detail::OutputFile> files = f->encode(mesh, path);
     for (const detail::OutputFile& file : files) {
+        if (file.warning) {
+            warnings.push_back(file.bytes);
+            continue;
+        }
         if (file.copy_from.empty()) {
             write_file_atomic(file.path, file.bytes);
             continue;

@@ -17,11 +17,13 @@ struct ReadContext {
 };
 using ObjReadContext = ReadContext;
 
-/// One file a writer produces: `bytes`, or a copy of the file `copy_from` (a texture).
+/// One file a writer produces: `bytes`, or a copy of the file `copy_from` (a texture); or,
+/// with `warning`, no file but a warning in `bytes` for write_mesh to pass on.
 struct OutputFile {
     std::string path;
     std::string bytes;
     std::string copy_from;
+    bool warning = false;
 };
 
 // Readers: the whole file in memory; `name` is used in errors (and, for a file, is its path).
@@ -29,11 +31,13 @@ struct OutputFile {
 RawMesh parse_obj(const std::string& bytes, const std::string& name, const ReadContext& context);
 RawMesh parse_off(const std::string& bytes, const std::string& name, const ReadContext& context);
 RawMesh parse_ply(const std::string& bytes, const std::string& name, const ReadContext& context);
+RawMesh parse_gltf(const std::string& bytes, const std::string& name, const ReadContext& context);
 
 // Writers: the files to write, the one at `path` last; `path` is used in errors. Throw InputError.
 std::vector<OutputFile> encode_obj(const Mesh& mesh, const std::string& path);
 std::vector<OutputFile> encode_off(const Mesh& mesh, const std::string& path);
 std::vector<OutputFile> encode_ply(const Mesh& mesh, const std::string& path);
+std::vector<OutputFile> encode_gltf(const Mesh& mesh, const std::string& path); // .gltf and .glb
 
 /// True when `path` is a regular file (not a directory or a device).
 bool is_regular_file(const std::string& path);

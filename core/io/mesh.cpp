@@ -290,8 +290,9 @@ std::string attribute_summary(const Mesh& mesh) {
     if (!w.uv.empty()) add("uv");
     if (!w.color.empty()) add("colours");
     if (!mesh.materials.empty()) {
-        size_t textured = size_t(std::count_if(mesh.materials.begin(), mesh.materials.end(),
-                                               [](const Material& m) { return !m.base_color_texture.empty(); }));
+        size_t textured = size_t(std::count_if(mesh.materials.begin(), mesh.materials.end(), [](const Material& m) {
+            return !m.base_color_texture.empty() || !m.base_color_image.empty();
+        }));
         add(std::to_string(mesh.materials.size()) + " material" + (mesh.materials.size() == 1 ? "" : "s") + " (" +
             std::to_string(textured) + " textured)");
     }

@@ -139,3 +139,105 @@ put("all_degenerate.off", off([(0, 0, 0), (1, 0, 0), (2, 0, 0), (3, 0, 0)], [(0,
 put("utf16.obj", b"\xff\xfe" + cube_obj.encode("utf-16-le"))
 put("utf16.off", b"\xff\xfe" + cube_off.encode("utf-16-le"))
 print("wrote %d files to %s" % (len(os.listdir(here)), here))
+
+# --- glTF 2.0 ------------------------------------------------------------------------------------
+import base64
+import json
+
+
+def gltf_doc(buffer, accessors, views, primitives, nodes=None, extra=None):
+    doc = {"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}],
+           "nodes": nodes or [{"mesh": 0}], "meshes": [{"primitives": primitives}],
+           "accessors": accessors, "bufferViews": views,
+           "buffers": [{"byteLength": len(buffer),
+                        "uri": "data:application/octet-stream;base64," + base64.b64encode(buffer).decode()}]}
+    doc.update(extra or {})
+    return doc
+
+
+def glb(doc, binary):
+    # the buffer of a .glb is its BIN chunk: no uri
+    doc = dict(doc)
+    doc["buffers"] = [{"byteLength": len(binary)}]
+    j = json.dumps(doc).encode()
+    j += b" " * (-len(j) % 4)
+    binary += b"\0" * (-len(binary) % 4)
+    return (b"glTF" + struct.pack("<II", 2, 12 + 8 + len(j) + 8 + len(binary)) + struct.pack("<I", len(j)) + b"JSON" +
+            j + struct.pack("<I", len(binary)) + b"BIN\0" + binary)
+
+
+cube_pos = b"".join(struct.pack("<3f", *v) for v in cube_v)
+cube_idx = b"".join(struct.pack("<3H", *f) for f in cube_f)
+cube_buf = cube_pos + cube_idx
+cube_views = [{"buffer": 0, "byteOffset": 0, "byteLength": len(cube_pos)},
+              {"buffer": 0, "byteOffset": len(cube_pos), "byteLength": len(cube_idx)}]
+cube_acc = [{"bufferView": 0, "componentType": 5126, "count": 8, "type": "VEC3",
+             "min": [0, 0, 0], "max": [1, 1, 1]},
+            {"bufferView": 1, "componentType": 5123, "count": 36, "type": "SCALAR"}]
+cube_prim = [{"attributes": {"POSITION": 0}, "indices": 1}]
+cube_gltf = gltf_doc(cube_buf, cube_acc, cube_views, cube_prim)
+put("ok_gltf_cube.gltf", json.dumps(cube_gltf))
+put("ok_gltf_cube.glb", glb(cube_gltf, cube_buf))
+# KHR_mesh_quantization: positions as 16-bit integers, scaled back by the node
+qpos = b"".join(struct.pack("<3h", *[c * 1000 for c in v]) + b"\0\0" for v in cube_v)
+qbuf = qpos + cube_idx
+put("ok_gltf_quantized.gltf", json.dumps(gltf_doc(
+    qbuf, [{"bufferView": 0, "componentType": 5122, "count": 8, "type": "VEC3", "min": [0, 0, 0],
+            "max": [1000, 1000, 1000]}, cube_acc[1]],
+    [{"buffer": 0, "byteOffset": 0, "byteLength": len(qpos), "byteStride": 8},
+     {"buffer": 0, "byteOffset": len(qpos), "byteLength": len(cube_idx)}],
+    cube_prim, nodes=[{"mesh": 0, "scale": [0.001, 0.001, 0.001], "translation": [5, 0, 0]}],
+    extra={"extensionsUsed": ["KHR_mesh_quantization"], "extensionsRequired": ["KHR_mesh_quantization"]})))
+# a strip: a 2 x 3 grid as one TRIANGLE_STRIP (alternate triangles wound back)
+grid = [(x, y, 0) for y in range(2) for x in range(4)]
+strip = [4, 0, 5, 1, 6, 2, 7, 3]
+gpos = b"".join(struct.pack("<3f", *v) for v in grid)
+gidx = struct.pack("<8H", *strip)
+put("ok_gltf_strip.gltf", json.dumps(gltf_doc(
+    gpos + gidx, [{"bufferView": 0, "componentType": 5126, "count": 8, "type": "VEC3", "min": [0, 0, 0],
+                   "max": [3, 1, 0]}, {"bufferView": 1, "componentType": 5123, "count": 8, "type": "SCALAR"}],
+    [{"buffer": 0, "byteOffset": 0, "byteLength": len(gpos)},
+     {"buffer": 0, "byteOffset": len(gpos), "byteLength": len(gidx)}],
+    [{"attributes": {"POSITION": 0}, "indices": 1, "mode": 5}])))
+# a sparse accessor lifting one corner of the cube, and a line primitive beside the triangles
+sp_idx = struct.pack("<H", 6) + b"\0\0"
+sp_val = struct.pack("<3f", 1, 1, 3)
+sbuf = cube_buf + sp_idx + sp_val
+sacc = [dict(cube_acc[0], max=[1, 1, 3], sparse={"count": 1, "indices": {"bufferView": 2, "componentType": 5123},
+                                                "values": {"bufferView": 3}}), cube_acc[1],
+        {"bufferView": 4, "componentType": 5123, "count": 2, "type": "SCALAR"}]
+sviews = cube_views + [{"buffer": 0, "byteOffset": len(cube_buf), "byteLength": 2},
+                       {"buffer": 0, "byteOffset": len(cube_buf) + 4, "byteLength": 12},
+                       {"buffer": 0, "byteOffset": len(cube_buf), "byteLength": 4}]
+put("ok_gltf_sparse_and_lines.gltf", json.dumps(gltf_doc(
+    sbuf, sacc, sviews, cube_prim + [{"attributes": {"POSITION": 0}, "indices": 2, "mode": 1}])))
+
+# refused
+put("gltf_garbage.gltf", "{ this is not json")
+put("gltf_truncated.glb", glb(cube_gltf, cube_buf)[:100])
+bad_chunk = bytearray(glb(cube_gltf, cube_buf))
+bad_chunk[12:16] = struct.pack("<I", 100000)  # the JSON chunk claims more than the file holds
+put("gltf_bad_chunk_length.glb", bytes(bad_chunk))
+put("gltf_accessor_past_buffer.gltf", json.dumps(gltf_doc(
+    cube_buf, [dict(cube_acc[0], count=80), cube_acc[1]], cube_views, cube_prim)))
+oor = cube_pos + struct.pack("<36H", *([0, 1, 99] * 12))
+put("gltf_index_out_of_range.gltf", json.dumps(gltf_doc(oor, cube_acc, cube_views, cube_prim)))
+missing = gltf_doc(cube_buf, cube_acc, cube_views, cube_prim)
+missing["buffers"] = [{"byteLength": len(cube_buf), "uri": "gltf_missing.bin"}]
+put("gltf_missing_bin.gltf", json.dumps(missing))
+put("gltf_draco.gltf", json.dumps(gltf_doc(
+    cube_buf, cube_acc, cube_views,
+    [{"attributes": {"POSITION": 0}, "indices": 1,
+      "extensions": {"KHR_draco_mesh_compression": {"bufferView": 1, "attributes": {"POSITION": 0}}}}],
+    extra={"extensionsUsed": ["KHR_draco_mesh_compression"], "extensionsRequired": ["KHR_draco_mesh_compression"]})))
+put("gltf_count_mismatch.gltf", json.dumps(gltf_doc(
+    cube_buf + cube_pos[:48], cube_acc + [{"bufferView": 2, "componentType": 5126, "count": 4, "type": "VEC3"}],
+    cube_views + [{"buffer": 0, "byteOffset": len(cube_buf), "byteLength": 48}],
+    [{"attributes": {"POSITION": 0, "NORMAL": 2}, "indices": 1}])))
+put("gltf_only_points.gltf", json.dumps(gltf_doc(cube_buf, cube_acc, cube_views,
+                                                  [{"attributes": {"POSITION": 0}, "mode": 0}])))
+nan_pos = struct.pack("<3f", float("nan"), 0, 0) + cube_pos[12:]
+put("gltf_nan.glb", glb(gltf_doc(nan_pos + cube_idx, cube_acc, cube_views, cube_prim), nan_pos + cube_idx))
+put("gltf_cycle.gltf", json.dumps(gltf_doc(cube_buf, cube_acc, cube_views, cube_prim,
+                                            nodes=[{"mesh": 0, "children": [1]}, {"children": [0]}])))
+print("with glTF: %d files in %s" % (len(os.listdir(here)), here))

@@ -21,6 +21,11 @@ struct Material {
     std::string name;
     float base_color[4] = {1, 1, 1, 1}; ///< linear RGBA (MTL: Kd and d)
     std::string base_color_texture;     ///< path of the image, "" when none (MTL: map_Kd)
+    /// An image embedded in the file (a .glb's buffer view, a data URI): its bytes, untouched,
+    /// and its MIME type ("image/png"); base_color_texture is then "". Writers put it beside
+    /// their output (OBJ) or embed it again (glTF).
+    std::string base_color_image;
+    std::string base_color_image_mime;
     bool double_sided = false;
 };
 

@@ -1,0 +1,748 @@
+// lodlab core: the glTF 2.0 reader (.gltf and .glb, through tinygltf) and writer.
+//
+// Reading flattens the default scene into one mesh: every TRIANGLES, TRIANGLE_STRIP and
+// TRIANGLE_FAN primitive of every node that has a mesh, in world space (the node's transform,
+// normals by its inverse transpose), each glTF material a lodlab material. The accessors are
+// read through one checked path that handles every component type, `normalized`, byte strides
+// and sparse substitution, so KHR_mesh_quantization's integer attributes read like floats.
+// What a flattened mesh cannot keep (skins, animations, morph targets, points and lines,
+// instancing) is named in one warning; compressed primitives are refused. docs/formats.md.
+//
+// Writing builds the glTF JSON itself (nlohmann/json): one mesh with one primitive per material,
+// POSITION, NORMAL, TEXCOORD_0, COLOR_0 and indices, materials as metallic-roughness base colour
+// (factor and texture); a .glb embeds its buffer and images, a .gltf writes NAME.bin and copies
+// the textures beside it.
+#include "io/formats.h"
+
+#include <nlohmann/json.hpp>
+#include <tiny_gltf.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <map>
+#include <set>
+
+namespace lod {
+namespace detail {
+
+namespace {
+
+using Matrix = std::array<double, 16>; // column major, as glTF
+
+Matrix identity() { return {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}; }
+
+Matrix multiply(const Matrix& a, const Matrix& b) {
+    Matrix r{};
+    for (int c = 0; c < 4; ++c)
+        for (int rr = 0; rr < 4; ++rr) {
+            double s = 0;
+            for (int k = 0; k < 4; ++k)
+                s += a[k * 4 + rr] * b[c * 4 + k];
+            r[c * 4 + rr] = s;
+        }
+    return r;
+}
+
+Matrix node_matrix(const tinygltf::Node& n) {
+    if (n.matrix.size() == 16) {
+        Matrix m;
+        std::copy(n.matrix.begin(), n.matrix.end(), m.begin());
+        return m;
+    }
+    Matrix t = identity(), r = identity(), s = identity();
+    if (n.translation.size() == 3)
+        for (int i = 0; i < 3; ++i)
+            t[12 + i] = n.translation[size_t(i)];
+    if (n.rotation.size() == 4) {
+        double x = n.rotation[0], y = n.rotation[1], z = n.rotation[2], w = n.rotation[3];
+        r = {1 - 2 * (y * y + z * z),
+             2 * (x * y + z * w),
+             2 * (x * z - y * w),
+             0,
+             2 * (x * y - z * w),
+             1 - 2 * (x * x + z * z),
+             2 * (y * z + x * w),
+             0,
+             2 * (x * z + y * w),
+             2 * (y * z - x * w),
+             1 - 2 * (x * x + y * y),
+             0,
+             0,
+             0,
+             0,
+             1};
+    }
+    if (n.scale.size() == 3)
+        for (int i = 0; i < 3; ++i)
+            s[size_t(i * 5)] = n.scale[size_t(i)];
+    return multiply(t, multiply(r, s));
+}
+
+// The inverse transpose of the upper 3x3 (for normals), up to scale.
+std::array<double, 9> normal_matrix(const Matrix& m) {
+    auto a = [&](int r, int c) { return m[size_t(c * 4 + r)]; };
+    std::array<double, 9> cof = {a(1, 1) * a(2, 2) - a(1, 2) * a(2, 1), a(1, 2) * a(2, 0) - a(1, 0) * a(2, 2),
+                                 a(1, 0) * a(2, 1) - a(1, 1) * a(2, 0), a(0, 2) * a(2, 1) - a(0, 1) * a(2, 2),
+                                 a(0, 0) * a(2, 2) - a(0, 2) * a(2, 0), a(0, 1) * a(2, 0) - a(0, 0) * a(2, 1),
+                                 a(0, 1) * a(1, 2) - a(0, 2) * a(1, 1), a(0, 2) * a(1, 0) - a(0, 0) * a(1, 2),
+                                 a(0, 0) * a(1, 1) - a(0, 1) * a(1, 0)};
+    return cof; // row r of the cofactor matrix = column r of the inverse transpose's scale multiple
+}
+
+// Reads accessors with every check a hostile file needs.
+class AccessorReader {
+public:
+    AccessorReader(const tinygltf::Model& model, const std::string& name) : m_(model), name_(name) {}
+
+    size_t count(int index) const { return accessor(index).count; }
+
+    /// All `components` values of every element as doubles (normalised integers to [0,1] or
+    /// [-1,1]), sparse substitution applied.
+    std::vector<double> read(int index, int components, const char* what) const {
+        const tinygltf::Accessor& a = accessor(index);
+        int have = tinygltf::GetNumComponentsInType(uint32_t(a.type));
+        if (have != components && !(components == 4 && have == 3))
+            fail(std::string(what) + " accessor has " + std::to_string(have) + " components, expected " +
+                 std::to_string(components));
+        if (a.count > (size_t(1) << 28)) fail(std::string(what) + " accessor is absurdly large");
+        std::vector<double> out(a.count * size_t(components), 1.0);
+        if (a.bufferView >= 0) {
+            View v = view(a.bufferView, a.byteOffset, a.componentType, have, a.count, 0, what);
+            for (size_t i = 0; i < a.count; ++i)
+                for (int c = 0; c < have; ++c)
+                    out[i * size_t(components) + size_t(c)] = value(v, i, c, a.componentType, a.normalized);
+        } else {
+            for (size_t i = 0; i < a.count; ++i)
+                for (int c = 0; c < have; ++c)
+                    out[i * size_t(components) + size_t(c)] = 0.0;
+        }
+        if (a.sparse.isSparse) {
+            size_t n = size_t(std::max(0, a.sparse.count));
+            if (n > a.count) fail(std::string(what) + " sparse count exceeds the accessor");
+            View iv = view(a.sparse.indices.bufferView, size_t(std::max(0, a.sparse.indices.byteOffset)),
+                           a.sparse.indices.componentType, 1, n, 0, what);
+            View vv = view(a.sparse.values.bufferView, size_t(std::max(0, a.sparse.values.byteOffset)), a.componentType,
+                           have, n, 0, what);
+            for (size_t j = 0; j < n; ++j) {
+                double at = value(iv, j, 0, a.sparse.indices.componentType, false);
+                if (!(at >= 0) || size_t(at) >= a.count) fail(std::string(what) + " sparse index out of range");
+                for (int c = 0; c < have; ++c)
+                    out[size_t(at) * size_t(components) + size_t(c)] = value(vv, j, c, a.componentType, a.normalized);
+            }
+        }
+        for (double x : out)
+            if (!std::isfinite(x)) fail(std::string(what) + " holds a value that is not finite");
+        return out;
+    }
+
+    /// Indices (any unsigned type).
+    std::vector<uint32_t> indices(int index, size_t vertex_count) const {
+        const tinygltf::Accessor& a = accessor(index);
+        if (a.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
+            a.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+            a.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
+            fail("indices are not of an unsigned integer type");
+        std::vector<double> v = read(index, 1, "index");
+        std::vector<uint32_t> out(v.size());
+        for (size_t i = 0; i < v.size(); ++i) {
+            if (v[i] >= double(vertex_count))
+                fail("index " + std::to_string((unsigned long long)v[i]) + " out of range (" +
+                     std::to_string(vertex_count) + " vertices)");
+            out[i] = uint32_t(v[i]);
+        }
+        return out;
+    }
+
+    [[noreturn]] void fail(const std::string& problem) const { throw InputError(name_, problem); }
+
+private:
+    struct View {
+        const unsigned char* data;
+        size_t stride;
+    };
+
+    const tinygltf::Accessor& accessor(int index) const {
+        if (index < 0 || size_t(index) >= m_.accessors.size())
+            fail("accessor " + std::to_string(index) + " does not exist");
+        return m_.accessors[size_t(index)];
+    }
+
+    View view(int index, size_t offset, int component_type, int components, size_t count, size_t,
+              const char* what) const {
+        if (index < 0 || size_t(index) >= m_.bufferViews.size())
+            fail(std::string(what) + " accessor's buffer view does not exist");
+        const tinygltf::BufferView& bv = m_.bufferViews[size_t(index)];
+        if (bv.buffer < 0 || size_t(bv.buffer) >= m_.buffers.size()) fail("a buffer view names no buffer");
+        const tinygltf::Buffer& b = m_.buffers[size_t(bv.buffer)];
+        if (bv.byteOffset > b.data.size() || bv.byteLength > b.data.size() - bv.byteOffset)
+            fail("buffer view " + std::to_string(index) + " runs past its buffer (missing or short .bin?)");
+        int size = tinygltf::GetComponentSizeInBytes(uint32_t(component_type));
+        if (size <= 0) fail(std::string(what) + " accessor has an unknown component type");
+        size_t element = size_t(size) * size_t(components);
+        size_t stride = bv.byteStride ? bv.byteStride : element;
+        if (stride < element) fail(std::string(what) + " accessor's stride is smaller than its element");
+        if (count > 0 && (offset > bv.byteLength || (count - 1) > (bv.byteLength - offset) / stride ||
+                          offset + (count - 1) * stride + element > bv.byteLength))
+            fail(std::string(what) + " accessor runs past its buffer view");
+        return {b.data.data() + bv.byteOffset + offset, stride};
+    }
+
+    static double value(const View& v, size_t i, int c, int type, bool normalized) {
+        const unsigned char* p = v.data + i * v.stride;
+        switch (type) {
+        case TINYGLTF_COMPONENT_TYPE_FLOAT: {
+            float f;
+            std::memcpy(&f, p + 4 * c, 4);
+            return f;
+        }
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: {
+            uint8_t x = p[c];
+            return normalized ? x / 255.0 : x;
+        }
+        case TINYGLTF_COMPONENT_TYPE_BYTE: {
+            int8_t x;
+            std::memcpy(&x, p + c, 1);
+            return normalized ? std::max(x / 127.0, -1.0) : x;
+        }
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+            uint16_t x;
+            std::memcpy(&x, p + 2 * c, 2);
+            return normalized ? x / 65535.0 : x;
+        }
+        case TINYGLTF_COMPONENT_TYPE_SHORT: {
+            int16_t x;
+            std::memcpy(&x, p + 2 * c, 2);
+            return normalized ? std::max(x / 32767.0, -1.0) : x;
+        }
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
+            uint32_t x;
+            std::memcpy(&x, p + 4 * c, 4);
+            return x;
+        }
+        default:
+            return 0;
+        }
+    }
+
+    const tinygltf::Model& m_;
+    const std::string& name_;
+};
+
+// tinygltf hands every image's bytes here: kept as they are, never decoded (lodlab passes
+// images through untouched).
+bool keep_image_bytes(tinygltf::Image* image, const int, std::string*, std::string*, int, int,
+                      const unsigned char* bytes, int size, void*) {
+    image->image.assign(bytes, bytes + size);
+    image->as_is = true;
+    return true;
+}
+
+std::string one_line(std::string text) {
+    for (char& c : text)
+        if (c == '\n' || c == '\r') c = ' ';
+    while (!text.empty() && (text.back() == ' ' || text.back() == '.'))
+        text.pop_back();
+    return text;
+}
+
+std::string directory_of(const std::string& path) {
+    size_t slash = path.find_last_of('/');
+    return slash == std::string::npos ? std::string() : path.substr(0, slash + 1);
+}
+
+const std::set<std::string>& understood_extensions() {
+    static const std::set<std::string> known = {"KHR_mesh_quantization", "KHR_materials_emissive_strength",
+                                                "KHR_texture_transform", "KHR_materials_unlit"};
+    return known;
+}
+
+} // namespace
+
+RawMesh parse_gltf(const std::string& bytes, const std::string& name, const ReadContext& context) {
+    if (bytes.empty()) throw InputError(name, "empty file");
+    tinygltf::TinyGLTF loader;
+    loader.SetImageLoader(keep_image_bytes, nullptr);
+    tinygltf::Model model;
+    std::string err, warn;
+    // from memory, nothing is read from beside the file
+    std::string base_dir = context.read_companions ? directory_of(name) : std::string("/nonexistent/");
+    if (base_dir.empty()) base_dir = ".";
+    bool binary = bytes.size() >= 4 && bytes.compare(0, 4, "glTF") == 0;
+    if (bytes.size() > UINT32_MAX) throw InputError(name, "file too large for glTF");
+    bool ok =
+        binary ? loader.LoadBinaryFromMemory(&model, &err, &warn, reinterpret_cast<const unsigned char*>(bytes.data()),
+                                             unsigned(bytes.size()), base_dir)
+               : loader.LoadASCIIFromString(&model, &err, &warn, bytes.data(), unsigned(bytes.size()), base_dir);
+    if (!ok) {
+        // tinygltf stops at a compressed primitive's accessors (no bufferView): name the cause
+        for (const char* e : {"KHR_draco_mesh_compression", "EXT_meshopt_compression"})
+            if (bytes.find(e) != std::string::npos)
+                throw InputError(name, std::string("compressed with ") + e +
+                                           ", which lodlab does not decode (decompress it first)");
+        throw InputError(name, err.empty() ? "cannot parse glTF" : one_line(err));
+    }
+    RawMesh raw;
+    for (const std::string& e : model.extensionsRequired)
+        if (e == "KHR_draco_mesh_compression" || e == "EXT_meshopt_compression" || e == "KHR_meshopt_compression")
+            throw InputError(name, "compressed with " + e + ", which lodlab does not decode (decompress it first)");
+    {
+        std::string unknown;
+        for (const std::string& e : model.extensionsUsed)
+            if (!understood_extensions().count(e)) unknown += (unknown.empty() ? "" : ", ") + e;
+        if (!unknown.empty()) raw.warnings.push_back("extensions lodlab does not interpret: " + unknown);
+    }
+    if (!warn.empty()) {
+        // tinygltf's warnings: a missing external image among them
+        std::string w = one_line(warn);
+        raw.warnings.push_back("glTF: " + w);
+    }
+    AccessorReader reader(model, name);
+
+    // materials: glTF's, then one default for primitives without
+    auto image_of = [&](int texture, Material* out) {
+        if (texture < 0 || size_t(texture) >= model.textures.size()) return;
+        int source = model.textures[size_t(texture)].source;
+        if (source < 0 || size_t(source) >= model.images.size()) return;
+        const tinygltf::Image& img = model.images[size_t(source)];
+        bool data_uri = img.uri.compare(0, 5, "data:") == 0;
+        if (!img.uri.empty() && !data_uri) {
+            out->base_color_texture = directory_of(name) + img.uri;
+            if (context.read_companions && !is_regular_file(out->base_color_texture))
+                raw.warnings.push_back("texture " + out->base_color_texture + " of material '" + out->name +
+                                       "' is missing: its colour is drawn instead");
+        } else {
+            out->base_color_image.assign(img.image.begin(), img.image.end());
+            out->base_color_image_mime = img.mimeType.empty() ? "image/png" : img.mimeType;
+            if (data_uri) {
+                size_t semi = img.uri.find(';');
+                if (semi != std::string::npos && semi > 5) out->base_color_image_mime = img.uri.substr(5, semi - 5);
+            }
+        }
+    };
+    for (const tinygltf::Material& gm : model.materials) {
+        Material m;
+        m.name = gm.name.empty() ? "material_" + std::to_string(raw.materials.size()) : gm.name;
+        const auto& f = gm.pbrMetallicRoughness.baseColorFactor;
+        for (size_t k = 0; k < 4 && k < f.size(); ++k)
+            m.base_color[k] = std::isfinite(f[k]) ? float(std::max(0.0, std::min(1.0, f[k]))) : 1.0f;
+        m.double_sided = gm.doubleSided;
+        image_of(gm.pbrMetallicRoughness.baseColorTexture.index, &m);
+        raw.materials.push_back(m);
+    }
+    uint32_t default_material = UINT32_MAX;
+
+    // the scene's nodes, depth first, with their world transforms
+    std::vector<std::pair<int, Matrix>> instances;
+    std::vector<int> roots;
+    int scene = model.defaultScene >= 0 ? model.defaultScene : 0;
+    if (size_t(scene) < model.scenes.size()) {
+        roots = model.scenes[size_t(scene)].nodes;
+    } else {
+        for (size_t i = 0; i < model.nodes.size(); ++i)
+            roots.push_back(int(i)); // no scene: every node, as a viewer would show them
+    }
+    {
+        std::vector<std::pair<int, Matrix>> stack;
+        for (auto it = roots.rbegin(); it != roots.rend(); ++it)
+            stack.emplace_back(*it, identity());
+        size_t visited = 0;
+        while (!stack.empty()) {
+            auto [n, parent] = stack.back();
+            stack.pop_back();
+            if (n < 0 || size_t(n) >= model.nodes.size())
+                throw InputError(name, "a scene names a node that does not exist");
+            if (++visited > 4 * model.nodes.size() + 16) throw InputError(name, "the node hierarchy has a cycle");
+            const tinygltf::Node& node = model.nodes[size_t(n)];
+            Matrix world = multiply(parent, node_matrix(node));
+            if (node.mesh >= 0) instances.emplace_back(node.mesh, world);
+            for (auto c = node.children.rbegin(); c != node.children.rend(); ++c)
+                stack.emplace_back(*c, world);
+        }
+    }
+    if (model.scenes.empty() && model.nodes.empty())
+        for (size_t i = 0; i < model.meshes.size(); ++i)
+            instances.emplace_back(int(i), identity());
+
+    size_t skipped_primitives = 0, morph = 0;
+    bool any_normal = false, any_uv = false, any_color = false;
+    std::vector<uint32_t> normal_idx, uv_idx, color_idx;
+    raw.face_offsets.push_back(0);
+    for (const auto& [mesh_index, world] : instances) {
+        if (mesh_index < 0 || size_t(mesh_index) >= model.meshes.size())
+            throw InputError(name, "a node names a mesh that does not exist");
+        std::array<double, 9> nm = normal_matrix(world);
+        for (const tinygltf::Primitive& prim : model.meshes[size_t(mesh_index)].primitives) {
+            int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
+            if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP &&
+                mode != TINYGLTF_MODE_TRIANGLE_FAN) {
+                ++skipped_primitives;
+                continue;
+            }
+            if (prim.extensions.count("KHR_draco_mesh_compression"))
+                throw InputError(name, "a primitive is compressed with KHR_draco_mesh_compression, which lodlab does "
+                                       "not decode (decompress it first)");
+            if (!prim.targets.empty()) ++morph;
+            auto attr = [&](const char* key) {
+                auto it = prim.attributes.find(key);
+                return it == prim.attributes.end() ? -1 : it->second;
+            };
+            int pos_acc = attr("POSITION");
+            if (pos_acc < 0) throw InputError(name, "a primitive has no POSITION");
+            std::vector<double> pos = reader.read(pos_acc, 3, "POSITION");
+            size_t nv = pos.size() / 3;
+            auto same_count = [&](int acc, const char* what) {
+                if (reader.count(acc) != nv)
+                    throw InputError(name, std::string(what) + " has " + std::to_string(reader.count(acc)) +
+                                               " elements, POSITION " + std::to_string(nv));
+            };
+            std::vector<double> nrm, uv, col;
+            if (int a = attr("NORMAL"); a >= 0) {
+                same_count(a, "NORMAL");
+                nrm = reader.read(a, 3, "NORMAL");
+            }
+            if (int a = attr("TEXCOORD_0"); a >= 0) {
+                same_count(a, "TEXCOORD_0");
+                uv = reader.read(a, 2, "TEXCOORD_0");
+            }
+            if (int a = attr("COLOR_0"); a >= 0) {
+                same_count(a, "COLOR_0");
+                col = reader.read(a, 4, "COLOR_0");
+            }
+            std::vector<uint32_t> idx;
+            if (prim.indices >= 0) {
+                idx = reader.indices(prim.indices, nv);
+            } else {
+                idx.resize(nv);
+                for (size_t i = 0; i < nv; ++i)
+                    idx[i] = uint32_t(i);
+            }
+            uint32_t base = uint32_t(raw.positions.size() / 3);
+            if (raw.positions.size() / 3 + nv > UINT32_MAX / 2) throw InputError(name, "too many vertices");
+            for (size_t i = 0; i < nv; ++i) {
+                const double* p = &pos[3 * i];
+                for (int r = 0; r < 3; ++r) {
+                    double x = world[size_t(r)] * p[0] + world[size_t(4 + r)] * p[1] + world[size_t(8 + r)] * p[2] +
+                               world[size_t(12 + r)];
+                    if (!std::isfinite(x) || std::fabs(x) > 3e38)
+                        throw InputError(name, "vertex " + std::to_string(i) + " has a coordinate that is not finite");
+                    raw.positions.push_back(float(x));
+                }
+                if (nrm.empty()) {
+                    raw.normals.insert(raw.normals.end(), {0.0f, 0.0f, 0.0f});
+                } else {
+                    const double* q = &nrm[3 * i];
+                    double v[3];
+                    for (int r = 0; r < 3; ++r)
+                        v[r] = nm[size_t(r * 3)] * q[0] + nm[size_t(r * 3 + 1)] * q[1] + nm[size_t(r * 3 + 2)] * q[2];
+                    double l = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+                    for (double c : v)
+                        raw.normals.push_back(l > 0 ? float(c / l) : 0.0f);
+                }
+                if (uv.empty())
+                    raw.uvs.insert(raw.uvs.end(), {0.0f, 0.0f});
+                else
+                    raw.uvs.insert(raw.uvs.end(), {float(uv[2 * i]), float(uv[2 * i + 1])});
+                for (int k = 0; k < 4; ++k)
+                    raw.colors.push_back(col.empty() ? 1.0f : float(col[4 * i + size_t(k)]));
+            }
+            uint32_t material = 0;
+            if (prim.material >= 0 && size_t(prim.material) < model.materials.size()) {
+                material = uint32_t(prim.material);
+            } else if (!model.materials.empty()) {
+                // a primitive without a material among ones with: glTF's default material, white
+                if (default_material == UINT32_MAX) {
+                    default_material = uint32_t(raw.materials.size());
+                    raw.materials.emplace_back();
+                    raw.materials.back().name = "lodlab_default";
+                }
+                material = default_material;
+            }
+            // the primitive's triangles (strips and fans triangulated, alternate strip triangles flipped)
+            auto emit = [&](uint32_t a, uint32_t b, uint32_t c) {
+                for (uint32_t v : {a, b, c}) {
+                    uint32_t g = base + v;
+                    raw.face_indices.push_back(g);
+                    normal_idx.push_back(nrm.empty() ? RawMesh::kNone : g);
+                    uv_idx.push_back(uv.empty() ? RawMesh::kNone : g);
+                    color_idx.push_back(col.empty() ? RawMesh::kNone : g);
+                }
+                raw.face_offsets.push_back(uint32_t(raw.face_indices.size()));
+                if (!model.materials.empty()) raw.face_materials.push_back(material);
+            };
+            if (mode == TINYGLTF_MODE_TRIANGLES) {
+                if (idx.size() % 3 != 0)
+                    throw InputError(name, "a TRIANGLES primitive has " + std::to_string(idx.size()) +
+                                               " indices, not a multiple of 3");
+                for (size_t i = 0; i + 2 < idx.size(); i += 3)
+                    emit(idx[i], idx[i + 1], idx[i + 2]);
+            } else if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
+                for (size_t i = 0; i + 2 < idx.size(); ++i)
+                    if (i % 2 == 0)
+                        emit(idx[i], idx[i + 1], idx[i + 2]);
+                    else
+                        emit(idx[i + 1], idx[i], idx[i + 2]);
+            } else {
+                for (size_t i = 1; i + 1 < idx.size(); ++i)
+                    emit(idx[0], idx[i], idx[i + 1]);
+            }
+            any_normal = any_normal || !nrm.empty();
+            any_uv = any_uv || !uv.empty();
+            any_color = any_color || !col.empty();
+            if (raw.face_indices.size() > UINT32_MAX / 2) throw InputError(name, "too many face corners");
+        }
+    }
+    if (raw.face_indices.empty()) {
+        if (instances.empty()) throw InputError(name, "the scene holds no mesh");
+        if (skipped_primitives)
+            throw InputError(name, "holds only point or line primitives (" + std::to_string(skipped_primitives) +
+                                       "), which lodlab does not simplify");
+        throw InputError(name, "the scene's meshes hold no triangles");
+    }
+    // the pools have an entry for every vertex (a default where its primitive lacks the
+    // attribute), and a corner names its own vertex's entry or none
+    if (any_normal) {
+        raw.face_normal_indices = std::move(normal_idx);
+    } else {
+        raw.normals.clear();
+    }
+    if (any_uv) {
+        raw.face_uv_indices = std::move(uv_idx);
+    } else {
+        raw.uvs.clear();
+    }
+    if (any_color) {
+        raw.face_color_indices = std::move(color_idx);
+    } else {
+        raw.colors.clear();
+    }
+    std::string dropped;
+    auto drop = [&](size_t n, const char* what) {
+        if (n) dropped += (dropped.empty() ? "" : ", ") + std::to_string(n) + " " + what;
+    };
+    drop(skipped_primitives, "point or line primitives");
+    drop(model.skins.size(), "skins");
+    drop(model.animations.size(), "animations");
+    drop(morph, "primitives with morph targets (their base shape is read)");
+    if (!dropped.empty()) raw.warnings.push_back("read as one mesh in world space, without " + dropped);
+    return raw;
+}
+
+namespace {
+
+std::string base_name(const std::string& path) {
+    size_t slash = path.find_last_of('/');
+    return slash == std::string::npos ? path : path.substr(slash + 1);
+}
+
+std::string stem_of(const std::string& path) {
+    std::string b = base_name(path);
+    size_t dot = b.find_last_of('.');
+    return dot == std::string::npos ? b : b.substr(0, dot);
+}
+
+std::string mime_of(const std::string& path) {
+    std::string ext = file_extension(path);
+    if (ext == "jpg" || ext == "jpeg") return "image/jpeg";
+    if (ext == "png") return "image/png";
+    return "";
+}
+
+std::string extension_of_mime(const std::string& mime) { return mime == "image/jpeg" ? "jpg" : "png"; }
+
+// The binary buffer: views appended at 4-byte alignment.
+struct Blob {
+    std::string bytes;
+    nlohmann::json views = nlohmann::json::array();
+    int add(const void* data, size_t size, int target = 0) {
+        while (bytes.size() % 4)
+            bytes.push_back('\0');
+        nlohmann::json v = {{"buffer", 0}, {"byteOffset", bytes.size()}, {"byteLength", size}};
+        if (target) v["target"] = target;
+        bytes.append(static_cast<const char*>(data), size);
+        views.push_back(v);
+        return int(views.size()) - 1;
+    }
+};
+
+} // namespace
+
+std::vector<OutputFile> encode_gltf(const Mesh& mesh, const std::string& path) {
+    const bool glb = file_extension(path) == "glb";
+    std::vector<OutputFile> files;
+    const Wedges& w = mesh.wedges;
+    const bool wedges = mesh.has_attributes();
+    const size_t nv = wedges ? w.count() : mesh.vertex_count();
+    auto vertex_of = [&](size_t i) { return wedges ? w.vertex[i] : uint32_t(i); };
+    const std::vector<uint32_t>& corners = wedges ? w.corner : mesh.indices;
+    nlohmann::json doc;
+    doc["asset"] = {{"version", "2.0"}, {"generator", "lodlab"}};
+    Blob blob;
+    nlohmann::json accessors = nlohmann::json::array();
+
+    // POSITION
+    std::vector<float> pos(3 * nv);
+    float lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    for (size_t i = 0; i < nv; ++i)
+        for (int k = 0; k < 3; ++k) {
+            float x = mesh.positions[3 * size_t(vertex_of(i)) + size_t(k)];
+            pos[3 * i + size_t(k)] = x;
+            lo[k] = std::min(lo[k], x);
+            hi[k] = std::max(hi[k], x);
+        }
+    nlohmann::json attributes;
+    auto add_accessor = [&](const std::vector<float>& data, const char* type, size_t components) {
+        int view = blob.add(data.data(), data.size() * 4, 34962);
+        accessors.push_back(
+            {{"bufferView", view}, {"componentType", 5126}, {"count", data.size() / components}, {"type", type}});
+        return int(accessors.size()) - 1;
+    };
+    int p = add_accessor(pos, "VEC3", 3);
+    accessors[size_t(p)]["min"] = {lo[0], lo[1], lo[2]};
+    accessors[size_t(p)]["max"] = {hi[0], hi[1], hi[2]};
+    attributes["POSITION"] = p;
+    if (wedges && !w.normal.empty()) {
+        // glTF requires unit normals: a wedge without one takes its vertex's area-weighted normal
+        std::vector<double> fallback(3 * mesh.vertex_count(), 0.0);
+        for (size_t t = 0; t < mesh.triangle_count(); ++t) {
+            const float* a = &mesh.positions[3 * size_t(mesh.indices[3 * t])];
+            const float* b = &mesh.positions[3 * size_t(mesh.indices[3 * t + 1])];
+            const float* c = &mesh.positions[3 * size_t(mesh.indices[3 * t + 2])];
+            double e1[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, e2[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+            double n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+            for (int k = 0; k < 3; ++k)
+                for (int q = 0; q < 3; ++q)
+                    fallback[3 * size_t(mesh.indices[3 * t + size_t(k)]) + size_t(q)] += n[q];
+        }
+        std::vector<float> nrm(3 * nv);
+        for (size_t i = 0; i < nv; ++i) {
+            double v[3] = {w.normal[3 * i], w.normal[3 * i + 1], w.normal[3 * i + 2]};
+            double l = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+            if (!(l > 1e-12)) {
+                for (int q = 0; q < 3; ++q)
+                    v[q] = fallback[3 * size_t(w.vertex[i]) + size_t(q)];
+                l = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+                if (!(l > 1e-12)) {
+                    v[0] = 0, v[1] = 0, v[2] = 1;
+                    l = 1;
+                }
+            }
+            for (int q = 0; q < 3; ++q)
+                nrm[3 * i + size_t(q)] = float(v[q] / l);
+        }
+        attributes["NORMAL"] = add_accessor(nrm, "VEC3", 3);
+    }
+    if (wedges && !w.uv.empty()) attributes["TEXCOORD_0"] = add_accessor(w.uv, "VEC2", 2);
+    if (wedges && !w.color.empty()) attributes["COLOR_0"] = add_accessor(w.color, "VEC4", 4);
+
+    // materials, textures and images
+    nlohmann::json materials = nlohmann::json::array(), textures = nlohmann::json::array(),
+                   images = nlohmann::json::array();
+    std::string dir = directory_of(path);
+    for (size_t m = 0; m < mesh.materials.size(); ++m) {
+        const Material& mat = mesh.materials[m];
+        nlohmann::json pbr = {
+            {"baseColorFactor", {mat.base_color[0], mat.base_color[1], mat.base_color[2], mat.base_color[3]}},
+            {"metallicFactor", 0.0},
+            {"roughnessFactor", 1.0}};
+        nlohmann::json image;
+        std::string bytes = mat.base_color_image, mime = mat.base_color_image_mime;
+        std::string source = mat.base_color_texture;
+        if (!source.empty()) {
+            mime = mime_of(source);
+            if (glb) {
+                if (!read_regular_file(source, size_t(1) << 30, &bytes)) {
+                    files.push_back(
+                        {"", "texture " + source + " cannot be read: material '" + mat.name + "' is written without it",
+                         "", true});
+                    bytes.clear();
+                    source.clear();
+                }
+            } else {
+                OutputFile copy;
+                copy.path = dir + base_name(source);
+                copy.copy_from = source;
+                files.push_back(copy);
+                image = {{"uri", base_name(source)}};
+            }
+        }
+        if (image.is_null() && !bytes.empty()) {
+            if (mime.empty()) mime = "image/png";
+            if (glb) {
+                image = {{"bufferView", blob.add(bytes.data(), bytes.size())}, {"mimeType", mime}};
+            } else {
+                std::string name =
+                    stem_of(path) + "_image" + std::to_string(images.size()) + "." + extension_of_mime(mime);
+                files.push_back({dir + name, bytes, ""});
+                image = {{"uri", name}};
+            }
+        }
+        if (!image.is_null()) {
+            images.push_back(image);
+            textures.push_back({{"source", images.size() - 1}});
+            pbr["baseColorTexture"] = {{"index", textures.size() - 1}};
+        }
+        nlohmann::json jm = {{"name", mat.name}, {"pbrMetallicRoughness", pbr}};
+        if (mat.double_sided) jm["doubleSided"] = true;
+        if (mat.base_color[3] < 1) jm["alphaMode"] = "BLEND";
+        materials.push_back(jm);
+    }
+
+    // one primitive per material used
+    std::map<uint32_t, std::vector<uint32_t>> groups;
+    for (size_t t = 0; t < mesh.triangle_count(); ++t) {
+        std::vector<uint32_t>& g = groups[mesh.triangle_material(t)];
+        g.insert(g.end(), {corners[3 * t], corners[3 * t + 1], corners[3 * t + 2]});
+    }
+    nlohmann::json primitives = nlohmann::json::array();
+    for (const auto& [material, idx] : groups) {
+        int view = blob.add(idx.data(), idx.size() * 4, 34963);
+        accessors.push_back({{"bufferView", view}, {"componentType", 5125}, {"count", idx.size()}, {"type", "SCALAR"}});
+        nlohmann::json prim = {{"attributes", attributes}, {"indices", accessors.size() - 1}, {"mode", 4}};
+        if (!mesh.materials.empty()) prim["material"] = material;
+        primitives.push_back(prim);
+    }
+    while (blob.bytes.size() % 4)
+        blob.bytes.push_back('\0');
+    doc["meshes"] = {{{"primitives", primitives}}};
+    doc["nodes"] = {{{"mesh", 0}}};
+    doc["scenes"] = {{{"nodes", {0}}}};
+    doc["scene"] = 0;
+    doc["accessors"] = accessors;
+    doc["bufferViews"] = blob.views;
+    nlohmann::json buffer = {{"byteLength", blob.bytes.size()}};
+    if (!glb) {
+        std::string bin = stem_of(path) + ".bin";
+        buffer["uri"] = bin;
+        files.push_back({dir + bin, blob.bytes, ""});
+    }
+    doc["buffers"] = {buffer};
+    if (!materials.empty()) doc["materials"] = materials;
+    if (!images.empty()) {
+        doc["images"] = images;
+        doc["textures"] = textures;
+    }
+    std::string json = doc.dump(glb ? -1 : 1);
+    if (!glb) {
+        files.push_back({path, json + "\n", ""});
+        return files;
+    }
+    while (json.size() % 4)
+        json.push_back(' ');
+    std::string out;
+    auto u32 = [&](uint32_t x) { out.append(reinterpret_cast<const char*>(&x), 4); };
+    out += "glTF";
+    u32(2);
+    u32(uint32_t(12 + 8 + json.size() + 8 + blob.bytes.size()));
+    u32(uint32_t(json.size()));
+    out += "JSON";
+    out += json;
+    u32(uint32_t(blob.bytes.size()));
+    out.append("BIN\0", 4);
+    out += blob.bytes;
+    files.push_back({path, std::move(out), ""});
+    return files;
+}
+
+} // namespace detail
+} // namespace lod
