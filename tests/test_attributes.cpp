@@ -258,13 +258,15 @@ TEST(Attributes, ObjAndPlyWritersRoundTripTheAttributes) {
     ASSERT_EQ(back.triangle_count(), level.triangle_count());
     ASSERT_EQ(back.materials.size(), level.materials.size());
     EXPECT_EQ(back.materials[2].base_color_texture, dir + "/SpiderTex.jpg");
-    // per corner, the same position, uv and material (the writer groups triangles by material)
+    // per corner, the same position, uv and material (the writer groups triangles by material);
+    // OBJ's v is flipped on the way out and in, which may move it by a rounding
     auto corners = [](const Mesh& m) {
         std::multiset<std::array<float, 6>> out;
         for (size_t i = 0; i < m.indices.size(); ++i) {
             const float* p = &m.positions[3 * size_t(m.indices[i])];
             uint32_t w = m.wedges.corner[i];
-            out.insert({p[0], p[1], p[2], m.wedges.uv[2 * w], m.wedges.uv[2 * w + 1], float(m.wedges.material[w])});
+            out.insert({p[0], p[1], p[2], std::round(m.wedges.uv[2 * w] * 1e5f) / 1e5f,
+                        std::round(m.wedges.uv[2 * w + 1] * 1e5f) / 1e5f, float(m.wedges.material[w])});
         }
         return out;
     };
@@ -279,6 +281,7 @@ TEST(Attributes, ObjAndPlyWritersRoundTripTheAttributes) {
     for (size_t i = 0; i < ply.indices.size(); ++i) {
         uint32_t a = ply.wedges.corner[i], b = level.wedges.corner[i];
         ASSERT_EQ(ply.wedges.uv[2 * a], level.wedges.uv[2 * b]);
+        ASSERT_NEAR(ply.wedges.uv[2 * a + 1], level.wedges.uv[2 * b + 1], 1e-6);
         ASSERT_EQ(ply.wedges.normal[3 * a + 2], level.wedges.normal[3 * b + 2]);
     }
     // OFF holds positions only, and says so

@@ -189,7 +189,11 @@ RawMesh parse_obj(const std::string& bytes, const std::string& name, const ObjRe
         if (!std::isfinite(attrib.texcoords[i]))
             throw InputError(name, "texture coordinate " + std::to_string(i / 2 + 1) + " is not finite");
     raw.normals.assign(attrib.normals.begin(), attrib.normals.end());
-    raw.uvs.assign(attrib.texcoords.begin(), attrib.texcoords.end());
+    // lodlab keeps texture coordinates as glTF does (v = 0 at the image's first row); OBJ's v
+    // runs up from the last row
+    raw.uvs.resize(attrib.texcoords.size());
+    for (size_t i = 0; i < attrib.texcoords.size(); ++i)
+        raw.uvs[i] = i % 2 ? 1.0f - float(attrib.texcoords[i]) : float(attrib.texcoords[i]);
     bool colors = pre.vertex_colors && attrib.colors.size() == vertex_count * 3;
     if (colors) {
         raw.colors.resize(vertex_count * 4);
@@ -383,7 +387,7 @@ std::vector<OutputFile> encode_obj(const Mesh& mesh, const std::string& path) {
     }
     if (has_uv)
         for (size_t i = 0; i < w.count(); ++i)
-            append_format(out, "vt %.9g %.9g\n", w.uv[2 * i], w.uv[2 * i + 1]);
+            append_format(out, "vt %.9g %.9g\n", w.uv[2 * i], 1.0f - w.uv[2 * i + 1]); // OBJ's v runs up
     if (has_n)
         for (size_t i = 0; i < w.count(); ++i)
             append_format(out, "vn %.9g %.9g %.9g\n", w.normal[3 * i], w.normal[3 * i + 1], w.normal[3 * i + 2]);

@@ -336,7 +336,8 @@ RawMesh parse_ply(const std::string& bytes, const std::string& name, const ReadC
                             if (slot < 3) {
                                 raw.normals[size_t(r) * 3 + slot] = float(v);
                             } else if (slot < 5) {
-                                raw.uvs[size_t(r) * 2 + slot - 3] = float(v);
+                                // v runs up, as in OBJ; lodlab keeps glTF's (down from the first row)
+                                raw.uvs[size_t(r) * 2 + slot - 3] = slot == 4 ? 1.0f - float(v) : float(v);
                             } else {
                                 // integer colours are 0..255 (0..65535 for 16 bits), float ones 0..1
                                 double scale = p.type == PlyType::UInt8 || p.type == PlyType::Int8     ? 1.0 / 255
@@ -381,7 +382,10 @@ std::vector<OutputFile> encode_ply(const Mesh& mesh, const std::string& path) {
         for (size_t i = 0; i < nv; ++i) {
             out.append(reinterpret_cast<const char*>(&mesh.positions[3 * size_t(w.vertex[i])]), 12);
             if (!w.normal.empty()) out.append(reinterpret_cast<const char*>(&w.normal[3 * i]), 12);
-            if (!w.uv.empty()) out.append(reinterpret_cast<const char*>(&w.uv[2 * i]), 8);
+            if (!w.uv.empty()) {
+                const float st[2] = {w.uv[2 * i], 1.0f - w.uv[2 * i + 1]}; // PLY's t runs up
+                out.append(reinterpret_cast<const char*>(st), 8);
+            }
             if (!w.color.empty())
                 for (int k = 0; k < 4; ++k)
                     out.push_back(char(uint8_t(std::lround(std::max(0.0f, std::min(1.0f, w.color[4 * i + k])) * 255))));

@@ -39,7 +39,8 @@ struct Wedges {
     std::vector<uint32_t> vertex;   ///< per wedge: its vertex (position)
     std::vector<uint32_t> corner;   ///< 3 per triangle: the wedge at each corner; vertex[corner[i]] == indices[i]
     std::vector<float> normal;      ///< 3 per wedge, or empty
-    std::vector<float> uv;          ///< 2 per wedge (TEXCOORD_0), or empty
+    std::vector<float> uv;          ///< 2 per wedge (TEXCOORD_0; v = 0 at the image's first row, as
+                                    ///< glTF; OBJ's and PLY's v is flipped on read and write), or empty
     std::vector<float> color;       ///< 4 per wedge, linear RGBA, or empty
     std::vector<uint32_t> material; ///< per wedge: index into Mesh::materials, or empty (one material)
 
