@@ -3,17 +3,23 @@
 // smooth shading uses the interpolated vertex normal. Colour modes: 0 material, 1 vertex class
 // (Centre grey, Boundary orange, Locked red), 2 a flat colour (wireframe overlay), 3 the error
 // map: the deviation from the original through a blue-green-yellow-red ramp, red at
-// u_error_scale and beyond.
+// u_error_scale and beyond; over the wedges (docs/attributes.md): 4 the file's appearance
+// (base-colour texture times vertex and material colour), 5 its normals as colours, 6 a checker
+// over its texture coordinates. Textures are sRGB; the output is gamma-encoded by hand.
 in vec3 v_world;
 in vec3 v_normal;
 in float v_class;
 in float v_deviation;
+in vec2 v_uv;
+in vec4 v_colour;
+flat in float v_layer;
 
 uniform int u_smooth;
 uniform int u_colour_mode;
 uniform vec3 u_colour;
 uniform vec3 u_eye;
 uniform float u_error_scale;
+uniform sampler2DArray u_textures;
 
 out vec4 frag_colour;
 
@@ -28,7 +34,20 @@ void main() {
     vec3 key = normalize(vec3(0.4, 0.8, 0.6));
     float diffuse = max(dot(n, key), 0.0);
     float rim = max(dot(n, to_eye), 0.0);
+    if (u_colour_mode == 5) {
+        frag_colour = vec4(normalize(v_normal) * 0.5 + 0.5, 1.0);
+        return;
+    }
     vec3 base = u_colour;
+    if (u_colour_mode == 4) {
+        vec4 c = v_colour;
+        if (v_layer >= 0.0) c *= texture(u_textures, vec3(v_uv, v_layer));
+        base = c.rgb;
+    }
+    if (u_colour_mode == 6) {
+        vec2 cell = floor(v_uv * 16.0);
+        base = mod(cell.x + cell.y, 2.0) < 1.0 ? vec3(0.95) : vec3(0.2, 0.35, 0.8);
+    }
     if (u_colour_mode == 1) {
         base = v_class < 0.5 ? vec3(0.75) : (v_class < 1.5 ? vec3(1.0, 0.55, 0.1) : vec3(0.9, 0.1, 0.1));
     }

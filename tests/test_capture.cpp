@@ -194,3 +194,41 @@ TEST(Viewer, FieldMeasuredErrorSupersamplingAndDifferenceImage) {
                             " --scene field --lod-error max --frames 1");
     EXPECT_EQ(bad.exit_code, 2) << bad.err;
 }
+
+// docs/viewer.md, shading: the textured spider shows its textures and material colours, its UV
+// checker shows the checker, and a bare mesh draws the same whatever the shading asks for.
+TEST(Viewer, AppearanceDrawsTheFilesTexturesAndBareGeometryIsUnchanged) {
+    std::string dir = lodtest::temp_dir();
+    for (const char* shading : {"appearance", "plain", "uv"}) {
+        auto r = lodtest::run(lodview() + " --headless --mesh " + lodtest::asset("spider.obj") +
+                              " --size 320x240 --method pvlod --percent 50 --shading " + shading + " --out " + dir +
+                              "/" + shading + ".png");
+        ASSERT_EQ(r.exit_code, 0) << shading << ": " << r.err;
+    }
+    Picture look = load(dir + "/appearance.png"), plain = load(dir + "/plain.png"), uv = load(dir + "/uv.png");
+    ASSERT_TRUE(look.ok() && plain.ok() && uv.ok());
+    // the same silhouette: only the colours change
+    EXPECT_GT(iou(look, plain), 0.95);
+    // brown and yellow of the spider's textures against the plain grey (whose channels differ by
+    // little); the checker's blue cells
+    auto count = [](const Picture& p, auto pred) {
+        size_t n = 0;
+        for (size_t i = 0; i < size_t(p.w) * p.h; ++i)
+            n += pred(int(p.rgb[3 * i]), int(p.rgb[3 * i + 1]), int(p.rgb[3 * i + 2]));
+        return n;
+    };
+    auto warm = [](int r, int, int b) { return r - b > 40; };
+    auto blue = [](int r, int, int b) { return b - r > 60; };
+    size_t object = size_t(coverage(look) * look.w * look.h);
+    std::printf("object %zu px: warm %zu (plain %zu), checker blue %zu\n", object, count(look, warm),
+                count(plain, warm), count(uv, blue));
+    EXPECT_GT(count(look, warm), object / 8) << object;
+    EXPECT_LT(count(plain, warm), object / 50) << object;
+    EXPECT_GT(count(uv, blue), object / 5) << object;
+    Json j = read_json(dir + "/uv.json");
+    EXPECT_EQ(j["faces"], 590);
+    // the cow has no attributes: appearance is the plain drawing, pixel for pixel
+    ASSERT_EQ(capture(dir, "cow_look", "--method pvlod --percent 50 --shading appearance").exit_code, 0);
+    ASSERT_EQ(capture(dir, "cow_plain", "--method pvlod --percent 50 --shading plain").exit_code, 0);
+    EXPECT_EQ(load(dir + "/cow_look.png").rgb, load(dir + "/cow_plain.png").rgb);
+}

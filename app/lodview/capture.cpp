@@ -15,6 +15,16 @@ using lodapp::Json;
 
 namespace lodview {
 
+namespace {
+
+// The reader's warnings (a missing texture, a dropped skin), as lodlab prints them.
+void print_warnings(const std::string& path, const std::vector<std::string>& warnings) {
+    for (const std::string& w : warnings)
+        std::fprintf(stderr, "%s: warning: %s\n", path.c_str(), w.c_str());
+}
+
+} // namespace
+
 Image render_tile(Renderer& renderer, OffscreenTarget& target, const GpuMesh& mesh, const Camera& camera,
                   const DrawStyle& style) {
     target.bind();
@@ -53,6 +63,7 @@ int run_capture(const Options& o) {
     Scene scene;
     scene.fold_budget_percent = fold_budget_percent(o);
     scene.load(o.mesh);
+    print_warnings(o.mesh, scene.warnings);
     const lod::ProgressiveSequence& seq = scene.sequence_for(method);
     Headless gl(o.backend, w, h);
     Renderer& renderer = gl.renderer;
@@ -106,6 +117,7 @@ int run_compare(const Options& o) {
     Scene scene;
     scene.fold_budget_percent = fold_budget_percent(o);
     scene.load(o.mesh);
+    print_warnings(o.mesh, scene.warnings);
     scene.prebuild(methods); // all rows' sequences at once, on the thread pool
     Headless gl(o.backend, w, h);
     Renderer& renderer = gl.renderer;

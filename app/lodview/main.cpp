@@ -91,6 +91,10 @@ int main(int argc, char** argv) {
     app.add_option("--backend", o.backend, "Headless backend: auto, egl, osmesa")
         ->check(CLI::IsMember({"auto", "egl", "osmesa"}));
     app.add_flag("--smooth", o.smooth, "Smooth shading (default flat)");
+    app.add_option("--shading", o.shading,
+                   "The surface: appearance (the file's textures, colours and normals; the default), plain (one "
+                   "colour), normals (the file's, as colours) or uv (a checker over the texture coordinates)")
+        ->check(CLI::IsMember({"appearance", "plain", "normals", "uv"}));
     app.add_option("--fold-budget", o.fold_budget,
                    "Sequences built here keep the folded share of the surface under this many percent (default 1; "
                    "off: the paper's plain reading)");

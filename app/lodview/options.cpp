@@ -10,6 +10,7 @@ namespace lodview {
 
 DrawStyle draw_style(const Options& o) {
     DrawStyle style;
+    parse_shading(o.shading, &style.shading); // CLI11 checked the name
     style.smooth = o.smooth;
     style.base_normals = o.normals == "base";
     style.wireframe = o.wireframe;

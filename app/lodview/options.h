@@ -29,9 +29,10 @@ struct Options {
     double tau = 1.0;
     int grid = 10;
     int frames = 60;
-    int supersample = 1;           ///< field scene: samples per pixel along each axis (1..4)
-    std::string fold_budget = "1"; ///< sequences built here: off, or a percentage (lod::kDefaultFoldBudgetPercent)
-    std::string normals = "level"; ///< smooth shading's normals: level (recomputed) or base (full resolution's)
+    int supersample = 1;                ///< field scene: samples per pixel along each axis (1..4)
+    std::string fold_budget = "1";      ///< sequences built here: off, or a percentage (lod::kDefaultFoldBudgetPercent)
+    std::string normals = "level";      ///< smooth shading's normals: level (recomputed) or base (full resolution's)
+    std::string shading = "appearance"; ///< the surface: appearance, plain, normals or uv (renderer.h, Shading)
     bool headless = false, smooth = false, wireframe = false, classes = false, json = false;
     /// Window: write --out (PNG + JSON sidecar) after this many frames and exit 0 (0: never).
     int screenshot_after = 0;
@@ -39,7 +40,7 @@ struct Options {
     std::string events;
 };
 
-/// The shading the options ask for (--smooth, --normals, --wireframe, --classes).
+/// The shading the options ask for (--shading, --smooth, --normals, --wireframe, --classes).
 DrawStyle draw_style(const Options& options);
 
 /// --method, or --blend when given (lodview's --method has a default, pvlod). Throws UsageError.

@@ -203,6 +203,18 @@ void level_section(Viewer& v) {
 // Shading: smooth, normals, wireframe, the vertex classes and their legend.
 void shading_section(Viewer& v) {
     UiState& ui = v.ui;
+    // the surface: the file's look or a diagnostic view of its attributes (greyed out for bare geometry)
+    ImGui::BeginDisabled(!v.scene.base.has_attributes());
+    const char* surfaces[] = {"appearance", "plain", "normals", "uv checker"};
+    for (int i = 0; i < 4; ++i) {
+        if (i) ImGui::SameLine();
+        ImGui::RadioButton(surfaces[i], &ui.shading, i);
+    }
+    ImGui::EndDisabled();
+    if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
+        ImGui::SetTooltip("appearance: the file's base-colour textures, vertex and material colours and normals;\n"
+                          "plain: one colour (smooth or flat below); normals: the file's as colours;\n"
+                          "uv checker: a checker over the texture coordinates (stretch and seams show)");
     if (ImGui::Checkbox("smooth", &ui.smooth)) v.apply_level();
     // always there (greyed out without smooth), so that ticking smooth moves nothing
     ImGui::SameLine();

@@ -3,12 +3,16 @@
 #include "lodlab/metro.h"
 #include "shader_sources.h" // generated at build time from shaders/
 
+#include "lodlab/io.h"
+
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
+#include <stb_image.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 namespace lodview {
@@ -144,9 +148,173 @@ void reset_camera(Camera& cam, Camera fresh) {
 GpuMesh::~GpuMesh() {
     if (vao_) glDeleteVertexArrays(1, &vao_);
     if (boundary_vao_) glDeleteVertexArrays(1, &boundary_vao_);
-    GLuint buffers[6] = {positions_, normals_, classes_, deviation_, indices_, boundary_buffer_};
+    if (appearance_vao_) glDeleteVertexArrays(1, &appearance_vao_);
+    GLuint buffers[12] = {positions_,       normals_,       classes_,  deviation_,    indices_,     boundary_buffer_,
+                          wedge_positions_, wedge_normals_, wedge_uv_, wedge_colour_, wedge_layer_, wedge_indices_};
     for (GLuint b : buffers)
         if (b) glDeleteBuffers(1, &b);
+    if (textures_) glDeleteTextures(1, &textures_);
+}
+
+namespace {
+
+// RGBA8 pixels of a material's base-colour image, resampled (bilinear) to size x size; false,
+// with a warning, when there is no image or it cannot be decoded.
+bool load_texture(const lod::Material& m, int size, std::vector<unsigned char>* out, std::string* warning) {
+    std::string bytes = m.base_color_image;
+    if (bytes.empty()) {
+        if (m.base_color_texture.empty()) return false;
+        try {
+            bytes = lod::read_file(m.base_color_texture);
+        } catch (const lod::InputError&) {
+            *warning =
+                "texture " + m.base_color_texture + " of material '" + m.name + "' is missing: its colour is drawn";
+            return false;
+        }
+    }
+    int w = 0, h = 0, n = 0;
+    unsigned char* pixels = stbi_load_from_memory(reinterpret_cast<const unsigned char*>(bytes.data()),
+                                                  int(std::min<size_t>(bytes.size(), INT32_MAX)), &w, &h, &n, 4);
+    if (!pixels) {
+        *warning = "texture of material '" + m.name + "' cannot be decoded (" + stbi_failure_reason() + ")";
+        return false;
+    }
+    out->resize(size_t(size) * size * 4);
+    for (int y = 0; y < size; ++y)
+        for (int x = 0; x < size; ++x) {
+            float fx = (float(x) + 0.5f) * float(w) / float(size) - 0.5f;
+            float fy = (float(y) + 0.5f) * float(h) / float(size) - 0.5f;
+            int x0 = std::max(0, std::min(w - 1, int(std::floor(fx)))),
+                y0 = std::max(0, std::min(h - 1, int(std::floor(fy))));
+            int x1 = std::min(w - 1, x0 + 1), y1 = std::min(h - 1, y0 + 1);
+            float tx = std::max(0.0f, std::min(1.0f, fx - float(x0))),
+                  ty = std::max(0.0f, std::min(1.0f, fy - float(y0)));
+            for (int c = 0; c < 4; ++c) {
+                auto at = [&](int px, int py) {
+                    return float(pixels[(size_t(py) * size_t(w) + size_t(px)) * 4 + size_t(c)]);
+                };
+                float v = (1 - ty) * ((1 - tx) * at(x0, y0) + tx * at(x1, y0)) +
+                          ty * ((1 - tx) * at(x0, y1) + tx * at(x1, y1));
+                (*out)[(size_t(y) * size_t(size) + size_t(x)) * 4 + size_t(c)] = (unsigned char)std::lround(v);
+            }
+        }
+    stbi_image_free(pixels);
+    return true;
+}
+
+} // namespace
+
+void GpuMesh::create_appearance() {
+    const lod::Mesh& base = *base_;
+    const lod::ProgressiveSequence& seq = *seq_;
+    const lod::Wedges& w = base.wedges;
+    const size_t nw = seq.wedge_order.size();
+    has_file_normals_ = !w.normal.empty();
+    has_uv_ = !w.uv.empty();
+    // the textures: one layer a material, all at one size (the largest image's, at most 1024)
+    std::vector<std::vector<unsigned char>> layers(base.materials.size());
+    std::vector<int> layer_of(base.materials.size(), -1);
+    int size = 0;
+    for (const lod::Material& m : base.materials) {
+        int iw = 0, ih = 0, in = 0;
+        const std::string* bytes = &m.base_color_image;
+        std::string file;
+        if (bytes->empty() && !m.base_color_texture.empty()) {
+            try {
+                file = lod::read_file(m.base_color_texture);
+            } catch (const lod::InputError&) {
+            }
+            bytes = &file;
+        }
+        if (!bytes->empty() && stbi_info_from_memory(reinterpret_cast<const unsigned char*>(bytes->data()),
+                                                     int(std::min<size_t>(bytes->size(), INT32_MAX)), &iw, &ih, &in))
+            size = std::max(size, std::max(iw, ih));
+    }
+    size = std::min(size, 1024);
+    int count = 0;
+    if (size > 0)
+        for (size_t m = 0; m < base.materials.size(); ++m) {
+            std::string warning;
+            if (load_texture(base.materials[m], size, &layers[m], &warning))
+                layer_of[m] = count++;
+            else if (!warning.empty())
+                texture_warnings_.push_back(warning);
+        }
+    else
+        for (const lod::Material& m : base.materials)
+            if (!m.base_color_texture.empty())
+                texture_warnings_.push_back("texture " + m.base_color_texture + " of material '" + m.name +
+                                            "' is missing: its colour is drawn");
+    if (count > 0) {
+        glGenTextures(1, &textures_);
+        glBindTexture(GL_TEXTURE_2D_ARRAY, textures_);
+        glTexImage3D(GL_TEXTURE_2D_ARRAY, 0, GL_SRGB8_ALPHA8, size, size, count, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+        for (size_t m = 0; m < layers.size(); ++m)
+            if (layer_of[m] >= 0)
+                glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, layer_of[m], size, size, 1, GL_RGBA, GL_UNSIGNED_BYTE,
+                                layers[m].data());
+        glGenerateMipmap(GL_TEXTURE_2D_ARRAY);
+        glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+        glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+        glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_S, GL_REPEAT);
+        glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_T, GL_REPEAT);
+        glBindTexture(GL_TEXTURE_2D_ARRAY, 0);
+    }
+    // per wedge, in the sequence's wedge order
+    std::vector<float> normal(3 * nw, 0.0f), uv(2 * nw, 0.0f), colour(4 * nw, 1.0f), layer(nw, -1.0f);
+    for (size_t i = 0; i < nw; ++i) {
+        uint32_t b = seq.wedge_order[i];
+        if (has_file_normals_)
+            for (int k = 0; k < 3; ++k)
+                normal[3 * i + size_t(k)] = w.normal[3 * size_t(b) + size_t(k)];
+        if (has_uv_)
+            for (int k = 0; k < 2; ++k)
+                uv[2 * i + size_t(k)] = w.uv[2 * size_t(b) + size_t(k)];
+        uint32_t m = w.material.empty() ? 0 : w.material[b];
+        for (int k = 0; k < 4; ++k) {
+            float c = w.color.empty() ? 1.0f : w.color[4 * size_t(b) + size_t(k)];
+            if (m < base.materials.size()) c *= base.materials[m].base_color[k];
+            colour[4 * i + size_t(k)] = c;
+        }
+        if (m < layer_of.size()) layer[i] = float(layer_of[m]);
+    }
+    // positions per wedge, from the replayer's per-vertex ones (level 0)
+    wedge_position_data_.resize(3 * nw);
+    for (uint32_t v = 0; v < seq.vertex_count; ++v)
+        for (uint32_t i = seq.wedge_offsets[v]; i < seq.wedge_offsets[v + 1]; ++i)
+            std::memcpy(&wedge_position_data_[3 * size_t(i)], &replayer_->positions()[3 * size_t(v)], 12);
+    glGenVertexArrays(1, &appearance_vao_);
+    glBindVertexArray(appearance_vao_);
+    auto buffer = [](GLuint* id, const std::vector<float>& data, GLuint location, GLint components, GLenum usage) {
+        glGenBuffers(1, id);
+        glBindBuffer(GL_ARRAY_BUFFER, *id);
+        glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(data.size() * 4), data.data(), usage);
+        glVertexAttribPointer(location, components, GL_FLOAT, GL_FALSE, components * 4, nullptr);
+        glEnableVertexAttribArray(location);
+    };
+    buffer(&wedge_positions_, wedge_position_data_, 0, 3, GL_DYNAMIC_DRAW);
+    buffer(&wedge_normals_, normal, 1, 3, GL_STATIC_DRAW);
+    buffer(&wedge_uv_, uv, 4, 2, GL_STATIC_DRAW);
+    buffer(&wedge_colour_, colour, 5, 4, GL_STATIC_DRAW);
+    buffer(&wedge_layer_, layer, 6, 1, GL_STATIC_DRAW);
+    glVertexAttrib1f(2, 0);
+    glVertexAttrib1f(3, 0);
+    glGenBuffers(1, &wedge_indices_);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, wedge_indices_);
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(replayer_->wedge_indices().size() * sizeof(uint32_t)),
+                 replayer_->wedge_indices().data(), GL_DYNAMIC_DRAW);
+    glBindVertexArray(0);
+}
+
+void GpuMesh::draw_appearance() const {
+    if (textures_) {
+        glActiveTexture(GL_TEXTURE0);
+        glBindTexture(GL_TEXTURE_2D_ARRAY, textures_);
+    }
+    glBindVertexArray(appearance_vao_);
+    glDrawElements(GL_TRIANGLES, GLsizei(3 * replayer_->triangle_count()), GL_UNSIGNED_INT, nullptr);
+    glBindVertexArray(0);
+    glBindTexture(GL_TEXTURE_2D_ARRAY, 0);
 }
 
 void GpuMesh::create(const lod::Mesh& base, const lod::ProgressiveSequence& seq) {
@@ -217,6 +385,7 @@ void GpuMesh::create(const lod::Mesh& base, const lod::ProgressiveSequence& seq)
     boundary_tracker_ = lodapp::BoundaryTracker(); // a new sequence: the first update takes every slot
     boundary_lo_ = SIZE_MAX;
     boundary_hi_ = 0;
+    if (seq.has_wedges() && base.has_attributes()) create_appearance();
     check_gl("GpuMesh::create");
 }
 
@@ -233,12 +402,30 @@ double GpuMesh::set_level(size_t level) {
         glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, indices_);
         glBufferSubData(GL_ELEMENT_ARRAY_BUFFER, GLintptr(b * 4), GLsizeiptr((e - b) * 4),
                         replayer_->indices().data() + b);
+        if (appearance_vao_) {
+            // the same corners, over the wedges (the element buffer binding is not VAO state
+            // when no VAO is bound, so this does not disturb the geometry VAO)
+            glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, wedge_indices_);
+            glBufferSubData(GL_ELEMENT_ARRAY_BUFFER, GLintptr(b * 4), GLsizeiptr((e - b) * 4),
+                            replayer_->wedge_indices().data() + b);
+        }
     }
     size_t vb = replayer_->dirty_vertex_begin(), ve = replayer_->dirty_vertex_end();
     if (vb < ve) {
         glBindBuffer(GL_ARRAY_BUFFER, positions_);
         glBufferSubData(GL_ARRAY_BUFFER, GLintptr(vb * 12), GLsizeiptr((ve - vb) * 12),
                         replayer_->positions().data() + 3 * vb);
+        if (appearance_vao_) { // QEM moved these vertices: their wedges move with them
+            uint32_t wb = seq_->wedge_offsets[vb], we = seq_->wedge_offsets[ve];
+            for (size_t v = vb; v < ve; ++v)
+                for (uint32_t i = seq_->wedge_offsets[v]; i < seq_->wedge_offsets[v + 1]; ++i)
+                    std::memcpy(&wedge_position_data_[3 * size_t(i)], &replayer_->positions()[3 * v], 12);
+            if (wb < we) {
+                glBindBuffer(GL_ARRAY_BUFFER, wedge_positions_);
+                glBufferSubData(GL_ARRAY_BUFFER, GLintptr(size_t(wb) * 12), GLsizeiptr(size_t(we - wb) * 12),
+                                wedge_position_data_.data() + 3 * size_t(wb));
+            }
+        }
     }
     double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
     if (smooth_ && !base_normals_) update_normals();
@@ -378,6 +565,7 @@ void Renderer::create() {
     u_colour_ = glGetUniformLocation(program_, "u_colour");
     u_eye_ = glGetUniformLocation(program_, "u_eye");
     u_error_scale_ = glGetUniformLocation(program_, "u_error_scale");
+    u_textures_ = glGetUniformLocation(program_, "u_textures");
     check_gl("Renderer::create");
 }
 
@@ -413,9 +601,23 @@ void Renderer::draw(const GpuMesh& mesh, const Camera& camera, float aspect, con
     glUniform1i(u_colour_mode_, style.error_map ? 3 : style.show_classes ? 1 : 0);
     glUniform1f(u_error_scale_, std::max(style.error_scale, 1e-9f));
     glUniform3fv(u_colour_, 1, glm::value_ptr(style.colour));
+    glUniform1i(u_textures_, 0);
     glEnable(GL_POLYGON_OFFSET_FILL);
     glPolygonOffset(1.0f, 1.0f);
-    mesh.draw();
+    // the file's look, unless a diagnostic colouring (classes, error map) is asked for
+    bool appearance = mesh.has_appearance() && style.shading != Shading::Plain && !style.error_map &&
+                      !style.show_classes && (style.shading != Shading::Normals || mesh.has_file_normals()) &&
+                      (style.shading != Shading::UvChecker || mesh.has_uv());
+    if (appearance) {
+        glUniform1i(u_colour_mode_, style.shading == Shading::Normals     ? 5
+                                    : style.shading == Shading::UvChecker ? 6
+                                                                          : 4);
+        // the file's normals when it has them (flat otherwise)
+        glUniform1i(u_smooth_, mesh.has_file_normals() ? 1 : 0);
+        mesh.draw_appearance();
+    } else {
+        mesh.draw();
+    }
     glDisable(GL_POLYGON_OFFSET_FILL);
     if (style.wireframe) {
         glUniform1i(u_colour_mode_, 2);
@@ -431,6 +633,29 @@ void Renderer::draw(const GpuMesh& mesh, const Camera& camera, float aspect, con
         glUniform3fv(u_colour_, 1, glm::value_ptr(orange));
         mesh.draw_boundary();
     }
+}
+
+const char* shading_name(Shading s) {
+    switch (s) {
+    case Shading::Appearance:
+        return "appearance";
+    case Shading::Plain:
+        return "plain";
+    case Shading::Normals:
+        return "normals";
+    case Shading::UvChecker:
+        return "uv";
+    }
+    return "?";
+}
+
+bool parse_shading(const std::string& name, Shading* out) {
+    for (Shading s : {Shading::Appearance, Shading::Plain, Shading::Normals, Shading::UvChecker})
+        if (name == shading_name(s)) {
+            *out = s;
+            return true;
+        }
+    return false;
 }
 
 void Renderer::draw_edges(const GpuMesh& mesh, const Camera& camera, float aspect, glm::vec3 colour) {

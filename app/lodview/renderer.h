@@ -74,7 +74,19 @@ void reset_camera(Camera& cam, Camera fresh);
 // Meshes on the GPU
 // ===========================================================================================
 
+/// What the surface shows (docs/viewer.md, shading). Appearance and the two attribute views need
+/// a mesh with attributes; without, they draw as Plain.
+enum class Shading : uint8_t {
+    Appearance, ///< the file's look: base-colour textures, vertex colours, material colours, its normals
+    Plain,      ///< one colour, flat or smooth (the geometry alone)
+    Normals,    ///< the file's normals as colours (n * 0.5 + 0.5)
+    UvChecker,  ///< a checker over the texture coordinates: stretch and seams show
+};
+const char* shading_name(Shading s);
+bool parse_shading(const std::string& name, Shading* out);
+
 struct DrawStyle {
+    Shading shading = Shading::Appearance;
     bool smooth = false; ///< smooth (vertex normals) or flat (face normals)
     /// Smooth shading with the full-resolution mesh's vertex normals at every level (the
     /// progressive-mesh practice of keeping the original's attributes, Hoppe 1996), instead of
@@ -107,6 +119,14 @@ public:
     void set_smooth(bool smooth, bool base_normals = false);
     void draw() const;
     void draw_boundary() const;
+    /// The mesh has attributes (lod::Mesh::wedges): draw_appearance() draws them.
+    bool has_appearance() const { return appearance_vao_ != 0; }
+    bool has_file_normals() const { return has_file_normals_; }
+    bool has_uv() const { return has_uv_; }
+    /// Draws the level over its wedges (index-only replay, as draw()), with the textures bound.
+    void draw_appearance() const;
+    /// Textures that could not be loaded, one line each ("texture X of material 'M' ...").
+    const std::vector<std::string>& texture_warnings() const { return texture_warnings_; }
     /// The error map's values for the level on screen (lod::vertex_deviation against `original`
     /// and its tree), computed again only when the level has changed since the last call.
     /// Returns the time taken in milliseconds (0 when nothing was computed).
@@ -138,6 +158,15 @@ private:
     mutable size_t boundary_lo_ = SIZE_MAX, boundary_hi_ = 0;
     mutable lodapp::BoundaryTracker boundary_tracker_;
     bool smooth_ = false, base_normals_ = false;
+    // the appearance: per wedge positions, the file's normals, uv, colour (vertex colour times the
+    // material's), texture layer (-1: none); the wedge index buffer; the textures, one layer a
+    // material, in one 2D array
+    void create_appearance();
+    GLuint appearance_vao_ = 0, wedge_positions_ = 0, wedge_normals_ = 0, wedge_uv_ = 0, wedge_colour_ = 0,
+           wedge_layer_ = 0, wedge_indices_ = 0, textures_ = 0;
+    bool has_file_normals_ = false, has_uv_ = false;
+    std::vector<float> wedge_position_data_;
+    std::vector<std::string> texture_warnings_;
     glm::mat4 model_{1.0f};
     float diagonal_ = 1.0f;
 };
@@ -165,7 +194,7 @@ private:
     void use(const GpuMesh& mesh, const Camera& camera, float aspect, glm::vec3 offset);
     GLuint program_ = 0;
     GLint u_model_ = -1, u_view_projection_ = -1, u_offset_ = -1, u_smooth_ = -1, u_colour_mode_ = -1, u_colour_ = -1,
-          u_eye_ = -1, u_error_scale_ = -1;
+          u_eye_ = -1, u_error_scale_ = -1, u_textures_ = -1;
 };
 
 /// Colour + depth framebuffer for headless capture and screenshots.

@@ -46,6 +46,7 @@ struct UiState {
     int vertex_target = 0;
     bool smooth = false, wireframe = false, classes = false;
     bool base_normals = false; // smooth shading with the full-resolution normals at every level
+    int shading = 0;           // Shading: appearance, plain, normals, uv checker
     int lod_error = 0;         // field: 0 measured, 1 mean, 2 estimate (lod::LodError's order)
     ViewerMode mode = ViewerMode::Single;
     int compare_count = 4;
@@ -287,6 +288,9 @@ struct Viewer {
         meshes.clear();
         meshes.push_back(std::make_unique<GpuMesh>());
         meshes.back()->create(scene.base, *current);
+        for (const std::string& w : meshes.back()->texture_warnings()) // an image that would not decode
+            if (std::find(scene.warnings.begin(), scene.warnings.end(), w) == scene.warnings.end())
+                scene.warnings.push_back(w);
         field.clear();
         apply_level();
     }

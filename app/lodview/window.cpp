@@ -79,6 +79,7 @@ void write_window_capture(const std::string& path, Viewer& v, const Options& o, 
         .boolean("wireframe", v.ui.wireframe)
         .boolean("classes", v.ui.classes)
         .boolean("smooth", v.ui.smooth)
+        .str("shading", shading_name(Shading(v.ui.shading)))
         .str("normals", v.ui.base_normals ? "base" : "level")
         .str("up", v.ui.up_axis == 1 ? "z" : "y")
         .str("status", v.ui.status)
@@ -136,6 +137,11 @@ void apply_options(Viewer& viewer, const Options& options) {
               : options.mode == "field" ? ViewerMode::Field
                                         : ViewerMode::Single;
     ui.smooth = options.smooth;
+    {
+        Shading sh = Shading::Appearance;
+        parse_shading(options.shading, &sh);
+        ui.shading = int(sh);
+    }
     ui.base_normals = options.normals == "base";
     lod::LodError source;
     if (!lod::parse_lod_error(options.lod_error, &source))
@@ -361,6 +367,7 @@ void update(Viewer& viewer, const ViewArea& area, ViewerMode* last_mode) {
 
 DrawStyle draw_style(const UiState& ui) {
     DrawStyle style;
+    style.shading = Shading(ui.shading);
     style.smooth = ui.smooth;
     style.base_normals = ui.base_normals;
     style.wireframe = ui.wireframe;
