@@ -307,7 +307,7 @@ endif()
 
 # ---- fuzz targets -------------------------------------------------------------------------
 if(LODLAB_FUZZ)
-  foreach(format obj off ply)
+  foreach(format obj off ply gltf glb)
     add_executable(fuzz_${format} tests/fuzz/fuzz_mesh.cpp)
     target_compile_definitions(fuzz_${format} PRIVATE LODLAB_FUZZ_FORMAT="${format}")
     target_link_libraries(fuzz_${format} PRIVATE lodlab_warnings lodcore_internal -fsanitize=fuzzer)

@@ -10,10 +10,10 @@ build=$here/build-fuzz
 command -v clang++ >/dev/null || { echo "fuzz.sh: clang++ missing (apt-get install clang)" >&2; exit 1; }
 CC=clang CXX=clang++ cmake -S "$here" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLODLAB_FUZZ=ON \
   -DLODLAB_BUILD_TESTS=OFF -DLODLAB_BUILD_VIEWER=OFF -DLODLAB_BUILD_BENCH=OFF >/dev/null
-cmake --build "$build" -j "$(nproc)" --target fuzz_obj fuzz_off fuzz_ply fuzz_lodseq lodlab
+cmake --build "$build" -j "$(nproc)" --target fuzz_obj fuzz_off fuzz_ply fuzz_gltf fuzz_glb fuzz_lodseq lodlab
 found=$here/tests/data/fuzz-found
 crashed=0
-for format in ${LODLAB_FUZZ_TARGETS:-obj off ply lodseq}; do
+for format in ${LODLAB_FUZZ_TARGETS:-obj off ply gltf glb lodseq}; do
   corpus=$build/corpus/$format
   mkdir -p "$corpus" "$build/artifacts"
   cp "$here"/tests/data/bad/*."$format" "$corpus"/ 2>/dev/null || true

@@ -362,8 +362,14 @@ TEST(Attributes, GltfRoundTripsTheSpidersLookInBothEncodings) {
             EXPECT_EQ(back.materials[2].base_color_image_mime, "image/jpeg");
         }
     }
-    // an embedded image goes on: into a .glb again, or beside a .gltf as a file
+    // an embedded image goes on: into a .lodseq, into a .glb again, or beside a .gltf as a file
     Mesh glb = read_mesh(dir + "/half.glb");
+    LodFile f;
+    f.base = glb;
+    f.sequences.push_back(build_sequence(glb, o));
+    LodFile g = decode_lodseq(encode_lodseq(f), "g.lodseq");
+    EXPECT_EQ(g.base.materials[2].base_color_image, read_file(asset("SpiderTex.jpg")));
+    EXPECT_EQ(g.base.materials[2].base_color_image_mime, "image/jpeg");
     EXPECT_TRUE(write_mesh(dir + "/again.gltf", glb).empty());
     Mesh again = read_mesh(dir + "/again.gltf");
     EXPECT_EQ(read_file(again.materials[2].base_color_texture), read_file(asset("SpiderTex.jpg")));

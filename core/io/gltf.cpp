@@ -93,7 +93,8 @@ std::array<double, 9> normal_matrix(const Matrix& m) {
 // Reads accessors with every check a hostile file needs.
 class AccessorReader {
 public:
-    AccessorReader(const tinygltf::Model& model, const std::string& name) : m_(model), name_(name) {}
+    AccessorReader(const tinygltf::Model& model, const std::string& name, size_t file_size)
+        : m_(model), name_(name), file_size_(file_size) {}
 
     size_t count(int index) const { return accessor(index).count; }
 
@@ -105,10 +106,15 @@ public:
         if (have != components && !(components == 4 && have == 3))
             fail(std::string(what) + " accessor has " + std::to_string(have) + " components, expected " +
                  std::to_string(components));
-        if (a.count > (size_t(1) << 28)) fail(std::string(what) + " accessor is absurdly large");
+        // checked against the bytes before anything is allocated: an accessor with a buffer view
+        // is bounded by it; one without (zeros, sparse values on top) by the file's size
+        View v{nullptr, 0};
+        if (a.bufferView >= 0)
+            v = view(a.bufferView, a.byteOffset, a.componentType, have, a.count, 0, what);
+        else if (a.count > 4 * file_size_ + 1024)
+            fail(std::string(what) + " accessor without a buffer view is larger than the file could describe");
         std::vector<double> out(a.count * size_t(components), 1.0);
         if (a.bufferView >= 0) {
-            View v = view(a.bufferView, a.byteOffset, a.componentType, have, a.count, 0, what);
             for (size_t i = 0; i < a.count; ++i)
                 for (int c = 0; c < have; ++c)
                     out[i * size_t(components) + size_t(c)] = value(v, i, c, a.componentType, a.normalized);
@@ -227,6 +233,7 @@ private:
 
     const tinygltf::Model& m_;
     const std::string& name_;
+    size_t file_size_;
 };
 
 // tinygltf hands every image's bytes here: kept as they are, never decoded (lodlab passes
@@ -297,7 +304,10 @@ RawMesh parse_gltf(const std::string& bytes, const std::string& name, const Read
         std::string w = one_line(warn);
         raw.warnings.push_back("glTF: " + w);
     }
-    AccessorReader reader(model, name);
+    size_t data_size = bytes.size();
+    for (const tinygltf::Buffer& b : model.buffers)
+        data_size += b.data.size();
+    AccessorReader reader(model, name, data_size);
 
     // materials: glTF's, then one default for primitives without
     auto image_of = [&](int texture, Material* out) {

@@ -384,6 +384,8 @@ void write_attributes(Writer& w, const Mesh& m) {
         for (float c : x.base_color)
             w.pod(c);
         w.string(x.base_color_texture);
+        w.array(std::vector<uint8_t>(x.base_color_image.begin(), x.base_color_image.end()));
+        w.string(x.base_color_image_mime);
         w.pod(uint8_t(x.double_sided));
     }
 }
@@ -418,6 +420,9 @@ void read_attributes(Reader& rd, Mesh* m) {
             if (!std::isfinite(c)) rd.fail("non-finite material colour");
         }
         x.base_color_texture = rd.string("material");
+        std::vector<uint8_t> image = rd.array_any<uint8_t>("material image", uint64_t(1) << 31);
+        x.base_color_image.assign(image.begin(), image.end());
+        x.base_color_image_mime = rd.string("material");
         x.double_sided = rd.pod<uint8_t>("material") != 0;
         m->materials.push_back(x);
     }

@@ -1,4 +1,4 @@
-// libFuzzer target for one mesh reader (LODLAB_FUZZ_FORMAT: "obj", "off" or "ply"), then the
+// libFuzzer target for one mesh reader (LODLAB_FUZZ_FORMAT: "obj", "off", "ply", "gltf" or "glb"), then the
 // whole pipeline on what it accepted. An InputError is a correct answer; anything else that
 // escapes, and any sanitizer report, is a bug.
 #include "fuzz_common.h"
