@@ -236,10 +236,28 @@ private:
     size_t file_size_;
 };
 
+// An image's bytes from its buffer view, checked against the buffer; empty when they are not there.
+std::string image_bytes(const tinygltf::Model& m, const tinygltf::Image& img) {
+    if (img.bufferView < 0) return std::string(img.image.begin(), img.image.end());
+    if (size_t(img.bufferView) >= m.bufferViews.size()) return {};
+    const tinygltf::BufferView& bv = m.bufferViews[size_t(img.bufferView)];
+    if (bv.buffer < 0 || size_t(bv.buffer) >= m.buffers.size()) return {};
+    const std::vector<unsigned char>& b = m.buffers[size_t(bv.buffer)].data;
+    if (bv.byteOffset > b.size() || bv.byteLength > b.size() - bv.byteOffset) return {};
+    return std::string(reinterpret_cast<const char*>(b.data()) + bv.byteOffset, bv.byteLength);
+}
+
 // tinygltf hands every image's bytes here: kept as they are, never decoded (lodlab passes
 // images through untouched).
 bool keep_image_bytes(tinygltf::Image* image, const int, std::string*, std::string*, int, int,
                       const unsigned char* bytes, int size, void*) {
+    // tinygltf 2.7 hands over an image's buffer view without checking it against its buffer (a
+    // damaged .glb reads past the end): those bytes are taken later, checked (image_bytes)
+    if (image->bufferView >= 0) {
+        image->as_is = true;
+        return true;
+    }
+    if (size < 0) return false;
     image->image.assign(bytes, bytes + size);
     image->as_is = true;
     return true;
@@ -322,7 +340,10 @@ RawMesh parse_gltf(const std::string& bytes, const std::string& name, const Read
                 raw.warnings.push_back("texture " + out->base_color_texture + " of material '" + out->name +
                                        "' is missing: its colour is drawn instead");
         } else {
-            out->base_color_image.assign(img.image.begin(), img.image.end());
+            out->base_color_image = image_bytes(model, img);
+            if (out->base_color_image.empty())
+                raw.warnings.push_back("the image of material '" + out->name +
+                                       "' lies outside its buffer: its colour is drawn instead");
             out->base_color_image_mime = img.mimeType.empty() ? "image/png" : img.mimeType;
             if (data_uri) {
                 size_t semi = img.uri.find(';');
