@@ -418,3 +418,36 @@ TEST(Attributes, GltfNodeTransformsStripsAndWarnings) {
         warned = warned || w.find("nowhere.png of material 'Painted' is missing") != std::string::npos;
     EXPECT_TRUE(warned) << (report.warnings.empty() ? "" : report.warnings[0]);
 }
+
+TEST(Attributes, TexturesOfTheSameNameFromTwoFoldersStayApartAndEmbeddedOnesBecomeFiles) {
+    std::string dir = lodtest::temp_dir();
+    ASSERT_EQ(system(("mkdir -p " + dir + "/a " + dir + "/b").c_str()), 0);
+    std::ofstream(dir + "/a/tex.png") << "first image";
+    std::ofstream(dir + "/b/tex.png") << "second image";
+    std::ofstream(dir + "/m.mtl")
+        << "newmtl A\nmap_Kd a/tex.png\nnewmtl B\nmap_Kd b/tex.png\nnewmtl C\nmap_Kd a/tex.png\n";
+    std::ofstream(dir + "/m.obj") << "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nv 2 1 0\nvt 0 0\nvt 1 0\nvt 0 "
+                                     "1\nusemtl A\nf 1/1 2/2 3/3\nusemtl B\nf 2/2 4/1 3/3\nusemtl C\nf 2/2 5/1 4/3\n";
+    Mesh m = read_mesh(dir + "/m.obj");
+    ASSERT_EQ(m.materials.size(), 3u);
+    ASSERT_EQ(system(("mkdir -p " + dir + "/out").c_str()), 0);
+    // a file per distinct source, named apart; C shares A's
+    write_mesh(dir + "/out/x.obj", m);
+    EXPECT_EQ(read_file(dir + "/out/tex.png"), "first image");
+    EXPECT_EQ(read_file(dir + "/out/tex_2.png"), "second image");
+    Mesh back = read_mesh(dir + "/out/x.obj");
+    EXPECT_EQ(back.materials[2].base_color_texture, dir + "/out/tex.png");
+    write_mesh(dir + "/out/y.gltf", m);
+    Mesh y = read_mesh(dir + "/out/y.gltf");
+    EXPECT_EQ(read_file(y.materials[1].base_color_texture), "second image");
+    EXPECT_EQ(y.materials[0].base_color_texture, y.materials[2].base_color_texture);
+    // into a .glb (embedded), then out to OBJ: the embedded bytes become a file beside it
+    write_mesh(dir + "/out/z.glb", m);
+    Mesh z = read_mesh(dir + "/out/z.glb");
+    EXPECT_EQ(z.materials[1].base_color_image, "second image");
+    write_mesh(dir + "/out/w.obj", z);
+    Mesh w = read_mesh(dir + "/out/w.obj");
+    EXPECT_EQ(read_file(w.materials[0].base_color_texture), "first image");
+    EXPECT_EQ(read_file(w.materials[1].base_color_texture), "second image");
+    EXPECT_EQ(w.materials[0].base_color_texture, w.materials[2].base_color_texture);
+}

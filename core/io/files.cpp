@@ -3,6 +3,7 @@
 #include "io/formats.h"
 #include "lodlab/io.h"
 
+#include <algorithm>
 #include <cctype>
 #include <cerrno>
 #include <cstdio>
@@ -48,6 +49,45 @@ void write_file_atomic(const std::string& path, const std::string& bytes) {
 }
 
 namespace detail {
+
+std::string TextureNames::unique(std::string name) {
+    std::string stem = name, ext;
+    size_t dot = name.find_last_of('.');
+    if (dot != std::string::npos && dot > 0) {
+        stem = name.substr(0, dot);
+        ext = name.substr(dot);
+    }
+    for (int k = 2; std::find(taken_.begin(), taken_.end(), name) != taken_.end(); ++k)
+        name = stem + "_" + std::to_string(k) + ext;
+    taken_.push_back(name);
+    return name;
+}
+
+std::string TextureNames::for_file(const std::string& path, bool* fresh) {
+    for (const auto& f : files_)
+        if (f.first == path) {
+            *fresh = false;
+            return f.second;
+        }
+    size_t slash = path.find_last_of('/');
+    std::string name = unique(slash == std::string::npos ? path : path.substr(slash + 1));
+    files_.emplace_back(path, name);
+    *fresh = true;
+    return name;
+}
+
+std::string TextureNames::for_bytes(const std::string& bytes, const std::string& stem, const std::string& ext,
+                                    bool* fresh) {
+    for (const auto& b : blobs_)
+        if (b.first == bytes) {
+            *fresh = false;
+            return b.second;
+        }
+    std::string name = unique(stem + "_image" + std::to_string(blobs_.size()) + "." + ext);
+    blobs_.emplace_back(bytes, name);
+    *fresh = true;
+    return name;
+}
 
 bool is_regular_file(const std::string& path) {
     struct stat st;

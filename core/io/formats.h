@@ -39,6 +39,23 @@ std::vector<OutputFile> encode_off(const Mesh& mesh, const std::string& path);
 std::vector<OutputFile> encode_ply(const Mesh& mesh, const std::string& path);
 std::vector<OutputFile> encode_gltf(const Mesh& mesh, const std::string& path); // .gltf and .glb
 
+/// File names for the textures a writer puts beside its output: one a distinct source, its own
+/// base name unless another source took that name (then "name_2.png", ...). Sources are file
+/// paths, or an embedded image's bytes with its extension.
+class TextureNames {
+public:
+    /// The name for the file at `path` (the same name every time it is asked); `fresh` says
+    /// whether this is its first use (the caller copies it then).
+    std::string for_file(const std::string& path, bool* fresh);
+    /// The name for embedded `bytes` of the given extension, `stem` + "_imageN" + ext.
+    std::string for_bytes(const std::string& bytes, const std::string& stem, const std::string& ext, bool* fresh);
+
+private:
+    std::string unique(std::string name);
+    std::vector<std::pair<std::string, std::string>> files_, blobs_; // source -> name
+    std::vector<std::string> taken_;
+};
+
 /// True when `path` is a regular file (not a directory or a device).
 bool is_regular_file(const std::string& path);
 /// Reads `path` when it is a regular file of at most `max_bytes`; false otherwise.

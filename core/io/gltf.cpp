@@ -670,49 +670,61 @@ std::vector<OutputFile> encode_gltf(const Mesh& mesh, const std::string& path) {
     nlohmann::json materials = nlohmann::json::array(), textures = nlohmann::json::array(),
                    images = nlohmann::json::array();
     std::string dir = directory_of(path);
+    TextureNames names;
+    std::vector<std::string> image_keys; // per image: "file:PATH" or "bytes:..."
     for (size_t m = 0; m < mesh.materials.size(); ++m) {
         const Material& mat = mesh.materials[m];
         nlohmann::json pbr = {
             {"baseColorFactor", {mat.base_color[0], mat.base_color[1], mat.base_color[2], mat.base_color[3]}},
             {"metallicFactor", 0.0},
             {"roughnessFactor", 1.0}};
-        nlohmann::json image;
+        // one image a distinct source (a file, or embedded bytes), shared by the materials that use it
         std::string bytes = mat.base_color_image, mime = mat.base_color_image_mime;
         std::string source = mat.base_color_texture;
-        if (!source.empty()) {
-            mime = mime_of(source);
-            if (glb) {
-                if (!read_regular_file(source, size_t(1) << 30, &bytes)) {
-                    files.push_back(
-                        {"", "texture " + source + " cannot be read: material '" + mat.name + "' is written without it",
-                         "", true});
-                    bytes.clear();
-                    source.clear();
+        std::string key = source.empty() ? "bytes:" + bytes : "file:" + source;
+        int index = -1;
+        for (size_t i = 0; i < image_keys.size(); ++i)
+            if (image_keys[i] == key) index = int(i);
+        if (index < 0 && (!source.empty() || !bytes.empty())) {
+            nlohmann::json image;
+            bool fresh = false;
+            if (!source.empty()) {
+                mime = mime_of(source);
+                if (glb) {
+                    if (!read_regular_file(source, size_t(1) << 30, &bytes)) {
+                        files.push_back(
+                            {"",
+                             "texture " + source + " cannot be read: material '" + mat.name + "' is written without it",
+                             "", true});
+                        bytes.clear();
+                    }
+                } else {
+                    std::string name = names.for_file(source, &fresh);
+                    OutputFile copy;
+                    copy.path = dir + name;
+                    copy.copy_from = source;
+                    files.push_back(copy);
+                    image = {{"uri", name}};
                 }
-            } else {
-                OutputFile copy;
-                copy.path = dir + base_name(source);
-                copy.copy_from = source;
-                files.push_back(copy);
-                image = {{"uri", base_name(source)}};
+            }
+            if (image.is_null() && !bytes.empty()) {
+                if (mime.empty()) mime = "image/png";
+                if (glb) {
+                    image = {{"bufferView", blob.add(bytes.data(), bytes.size())}, {"mimeType", mime}};
+                } else {
+                    std::string name = names.for_bytes(bytes, stem_of(path), extension_of_mime(mime), &fresh);
+                    files.push_back({dir + name, bytes, ""});
+                    image = {{"uri", name}};
+                }
+            }
+            if (!image.is_null()) {
+                images.push_back(image);
+                textures.push_back({{"source", images.size() - 1}});
+                image_keys.push_back(key);
+                index = int(textures.size()) - 1;
             }
         }
-        if (image.is_null() && !bytes.empty()) {
-            if (mime.empty()) mime = "image/png";
-            if (glb) {
-                image = {{"bufferView", blob.add(bytes.data(), bytes.size())}, {"mimeType", mime}};
-            } else {
-                std::string name =
-                    stem_of(path) + "_image" + std::to_string(images.size()) + "." + extension_of_mime(mime);
-                files.push_back({dir + name, bytes, ""});
-                image = {{"uri", name}};
-            }
-        }
-        if (!image.is_null()) {
-            images.push_back(image);
-            textures.push_back({{"source", images.size() - 1}});
-            pbr["baseColorTexture"] = {{"index", textures.size() - 1}};
-        }
+        if (index >= 0) pbr["baseColorTexture"] = {{"index", index}};
         nlohmann::json jm = {{"name", mat.name}, {"pbrMetallicRoughness", pbr}};
         if (mat.double_sided) jm["doubleSided"] = true;
         if (mat.base_color[3] < 1) jm["alphaMode"] = "BLEND";

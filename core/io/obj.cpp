@@ -348,21 +348,27 @@ std::vector<OutputFile> encode_obj(const Mesh& mesh, const std::string& path) {
         std::string mtl_name = stem(path) + ".mtl";
         std::string dir = directory_of(path);
         std::string mtl = "# written by lodlab\n";
-        std::vector<std::string> copied;
+        TextureNames names;
         for (const Material& m : mesh.materials) {
             mtl += "\nnewmtl " + m.name + "\n";
             append_format(mtl, "Kd %.6g %.6g %.6g\n", m.base_color[0], m.base_color[1], m.base_color[2]);
             if (m.base_color[3] < 1) append_format(mtl, "d %.6g\n", m.base_color[3]);
+            bool fresh = false;
             if (!m.base_color_texture.empty()) {
-                std::string image = base_name(m.base_color_texture);
+                std::string image = names.for_file(m.base_color_texture, &fresh);
                 mtl += "map_Kd " + image + "\n";
-                if (std::find(copied.begin(), copied.end(), image) == copied.end()) {
-                    copied.push_back(image);
+                if (fresh) {
                     OutputFile copy;
                     copy.path = dir + image;
                     copy.copy_from = m.base_color_texture;
                     files.push_back(copy);
                 }
+            } else if (!m.base_color_image.empty()) {
+                // an image embedded in the input (a .glb's): a file of its own beside the MTL
+                std::string ext = m.base_color_image_mime == "image/jpeg" ? "jpg" : "png";
+                std::string image = names.for_bytes(m.base_color_image, stem(path), ext, &fresh);
+                mtl += "map_Kd " + image + "\n";
+                if (fresh) files.push_back({dir + image, m.base_color_image, ""});
             }
         }
         files.push_back({dir + mtl_name, mtl, ""});
