@@ -73,6 +73,20 @@ SeamCheck check_level(const Mesh& base, const ProgressiveSequence& seq, size_t l
     return out;
 }
 
+// Per corner: position, uv (rounded to `uv_digits` decimals when > 0: OBJ's v is flipped on the way
+// out and in, which may move it by a rounding) and material, as a multiset.
+std::multiset<std::array<float, 6>> corner_set(const Mesh& m, int uv_digits = 0) {
+    std::multiset<std::array<float, 6>> out;
+    const float scale = uv_digits > 0 ? std::pow(10.0f, float(uv_digits)) : 0.0f;
+    auto uv = [&](float x) { return scale > 0 ? std::round(x * scale) / scale : x; };
+    for (size_t i = 0; i < m.indices.size(); ++i) {
+        const float* p = &m.positions[3 * size_t(m.indices[i])];
+        uint32_t w = m.wedges.corner[i];
+        out.insert({p[0], p[1], p[2], uv(m.wedges.uv[2 * w]), uv(m.wedges.uv[2 * w + 1]), float(m.wedges.material[w])});
+    }
+    return out;
+}
+
 // A strip of 4 x 2 quads in the plane z = 0, cut by a UV seam down the middle column of
 // vertices (x = 2): the left half maps to u in [0, 0.5], the right half to its own chart.
 std::string seam_strip_obj() {
@@ -258,19 +272,8 @@ TEST(Attributes, ObjAndPlyWritersRoundTripTheAttributes) {
     ASSERT_EQ(back.triangle_count(), level.triangle_count());
     ASSERT_EQ(back.materials.size(), level.materials.size());
     EXPECT_EQ(back.materials[2].base_color_texture, dir + "/SpiderTex.jpg");
-    // per corner, the same position, uv and material (the writer groups triangles by material);
-    // OBJ's v is flipped on the way out and in, which may move it by a rounding
-    auto corners = [](const Mesh& m) {
-        std::multiset<std::array<float, 6>> out;
-        for (size_t i = 0; i < m.indices.size(); ++i) {
-            const float* p = &m.positions[3 * size_t(m.indices[i])];
-            uint32_t w = m.wedges.corner[i];
-            out.insert({p[0], p[1], p[2], std::round(m.wedges.uv[2 * w] * 1e5f) / 1e5f,
-                        std::round(m.wedges.uv[2 * w + 1] * 1e5f) / 1e5f, float(m.wedges.material[w])});
-        }
-        return out;
-    };
-    EXPECT_EQ(corners(back), corners(level));
+    // per corner, the same position, uv and material (the writer groups triangles by material)
+    EXPECT_EQ(corner_set(back, 5), corner_set(level, 5));
     // PLY: per-vertex attributes, a vertex per wedge; read back and welded, the same corners
     EXPECT_EQ(write_mesh(dir + "/half.ply", level).size(), 1u); // materials cannot go into PLY
     Mesh ply = read_mesh(dir + "/half.ply");
@@ -330,15 +333,6 @@ TEST(Attributes, GltfRoundTripsTheSpidersLookInBothEncodings) {
     ProgressiveSequence s = build_sequence(spider, o);
     Mesh level = extract_level(spider, s, s.collapse_count() / 2);
     std::string dir = lodtest::temp_dir();
-    auto corners = [](const Mesh& m) {
-        std::multiset<std::array<float, 6>> out;
-        for (size_t i = 0; i < m.indices.size(); ++i) {
-            const float* p = &m.positions[3 * size_t(m.indices[i])];
-            uint32_t w = m.wedges.corner[i];
-            out.insert({p[0], p[1], p[2], m.wedges.uv[2 * w], m.wedges.uv[2 * w + 1], float(m.wedges.material[w])});
-        }
-        return out;
-    };
     for (const char* name : {"half.gltf", "half.glb"}) {
         SCOPED_TRACE(name);
         EXPECT_TRUE(write_mesh(dir + "/" + name, level).empty());
@@ -349,7 +343,7 @@ TEST(Attributes, GltfRoundTripsTheSpidersLookInBothEncodings) {
         ASSERT_EQ(back.triangle_count(), level.triangle_count());
         ASSERT_EQ(back.materials.size(), level.materials.size());
         EXPECT_EQ(back.materials[0].name, "Skin");
-        EXPECT_EQ(corners(back), corners(level));
+        EXPECT_EQ(corner_set(back), corner_set(level));
         // the texture: beside a .gltf, inside a .glb, byte for byte
         std::string original = read_file(asset("SpiderTex.jpg"));
         if (std::string(name) == "half.gltf") {

@@ -158,25 +158,28 @@ GpuMesh::~GpuMesh() {
 
 namespace {
 
-// RGBA8 pixels of a material's base-colour image, resampled (bilinear) to size x size; false,
-// with a warning, when there is no image or it cannot be decoded.
-bool load_texture(const lod::Material& m, int size, std::vector<unsigned char>* out, std::string* warning) {
-    std::string bytes = m.base_color_image;
-    if (bytes.empty()) {
-        if (m.base_color_texture.empty()) return false;
-        try {
-            bytes = lod::read_file(m.base_color_texture);
-        } catch (const lod::InputError&) {
-            *warning =
-                "texture " + m.base_color_texture + " of material '" + m.name + "' is missing: its colour is drawn";
-            return false;
-        }
+// The bytes of a material's base-colour image (embedded, or its file), "" with a warning worded
+// as the reader words it (so the status line shows it once) when the file cannot be read.
+std::string texture_bytes(const lod::Material& m, std::string* warning) {
+    if (!m.base_color_image.empty() || m.base_color_texture.empty()) return m.base_color_image;
+    try {
+        return lod::read_file(m.base_color_texture);
+    } catch (const lod::InputError&) {
+        *warning =
+            "texture " + m.base_color_texture + " of material '" + m.name + "' is missing: its colour is drawn instead";
+        return {};
     }
+}
+
+// RGBA8 pixels of an image's `bytes`, resampled (bilinear) to size x size; false, with a
+// warning, when they cannot be decoded.
+bool load_texture(const std::string& bytes, const std::string& material, int size, std::vector<unsigned char>* out,
+                  std::string* warning) {
     int w = 0, h = 0, n = 0;
     unsigned char* pixels = stbi_load_from_memory(reinterpret_cast<const unsigned char*>(bytes.data()),
                                                   int(std::min<size_t>(bytes.size(), INT32_MAX)), &w, &h, &n, 4);
     if (!pixels) {
-        *warning = "texture of material '" + m.name + "' cannot be decoded (" + stbi_failure_reason() + ")";
+        *warning = "texture of material '" + material + "' cannot be decoded (" + stbi_failure_reason() + ")";
         return false;
     }
     out->resize(size_t(size) * size * 4);
@@ -211,40 +214,37 @@ void GpuMesh::create_appearance() {
     const size_t nw = seq.wedge_order.size();
     has_file_normals_ = !w.normal.empty();
     has_uv_ = !w.uv.empty();
-    // the textures: one layer a material, all at one size (the largest image's, at most 1024)
+    // the textures: one layer a material, all at one size (the largest image's, at most 1024);
+    // each image read once
+    std::vector<std::string> sources(base.materials.size());
     std::vector<std::vector<unsigned char>> layers(base.materials.size());
     std::vector<int> layer_of(base.materials.size(), -1);
     int size = 0;
-    for (const lod::Material& m : base.materials) {
+    for (size_t m = 0; m < base.materials.size(); ++m) {
+        std::string warning;
+        sources[m] = texture_bytes(base.materials[m], &warning);
+        if (!warning.empty()) texture_warnings_.push_back(warning);
         int iw = 0, ih = 0, in = 0;
-        const std::string* bytes = &m.base_color_image;
-        std::string file;
-        if (bytes->empty() && !m.base_color_texture.empty()) {
-            try {
-                file = lod::read_file(m.base_color_texture);
-            } catch (const lod::InputError&) {
-            }
-            bytes = &file;
-        }
-        if (!bytes->empty() && stbi_info_from_memory(reinterpret_cast<const unsigned char*>(bytes->data()),
-                                                     int(std::min<size_t>(bytes->size(), INT32_MAX)), &iw, &ih, &in))
+        if (sources[m].empty()) continue;
+        if (stbi_info_from_memory(reinterpret_cast<const unsigned char*>(sources[m].data()),
+                                  int(std::min<size_t>(sources[m].size(), INT32_MAX)), &iw, &ih, &in)) {
             size = std::max(size, std::max(iw, ih));
+        } else {
+            texture_warnings_.push_back("texture of material '" + base.materials[m].name + "' cannot be decoded (" +
+                                        stbi_failure_reason() + ")");
+            sources[m].clear();
+        }
     }
     size = std::min(size, 1024);
     int count = 0;
-    if (size > 0)
-        for (size_t m = 0; m < base.materials.size(); ++m) {
-            std::string warning;
-            if (load_texture(base.materials[m], size, &layers[m], &warning))
-                layer_of[m] = count++;
-            else if (!warning.empty())
-                texture_warnings_.push_back(warning);
-        }
-    else
-        for (const lod::Material& m : base.materials)
-            if (!m.base_color_texture.empty())
-                texture_warnings_.push_back("texture " + m.base_color_texture + " of material '" + m.name +
-                                            "' is missing: its colour is drawn");
+    for (size_t m = 0; m < base.materials.size() && size > 0; ++m) {
+        std::string warning;
+        if (sources[m].empty()) continue;
+        if (load_texture(sources[m], base.materials[m].name, size, &layers[m], &warning))
+            layer_of[m] = count++;
+        else
+            texture_warnings_.push_back(warning);
+    }
     if (count > 0) {
         glGenTextures(1, &textures_);
         glBindTexture(GL_TEXTURE_2D_ARRAY, textures_);

@@ -50,6 +50,35 @@ void write_file_atomic(const std::string& path, const std::string& bytes) {
 
 namespace detail {
 
+std::string directory_of(const std::string& path) {
+    size_t slash = path.find_last_of('/');
+    return slash == std::string::npos ? std::string() : path.substr(0, slash + 1);
+}
+
+std::string base_name(const std::string& path) {
+    size_t slash = path.find_last_of('/');
+    return slash == std::string::npos ? path : path.substr(slash + 1);
+}
+
+std::string file_stem(const std::string& path) {
+    std::string b = base_name(path);
+    size_t dot = b.find_last_of('.');
+    return dot == std::string::npos ? b : b.substr(0, dot);
+}
+
+std::string one_line(std::string text) {
+    for (char& c : text)
+        if (c == '\n' || c == '\r') c = ' ';
+    while (!text.empty() && (text.back() == ' ' || text.back() == '.'))
+        text.pop_back();
+    return text;
+}
+
+std::string missing_texture_warning(const Material& material) {
+    return "texture " + material.base_color_texture + " of material '" + material.name +
+           "' is missing: its colour is drawn instead";
+}
+
 std::string TextureNames::unique(std::string name) {
     std::string stem = name, ext;
     size_t dot = name.find_last_of('.');
@@ -69,8 +98,7 @@ std::string TextureNames::for_file(const std::string& path, bool* fresh) {
             *fresh = false;
             return f.second;
         }
-    size_t slash = path.find_last_of('/');
-    std::string name = unique(slash == std::string::npos ? path : path.substr(slash + 1));
+    std::string name = unique(base_name(path));
     files_.emplace_back(path, name);
     *fresh = true;
     return name;

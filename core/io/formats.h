@@ -15,7 +15,6 @@ namespace detail {
 struct ReadContext {
     bool read_companions = false;
 };
-using ObjReadContext = ReadContext;
 
 /// One file a writer produces: `bytes`, or a copy of the file `copy_from` (a texture); or,
 /// with `warning`, no file but a warning in `bytes` for write_mesh to pass on.
@@ -55,6 +54,18 @@ private:
     std::vector<std::pair<std::string, std::string>> files_, blobs_; // source -> name
     std::vector<std::string> taken_;
 };
+
+// Paths and messages the readers and writers share.
+/// "dir/" of "dir/name.ext" ("" for a bare name).
+std::string directory_of(const std::string& path);
+/// "name.ext" of "dir/name.ext".
+std::string base_name(const std::string& path);
+/// "name" of "dir/name.ext".
+std::string file_stem(const std::string& path);
+/// A library's message (tinyobjloader's, tinygltf's: several lines, ending in "\n" or "\n.") as one line.
+std::string one_line(std::string text);
+/// "texture PATH of material 'NAME' is missing: its colour is drawn instead".
+std::string missing_texture_warning(const Material& material);
 
 /// True when `path` is a regular file (not a directory or a device).
 bool is_regular_file(const std::string& path);

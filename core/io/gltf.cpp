@@ -110,7 +110,7 @@ public:
         // is bounded by it; one without (zeros, sparse values on top) by the file's size
         View v{nullptr, 0};
         if (a.bufferView >= 0)
-            v = view(a.bufferView, a.byteOffset, a.componentType, have, a.count, 0, what);
+            v = view(a.bufferView, a.byteOffset, a.componentType, have, a.count, what);
         else if (a.count > 4 * file_size_ + 1024)
             fail(std::string(what) + " accessor without a buffer view is larger than the file could describe");
         std::vector<double> out(a.count * size_t(components), 1.0);
@@ -127,9 +127,9 @@ public:
             size_t n = size_t(std::max(0, a.sparse.count));
             if (n > a.count) fail(std::string(what) + " sparse count exceeds the accessor");
             View iv = view(a.sparse.indices.bufferView, size_t(std::max(0, a.sparse.indices.byteOffset)),
-                           a.sparse.indices.componentType, 1, n, 0, what);
+                           a.sparse.indices.componentType, 1, n, what);
             View vv = view(a.sparse.values.bufferView, size_t(std::max(0, a.sparse.values.byteOffset)), a.componentType,
-                           have, n, 0, what);
+                           have, n, what);
             for (size_t j = 0; j < n; ++j) {
                 double at = value(iv, j, 0, a.sparse.indices.componentType, false);
                 if (!(at >= 0) || size_t(at) >= a.count) fail(std::string(what) + " sparse index out of range");
@@ -174,8 +174,7 @@ private:
         return m_.accessors[size_t(index)];
     }
 
-    View view(int index, size_t offset, int component_type, int components, size_t count, size_t,
-              const char* what) const {
+    View view(int index, size_t offset, int component_type, int components, size_t count, const char* what) const {
         if (index < 0 || size_t(index) >= m_.bufferViews.size())
             fail(std::string(what) + " accessor's buffer view does not exist");
         const tinygltf::BufferView& bv = m_.bufferViews[size_t(index)];
@@ -263,19 +262,6 @@ bool keep_image_bytes(tinygltf::Image* image, const int, std::string*, std::stri
     return true;
 }
 
-std::string one_line(std::string text) {
-    for (char& c : text)
-        if (c == '\n' || c == '\r') c = ' ';
-    while (!text.empty() && (text.back() == ' ' || text.back() == '.'))
-        text.pop_back();
-    return text;
-}
-
-std::string directory_of(const std::string& path) {
-    size_t slash = path.find_last_of('/');
-    return slash == std::string::npos ? std::string() : path.substr(0, slash + 1);
-}
-
 const std::set<std::string>& understood_extensions() {
     static const std::set<std::string> known = {"KHR_mesh_quantization", "KHR_materials_emissive_strength",
                                                 "KHR_texture_transform", "KHR_materials_unlit"};
@@ -337,8 +323,7 @@ RawMesh parse_gltf(const std::string& bytes, const std::string& name, const Read
         if (!img.uri.empty() && !data_uri) {
             out->base_color_texture = directory_of(name) + img.uri;
             if (context.read_companions && !is_regular_file(out->base_color_texture))
-                raw.warnings.push_back("texture " + out->base_color_texture + " of material '" + out->name +
-                                       "' is missing: its colour is drawn instead");
+                raw.warnings.push_back(missing_texture_warning(*out));
         } else {
             out->base_color_image = image_bytes(model, img);
             if (out->base_color_image.empty())
@@ -561,17 +546,6 @@ RawMesh parse_gltf(const std::string& bytes, const std::string& name, const Read
 
 namespace {
 
-std::string base_name(const std::string& path) {
-    size_t slash = path.find_last_of('/');
-    return slash == std::string::npos ? path : path.substr(slash + 1);
-}
-
-std::string stem_of(const std::string& path) {
-    std::string b = base_name(path);
-    size_t dot = b.find_last_of('.');
-    return dot == std::string::npos ? b : b.substr(0, dot);
-}
-
 std::string mime_of(const std::string& path) {
     std::string ext = file_extension(path);
     if (ext == "jpg" || ext == "jpeg") return "image/jpeg";
@@ -712,7 +686,7 @@ std::vector<OutputFile> encode_gltf(const Mesh& mesh, const std::string& path) {
                 if (glb) {
                     image = {{"bufferView", blob.add(bytes.data(), bytes.size())}, {"mimeType", mime}};
                 } else {
-                    std::string name = names.for_bytes(bytes, stem_of(path), extension_of_mime(mime), &fresh);
+                    std::string name = names.for_bytes(bytes, file_stem(path), extension_of_mime(mime), &fresh);
                     files.push_back({dir + name, bytes, ""});
                     image = {{"uri", name}};
                 }
@@ -755,7 +729,7 @@ std::vector<OutputFile> encode_gltf(const Mesh& mesh, const std::string& path) {
     doc["bufferViews"] = blob.views;
     nlohmann::json buffer = {{"byteLength", blob.bytes.size()}};
     if (!glb) {
-        std::string bin = stem_of(path) + ".bin";
+        std::string bin = file_stem(path) + ".bin";
         buffer["uri"] = bin;
         files.push_back({dir + bin, blob.bytes, ""});
     }

@@ -33,15 +33,6 @@ namespace {
 // the range of int wraps inside its atoi() before we see it.
 // ===========================================================================================
 
-// tinyobjloader's messages end in "\n" or "\n." and may hold several lines: one line here.
-std::string one_line(std::string text) {
-    for (char& c : text)
-        if (c == '\n' || c == '\r') c = ' ';
-    while (!text.empty() && (text.back() == ' ' || text.back() == '.'))
-        text.pop_back();
-    return text;
-}
-
 size_t count_occurrences(const std::string& text, const std::string& what) {
     size_t n = 0;
     for (size_t pos = text.find(what); pos != std::string::npos; pos = text.find(what, pos + what.size()))
@@ -52,11 +43,6 @@ size_t count_occurrences(const std::string& text, const std::string& what) {
 } // namespace
 
 namespace {
-
-std::string directory_of(const std::string& path) {
-    size_t slash = path.find_last_of('/');
-    return slash == std::string::npos ? std::string() : path.substr(0, slash + 1);
-}
 
 // A path as written in an OBJ or MTL file, resolved against the directory of that file.
 // Windows exporters (MilkShape: "map_Kd .\wal67ar_small.jpg") write backslashes.
@@ -118,7 +104,7 @@ ObjPrescan prescan(const std::string& bytes) {
 
 // The text of the MTL files the OBJ names, read from beside it; names used by `usemtl` that no
 // file defines get a plain entry, so each group still becomes its own primitive.
-std::string load_mtl(const ObjPrescan& pre, const std::string& name, const ObjReadContext& context,
+std::string load_mtl(const ObjPrescan& pre, const std::string& name, const ReadContext& context,
                      std::vector<std::string>* warnings, std::string* mtl_directory) {
     std::string text;
     std::string dir = directory_of(name);
@@ -159,7 +145,7 @@ std::string load_mtl(const ObjPrescan& pre, const std::string& name, const ObjRe
 
 } // namespace
 
-RawMesh parse_obj(const std::string& bytes, const std::string& name, const ObjReadContext& context) {
+RawMesh parse_obj(const std::string& bytes, const std::string& name, const ReadContext& context) {
     if (bytes.empty()) throw InputError(name, "empty file");
     require_text(bytes, 0, name); // tinyobjloader would read UTF-16 or binary garbage as "no data"
     ObjPrescan pre = prescan(bytes);
@@ -304,23 +290,11 @@ RawMesh parse_obj(const std::string& bytes, const std::string& name, const ObjRe
     if (use_materials && context.read_companions)
         for (const Material& m : raw.materials)
             if (!m.base_color_texture.empty() && !is_regular_file(m.base_color_texture))
-                raw.warnings.push_back("texture " + m.base_color_texture + " of material '" + m.name +
-                                       "' is missing: its colour is drawn instead");
+                raw.warnings.push_back(missing_texture_warning(m));
     return raw;
 }
 
 namespace {
-
-std::string base_name(const std::string& path) {
-    size_t slash = path.find_last_of('/');
-    return slash == std::string::npos ? path : path.substr(slash + 1);
-}
-
-std::string stem(const std::string& path) {
-    std::string b = base_name(path);
-    size_t dot = b.find_last_of('.');
-    return dot == std::string::npos ? b : b.substr(0, dot);
-}
 
 void append_format(std::string& out, const char* format, ...) __attribute__((format(printf, 2, 3)));
 void append_format(std::string& out, const char* format, ...) {
@@ -345,7 +319,7 @@ std::vector<OutputFile> encode_obj(const Mesh& mesh, const std::string& path) {
     out += "# written by lodlab\n";
     if (has_m) {
         // the materials beside the OBJ, their textures copied next to it
-        std::string mtl_name = stem(path) + ".mtl";
+        std::string mtl_name = file_stem(path) + ".mtl";
         std::string dir = directory_of(path);
         std::string mtl = "# written by lodlab\n";
         TextureNames names;
@@ -366,7 +340,7 @@ std::vector<OutputFile> encode_obj(const Mesh& mesh, const std::string& path) {
             } else if (!m.base_color_image.empty()) {
                 // an image embedded in the input (a .glb's): a file of its own beside the MTL
                 std::string ext = m.base_color_image_mime == "image/jpeg" ? "jpg" : "png";
-                std::string image = names.for_bytes(m.base_color_image, stem(path), ext, &fresh);
+                std::string image = names.for_bytes(m.base_color_image, file_stem(path), ext, &fresh);
                 mtl += "map_Kd " + image + "\n";
                 if (fresh) files.push_back({dir + image, m.base_color_image, ""});
             }
