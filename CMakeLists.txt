@@ -110,7 +110,8 @@ target_link_libraries(lodapp PUBLIC lodcore CLI11::CLI11 nlohmann_json::nlohmann
 
 # ---- app: the lodlab CLI ----------------------------------------------------------------
 add_executable(lodlab app/lodlab/main.cpp app/lodlab/common.cpp app/lodlab/simplify.cpp app/lodlab/build.cpp
-               app/lodlab/extract.cpp app/lodlab/info.cpp app/lodlab/metro.cpp app/lodlab/menu.cpp)
+               app/lodlab/extract.cpp app/lodlab/export.cpp app/lodlab/info.cpp app/lodlab/metro.cpp
+               app/lodlab/menu.cpp)
 target_link_libraries(lodlab PRIVATE lodapp lodcore Threads::Threads)
 target_link_libraries(lodlab PRIVATE CLI11::CLI11)
 target_link_libraries(lodlab PRIVATE lodlab_warnings)
@@ -241,6 +242,7 @@ if(LODLAB_BUILD_TESTS)
   # CLI and viewer tests: lodlab, lodview and lodlab bench end to end.
   add_executable(lodlab_cli_tests
     tests/test_cli.cpp
+    tests/test_export.cpp
     tests/test_robustness.cpp
     tests/test_build_queue.cpp
     tests/test_boundary_tracker.cpp
@@ -276,7 +278,7 @@ if(LODLAB_BUILD_TESTS)
     Simplify.FoldPenaltyOnlyReordersAndRecordsTheMeasuresOwnCost Metro.DeterministicForAFixedSeed
     LevelError.ReadingsAgreeWithADenseMetroRun)
   set(LODLAB_SLOW_CLI_TESTS BenchCli.* Interrupt.CtrlCLeavesNoPartialFile MetroCli.JsonKeysAndErrors
-    Cli.FoldBudgetReachesTheEngineAndMetroReadsIt)
+    Cli.FoldBudgetReachesTheEngineAndMetroReadsIt Export.RealClientsReadTheChains)
   list(JOIN LODLAB_SLOW_CORE_TESTS ":" slow_core)
   list(JOIN LODLAB_SLOW_CLI_TESTS ":" slow_cli)
   include(GoogleTest)

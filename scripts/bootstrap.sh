@@ -18,8 +18,11 @@ packages=(cmake ninja-build g++ pkg-config python3 xvfb xauth libcli11-dev libgt
           libglfw3-dev libglm-dev libimgui-dev python3-glad libstb-dev libegl-dev libosmesa6-dev
           libegl-mesa0 libgl1-mesa-dri)
 [ "$mode" = bench ] && packages+=(gnuplot-nox)
-# the real glTF client the tests run (Khronos glTF-Validator, from npm): node from Debian's nodejs
+# the real glTF clients the tests run (Khronos glTF-Validator; three.js's and Babylon.js's glTF
+# loaders in a headless browser, driven by puppeteer-core; all from npm): node from Debian's nodejs, the
+# browser Debian's chromium
 packages+=(nodejs)
+[ "$mode" = test ] && packages+=(chromium)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -39,11 +42,19 @@ fi
 werror=${LODLAB_WERROR:-$([ "${CI:-}" = true ] && echo ON || echo OFF)}
 # npm packages at pinned versions, into the build (the glTF tests need them; docs/development.md)
 npm_dir=${LODLAB_NPM_DIR:-$build/npm}
-gltf_validator=gltf-validator@2.0.0-dev.3.10
-if [ "$mode" = test ] && [ ! -f "$npm_dir/node_modules/gltf-validator/package.json" ]; then
-  mkdir -p "$npm_dir"
-  npm install --prefix "$npm_dir" --no-audit --no-fund --loglevel=error "$gltf_validator" ||
-    echo "npm: could not install $gltf_validator (is the npm registry reachable?); the glTF validation test will fail"
+npm_packages=(gltf-validator@2.0.0-dev.3.10 three@0.170.0 puppeteer-core@24.43.1 babylonjs@9.28.0
+              babylonjs-loaders@9.28.0)
+if [ "$mode" = test ]; then
+  npm_missing=()
+  for p in "${npm_packages[@]}"; do
+    name=${p%@*}
+    grep -qs "\"version\": \"${p##*@}\"" "$npm_dir/node_modules/$name/package.json" || npm_missing+=("$p")
+  done
+  if [ ${#npm_missing[@]} -gt 0 ]; then
+    mkdir -p "$npm_dir"
+    npm install --prefix "$npm_dir" --save-exact --no-audit --no-fund --loglevel=error "${npm_missing[@]}" ||
+      echo "npm: could not install ${npm_missing[*]} (is the npm registry reachable?); the glTF client tests will fail"
+  fi
 fi
 cmake -S "$here" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLODLAB_WERROR="$werror" \
   -DLODLAB_NPM_DIR="$npm_dir" >/dev/null

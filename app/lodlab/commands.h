@@ -21,6 +21,7 @@ using Command = std::function<int()>;
 void add_simplify_command(CLI::App& app, Command* run);
 void add_build_command(CLI::App& app, Command* run);
 void add_extract_command(CLI::App& app, Command* run);
+void add_export_command(CLI::App& app, Command* run);
 void add_info_command(CLI::App& app, Command* run);
 void add_metro_command(CLI::App& app, Command* run);
 void add_menu_command(CLI::App& app, Command* run);

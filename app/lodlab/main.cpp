@@ -43,6 +43,7 @@ int main(int argc, char** argv) {
     lodcli::add_simplify_command(app, &run);
     lodcli::add_build_command(app, &run);
     lodcli::add_extract_command(app, &run);
+    lodcli::add_export_command(app, &run);
     lodcli::add_info_command(app, &run);
     lodcli::add_metro_command(app, &run);
     app.add_subcommand("bench", "The paper's experiments beside meshoptimizer, speed figures (lodlab bench --help)")

@@ -73,6 +73,51 @@ Mesh read_mesh(const std::string& path, FilterReport* report, const FilterOption
     return filter_mesh(read_raw_mesh(path), path, report, options);
 }
 
+namespace {
+
+// Writes what a writer produced, each file atomically, the main one last; collects warnings.
+void write_output_files(const std::vector<detail::OutputFile>& files, std::vector<std::string>* warnings) {
+    for (const detail::OutputFile& file : files) {
+        if (file.warning) {
+            warnings->push_back(file.bytes);
+            continue;
+        }
+        if (file.copy_from.empty()) {
+            write_file_atomic(file.path, file.bytes);
+            continue;
+        }
+        std::string bytes;
+        if (file.copy_from == file.path) continue; // already there
+        if (!detail::read_regular_file(file.copy_from, size_t(1) << 30, &bytes)) {
+            warnings->push_back("texture " + file.copy_from + " cannot be read: not copied to " + file.path);
+            continue;
+        }
+        write_file_atomic(file.path, bytes);
+    }
+}
+
+} // namespace
+
+std::vector<std::string> write_lod_chain(const std::string& path, const LodChain& chain) {
+    std::string ext = file_extension(path);
+    if (ext != "gltf" && ext != "glb")
+        throw InputError(path, "a LOD chain in one file is glTF (MSFT_lod): give .gltf or .glb, or write one file "
+                               "per level");
+    if (chain.levels.empty()) throw InputError(path, "no level to write");
+    if (!chain.screen_coverage.empty() && chain.screen_coverage.size() != chain.levels.size())
+        throw InputError(path, "screen coverage needs one value per level");
+    std::vector<const Mesh*> levels;
+    for (const Mesh& m : chain.levels) {
+        if (chain.shared_vertices &&
+            (m.positions != chain.levels[0].positions || m.wedges.count() != chain.levels[0].wedges.count()))
+            throw InputError(path, "levels said to share vertices do not");
+        levels.push_back(&m);
+    }
+    std::vector<std::string> warnings;
+    write_output_files(detail::encode_gltf_lods(levels, chain.shared_vertices, chain.screen_coverage, path), &warnings);
+    return warnings;
+}
+
 std::vector<std::string> write_mesh(const std::string& path, const Mesh& mesh) {
     const FormatEntry* f = find_format(file_extension(path));
     if (!f) throw InputError(path, "unknown output format (expected " + mesh_extension_list() + ")");
@@ -84,24 +129,7 @@ std::vector<std::string> write_mesh(const std::string& path, const Mesh& mesh) {
     if (f->keeps_attributes && std::string(f->info.extension) == "ply" && !mesh.materials.empty())
         warnings.push_back(".ply holds no materials: the vertices' attributes are written, the materials and "
                            "textures are not");
-    std::vector<detail::OutputFile> files = f->encode(mesh, path);
-    for (const detail::OutputFile& file : files) {
-        if (file.warning) {
-            warnings.push_back(file.bytes);
-            continue;
-        }
-        if (file.copy_from.empty()) {
-            write_file_atomic(file.path, file.bytes);
-            continue;
-        }
-        std::string bytes;
-        if (file.copy_from == file.path) continue; // already there
-        if (!detail::read_regular_file(file.copy_from, size_t(1) << 30, &bytes)) {
-            warnings.push_back("texture " + file.copy_from + " cannot be read: not copied to " + file.path);
-            continue;
-        }
-        write_file_atomic(file.path, bytes);
-    }
+    write_output_files(f->encode(mesh, path), &warnings);
     return warnings;
 }
 

@@ -37,6 +37,9 @@ std::vector<OutputFile> encode_obj(const Mesh& mesh, const std::string& path);
 std::vector<OutputFile> encode_off(const Mesh& mesh, const std::string& path);
 std::vector<OutputFile> encode_ply(const Mesh& mesh, const std::string& path);
 std::vector<OutputFile> encode_gltf(const Mesh& mesh, const std::string& path); // .gltf and .glb
+/// A LOD chain as one glTF: a node and a mesh per level, MSFT_lod on the first (see LodChain).
+std::vector<OutputFile> encode_gltf_lods(const std::vector<const Mesh*>& levels, bool shared_vertices,
+                                         const std::vector<double>& screen_coverage, const std::string& path);
 
 /// File names for the textures a writer puts beside its output: one a distinct source, its own
 /// base name unless another source took that name (then "name_2.png", ...). Sources are file

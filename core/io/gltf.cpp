@@ -570,22 +570,13 @@ struct Blob {
     }
 };
 
-} // namespace
-
-std::vector<OutputFile> encode_gltf(const Mesh& mesh, const std::string& path) {
-    const bool glb = file_extension(path) == "glb";
-    std::vector<OutputFile> files;
+// The vertex accessors of `mesh` (its wedges, or its vertices when it has none): the
+// primitives' "attributes" object.
+nlohmann::json add_vertex_accessors(const Mesh& mesh, Blob& blob, nlohmann::json& accessors) {
     const Wedges& w = mesh.wedges;
     const bool wedges = mesh.has_attributes();
     const size_t nv = wedges ? w.count() : mesh.vertex_count();
     auto vertex_of = [&](size_t i) { return wedges ? w.vertex[i] : uint32_t(i); };
-    const std::vector<uint32_t>& corners = wedges ? w.corner : mesh.indices;
-    nlohmann::json doc;
-    doc["asset"] = {{"version", "2.0"}, {"generator", "lodlab"}};
-    Blob blob;
-    nlohmann::json accessors = nlohmann::json::array();
-
-    // POSITION
     std::vector<float> pos(3 * nv);
     float lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
     for (size_t i = 0; i < nv; ++i)
@@ -639,8 +630,80 @@ std::vector<OutputFile> encode_gltf(const Mesh& mesh, const std::string& path) {
     }
     if (wedges && !w.uv.empty()) attributes["TEXCOORD_0"] = add_accessor(w.uv, "VEC2", 2);
     if (wedges && !w.color.empty()) attributes["COLOR_0"] = add_accessor(w.color, "VEC4", 4);
+    return attributes;
+}
 
-    // materials, textures and images
+// One primitive per material that `mesh` uses, on the vertex accessors `attributes`.
+nlohmann::json add_primitives(const Mesh& mesh, const nlohmann::json& attributes, bool has_materials, Blob& blob,
+                              nlohmann::json& accessors) {
+    const std::vector<uint32_t>& corners = mesh.has_attributes() ? mesh.wedges.corner : mesh.indices;
+    std::map<uint32_t, std::vector<uint32_t>> groups;
+    for (size_t t = 0; t < mesh.triangle_count(); ++t) {
+        std::vector<uint32_t>& g = groups[mesh.triangle_material(t)];
+        g.insert(g.end(), {corners[3 * t], corners[3 * t + 1], corners[3 * t + 2]});
+    }
+    nlohmann::json primitives = nlohmann::json::array();
+    for (const auto& [material, idx] : groups) {
+        int view = blob.add(idx.data(), idx.size() * 4, 34963);
+        accessors.push_back({{"bufferView", view}, {"componentType", 5125}, {"count", idx.size()}, {"type", "SCALAR"}});
+        nlohmann::json prim = {{"attributes", attributes}, {"indices", accessors.size() - 1}, {"mode", 4}};
+        if (has_materials) prim["material"] = material;
+        primitives.push_back(prim);
+    }
+    return primitives;
+}
+
+} // namespace
+
+std::vector<OutputFile> encode_gltf(const Mesh& mesh, const std::string& path) {
+    return encode_gltf_lods({&mesh}, false, {}, path);
+}
+
+std::vector<OutputFile> encode_gltf_lods(const std::vector<const Mesh*>& levels, bool shared_vertices,
+                                         const std::vector<double>& screen_coverage, const std::string& path) {
+    if (levels.empty()) throw InputError(path, "no level to write");
+    const bool glb = file_extension(path) == "glb";
+    const Mesh& mesh = *levels[0];
+    std::vector<OutputFile> files;
+    nlohmann::json doc;
+    doc["asset"] = {{"version", "2.0"}, {"generator", "lodlab"}};
+    Blob blob;
+    nlohmann::json accessors = nlohmann::json::array();
+
+    // one mesh and one node per level; with shared vertices, the levels' primitives differ in
+    // their index accessors only
+    nlohmann::json meshes = nlohmann::json::array(), nodes = nlohmann::json::array();
+    nlohmann::json shared;
+    for (size_t k = 0; k < levels.size(); ++k) {
+        const Mesh& level = *levels[k];
+        nlohmann::json attributes;
+        if (shared_vertices && k > 0) {
+            attributes = shared;
+        } else {
+            attributes = add_vertex_accessors(level, blob, accessors);
+            if (k == 0) shared = attributes;
+        }
+        nlohmann::json m = {
+            {"primitives", add_primitives(level, attributes, !mesh.materials.empty(), blob, accessors)}};
+        nlohmann::json node = {{"mesh", k}};
+        if (levels.size() > 1) {
+            m["name"] = "LOD" + std::to_string(k);
+            node["name"] = "LOD" + std::to_string(k);
+        }
+        meshes.push_back(m);
+        nodes.push_back(node);
+    }
+    if (levels.size() > 1) {
+        // MSFT_lod: the scene's node is the finest level, `ids` the coarser ones in order; the
+        // screen-coverage hints go in its extras (docs/formats.md, LOD chains)
+        nlohmann::json ids = nlohmann::json::array();
+        for (size_t k = 1; k < levels.size(); ++k)
+            ids.push_back(k);
+        nodes[0]["extensions"] = {{"MSFT_lod", {{"ids", ids}}}};
+        if (!screen_coverage.empty()) nodes[0]["extras"] = {{"MSFT_screencoverage", screen_coverage}};
+        doc["extensionsUsed"] = {"MSFT_lod"};
+    }
+    // materials, textures and images (every level has the first's materials)
     nlohmann::json materials = nlohmann::json::array(), textures = nlohmann::json::array(),
                    images = nlohmann::json::array();
     std::string dir = directory_of(path);
@@ -705,24 +768,10 @@ std::vector<OutputFile> encode_gltf(const Mesh& mesh, const std::string& path) {
         materials.push_back(jm);
     }
 
-    // one primitive per material used
-    std::map<uint32_t, std::vector<uint32_t>> groups;
-    for (size_t t = 0; t < mesh.triangle_count(); ++t) {
-        std::vector<uint32_t>& g = groups[mesh.triangle_material(t)];
-        g.insert(g.end(), {corners[3 * t], corners[3 * t + 1], corners[3 * t + 2]});
-    }
-    nlohmann::json primitives = nlohmann::json::array();
-    for (const auto& [material, idx] : groups) {
-        int view = blob.add(idx.data(), idx.size() * 4, 34963);
-        accessors.push_back({{"bufferView", view}, {"componentType", 5125}, {"count", idx.size()}, {"type", "SCALAR"}});
-        nlohmann::json prim = {{"attributes", attributes}, {"indices", accessors.size() - 1}, {"mode", 4}};
-        if (!mesh.materials.empty()) prim["material"] = material;
-        primitives.push_back(prim);
-    }
     while (blob.bytes.size() % 4)
         blob.bytes.push_back('\0');
-    doc["meshes"] = {{{"primitives", primitives}}};
-    doc["nodes"] = {{{"mesh", 0}}};
+    doc["meshes"] = meshes;
+    doc["nodes"] = nodes;
     doc["scenes"] = {{{"nodes", {0}}}};
     doc["scene"] = 0;
     doc["accessors"] = accessors;

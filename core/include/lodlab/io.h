@@ -42,6 +42,23 @@ Mesh read_mesh(const std::string& path, FilterReport* report = nullptr, const Fi
 /// (OFF), a texture that could not be copied. Throws InputError.
 std::vector<std::string> write_mesh(const std::string& path, const Mesh& mesh);
 
+/// The levels of one asset for an engine that switches between them (lodlab export;
+/// docs/formats.md, "LOD chains").
+struct LodChain {
+    std::vector<Mesh> levels; ///< finest first
+    /// Every level has levels[0]'s vertices and wedges (a half-edge sequence's levels are index
+    /// remaps over them) and its own triangles: the file holds one vertex buffer.
+    bool shared_vertices = false;
+    /// Empty, or one value per level (MSFT_screencoverage): the smallest share of the screen's
+    /// area at which the level is drawn; under the last value nothing is.
+    std::vector<double> screen_coverage;
+};
+
+/// Writes a chain as one .gltf or .glb with MSFT_lod on its node: an engine that knows the
+/// extension switches levels, any other draws the finest. Atomic as write_mesh; returns its
+/// warnings. Throws InputError (also for another extension).
+std::vector<std::string> write_lod_chain(const std::string& path, const LodChain& chain);
+
 /// Lower-case extension without the dot ("obj"), or "" when there is none.
 std::string file_extension(const std::string& path);
 
