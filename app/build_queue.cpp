@@ -49,6 +49,8 @@ void BuildQueue::enqueue(const std::vector<lod::MethodDescriptor>& methods, unsi
                 lod::SimplifyOptions o;
                 o.method = job.method;
                 o.fold_budget_percent = fold_budget;
+                o.normal_weight = lod::kDefaultNormalWeight;
+                o.uv_weight = lod::kDefaultUvWeight;
                 const double share = 0.75; // of the progress bar: collapses, then measuring
                 o.progress = [&job, &cancel, share](double f) {
                     job.progress = share * f;

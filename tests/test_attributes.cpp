@@ -2,12 +2,14 @@
 // of the collapse engine, levels over the file's own wedges, and the writers.
 #include "lodlab/io.h"
 #include "lodlab/lodseq.h"
+#include "lodlab/metro.h"
 #include "lodlab/sequence.h"
 #include "lodlab/simplify.h"
 #include "test_util.h"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <map>
 #include <numeric>
@@ -112,7 +114,93 @@ std::string seam_strip_obj() {
     return s;
 }
 
+// A flat 21 x 21 grid with one normal per vertex: they vary (a bumpy normal map's worth) where
+// x < 0.5 and all point up where x >= 0.5. The geometry alone gives every collapse the same cost.
+std::string half_bumpy_grid_obj() {
+    std::string s;
+    const int n = 20;
+    for (int y = 0; y <= n; ++y)
+        for (int x = 0; x <= n; ++x)
+            s += "v " + std::to_string(double(x) / n) + " " + std::to_string(double(y) / n) + " 0\n";
+    for (int y = 0; y <= n; ++y)
+        for (int x = 0; x <= n; ++x) {
+            double fx = double(x) / n, fy = double(y) / n;
+            double a = fx < 0.5 ? 0.6 * std::sin(9 * fx + 4 * fy) : 0, b = fx < 0.5 ? 0.6 * std::cos(7 * fy) : 0;
+            s += "vn " + std::to_string(a) + " " + std::to_string(b) + " 1\n";
+        }
+    auto v = [&](int x, int y) {
+        std::string i = std::to_string(y * (n + 1) + x + 1);
+        return i + "//" + i;
+    };
+    for (int y = 0; y < n; ++y)
+        for (int x = 0; x < n; ++x) {
+            s += "f " + v(x, y) + " " + v(x + 1, y) + " " + v(x + 1, y + 1) + "\n";
+            s += "f " + v(x, y) + " " + v(x + 1, y + 1) + " " + v(x, y + 1) + "\n";
+        }
+    return s;
+}
+
 } // namespace
+
+// docs/attributes.md, costs: with the normals' term the collapses go first where the normals do
+// not change, and the level's shading normals stay closer to the original's; without attributes
+// the term changes nothing.
+TEST(Attributes, NormalTermSpendsTheCollapsesWhereTheNormalsAgree) {
+    Mesh grid = filter_mesh(parse_raw_mesh(half_bumpy_grid_obj(), "obj", "grid.obj"), "grid.obj");
+    ASSERT_TRUE(grid.has_attributes());
+    for (Measure m : {Measure::DCLOD, Measure::PVLOD, Measure::QEM}) {
+        SimplifyOptions o;
+        o.method = MethodDescriptor::single(m);
+        o.max_collapses = grid.vertex_count() * 3 / 10;
+        double deviation[2];
+        size_t removed_bumpy[2];
+        for (int with = 0; with < 2; ++with) {
+            o.normal_weight = with ? 1.0 : 0.0;
+            CollapseTrace trace = simplify(grid, o);
+            ASSERT_EQ(trace.collapse_count(), o.max_collapses) << measure_info(m).name;
+            removed_bumpy[with] = 0;
+            for (uint32_t v : trace.removed_vertex)
+                removed_bumpy[with] += grid.positions[3 * size_t(v)] < 0.5f;
+            ProgressiveSequence seq = build_sequence(grid, trace, o.method);
+            Mesh level = extract_level(grid, seq, seq.collapse_count());
+            AttributeDeviation d = attribute_deviation(grid, level, 20000);
+            EXPECT_TRUE(d.shading_normals);
+            deviation[with] = d.normal_mean_degrees;
+        }
+        EXPECT_LT(removed_bumpy[1], o.max_collapses / 10)
+            << measure_info(m).name << " " << removed_bumpy[0] << " " << removed_bumpy[1] << " " << deviation[0] << " "
+            << deviation[1];
+        EXPECT_GT(removed_bumpy[0], removed_bumpy[1]) << measure_info(m).name;
+        EXPECT_LT(deviation[1], 0.7 * deviation[0]) << measure_info(m).name;
+    }
+    // bare geometry: the weights are inert, the trace is the same collapse for collapse
+    Mesh bare = read_mesh(asset("cow.off"));
+    SimplifyOptions a, b;
+    b.normal_weight = b.uv_weight = 4.0;
+    a.max_collapses = b.max_collapses = 1000;
+    EXPECT_EQ(simplify(bare, a).removed_vertex, simplify(bare, b).removed_vertex);
+}
+
+// The appearance measure: zero against itself, 180 degrees against its own normals reversed,
+// the shift of the texture coordinates when they are moved.
+TEST(Attributes, AttributeDeviationMeasuresNormalsAndTextureCoordinates) {
+    Mesh spider = read_mesh(asset("spider.obj"));
+    AttributeDeviation same = attribute_deviation(spider, spider, 20000);
+    EXPECT_TRUE(same.shading_normals);
+    EXPECT_EQ(same.samples, 20000u);
+    EXPECT_LT(same.normal_mean_degrees, 0.05);
+    EXPECT_GT(same.uv_samples, 15000u);
+    EXPECT_LT(same.uv_mean, 1e-6);
+    Mesh turned = spider;
+    for (float& x : turned.wedges.normal)
+        x = -x;
+    for (float& x : turned.wedges.uv)
+        x += 0.125f;
+    AttributeDeviation d = attribute_deviation(spider, turned, 20000);
+    EXPECT_GT(d.normal_mean_degrees, 179.9);
+    EXPECT_NEAR(d.uv_mean, 0.125 * std::sqrt(2.0), 1e-4);
+    EXPECT_NEAR(d.uv_max, 0.125 * std::sqrt(2.0), 1e-4);
+}
 
 TEST(Attributes, ObjKeepsUvsNormalsAndMaterialsAsWedges) {
     FilterReport report;

@@ -332,6 +332,37 @@ TEST(BenchCli, SweepWritesCsvAndPeerTable) {
 }
 #endif
 
+// docs/attributes.md, costs: --attributes reaches the engine (the spider's level changes, the bare
+// cow's does not), a bad value is a usage error, and metro reports the appearance deviation.
+TEST(Cli, AttributeTermReachesTheEngineAndMetroMeasuresAppearance) {
+    std::string dir = lodtest::temp_dir();
+    const std::string lodlab = lodtest::lodlab();
+    auto simplify = [&](const std::string& in, const std::string& args, const std::string& out) {
+        auto r = lodtest::run(lodlab + " simplify " + asset(in) + " --percent 60 " + args + " -o " + dir + "/" + out);
+        EXPECT_EQ(r.exit_code, 0) << r.err;
+        std::ifstream f(dir + "/" + out, std::ios::binary);
+        return std::string(std::istreambuf_iterator<char>(f), {});
+    };
+    EXPECT_NE(simplify("spider.obj", "", "a.obj"), simplify("spider.obj", "--attributes none", "b.obj"));
+    EXPECT_EQ(simplify("spider.obj", "--attributes none", "c.obj"),
+              simplify("spider.obj", "--normal-weight 0 --uv-weight 0", "c.obj"));
+    EXPECT_EQ(simplify("cow.off", "--attributes all --normal-weight 5", "d.off"),
+              simplify("cow.off", "--attributes none", "d.off"));
+    EXPECT_EQ(
+        lodtest::run(lodlab + " simplify " + asset("cow.off") + " --attributes colour -o " + dir + "/e.off").exit_code,
+        2);
+    auto m = lodtest::run(lodlab + " metro " + asset("spider.obj") + " " + dir + "/a.obj --json --samples 20000");
+    ASSERT_EQ(m.exit_code, 0) << m.err;
+    nlohmann::json j = nlohmann::json::parse(m.out);
+    const nlohmann::json& a = j["appearance"];
+    EXPECT_TRUE(a["shading_normals"].get<bool>());
+    EXPECT_GT(a["samples"].get<int>(), 0);
+    EXPECT_GT(a["normal_mean_degrees"].get<double>(), 0.0);
+    EXPECT_LE(a["normal_mean_degrees"].get<double>(), a["normal_max_degrees"].get<double>());
+    EXPECT_GT(a["uv_samples"].get<int>(), 0);
+    EXPECT_LE(a["uv_mean"].get<double>(), a["uv_max"].get<double>());
+}
+
 // docs/attributes.md: the Khronos glTF-Validator (npm gltf-validator, installed by
 // scripts/bootstrap.sh) finds neither an error nor a warning in any glTF lodlab writes: the
 // textured spider simplified to .glb and .gltf, the bare cow, a .glb simplified again, and a

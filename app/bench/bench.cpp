@@ -626,6 +626,171 @@ std::string schedule_table(const std::vector<std::pair<std::string, Mesh>>& mesh
     return t.str();
 }
 
+// A bare mesh made a textured one, for the attribute table: area-weighted smooth normals, and
+// spherical texture coordinates about the centroid, with a seam where u wraps (the triangles that
+// span it take u + 1 on their low side), as a simple unwrap does.
+Mesh texturized(const Mesh& m) {
+    RawMesh r;
+    r.positions = m.positions;
+    size_t nv = m.vertex_count(), nt = m.triangle_count();
+    r.normals.assign(3 * nv, 0.0f);
+    double centre[3] = {0, 0, 0};
+    for (size_t i = 0; i < 3 * nv; ++i)
+        centre[i % 3] += m.positions[i] / double(nv);
+    std::vector<double> n(3 * nv, 0.0);
+    for (size_t t = 0; t < nt; ++t) {
+        const float* a = &m.positions[3 * size_t(m.indices[3 * t])];
+        const float* b = &m.positions[3 * size_t(m.indices[3 * t + 1])];
+        const float* c = &m.positions[3 * size_t(m.indices[3 * t + 2])];
+        double e[3] = {double(b[0]) - a[0], double(b[1]) - a[1], double(b[2]) - a[2]};
+        double f[3] = {double(c[0]) - a[0], double(c[1]) - a[1], double(c[2]) - a[2]};
+        double x[3] = {e[1] * f[2] - e[2] * f[1], e[2] * f[0] - e[0] * f[2], e[0] * f[1] - e[1] * f[0]};
+        for (int k = 0; k < 3; ++k)
+            for (int q = 0; q < 3; ++q)
+                n[3 * size_t(m.indices[3 * t + size_t(k)]) + size_t(q)] += x[q];
+    }
+    std::vector<double> u(nv), v(nv);
+    const double pi = 3.14159265358979323846;
+    for (size_t i = 0; i < nv; ++i) {
+        double l = std::sqrt(n[3 * i] * n[3 * i] + n[3 * i + 1] * n[3 * i + 1] + n[3 * i + 2] * n[3 * i + 2]);
+        for (int q = 0; q < 3; ++q)
+            r.normals[3 * i + size_t(q)] = l > 0 ? float(n[3 * i + size_t(q)] / l) : 0.0f;
+        double d[3] = {m.positions[3 * i] - centre[0], m.positions[3 * i + 1] - centre[1],
+                       m.positions[3 * i + 2] - centre[2]};
+        double radius = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+        u[i] = std::atan2(d[2], d[0]) / (2 * pi) + 0.5;
+        v[i] = radius > 0 ? std::acos(std::clamp(d[1] / radius, -1.0, 1.0)) / pi : 0.5;
+    }
+    for (size_t t = 0; t < nt; ++t) {
+        r.face_offsets.push_back(uint32_t(3 * t));
+        double lo = 1, hi = 0;
+        for (int k = 0; k < 3; ++k) {
+            lo = std::min(lo, u[m.indices[3 * t + size_t(k)]]);
+            hi = std::max(hi, u[m.indices[3 * t + size_t(k)]]);
+        }
+        for (int k = 0; k < 3; ++k) {
+            uint32_t i = m.indices[3 * t + size_t(k)];
+            r.face_indices.push_back(i);
+            r.face_normal_indices.push_back(i);
+            double uu = u[i] + (hi - lo > 0.5 && u[i] < 0.5 ? 1.0 : 0.0);
+            r.face_uv_indices.push_back(uint32_t(r.uvs.size() / 2));
+            r.uvs.push_back(float(uu));
+            r.uvs.push_back(float(v[i]));
+        }
+    }
+    r.face_offsets.push_back(uint32_t(3 * nt));
+    return filter_mesh(r, "texturized");
+}
+
+// The attribute term's weights (docs/attributes.md, costs): for each pair of weights (normals,
+// texture coordinates), three methods' sequences at 50 % and 10 % of the triangles, measured by
+// Metro's mean and the appearance deviation (lodlab/metro.h), each against weights (0, 0) at the
+// same triangle count; the fold budget at its default, as users run it.
+std::string attribute_table(const std::vector<std::pair<std::string, Mesh>>& meshes, size_t metro_samples,
+                            std::string* detail) {
+    const std::vector<std::pair<double, double>> weights = {{0, 0},     {0.3, 0},   {1, 0},   {0, 0.3}, {0, 1},
+                                                            {0.1, 0.1}, {0.3, 0.3}, {1, 0.3}, {0.3, 1}, {1, 1}};
+    const double shares[] = {0.5, 0.1};
+    MetroOptions mo;
+    mo.samples = metro_samples;
+    struct Reading {
+        bool reached = false;
+        size_t triangles = 0;
+        double mean = 0, normal = 0, normal95 = 0, uv = 0, uv95 = 0;
+    };
+    // readings[w][case], a case being (mesh, method, share)
+    std::vector<std::vector<Reading>> readings(weights.size());
+    std::vector<std::string> cases;
+    for (auto& [name, mesh] : meshes)
+        for (Measure m : {Measure::DCLOD, Measure::PVLOD, Measure::QEM}) {
+            for (double share : shares)
+                cases.push_back(name + " | " + measure_info(m).name + " | " + std::to_string(int(share * 100)) + " %");
+            for (size_t wi = 0; wi < weights.size(); ++wi) {
+                SimplifyOptions o;
+                o.method = MethodDescriptor::single(m);
+                o.fold_budget_percent = kDefaultFoldBudgetPercent;
+                o.normal_weight = weights[wi].first;
+                o.uv_weight = weights[wi].second;
+                o.min_triangles = size_t(shares[1] * double(mesh.triangle_count()));
+                CollapseTrace trace = simplify(mesh, o);
+                ProgressiveSequence seq = build_sequence(mesh, trace, o.method);
+                for (double share : shares) {
+                    size_t target = size_t(share * double(mesh.triangle_count()));
+                    size_t level = 0;
+                    while (level < seq.collapse_count() && seq.level_triangle_count(level) > target)
+                        ++level;
+                    Reading r;
+                    r.triangles = seq.level_triangle_count(level);
+                    r.reached = r.triangles <= target;
+                    if (r.reached) {
+                        Mesh lm = extract_level(mesh, seq, level);
+                        MetroResult mr = metro(mesh, lm, mo);
+                        AttributeDeviation ad = attribute_deviation(mesh, lm, 100000);
+                        r.mean = mr.mean / mr.diagonal;
+                        r.normal = ad.normal_mean_degrees;
+                        r.normal95 = ad.normal_p95_degrees;
+                        r.uv = ad.uv_mean;
+                        r.uv95 = ad.uv_p95;
+                    }
+                    readings[wi].push_back(r);
+                }
+            }
+        }
+    std::ostringstream t;
+    t << "| weights (normals, uv) | Metro mean | normal mean | normal 95 % | uv mean | uv 95 % | cases reached |\n"
+         "|---|---|---|---|---|---|---|\n";
+    for (size_t wi = 1; wi < weights.size(); ++wi) {
+        std::vector<double> r[5];
+        size_t reached = 0;
+        for (size_t c = 0; c < cases.size(); ++c) {
+            const Reading &x = readings[wi][c], &b = readings[0][c];
+            reached += x.reached;
+            if (!x.reached || !b.reached) continue;
+            double num[5] = {x.mean, x.normal, x.normal95, x.uv, x.uv95};
+            double den[5] = {b.mean, b.normal, b.normal95, b.uv, b.uv95};
+            for (int k = 0; k < 5; ++k)
+                if (den[k] > 0) r[k].push_back(num[k] / den[k]);
+        }
+        char line[300];
+        std::snprintf(line, sizeof line, "| %g, %g | %.3f | %.3f | %.3f | %.3f | %.3f | %zu of %zu |\n",
+                      weights[wi].first, weights[wi].second, r[0].empty() ? 0.0 : median_of(r[0]),
+                      r[1].empty() ? 0.0 : median_of(r[1]), r[2].empty() ? 0.0 : median_of(r[2]),
+                      r[3].empty() ? 0.0 : median_of(r[3]), r[4].empty() ? 0.0 : median_of(r[4]), reached,
+                      cases.size());
+        t << line;
+    }
+    t << "\nEach figure is the median, over the cases both reached, of the ratio to weights (0, 0) at the same "
+         "triangle count; weights (0, 0) reached "
+      << std::count_if(readings[0].begin(), readings[0].end(), [](const Reading& r) { return r.reached; }) << " of "
+      << cases.size()
+      << " cases. A case is a mesh, a method (DCLOD, PVLOD, QEM) and a level (50 % or 10 % of the triangles). The "
+         "normal figures are the angle between the original's and the level's shading normals at the closest points "
+         "of 100,000 samples on the original; the uv figures the distance of their texture coordinates (same "
+         "material only). The cow and the bunny are the bare meshes given smooth normals and spherical texture "
+         "coordinates with a seam (texturized() in bench.cpp); the spider is the file's own.\n";
+    // per case: weights (0, 0) beside the commands' defaults
+    std::ostringstream d;
+    d << "| mesh | method | level | weights | triangles | Metro mean (of the diagonal) | normal mean / 95 % (deg) | "
+         "uv mean / 95 % |\n|---|---|---|---|---|---|---|---|\n";
+    for (size_t wi = 0; wi < weights.size(); ++wi) {
+        if (wi != 0 && !(weights[wi].first == kDefaultNormalWeight && weights[wi].second == kDefaultUvWeight)) continue;
+        for (size_t c = 0; c < cases.size(); ++c) {
+            const Reading& x = readings[wi][c];
+            char line[400];
+            if (!x.reached)
+                std::snprintf(line, sizeof line, "| %s | %g, %g | %zu (not reached) | | | |\n", cases[c].c_str(),
+                              weights[wi].first, weights[wi].second, x.triangles);
+            else
+                std::snprintf(line, sizeof line, "| %s | %g, %g | %zu | %.3e | %.2f / %.1f | %.4f / %.4f |\n",
+                              cases[c].c_str(), weights[wi].first, weights[wi].second, x.triangles, x.mean, x.normal,
+                              x.normal95, x.uv, x.uv95);
+            d << line;
+        }
+    }
+    *detail = d.str();
+    return t.str();
+}
+
 // Metro's sampling density: the sampled maximum with the default and with 10
 // samples a face, each against a 2 M-sample run, on the 95 % outputs of the sweep's meshes.
 std::string sampling_table(const std::vector<std::pair<std::string, Mesh>>& meshes) {
@@ -1128,7 +1293,7 @@ int main(int argc, char** argv) {
     int repetitions = 5;
     size_t metro_samples = kDefaultSweepMetroSamples;
     bool no_sweep = false, no_speed = false, no_scale = false, large = true, no_figure = false, keep = false;
-    bool no_sampling = false, no_folds = false, no_schedule = false, no_lod = false;
+    bool no_sampling = false, no_folds = false, no_schedule = false, no_lod = false, no_attributes = false;
     app.add_option("--mesh", meshes,
                    "Meshes for the sweep (default: assets/cow.off, assets/stanford_bunny.obj with its holes, and "
                    "the fetched closed bunny)");
@@ -1136,6 +1301,7 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(1000, 100000000));
     app.add_flag("--no-sampling", no_sampling, "Skip the Metro sampling-density table");
     app.add_flag("--no-folds", no_folds, "Skip the folded-area table");
+    app.add_flag("--no-attributes", no_attributes, "Skip the attribute-weight table");
     app.add_flag("--no-schedule", no_schedule, "Skip the exact/batched schedule table");
     app.add_flag("--no-lod", no_lod, "Skip the automatic-LOD tables (measured error, lodview's field scene)");
     app.add_option("--out", out, "Directory for the CSV, plots and tables");
@@ -1226,6 +1392,21 @@ int main(int argc, char** argv) {
             std::string folds = folds_table(fold_meshes, metro_samples);
             write_file_atomic(out + "/folds.md", folds);
             report += "## Folded area\n\n" + folds + "\n";
+        }
+        if (!no_attributes) {
+            std::fprintf(stderr, "attribute weights\n");
+            std::vector<std::pair<std::string, Mesh>> textured;
+            textured.emplace_back("spider", read_mesh(root + "/assets/spider.obj"));
+            textured.emplace_back("cow, texturized", texturized(read_mesh(root + "/assets/cow.off")));
+            textured.emplace_back("stanford_bunny, texturized",
+                                  texturized(read_mesh(root + "/assets/stanford_bunny.obj")));
+            std::string detail;
+            std::string table = attribute_table(textured, metro_samples, &detail);
+            write_file_atomic(out + "/attributes.md", table + "\n" + detail);
+            report += "## Attribute weights\n\n" + table +
+                      "\nEach case with weights (0, 0) and with the commands' "
+                      "defaults:\n\n" +
+                      detail + "\n";
         }
         if (!no_speed || !no_scale) {
             if (access(bunny_path.c_str(), R_OK) != 0) {

@@ -31,6 +31,7 @@ struct BuildArgs {
     std::vector<std::string> blends;
     std::string ratios = "paper";
     LegalityArgs legality;
+    AttributeArgs attributes;
     InputArgs input_args;
     unsigned threads = 0;
     size_t measure_samples = LevelErrorOptions{}.samples;
@@ -80,6 +81,7 @@ int run_build(const BuildArgs& a) {
             SimplifyOptions options;
             options.method = methods[i];
             a.legality.apply(options);
+            a.attributes.apply(options);
             options.progress = progress.callback(i);
             CollapseTrace trace = simplify(file.base, options);
             progress.done(i);
@@ -153,6 +155,7 @@ void add_build_command(CLI::App& app, Command* run) {
     cmd->add_option("--blend", a->blends, "Add a blended sequence (repeatable), e.g. pvlod=95,vollod=60");
     cmd->add_option("--ratios", a->ratios, "Ratios for blends: paper or auto")->check(CLI::IsMember({"paper", "auto"}));
     add_legality_options(cmd, a->legality);
+    add_attribute_options(cmd, a->attributes);
     add_input_options(cmd, a->input_args);
     cmd->add_option("--threads", a->threads, "Methods built at once (default: the hardware's threads)")
         ->check(CLI::Range(1, 1024));

@@ -70,6 +70,21 @@ struct LegalityArgs {
 /// --angle, --max-deviation, --refuse-folds, --fold-budget, --fold-penalty, --schedule.
 void add_legality_options(CLI::App* cmd, LegalityArgs& a);
 
+/// The attribute term beside the measure's cost (docs/attributes.md, costs): --attributes
+/// none|normals|uv|all, --normal-weight, --uv-weight.
+struct AttributeArgs {
+    std::string attributes = "all";
+    double normal_weight = lod::kDefaultNormalWeight;
+    double uv_weight = lod::kDefaultUvWeight;
+    void apply(lod::SimplifyOptions& o) const {
+        bool normals = attributes == "all" || attributes == "normals";
+        bool uv = attributes == "all" || attributes == "uv";
+        o.normal_weight = normals ? normal_weight : 0.0;
+        o.uv_weight = uv ? uv_weight : 0.0;
+    }
+};
+void add_attribute_options(CLI::App* cmd, AttributeArgs& a);
+
 /// How an input mesh is read: --double-sided keep|drop.
 struct InputArgs {
     std::string double_sided = "keep";

@@ -60,6 +60,18 @@ void add_input_options(CLI::App* cmd, InputArgs& a) {
                   "materials (by default they are kept and seams are not crossed)");
 }
 
+void add_attribute_options(CLI::App* cmd, AttributeArgs& a) {
+    cmd->add_option("--attributes", a.attributes,
+                    "Which of the file's attributes the cost weighs beside the measure: the change of the normals and "
+                    "of the texture coordinates over the fan a collapse changes (default all; none: the measure "
+                    "alone; seams are kept either way)")
+        ->check(CLI::IsMember({"none", "normals", "uv", "all"}));
+    cmd->add_option("--normal-weight", a.normal_weight,
+                    "Weight of the normals' term (1: a median change costs as much as a median collapse)")
+        ->check(CLI::Range(0.0, 1e6));
+    cmd->add_option("--uv-weight", a.uv_weight, "Weight of the texture coordinates' term")->check(CLI::Range(0.0, 1e6));
+}
+
 lod::Mesh read_input(const std::string& path, const InputArgs& a, lod::FilterReport* report) {
     lod::FilterReport r;
     lod::Mesh mesh = lod::read_mesh(path, &r, a.filter());

@@ -30,6 +30,7 @@ struct ExportArgs {
     std::string levels = "100,50,25,10";
     MethodArgs method;
     LegalityArgs legality;
+    AttributeArgs attributes;
     InputArgs input_args;
     bool split = false;
     double pixel_error = 1.0;
@@ -96,6 +97,7 @@ int run_export(const ExportArgs& a) {
     SimplifyOptions options;
     options.method = method;
     a.legality.apply(options);
+    a.attributes.apply(options);
     options.min_triangles = targets.back();
     Progress progress("export");
     options.progress = progress.callback();
@@ -242,6 +244,7 @@ void add_export_command(CLI::App& app, Command* run) {
                     "Each level's share of the input's triangles, in percent, finest first (default 100,50,25,10)");
     add_method_options(cmd, a->method);
     add_legality_options(cmd, a->legality);
+    add_attribute_options(cmd, a->attributes);
     add_input_options(cmd, a->input_args);
     cmd->add_flag("--split", a->split, "One file per level, NAME_lod0.EXT, NAME_lod1.EXT, ... (no MSFT_lod)");
     cmd->add_option("--pixel-error", a->pixel_error,

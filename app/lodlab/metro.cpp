@@ -38,6 +38,20 @@ int run_metro(const std::string& original_path, const std::string& simplified_pa
     options.samples = samples;
     options.seed = seed;
     MetroResult r = metro(original, simplified, options);
+    AttributeDeviation ad = attribute_deviation(original, simplified, 100000, seed);
+    auto appearance_json = [&] {
+        Json j;
+        j.boolean("shading_normals", ad.shading_normals)
+            .integer("samples", (long long)ad.samples)
+            .num("normal_mean_degrees", ad.normal_mean_degrees)
+            .num("normal_p95_degrees", ad.normal_p95_degrees)
+            .num("normal_max_degrees", ad.normal_max_degrees)
+            .integer("uv_samples", (long long)ad.uv_samples)
+            .num("uv_mean", ad.uv_mean)
+            .num("uv_p95", ad.uv_p95)
+            .num("uv_max", ad.uv_max);
+        return j.json();
+    };
     double diag = r.diagonal > 0 ? r.diagonal : 1.0;
     const std::string default_setting = "max(" + std::to_string(kDefaultMetroSamples) + ", 10 x faces)";
     if (json) {
@@ -58,7 +72,8 @@ int run_metro(const std::string& original_path, const std::string& simplified_pa
                      (long long)(r.forward.vertex_samples + r.forward.edge_samples + r.forward.face_samples +
                                  r.backward.vertex_samples + r.backward.edge_samples + r.backward.face_samples))
             .str("face_samples_setting", samples ? std::to_string(samples) : default_setting)
-            .integer("seed", (long long)seed);
+            .integer("seed", (long long)seed)
+            .value("appearance", appearance_json());
         std::cout << j.dump() << "\n";
         return 0;
     }
@@ -84,6 +99,14 @@ int run_metro(const std::string& original_path, const std::string& simplified_pa
     row("symmetric", r.mean, r.max, r.rms);
     std::printf("folded     : %.3f %% of the simplified surface faces away from the nearest original triangle\n",
                 100 * r.folded_area);
+    std::printf("normals    : mean %.3g deg, 95 %% %.3g deg, max %.3g deg between the %s normals at the closest points "
+                "(%zu samples on the original)\n",
+                ad.normal_mean_degrees, ad.normal_p95_degrees, ad.normal_max_degrees,
+                ad.shading_normals ? "shading" : "face", ad.samples);
+    if (ad.uv_samples)
+        std::printf("uv         : mean %.3g, 95 %% %.3g, max %.3g (texture coordinates at the closest points, same "
+                    "material)\n",
+                    ad.uv_mean, ad.uv_p95, ad.uv_max);
     return 0;
 }
 

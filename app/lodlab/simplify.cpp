@@ -25,6 +25,7 @@ struct SimplifyArgs {
     double percent = -1;
     long long faces = -1;
     LegalityArgs legality;
+    AttributeArgs attributes;
     InputArgs input_args;
     bool json = false;
 };
@@ -41,6 +42,7 @@ int run_simplify(const SimplifyArgs& a) {
     SimplifyOptions options;
     options.method = method;
     a.legality.apply(options);
+    a.attributes.apply(options);
     size_t n = mesh.vertex_count();
     if (a.faces >= 0)
         options.min_triangles = size_t(a.faces);
@@ -105,6 +107,7 @@ void add_simplify_command(CLI::App& app, Command* run) {
         ->check(CLI::Range(0.0, 100.0));
     cmd->add_option("--faces", a->faces, "Stop at this many triangles instead")->check(CLI::NonNegativeNumber);
     add_legality_options(cmd, a->legality);
+    add_attribute_options(cmd, a->attributes);
     add_input_options(cmd, a->input_args);
     cmd->add_flag("--json", a->json, "Print one JSON object instead of the paper's summary");
     cmd->callback([a, run] { *run = [a] { return run_simplify(*a); }; });

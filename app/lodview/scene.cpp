@@ -32,6 +32,8 @@ const lod::ProgressiveSequence& Scene::sequence_for(const lod::MethodDescriptor&
     lod::SimplifyOptions o;
     o.method = method;
     o.fold_budget_percent = fold_budget_percent;
+    o.normal_weight = lod::kDefaultNormalWeight;
+    o.uv_weight = lod::kDefaultUvWeight;
     o.progress = progress;
     sequences.push_back(std::make_unique<lod::ProgressiveSequence>(lod::build_sequence(base, o)));
     if (measure) lod::measure_levels(lod::LevelErrorMeter(base), base, sequences.back().get());
@@ -59,6 +61,8 @@ void Scene::prebuild(const std::vector<lod::MethodDescriptor>& methods, unsigned
         lod::SimplifyOptions o;
         o.method = missing[i];
         o.fold_budget_percent = fold_budget_percent;
+        o.normal_weight = lod::kDefaultNormalWeight;
+        o.uv_weight = lod::kDefaultUvWeight;
         built[i] = std::make_unique<lod::ProgressiveSequence>(lod::build_sequence(base, o));
         if (meter) lod::measure_levels(*meter, base, built[i].get());
     });

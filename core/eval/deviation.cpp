@@ -2,8 +2,10 @@
 // the original's vertices, carried to the corners of the level triangle closest to each, and
 // each level vertex's own distance to the original.
 #include "lodlab/metro.h"
+#include "util/random.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <vector>
 
@@ -36,6 +38,150 @@ std::vector<float> vertex_deviation(const Mesh& original, const ClosestPointTree
         for (int k = 0; k < 3; ++k)
             out[corner[k]] = std::max(out[corner[k]], d);
     }
+    return out;
+}
+
+namespace {
+
+// The closest point of triangle (a, b, c) to p as barycentric weights (the plane's projection
+// when it falls inside, else the closest point of the nearest edge).
+std::array<double, 3> closest_weights(const double p[3], const float* a, const float* b, const float* c) {
+    double e0[3], e1[3], d[3];
+    for (int k = 0; k < 3; ++k) {
+        e0[k] = double(b[k]) - a[k];
+        e1[k] = double(c[k]) - a[k];
+        d[k] = p[k] - a[k];
+    }
+    auto dot = [](const double* x, const double* y) { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; };
+    double d00 = dot(e0, e0), d01 = dot(e0, e1), d11 = dot(e1, e1), d20 = dot(d, e0), d21 = dot(d, e1);
+    double den = d00 * d11 - d01 * d01;
+    if (den > 1e-30) {
+        double v = (d11 * d20 - d01 * d21) / den, w = (d00 * d21 - d01 * d20) / den;
+        if (v >= 0 && w >= 0 && v + w <= 1) return {1 - v - w, v, w};
+    }
+    // on an edge: the best of the three segments
+    const float* q[3] = {a, b, c};
+    std::array<double, 3> best{1, 0, 0};
+    double best_d = INFINITY;
+    for (int i = 0; i < 3; ++i) {
+        const float *s = q[i], *e = q[(i + 1) % 3];
+        double se[3] = {double(e[0]) - s[0], double(e[1]) - s[1], double(e[2]) - s[2]};
+        double sp[3] = {p[0] - s[0], p[1] - s[1], p[2] - s[2]};
+        double len = dot(se, se);
+        double t = len > 0 ? std::clamp(dot(sp, se) / len, 0.0, 1.0) : 0.0;
+        double r[3] = {sp[0] - t * se[0], sp[1] - t * se[1], sp[2] - t * se[2]};
+        double dd = dot(r, r);
+        if (dd < best_d) {
+            best_d = dd;
+            best = {0, 0, 0};
+            best[size_t(i)] = 1 - t;
+            best[size_t((i + 1) % 3)] = t;
+        }
+    }
+    return best;
+}
+
+// Twice the area vector of triangle t of `m`.
+std::array<double, 3> triangle_cross(const Mesh& m, size_t t) {
+    const float* a = &m.positions[3 * size_t(m.indices[3 * t])];
+    const float* b = &m.positions[3 * size_t(m.indices[3 * t + 1])];
+    const float* c = &m.positions[3 * size_t(m.indices[3 * t + 2])];
+    double e0[3] = {double(b[0]) - a[0], double(b[1]) - a[1], double(b[2]) - a[2]};
+    double e1[3] = {double(c[0]) - a[0], double(c[1]) - a[1], double(c[2]) - a[2]};
+    return {e0[1] * e1[2] - e0[2] * e1[1], e0[2] * e1[0] - e0[0] * e1[2], e0[0] * e1[1] - e0[1] * e1[0]};
+}
+
+// The shading normal of `m` at weights `b` in triangle t: its wedges' normals interpolated, or
+// the triangle's normal. Unit length (zero for a degenerate case).
+std::array<double, 3> normal_at(const Mesh& m, size_t t, const std::array<double, 3>& b, bool shading) {
+    std::array<double, 3> n{0, 0, 0};
+    if (shading) {
+        for (int k = 0; k < 3; ++k) {
+            const float* w = &m.wedges.normal[3 * size_t(m.wedges.corner[3 * t + size_t(k)])];
+            for (int q = 0; q < 3; ++q)
+                n[size_t(q)] += b[size_t(k)] * w[q];
+        }
+    } else {
+        n = triangle_cross(m, t);
+    }
+    double l = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    if (l > 0)
+        for (double& x : n)
+            x /= l;
+    return n;
+}
+
+std::array<double, 2> uv_at(const Mesh& m, size_t t, const std::array<double, 3>& b) {
+    std::array<double, 2> uv{0, 0};
+    for (int k = 0; k < 3; ++k) {
+        const float* w = &m.wedges.uv[2 * size_t(m.wedges.corner[3 * t + size_t(k)])];
+        uv[0] += b[size_t(k)] * w[0];
+        uv[1] += b[size_t(k)] * w[1];
+    }
+    return uv;
+}
+
+// Mean, 95th percentile and max of `x` (reordered).
+void summarize(std::vector<double>& x, double* mean, double* p95, double* max) {
+    if (x.empty()) return;
+    double sum = 0;
+    for (double v : x)
+        sum += v;
+    *mean = sum / double(x.size());
+    size_t k = std::min(x.size() - 1, size_t(0.95 * double(x.size())));
+    std::nth_element(x.begin(), x.begin() + long(k), x.end());
+    *p95 = x[k];
+    *max = *std::max_element(x.begin(), x.end());
+}
+
+} // namespace
+
+AttributeDeviation attribute_deviation(const Mesh& original, const Mesh& level, size_t samples, uint64_t seed) {
+    AttributeDeviation out;
+    if (original.triangle_count() == 0 || level.triangle_count() == 0 || samples == 0) return out;
+    const bool shading = !original.wedges.normal.empty() && !level.wedges.normal.empty();
+    const bool uv = !original.wedges.uv.empty() && !level.wedges.uv.empty();
+    out.shading_normals = shading;
+    // area-uniform samples: a triangle by its share of the area, then a point in it
+    std::vector<double> cdf(original.triangle_count());
+    double area = 0;
+    for (size_t t = 0; t < original.triangle_count(); ++t) {
+        std::array<double, 3> n = triangle_cross(original, t);
+        area += 0.5 * std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+        cdf[t] = area;
+    }
+    if (!(area > 0)) return out;
+    ClosestPointTree tree(level);
+    detail::Random rng{seed};
+    std::vector<double> angles, uvs;
+    angles.reserve(samples);
+    uint32_t hint = UINT32_MAX;
+    for (size_t i = 0; i < samples; ++i) {
+        size_t t = size_t(std::lower_bound(cdf.begin(), cdf.end(), rng.next() * area) - cdf.begin());
+        t = std::min(t, original.triangle_count() - 1);
+        double r1 = std::sqrt(rng.next()), r2 = rng.next();
+        std::array<double, 3> b = {1 - r1, r1 * (1 - r2), r1 * r2};
+        double p[3] = {0, 0, 0};
+        for (int k = 0; k < 3; ++k)
+            for (int q = 0; q < 3; ++q)
+                p[q] += b[size_t(k)] * original.positions[3 * size_t(original.indices[3 * t + size_t(k)]) + size_t(q)];
+        tree.squared_distance(p, &hint);
+        size_t lt = tree.triangle_of(hint);
+        std::array<double, 3> lb = closest_weights(p, &level.positions[3 * size_t(level.indices[3 * lt])],
+                                                   &level.positions[3 * size_t(level.indices[3 * lt + 1])],
+                                                   &level.positions[3 * size_t(level.indices[3 * lt + 2])]);
+        std::array<double, 3> no = normal_at(original, t, b, shading), nl = normal_at(level, lt, lb, shading);
+        double cosine = std::clamp(no[0] * nl[0] + no[1] * nl[1] + no[2] * nl[2], -1.0, 1.0);
+        angles.push_back(std::acos(cosine) * 180.0 / 3.14159265358979323846);
+        if (uv && original.triangle_material(t) == level.triangle_material(lt)) {
+            std::array<double, 2> uo = uv_at(original, t, b), ul = uv_at(level, lt, lb);
+            uvs.push_back(std::hypot(uo[0] - ul[0], uo[1] - ul[1]));
+        }
+    }
+    out.samples = angles.size();
+    summarize(angles, &out.normal_mean_degrees, &out.normal_p95_degrees, &out.normal_max_degrees);
+    out.uv_samples = uvs.size();
+    summarize(uvs, &out.uv_mean, &out.uv_p95, &out.uv_max);
     return out;
 }
 

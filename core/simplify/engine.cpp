@@ -63,7 +63,14 @@ private:
             qem_collapse_cost(mesh_, quadric_, v, w, out);
         else
             model_.costs(mesh_, ring_v_, v, w, phi_factor, out, with_per);
+        if (attribute_scale_[0] > 0 || attribute_scale_[1] > 0) {
+            double dn, duv;
+            if (seams_.attribute_change(mesh_, v, w, &dn, &duv))
+                out->total += attribute_scale_[0] * dn + attribute_scale_[1] * duv;
+        }
     }
+    /// Sets attribute_scale_ from a sample of the initial candidates (seams.h, the attribute term).
+    void calibrate_attributes();
     bool candidate_legal(uint32_t v, uint32_t w, Vec3 p) {
         return legality_.legal(mesh_, v, w, p, ring_v_) && seams_.allows(mesh_, v, w);
     }
@@ -86,7 +93,8 @@ private:
     const SimplifyOptions& options_;
     LiveMesh mesh_;
     Legality legality_;
-    SeamGuard seams_; // with attributes: seam vertices move along their seams only
+    SeamGuard seams_;                         // with attributes: seam vertices move along their seams only
+    std::array<double, 2> attribute_scale_{}; // the attribute term's factors (normal, uv); 0: off
     CostModel model_;
     std::vector<Quadric> quadric_;
     bool pure_qem_ = false;
@@ -354,10 +362,48 @@ void Engine::init(CollapseTrace& trace) {
     model_.init(weight_, &quadric_);
 }
 
+void Engine::calibrate_attributes() {
+    attribute_scale_ = {0.0, 0.0};
+    const double weight[2] = {seams_.has_normals() ? options_.normal_weight : 0.0,
+                              seams_.has_uvs() ? options_.uv_weight : 0.0};
+    if (!(weight[0] > 0) && !(weight[1] > 0)) return;
+    // every k-th vertex, about 4096 of them: each candidate's geometric cost and both terms
+    std::vector<double> geometric, term[2];
+    uint32_t stride = std::max<uint32_t>(1, uint32_t(mesh_.vertex_count / 4096));
+    CandidateCost c;
+    for (uint32_t v = 0; v < mesh_.vertex_count; v += stride) {
+        if (mesh_.cls[v] == VertexClass::Locked) continue;
+        mesh_.gather_ring(v, ring_v_);
+        if (!pure_qem_) model_.gather_fan(mesh_, v);
+        double phi = model_.needs_phi() ? model_.max_edge_angle_factor(mesh_, ring_v_, v) : 1.0;
+        bool boundary = mesh_.cls[v] == VertexClass::Boundary;
+        for (const RingEntry& r : ring_v_) {
+            if (r.edge_triangles != (boundary ? 1u : 2u)) continue;
+            double d[2];
+            if (!seams_.attribute_change(mesh_, v, r.vertex, &d[0], &d[1])) continue;
+            candidate_cost(v, r.vertex, phi, &c);
+            if (std::isfinite(c.total) && c.total > 0) geometric.push_back(c.total);
+            for (int k = 0; k < 2; ++k)
+                if (d[k] > 0) term[k].push_back(d[k]);
+        }
+    }
+    auto median = [](std::vector<double>& x) {
+        std::nth_element(x.begin(), x.begin() + x.size() / 2, x.end());
+        return x[x.size() / 2];
+    };
+    // a flat or otherwise cost-free sample (every geometric cost 0): the terms alone order it
+    double g = geometric.empty() ? 1.0 : median(geometric);
+    std::array<double, 2> scale{};
+    for (int k = 0; k < 2; ++k)
+        if (weight[k] > 0 && !term[k].empty()) scale[k] = weight[k] * g / median(term[k]);
+    attribute_scale_ = scale;
+}
+
 CandidateReport Engine::probe(uint32_t v, uint32_t w) {
     CandidateReport report;
     CollapseTrace trace;
     init(trace);
+    calibrate_attributes();
     report.ratios = trace.ratios;
     if (v >= mesh_.vertex_count || w >= mesh_.vertex_count || mesh_.cls[v] == VertexClass::Locked) return report;
     mesh_.gather_ring(v, ring_v_);
@@ -447,6 +493,7 @@ CollapseTrace Engine::run() {
     init(trace);
     const MethodDescriptor& method = options_.method;
     if (method.active_count() != 1 && method.ratio_mode == RatioMode::Auto) auto_ratios(trace);
+    calibrate_attributes();
     size_t nt = mesh_.triangle_count();
     size_t vertex_count = mesh_.vertex_count;
     if (options_.check_invariants) {

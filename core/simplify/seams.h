@@ -16,11 +16,23 @@
 // wedges do not cross materials. meshoptimizer's simplifier keeps its "seam" vertices the same
 // way (only along the seam, both sides alike); this is that rule stated on wedges.
 // A level is then an index remap over the file's own wedges: no attribute value is invented.
+//
+// The attribute term (docs/attributes.md, costs; our construction). After v -> w the fan of
+// w covers where v was, and there the surface now interpolates its new corners' values instead
+// of v's own: the attribute analogue of the removed vertex's distance to the new triangles
+// (PVLOD's d_k, Eq. 7). attribute_change() projects v onto the surviving triangle of its fan
+// that holds it best (the largest smallest barycentric weight), interpolates that triangle's
+// normals and texture coordinates with v's corner given w's wedge, and returns the distance to
+// v's own values there (|n - n_v| of unit normals, |uv - uv_v|), each times the fan's area so
+// that large fans weigh more. The engine scales each by the ratio of the median geometric cost
+// to the median term over a sample of the initial candidates and adds it, weighted, to the
+// measure's cost (SimplifyOptions::normal_weight, uv_weight).
 #pragma once
 
 #include "lodlab/mesh.h"
 #include "simplify/live_mesh.h"
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -35,8 +47,82 @@ public:
         if (!active_) return;
         corner_ = mesh.wedges.corner;
         target_.assign(mesh.wedges.count(), kNone);
+        normal_ = mesh.wedges.normal;
+        uv_ = mesh.wedges.uv;
     }
     bool active() const { return active_; }
+    bool has_normals() const { return !normal_.empty(); }
+    bool has_uvs() const { return !uv_.empty(); }
+
+    /// The attribute term of v -> w (above): *normal and *uv, 0 for an attribute the mesh lacks;
+    /// false, with both 0, when the seam rule refuses the collapse.
+    bool attribute_change(const LiveMesh& mesh, uint32_t v, uint32_t w, double* normal, double* uv) {
+        *normal = *uv = 0;
+        if (!active_ || !wedge_map(mesh, v, w)) return false;
+        const Vec3 p = mesh.pos[v];
+        const uint32_t* tris = mesh.adj.begin(v);
+        double area = 0, best = -INFINITY;
+        uint32_t best_t = kNone;
+        double weights[3] = {0, 0, 0};
+        for (uint32_t i = 0; i < mesh.adj.count(v); ++i) {
+            uint32_t t = tris[i];
+            const uint32_t* c = mesh.corners(t);
+            if (holds(c, w)) continue;
+            Vec3 q[3];
+            for (int k = 0; k < 3; ++k)
+                q[k] = mesh.pos[c[k] == v ? w : c[k]];
+            Vec3 n = cross(q[1] - q[0], q[2] - q[0]);
+            double nn = dot(n, n);
+            area += 0.5 * std::sqrt(nn);
+            if (!(nn > 0)) continue;
+            // barycentric weights of p's projection
+            double b[3] = {dot(cross(q[2] - q[1], p - q[1]), n) / nn, dot(cross(q[0] - q[2], p - q[2]), n) / nn, 0};
+            b[2] = 1 - b[0] - b[1];
+            double worst = std::min(b[0], std::min(b[1], b[2]));
+            if (worst > best) {
+                best = worst;
+                best_t = t;
+                for (int k = 0; k < 3; ++k)
+                    weights[k] = std::max(0.0, b[k]);
+            }
+        }
+        if (best_t == kNone) return true;
+        double sum = weights[0] + weights[1] + weights[2];
+        if (!(sum > 0)) return true;
+        const uint32_t* c = mesh.corners(best_t);
+        uint32_t own = corner_[3 * size_t(best_t) + corner_of(c, v)]; // v's wedge in this chart
+        uint32_t wedge[3];
+        for (int k = 0; k < 3; ++k) {
+            wedge[k] = corner_[3 * size_t(best_t) + size_t(k)];
+            if (c[k] == v)
+                for (const auto& m : map_)
+                    if (m.first == wedge[k]) wedge[k] = m.second;
+        }
+        if (!normal_.empty()) {
+            double n[3] = {0, 0, 0};
+            for (int k = 0; k < 3; ++k)
+                for (int q = 0; q < 3; ++q)
+                    n[q] += weights[k] / sum * normal_[3 * size_t(wedge[k]) + size_t(q)];
+            double l = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+            const float* o = &normal_[3 * size_t(own)];
+            double ol = std::sqrt(double(o[0]) * o[0] + double(o[1]) * o[1] + double(o[2]) * o[2]);
+            if (l > 0 && ol > 0) {
+                double d2 = 0;
+                for (int q = 0; q < 3; ++q)
+                    d2 += (n[q] / l - o[q] / ol) * (n[q] / l - o[q] / ol);
+                *normal = area * std::sqrt(d2);
+            }
+        }
+        if (!uv_.empty()) {
+            double u[2] = {0, 0};
+            for (int k = 0; k < 3; ++k)
+                for (int q = 0; q < 2; ++q)
+                    u[q] += weights[k] / sum * uv_[2 * size_t(wedge[k]) + size_t(q)];
+            const float* o = &uv_[2 * size_t(own)];
+            *uv = area * std::hypot(u[0] - o[0], u[1] - o[1]);
+        }
+        return true;
+    }
 
     /// Whether v -> w keeps every chart whole (the rule above). O(valence of v).
     bool allows(const LiveMesh& mesh, uint32_t v, uint32_t w) {
@@ -106,8 +192,9 @@ private:
     static bool holds(const uint32_t* c, uint32_t v) { return c[0] == v || c[1] == v || c[2] == v; }
 
     bool active_ = false;
-    std::vector<uint32_t> corner_; // per corner of the live mesh: its wedge
-    std::vector<uint32_t> target_; // per wedge: where it went
+    std::vector<uint32_t> corner_;   // per corner of the live mesh: its wedge
+    std::vector<uint32_t> target_;   // per wedge: where it went
+    std::vector<float> normal_, uv_; // per wedge of the input (empty when the mesh has none)
     std::vector<std::pair<uint32_t, uint32_t>> map_;
 };
 

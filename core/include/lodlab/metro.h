@@ -77,6 +77,26 @@ double sample_surface(const Mesh& from, size_t face_samples, uint64_t seed, cons
 /// Symmetric comparison of a simplified mesh with its original.
 MetroResult metro(const Mesh& original, const Mesh& simplified, const MetroOptions& options = {});
 
+/// How far a level's attributes are from the original's (docs/attributes.md, measuring
+/// appearance; our construction beside Metro). At `samples` area-uniform points of the original
+/// (drawn from `seed`), the closest point of the level is found and there the two shading
+/// normals are compared (each interpolated from its triangle's wedge normals, or the triangle's
+/// own normal where a mesh has none), and the two texture coordinates, where both meshes have
+/// them and the two triangles have the same material.
+struct AttributeDeviation {
+    bool shading_normals = false;   ///< both meshes had normals (else face normals were compared)
+    size_t samples = 0;             ///< normal comparisons
+    double normal_mean_degrees = 0; ///< mean angle between the original's and the level's normal
+    double normal_p95_degrees = 0;  ///< its 95th percentile
+    double normal_max_degrees = 0;
+    size_t uv_samples = 0; ///< texture-coordinate comparisons (0: none made)
+    double uv_mean = 0;    ///< mean distance of the texture coordinates, in UV units
+    double uv_p95 = 0;
+    double uv_max = 0;
+};
+AttributeDeviation attribute_deviation(const Mesh& original, const Mesh& level, size_t samples = 100000,
+                                       uint64_t seed = 1);
+
 /// Per-vertex deviation of a simplified level from its original, for an error colour map
 /// (lodview's). For each vertex u that a triangle of `level` uses, the largest of
 ///   - u's own distance to the original surface (non-zero only where the vertex has moved,

@@ -32,6 +32,11 @@ enum class Schedule : uint8_t {
 /// paper's plain reading (no budget), which the bench's reproduction uses.
 constexpr double kDefaultFoldBudgetPercent = 1.0;
 
+/// The attribute term's weights lodlab's commands and viewer use (`--attributes`; measured in
+/// docs/results.md, attribute weights).
+constexpr double kDefaultNormalWeight = 0.1;
+constexpr double kDefaultUvWeight = 0.1;
+
 struct SimplifyOptions {
     MethodDescriptor method = MethodDescriptor::single(Measure::DCLOD);
     /// A collapse is illegal when a surviving triangle's normal turns by more than this (docs/engine.md, legality).
@@ -58,6 +63,13 @@ struct SimplifyOptions {
     /// (docs/engine.md; measured in docs/results.md). The cost recorded is the measure's own. 0: the hard
     /// budget alone.
     double fold_penalty = 16.0;
+    /// With attributes (Mesh::wedges): the weights of the attribute term beside the measure's
+    /// cost, the change of the normals and of the texture coordinates over the fan a collapse
+    /// changes (docs/attributes.md, costs). 1 puts a median term level with the median
+    /// geometric cost; 0 leaves the attribute out. lodlab's commands default to
+    /// kDefaultNormalWeight and kDefaultUvWeight; these defaults leave the term out.
+    double normal_weight = 0.0;
+    double uv_weight = 0.0;
     /// Stop after this many collapses; the default runs until no legal collapse remains.
     size_t max_collapses = SIZE_MAX;
     /// Also stop as soon as at most this many triangles are left (0: no such bound).
