@@ -626,11 +626,16 @@ std::string schedule_table(const std::vector<std::pair<std::string, Mesh>>& mesh
     return t.str();
 }
 
-// A bare mesh made a textured one, for the attribute table: area-weighted smooth normals, and
+// A bare mesh made a textured one, for the attribute tables: area-weighted smooth normals,
 // spherical texture coordinates about the centroid, with a seam where u wraps (the triangles that
-// span it take u + 1 on their low side), as a simple unwrap does.
-Mesh texturized(const Mesh& m) {
+// span it take u + 1 on their low side), as a simple unwrap does, and one material with `texture`
+// (so that a peer that drops unused texture coordinates keeps them).
+Mesh texturized(const Mesh& m, const std::string& texture) {
     RawMesh r;
+    Material material;
+    material.name = "texturized";
+    material.base_color_texture = texture;
+    r.materials.push_back(material);
     r.positions = m.positions;
     size_t nv = m.vertex_count(), nt = m.triangle_count();
     r.normals.assign(3 * nv, 0.0f);
@@ -661,6 +666,7 @@ Mesh texturized(const Mesh& m) {
         u[i] = std::atan2(d[2], d[0]) / (2 * pi) + 0.5;
         v[i] = radius > 0 ? std::acos(std::clamp(d[1] / radius, -1.0, 1.0)) / pi : 0.5;
     }
+    r.face_materials.assign(nt, 0);
     for (size_t t = 0; t < nt; ++t) {
         r.face_offsets.push_back(uint32_t(3 * t));
         double lo = 1, hi = 0;
@@ -1175,6 +1181,97 @@ std::string command_output(const std::string& command) {
     return pclose(f) == 0 ? out : std::string();
 }
 
+// Textured assets beside gltfpack (meshoptimizer's glTF pipeline, Debian 0.18): for each target
+// share of the triangles, gltfpack -si (which keeps seams and may stop early) and -si -sa (which
+// reaches the target by welding across them), each without quantization (-noq) so that its
+// positions and texture coordinates are read as written; lodlab's DCLOD, PVLOD and QEM at the
+// triangle count gltfpack reached (the first level at or under it), with the commands' defaults.
+// Each output against the input: Metro's mean (of the diagonal) and the appearance deviation.
+std::string gltfpack_table(const std::vector<std::pair<std::string, Mesh>>& meshes, const std::string& dir,
+                           size_t metro_samples) {
+    if (command_output("command -v gltfpack").empty()) return "gltfpack is not installed (Debian package gltfpack).\n";
+    MetroOptions mo;
+    mo.samples = metro_samples;
+    std::ostringstream t;
+    t << "| mesh | target | tool | triangles | Metro mean | normal mean / 95 % (deg) | uv mean / 95 % |\n"
+         "|---|---|---|---|---|---|---|\n";
+    auto row = [&](const std::string& mesh, double share, const std::string& tool, const Mesh& original,
+                   const Mesh* level, size_t triangles) {
+        char line[400];
+        if (!level) {
+            std::snprintf(line, sizeof line, "| %s | %g %% | %s | %zu (stops above) | | | |\n", mesh.c_str(),
+                          100 * share, tool.c_str(), triangles);
+        } else {
+            MetroResult mr = metro(original, *level, mo);
+            AttributeDeviation ad = attribute_deviation(original, *level, 100000);
+            char uv[64] = "none written";
+            if (ad.uv_samples) std::snprintf(uv, sizeof uv, "%.4f / %.4f", ad.uv_mean, ad.uv_p95);
+            std::snprintf(line, sizeof line, "| %s | %g %% | %s | %zu | %.3e | %.2f / %.1f%s | %s |\n", mesh.c_str(),
+                          100 * share, tool.c_str(), level->triangle_count(), mr.mean / mr.diagonal,
+                          ad.normal_mean_degrees, ad.normal_p95_degrees,
+                          ad.shading_normals ? "" : " (no normals written: face normals)", uv);
+        }
+        t << line;
+    };
+    for (auto& [name, mesh] : meshes) {
+        std::string in = dir + "/gltfpack_in_" + std::to_string(&mesh - &meshes[0].second) + ".obj";
+        write_mesh(in, mesh);
+        std::vector<ProgressiveSequence> seqs;
+        const std::vector<Measure> methods = {Measure::DCLOD, Measure::PVLOD, Measure::QEM};
+        for (Measure m : methods) {
+            SimplifyOptions o;
+            o.method = MethodDescriptor::single(m);
+            o.fold_budget_percent = kDefaultFoldBudgetPercent;
+            o.normal_weight = kDefaultNormalWeight;
+            o.uv_weight = kDefaultUvWeight;
+            seqs.push_back(build_sequence(mesh, simplify(mesh, o), o.method));
+        }
+        for (double share : {0.5, 0.25, 0.1}) {
+            size_t reached = 0;
+            for (const char* flags : {"", " -sa"}) {
+                std::string out = dir + "/gltfpack_out.glb";
+                char ratio[32];
+                std::snprintf(ratio, sizeof ratio, "%g", share);
+                std::string cmd = "gltfpack -noq -si " + std::string(ratio) + flags + " -i '" + in + "' -o '" + out +
+                                  "' >/dev/null 2>&1 && echo ok";
+                if (command_output(cmd).find("ok") == std::string::npos) {
+                    t << "| " << name << " | " << 100 * share << " % | gltfpack" << flags << " | failed | | | |\n";
+                    continue;
+                }
+                Mesh g = read_mesh(out);
+                row(name, share, std::string("gltfpack -si") + flags, mesh, &g, g.triangle_count());
+                if (!*flags) reached = g.triangle_count();
+            }
+            // lodlab at the count gltfpack -si reached, and at the target itself
+            size_t target = size_t(share * double(mesh.triangle_count()));
+            for (size_t k = 0; k < methods.size(); ++k) {
+                const ProgressiveSequence& seq = seqs[k];
+                for (size_t count : {reached, target}) {
+                    if (count == 0 || (count == target && target == reached)) continue;
+                    size_t level = 0;
+                    while (level < seq.collapse_count() && seq.level_triangle_count(level) > count)
+                        ++level;
+                    std::string tool = std::string("lodlab ") + measure_info(methods[k]).name +
+                                       (count == target ? " at the target" : " at gltfpack's count");
+                    if (seq.level_triangle_count(level) > count) {
+                        row(name, share, tool, mesh, nullptr, seq.level_triangle_count(level));
+                        continue;
+                    }
+                    Mesh lm = extract_level(mesh, seq, level);
+                    row(name, share, tool, mesh, &lm, lm.triangle_count());
+                }
+            }
+        }
+    }
+    t << "\nMetro mean relative to the diagonal; the normal and uv figures as in the attribute table (same "
+         "material only for uv); where a tool wrote no normals, both sides' face normals are compared. The "
+         "texturized meshes carry one material with the spider's body texture. gltfpack's -sa welds across seams to "
+         "reach the target, which shows as a texture "
+         "coordinate deviation many times the others'; lodlab never crosses a seam and reports where its levels "
+         "stop above a target.\n";
+    return t.str();
+}
+
 // A top-level number of lodview's JSON output (NaN when it is missing or the output is not JSON).
 double json_number(const std::string& json, const std::string& key) {
     lodapp::JsonValue j = lodapp::JsonValue::parse(json, nullptr, false);
@@ -1397,9 +1494,14 @@ int main(int argc, char** argv) {
             std::fprintf(stderr, "attribute weights\n");
             std::vector<std::pair<std::string, Mesh>> textured;
             textured.emplace_back("spider", read_mesh(root + "/assets/spider.obj"));
-            textured.emplace_back("cow, texturized", texturized(read_mesh(root + "/assets/cow.off")));
+            const std::string texture = root + "/assets/SpiderTex.jpg";
+            textured.emplace_back("cow, texturized", texturized(read_mesh(root + "/assets/cow.off"), texture));
             textured.emplace_back("stanford_bunny, texturized",
-                                  texturized(read_mesh(root + "/assets/stanford_bunny.obj")));
+                                  texturized(read_mesh(root + "/assets/stanford_bunny.obj"), texture));
+            std::fprintf(stderr, "textured assets beside gltfpack\n");
+            std::string peers = gltfpack_table(textured, out, metro_samples);
+            write_file_atomic(out + "/gltfpack.md", peers);
+            report += "## Textured assets beside gltfpack\n\n" + peers + "\n";
             std::string detail;
             std::string table = attribute_table(textured, metro_samples, &detail);
             write_file_atomic(out + "/attributes.md", table + "\n" + detail);
