@@ -287,10 +287,11 @@ TEST(MetroCli, JsonKeysAndErrors) {
 #ifdef LODLAB_HAVE_BENCH
 TEST(BenchCli, SweepWritesCsvAndPeerTable) {
     std::string dir = temp_dir();
-    CommandResult r = run(
-        lodlab() + " bench --mesh " + asset("cow.off") +
-        " --percents 50,90 --no-speed --no-scale --no-figure --no-sampling --no-folds --no-schedule --no-lod --out " +
-        dir);
+    CommandResult r =
+        run(lodlab() + " bench --mesh " + asset("cow.off") +
+            " --percents 50,90 --no-speed --no-scale --no-figure --no-sampling --no-folds --no-schedule --no-lod "
+            "--no-attributes --out " +
+            dir);
     ASSERT_EQ(r.exit_code, 0) << r.err;
     std::string csv = read_file(dir + "/sweep.csv");
     std::vector<std::string> lines;

@@ -1246,13 +1246,15 @@ std::string gltfpack_table(const std::vector<std::pair<std::string, Mesh>>& mesh
             size_t target = size_t(share * double(mesh.triangle_count()));
             for (size_t k = 0; k < methods.size(); ++k) {
                 const ProgressiveSequence& seq = seqs[k];
-                for (size_t count : {reached, target}) {
-                    if (count == 0 || (count == target && target == reached)) continue;
+                const size_t counts[2] = {reached, target};
+                for (int c = 0; c < 2; ++c) {
+                    size_t count = counts[c];
+                    if (count == 0 || (c == 1 && target == reached)) continue;
                     size_t level = 0;
                     while (level < seq.collapse_count() && seq.level_triangle_count(level) > count)
                         ++level;
                     std::string tool = std::string("lodlab ") + measure_info(methods[k]).name +
-                                       (count == target ? " at the target" : " at gltfpack's count");
+                                       (c == 1 ? " at the target" : " at gltfpack's count");
                     if (seq.level_triangle_count(level) > count) {
                         row(name, share, tool, mesh, nullptr, seq.level_triangle_count(level));
                         continue;
