@@ -1213,8 +1213,10 @@ std::string gltfpack_table(const std::vector<std::pair<std::string, Mesh>>& mesh
         }
         t << line;
     };
-    for (auto& [name, mesh] : meshes) {
-        std::string in = dir + "/gltfpack_in_" + std::to_string(&mesh - &meshes[0].second) + ".obj";
+    for (size_t i = 0; i < meshes.size(); ++i) {
+        const std::string& name = meshes[i].first;
+        const Mesh& mesh = meshes[i].second;
+        std::string in = dir + "/gltfpack_in_" + std::to_string(i) + ".obj";
         write_mesh(in, mesh);
         std::vector<ProgressiveSequence> seqs;
         const std::vector<Measure> methods = {Measure::DCLOD, Measure::PVLOD, Measure::QEM};
