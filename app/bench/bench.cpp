@@ -1003,6 +1003,29 @@ std::string speed_benchmarks(const Mesh& bunny, const Mesh& million, int repetit
         ->Unit(benchmark::kMicrosecond)
         ->UseRealTime();
 
+    // The same with attributes: the bunny given normals, texture coordinates and a seam
+    // (texturized()), built as the commands build it; the replay updates the wedge indices too.
+    Mesh textured = texturized(bunny, std::string(LODLAB_SOURCE_DIR) + "/assets/SpiderTex.jpg");
+    SimplifyOptions to;
+    to.fold_budget_percent = kDefaultFoldBudgetPercent;
+    to.normal_weight = kDefaultNormalWeight;
+    to.uv_weight = kDefaultUvWeight;
+    ProgressiveSequence textured_seq = build_sequence(textured, to);
+    benchmark::RegisterBenchmark("ReplaySweep/bunny_textured",
+                                 [&textured, &textured_seq](benchmark::State& st) {
+                                     Replayer r(textured, textured_seq);
+                                     size_t records = 0;
+                                     for (auto _ : st) {
+                                         records += r.set_level(textured_seq.collapse_count());
+                                         records += r.set_level(0);
+                                         r.clear_dirty();
+                                     }
+                                     st.counters["records"] =
+                                         benchmark::Counter(double(records), benchmark::Counter::kAvgIterations);
+                                 })
+        ->Unit(benchmark::kMicrosecond)
+        ->UseRealTime();
+
     // A 1 % slider step (1 % of the vertices) on the ~1 M-triangle mesh, around 50 %.
     ProgressiveSequence million_seq = build_sequence(million, o);
     benchmark::RegisterBenchmark("SliderStep1pct/1M",
@@ -1077,6 +1100,16 @@ std::string speed_benchmarks(const Mesh& bunny, const Mesh& million, int repetit
         std::snprintf(line, sizeof line,
                       "| replay 100 %% -> coarsest -> 100 %% | %.1f ns per record | | <= 20 ns %s |\n", ns,
                       ns <= 20 ? "met" : "**not met**");
+        t << line;
+    }
+    auto textured_replay = capture.counters.find("ReplaySweep/bunny_textured/real_time");
+    if (textured_replay != capture.counters.end() && textured_replay->second["records"] > 0) {
+        double sweep = capture.median_seconds["ReplaySweep/bunny_textured/real_time"];
+        double ns = sweep * 1e9 / textured_replay->second["records"];
+        std::snprintf(line, sizeof line,
+                      "| the same with attributes (the bunny texturized: %zu wedges) | %.1f ns per record, %.2f ms "
+                      "a sweep both ways | | <= 20 ns %s |\n",
+                      textured.wedges.count(), ns, sweep * 1e3, ns <= 20 ? "met" : "**not met**");
         t << line;
     }
     auto step = capture.median_seconds.find("SliderStep1pct/1M/real_time");
