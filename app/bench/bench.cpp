@@ -722,9 +722,7 @@ std::string attribute_table(const std::vector<std::pair<std::string, Mesh>>& mes
                 ProgressiveSequence seq = build_sequence(mesh, trace, o.method);
                 for (double share : shares) {
                     size_t target = size_t(share * double(mesh.triangle_count()));
-                    size_t level = 0;
-                    while (level < seq.collapse_count() && seq.level_triangle_count(level) > target)
-                        ++level;
+                    size_t level = seq.level_for_faces(target);
                     Reading r;
                     r.triangles = seq.level_triangle_count(level);
                     r.reached = r.triangles <= target;
@@ -926,6 +924,25 @@ Mesh subdivide(const Mesh& m, int n) {
     return r;
 }
 
+// Replay 100 % -> coarsest -> 100 % of `seq` as one benchmark, counting the collapse records
+// touched (both must outlive the benchmark run).
+void register_replay_sweep(const char* name, const Mesh& mesh, const ProgressiveSequence& seq) {
+    benchmark::RegisterBenchmark(name,
+                                 [&mesh, &seq](benchmark::State& st) {
+                                     Replayer r(mesh, seq);
+                                     size_t records = 0;
+                                     for (auto _ : st) {
+                                         records += r.set_level(seq.collapse_count());
+                                         records += r.set_level(0);
+                                         r.clear_dirty();
+                                     }
+                                     st.counters["records"] =
+                                         benchmark::Counter(double(records), benchmark::Counter::kAvgIterations);
+                                 })
+        ->Unit(benchmark::kMicrosecond)
+        ->UseRealTime();
+}
+
 std::string speed_benchmarks(const Mesh& bunny, const Mesh& million, int repetitions, const std::string& filter) {
     // Full progressive sequence (engine + layout) per measure, and the peer's single call.
     for (Measure m : kMethods) {
@@ -988,20 +1005,7 @@ std::string speed_benchmarks(const Mesh& bunny, const Mesh& million, int repetit
     // Replay: 100 % -> coarsest -> 100 %, per collapse record.
     SimplifyOptions o;
     ProgressiveSequence bunny_seq = build_sequence(bunny, o);
-    benchmark::RegisterBenchmark("ReplaySweep/bunny",
-                                 [&bunny, &bunny_seq](benchmark::State& st) {
-                                     Replayer r(bunny, bunny_seq);
-                                     size_t records = 0;
-                                     for (auto _ : st) {
-                                         records += r.set_level(bunny_seq.collapse_count());
-                                         records += r.set_level(0);
-                                         r.clear_dirty();
-                                     }
-                                     st.counters["records"] =
-                                         benchmark::Counter(double(records), benchmark::Counter::kAvgIterations);
-                                 })
-        ->Unit(benchmark::kMicrosecond)
-        ->UseRealTime();
+    register_replay_sweep("ReplaySweep/bunny", bunny, bunny_seq);
 
     // The same with attributes: the bunny given normals, texture coordinates and a seam
     // (texturized()), built as the commands build it; the replay updates the wedge indices too.
@@ -1011,20 +1015,7 @@ std::string speed_benchmarks(const Mesh& bunny, const Mesh& million, int repetit
     to.normal_weight = kDefaultNormalWeight;
     to.uv_weight = kDefaultUvWeight;
     ProgressiveSequence textured_seq = build_sequence(textured, to);
-    benchmark::RegisterBenchmark("ReplaySweep/bunny_textured",
-                                 [&textured, &textured_seq](benchmark::State& st) {
-                                     Replayer r(textured, textured_seq);
-                                     size_t records = 0;
-                                     for (auto _ : st) {
-                                         records += r.set_level(textured_seq.collapse_count());
-                                         records += r.set_level(0);
-                                         r.clear_dirty();
-                                     }
-                                     st.counters["records"] =
-                                         benchmark::Counter(double(records), benchmark::Counter::kAvgIterations);
-                                 })
-        ->Unit(benchmark::kMicrosecond)
-        ->UseRealTime();
+    register_replay_sweep("ReplaySweep/bunny_textured", textured, textured_seq);
 
     // A 1 % slider step (1 % of the vertices) on the ~1 M-triangle mesh, around 50 %.
     ProgressiveSequence million_seq = build_sequence(million, o);
@@ -1285,9 +1276,7 @@ std::string gltfpack_table(const std::vector<std::pair<std::string, Mesh>>& mesh
                 for (int c = 0; c < 2; ++c) {
                     size_t count = counts[c];
                     if (count == 0 || (c == 1 && target == reached)) continue;
-                    size_t level = 0;
-                    while (level < seq.collapse_count() && seq.level_triangle_count(level) > count)
-                        ++level;
+                    size_t level = seq.level_for_faces(count);
                     std::string tool = std::string("lodlab ") + measure_info(methods[k]).name +
                                        (c == 1 ? " at the target" : " at gltfpack's count");
                     if (seq.level_triangle_count(level) > count) {

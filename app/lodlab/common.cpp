@@ -62,9 +62,9 @@ void add_input_options(CLI::App* cmd, InputArgs& a) {
 
 void add_attribute_options(CLI::App* cmd, AttributeArgs& a) {
     cmd->add_option("--attributes", a.attributes,
-                    "Which of the file's attributes the cost weighs beside the measure: the change of the normals and "
-                    "of the texture coordinates over the fan a collapse changes (default all; none: the measure "
-                    "alone; seams are kept either way)")
+                    "Which of the file's attributes the cost weighs beside the measure: how far the normal and the "
+                    "texture coordinate the surface shows where a collapse removes a vertex move from the vertex's "
+                    "own (default all; none: the measure alone; seams are kept either way)")
         ->check(CLI::IsMember({"none", "normals", "uv", "all"}));
     cmd->add_option("--normal-weight", a.normal_weight,
                     "Weight of the normals' term (1: a median change costs as much as a median collapse)")

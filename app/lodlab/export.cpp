@@ -106,17 +106,10 @@ int run_export(const ExportArgs& a) {
     if (trace.cancelled) throw InputError(a.input, "interrupted; nothing written");
     ProgressiveSequence seq = build_sequence(base, trace, method);
 
-    // the first level at or under each target (a level's triangle count never grows)
+    // the first level at or under each target
     std::vector<size_t> chosen, kept; // per level written: its collapse count, its entry in --levels
     for (size_t k = 0; k < targets.size(); ++k) {
-        size_t lo = 0, hi = seq.collapse_count();
-        while (lo < hi) {
-            size_t mid = lo + (hi - lo) / 2;
-            if (seq.level_triangle_count(mid) <= targets[k])
-                hi = mid;
-            else
-                lo = mid + 1;
-        }
+        size_t lo = seq.level_for_faces(targets[k]);
         unsigned faces = seq.level_triangle_count(lo);
         if (faces > targets[k]) {
             bool repeat = !chosen.empty() && lo == chosen.back();
@@ -170,13 +163,7 @@ int run_export(const ExportArgs& a) {
     // its radius projects to s pixels; an error e then projects to e s / r pixels, so level k + 1
     // is good enough once s <= tau r / e_{k+1}. The coarsest is drawn down to a sphere of half a
     // pixel's radius.
-    float lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
-    for (size_t i = 0; i < base.positions.size(); ++i) {
-        lo[i % 3] = std::min(lo[i % 3], base.positions[i]);
-        hi[i % 3] = std::max(hi[i % 3], base.positions[i]);
-    }
-    double diagonal = std::sqrt(double(hi[0] - lo[0]) * (hi[0] - lo[0]) + double(hi[1] - lo[1]) * (hi[1] - lo[1]) +
-                                double(hi[2] - lo[2]) * (hi[2] - lo[2]));
+    const double diagonal = bounding_box_diagonal(base.positions.data(), base.vertex_count());
     const double screen_area = screen_w * screen_h, radius = diagonal / 2, pi = 3.14159265358979323846;
     auto coverage_at = [&](double s) { return std::min(1.0, pi * s * s / screen_area); };
     chain.screen_coverage.assign(chosen.size(), 0.0);

@@ -41,18 +41,19 @@ namespace detail {
 
 class SeamGuard {
 public:
-    /// Takes the mesh's wedges; inactive (allows everything, costs nothing) without attributes.
+    /// Takes the mesh's wedges (and reads its normals and texture coordinates in place: `mesh`
+    /// must outlive the guard); inactive (allows everything, costs nothing) without attributes.
     void init(const Mesh& mesh) {
         active_ = mesh.has_attributes();
         if (!active_) return;
         corner_ = mesh.wedges.corner;
         target_.assign(mesh.wedges.count(), kNone);
-        normal_ = mesh.wedges.normal;
-        uv_ = mesh.wedges.uv;
+        normal_ = &mesh.wedges.normal;
+        uv_ = &mesh.wedges.uv;
     }
     bool active() const { return active_; }
-    bool has_normals() const { return !normal_.empty(); }
-    bool has_uvs() const { return !uv_.empty(); }
+    bool has_normals() const { return active_ && !normal_->empty(); }
+    bool has_uvs() const { return active_ && !uv_->empty(); }
 
     /// The attribute term of v -> w (above): *normal and *uv, 0 for an attribute the mesh lacks;
     /// false, with both 0, when the seam rule refuses the collapse.
@@ -98,13 +99,14 @@ public:
                 for (const auto& m : map_)
                     if (m.first == wedge[k]) wedge[k] = m.second;
         }
-        if (!normal_.empty()) {
+        if (has_normals()) {
+            const std::vector<float>& normal_of = *normal_;
             double n[3] = {0, 0, 0};
             for (int k = 0; k < 3; ++k)
                 for (int q = 0; q < 3; ++q)
-                    n[q] += weights[k] / sum * normal_[3 * size_t(wedge[k]) + size_t(q)];
+                    n[q] += weights[k] / sum * normal_of[3 * size_t(wedge[k]) + size_t(q)];
             double l = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-            const float* o = &normal_[3 * size_t(own)];
+            const float* o = &normal_of[3 * size_t(own)];
             double ol = std::sqrt(double(o[0]) * o[0] + double(o[1]) * o[1] + double(o[2]) * o[2]);
             if (l > 0 && ol > 0) {
                 double d2 = 0;
@@ -113,12 +115,13 @@ public:
                 *normal = area * std::sqrt(d2);
             }
         }
-        if (!uv_.empty()) {
+        if (has_uvs()) {
+            const std::vector<float>& uv_of = *uv_;
             double u[2] = {0, 0};
             for (int k = 0; k < 3; ++k)
                 for (int q = 0; q < 2; ++q)
-                    u[q] += weights[k] / sum * uv_[2 * size_t(wedge[k]) + size_t(q)];
-            const float* o = &uv_[2 * size_t(own)];
+                    u[q] += weights[k] / sum * uv_of[2 * size_t(wedge[k]) + size_t(q)];
+            const float* o = &uv_of[2 * size_t(own)];
             *uv = area * std::hypot(u[0] - o[0], u[1] - o[1]);
         }
         return true;
@@ -192,9 +195,12 @@ private:
     static bool holds(const uint32_t* c, uint32_t v) { return c[0] == v || c[1] == v || c[2] == v; }
 
     bool active_ = false;
-    std::vector<uint32_t> corner_;   // per corner of the live mesh: its wedge
-    std::vector<uint32_t> target_;   // per wedge: where it went
-    std::vector<float> normal_, uv_; // per wedge of the input (empty when the mesh has none)
+    std::vector<uint32_t> corner_; // per corner of the live mesh: its wedge
+    std::vector<uint32_t> target_; // per wedge: where it went
+    // per wedge, the input mesh's own values (init()'s mesh outlives the guard); empty vectors
+    // when the mesh has none
+    const std::vector<float>* normal_ = nullptr;
+    const std::vector<float>* uv_ = nullptr;
     std::vector<std::pair<uint32_t, uint32_t>> map_;
 };
 

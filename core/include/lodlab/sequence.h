@@ -61,7 +61,7 @@ struct ProgressiveSequence {
     /// Level for "remove P % of the vertices" (paper Fig. 17: 90 % of 2903 -> 2612): floor(P n / 100),
     /// capped at collapse_count().
     size_t level_for_percent(double percent) const;
-    /// Coarsest level with at most `faces` triangles that the sequence reaches; when no level
+    /// The first (finest) level with at most `faces` triangles; when no level
     /// goes that low, the last one.
     size_t level_for_faces(size_t faces) const;
 };

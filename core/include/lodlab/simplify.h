@@ -32,8 +32,8 @@ enum class Schedule : uint8_t {
 /// paper's plain reading (no budget), which the bench's reproduction uses.
 constexpr double kDefaultFoldBudgetPercent = 1.0;
 
-/// The attribute term's weights lodlab's commands and viewer use (`--attributes`; measured in
-/// docs/results.md, attribute weights).
+/// The attribute term's weights lodlab's commands and viewer use (`--attributes`; chosen by
+/// `lodlab bench`'s attribute table, docs/attributes.md, costs).
 constexpr double kDefaultNormalWeight = 0.1;
 constexpr double kDefaultUvWeight = 0.1;
 
@@ -64,10 +64,10 @@ struct SimplifyOptions {
     /// budget alone.
     double fold_penalty = 16.0;
     /// With attributes (Mesh::wedges): the weights of the attribute term beside the measure's
-    /// cost, the change of the normals and of the texture coordinates over the fan a collapse
-    /// changes (docs/attributes.md, costs). 1 puts a median term level with the median
-    /// geometric cost; 0 leaves the attribute out. lodlab's commands default to
-    /// kDefaultNormalWeight and kDefaultUvWeight; these defaults leave the term out.
+    /// cost, how far the normal and the texture coordinate the new fan interpolates where the
+    /// removed vertex was lie from the vertex's own (docs/attributes.md, costs). 1 puts a median term level with the
+    /// median geometric cost; 0 leaves the attribute out. lodlab's commands default to kDefaultNormalWeight and
+    /// kDefaultUvWeight; these defaults leave the term out.
     double normal_weight = 0.0;
     double uv_weight = 0.0;
     /// Stop after this many collapses; the default runs until no legal collapse remains.
