@@ -53,6 +53,7 @@ set(LODLAB_CORE_SOURCES
   core/io/mesh.cpp
   core/io/files.cpp
   core/io/gltf.cpp
+  core/io/gltf_scene.cpp
   core/io/formats.cpp
   core/io/obj.cpp
   core/io/off.cpp
@@ -243,6 +244,7 @@ if(LODLAB_BUILD_TESTS)
   add_executable(lodlab_cli_tests
     tests/test_cli.cpp
     tests/test_export.cpp
+    tests/test_scene.cpp
     tests/test_robustness.cpp
     tests/test_build_queue.cpp
     tests/test_boundary_tracker.cpp
@@ -278,7 +280,7 @@ if(LODLAB_BUILD_TESTS)
     Simplify.FoldPenaltyOnlyReordersAndRecordsTheMeasuresOwnCost Metro.DeterministicForAFixedSeed
     LevelError.ReadingsAgreeWithADenseMetroRun)
   set(LODLAB_SLOW_CLI_TESTS BenchCli.* Interrupt.CtrlCLeavesNoPartialFile MetroCli.JsonKeysAndErrors
-    Cli.FoldBudgetReachesTheEngineAndMetroReadsIt Export.RealClientsReadTheChains)
+    Cli.FoldBudgetReachesTheEngineAndMetroReadsIt Export.RealClientsReadTheChains SceneClients.*)
   list(JOIN LODLAB_SLOW_CORE_TESTS ":" slow_core)
   list(JOIN LODLAB_SLOW_CLI_TESTS ":" slow_cli)
   include(GoogleTest)

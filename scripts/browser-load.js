@@ -4,7 +4,8 @@
 //   babylon  Babylon.js's glTF loader, whose MSFT_lod loads every level, coarsest first, and
 //            keeps the finest (progressive loading); it reports each level as it lands.
 // Prints one JSON line per file: what the loader built (meshes, triangles drawn, materials,
-// textures with their decoded size, MSFT_lod nodes, the LOD levels Babylon loaded) and, from the
+// textures with their decoded size, MSFT_lod nodes, the LOD levels Babylon loaded; three.js also
+// the skinned and morphed meshes, the scene's objects, animations and cameras) and, from the
 // drawn frame, the share of pixels that are not background and the number of distinct colours.
 //   NODE_PATH=BUILD/npm/node_modules node scripts/browser-load.js three|babylon FILE...
 // Exit 0 when every file was tried (whatever the loader said), 2 when a tool is missing.
@@ -59,13 +60,17 @@ import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
 ${countPixels}
 window.loadFile = async (url) => {
   const gltf = await new GLTFLoader().loadAsync(url);
-  const out = { meshes: 0, triangles: 0, materials: new Set(), textures: [], lodNodes: 0 };
+  const out = { meshes: 0, triangles: 0, materials: new Set(), textures: [], lodNodes: 0, skinned: 0, morphed: 0,
+                objects: 0 };
   gltf.scene.updateMatrixWorld(true);
   gltf.scene.traverse((o) => {
+    out.objects++;
     if (o.userData && o.userData.gltfExtensions && o.userData.gltfExtensions.MSFT_lod) out.lodNodes++;
     if (!o.isMesh) return;
     out.meshes++;
     const g = o.geometry;
+    if (o.isSkinnedMesh) out.skinned++;
+    if (g.morphAttributes && g.morphAttributes.position && g.morphAttributes.position.length) out.morphed++;
     out.triangles += (g.index ? g.index.count : g.attributes.position.count) / 3;
     out.materials.add(o.material);
     if (o.material.map && o.material.map.image)
@@ -90,7 +95,9 @@ window.loadFile = async (url) => {
   const px = new Uint8Array(256 * 256 * 4);
   gl.readPixels(0, 0, 256, 256, gl.RGBA, gl.UNSIGNED_BYTE, px);
   return Object.assign({ meshes: out.meshes, triangles: out.triangles, materials: out.materials.size,
-                         textures: out.textures, lod_nodes: out.lodNodes, renderer: gl.getParameter(gl.VERSION) },
+                         textures: out.textures, lod_nodes: out.lodNodes, skinned: out.skinned, morphed: out.morphed,
+                         objects: out.objects, animations: gltf.animations.length, cameras: gltf.cameras.length,
+                         renderer: gl.getParameter(gl.VERSION) },
                        countPixels(px));
 };
 window.ready = true;

@@ -21,6 +21,7 @@ PUBLIC_STAGE = {
     "parallel": "util",
     "mesh": "io",
     "io": "io",
+    "scene": "io",
     "closest_point": "spatial",
     "metro": "eval",
     "measures": "simplify",

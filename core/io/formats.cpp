@@ -73,9 +73,8 @@ Mesh read_mesh(const std::string& path, FilterReport* report, const FilterOption
     return filter_mesh(read_raw_mesh(path), path, report, options);
 }
 
-namespace {
+namespace detail {
 
-// Writes what a writer produced, each file atomically, the main one last; collects warnings.
 void write_output_files(const std::vector<detail::OutputFile>& files, std::vector<std::string>* warnings) {
     for (const detail::OutputFile& file : files) {
         if (file.warning) {
@@ -96,7 +95,7 @@ void write_output_files(const std::vector<detail::OutputFile>& files, std::vecto
     }
 }
 
-} // namespace
+} // namespace detail
 
 std::vector<std::string> write_lod_chain(const std::string& path, const LodChain& chain) {
     std::string ext = file_extension(path);
@@ -114,7 +113,8 @@ std::vector<std::string> write_lod_chain(const std::string& path, const LodChain
         levels.push_back(&m);
     }
     std::vector<std::string> warnings;
-    write_output_files(detail::encode_gltf_lods(levels, chain.shared_vertices, chain.screen_coverage, path), &warnings);
+    detail::write_output_files(detail::encode_gltf_lods(levels, chain.shared_vertices, chain.screen_coverage, path),
+                               &warnings);
     return warnings;
 }
 
@@ -129,7 +129,7 @@ std::vector<std::string> write_mesh(const std::string& path, const Mesh& mesh) {
     if (f->keeps_attributes && std::string(f->info.extension) == "ply" && !mesh.materials.empty())
         warnings.push_back(".ply holds no materials: the vertices' attributes are written, the materials and "
                            "textures are not");
-    write_output_files(f->encode(mesh, path), &warnings);
+    detail::write_output_files(f->encode(mesh, path), &warnings);
     return warnings;
 }
 

@@ -25,6 +25,10 @@ struct OutputFile {
     bool warning = false;
 };
 
+/// Writes what a writer produced, each file atomically, in order (the main one last); a copy
+/// that cannot be read and a writer's warnings go to *warnings. Throws InputError.
+void write_output_files(const std::vector<OutputFile>& files, std::vector<std::string>* warnings);
+
 // Readers: the whole file in memory; `name` is used in errors (and, for a file, is its path).
 // Throw InputError.
 RawMesh parse_obj(const std::string& bytes, const std::string& name, const ReadContext& context);

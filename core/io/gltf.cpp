@@ -12,10 +12,9 @@
 // POSITION, NORMAL, TEXCOORD_0, COLOR_0 and indices, materials as metallic-roughness base colour
 // (factor and texture); a .glb embeds its buffer and images, a .gltf writes NAME.bin and copies
 // the textures beside it.
-#include "io/formats.h"
+#include "io/gltf_model.h"
 
 #include <nlohmann/json.hpp>
-#include <tiny_gltf.h>
 
 #include <algorithm>
 #include <cmath>
@@ -90,151 +89,6 @@ std::array<double, 9> normal_matrix(const Matrix& m) {
     return cof; // row r of the cofactor matrix = column r of the inverse transpose's scale multiple
 }
 
-// Reads accessors with every check a hostile file needs.
-class AccessorReader {
-public:
-    AccessorReader(const tinygltf::Model& model, const std::string& name, size_t file_size)
-        : m_(model), name_(name), file_size_(file_size) {}
-
-    size_t count(int index) const { return accessor(index).count; }
-
-    /// All `components` values of every element as doubles (normalised integers to [0,1] or
-    /// [-1,1]), sparse substitution applied.
-    std::vector<double> read(int index, int components, const char* what) const {
-        const tinygltf::Accessor& a = accessor(index);
-        int have = tinygltf::GetNumComponentsInType(uint32_t(a.type));
-        if (have != components && !(components == 4 && have == 3))
-            fail(std::string(what) + " accessor has " + std::to_string(have) + " components, expected " +
-                 std::to_string(components));
-        // checked against the bytes before anything is allocated: an accessor with a buffer view
-        // is bounded by it; one without (zeros, sparse values on top) by the file's size
-        View v{nullptr, 0};
-        if (a.bufferView >= 0)
-            v = view(a.bufferView, a.byteOffset, a.componentType, have, a.count, what);
-        else if (a.count > 4 * file_size_ + 1024)
-            fail(std::string(what) + " accessor without a buffer view is larger than the file could describe");
-        std::vector<double> out(a.count * size_t(components), 1.0);
-        if (a.bufferView >= 0) {
-            for (size_t i = 0; i < a.count; ++i)
-                for (int c = 0; c < have; ++c)
-                    out[i * size_t(components) + size_t(c)] = value(v, i, c, a.componentType, a.normalized);
-        } else {
-            for (size_t i = 0; i < a.count; ++i)
-                for (int c = 0; c < have; ++c)
-                    out[i * size_t(components) + size_t(c)] = 0.0;
-        }
-        if (a.sparse.isSparse) {
-            size_t n = size_t(std::max(0, a.sparse.count));
-            if (n > a.count) fail(std::string(what) + " sparse count exceeds the accessor");
-            View iv = view(a.sparse.indices.bufferView, size_t(std::max(0, a.sparse.indices.byteOffset)),
-                           a.sparse.indices.componentType, 1, n, what);
-            View vv = view(a.sparse.values.bufferView, size_t(std::max(0, a.sparse.values.byteOffset)), a.componentType,
-                           have, n, what);
-            for (size_t j = 0; j < n; ++j) {
-                double at = value(iv, j, 0, a.sparse.indices.componentType, false);
-                if (!(at >= 0) || size_t(at) >= a.count) fail(std::string(what) + " sparse index out of range");
-                for (int c = 0; c < have; ++c)
-                    out[size_t(at) * size_t(components) + size_t(c)] = value(vv, j, c, a.componentType, a.normalized);
-            }
-        }
-        for (double x : out)
-            if (!std::isfinite(x)) fail(std::string(what) + " holds a value that is not finite");
-        return out;
-    }
-
-    /// Indices (any unsigned type).
-    std::vector<uint32_t> indices(int index, size_t vertex_count) const {
-        const tinygltf::Accessor& a = accessor(index);
-        if (a.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
-            a.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
-            a.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
-            fail("indices are not of an unsigned integer type");
-        std::vector<double> v = read(index, 1, "index");
-        std::vector<uint32_t> out(v.size());
-        for (size_t i = 0; i < v.size(); ++i) {
-            if (v[i] >= double(vertex_count))
-                fail("index " + std::to_string((unsigned long long)v[i]) + " out of range (" +
-                     std::to_string(vertex_count) + " vertices)");
-            out[i] = uint32_t(v[i]);
-        }
-        return out;
-    }
-
-    [[noreturn]] void fail(const std::string& problem) const { throw InputError(name_, problem); }
-
-private:
-    struct View {
-        const unsigned char* data;
-        size_t stride;
-    };
-
-    const tinygltf::Accessor& accessor(int index) const {
-        if (index < 0 || size_t(index) >= m_.accessors.size())
-            fail("accessor " + std::to_string(index) + " does not exist");
-        return m_.accessors[size_t(index)];
-    }
-
-    View view(int index, size_t offset, int component_type, int components, size_t count, const char* what) const {
-        if (index < 0 || size_t(index) >= m_.bufferViews.size())
-            fail(std::string(what) + " accessor's buffer view does not exist");
-        const tinygltf::BufferView& bv = m_.bufferViews[size_t(index)];
-        if (bv.buffer < 0 || size_t(bv.buffer) >= m_.buffers.size()) fail("a buffer view names no buffer");
-        const tinygltf::Buffer& b = m_.buffers[size_t(bv.buffer)];
-        if (bv.byteOffset > b.data.size() || bv.byteLength > b.data.size() - bv.byteOffset)
-            fail("buffer view " + std::to_string(index) + " runs past its buffer (missing or short .bin?)");
-        int size = tinygltf::GetComponentSizeInBytes(uint32_t(component_type));
-        if (size <= 0) fail(std::string(what) + " accessor has an unknown component type");
-        size_t element = size_t(size) * size_t(components);
-        size_t stride = bv.byteStride ? bv.byteStride : element;
-        if (stride < element) fail(std::string(what) + " accessor's stride is smaller than its element");
-        if (count > 0 && (offset > bv.byteLength || (count - 1) > (bv.byteLength - offset) / stride ||
-                          offset + (count - 1) * stride + element > bv.byteLength))
-            fail(std::string(what) + " accessor runs past its buffer view");
-        return {b.data.data() + bv.byteOffset + offset, stride};
-    }
-
-    static double value(const View& v, size_t i, int c, int type, bool normalized) {
-        const unsigned char* p = v.data + i * v.stride;
-        switch (type) {
-        case TINYGLTF_COMPONENT_TYPE_FLOAT: {
-            float f;
-            std::memcpy(&f, p + 4 * c, 4);
-            return f;
-        }
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: {
-            uint8_t x = p[c];
-            return normalized ? x / 255.0 : x;
-        }
-        case TINYGLTF_COMPONENT_TYPE_BYTE: {
-            int8_t x;
-            std::memcpy(&x, p + c, 1);
-            return normalized ? std::max(x / 127.0, -1.0) : x;
-        }
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
-            uint16_t x;
-            std::memcpy(&x, p + 2 * c, 2);
-            return normalized ? x / 65535.0 : x;
-        }
-        case TINYGLTF_COMPONENT_TYPE_SHORT: {
-            int16_t x;
-            std::memcpy(&x, p + 2 * c, 2);
-            return normalized ? std::max(x / 32767.0, -1.0) : x;
-        }
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
-            uint32_t x;
-            std::memcpy(&x, p + 4 * c, 4);
-            return x;
-        }
-        default:
-            return 0;
-        }
-    }
-
-    const tinygltf::Model& m_;
-    const std::string& name_;
-    size_t file_size_;
-};
-
 // An image's bytes from its buffer view, checked against the buffer; empty when they are not there.
 std::string image_bytes(const tinygltf::Model& m, const tinygltf::Image& img) {
     if (img.bufferView < 0) return std::string(img.image.begin(), img.image.end());
@@ -270,11 +124,11 @@ const std::set<std::string>& understood_extensions() {
 
 } // namespace
 
-RawMesh parse_gltf(const std::string& bytes, const std::string& name, const ReadContext& context) {
+void load_gltf_model(const std::string& bytes, const std::string& name, const ReadContext& context,
+                     tinygltf::Model* model, std::vector<std::string>* warnings) {
     if (bytes.empty()) throw InputError(name, "empty file");
     tinygltf::TinyGLTF loader;
     loader.SetImageLoader(keep_image_bytes, nullptr);
-    tinygltf::Model model;
     std::string err, warn;
     // from memory, nothing is read from beside the file
     std::string base_dir = context.read_companions ? directory_of(name) : std::string("/nonexistent/");
@@ -282,9 +136,9 @@ RawMesh parse_gltf(const std::string& bytes, const std::string& name, const Read
     bool binary = bytes.size() >= 4 && bytes.compare(0, 4, "glTF") == 0;
     if (bytes.size() > UINT32_MAX) throw InputError(name, "file too large for glTF");
     bool ok =
-        binary ? loader.LoadBinaryFromMemory(&model, &err, &warn, reinterpret_cast<const unsigned char*>(bytes.data()),
+        binary ? loader.LoadBinaryFromMemory(model, &err, &warn, reinterpret_cast<const unsigned char*>(bytes.data()),
                                              unsigned(bytes.size()), base_dir)
-               : loader.LoadASCIIFromString(&model, &err, &warn, bytes.data(), unsigned(bytes.size()), base_dir);
+               : loader.LoadASCIIFromString(model, &err, &warn, bytes.data(), unsigned(bytes.size()), base_dir);
     if (!ok) {
         // tinygltf stops at a compressed primitive's accessors (no bufferView): name the cause
         for (const char* e : {"KHR_draco_mesh_compression", "EXT_meshopt_compression"})
@@ -293,25 +147,36 @@ RawMesh parse_gltf(const std::string& bytes, const std::string& name, const Read
                                            ", which lodlab does not decode (decompress it first)");
         throw InputError(name, err.empty() ? "cannot parse glTF" : one_line(err));
     }
-    RawMesh raw;
-    for (const std::string& e : model.extensionsRequired)
+    for (const std::string& e : model->extensionsRequired)
         if (e == "KHR_draco_mesh_compression" || e == "EXT_meshopt_compression" || e == "KHR_meshopt_compression")
             throw InputError(name, "compressed with " + e + ", which lodlab does not decode (decompress it first)");
+    for (const tinygltf::Mesh& mesh : model->meshes)
+        for (const tinygltf::Primitive& prim : mesh.primitives)
+            if (prim.extensions.count("KHR_draco_mesh_compression"))
+                throw InputError(name, "a primitive is compressed with KHR_draco_mesh_compression, which lodlab does "
+                                       "not decode (decompress it first)");
     {
         std::string unknown;
-        for (const std::string& e : model.extensionsUsed)
+        for (const std::string& e : model->extensionsUsed)
             if (!understood_extensions().count(e)) unknown += (unknown.empty() ? "" : ", ") + e;
-        if (!unknown.empty()) raw.warnings.push_back("extensions lodlab does not interpret: " + unknown);
+        if (!unknown.empty()) warnings->push_back("extensions lodlab does not interpret: " + unknown);
     }
-    if (!warn.empty()) {
-        // tinygltf's warnings: a missing external image among them
-        std::string w = one_line(warn);
-        raw.warnings.push_back("glTF: " + w);
-    }
-    size_t data_size = bytes.size();
+    // tinygltf's warnings: a missing external image among them
+    if (!warn.empty()) warnings->push_back("glTF: " + one_line(warn));
+}
+
+size_t gltf_data_size(const tinygltf::Model& model, size_t file_size) {
+    size_t data_size = file_size;
     for (const tinygltf::Buffer& b : model.buffers)
         data_size += b.data.size();
-    AccessorReader reader(model, name, data_size);
+    return data_size;
+}
+
+RawMesh parse_gltf(const std::string& bytes, const std::string& name, const ReadContext& context) {
+    tinygltf::Model model;
+    RawMesh raw;
+    load_gltf_model(bytes, name, context, &model, &raw.warnings);
+    AccessorReader reader(model, name, gltf_data_size(model, bytes.size()));
 
     // materials: glTF's, then one default for primitives without
     auto image_of = [&](int texture, Material* out) {
@@ -381,87 +246,16 @@ RawMesh parse_gltf(const std::string& bytes, const std::string& name, const Read
             instances.emplace_back(int(i), identity());
 
     size_t skipped_primitives = 0, morph = 0;
-    bool any_normal = false, any_uv = false, any_color = false;
-    std::vector<uint32_t> normal_idx, uv_idx, color_idx;
-    raw.face_offsets.push_back(0);
+    PrimitiveGatherer gather(&raw, reader, name, !model.materials.empty());
     for (const auto& [mesh_index, world] : instances) {
         if (mesh_index < 0 || size_t(mesh_index) >= model.meshes.size())
             throw InputError(name, "a node names a mesh that does not exist");
-        std::array<double, 9> nm = normal_matrix(world);
         for (const tinygltf::Primitive& prim : model.meshes[size_t(mesh_index)].primitives) {
-            int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
-            if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP &&
-                mode != TINYGLTF_MODE_TRIANGLE_FAN) {
+            if (!PrimitiveGatherer::is_triangles(prim)) {
                 ++skipped_primitives;
                 continue;
             }
-            if (prim.extensions.count("KHR_draco_mesh_compression"))
-                throw InputError(name, "a primitive is compressed with KHR_draco_mesh_compression, which lodlab does "
-                                       "not decode (decompress it first)");
             if (!prim.targets.empty()) ++morph;
-            auto attr = [&](const char* key) {
-                auto it = prim.attributes.find(key);
-                return it == prim.attributes.end() ? -1 : it->second;
-            };
-            int pos_acc = attr("POSITION");
-            if (pos_acc < 0) throw InputError(name, "a primitive has no POSITION");
-            std::vector<double> pos = reader.read(pos_acc, 3, "POSITION");
-            size_t nv = pos.size() / 3;
-            auto same_count = [&](int acc, const char* what) {
-                if (reader.count(acc) != nv)
-                    throw InputError(name, std::string(what) + " has " + std::to_string(reader.count(acc)) +
-                                               " elements, POSITION " + std::to_string(nv));
-            };
-            std::vector<double> nrm, uv, col;
-            if (int a = attr("NORMAL"); a >= 0) {
-                same_count(a, "NORMAL");
-                nrm = reader.read(a, 3, "NORMAL");
-            }
-            if (int a = attr("TEXCOORD_0"); a >= 0) {
-                same_count(a, "TEXCOORD_0");
-                uv = reader.read(a, 2, "TEXCOORD_0");
-            }
-            if (int a = attr("COLOR_0"); a >= 0) {
-                same_count(a, "COLOR_0");
-                col = reader.read(a, 4, "COLOR_0");
-            }
-            std::vector<uint32_t> idx;
-            if (prim.indices >= 0) {
-                idx = reader.indices(prim.indices, nv);
-            } else {
-                idx.resize(nv);
-                for (size_t i = 0; i < nv; ++i)
-                    idx[i] = uint32_t(i);
-            }
-            uint32_t base = uint32_t(raw.positions.size() / 3);
-            if (raw.positions.size() / 3 + nv > UINT32_MAX / 2) throw InputError(name, "too many vertices");
-            for (size_t i = 0; i < nv; ++i) {
-                const double* p = &pos[3 * i];
-                for (int r = 0; r < 3; ++r) {
-                    double x = world[size_t(r)] * p[0] + world[size_t(4 + r)] * p[1] + world[size_t(8 + r)] * p[2] +
-                               world[size_t(12 + r)];
-                    if (!std::isfinite(x) || std::fabs(x) > 3e38)
-                        throw InputError(name, "vertex " + std::to_string(i) + " has a coordinate that is not finite");
-                    raw.positions.push_back(float(x));
-                }
-                if (nrm.empty()) {
-                    raw.normals.insert(raw.normals.end(), {0.0f, 0.0f, 0.0f});
-                } else {
-                    const double* q = &nrm[3 * i];
-                    double v[3];
-                    for (int r = 0; r < 3; ++r)
-                        v[r] = nm[size_t(r * 3)] * q[0] + nm[size_t(r * 3 + 1)] * q[1] + nm[size_t(r * 3 + 2)] * q[2];
-                    double l = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-                    for (double c : v)
-                        raw.normals.push_back(l > 0 ? float(c / l) : 0.0f);
-                }
-                if (uv.empty())
-                    raw.uvs.insert(raw.uvs.end(), {0.0f, 0.0f});
-                else
-                    raw.uvs.insert(raw.uvs.end(), {float(uv[2 * i]), float(uv[2 * i + 1])});
-                for (int k = 0; k < 4; ++k)
-                    raw.colors.push_back(col.empty() ? 1.0f : float(col[4 * i + size_t(k)]));
-            }
             uint32_t material = 0;
             if (prim.material >= 0 && size_t(prim.material) < model.materials.size()) {
                 material = uint32_t(prim.material);
@@ -474,63 +268,16 @@ RawMesh parse_gltf(const std::string& bytes, const std::string& name, const Read
                 }
                 material = default_material;
             }
-            // the primitive's triangles (strips and fans triangulated, alternate strip triangles flipped)
-            auto emit = [&](uint32_t a, uint32_t b, uint32_t c) {
-                for (uint32_t v : {a, b, c}) {
-                    uint32_t g = base + v;
-                    raw.face_indices.push_back(g);
-                    normal_idx.push_back(nrm.empty() ? RawMesh::kNone : g);
-                    uv_idx.push_back(uv.empty() ? RawMesh::kNone : g);
-                    color_idx.push_back(col.empty() ? RawMesh::kNone : g);
-                }
-                raw.face_offsets.push_back(uint32_t(raw.face_indices.size()));
-                if (!model.materials.empty()) raw.face_materials.push_back(material);
-            };
-            if (mode == TINYGLTF_MODE_TRIANGLES) {
-                if (idx.size() % 3 != 0)
-                    throw InputError(name, "a TRIANGLES primitive has " + std::to_string(idx.size()) +
-                                               " indices, not a multiple of 3");
-                for (size_t i = 0; i + 2 < idx.size(); i += 3)
-                    emit(idx[i], idx[i + 1], idx[i + 2]);
-            } else if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
-                for (size_t i = 0; i + 2 < idx.size(); ++i)
-                    if (i % 2 == 0)
-                        emit(idx[i], idx[i + 1], idx[i + 2]);
-                    else
-                        emit(idx[i + 1], idx[i], idx[i + 2]);
-            } else {
-                for (size_t i = 1; i + 1 < idx.size(); ++i)
-                    emit(idx[0], idx[i], idx[i + 1]);
-            }
-            any_normal = any_normal || !nrm.empty();
-            any_uv = any_uv || !uv.empty();
-            any_color = any_color || !col.empty();
-            if (raw.face_indices.size() > UINT32_MAX / 2) throw InputError(name, "too many face corners");
+            gather.append(prim, world.data(), material);
         }
     }
+    gather.finish();
     if (raw.face_indices.empty()) {
         if (instances.empty()) throw InputError(name, "the scene holds no mesh");
         if (skipped_primitives)
             throw InputError(name, "holds only point or line primitives (" + std::to_string(skipped_primitives) +
                                        "), which lodlab does not simplify");
         throw InputError(name, "the scene's meshes hold no triangles");
-    }
-    // the pools have an entry for every vertex (a default where its primitive lacks the
-    // attribute), and a corner names its own vertex's entry or none
-    if (any_normal) {
-        raw.face_normal_indices = std::move(normal_idx);
-    } else {
-        raw.normals.clear();
-    }
-    if (any_uv) {
-        raw.face_uv_indices = std::move(uv_idx);
-    } else {
-        raw.uvs.clear();
-    }
-    if (any_color) {
-        raw.face_color_indices = std::move(color_idx);
-    } else {
-        raw.colors.clear();
     }
     std::string dropped;
     auto drop = [&](size_t n, const char* what) {
@@ -542,6 +289,134 @@ RawMesh parse_gltf(const std::string& bytes, const std::string& name, const Read
     drop(morph, "primitives with morph targets (their base shape is read)");
     if (!dropped.empty()) raw.warnings.push_back("read as one mesh in world space, without " + dropped);
     return raw;
+}
+
+bool PrimitiveGatherer::is_triangles(const tinygltf::Primitive& prim) {
+    int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
+    return mode == TINYGLTF_MODE_TRIANGLES || mode == TINYGLTF_MODE_TRIANGLE_STRIP ||
+           mode == TINYGLTF_MODE_TRIANGLE_FAN;
+}
+
+uint32_t PrimitiveGatherer::append(const tinygltf::Primitive& prim, const double* world, uint32_t material) {
+    RawMesh& raw = *raw_;
+    const std::string& name = name_;
+    auto attr = [&](const char* key) {
+        auto it = prim.attributes.find(key);
+        return it == prim.attributes.end() ? -1 : it->second;
+    };
+    int pos_acc = attr("POSITION");
+    if (pos_acc < 0) throw InputError(name, "a primitive has no POSITION");
+    std::vector<double> pos = reader_.read(pos_acc, 3, "POSITION");
+    size_t nv = pos.size() / 3;
+    auto same_count = [&](int acc, const char* what) {
+        if (reader_.count(acc) != nv)
+            throw InputError(name, std::string(what) + " has " + std::to_string(reader_.count(acc)) +
+                                       " elements, POSITION " + std::to_string(nv));
+    };
+    std::vector<double> nrm, uv, col;
+    if (int a = attr("NORMAL"); a >= 0) {
+        same_count(a, "NORMAL");
+        nrm = reader_.read(a, 3, "NORMAL");
+    }
+    if (int a = attr("TEXCOORD_0"); a >= 0) {
+        same_count(a, "TEXCOORD_0");
+        uv = reader_.read(a, 2, "TEXCOORD_0");
+    }
+    if (int a = attr("COLOR_0"); a >= 0) {
+        same_count(a, "COLOR_0");
+        col = reader_.read(a, 4, "COLOR_0");
+    }
+    std::vector<uint32_t> idx;
+    if (prim.indices >= 0) {
+        idx = reader_.indices(prim.indices, nv);
+    } else {
+        idx.resize(nv);
+        for (size_t i = 0; i < nv; ++i)
+            idx[i] = uint32_t(i);
+    }
+    Matrix wm = identity();
+    if (world) std::copy(world, world + 16, wm.begin());
+    const double* w = wm.data();
+    std::array<double, 9> nm = normal_matrix(wm);
+    uint32_t base = uint32_t(raw.positions.size() / 3);
+    if (raw.positions.size() / 3 + nv > UINT32_MAX / 2) throw InputError(name, "too many vertices");
+    for (size_t i = 0; i < nv; ++i) {
+        const double* p = &pos[3 * i];
+        for (int r = 0; r < 3; ++r) {
+            double x = w[r] * p[0] + w[4 + r] * p[1] + w[8 + r] * p[2] + w[12 + r];
+            if (!std::isfinite(x) || std::fabs(x) > 3e38)
+                throw InputError(name, "vertex " + std::to_string(i) + " has a coordinate that is not finite");
+            raw.positions.push_back(float(x));
+        }
+        if (nrm.empty()) {
+            raw.normals.insert(raw.normals.end(), {0.0f, 0.0f, 0.0f});
+        } else {
+            const double* q = &nrm[3 * i];
+            double v[3];
+            for (int r = 0; r < 3; ++r)
+                v[r] = nm[size_t(r * 3)] * q[0] + nm[size_t(r * 3 + 1)] * q[1] + nm[size_t(r * 3 + 2)] * q[2];
+            double l = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+            for (double c : v)
+                raw.normals.push_back(l > 0 ? float(c / l) : 0.0f);
+        }
+        if (uv.empty())
+            raw.uvs.insert(raw.uvs.end(), {0.0f, 0.0f});
+        else
+            raw.uvs.insert(raw.uvs.end(), {float(uv[2 * i]), float(uv[2 * i + 1])});
+        for (int k = 0; k < 4; ++k)
+            raw.colors.push_back(col.empty() ? 1.0f : float(col[4 * i + size_t(k)]));
+    }
+    auto emit = [&](uint32_t a, uint32_t b, uint32_t c) {
+        for (uint32_t v : {a, b, c}) {
+            uint32_t g = base + v;
+            raw.face_indices.push_back(g);
+            normal_idx_.push_back(nrm.empty() ? RawMesh::kNone : g);
+            uv_idx_.push_back(uv.empty() ? RawMesh::kNone : g);
+            color_idx_.push_back(col.empty() ? RawMesh::kNone : g);
+        }
+        raw.face_offsets.push_back(uint32_t(raw.face_indices.size()));
+        if (materials_) raw.face_materials.push_back(material);
+    };
+    int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
+    if (mode == TINYGLTF_MODE_TRIANGLES) {
+        if (idx.size() % 3 != 0)
+            throw InputError(name, "a TRIANGLES primitive has " + std::to_string(idx.size()) +
+                                       " indices, not a multiple of 3");
+        for (size_t i = 0; i + 2 < idx.size(); i += 3)
+            emit(idx[i], idx[i + 1], idx[i + 2]);
+    } else if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
+        for (size_t i = 0; i + 2 < idx.size(); ++i)
+            if (i % 2 == 0)
+                emit(idx[i], idx[i + 1], idx[i + 2]);
+            else
+                emit(idx[i + 1], idx[i], idx[i + 2]);
+    } else {
+        for (size_t i = 1; i + 1 < idx.size(); ++i)
+            emit(idx[0], idx[i], idx[i + 1]);
+    }
+    any_normal_ = any_normal_ || !nrm.empty();
+    any_uv_ = any_uv_ || !uv.empty();
+    any_color_ = any_color_ || !col.empty();
+    if (raw.face_indices.size() > UINT32_MAX / 2) throw InputError(name, "too many face corners");
+    return base;
+}
+
+void PrimitiveGatherer::finish() {
+    // the pools have an entry for every vertex (a default where its primitive lacks the
+    // attribute), and a corner names its own vertex's entry or none
+    RawMesh& raw = *raw_;
+    if (any_normal_)
+        raw.face_normal_indices = std::move(normal_idx_);
+    else
+        raw.normals.clear();
+    if (any_uv_)
+        raw.face_uv_indices = std::move(uv_idx_);
+    else
+        raw.uvs.clear();
+    if (any_color_)
+        raw.face_color_indices = std::move(color_idx_);
+    else
+        raw.colors.clear();
 }
 
 namespace {

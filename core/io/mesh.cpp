@@ -60,8 +60,10 @@ struct WedgeKey {
     uint32_t vertex;
     uint32_t material;
     uint32_t bits[9]; // normal 3, uv 2, colour 4
+    uint32_t source;  // RawMesh::face_source_ids, or 0
     bool operator==(const WedgeKey& o) const {
-        return vertex == o.vertex && material == o.material && std::memcmp(bits, o.bits, sizeof bits) == 0;
+        return vertex == o.vertex && material == o.material && source == o.source &&
+               std::memcmp(bits, o.bits, sizeof bits) == 0;
     }
 };
 
@@ -70,6 +72,7 @@ struct WedgeHash {
         uint64_t h = (uint64_t(k.vertex) * 0x9E3779B97F4A7C15ull) ^ (uint64_t(k.material) * 0xC2B2AE3D27D4EB4Full);
         for (uint32_t b : k.bits)
             h = (h ^ b) * 1099511628211ull;
+        h = (h ^ k.source) * 1099511628211ull;
         return size_t(h ^ (h >> 29));
     }
 };
@@ -87,6 +90,7 @@ uint32_t float_bits(float f) {
 void build_wedges(const RawMesh& raw, const std::vector<uint32_t>& source, Mesh* mesh) {
     const bool has_n = !raw.face_normal_indices.empty(), has_uv = !raw.face_uv_indices.empty();
     const bool has_c = !raw.face_color_indices.empty(), has_m = !raw.materials.empty();
+    const bool has_s = !raw.face_source_ids.empty();
     // the face of each raw corner, for its material
     std::vector<uint32_t> face_of;
     if (has_m && !raw.face_materials.empty()) {
@@ -101,7 +105,7 @@ void build_wedges(const RawMesh& raw, const std::vector<uint32_t>& source, Mesh*
     ids.reserve(mesh->indices.size());
     for (size_t i = 0; i < mesh->indices.size(); ++i) {
         uint32_t rc = source[i];
-        WedgeKey key{mesh->indices[i], 0, {}};
+        WedgeKey key{mesh->indices[i], 0, {}, has_s ? raw.face_source_ids[rc] : 0};
         float n[3] = {0, 0, 0}, uv[2] = {0, 0}, col[4] = {1, 1, 1, 1};
         if (has_n && raw.face_normal_indices[rc] != RawMesh::kNone)
             std::memcpy(n, &raw.normals[3 * size_t(raw.face_normal_indices[rc])], 12);
@@ -123,6 +127,7 @@ void build_wedges(const RawMesh& raw, const std::vector<uint32_t>& source, Mesh*
             if (has_uv) w.uv.insert(w.uv.end(), uv, uv + 2);
             if (has_c) w.color.insert(w.color.end(), col, col + 4);
             if (has_m) w.material.push_back(key.material);
+            if (has_s) w.source.push_back(key.source);
         }
         w.corner[i] = it->second;
     }
@@ -164,9 +169,9 @@ Mesh filter_mesh(const RawMesh& raw, const std::string& name, FilterReport* repo
     std::vector<uint32_t> back; // back faces of double-sided geometry, kept on vertex copies
     // per kept corner: its corner in raw.face_indices, for the attributes (triangles, then back)
     std::vector<uint32_t> source, back_source;
-    const bool attributes =
-        options.keep_attributes && (!raw.face_normal_indices.empty() || !raw.face_uv_indices.empty() ||
-                                    !raw.face_color_indices.empty() || !raw.materials.empty());
+    const bool attributes = options.keep_attributes &&
+                            (!raw.face_normal_indices.empty() || !raw.face_uv_indices.empty() ||
+                             !raw.face_color_indices.empty() || !raw.materials.empty() || !raw.face_source_ids.empty());
     // per vertex set: bit 0 the sorted winding seen, bit 1 the other
     std::unordered_map<TriangleKey, uint8_t, TriangleHash> seen;
     seen.reserve(raw.face_indices.size());

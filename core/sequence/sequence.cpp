@@ -262,6 +262,11 @@ Mesh Replayer::mesh() const {
         for (uint32_t i = 0; i < nw; ++i)
             w.material[i] = bw.material[s.wedge_order[i]];
     }
+    if (!bw.source.empty()) {
+        w.source.resize(nw);
+        for (uint32_t i = 0; i < nw; ++i)
+            w.source[i] = bw.source[s.wedge_order[i]];
+    }
     w.corner.assign(wedge_indices_.begin(), wedge_indices_.begin() + 3 * size_t(triangle_count()));
     m.materials = base_->materials;
     // drop the wedges no corner of this level uses (their corners went with the vanished triangles)
@@ -277,6 +282,7 @@ Mesh Replayer::mesh() const {
         if (!w.uv.empty()) std::memmove(&w.uv[2 * size_t(next)], &w.uv[2 * size_t(i)], 8);
         if (!w.color.empty()) std::memmove(&w.color[4 * size_t(next)], &w.color[4 * size_t(i)], 16);
         if (!w.material.empty()) w.material[next] = w.material[i];
+        if (!w.source.empty()) w.source[next] = w.source[i];
         ++next;
     }
     w.vertex.resize(next);
@@ -284,6 +290,7 @@ Mesh Replayer::mesh() const {
     if (!w.uv.empty()) w.uv.resize(2 * size_t(next));
     if (!w.color.empty()) w.color.resize(4 * size_t(next));
     if (!w.material.empty()) w.material.resize(next);
+    if (!w.source.empty()) w.source.resize(next);
     for (uint32_t& c : w.corner)
         c = remap[c];
     return m;

@@ -24,6 +24,7 @@
 #include "lodlab/mesh.h"
 #include "lodlab/metro.h"
 #include "lodlab/parallel.h"
+#include "lodlab/scene.h"
 #include "lodlab/sequence.h"
 #include "lodlab/simplify.h"
 #include "lodlab/version.h"

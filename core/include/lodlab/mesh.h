@@ -43,6 +43,10 @@ struct Wedges {
                                     ///< glTF; OBJ's and PLY's v is flipped on read and write), or empty
     std::vector<float> color;       ///< 4 per wedge, linear RGBA, or empty
     std::vector<uint32_t> material; ///< per wedge: index into Mesh::materials, or empty (one material)
+    /// Per wedge: the file vertex it stands for, or empty. Set by a reader that writes its own
+    /// file back (a glTF scene kept whole, lodlab/scene.h), so that a level's wedges name the
+    /// vertices whose every attribute (tangents, skin weights, morph targets) is copied as it is.
+    std::vector<uint32_t> source;
 
     size_t count() const { return vertex.size(); }
     bool empty() const { return vertex.empty(); }
@@ -82,6 +86,9 @@ struct RawMesh {
     std::vector<uint32_t> face_uv_indices;     ///< per corner, or empty
     std::vector<uint32_t> face_color_indices;  ///< per corner, or empty
     std::vector<uint32_t> face_materials;      ///< per face: index into materials, or empty
+    /// Per corner, or empty: an opaque id of the file vertex the corner uses (Wedges::source).
+    /// Corners with different ids are different wedges even where every attribute above agrees.
+    std::vector<uint32_t> face_source_ids;
     std::vector<Material> materials;
     size_t line_count = 0;  ///< OBJ `l` elements and the like (dropped as noise)
     size_t point_count = 0; ///< OBJ `p` elements (dropped as noise)

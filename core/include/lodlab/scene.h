@@ -1,0 +1,72 @@
+// lodlab core: a glTF asset kept whole (docs/formats.md, "Scenes kept whole").
+//
+// lod::read_mesh flattens a glTF scene into one mesh in world space; that is what the measures
+// and the viewer need, but an engine wants its asset back as it was: its nodes and instancing,
+// skins and animations, morph targets, cameras, lights, extensions and every vertex attribute
+// (TANGENT, TEXCOORD_1, JOINTS_0/WEIGHTS_0, custom ones). A GltfScene holds the file's own JSON
+// and buffers; each of its meshes is offered to the engine on its own, in the mesh's own space
+// (a skinned mesh in its bind pose), and a simplified level goes back into the same mesh, so
+// every node that draws it draws the level. Nothing else in the file is touched.
+//
+// A half-edge level is an index remap over the file's vertices (docs/attributes.md): each
+// primitive keeps the vertices its remaining triangles use, each with every attribute copied
+// byte for byte, so skin weights and morph deltas stay exact. A level that moves vertices
+// (QEM's optimal placement) writes its new positions as floats; every other attribute is the
+// source vertex's.
+#pragma once
+
+#include "lodlab/mesh.h"
+
+#include <cstddef>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace lod {
+
+class GltfScene {
+public:
+    /// Reads a .gltf or .glb (its .bin files from beside it); *warnings gets, one line each,
+    /// what a user should know. Throws InputError for a file lodlab cannot read (as read_mesh).
+    static GltfScene read(const std::string& path, std::vector<std::string>* warnings = nullptr);
+
+    GltfScene(GltfScene&&) noexcept;
+    GltfScene& operator=(GltfScene&&) noexcept;
+    ~GltfScene();
+
+    /// The file's meshes (glTF's `meshes`, in order).
+    size_t mesh_count() const;
+    /// The nodes that draw mesh k (its instances); 0 for a mesh no node uses.
+    size_t instance_count(size_t k) const;
+    /// True when mesh k has a TRIANGLES, TRIANGLE_STRIP or TRIANGLE_FAN primitive (points and
+    /// lines pass through untouched).
+    bool has_triangles(size_t k) const;
+    /// The triangles of mesh k as the file holds them (strips and fans as their triangles).
+    size_t triangle_count(size_t k) const;
+    /// The name of mesh k ("mesh K" when the file gives none).
+    std::string mesh_name(size_t k) const;
+
+    /// Mesh k's triangle primitives as one surface for the engine, in the mesh's own space,
+    /// through filter_mesh: welded by position; each primitive a material of its own, so a
+    /// border between primitives is kept like a material border; a wedge per distinct file
+    /// vertex, Wedges::source naming it. Throws InputError when no triangle is left.
+    Mesh mesh(size_t k, FilterReport* report = nullptr) const;
+
+    /// Puts `level` (a level of mesh(k): its wedges keep their sources) in the place of mesh k's
+    /// triangle primitives. A primitive none of whose triangles remain is left out. Throws
+    /// InputError when `level` is not a level of mesh(k).
+    void set_level(size_t k, const Mesh& level);
+
+    /// Writes the asset: a .gltf with NAME.bin and its external images copied beside it, or a
+    /// .glb with its buffer and images embedded; atomically, the main file last. Accessors and
+    /// buffer views nothing refers to any more are left out (unless an extension lodlab does
+    /// not know might refer to them). Returns warnings; throws InputError.
+    std::vector<std::string> write(const std::string& path) const;
+
+private:
+    struct Impl;
+    explicit GltfScene(std::unique_ptr<Impl> impl);
+    std::unique_ptr<Impl> impl_;
+};
+
+} // namespace lod

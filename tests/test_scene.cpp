@@ -1,0 +1,425 @@
+// glTF scenes kept whole (lodlab/scene.h; docs/formats.md, "Scenes kept whole"): lodlab
+// simplify from glTF to glTF keeps the nodes, instancing, skins, animations, morph targets,
+// cameras, lights, points and every vertex attribute, byte for byte, and only the triangle
+// primitives' indices and vertex sets change. The scene is built here, so that it holds every
+// kind of object the writer has to carry through.
+#include "lodlab/io.h"
+#include "lodlab/scene.h"
+#include "test_util.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+using namespace lod;
+using namespace lodtest;
+using nlohmann::json;
+
+namespace {
+
+std::string slurp(const std::string& path) {
+    std::ifstream f(path, std::ios::binary);
+    std::stringstream ss;
+    ss << f.rdbuf();
+    return ss.str();
+}
+
+// A .glb's JSON and binary chunk.
+struct Glb {
+    json doc;
+    std::string bin;
+};
+
+Glb read_glb(const std::string& path) {
+    std::string b = slurp(path);
+    Glb g;
+    if (b.size() < 20 || b.compare(0, 4, "glTF") != 0) return g;
+    uint32_t length = 0, bin_length = 0;
+    std::memcpy(&length, b.data() + 12, 4);
+    g.doc = json::parse(b.substr(20, length));
+    if (b.size() >= 20 + length + 8) {
+        std::memcpy(&bin_length, b.data() + 20 + length, 4);
+        g.bin = b.substr(20 + length + 8, bin_length);
+    }
+    return g;
+}
+
+void write_glb(const std::string& path, const json& doc, const std::string& bin) {
+    std::string text = doc.dump();
+    while (text.size() % 4)
+        text.push_back(' ');
+    std::string out = "glTF";
+    auto u32 = [&](uint32_t x) { out.append(reinterpret_cast<const char*>(&x), 4); };
+    u32(2);
+    u32(uint32_t(12 + 8 + text.size() + 8 + bin.size()));
+    u32(uint32_t(text.size()));
+    out += "JSON" + text;
+    u32(uint32_t(bin.size()));
+    out.append("BIN\0", 4);
+    out += bin;
+    std::ofstream(path, std::ios::binary) << out;
+}
+
+size_t element_size(const json& a) {
+    static const std::map<std::string, size_t> n = {{"SCALAR", 1}, {"VEC2", 2}, {"VEC3", 3}, {"VEC4", 4}, {"MAT4", 16}};
+    int ct = a["componentType"].get<int>();
+    size_t c = ct == 5126 || ct == 5125 ? 4 : ct == 5123 || ct == 5122 ? 2 : 1;
+    return c * n.at(a["type"].get<std::string>());
+}
+
+// Element i of accessor `index` as its bytes (a plain accessor on a view of the binary chunk).
+std::string element(const Glb& g, size_t index, size_t i) {
+    const json& a = g.doc["accessors"][index];
+    const json& v = g.doc["bufferViews"][a["bufferView"].get<size_t>()];
+    size_t e = element_size(a);
+    size_t stride = v.value("byteStride", e);
+    size_t at = v.value("byteOffset", size_t(0)) + a.value("byteOffset", size_t(0)) + i * stride;
+    return g.bin.substr(at, e);
+}
+
+uint32_t index_at(const Glb& g, size_t accessor, size_t i) {
+    std::string b = element(g, accessor, i);
+    if (b.size() == 2) {
+        uint16_t x;
+        std::memcpy(&x, b.data(), 2);
+        return x;
+    }
+    if (b.size() == 1) return uint8_t(b[0]);
+    uint32_t x;
+    std::memcpy(&x, b.data(), 4);
+    return x;
+}
+
+// Every vertex of a primitive as the bytes of all its attributes and morph targets, in name order.
+std::vector<std::string> vertex_records(const Glb& g, const json& prim) {
+    std::vector<size_t> accessors;
+    for (auto& item : prim["attributes"].items())
+        accessors.push_back(item.value().get<size_t>());
+    if (prim.contains("targets"))
+        for (const json& t : prim["targets"])
+            for (auto& item : t.items())
+                accessors.push_back(item.value().get<size_t>());
+    size_t n = g.doc["accessors"][prim["attributes"]["POSITION"].get<size_t>()]["count"].get<size_t>();
+    std::vector<std::string> out(n);
+    for (size_t i = 0; i < n; ++i)
+        for (size_t a : accessors)
+            out[i] += element(g, a, i);
+    return out;
+}
+
+struct BinWriter {
+    std::string bin;
+    json views = json::array(), accessors = json::array();
+    template <class T>
+    size_t add(const std::vector<T>& data, int component, const char* type, size_t count, int target = 0,
+               bool minmax = false, bool normalized = false) {
+        while (bin.size() % 4)
+            bin.push_back('\0');
+        json v = {{"buffer", 0}, {"byteOffset", bin.size()}, {"byteLength", data.size() * sizeof(T)}};
+        if (target) v["target"] = target;
+        bin.append(reinterpret_cast<const char*>(data.data()), data.size() * sizeof(T));
+        views.push_back(v);
+        json a = {{"bufferView", views.size() - 1}, {"componentType", component}, {"type", type}, {"count", count}};
+        if (normalized) a["normalized"] = true;
+        if (minmax) {
+            size_t k = data.size() / count;
+            std::vector<double> lo(k, INFINITY), hi(k, -INFINITY);
+            for (size_t i = 0; i < count; ++i)
+                for (size_t c = 0; c < k; ++c) {
+                    lo[c] = std::min(lo[c], double(data[i * k + c]));
+                    hi[c] = std::max(hi[c], double(data[i * k + c]));
+                }
+            a["min"] = lo;
+            a["max"] = hi;
+        }
+        accessors.push_back(a);
+        return accessors.size() - 1;
+    }
+};
+
+// A skinned, animated, morphing sheet drawn twice (two nodes, one mesh), its two halves two
+// primitives with materials of their own on vertex arrays of their own (the middle column in
+// both), every attribute glTF has plus a custom one; beside it a camera with a light, and a
+// point cloud that is no triangle primitive.
+void write_scene(const std::string& path) {
+    const int n = 16; // quads per side
+    BinWriter w;
+    json prims = json::array();
+    for (int half = 0; half < 2; ++half) {
+        const int c0 = half * n / 2, c1 = c0 + n / 2; // columns of this half
+        const int cols = c1 - c0 + 1, rows = n + 1;
+        std::vector<float> pos, nrm, uv0, uv1, tan, wgt, temp, delta;
+        std::vector<uint8_t> joints;
+        for (int r = 0; r < rows; ++r)
+            for (int c = c0; c <= c1; ++c) {
+                float x = float(c) / n, y = float(r) / n;
+                float z = 0.05f * std::sin(6.0f * x) * std::cos(5.0f * y);
+                pos.insert(pos.end(), {x, y, z});
+                nrm.insert(nrm.end(), {0.0f, 0.0f, 1.0f});
+                uv0.insert(uv0.end(), {x, 1.0f - y});
+                uv1.insert(uv1.end(), {0.5f * x + 0.25f * float(half), y});
+                tan.insert(tan.end(), {1.0f, 0.0f, 0.0f, half ? -1.0f : 1.0f});
+                joints.insert(joints.end(), {0, 1, 0, 0});
+                wgt.insert(wgt.end(), {0.9f - 0.8f * y, 0.1f + 0.8f * y, 0.0f, 0.0f});
+                temp.push_back(20.0f + float(r * 3 + c));
+                delta.insert(delta.end(), {0.0f, 0.0f, 0.1f * x * y});
+            }
+        std::vector<uint16_t> idx;
+        for (int r = 0; r < n; ++r)
+            for (int c = 0; c + 1 < cols; ++c) {
+                uint16_t a = uint16_t(r * cols + c), b = uint16_t(a + 1), d = uint16_t(a + cols), e = uint16_t(d + 1);
+                idx.insert(idx.end(), {a, b, e, a, e, d});
+            }
+        size_t count = pos.size() / 3;
+        json attributes = {
+            {"POSITION", w.add(pos, 5126, "VEC3", count, 34962, true)},
+            {"NORMAL", w.add(nrm, 5126, "VEC3", count, 34962)},
+            {"TEXCOORD_0", w.add(uv0, 5126, "VEC2", count, 34962)},
+            {"TEXCOORD_1", w.add(uv1, 5126, "VEC2", count, 34962)},
+            {"TANGENT", w.add(tan, 5126, "VEC4", count, 34962)},
+            {"JOINTS_0", w.add(joints, 5121, "VEC4", count, 34962)},
+            {"WEIGHTS_0", w.add(wgt, 5126, "VEC4", count, 34962)},
+            {"_TEMPERATURE", w.add(temp, 5126, "SCALAR", count, 34962)},
+        };
+        json targets = json::array({{{"POSITION", w.add(delta, 5126, "VEC3", count, 34962, true)}}});
+        prims.push_back({{"attributes", attributes},
+                         {"indices", w.add(idx, 5123, "SCALAR", idx.size(), 34963)},
+                         {"material", half},
+                         {"targets", targets}});
+    }
+    std::vector<float> cloud = {0, 0, 1, 1, 0, 1, 0, 1, 1};
+    json points = {{"attributes", {{"POSITION", w.add(cloud, 5126, "VEC3", 3, 34962, true)}}}, {"mode", 0}};
+    std::vector<float> ibm = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0,  0, 1,
+                              1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, -1, 0, 1};
+    size_t ibm_acc = w.add(ibm, 5126, "MAT4", 2);
+    std::vector<float> times = {0, 1}, turns = {0, 0, 0, 1, 0, 0, 0.3826834f, 0.9238795f};
+    size_t t_acc = w.add(times, 5126, "SCALAR", 2, 0, true);
+    size_t q_acc = w.add(turns, 5126, "VEC4", 2);
+    std::vector<float> morph_w = {0, 1};
+    size_t w_acc = w.add(morph_w, 5126, "SCALAR", 2);
+    json doc = {
+        {"asset", {{"version", "2.0"}, {"generator", "lodlab tests"}, {"extras", {{"kept", true}}}}},
+        {"extensionsUsed", {"KHR_lights_punctual"}},
+        {"extensions",
+         {{"KHR_lights_punctual", {{"lights", {{{"type", "directional"}, {"color", {1.0, 0.9, 0.8}}}}}}}}},
+        {"scene", 0},
+        {"scenes", {{{"nodes", {0, 5, 6}}}}},
+        {"nodes",
+         {{{"name", "armature"}, {"children", {1, 2, 3, 4}}},
+          {{"name", "sheet"}, {"mesh", 0}, {"skin", 0}},
+          {{"name", "sheet again"}, {"mesh", 0}, {"skin", 0}},
+          {{"name", "root bone"}, {"children", {7}}},
+          {{"name", "camera"},
+           {"camera", 0},
+           {"translation", {0.5, 0.5, 3}},
+           {"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}},
+          {{"name", "cloud"}, {"mesh", 1}},
+          {{"name", "empty"}, {"extras", {{"note", "a node with nothing"}}}},
+          {{"name", "tip bone"}, {"translation", {0, 1, 0}}}}},
+        {"skins", {{{"joints", {3, 7}}, {"inverseBindMatrices", ibm_acc}, {"skeleton", 3}}}},
+        {"animations",
+         {{{"name", "bend"},
+           {"samplers", {{{"input", t_acc}, {"output", q_acc}}, {{"input", t_acc}, {"output", w_acc}}}},
+           {"channels",
+            {{{"sampler", 0}, {"target", {{"node", 7}, {"path", "rotation"}}}},
+             {{"sampler", 1}, {"target", {{"node", 1}, {"path", "weights"}}}}}}}}},
+        {"cameras", {{{"type", "perspective"}, {"perspective", {{"yfov", 0.8}, {"znear", 0.01}}}}}},
+        {"materials",
+         {{{"name", "left"}, {"pbrMetallicRoughness", {{"baseColorFactor", {0.8, 0.2, 0.2, 1.0}}}}},
+          {{"name", "right"}, {"pbrMetallicRoughness", {{"baseColorFactor", {0.2, 0.2, 0.8, 1.0}}}}}}},
+        {"meshes",
+         {{{"name", "sheet"}, {"primitives", prims}, {"weights", {0.0}}},
+          {{"name", "cloud"}, {"primitives", {points}}}}},
+        {"accessors", w.accessors},
+        {"bufferViews", w.views},
+        {"buffers", {{{"byteLength", w.bin.size()}}}},
+    };
+    write_glb(path, doc, w.bin);
+}
+
+json run_json(const std::string& command) {
+    auto r = run(command);
+    EXPECT_EQ(r.exit_code, 0) << command << ": " << r.err;
+    return r.exit_code == 0 ? json::parse(r.out) : json();
+}
+
+} // namespace
+
+// Simplified from glTF to glTF, the scene is the same scene: every object but the sheet's
+// primitives comes out as it went in, the points untouched; each primitive keeps every
+// attribute and its morph target, and each of its vertices is one of the file's own, byte for
+// byte (skin weights, tangents, the custom attribute), on fewer triangles.
+TEST(Scene, SimplifyKeepsNodesSkinsAnimationsAndEveryAttribute) {
+    std::string dir = temp_dir();
+    write_scene(dir + "/scene.glb");
+    json j = run_json(lodlab() + " simplify " + dir + "/scene.glb -o " + dir + "/out.glb --percent 75 --json");
+    ASSERT_FALSE(j.is_null());
+    EXPECT_EQ(j["scene"], "kept");
+    EXPECT_EQ(j["meshes"], 1);
+    EXPECT_EQ(j["input_faces"], 2 * 16 * 16);
+    EXPECT_LT(j["output_faces"].get<int>(), 2 * 16 * 16 / 2);
+    Glb in = read_glb(dir + "/scene.glb"), out = read_glb(dir + "/out.glb");
+    ASSERT_FALSE(out.doc.is_null());
+    for (const char* key :
+         {"asset", "extensionsUsed", "extensions", "scene", "scenes", "nodes", "cameras", "materials"})
+        EXPECT_EQ(out.doc[key], in.doc[key]) << key;
+    EXPECT_EQ(out.doc["skins"][0]["joints"], in.doc["skins"][0]["joints"]);
+    EXPECT_EQ(out.doc["animations"][0]["channels"], in.doc["animations"][0]["channels"]);
+    EXPECT_EQ(out.doc["meshes"][0]["weights"], in.doc["meshes"][0]["weights"]);
+    // the accessors of the skin and the animation carry the same data
+    auto same_data = [&](size_t a, size_t b) {
+        const json& x = in.doc["accessors"][a];
+        const json& y = out.doc["accessors"][b];
+        ASSERT_EQ(x["count"], y["count"]);
+        for (size_t i = 0; i < x["count"].get<size_t>(); ++i)
+            EXPECT_EQ(element(in, a, i), element(out, b, i));
+    };
+    same_data(in.doc["skins"][0]["inverseBindMatrices"].get<size_t>(),
+              out.doc["skins"][0]["inverseBindMatrices"].get<size_t>());
+    for (size_t s = 0; s < 2; ++s)
+        for (const char* k : {"input", "output"})
+            same_data(in.doc["animations"][0]["samplers"][s][k].get<size_t>(),
+                      out.doc["animations"][0]["samplers"][s][k].get<size_t>());
+    // the points pass through
+    const json& pin = in.doc["meshes"][1]["primitives"][0];
+    const json& pout = out.doc["meshes"][1]["primitives"][0];
+    EXPECT_EQ(pout["mode"], 0);
+    same_data(pin["attributes"]["POSITION"].get<size_t>(), pout["attributes"]["POSITION"].get<size_t>());
+
+    ASSERT_EQ(out.doc["meshes"][0]["primitives"].size(), 2u);
+    size_t triangles = 0;
+    for (size_t p = 0; p < 2; ++p) {
+        const json& a = in.doc["meshes"][0]["primitives"][p];
+        const json& b = out.doc["meshes"][0]["primitives"][p];
+        EXPECT_EQ(b["material"], a["material"]);
+        std::set<std::string> names_in, names_out;
+        for (auto& item : a["attributes"].items())
+            names_in.insert(item.key());
+        for (auto& item : b["attributes"].items())
+            names_out.insert(item.key());
+        EXPECT_EQ(names_out, names_in);
+        ASSERT_EQ(b["targets"].size(), 1u);
+        std::vector<std::string> rin = vertex_records(in, a), rout = vertex_records(out, b);
+        std::set<std::string> own(rin.begin(), rin.end());
+        EXPECT_LT(rout.size(), rin.size());
+        for (size_t v = 0; v < rout.size(); ++v)
+            EXPECT_TRUE(own.count(rout[v])) << "vertex " << v << " of primitive " << p << " is not one of the file's";
+        std::set<std::string> distinct(rout.begin(), rout.end());
+        EXPECT_EQ(distinct.size(), rout.size()) << "a vertex written twice";
+        size_t ia = b["indices"].get<size_t>();
+        size_t count = out.doc["accessors"][ia]["count"].get<size_t>();
+        std::vector<char> used(rout.size(), 0);
+        for (size_t i = 0; i < count; ++i) {
+            uint32_t x = index_at(out, ia, i);
+            ASSERT_LT(x, rout.size());
+            used[x] = 1;
+        }
+        EXPECT_EQ(std::count(used.begin(), used.end(), 1), long(rout.size())) << "an unused vertex written";
+        triangles += count / 3;
+    }
+    EXPECT_EQ(triangles, j["output_faces"].get<size_t>());
+    // nothing of the input's primitives is left behind in the file
+    EXPECT_LT(out.bin.size(), in.bin.size());
+
+    // the library reads it back as the same kind of scene
+    std::vector<std::string> warnings;
+    GltfScene back = GltfScene::read(dir + "/out.glb", &warnings);
+    EXPECT_EQ(back.mesh_count(), 2u);
+    EXPECT_EQ(back.instance_count(0), 2u);
+    EXPECT_FALSE(back.has_triangles(1));
+    EXPECT_EQ(back.triangle_count(0), triangles);
+}
+
+// QEM places vertices anew: the positions are written as floats, every other attribute is the
+// source vertex's. --flatten gives the one mesh in world space as before; --faces shares the
+// target among the meshes by their triangles.
+TEST(Scene, QemFlattenAndFaces) {
+    std::string dir = temp_dir();
+    write_scene(dir + "/scene.glb");
+    json q =
+        run_json(lodlab() + " simplify " + dir + "/scene.glb -o " + dir + "/qem.glb --method qem --percent 60 --json");
+    ASSERT_FALSE(q.is_null());
+    Glb in = read_glb(dir + "/scene.glb"), out = read_glb(dir + "/qem.glb");
+    const json& b = out.doc["meshes"][0]["primitives"][0];
+    EXPECT_EQ(out.doc["accessors"][b["attributes"]["POSITION"].get<size_t>()]["componentType"], 5126);
+    std::set<std::string> weights;
+    const json& a = in.doc["meshes"][0]["primitives"][0];
+    for (size_t i = 0; i < in.doc["accessors"][a["attributes"]["WEIGHTS_0"].get<size_t>()]["count"].get<size_t>(); ++i)
+        weights.insert(element(in, a["attributes"]["WEIGHTS_0"].get<size_t>(), i));
+    size_t wa = b["attributes"]["WEIGHTS_0"].get<size_t>();
+    for (size_t i = 0; i < out.doc["accessors"][wa]["count"].get<size_t>(); ++i)
+        EXPECT_TRUE(weights.count(element(out, wa, i))) << "skin weight " << i << " invented";
+
+    json f = run_json(lodlab() + " simplify " + dir + "/scene.glb -o " + dir + "/flat.glb --flatten --json");
+    ASSERT_FALSE(f.is_null());
+    EXPECT_FALSE(f.contains("scene"));
+    Glb flat = read_glb(dir + "/flat.glb");
+    EXPECT_FALSE(flat.doc.contains("skins"));
+    EXPECT_EQ(flat.doc["meshes"].size(), 1u);
+
+    json n = run_json(lodlab() + " simplify " + dir + "/scene.glb -o " + dir + "/faces.gltf --faces 100 --json");
+    ASSERT_FALSE(n.is_null());
+    EXPECT_LE(n["output_faces"].get<int>(), 104);
+    EXPECT_GE(n["output_faces"].get<int>(), 90);
+    EXPECT_TRUE(file_exists(dir + "/faces.bin"));
+    json g = json::parse(slurp(dir + "/faces.gltf"));
+    EXPECT_EQ(g["buffers"][0]["uri"], "faces.bin");
+    EXPECT_EQ(g["nodes"], in.doc["nodes"]);
+}
+
+// The real clients see the same scene in the output as in the input: the Khronos validator no
+// new error or warning, three.js's GLTFLoader (headless chromium) the same meshes, skinned and
+// morphed meshes (three.js makes one per node and primitive: 2 x 2), materials, objects,
+// animations and cameras, on fewer triangles.
+TEST(SceneClients, ValidatorAndThreeSeeTheSameScene) {
+    const std::string npm = LODLAB_NPM_DIR;
+    for (const char* package : {"gltf-validator", "three", "puppeteer-core"})
+        ASSERT_TRUE(file_exists(npm + "/node_modules/" + package + "/package.json"))
+            << package << " is not installed in " << npm
+            << " (scripts/bootstrap.sh test installs it from npm; was the npm registry reachable?)";
+    std::string dir = temp_dir();
+    write_scene(dir + "/scene.glb");
+    json half = run_json(lodlab() + " simplify " + dir + "/scene.glb -o " + dir + "/half.glb --percent 50 --json");
+    json qem = run_json(lodlab() + " simplify " + dir + "/scene.glb -o " + dir + "/qem.gltf --method qem --json");
+    ASSERT_FALSE(half.is_null() || qem.is_null());
+    const std::vector<std::string> files = {dir + "/scene.glb", dir + "/half.glb", dir + "/qem.gltf"};
+    std::string list;
+    for (const std::string& f : files)
+        list += " " + f;
+    const std::string node = "NODE_PATH=" + npm + "/node_modules node " + std::string(LODLAB_SCRIPTS);
+    auto lines = [&](const std::string& command) {
+        auto r = run(command);
+        EXPECT_EQ(r.exit_code, 0) << command << ": " << r.err;
+        std::vector<json> out;
+        std::istringstream in(r.out);
+        std::string line;
+        while (std::getline(in, line))
+            out.push_back(json::parse(line));
+        EXPECT_EQ(out.size(), files.size()) << r.out << r.err;
+        return out;
+    };
+    std::vector<json> v = lines(node + "/validate-gltf.js" + list);
+    ASSERT_EQ(v.size(), files.size());
+    EXPECT_EQ(v[0]["errors"], 0) << v[0].dump();
+    for (size_t k = 1; k < files.size(); ++k) {
+        EXPECT_EQ(v[k]["errors"], 0) << v[k].dump();
+        EXPECT_LE(v[k]["warnings"].get<int>(), v[0]["warnings"].get<int>()) << v[k].dump();
+    }
+    std::vector<json> t = lines(node + "/browser-load.js three" + list);
+    ASSERT_EQ(t.size(), files.size());
+    EXPECT_FALSE(t[0].contains("error")) << t[0].dump();
+    EXPECT_EQ(t[0]["skinned"], 4) << t[0].dump();
+    EXPECT_EQ(t[0]["morphed"], 4) << t[0].dump();
+    for (size_t k = 1; k < files.size(); ++k) {
+        EXPECT_FALSE(t[k].contains("error")) << t[k].dump();
+        for (const char* key : {"meshes", "skinned", "morphed", "materials", "objects", "animations", "cameras"})
+            EXPECT_EQ(t[k][key], t[0][key]) << key << ": " << t[k].dump();
+        EXPECT_LT(t[k]["triangles"].get<double>(), t[0]["triangles"].get<double>()) << t[k].dump();
+        EXPECT_GT(t[k]["covered"].get<double>(), 0.5 * t[0]["covered"].get<double>()) << t[k].dump();
+    }
+}
