@@ -5,6 +5,7 @@
 // version-mismatched .lodseq files are made here from a real one.
 #include "lodlab/io.h"
 #include "lodlab/lodseq.h"
+#include "lodlab/scene.h"
 #include "lodlab/sequence.h"
 #include "test_util.h"
 
@@ -135,6 +136,20 @@ TEST_P(BadInput, EveryCommandAnswersCleanly) {
             EXPECT_EQ(s.code, 0) << s.err;
         }
         std::remove((dir + "/out.obj").c_str());
+
+        // from glTF to glTF the scene is kept (lodlab/scene.h): its own reader and writer
+        std::string ext = file.substr(file.find_last_of('.') + 1);
+        if (ext == "gltf" || ext == "glb") {
+            Outcome g = attempt(lodlab() + " simplify " + file + " --percent 50 -o " + dir + "/out.glb", dir);
+            check(g, file, "simplify, scene kept", "out.glb");
+            if (g.code == 0) {
+                EXPECT_NO_THROW(GltfScene::read(dir + "/out.glb"));
+            }
+            if (must_work) {
+                EXPECT_EQ(g.code, 0) << g.err;
+            }
+            std::remove((dir + "/out.glb").c_str());
+        }
 
         Outcome b = attempt(lodlab() + " build " + file + " --methods dclod,qem -o " + dir + "/out.lodseq", dir);
         check(b, file, "build", "out.lodseq");

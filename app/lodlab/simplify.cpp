@@ -62,11 +62,10 @@ int run_simplify_scene(const SimplifyArgs& a, const MethodDescriptor& method, do
     for (size_t k = 0; k < scene.mesh_count(); ++k) {
         if (!scene.has_triangles(k) || scene.instance_count(k) == 0) continue;
         FilterReport report;
-        Mesh mesh;
-        try {
-            mesh = scene.mesh(k, &report);
-        } catch (const InputError& e) {
-            std::fprintf(stderr, "%s: warning: %s; the mesh is written as it was\n", a.input.c_str(), e.what());
+        Mesh mesh = scene.mesh(k, &report);
+        if (mesh.triangle_count() == 0) {
+            std::fprintf(stderr, "%s: warning: %s has no valid triangle; it is written as it was\n", a.input.c_str(),
+                         scene.mesh_name(k).c_str());
             continue;
         }
         for (const std::string& w : report.warnings)

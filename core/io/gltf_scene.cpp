@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstring>
 #include <map>
@@ -270,7 +271,11 @@ Mesh GltfScene::mesh(size_t k, FilterReport* report) const {
     FilterOptions options;
     options.keep_double_sided = true;
     options.keep_attributes = true;
-    return filter_mesh(raw, s.path + " (" + mesh_name(k) + ")", report, options);
+    try {
+        return filter_mesh(raw, s.path + " (" + mesh_name(k) + ")", report, options);
+    } catch (const InputError&) {
+        return Mesh{}; // no valid triangle left: the file's mesh stays as it is
+    }
 }
 
 void GltfScene::set_level(size_t k, const Mesh& level) {
@@ -499,10 +504,25 @@ std::vector<std::string> GltfScene::write(const std::string& path) const {
     // external images: embedded in a .glb, copied beside a .gltf
     if (doc.contains("images") && doc["images"].is_array()) {
         detail::TextureNames names;
-        for (json& img : doc["images"]) {
+        for (size_t i = 0; i < doc["images"].size(); ++i) {
+            json& img = doc["images"][i];
             if (!img.contains("uri") || !img["uri"].is_string()) continue;
             std::string uri = img["uri"].get<std::string>();
-            if (uri.compare(0, 5, "data:") == 0) continue;
+            if (uri.compare(0, 5, "data:") == 0) {
+                // a data URI stays in a .gltf; a .glb holds the image in its buffer instead
+                size_t semi = uri.find(';');
+                const std::vector<unsigned char>& bytes =
+                    i < model.images.size() ? model.images[i].image : std::vector<unsigned char>();
+                if (glb && semi != std::string::npos && semi > 5 && !bytes.empty()) {
+                    align();
+                    views.push_back({{"buffer", 0}, {"byteOffset", blob.size()}, {"byteLength", bytes.size()}});
+                    blob.append(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+                    img.erase("uri");
+                    img["bufferView"] = views.size() - 1;
+                    img["mimeType"] = uri.substr(5, semi - 5);
+                }
+                continue;
+            }
             std::string source = in_dir + uri;
             if (!detail::is_regular_file(source)) source = in_dir + percent_decoded(uri);
             if (!detail::is_regular_file(source)) {

@@ -49,7 +49,8 @@ public:
     /// Mesh k's triangle primitives as one surface for the engine, in the mesh's own space,
     /// through filter_mesh: welded by position; each primitive a material of its own, so a
     /// border between primitives is kept like a material border; a wedge per distinct file
-    /// vertex, Wedges::source naming it. Throws InputError when no triangle is left.
+    /// vertex, Wedges::source naming it. A mesh without a valid triangle (all degenerate) comes
+    /// back empty. Throws InputError for a malformed file.
     Mesh mesh(size_t k, FilterReport* report = nullptr) const;
 
     /// Puts `level` (a level of mesh(k): its wedges keep their sources) in the place of mesh k's
