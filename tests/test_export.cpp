@@ -18,13 +18,6 @@ using namespace lodtest;
 
 namespace {
 
-std::string slurp(const std::string& path) {
-    std::ifstream f(path, std::ios::binary);
-    std::stringstream ss;
-    ss << f.rdbuf();
-    return ss.str();
-}
-
 // The JSON chunk of a .glb.
 nlohmann::json glb_json(const std::string& path) {
     std::string b = slurp(path);

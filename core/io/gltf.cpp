@@ -530,6 +530,25 @@ nlohmann::json add_primitives(const Mesh& mesh, const nlohmann::json& attributes
 
 } // namespace
 
+std::string glb_container(std::string json, const std::string& bin, bool bin_chunk) {
+    while (json.size() % 4)
+        json.push_back(' ');
+    std::string out;
+    auto u32 = [&](uint32_t x) { out.append(reinterpret_cast<const char*>(&x), 4); };
+    out += "glTF";
+    u32(2);
+    u32(uint32_t(12 + 8 + json.size() + (bin_chunk ? 8 + bin.size() : 0)));
+    u32(uint32_t(json.size()));
+    out += "JSON";
+    out += json;
+    if (bin_chunk) {
+        u32(uint32_t(bin.size()));
+        out.append("BIN\0", 4);
+        out += bin;
+    }
+    return out;
+}
+
 std::vector<OutputFile> encode_gltf(const Mesh& mesh, const std::string& path) {
     return encode_gltf_lods({&mesh}, false, {}, path);
 }
@@ -668,20 +687,7 @@ std::vector<OutputFile> encode_gltf_lods(const std::vector<const Mesh*>& levels,
         files.push_back({path, json + "\n", ""});
         return files;
     }
-    while (json.size() % 4)
-        json.push_back(' ');
-    std::string out;
-    auto u32 = [&](uint32_t x) { out.append(reinterpret_cast<const char*>(&x), 4); };
-    out += "glTF";
-    u32(2);
-    u32(uint32_t(12 + 8 + json.size() + 8 + blob.bytes.size()));
-    u32(uint32_t(json.size()));
-    out += "JSON";
-    out += json;
-    u32(uint32_t(blob.bytes.size()));
-    out.append("BIN\0", 4);
-    out += blob.bytes;
-    files.push_back({path, std::move(out), ""});
+    files.push_back({path, glb_container(std::move(json), blob.bytes, true), ""});
     return files;
 }
 

@@ -216,6 +216,10 @@ void load_gltf_model(const std::string& bytes, const std::string& name, const Re
 /// accessor without a buffer view may describe.
 size_t gltf_data_size(const tinygltf::Model& model, size_t file_size);
 
+/// A .glb file: the JSON chunk (padded with spaces) and, when `bin_chunk`, the binary chunk
+/// `bin` (already padded to 4 bytes).
+std::string glb_container(std::string json, const std::string& bin, bool bin_chunk);
+
 /// Gathers triangle primitives into a RawMesh: positions (transformed by a node's matrix, or as
 /// they are), NORMAL, TEXCOORD_0 and COLOR_0 per vertex, TRIANGLE_STRIP and TRIANGLE_FAN
 /// triangulated (alternate strip triangles flipped), one material per primitive.

@@ -580,22 +580,7 @@ std::vector<std::string> GltfScene::write(const std::string& path) const {
     if (!glb) {
         files.push_back({path, text + "\n", ""});
     } else {
-        while (text.size() % 4)
-            text.push_back(' ');
-        std::string out;
-        auto u32 = [&](uint32_t x) { out.append(reinterpret_cast<const char*>(&x), 4); };
-        out += "glTF";
-        u32(2);
-        u32(uint32_t(12 + 8 + text.size() + (blob.empty() ? 0 : 8 + blob.size())));
-        u32(uint32_t(text.size()));
-        out += "JSON";
-        out += text;
-        if (!blob.empty()) {
-            u32(uint32_t(blob.size()));
-            out.append("BIN\0", 4);
-            out += blob;
-        }
-        files.push_back({path, std::move(out), ""});
+        files.push_back({path, detail::glb_container(std::move(text), blob, !blob.empty()), ""});
     }
     detail::write_output_files(files, &warnings);
     return warnings;
