@@ -365,6 +365,51 @@ TEST(Scene, QemFlattenAndFaces) {
     EXPECT_EQ(g["nodes"], in.doc["nodes"]);
 }
 
+// lodlab export on a kept scene: a chain per mesh, MSFT_lod on every node that draws it, each
+// level node drawing its level with the node's skin; the scene otherwise as it came in.
+TEST(Scene, ExportWritesAChainOnEveryNodeThatDrawsTheMesh) {
+    std::string dir = temp_dir();
+    write_scene(dir + "/scene.glb");
+    json j = run_json(lodlab() + " export " + dir + "/scene.glb -o " + dir + "/chain.glb --levels 100,50,20 --json");
+    ASSERT_FALSE(j.is_null());
+    EXPECT_EQ(j["scene"], "kept");
+    ASSERT_EQ(j["meshes"].size(), 1u);
+    const json& levels = j["meshes"][0]["levels"];
+    ASSERT_EQ(levels.size(), 3u);
+    EXPECT_EQ(j["meshes"][0]["instances"], 2);
+    Glb in = read_glb(dir + "/scene.glb"), out = read_glb(dir + "/chain.glb");
+    ASSERT_FALSE(out.doc.is_null());
+    EXPECT_EQ(out.doc["extensionsUsed"], json::array({"KHR_lights_punctual", "MSFT_lod"}));
+    for (const char* key : {"scene", "scenes", "cameras", "materials", "skins", "animations"})
+        EXPECT_EQ(out.doc[key].size(), in.doc[key].size()) << key;
+    EXPECT_EQ(out.doc["scenes"], in.doc["scenes"]) << "the level nodes are in no scene";
+    ASSERT_EQ(out.doc["meshes"].size(), 4u) << "the sheet, the points, two coarser sheets";
+    ASSERT_EQ(out.doc["nodes"].size(), in.doc["nodes"].size() + 4);
+    for (size_t n : {1, 2}) {
+        const json& node = out.doc["nodes"][n];
+        EXPECT_EQ(node["mesh"], 0);
+        const json& ids = node["extensions"]["MSFT_lod"]["ids"];
+        ASSERT_EQ(ids.size(), 2u);
+        const json& hints = node["extras"]["MSFT_screencoverage"];
+        ASSERT_EQ(hints.size(), 3u);
+        for (size_t k = 0; k < 2; ++k) {
+            const json& lod = out.doc["nodes"][ids[k].get<size_t>()];
+            EXPECT_EQ(lod["mesh"], 2 + k);
+            EXPECT_EQ(lod["skin"], 0);
+            EXPECT_LT(hints[k + 1].get<double>(), hints[k].get<double>());
+            size_t faces = 0;
+            for (const json& p : out.doc["meshes"][2 + k]["primitives"])
+                faces += out.doc["accessors"][p["indices"].get<size_t>()]["count"].get<size_t>() / 3;
+            EXPECT_EQ(faces, levels[k + 1]["faces"].get<size_t>());
+            EXPECT_EQ(out.doc["meshes"][2 + k]["weights"], in.doc["meshes"][0]["weights"]);
+        }
+    }
+    // the finest level is the file's own mesh, its vertices as they were
+    const json& a = in.doc["meshes"][0]["primitives"][0];
+    const json& b = out.doc["meshes"][0]["primitives"][0];
+    EXPECT_EQ(vertex_records(out, b), vertex_records(in, a));
+}
+
 // The real clients see the same scene in the output as in the input: the Khronos validator no
 // new error or warning, three.js's GLTFLoader (headless chromium) the same meshes, skinned and
 // morphed meshes (three.js makes one per node and primitive: 2 x 2), materials, objects,
@@ -415,4 +460,19 @@ TEST(SceneClients, ValidatorAndThreeSeeTheSameScene) {
         EXPECT_LT(t[k]["triangles"].get<double>(), t[0]["triangles"].get<double>()) << t[k].dump();
         EXPECT_GT(t[k]["covered"].get<double>(), 0.5 * t[0]["covered"].get<double>()) << t[k].dump();
     }
+    // Babylon.js (MSFT_lod) loads every level of both instances' chains
+    json chain =
+        run_json(lodlab() + " export " + dir + "/scene.glb -o " + dir + "/chain.glb --levels 100,40,10 --json");
+    ASSERT_FALSE(chain.is_null());
+    auto cv = run(node + "/validate-gltf.js " + dir + "/chain.glb");
+    ASSERT_EQ(cv.exit_code, 0) << cv.err;
+    json checked = json::parse(cv.out.substr(0, cv.out.find('\n')));
+    EXPECT_EQ(checked["errors"], 0) << checked.dump();
+    EXPECT_LE(checked["warnings"].get<int>(), v[0]["warnings"].get<int>()) << checked.dump();
+    auto b = run(node + "/browser-load.js babylon " + dir + "/chain.glb");
+    ASSERT_EQ(b.exit_code, 0) << b.err;
+    json loaded = json::parse(b.out.substr(0, b.out.find('\n')));
+    EXPECT_FALSE(loaded.contains("error")) << loaded.dump();
+    EXPECT_EQ(loaded["lod_nodes"], 2) << loaded.dump();
+    EXPECT_EQ(loaded["lods_loaded"], json::array({0, 1, 2})) << loaded.dump();
 }

@@ -5,6 +5,7 @@
 #include "commands.h"
 #include "lodlab/io.h"
 #include "lodlab/level_error.h"
+#include "lodlab/scene.h"
 #include "lodlab/sequence.h"
 #include "lodlab/simplify.h"
 
@@ -33,6 +34,7 @@ struct ExportArgs {
     AttributeArgs attributes;
     InputArgs input_args;
     bool split = false;
+    bool flatten = false;
     double pixel_error = 1.0;
     std::string screen = "1920x1080";
     bool json = false;
@@ -72,66 +74,56 @@ std::string level_path(const std::string& path, size_t k) {
     return path.substr(0, dot) + "_lod" + std::to_string(k) + path.substr(dot);
 }
 
-int run_export(const ExportArgs& a) {
-    MethodDescriptor method = parse_method(a.method.method, a.method.blend, a.method.ratios);
-    require_output_format(a.output);
-    std::string ext = file_extension(a.output);
-    if (!a.split && ext != "gltf" && ext != "glb")
-        throw UsageError(a.output +
-                         ": one file with every level is glTF (MSFT_lod): give .gltf or .glb, or --split "
-                         "for one ." +
-                         ext + " per level");
-    a.legality.fold_budget_percent();
-    std::vector<double> percents = parse_levels(a.levels);
-    double screen_w = 0, screen_h = 0;
-    parse_screen(a.screen, &screen_w, &screen_h);
-    if (!(a.pixel_error > 0)) throw UsageError("--pixel-error must be positive");
+// One mesh's chain: its levels at `percents` of its triangles, each measured against it, and
+// the screen-coverage hints derived from the errors.
+struct ChainResult {
+    LodChain chain;
+    std::vector<size_t> chosen, kept; // per level written: its collapse count, its entry in --levels
+    std::vector<size_t> targets;      // per entry of --levels
+    std::vector<double> error, mean;
+};
 
-    Mesh base = read_input(a.input, a.input_args);
+ChainResult make_chain(const Mesh& base, SimplifyOptions options, const std::vector<double>& percents,
+                       const std::string& label, bool allow_shared, double pixel_error, double screen_area) {
+    ChainResult r;
     const size_t input_triangles = base.triangle_count();
-    std::vector<size_t> targets;
     for (double p : percents)
-        targets.push_back(std::max<size_t>(1, size_t(std::llround(p / 100.0 * double(input_triangles)))));
+        r.targets.push_back(std::max<size_t>(1, size_t(std::llround(p / 100.0 * double(input_triangles)))));
 
     // one sequence down to the coarsest level asked for; every level is a prefix of it
-    SimplifyOptions options;
-    options.method = method;
-    a.legality.apply(options);
-    a.attributes.apply(options);
-    options.min_triangles = targets.back();
+    options.min_triangles = r.targets.back();
     Progress progress("export");
     options.progress = progress.callback();
     CollapseTrace trace = simplify(base, options);
     progress.finish();
-    if (trace.cancelled) throw InputError(a.input, "interrupted; nothing written");
-    ProgressiveSequence seq = build_sequence(base, trace, method);
+    if (trace.cancelled) throw InputError(label, "interrupted; nothing written");
+    ProgressiveSequence seq = build_sequence(base, trace, options.method);
 
     // the first level at or under each target
-    std::vector<size_t> chosen, kept; // per level written: its collapse count, its entry in --levels
-    for (size_t k = 0; k < targets.size(); ++k) {
-        size_t lo = seq.level_for_faces(targets[k]);
+    for (size_t k = 0; k < r.targets.size(); ++k) {
+        size_t lo = seq.level_for_faces(r.targets[k]);
         unsigned faces = seq.level_triangle_count(lo);
-        if (faces > targets[k]) {
-            bool repeat = !chosen.empty() && lo == chosen.back();
+        if (faces > r.targets[k]) {
+            bool repeat = !r.chosen.empty() && lo == r.chosen.back();
             std::fprintf(stderr, "%s: level %zu (%g%%): no legal collapse left at %u triangles (asked for %zu)%s\n",
-                         a.input.c_str(), k, percents[k], faces, targets[k],
+                         label.c_str(), k, percents[k], faces, r.targets[k],
                          repeat ? ": left out, it would repeat the level before" : "");
             if (repeat) continue;
         }
-        chosen.push_back(lo);
-        kept.push_back(k);
+        r.chosen.push_back(lo);
+        r.kept.push_back(k);
     }
 
     // each level as a mesh: over the input's own vertices when the method moves none (one vertex
     // buffer in the file), otherwise compact
-    LodChain chain;
+    LodChain& chain = r.chain;
     Replayer replayer(base, seq);
     replayer.set_level(0);
     Mesh finest = replayer.mesh();
-    chain.shared_vertices = !a.split && !seq.moves_vertices() &&
+    chain.shared_vertices = allow_shared && !seq.moves_vertices() &&
                             (!finest.has_attributes() || finest.wedges.count() == seq.wedge_order.size()) &&
                             finest.vertex_count() == base.vertex_count();
-    for (size_t level : chosen) {
+    for (size_t level : r.chosen) {
         replayer.set_level(level);
         if (!chain.shared_vertices) {
             chain.levels.push_back(replayer.mesh());
@@ -148,15 +140,16 @@ int run_export(const ExportArgs& a) {
 
     // each level's sampled Hausdorff distance to the input (Metro, Cignoni et al. 1998)
     LevelErrorMeter meter(base);
-    std::vector<double> error(chosen.size(), 0.0), mean(chosen.size(), 0.0);
-    for (size_t k = 0; k < chosen.size(); ++k) {
-        if (chosen[k] == 0) continue;
-        LevelErrorMeter::Reading r = meter.measure(chain.levels[k], !seq.moves_vertices());
-        error[k] = r.max;
-        mean[k] = r.mean;
+    r.error.assign(r.chosen.size(), 0.0);
+    r.mean.assign(r.chosen.size(), 0.0);
+    for (size_t k = 0; k < r.chosen.size(); ++k) {
+        if (r.chosen[k] == 0) continue;
+        LevelErrorMeter::Reading m = meter.measure(chain.levels[k], !seq.moves_vertices());
+        r.error[k] = m.max;
+        r.mean[k] = m.mean;
     }
-    for (size_t k = 1; k < error.size(); ++k) // a coarser level is never said to be closer
-        error[k] = std::max(error[k], error[k - 1]);
+    for (size_t k = 1; k < r.error.size(); ++k) // a coarser level is never said to be closer
+        r.error[k] = std::max(r.error[k], r.error[k - 1]);
 
     // MSFT_screencoverage: level k is drawn down to the coverage at which level k + 1's error
     // projects to the pixel tolerance. The bounding sphere of radius r covers pi s^2 pixels when
@@ -164,15 +157,128 @@ int run_export(const ExportArgs& a) {
     // is good enough once s <= tau r / e_{k+1}. The coarsest is drawn down to a sphere of half a
     // pixel's radius.
     const double diagonal = bounding_box_diagonal(base.positions.data(), base.vertex_count());
-    const double screen_area = screen_w * screen_h, radius = diagonal / 2, pi = 3.14159265358979323846;
+    const double radius = diagonal / 2, pi = 3.14159265358979323846;
     auto coverage_at = [&](double s) { return std::min(1.0, pi * s * s / screen_area); };
-    chain.screen_coverage.assign(chosen.size(), 0.0);
+    chain.screen_coverage.assign(r.chosen.size(), 0.0);
     chain.screen_coverage.back() = coverage_at(0.5);
-    for (size_t k = chosen.size() - 1; k-- > 0;) {
-        double e = error[k + 1] * diagonal;
-        double c = e > 0 ? coverage_at(a.pixel_error * radius / e) : 0.0;
+    for (size_t k = r.chosen.size() - 1; k-- > 0;) {
+        double e = r.error[k + 1] * diagonal;
+        double c = e > 0 ? coverage_at(pixel_error * radius / e) : 0.0;
         chain.screen_coverage[k] = std::max(c, chain.screen_coverage[k + 1]);
     }
+    return r;
+}
+
+JsonValue levels_json(const ChainResult& r, const std::vector<double>& percents,
+                      const std::vector<std::string>& files) {
+    JsonValue list = JsonValue::array();
+    for (size_t k = 0; k < r.chosen.size(); ++k) {
+        Json j;
+        j.num("percent", percents[r.kept[k]])
+            .integer("target_faces", (long long)r.targets[r.kept[k]])
+            .integer("faces", (long long)r.chain.levels[k].triangle_count())
+            .integer("collapses", (long long)r.chosen[k])
+            .num("error", r.error[k])
+            .num("mean_error", r.mean[k])
+            .num("screen_coverage", r.chain.screen_coverage[k])
+            .str("file", files[std::min(k, files.size() - 1)]);
+        list.push_back(j.json());
+    }
+    return list;
+}
+
+void print_levels(const ChainResult& r, const std::vector<double>& percents) {
+    std::printf("level  asked  triangles  error (of the diagonal)  drawn above coverage\n");
+    for (size_t k = 0; k < r.chosen.size(); ++k)
+        std::printf("%5zu %5g%% %10zu %24.3g %21.3g\n", k, percents[r.kept[k]], r.chain.levels[k].triangle_count(),
+                    r.error[k], r.chain.screen_coverage[k]);
+}
+
+// A glTF scene kept whole (lodlab/scene.h): a chain per mesh, MSFT_lod on every node that draws it.
+int run_export_scene(const ExportArgs& a, const MethodDescriptor& method, const std::vector<double>& percents,
+                     double screen_area) {
+    std::vector<std::string> warnings;
+    GltfScene scene = GltfScene::read(a.input, &warnings);
+    for (const std::string& w : warnings)
+        std::fprintf(stderr, "%s: warning: %s\n", a.input.c_str(), w.c_str());
+    SimplifyOptions options;
+    options.method = method;
+    a.legality.apply(options);
+    a.attributes.apply(options);
+    JsonValue meshes = JsonValue::array();
+    size_t done = 0;
+    for (size_t k = 0; k < scene.mesh_count(); ++k) {
+        if (!scene.has_triangles(k) || scene.instance_count(k) == 0) continue;
+        FilterReport report;
+        Mesh base = scene.mesh(k, &report);
+        const std::string label = a.input + " (" + scene.mesh_name(k) + ")";
+        if (base.triangle_count() == 0) {
+            std::fprintf(stderr, "%s: warning: no valid triangle; the mesh is written as it was\n", label.c_str());
+            continue;
+        }
+        for (const std::string& w : report.warnings)
+            std::fprintf(stderr, "%s: warning: %s\n", label.c_str(), w.c_str());
+        ChainResult r = make_chain(base, options, percents, label, false, a.pixel_error, screen_area);
+        if (a.json) {
+            Json j;
+            j.str("name", scene.mesh_name(k))
+                .integer("instances", (long long)scene.instance_count(k))
+                .integer("input_faces", (long long)base.triangle_count())
+                .value("levels", levels_json(r, percents, {a.output}));
+            meshes.push_back(j.json());
+        } else {
+            std::printf("%s: %zu triangles, drawn by %zu node%s\n", scene.mesh_name(k).c_str(), base.triangle_count(),
+                        scene.instance_count(k), scene.instance_count(k) == 1 ? "" : "s");
+            print_levels(r, percents);
+        }
+        if (r.chosen.front() != 0) scene.set_level(k, r.chain.levels.front());
+        std::vector<Mesh> coarser(std::make_move_iterator(r.chain.levels.begin() + 1),
+                                  std::make_move_iterator(r.chain.levels.end()));
+        scene.set_lod_chain(k, std::move(coarser), r.chain.screen_coverage);
+        ++done;
+    }
+    if (done == 0) throw InputError(a.input, "the scene draws no mesh with triangles");
+    for (const std::string& w : scene.write(a.output))
+        std::fprintf(stderr, "%s: warning: %s\n", a.output.c_str(), w.c_str());
+    if (a.json) {
+        Json j;
+        j.str("method", method.name()).str("input", a.input).str("scene", "kept").value("meshes", meshes);
+        std::cout << j.dump() << "\n";
+    } else {
+        std::printf("Method : %s; scene kept, %zu mesh%s with MSFT_lod\nwrote %s\n", method_label(method).c_str(), done,
+                    done == 1 ? "" : "es", a.output.c_str());
+    }
+    return 0;
+}
+
+int run_export(const ExportArgs& a) {
+    MethodDescriptor method = parse_method(a.method.method, a.method.blend, a.method.ratios);
+    require_output_format(a.output);
+    std::string ext = file_extension(a.output);
+    if (!a.split && ext != "gltf" && ext != "glb")
+        throw UsageError(a.output +
+                         ": one file with every level is glTF (MSFT_lod): give .gltf or .glb, or --split "
+                         "for one ." +
+                         ext + " per level");
+    a.legality.fold_budget_percent();
+    std::vector<double> percents = parse_levels(a.levels);
+    double screen_w = 0, screen_h = 0;
+    parse_screen(a.screen, &screen_w, &screen_h);
+    if (!(a.pixel_error > 0)) throw UsageError("--pixel-error must be positive");
+
+    const double screen_area = screen_w * screen_h;
+    if ((ext == "gltf" || ext == "glb") && !a.split && !a.flatten && !a.input_args.geometry_only &&
+        a.input_args.double_sided == "keep" && (file_extension(a.input) == "gltf" || file_extension(a.input) == "glb"))
+        return run_export_scene(a, method, percents, screen_area);
+
+    Mesh base = read_input(a.input, a.input_args);
+    const size_t input_triangles = base.triangle_count();
+    SimplifyOptions options;
+    options.method = method;
+    a.legality.apply(options);
+    a.attributes.apply(options);
+    ChainResult r = make_chain(base, options, percents, a.input, !a.split, a.pixel_error, screen_area);
+    LodChain& chain = r.chain;
 
     std::vector<std::string> outputs;
     if (a.split) {
@@ -187,32 +293,16 @@ int run_export(const ExportArgs& a) {
     }
 
     if (a.json) {
-        JsonValue list = JsonValue::array();
-        for (size_t k = 0; k < chosen.size(); ++k) {
-            Json j;
-            j.num("percent", percents[kept[k]])
-                .integer("target_faces", (long long)targets[kept[k]])
-                .integer("faces", (long long)chain.levels[k].triangle_count())
-                .integer("collapses", (long long)chosen[k])
-                .num("error", error[k])
-                .num("mean_error", mean[k])
-                .num("screen_coverage", chain.screen_coverage[k])
-                .str("file", a.split ? outputs[k] : a.output);
-            list.push_back(j.json());
-        }
         Json j;
         j.str("method", method.name())
             .str("input", a.input)
             .integer("input_faces", (long long)input_triangles)
-            .value("levels", list)
+            .value("levels", levels_json(r, percents, outputs))
             .str("vertices", chain.shared_vertices ? "shared" : "per level");
         std::cout << j.dump() << "\n";
     } else {
         std::printf("Method : %s, %zu input triangles\n", method_label(method).c_str(), input_triangles);
-        std::printf("level  asked  triangles  error (of the diagonal)  drawn above coverage\n");
-        for (size_t k = 0; k < chosen.size(); ++k)
-            std::printf("%5zu %5g%% %10zu %24.3g %21.3g\n", k, percents[kept[k]], chain.levels[k].triangle_count(),
-                        error[k], chain.screen_coverage[k]);
+        print_levels(r, percents);
         for (const std::string& o : outputs)
             std::printf("wrote %s\n", o.c_str());
     }
@@ -234,6 +324,9 @@ void add_export_command(CLI::App& app, Command* run) {
     add_attribute_options(cmd, a->attributes);
     add_input_options(cmd, a->input_args);
     cmd->add_flag("--split", a->split, "One file per level, NAME_lod0.EXT, NAME_lod1.EXT, ... (no MSFT_lod)");
+    cmd->add_flag("--flatten", a->flatten,
+                  "glTF to glTF: read the scene as one mesh in world space, one chain for all of it (by default the "
+                  "scene is kept and every mesh gets its own chain)");
     cmd->add_option("--pixel-error", a->pixel_error,
                     "The screen-coverage hints switch to a coarser level where its measured error projects to this "
                     "many pixels (default 1)");

@@ -134,6 +134,11 @@ struct GltfScene::Impl {
     // per mesh: the triangle primitives gathered by mesh(k), in order
     std::vector<std::vector<size_t>> triangle_primitives;
     std::map<size_t, Mesh> levels;
+    struct Chain {
+        std::vector<Mesh> levels;
+        std::vector<double> screen_coverage;
+    };
+    std::map<size_t, Chain> chains;
 
     detail::AccessorReader reader() const {
         return detail::AccessorReader(model, path, detail::gltf_data_size(model, file_size));
@@ -287,6 +292,18 @@ void GltfScene::set_level(size_t k, const Mesh& level) {
     impl_->levels[k] = level;
 }
 
+void GltfScene::set_lod_chain(size_t k, std::vector<Mesh> coarser, std::vector<double> screen_coverage) {
+    if (!screen_coverage.empty() && screen_coverage.size() != coarser.size() + 1)
+        throw InputError(impl_->path, "screen coverage needs one value per level");
+    for (const Mesh& level : coarser) {
+        const Wedges& w = level.wedges;
+        if (!has_triangles(k) || w.source.size() != w.count() || w.corner.size() != level.indices.size() ||
+            w.material.size() != w.count() || level.materials.size() != impl_->triangle_primitives[k].size())
+            throw InputError(impl_->path, "a level given for mesh " + std::to_string(k) + " is not one of its levels");
+    }
+    impl_->chains[k] = {std::move(coarser), std::move(screen_coverage)};
+}
+
 std::vector<std::string> GltfScene::write(const std::string& path) const {
     const Impl& s = *impl_;
     const std::string ext = file_extension(path);
@@ -304,8 +321,9 @@ std::vector<std::string> GltfScene::write(const std::string& path) const {
         return old_accessors + fresh.size() - 1;
     };
 
-    // the levels' primitives
-    for (const auto& [k, level] : s.levels) {
+    // mesh k's primitives with `level` in place of its triangle primitives; null when none of
+    // its triangles is left
+    auto level_primitives = [&](size_t k, const Mesh& level) -> json {
         const tinygltf::Mesh& gm = model.meshes[k];
         const std::vector<size_t>& slots = s.triangle_primitives[k];
         // the raw vertex where each slot's vertices begin, as mesh(k) gathered them
@@ -331,7 +349,7 @@ std::vector<std::string> GltfScene::write(const std::string& path) const {
                 position[slot][src - base[slot]] = &level.positions[3 * size_t(w.vertex[wedge])];
             }
         }
-        json& primitives = doc["meshes"][k]["primitives"];
+        json primitives = s.doc["meshes"][k]["primitives"];
         std::vector<size_t> empty;
         for (size_t slot = 0; slot < slots.size(); ++slot) {
             const tinygltf::Primitive& prim = gm.primitives[slots[slot]];
@@ -430,13 +448,57 @@ std::vector<std::string> GltfScene::write(const std::string& path) const {
             jp["indices"] = add_fresh(std::move(f));
             if (jp.contains("mode")) jp["mode"] = 4; // strips and fans are now triangle lists
         }
-        if (empty.size() == primitives.size()) {
-            warnings.push_back(mesh_name(k) + ": no triangle is left; written as it was");
-            primitives = s.doc["meshes"][k]["primitives"];
-            continue;
-        }
+        if (empty.size() == primitives.size()) return json();
         for (auto it = empty.rbegin(); it != empty.rend(); ++it)
             primitives.erase(size_t(*it));
+        return primitives;
+    };
+    for (const auto& [k, level] : s.levels) {
+        json primitives = level_primitives(k, level);
+        if (primitives.is_null())
+            warnings.push_back(mesh_name(k) + ": no triangle is left; written as it was");
+        else
+            doc["meshes"][k]["primitives"] = primitives;
+    }
+    // LOD chains: a mesh per coarser level, and on every node that draws mesh k, MSFT_lod naming
+    // a node per level (with the node's skin) and the screen-coverage hints in its extras
+    const size_t node_count = doc.contains("nodes") ? doc["nodes"].size() : 0;
+    for (const auto& [k, chain] : s.chains) {
+        std::vector<size_t> meshes;
+        std::vector<double> coverage = {chain.screen_coverage.empty() ? 0.0 : chain.screen_coverage[0]};
+        for (size_t j = 0; j < chain.levels.size(); ++j) {
+            json primitives = level_primitives(k, chain.levels[j]);
+            if (primitives.is_null()) continue;
+            json m = s.doc["meshes"][k];
+            m["primitives"] = primitives;
+            m["name"] = mesh_name(k) + " LOD" + std::to_string(meshes.size() + 1);
+            doc["meshes"].push_back(m);
+            meshes.push_back(doc["meshes"].size() - 1);
+            if (j + 1 < chain.screen_coverage.size()) coverage.push_back(chain.screen_coverage[j + 1]);
+        }
+        if (meshes.empty()) continue;
+        for (size_t n = 0; n < node_count; ++n) {
+            const json node = doc["nodes"][n]; // a copy: the array grows below
+            if (!node.contains("mesh") || !node["mesh"].is_number_integer() || node["mesh"].get<size_t>() != k)
+                continue;
+            json ids = json::array();
+            for (size_t j = 0; j < meshes.size(); ++j) {
+                json lod = {{"mesh", meshes[j]},
+                            {"name", node.value("name", mesh_name(k)) + " LOD" + std::to_string(j + 1)}};
+                if (node.contains("skin")) lod["skin"] = node["skin"];
+                doc["nodes"].push_back(lod);
+                ids.push_back(doc["nodes"].size() - 1);
+            }
+            json& again = doc["nodes"][n];
+            again["extensions"]["MSFT_lod"] = {{"ids", ids}};
+            if (!chain.screen_coverage.empty() && (!again.contains("extras") || again["extras"].is_object()))
+                again["extras"]["MSFT_screencoverage"] = coverage;
+        }
+        if (!doc.contains("extensionsUsed")) doc["extensionsUsed"] = json::array();
+        bool listed = false;
+        for (const json& e : doc["extensionsUsed"])
+            listed = listed || e == "MSFT_lod";
+        if (!listed) doc["extensionsUsed"].push_back("MSFT_lod");
     }
 
     // which old accessors and views are still referred to (all of them where an extension lodlab

@@ -58,6 +58,13 @@ public:
     /// InputError when `level` is not a level of mesh(k).
     void set_level(size_t k, const Mesh& level);
 
+    /// Adds `coarser` levels of mesh k (each a level of mesh(k), finest first) for engines that
+    /// switch levels (docs/formats.md, LOD chains): each becomes a mesh of its own, and every node
+    /// that draws mesh k gets MSFT_lod naming one new node per level (drawing it with the node's
+    /// skin) and, in its extras, `screen_coverage` as MSFT_screencoverage: empty, or one value
+    /// per level, mesh k's own (as set_level left it) first. Throws InputError.
+    void set_lod_chain(size_t k, std::vector<Mesh> coarser, std::vector<double> screen_coverage);
+
     /// Writes the asset: a .gltf with NAME.bin and its external images copied beside it, or a
     /// .glb with its buffer and images embedded; atomically, the main file last. Accessors and
     /// buffer views nothing refers to any more are left out (unless an extension lodlab does
