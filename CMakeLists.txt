@@ -172,6 +172,8 @@ if(LODLAB_BUILD_VIEWER)
 endif()
 
 # ---- benchmark (lodlab bench): meshoptimizer and Google Benchmark are linked here only ----
+set(LODLAB_NPM_DIR "${CMAKE_BINARY_DIR}/npm" CACHE PATH
+    "Where scripts/bootstrap.sh installs the npm packages the glTF tests and the bench run (docs/development.md)")
 option(LODLAB_BUILD_BENCH "Build lodlab_bench (needs libmeshoptimizer-dev, libbenchmark-dev)" ON)
 if(LODLAB_BUILD_BENCH)
   find_package(meshoptimizer QUIET)
@@ -180,7 +182,7 @@ if(LODLAB_BUILD_BENCH)
     add_executable(lodlab_bench app/bench/bench.cpp)
     target_include_directories(lodlab_bench PRIVATE app)
     target_link_libraries(lodlab_bench PRIVATE lodlab_warnings lodapp lodcore_internal meshoptimizer::meshoptimizer benchmark::benchmark CLI11::CLI11)
-    target_compile_definitions(lodlab_bench PRIVATE LODLAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    target_compile_definitions(lodlab_bench PRIVATE LODLAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}" LODLAB_NPM_DIR="${LODLAB_NPM_DIR}"
                                LODLAB_BINARY_DIR="${CMAKE_BINARY_DIR}")
   else()
     message(STATUS "lodlab bench not built: libmeshoptimizer-dev or libbenchmark-dev missing")
@@ -217,8 +219,6 @@ install(FILES ${CMAKE_BINARY_DIR}/lodlabConfig.cmake ${CMAKE_BINARY_DIR}/lodlabC
         DESTINATION ${LODLAB_CMAKE_DIR})
 
 # ---- tests ------------------------------------------------------------------------------
-set(LODLAB_NPM_DIR "${CMAKE_BINARY_DIR}/npm" CACHE PATH
-    "Where scripts/bootstrap.sh installs the npm packages the glTF tests run (gltf-validator)")
 if(LODLAB_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

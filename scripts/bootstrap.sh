@@ -17,7 +17,7 @@ packages=(cmake ninja-build g++ pkg-config python3 xvfb xauth libcli11-dev libgt
           libbenchmark-dev libmeshoptimizer-dev
           libglfw3-dev libglm-dev libimgui-dev python3-glad libstb-dev libegl-dev libosmesa6-dev
           libegl-mesa0 libgl1-mesa-dri)
-[ "$mode" = bench ] && packages+=(gnuplot-nox)
+[ "$mode" = bench ] && packages+=(gnuplot-nox gltfpack) # the plots; the peer in the textured table
 # the real glTF clients the tests run (Khronos glTF-Validator; three.js's and Babylon.js's glTF
 # loaders in a headless browser, driven by puppeteer-core; all from npm): node from Debian's nodejs, the
 # browser Debian's chromium
@@ -40,11 +40,12 @@ fi
 
 # CI builds with warnings as errors (LODLAB_WERROR=ON); elsewhere they are only shown.
 werror=${LODLAB_WERROR:-$([ "${CI:-}" = true ] && echo ON || echo OFF)}
-# npm packages at pinned versions, into the build (the glTF tests need them; docs/development.md)
+# npm packages at pinned versions, into the build (the glTF tests and the bench's peers need them;
+# docs/development.md)
 npm_dir=${LODLAB_NPM_DIR:-$build/npm}
 npm_packages=(gltf-validator@2.0.0-dev.3.10 three@0.170.0 puppeteer-core@24.43.1 babylonjs@9.28.0
-              babylonjs-loaders@9.28.0)
-if [ "$mode" = test ]; then
+              babylonjs-loaders@9.28.0 gltfpack@1.3.0)
+if [ "$mode" = test ] || [ "$mode" = bench ]; then
   npm_missing=()
   for p in "${npm_packages[@]}"; do
     name=${p%@*}

@@ -12,4 +12,19 @@ img=$here/docs/images
 # docs/viewer.md: the paper's Fig. 14 on the cow, every method at 95 %.
 "$build/lodview" --headless --mesh "$here/assets/cow.off" --compare fmlod,melod,fmslod,dclod,tclod,vollod,pvlod,qem \
   --views all --percent 95 --size 200x150 --out "$img/fig14_cow.png"
+# docs/attributes.md: the textured spider (4 materials, UV seams) at full resolution and with
+# 60 % of its vertices removed by PVLOD and by QEM, seams kept.
+"$build/lodview" --headless --mesh "$here/assets/spider.obj" --compare pvlod,qem \
+  --views angled-right,left --percent 60 --size 320x240 --out "$img/spider_textured.png"
+# docs/formats.md: a glTF scene kept whole (assimp-testmodels' 2CylinderEngine: 115 nodes, 29
+# meshes, instancing), as lodlab simplify --percent 50 writes it.
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+( cd "$tmp" && apt-get download assimp-testmodels >/dev/null && dpkg -x assimp-testmodels_*.deb x )
+engine=$tmp/x/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb
+"$build/lodview" --headless --mesh "$engine" --percent 0 --view angled-right --size 400x300 \
+  --out "$img/engine_full.png"
+"$build/lodlab" simplify "$engine" --percent 50 -o "$tmp/engine_50.glb" >/dev/null
+"$build/lodview" --headless --mesh "$tmp/engine_50.glb" --percent 0 --view angled-right --size 400x300 \
+  --out "$img/engine_scene_50.png"
 rm -f "$img"/*.json

@@ -202,6 +202,52 @@ TEST(Attributes, AttributeDeviationMeasuresNormalsAndTextureCoordinates) {
     EXPECT_NEAR(d.uv_max, 0.125 * std::sqrt(2.0), 1e-4);
 }
 
+// The seam check finds the two charts of the seam strip, passes the strip itself and a level of
+// it, and catches a triangle given a corner from across the seam; a corner that is no corner of
+// the original is counted apart.
+TEST(Attributes, SeamIntegrityFindsTrianglesAcrossCharts) {
+    Mesh strip = filter_mesh(parse_raw_mesh(seam_strip_obj(), "obj", "strip.obj"), "strip.obj");
+    SeamIntegrity same = seam_integrity(strip, strip);
+    EXPECT_EQ(same.charts, 2u);
+    EXPECT_EQ(same.checked, strip.triangle_count());
+    EXPECT_EQ(same.broken, 0u);
+    EXPECT_EQ(same.unmatched, 0u);
+    SimplifyOptions o;
+    o.method = MethodDescriptor::single(Measure::DCLOD);
+    ProgressiveSequence seq = build_sequence(strip, o);
+    ASSERT_GT(seq.collapse_count(), 0u);
+    Mesh level = extract_level(strip, seq, seq.collapse_count());
+    EXPECT_EQ(seam_integrity(strip, level).broken, 0u);
+    // a triangle right of the seam takes the left side's wedge at one of its seam corners
+    Mesh torn = strip;
+    bool done = false;
+    for (size_t c = 0; c < torn.wedges.corner.size() && !done; ++c) {
+        uint32_t w = torn.wedges.corner[c];
+        if (torn.wedges.uv[2 * size_t(w)] < 0.85f) continue; // not the seam's right side
+        for (uint32_t other = 0; other < torn.wedges.count(); ++other)
+            if (other != w && torn.wedges.vertex[other] == torn.wedges.vertex[w]) {
+                torn.wedges.corner[c] = other;
+                done = true;
+                break;
+            }
+    }
+    ASSERT_TRUE(done);
+    EXPECT_EQ(seam_integrity(strip, torn).broken, 1u);
+    // a moved position is matched by its texture coordinate; a texture coordinate the original
+    // lacks is not matched at all
+    Mesh moved = strip;
+    moved.positions[2] += 0.25f;
+    SeamIntegrity p = seam_integrity(strip, moved);
+    EXPECT_GT(p.matched_by_uv, 0u);
+    EXPECT_EQ(p.checked, strip.triangle_count());
+    EXPECT_EQ(p.broken, 0u);
+    Mesh shifted = strip;
+    shifted.wedges.uv[0] += 0.5f;
+    SeamIntegrity m = seam_integrity(strip, shifted);
+    EXPECT_GT(m.unmatched, 0u);
+    EXPECT_EQ(m.checked + m.unmatched, strip.triangle_count());
+}
+
 TEST(Attributes, ObjKeepsUvsNormalsAndMaterialsAsWedges) {
     FilterReport report;
     Mesh spider = read_mesh(asset("spider.obj"), &report);

@@ -1205,43 +1205,68 @@ std::string command_output(const std::string& command) {
     return pclose(f) == 0 ? out : std::string();
 }
 
-// Textured assets beside gltfpack (meshoptimizer's glTF pipeline, Debian 0.18): for each target
-// share of the triangles, gltfpack -si (which keeps seams and may stop early) and -si -sa (which
-// reaches the target by welding across them), each without quantization (-noq) so that its
-// positions and texture coordinates are read as written; lodlab's DCLOD, PVLOD and QEM at the
-// triangle count gltfpack reached (the first level at or under it), with the commands' defaults.
-// Each output against the input: Metro's mean (of the diagonal) and the appearance deviation.
+// Textured assets beside gltfpack (meshoptimizer's glTF pipeline): Debian's 0.18 and the current
+// release from npm (run with node), if installed. For each target share of the triangles,
+// gltfpack -si (which keeps seams and may stop early) and -si -sa (which reaches the target by
+// welding across them), each without quantization (-noq) so that its positions and texture
+// coordinates are read as written; lodlab's DCLOD, PVLOD and QEM with the commands' defaults at
+// the target and at the triangle count the newest gltfpack -si reached (the first level at or
+// under it). Each output against the input: the reach (triangles over the target), Metro's mean
+// (of the diagonal), the appearance deviation and the triangles that span two texture charts.
 std::string gltfpack_table(const std::vector<std::pair<std::string, Mesh>>& meshes, const std::string& dir,
                            size_t metro_samples) {
-    if (command_output("command -v gltfpack").empty()) return "gltfpack is not installed (Debian package gltfpack).\n";
+    std::vector<std::pair<std::string, std::string>> tools; // label, command
+    if (!command_output("command -v gltfpack").empty()) {
+        tools.emplace_back("gltfpack 0.18 (Debian)", "gltfpack");
+    }
+    const char* npm_env = std::getenv("LODLAB_NPM_DIR");
+    std::string npm = npm_env && *npm_env ? npm_env : LODLAB_NPM_DIR;
+    std::string cli = npm + "/node_modules/gltfpack/cli.js";
+    if (std::ifstream(cli).good()) {
+        std::string version =
+            command_output("node -p \"require('" + npm + "/node_modules/gltfpack/package.json').version\"");
+        while (!version.empty() && std::isspace(static_cast<unsigned char>(version.back())))
+            version.pop_back();
+        tools.emplace_back("gltfpack " + version + " (npm)", "node '" + cli + "'");
+    }
+    if (tools.empty())
+        return "gltfpack is not installed (Debian package gltfpack; npm gltfpack, scripts/bootstrap.sh bench).\n";
     MetroOptions mo;
     mo.samples = metro_samples;
     std::ostringstream t;
-    t << "| mesh | target | tool | triangles | Metro mean | normal mean / 95 % (deg) | uv mean / 95 % |\n"
-         "|---|---|---|---|---|---|---|\n";
+    t << "| mesh | target | tool | triangles | reach | Metro mean | normal mean / 95 % (deg) | uv mean / 95 % | "
+         "triangles across charts |\n|---|---|---|---|---|---|---|---|---|\n";
     auto row = [&](const std::string& mesh, double share, const std::string& tool, const Mesh& original,
                    const Mesh* level, size_t triangles) {
-        char line[400];
+        char line[512];
+        const double target = share * double(original.triangle_count());
         if (!level) {
-            std::snprintf(line, sizeof line, "| %s | %g %% | %s | %zu (stops above) | | | |\n", mesh.c_str(),
-                          100 * share, tool.c_str(), triangles);
+            std::snprintf(line, sizeof line, "| %s | %g %% | %s | %zu (stops above) | %.2f | | | | |\n", mesh.c_str(),
+                          100 * share, tool.c_str(), triangles, double(triangles) / target);
         } else {
             MetroResult mr = metro(original, *level, mo);
             AttributeDeviation ad = attribute_deviation(original, *level, 100000);
-            char uv[64] = "none written";
+            SeamIntegrity si = seam_integrity(original, *level);
+            char uv[64] = "none written", seams[64] = "";
             if (ad.uv_samples) std::snprintf(uv, sizeof uv, "%.4f / %.4f", ad.uv_mean, ad.uv_p95);
-            std::snprintf(line, sizeof line, "| %s | %g %% | %s | %zu | %.3e | %.2f / %.1f%s | %s |\n", mesh.c_str(),
-                          100 * share, tool.c_str(), level->triangle_count(), mr.mean / mr.diagonal,
-                          ad.normal_mean_degrees, ad.normal_p95_degrees,
-                          ad.shading_normals ? "" : " (no normals written: face normals)", uv);
+            if (si.checked || si.unmatched)
+                std::snprintf(seams, sizeof seams, "%zu%s", si.broken,
+                              si.unmatched ? (" (" + std::to_string(si.unmatched) + " unmatched)").c_str() : "");
+            std::snprintf(line, sizeof line, "| %s | %g %% | %s | %zu | %.2f | %.3e | %.2f / %.1f%s | %s | %s |\n",
+                          mesh.c_str(), 100 * share, tool.c_str(), level->triangle_count(),
+                          double(level->triangle_count()) / target, mr.mean / mr.diagonal, ad.normal_mean_degrees,
+                          ad.normal_p95_degrees, ad.shading_normals ? "" : " (no normals written: face normals)", uv,
+                          seams);
         }
         t << line;
     };
     for (size_t i = 0; i < meshes.size(); ++i) {
         const std::string& name = meshes[i].first;
-        const Mesh& mesh = meshes[i].second;
+        // every tool starts from the OBJ the peers read (its decimals are the input's bits, which
+        // the seam check compares)
         std::string in = dir + "/gltfpack_in_" + std::to_string(i) + ".obj";
-        write_mesh(in, mesh);
+        write_mesh(in, meshes[i].second);
+        const Mesh mesh = read_mesh(in);
         std::vector<ProgressiveSequence> seqs;
         const std::vector<Measure> methods = {Measure::DCLOD, Measure::PVLOD, Measure::QEM};
         for (Measure m : methods) {
@@ -1254,31 +1279,33 @@ std::string gltfpack_table(const std::vector<std::pair<std::string, Mesh>>& mesh
         }
         for (double share : {0.5, 0.25, 0.1}) {
             size_t reached = 0;
-            for (const char* flags : {"", " -sa"}) {
-                std::string out = dir + "/gltfpack_out.glb";
-                char ratio[32];
-                std::snprintf(ratio, sizeof ratio, "%g", share);
-                std::string cmd = "gltfpack -noq -si " + std::string(ratio) + flags + " -i '" + in + "' -o '" + out +
-                                  "' >/dev/null 2>&1 && echo ok";
-                if (command_output(cmd).find("ok") == std::string::npos) {
-                    t << "| " << name << " | " << 100 * share << " % | gltfpack" << flags << " | failed | | | |\n";
-                    continue;
+            for (const auto& [label, command] : tools)
+                for (const char* flags : {"", " -sa"}) {
+                    std::string out = dir + "/gltfpack_out.glb";
+                    char ratio[32];
+                    std::snprintf(ratio, sizeof ratio, "%g", share);
+                    std::string cmd = command + " -noq -si " + std::string(ratio) + flags + " -i '" + in + "' -o '" +
+                                      out + "' >/dev/null 2>&1 && echo ok";
+                    std::string tool = label + " -si" + flags;
+                    if (command_output(cmd).find("ok") == std::string::npos) {
+                        t << "| " << name << " | " << 100 * share << " % | " << tool << " | failed | | | | | |\n";
+                        continue;
+                    }
+                    Mesh g = read_mesh(out);
+                    row(name, share, tool, mesh, &g, g.triangle_count());
+                    if (!*flags) reached = g.triangle_count(); // the last tool's: the newest
                 }
-                Mesh g = read_mesh(out);
-                row(name, share, std::string("gltfpack -si") + flags, mesh, &g, g.triangle_count());
-                if (!*flags) reached = g.triangle_count();
-            }
             // lodlab at the count gltfpack -si reached, and at the target itself
             size_t target = size_t(share * double(mesh.triangle_count()));
             for (size_t k = 0; k < methods.size(); ++k) {
                 const ProgressiveSequence& seq = seqs[k];
-                const size_t counts[2] = {reached, target};
+                const size_t counts[2] = {target, reached};
                 for (int c = 0; c < 2; ++c) {
                     size_t count = counts[c];
                     if (count == 0 || (c == 1 && target == reached)) continue;
                     size_t level = seq.level_for_faces(count);
                     std::string tool = std::string("lodlab ") + measure_info(methods[k]).name +
-                                       (c == 1 ? " at the target" : " at gltfpack's count");
+                                       (c == 0 ? " at the target" : " at gltfpack's count");
                     if (seq.level_triangle_count(level) > count) {
                         row(name, share, tool, mesh, nullptr, seq.level_triangle_count(level));
                         continue;
@@ -1289,12 +1316,13 @@ std::string gltfpack_table(const std::vector<std::pair<std::string, Mesh>>& mesh
             }
         }
     }
-    t << "\nMetro mean relative to the diagonal; the normal and uv figures as in the attribute table (same "
-         "material only for uv); where a tool wrote no normals, both sides' face normals are compared. The "
-         "texturized meshes carry one material with the spider's body texture. gltfpack's -sa welds across seams to "
-         "reach the target, which shows as a texture "
-         "coordinate deviation many times the others'; lodlab never crosses a seam and reports where its levels "
-         "stop above a target.\n";
+    t << "\nReach: the triangles written over the triangles asked for. Metro mean relative to the diagonal; the "
+         "normal and uv figures as in the attribute table (same material only for uv); where a tool wrote no "
+         "normals, both sides' face normals are compared. Triangles across charts: output triangles whose three "
+         "corners (position and texture coordinate, bit for bit) lie in no common texture chart of the input "
+         "(lod::seam_integrity); a corner that is no corner of the input is counted as unmatched. The texturized "
+         "meshes carry one material with the spider's body texture. gltfpack's -sa welds across seams to reach the "
+         "target; lodlab never crosses a seam and reports where its levels stop above a target.\n";
     return t.str();
 }
 

@@ -7,6 +7,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
+#include <numeric>
+#include <unordered_map>
 #include <vector>
 
 namespace lod {
@@ -182,6 +185,121 @@ AttributeDeviation attribute_deviation(const Mesh& original, const Mesh& level, 
     summarize(angles, &out.normal_mean_degrees, &out.normal_p95_degrees, &out.normal_max_degrees);
     out.uv_samples = uvs.size();
     summarize(uvs, &out.uv_mean, &out.uv_p95, &out.uv_max);
+    return out;
+}
+
+namespace {
+
+uint32_t bits_of(float f) {
+    if (f == 0.0f) f = 0.0f; // -0 and +0 alike
+    uint32_t b;
+    std::memcpy(&b, &f, 4);
+    return b;
+}
+
+// A corner as the seam check compares it: position and texture coordinate, bit for bit.
+struct CornerKey {
+    uint32_t b[5];
+    bool operator==(const CornerKey& o) const { return std::memcmp(b, o.b, sizeof b) == 0; }
+};
+struct CornerHash {
+    size_t operator()(const CornerKey& k) const {
+        uint64_t h = 1469598103934665603ull;
+        for (uint32_t x : k.b)
+            h = (h ^ x) * 1099511628211ull;
+        return size_t(h ^ (h >> 31));
+    }
+};
+
+CornerKey corner_key(const Mesh& m, size_t corner) {
+    uint32_t w = m.wedges.corner[corner];
+    const float* p = &m.positions[3 * size_t(m.wedges.vertex[w])];
+    const float* uv = &m.wedges.uv[2 * size_t(w)];
+    return {{bits_of(p[0]), bits_of(p[1]), bits_of(p[2]), bits_of(uv[0]), bits_of(uv[1])}};
+}
+
+uint32_t find_root(std::vector<uint32_t>& parent, uint32_t x) {
+    while (parent[x] != x) {
+        parent[x] = parent[parent[x]];
+        x = parent[x];
+    }
+    return x;
+}
+
+} // namespace
+
+SeamIntegrity seam_integrity(const Mesh& original, const Mesh& level) {
+    SeamIntegrity out;
+    if (original.wedges.uv.empty() || level.wedges.uv.empty()) return out;
+    // the original's charts: triangles joined across an edge whose ends match on both sides
+    const size_t nt = original.triangle_count();
+    std::vector<uint32_t> parent(nt);
+    std::iota(parent.begin(), parent.end(), 0u);
+    struct EdgeKey {
+        CornerKey a, b;
+        bool operator==(const EdgeKey& o) const { return a == o.a && b == o.b; }
+    };
+    struct EdgeHash {
+        size_t operator()(const EdgeKey& k) const { return CornerHash()(k.a) * 31 + CornerHash()(k.b); }
+    };
+    std::unordered_map<EdgeKey, uint32_t, EdgeHash> first;
+    first.reserve(3 * nt);
+    for (size_t t = 0; t < nt; ++t)
+        for (int i = 0; i < 3; ++i) {
+            CornerKey a = corner_key(original, 3 * t + size_t(i)),
+                      b = corner_key(original, 3 * t + size_t((i + 1) % 3));
+            if (std::memcmp(a.b, b.b, sizeof a.b) > 0) std::swap(a, b);
+            auto [it, fresh] = first.emplace(EdgeKey{a, b}, uint32_t(t));
+            if (!fresh) parent[find_root(parent, uint32_t(t))] = find_root(parent, it->second);
+        }
+    // each corner of the original: the charts it lies in
+    std::unordered_map<CornerKey, std::vector<uint32_t>, CornerHash> charts;
+    for (size_t t = 0; t < nt; ++t) {
+        uint32_t root = find_root(parent, uint32_t(t));
+        if (root == t) ++out.charts;
+        for (int i = 0; i < 3; ++i) {
+            std::vector<uint32_t>& c = charts[corner_key(original, 3 * t + size_t(i))];
+            if (std::find(c.begin(), c.end(), root) == c.end()) c.push_back(root);
+        }
+    }
+    // by texture coordinate alone, for a level whose positions moved (QEM's placement)
+    std::unordered_map<CornerKey, std::vector<uint32_t>, CornerHash> by_uv;
+    for (const auto& [key, list] : charts) {
+        std::vector<uint32_t>& c = by_uv[CornerKey{{0, 0, 0, key.b[3], key.b[4]}}];
+        for (uint32_t x : list)
+            if (std::find(c.begin(), c.end(), x) == c.end()) c.push_back(x);
+    }
+    for (size_t t = 0; t < level.triangle_count(); ++t) {
+        const std::vector<uint32_t>* c[3];
+        bool matched = true, uv_only = false;
+        for (int i = 0; i < 3 && matched; ++i) {
+            CornerKey key = corner_key(level, 3 * t + size_t(i));
+            auto it = charts.find(key);
+            if (it != charts.end()) {
+                c[i] = &it->second;
+                continue;
+            }
+            auto jt = by_uv.find(CornerKey{{0, 0, 0, key.b[3], key.b[4]}});
+            if (jt == by_uv.end()) {
+                matched = false;
+            } else {
+                c[i] = &jt->second;
+                uv_only = true;
+            }
+        }
+        if (!matched) {
+            ++out.unmatched;
+            continue;
+        }
+        if (uv_only) ++out.matched_by_uv;
+        ++out.checked;
+        bool shared = false;
+        for (uint32_t x : *c[0])
+            if (std::find(c[1]->begin(), c[1]->end(), x) != c[1]->end() &&
+                std::find(c[2]->begin(), c[2]->end(), x) != c[2]->end())
+                shared = true;
+        if (!shared) ++out.broken;
+    }
     return out;
 }
 

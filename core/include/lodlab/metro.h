@@ -97,6 +97,22 @@ struct AttributeDeviation {
 AttributeDeviation attribute_deviation(const Mesh& original, const Mesh& level, size_t samples = 100000,
                                        uint64_t seed = 1);
 
+/// Whether a level keeps the original's texture charts apart (docs/attributes.md, measuring
+/// appearance). A chart is a set of the original's triangles joined across edges whose two ends
+/// have the same texture coordinates on both sides; a level's corner lies in the charts of the
+/// original's corners with its position and texture coordinate, bit for bit, or, where the
+/// level moved the position (QEM's placement), with its texture coordinate alone. A level
+/// triangle whose three corners share no chart spans a seam: its texture is torn or stretched
+/// across charts. Both meshes need texture coordinates (else nothing is checked).
+struct SeamIntegrity {
+    size_t charts = 0;        ///< the original's charts
+    size_t checked = 0;       ///< level triangles whose corners all matched a corner of the original
+    size_t matched_by_uv = 0; ///< of those, triangles with a corner matched by texture coordinate alone
+    size_t broken = 0;        ///< of those, triangles whose corners share no chart
+    size_t unmatched = 0;     ///< level triangles with a corner whose texture coordinate the original lacks
+};
+SeamIntegrity seam_integrity(const Mesh& original, const Mesh& level);
+
 /// Per-vertex deviation of a simplified level from its original, for an error colour map
 /// (lodview's). For each vertex u that a triangle of `level` uses, the largest of
 ///   - u's own distance to the original surface (non-zero only where the vertex has moved,
