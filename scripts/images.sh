@@ -16,8 +16,8 @@ img=$here/docs/images
 # 60 % of its vertices removed by PVLOD and by QEM, seams kept.
 "$build/lodview" --headless --mesh "$here/assets/spider.obj" --compare pvlod,qem \
   --views angled-right,left --percent 60 --size 320x240 --out "$img/spider_textured.png"
-# docs/formats.md: a glTF scene kept whole (assimp-testmodels' 2CylinderEngine: 115 nodes, 29
-# meshes, instancing), as lodlab simplify --percent 50 writes it.
+# docs/formats.md: a glTF scene kept whole (assimp-testmodels' 2CylinderEngine: 29 meshes
+# drawn by 67 of its 82 nodes), as lodlab simplify --percent 50 writes it.
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 ( cd "$tmp" && apt-get download assimp-testmodels >/dev/null && dpkg -x assimp-testmodels_*.deb x )

@@ -365,6 +365,27 @@ TEST(Scene, QemFlattenAndFaces) {
     EXPECT_EQ(g["nodes"], in.doc["nodes"]);
 }
 
+// lodlab info names what a scene holds beside its triangles.
+TEST(Scene, InfoSummarizesTheScene) {
+    std::string dir = temp_dir();
+    write_scene(dir + "/scene.glb");
+    json j = run_json(lodlab() + " info " + dir + "/scene.glb --json");
+    ASSERT_FALSE(j.is_null());
+    const json& s = j["scene"];
+    EXPECT_EQ(s["meshes"], 2);
+    EXPECT_EQ(s["meshes_drawn"], 1);
+    EXPECT_EQ(s["nodes"], 8);
+    EXPECT_EQ(s["instances"], 3);
+    EXPECT_EQ(s["skins"], 1);
+    EXPECT_EQ(s["animations"], 1);
+    EXPECT_EQ(s["morph_primitives"], 2);
+    EXPECT_EQ(s["point_line_primitives"], 1);
+    EXPECT_EQ(s["cameras"], 1);
+    // flattened, the two instances coincide: the second is dropped as duplicate triangles
+    EXPECT_EQ(j["faces"], 2 * 16 * 16);
+    EXPECT_EQ(j["filter"]["duplicate_triangles"], 2 * 16 * 16);
+}
+
 // lodlab export on a kept scene: a chain per mesh, MSFT_lod on every node that draws it, each
 // level node drawing its level with the node's skin; the scene otherwise as it came in.
 TEST(Scene, ExportWritesAChainOnEveryNodeThatDrawsTheMesh) {

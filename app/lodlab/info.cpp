@@ -3,6 +3,7 @@
 #include "commands.h"
 #include "lodlab/io.h"
 #include "lodlab/lodseq.h"
+#include "lodlab/scene.h"
 #include "lodlab/sequence.h"
 
 #include <cstdio>
@@ -112,6 +113,11 @@ int run_info(const std::string& path, bool json, const InputArgs& input) {
     }
     FilterReport r;
     Mesh mesh = read_input(path, input, &r);
+    // a glTF's scene as simplify and export keep it (lodlab/scene.h)
+    std::string ext = file_extension(path);
+    bool gltf = ext == "gltf" || ext == "glb";
+    SceneSummary scene;
+    if (gltf) scene = GltfScene::read(path).summary();
     Classification c = classify_vertices(mesh);
     ReachBound reach = reach_bound(mesh, c);
     double diag = bounding_box_diagonal(mesh.positions.data(), mesh.vertex_count());
@@ -134,10 +140,31 @@ int run_info(const std::string& path, bool json, const InputArgs& input) {
             .integer("seam_vertices", (long long)seam_vertex_count(mesh))
             .integer("materials", (long long)mesh.materials.size())
             .value("filter", filter_json(r));
+        if (gltf) {
+            Json sj;
+            sj.integer("meshes", (long long)scene.meshes)
+                .integer("meshes_drawn", (long long)scene.meshes_drawn)
+                .integer("nodes", (long long)scene.nodes)
+                .integer("instances", (long long)scene.instances)
+                .integer("skins", (long long)scene.skins)
+                .integer("animations", (long long)scene.animations)
+                .integer("morph_primitives", (long long)scene.morph_primitives)
+                .integer("point_line_primitives", (long long)scene.point_line_primitives)
+                .integer("cameras", (long long)scene.cameras)
+                .integer("images", (long long)scene.images);
+            j.value("scene", sj.json());
+        }
         std::cout << j.dump() << "\n";
         return 0;
     }
     std::printf("%s: mesh\n", path.c_str());
+    if (gltf)
+        std::printf("scene         : %zu meshes (%zu drawn with triangles) on %zu of %zu nodes, %zu skins, %zu "
+                    "animations,\n                %zu primitives with morph targets, %zu point or line primitives, %zu "
+                    "cameras, %zu images\n                (simplify and export from glTF to glTF keep it; below: "
+                    "the scene as one mesh in world space)\n",
+                    scene.meshes, scene.meshes_drawn, scene.instances, scene.nodes, scene.skins, scene.animations,
+                    scene.morph_primitives, scene.point_line_primitives, scene.cameras, scene.images);
     print_filter(r);
     std::printf("classes       : %zu Centre, %zu Boundary, %zu locked (non-manifold)\n", c.centre_count,
                 c.boundary_count, c.locked_count);

@@ -128,6 +128,7 @@ struct FreshAccessor {
 
 struct GltfScene::Impl {
     std::string path;
+    bool companions = true; // read from a file: its .bin files and images lie beside it
     tinygltf::Model model;
     json doc;
     size_t file_size = 0;
@@ -153,13 +154,22 @@ GltfScene::~GltfScene() = default;
 GltfScene GltfScene::read(const std::string& path, std::vector<std::string>* warnings) {
     std::string ext = file_extension(path);
     if (ext != "gltf" && ext != "glb") throw InputError(path, "a scene is read from .gltf or .glb");
+    return from_bytes(read_file(path), path, true, warnings);
+}
+
+GltfScene GltfScene::parse(const std::string& bytes, const std::string& name, std::vector<std::string>* warnings) {
+    return from_bytes(bytes, name, false, warnings);
+}
+
+GltfScene GltfScene::from_bytes(const std::string& bytes, const std::string& path, bool companions,
+                                std::vector<std::string>* warnings) {
     auto impl = std::make_unique<Impl>();
     impl->path = path;
-    std::string bytes = read_file(path);
+    impl->companions = companions;
     impl->file_size = bytes.size();
     std::vector<std::string> w;
     detail::ReadContext context;
-    context.read_companions = true;
+    context.read_companions = companions;
     detail::load_gltf_model(bytes, path, context, &impl->model, &w);
     // the JSON as the file holds it (tinygltf has checked the container already)
     std::string text = bytes;
@@ -186,6 +196,28 @@ GltfScene GltfScene::read(const std::string& path, std::vector<std::string>* war
 }
 
 size_t GltfScene::mesh_count() const { return impl_->model.meshes.size(); }
+
+SceneSummary GltfScene::summary() const {
+    const tinygltf::Model& m = impl_->model;
+    SceneSummary out;
+    out.meshes = m.meshes.size();
+    out.nodes = m.nodes.size();
+    out.skins = m.skins.size();
+    out.animations = m.animations.size();
+    out.cameras = m.cameras.size();
+    out.materials = m.materials.size();
+    out.images = m.images.size();
+    for (const tinygltf::Node& n : m.nodes)
+        if (n.mesh >= 0) ++out.instances;
+    for (size_t k = 0; k < m.meshes.size(); ++k) {
+        if (has_triangles(k) && instance_count(k) > 0) ++out.meshes_drawn;
+        for (const tinygltf::Primitive& p : m.meshes[k].primitives) {
+            if (!p.targets.empty()) ++out.morph_primitives;
+            if (!detail::PrimitiveGatherer::is_triangles(p)) ++out.point_line_primitives;
+        }
+    }
+    return out;
+}
 
 size_t GltfScene::instance_count(size_t k) const {
     size_t n = 0;
@@ -305,13 +337,27 @@ void GltfScene::set_lod_chain(size_t k, std::vector<Mesh> coarser, std::vector<d
 }
 
 std::vector<std::string> GltfScene::write(const std::string& path) const {
+    std::vector<std::string> warnings;
+    detail::write_output_files(encode(path, &warnings), &warnings);
+    return warnings;
+}
+
+std::string GltfScene::to_glb(std::vector<std::string>* warnings) const {
+    std::vector<std::string> w;
+    std::vector<detail::OutputFile> files = encode("memory.glb", &w);
+    if (warnings) warnings->insert(warnings->end(), w.begin(), w.end());
+    return files.back().bytes;
+}
+
+std::vector<detail::OutputFile> GltfScene::encode(const std::string& path,
+                                                  std::vector<std::string>* warnings_out) const {
+    std::vector<std::string>& warnings = *warnings_out;
     const Impl& s = *impl_;
     const std::string ext = file_extension(path);
     if (ext != "gltf" && ext != "glb") throw InputError(path, "a scene is written as .gltf or .glb");
     const bool glb = ext == "glb";
     const tinygltf::Model& model = s.model;
     detail::AccessorReader reader = s.reader();
-    std::vector<std::string> warnings;
     json doc = s.doc;
     if (!doc.contains("accessors")) doc["accessors"] = json::array();
     const size_t old_accessors = doc["accessors"].size();
@@ -587,7 +633,7 @@ std::vector<std::string> GltfScene::write(const std::string& path) const {
             }
             std::string source = in_dir + uri;
             if (!detail::is_regular_file(source)) source = in_dir + percent_decoded(uri);
-            if (!detail::is_regular_file(source)) {
+            if (!s.companions || !detail::is_regular_file(source)) {
                 warnings.push_back("image " + in_dir + uri + " is missing: not copied");
                 continue;
             }
@@ -644,8 +690,7 @@ std::vector<std::string> GltfScene::write(const std::string& path) const {
     } else {
         files.push_back({path, detail::glb_container(std::move(text), blob, !blob.empty()), ""});
     }
-    detail::write_output_files(files, &warnings);
-    return warnings;
+    return files;
 }
 
 } // namespace lod

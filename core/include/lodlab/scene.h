@@ -24,11 +24,34 @@
 
 namespace lod {
 
+namespace detail {
+struct OutputFile;
+}
+
+/// What a glTF scene holds beside its triangles (GltfScene::summary()).
+struct SceneSummary {
+    size_t meshes = 0;
+    size_t meshes_drawn = 0; ///< meshes with triangles that some node draws (what simplify changes)
+    size_t nodes = 0;
+    size_t instances = 0; ///< nodes that draw a mesh
+    size_t skins = 0;
+    size_t animations = 0;
+    size_t morph_primitives = 0; ///< primitives with morph targets
+    size_t point_line_primitives = 0;
+    size_t cameras = 0;
+    size_t materials = 0;
+    size_t images = 0;
+};
+
 class GltfScene {
 public:
     /// Reads a .gltf or .glb (its .bin files from beside it); *warnings gets, one line each,
     /// what a user should know. Throws InputError for a file lodlab cannot read (as read_mesh).
     static GltfScene read(const std::string& path, std::vector<std::string>* warnings = nullptr);
+    /// From memory: a .gltf's text or a .glb's bytes, nothing read from beside it (a buffer or
+    /// image named by a file URI is missing); `name` is used in errors.
+    static GltfScene parse(const std::string& bytes, const std::string& name,
+                           std::vector<std::string>* warnings = nullptr);
 
     GltfScene(GltfScene&&) noexcept;
     GltfScene& operator=(GltfScene&&) noexcept;
@@ -43,6 +66,7 @@ public:
     bool has_triangles(size_t k) const;
     /// The triangles of mesh k as the file holds them (strips and fans as their triangles).
     size_t triangle_count(size_t k) const;
+    SceneSummary summary() const;
     /// The name of mesh k ("mesh K" when the file gives none).
     std::string mesh_name(size_t k) const;
 
@@ -70,10 +94,15 @@ public:
     /// buffer views nothing refers to any more are left out (unless an extension lodlab does
     /// not know might refer to them). Returns warnings; throws InputError.
     std::vector<std::string> write(const std::string& path) const;
+    /// What write() would put in a .glb, in memory (external images are left as their URIs).
+    std::string to_glb(std::vector<std::string>* warnings = nullptr) const;
 
 private:
     struct Impl;
     explicit GltfScene(std::unique_ptr<Impl> impl);
+    static GltfScene from_bytes(const std::string& bytes, const std::string& path, bool companions,
+                                std::vector<std::string>* warnings);
+    std::vector<detail::OutputFile> encode(const std::string& path, std::vector<std::string>* warnings) const;
     std::unique_ptr<Impl> impl_;
 };
 
