@@ -232,3 +232,57 @@ TEST(Viewer, AppearanceDrawsTheFilesTexturesAndBareGeometryIsUnchanged) {
     ASSERT_EQ(capture(dir, "cow_plain", "--method pvlod --percent 50 --shading plain").exit_code, 0);
     EXPECT_EQ(load(dir + "/cow_look.png").rgb, load(dir + "/cow_plain.png").rgb);
 }
+
+// docs/viewer.md, the appearance error: --reference-mesh draws the reference and the mesh with
+// one camera in the reference's frame from the six axis views, and reports the RMSE of their
+// pixels over the pixels either covers.
+TEST(Viewer, AppearanceErrorAgainstAReferenceMesh) {
+    std::string dir = lodtest::temp_dir();
+    const std::string cow = lodtest::asset("cow.off");
+    auto appearance = [&](const std::string& mesh, const std::string& args, const std::string& name) {
+        auto r = lodtest::run(lodview() + " --headless '" + mesh + "' --reference-mesh '" + cow +
+                              "' --size 96x96 --json --out " + dir + "/" + name + ".png " + args);
+        EXPECT_EQ(r.exit_code, 0) << r.err;
+        return r.exit_code == 0 ? parse(r.out) : Json::object();
+    };
+    // the cow against itself: nothing differs, in six views
+    Json same = appearance(cow, "", "same");
+    ASSERT_TRUE(same.contains("rmse")) << same;
+    EXPECT_EQ(same["rmse"], 0.0);
+    EXPECT_EQ(same["differing_pixels_fraction"], 0.0);
+    EXPECT_EQ(same["faces"], 5804);
+    ASSERT_EQ(same["views"].size(), 6u);
+    EXPECT_EQ(same["views"][0]["view"], "+x");
+    EXPECT_EQ(same["views"][5]["view"], "-z");
+    for (const Json& v : same["views"])
+        EXPECT_GT(v["covered_pixels"].get<long long>(), 300) << v;
+    Picture grid = load(dir + "/same.png");
+    EXPECT_EQ(grid.w, 6 * 96); // the views
+    EXPECT_EQ(grid.h, 3 * 96); // the reference, the mesh, their difference
+    EXPECT_TRUE(read_json(dir + "/same.json").contains("rmse"));
+    // coarser levels differ more
+    Json half = appearance(cow, "--method pvlod --percent 50", "half");
+    Json coarse = appearance(cow, "--method pvlod --percent 95", "coarse");
+    EXPECT_GT(half["rmse"].get<double>(), 0.0);
+    EXPECT_GT(coarse["rmse"].get<double>(), half["rmse"].get<double>());
+    EXPECT_LT(half["faces"].get<long long>(), 5804);
+    // the frame is the reference's: the cow scaled by 1.25 about its centre is drawn larger,
+    // where a frame of its own would draw it exactly as the cow
+    lod::Mesh m = lod::read_mesh(cow);
+    float lo[3] = {1e30f, 1e30f, 1e30f}, hi[3] = {-1e30f, -1e30f, -1e30f};
+    for (size_t i = 0; i < m.positions.size(); ++i) {
+        lo[i % 3] = std::min(lo[i % 3], m.positions[i]);
+        hi[i % 3] = std::max(hi[i % 3], m.positions[i]);
+    }
+    for (size_t i = 0; i < m.positions.size(); ++i) {
+        float c = 0.5f * (lo[i % 3] + hi[i % 3]);
+        m.positions[i] = c + 1.25f * (m.positions[i] - c);
+    }
+    lod::write_mesh(dir + "/larger.off", m);
+    Json larger = appearance(dir + "/larger.off", "", "larger");
+    EXPECT_GT(larger["silhouette_fraction"].get<double>(), 0.2) << larger;
+    EXPECT_GT(larger["covered_pixels"].get<long long>(), same["covered_pixels"].get<long long>());
+    // a bad reference is an error a user can act on
+    auto bad = lodtest::run(lodview() + " --headless '" + cow + "' --reference-mesh '" + dir + "/none.off'");
+    EXPECT_NE(bad.exit_code, 0);
+}

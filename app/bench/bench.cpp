@@ -1205,6 +1205,12 @@ std::string command_output(const std::string& command) {
     return pclose(f) == 0 ? out : std::string();
 }
 
+// A top-level number of lodview's JSON output (NaN when it is missing or the output is not JSON).
+double json_number(const std::string& json, const std::string& key) {
+    lodapp::JsonValue j = lodapp::JsonValue::parse(json, nullptr, false);
+    return j.is_object() && j.contains(key) && j[key].is_number() ? j[key].get<double>() : NAN;
+}
+
 // Textured assets beside gltfpack (meshoptimizer's glTF pipeline): Debian's 0.18 and the current
 // release from npm (run with node), if installed. For each target share of the triangles,
 // gltfpack -si (which keeps seams and may stop early) and -si -sa (which reaches the target by
@@ -1233,33 +1239,61 @@ std::string gltfpack_table(const std::vector<std::pair<std::string, Mesh>>& mesh
         return "gltfpack is not installed (Debian package gltfpack; npm gltfpack, scripts/bootstrap.sh bench).\n";
     MetroOptions mo;
     mo.samples = metro_samples;
+    // The render error: lodview draws the input and the output with one camera in the input's
+    // frame from the six axis views (docs/viewer.md, the appearance error).
+    const std::string lodview = lodapp::executable_dir() + "/lodview";
+    const bool can_render = access(lodview.c_str(), X_OK) == 0;
+    auto render_rmse = [&](const std::string& original, const std::string& level) {
+        std::string json = command_output("'" + lodview + "' --headless '" + level + "' --reference-mesh '" + original +
+                                          "' --size 256x256 --supersample 2 --json 2>/dev/null");
+        return json_number(json, "rmse");
+    };
     std::ostringstream t;
-    t << "| mesh | target | tool | triangles | reach | Metro mean | normal mean / 95 % (deg) | uv mean / 95 % | "
-         "triangles across charts |\n|---|---|---|---|---|---|---|---|---|\n";
+    t << "| mesh | target | tool | triangles | reach | Metro mean | render RMSE | normal mean / 95 % (deg) | uv mean / "
+         "95 % | triangles across charts |\n|---|---|---|---|---|---|---|---|---|---|\n";
+    struct Errors {
+        double metro = NAN, rmse = NAN;
+        size_t broken = 0;
+    };
     auto row = [&](const std::string& mesh, double share, const std::string& tool, const Mesh& original,
-                   const Mesh* level, size_t triangles) {
-        char line[512];
+                   const std::string& original_file, const Mesh* level, const std::string& level_file,
+                   size_t triangles) {
+        char line[640];
+        Errors e;
         const double target = share * double(original.triangle_count());
         if (!level) {
-            std::snprintf(line, sizeof line, "| %s | %g %% | %s | %zu (stops above) | %.2f | | | | |\n", mesh.c_str(),
+            std::snprintf(line, sizeof line, "| %s | %g %% | %s | %zu (stops above) | %.2f | | | | | |\n", mesh.c_str(),
                           100 * share, tool.c_str(), triangles, double(triangles) / target);
         } else {
             MetroResult mr = metro(original, *level, mo);
             AttributeDeviation ad = attribute_deviation(original, *level, 100000);
             SeamIntegrity si = seam_integrity(original, *level);
-            char uv[64] = "none written", seams[64] = "";
+            e.metro = mr.mean / mr.diagonal;
+            e.broken = si.broken;
+            char uv[64] = "none written", seams[64] = "", rmse[32] = "no lodview";
+            if (can_render) {
+                e.rmse = render_rmse(original_file, level_file);
+                std::snprintf(rmse, sizeof rmse, std::isnan(e.rmse) ? "lodview failed" : "%.4f", e.rmse);
+            }
             if (ad.uv_samples) std::snprintf(uv, sizeof uv, "%.4f / %.4f", ad.uv_mean, ad.uv_p95);
             if (si.checked || si.unmatched)
                 std::snprintf(seams, sizeof seams, "%zu%s", si.broken,
                               si.unmatched ? (" (" + std::to_string(si.unmatched) + " unmatched)").c_str() : "");
-            std::snprintf(line, sizeof line, "| %s | %g %% | %s | %zu | %.2f | %.3e | %.2f / %.1f%s | %s | %s |\n",
+            std::snprintf(line, sizeof line, "| %s | %g %% | %s | %zu | %.2f | %.3e | %s | %.2f / %.1f%s | %s | %s |\n",
                           mesh.c_str(), 100 * share, tool.c_str(), level->triangle_count(),
-                          double(level->triangle_count()) / target, mr.mean / mr.diagonal, ad.normal_mean_degrees,
+                          double(level->triangle_count()) / target, e.metro, rmse, ad.normal_mean_degrees,
                           ad.normal_p95_degrees, ad.shading_normals ? "" : " (no normals written: face normals)", uv,
                           seams);
         }
         t << line;
+        return e;
     };
+    // the goal's cases: lodlab's default (DCLOD) at the newest gltfpack -si's count against it
+    struct Case {
+        std::string name;
+        Errors lodlab, peer;
+    };
+    std::vector<Case> cases;
     for (size_t i = 0; i < meshes.size(); ++i) {
         const std::string& name = meshes[i].first;
         // every tool starts from the OBJ the peers read (its decimals are the input's bits, which
@@ -1277,10 +1311,21 @@ std::string gltfpack_table(const std::vector<std::pair<std::string, Mesh>>& mesh
             o.uv_weight = kDefaultUvWeight;
             seqs.push_back(build_sequence(mesh, simplify(mesh, o), o.method));
         }
+        // Each tool's render is compared with its own full-resolution conversion, so that a
+        // reading of the materials (gltfpack drops an MTL's Kd under its map_Kd, which the MTL
+        // format multiplies) is not counted as the simplification's error.
+        std::vector<std::string> references;
+        for (size_t k = 0; k < tools.size(); ++k) {
+            std::string ref = dir + "/gltfpack_full_" + std::to_string(k) + ".glb";
+            std::string cmd = tools[k].second + " -noq -i '" + in + "' -o '" + ref + "' >/dev/null 2>&1 && echo ok";
+            references.push_back(command_output(cmd).find("ok") != std::string::npos ? ref : in);
+        }
         for (double share : {0.5, 0.25, 0.1}) {
             size_t reached = 0;
-            for (const auto& [label, command] : tools)
+            Errors newest;
+            for (size_t tk = 0; tk < tools.size(); ++tk)
                 for (const char* flags : {"", " -sa"}) {
+                    const std::string &label = tools[tk].first, &command = tools[tk].second;
                     std::string out = dir + "/gltfpack_out.glb";
                     char ratio[32];
                     std::snprintf(ratio, sizeof ratio, "%g", share);
@@ -1288,12 +1333,15 @@ std::string gltfpack_table(const std::vector<std::pair<std::string, Mesh>>& mesh
                                       out + "' >/dev/null 2>&1 && echo ok";
                     std::string tool = label + " -si" + flags;
                     if (command_output(cmd).find("ok") == std::string::npos) {
-                        t << "| " << name << " | " << 100 * share << " % | " << tool << " | failed | | | | | |\n";
+                        t << "| " << name << " | " << 100 * share << " % | " << tool << " | failed | | | | | | |\n";
                         continue;
                     }
                     Mesh g = read_mesh(out);
-                    row(name, share, tool, mesh, &g, g.triangle_count());
-                    if (!*flags) reached = g.triangle_count(); // the last tool's: the newest
+                    Errors e = row(name, share, tool, mesh, references[tk], &g, out, g.triangle_count());
+                    if (!*flags) { // the last tool's: the newest
+                        reached = g.triangle_count();
+                        newest = e;
+                    }
                 }
             // lodlab at the count gltfpack -si reached, and at the target itself
             size_t target = size_t(share * double(mesh.triangle_count()));
@@ -1307,29 +1355,46 @@ std::string gltfpack_table(const std::vector<std::pair<std::string, Mesh>>& mesh
                     std::string tool = std::string("lodlab ") + measure_info(methods[k]).name +
                                        (c == 0 ? " at the target" : " at gltfpack's count");
                     if (seq.level_triangle_count(level) > count) {
-                        row(name, share, tool, mesh, nullptr, seq.level_triangle_count(level));
+                        row(name, share, tool, mesh, in, nullptr, "", seq.level_triangle_count(level));
                         continue;
                     }
                     Mesh lm = extract_level(mesh, seq, level);
-                    row(name, share, tool, mesh, &lm, lm.triangle_count());
+                    std::string level_file = dir + "/lodlab_level.glb";
+                    if (can_render) write_mesh(level_file, lm);
+                    Errors e = row(name, share, tool, mesh, in, &lm, level_file, lm.triangle_count());
+                    if (k == 0 && (c == 1 || target == reached) && reached)
+                        cases.push_back({name + " at " + std::to_string(int(100 * share)) + " %", e, newest});
                 }
             }
         }
+    }
+    if (!cases.empty()) {
+        // the goal: at or below the newest gltfpack on both errors, seams intact
+        size_t metro_ok = 0, rmse_ok = 0, both = 0, seams = 0, rendered = 0;
+        for (const Case& c : cases) {
+            bool m = c.lodlab.metro <= c.peer.metro, r = c.lodlab.rmse <= c.peer.rmse;
+            metro_ok += m;
+            rendered += !std::isnan(c.lodlab.rmse) && !std::isnan(c.peer.rmse);
+            rmse_ok += r;
+            both += m && r;
+            seams += c.lodlab.broken == 0;
+        }
+        t << "\nlodlab's default (DCLOD) at the triangle count of " << tools.back().first
+          << " -si, against it: Metro mean at or below in " << metro_ok << " of " << cases.size()
+          << " cases, render RMSE at or below in " << rmse_ok << " of " << rendered << ", both in " << both << " of "
+          << cases.size() << " (goal: 80 %), seams intact in " << seams << " of " << cases.size() << ".\n";
     }
     t << "\nReach: the triangles written over the triangles asked for. Metro mean relative to the diagonal; the "
          "normal and uv figures as in the attribute table (same material only for uv); where a tool wrote no "
          "normals, both sides' face normals are compared. Triangles across charts: output triangles whose three "
          "corners (position and texture coordinate, bit for bit) lie in no common texture chart of the input "
-         "(lod::seam_integrity); a corner that is no corner of the input is counted as unmatched. The texturized "
+         "(lod::seam_integrity); render RMSE: lodview's appearance error (textured, the file's normals; 256 x 256, "
+         "2 x 2 samples a pixel, six axis views in the input's frame, over the pixels either covers, 0..1), each "
+         "tool's output against its own conversion of the input at full resolution (gltfpack without -si); a corner "
+         "that is no corner of the input is counted as unmatched. The texturized "
          "meshes carry one material with the spider's body texture. gltfpack's -sa welds across seams to reach the "
          "target; lodlab never crosses a seam and reports where its levels stop above a target.\n";
     return t.str();
-}
-
-// A top-level number of lodview's JSON output (NaN when it is missing or the output is not JSON).
-double json_number(const std::string& json, const std::string& key) {
-    lodapp::JsonValue j = lodapp::JsonValue::parse(json, nullptr, false);
-    return j.is_object() && j.contains(key) && j[key].is_number() ? j[key].get<double>() : NAN;
 }
 
 // The 10 x 10 field at 640x480 (lodview --headless --scene field): triangles per
@@ -1444,7 +1509,8 @@ int main(int argc, char** argv) {
     int repetitions = 5;
     size_t metro_samples = kDefaultSweepMetroSamples;
     bool no_sweep = false, no_speed = false, no_scale = false, large = true, no_figure = false, keep = false;
-    bool no_sampling = false, no_folds = false, no_schedule = false, no_lod = false, no_attributes = false;
+    bool no_sampling = false, no_folds = false, no_schedule = false, no_lod = false, no_attributes = false,
+         no_gltfpack = false;
     app.add_option("--mesh", meshes,
                    "Meshes for the sweep (default: assets/cow.off, assets/stanford_bunny.obj with its holes, and "
                    "the fetched closed bunny)");
@@ -1453,6 +1519,7 @@ int main(int argc, char** argv) {
     app.add_flag("--no-sampling", no_sampling, "Skip the Metro sampling-density table");
     app.add_flag("--no-folds", no_folds, "Skip the folded-area table");
     app.add_flag("--no-attributes", no_attributes, "Skip the attribute-weight table");
+    app.add_flag("--no-gltfpack", no_gltfpack, "Skip the table of textured assets beside gltfpack");
     app.add_flag("--no-schedule", no_schedule, "Skip the exact/batched schedule table");
     app.add_flag("--no-lod", no_lod, "Skip the automatic-LOD tables (measured error, lodview's field scene)");
     app.add_option("--out", out, "Directory for the CSV, plots and tables");
@@ -1544,18 +1611,24 @@ int main(int argc, char** argv) {
             write_file_atomic(out + "/folds.md", folds);
             report += "## Folded area\n\n" + folds + "\n";
         }
-        if (!no_attributes) {
-            std::fprintf(stderr, "attribute weights\n");
-            std::vector<std::pair<std::string, Mesh>> textured;
+        // the textured corpus of the attribute tables: the spider, and the cow and the bunny given
+        // normals and texture coordinates (texturized())
+        std::vector<std::pair<std::string, Mesh>> textured;
+        if (!no_attributes || !no_gltfpack) {
             textured.emplace_back("spider", read_mesh(root + "/assets/spider.obj"));
             const std::string texture = root + "/assets/SpiderTex.jpg";
             textured.emplace_back("cow, texturized", texturized(read_mesh(root + "/assets/cow.off"), texture));
             textured.emplace_back("stanford_bunny, texturized",
                                   texturized(read_mesh(root + "/assets/stanford_bunny.obj"), texture));
+        }
+        if (!no_gltfpack) {
             std::fprintf(stderr, "textured assets beside gltfpack\n");
             std::string peers = gltfpack_table(textured, out, metro_samples);
             write_file_atomic(out + "/gltfpack.md", peers);
             report += "## Textured assets beside gltfpack\n\n" + peers + "\n";
+        }
+        if (!no_attributes) {
+            std::fprintf(stderr, "attribute weights\n");
             std::string detail;
             std::string table = attribute_table(textured, metro_samples, &detail);
             write_file_atomic(out + "/attributes.md", table + "\n" + detail);

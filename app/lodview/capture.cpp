@@ -8,6 +8,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <sstream>
 
@@ -103,11 +104,191 @@ int run_capture(const Options& o) {
     return 0;
 }
 
+namespace {
+
+// One mesh drawn as it is: a sequence of no collapse (level 0 is the file's own triangles).
+lod::ProgressiveSequence as_is(const lod::Mesh& mesh) {
+    lod::SimplifyOptions so;
+    so.max_collapses = 0;
+    return lod::build_sequence(mesh, so);
+}
+
+// The box of a mesh's positions.
+void bounds_of(const lod::Mesh& m, glm::vec3* lo, glm::vec3* hi) {
+    *lo = glm::vec3(1e30f);
+    *hi = glm::vec3(-1e30f);
+    for (size_t i = 0; i < m.vertex_count(); ++i) {
+        glm::vec3 p(m.positions[3 * i], m.positions[3 * i + 1], m.positions[3 * i + 2]);
+        *lo = glm::min(*lo, p);
+        *hi = glm::max(*hi, p);
+    }
+}
+
+// A frame at ss x ss samples a pixel, box-filtered, with its coverage: a pixel is covered when
+// any of its samples is.
+struct Frame {
+    Image image;
+    std::vector<unsigned char> covered;
+};
+
+Frame render_filtered(Renderer& renderer, OffscreenTarget& target, const GpuMesh& mesh, const Camera& camera,
+                      const DrawStyle& style, int ss) {
+    Image big = render_tile(renderer, target, mesh, camera, style);
+    std::vector<unsigned char> big_covered = target.read_coverage();
+    Frame f;
+    f.image = box_filter(big, ss);
+    f.covered.assign(size_t(f.image.width) * size_t(f.image.height), 0);
+    for (int y = 0; y < f.image.height; ++y)
+        for (int x = 0; x < f.image.width; ++x) {
+            unsigned char any = 0;
+            for (int dy = 0; dy < ss; ++dy)
+                for (int dx = 0; dx < ss; ++dx)
+                    any |= big_covered[size_t(y * ss + dy) * size_t(big.width) + size_t(x * ss + dx)];
+            f.covered[size_t(y) * size_t(f.image.width) + size_t(x)] = any;
+        }
+    return f;
+}
+
+} // namespace
+
+AppearanceDifference compare_frames(const Image& reference, const std::vector<unsigned char>& reference_covered,
+                                    const Image& frame, const std::vector<unsigned char>& frame_covered) {
+    AppearanceDifference d;
+    const size_t n = reference_covered.size();
+    if (frame_covered.size() != n || reference.rgb.size() != 3 * n || frame.rgb.size() != 3 * n)
+        throw std::logic_error("compare_frames: frames of different sizes");
+    for (size_t i = 0; i < n; ++i) {
+        if (!reference_covered[i] && !frame_covered[i]) continue;
+        ++d.covered;
+        d.silhouette += reference_covered[i] != frame_covered[i];
+        bool differs = false;
+        for (int c = 0; c < 3; ++c) {
+            double e = (double(frame.rgb[3 * i + c]) - double(reference.rgb[3 * i + c])) / 255.0;
+            d.squared += e * e;
+            differs |= std::abs(e) > 8.0 / 255.0;
+        }
+        d.differing += differs;
+    }
+    return d;
+}
+
+int run_appearance(const Options& o) {
+    int w, h;
+    if (!parse_size(o.size, &w, &h)) throw UsageError("--size must be WIDTHxHEIGHT (16..8192)");
+    if (!o.out.empty() && lod::file_extension(o.out) != "png") throw UsageError("--out must end in .png");
+    if (o.supersample < 1 || o.supersample > 4) throw UsageError("--supersample must be 1..4");
+    const int ss = o.supersample;
+    std::vector<View> views = parse_views(o.views.empty() ? "axes" : o.views);
+    if (views.size() > 16) throw UsageError("--views takes at most 16 views");
+    lod::FilterReport reference_report;
+    lod::Mesh reference = lod::read_mesh(o.reference_mesh, &reference_report);
+    print_warnings(o.reference_mesh, reference_report.warnings);
+    // The level: the mesh as it is, or a level of its sequence when --percent or --faces asks
+    // for one (the sequence built as lodlab builds it, without measuring).
+    Scene scene;
+    scene.fold_budget_percent = fold_budget_percent(o);
+    scene.load(o.mesh);
+    print_warnings(o.mesh, scene.warnings);
+    const bool level_asked = o.percent > 0 || o.faces >= 0;
+    lod::MethodDescriptor method = parse_method_or_blend(o.method, o.blend, o.ratios);
+    lod::ProgressiveSequence plain;
+    if (!level_asked) plain = as_is(scene.base);
+    const lod::ProgressiveSequence& seq = level_asked ? scene.sequence_for(method) : plain;
+    lod::ProgressiveSequence reference_seq = as_is(reference);
+    Headless gl(o.backend, w * ss, h * ss);
+    GpuMesh ref_mesh, mesh;
+    ref_mesh.create(reference, reference_seq);
+    mesh.create(scene.base, seq);
+    size_t level = level_asked ? lodapp::level_for(seq, o.percent, o.faces) : 0;
+    mesh.set_level(level);
+    // one frame for both: the reference's box
+    glm::vec3 lo, hi;
+    bounds_of(reference, &lo, &hi);
+    ref_mesh.set_frame(lo, hi);
+    mesh.set_frame(lo, hi);
+    DrawStyle style = draw_style(o);
+    ref_mesh.set_smooth(style.smooth, style.base_normals);
+    mesh.set_smooth(style.smooth, style.base_normals);
+    for (const std::string& t : ref_mesh.texture_warnings())
+        std::fprintf(stderr, "%s: warning: %s\n", o.reference_mesh.c_str(), t.c_str());
+    for (const std::string& t : mesh.texture_warnings())
+        std::fprintf(stderr, "%s: warning: %s\n", o.mesh.c_str(), t.c_str());
+    // Rows: the reference, the mesh, where they differ; columns: the views.
+    Image grid;
+    grid.width = int(views.size()) * w;
+    grid.height = 3 * h;
+    grid.rgb.assign(size_t(grid.width) * size_t(grid.height) * 3, 0);
+    AppearanceDifference total;
+    lodapp::JsonValue views_json = lodapp::JsonValue::array();
+    for (size_t c = 0; c < views.size(); ++c) {
+        Camera camera = camera_for_view(views[c]);
+        camera.z_up = o.up == "z";
+        Frame a = render_filtered(gl.renderer, gl.target, ref_mesh, camera, style, ss);
+        Frame b = render_filtered(gl.renderer, gl.target, mesh, camera, style, ss);
+        AppearanceDifference d = compare_frames(a.image, a.covered, b.image, b.covered);
+        total.covered += d.covered;
+        total.differing += d.differing;
+        total.silhouette += d.silhouette;
+        total.squared += d.squared;
+        Image diff = a.image;
+        for (size_t i = 0; i < a.covered.size(); ++i) {
+            int e = 0;
+            for (int k = 0; k < 3; ++k)
+                e = std::max(e, std::abs(int(a.image.rgb[3 * i + k]) - int(b.image.rgb[3 * i + k])));
+            // the reference dimmed, the difference in red, full red at 64/255
+            for (int k = 0; k < 3; ++k)
+                diff.rgb[3 * i + k] = (unsigned char)(k == 0 ? std::min(255, a.image.rgb[3 * i] / 3 + 4 * e)
+                                                             : a.image.rgb[3 * i + k] / 3);
+        }
+        a.image.text(6, 6, "reference", 2);
+        a.image.text(6, 26, view_name(views[c]), 1);
+        b.image.text(6, 6, "level", 2);
+        grid.blit(a.image, int(c) * w, 0);
+        grid.blit(b.image, int(c) * w, h);
+        grid.blit(diff, int(c) * w, 2 * h);
+        Json v;
+        v.str("view", view_name(views[c]))
+            .num("rmse", d.rmse())
+            .integer("covered_pixels", (long long)d.covered)
+            .num("differing_pixels_fraction", d.differing_fraction())
+            .num("silhouette_fraction", d.silhouette_fraction());
+        views_json.push_back(v.json());
+    }
+    Json j;
+    j.str("mesh", o.mesh)
+        .str("reference", o.reference_mesh)
+        .str("method", level_asked ? method.name() : "as-is")
+        .integer("level", (long long)level)
+        .integer("faces", mesh.triangle_count())
+        .integer("reference_faces", ref_mesh.triangle_count())
+        .str("shading", shading_name(style.shading))
+        .num("rmse", total.rmse())
+        .integer("covered_pixels", (long long)total.covered)
+        .num("differing_pixels_fraction", total.differing_fraction())
+        .num("silhouette_fraction", total.silhouette_fraction())
+        .value("views", views_json)
+        .integer("width", w)
+        .integer("height", h)
+        .integer("supersample", ss)
+        .str("backend", gl.context->description());
+    if (!o.out.empty()) {
+        write_png(o.out, grid);
+        lod::write_file_atomic(o.out.substr(0, o.out.size() - 4) + ".json", j.dump() + "\n");
+    }
+    if (o.json)
+        std::cout << j.dump() << "\n";
+    else
+        std::printf("appearance RMSE %.5f over %zu covered pixels in %zu views (%.2f %% differ, %.2f %% silhouette)\n",
+                    total.rmse(), total.covered, views.size(), 100.0 * total.differing_fraction(),
+                    100.0 * total.silhouette_fraction());
+    return 0;
+}
+
 int run_compare(const Options& o) {
     int w, h;
     if (!parse_size(o.size, &w, &h)) throw UsageError("--size must be WIDTHxHEIGHT (16..8192)");
     if (lod::file_extension(o.out) != "png") throw UsageError("--out must end in .png");
-    std::vector<View> views = parse_views(o.views);
+    std::vector<View> views = parse_views(o.views.empty() ? "all" : o.views);
     std::vector<lod::MethodDescriptor> methods;
     std::stringstream ss(o.compare);
     std::string item;

@@ -8,6 +8,7 @@
 #include "lodview/options.h"
 #include "lodview/renderer.h"
 
+#include <cmath>
 #include <memory>
 #include <string>
 
@@ -31,6 +32,24 @@ lodapp::JsonValue camera_json(const Camera& camera);
 
 /// Headless single capture: PNG plus JSON sidecar. Returns the process exit code.
 int run_capture(const Options& options);
+/// The difference between two frames of one camera, over the pixels covered in either
+/// (docs/viewer.md, the appearance error).
+struct AppearanceDifference {
+    size_t covered = 0;    ///< pixels covered in either frame
+    size_t differing = 0;  ///< of those, differing by more than 8/255 in a channel
+    size_t silhouette = 0; ///< of those, covered in one frame only
+    double squared = 0;    ///< sum over those pixels and the 3 channels of the squared difference (0..1 units)
+    double rmse() const { return covered ? std::sqrt(squared / (3.0 * double(covered))) : 0.0; }
+    double differing_fraction() const { return covered ? double(differing) / double(covered) : 0.0; }
+    double silhouette_fraction() const { return covered ? double(silhouette) / double(covered) : 0.0; }
+};
+AppearanceDifference compare_frames(const Image& reference, const std::vector<unsigned char>& reference_covered,
+                                    const Image& frame, const std::vector<unsigned char>& frame_covered);
+
+/// Headless appearance error (--reference-mesh): the reference and the mesh (as it is, or the
+/// level --percent or --faces asks for) drawn with one camera in the reference's frame from
+/// each view; the RMSE over the covered pixels, per view and pooled. Returns the exit code.
+int run_appearance(const Options& options);
 /// Headless grid (--compare): rows the original and each method, columns the views.
 int run_compare(const Options& options);
 

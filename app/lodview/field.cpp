@@ -177,20 +177,11 @@ int run_field(const Options& o) {
     target.bind();
     // ss x ss samples averaged into one display pixel (a box filter)
     auto read_display = [&]() {
-        std::vector<unsigned char> big = target.read_rgb();
-        if (ss == 1) return big;
-        std::vector<unsigned char> out(size_t(w) * size_t(h) * 3);
-        for (int y = 0; y < h; ++y)
-            for (int x = 0; x < w; ++x)
-                for (int c = 0; c < 3; ++c) {
-                    int sum = 0;
-                    for (int dy = 0; dy < ss; ++dy)
-                        for (int dx = 0; dx < ss; ++dx)
-                            sum += big[(size_t(y * ss + dy) * size_t(w * ss) + size_t(x * ss + dx)) * 3 + size_t(c)];
-                    out[(size_t(y) * size_t(w) + size_t(x)) * 3 + size_t(c)] =
-                        (unsigned char)((sum + ss * ss / 2) / (ss * ss));
-                }
-        return out;
+        Image big;
+        big.width = w * ss;
+        big.height = h * ss;
+        big.rgb = target.read_rgb();
+        return box_filter(big, ss).rgb;
     };
     FieldSettings settings;
     settings.supersample = ss;

@@ -53,6 +53,25 @@ void Image::blit(const Image& tile, int at_x, int at_y) {
                   &rgb[(size_t(at_y + y) * width + at_x) * 3]);
 }
 
+Image box_filter(const Image& big, int ss) {
+    if (ss <= 1) return big;
+    Image out;
+    out.width = big.width / ss;
+    out.height = big.height / ss;
+    out.rgb.resize(size_t(out.width) * size_t(out.height) * 3);
+    for (int y = 0; y < out.height; ++y)
+        for (int x = 0; x < out.width; ++x)
+            for (int c = 0; c < 3; ++c) {
+                int sum = 0;
+                for (int dy = 0; dy < ss; ++dy)
+                    for (int dx = 0; dx < ss; ++dx)
+                        sum += big.rgb[(size_t(y * ss + dy) * size_t(big.width) + size_t(x * ss + dx)) * 3 + size_t(c)];
+                out.rgb[(size_t(y) * size_t(out.width) + size_t(x)) * 3 + size_t(c)] =
+                    (unsigned char)((sum + ss * ss / 2) / (ss * ss));
+            }
+    return out;
+}
+
 void write_png(const std::string& path, const Image& image) {
     std::string bytes;
     stbi_write_png_to_func(

@@ -14,6 +14,9 @@ struct Image {
     void blit(const Image& tile, int x, int y);
 };
 
+/// `big` box-filtered: each ss x ss block of pixels averaged into one (ss = 1: a copy).
+Image box_filter(const Image& big, int ss);
+
 /// Writes an 8-bit RGB PNG (stb_image_write), atomically. Throws lod::InputError.
 void write_png(const std::string& path, const Image& image);
 } // namespace lodview

@@ -47,8 +47,15 @@ int main(int argc, char** argv) {
     app.add_option("--ratios", o.ratios, "paper or auto")->check(CLI::IsMember({"paper", "auto"}));
     app.add_option("--percent", o.percent, "Percentage of vertices removed")->check(CLI::Range(0.0, 100.0));
     app.add_option("--faces", o.faces, "Coarsest level with at most this many triangles");
-    app.add_option("--view", o.view, "angled-right, right, left, angled-left");
-    app.add_option("--views", o.views, "With --compare: all or a comma list of views");
+    app.add_option("--view", o.view, "angled-right, right, left, angled-left, +x, -x, +y, -y, +z or -z");
+    app.add_option("--views", o.views,
+                   "With --compare (default all: the paper's four) or --reference-mesh (default axes: +x, -x, +y, "
+                   "-y, +z, -z): all, axes or a comma list of views");
+    app.add_option("--reference-mesh", o.reference_mesh,
+                   "Headless: draw this mesh (the original) and the mesh (as it is, or at --percent or --faces) with "
+                   "one camera in the original's frame from each view, and report the RMSE of their pixels (0..1) "
+                   "over the pixels either covers (the appearance error; --out writes the grid)")
+        ->check(CLI::ExistingFile);
     app.add_option("--size", o.size, "WIDTHxHEIGHT of the picture (of each tile with --compare)");
     app.add_option("--out", o.out, "Output PNG (a JSON sidecar is written beside it)");
     app.add_option("--compare", o.compare,
@@ -67,8 +74,8 @@ int main(int argc, char** argv) {
                    "default), mean (its mean distance) or estimate (the engine's accumulated estimate)")
         ->check(CLI::IsMember({"measured", "mean", "estimate"}));
     app.add_option("--supersample", o.supersample,
-                   "Field scene: render at N x N samples a pixel and average them (1..4; levels are still chosen "
-                   "for the display's pixels), so that --reference compares filtered frames, not aliasing")
+                   "Field scene and --reference-mesh: render at N x N samples a pixel and average them (1..4; levels "
+                   "are still chosen for the display's pixels), so that comparisons see filtered frames, not aliasing")
         ->check(CLI::Range(1, 4));
     app.add_option("--cull", o.cull, "Field scene: frustum culling on (default) or off")
         ->check(CLI::IsMember({"on", "off"}));
@@ -110,6 +117,7 @@ int main(int argc, char** argv) {
     return lodapp::run_reporting_errors("lodview", [&] {
         if (o.mesh.empty()) o.mesh = default_mesh();
         if (!o.headless) return run_window(o);
+        if (!o.reference_mesh.empty()) return run_appearance(o);
         if (!o.compare.empty()) return run_compare(o);
         if (o.scene == "field") return run_field(o);
         if (o.out.empty()) throw UsageError("--headless needs --out FILE.png (or --scene field)");

@@ -36,12 +36,14 @@ bool parse_size(const std::string& s, int* w, int* h) {
 std::vector<View> parse_views(const std::string& list) {
     std::vector<View> views;
     if (list == "all") return {View::AngledRight, View::Right, View::Left, View::AngledLeft};
+    if (list == "axes") return {View::PosX, View::NegX, View::PosY, View::NegY, View::PosZ, View::NegZ};
     std::stringstream ss(list);
     std::string item;
     while (std::getline(ss, item, ',')) {
         View v;
         if (!parse_view(item, &v))
-            throw UsageError("unknown view '" + item + "' (angled-right, right, left, angled-left, all)");
+            throw UsageError("unknown view '" + item +
+                             "' (angled-right, right, left, angled-left, +x, -x, +y, -y, +z, -z, all, axes)");
         views.push_back(v);
     }
     if (views.empty()) throw UsageError("no view given");

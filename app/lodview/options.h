@@ -17,15 +17,18 @@ struct Options {
     std::string mesh, method = "pvlod", blend, ratios = "paper";
     double percent = 0;
     long long faces = -1;
-    std::string view = "angled-right", views = "all", size = "640x480", out, compare, scene = "single", auto_lod = "on";
+    std::string view = "angled-right", views, size = "640x480", out, compare, scene = "single", auto_lod = "on";
     std::string backend = "auto";
     std::string cull = "on";            ///< field scene: frustum culling
     std::string lod_error = "measured"; ///< automatic LOD: measured, mean or estimate
     long long budget = 0;               ///< field scene: triangle budget per frame (0: off)
     bool reference = false;             ///< field scene: compare with a full-resolution frame
-    std::string mode = "single";        ///< window: start in single, compare or field mode
-    std::string up = "y";               ///< the model's up axis: y, or z for scans such as bunny_holes
-    std::string bands; ///< field scene with --auto-lod off: "P0,P1,P2" percentages for 3 distance bands
+    /// Single capture: render this mesh (the original) beside --mesh with the same camera and
+    /// frame, and report the appearance error between the two (docs/viewer.md).
+    std::string reference_mesh;
+    std::string mode = "single"; ///< window: start in single, compare or field mode
+    std::string up = "y";        ///< the model's up axis: y, or z for scans such as bunny_holes
+    std::string bands;           ///< field scene with --auto-lod off: "P0,P1,P2" percentages for 3 distance bands
     double tau = 1.0;
     int grid = 10;
     int frames = 60;
@@ -50,7 +53,8 @@ lod::MethodDescriptor parse_method_or_blend(const std::string& method, const std
 bool parse_size(const std::string& text, int* width, int* height);
 /// --fold-budget as a percentage, 0 when off; throws a UsageError for a bad value.
 double fold_budget_percent(const Options& o);
-/// "all" or a comma list of the paper's four views. Throws UsageError.
+/// "all" (the paper's four views), "axes" (the six axis views) or a comma list of views. Throws
+/// UsageError.
 std::vector<View> parse_views(const std::string& list);
 
 } // namespace lodview

@@ -31,12 +31,25 @@ const char* view_name(View v) {
         return "left";
     case View::AngledLeft:
         return "angled-left";
+    case View::PosX:
+        return "+x";
+    case View::NegX:
+        return "-x";
+    case View::PosY:
+        return "+y";
+    case View::NegY:
+        return "-y";
+    case View::PosZ:
+        return "+z";
+    case View::NegZ:
+        return "-z";
     }
     return "?";
 }
 
 bool parse_view(const std::string& name, View* out) {
-    for (View v : {View::AngledRight, View::Right, View::Left, View::AngledLeft})
+    for (View v : {View::AngledRight, View::Right, View::Left, View::AngledLeft, View::PosX, View::NegX, View::PosY,
+                   View::NegY, View::PosZ, View::NegZ})
         if (name == view_name(v)) {
             *out = v;
             return true;
@@ -127,8 +140,12 @@ float Camera::pixels_per_unit(float depth, int height) const {
 Camera camera_for_view(View v) {
     // Fig. 14: angled right side-view, right side-view, left side-view, angled left side-view.
     // The bundled cow faces +x with +y up: its right flank is seen from +z.
+    // Then the axis views: the turntable's eye at yaw 0 lies on +z, at yaw 90 on +x; the views
+    // along y stop at a pitch of 89 degrees, where +y still gives the screen's up direction.
     // yaw, pitch in degrees, indexed by View
-    static const float kAngles[4][2] = {{40.0f, 15.0f}, {0.0f, 5.0f}, {180.0f, 5.0f}, {140.0f, 15.0f}};
+    static const float kAngles[10][2] = {{40.0f, 15.0f}, {0.0f, 5.0f},   {180.0f, 5.0f}, {140.0f, 15.0f},
+                                         {90.0f, 0.0f},  {-90.0f, 0.0f}, {0.0f, 89.0f},  {0.0f, -89.0f},
+                                         {0.0f, 0.0f},   {180.0f, 0.0f}};
     Camera c;
     c.yaw = kAngles[int(v)][0];
     c.pitch = kAngles[int(v)][1];
@@ -306,6 +323,12 @@ void GpuMesh::create_appearance() {
     glBindVertexArray(0);
 }
 
+void GpuMesh::set_frame(glm::vec3 lo, glm::vec3 hi) {
+    diagonal_ = std::max(glm::length(hi - lo), 1e-30f);
+    model_ =
+        glm::scale(glm::mat4(1.0f), glm::vec3(1.0f / diagonal_)) * glm::translate(glm::mat4(1.0f), -(lo + hi) * 0.5f);
+}
+
 void GpuMesh::draw_appearance() const {
     if (textures_) {
         glActiveTexture(GL_TEXTURE0);
@@ -328,9 +351,7 @@ void GpuMesh::create(const lod::Mesh& base, const lod::ProgressiveSequence& seq)
         lo = glm::min(lo, p);
         hi = glm::max(hi, p);
     }
-    diagonal_ = std::max(glm::length(hi - lo), 1e-30f);
-    model_ =
-        glm::scale(glm::mat4(1.0f), glm::vec3(1.0f / diagonal_)) * glm::translate(glm::mat4(1.0f), -(lo + hi) * 0.5f);
+    set_frame(lo, hi);
 
     // vertex classes in the sequence's vertex order
     lod::Classification classes = lod::classify_vertices(base);
@@ -709,6 +730,19 @@ std::vector<unsigned char> OffscreenTarget::read_rgb() const {
                 rgb[(size_t(y) * width_ + x) * 3 + c] = rgba[(size_t(height_ - 1 - y) * width_ + x) * 4 + c];
     check_gl("glReadPixels");
     return rgb;
+}
+
+std::vector<unsigned char> OffscreenTarget::read_coverage() const {
+    bind();
+    std::vector<float> depth(size_t(width_) * height_);
+    glPixelStorei(GL_PACK_ALIGNMENT, 4);
+    glReadPixels(0, 0, width_, height_, GL_DEPTH_COMPONENT, GL_FLOAT, depth.data());
+    std::vector<unsigned char> covered(depth.size());
+    for (int y = 0; y < height_; ++y)
+        for (int x = 0; x < width_; ++x)
+            covered[size_t(y) * width_ + x] = depth[size_t(height_ - 1 - y) * width_ + x] < 1.0f;
+    check_gl("glReadPixels (depth)");
+    return covered;
 }
 
 void check_gl(const char* where) {

@@ -21,8 +21,9 @@ namespace lodview {
 // Cameras
 // ===========================================================================================
 
-/// The four views of the paper's Fig. 14.
-enum class View { AngledRight, Right, Left, AngledLeft };
+/// The four views of the paper's Fig. 14, then the six views along the axes (from +x, -x, +y,
+/// -y, +z, -z towards the model's centre), which the appearance error renders.
+enum class View { AngledRight, Right, Left, AngledLeft, PosX, NegX, PosY, NegY, PosZ, NegZ };
 const char* view_name(View v);
 bool parse_view(const std::string& name, View* out);
 
@@ -141,6 +142,9 @@ public:
     /// Model matrix that maps the mesh onto a unit bounding-box diagonal around the origin.
     const glm::mat4& model() const { return model_; }
     float diagonal() const { return diagonal_; }
+    /// Frames the mesh by the box [lo, hi] instead of its own (another mesh's, so that two
+    /// meshes drawn with one camera are drawn in one frame).
+    void set_frame(glm::vec3 lo, glm::vec3 hi);
 
 private:
     void update_normals();
@@ -205,6 +209,8 @@ public:
     void bind() const;
     /// RGB8 rows, top row first.
     std::vector<unsigned char> read_rgb() const;
+    /// One byte per pixel, top row first: 1 where the last frame wrote depth (covered), else 0.
+    std::vector<unsigned char> read_coverage() const;
     int width() const { return width_; }
     int height() const { return height_; }
 
