@@ -26,6 +26,23 @@ TEST(Viewer, CaptureWritesPictureAndSidecar) {
     EXPECT_EQ(j["view"], "angled-right");
 }
 
+TEST(Viewer, DefaultMethodAndALodseqOpensOnWhatItHolds) {
+    std::string dir = lodtest::temp_dir();
+    // a mesh, no method named: the default measure
+    ASSERT_EQ(capture(dir, "default", "--percent 50").exit_code, 0);
+    EXPECT_EQ(read_json(dir + "/default.json")["method"], "vollod");
+    // a .lodseq holding PVLOD alone opens on it, and on what is named when something is
+    auto b = lodtest::run(lodtest::lodlab() + " build " + lodtest::asset("cow.off") + " --methods pvlod -o " + dir +
+                          "/cow.lodseq --measure-samples 0");
+    ASSERT_EQ(b.exit_code, 0) << b.err;
+    for (const char* method : {"", "dclod"}) {
+        auto r = lodtest::run(lodview() + " --headless " + dir + "/cow.lodseq --size 64x48 --percent 50 --out " + dir +
+                              "/seq.png" + (*method ? std::string(" --method ") + method : ""));
+        ASSERT_EQ(r.exit_code, 0) << r.err;
+        EXPECT_EQ(read_json(dir + "/seq.json")["method"], *method ? method : "pvlod");
+    }
+}
+
 TEST(Viewer, SilhouetteSurvivesModerateSimplification) {
     std::string dir = lodtest::temp_dir();
     ASSERT_EQ(capture(dir, "p0", "--method pvlod --percent 0").exit_code, 0);

@@ -37,6 +37,12 @@ TEST(Cli, CowReferenceSummary) {
     Mesh out = read_mesh(dir + "/cow90.obj");
     EXPECT_EQ(out.vertex_count(), 291u);
     EXPECT_EQ(int(out.triangle_count()), faces);
+    // no method named: the default measure (docs/measures.md), the same level as naming it
+    EXPECT_NE(r.out.find("Method : VolLOD"), std::string::npos) << r.out;
+    auto named = lodtest::run(lodtest::lodlab() + " simplify " + asset("cow.off") + " -o " + dir +
+                              "/named.obj --percent 90 --fold-budget off --method vollod");
+    ASSERT_EQ(named.exit_code, 0) << named.err;
+    EXPECT_EQ(lod::read_file(dir + "/named.obj"), lod::read_file(dir + "/cow90.obj"));
 }
 
 TEST(Cli, JsonAndBlend) {

@@ -1215,10 +1215,10 @@ double json_number(const std::string& json, const std::string& key) {
 // release from npm (run with node), if installed. For each target share of the triangles,
 // gltfpack -si (which keeps seams and may stop early) and -si -sa (which reaches the target by
 // welding across them), each without quantization (-noq) so that its positions and texture
-// coordinates are read as written; lodlab's DCLOD, PVLOD and QEM with the commands' defaults at
-// the target and at the triangle count the newest gltfpack -si reached (the first level at or
-// under it). Each output against the input: the reach (triangles over the target), Metro's mean
-// (of the diagonal), the appearance deviation and the triangles that span two texture charts.
+// coordinates are read as written; lodlab's default measure, then DCLOD, VolLOD, PVLOD and QEM, with the commands'
+// defaults at the target and at the triangle count the newest gltfpack -si reached (the first level at or under it).
+// Each output against the input: the reach (triangles over the target), Metro's mean (of the diagonal), the appearance
+// deviation and the triangles that span two texture charts.
 std::string gltfpack_table(const std::vector<std::pair<std::string, Mesh>>& meshes, const std::string& dir,
                            size_t metro_samples) {
     std::vector<std::pair<std::string, std::string>> tools; // label, command
@@ -1288,7 +1288,7 @@ std::string gltfpack_table(const std::vector<std::pair<std::string, Mesh>>& mesh
         t << line;
         return e;
     };
-    // the goal's cases: lodlab's default (DCLOD) at the newest gltfpack -si's count against it
+    // the goal's cases: lodlab's default measure at the newest gltfpack -si's count against it
     struct Case {
         std::string name;
         Errors lodlab, peer;
@@ -1302,7 +1302,10 @@ std::string gltfpack_table(const std::vector<std::pair<std::string, Mesh>>& mesh
         write_mesh(in, meshes[i].second);
         const Mesh mesh = read_mesh(in);
         std::vector<ProgressiveSequence> seqs;
-        const std::vector<Measure> methods = {Measure::DCLOD, Measure::PVLOD, Measure::QEM};
+        // the commands' default first: the goal's cases are its
+        std::vector<Measure> methods = {kDefaultMeasure};
+        for (Measure m : {Measure::DCLOD, Measure::VolLOD, Measure::PVLOD, Measure::QEM})
+            if (m != kDefaultMeasure) methods.push_back(m);
         for (Measure m : methods) {
             SimplifyOptions o;
             o.method = MethodDescriptor::single(m);
@@ -1379,8 +1382,8 @@ std::string gltfpack_table(const std::vector<std::pair<std::string, Mesh>>& mesh
             both += m && r;
             seams += c.lodlab.broken == 0;
         }
-        t << "\nlodlab's default (DCLOD) at the triangle count of " << tools.back().first
-          << " -si, against it: Metro mean at or below in " << metro_ok << " of " << cases.size()
+        t << "\nlodlab's default (" << measure_info(kDefaultMeasure).label << ") at the triangle count of "
+          << tools.back().first << " -si, against it: Metro mean at or below in " << metro_ok << " of " << cases.size()
           << " cases, render RMSE at or below in " << rmse_ok << " of " << rendered << ", both in " << both << " of "
           << cases.size() << " (goal: 80 %), seams intact in " << seams << " of " << cases.size() << ".\n";
     }

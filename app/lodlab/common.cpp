@@ -12,7 +12,9 @@ namespace lodcli {
 
 void add_method_options(CLI::App* cmd, MethodArgs& a) {
     cmd->add_option("--method", a.method,
-                    "Measure: " + measure_names() + ", or fastest (PVLOD evaluated once, paper Fig. 17 choice 5)");
+                    "Measure: " + measure_names() +
+                        ", or fastest (PVLOD evaluated once, paper Fig. 17 choice 5); default " +
+                        measure_info(lod::kDefaultMeasure).name);
     cmd->add_option("--blend", a.blend, "Blend of measures with weights, e.g. dclod=95,tclod=60,vollod=20,pvlod=45");
     cmd->add_option("--ratios", a.ratios, "Blend ratios: paper (Table 1) or auto (1/median of initial costs)")
         ->check(CLI::IsMember({"paper", "auto"}));

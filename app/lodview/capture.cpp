@@ -60,11 +60,12 @@ int run_capture(const Options& o) {
     if (lod::file_extension(o.out) != "png") throw UsageError("--out must end in .png");
     View view;
     if (!parse_view(o.view, &view)) throw UsageError("unknown view '" + o.view + "'");
-    lod::MethodDescriptor method = parse_method_or_blend(o.method, o.blend, o.ratios);
     Scene scene;
     scene.fold_budget_percent = fold_budget_percent(o);
     scene.load(o.mesh);
     print_warnings(o.mesh, scene.warnings);
+    lod::MethodDescriptor method =
+        scene.shown_method(parse_method_or_blend(o.method, o.blend, o.ratios), method_named(o));
     const lod::ProgressiveSequence& seq = scene.sequence_for(method);
     Headless gl(o.backend, w, h);
     Renderer& renderer = gl.renderer;
@@ -190,7 +191,8 @@ int run_appearance(const Options& o) {
     scene.load(o.mesh);
     print_warnings(o.mesh, scene.warnings);
     const bool level_asked = o.percent > 0 || o.faces >= 0;
-    lod::MethodDescriptor method = parse_method_or_blend(o.method, o.blend, o.ratios);
+    lod::MethodDescriptor method =
+        scene.shown_method(parse_method_or_blend(o.method, o.blend, o.ratios), method_named(o));
     lod::ProgressiveSequence plain;
     if (!level_asked) plain = as_is(scene.base);
     const lod::ProgressiveSequence& seq = level_asked ? scene.sequence_for(method) : plain;

@@ -160,7 +160,7 @@ int run_field(const Options& o) {
     int w, h;
     if (!parse_size(o.size, &w, &h)) throw UsageError("--size must be WIDTHxHEIGHT (16..8192)");
     if (o.frames < 1 || o.frames > 100000) throw UsageError("--frames must be 1..100000");
-    lod::MethodDescriptor method = parse_method_or_blend(o.method, o.blend, o.ratios);
+    const lod::MethodDescriptor named = parse_method_or_blend(o.method, o.blend, o.ratios);
     lod::LodError lod_error;
     if (!lod::parse_lod_error(o.lod_error, &lod_error))
         throw UsageError("--lod-error must be measured, mean or estimate");
@@ -168,6 +168,7 @@ int run_field(const Options& o) {
     scene.fold_budget_percent = fold_budget_percent(o);
     scene.measure = settings_need_measure(o, lod_error);
     scene.load(o.mesh);
+    const lod::MethodDescriptor method = scene.shown_method(named, method_named(o));
     const lod::ProgressiveSequence& seq = scene.sequence_for(method);
     if (o.supersample < 1 || o.supersample > 4) throw UsageError("--supersample must be 1..4");
     const int ss = o.supersample;

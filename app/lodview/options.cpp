@@ -20,7 +20,7 @@ DrawStyle draw_style(const Options& o) {
 
 lod::MethodDescriptor parse_method_or_blend(const std::string& method, const std::string& blend,
                                             const std::string& ratios) {
-    // lodview's --method has a default (pvlod), so a --blend simply takes its place
+    // a --blend takes the place of --method (empty: lod::kDefaultMeasure)
     lod::MethodDescriptor d;
     std::string error;
     if (!lod::parse_method(blend.empty() ? method : "", blend, ratios, &d, &error)) throw UsageError(error);

@@ -14,7 +14,7 @@ namespace lodview {
 using lodapp::UsageError;
 
 struct Options {
-    std::string mesh, method = "pvlod", blend, ratios = "paper";
+    std::string mesh, method, blend, ratios = "paper"; ///< method empty: lod::kDefaultMeasure
     double percent = 0;
     long long faces = -1;
     std::string view = "angled-right", views, size = "640x480", out, compare, scene = "single", auto_lod = "on";
@@ -46,9 +46,11 @@ struct Options {
 /// The shading the options ask for (--shading, --smooth, --normals, --wireframe, --classes).
 DrawStyle draw_style(const Options& options);
 
-/// --method, or --blend when given (lodview's --method has a default, pvlod). Throws UsageError.
+/// --method (empty: lod::kDefaultMeasure), or --blend when given. Throws UsageError.
 lod::MethodDescriptor parse_method_or_blend(const std::string& method, const std::string& blend,
                                             const std::string& ratios);
+/// The user named a method or a blend (else a .lodseq opens on its first sequence).
+inline bool method_named(const Options& o) { return !o.method.empty() || !o.blend.empty(); }
 /// "WIDTHxHEIGHT", each 16..8192.
 bool parse_size(const std::string& text, int* width, int* height);
 /// --fold-budget as a percentage, 0 when off; throws a UsageError for a bad value.

@@ -137,7 +137,10 @@ void file_section(Viewer& v) {
 // The method on screen, and the blend of paper section 6 built from the weights.
 void method_section(Viewer& v) {
     UiState& ui = v.ui;
-    if (method_combo(v, "method", &ui.method)) v.select(v.entries[size_t(ui.method)].method);
+    if (method_combo(v, "method", &ui.method)) {
+        v.method_named = true; // a .lodseq opened later keeps this choice
+        v.select(v.entries[size_t(ui.method)].method);
+    }
     if (ImGui::CollapsingHeader("Blend (paper section 6)")) {
         for (int m = 0; m < lod::kMeasureCount; ++m) {
             if (m == lod::kCanonicalMeasureCount && !ImGui::TreeNode("other readings")) break;
@@ -155,6 +158,7 @@ void method_section(Viewer& v) {
                 d.weights[m] = ui.weights[m];
             d.ratio_mode = ui.ratio_mode ? lod::RatioMode::Auto : lod::RatioMode::Paper;
             if (d.active_count() > 0) {
+                v.method_named = true;
                 if (v.scene.find(d)) {
                     v.select(d);
                 } else {

@@ -40,6 +40,10 @@ const lod::ProgressiveSequence& Scene::sequence_for(const lod::MethodDescriptor&
     return *sequences.back();
 }
 
+lod::MethodDescriptor Scene::shown_method(const lod::MethodDescriptor& named, bool named_by_user) const {
+    return named_by_user || sequences.empty() ? named : sequences.front()->method;
+}
+
 const lod::ProgressiveSequence* Scene::find(const lod::MethodDescriptor& method) const {
     for (auto& s : sequences)
         if (s->method.name() == method.name()) return s.get();

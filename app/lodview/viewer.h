@@ -39,7 +39,7 @@ struct MethodEntry {
 std::vector<MethodEntry> base_entries();
 
 struct UiState {
-    int method = int(lod::Measure::PVLOD); // index into Viewer::entries
+    int method = int(lod::kDefaultMeasure); // index into Viewer::entries
     float weights[lod::kMeasureCount] = {45, 20, 60, 95, 0, 0, 0, 0};
     int ratio_mode = 0;
     float percent = 0;
@@ -94,6 +94,9 @@ struct Viewer {
     Scene scene;
     /// The fold budget of every sequence built in the window (--fold-budget; 0: off).
     double fold_budget_percent = lod::kDefaultFoldBudgetPercent;
+    /// The user named the method (--method, --blend, or a pick in the panel): a .lodseq opened
+    /// later opens on it, not on its first sequence.
+    bool method_named = false;
     Renderer renderer;
     std::vector<std::unique_ptr<GpuMesh>> meshes; // one per viewport (compare) or one (single)
     const lod::ProgressiveSequence* current = nullptr;
@@ -185,6 +188,9 @@ struct Viewer {
         ui.fit_request = true; // every newly opened model is framed
         title_stale = true;
         summary_pending = true;
+        // a .lodseq opens on its first sequence unless a method was named (on the command line,
+        // or by picking one since)
+        if (!method_named) ui.method = entry_of(scene.shown_method(entries[size_t(ui.method)].method, false));
         std::vector<lod::MethodDescriptor> wanted = {entries[size_t(ui.method)].method};
         if (ui.mode == ViewerMode::Compare)
             for (int i = 0; i < ui.compare_count; ++i)

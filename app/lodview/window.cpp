@@ -132,6 +132,7 @@ void apply_options(Viewer& viewer, const Options& options) {
     UiState& ui = viewer.ui;
     viewer.fold_budget_percent = viewer.builds.fold_budget_percent = fold_budget_percent(options);
     ui.method = viewer.entry_of(parse_method_or_blend(options.method, options.blend, options.ratios));
+    viewer.method_named = method_named(options);
     ui.percent = float(options.percent);
     ui.mode = options.mode == "compare" ? ViewerMode::Compare
               : options.mode == "field" ? ViewerMode::Field

@@ -100,7 +100,7 @@ bool parse_method(const std::string& method, const std::string& blend, const std
         *out = d;
         return true;
     }
-    std::string name = method.empty() ? "dclod" : method;
+    std::string name = method.empty() ? std::string(measure_info(kDefaultMeasure).name) : method;
     if (name == "fastest") {
         *out = MethodDescriptor::fastest_pvlod();
         return true;

@@ -81,9 +81,18 @@ double initial_ratio(const MethodDescriptor& method, Measure m);
 /// cost, and .lodseq stores only the ratios of the measures used.
 double unused_measure_ratio(const MethodDescriptor& method, Measure m);
 
+/// The measure lodlab's commands and viewer use when none is named (`--method`): VolLOD (Ng &
+/// Wong, Eq. 5), chosen by measurement (docs/measures.md, the default measure): in the bench's
+/// sweep its Metro mean is below DCLOD's, TCLOD's and PVLOD's on the cow and both bunnies at
+/// 90 % and 95 %, and on the textured table it is at or below the current gltfpack on Metro and
+/// on the render error in every case. SimplifyOptions itself keeps DCLOD, which the
+/// bench's reproduction names anyway.
+constexpr Measure kDefaultMeasure = Measure::VolLOD;
+
 /// Parses what a user names as a method, for every front end (lodlab, lodview): `blend` (a
 /// "name=weight,..." list) when given, else `method` ("fastest", or a measure name; empty:
-/// dclod), with `ratios` "paper" or "auto". Returns false and sets *error on a bad name or list.
+/// kDefaultMeasure, lodlab/simplify.h), with `ratios` "paper" or "auto". Returns false and sets *error on a bad name or
+/// list.
 bool parse_method(const std::string& method, const std::string& blend, const std::string& ratios, MethodDescriptor* out,
                   std::string* error);
 
