@@ -88,7 +88,7 @@ case "$mode" in
     fi
     ;;
   bench)
-    [ -f "$build/meshes/bunny.obj" ] || bash "$here/scripts/fetch-meshes.sh" "$build/meshes"
+    [ -f "$build/meshes/bunny.obj" ] && [ -d "$build/meshes/textured" ] || bash "$here/scripts/fetch-meshes.sh" "$build/meshes"
     "$build/lodlab" bench --out "$build/bench-results" "${@:2}"
     ;;
   *)

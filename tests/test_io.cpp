@@ -194,6 +194,10 @@ TEST(Io, BadInputIsOneLineNamingTheFile) {
         {"obj", "v 0 0 0\nv 1 0 0\nf 1 2 3\n", "outside"},
         {"obj", "v 0 0 0\nv 1 0 0\nv 1 1 1\nl 1 2\n", "no valid triangles"},
         {"obj", std::string("\xff\xfev\0 \0", 6), "binary"},
+        // glTF 1.0, as a file and as a container of version 1
+        {"gltf", R"({"asset":{"version":"1.0"},"meshes":{"m":{"primitives":[]}}})", "glTF 1.0"},
+        {"gltf", R"({"accessors":{"a":{}},"meshes":{"m":{}}})", "glTF 1.0"},
+        {"glb", std::string("glTF\x01\0\0\0\x14\0\0\0\0\0\0\0\0\0\0\0\0\0\0\0", 20), "glTF 1.0"},
     };
     for (const Case& c : cases) {
         try {

@@ -1312,6 +1312,7 @@ std::string gltfpack_table(const std::vector<std::pair<std::string, Mesh>>& mesh
             o.fold_budget_percent = kDefaultFoldBudgetPercent;
             o.normal_weight = kDefaultNormalWeight;
             o.uv_weight = kDefaultUvWeight;
+            o.min_triangles = size_t(0.1 * double(mesh.triangle_count())); // the table's coarsest target
             seqs.push_back(build_sequence(mesh, simplify(mesh, o), o.method));
         }
         // Each tool's render is compared with its own full-resolution conversion, so that a
@@ -1626,7 +1627,17 @@ int main(int argc, char** argv) {
         }
         if (!no_gltfpack) {
             std::fprintf(stderr, "textured assets beside gltfpack\n");
-            std::string peers = gltfpack_table(textured, out, metro_samples);
+            // and the glTF samples scripts/fetch-meshes.sh fetches, each read as one mesh in
+            // world space (what gltfpack reads from the OBJ the table writes)
+            std::vector<std::pair<std::string, Mesh>> corpus = textured;
+            const std::string fetched = std::string(LODLAB_BINARY_DIR) + "/meshes/textured/";
+            for (const char* sample : {"ClearCoatTest/ClearCoatTest.gltf", "2CylinderEngine.glb"})
+                if (access((fetched + sample).c_str(), R_OK) == 0)
+                    corpus.emplace_back(stem(sample), read_mesh(fetched + sample));
+                else
+                    std::fprintf(stderr, "%s%s: missing (scripts/fetch-meshes.sh fetches it)\n", fetched.c_str(),
+                                 sample);
+            std::string peers = gltfpack_table(corpus, out, metro_samples);
             write_file_atomic(out + "/gltfpack.md", peers);
             report += "## Textured assets beside gltfpack\n\n" + peers + "\n";
         }

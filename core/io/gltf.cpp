@@ -124,6 +124,29 @@ const std::set<std::string>& understood_extensions() {
 
 } // namespace
 
+namespace {
+
+// A glTF 1.0 file, which tinygltf refuses with a message about its JSON: a .glb of container
+// version 1, or JSON whose asset version is 1.x or whose objects are keyed by id (glTF 1.0's
+// dictionaries, where 2.0 has arrays).
+bool is_gltf1(const std::string& bytes, bool binary) {
+    if (binary) return bytes.size() >= 8 && bytes[4] == 1 && bytes[5] == 0 && bytes[6] == 0 && bytes[7] == 0;
+    nlohmann::json j = nlohmann::json::parse(bytes, nullptr, false);
+    if (!j.is_object()) return false;
+    auto asset = j.find("asset");
+    if (asset != j.end() && asset->is_object()) {
+        auto version = asset->find("version");
+        if (version != asset->end() && version->is_string()) return version->get<std::string>().rfind("1.", 0) == 0;
+    }
+    for (const char* key : {"accessors", "meshes", "nodes"}) {
+        auto it = j.find(key);
+        if (it != j.end() && it->is_object()) return true;
+    }
+    return false;
+}
+
+} // namespace
+
 void load_gltf_model(const std::string& bytes, const std::string& name, const ReadContext& context,
                      tinygltf::Model* model, std::vector<std::string>* warnings) {
     if (bytes.empty()) throw InputError(name, "empty file");
@@ -139,6 +162,9 @@ void load_gltf_model(const std::string& bytes, const std::string& name, const Re
         binary ? loader.LoadBinaryFromMemory(model, &err, &warn, reinterpret_cast<const unsigned char*>(bytes.data()),
                                              unsigned(bytes.size()), base_dir)
                : loader.LoadASCIIFromString(model, &err, &warn, bytes.data(), unsigned(bytes.size()), base_dir);
+    // tinygltf refuses glTF 1.0 with a complaint about its JSON, or reads an empty scene from it
+    if ((!ok || model->meshes.empty()) && is_gltf1(bytes, binary))
+        throw InputError(name, "glTF 1.0, which lodlab does not read (it reads glTF 2.0: convert the file first)");
     if (!ok) {
         // tinygltf stops at a compressed primitive's accessors (no bufferView): name the cause
         for (const char* e : {"KHR_draco_mesh_compression", "EXT_meshopt_compression"})

@@ -240,4 +240,10 @@ nan_pos = struct.pack("<3f", float("nan"), 0, 0) + cube_pos[12:]
 put("gltf_nan.glb", glb(gltf_doc(nan_pos + cube_idx, cube_acc, cube_views, cube_prim), nan_pos + cube_idx))
 put("gltf_cycle.gltf", json.dumps(gltf_doc(cube_buf, cube_acc, cube_views, cube_prim,
                                             nodes=[{"mesh": 0, "children": [1]}, {"children": [0]}])))
+# glTF 1.0: objects keyed by id, which lodlab names as such instead of a JSON complaint
+put("gltf_version1.gltf", json.dumps({
+    "asset": {"version": "1.0"},
+    "accessors": {"pos": {"bufferView": "v", "byteOffset": 0, "componentType": 5126, "count": 3, "type": "VEC3"}},
+    "meshes": {"m": {"primitives": [{"attributes": {"POSITION": "pos"}, "mode": 4}]}},
+    "nodes": {"n": {"meshes": ["m"]}}}))
 print("with glTF: %d files in %s" % (len(os.listdir(here)), here))
