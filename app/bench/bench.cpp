@@ -1292,6 +1292,7 @@ std::string gltfpack_table(const std::vector<std::pair<std::string, Mesh>>& mesh
     struct Case {
         std::string name;
         Errors lodlab, peer;
+        bool stops_above = false; ///< lodlab's levels stop above gltfpack's count: not met
     };
     std::vector<Case> cases;
     for (size_t i = 0; i < meshes.size(); ++i) {
@@ -1312,7 +1313,8 @@ std::string gltfpack_table(const std::vector<std::pair<std::string, Mesh>>& mesh
             o.fold_budget_percent = kDefaultFoldBudgetPercent;
             o.normal_weight = kDefaultNormalWeight;
             o.uv_weight = kDefaultUvWeight;
-            o.min_triangles = size_t(0.1 * double(mesh.triangle_count())); // the table's coarsest target
+            // below the table's coarsest target, and below where gltfpack stops around it
+            o.min_triangles = size_t(0.08 * double(mesh.triangle_count()));
             seqs.push_back(build_sequence(mesh, simplify(mesh, o), o.method));
         }
         // Each tool's render is compared with its own full-resolution conversion, so that a
@@ -1360,6 +1362,10 @@ std::string gltfpack_table(const std::vector<std::pair<std::string, Mesh>>& mesh
                                        (c == 0 ? " at the target" : " at gltfpack's count");
                     if (seq.level_triangle_count(level) > count) {
                         row(name, share, tool, mesh, in, nullptr, "", seq.level_triangle_count(level));
+                        // a case of the goal all the same: lodlab stops above gltfpack's count
+                        if (k == 0 && (c == 1 || target == reached) && reached)
+                            cases.push_back(
+                                {name + " at " + std::to_string(int(100 * share)) + " %", Errors{}, newest, true});
                         continue;
                     }
                     Mesh lm = extract_level(mesh, seq, level);
@@ -1374,19 +1380,22 @@ std::string gltfpack_table(const std::vector<std::pair<std::string, Mesh>>& mesh
     }
     if (!cases.empty()) {
         // the goal: at or below the newest gltfpack on both errors, seams intact
-        size_t metro_ok = 0, rmse_ok = 0, both = 0, seams = 0, rendered = 0;
+        size_t metro_ok = 0, rmse_ok = 0, both = 0, seams = 0, rendered = 0, stops = 0;
         for (const Case& c : cases) {
+            // a NaN (not measured, or lodlab stopped above) compares false: not met
             bool m = c.lodlab.metro <= c.peer.metro, r = c.lodlab.rmse <= c.peer.rmse;
             metro_ok += m;
             rendered += !std::isnan(c.lodlab.rmse) && !std::isnan(c.peer.rmse);
             rmse_ok += r;
             both += m && r;
-            seams += c.lodlab.broken == 0;
+            stops += c.stops_above;
+            seams += !c.stops_above && c.lodlab.broken == 0;
         }
         t << "\nlodlab's default (" << measure_info(kDefaultMeasure).label << ") at the triangle count of "
-          << tools.back().first << " -si, against it: Metro mean at or below in " << metro_ok << " of " << cases.size()
-          << " cases, render RMSE at or below in " << rmse_ok << " of " << rendered << ", both in " << both << " of "
-          << cases.size() << " (goal: 80 %), seams intact in " << seams << " of " << cases.size() << ".\n";
+          << tools.back().first << " -si, against it, in " << cases.size() << " cases: Metro mean at or below in "
+          << metro_ok << ", render RMSE at or below in " << rmse_ok << " (of " << rendered << " rendered), both in "
+          << both << " (goal: 80 %); lodlab stops above gltfpack's count in " << stops << "; seams intact in " << seams
+          << " of the " << cases.size() - stops << " levels written.\n";
     }
     t << "\nReach: the triangles written over the triangles asked for. Metro mean relative to the diagonal; the "
          "normal and uv figures as in the attribute table (same material only for uv); where a tool wrote no "
