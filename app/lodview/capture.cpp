@@ -107,24 +107,6 @@ int run_capture(const Options& o) {
 
 namespace {
 
-// One mesh drawn as it is: a sequence of no collapse (level 0 is the file's own triangles).
-lod::ProgressiveSequence as_is(const lod::Mesh& mesh) {
-    lod::SimplifyOptions so;
-    so.max_collapses = 0;
-    return lod::build_sequence(mesh, so);
-}
-
-// The box of a mesh's positions.
-void bounds_of(const lod::Mesh& m, glm::vec3* lo, glm::vec3* hi) {
-    *lo = glm::vec3(1e30f);
-    *hi = glm::vec3(-1e30f);
-    for (size_t i = 0; i < m.vertex_count(); ++i) {
-        glm::vec3 p(m.positions[3 * i], m.positions[3 * i + 1], m.positions[3 * i + 2]);
-        *lo = glm::min(*lo, p);
-        *hi = glm::max(*hi, p);
-    }
-}
-
 // A frame at ss x ss samples a pixel, box-filtered, with its coverage: a pixel is covered when
 // any of its samples is.
 struct Frame {
@@ -135,18 +117,9 @@ struct Frame {
 Frame render_filtered(Renderer& renderer, OffscreenTarget& target, const GpuMesh& mesh, const Camera& camera,
                       const DrawStyle& style, int ss) {
     Image big = render_tile(renderer, target, mesh, camera, style);
-    std::vector<unsigned char> big_covered = target.read_coverage();
     Frame f;
     f.image = box_filter(big, ss);
-    f.covered.assign(size_t(f.image.width) * size_t(f.image.height), 0);
-    for (int y = 0; y < f.image.height; ++y)
-        for (int x = 0; x < f.image.width; ++x) {
-            unsigned char any = 0;
-            for (int dy = 0; dy < ss; ++dy)
-                for (int dx = 0; dx < ss; ++dx)
-                    any |= big_covered[size_t(y * ss + dy) * size_t(big.width) + size_t(x * ss + dx)];
-            f.covered[size_t(y) * size_t(f.image.width) + size_t(x)] = any;
-        }
+    f.covered = box_any(target.read_coverage(), big.width, big.height, ss);
     return f;
 }
 
@@ -194,20 +167,16 @@ int run_appearance(const Options& o) {
     lod::MethodDescriptor method =
         scene.shown_method(parse_method_or_blend(o.method, o.blend, o.ratios), method_named(o));
     lod::ProgressiveSequence plain;
-    if (!level_asked) plain = as_is(scene.base);
+    if (!level_asked) plain = unsimplified(scene.base);
     const lod::ProgressiveSequence& seq = level_asked ? scene.sequence_for(method) : plain;
-    lod::ProgressiveSequence reference_seq = as_is(reference);
+    lod::ProgressiveSequence reference_seq = unsimplified(reference);
     Headless gl(o.backend, w * ss, h * ss);
     GpuMesh ref_mesh, mesh;
     ref_mesh.create(reference, reference_seq);
     mesh.create(scene.base, seq);
     size_t level = level_asked ? lodapp::level_for(seq, o.percent, o.faces) : 0;
     mesh.set_level(level);
-    // one frame for both: the reference's box
-    glm::vec3 lo, hi;
-    bounds_of(reference, &lo, &hi);
-    ref_mesh.set_frame(lo, hi);
-    mesh.set_frame(lo, hi);
+    mesh.use_frame_of(ref_mesh); // one frame for both: the reference's box
     DrawStyle style = draw_style(o);
     ref_mesh.set_smooth(style.smooth, style.base_normals);
     mesh.set_smooth(style.smooth, style.base_normals);

@@ -121,21 +121,10 @@ FieldStats run_field_frames(Renderer& renderer, const Scene& scene, const lod::P
             triangles += m.triangle_count();
         }
         if (settings.count_pixels && f == frames - 1) {
-            // covered pixels: depth written, from the frame just drawn
-            std::vector<float> depth(size_t(width) * height);
-            glPixelStorei(GL_PACK_ALIGNMENT, 4);
-            glReadPixels(0, 0, width, height, GL_DEPTH_COMPONENT, GL_FLOAT, depth.data());
-            // a display pixel is covered when any of its ss x ss samples is
-            size_t covered = 0;
-            for (int y = 0; y + ss <= height; y += ss)
-                for (int x = 0; x + ss <= width; x += ss) {
-                    bool any = false;
-                    for (int dy = 0; dy < ss && !any; ++dy)
-                        for (int dx = 0; dx < ss && !any; ++dx)
-                            any = depth[size_t(y + dy) * size_t(width) + size_t(x + dx)] < 1.0f;
-                    covered += any;
-                }
-            stats.covered_pixels = covered;
+            // covered pixels: depth written, from the frame just drawn; a display pixel is
+            // covered when any of its ss x ss samples is
+            std::vector<unsigned char> covered = box_any(read_covered(width, height), width, height, ss);
+            stats.covered_pixels = size_t(std::count(covered.begin(), covered.end(), 1));
         }
         glFinish();
         check_gl("frame");

@@ -72,6 +72,20 @@ Image box_filter(const Image& big, int ss) {
     return out;
 }
 
+std::vector<unsigned char> box_any(const std::vector<unsigned char>& mask, int width, int height, int ss) {
+    const int w = width / ss, h = height / ss;
+    std::vector<unsigned char> out(size_t(w) * size_t(h), 0);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            unsigned char any = 0;
+            for (int dy = 0; dy < ss && !any; ++dy)
+                for (int dx = 0; dx < ss && !any; ++dx)
+                    any = mask[size_t(y * ss + dy) * size_t(width) + size_t(x * ss + dx)];
+            out[size_t(y) * size_t(w) + size_t(x)] = any;
+        }
+    return out;
+}
+
 void write_png(const std::string& path, const Image& image) {
     std::string bytes;
     stbi_write_png_to_func(

@@ -17,6 +17,10 @@ struct Image {
 /// `big` box-filtered: each ss x ss block of pixels averaged into one (ss = 1: a copy).
 Image box_filter(const Image& big, int ss);
 
+/// A width x height mask (one byte per pixel) reduced by ss x ss blocks: a block is 1 when any
+/// of its pixels is (a partial block at the right or bottom edge is left out).
+std::vector<unsigned char> box_any(const std::vector<unsigned char>& mask, int width, int height, int ss);
+
 /// Writes an 8-bit RGB PNG (stb_image_write), atomically. Throws lod::InputError.
 void write_png(const std::string& path, const Image& image);
 } // namespace lodview

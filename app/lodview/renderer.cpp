@@ -323,12 +323,6 @@ void GpuMesh::create_appearance() {
     glBindVertexArray(0);
 }
 
-void GpuMesh::set_frame(glm::vec3 lo, glm::vec3 hi) {
-    diagonal_ = std::max(glm::length(hi - lo), 1e-30f);
-    model_ =
-        glm::scale(glm::mat4(1.0f), glm::vec3(1.0f / diagonal_)) * glm::translate(glm::mat4(1.0f), -(lo + hi) * 0.5f);
-}
-
 void GpuMesh::draw_appearance() const {
     if (textures_) {
         glActiveTexture(GL_TEXTURE0);
@@ -351,7 +345,9 @@ void GpuMesh::create(const lod::Mesh& base, const lod::ProgressiveSequence& seq)
         lo = glm::min(lo, p);
         hi = glm::max(hi, p);
     }
-    set_frame(lo, hi);
+    diagonal_ = std::max(glm::length(hi - lo), 1e-30f);
+    model_ =
+        glm::scale(glm::mat4(1.0f), glm::vec3(1.0f / diagonal_)) * glm::translate(glm::mat4(1.0f), -(lo + hi) * 0.5f);
 
     // vertex classes in the sequence's vertex order
     lod::Classification classes = lod::classify_vertices(base);
@@ -732,17 +728,22 @@ std::vector<unsigned char> OffscreenTarget::read_rgb() const {
     return rgb;
 }
 
-std::vector<unsigned char> OffscreenTarget::read_coverage() const {
-    bind();
-    std::vector<float> depth(size_t(width_) * height_);
+std::vector<unsigned char> read_covered(int width, int height) {
+    std::vector<float> depth(size_t(width) * size_t(height));
     glPixelStorei(GL_PACK_ALIGNMENT, 4);
-    glReadPixels(0, 0, width_, height_, GL_DEPTH_COMPONENT, GL_FLOAT, depth.data());
+    glReadPixels(0, 0, width, height, GL_DEPTH_COMPONENT, GL_FLOAT, depth.data());
     std::vector<unsigned char> covered(depth.size());
-    for (int y = 0; y < height_; ++y)
-        for (int x = 0; x < width_; ++x)
-            covered[size_t(y) * width_ + x] = depth[size_t(height_ - 1 - y) * width_ + x] < 1.0f;
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x)
+            covered[size_t(y) * size_t(width) + size_t(x)] =
+                depth[size_t(height - 1 - y) * size_t(width) + size_t(x)] < 1.0f;
     check_gl("glReadPixels (depth)");
     return covered;
+}
+
+std::vector<unsigned char> OffscreenTarget::read_coverage() const {
+    bind();
+    return read_covered(width_, height_);
 }
 
 void check_gl(const char* where) {

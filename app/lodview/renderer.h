@@ -142,9 +142,12 @@ public:
     /// Model matrix that maps the mesh onto a unit bounding-box diagonal around the origin.
     const glm::mat4& model() const { return model_; }
     float diagonal() const { return diagonal_; }
-    /// Frames the mesh by the box [lo, hi] instead of its own (another mesh's, so that two
-    /// meshes drawn with one camera are drawn in one frame).
-    void set_frame(glm::vec3 lo, glm::vec3 hi);
+    /// Frames the mesh as `other` is framed (by its box, not this mesh's own), so that two
+    /// meshes drawn with one camera are drawn in one frame.
+    void use_frame_of(const GpuMesh& other) {
+        model_ = other.model_;
+        diagonal_ = other.diagonal_;
+    }
 
 private:
     void update_normals();
@@ -200,6 +203,10 @@ private:
     GLint u_model_ = -1, u_view_projection_ = -1, u_offset_ = -1, u_smooth_ = -1, u_colour_mode_ = -1, u_colour_ = -1,
           u_eye_ = -1, u_error_scale_ = -1, u_textures_ = -1;
 };
+
+/// The bound framebuffer's coverage, width x height, one byte per pixel, top row first: 1 where
+/// the last frame wrote depth, else 0.
+std::vector<unsigned char> read_covered(int width, int height);
 
 /// Colour + depth framebuffer for headless capture and screenshots.
 class OffscreenTarget {

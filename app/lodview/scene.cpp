@@ -8,6 +8,12 @@
 
 namespace lodview {
 
+lod::ProgressiveSequence unsimplified(const lod::Mesh& mesh) {
+    lod::SimplifyOptions none;
+    none.max_collapses = 0;
+    return lod::build_sequence(mesh, none);
+}
+
 void Scene::load(const std::string& path) {
     source = path;
     sequences.clear();

@@ -14,6 +14,9 @@
 namespace lodview {
 
 /// The base mesh and the sequences built (or read from a .lodseq) so far.
+/// A sequence of no collapse: level 0, the mesh's own triangles (drawn as it is).
+lod::ProgressiveSequence unsimplified(const lod::Mesh& mesh);
+
 struct Scene {
     std::string source;
     lod::Mesh base;

@@ -154,9 +154,8 @@ struct Viewer {
             Opened next;
             next.scene.fold_budget_percent = fold_budget;
             next.scene.load(path);
-            lod::SimplifyOptions none; // the full-resolution mesh, shown until a sequence is built
-            none.max_collapses = 0;
-            next.placeholder = std::make_unique<lod::ProgressiveSequence>(lod::build_sequence(next.scene.base, none));
+            // the full-resolution mesh, shown until a sequence is built
+            next.placeholder = std::make_unique<lod::ProgressiveSequence>(unsimplified(next.scene.base));
             return next;
         });
         ui.status = "reading " + path;

@@ -91,7 +91,7 @@ constexpr Measure kDefaultMeasure = Measure::VolLOD;
 
 /// Parses what a user names as a method, for every front end (lodlab, lodview): `blend` (a
 /// "name=weight,..." list) when given, else `method` ("fastest", or a measure name; empty:
-/// kDefaultMeasure, lodlab/simplify.h), with `ratios` "paper" or "auto". Returns false and sets *error on a bad name or
+/// kDefaultMeasure, above), with `ratios` "paper" or "auto". Returns false and sets *error on a bad name or
 /// list.
 bool parse_method(const std::string& method, const std::string& blend, const std::string& ratios, MethodDescriptor* out,
                   std::string* error);
