@@ -358,8 +358,10 @@ TEST(Attributes, SpiderLevelsKeepEveryChartWholeAndUseTheFilesOwnValues) {
             EXPECT_EQ(c.mixed_material, 0u) << measure_info(k).name << " level " << level;
         }
         // the extracted level's wedges carry the input's values: every uv is one of the input's
+        // (QEM's, which the attribute quadric sets afresh, are checked on their own below)
         Mesh level = extract_level(spider, s, s.collapse_count() / 2);
         ASSERT_TRUE(level.has_attributes());
+        if (s.moves_vertices()) continue;
         std::set<std::pair<float, float>> input_uv;
         for (size_t i = 0; i < spider.wedges.count(); ++i)
             input_uv.emplace(spider.wedges.uv[2 * i], spider.wedges.uv[2 * i + 1]);
@@ -367,6 +369,73 @@ TEST(Attributes, SpiderLevelsKeepEveryChartWholeAndUseTheFilesOwnValues) {
             ASSERT_TRUE(input_uv.count({level.wedges.uv[2 * i], level.wedges.uv[2 * i + 1]}));
         for (size_t i = 0; i < level.indices.size(); ++i)
             ASSERT_EQ(level.wedges.vertex[level.wedges.corner[i]], level.indices[i]);
+    }
+}
+
+// docs/attributes.md, the attribute quadric: QEM moves the kept vertex, and its wedges take the
+// values the quadric with attributes fits there (Hoppe 1999). Against the same levels with the
+// wedges' old values, the normals and texture coordinates lie closer to the original's; replay
+// in either direction restores the values exactly, and the values survive a .lodseq.
+TEST(Attributes, QemAttributeQuadricMovesTheValuesWithThePosition) {
+    Mesh spider = read_mesh(asset("spider.obj"));
+    SimplifyOptions o;
+    o.method = MethodDescriptor::single(Measure::QEM);
+    o.normal_weight = kDefaultNormalWeight;
+    o.uv_weight = kDefaultUvWeight;
+    ProgressiveSequence s = build_sequence(spider, o);
+    ASSERT_TRUE(s.moves_vertices());
+    ASSERT_TRUE(s.sets_values());
+    EXPECT_EQ(s.value_stride, 5u); // a normal and a texture coordinate per wedge
+    ProgressiveSequence stale = s; // the same collapses, the wedges keeping their old values
+    stale.value_offsets.clear();
+    for (size_t level : {s.collapse_count() / 2, s.collapse_count()}) {
+        AttributeDeviation fitted = attribute_deviation(spider, extract_level(spider, s, level), 40000);
+        AttributeDeviation kept = attribute_deviation(spider, extract_level(spider, stale, level), 40000);
+        EXPECT_LT(fitted.uv_mean, 0.8 * kept.uv_mean) << level;
+        EXPECT_LT(fitted.normal_mean_degrees, kept.normal_mean_degrees) << level;
+        std::printf("level %zu: uv mean %.3g against %.3g kept, normals %.2f against %.2f degrees\n", level,
+                    fitted.uv_mean, kept.uv_mean, fitted.normal_mean_degrees, kept.normal_mean_degrees);
+        SeamCheck c = check_level(spider, s, level);
+        EXPECT_EQ(c.torn, 0u);
+        EXPECT_EQ(c.mixed_material, 0u);
+    }
+    // every normal the quadric set is a unit vector
+    Mesh coarsest = extract_level(spider, s, s.collapse_count());
+    for (size_t i = 0; i < coarsest.wedges.count(); ++i) {
+        const float* n = &coarsest.wedges.normal[3 * i];
+        ASSERT_NEAR(n[0] * n[0] + n[1] * n[1] + n[2] * n[2], 1.0, 1e-5);
+    }
+    // replay: walking anywhere and back gives what a fresh replay gives, level 0 the file's values
+    Replayer walk(spider, s);
+    for (size_t level : {s.collapse_count(), size_t(17), s.collapse_count() / 3, size_t(0)}) {
+        walk.set_level(level);
+        Replayer direct(spider, s);
+        direct.set_level(level);
+        ASSERT_EQ(walk.wedge_values(), direct.wedge_values()) << level;
+    }
+    Replayer fresh(spider, s);
+    EXPECT_EQ(walk.wedge_values(), fresh.wedge_values());
+    Mesh level0 = walk.mesh();
+    EXPECT_EQ(corner_set(level0, 5), corner_set(spider, 5));
+    // through a .lodseq, the values come back bit for bit; one set on another vertex's wedge is refused
+    LodFile f;
+    f.base = spider;
+    f.sequences.push_back(s);
+    LodFile back = decode_lodseq(encode_lodseq(f), "q.lodseq");
+    ASSERT_EQ(back.sequences.size(), 1u);
+    EXPECT_EQ(back.sequences[0].value_stride, s.value_stride);
+    EXPECT_EQ(back.sequences[0].value_offsets, s.value_offsets);
+    EXPECT_EQ(back.sequences[0].value_wedges, s.value_wedges);
+    EXPECT_EQ(back.sequences[0].values_after, s.values_after);
+    EXPECT_EQ(back.sequences[0].values_before, s.values_before);
+    ProgressiveSequence& bad = f.sequences[0];
+    uint32_t target = bad.target[0];
+    bad.value_wedges[0] = bad.wedge_offsets[target + 1] % uint32_t(bad.wedge_order.size());
+    try {
+        decode_lodseq(encode_lodseq(f), "q.lodseq");
+        ADD_FAILURE();
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("wedge of another vertex"), std::string::npos) << e.what();
     }
 }
 

@@ -303,3 +303,26 @@ TEST(Viewer, AppearanceErrorAgainstAReferenceMesh) {
     auto bad = lodtest::run(lodview() + " --headless '" + cow + "' --reference-mesh '" + dir + "/none.off'");
     EXPECT_NE(bad.exit_code, 0);
 }
+
+// QEM on a textured mesh: the viewer's replay draws the values the attribute quadric set
+// (docs/attributes.md), so its picture of a level is the picture of the same level written out.
+TEST(Viewer, QemLevelsDrawTheAttributeQuadricsValues) {
+    std::string dir = lodtest::temp_dir();
+    const std::string spider = lodtest::asset("spider.obj");
+    auto w = lodtest::run(lodtest::lodlab() + " simplify '" + spider + "' --method qem --percent 60 -o " + dir +
+                          "/level.obj");
+    ASSERT_EQ(w.exit_code, 0) << w.err;
+    auto appearance = [&](const std::string& mesh, const std::string& args) {
+        auto r = lodtest::run(lodview() + " --headless '" + mesh + "' --reference-mesh '" + spider +
+                              "' --size 128x128 --json " + args);
+        EXPECT_EQ(r.exit_code, 0) << r.err;
+        return r.exit_code == 0 ? parse(r.out) : Json::object();
+    };
+    Json file = appearance(dir + "/level.obj", "");
+    Json replay = appearance(spider, "--method qem --percent 60");
+    ASSERT_TRUE(file.contains("rmse") && replay.contains("rmse"));
+    EXPECT_EQ(file["faces"], replay["faces"]);
+    double a = file["rmse"].get<double>(), b = replay["rmse"].get<double>();
+    EXPECT_GT(a, 0.0);
+    EXPECT_NEAR(b, a, 0.03 * a) << "the replay draws other values than the level holds";
+}

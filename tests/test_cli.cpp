@@ -372,8 +372,9 @@ TEST(Cli, AttributeTermReachesTheEngineAndMetroMeasuresAppearance) {
 
 // docs/attributes.md: the Khronos glTF-Validator (npm gltf-validator, installed by
 // scripts/bootstrap.sh) finds neither an error nor a warning in any glTF lodlab writes: the
-// textured spider simplified to .glb and .gltf, the bare cow, a .glb simplified again, and a
-// level extracted from a .lodseq. Without the validator the test fails and says why.
+// textured spider simplified to .glb and .gltf, the bare cow, a .glb simplified again (by the
+// default and by QEM, whose levels hold the attribute quadric's values), and a level extracted
+// from a .lodseq. Without the validator the test fails and says why.
 TEST(Gltf, KhronosValidatorFindsNoIssueInWhatLodlabWrites) {
     const std::string npm = LODLAB_NPM_DIR;
     ASSERT_TRUE(lodtest::file_exists(npm + "/node_modules/gltf-validator/package.json"))
@@ -392,6 +393,9 @@ TEST(Gltf, KhronosValidatorFindsNoIssueInWhatLodlabWrites) {
          dir + "/spider.gltf");
     make(lodlab + " simplify " + asset("cow.off") + " --percent 90 -o " + dir + "/cow.glb", dir + "/cow.glb");
     make(lodlab + " simplify " + dir + "/spider.glb --percent 30 -o " + dir + "/again.glb", dir + "/again.glb");
+    // the scene kept whole with QEM's fitted normals and texture coordinates in fresh accessors
+    make(lodlab + " simplify " + dir + "/spider.glb --method qem --percent 40 -o " + dir + "/qem.glb",
+         dir + "/qem.glb");
     make(lodlab + " build " + asset("spider.obj") + " --methods pvlod -o " + dir + "/s.lodseq", dir + "/spider.glb");
     outputs.pop_back();
     make(lodlab + " extract " + dir + "/s.lodseq --percent 60 -o " + dir + "/level.gltf", dir + "/level.gltf");

@@ -4,6 +4,7 @@
 #include "lodlab/io.h"
 #include "lodlab/sequence.h"
 #include "lodlab/simplify.h"
+#include "simplify/attribute_quadric.h"
 #include "simplify/checker.h"
 #include "simplify/legality.h"
 #include "simplify/live_mesh.h"
@@ -16,6 +17,8 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cmath>
 #include <random>
 
 using namespace lod;
@@ -216,10 +219,66 @@ TEST(Qem, BoundaryQuadricsHoldTheOutline) {
     EXPECT_GT(q[2].error(inwards), 0.0);
     EXPECT_NEAR(q[12].error(m.pos[12] + Vec3{0.05, 0.05, 0}), 0.0, 1e-15); // interior, in plane
     CandidateCost c;
-    qem_collapse_cost(m, q, 12, 13, &c); // interior onto interior: anywhere on the plane is free
+    qem_collapse_cost(m, q, 12, 13, nullptr, &c); // interior onto interior: anywhere on the plane is free
     EXPECT_NEAR(c.total, 0.0, 1e-15);
-    qem_collapse_cost(m, q, 1, 2, &c); // along the boundary: stays on the outline segment
+    qem_collapse_cost(m, q, 1, 2, nullptr, &c); // along the boundary: stays on the outline segment
     EXPECT_NEAR(c.placement.y, m.pos[1].y, 1e-12);
+}
+
+// Hoppe 1999's attribute quadric (attribute_quadric.h): over faces that interpolate one linear
+// field, the best value at any point of their plane is the field's value there and costs
+// nothing; off the plane it is the value at the point's projection, and the cost is the
+// geometric part's alone. Around a curved fan the best value at the vertex is its own.
+TEST(AttributeQuadric, FitsTheFieldTheFacesInterpolate) {
+    auto field = [](Vec3 p) { return std::array<float, 2>{float(0.5 * p.x - 0.25 * p.y + 0.1), float(2.0 * p.y)}; };
+    Vec3 q[4] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+    AttributeQuadric sum;
+    const int faces[2][3] = {{0, 1, 2}, {0, 2, 3}};
+    for (const auto& f : faces) {
+        Vec3 p[3] = {q[f[0]], q[f[1]], q[f[2]]};
+        std::array<float, 2> v[3] = {field(p[0]), field(p[1]), field(p[2])};
+        const float* s[3] = {v[0].data(), v[1].data(), v[2].data()};
+        ASSERT_TRUE(sum.add_face(p, s, 2, 0.5));
+    }
+    for (Vec3 p : {Vec3{0.3, 0.6, 0}, Vec3{2, -1, 0}, Vec3{0.5, 0.5, 0}}) {
+        double s[2];
+        ASSERT_TRUE(sum.values_at(p, 2, s));
+        EXPECT_NEAR(s[0], field(p)[0], 1e-6);
+        EXPECT_NEAR(s[1], field(p)[1], 1e-6);
+        EXPECT_NEAR(sum.reduced(2).error(p), 0.0, 1e-9);
+    }
+    double s[2];
+    sum.values_at(Vec3{0.3, 0.6, 0.8}, 2, s); // off the plane: the projection's value
+    EXPECT_NEAR(s[0], field(Vec3{0.3, 0.6, 0})[0], 1e-6);
+    EXPECT_NEAR(sum.reduced(2).error(Vec3{0.3, 0.6, 0.8}), 0.0, 1e-9);
+    // a degenerate face adds nothing
+    Vec3 line[3] = {q[0], q[1], 2.0 * q[1]};
+    std::array<float, 2> v{1, 2};
+    const float* same[3] = {v.data(), v.data(), v.data()};
+    AttributeQuadric none;
+    EXPECT_FALSE(none.add_face(line, same, 2, 1.0));
+    EXPECT_FALSE(none.values_at(q[0], 2, s));
+
+    // a curved fan of six faces around the apex, the values random: the apex keeps its own
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<float> u(-1, 1);
+    Vec3 apex{0, 0, 0.4};
+    float apex_value[3] = {u(rng), u(rng), u(rng)};
+    AttributeQuadric fan;
+    for (int k = 0; k < 6; ++k) {
+        double a0 = k * 1.0471975511965976, a1 = (k + 1) * 1.0471975511965976;
+        Vec3 p[3] = {
+            apex, {std::cos(a0), std::sin(a0), 0.1 * k}, {std::cos(a1), std::sin(a1), std::fmod(0.1 * (k + 1), 0.6)}};
+        float r1[3] = {u(rng), u(rng), u(rng)}, r2[3] = {u(rng), u(rng), u(rng)};
+        const float* vals[3] = {apex_value, r1, r2};
+        ASSERT_TRUE(fan.add_face(p, vals, 3, 0.5 * length(cross(p[1] - p[0], p[2] - p[0]))));
+    }
+    double at_apex[3];
+    fan.values_at(apex, 3, at_apex);
+    for (int j = 0; j < 3; ++j)
+        EXPECT_NEAR(at_apex[j], apex_value[j], 1e-5);
+    // away from the apex the faces disagree: the reduced quadric charges for it
+    EXPECT_GT(fan.reduced(3).error(apex + Vec3{0.3, 0.2, 0}), 1e-4);
 }
 
 TEST(Checker, SummariesOfKnownShapes) {

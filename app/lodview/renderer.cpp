@@ -278,21 +278,11 @@ void GpuMesh::create_appearance() {
         glBindTexture(GL_TEXTURE_2D_ARRAY, 0);
     }
     // per wedge, in the sequence's wedge order
-    std::vector<float> normal(3 * nw, 0.0f), uv(2 * nw, 0.0f), colour(4 * nw, 1.0f), layer(nw, -1.0f);
+    std::vector<float> normal, uv, colour, layer(nw, -1.0f);
+    wedge_values(0, nw, &normal, &uv, &colour);
     for (size_t i = 0; i < nw; ++i) {
         uint32_t b = seq.wedge_order[i];
-        if (has_file_normals_)
-            for (int k = 0; k < 3; ++k)
-                normal[3 * i + size_t(k)] = w.normal[3 * size_t(b) + size_t(k)];
-        if (has_uv_)
-            for (int k = 0; k < 2; ++k)
-                uv[2 * i + size_t(k)] = w.uv[2 * size_t(b) + size_t(k)];
         uint32_t m = w.material.empty() ? 0 : w.material[b];
-        for (int k = 0; k < 4; ++k) {
-            float c = w.color.empty() ? 1.0f : w.color[4 * size_t(b) + size_t(k)];
-            if (m < base.materials.size()) c *= base.materials[m].base_color[k];
-            colour[4 * i + size_t(k)] = c;
-        }
         if (m < layer_of.size()) layer[i] = float(layer_of[m]);
     }
     // positions per wedge, from the replayer's per-vertex ones (level 0)
@@ -310,9 +300,10 @@ void GpuMesh::create_appearance() {
         glEnableVertexAttribArray(location);
     };
     buffer(&wedge_positions_, wedge_position_data_, 0, 3, GL_DYNAMIC_DRAW);
-    buffer(&wedge_normals_, normal, 1, 3, GL_STATIC_DRAW);
-    buffer(&wedge_uv_, uv, 4, 2, GL_STATIC_DRAW);
-    buffer(&wedge_colour_, colour, 5, 4, GL_STATIC_DRAW);
+    const GLenum values = seq.sets_values() ? GL_DYNAMIC_DRAW : GL_STATIC_DRAW; // QEM's replay rewrites them
+    buffer(&wedge_normals_, normal, 1, 3, values);
+    buffer(&wedge_uv_, uv, 4, 2, values);
+    buffer(&wedge_colour_, colour, 5, 4, values);
     buffer(&wedge_layer_, layer, 6, 1, GL_STATIC_DRAW);
     glVertexAttrib1f(2, 0);
     glVertexAttrib1f(3, 0);
@@ -321,6 +312,39 @@ void GpuMesh::create_appearance() {
     glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(replayer_->wedge_indices().size() * sizeof(uint32_t)),
                  replayer_->wedge_indices().data(), GL_DYNAMIC_DRAW);
     glBindVertexArray(0);
+}
+
+void GpuMesh::wedge_values(size_t begin, size_t end, std::vector<float>* normal, std::vector<float>* uv,
+                           std::vector<float>* colour) const {
+    const lod::Mesh& base = *base_;
+    const lod::Wedges& w = base.wedges;
+    const lod::ProgressiveSequence& seq = *seq_;
+    // the attribute quadric's values where QEM set them (the replayer's, in the same layout)
+    const std::vector<float>& fitted = replayer_->wedge_values();
+    const size_t stride = seq.value_stride;
+    const size_t n = end - begin;
+    normal->assign(3 * n, 0.0f);
+    uv->assign(2 * n, 0.0f);
+    colour->assign(4 * n, 1.0f);
+    for (size_t j = 0; j < n; ++j) {
+        const size_t i = begin + j;
+        const uint32_t b = seq.wedge_order[i];
+        const float* x = fitted.empty() ? nullptr : &fitted[stride * i];
+        if (has_file_normals_) {
+            std::memcpy(&(*normal)[3 * j], x ? x : &w.normal[3 * size_t(b)], 12);
+            if (x) x += 3;
+        }
+        if (has_uv_) {
+            std::memcpy(&(*uv)[2 * j], x ? x : &w.uv[2 * size_t(b)], 8);
+            if (x) x += 2;
+        }
+        uint32_t m = w.material.empty() ? 0 : w.material[b];
+        for (int k = 0; k < 4; ++k) {
+            float c = w.color.empty() ? 1.0f : x ? x[k] : w.color[4 * size_t(b) + size_t(k)];
+            if (m < base.materials.size()) c *= base.materials[m].base_color[k];
+            (*colour)[4 * j + size_t(k)] = c;
+        }
+    }
 }
 
 void GpuMesh::draw_appearance() const {
@@ -443,6 +467,18 @@ double GpuMesh::set_level(size_t level) {
                                 wedge_position_data_.data() + 3 * size_t(wb));
             }
         }
+    }
+    size_t wb = replayer_->dirty_wedge_begin(), we = replayer_->dirty_wedge_end();
+    if (appearance_vao_ && wb < we) { // QEM's attribute quadric set these wedges' values
+        std::vector<float> normal, uv, colour;
+        wedge_values(wb, we, &normal, &uv, &colour);
+        auto upload = [&](GLuint buffer, const std::vector<float>& data, size_t components) {
+            glBindBuffer(GL_ARRAY_BUFFER, buffer);
+            glBufferSubData(GL_ARRAY_BUFFER, GLintptr(wb * components * 4), GLsizeiptr(data.size() * 4), data.data());
+        };
+        upload(wedge_normals_, normal, 3);
+        upload(wedge_uv_, uv, 2);
+        upload(wedge_colour_, colour, 4);
     }
     double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
     if (smooth_ && !base_normals_) update_normals();

@@ -172,6 +172,10 @@ private:
     GLuint appearance_vao_ = 0, wedge_positions_ = 0, wedge_normals_ = 0, wedge_uv_ = 0, wedge_colour_ = 0,
            wedge_layer_ = 0, wedge_indices_ = 0, textures_ = 0;
     bool has_file_normals_ = false, has_uv_ = false;
+    /// The GPU's per-wedge normals, texture coordinates and colours (times the material's
+    /// factor) of wedges [begin, end) in the sequence's wedge order, at the replayer's level.
+    void wedge_values(size_t begin, size_t end, std::vector<float>* normal, std::vector<float>* uv,
+                      std::vector<float>* colour) const;
     std::vector<float> wedge_position_data_;
     std::vector<std::string> texture_warnings_;
     glm::mat4 model_{1.0f};

@@ -381,8 +381,11 @@ std::vector<detail::OutputFile> GltfScene::encode(const std::string& path,
         const Wedges& w = level.wedges;
         std::vector<std::vector<uint32_t>> corners(slots.size());      // file vertex per corner
         std::vector<std::vector<const float*>> position(slots.size()); // per file vertex: its level position
-        for (size_t slot = 0; slot < slots.size(); ++slot)
+        std::vector<std::vector<uint32_t>> wedge_of(slots.size());     // per file vertex: its level wedge
+        for (size_t slot = 0; slot < slots.size(); ++slot) {
             position[slot].assign(base[slot + 1] - base[slot], nullptr);
+            wedge_of[slot].assign(base[slot + 1] - base[slot], 0);
+        }
         for (size_t t = 0; t < level.triangle_count(); ++t) {
             uint32_t slot = level.triangle_material(t);
             if (slot >= slots.size()) throw InputError(path, "a level names a primitive its mesh lacks");
@@ -393,6 +396,7 @@ std::vector<detail::OutputFile> GltfScene::encode(const std::string& path,
                     throw InputError(path, "a level's triangle uses a vertex of another primitive");
                 corners[slot].push_back(src - base[slot]);
                 position[slot][src - base[slot]] = &level.positions[3 * size_t(w.vertex[wedge])];
+                wedge_of[slot][src - base[slot]] = wedge;
             }
         }
         json primitives = s.doc["meshes"][k]["primitives"];
@@ -462,9 +466,32 @@ std::vector<detail::OutputFile> GltfScene::encode(const std::string& path,
                 }
                 return add_fresh(std::move(f));
             };
+            // A moved level's normals, texture coordinates and colours are the attribute quadric's
+            // (QEM; docs/attributes.md): written from the level's wedges as floats. Every other
+            // attribute (tangents, skin weights) is the file vertex's own.
+            auto fitted_accessor = [&](const std::string& name) -> long long {
+                const std::vector<float>* values = name == "NORMAL"       ? &w.normal
+                                                   : name == "TEXCOORD_0" ? &w.uv
+                                                   : name == "COLOR_0"    ? &w.color
+                                                                          : nullptr;
+                if (!moved || !values || values->empty()) return -1;
+                const size_t n = name == "NORMAL" ? 3 : name == "TEXCOORD_0" ? 2 : 4;
+                FreshAccessor f;
+                f.meta = {{"componentType", 5126},
+                          {"type", n == 2   ? "VEC2"
+                                   : n == 3 ? "VEC3"
+                                            : "VEC4"},
+                          {"count", used.size()}};
+                f.bytes.resize(4 * n * used.size());
+                for (size_t i = 0; i < used.size(); ++i)
+                    std::memcpy(&f.bytes[4 * n * i], &(*values)[n * size_t(wedge_of[slot][used[i]])], 4 * n);
+                return (long long)add_fresh(std::move(f));
+            };
             json attributes = json::object();
-            for (const auto& [name, accessor] : prim.attributes)
-                attributes[name] = copy_accessor(accessor, name == "POSITION");
+            for (const auto& [name, accessor] : prim.attributes) {
+                long long fitted = fitted_accessor(name);
+                attributes[name] = fitted >= 0 ? json(fitted) : json(copy_accessor(accessor, name == "POSITION"));
+            }
             jp["attributes"] = attributes;
             if (!prim.targets.empty()) {
                 json targets = json::array();

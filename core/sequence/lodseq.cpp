@@ -18,7 +18,7 @@ namespace lod {
 namespace {
 
 const char kMagic[8] = {'L', 'O', 'D', 'S', 'E', 'Q', '\r', '\n'};
-constexpr uint32_t kVersion = 7; // 7: attributes (ATTR, SWDG); otherwise as 6
+constexpr uint32_t kVersion = 7; // 7: attributes (ATTR, SWDG, SVAL); otherwise as 6
 constexpr uint32_t kOldestVersion = 5;
 constexpr int kVersion5MeasureCount = 12; // version 5 held one weight and one ratio per measure
 
@@ -30,6 +30,9 @@ constexpr char kTagMeasured[4] = {'l', 'e', 'r', 'r'}; // measured error of one 
 constexpr char kTagAttributes[4] = {'A', 'T', 'T', 'R'};
 // one sequence's wedge layout (required when present; follows the base's ATTR)
 constexpr char kTagSequenceWedges[4] = {'S', 'W', 'D', 'G'};
+// one sequence's wedge values set by the attribute quadric (pure QEM with attributes; required
+// when present; follows the sequence's SWDG)
+constexpr char kTagSequenceValues[4] = {'S', 'V', 'A', 'L'};
 // the filter's count of back faces kept (optional; written only when there are any)
 constexpr char kTagDoubleSided[4] = {'d', 'b', 'l', 's'};
 
@@ -450,6 +453,46 @@ void read_sequence_wedges(Reader& rd, const Mesh& base, ProgressiveSequence* s) 
     s->corner_wedges = rd.array<uint32_t>("corner wedges", s->corners.size());
 }
 
+void write_sequence_values(Writer& w, uint32_t which, const ProgressiveSequence& s) {
+    w.pod(which);
+    w.pod(s.value_stride);
+    w.array(s.value_offsets);
+    w.array(s.value_wedges);
+    w.array(s.values_before);
+    w.array(s.values_after);
+}
+
+// Each entry names a wedge of the collapse's target vertex and holds finite values of the base's
+// layout (normal, uv, colour: those present).
+void read_sequence_values(Reader& rd, const Mesh& base, ProgressiveSequence* s) {
+    const Wedges& bw = base.wedges;
+    const uint32_t expected =
+        uint32_t((bw.normal.empty() ? 0 : 3) + (bw.uv.empty() ? 0 : 2) + (bw.color.empty() ? 0 : 4));
+    s->value_stride = rd.pod<uint32_t>("wedge values");
+    if (s->value_stride == 0 || s->value_stride != expected) rd.fail("wedge values of another layout");
+    const uint64_t k = s->collapse_count();
+    s->value_offsets = rd.array<uint32_t>("wedge value offsets", k + 1);
+    s->value_wedges = rd.array_any<uint32_t>("wedge value entries", uint64_t(bw.count()) * (k + 1));
+    const uint64_t entries = s->value_wedges.size();
+    s->values_before = rd.array<float>("wedge values before", entries * s->value_stride);
+    s->values_after = rd.array<float>("wedge values after", entries * s->value_stride);
+    if (s->value_offsets[0] != 0 || s->value_offsets[k] != entries) rd.fail("bad wedge value offsets");
+    for (uint64_t i = 0; i < k; ++i) {
+        if (s->value_offsets[i + 1] < s->value_offsets[i]) rd.fail("bad wedge value offsets");
+        uint32_t w = s->target[i];
+        if (w >= s->vertex_count || s->value_offsets[i + 1] > entries) rd.fail("bad wedge value offsets");
+        for (uint32_t j = s->value_offsets[i]; j < s->value_offsets[i + 1]; ++j) {
+            uint32_t x = s->value_wedges[j];
+            if (x >= bw.count() || x < s->wedge_offsets[w] || x >= s->wedge_offsets[w + 1])
+                rd.fail("a wedge value for a wedge of another vertex");
+        }
+    }
+    for (float x : s->values_before)
+        if (!std::isfinite(x)) rd.fail("non-finite wedge value");
+    for (float x : s->values_after)
+        if (!std::isfinite(x)) rd.fail("non-finite wedge value");
+}
+
 void begin_section(Writer& w, const char tag[4], size_t* length_at) {
     w.bytes.append(tag, 4);
     *length_at = w.bytes.size();
@@ -532,6 +575,12 @@ LodFile decode_v6(Reader& rd, bool with_attributes) {
             if (!file.base.has_attributes() || which >= file.sequences.size() || file.sequences[which].has_wedges())
                 rd.fail("wedges for no sequence");
             read_sequence_wedges(rd, file.base, &file.sequences[which]);
+        } else if (std::memcmp(tag, kTagSequenceValues, 4) == 0) {
+            uint32_t which = rd.pod<uint32_t>("sequence values");
+            if (which >= file.sequences.size() || !file.sequences[which].has_wedges() ||
+                file.sequences[which].sets_values() || !file.sequences[which].moves_vertices())
+                rd.fail("wedge values for no sequence");
+            read_sequence_values(rd, file.base, &file.sequences[which]);
         } else if (std::memcmp(tag, kTagDoubleSided, 4) == 0) {
             file.filter.double_sided_count = size_t(rd.pod<uint64_t>("double-sided count"));
         } else if (std::memcmp(tag, kTagMeasured, 4) == 0) {
@@ -598,6 +647,10 @@ std::string encode_lodseq(const LodFile& file) {
         if (!file.sequences[i].has_wedges()) continue;
         begin_section(w, kTagSequenceWedges, &length_at);
         write_sequence_wedges(w, uint32_t(i), file.sequences[i]);
+        end_section(w, length_at);
+        if (!file.sequences[i].sets_values()) continue;
+        begin_section(w, kTagSequenceValues, &length_at);
+        write_sequence_values(w, uint32_t(i), file.sequences[i]);
         end_section(w, length_at);
     }
     for (size_t i = 0; i < file.sequences.size(); ++i) {

@@ -35,6 +35,14 @@ size_t ProgressiveSequence::level_for_faces(size_t faces) const {
 
 namespace {
 
+// Wedge i's values in the layout of ProgressiveSequence::value_stride: normal, uv, colour (those present).
+void base_values(const Mesh& base, uint32_t i, float* out) {
+    const Wedges& w = base.wedges;
+    if (!w.normal.empty()) out = std::copy_n(&w.normal[3 * size_t(i)], 3, out);
+    if (!w.uv.empty()) out = std::copy_n(&w.uv[2 * size_t(i)], 2, out);
+    if (!w.color.empty()) std::copy_n(&w.color[4 * size_t(i)], 4, out);
+}
+
 // The wedges in the order of their vertices' new ids (docs/attributes.md), the map of each onto
 // its target, and for each corner a collapse switches the wedge it held before: replayed from
 // the trace's per-wedge targets, in the collapses' order.
@@ -68,6 +76,23 @@ void layout_wedges(const Mesh& base, const CollapseTrace& trace, const std::vect
         uint32_t& wedge = current[seq->corners[j]];
         seq->corner_wedges[j] = wedge;
         wedge = seq->wedge_target[wedge];
+    }
+    if (trace.value_offsets.empty()) return;
+    // the attribute quadric's values: what each wedge held before (replayed in order) and after
+    const uint32_t m = trace.value_stride;
+    std::vector<float> value(size_t(m) * nw);
+    for (uint32_t i = 0; i < nw; ++i)
+        base_values(base, i, &value[size_t(m) * i]);
+    seq->value_stride = m;
+    seq->value_offsets = trace.value_offsets;
+    seq->value_wedges.resize(trace.value_wedges.size());
+    seq->values_before.resize(trace.new_values.size());
+    seq->values_after = trace.new_values;
+    for (size_t j = 0; j < trace.value_wedges.size(); ++j) {
+        uint32_t b = trace.value_wedges[j];
+        seq->value_wedges[j] = new_wedge[b];
+        std::memcpy(&seq->values_before[m * j], &value[size_t(m) * b], 4 * size_t(m));
+        std::memcpy(&value[size_t(m) * b], &trace.new_values[m * j], 4 * size_t(m));
     }
 }
 
@@ -175,11 +200,17 @@ void initial_buffers(const Mesh& base, const ProgressiveSequence& seq, std::vect
 
 Replayer::Replayer(const Mesh& base, const ProgressiveSequence& seq) : base_(&base), seq_(&seq) {
     initial_buffers(base, seq, &positions_, &indices_, &wedge_indices_);
+    if (seq.sets_values() && base.has_attributes()) {
+        const size_t m = seq.value_stride;
+        wedge_values_.resize(m * seq.wedge_order.size());
+        for (size_t i = 0; i < seq.wedge_order.size(); ++i)
+            base_values(base, seq.wedge_order[i], &wedge_values_[m * i]);
+    }
 }
 
 void Replayer::clear_dirty() {
-    dirty_begin_ = dirty_vbegin_ = SIZE_MAX;
-    dirty_end_ = dirty_vend_ = 0;
+    dirty_begin_ = dirty_vbegin_ = dirty_wbegin_ = SIZE_MAX;
+    dirty_end_ = dirty_vend_ = dirty_wend_ = 0;
 }
 
 size_t Replayer::set_level(size_t level) {
@@ -194,6 +225,17 @@ size_t Replayer::set_level(size_t level) {
     const uint32_t* before = s.corner_wedges.data();
     const uint32_t* wedge_target = s.wedge_target.data();
     size_t lo = dirty_begin_, hi = dirty_end_;
+    const bool values = !wedge_values_.empty();
+    const size_t m = s.value_stride;
+    // collapse i's wedge values: `after` going forwards, `before` going back
+    auto set_values = [&](size_t i, const std::vector<float>& from) {
+        for (uint32_t j = s.value_offsets[i]; j < s.value_offsets[i + 1]; ++j) {
+            uint32_t x = s.value_wedges[j];
+            std::memcpy(&wedge_values_[m * x], &from[m * j], 4 * m);
+            dirty_wbegin_ = std::min<size_t>(dirty_wbegin_, x);
+            dirty_wend_ = std::max<size_t>(dirty_wend_, size_t(x) + 1);
+        }
+    };
     while (level_ < level) { // apply record level_
         size_t i = level_;
         uint32_t w = s.target[i];
@@ -208,6 +250,7 @@ size_t Replayer::set_level(size_t level) {
             dirty_vbegin_ = std::min<size_t>(dirty_vbegin_, w);
             dirty_vend_ = std::max<size_t>(dirty_vend_, w + 1);
         }
+        if (values) set_values(i, s.values_after);
         ++level_;
         ++touched;
     }
@@ -226,6 +269,7 @@ size_t Replayer::set_level(size_t level) {
             dirty_vbegin_ = std::min<size_t>(dirty_vbegin_, w);
             dirty_vend_ = std::max<size_t>(dirty_vend_, w + 1);
         }
+        if (values) set_values(i, s.values_before);
         --level_;
         ++touched;
     }
@@ -257,6 +301,15 @@ Mesh Replayer::mesh() const {
     copy(bw.normal, w.normal, 3);
     copy(bw.uv, w.uv, 2);
     copy(bw.color, w.color, 4);
+    if (!wedge_values_.empty()) { // the attribute quadric's values, where QEM set them
+        const size_t stride = s.value_stride;
+        for (uint32_t i = 0; i < nw; ++i) {
+            const float* x = &wedge_values_[stride * i];
+            if (!w.normal.empty()) std::memcpy(&w.normal[3 * size_t(i)], x, 12), x += 3;
+            if (!w.uv.empty()) std::memcpy(&w.uv[2 * size_t(i)], x, 8), x += 2;
+            if (!w.color.empty()) std::memcpy(&w.color[4 * size_t(i)], x, 16);
+        }
+    }
     if (!bw.material.empty()) {
         w.material.resize(nw);
         for (uint32_t i = 0; i < nw; ++i)

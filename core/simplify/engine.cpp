@@ -26,6 +26,7 @@
 // (step 4), checker.h (the invariants the tests check after every collapse). This file is the
 // loop: evaluation (step 3), the queue, the collapse and its bookkeeping (step 5).
 #include "lodlab/simplify.h"
+#include "simplify/attribute_quadric.h"
 #include "simplify/checker.h"
 #include "simplify/legality.h"
 #include "simplify/live_mesh.h"
@@ -59,8 +60,21 @@ private:
     /// The cost of v -> w, legal or not. Expects ring_v_ (and, for the vertex measures, the
     /// cost model's fan) of v.
     void candidate_cost(uint32_t v, uint32_t w, double phi_factor, CandidateCost* out, bool with_per = false) {
+        if (pure_qem_ && wedge_attributes_.active()) {
+            // the attribute quadric (attribute_quadric.h): the seam rule first, since the wedge
+            // map it builds says which quadrics merge
+            if (!seams_.allows(mesh_, v, w)) {
+                *out = CandidateCost();
+                out->placement = mesh_.pos[w];
+                return;
+            }
+            seams_.wedges_at(mesh_, w, &target_wedges_);
+            Quadric extra = wedge_attributes_.collapse_quadric(seams_.map(), target_wedges_);
+            qem_collapse_cost(mesh_, quadric_, v, w, &extra, out);
+            return; // the quadric stands for the attributes: no fan term beside it
+        }
         if (pure_qem_)
-            qem_collapse_cost(mesh_, quadric_, v, w, out);
+            qem_collapse_cost(mesh_, quadric_, v, w, nullptr, out);
         else
             model_.costs(mesh_, ring_v_, v, w, phi_factor, out, with_per);
         if (attribute_scale_[0] > 0 || attribute_scale_[1] > 0) {
@@ -71,6 +85,8 @@ private:
     }
     /// Sets attribute_scale_ from a sample of the initial candidates (seams.h, the attribute term).
     void calibrate_attributes();
+    /// Pure QEM with attributes: the attribute quadric's weights, from the same sample.
+    void calibrate_attribute_quadric();
     bool candidate_legal(uint32_t v, uint32_t w, Vec3 p) {
         return legality_.legal(mesh_, v, w, p, ring_v_) && seams_.allows(mesh_, v, w);
     }
@@ -97,6 +113,8 @@ private:
     std::array<double, 2> attribute_scale_{}; // the attribute term's factors (normal, uv); 0: off
     CostModel model_;
     std::vector<Quadric> quadric_;
+    WedgeAttributes wedge_attributes_; // pure QEM with attributes: the attribute quadric per wedge
+    std::vector<uint32_t> target_wedges_;
     bool pure_qem_ = false;
     std::array<double, kMeasureCount> weight_{}; // p_m * r_m
     std::vector<uint32_t> target_;
@@ -283,6 +301,13 @@ void Engine::collapse(uint32_t v, uint32_t w, Vec3 p, CollapseTrace& trace) {
         for (uint32_t i = 0; i < adj.count(w); ++i)
             mesh_.update_triangle(adj.begin(w)[i]);
         quadric_[w] += quadric_[v];
+        if (wedge_attributes_.active()) {
+            // w's wedges (v's charts now among them) take the attribute quadric's values at p;
+            // seams_.commit above left its wedge map in place
+            seams_.wedges_at(mesh_, w, &target_wedges_);
+            wedge_attributes_.commit(seams_.map(), target_wedges_, p, &trace.value_wedges, &trace.new_values);
+            trace.value_offsets.push_back(uint32_t(trace.value_wedges.size()));
+        }
         Vec3 file = mesh_.file_position(p);
         trace.new_position.push_back(float(file.x));
         trace.new_position.push_back(float(file.y));
@@ -359,11 +384,22 @@ void Engine::init(CollapseTrace& trace) {
         weight_[m] = p[m] * trace.ratios[m];
     }
     if (p[int(Measure::QEM)] > 0) quadric_ = vertex_quadrics(mesh_);
+    if (pure_qem_ && input_.has_attributes()) {
+        wedge_attributes_.init(input_, mesh_);
+        if (wedge_attributes_.active()) {
+            trace.value_stride = uint32_t(wedge_attributes_.stride());
+            trace.value_offsets.assign(1, 0);
+        }
+    }
     model_.init(weight_, &quadric_);
 }
 
 void Engine::calibrate_attributes() {
     attribute_scale_ = {0.0, 0.0};
+    if (wedge_attributes_.active()) {
+        calibrate_attribute_quadric();
+        return;
+    }
     const double weight[2] = {seams_.has_normals() ? options_.normal_weight : 0.0,
                               seams_.has_uvs() ? options_.uv_weight : 0.0};
     if (!(weight[0] > 0) && !(weight[1] > 0)) return;
@@ -397,6 +433,52 @@ void Engine::calibrate_attributes() {
     for (int k = 0; k < 2; ++k)
         if (weight[k] > 0 && !term[k].empty()) scale[k] = weight[k] * g / median(term[k]);
     attribute_scale_ = scale;
+}
+
+void Engine::calibrate_attribute_quadric() {
+    const size_t ng = wedge_attributes_.group_count();
+    std::vector<double> weight(ng, 0.0);
+    for (size_t g = 0; g < ng; ++g) {
+        auto kind = wedge_attributes_.group_kind(g);
+        // colours share the texture coordinates' weight: both are what the surface shows
+        weight[g] = kind == WedgeAttributes::kNormals ? options_.normal_weight : options_.uv_weight;
+    }
+    std::vector<double> factor(ng, 0.0);
+    bool any = false;
+    for (double x : weight)
+        any = any || x > 0;
+    if (any) {
+        // As calibrate_attributes: every k-th vertex, each candidate's geometric cost at its
+        // geometric placement and each group's error there; a median error of a group then weighs
+        // `weight` times a median collapse.
+        std::vector<double> geometric, errors;
+        std::vector<std::vector<double>> term(ng);
+        uint32_t stride = std::max<uint32_t>(1, uint32_t(mesh_.vertex_count / 4096));
+        CandidateCost c;
+        for (uint32_t v = 0; v < mesh_.vertex_count; v += stride) {
+            if (mesh_.cls[v] == VertexClass::Locked) continue;
+            mesh_.gather_ring(v, ring_v_);
+            bool boundary = mesh_.cls[v] == VertexClass::Boundary;
+            for (const RingEntry& r : ring_v_) {
+                if (r.edge_triangles != (boundary ? 1u : 2u)) continue;
+                if (!seams_.allows(mesh_, v, r.vertex)) continue;
+                qem_collapse_cost(mesh_, quadric_, v, r.vertex, nullptr, &c);
+                seams_.wedges_at(mesh_, r.vertex, &target_wedges_);
+                wedge_attributes_.group_errors(seams_.map(), target_wedges_, c.placement, &errors);
+                if (std::isfinite(c.total) && c.total > 0) geometric.push_back(c.total);
+                for (size_t g = 0; g < ng; ++g)
+                    if (errors[g] > 0) term[g].push_back(errors[g]);
+            }
+        }
+        auto median = [](std::vector<double>& x) {
+            std::nth_element(x.begin(), x.begin() + x.size() / 2, x.end());
+            return x[x.size() / 2];
+        };
+        double gm = geometric.empty() ? 1.0 : median(geometric);
+        for (size_t g = 0; g < ng; ++g)
+            if (weight[g] > 0 && !term[g].empty()) factor[g] = weight[g] * gm / median(term[g]);
+    }
+    wedge_attributes_.set_weights(factor);
 }
 
 CandidateReport Engine::probe(uint32_t v, uint32_t w) {

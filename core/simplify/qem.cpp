@@ -45,9 +45,10 @@ std::vector<Quadric> vertex_quadrics(LiveMesh& mesh) {
 }
 
 void qem_collapse_cost(const LiveMesh& mesh, const std::vector<Quadric>& quadrics, uint32_t v, uint32_t w,
-                       CandidateCost* out) {
+                       const Quadric* extra, CandidateCost* out) {
     Quadric q = quadrics[v];
     q += quadrics[w];
+    if (extra) q += *extra;
     const std::vector<Vec3>& pos = mesh.pos;
     Vec3 p = pos[w];
     VertexClass cv = mesh.cls[v], cw = mesh.cls[w];

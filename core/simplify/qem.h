@@ -17,9 +17,10 @@ std::vector<Quadric> vertex_quadrics(LiveMesh& mesh);
 
 /// Pure QEM: the full edge collapse v -> w with its optimal placement (§4), the cost its quadric
 /// error. Where the target may not move (locked, or a Boundary target of a Centre vertex) p = w;
-/// a Boundary vertex's target stays on the segment [w, v].
+/// a Boundary vertex's target stays on the segment [w, v]. `extra`, when given, is added to the
+/// summed quadric: the attribute part on a mesh with attributes (attribute_quadric.h).
 void qem_collapse_cost(const LiveMesh& mesh, const std::vector<Quadric>& quadrics, uint32_t v, uint32_t w,
-                       CandidateCost* out);
+                       const Quadric* extra, CandidateCost* out);
 
 } // namespace detail
 } // namespace lod

@@ -32,6 +32,7 @@
 #include "lodlab/mesh.h"
 #include "simplify/live_mesh.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -159,6 +160,19 @@ public:
     const std::vector<uint32_t>& wedge_targets() const { return target_; }
     /// The current wedge of corner 3 * t + k.
     uint32_t corner_wedge(size_t corner) const { return corner_[corner]; }
+    /// The wedge map of the last allows(), attribute_change() or commit() that passed: (wedge of
+    /// the removed vertex, wedge of the target) pairs.
+    const std::vector<std::pair<uint32_t, uint32_t>>& map() const { return map_; }
+    /// The distinct wedges at w's corners now, in the order its fan meets them.
+    void wedges_at(const LiveMesh& mesh, uint32_t w, std::vector<uint32_t>* out) const {
+        out->clear();
+        const uint32_t* tris = mesh.adj.begin(w);
+        for (uint32_t i = 0; i < mesh.adj.count(w); ++i) {
+            uint32_t t = tris[i];
+            uint32_t wedge = corner_[3 * size_t(t) + corner_of(mesh.corners(t), w)];
+            if (std::find(out->begin(), out->end(), wedge) == out->end()) out->push_back(wedge);
+        }
+    }
 
 private:
     // Fills map_ with (wedge of v -> wedge of w); false when the rule is broken.

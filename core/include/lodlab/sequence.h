@@ -46,10 +46,20 @@ struct ProgressiveSequence {
     std::vector<uint32_t> wedge_offsets; ///< per new vertex id, CSR (size vertex_count + 1)
     std::vector<uint32_t> wedge_target;  ///< per new wedge id: the wedge it maps onto when its vertex goes
     std::vector<uint32_t> corner_wedges; ///< parallel to corners: the wedge (new id) the corner held before
+    /// Pure QEM with attributes: the values the attribute quadric gave the target's wedges
+    /// (docs/attributes.md, the attribute quadric), per collapse CSR over value_wedges (new wedge
+    /// ids), value_stride floats per entry: the normal, texture coordinate and colour the base
+    /// has, in that order. values_before holds what each wedge had, for replay backwards.
+    uint32_t value_stride = 0;
+    std::vector<uint32_t> value_offsets; ///< size collapse_count + 1, or empty
+    std::vector<uint32_t> value_wedges;
+    std::vector<float> values_before;
+    std::vector<float> values_after;
 
     size_t collapse_count() const { return target.size(); }
     bool moves_vertices() const { return !positions_after.empty(); }
     bool has_wedges() const { return !wedge_order.empty(); }
+    bool sets_values() const { return !value_offsets.empty(); }
     /// Wedges of level k (those of its vertices); 0 without attributes.
     uint32_t level_wedge_count(size_t k) const { return has_wedges() ? wedge_offsets[level_vertex_count(k)] : 0; }
     /// Vertices and triangles of level k (k collapses applied), 0 <= k <= collapse_count().
@@ -101,6 +111,12 @@ public:
     /// Same for vertices whose positions changed (pure QEM only).
     size_t dirty_vertex_begin() const { return dirty_vbegin_; }
     size_t dirty_vertex_end() const { return dirty_vend_; }
+    /// Pure QEM with attributes: per wedge (wedge_order numbering), its current values
+    /// (ProgressiveSequence::value_stride each), and the range of wedges whose values changed
+    /// since the last clear_dirty(). Empty otherwise.
+    const std::vector<float>& wedge_values() const { return wedge_values_; }
+    size_t dirty_wedge_begin() const { return dirty_wbegin_; }
+    size_t dirty_wedge_end() const { return dirty_wend_; }
     void clear_dirty();
     /// The current level as a compact mesh, with its wedges' attributes and the materials.
     Mesh mesh() const;
@@ -111,8 +127,10 @@ private:
     std::vector<float> positions_;
     std::vector<uint32_t> indices_;
     std::vector<uint32_t> wedge_indices_;
+    std::vector<float> wedge_values_;
     size_t level_ = 0;
     size_t dirty_begin_ = SIZE_MAX, dirty_end_ = 0, dirty_vbegin_ = SIZE_MAX, dirty_vend_ = 0;
+    size_t dirty_wbegin_ = SIZE_MAX, dirty_wend_ = 0;
 };
 
 /// The level of `seq` as a compact mesh (one-shot; no Replayer kept).

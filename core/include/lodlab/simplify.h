@@ -94,6 +94,15 @@ struct CollapseTrace {
     /// was mapped onto when its vertex collapsed (UINT32_MAX for wedges of vertices that stay).
     /// Each corner that switches takes the target of the wedge it held (docs/attributes.md).
     std::vector<uint32_t> wedge_target;
+    /// Pure QEM on a mesh with attributes: the values the attribute quadric gives the target's
+    /// wedges at its new position (docs/attributes.md, the attribute quadric). Per collapse, CSR
+    /// over value_wedges (input wedge ids); value_stride floats per entry in new_values: the
+    /// normal (3), texture coordinate (2) and colour (4), those the mesh has, in that order.
+    /// Empty otherwise.
+    std::vector<uint32_t> value_offsets;
+    std::vector<uint32_t> value_wedges;
+    std::vector<float> new_values;
+    uint32_t value_stride = 0;
     std::vector<float> error;     ///< per collapse: conservative Hausdorff bound of the
                                   ///< level it yields, relative to the bbox diagonal
     std::vector<float> deviation; ///< per collapse: estimated deviation of the level (removed vertex to the new

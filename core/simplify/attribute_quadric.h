@@ -1,0 +1,264 @@
+// lodlab core, internal: the quadric with appearance attributes that pure QEM uses on a mesh with
+// attributes (include only from core/*.cpp; docs/attributes.md, the attribute quadric).
+//
+// Garland & Heckbert 1998 ("Simplifying surfaces with color and texture using quadric error
+// metrics") extend the quadric of 1997 from R^3 to R^(3+m), a point carrying m attribute values;
+// Hoppe 1999 ("New quadric metric for simplifying meshes with appearance attributes") measures
+// the same thing more faithfully: the squared distance of p to the face's plane, as before, plus
+// for each attribute j the squared difference between the value s_j a point carries and the
+// value the face interpolates at p,
+//     Q_f(p, s) = w_f (n.p + d)^2 + w_f sum_j (g_j.p + d_j - s_j)^2,
+// where g_j is the gradient of attribute j over the face (in its plane, so the interpolated value
+// at p is that at p's projection) and d_j its offset, solved from the three corners' values, and
+// w_f the face's area. Summed over faces, the attribute part of Q is the sparse matrix of Hoppe
+// 1999: per attribute a 3-vector B_j = -sum w g_j, a scalar bs_j = -sum w d_j and the shared
+// diagonal alpha = sum w, beside a 3x3 block in p. For a fixed p the best s_j is
+//     s_j = -(B_j.p + bs_j) / alpha,
+// the area-weighted mean of what the faces interpolate at p; at a vertex of the input that is the
+// vertex's own value, since every face interpolates its corner exactly. Putting it back leaves a
+// quadric in p alone (the Schur complement), which is added to the geometric one, so the optimal
+// placement of the position accounts for the attributes too.
+//
+// The geometric part stays per vertex (quadric.h); the attribute part is kept per wedge (Hoppe
+// 1999's wedges: attributes are discontinuous across seams), so a seam vertex's charts are fitted
+// apart. Each attribute group (normals, texture coordinates, colours) has its own quadric, scaled
+// so that a median attribute error weighs the group's weight times a median collapse (the same
+// reading of the weights as the half-edge measures' attribute term, seams.h).
+#pragma once
+
+#include "lodlab/mesh.h"
+#include "simplify/live_mesh.h"
+#include "simplify/quadric.h"
+#include "util/vec3.h"
+
+#include <array>
+#include <cmath>
+#include <utility>
+#include <vector>
+
+namespace lod {
+namespace detail {
+
+/// The attribute part of the quadric of one attribute group (at most 4 values) at one wedge.
+struct AttributeQuadric {
+    static constexpr int kMaxValues = 4;
+    Quadric pp;                          ///< sum w (g_j.p + d_j)^2 as a quadric in p
+    std::array<Vec3, kMaxValues> b{};    ///< per value j: -sum w g_j
+    std::array<double, kMaxValues> bs{}; ///< per value j: -sum w d_j
+    double alpha = 0;                    ///< sum w
+
+    AttributeQuadric& operator+=(const AttributeQuadric& o) {
+        pp += o.pp;
+        for (int j = 0; j < kMaxValues; ++j) {
+            b[size_t(j)] = b[size_t(j)] + o.b[size_t(j)];
+            bs[size_t(j)] += o.bs[size_t(j)];
+        }
+        alpha += o.alpha;
+        return *this;
+    }
+
+    /// The face term of m values over the triangle p[0..2] of weight w, the values s[c][j] at its
+    /// corners; false (and nothing added) when the triangle is degenerate.
+    bool add_face(const Vec3 p[3], const float* const s[3], int m, double w) {
+        Vec3 e1 = p[1] - p[0], e2 = p[2] - p[0];
+        double a11 = dot(e1, e1), a12 = dot(e1, e2), a22 = dot(e2, e2);
+        double det = a11 * a22 - a12 * a12;
+        if (!(det > 1e-30 * a11 * a22) || !(w > 0)) return false;
+        for (int j = 0; j < m; ++j) {
+            // g = x e1 + y e2 with g.e1 = s1 - s0, g.e2 = s2 - s0: in the plane, exact at the corners
+            double r1 = double(s[1][j]) - s[0][j], r2 = double(s[2][j]) - s[0][j];
+            double x = (a22 * r1 - a12 * r2) / det, y = (a11 * r2 - a12 * r1) / det;
+            Vec3 g = x * e1 + y * e2;
+            double d = double(s[0][j]) - dot(g, p[0]);
+            // w (g.p + d)^2: the same form as a plane's, with g not unit
+            Quadric q;
+            q.a00 = w * g.x * g.x;
+            q.a01 = w * g.x * g.y;
+            q.a02 = w * g.x * g.z;
+            q.a03 = w * g.x * d;
+            q.a11 = w * g.y * g.y;
+            q.a12 = w * g.y * g.z;
+            q.a13 = w * g.y * d;
+            q.a22 = w * g.z * g.z;
+            q.a23 = w * g.z * d;
+            q.a33 = w * d * d;
+            pp += q;
+            b[size_t(j)] = b[size_t(j)] - w * g;
+            bs[size_t(j)] -= w * d;
+        }
+        alpha += w;
+        return true;
+    }
+
+    /// The best values for position p (above); false when no face ever contributed.
+    bool values_at(Vec3 p, int m, double* s) const {
+        if (!(alpha > 0)) return false;
+        for (int j = 0; j < m; ++j)
+            s[j] = -(dot(b[size_t(j)], p) + bs[size_t(j)]) / alpha;
+        return true;
+    }
+
+    /// The quadric in p that is left once every value takes its best: pp minus
+    /// sum_j (B_j.p + bs_j)^2 / alpha.
+    Quadric reduced(int m) const {
+        Quadric q = pp;
+        if (!(alpha > 0)) return q;
+        double inv = 1.0 / alpha;
+        for (int j = 0; j < m; ++j) {
+            Vec3 g = b[size_t(j)];
+            double c = bs[size_t(j)];
+            q.a00 -= inv * g.x * g.x;
+            q.a01 -= inv * g.x * g.y;
+            q.a02 -= inv * g.x * g.z;
+            q.a03 -= inv * g.x * c;
+            q.a11 -= inv * g.y * g.y;
+            q.a12 -= inv * g.y * g.z;
+            q.a13 -= inv * g.y * c;
+            q.a22 -= inv * g.z * g.z;
+            q.a23 -= inv * g.z * c;
+            q.a33 -= inv * c * c;
+        }
+        return q;
+    }
+};
+
+/// q += k * o.
+inline void add_scaled(Quadric& q, const Quadric& o, double k) {
+    q.a00 += k * o.a00;
+    q.a01 += k * o.a01;
+    q.a02 += k * o.a02;
+    q.a03 += k * o.a03;
+    q.a11 += k * o.a11;
+    q.a12 += k * o.a12;
+    q.a13 += k * o.a13;
+    q.a22 += k * o.a22;
+    q.a23 += k * o.a23;
+    q.a33 += k * o.a33;
+}
+
+/// The attribute quadrics of every wedge of a mesh, and the values they give a moved vertex's
+/// wedges. Groups, in the order their values are laid out: normals (3), texture coordinates (2),
+/// colours (4), those the mesh has. The quadrics are kept unscaled: the best values do not depend
+/// on a group's weight, only the cost does (it scales by the weight).
+class WedgeAttributes {
+public:
+    enum GroupKind { kNormals = 0, kUvs = 1, kColours = 2 };
+
+    /// Builds the quadrics from the input's faces over the live mesh's (normalised) positions.
+    void init(const Mesh& input, const LiveMesh& mesh) {
+        groups_.clear();
+        stride_ = 0;
+        const Wedges& w = input.wedges;
+        if (w.empty()) return;
+        int offset = 0;
+        if (!w.normal.empty()) groups_.push_back({kNormals, 3, offset, &w.normal}), offset += 3;
+        if (!w.uv.empty()) groups_.push_back({kUvs, 2, offset, &w.uv}), offset += 2;
+        if (!w.color.empty()) groups_.push_back({kColours, 4, offset, &w.color}), offset += 4;
+        stride_ = offset;
+        if (groups_.empty()) return;
+        const size_t ng = groups_.size(), nw = w.count();
+        q_.assign(nw * ng, AttributeQuadric());
+        for (size_t t = 0; t < mesh.triangle_count(); ++t) {
+            const uint32_t* c = mesh.corners(uint32_t(t));
+            Vec3 p[3] = {mesh.pos[c[0]], mesh.pos[c[1]], mesh.pos[c[2]]};
+            double area = 0.5 * length(cross(p[1] - p[0], p[2] - p[0]));
+            const uint32_t* wedge = &w.corner[3 * t];
+            for (size_t g = 0; g < ng; ++g) {
+                const std::vector<float>& src = *groups_[g].source;
+                const int m = groups_[g].size;
+                const float* s[3] = {&src[size_t(m) * wedge[0]], &src[size_t(m) * wedge[1]],
+                                     &src[size_t(m) * wedge[2]]};
+                AttributeQuadric face;
+                if (!face.add_face(p, s, m, area)) continue;
+                for (int k = 0; k < 3; ++k)
+                    q_[ng * wedge[k] + g] += face;
+            }
+        }
+    }
+    bool active() const { return !groups_.empty(); }
+    /// Values per wedge (normals, then texture coordinates, then colours, those present).
+    int stride() const { return stride_; }
+    size_t group_count() const { return groups_.size(); }
+    GroupKind group_kind(size_t g) const { return groups_[g].kind; }
+    /// Per group: the factor of its error in the cost (0: it places nothing, its values are still fitted).
+    void set_weights(const std::vector<double>& weight) { weight_ = weight; }
+
+    /// The attribute part of the collapse whose wedge map is `map` (wedge of the removed vertex ->
+    /// wedge of the target; seams.h) onto a target with the wedges `targets`, reduced to a quadric
+    /// in the position and weighted.
+    Quadric collapse_quadric(const std::vector<std::pair<uint32_t, uint32_t>>& map,
+                             const std::vector<uint32_t>& targets) const {
+        Quadric sum;
+        for (size_t g = 0; g < groups_.size(); ++g) {
+            double k = g < weight_.size() ? weight_[g] : 0.0;
+            if (!(k > 0)) continue;
+            for (uint32_t t : targets)
+                add_scaled(sum, merged(map, t, g).reduced(groups_[g].size), k);
+        }
+        return sum;
+    }
+
+    /// Per group, the unweighted error of the collapse at position p (for the calibration).
+    void group_errors(const std::vector<std::pair<uint32_t, uint32_t>>& map, const std::vector<uint32_t>& targets,
+                      Vec3 p, std::vector<double>* out) const {
+        out->assign(groups_.size(), 0.0);
+        for (size_t g = 0; g < groups_.size(); ++g)
+            for (uint32_t t : targets)
+                (*out)[g] += merged(map, t, g).reduced(groups_[g].size).error(p);
+    }
+
+    /// After the collapse: merges the removed vertex's quadrics into the target's wedges and fits
+    /// each of `targets` at p; appends each wedge and its stride() values (normals unit, colours
+    /// clamped to [0, 1]).
+    void commit(const std::vector<std::pair<uint32_t, uint32_t>>& map, const std::vector<uint32_t>& targets, Vec3 p,
+                std::vector<uint32_t>* wedges, std::vector<float>* values) {
+        const size_t ng = groups_.size();
+        for (const auto& m : map)
+            for (size_t g = 0; g < ng; ++g)
+                q_[ng * m.second + g] += q_[ng * m.first + g];
+        for (uint32_t t : targets) {
+            wedges->push_back(t);
+            for (size_t g = 0; g < ng; ++g) {
+                const Group& gr = groups_[g];
+                double s[AttributeQuadric::kMaxValues];
+                if (!q_[ng * t + g].values_at(p, gr.size, s)) // no face: keep the wedge's value
+                    for (int j = 0; j < gr.size; ++j)
+                        s[j] = (*gr.source)[size_t(gr.size) * t + size_t(j)];
+                if (gr.kind == kNormals) {
+                    double l = std::sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);
+                    if (l > 0)
+                        for (int j = 0; j < 3; ++j)
+                            s[j] /= l;
+                } else if (gr.kind == kColours) {
+                    for (int j = 0; j < 4; ++j)
+                        s[j] = std::min(1.0, std::max(0.0, s[j]));
+                }
+                for (int j = 0; j < gr.size; ++j)
+                    values->push_back(float(s[j]));
+            }
+        }
+    }
+
+private:
+    struct Group {
+        GroupKind kind;
+        int size;
+        int offset;
+        const std::vector<float>* source; // the input's values (the input outlives the engine)
+    };
+    AttributeQuadric merged(const std::vector<std::pair<uint32_t, uint32_t>>& map, uint32_t target, size_t g) const {
+        const size_t ng = groups_.size();
+        AttributeQuadric q = q_[ng * target + g];
+        for (const auto& m : map)
+            if (m.second == target) q += q_[ng * m.first + g];
+        return q;
+    }
+
+    std::vector<Group> groups_;
+    int stride_ = 0;
+    std::vector<AttributeQuadric> q_; // group_count() per wedge
+    std::vector<double> weight_;
+};
+
+} // namespace detail
+} // namespace lod
