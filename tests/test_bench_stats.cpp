@@ -4,9 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <stdexcept>
+#include <thread>
 #include <vector>
 
 using lodapp::median_of;
@@ -95,4 +97,18 @@ TEST(BenchStats, RefusesUnpairedOrEmptySamples) {
     EXPECT_THROW(median_ratio_interval({}, {}), std::invalid_argument);
     EXPECT_THROW(median_ratio_interval({1, 2}, {1}), std::invalid_argument);
     EXPECT_THROW(median_ratio_interval({1, 2}, {1, 2}, 1.0), std::invalid_argument);
+}
+
+// The free-core check (bench_stats.h): one thread alone runs at its own rate; with more threads
+// than the machine has cores, the threads share them and at least one runs well below it.
+TEST(BenchStats, CoreCheckSeesOversubscription) {
+    lodapp::CoreCheck one = lodapp::check_free_cores(1, 0.05);
+    EXPECT_GT(one.single_rate, 0.0);
+    ASSERT_EQ(one.shares.size(), 1u);
+    EXPECT_GT(one.shares[0], 0.3); // the same loop again, alone (a loaded CI machine may slow it)
+    unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+    lodapp::CoreCheck crowded = lodapp::check_free_cores(4 * cores, 0.05);
+    ASSERT_EQ(crowded.shares.size(), size_t(4 * cores));
+    EXPECT_LT(crowded.min_share(), 0.6); // four threads a core: about a quarter each
+    EXPECT_FALSE(crowded.free());
 }

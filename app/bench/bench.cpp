@@ -48,6 +48,8 @@
 extern char** environ;
 
 using namespace lod;
+using lodapp::check_free_cores;
+using lodapp::CoreCheck;
 using lodapp::median_of;
 using lodapp::median_ratio_interval;
 using lodapp::RatioInterval;
@@ -957,6 +959,28 @@ std::string speed_benchmarks(const Mesh& bunny, const Mesh& million, int repetit
             ->Iterations(1)
             ->UseRealTime();
     }
+    // `lodlab build --methods M` as a user runs it: the commands' fold budget and attribute
+    // weights, then the measured error at its default samples (app/lodlab/build.cpp), one thread;
+    // the mesh is read beforehand, as the engine's figures are.
+    for (Measure m : {kDefaultMeasure, Measure::PVLOD, Measure::QEM}) {
+        benchmark::RegisterBenchmark((std::string("BuildAsShipped/") + measure_info(m).name).c_str(),
+                                     [&bunny, m](benchmark::State& st) {
+                                         SimplifyOptions o;
+                                         o.method = MethodDescriptor::single(m);
+                                         o.fold_budget_percent = kDefaultFoldBudgetPercent;
+                                         o.normal_weight = kDefaultNormalWeight;
+                                         o.uv_weight = kDefaultUvWeight;
+                                         for (auto _ : st) {
+                                             ProgressiveSequence seq = build_sequence(bunny, o);
+                                             LevelErrorMeter meter(bunny, LevelErrorOptions{});
+                                             measure_levels(meter, bunny, &seq);
+                                             benchmark::DoNotOptimize(seq);
+                                         }
+                                     })
+            ->Unit(benchmark::kMillisecond)
+            ->Iterations(1)
+            ->UseRealTime();
+    }
     // The same with --schedule batched.
     for (Measure m : kMethods) {
         benchmark::RegisterBenchmark((std::string("BuildFullBatched/") + measure_info(m).name).c_str(),
@@ -1043,8 +1067,13 @@ std::string speed_benchmarks(const Mesh& bunny, const Mesh& million, int repetit
         argv.push_back(a.data());
     int argc = int(argv.size());
     benchmark::Initialize(&argc, argv.data());
+    // A parallel figure is quoted only when the cores were free before and after the runs
+    // (bench_stats.h, CoreCheck): on a shared machine a busy core makes the serial reference slow
+    // and the ratio flattering, or the parallel run slow.
+    CoreCheck cores_before = check_free_cores(default_thread_count());
     Capture capture;
     benchmark::RunSpecifiedBenchmarks(&capture);
+    CoreCheck cores_after = check_free_cores(default_thread_count());
     benchmark::Shutdown();
 
     std::ostringstream t;
@@ -1065,6 +1094,18 @@ std::string speed_benchmarks(const Mesh& bunny, const Mesh& million, int repetit
                       it->second * 1e3, ratio, target, ratio <= target ? "met" : "**not met**");
         t << line;
     }
+    for (Measure m : {kDefaultMeasure, Measure::PVLOD, Measure::QEM}) {
+        std::string key = std::string("BuildAsShipped/") + measure_info(m).name + "/iterations:1/real_time";
+        auto it = capture.median_seconds.find(key);
+        if (it == capture.median_seconds.end()) continue;
+        double ratio = peer > 0 ? it->second / peer : 0;
+        double target = m == Measure::QEM ? 5.0 : 4.0; // the targets for the build as shipped
+        std::snprintf(line, sizeof line,
+                      "| `lodlab build --methods %s` as shipped (fold budget, measured error) | %.1f ms | %.2f | <= "
+                      "%.1f %s |\n",
+                      measure_info(m).name, it->second * 1e3, ratio, target, ratio <= target ? "met" : "**not met**");
+        t << line;
+    }
     for (Measure m : kMethods) {
         std::string key = std::string("BuildFullBatched/") + measure_info(m).name + "/iterations:1/real_time";
         auto it = capture.median_seconds.find(key);
@@ -1079,10 +1120,18 @@ std::string speed_benchmarks(const Mesh& bunny, const Mesh& million, int repetit
                                               "/iterations:1/real_time");
     if (serial != capture.median_seconds.end() && pooled != capture.median_seconds.end() && pooled != serial) {
         double ratio = pooled->second / serial->second;
-        std::snprintf(line, sizeof line,
-                      "| all 8 methods on %u threads (1 thread: %.0f ms) | %.0f ms | | <= 0.6 x 1 thread: %.2f %s |\n",
-                      default_thread_count(), serial->second * 1e3, pooled->second * 1e3, ratio,
-                      ratio <= 0.6 ? "met" : "**not met**");
+        const double share = std::min(cores_before.min_share(), cores_after.min_share());
+        if (cores_before.free() && cores_after.free())
+            std::snprintf(line, sizeof line,
+                          "| all 8 methods on %u threads (1 thread: %.0f ms; the cores were free: a spin loop ran "
+                          "at %.2f of one thread's rate on each) | %.0f ms | | <= 0.6 x 1 thread: %.2f %s |\n",
+                          default_thread_count(), serial->second * 1e3, share, pooled->second * 1e3, ratio,
+                          ratio <= 0.6 ? "met" : "**not met**");
+        else
+            std::snprintf(line, sizeof line,
+                          "| all 8 methods on %u threads | not quoted: a core was busy (a spin loop ran at %.2f of "
+                          "one thread's rate on %u threads at once) | | <= 0.6 x 1 thread: not measured |\n",
+                          default_thread_count(), share, default_thread_count());
         t << line;
     }
     auto replay = capture.counters.find("ReplaySweep/bunny/real_time");

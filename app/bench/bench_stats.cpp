@@ -4,8 +4,10 @@
 #include "util/random.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <stdexcept>
+#include <thread>
 
 namespace lodapp {
 
@@ -44,6 +46,50 @@ RatioInterval median_ratio_interval(const std::vector<double>& a, const std::vec
     out.low = quantile(0.5 * (1 - level));
     out.high = quantile(0.5 * (1 + level));
     return out;
+}
+
+namespace {
+
+// Iterations per second of a loop of dependent multiply-adds (no memory traffic) for `seconds`.
+double spin_rate(double seconds) {
+    using clock = std::chrono::steady_clock;
+    auto start = clock::now();
+    uint64_t x = 1, n = 0;
+    for (;;) {
+        for (int i = 0; i < 20000; ++i)
+            x = x * 6364136223846793005ull + 1442695040888963407ull;
+        n += 20000;
+        double t = std::chrono::duration<double>(clock::now() - start).count();
+        if (t >= seconds) {
+            volatile uint64_t sink = x; // keeps the loop
+            (void)sink;
+            return double(n) / t;
+        }
+    }
+}
+
+} // namespace
+
+double CoreCheck::min_share() const {
+    double m = 1.0;
+    for (double s : shares)
+        m = std::min(m, s);
+    return m;
+}
+
+CoreCheck check_free_cores(unsigned threads, double seconds) {
+    CoreCheck c;
+    c.threads = std::max(1u, threads);
+    c.single_rate = spin_rate(seconds);
+    std::vector<double> rate(c.threads, 0.0);
+    std::vector<std::thread> pool;
+    for (unsigned i = 0; i < c.threads; ++i)
+        pool.emplace_back([&rate, i, seconds] { rate[i] = spin_rate(seconds); });
+    for (std::thread& t : pool)
+        t.join();
+    for (double r : rate)
+        c.shares.push_back(c.single_rate > 0 ? r / c.single_rate : 0.0);
+    return c;
 }
 
 } // namespace lodapp

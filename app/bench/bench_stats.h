@@ -23,4 +23,17 @@ struct RatioInterval {
 RatioInterval median_ratio_interval(const std::vector<double>& a, const std::vector<double>& b, double level = 0.9,
                                     int resamples = 4000, uint64_t seed = 1);
 
+/// Whether `threads` cores are free for a parallel figure: a spin loop of pure arithmetic runs
+/// for `seconds` on one thread alone, then on `threads` threads at once; each thread's rate is
+/// compared with the one alone. On a shared machine a busy core shows as a share well below 1,
+/// and a parallel speed-up measured then is noise in the serial reference, not the code's.
+struct CoreCheck {
+    unsigned threads = 1;
+    double single_rate = 0;     ///< spin iterations per second, one thread alone
+    std::vector<double> shares; ///< per thread, its rate over single_rate, all running at once
+    double min_share() const;   ///< the smallest share (1 with one thread)
+    bool free(double at_least = 0.85) const { return min_share() >= at_least; }
+};
+CoreCheck check_free_cores(unsigned threads, double seconds = 0.15);
+
 } // namespace lodapp

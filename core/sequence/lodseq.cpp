@@ -458,8 +458,7 @@ void write_sequence_values(Writer& w, uint32_t which, const ProgressiveSequence&
     w.pod(s.value_stride);
     w.array(s.value_offsets);
     w.array(s.value_wedges);
-    w.array(s.values_before);
-    w.array(s.values_after);
+    w.array(s.values_after); // what each held before follows from these and the base (read_sequence_values)
 }
 
 // Each entry names a wedge of the collapse's target vertex and holds finite values of the base's
@@ -474,7 +473,6 @@ void read_sequence_values(Reader& rd, const Mesh& base, ProgressiveSequence* s) 
     s->value_offsets = rd.array<uint32_t>("wedge value offsets", k + 1);
     s->value_wedges = rd.array_any<uint32_t>("wedge value entries", uint64_t(bw.count()) * (k + 1));
     const uint64_t entries = s->value_wedges.size();
-    s->values_before = rd.array<float>("wedge values before", entries * s->value_stride);
     s->values_after = rd.array<float>("wedge values after", entries * s->value_stride);
     if (s->value_offsets[0] != 0 || s->value_offsets[k] != entries) rd.fail("bad wedge value offsets");
     for (uint64_t i = 0; i < k; ++i) {
@@ -487,8 +485,6 @@ void read_sequence_values(Reader& rd, const Mesh& base, ProgressiveSequence* s) 
                 rd.fail("a wedge value for a wedge of another vertex");
         }
     }
-    for (float x : s->values_before)
-        if (!std::isfinite(x)) rd.fail("non-finite wedge value");
     for (float x : s->values_after)
         if (!std::isfinite(x)) rd.fail("non-finite wedge value");
 }
@@ -600,6 +596,8 @@ LodFile decode_v6(Reader& rd, bool with_attributes) {
     if (with_attributes != file.base.has_attributes()) rd.fail("no attribute section");
     for (const ProgressiveSequence& s : file.sequences)
         validate_sequence(file.base, s, rd);
+    for (ProgressiveSequence& s : file.sequences) // once the wedge layout is known to be sound
+        if (s.sets_values()) derive_values_before(file.base, &s);
     return file;
 }
 

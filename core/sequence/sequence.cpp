@@ -78,25 +78,30 @@ void layout_wedges(const Mesh& base, const CollapseTrace& trace, const std::vect
         wedge = seq->wedge_target[wedge];
     }
     if (trace.value_offsets.empty()) return;
-    // the attribute quadric's values: what each wedge held before (replayed in order) and after
-    const uint32_t m = trace.value_stride;
-    std::vector<float> value(size_t(m) * nw);
-    for (uint32_t i = 0; i < nw; ++i)
-        base_values(base, i, &value[size_t(m) * i]);
-    seq->value_stride = m;
+    // the attribute quadric's values, in the new wedge ids; what each replaced follows from them
+    seq->value_stride = trace.value_stride;
     seq->value_offsets = trace.value_offsets;
     seq->value_wedges.resize(trace.value_wedges.size());
-    seq->values_before.resize(trace.new_values.size());
+    for (size_t j = 0; j < trace.value_wedges.size(); ++j)
+        seq->value_wedges[j] = new_wedge[trace.value_wedges[j]];
     seq->values_after = trace.new_values;
-    for (size_t j = 0; j < trace.value_wedges.size(); ++j) {
-        uint32_t b = trace.value_wedges[j];
-        seq->value_wedges[j] = new_wedge[b];
-        std::memcpy(&seq->values_before[m * j], &value[size_t(m) * b], 4 * size_t(m));
-        std::memcpy(&value[size_t(m) * b], &trace.new_values[m * j], 4 * size_t(m));
-    }
+    derive_values_before(base, seq);
 }
 
 } // namespace
+
+void derive_values_before(const Mesh& base, ProgressiveSequence* seq) {
+    const size_t m = seq->value_stride, nw = seq->wedge_order.size();
+    std::vector<float> value(m * nw); // per new wedge id, as replay reaches it
+    for (size_t i = 0; i < nw; ++i)
+        base_values(base, seq->wedge_order[i], &value[m * i]);
+    seq->values_before.resize(seq->values_after.size());
+    for (size_t j = 0; j < seq->value_wedges.size(); ++j) {
+        float* x = &value[m * seq->value_wedges[j]];
+        std::memcpy(&seq->values_before[m * j], x, 4 * m);
+        std::memcpy(x, &seq->values_after[m * j], 4 * m);
+    }
+}
 
 ProgressiveSequence build_sequence(const Mesh& base, const CollapseTrace& trace, const MethodDescriptor& method) {
     ProgressiveSequence seq;
