@@ -203,8 +203,8 @@ TEST(Attributes, AttributeDeviationMeasuresNormalsAndTextureCoordinates) {
 }
 
 // The seam check finds the two charts of the seam strip, passes the strip itself and a level of
-// it, and catches a triangle given a corner from across the seam; a corner that is no corner of
-// the original is counted apart.
+// it, and catches a triangle given a corner from across the seam; a new texture coordinate is
+// located in the chart that holds it, and one in no chart is counted apart.
 TEST(Attributes, SeamIntegrityFindsTrianglesAcrossCharts) {
     Mesh strip = filter_mesh(parse_raw_mesh(seam_strip_obj(), "obj", "strip.obj"), "strip.obj");
     SeamIntegrity same = seam_integrity(strip, strip);
@@ -242,10 +242,27 @@ TEST(Attributes, SeamIntegrityFindsTrianglesAcrossCharts) {
     EXPECT_EQ(p.checked, strip.triangle_count());
     EXPECT_EQ(p.broken, 0u);
     Mesh shifted = strip;
-    shifted.wedges.uv[0] += 0.5f;
+    shifted.wedges.uv[0] += 5.0f; // in no chart
     SeamIntegrity m = seam_integrity(strip, shifted);
     EXPECT_GT(m.unmatched, 0u);
     EXPECT_EQ(m.checked + m.unmatched, strip.triangle_count());
+    // a new texture coordinate (as QEM's attribute quadric fits) is located in the charts whose
+    // triangles hold it: inside its own chart it passes, inside the other chart it is torn
+    uint32_t w = strip.wedges.corner[0];
+    ASSERT_LT(strip.wedges.uv[2 * size_t(w)], 0.25f); // the left chart
+    Mesh fitted = strip;
+    fitted.wedges.uv[2 * size_t(w)] += 0.04f; // OBJ's v is flipped: the chart lies at v in [0.8, 1]
+    fitted.wedges.uv[2 * size_t(w) + 1] -= 0.01f;
+    SeamIntegrity f = seam_integrity(strip, fitted);
+    EXPECT_GT(f.located, 0u);
+    EXPECT_EQ(f.unmatched, 0u);
+    EXPECT_EQ(f.broken, 0u);
+    Mesh crossed = strip;
+    crossed.wedges.uv[2 * size_t(w)] = 0.35f; // the right chart, between x = 3 and 4
+    crossed.wedges.uv[2 * size_t(w) + 1] = 0.95f;
+    SeamIntegrity x = seam_integrity(strip, crossed);
+    EXPECT_GT(x.located, 0u);
+    EXPECT_GT(x.broken, 0u);
 }
 
 TEST(Attributes, ObjKeepsUvsNormalsAndMaterialsAsWedges) {
@@ -398,6 +415,13 @@ TEST(Attributes, QemAttributeQuadricMovesTheValuesWithThePosition) {
         SeamCheck c = check_level(spider, s, level);
         EXPECT_EQ(c.torn, 0u);
         EXPECT_EQ(c.mixed_material, 0u);
+        if (level == s.collapse_count() / 2) {
+            // the fitted texture coordinates stay in their charts (the clamp to the fan)
+            SeamIntegrity si = seam_integrity(spider, extract_level(spider, s, level));
+            EXPECT_GT(si.located, 0u);
+            EXPECT_EQ(si.unmatched, 0u);
+            EXPECT_EQ(si.broken, 0u);
+        }
     }
     // every normal the quadric set is a unit vector
     Mesh coarsest = extract_level(spider, s, s.collapse_count());

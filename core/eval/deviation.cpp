@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <memory>
 #include <numeric>
 #include <unordered_map>
 #include <vector>
@@ -218,6 +219,83 @@ CornerKey corner_key(const Mesh& m, size_t corner) {
     return {{bits_of(p[0]), bits_of(p[1]), bits_of(p[2]), bits_of(uv[0]), bits_of(uv[1])}};
 }
 
+// The original's triangles laid out in texture space, on a uniform grid: the charts whose
+// triangles hold a texture coordinate (within a hundredth of the triangle, in barycentric terms).
+// For the corners whose texture coordinates a level fitted anew (QEM's attribute quadric), which
+// match no corner of the original.
+class UvLocator {
+public:
+    UvLocator(const Mesh& m, const std::vector<uint32_t>& chart_of) : m_(m), chart_of_(chart_of) {
+        const size_t nt = m.triangle_count();
+        lo_[0] = lo_[1] = INFINITY;
+        hi_[0] = hi_[1] = -INFINITY;
+        for (size_t i = 0; i < m.wedges.count(); ++i)
+            for (int k = 0; k < 2; ++k) {
+                lo_[k] = std::min(lo_[k], double(m.wedges.uv[2 * i + size_t(k)]));
+                hi_[k] = std::max(hi_[k], double(m.wedges.uv[2 * i + size_t(k)]));
+            }
+        if (!(hi_[0] >= lo_[0]) || !(hi_[1] >= lo_[1])) return;
+        n_ = std::max<size_t>(1, std::min<size_t>(1024, size_t(std::sqrt(double(nt)))));
+        cells_.assign(n_ * n_ + 1, 0);
+        std::vector<std::pair<size_t, uint32_t>> entries;
+        for (size_t t = 0; t < nt; ++t) {
+            double a[2] = {INFINITY, INFINITY}, b[2] = {-INFINITY, -INFINITY};
+            for (int c = 0; c < 3; ++c) {
+                const float* uv = &m.wedges.uv[2 * size_t(m.wedges.corner[3 * t + size_t(c)])];
+                for (int k = 0; k < 2; ++k) {
+                    a[k] = std::min(a[k], double(uv[k]));
+                    b[k] = std::max(b[k], double(uv[k]));
+                }
+            }
+            size_t x0 = cell(a[0], 0), x1 = cell(b[0], 0), y0 = cell(a[1], 1), y1 = cell(b[1], 1);
+            for (size_t y = y0; y <= y1; ++y)
+                for (size_t x = x0; x <= x1; ++x)
+                    entries.emplace_back(y * n_ + x, uint32_t(t));
+        }
+        std::sort(entries.begin(), entries.end());
+        for (const auto& e : entries) {
+            ++cells_[e.first + 1];
+            triangles_.push_back(e.second);
+        }
+        for (size_t i = 0; i < n_ * n_; ++i)
+            cells_[i + 1] += cells_[i];
+    }
+
+    void charts_at(const float uv[2], std::vector<uint32_t>* out) const {
+        out->clear();
+        if (n_ == 0) return;
+        size_t c = cell(uv[1], 1) * n_ + cell(uv[0], 0);
+        for (uint32_t i = cells_[c]; i < cells_[c + 1]; ++i) {
+            uint32_t t = triangles_[i];
+            const float* q[3];
+            for (int k = 0; k < 3; ++k)
+                q[k] = &m_.wedges.uv[2 * size_t(m_.wedges.corner[3 * size_t(t) + size_t(k)])];
+            double e1[2] = {double(q[1][0]) - q[0][0], double(q[1][1]) - q[0][1]};
+            double e2[2] = {double(q[2][0]) - q[0][0], double(q[2][1]) - q[0][1]};
+            double d[2] = {double(uv[0]) - q[0][0], double(uv[1]) - q[0][1]};
+            double det = e1[0] * e2[1] - e1[1] * e2[0];
+            if (!(std::fabs(det) > 0)) continue; // no area in texture space
+            double b1 = (d[0] * e2[1] - d[1] * e2[0]) / det, b2 = (e1[0] * d[1] - e1[1] * d[0]) / det;
+            const double tol = -0.01;
+            if (b1 < tol || b2 < tol || 1 - b1 - b2 < tol) continue;
+            uint32_t chart = chart_of_[t];
+            if (std::find(out->begin(), out->end(), chart) == out->end()) out->push_back(chart);
+        }
+    }
+
+private:
+    size_t cell(double x, int k) const {
+        double f = hi_[k] > lo_[k] ? (x - lo_[k]) / (hi_[k] - lo_[k]) : 0.0;
+        if (!(f > 0)) return 0; // below the range, or NaN
+        return std::min(n_ - 1, size_t(f * double(n_)));
+    }
+    const Mesh& m_;
+    const std::vector<uint32_t>& chart_of_;
+    double lo_[2], hi_[2];
+    size_t n_ = 0;
+    std::vector<uint32_t> cells_, triangles_;
+};
+
 uint32_t find_root(std::vector<uint32_t>& parent, uint32_t x) {
     while (parent[x] != x) {
         parent[x] = parent[parent[x]];
@@ -269,9 +347,16 @@ SeamIntegrity seam_integrity(const Mesh& original, const Mesh& level) {
         for (uint32_t x : list)
             if (std::find(c.begin(), c.end(), x) == c.end()) c.push_back(x);
     }
+    // by where the texture coordinate lies in the original's charts, for a level that fitted new
+    // ones (built on the first such corner)
+    std::vector<uint32_t> chart_of(nt);
+    for (size_t t = 0; t < nt; ++t)
+        chart_of[t] = find_root(parent, uint32_t(t));
+    std::unique_ptr<UvLocator> locator;
+    std::vector<uint32_t> located[3];
     for (size_t t = 0; t < level.triangle_count(); ++t) {
         const std::vector<uint32_t>* c[3];
-        bool matched = true, uv_only = false;
+        bool matched = true, uv_only = false, by_location = false;
         for (int i = 0; i < 3 && matched; ++i) {
             CornerKey key = corner_key(level, 3 * t + size_t(i));
             auto it = charts.find(key);
@@ -280,18 +365,28 @@ SeamIntegrity seam_integrity(const Mesh& original, const Mesh& level) {
                 continue;
             }
             auto jt = by_uv.find(CornerKey{{0, 0, 0, key.b[3], key.b[4]}});
-            if (jt == by_uv.end()) {
-                matched = false;
-            } else {
+            if (jt != by_uv.end()) {
                 c[i] = &jt->second;
                 uv_only = true;
+                continue;
+            }
+            if (!locator) locator = std::make_unique<UvLocator>(original, chart_of);
+            locator->charts_at(&level.wedges.uv[2 * size_t(level.wedges.corner[3 * t + size_t(i)])], &located[i]);
+            if (located[i].empty()) {
+                matched = false;
+            } else {
+                c[i] = &located[i];
+                by_location = true;
             }
         }
         if (!matched) {
             ++out.unmatched;
             continue;
         }
-        if (uv_only) ++out.matched_by_uv;
+        if (by_location)
+            ++out.located;
+        else if (uv_only)
+            ++out.matched_by_uv;
         ++out.checked;
         bool shared = false;
         for (uint32_t x : *c[0])

@@ -157,6 +157,7 @@ public:
         stride_ = offset;
         if (groups_.empty()) return;
         const size_t ng = groups_.size(), nw = w.count();
+        uv_now_ = w.uv;
         q_.assign(nw * ng, AttributeQuadric());
         for (size_t t = 0; t < mesh.triangle_count(); ++t) {
             const uint32_t* c = mesh.corners(uint32_t(t));
@@ -176,6 +177,15 @@ public:
         }
     }
     bool active() const { return !groups_.empty(); }
+    bool has_uvs() const { return !uv_now_.empty(); }
+    /// Wedge x's texture coordinate now (the input's, or the last one commit() fitted).
+    const float* uv_now(uint32_t x) const { return &uv_now_[2 * size_t(x)]; }
+    /// A triangle of the fan a collapse changes, in texture space, before the collapse, with the
+    /// wedge of the target its chart maps onto (for the clamp in commit()).
+    struct UvTriangle {
+        uint32_t wedge;
+        float uv[3][2];
+    };
     /// Values per wedge (normals, then texture coordinates, then colours, those present).
     int stride() const { return stride_; }
     size_t group_count() const { return groups_.size(); }
@@ -209,9 +219,13 @@ public:
 
     /// After the collapse: merges the removed vertex's quadrics into the target's wedges and fits
     /// each of `targets` at p; appends each wedge and its stride() values (normals unit, colours
-    /// clamped to [0, 1]).
+    /// clamped to [0, 1]). A texture coordinate is kept inside its chart: where the fit falls
+    /// outside every triangle of `fan` (the changed fan before the collapse, in texture space)
+    /// that maps onto its wedge, it takes the nearest point of those triangles. The quadric's
+    /// value is the mean of the faces' linear fields carried to p, and where a chart is strongly
+    /// distorted that mean can leave the chart and sample another's texels.
     void commit(const std::vector<std::pair<uint32_t, uint32_t>>& map, const std::vector<uint32_t>& targets, Vec3 p,
-                std::vector<uint32_t>* wedges, std::vector<float>* values) {
+                const std::vector<UvTriangle>& fan, std::vector<uint32_t>* wedges, std::vector<float>* values) {
         const size_t ng = groups_.size();
         for (const auto& m : map)
             for (size_t g = 0; g < ng; ++g)
@@ -221,9 +235,16 @@ public:
             for (size_t g = 0; g < ng; ++g) {
                 const Group& gr = groups_[g];
                 double s[AttributeQuadric::kMaxValues];
-                if (!q_[ng * t + g].values_at(p, gr.size, s)) // no face: keep the wedge's value
+                if (!q_[ng * t + g].values_at(p, gr.size, s)) { // no face: keep the wedge's value
                     for (int j = 0; j < gr.size; ++j)
                         s[j] = (*gr.source)[size_t(gr.size) * t + size_t(j)];
+                    if (gr.kind == kUvs) s[0] = uv_now_[2 * size_t(t)], s[1] = uv_now_[2 * size_t(t) + 1];
+                }
+                if (gr.kind == kUvs) {
+                    clamp_to_fan(fan, t, s);
+                    uv_now_[2 * size_t(t)] = float(s[0]);
+                    uv_now_[2 * size_t(t) + 1] = float(s[1]);
+                }
                 if (gr.kind == kNormals) {
                     double l = std::sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);
                     if (l > 0)
@@ -240,6 +261,37 @@ public:
     }
 
 private:
+    // s (a texture coordinate) into the union of fan's triangles of wedge x: unchanged when one
+    // holds it, else the nearest point on their edges; unchanged when x has none.
+    static void clamp_to_fan(const std::vector<UvTriangle>& fan, uint32_t x, double* s) {
+        double best = INFINITY, at[2] = {s[0], s[1]};
+        for (const UvTriangle& f : fan) {
+            if (f.wedge != x) continue;
+            const float(*q)[2] = f.uv;
+            double e1[2] = {double(q[1][0]) - q[0][0], double(q[1][1]) - q[0][1]};
+            double e2[2] = {double(q[2][0]) - q[0][0], double(q[2][1]) - q[0][1]};
+            double d[2] = {s[0] - q[0][0], s[1] - q[0][1]};
+            double det = e1[0] * e2[1] - e1[1] * e2[0];
+            if (std::fabs(det) > 0) {
+                double b1 = (d[0] * e2[1] - d[1] * e2[0]) / det, b2 = (e1[0] * d[1] - e1[1] * d[0]) / det;
+                const double eps = 1e-9;
+                if (b1 >= -eps && b2 >= -eps && b1 + b2 <= 1 + eps) return; // inside: kept
+            }
+            for (int k = 0; k < 3; ++k) {
+                const float* a = q[k];
+                const float* b = q[(k + 1) % 3];
+                double ab[2] = {double(b[0]) - a[0], double(b[1]) - a[1]}, ap[2] = {s[0] - a[0], s[1] - a[1]};
+                double len = ab[0] * ab[0] + ab[1] * ab[1];
+                double u = len > 0 ? std::min(1.0, std::max(0.0, (ap[0] * ab[0] + ap[1] * ab[1]) / len)) : 0.0;
+                double x0 = a[0] + u * ab[0], y0 = a[1] + u * ab[1];
+                double dist = (s[0] - x0) * (s[0] - x0) + (s[1] - y0) * (s[1] - y0);
+                if (dist < best) best = dist, at[0] = x0, at[1] = y0;
+            }
+        }
+        s[0] = at[0];
+        s[1] = at[1];
+    }
+
     struct Group {
         GroupKind kind;
         int size;
@@ -257,6 +309,7 @@ private:
     std::vector<Group> groups_;
     int stride_ = 0;
     std::vector<AttributeQuadric> q_; // group_count() per wedge
+    std::vector<float> uv_now_;       // per wedge, its texture coordinate now (2 floats), or empty
     std::vector<double> weight_;
 };
 

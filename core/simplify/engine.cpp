@@ -70,7 +70,8 @@ private:
             }
             seams_.wedges_at(mesh_, w, &target_wedges_);
             Quadric extra = wedge_attributes_.collapse_quadric(seams_.map(), target_wedges_);
-            qem_collapse_cost(mesh_, quadric_, v, w, &extra, out);
+            // the map holds every wedge of v once: more than one entry, a seam vertex
+            qem_collapse_cost(mesh_, quadric_, v, w, &extra, out, seams_.map().size() > 1, target_wedges_.size() > 1);
             return; // the quadric stands for the attributes: no fan term beside it
         }
         if (pure_qem_)
@@ -115,6 +116,36 @@ private:
     std::vector<Quadric> quadric_;
     WedgeAttributes wedge_attributes_; // pure QEM with attributes: the attribute quadric per wedge
     std::vector<uint32_t> target_wedges_;
+    std::vector<WedgeAttributes::UvTriangle> uv_fan_;
+    /// Before v -> w: the triangles of both fans in texture space, each with the wedge of w its
+    /// chart maps onto (WedgeAttributes::commit keeps the fitted coordinates inside them).
+    void gather_uv_fan(uint32_t v, uint32_t w) {
+        uv_fan_.clear();
+        seams_.allows(mesh_, v, w); // the wedge map of this collapse
+        auto add = [&](uint32_t t, uint32_t wedge) {
+            WedgeAttributes::UvTriangle f;
+            f.wedge = wedge;
+            for (int k = 0; k < 3; ++k) {
+                const float* uv = wedge_attributes_.uv_now(seams_.corner_wedge(3 * size_t(t) + size_t(k)));
+                f.uv[k][0] = uv[0];
+                f.uv[k][1] = uv[1];
+            }
+            uv_fan_.push_back(f);
+        };
+        for (uint32_t i = 0; i < mesh_.adj.count(v); ++i) {
+            uint32_t t = mesh_.adj.begin(v)[i];
+            const uint32_t* c = mesh_.corners(t);
+            uint32_t a = seams_.corner_wedge(3 * size_t(t) + size_t(c[0] == v ? 0 : c[1] == v ? 1 : 2));
+            for (const auto& m : seams_.map())
+                if (m.first == a) add(t, m.second);
+        }
+        for (uint32_t i = 0; i < mesh_.adj.count(w); ++i) {
+            uint32_t t = mesh_.adj.begin(w)[i];
+            const uint32_t* c = mesh_.corners(t);
+            if (holds(c, v)) continue; // among v's, above
+            add(t, seams_.corner_wedge(3 * size_t(t) + size_t(c[0] == w ? 0 : c[1] == w ? 1 : 2)));
+        }
+    }
     bool pure_qem_ = false;
     std::array<double, kMeasureCount> weight_{}; // p_m * r_m
     std::vector<uint32_t> target_;
@@ -257,6 +288,7 @@ void Engine::collapse(uint32_t v, uint32_t w, Vec3 p, CollapseTrace& trace) {
         step = std::max(step, std::fabs(dot(pv - a, n)));
         if (pure_qem_) step = std::max(step, std::fabs(dot(pw - a, n)));
     }
+    if (wedge_attributes_.has_uvs()) gather_uv_fan(v, w);
     legality_.absorb_cones(mesh_, v, w);
     seams_.commit(mesh_, v, w);
     float worst_dev = float(level_deviation_);
@@ -305,7 +337,7 @@ void Engine::collapse(uint32_t v, uint32_t w, Vec3 p, CollapseTrace& trace) {
             // w's wedges (v's charts now among them) take the attribute quadric's values at p;
             // seams_.commit above left its wedge map in place
             seams_.wedges_at(mesh_, w, &target_wedges_);
-            wedge_attributes_.commit(seams_.map(), target_wedges_, p, &trace.value_wedges, &trace.new_values);
+            wedge_attributes_.commit(seams_.map(), target_wedges_, p, uv_fan_, &trace.value_wedges, &trace.new_values);
             trace.value_offsets.push_back(uint32_t(trace.value_wedges.size()));
         }
         Vec3 file = mesh_.file_position(p);
@@ -462,8 +494,9 @@ void Engine::calibrate_attribute_quadric() {
             for (const RingEntry& r : ring_v_) {
                 if (r.edge_triangles != (boundary ? 1u : 2u)) continue;
                 if (!seams_.allows(mesh_, v, r.vertex)) continue;
-                qem_collapse_cost(mesh_, quadric_, v, r.vertex, nullptr, &c);
                 seams_.wedges_at(mesh_, r.vertex, &target_wedges_);
+                qem_collapse_cost(mesh_, quadric_, v, r.vertex, nullptr, &c, seams_.map().size() > 1,
+                                  target_wedges_.size() > 1);
                 wedge_attributes_.group_errors(seams_.map(), target_wedges_, c.placement, &errors);
                 if (std::isfinite(c.total) && c.total > 0) geometric.push_back(c.total);
                 for (size_t g = 0; g < ng; ++g)

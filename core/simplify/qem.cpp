@@ -45,19 +45,20 @@ std::vector<Quadric> vertex_quadrics(LiveMesh& mesh) {
 }
 
 void qem_collapse_cost(const LiveMesh& mesh, const std::vector<Quadric>& quadrics, uint32_t v, uint32_t w,
-                       const Quadric* extra, CandidateCost* out) {
+                       const Quadric* extra, CandidateCost* out, bool seam_v, bool seam_w) {
     Quadric q = quadrics[v];
     q += quadrics[w];
     if (extra) q += *extra;
     const std::vector<Vec3>& pos = mesh.pos;
     Vec3 p = pos[w];
     VertexClass cv = mesh.cls[v], cw = mesh.cls[w];
-    bool may_move = cw != VertexClass::Locked && !(cw == VertexClass::Boundary && cv != VertexClass::Boundary);
+    bool may_move = cw != VertexClass::Locked && !(cw == VertexClass::Boundary && cv != VertexClass::Boundary) &&
+                    !(seam_w && !seam_v);
     if (may_move) {
         Vec3 candidates[3] = {pos[w], pos[v], 0.5 * (pos[v] + pos[w])};
         double best = kInf;
         Vec3 opt;
-        if (cv == VertexClass::Boundary) {
+        if (cv == VertexClass::Boundary || seam_v) {
             // A boundary collapse keeps the outline on the old outline: the optimum is sought on
             // the segment [w, v] only (docs/engine.md, legality: boundaries are kept).
             if (q.segment_optimum(pos[w], pos[v], &opt)) {

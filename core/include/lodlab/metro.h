@@ -101,15 +101,18 @@ AttributeDeviation attribute_deviation(const Mesh& original, const Mesh& level, 
 /// appearance). A chart is a set of the original's triangles joined across edges whose two ends
 /// have the same texture coordinates on both sides; a level's corner lies in the charts of the
 /// original's corners with its position and texture coordinate, bit for bit, or, where the
-/// level moved the position (QEM's placement), with its texture coordinate alone. A level
-/// triangle whose three corners share no chart spans a seam: its texture is torn or stretched
-/// across charts. Both meshes need texture coordinates (else nothing is checked).
+/// level moved the position (QEM's placement), with its texture coordinate alone; a texture
+/// coordinate the original lacks (one QEM's attribute quadric fitted) lies in the charts whose
+/// triangles hold it in texture space. A level triangle whose three corners share no chart spans
+/// a seam: its texture is torn or stretched across charts. Both meshes need texture coordinates
+/// (else nothing is checked).
 struct SeamIntegrity {
     size_t charts = 0;        ///< the original's charts
     size_t checked = 0;       ///< level triangles whose corners all matched a corner of the original
     size_t matched_by_uv = 0; ///< of those, triangles with a corner matched by texture coordinate alone
+    size_t located = 0;       ///< of those, triangles with a corner located in texture space (a new texture coordinate)
     size_t broken = 0;        ///< of those, triangles whose corners share no chart
-    size_t unmatched = 0;     ///< level triangles with a corner whose texture coordinate the original lacks
+    size_t unmatched = 0; ///< level triangles with a corner whose texture coordinate lies in no chart of the original
 };
 SeamIntegrity seam_integrity(const Mesh& original, const Mesh& level);
 
