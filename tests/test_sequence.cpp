@@ -150,6 +150,9 @@ TEST(LodSeq, RoundTripsAndRefusesDamage) {
         EXPECT_EQ(g.sequences[i].method.name(), f.sequences[i].method.name());
         EXPECT_EQ(g.sequences[i].corners, f.sequences[i].corners);
         EXPECT_EQ(g.sequences[i].positions_after, f.sequences[i].positions_after);
+        // QEM's positions before each collapse are not stored: derived on load, the same bits
+        EXPECT_EQ(g.sequences[i].positions_before, f.sequences[i].positions_before);
+        EXPECT_EQ(g.sequences[i].values_before, f.sequences[i].values_before);
         Mesh a = extract_level(f.base, f.sequences[i], 500), b = extract_level(g.base, g.sequences[i], 500);
         EXPECT_EQ(a.indices, b.indices);
         EXPECT_EQ(a.positions, b.positions);
@@ -179,12 +182,12 @@ TEST(LodSeq, RoundTripsAndRefusesDamage) {
         refuses(flipped, "flipped byte");
     }
     std::string version = bytes;
-    version[8] = 8; // newer than this lodlab reads
+    version[8] = 9; // newer than this lodlab reads
     try {
         decode_lodseq(version, "x.lodseq");
         ADD_FAILURE();
     } catch (const InputError& e) {
-        EXPECT_NE(std::string(e.what()).find("version 8"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("version 9"), std::string::npos) << e.what();
     }
 }
 
@@ -274,11 +277,11 @@ TEST(LodSeq, ReadsVersion5FilesAsTheSequencesTheyHeld) {
             expect_same_sequence(old.sequences[i], s);
             now.sequences.push_back(std::move(s));
         }
-        // Written again, it is version 7 and reads back the same.
+        // Written again, it is version 8 and reads back the same.
         std::string bytes = encode_lodseq(old);
         uint32_t version;
         std::memcpy(&version, bytes.data() + 8, 4);
-        EXPECT_EQ(version, 7u);
+        EXPECT_EQ(version, 8u);
         EXPECT_EQ(bytes, encode_lodseq(now));
         LodFile again = decode_lodseq(bytes, "again.lodseq");
         for (size_t i = 0; i < c.methods.size(); ++i)

@@ -1343,7 +1343,12 @@ std::string gltfpack_table(const std::vector<std::pair<std::string, Mesh>>& mesh
         Errors lodlab, peer;
         bool stops_above = false; ///< lodlab's levels stop above gltfpack's count: not met
     };
-    std::vector<Case> cases;
+    // the commands' default first: the goal's cases are its
+    std::vector<Measure> methods_of_table = {kDefaultMeasure};
+    for (Measure m : {Measure::DCLOD, Measure::VolLOD, Measure::PVLOD, Measure::QEM})
+        if (m != kDefaultMeasure) methods_of_table.push_back(m);
+    std::vector<std::vector<Case>> cases_of(methods_of_table.size()); // per method of the table
+    auto case_of = [&](size_t k) -> std::vector<Case>& { return cases_of[k]; };
     for (size_t i = 0; i < meshes.size(); ++i) {
         const std::string& name = meshes[i].first;
         // every tool starts from the OBJ the peers read (its decimals are the input's bits, which
@@ -1352,10 +1357,7 @@ std::string gltfpack_table(const std::vector<std::pair<std::string, Mesh>>& mesh
         write_mesh(in, meshes[i].second);
         const Mesh mesh = read_mesh(in);
         std::vector<ProgressiveSequence> seqs;
-        // the commands' default first: the goal's cases are its
-        std::vector<Measure> methods = {kDefaultMeasure};
-        for (Measure m : {Measure::DCLOD, Measure::VolLOD, Measure::PVLOD, Measure::QEM})
-            if (m != kDefaultMeasure) methods.push_back(m);
+        const std::vector<Measure>& methods = methods_of_table;
         for (Measure m : methods) {
             SimplifyOptions o;
             o.method = MethodDescriptor::single(m);
@@ -1412,8 +1414,8 @@ std::string gltfpack_table(const std::vector<std::pair<std::string, Mesh>>& mesh
                     if (seq.level_triangle_count(level) > count) {
                         row(name, share, tool, mesh, in, nullptr, "", seq.level_triangle_count(level));
                         // a case of the goal all the same: lodlab stops above gltfpack's count
-                        if (k == 0 && (c == 1 || target == reached) && reached)
-                            cases.push_back(
+                        if ((c == 1 || target == reached) && reached)
+                            case_of(k).push_back(
                                 {name + " at " + std::to_string(int(100 * share)) + " %", Errors{}, newest, true});
                         continue;
                     }
@@ -1421,14 +1423,15 @@ std::string gltfpack_table(const std::vector<std::pair<std::string, Mesh>>& mesh
                     std::string level_file = dir + "/lodlab_level.glb";
                     if (can_render) write_mesh(level_file, lm);
                     Errors e = row(name, share, tool, mesh, in, &lm, level_file, lm.triangle_count());
-                    if (k == 0 && (c == 1 || target == reached) && reached)
-                        cases.push_back({name + " at " + std::to_string(int(100 * share)) + " %", e, newest});
+                    if ((c == 1 || target == reached) && reached)
+                        case_of(k).push_back({name + " at " + std::to_string(int(100 * share)) + " %", e, newest});
                 }
             }
         }
     }
-    if (!cases.empty()) {
+    if (!cases_of[0].empty()) {
         // the goal: at or below the newest gltfpack on both errors, seams intact
+        const std::vector<Case>& cases = cases_of[0];
         size_t metro_ok = 0, rmse_ok = 0, both = 0, seams = 0, rendered = 0, stops = 0;
         for (const Case& c : cases) {
             // a NaN (not measured, or lodlab stopped above) compares false: not met
@@ -1445,6 +1448,20 @@ std::string gltfpack_table(const std::vector<std::pair<std::string, Mesh>>& mesh
           << metro_ok << ", render RMSE at or below in " << rmse_ok << " (of " << rendered << " rendered), both in "
           << both << " (goal: 80 %); lodlab stops above gltfpack's count in " << stops << "; seams intact in " << seams
           << " of the " << cases.size() - stops << " levels written.\n";
+        // the other methods, counted the same way
+        t << "\nThe same count for lodlab's other methods:";
+        for (size_t k = 1; k < cases_of.size(); ++k) {
+            size_t n = 0, ok = 0, intact = 0, written = 0;
+            for (const Case& c : cases_of[k]) {
+                ++n;
+                ok += c.lodlab.metro <= c.peer.metro && c.lodlab.rmse <= c.peer.rmse;
+                written += !c.stops_above;
+                intact += !c.stops_above && c.lodlab.broken == 0;
+            }
+            t << (k > 1 ? ";" : "") << " " << measure_info(methods_of_table[k]).label << " both in " << ok << " of "
+              << n << ", seams intact in " << intact << " of " << written;
+        }
+        t << ".\n";
     }
     t << "\nReach: the triangles written over the triangles asked for. Metro mean relative to the diagonal; the "
          "normal and uv figures as in the attribute table (same material only for uv); where a tool wrote no "

@@ -18,7 +18,9 @@ namespace lod {
 namespace {
 
 const char kMagic[8] = {'L', 'O', 'D', 'S', 'E', 'Q', '\r', '\n'};
-constexpr uint32_t kVersion = 7; // 7: attributes (ATTR, SWDG, SVAL); otherwise as 6
+// 8: QEM's positions before each collapse are derived on load, not stored; 7: attributes (ATTR,
+// SWDG, SVAL); otherwise as 6
+constexpr uint32_t kVersion = 8;
 constexpr uint32_t kOldestVersion = 5;
 constexpr int kVersion5MeasureCount = 12; // version 5 held one weight and one ratio per measure
 
@@ -190,16 +192,39 @@ void read_measured(Reader& rd, ProgressiveSequence* s) {
     s->measured_mean = rd.array<float>("measured errors", s->measured_levels.size());
 }
 
+// Version 8 stores the positions after each collapse only: those before follow from the base
+// and the earlier collapses (derive_positions_before, once the sequence is validated). The array
+// of positions before stays in the layout, empty, so that versions 5 to 7 read the same way.
 void write_positions(Writer& w, const ProgressiveSequence& s) {
-    w.array(s.positions_before);
+    w.array(std::vector<float>());
     w.array(s.positions_after);
 }
 
-void read_positions(Reader& rd, ProgressiveSequence* s) {
-    s->positions_before = rd.array_any<float>("positions before", 3 * uint64_t(s->collapse_count()));
+void read_positions(Reader& rd, ProgressiveSequence* s, uint32_t version) {
+    const uint64_t k3 = 3 * uint64_t(s->collapse_count());
+    s->positions_before = rd.array_any<float>("positions before", k3);
+    if (version >= 8) {
+        if (!s->positions_before.empty()) rd.fail("bad QEM position arrays");
+        s->positions_after = rd.array_any<float>("positions after", k3);
+        if (!s->positions_after.empty() && s->positions_after.size() != k3) rd.fail("bad QEM position arrays");
+        return;
+    }
     s->positions_after = rd.array<float>("positions after", s->positions_before.size());
-    if (!s->positions_before.empty() && s->positions_before.size() != 3 * s->collapse_count())
-        rd.fail("bad QEM position arrays");
+    if (!s->positions_before.empty() && s->positions_before.size() != k3) rd.fail("bad QEM position arrays");
+}
+
+// Each collapse's target before it moved: its base position, or where an earlier collapse put it.
+void derive_positions_before(const Mesh& base, ProgressiveSequence* s) {
+    const size_t k = s->collapse_count();
+    std::vector<float> current(3 * size_t(s->vertex_count));
+    for (uint32_t i = 0; i < s->vertex_count; ++i)
+        std::memcpy(&current[3 * size_t(i)], &base.positions[3 * size_t(s->vertex_order[i])], 12);
+    s->positions_before.resize(3 * k);
+    for (size_t i = 0; i < k; ++i) {
+        float* at = &current[3 * size_t(s->target[i])];
+        std::memcpy(&s->positions_before[3 * i], at, 12);
+        std::memcpy(at, &s->positions_after[3 * i], 12);
+    }
 }
 
 // Version 6's method: ratio mode, the Fastest flag, then each measure it uses by name with its
@@ -517,16 +542,16 @@ LodFile decode_v5(Reader& rd) {
         read_method_v5(rd, &s);
         read_collapses(rd, n, f, &s);
         read_measured(rd, &s);
-        read_positions(rd, &s);
+        read_positions(rd, &s, 5);
         validate_sequence(file.base, s, rd);
         file.sequences.push_back(std::move(s));
     }
     return file;
 }
 
-// Versions 6 and 7 (7 adds the attribute sections); `with_attributes`: the file has an ATTR
-// section (found by a first look at the tags), so the base hash is checked after it.
-LodFile decode_v6(Reader& rd, bool with_attributes) {
+// Versions 6 to 8 (7 adds the attribute sections, 8 drops the QEM positions before); `with_attributes`: the file has an
+// ATTR section (found by a first look at the tags), so the base hash is checked after it.
+LodFile decode_v6(Reader& rd, bool with_attributes, uint32_t version) {
     LodFile file;
     uint64_t base_hash = 0;
     bool have_base = false;
@@ -560,7 +585,7 @@ LodFile decode_v6(Reader& rd, bool with_attributes) {
             s.triangle_count = f;
             read_method(rd, &s);
             read_collapses(rd, n, f, &s);
-            read_positions(rd, &s);
+            read_positions(rd, &s, version);
             file.sequences.push_back(std::move(s));
         } else if (std::memcmp(tag, kTagAttributes, 4) == 0) {
             if (file.base.has_attributes() || !file.sequences.empty()) rd.fail("misplaced attribute section");
@@ -596,8 +621,10 @@ LodFile decode_v6(Reader& rd, bool with_attributes) {
     if (with_attributes != file.base.has_attributes()) rd.fail("no attribute section");
     for (const ProgressiveSequence& s : file.sequences)
         validate_sequence(file.base, s, rd);
-    for (ProgressiveSequence& s : file.sequences) // once the wedge layout is known to be sound
+    for (ProgressiveSequence& s : file.sequences) { // once the layout is known to be sound
+        if (version >= 8 && s.moves_vertices()) derive_positions_before(file.base, &s);
         if (s.sets_values()) derive_values_before(file.base, &s);
+    }
     return file;
 }
 
@@ -663,7 +690,7 @@ std::string encode_lodseq(const LodFile& file) {
     return w.bytes;
 }
 
-// Whether a version 6/7 body holds a section with `tag` (walks the section headers only).
+// Whether a version 6-8 body holds a section with `tag` (walks the section headers only).
 bool has_section(const std::string& bytes, size_t body, const char tag[4]) {
     size_t pos = 12;
     while (pos + 12 <= body) {
@@ -694,7 +721,7 @@ LodFile decode_lodseq(const std::string& bytes, const std::string& name) {
     Reader rd(bytes, body, name);
     rd.pod<uint64_t>("magic");
     rd.pod<uint32_t>("version");
-    LodFile file = version == 5 ? decode_v5(rd) : decode_v6(rd, has_section(bytes, body, kTagAttributes));
+    LodFile file = version == 5 ? decode_v5(rd) : decode_v6(rd, has_section(bytes, body, kTagAttributes), version);
     if (rd.position() != body) rd.fail("trailing bytes");
     return file;
 }
