@@ -200,6 +200,16 @@ TEST(Attributes, AttributeDeviationMeasuresNormalsAndTextureCoordinates) {
     EXPECT_GT(d.normal_mean_degrees, 179.9);
     EXPECT_NEAR(d.uv_mean, 0.125 * std::sqrt(2.0), 1e-4);
     EXPECT_NEAR(d.uv_max, 0.125 * std::sqrt(2.0), 1e-4);
+    // materials renumbered, as another tool may write them: texture coordinates are compared by
+    // the image each material shows, not by its index
+    Mesh renumbered = spider;
+    std::reverse(renumbered.materials.begin(), renumbered.materials.end());
+    const uint32_t last = uint32_t(spider.materials.size() - 1);
+    for (uint32_t& m : renumbered.wedges.material)
+        m = last - m;
+    AttributeDeviation r = attribute_deviation(spider, renumbered, 20000);
+    EXPECT_EQ(r.uv_samples, same.uv_samples);
+    EXPECT_LT(r.uv_mean, 1e-6);
 }
 
 // The seam check finds the two charts of the seam strip, passes the strip itself and a level of

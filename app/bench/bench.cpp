@@ -1464,7 +1464,8 @@ std::string gltfpack_table(const std::vector<std::pair<std::string, Mesh>>& mesh
         t << ".\n";
     }
     t << "\nReach: the triangles written over the triangles asked for. Metro mean relative to the diagonal; the "
-         "normal and uv figures as in the attribute table (same material only for uv); where a tool wrote no "
+         "normal and uv figures as in the attribute table (uv only where both triangles show the same image); where a "
+         "tool wrote no "
          "normals, both sides' face normals are compared. Triangles across charts: output triangles whose three "
          "corners (position and texture coordinate, bit for bit) lie in no common texture chart of the input "
          "(lod::seam_integrity); render RMSE: lodview's appearance error (textured, the file's normals; 256 x 256, "

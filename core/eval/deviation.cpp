@@ -1,6 +1,7 @@
 // Per-vertex deviation of a level from its original (lodlab/metro.h): the forward distance at
 // the original's vertices, carried to the corners of the level triangle closest to each, and
 // each level vertex's own distance to the original.
+#include "io/formats.h"
 #include "lodlab/metro.h"
 #include "util/random.h"
 
@@ -138,6 +139,32 @@ void summarize(std::vector<double>& x, double* mean, double* p95, double* max) {
     *max = *std::max_element(x.begin(), x.end());
 }
 
+// What a material's texture coordinates index: a hash of its base-colour image's bytes (an
+// embedded image's, or the file's), of its path when the file cannot be read, and 0 untextured.
+// Two tools may renumber, merge or move a file's materials and images; the same image is what
+// makes texture coordinates comparable.
+std::vector<uint64_t> texture_keys(const Mesh& m) {
+    std::vector<uint64_t> keys;
+    auto fnv = [](const std::string& bytes) {
+        uint64_t h = 1469598103934665603ull;
+        for (unsigned char c : bytes)
+            h = (h ^ c) * 1099511628211ull;
+        return h | 1; // never 0
+    };
+    for (const Material& x : m.materials) {
+        std::string bytes;
+        if (!x.base_color_image.empty())
+            keys.push_back(fnv(x.base_color_image));
+        else if (x.base_color_texture.empty())
+            keys.push_back(0);
+        else if (detail::read_regular_file(x.base_color_texture, size_t(1) << 30, &bytes))
+            keys.push_back(fnv(bytes));
+        else
+            keys.push_back(fnv("path:" + x.base_color_texture));
+    }
+    return keys;
+}
+
 } // namespace
 
 AttributeDeviation attribute_deviation(const Mesh& original, const Mesh& level, size_t samples, uint64_t seed) {
@@ -160,6 +187,18 @@ AttributeDeviation attribute_deviation(const Mesh& original, const Mesh& level, 
     std::vector<double> angles, uvs;
     angles.reserve(samples);
     uint32_t hint = UINT32_MAX;
+    // Texture coordinates are compared where both triangles show the same image: where no
+    // texture is shown they show nothing, and a tool may renumber or merge untextured materials.
+    // When neither mesh shows any texture, where the two have the same material index.
+    const std::vector<uint64_t> key_o = texture_keys(original), key_l = texture_keys(level);
+    const bool textured = std::any_of(key_o.begin(), key_o.end(), [](uint64_t k) { return k != 0; }) ||
+                          std::any_of(key_l.begin(), key_l.end(), [](uint64_t k) { return k != 0; });
+    auto comparable = [&](size_t t, size_t lt) {
+        uint32_t a = original.triangle_material(t), b = level.triangle_material(lt);
+        if (!textured) return a == b;
+        uint64_t ka = a < key_o.size() ? key_o[a] : 0, kb = b < key_l.size() ? key_l[b] : 0;
+        return ka != 0 && ka == kb;
+    };
     for (size_t i = 0; i < samples; ++i) {
         size_t t = size_t(std::lower_bound(cdf.begin(), cdf.end(), rng.next() * area) - cdf.begin());
         t = std::min(t, original.triangle_count() - 1);
@@ -177,7 +216,7 @@ AttributeDeviation attribute_deviation(const Mesh& original, const Mesh& level, 
         std::array<double, 3> no = normal_at(original, t, b, shading), nl = normal_at(level, lt, lb, shading);
         double cosine = std::clamp(no[0] * nl[0] + no[1] * nl[1] + no[2] * nl[2], -1.0, 1.0);
         angles.push_back(std::acos(cosine) * 180.0 / 3.14159265358979323846);
-        if (uv && original.triangle_material(t) == level.triangle_material(lt)) {
+        if (uv && comparable(t, lt)) {
             std::array<double, 2> uo = uv_at(original, t, b), ul = uv_at(level, lt, lb);
             uvs.push_back(std::hypot(uo[0] - ul[0], uo[1] - ul[1]));
         }

@@ -82,7 +82,9 @@ MetroResult metro(const Mesh& original, const Mesh& simplified, const MetroOptio
 /// (drawn from `seed`), the closest point of the level is found and there the two shading
 /// normals are compared (each interpolated from its triangle's wedge normals, or the triangle's
 /// own normal where a mesh has none), and the two texture coordinates, where both meshes have
-/// them and the two triangles have the same material.
+/// them and the two triangles show the same base-colour image (the same bytes, wherever each
+/// file keeps it), so that a tool that renumbers or merges materials is still compared; where
+/// neither mesh shows a texture, where the two triangles have the same material index.
 struct AttributeDeviation {
     bool shading_normals = false;   ///< both meshes had normals (else face normals were compared)
     size_t samples = 0;             ///< normal comparisons
