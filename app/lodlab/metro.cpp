@@ -104,8 +104,8 @@ int run_metro(const std::string& original_path, const std::string& simplified_pa
                 ad.normal_mean_degrees, ad.normal_p95_degrees, ad.normal_max_degrees,
                 ad.shading_normals ? "shading" : "face", ad.samples);
     if (ad.uv_samples)
-        std::printf("uv         : mean %.3g, 95 %% %.3g, max %.3g (texture coordinates at the closest points, same "
-                    "material)\n",
+        std::printf("uv         : mean %.3g, 95 %% %.3g, max %.3g (texture coordinates at the closest points, where "
+                    "both show the same image)\n",
                     ad.uv_mean, ad.uv_p95, ad.uv_max);
     return 0;
 }
