@@ -3,6 +3,8 @@
 // each level vertex's own distance to the original.
 #include "io/formats.h"
 #include "lodlab/metro.h"
+#include "util/hash.h"
+#include "util/planar.h"
 #include "util/random.h"
 
 #include <algorithm>
@@ -145,12 +147,7 @@ void summarize(std::vector<double>& x, double* mean, double* p95, double* max) {
 // makes texture coordinates comparable.
 std::vector<uint64_t> texture_keys(const Mesh& m) {
     std::vector<uint64_t> keys;
-    auto fnv = [](const std::string& bytes) {
-        uint64_t h = 1469598103934665603ull;
-        for (unsigned char c : bytes)
-            h = (h ^ c) * 1099511628211ull;
-        return h | 1; // never 0
-    };
+    auto fnv = [](const std::string& bytes) { return detail::fnv1a(bytes.data(), bytes.size()) | 1; }; // never 0
     for (const Material& x : m.materials) {
         std::string bytes;
         if (!x.base_color_image.empty())
@@ -304,17 +301,14 @@ public:
         out->clear();
         if (n_ == 0) return;
         size_t c = cell(uv[1], 1) * n_ + cell(uv[0], 0);
+        const double at[2] = {uv[0], uv[1]};
         for (uint32_t i = cells_[c]; i < cells_[c + 1]; ++i) {
             uint32_t t = triangles_[i];
             const float* q[3];
             for (int k = 0; k < 3; ++k)
                 q[k] = &m_.wedges.uv[2 * size_t(m_.wedges.corner[3 * size_t(t) + size_t(k)])];
-            double e1[2] = {double(q[1][0]) - q[0][0], double(q[1][1]) - q[0][1]};
-            double e2[2] = {double(q[2][0]) - q[0][0], double(q[2][1]) - q[0][1]};
-            double d[2] = {double(uv[0]) - q[0][0], double(uv[1]) - q[0][1]};
-            double det = e1[0] * e2[1] - e1[1] * e2[0];
-            if (!(std::fabs(det) > 0)) continue; // no area in texture space
-            double b1 = (d[0] * e2[1] - d[1] * e2[0]) / det, b2 = (e1[0] * d[1] - e1[1] * d[0]) / det;
+            double b1, b2;
+            if (!detail::barycentric_2d(q, at, &b1, &b2)) continue; // no area in texture space
             const double tol = -0.01;
             if (b1 < tol || b2 < tol || 1 - b1 - b2 < tol) continue;
             uint32_t chart = chart_of_[t];
@@ -387,10 +381,8 @@ SeamIntegrity seam_integrity(const Mesh& original, const Mesh& level) {
             if (std::find(c.begin(), c.end(), x) == c.end()) c.push_back(x);
     }
     // by where the texture coordinate lies in the original's charts, for a level that fitted new
-    // ones (built on the first such corner)
-    std::vector<uint32_t> chart_of(nt);
-    for (size_t t = 0; t < nt; ++t)
-        chart_of[t] = find_root(parent, uint32_t(t));
+    // ones (built, with each triangle's chart, on the first such corner)
+    std::vector<uint32_t> chart_of;
     std::unique_ptr<UvLocator> locator;
     std::vector<uint32_t> located[3];
     for (size_t t = 0; t < level.triangle_count(); ++t) {
@@ -409,7 +401,12 @@ SeamIntegrity seam_integrity(const Mesh& original, const Mesh& level) {
                 uv_only = true;
                 continue;
             }
-            if (!locator) locator = std::make_unique<UvLocator>(original, chart_of);
+            if (!locator) {
+                chart_of.resize(nt);
+                for (size_t x = 0; x < nt; ++x)
+                    chart_of[x] = find_root(parent, uint32_t(x));
+                locator = std::make_unique<UvLocator>(original, chart_of);
+            }
             locator->charts_at(&level.wedges.uv[2 * size_t(level.wedges.corner[3 * t + size_t(i)])], &located[i]);
             if (located[i].empty()) {
                 matched = false;

@@ -8,6 +8,7 @@
 // still read.
 #include "lodlab/lodseq.h"
 #include "lodlab/io.h"
+#include "util/hash.h"
 
 #include <cmath>
 #include <cstring>
@@ -38,12 +39,7 @@ constexpr char kTagSequenceValues[4] = {'S', 'V', 'A', 'L'};
 // the filter's count of back faces kept (optional; written only when there are any)
 constexpr char kTagDoubleSided[4] = {'d', 'b', 'l', 's'};
 
-uint64_t fnv1a(const void* data, size_t size, uint64_t h = 1469598103934665603ull) {
-    const unsigned char* p = static_cast<const unsigned char*>(data);
-    for (size_t i = 0; i < size; ++i)
-        h = (h ^ p[i]) * 1099511628211ull;
-    return h;
-}
+using detail::fnv1a;
 
 class Writer {
 public:
@@ -211,20 +207,6 @@ void read_positions(Reader& rd, ProgressiveSequence* s, uint32_t version) {
     }
     s->positions_after = rd.array<float>("positions after", s->positions_before.size());
     if (!s->positions_before.empty() && s->positions_before.size() != k3) rd.fail("bad QEM position arrays");
-}
-
-// Each collapse's target before it moved: its base position, or where an earlier collapse put it.
-void derive_positions_before(const Mesh& base, ProgressiveSequence* s) {
-    const size_t k = s->collapse_count();
-    std::vector<float> current(3 * size_t(s->vertex_count));
-    for (uint32_t i = 0; i < s->vertex_count; ++i)
-        std::memcpy(&current[3 * size_t(i)], &base.positions[3 * size_t(s->vertex_order[i])], 12);
-    s->positions_before.resize(3 * k);
-    for (size_t i = 0; i < k; ++i) {
-        float* at = &current[3 * size_t(s->target[i])];
-        std::memcpy(&s->positions_before[3 * i], at, 12);
-        std::memcpy(at, &s->positions_after[3 * i], 12);
-    }
 }
 
 // Version 6's method: ratio mode, the Fastest flag, then each measure it uses by name with its

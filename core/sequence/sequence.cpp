@@ -43,6 +43,15 @@ void base_values(const Mesh& base, uint32_t i, float* out) {
     if (!w.color.empty()) std::copy_n(&w.color[4 * size_t(i)], 4, out);
 }
 
+// Every wedge's values at level 0, by new wedge id (value_stride each).
+std::vector<float> level0_values(const Mesh& base, const ProgressiveSequence& seq) {
+    const size_t m = seq.value_stride;
+    std::vector<float> value(m * seq.wedge_order.size());
+    for (size_t i = 0; i < seq.wedge_order.size(); ++i)
+        base_values(base, seq.wedge_order[i], &value[m * i]);
+    return value;
+}
+
 // The wedges in the order of their vertices' new ids (docs/attributes.md), the map of each onto
 // its target, and for each corner a collapse switches the wedge it held before: replayed from
 // the trace's per-wedge targets, in the collapses' order.
@@ -90,11 +99,22 @@ void layout_wedges(const Mesh& base, const CollapseTrace& trace, const std::vect
 
 } // namespace
 
+void derive_positions_before(const Mesh& base, ProgressiveSequence* seq) {
+    const size_t k = seq->collapse_count();
+    std::vector<float> current(3 * size_t(seq->vertex_count)); // per new vertex id, as replay reaches it
+    for (uint32_t i = 0; i < seq->vertex_count; ++i)
+        std::memcpy(&current[3 * size_t(i)], &base.positions[3 * size_t(seq->vertex_order[i])], 12);
+    seq->positions_before.resize(3 * k);
+    for (size_t i = 0; i < k; ++i) {
+        float* at = &current[3 * size_t(seq->target[i])];
+        std::memcpy(&seq->positions_before[3 * i], at, 12);
+        std::memcpy(at, &seq->positions_after[3 * i], 12);
+    }
+}
+
 void derive_values_before(const Mesh& base, ProgressiveSequence* seq) {
-    const size_t m = seq->value_stride, nw = seq->wedge_order.size();
-    std::vector<float> value(m * nw); // per new wedge id, as replay reaches it
-    for (size_t i = 0; i < nw; ++i)
-        base_values(base, seq->wedge_order[i], &value[m * i]);
+    const size_t m = seq->value_stride;
+    std::vector<float> value = level0_values(base, *seq); // per new wedge id, as replay reaches it
     seq->values_before.resize(seq->values_after.size());
     for (size_t j = 0; j < seq->value_wedges.size(); ++j) {
         float* x = &value[m * seq->value_wedges[j]];
@@ -155,17 +175,8 @@ ProgressiveSequence build_sequence(const Mesh& base, const CollapseTrace& trace,
         seq.corners[c] = 3 * slot[t] + corner;
     }
     if (!trace.new_position.empty()) {
-        std::vector<float> current(base.positions);
-        seq.positions_before.resize(3 * k);
-        seq.positions_after.resize(3 * k);
-        for (size_t i = 0; i < k; ++i) {
-            uint32_t w = trace.target_vertex[i];
-            for (int c = 0; c < 3; ++c) {
-                seq.positions_before[3 * i + c] = current[3 * w + c];
-                seq.positions_after[3 * i + c] = trace.new_position[3 * i + c];
-                current[3 * w + c] = trace.new_position[3 * i + c];
-            }
-        }
+        seq.positions_after = trace.new_position;
+        derive_positions_before(base, &seq);
     }
     if (seq.corner_offsets.empty()) seq.corner_offsets.push_back(0);
     if (base.has_attributes()) layout_wedges(base, trace, new_id, slot, &seq);
@@ -205,12 +216,7 @@ void initial_buffers(const Mesh& base, const ProgressiveSequence& seq, std::vect
 
 Replayer::Replayer(const Mesh& base, const ProgressiveSequence& seq) : base_(&base), seq_(&seq) {
     initial_buffers(base, seq, &positions_, &indices_, &wedge_indices_);
-    if (seq.sets_values() && base.has_attributes()) {
-        const size_t m = seq.value_stride;
-        wedge_values_.resize(m * seq.wedge_order.size());
-        for (size_t i = 0; i < seq.wedge_order.size(); ++i)
-            base_values(base, seq.wedge_order[i], &wedge_values_[m * i]);
-    }
+    if (seq.sets_values() && base.has_attributes()) wedge_values_ = level0_values(base, seq);
 }
 
 void Replayer::clear_dirty() {

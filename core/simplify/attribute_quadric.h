@@ -29,6 +29,7 @@
 #include "lodlab/mesh.h"
 #include "simplify/live_mesh.h"
 #include "simplify/quadric.h"
+#include "util/planar.h"
 #include "util/vec3.h"
 
 #include <array>
@@ -70,19 +71,7 @@ struct AttributeQuadric {
             double x = (a22 * r1 - a12 * r2) / det, y = (a11 * r2 - a12 * r1) / det;
             Vec3 g = x * e1 + y * e2;
             double d = double(s[0][j]) - dot(g, p[0]);
-            // w (g.p + d)^2: the same form as a plane's, with g not unit
-            Quadric q;
-            q.a00 = w * g.x * g.x;
-            q.a01 = w * g.x * g.y;
-            q.a02 = w * g.x * g.z;
-            q.a03 = w * g.x * d;
-            q.a11 = w * g.y * g.y;
-            q.a12 = w * g.y * g.z;
-            q.a13 = w * g.y * d;
-            q.a22 = w * g.z * g.z;
-            q.a23 = w * g.z * d;
-            q.a33 = w * d * d;
-            pp += q;
+            pp += Quadric::plane(g, d, w); // w (g.p + d)^2: a plane's form, g not unit
             b[size_t(j)] = b[size_t(j)] - w * g;
             bs[size_t(j)] -= w * d;
         }
@@ -104,37 +93,11 @@ struct AttributeQuadric {
         Quadric q = pp;
         if (!(alpha > 0)) return q;
         double inv = 1.0 / alpha;
-        for (int j = 0; j < m; ++j) {
-            Vec3 g = b[size_t(j)];
-            double c = bs[size_t(j)];
-            q.a00 -= inv * g.x * g.x;
-            q.a01 -= inv * g.x * g.y;
-            q.a02 -= inv * g.x * g.z;
-            q.a03 -= inv * g.x * c;
-            q.a11 -= inv * g.y * g.y;
-            q.a12 -= inv * g.y * g.z;
-            q.a13 -= inv * g.y * c;
-            q.a22 -= inv * g.z * g.z;
-            q.a23 -= inv * g.z * c;
-            q.a33 -= inv * c * c;
-        }
+        for (int j = 0; j < m; ++j) // (B_j.p + bs_j)^2 / alpha
+            q.add(Quadric::plane(b[size_t(j)], bs[size_t(j)], inv), -1.0);
         return q;
     }
 };
-
-/// q += k * o.
-inline void add_scaled(Quadric& q, const Quadric& o, double k) {
-    q.a00 += k * o.a00;
-    q.a01 += k * o.a01;
-    q.a02 += k * o.a02;
-    q.a03 += k * o.a03;
-    q.a11 += k * o.a11;
-    q.a12 += k * o.a12;
-    q.a13 += k * o.a13;
-    q.a22 += k * o.a22;
-    q.a23 += k * o.a23;
-    q.a33 += k * o.a33;
-}
 
 /// The attribute quadrics of every wedge of a mesh, and the values they give a moved vertex's
 /// wedges. Groups, in the order their values are laid out: normals (3), texture coordinates (2),
@@ -150,11 +113,11 @@ public:
         stride_ = 0;
         const Wedges& w = input.wedges;
         if (w.empty()) return;
-        int offset = 0;
-        if (!w.normal.empty()) groups_.push_back({kNormals, 3, offset, &w.normal}), offset += 3;
-        if (!w.uv.empty()) groups_.push_back({kUvs, 2, offset, &w.uv}), offset += 2;
-        if (!w.color.empty()) groups_.push_back({kColours, 4, offset, &w.color}), offset += 4;
-        stride_ = offset;
+        if (!w.normal.empty()) groups_.push_back({kNormals, 3, &w.normal});
+        if (!w.uv.empty()) groups_.push_back({kUvs, 2, &w.uv});
+        if (!w.color.empty()) groups_.push_back({kColours, 4, &w.color});
+        for (const Group& g : groups_)
+            stride_ += g.size;
         if (groups_.empty()) return;
         const size_t ng = groups_.size(), nw = w.count();
         uv_now_ = w.uv;
@@ -203,7 +166,7 @@ public:
             double k = g < weight_.size() ? weight_[g] : 0.0;
             if (!(k > 0)) continue;
             for (uint32_t t : targets)
-                add_scaled(sum, merged(map, t, g).reduced(groups_[g].size), k);
+                sum.add(merged(map, t, g).reduced(groups_[g].size), k);
         }
         return sum;
     }
@@ -267,16 +230,11 @@ private:
         double best = INFINITY, at[2] = {s[0], s[1]};
         for (const UvTriangle& f : fan) {
             if (f.wedge != x) continue;
-            const float(*q)[2] = f.uv;
-            double e1[2] = {double(q[1][0]) - q[0][0], double(q[1][1]) - q[0][1]};
-            double e2[2] = {double(q[2][0]) - q[0][0], double(q[2][1]) - q[0][1]};
-            double d[2] = {s[0] - q[0][0], s[1] - q[0][1]};
-            double det = e1[0] * e2[1] - e1[1] * e2[0];
-            if (std::fabs(det) > 0) {
-                double b1 = (d[0] * e2[1] - d[1] * e2[0]) / det, b2 = (e1[0] * d[1] - e1[1] * d[0]) / det;
-                const double eps = 1e-9;
-                if (b1 >= -eps && b2 >= -eps && b1 + b2 <= 1 + eps) return; // inside: kept
-            }
+            const float* q[3] = {f.uv[0], f.uv[1], f.uv[2]};
+            double b1, b2;
+            const double eps = 1e-9;
+            if (barycentric_2d(q, s, &b1, &b2) && b1 >= -eps && b2 >= -eps && b1 + b2 <= 1 + eps)
+                return; // inside: kept
             for (int k = 0; k < 3; ++k) {
                 const float* a = q[k];
                 const float* b = q[(k + 1) % 3];
@@ -295,7 +253,6 @@ private:
     struct Group {
         GroupKind kind;
         int size;
-        int offset;
         const std::vector<float>* source; // the input's values (the input outlives the engine)
     };
     AttributeQuadric merged(const std::vector<std::pair<uint32_t, uint32_t>>& map, uint32_t target, size_t g) const {

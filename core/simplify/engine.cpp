@@ -48,6 +48,12 @@ using namespace detail;
 // Schedule::Batched: the share of the ranked collapses one pass may take at most.
 constexpr double kBatchShare = 0.2;
 
+// The upper median of x (reordered); x not empty.
+double median_in_place(std::vector<double>& x) {
+    std::nth_element(x.begin(), x.begin() + long(x.size() / 2), x.end());
+    return x[x.size() / 2];
+}
+
 class Engine {
 public:
     Engine(const Mesh& mesh, const SimplifyOptions& options) : input_(mesh), options_(options) {}
@@ -88,6 +94,21 @@ private:
     void calibrate_attributes();
     /// Pure QEM with attributes: the attribute quadric's weights, from the same sample.
     void calibrate_attribute_quadric();
+    /// The calibrations' sample: every k-th vertex, about 4096 of them, that is not locked;
+    /// `per_vertex(v)` once its ring is gathered, then `per_candidate(v, w)` for each neighbour
+    /// along an edge it may collapse over.
+    template <typename PerVertex, typename PerCandidate>
+    void for_each_sampled_candidate(PerVertex per_vertex, PerCandidate per_candidate) {
+        uint32_t stride = std::max<uint32_t>(1, uint32_t(mesh_.vertex_count / 4096));
+        for (uint32_t v = 0; v < mesh_.vertex_count; v += stride) {
+            if (mesh_.cls[v] == VertexClass::Locked) continue;
+            mesh_.gather_ring(v, ring_v_);
+            per_vertex(v);
+            bool boundary = mesh_.cls[v] == VertexClass::Boundary;
+            for (const RingEntry& r : ring_v_)
+                if (r.edge_triangles == (boundary ? 1u : 2u)) per_candidate(v, r.vertex);
+        }
+    }
     bool candidate_legal(uint32_t v, uint32_t w, Vec3 p) {
         return legality_.legal(mesh_, v, w, p, ring_v_) && seams_.allows(mesh_, v, w);
     }
@@ -435,35 +456,28 @@ void Engine::calibrate_attributes() {
     const double weight[2] = {seams_.has_normals() ? options_.normal_weight : 0.0,
                               seams_.has_uvs() ? options_.uv_weight : 0.0};
     if (!(weight[0] > 0) && !(weight[1] > 0)) return;
-    // every k-th vertex, about 4096 of them: each candidate's geometric cost and both terms
+    // each sampled candidate's geometric cost and both terms
     std::vector<double> geometric, term[2];
-    uint32_t stride = std::max<uint32_t>(1, uint32_t(mesh_.vertex_count / 4096));
     CandidateCost c;
-    for (uint32_t v = 0; v < mesh_.vertex_count; v += stride) {
-        if (mesh_.cls[v] == VertexClass::Locked) continue;
-        mesh_.gather_ring(v, ring_v_);
-        if (!pure_qem_) model_.gather_fan(mesh_, v);
-        double phi = model_.needs_phi() ? model_.max_edge_angle_factor(mesh_, ring_v_, v) : 1.0;
-        bool boundary = mesh_.cls[v] == VertexClass::Boundary;
-        for (const RingEntry& r : ring_v_) {
-            if (r.edge_triangles != (boundary ? 1u : 2u)) continue;
+    double phi = 1.0;
+    for_each_sampled_candidate(
+        [&](uint32_t v) {
+            if (!pure_qem_) model_.gather_fan(mesh_, v);
+            phi = model_.needs_phi() ? model_.max_edge_angle_factor(mesh_, ring_v_, v) : 1.0;
+        },
+        [&](uint32_t v, uint32_t w) {
             double d[2];
-            if (!seams_.attribute_change(mesh_, v, r.vertex, &d[0], &d[1])) continue;
-            candidate_cost(v, r.vertex, phi, &c);
+            if (!seams_.attribute_change(mesh_, v, w, &d[0], &d[1])) return;
+            candidate_cost(v, w, phi, &c);
             if (std::isfinite(c.total) && c.total > 0) geometric.push_back(c.total);
             for (int k = 0; k < 2; ++k)
                 if (d[k] > 0) term[k].push_back(d[k]);
-        }
-    }
-    auto median = [](std::vector<double>& x) {
-        std::nth_element(x.begin(), x.begin() + x.size() / 2, x.end());
-        return x[x.size() / 2];
-    };
+        });
     // a flat or otherwise cost-free sample (every geometric cost 0): the terms alone order it
-    double g = geometric.empty() ? 1.0 : median(geometric);
+    double g = geometric.empty() ? 1.0 : median_in_place(geometric);
     std::array<double, 2> scale{};
     for (int k = 0; k < 2; ++k)
-        if (weight[k] > 0 && !term[k].empty()) scale[k] = weight[k] * g / median(term[k]);
+        if (weight[k] > 0 && !term[k].empty()) scale[k] = weight[k] * g / median_in_place(term[k]);
     attribute_scale_ = scale;
 }
 
@@ -480,36 +494,27 @@ void Engine::calibrate_attribute_quadric() {
     for (double x : weight)
         any = any || x > 0;
     if (any) {
-        // As calibrate_attributes: every k-th vertex, each candidate's geometric cost at its
-        // geometric placement and each group's error there; a median error of a group then weighs
-        // `weight` times a median collapse.
+        // As calibrate_attributes: each sampled candidate's geometric cost at its geometric
+        // placement and each group's error there; a median error of a group then weighs `weight`
+        // times a median collapse.
         std::vector<double> geometric, errors;
         std::vector<std::vector<double>> term(ng);
-        uint32_t stride = std::max<uint32_t>(1, uint32_t(mesh_.vertex_count / 4096));
         CandidateCost c;
-        for (uint32_t v = 0; v < mesh_.vertex_count; v += stride) {
-            if (mesh_.cls[v] == VertexClass::Locked) continue;
-            mesh_.gather_ring(v, ring_v_);
-            bool boundary = mesh_.cls[v] == VertexClass::Boundary;
-            for (const RingEntry& r : ring_v_) {
-                if (r.edge_triangles != (boundary ? 1u : 2u)) continue;
-                if (!seams_.allows(mesh_, v, r.vertex)) continue;
-                seams_.wedges_at(mesh_, r.vertex, &target_wedges_);
-                qem_collapse_cost(mesh_, quadric_, v, r.vertex, nullptr, &c, seams_.map().size() > 1,
-                                  target_wedges_.size() > 1);
-                wedge_attributes_.group_errors(seams_.map(), target_wedges_, c.placement, &errors);
-                if (std::isfinite(c.total) && c.total > 0) geometric.push_back(c.total);
-                for (size_t g = 0; g < ng; ++g)
-                    if (errors[g] > 0) term[g].push_back(errors[g]);
-            }
-        }
-        auto median = [](std::vector<double>& x) {
-            std::nth_element(x.begin(), x.begin() + x.size() / 2, x.end());
-            return x[x.size() / 2];
-        };
-        double gm = geometric.empty() ? 1.0 : median(geometric);
+        for_each_sampled_candidate([](uint32_t) {},
+                                   [&](uint32_t v, uint32_t w) {
+                                       if (!seams_.allows(mesh_, v, w)) return;
+                                       seams_.wedges_at(mesh_, w, &target_wedges_);
+                                       qem_collapse_cost(mesh_, quadric_, v, w, nullptr, &c, seams_.map().size() > 1,
+                                                         target_wedges_.size() > 1);
+                                       wedge_attributes_.group_errors(seams_.map(), target_wedges_, c.placement,
+                                                                      &errors);
+                                       if (std::isfinite(c.total) && c.total > 0) geometric.push_back(c.total);
+                                       for (size_t g = 0; g < ng; ++g)
+                                           if (errors[g] > 0) term[g].push_back(errors[g]);
+                                   });
+        double gm = geometric.empty() ? 1.0 : median_in_place(geometric);
         for (size_t g = 0; g < ng; ++g)
-            if (weight[g] > 0 && !term[g].empty()) factor[g] = weight[g] * gm / median(term[g]);
+            if (weight[g] > 0 && !term[g].empty()) factor[g] = weight[g] * gm / median_in_place(term[g]);
     }
     wedge_attributes_.set_weights(factor);
 }
@@ -563,10 +568,7 @@ void Engine::auto_ratios(CollapseTrace& trace) {
     }
     for (int m = 0; m < kMeasureCount; ++m) {
         double r = 1.0;
-        if (!per[m].empty()) {
-            std::nth_element(per[m].begin(), per[m].begin() + per[m].size() / 2, per[m].end());
-            r = 1.0 / per[m][per[m].size() / 2];
-        }
+        if (!per[m].empty()) r = 1.0 / median_in_place(per[m]);
         trace.ratios[m] = model_.active(Measure(m)) ? r : 1.0;
         weight_[m] = p[m] * trace.ratios[m];
     }

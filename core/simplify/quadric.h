@@ -14,7 +14,8 @@ namespace detail {
 struct Quadric {
     double a00 = 0, a01 = 0, a02 = 0, a03 = 0, a11 = 0, a12 = 0, a13 = 0, a22 = 0, a23 = 0, a33 = 0;
 
-    /// weight * (n.p + d)^2: the squared distance to the plane n.p + d = 0 (n a unit normal).
+    /// weight * (n.p + d)^2: for a unit n, the squared distance to the plane n.p + d = 0; for any
+    /// n, the square of the linear field n.p + d (attribute_quadric.h uses it so).
     static Quadric plane(Vec3 n, double d, double weight) {
         Quadric q;
         q.a00 = weight * n.x * n.x;
@@ -40,6 +41,20 @@ struct Quadric {
         a22 += o.a22;
         a23 += o.a23;
         a33 += o.a33;
+        return *this;
+    }
+    /// *this += k * o.
+    Quadric& add(const Quadric& o, double k) {
+        a00 += k * o.a00;
+        a01 += k * o.a01;
+        a02 += k * o.a02;
+        a03 += k * o.a03;
+        a11 += k * o.a11;
+        a12 += k * o.a12;
+        a13 += k * o.a13;
+        a22 += k * o.a22;
+        a23 += k * o.a23;
+        a33 += k * o.a33;
         return *this;
     }
     /// p^T Q p, clamped at 0 against rounding.

@@ -79,6 +79,10 @@ struct ProgressiveSequence {
 /// Lays a trace out as a progressive sequence.
 ProgressiveSequence build_sequence(const Mesh& base, const CollapseTrace& trace, const MethodDescriptor& method);
 
+/// Pure QEM: fills seq->positions_before from the base's positions and positions_after, replayed
+/// in order (where each collapse's target was before it moved).
+void derive_positions_before(const Mesh& base, ProgressiveSequence* seq);
+
 /// Pure QEM with attributes: fills seq->values_before from the base's values and
 /// values_after, replayed in order (what each wedge held before its collapse set it).
 void derive_values_before(const Mesh& base, ProgressiveSequence* seq);
