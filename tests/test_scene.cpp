@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -365,6 +366,112 @@ TEST(Scene, QemFlattenAndFaces) {
     EXPECT_EQ(g["nodes"], in.doc["nodes"]);
 }
 
+// A primitive's triangles as the bytes of their vertices' records, each rotated to start at its
+// least record, sorted: the same for two files that hold the same triangles in another order.
+std::vector<std::string> triangle_records(const Glb& g, const json& prim) {
+    std::vector<std::string> v = vertex_records(g, prim);
+    size_t ia = prim["indices"].get<size_t>();
+    size_t count = g.doc["accessors"][ia]["count"].get<size_t>();
+    std::vector<std::string> out;
+    for (size_t i = 0; i + 2 < count; i += 3) {
+        std::string c[3] = {v.at(index_at(g, ia, i)), v.at(index_at(g, ia, i + 1)), v.at(index_at(g, ia, i + 2))};
+        size_t first = std::min_element(c, c + 3) - c;
+        out.push_back(c[first] + "|" + c[(first + 1) % 3] + "|" + c[(first + 2) % 3]);
+    }
+    std::sort(out.begin(), out.end());
+    return out;
+}
+
+// lodlab build keeps a glTF scene whole beside the flattened asset (docs/lodseq.md, "Scenes"):
+// lodlab extract to a .glb writes a level of every mesh back into the source, the same triangles
+// as lodlab simplify gives at the same percentage, with the nodes, skins and animations; it finds
+// the source beside the .lodseq or through --source, refuses one whose meshes changed and warns
+// about one that changed elsewhere.
+TEST(Scene, BuildAndExtractKeepTheScene) {
+    std::string dir = temp_dir();
+    write_scene(dir + "/scene.glb");
+    json b = run_json(lodlab() + " build " + dir + "/scene.glb -o " + dir + "/s.lodseq --methods vollod,qem --json");
+    ASSERT_FALSE(b.is_null());
+    EXPECT_EQ(b["scene"], "kept");
+    EXPECT_EQ(b["scene_meshes"], 1);
+    json info = run_json(lodlab() + " info " + dir + "/s.lodseq --json");
+    ASSERT_FALSE(info.is_null());
+    ASSERT_EQ(info["scene"]["meshes"].size(), 1u);
+    EXPECT_EQ(info["scene"]["meshes"][0]["faces"], 2 * 16 * 16);
+    EXPECT_EQ(info["scene"]["source_bytes"].get<size_t>(), slurp(dir + "/scene.glb").size());
+
+    Glb in = read_glb(dir + "/scene.glb");
+    for (const char* method : {"vollod", "qem"}) {
+        std::string m = method;
+        json e = run_json(lodlab() + " extract " + dir + "/s.lodseq -o " + dir + "/e_" + m + ".glb --method " + m +
+                          " --percent 75 --json");
+        json s = run_json(lodlab() + " simplify " + dir + "/scene.glb -o " + dir + "/s_" + m + ".glb --method " + m +
+                          " --percent 75 --json");
+        ASSERT_FALSE(e.is_null() || s.is_null());
+        EXPECT_EQ(e["scene"], "kept");
+        EXPECT_EQ(e["output_faces"], s["output_faces"]) << m;
+        EXPECT_LT(e["output_faces"].get<int>(), 2 * 16 * 16 / 2) << m;
+        Glb ex = read_glb(dir + "/e_" + m + ".glb"), si = read_glb(dir + "/s_" + m + ".glb");
+        ASSERT_FALSE(ex.doc.is_null());
+        EXPECT_EQ(ex.doc["nodes"], in.doc["nodes"]) << m;
+        EXPECT_EQ(ex.doc["skins"].size(), 1u) << m;
+        EXPECT_EQ(ex.doc["animations"][0]["channels"], in.doc["animations"][0]["channels"]) << m;
+        ASSERT_EQ(ex.doc["meshes"][0]["primitives"].size(), si.doc["meshes"][0]["primitives"].size());
+        for (size_t p = 0; p < si.doc["meshes"][0]["primitives"].size(); ++p)
+            EXPECT_EQ(triangle_records(ex, ex.doc["meshes"][0]["primitives"][p]),
+                      triangle_records(si, si.doc["meshes"][0]["primitives"][p]))
+                << m << ", primitive " << p;
+    }
+    json faces = run_json(lodlab() + " extract " + dir + "/s.lodseq -o " + dir + "/f.glb --faces 100 --json");
+    ASSERT_FALSE(faces.is_null());
+    EXPECT_LE(faces["output_faces"].get<int>(), 104);
+    EXPECT_GE(faces["output_faces"].get<int>(), 90);
+    json flat =
+        run_json(lodlab() + " extract " + dir + "/s.lodseq -o " + dir + "/flat.glb --percent 50 --flatten --json");
+    ASSERT_FALSE(flat.is_null());
+    EXPECT_FALSE(flat.contains("scene"));
+    EXPECT_FALSE(read_glb(dir + "/flat.glb").doc.contains("skins"));
+
+    // moved: found beside the .lodseq, or through --source; else one line and nothing written
+    std::string other = temp_dir();
+    ASSERT_EQ(std::rename((dir + "/s.lodseq").c_str(), (other + "/s.lodseq").c_str()), 0);
+    ASSERT_EQ(std::rename((dir + "/scene.glb").c_str(), (other + "/moved.glb").c_str()), 0);
+    auto missing = run(lodlab() + " extract " + other + "/s.lodseq -o " + other + "/x.glb --percent 50");
+    EXPECT_EQ(missing.exit_code, 1);
+    EXPECT_NE(missing.err.find("not found"), std::string::npos) << missing.err;
+    EXPECT_EQ(std::count(missing.err.begin(), missing.err.end(), '\n'), 1) << missing.err;
+    EXPECT_FALSE(file_exists(other + "/x.glb"));
+    json found = run_json(lodlab() + " extract " + other + "/s.lodseq -o " + other + "/x.glb --percent 50 --source " +
+                          other + "/moved.glb --json");
+    ASSERT_FALSE(found.is_null());
+    EXPECT_EQ(found["scene"], "kept");
+
+    // changed beside its meshes (a node renamed): a warning, the levels go in
+    Glb renamed = in;
+    renamed.doc["nodes"][0]["name"] = "renamed";
+    write_glb(other + "/renamed.glb", renamed.doc, renamed.bin);
+    auto r = run(lodlab() + " extract " + other + "/s.lodseq -o " + other + "/y.glb --percent 50 --source " + other +
+                 "/renamed.glb");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.err.find("changed since"), std::string::npos) << r.err;
+    EXPECT_EQ(read_glb(other + "/y.glb").doc["nodes"][0]["name"], "renamed");
+    // a mesh changed (one position moved): refused
+    Glb moved = in;
+    size_t pa = in.doc["meshes"][0]["primitives"][0]["attributes"]["POSITION"].get<size_t>();
+    const json& view = in.doc["bufferViews"][in.doc["accessors"][pa]["bufferView"].get<size_t>()];
+    size_t at = view.value("byteOffset", size_t(0)) + in.doc["accessors"][pa].value("byteOffset", size_t(0)) + 8;
+    float z;
+    std::memcpy(&z, &moved.bin[at], 4);
+    z += 0.25f;
+    std::memcpy(&moved.bin[at], &z, 4);
+    write_glb(other + "/edited.glb", moved.doc, moved.bin);
+    auto refused = run(lodlab() + " extract " + other + "/s.lodseq -o " + other + "/z.glb --percent 50 --source " +
+                       other + "/edited.glb");
+    EXPECT_EQ(refused.exit_code, 1);
+    EXPECT_NE(refused.err.find("is not the mesh"), std::string::npos) << refused.err;
+    EXPECT_FALSE(file_exists(other + "/z.glb"));
+}
+
 // lodlab info names what a scene holds beside its triangles.
 TEST(Scene, InfoSummarizesTheScene) {
     std::string dir = temp_dir();
@@ -445,8 +552,12 @@ TEST(SceneClients, ValidatorAndThreeSeeTheSameScene) {
     write_scene(dir + "/scene.glb");
     json half = run_json(lodlab() + " simplify " + dir + "/scene.glb -o " + dir + "/half.glb --percent 50 --json");
     json qem = run_json(lodlab() + " simplify " + dir + "/scene.glb -o " + dir + "/qem.gltf --method qem --json");
-    ASSERT_FALSE(half.is_null() || qem.is_null());
-    const std::vector<std::string> files = {dir + "/scene.glb", dir + "/half.glb", dir + "/qem.gltf"};
+    json built = run_json(lodlab() + " build " + dir + "/scene.glb -o " + dir + "/s.lodseq --methods vollod --json");
+    json extracted =
+        run_json(lodlab() + " extract " + dir + "/s.lodseq -o " + dir + "/extracted.glb --percent 60 --json");
+    ASSERT_FALSE(half.is_null() || qem.is_null() || built.is_null() || extracted.is_null());
+    const std::vector<std::string> files = {dir + "/scene.glb", dir + "/half.glb", dir + "/qem.gltf",
+                                            dir + "/extracted.glb"};
     std::string list;
     for (const std::string& f : files)
         list += " " + f;

@@ -5,13 +5,17 @@
 #include "lodlab/level_error.h"
 #include "lodlab/lodseq.h"
 #include "lodlab/parallel.h"
+#include "lodlab/scene.h"
 #include "lodlab/sequence.h"
 #include "lodlab/simplify.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <functional>
 #include <iostream>
 #include <memory>
+#include <mutex>
 #include <sstream>
 
 using namespace lod;
@@ -35,8 +39,65 @@ struct BuildArgs {
     InputArgs input_args;
     unsigned threads = 0;
     size_t measure_samples = LevelErrorOptions{}.samples;
+    bool flatten = false;
     bool json = false;
 };
+
+// A glTF input keeps its scene (docs/lodseq.md, "Scenes") unless asked to flatten it, as in
+// lodlab simplify.
+bool keeps_scene(const BuildArgs& a) {
+    std::string ext = file_extension(a.input);
+    return (ext == "gltf" || ext == "glb") && !a.flatten && !a.input_args.geometry_only &&
+           a.input_args.double_sided == "keep";
+}
+
+// Every mesh some node draws, on its own and in its own space, with every method: what lodlab
+// extract writes back into the scene. Unmeasured: a part's levels are picked by count.
+bool build_parts(const BuildArgs& a, const std::vector<MethodDescriptor>& methods, LodFile* file) {
+    std::string bytes = read_file(a.input);
+    file->source_size = bytes.size();
+    file->source_checksum = file_checksum(bytes);
+    GltfScene scene = GltfScene::read(a.input); // its warnings were printed when the base was read
+    for (size_t k = 0; k < scene.mesh_count(); ++k) {
+        if (!scene.has_triangles(k) || scene.instance_count(k) == 0) continue;
+        ScenePart part;
+        part.mesh = uint32_t(k);
+        part.base = scene.mesh(k, &part.filter);
+        if (part.base.triangle_count() == 0) continue; // written as it was
+        part.sequences.resize(methods.size());
+        file->parts.push_back(std::move(part));
+    }
+    if (file->parts.empty()) return true;
+    std::vector<char> cancelled(file->parts.size() * methods.size(), 0);
+    Progress progress("scene meshes");
+    std::function<bool(double)> draw = progress.callback();
+    std::vector<double> done(cancelled.size(), 0.0);
+    std::mutex mutex;
+    parallel_for(cancelled.size(), a.threads, [&](size_t job) {
+        ScenePart& part = file->parts[job / methods.size()];
+        size_t i = job % methods.size();
+        SimplifyOptions options;
+        options.method = methods[i];
+        a.legality.apply(options);
+        a.attributes.apply(options);
+        options.progress = [&, job](double f) {
+            std::lock_guard<std::mutex> lock(mutex);
+            done[job] = f;
+            double sum = 0;
+            for (double d : done)
+                sum += d;
+            return draw(sum / double(done.size()));
+        };
+        CollapseTrace trace = simplify(part.base, options);
+        if (trace.cancelled) {
+            cancelled[job] = 1;
+            return;
+        }
+        part.sequences[i] = build_sequence(part.base, trace, methods[i]);
+    });
+    progress.finish();
+    return std::find(cancelled.begin(), cancelled.end(), 1) == cancelled.end();
+}
 
 int run_build(const BuildArgs& a) {
     if (file_extension(a.output) != "lodseq") throw UsageError(a.output + ": output must end in .lodseq");
@@ -57,7 +118,17 @@ int run_build(const BuildArgs& a) {
 
     LodFile file;
     file.source_name = a.input;
-    file.base = read_input(a.input, a.input_args, &file.filter);
+    file.base = read_mesh(a.input, &file.filter, a.input_args.filter());
+    for (const std::string& w : file.filter.warnings) {
+        const std::string flat = "read as one mesh in world space";
+        if (keeps_scene(a) && w.compare(0, flat.size(), flat) == 0)
+            std::fprintf(stderr,
+                         "%s: warning: the base mesh (what the viewer shows) is %s; the scene is kept whole "
+                         "for lodlab extract\n",
+                         a.input.c_str(), w.c_str());
+        else
+            std::fprintf(stderr, "%s: warning: %s\n", a.input.c_str(), w.c_str());
+    }
     // the methods are built concurrently, one thread per method from start to end,
     // so each sequence is exactly what a serial build gives. The slow ones (pure QEM, blends)
     // start first so that the threads run out of work together.
@@ -106,6 +177,9 @@ int run_build(const BuildArgs& a) {
             measure_seconds[i] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         });
     }
+    if (std::find(cancelled.begin(), cancelled.end(), 1) == cancelled.end() && !Progress::interrupted() &&
+        keeps_scene(a) && !build_parts(a, methods, &file))
+        cancelled[0] = 1;
     if (std::find(cancelled.begin(), cancelled.end(), 1) != cancelled.end() || Progress::interrupted())
         throw InputError(a.input, "interrupted; nothing written");
     if (!a.json)
@@ -118,6 +192,10 @@ int run_build(const BuildArgs& a) {
                             s.measured_levels.size(), double(s.measured_max.back()));
             std::printf("\n");
         }
+    if (!a.json && !file.parts.empty())
+        std::printf("scene kept: %zu mesh%s, each with every method in its own space (lodlab extract to "
+                    ".gltf/.glb writes a level back into %s)\n",
+                    file.parts.size(), file.parts.size() == 1 ? "" : "es", a.input.c_str());
     std::string bytes = encode_lodseq(file);
     write_file_atomic(a.output, bytes);
     if (a.json) {
@@ -135,6 +213,7 @@ int run_build(const BuildArgs& a) {
         }
         Json j;
         j.str("output", a.output).integer("bytes", (long long)bytes.size()).value("methods", list);
+        if (!file.parts.empty()) j.str("scene", "kept").integer("scene_meshes", (long long)file.parts.size());
         std::cout << j.dump() << "\n";
     } else {
         std::printf("wrote %s (%zu bytes, %.1f bytes per triangle)\n", a.output.c_str(), bytes.size(),
@@ -163,6 +242,8 @@ void add_build_command(CLI::App& app, Command* run) {
                     "Face samples per level of the measured error that automatic LOD uses (default " +
                         std::to_string(LevelErrorOptions{}.samples) +
                         "; 0: store none, the viewer then falls back to the estimate)");
+    cmd->add_flag("--flatten", a->flatten,
+                  "From a glTF: store the flattened asset only, not each mesh of the scene for lodlab extract");
     cmd->add_flag("--json", a->json, "Print one JSON object");
     cmd->callback([a, run] { *run = [a] { return run_build(*a); }; });
 }

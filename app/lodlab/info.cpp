@@ -86,6 +86,23 @@ int run_info(const std::string& path, bool json, const InputArgs& input) {
                 .integer("locked_vertices", (long long)c.locked_count)
                 .value("filter", filter_json(file.filter))
                 .value("methods", list);
+            if (!file.parts.empty()) {
+                JsonValue parts = JsonValue::array();
+                for (const ScenePart& p : file.parts) {
+                    Json pj;
+                    pj.integer("mesh", p.mesh)
+                        .integer("vertices", (long long)p.base.vertex_count())
+                        .integer("faces", (long long)p.base.triangle_count());
+                    JsonValue coarsest = JsonValue::array();
+                    for (const ProgressiveSequence& s : p.sequences)
+                        coarsest.push_back(JsonValue((long long)s.level_triangle_count(s.collapse_count())));
+                    pj.value("coarsest_faces", coarsest);
+                    parts.push_back(pj.json());
+                }
+                Json sj;
+                sj.integer("source_bytes", (long long)file.source_size).value("meshes", parts);
+                j.value("scene", sj.json());
+            }
             std::cout << j.dump() << "\n";
             return 0;
         }
@@ -93,6 +110,15 @@ int run_info(const std::string& path, bool json, const InputArgs& input) {
         print_filter(file.filter);
         std::printf("classes       : %zu Centre, %zu Boundary, %zu locked\n", c.centre_count, c.boundary_count,
                     c.locked_count);
+        if (!file.parts.empty()) {
+            size_t faces = 0;
+            for (const ScenePart& p : file.parts)
+                faces += p.base.triangle_count();
+            std::printf("scene         : kept whole, %zu mesh%s (%zu faces, each in its own space) with every method; "
+                        "lodlab extract to .gltf/.glb writes a level into %s (%llu bytes)\n",
+                        file.parts.size(), file.parts.size() == 1 ? "" : "es", faces, file.source_name.c_str(),
+                        (unsigned long long)file.source_size);
+        }
         std::printf("methods       : %zu\n", file.sequences.size());
         for (const ProgressiveSequence& s : file.sequences)
             std::printf("  %-34s %7zu collapses -> %7u vertices, %7u faces, error %.4g\n", s.method.name().c_str(),

@@ -38,6 +38,12 @@ constexpr char kTagSequenceWedges[4] = {'S', 'W', 'D', 'G'};
 constexpr char kTagSequenceValues[4] = {'S', 'V', 'A', 'L'};
 // the filter's count of back faces kept (optional; written only when there are any)
 constexpr char kTagDoubleSided[4] = {'d', 'b', 'l', 's'};
+// a glTF scene kept whole: the source file's size and checksum and the part count (optional: a
+// reader without it still has the flattened asset), then one section per part, each a whole
+// .lodseq of its own for one mesh of the scene (optional likewise; never inside a part)
+constexpr char kTagScene[4] = {'s', 'c', 'n', 'e'};
+constexpr char kTagScenePart[4] = {'p', 'a', 'r', 't'};
+constexpr uint32_t kMaxParts = 1u << 20;
 
 using detail::fnv1a;
 
@@ -533,8 +539,12 @@ LodFile decode_v5(Reader& rd) {
 
 // Versions 6 to 8 (7 adds the attribute sections, 8 drops the QEM positions before); `with_attributes`: the file has an
 // ATTR section (found by a first look at the tags), so the base hash is checked after it.
-LodFile decode_v6(Reader& rd, bool with_attributes, uint32_t version) {
+LodFile decode_impl(const std::string& bytes, const std::string& name, bool nested);
+
+LodFile decode_v6(Reader& rd, bool with_attributes, uint32_t version, bool nested, const std::string& name) {
     LodFile file;
+    bool have_scene = false;
+    uint32_t part_count = 0;
     uint64_t base_hash = 0;
     bool have_base = false;
     uint32_t n = 0, f = 0;
@@ -591,6 +601,25 @@ LodFile decode_v6(Reader& rd, bool with_attributes, uint32_t version) {
             if (which >= file.sequences.size() || file.sequences[which].measured())
                 rd.fail("measured error for no sequence");
             read_measured(rd, &file.sequences[which]);
+        } else if (std::memcmp(tag, kTagScene, 4) == 0) {
+            if (nested || have_scene) rd.fail("misplaced scene section");
+            file.source_size = rd.pod<uint64_t>("scene");
+            file.source_checksum = rd.pod<uint64_t>("scene");
+            part_count = rd.pod<uint32_t>("scene");
+            if (part_count == 0 || part_count > kMaxParts) rd.fail("absurd scene part count");
+            have_scene = true;
+        } else if (std::memcmp(tag, kTagScenePart, 4) == 0) {
+            if (!have_scene || file.parts.size() >= part_count) rd.fail("a scene part without its scene");
+            ScenePart part;
+            part.mesh = rd.pod<uint32_t>("scene part");
+            if (!file.parts.empty() && part.mesh <= file.parts.back().mesh) rd.fail("scene parts out of order");
+            std::vector<char> inner = rd.array_any<char>("scene part", end - rd.position());
+            LodFile sub = decode_impl(std::string(inner.begin(), inner.end()),
+                                      name + " (mesh " + std::to_string(part.mesh) + ")", true);
+            part.base = std::move(sub.base);
+            part.filter = sub.filter;
+            part.sequences = std::move(sub.sequences);
+            file.parts.push_back(std::move(part));
         } else if (std::islower((unsigned char)tag[0])) {
             rd.skip_to(end); // optional, from a newer lodlab
         } else {
@@ -601,6 +630,13 @@ LodFile decode_v6(Reader& rd, bool with_attributes, uint32_t version) {
     }
     if (!have_base) rd.fail("no base mesh");
     if (with_attributes != file.base.has_attributes()) rd.fail("no attribute section");
+    if (file.parts.size() != part_count) rd.fail("scene parts missing");
+    for (const ScenePart& part : file.parts) { // each part has the file's methods, in its order
+        if (part.sequences.size() != file.sequences.size()) rd.fail("a scene part without every method");
+        for (size_t i = 0; i < part.sequences.size(); ++i)
+            if (part.sequences[i].method.name() != file.sequences[i].method.name())
+                rd.fail("a scene part with other methods");
+    }
     for (const ProgressiveSequence& s : file.sequences)
         validate_sequence(file.base, s, rd);
     for (ProgressiveSequence& s : file.sequences) { // once the layout is known to be sound
@@ -667,6 +703,25 @@ std::string encode_lodseq(const LodFile& file) {
         write_measured(w, file.sequences[i]);
         end_section(w, length_at);
     }
+    if (!file.parts.empty()) {
+        begin_section(w, kTagScene, &length_at);
+        w.pod(file.source_size);
+        w.pod(file.source_checksum);
+        w.pod(uint32_t(file.parts.size()));
+        end_section(w, length_at);
+    }
+    for (const ScenePart& part : file.parts) {
+        LodFile sub;
+        sub.base = part.base;
+        sub.filter = part.filter;
+        sub.sequences = part.sequences;
+        std::string inner = encode_lodseq(sub);
+        begin_section(w, kTagScenePart, &length_at);
+        w.pod(part.mesh);
+        w.pod(uint64_t(inner.size()));
+        w.bytes += inner;
+        end_section(w, length_at);
+    }
     uint64_t checksum = fnv1a(w.bytes.data(), w.bytes.size());
     w.pod(checksum);
     return w.bytes;
@@ -685,7 +740,11 @@ bool has_section(const std::string& bytes, size_t body, const char tag[4]) {
     return false;
 }
 
-LodFile decode_lodseq(const std::string& bytes, const std::string& name) {
+uint64_t file_checksum(const std::string& bytes) { return fnv1a(bytes.data(), bytes.size()); }
+
+namespace {
+
+LodFile decode_impl(const std::string& bytes, const std::string& name, bool nested) {
     if (bytes.size() < 8 || std::memcmp(bytes.data(), kMagic, 8) != 0)
         throw InputError(name, "not a .lodseq file (bad magic)");
     if (bytes.size() < 8 + 4 + 8) throw InputError(name, "damaged .lodseq: truncated header");
@@ -703,10 +762,15 @@ LodFile decode_lodseq(const std::string& bytes, const std::string& name) {
     Reader rd(bytes, body, name);
     rd.pod<uint64_t>("magic");
     rd.pod<uint32_t>("version");
-    LodFile file = version == 5 ? decode_v5(rd) : decode_v6(rd, has_section(bytes, body, kTagAttributes), version);
+    LodFile file =
+        version == 5 ? decode_v5(rd) : decode_v6(rd, has_section(bytes, body, kTagAttributes), version, nested, name);
     if (rd.position() != body) rd.fail("trailing bytes");
     return file;
 }
+
+} // namespace
+
+LodFile decode_lodseq(const std::string& bytes, const std::string& name) { return decode_impl(bytes, name, false); }
 
 void write_lodseq(const std::string& path, const LodFile& file) { write_file_atomic(path, encode_lodseq(file)); }
 
