@@ -416,3 +416,23 @@ TEST(Gltf, KhronosValidatorFindsNoIssueInWhatLodlabWrites) {
     }
     EXPECT_EQ(validated, outputs.size()) << r.out;
 }
+
+// docs/measures.md, the default measure: without --method, a mesh with attributes gets QEM with
+// the attribute quadric, bare geometry VolLOD, and the choice is the named method's output.
+TEST(Cli, DefaultMethodFollowsWhatTheMeshHolds) {
+    std::string dir = lodtest::temp_dir();
+    const std::string lodlab = lodtest::lodlab();
+    auto method_of = [&](const std::string& in, const std::string& args, const std::string& out) {
+        auto r =
+            lodtest::run(lodlab + " simplify " + asset(in) + " --percent 60 --json " + args + " -o " + dir + "/" + out);
+        EXPECT_EQ(r.exit_code, 0) << r.err;
+        return r.exit_code == 0 ? nlohmann::json::parse(r.out)["method"].get<std::string>() : std::string();
+    };
+    EXPECT_EQ(method_of("spider.obj", "", "a.obj"), "qem");
+    std::string first = read_file(dir + "/a.obj");
+    EXPECT_EQ(method_of("spider.obj", "--method qem", "a.obj"), "qem");
+    EXPECT_EQ(read_file(dir + "/a.obj"), first);
+    EXPECT_EQ(method_of("spider.obj", "--geometry-only", "c.obj"), "vollod");
+    EXPECT_EQ(method_of("cow.off", "", "d.off"), "vollod");
+    EXPECT_EQ(method_of("spider.obj", "--method pvlod", "e.obj"), "pvlod");
+}

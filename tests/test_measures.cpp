@@ -270,3 +270,23 @@ TEST(Blend, NamesRoundTrip) {
     EXPECT_TRUE(measure_info(Measure::FMLOD).reconstruction);
     EXPECT_FALSE(measure_info(Measure::DCLOD).reconstruction);
 }
+
+// docs/measures.md, the default measure: QEM where the mesh has normals, texture coordinates or
+// colours and may move its vertices, VolLOD for bare geometry, a material table alone, or a mesh
+// whose levels must keep the file's vertices.
+TEST(Measures, DefaultMeasureFollowsWhatTheMeshHolds) {
+    Mesh m;
+    m.positions = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+    m.indices = {0, 1, 2};
+    EXPECT_EQ(default_measure(m), Measure::VolLOD);
+    m.wedges.vertex = {0, 1, 2};
+    m.wedges.corner = {0, 1, 2};
+    m.wedges.material = {0, 0, 0};
+    EXPECT_EQ(default_measure(m), Measure::VolLOD);
+    m.wedges.uv = {0, 0, 1, 0, 0, 1};
+    EXPECT_EQ(default_measure(m), Measure::QEM);
+    EXPECT_EQ(default_measure(m, true), Measure::VolLOD);
+    m.wedges.uv.clear();
+    m.wedges.normal = {0, 0, 1, 0, 0, 1, 0, 0, 1};
+    EXPECT_EQ(default_measure(m), Measure::QEM);
+}

@@ -254,6 +254,7 @@ TEST(Scene, SimplifyKeepsNodesSkinsAnimationsAndEveryAttribute) {
     json j = run_json(lodlab() + " simplify " + dir + "/scene.glb -o " + dir + "/out.glb --percent 75 --json");
     ASSERT_FALSE(j.is_null());
     EXPECT_EQ(j["scene"], "kept");
+    EXPECT_EQ(j["method"], "vollod") << "a skinned, morphed mesh keeps the file's vertices by default";
     EXPECT_EQ(j["meshes"], 1);
     EXPECT_EQ(j["input_faces"], 2 * 16 * 16);
     EXPECT_LT(j["output_faces"].get<int>(), 2 * 16 * 16 / 2);

@@ -1343,12 +1343,16 @@ std::string gltfpack_table(const std::vector<std::pair<std::string, Mesh>>& mesh
         Errors lodlab, peer;
         bool stops_above = false; ///< lodlab's levels stop above gltfpack's count: not met
     };
-    // the commands' default first: the goal's cases are its
-    std::vector<Measure> methods_of_table = {kDefaultMeasure};
-    for (Measure m : {Measure::DCLOD, Measure::VolLOD, Measure::PVLOD, Measure::QEM})
-        if (m != kDefaultMeasure) methods_of_table.push_back(m);
+    const std::vector<Measure> methods_of_table = {Measure::DCLOD, Measure::VolLOD, Measure::PVLOD, Measure::QEM};
     std::vector<std::vector<Case>> cases_of(methods_of_table.size()); // per method of the table
-    auto case_of = [&](size_t k) -> std::vector<Case>& { return cases_of[k]; };
+    // the goal's cases are the commands' default's, lod::default_measure of each mesh
+    std::vector<Case> default_cases;
+    std::vector<std::string> default_names;
+    Measure default_of_mesh = kDefaultMeasure;
+    auto add_case = [&](size_t k, Case c) {
+        if (methods_of_table[k] == default_of_mesh) default_cases.push_back(c);
+        cases_of[k].push_back(std::move(c));
+    };
     for (size_t i = 0; i < meshes.size(); ++i) {
         const std::string& name = meshes[i].first;
         // every tool starts from the OBJ the peers read (its decimals are the input's bits, which
@@ -1356,6 +1360,8 @@ std::string gltfpack_table(const std::vector<std::pair<std::string, Mesh>>& mesh
         std::string in = dir + "/gltfpack_in_" + std::to_string(i) + ".obj";
         write_mesh(in, meshes[i].second);
         const Mesh mesh = read_mesh(in);
+        default_of_mesh = default_measure(mesh);
+        default_names.push_back(name + ": " + measure_info(default_of_mesh).label);
         std::vector<ProgressiveSequence> seqs;
         const std::vector<Measure>& methods = methods_of_table;
         for (Measure m : methods) {
@@ -1415,8 +1421,8 @@ std::string gltfpack_table(const std::vector<std::pair<std::string, Mesh>>& mesh
                         row(name, share, tool, mesh, in, nullptr, "", seq.level_triangle_count(level));
                         // a case of the goal all the same: lodlab stops above gltfpack's count
                         if ((c == 1 || target == reached) && reached)
-                            case_of(k).push_back(
-                                {name + " at " + std::to_string(int(100 * share)) + " %", Errors{}, newest, true});
+                            add_case(k,
+                                     {name + " at " + std::to_string(int(100 * share)) + " %", Errors{}, newest, true});
                         continue;
                     }
                     Mesh lm = extract_level(mesh, seq, level);
@@ -1424,14 +1430,14 @@ std::string gltfpack_table(const std::vector<std::pair<std::string, Mesh>>& mesh
                     if (can_render) write_mesh(level_file, lm);
                     Errors e = row(name, share, tool, mesh, in, &lm, level_file, lm.triangle_count());
                     if ((c == 1 || target == reached) && reached)
-                        case_of(k).push_back({name + " at " + std::to_string(int(100 * share)) + " %", e, newest});
+                        add_case(k, {name + " at " + std::to_string(int(100 * share)) + " %", e, newest});
                 }
             }
         }
     }
-    if (!cases_of[0].empty()) {
+    if (!default_cases.empty()) {
         // the goal: at or below the newest gltfpack on both errors, seams intact
-        const std::vector<Case>& cases = cases_of[0];
+        const std::vector<Case>& cases = default_cases;
         size_t metro_ok = 0, rmse_ok = 0, both = 0, seams = 0, rendered = 0, stops = 0;
         for (const Case& c : cases) {
             // a NaN (not measured, or lodlab stopped above) compares false: not met
@@ -1443,14 +1449,17 @@ std::string gltfpack_table(const std::vector<std::pair<std::string, Mesh>>& mesh
             stops += c.stops_above;
             seams += !c.stops_above && c.lodlab.broken == 0;
         }
-        t << "\nlodlab's default (" << measure_info(kDefaultMeasure).label << ") at the triangle count of "
+        std::string defaults;
+        for (const std::string& d : default_names)
+            defaults += (defaults.empty() ? "" : ", ") + d;
+        t << "\nlodlab's default (lod::default_measure; " << defaults << ") at the triangle count of "
           << tools.back().first << " -si, against it, in " << cases.size() << " cases: Metro mean at or below in "
           << metro_ok << ", render RMSE at or below in " << rmse_ok << " (of " << rendered << " rendered), both in "
           << both << " (goal: 80 %); lodlab stops above gltfpack's count in " << stops << "; seams intact in " << seams
           << " of the " << cases.size() - stops << " levels written.\n";
         // the other methods, counted the same way
-        t << "\nThe same count for lodlab's other methods:";
-        for (size_t k = 1; k < cases_of.size(); ++k) {
+        t << "\nThe same count for each of lodlab's methods:";
+        for (size_t k = 0; k < cases_of.size(); ++k) {
             size_t n = 0, ok = 0, intact = 0, written = 0;
             for (const Case& c : cases_of[k]) {
                 ++n;
@@ -1458,7 +1467,7 @@ std::string gltfpack_table(const std::vector<std::pair<std::string, Mesh>>& mesh
                 written += !c.stops_above;
                 intact += !c.stops_above && c.lodlab.broken == 0;
             }
-            t << (k > 1 ? ";" : "") << " " << measure_info(methods_of_table[k]).label << " both in " << ok << " of "
+            t << (k > 0 ? ";" : "") << " " << measure_info(methods_of_table[k]).label << " both in " << ok << " of "
               << n << ", seams intact in " << intact << " of " << written;
         }
         t << ".\n";

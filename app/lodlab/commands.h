@@ -33,6 +33,9 @@ struct MethodArgs {
     std::string method;
     std::string blend;
     std::string ratios = "paper";
+    bool named() const { return !method.empty() || !blend.empty(); }
+    /// The method named, or, when none is, lod::default_measure's for `mesh`.
+    lod::MethodDescriptor for_mesh(const lod::Mesh& mesh, bool exact_vertices = false) const;
 };
 void add_method_options(CLI::App* cmd, MethodArgs& a);
 /// lod::parse_method, a bad name or list thrown as a UsageError.

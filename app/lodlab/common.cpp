@@ -13,8 +13,9 @@ namespace lodcli {
 void add_method_options(CLI::App* cmd, MethodArgs& a) {
     cmd->add_option("--method", a.method,
                     "Measure: " + measure_names() +
-                        ", or fastest (PVLOD evaluated once, paper Fig. 17 choice 5); default " +
-                        measure_info(lod::kDefaultMeasure).name);
+                        ", or fastest (PVLOD evaluated once, paper Fig. 17 choice 5); default qem for a mesh with "
+                        "normals, texture coordinates or colours (vollod for a skinned or morphed glTF mesh), " +
+                        std::string(measure_info(lod::kDefaultMeasure).name) + " for bare geometry");
     cmd->add_option("--blend", a.blend, "Blend of measures with weights, e.g. dclod=95,tclod=60,vollod=20,pvlod=45");
     cmd->add_option("--ratios", a.ratios, "Blend ratios: paper (Table 1) or auto (1/median of initial costs)")
         ->check(CLI::IsMember({"paper", "auto"}));
@@ -25,6 +26,11 @@ lod::MethodDescriptor parse_method(const std::string& method, const std::string&
     std::string error;
     if (!lod::parse_method(method, blend, ratios, &d, &error)) throw UsageError(error);
     return d;
+}
+
+lod::MethodDescriptor MethodArgs::for_mesh(const lod::Mesh& mesh, bool exact_vertices) const {
+    if (!named()) return MethodDescriptor::single(lod::default_measure(mesh, exact_vertices));
+    return parse_method(method, blend, ratios);
 }
 
 std::string method_label(const lod::MethodDescriptor& d) {

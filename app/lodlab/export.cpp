@@ -206,6 +206,7 @@ int run_export_scene(const ExportArgs& a, const MethodDescriptor& method, const 
     a.legality.apply(options);
     a.attributes.apply(options);
     JsonValue meshes = JsonValue::array();
+    std::vector<std::string> used; // the methods, named or each mesh's default
     size_t done = 0;
     for (size_t k = 0; k < scene.mesh_count(); ++k) {
         if (!scene.has_triangles(k) || scene.instance_count(k) == 0) continue;
@@ -218,10 +219,14 @@ int run_export_scene(const ExportArgs& a, const MethodDescriptor& method, const 
         }
         for (const std::string& w : report.warnings)
             std::fprintf(stderr, "%s: warning: %s\n", label.c_str(), w.c_str());
-        ChainResult r = make_chain(base, options, percents, label, false, a.pixel_error, screen_area);
+        SimplifyOptions o = options;
+        o.method = a.method.for_mesh(base, scene.skinned_or_morphed(k));
+        if (std::find(used.begin(), used.end(), o.method.name()) == used.end()) used.push_back(o.method.name());
+        ChainResult r = make_chain(base, o, percents, label, false, a.pixel_error, screen_area);
         if (a.json) {
             Json j;
             j.str("name", scene.mesh_name(k))
+                .str("method", o.method.name())
                 .integer("instances", (long long)scene.instance_count(k))
                 .integer("input_faces", (long long)base.triangle_count())
                 .value("levels", levels_json(r, percents, {a.output}));
@@ -240,12 +245,15 @@ int run_export_scene(const ExportArgs& a, const MethodDescriptor& method, const 
     if (done == 0) throw InputError(a.input, "the scene draws no mesh with triangles");
     for (const std::string& w : scene.write(a.output))
         std::fprintf(stderr, "%s: warning: %s\n", a.output.c_str(), w.c_str());
+    std::string names;
+    for (const std::string& n : used)
+        names += (names.empty() ? "" : ",") + n;
     if (a.json) {
         Json j;
-        j.str("method", method.name()).str("input", a.input).str("scene", "kept").value("meshes", meshes);
+        j.str("method", names).str("input", a.input).str("scene", "kept").value("meshes", meshes);
         std::cout << j.dump() << "\n";
     } else {
-        std::printf("Method : %s; scene kept, %zu mesh%s with MSFT_lod\nwrote %s\n", method_label(method).c_str(), done,
+        std::printf("Method : %s; scene kept, %zu mesh%s with MSFT_lod\nwrote %s\n", names.c_str(), done,
                     done == 1 ? "" : "es", a.output.c_str());
     }
     return 0;
@@ -272,6 +280,7 @@ int run_export(const ExportArgs& a) {
         return run_export_scene(a, method, percents, screen_area);
 
     Mesh base = read_input(a.input, a.input_args);
+    method = a.method.for_mesh(base);
     const size_t input_triangles = base.triangle_count();
     SimplifyOptions options;
     options.method = method;

@@ -6,6 +6,7 @@
 #include "lodlab/scene.h"
 #include "lodlab/sequence.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -54,6 +55,7 @@ int run_simplify_scene(const SimplifyArgs& a, const MethodDescriptor& method, do
         total_faces += scene.triangle_count(k);
     size_t in_vertices = 0, in_faces = 0, removed = 0, out_vertices = 0, out_faces = 0, asked = 0, meshes = 0;
     double seconds = 0, error = 0;
+    std::vector<std::string> used, labels; // the methods, named or each mesh's default
     SimplifyOptions options;
     options.method = method;
     a.legality.apply(options);
@@ -71,6 +73,11 @@ int run_simplify_scene(const SimplifyArgs& a, const MethodDescriptor& method, do
         for (const std::string& w : report.warnings)
             std::fprintf(stderr, "%s: warning: %s: %s\n", a.input.c_str(), scene.mesh_name(k).c_str(), w.c_str());
         SimplifyOptions o = options;
+        o.method = a.method.for_mesh(mesh, scene.skinned_or_morphed(k));
+        if (std::find(used.begin(), used.end(), o.method.name()) == used.end()) {
+            used.push_back(o.method.name());
+            labels.push_back(method_label(o.method));
+        }
         size_t n = mesh.vertex_count();
         if (a.faces >= 0) {
             double share = double(scene.triangle_count(k)) / double(std::max<size_t>(1, total_faces));
@@ -82,7 +89,7 @@ int run_simplify_scene(const SimplifyArgs& a, const MethodDescriptor& method, do
         o.progress = progress.callback();
         CollapseTrace trace = simplify(mesh, o);
         if (trace.cancelled) throw InputError(a.input, "interrupted; nothing written");
-        ProgressiveSequence seq = build_sequence(mesh, trace, method);
+        ProgressiveSequence seq = build_sequence(mesh, trace, o.method);
         size_t level = seq.collapse_count();
         Mesh out = extract_level(mesh, seq, level);
         scene.set_level(k, out);
@@ -108,8 +115,10 @@ int run_simplify_scene(const SimplifyArgs& a, const MethodDescriptor& method, do
                      a.faces);
     if (a.json) {
         Json j;
-        j.str("method", method.name())
-            .value("weights", lodapp::weights_json(method))
+        std::string names;
+        for (const std::string& n : used)
+            names += (names.empty() ? "" : ",") + n;
+        j.str("method", names)
             .str("ratio_mode", method.ratio_mode == RatioMode::Paper ? "paper" : "auto")
             .str("input", a.input)
             .str("output", a.output)
@@ -126,7 +135,10 @@ int run_simplify_scene(const SimplifyArgs& a, const MethodDescriptor& method, do
             .num("fold_budget_percent", options.fold_budget_percent);
         std::cout << j.dump() << "\n";
     } else {
-        std::cout << "Method : " << method_label(method) << "\n";
+        std::cout << "Method : ";
+        for (size_t i = 0; i < labels.size(); ++i)
+            std::cout << (i ? ", " : "") << labels[i];
+        std::cout << (a.method.named() || labels.size() < 2 ? "" : " (each mesh's default)") << "\n";
         std::cout << "Scene  : kept, " << meshes << " mesh" << (meshes == 1 ? "" : "es")
                   << " simplified alike, each in its own space (--flatten: one mesh, one budget)\n";
         if (options.fold_budget_percent > 0)
@@ -147,6 +159,7 @@ int run_simplify(const SimplifyArgs& a) {
     if (keeps_scene(a)) return run_simplify_scene(a, method, percent);
     FilterReport report;
     Mesh mesh = read_input(a.input, a.input_args, &report);
+    method = a.method.for_mesh(mesh);
 
     SimplifyOptions options;
     options.method = method;

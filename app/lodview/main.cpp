@@ -43,7 +43,9 @@ int main(int argc, char** argv) {
     app.add_flag("--headless", o.headless, "Render offscreen (EGL surfaceless, OSMesa fallback); no window");
     app.add_option("--mesh", o.mesh, "Mesh or .lodseq (same as the positional argument)");
     app.add_option("--method", o.method,
-                   lod::measure_names() + " fastest (default " + lod::measure_info(lod::kDefaultMeasure).name + ")");
+                   lod::measure_names() +
+                       " fastest (default: qem for a mesh with normals, texture coordinates or colours, " +
+                       lod::measure_info(lod::kDefaultMeasure).name + " for bare geometry)");
     app.add_option("--blend", o.blend, "Blend, e.g. pvlod=95,vollod=60,tclod=20,dclod=45");
     app.add_option("--ratios", o.ratios, "paper or auto")->check(CLI::IsMember({"paper", "auto"}));
     app.add_option("--percent", o.percent, "Percentage of vertices removed")->check(CLI::Range(0.0, 100.0));

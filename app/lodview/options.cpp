@@ -20,7 +20,8 @@ DrawStyle draw_style(const Options& o) {
 
 lod::MethodDescriptor parse_method_or_blend(const std::string& method, const std::string& blend,
                                             const std::string& ratios) {
-    // a --blend takes the place of --method (empty: lod::kDefaultMeasure)
+    // a --blend takes the place of --method (empty: lod::kDefaultMeasure, until Scene::shown_method picks the mesh's
+    // default)
     lod::MethodDescriptor d;
     std::string error;
     if (!lod::parse_method(blend.empty() ? method : "", blend, ratios, &d, &error)) throw UsageError(error);

@@ -14,7 +14,7 @@ namespace lodview {
 using lodapp::UsageError;
 
 struct Options {
-    std::string mesh, method, blend, ratios = "paper"; ///< method empty: lod::kDefaultMeasure
+    std::string mesh, method, blend, ratios = "paper"; ///< method empty: lod::default_measure of the mesh
     double percent = 0;
     long long faces = -1;
     std::string view = "angled-right", views, size = "640x480", out, compare, scene = "single", auto_lod = "on";

@@ -47,7 +47,10 @@ const lod::ProgressiveSequence& Scene::sequence_for(const lod::MethodDescriptor&
 }
 
 lod::MethodDescriptor Scene::shown_method(const lod::MethodDescriptor& named, bool named_by_user) const {
-    return named_by_user || sequences.empty() ? named : sequences.front()->method;
+    if (named_by_user) return named;
+    if (!sequences.empty()) return sequences.front()->method;
+    // the commands' default for this mesh (read as one mesh in world space, so never skinned)
+    return lod::MethodDescriptor::single(lod::default_measure(base));
 }
 
 const lod::ProgressiveSequence* Scene::find(const lod::MethodDescriptor& method) const {

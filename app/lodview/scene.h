@@ -36,8 +36,8 @@ struct Scene {
     /// The sequence of `method`, built now if it is not there yet.
     const lod::ProgressiveSequence& sequence_for(const lod::MethodDescriptor& method,
                                                  const std::function<bool(double)>& progress = {});
-    /// The method to show: `named`, unless the user named none (`named_by_user` false) and the
-    /// file holds sequences, whose first is then shown (a .lodseq opens on what it holds).
+    /// The method to show: `named`, unless the user named none (`named_by_user` false): then the
+    /// file's first sequence (a .lodseq opens on what it holds), or lod::default_measure of a mesh.
     lod::MethodDescriptor shown_method(const lod::MethodDescriptor& named, bool named_by_user) const;
     /// Builds the missing sequences of `methods` concurrently (lod::parallel_for, one thread per
     /// method; 0 threads: the hardware's). The results are what sequence_for would build.

@@ -187,8 +187,8 @@ struct Viewer {
         ui.fit_request = true; // every newly opened model is framed
         title_stale = true;
         summary_pending = true;
-        // a .lodseq opens on its first sequence unless a method was named (on the command line,
-        // or by picking one since)
+        // a .lodseq opens on its first sequence, a mesh on lod::default_measure's, unless a method
+        // was named (on the command line, or by picking one since)
         if (!method_named) ui.method = entry_of(scene.shown_method(entries[size_t(ui.method)].method, false));
         std::vector<lod::MethodDescriptor> wanted = {entries[size_t(ui.method)].method};
         if (ui.mode == ViewerMode::Compare)

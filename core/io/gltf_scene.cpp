@@ -226,6 +226,16 @@ size_t GltfScene::instance_count(size_t k) const {
     return n;
 }
 
+bool GltfScene::skinned_or_morphed(size_t k) const {
+    const tinygltf::Model& m = impl_->model;
+    if (k >= m.meshes.size()) return false;
+    for (const tinygltf::Primitive& p : m.meshes[k].primitives)
+        if (!p.targets.empty()) return true;
+    for (const tinygltf::Node& node : m.nodes)
+        if (node.mesh >= 0 && size_t(node.mesh) == k && node.skin >= 0) return true;
+    return false;
+}
+
 bool GltfScene::has_triangles(size_t k) const {
     return k < impl_->triangle_primitives.size() && !impl_->triangle_primitives[k].empty();
 }

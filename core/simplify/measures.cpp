@@ -1,4 +1,5 @@
 #include "lodlab/measures.h"
+#include "lodlab/mesh.h"
 
 #include <cctype>
 #include <cmath>
@@ -112,6 +113,12 @@ bool parse_method(const std::string& method, const std::string& blend, const std
     }
     *out = MethodDescriptor::single(m);
     return true;
+}
+
+Measure default_measure(const Mesh& mesh, bool exact_vertices) {
+    const Wedges& w = mesh.wedges;
+    bool attributes = !w.normal.empty() || !w.uv.empty() || !w.color.empty();
+    return attributes && !exact_vertices ? Measure::QEM : kDefaultMeasure;
 }
 
 size_t collapses_for_percent(double percent, size_t vertex_count) {

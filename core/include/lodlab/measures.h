@@ -8,6 +8,8 @@
 
 namespace lod {
 
+struct Mesh;
+
 /// The eight measures, then the other readings of the paper's ambiguous formulas as measures of
 /// their own (docs/measures.md, "Readings as named variants"). The first four are the paper's own;
 /// FMLOD, MELOD and FMSLOD are our reconstructions of Hussain et al.'s measures from the paper's
@@ -81,13 +83,20 @@ double initial_ratio(const MethodDescriptor& method, Measure m);
 /// cost, and .lodseq stores only the ratios of the measures used.
 double unused_measure_ratio(const MethodDescriptor& method, Measure m);
 
-/// The measure lodlab's commands and viewer use when none is named (`--method`): VolLOD (Ng &
-/// Wong, Eq. 5), chosen by measurement (docs/measures.md, the default measure): in the bench's
-/// sweep its Metro mean is below DCLOD's, TCLOD's and PVLOD's on the cow and both bunnies at
-/// 90 % and 95 %, and on the textured table it is at or below the current gltfpack on Metro and
-/// on the render error in every case. SimplifyOptions itself keeps DCLOD, which the
-/// bench's reproduction names anyway.
+/// The measure for bare geometry when none is named (`--method`): VolLOD (Ng & Wong, Eq. 5),
+/// chosen by measurement (docs/measures.md, the default measure): in the bench's sweep its Metro
+/// mean is below DCLOD's, TCLOD's and PVLOD's on the cow and both bunnies at 90 % and 95 %.
+/// SimplifyOptions itself keeps DCLOD, which the bench's reproduction names anyway.
 constexpr Measure kDefaultMeasure = Measure::VolLOD;
+
+/// The measure lodlab's commands and viewer use for `mesh` when none is named (docs/measures.md,
+/// the default measure): QEM with the attribute quadric (Hoppe 1999) for a mesh with normals,
+/// texture coordinates or colours, where the bench's textured table finds it at or below the
+/// current gltfpack on both errors in 13 of 15 cases (VolLOD: 10); kDefaultMeasure for bare
+/// geometry, and where `exact_vertices` asks that every level keep the file's own vertices (a
+/// skinned or morphed glTF mesh: a moved vertex would keep its source's skin weights and morph
+/// deltas, which no longer fit it).
+Measure default_measure(const Mesh& mesh, bool exact_vertices = false);
 
 /// Parses what a user names as a method, for every front end (lodlab, lodview): `blend` (a
 /// "name=weight,..." list) when given, else `method` ("fastest", or a measure name; empty:

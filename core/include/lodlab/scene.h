@@ -61,6 +61,9 @@ public:
     size_t mesh_count() const;
     /// The nodes that draw mesh k (its instances); 0 for a mesh no node uses.
     size_t instance_count(size_t k) const;
+    /// True when a node draws mesh k with a skin or a primitive of it has morph targets: its
+    /// levels should keep the file's own vertices (lod::default_measure).
+    bool skinned_or_morphed(size_t k) const;
     /// True when mesh k has a TRIANGLES, TRIANGLE_STRIP or TRIANGLE_FAN primitive (points and
     /// lines pass through untouched).
     bool has_triangles(size_t k) const;
