@@ -30,10 +30,10 @@ engine=$tmp/x/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2Cylinde
 # docs/formats.md: a textured glTF with UV seams and 27 meshes (ClearCoatTest) through lodlab
 # build and extract, the scene kept (lodlab's default: QEM with the attribute quadric).
 coat=$tmp/x/usr/share/assimp/models/glTF2/ClearCoat-glTF/ClearCoatTest.gltf
-"$build/lodview" --headless --mesh "$coat" --percent 0 --view front --size 400x300 --out "$img/clearcoat_full.png"
+"$build/lodview" --headless --mesh "$coat" --percent 0 --view angled-right --size 400x300 --out "$img/clearcoat_full.png"
 "$build/lodlab" build "$coat" -o "$tmp/coat.lodseq" --methods qem --measure-samples 0 >/dev/null 2>&1
 "$build/lodlab" extract "$tmp/coat.lodseq" --percent 75 -o "$tmp/coat_75.glb" >/dev/null
-"$build/lodview" --headless --mesh "$tmp/coat_75.glb" --percent 0 --view front --size 400x300 \
+"$build/lodview" --headless --mesh "$tmp/coat_75.glb" --percent 0 --view angled-right --size 400x300 \
   --out "$img/clearcoat_extract_75.png"
 # docs/formats.md: the spider's LOD chain as lodlab export writes it (--split: one file a level).
 "$build/lodlab" export "$here/assets/spider.obj" --levels 100,50,25 --split -o "$tmp/spider_chain.glb" >/dev/null

@@ -31,6 +31,11 @@ TEST(Viewer, DefaultMethodAndALodseqOpensOnWhatItHolds) {
     // a mesh, no method named: the default measure
     ASSERT_EQ(capture(dir, "default", "--percent 50").exit_code, 0);
     EXPECT_EQ(read_json(dir + "/default.json")["method"], "vollod");
+    // a mesh with normals and texture coordinates: QEM with the attribute quadric
+    auto t = lodtest::run(lodview() + " --headless " + lodtest::asset("spider.obj") + " --size 64x48 --percent 50 --out " +
+                          dir + "/spider.png");
+    ASSERT_EQ(t.exit_code, 0) << t.err;
+    EXPECT_EQ(read_json(dir + "/spider.json")["method"], "qem");
     // a .lodseq holding PVLOD alone opens on it, and on what is named when something is
     auto b = lodtest::run(lodtest::lodlab() + " build " + lodtest::asset("cow.off") + " --methods pvlod -o " + dir +
                           "/cow.lodseq --measure-samples 0");
