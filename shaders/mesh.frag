@@ -5,7 +5,8 @@
 // map: the deviation from the original through a blue-green-yellow-red ramp, red at
 // u_error_scale and beyond; over the wedges (docs/attributes.md): 4 the file's appearance
 // (base-colour texture times vertex and material colour), 5 its normals as colours, 6 a checker
-// over its texture coordinates. Textures are sRGB; the output is gamma-encoded by hand.
+// over its texture coordinates; a MASK material's fragments under its alpha cutoff are not drawn
+// in 4. Textures are sRGB; the output is gamma-encoded by hand.
 in vec3 v_world;
 in vec3 v_normal;
 in float v_class;
@@ -13,6 +14,7 @@ in float v_deviation;
 in vec2 v_uv;
 in vec4 v_colour;
 flat in float v_layer;
+flat in float v_cutoff;
 
 uniform int u_smooth;
 uniform int u_colour_mode;
@@ -42,6 +44,7 @@ void main() {
     if (u_colour_mode == 4) {
         vec4 c = v_colour;
         if (v_layer >= 0.0) c *= texture(u_textures, vec3(v_uv, v_layer));
+        if (v_cutoff >= 0.0 && c.a < v_cutoff) discard; // glTF alphaMode MASK
         base = c.rgb;
     }
     if (u_colour_mode == 6) {

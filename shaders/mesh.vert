@@ -8,6 +8,7 @@ layout(location = 3) in float a_deviation; // distance to the original / boundin
 layout(location = 4) in vec2 a_uv;         // the appearance (wedges): texture coordinates,
 layout(location = 5) in vec4 a_colour;     // vertex colour times the material's,
 layout(location = 6) in float a_layer;     // the material's texture layer (-1: none)
+layout(location = 7) in float a_cutoff;    // its alpha cutoff (glTF alphaMode MASK; -1: none)
 
 uniform mat4 u_model;
 uniform mat4 u_view_projection;
@@ -20,6 +21,7 @@ out float v_deviation;
 out vec2 v_uv;
 out vec4 v_colour;
 flat out float v_layer;
+flat out float v_cutoff;
 
 void main() {
     vec4 world = u_model * vec4(a_position, 1.0) + vec4(u_offset, 0.0);
@@ -30,5 +32,6 @@ void main() {
     v_uv = a_uv;
     v_colour = a_colour;
     v_layer = a_layer;
+    v_cutoff = a_cutoff;
     gl_Position = u_view_projection * world;
 }

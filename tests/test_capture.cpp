@@ -32,8 +32,8 @@ TEST(Viewer, DefaultMethodAndALodseqOpensOnWhatItHolds) {
     ASSERT_EQ(capture(dir, "default", "--percent 50").exit_code, 0);
     EXPECT_EQ(read_json(dir + "/default.json")["method"], "vollod");
     // a mesh with normals and texture coordinates: QEM with the attribute quadric
-    auto t = lodtest::run(lodview() + " --headless " + lodtest::asset("spider.obj") + " --size 64x48 --percent 50 --out " +
-                          dir + "/spider.png");
+    auto t = lodtest::run(lodview() + " --headless " + lodtest::asset("spider.obj") +
+                          " --size 64x48 --percent 50 --out " + dir + "/spider.png");
     ASSERT_EQ(t.exit_code, 0) << t.err;
     EXPECT_EQ(read_json(dir + "/spider.json")["method"], "qem");
     // a .lodseq holding PVLOD alone opens on it, and on what is named when something is
@@ -330,4 +330,38 @@ TEST(Viewer, QemLevelsDrawTheAttributeQuadricsValues) {
     double a = file["rmse"].get<double>(), b = replay["rmse"].get<double>();
     EXPECT_GT(a, 0.0);
     EXPECT_NEAR(b, a, 0.03 * a) << "the replay draws other values than the level holds";
+}
+
+// glTF's alphaMode MASK (docs/attributes.md, materials): the fragments whose alpha (base colour
+// factor times texture times vertex colour) is under the cutoff are not drawn; the same asset
+// with its materials opaque covers the picture as before.
+TEST(Viewer, AlphaMaskHidesWhatIsUnderTheCutoff) {
+    std::string dir = lodtest::temp_dir();
+    auto w = lodtest::run(lodtest::lodlab() + " simplify " + lodtest::asset("spider.obj") + " --percent 0 -o " + dir +
+                          "/spider.gltf");
+    ASSERT_EQ(w.exit_code, 0) << w.err;
+    Json doc = Json::parse(lod::read_file(dir + "/spider.gltf"));
+    ASSERT_TRUE(doc.contains("materials"));
+    for (Json& m : doc["materials"])
+        m["pbrMetallicRoughness"]["baseColorFactor"][3] = 0.2;
+    std::ofstream(dir + "/opaque.gltf") << doc.dump(); // alpha ignored
+    for (Json& m : doc["materials"]) {
+        m["alphaMode"] = "MASK";
+        m["alphaCutoff"] = 0.3;
+    }
+    std::ofstream(dir + "/masked.gltf") << doc.dump(); // 0.2 under 0.3 everywhere
+    doc["materials"][0]["alphaCutoff"] = 0.1;
+    std::ofstream(dir + "/one.gltf") << doc.dump(); // one material's 0.2 over its 0.1
+    double covered[3];
+    const char* names[3] = {"opaque", "masked", "one"};
+    for (int k = 0; k < 3; ++k) {
+        auto r = lodtest::run(lodview() + " --headless --mesh " + dir + "/" + names[k] +
+                              ".gltf --size 160x120 --view angled-right --out " + dir + "/" + names[k] + ".png");
+        ASSERT_EQ(r.exit_code, 0) << r.err;
+        covered[k] = coverage(load(dir + "/" + names[k] + ".png"));
+    }
+    EXPECT_GT(covered[0], 0.05);
+    EXPECT_LT(covered[1], 0.001);
+    EXPECT_GT(covered[2], 0.001);
+    EXPECT_LT(covered[2], covered[0]);
 }

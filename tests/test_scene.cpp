@@ -473,6 +473,48 @@ TEST(Scene, BuildAndExtractKeepTheScene) {
     EXPECT_FALSE(file_exists(other + "/z.glb"));
 }
 
+// A material's alpha mode and cutoff go through the flattened path (lod::Material) as through the
+// scene: a flattened .glb, a .lodseq and its extracted level keep MASK with its cutoff and BLEND,
+// an opaque material stays opaque whatever its factor's alpha, and the MTL writes d for BLEND only.
+TEST(Scene, AlphaModesGoThroughTheFlattenedPath) {
+    std::string dir = temp_dir();
+    write_scene(dir + "/plain.glb");
+    Glb g = read_glb(dir + "/plain.glb");
+    ASSERT_GE(g.doc["materials"].size(), 2u);
+    g.doc["materials"][0]["alphaMode"] = "MASK";
+    g.doc["materials"][0]["alphaCutoff"] = 0.25;
+    g.doc["materials"][1]["alphaMode"] = "BLEND";
+    g.doc["materials"][1]["pbrMetallicRoughness"]["baseColorFactor"] = {1, 1, 1, 0.5};
+    write_glb(dir + "/scene.glb", g.doc, g.bin);
+    auto modes = [](const json& doc) {
+        std::multiset<std::string> out;
+        for (const json& m : doc["materials"])
+            out.insert(m.value("alphaMode", std::string("OPAQUE")) + "@" + std::to_string(m.value("alphaCutoff", 0.5)));
+        return out;
+    };
+    std::multiset<std::string> want = modes(g.doc);
+    ASSERT_FALSE(
+        run_json(lodlab() + " simplify " + dir + "/scene.glb --flatten -o " + dir + "/flat.glb --json").is_null());
+    EXPECT_EQ(modes(read_glb(dir + "/flat.glb").doc), want);
+    ASSERT_FALSE(
+        run_json(lodlab() + " build " + dir + "/scene.glb --flatten --methods vollod -o " + dir + "/s.lodseq --json")
+            .is_null());
+    ASSERT_FALSE(
+        run_json(lodlab() + " extract " + dir + "/s.lodseq --percent 50 -o " + dir + "/level.glb --json").is_null());
+    EXPECT_EQ(modes(read_glb(dir + "/level.glb").doc), want);
+    // opaque with a factor's alpha under 1: still opaque
+    g.doc["materials"][1].erase("alphaMode");
+    write_glb(dir + "/opaque.glb", g.doc, g.bin);
+    ASSERT_FALSE(
+        run_json(lodlab() + " simplify " + dir + "/opaque.glb --flatten -o " + dir + "/o.glb --json").is_null());
+    EXPECT_EQ(modes(read_glb(dir + "/o.glb").doc).count("OPAQUE@" + std::to_string(0.5)),
+              g.doc["materials"].size() - 1);
+    ASSERT_FALSE(
+        run_json(lodlab() + " simplify " + dir + "/scene.glb --flatten -o " + dir + "/flat.obj --json").is_null());
+    std::string mtl = slurp(dir + "/flat.mtl");
+    EXPECT_NE(mtl.find("d 0.5"), std::string::npos) << mtl;
+}
+
 // lodlab info names what a scene holds beside its triangles.
 TEST(Scene, InfoSummarizesTheScene) {
     std::string dir = temp_dir();

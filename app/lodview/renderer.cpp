@@ -166,8 +166,9 @@ GpuMesh::~GpuMesh() {
     if (vao_) glDeleteVertexArrays(1, &vao_);
     if (boundary_vao_) glDeleteVertexArrays(1, &boundary_vao_);
     if (appearance_vao_) glDeleteVertexArrays(1, &appearance_vao_);
-    GLuint buffers[12] = {positions_,       normals_,       classes_,  deviation_,    indices_,     boundary_buffer_,
-                          wedge_positions_, wedge_normals_, wedge_uv_, wedge_colour_, wedge_layer_, wedge_indices_};
+    GLuint buffers[13] = {positions_,       normals_,         classes_,       deviation_, indices_,
+                          boundary_buffer_, wedge_positions_, wedge_normals_, wedge_uv_,  wedge_colour_,
+                          wedge_layer_,     wedge_cutoff_,    wedge_indices_};
     for (GLuint b : buffers)
         if (b) glDeleteBuffers(1, &b);
     if (textures_) glDeleteTextures(1, &textures_);
@@ -278,12 +279,16 @@ void GpuMesh::create_appearance() {
         glBindTexture(GL_TEXTURE_2D_ARRAY, 0);
     }
     // per wedge, in the sequence's wedge order
-    std::vector<float> normal, uv, colour, layer(nw, -1.0f);
+    // the material's texture layer, and its alpha cutoff where it has one (glTF alphaMode MASK;
+    // BLEND is drawn opaque)
+    std::vector<float> normal, uv, colour, layer(nw, -1.0f), cutoff(nw, -1.0f);
     wedge_values(0, nw, &normal, &uv, &colour);
     for (size_t i = 0; i < nw; ++i) {
         uint32_t b = seq.wedge_order[i];
         uint32_t m = w.material.empty() ? 0 : w.material[b];
         if (m < layer_of.size()) layer[i] = float(layer_of[m]);
+        if (m < base.materials.size() && base.materials[m].alpha_mode == lod::AlphaMode::Mask)
+            cutoff[i] = base.materials[m].alpha_cutoff;
     }
     // positions per wedge, from the replayer's per-vertex ones (level 0)
     wedge_position_data_.resize(3 * nw);
@@ -305,6 +310,7 @@ void GpuMesh::create_appearance() {
     buffer(&wedge_uv_, uv, 4, 2, values);
     buffer(&wedge_colour_, colour, 5, 4, values);
     buffer(&wedge_layer_, layer, 6, 1, GL_STATIC_DRAW);
+    buffer(&wedge_cutoff_, cutoff, 7, 1, GL_STATIC_DRAW);
     glVertexAttrib1f(2, 0);
     glVertexAttrib1f(3, 0);
     glGenBuffers(1, &wedge_indices_);

@@ -170,7 +170,7 @@ private:
     // material, in one 2D array
     void create_appearance();
     GLuint appearance_vao_ = 0, wedge_positions_ = 0, wedge_normals_ = 0, wedge_uv_ = 0, wedge_colour_ = 0,
-           wedge_layer_ = 0, wedge_indices_ = 0, textures_ = 0;
+           wedge_layer_ = 0, wedge_cutoff_ = 0, wedge_indices_ = 0, textures_ = 0;
     bool has_file_normals_ = false, has_uv_ = false;
     /// The GPU's per-wedge normals, texture coordinates and colours (times the material's
     /// factor) of wedges [begin, end) in the sequence's wedge order, at the replayer's level.

@@ -234,6 +234,10 @@ RawMesh parse_gltf(const std::string& bytes, const std::string& name, const Read
         for (size_t k = 0; k < 4 && k < f.size(); ++k)
             m.base_color[k] = std::isfinite(f[k]) ? float(std::max(0.0, std::min(1.0, f[k]))) : 1.0f;
         m.double_sided = gm.doubleSided;
+        m.alpha_mode = gm.alphaMode == "MASK"    ? AlphaMode::Mask
+                       : gm.alphaMode == "BLEND" ? AlphaMode::Blend
+                                                 : AlphaMode::Opaque;
+        if (std::isfinite(gm.alphaCutoff)) m.alpha_cutoff = float(std::max(0.0, std::min(1.0, gm.alphaCutoff)));
         image_of(gm.pbrMetallicRoughness.baseColorTexture.index, &m);
         raw.materials.push_back(m);
     }
@@ -684,7 +688,12 @@ std::vector<OutputFile> encode_gltf_lods(const std::vector<const Mesh*>& levels,
         if (index >= 0) pbr["baseColorTexture"] = {{"index", index}};
         nlohmann::json jm = {{"name", mat.name}, {"pbrMetallicRoughness", pbr}};
         if (mat.double_sided) jm["doubleSided"] = true;
-        if (mat.base_color[3] < 1) jm["alphaMode"] = "BLEND";
+        if (mat.alpha_mode == AlphaMode::Mask) {
+            jm["alphaMode"] = "MASK";
+            if (mat.alpha_cutoff != 0.5f) jm["alphaCutoff"] = mat.alpha_cutoff;
+        } else if (mat.alpha_mode == AlphaMode::Blend) {
+            jm["alphaMode"] = "BLEND";
+        }
         materials.push_back(jm);
     }
 

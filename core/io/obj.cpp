@@ -200,6 +200,7 @@ RawMesh parse_obj(const std::string& bytes, const std::string& name, const ReadC
                 out.base_color[k] =
                     std::isfinite(m.diffuse[k]) ? std::max(0.0f, std::min(1.0f, float(m.diffuse[k]))) : 1.0f;
             out.base_color[3] = std::isfinite(m.dissolve) ? std::max(0.0f, std::min(1.0f, float(m.dissolve))) : 1.0f;
+            if (out.base_color[3] < 1) out.alpha_mode = AlphaMode::Blend;
             if (!m.diffuse_texname.empty()) out.base_color_texture = resolve_path(m.diffuse_texname, mtl_directory);
             raw.materials.push_back(out);
         }
@@ -326,7 +327,9 @@ std::vector<OutputFile> encode_obj(const Mesh& mesh, const std::string& path) {
         for (const Material& m : mesh.materials) {
             mtl += "\nnewmtl " + m.name + "\n";
             append_format(mtl, "Kd %.6g %.6g %.6g\n", m.base_color[0], m.base_color[1], m.base_color[2]);
-            if (m.base_color[3] < 1) append_format(mtl, "d %.6g\n", m.base_color[3]);
+            // MTL's d is a blended opacity; an opaque material's alpha is ignored (glTF) and not written
+            if (m.base_color[3] < 1 && m.alpha_mode != AlphaMode::Opaque)
+                append_format(mtl, "d %.6g\n", m.base_color[3]);
             bool fresh = false;
             if (!m.base_color_texture.empty()) {
                 std::string image = names.for_file(m.base_color_texture, &fresh);

@@ -41,6 +41,9 @@ constexpr char kTagDoubleSided[4] = {'d', 'b', 'l', 's'};
 // a glTF scene kept whole: the source file's size and checksum and the part count (optional: a
 // reader without it still has the flattened asset), then one section per part, each a whole
 // .lodseq of its own for one mesh of the scene (optional likewise; never inside a part)
+// the materials' alpha modes and cutoffs (optional; after ATTR, written only when a material is
+// not opaque or has another cutoff: a reader without it draws them opaque)
+constexpr char kTagMaterialAlpha[4] = {'m', 'a', 'l', 'p'};
 constexpr char kTagScene[4] = {'s', 'c', 'n', 'e'};
 constexpr char kTagScenePart[4] = {'p', 'a', 'r', 't'};
 constexpr uint32_t kMaxParts = 1u << 20;
@@ -594,6 +597,17 @@ LodFile decode_v6(Reader& rd, bool with_attributes, uint32_t version, bool neste
                 file.sequences[which].sets_values() || !file.sequences[which].moves_vertices())
                 rd.fail("wedge values for no sequence");
             read_sequence_values(rd, file.base, &file.sequences[which]);
+        } else if (std::memcmp(tag, kTagMaterialAlpha, 4) == 0) {
+            uint32_t count = rd.pod<uint32_t>("material alpha");
+            if (!file.base.has_attributes() || count != file.base.materials.size() || !file.sequences.empty())
+                rd.fail("alpha modes for no material");
+            for (Material& m : file.base.materials) {
+                uint8_t mode = rd.pod<uint8_t>("material alpha");
+                float cutoff = rd.pod<float>("material alpha");
+                if (mode > uint8_t(AlphaMode::Blend) || !(cutoff >= 0 && cutoff <= 1)) rd.fail("bad alpha mode");
+                m.alpha_mode = AlphaMode(mode);
+                m.alpha_cutoff = cutoff;
+            }
         } else if (std::memcmp(tag, kTagDoubleSided, 4) == 0) {
             file.filter.double_sided_count = size_t(rd.pod<uint64_t>("double-sided count"));
         } else if (std::memcmp(tag, kTagMeasured, 4) == 0) {
@@ -672,6 +686,18 @@ std::string encode_lodseq(const LodFile& file) {
     if (file.base.has_attributes()) {
         begin_section(w, kTagAttributes, &length_at);
         write_attributes(w, file.base);
+        end_section(w, length_at);
+    }
+    bool alpha = false;
+    for (const Material& m : file.base.materials)
+        alpha |= m.alpha_mode != AlphaMode::Opaque || m.alpha_cutoff != 0.5f;
+    if (alpha) {
+        begin_section(w, kTagMaterialAlpha, &length_at);
+        w.pod(uint32_t(file.base.materials.size()));
+        for (const Material& m : file.base.materials) {
+            w.pod(uint8_t(m.alpha_mode));
+            w.pod(m.alpha_cutoff);
+        }
         end_section(w, length_at);
     }
     if (file.filter.double_sided_count > 0) {

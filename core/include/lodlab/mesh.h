@@ -17,6 +17,10 @@ namespace lod {
 /// A material as OBJ's MTL and glTF's metallic-roughness model share it: what lodlab needs to
 /// keep a primitive's look and to write it back. Texture paths are as the reader resolved them
 /// (relative to the current directory, or absolute); writers copy the files beside their output.
+/// How a material's alpha (base colour factor times texture times vertex colour) is read, as
+/// glTF 2.0's alphaMode: ignored, a cutoff below which nothing is drawn, or blended.
+enum class AlphaMode : uint8_t { Opaque, Mask, Blend };
+
 struct Material {
     std::string name;
     float base_color[4] = {1, 1, 1, 1}; ///< linear RGBA (MTL: Kd and d)
@@ -27,6 +31,8 @@ struct Material {
     std::string base_color_image;
     std::string base_color_image_mime;
     bool double_sided = false;
+    AlphaMode alpha_mode = AlphaMode::Opaque; ///< glTF alphaMode; an MTL's d below 1 reads as Blend
+    float alpha_cutoff = 0.5f;                ///< glTF alphaCutoff (Mask): below it nothing is drawn
 };
 
 /// Per-corner attributes (Hoppe 1998, "Efficient implementation of progressive meshes": wedges).
