@@ -45,11 +45,7 @@ struct BuildArgs {
 
 // A glTF input keeps its scene (docs/lodseq.md, "Scenes") unless asked to flatten it, as in
 // lodlab simplify.
-bool keeps_scene(const BuildArgs& a) {
-    std::string ext = file_extension(a.input);
-    return (ext == "gltf" || ext == "glb") && !a.flatten && !a.input_args.geometry_only &&
-           a.input_args.double_sided == "keep";
-}
+bool keeps_scene(const BuildArgs& a) { return is_gltf_path(a.input) && !a.flatten && a.input_args.keeps_scene(); }
 
 // Every mesh some node draws, on its own and in its own space, with every method: what lodlab
 // extract writes back into the scene. Unmeasured: a part's levels are picked by count.

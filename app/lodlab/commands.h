@@ -11,8 +11,25 @@
 #include <functional>
 #include <iosfwd>
 #include <string>
+#include <vector>
 
 namespace lodcli {
+
+/// True for a .gltf or .glb path.
+bool is_gltf_path(const std::string& path);
+
+/// The methods a scene's meshes were simplified with (named, or each mesh's default), each once,
+/// in the order first used.
+struct MethodsUsed {
+    std::vector<lod::MethodDescriptor> methods;
+    void add(const lod::MethodDescriptor& m);
+    std::string names() const;  ///< "qem,vollod"
+    std::string labels() const; ///< "QEM (QSlim), VolLOD"
+};
+
+/// Mesh k's share of a scene's --faces target, by its triangles among the scene's (as lodlab
+/// simplify and extract divide it).
+size_t faces_for_mesh(long long faces, size_t mesh_triangles, size_t scene_triangles);
 
 /// The body of the subcommand the command line chose; its exit code.
 using Command = std::function<int()>;
@@ -98,6 +115,9 @@ struct InputArgs {
         o.keep_attributes = !geometry_only;
         return o;
     }
+    /// Whether a glTF read so can be kept whole (lodlab/scene.h): every attribute and both sides
+    /// kept; --geometry-only and --double-sided drop read it flattened.
+    bool keeps_scene() const { return !geometry_only && double_sided == "keep"; }
 };
 void add_input_options(CLI::App* cmd, InputArgs& a);
 /// lod::read_mesh with the filter's options; each warning of the reader and the filter goes to

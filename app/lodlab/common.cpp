@@ -3,6 +3,8 @@
 #include "commands.h"
 #include "lodlab/io.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 using namespace lod;
@@ -31,6 +33,36 @@ lod::MethodDescriptor parse_method(const std::string& method, const std::string&
 lod::MethodDescriptor MethodArgs::for_mesh(const lod::Mesh& mesh, bool exact_vertices) const {
     if (!named()) return MethodDescriptor::single(lod::default_measure(mesh, exact_vertices));
     return parse_method(method, blend, ratios);
+}
+
+bool is_gltf_path(const std::string& path) {
+    std::string ext = file_extension(path);
+    return ext == "gltf" || ext == "glb";
+}
+
+void MethodsUsed::add(const lod::MethodDescriptor& m) {
+    for (const lod::MethodDescriptor& x : methods)
+        if (x.name() == m.name()) return;
+    methods.push_back(m);
+}
+
+std::string MethodsUsed::names() const {
+    std::string out;
+    for (const lod::MethodDescriptor& m : methods)
+        out += (out.empty() ? "" : ",") + m.name();
+    return out;
+}
+
+std::string MethodsUsed::labels() const {
+    std::string out;
+    for (const lod::MethodDescriptor& m : methods)
+        out += (out.empty() ? "" : ", ") + method_label(m);
+    return out;
+}
+
+size_t faces_for_mesh(long long faces, size_t mesh_triangles, size_t scene_triangles) {
+    double share = double(mesh_triangles) / double(std::max<size_t>(1, scene_triangles));
+    return size_t(std::llround(double(faces) * share));
 }
 
 std::string method_label(const lod::MethodDescriptor& d) {

@@ -206,7 +206,7 @@ int run_export_scene(const ExportArgs& a, const MethodDescriptor& method, const 
     a.legality.apply(options);
     a.attributes.apply(options);
     JsonValue meshes = JsonValue::array();
-    std::vector<std::string> used; // the methods, named or each mesh's default
+    MethodsUsed used;
     size_t done = 0;
     for (size_t k = 0; k < scene.mesh_count(); ++k) {
         if (!scene.has_triangles(k) || scene.instance_count(k) == 0) continue;
@@ -221,7 +221,7 @@ int run_export_scene(const ExportArgs& a, const MethodDescriptor& method, const 
             std::fprintf(stderr, "%s: warning: %s\n", label.c_str(), w.c_str());
         SimplifyOptions o = options;
         o.method = a.method.for_mesh(base, scene.skinned_or_morphed(k));
-        if (std::find(used.begin(), used.end(), o.method.name()) == used.end()) used.push_back(o.method.name());
+        used.add(o.method);
         ChainResult r = make_chain(base, o, percents, label, false, a.pixel_error, screen_area);
         if (a.json) {
             Json j;
@@ -245,9 +245,7 @@ int run_export_scene(const ExportArgs& a, const MethodDescriptor& method, const 
     if (done == 0) throw InputError(a.input, "the scene draws no mesh with triangles");
     for (const std::string& w : scene.write(a.output))
         std::fprintf(stderr, "%s: warning: %s\n", a.output.c_str(), w.c_str());
-    std::string names;
-    for (const std::string& n : used)
-        names += (names.empty() ? "" : ",") + n;
+    const std::string names = used.names();
     if (a.json) {
         Json j;
         j.str("method", names).str("input", a.input).str("scene", "kept").value("meshes", meshes);
@@ -275,8 +273,7 @@ int run_export(const ExportArgs& a) {
     if (!(a.pixel_error > 0)) throw UsageError("--pixel-error must be positive");
 
     const double screen_area = screen_w * screen_h;
-    if ((ext == "gltf" || ext == "glb") && !a.split && !a.flatten && !a.input_args.geometry_only &&
-        a.input_args.double_sided == "keep" && (file_extension(a.input) == "gltf" || file_extension(a.input) == "glb"))
+    if (is_gltf_path(a.output) && !a.split && !a.flatten && a.input_args.keeps_scene() && is_gltf_path(a.input))
         return run_export_scene(a, method, percents, screen_area);
 
     Mesh base = read_input(a.input, a.input_args);

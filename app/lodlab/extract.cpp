@@ -6,7 +6,7 @@
 #include "lodlab/scene.h"
 #include "lodlab/sequence.h"
 
-#include <cmath>
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -95,8 +95,7 @@ int run_extract_scene(const ExtractArgs& a, const LodFile& file, size_t method) 
         const ProgressiveSequence& seq = part.sequences[method];
         size_t level;
         if (a.faces >= 0) {
-            double share = double(scene.triangle_count(part.mesh)) / double(std::max<size_t>(1, total_faces));
-            level = seq.level_for_faces(size_t(std::llround(double(a.faces) * share)));
+            level = seq.level_for_faces(faces_for_mesh(a.faces, scene.triangle_count(part.mesh), total_faces));
         } else {
             level = seq.level_for_percent(a.percent);
         }
@@ -137,8 +136,7 @@ int run_extract(const ExtractArgs& a) {
     if (a.percent < 0 && a.faces < 0) throw UsageError("give --percent or --faces");
     LodFile file = read_lodseq(a.input);
     const ProgressiveSequence& seq = find_sequence(file, a.input, a.method);
-    std::string ext = file_extension(a.output);
-    if ((ext == "gltf" || ext == "glb") && !file.parts.empty() && !a.flatten)
+    if (is_gltf_path(a.output) && !file.parts.empty() && !a.flatten)
         return run_extract_scene(a, file, size_t(&seq - file.sequences.data()));
     size_t level = lodapp::level_for(seq, a.percent, a.faces);
     Mesh out = extract_level(file.base, seq, level);

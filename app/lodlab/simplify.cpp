@@ -35,12 +35,7 @@ struct SimplifyArgs {
 
 // A glTF written from a glTF keeps its scene (lodlab/scene.h) unless asked to flatten it.
 bool keeps_scene(const SimplifyArgs& a) {
-    auto gltf = [](const std::string& path) {
-        std::string ext = file_extension(path);
-        return ext == "gltf" || ext == "glb";
-    };
-    return gltf(a.input) && gltf(a.output) && !a.flatten && !a.input_args.geometry_only &&
-           a.input_args.double_sided == "keep";
+    return is_gltf_path(a.input) && is_gltf_path(a.output) && !a.flatten && a.input_args.keeps_scene();
 }
 
 // Each mesh of the scene simplified alike, to the same share of its own vertices (or of the
@@ -55,7 +50,7 @@ int run_simplify_scene(const SimplifyArgs& a, const MethodDescriptor& method, do
         total_faces += scene.triangle_count(k);
     size_t in_vertices = 0, in_faces = 0, removed = 0, out_vertices = 0, out_faces = 0, asked = 0, meshes = 0;
     double seconds = 0, error = 0;
-    std::vector<std::string> used, labels; // the methods, named or each mesh's default
+    MethodsUsed used;
     SimplifyOptions options;
     options.method = method;
     a.legality.apply(options);
@@ -74,14 +69,10 @@ int run_simplify_scene(const SimplifyArgs& a, const MethodDescriptor& method, do
             std::fprintf(stderr, "%s: warning: %s: %s\n", a.input.c_str(), scene.mesh_name(k).c_str(), w.c_str());
         SimplifyOptions o = options;
         o.method = a.method.for_mesh(mesh, scene.skinned_or_morphed(k));
-        if (std::find(used.begin(), used.end(), o.method.name()) == used.end()) {
-            used.push_back(o.method.name());
-            labels.push_back(method_label(o.method));
-        }
+        used.add(o.method);
         size_t n = mesh.vertex_count();
         if (a.faces >= 0) {
-            double share = double(scene.triangle_count(k)) / double(std::max<size_t>(1, total_faces));
-            o.min_triangles = size_t(std::llround(double(a.faces) * share));
+            o.min_triangles = faces_for_mesh(a.faces, scene.triangle_count(k), total_faces);
         } else {
             o.max_collapses = collapses_for_percent(percent, n);
             asked += o.max_collapses;
@@ -115,10 +106,7 @@ int run_simplify_scene(const SimplifyArgs& a, const MethodDescriptor& method, do
                      a.faces);
     if (a.json) {
         Json j;
-        std::string names;
-        for (const std::string& n : used)
-            names += (names.empty() ? "" : ",") + n;
-        j.str("method", names)
+        j.str("method", used.names())
             .str("ratio_mode", method.ratio_mode == RatioMode::Paper ? "paper" : "auto")
             .str("input", a.input)
             .str("output", a.output)
@@ -135,10 +123,8 @@ int run_simplify_scene(const SimplifyArgs& a, const MethodDescriptor& method, do
             .num("fold_budget_percent", options.fold_budget_percent);
         std::cout << j.dump() << "\n";
     } else {
-        std::cout << "Method : ";
-        for (size_t i = 0; i < labels.size(); ++i)
-            std::cout << (i ? ", " : "") << labels[i];
-        std::cout << (a.method.named() || labels.size() < 2 ? "" : " (each mesh's default)") << "\n";
+        std::cout << "Method : " << used.labels()
+                  << (a.method.named() || used.methods.size() < 2 ? "" : " (each mesh's default)") << "\n";
         std::cout << "Scene  : kept, " << meshes << " mesh" << (meshes == 1 ? "" : "es")
                   << " simplified alike, each in its own space (--flatten: one mesh, one budget)\n";
         if (options.fold_budget_percent > 0)
