@@ -4,6 +4,7 @@
 #include "lodlab/io.h"
 #include "lodlab/sequence.h"
 #include "lodlab/simplify.h"
+#include "simplify/adjacency.h"
 #include "simplify/attribute_quadric.h"
 #include "simplify/checker.h"
 #include "simplify/legality.h"
@@ -17,6 +18,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <random>
@@ -279,6 +281,86 @@ TEST(AttributeQuadric, FitsTheFieldTheFacesInterpolate) {
         EXPECT_NEAR(at_apex[j], apex_value[j], 1e-5);
     // away from the apex the faces disagree: the reduced quadric charges for it
     EXPECT_GT(fan.reduced(3).error(apex + Vec3{0.3, 0.2, 0}), 1e-4);
+}
+
+TEST(AttributeQuadric, StoredInFloatsItFitsAsInDoubles) {
+    // the engine keeps the quadrics as floats (WedgeAttributes): stored and added back, a
+    // quadric gives the same values and the same near-zero error on the field it fits
+    auto field = [](Vec3 p) { return std::array<float, 3>{float(0.3 * p.x + 0.2), float(-p.y), 0.5f}; };
+    Vec3 q[4] = {{-0.4, -0.3, 0.1}, {0.4, -0.3, 0.1}, {0.4, 0.3, 0.1}, {-0.4, 0.3, 0.1}};
+    AttributeQuadric exact;
+    const int faces[2][3] = {{0, 1, 2}, {0, 2, 3}};
+    for (const auto& f : faces) {
+        Vec3 p[3] = {q[f[0]], q[f[1]], q[f[2]]};
+        std::array<float, 3> v[3] = {field(p[0]), field(p[1]), field(p[2])};
+        const float* s[3] = {v[0].data(), v[1].data(), v[2].data()};
+        ASSERT_TRUE(exact.add_face(p, s, 3, 0.24));
+    }
+    std::vector<float> stored(size_t(AttributeQuadric::stored_size(3)));
+    EXPECT_EQ(stored.size(), 23u);
+    exact.store(3, stored.data());
+    AttributeQuadric back;
+    back.add_stored(3, stored.data());
+    back.add_stored(3, stored.data()); // twice the faces: the same field, the same values
+    for (Vec3 p : {Vec3{0.1, 0.2, 0.1}, Vec3{-0.3, 0.25, 0.1}}) {
+        double a[3], b[3];
+        ASSERT_TRUE(exact.values_at(p, 3, a));
+        ASSERT_TRUE(back.values_at(p, 3, b));
+        for (int j = 0; j < 3; ++j) {
+            EXPECT_NEAR(a[j], field(p)[size_t(j)], 1e-6);
+            EXPECT_NEAR(b[j], a[j], 1e-6);
+        }
+        // the reduction cancels: what is left is rounding, far below a real attribute error
+        EXPECT_LT(back.reduced(3).error(p), 1e-6 * back.alpha);
+    }
+}
+
+TEST(Adjacency, ListsThatGrowKeepTheirOrderAndTheArenaStaysBounded) {
+    // a fan of n triangles around vertex 0 with rim vertices 1..n; then, over and over, a rim
+    // vertex takes over its neighbour's triangles (as a collapse moves a fan), so lists grow,
+    // move to the arena's end and leave holes, and the arena has to be compacted
+    const uint32_t n = 64;
+    std::vector<uint32_t> tri;
+    for (uint32_t k = 0; k < n; ++k)
+        tri.insert(tri.end(), {0, 1 + k, 1 + (k + 1) % n});
+    Adjacency adj;
+    adj.build(tri, n + 1);
+    const size_t initial = adj.arena_size();
+    // reference lists, in the order the adjacency must keep
+    std::vector<std::vector<uint32_t>> ref(n + 1);
+    for (uint32_t t = 0; t < n; ++t)
+        for (int c = 0; c < 3; ++c)
+            ref[tri[3 * t + c]].push_back(t);
+    std::mt19937 rng(3);
+    for (int round = 0; round < 4000; ++round) {
+        uint32_t from = 1 + uint32_t(rng() % n), to = 1 + uint32_t(rng() % n);
+        if (from == to || ref[from].empty()) continue;
+        // move every triangle of `from` that does not hold `to` over to `to`
+        std::vector<uint32_t> moving = ref[from];
+        for (uint32_t t : moving) {
+            uint32_t* c = &tri[3 * t];
+            if (c[0] == to || c[1] == to || c[2] == to) continue;
+            adj.remove(from, t);
+            auto& r = ref[from];
+            size_t i = size_t(std::find(r.begin(), r.end(), t) - r.begin());
+            r[i] = r.back(); // the adjacency fills the hole with its last entry
+            r.pop_back();
+            for (int k = 0; k < 3; ++k)
+                if (c[k] == from) c[k] = to;
+            adj.append(to, t);
+            ref[to].push_back(t);
+        }
+    }
+    size_t held = 0;
+    for (uint32_t v = 0; v <= n; ++v) {
+        ASSERT_EQ(adj.count(v), ref[v].size()) << "vertex " << v;
+        for (size_t i = 0; i < ref[v].size(); ++i)
+            EXPECT_EQ(adj.begin(v)[i], ref[v][i]) << "vertex " << v << " entry " << i;
+        held += ref[v].size();
+    }
+    // without reclaiming the holes the arena grows with every move; with it, it stays within a
+    // small multiple of what the lists hold
+    EXPECT_LT(adj.arena_size(), 8 * (held + initial));
 }
 
 TEST(Checker, SummariesOfKnownShapes) {

@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 using namespace lod;
 
 namespace {
@@ -194,4 +196,33 @@ TEST(LevelError, CancelLeavesTheSequenceUnmeasured) {
     EXPECT_EQ(calls, 3);
     EXPECT_FALSE(s.measured());
     EXPECT_TRUE(s.lod_max.empty());
+}
+
+TEST(LevelError, ThreadsMeasureTheSameReadings) {
+    // levels measured several at once, each thread replaying its own copy: the same readings,
+    // and the same derived per-level errors, as one thread
+    Mesh cow = read_mesh(lodtest::asset("cow.off"));
+    for (Measure m : {Measure::VolLOD, Measure::QEM}) {
+        ProgressiveSequence one = cow_sequence(cow, m), three = one;
+        LevelErrorMeter meter(cow);
+        ASSERT_TRUE(measure_levels(meter, cow, &one, {}, 1));
+        std::vector<double> fractions;
+        ASSERT_TRUE(measure_levels(
+            meter, cow, &three, [&](double f) { return fractions.push_back(f), true; }, 3));
+        ASSERT_GT(one.measured_levels.size(), 3u);
+        EXPECT_EQ(three.measured_levels, one.measured_levels);
+        EXPECT_EQ(three.measured_max, one.measured_max);
+        EXPECT_EQ(three.measured_mean, one.measured_mean);
+        EXPECT_EQ(three.lod_max, one.lod_max);
+        // progress counts the levels done, whichever thread finished one
+        ASSERT_EQ(fractions.size(), one.measured_levels.size());
+        EXPECT_DOUBLE_EQ(fractions.back(), 1.0);
+        EXPECT_TRUE(std::is_sorted(fractions.begin(), fractions.end()));
+        // a cancel from any thread leaves the sequence unmeasured
+        ProgressiveSequence cancelled = cow_sequence(cow, m);
+        int calls = 0;
+        EXPECT_FALSE(measure_levels(
+            meter, cow, &cancelled, [&](double) { return ++calls < 2; }, 3));
+        EXPECT_FALSE(cancelled.measured());
+    }
 }

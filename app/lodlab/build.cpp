@@ -165,10 +165,15 @@ int run_build(const BuildArgs& a) {
         LevelErrorOptions lo;
         lo.samples = a.measure_samples;
         LevelErrorMeter meter(file.base, lo);
+        // fewer methods than threads: the threads left over measure a method's levels at once
+        unsigned threads = a.threads > 0 ? a.threads : default_thread_count();
+        unsigned per_method =
+            std::max(1u, threads / unsigned(std::max<size_t>(1, std::min<size_t>(threads, order.size()))));
         parallel_for(order.size(), a.threads, [&](size_t k) {
             size_t i = order[k];
             auto start = std::chrono::steady_clock::now();
-            if (!measure_levels(meter, file.base, &file.sequences[i], [](double) { return !Progress::interrupted(); }))
+            if (!measure_levels(
+                    meter, file.base, &file.sequences[i], [](double) { return !Progress::interrupted(); }, per_method))
                 cancelled[i] = 1;
             measure_seconds[i] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         });
@@ -232,7 +237,9 @@ void add_build_command(CLI::App& app, Command* run) {
     add_legality_options(cmd, a->legality);
     add_attribute_options(cmd, a->attributes);
     add_input_options(cmd, a->input_args);
-    cmd->add_option("--threads", a->threads, "Methods built at once (default: the hardware's threads)")
+    cmd->add_option("--threads", a->threads,
+                    "Threads: methods built at once, and the levels of one measured at once where threads are left "
+                    "over (default: the hardware's threads)")
         ->check(CLI::Range(1, 1024));
     cmd->add_option("--measure-samples", a->measure_samples,
                     "Face samples per level of the measured error that automatic LOD uses (default " +

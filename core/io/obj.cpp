@@ -143,6 +143,15 @@ std::string load_mtl(const ObjPrescan& pre, const std::string& name, const ReadC
     return text;
 }
 
+// A read-only stream buffer over bytes that outlive it (no copy).
+class ViewBuffer : public std::streambuf {
+public:
+    explicit ViewBuffer(const std::string& bytes) {
+        char* p = const_cast<char*>(bytes.data()); // never written: a get area only
+        setg(p, p, p + bytes.size());
+    }
+};
+
 } // namespace
 
 RawMesh parse_obj(const std::string& bytes, const std::string& name, const ReadContext& context) {
@@ -152,15 +161,23 @@ RawMesh parse_obj(const std::string& bytes, const std::string& name, const ReadC
     RawMesh raw;
     std::string mtl_directory;
     std::string mtl = load_mtl(pre, name, context, &raw.warnings, &mtl_directory);
-    tinyobj::ObjReaderConfig config;
-    config.triangulate = false; // polygons stay polygons: every format is triangulated alike
-    config.vertex_color = pre.vertex_colors;
-    tinyobj::ObjReader reader;
-    if (!reader.ParseFromString(bytes, mtl, config)) {
-        std::string err = one_line(reader.Error());
+    // tinyobjloader's ParseFromString copies the file into a string buffer first; reading the
+    // bytes in place saves a copy of the whole file (the largest single block at that moment).
+    ViewBuffer obj_buf(bytes);
+    std::istream obj_in(&obj_buf);
+    std::stringbuf mtl_buf(mtl);
+    std::istream mtl_in(&mtl_buf);
+    tinyobj::MaterialStreamReader mtl_reader(mtl_in);
+    tinyobj::attrib_t attrib;
+    std::vector<tinyobj::shape_t> shapes;
+    std::vector<tinyobj::material_t> materials;
+    std::string warning, error;
+    // polygons stay polygons (triangulate off): every format is triangulated alike
+    if (!tinyobj::LoadObj(&attrib, &shapes, &materials, &warning, &error, &obj_in, &mtl_reader, false,
+                          pre.vertex_colors)) {
+        std::string err = one_line(error);
         throw InputError(name, err.empty() ? "cannot parse OBJ" : err);
     }
-    const tinyobj::attrib_t& attrib = reader.GetAttrib();
     const size_t vertex_count = attrib.vertices.size() / 3;
     raw.positions.resize(vertex_count * 3);
     for (size_t i = 0; i < vertex_count * 3; ++i) {
@@ -190,7 +207,6 @@ RawMesh parse_obj(const std::string& bytes, const std::string& name, const ReadC
             raw.colors[4 * i + 3] = 1.0f;
         }
     }
-    const std::vector<tinyobj::material_t>& materials = reader.GetMaterials();
     bool use_materials = !pre.usemtl.empty() && !materials.empty();
     if (use_materials) {
         for (const tinyobj::material_t& m : materials) {
@@ -205,12 +221,12 @@ RawMesh parse_obj(const std::string& bytes, const std::string& name, const ReadC
             raw.materials.push_back(out);
         }
     }
-    raw.line_count = count_occurrences(reader.Warning(), "Degenerated face found");
+    raw.line_count = count_occurrences(warning, "Degenerated face found");
     raw.face_offsets.push_back(0);
     bool any_normal = false, any_uv = false;
     std::vector<uint32_t> normal_idx, uv_idx;
     size_t face = 0;
-    for (const tinyobj::shape_t& shape : reader.GetShapes()) {
+    for (const tinyobj::shape_t& shape : shapes) {
         const tinyobj::mesh_t& mesh = shape.mesh;
         size_t corner_sum = 0;
         for (unsigned char n : mesh.num_face_vertices)

@@ -1,8 +1,11 @@
 // lodlab core: measured per-level error (see level_error.h).
 #include "lodlab/level_error.h"
+#include "lodlab/parallel.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <mutex>
 
 namespace lod {
 
@@ -85,20 +88,40 @@ std::vector<size_t> levels_to_measure(const ProgressiveSequence& seq, double ste
 }
 
 bool measure_levels(const LevelErrorMeter& meter, const Mesh& base, ProgressiveSequence* seq,
-                    const std::function<bool(double)>& progress) {
+                    const std::function<bool(double)>& progress, unsigned threads) {
     std::vector<size_t> levels = levels_to_measure(*seq, meter.options().step);
-    std::vector<uint32_t> at;
-    std::vector<float> max, mean;
-    Replayer replay(base, *seq);
-    for (size_t j = 0; j < levels.size(); ++j) {
-        replay.set_level(levels[j]);
-        LevelErrorMeter::Reading r = meter.measure(replay.mesh(), !seq->moves_vertices());
-        at.push_back(uint32_t(levels[j]));
-        max.push_back(float(r.max));
-        mean.push_back(float(r.mean));
-        if (progress && !progress(double(j + 1) / double(levels.size()))) return false;
-    }
-    seq->measured_levels = std::move(at);
+    std::vector<float> max(levels.size()), mean(levels.size());
+    threads = std::max(1u, std::min<unsigned>(threads, unsigned(levels.size())));
+    // One replayer per thread at most: parallel_for hands out the levels in increasing order, so
+    // a replayer taken from the pool only ever moves on to a finer-indexed, coarser level.
+    std::vector<std::unique_ptr<Replayer>> pool;
+    std::mutex lock;
+    size_t done = 0;
+    std::atomic<bool> stopped{false};
+    parallel_for(levels.size(), threads, [&](size_t j) {
+        if (stopped) return;
+        std::unique_ptr<Replayer> replay;
+        {
+            std::lock_guard<std::mutex> hold(lock);
+            if (!pool.empty()) {
+                replay = std::move(pool.back());
+                pool.pop_back();
+            }
+        }
+        if (!replay) replay = std::make_unique<Replayer>(base, *seq);
+        replay->set_level(levels[j]);
+        LevelErrorMeter::Reading r = meter.measure(replay->mesh(), !seq->moves_vertices());
+        max[j] = float(r.max);
+        mean[j] = float(r.mean);
+        std::lock_guard<std::mutex> hold(lock);
+        pool.push_back(std::move(replay));
+        ++done;
+        if (progress && !stopped && !progress(double(done) / double(levels.size()))) stopped = true;
+    });
+    if (stopped) return false;
+    seq->measured_levels.clear();
+    for (size_t level : levels)
+        seq->measured_levels.push_back(uint32_t(level));
     seq->measured_max = std::move(max);
     seq->measured_mean = std::move(mean);
     derive_level_errors(seq);

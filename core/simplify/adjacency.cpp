@@ -21,6 +21,7 @@ void Adjacency::build(const std::vector<uint32_t>& tri, size_t vertex_count) {
         offset += capacity_[v];
     }
     arena_.assign(offset + vertex_count / 4 + 16, 0);
+    holes_ = 0;
     for (size_t c = 0; c < tri.size(); ++c) {
         uint32_t v = tri[c];
         where_[c] = count_[v];
@@ -31,6 +32,8 @@ void Adjacency::build(const std::vector<uint32_t>& tri, size_t vertex_count) {
 void Adjacency::append(uint32_t v, uint32_t t) {
     if (count_[v] == capacity_[v]) {
         uint32_t cap = std::max<uint32_t>(4, capacity_[v] * 2);
+        if (arena_.size() + cap > arena_.capacity() && 4 * holes_ >= arena_.size()) compact(cap);
+        holes_ += capacity_[v];
         size_t at = arena_.size();
         arena_.resize(at + cap);
         std::copy(arena_.begin() + begin_[v], arena_.begin() + begin_[v] + count_[v], arena_.begin() + at);
@@ -39,6 +42,26 @@ void Adjacency::append(uint32_t v, uint32_t t) {
     }
     where_[corner(t, v)] = count_[v];
     arena_[begin_[v] + count_[v]++] = t;
+}
+
+void Adjacency::compact(size_t extra) {
+    size_t used = 0;
+    for (size_t v = 0; v < begin_.size(); ++v) {
+        // room for half as many again (a vertex collapsed away keeps none): a list that shrank,
+        // as its neighbours' collapses took triangles from it, gives back what it no longer needs
+        capacity_[v] = count_[v] == 0 ? 0 : count_[v] + count_[v] / 2 + 1;
+        used += capacity_[v];
+    }
+    std::vector<uint32_t> packed;
+    packed.reserve(used + used / 4 + extra);
+    for (size_t v = 0; v < begin_.size(); ++v) {
+        size_t at = packed.size();
+        packed.insert(packed.end(), arena_.begin() + begin_[v], arena_.begin() + begin_[v] + count_[v]);
+        packed.resize(at + capacity_[v]);
+        begin_[v] = at;
+    }
+    arena_.swap(packed);
+    holes_ = 0;
 }
 
 void collect_ring(const Adjacency& adj, const std::vector<uint32_t>& tri, uint32_t v, VertexMarks& marks,

@@ -13,6 +13,10 @@ constexpr uint32_t kNone = UINT32_MAX;
 
 /// Per-vertex list of incident triangles in one arena; a list that outgrows its slot moves to
 /// the end of the arena with twice the room (amortised O(1) append, no per-vertex allocation).
+/// The slots left behind are reclaimed: when the arena would have to grow while a quarter or more
+/// of it is such holes, the lists are packed into a fresh arena first, each with room for half
+/// as many again (their order kept, so the engine's walks, and the sequences, are the same),
+/// which bounds the arena to a small multiple of what the lists hold.
 /// Each corner remembers where it sits in its vertex's list, so removal is O(1) too, even
 /// around a vertex of very high valence.
 class Adjacency {
@@ -30,13 +34,17 @@ public:
         where_[corner(last, v)] = i;
     }
     void clear(uint32_t v) { count_[v] = 0; }
+    /// Slots in the arena, lists and holes together (what the compaction bounds).
+    size_t arena_size() const { return arena_.size(); }
 
 private:
     size_t corner(uint32_t t, uint32_t v) const {
         const uint32_t* c = &(*tri_)[3 * size_t(t)];
         return 3 * size_t(t) + (c[0] == v ? 0 : c[1] == v ? 1 : 2);
     }
+    void compact(size_t extra);
     const std::vector<uint32_t>* tri_ = nullptr;
+    size_t holes_ = 0; // arena slots no list owns any more
     std::vector<size_t> begin_;
     std::vector<uint32_t> count_, capacity_, where_, arena_;
 };

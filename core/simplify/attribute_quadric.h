@@ -97,12 +97,44 @@ struct AttributeQuadric {
             q.add(Quadric::plane(b[size_t(j)], bs[size_t(j)], inv), -1.0);
         return q;
     }
+
+    /// The floats a stored quadric of m values takes (see WedgeAttributes: pp, alpha, then per
+    /// value its B_j and bs_j).
+    static constexpr int stored_size(int m) { return 11 + 4 * m; }
+    void store(int m, float* out) const {
+        const double pq[10] = {pp.a00, pp.a01, pp.a02, pp.a03, pp.a11, pp.a12, pp.a13, pp.a22, pp.a23, pp.a33};
+        for (int i = 0; i < 10; ++i)
+            out[i] = float(pq[i]);
+        out[10] = float(alpha);
+        for (int j = 0; j < m; ++j) {
+            float* o = out + 11 + 4 * j;
+            const Vec3& bj = b[size_t(j)];
+            o[0] = float(bj.x), o[1] = float(bj.y), o[2] = float(bj.z), o[3] = float(bs[size_t(j)]);
+        }
+    }
+    /// *this += the quadric of m values stored at `in`.
+    void add_stored(int m, const float* in) {
+        Quadric q;
+        q.a00 = in[0], q.a01 = in[1], q.a02 = in[2], q.a03 = in[3], q.a11 = in[4];
+        q.a12 = in[5], q.a13 = in[6], q.a22 = in[7], q.a23 = in[8], q.a33 = in[9];
+        pp += q;
+        alpha += in[10];
+        for (int j = 0; j < m; ++j) {
+            const float* o = in + 11 + 4 * j;
+            b[size_t(j)] = b[size_t(j)] + Vec3{o[0], o[1], o[2]};
+            bs[size_t(j)] += o[3];
+        }
+    }
 };
 
 /// The attribute quadrics of every wedge of a mesh, and the values they give a moved vertex's
 /// wedges. Groups, in the order their values are laid out: normals (3), texture coordinates (2),
 /// colours (4), those the mesh has. The quadrics are kept unscaled: the best values do not depend
-/// on a group's weight, only the cost does (it scales by the weight).
+/// on a group's weight, only the cost does (it scales by the weight). They are stored as floats,
+/// each group in 11 + 4 m of them (pp, alpha, B_j and bs_j: 168 B a wedge with normals and
+/// texture coordinates, where AttributeQuadric's doubles take 432 B), and widened to doubles for
+/// every sum and solve; meshoptimizer keeps its attribute quadrics in floats too. Positions are
+/// normalised to a unit diagonal, so the stored terms are of moderate size.
 class WedgeAttributes {
 public:
     enum GroupKind { kNormals = 0, kUvs = 1, kColours = 2 };
@@ -121,7 +153,13 @@ public:
         if (groups_.empty()) return;
         const size_t ng = groups_.size(), nw = w.count();
         uv_now_ = w.uv;
-        q_.assign(nw * ng, AttributeQuadric());
+        offset_.clear();
+        record_ = 0;
+        for (const Group& g : groups_) {
+            offset_.push_back(record_);
+            record_ += size_t(AttributeQuadric::stored_size(g.size));
+        }
+        q_.assign(nw * record_, 0.0f);
         for (size_t t = 0; t < mesh.triangle_count(); ++t) {
             const uint32_t* c = mesh.corners(uint32_t(t));
             Vec3 p[3] = {mesh.pos[c[0]], mesh.pos[c[1]], mesh.pos[c[2]]};
@@ -134,8 +172,11 @@ public:
                                      &src[size_t(m) * wedge[2]]};
                 AttributeQuadric face;
                 if (!face.add_face(p, s, m, area)) continue;
-                for (int k = 0; k < 3; ++k)
-                    q_[ng * wedge[k] + g] += face;
+                for (int k = 0; k < 3; ++k) {
+                    AttributeQuadric sum = face;
+                    sum.add_stored(m, stored(wedge[k], g));
+                    sum.store(m, stored(wedge[k], g));
+                }
             }
         }
     }
@@ -191,14 +232,21 @@ public:
                 const std::vector<UvTriangle>& fan, std::vector<uint32_t>* wedges, std::vector<float>* values) {
         const size_t ng = groups_.size();
         for (const auto& m : map)
-            for (size_t g = 0; g < ng; ++g)
-                q_[ng * m.second + g] += q_[ng * m.first + g];
+            for (size_t g = 0; g < ng; ++g) {
+                const int size = groups_[g].size;
+                AttributeQuadric sum;
+                sum.add_stored(size, stored(m.second, g));
+                sum.add_stored(size, stored(m.first, g));
+                sum.store(size, stored(m.second, g));
+            }
         for (uint32_t t : targets) {
             wedges->push_back(t);
             for (size_t g = 0; g < ng; ++g) {
                 const Group& gr = groups_[g];
                 double s[AttributeQuadric::kMaxValues];
-                if (!q_[ng * t + g].values_at(p, gr.size, s)) { // no face: keep the wedge's value
+                AttributeQuadric q;
+                q.add_stored(gr.size, stored(t, g));
+                if (!q.values_at(p, gr.size, s)) { // no face: keep the wedge's value
                     for (int j = 0; j < gr.size; ++j)
                         s[j] = (*gr.source)[size_t(gr.size) * t + size_t(j)];
                     if (gr.kind == kUvs) s[0] = uv_now_[2 * size_t(t)], s[1] = uv_now_[2 * size_t(t) + 1];
@@ -256,17 +304,22 @@ private:
         const std::vector<float>* source; // the input's values (the input outlives the engine)
     };
     AttributeQuadric merged(const std::vector<std::pair<uint32_t, uint32_t>>& map, uint32_t target, size_t g) const {
-        const size_t ng = groups_.size();
-        AttributeQuadric q = q_[ng * target + g];
+        const int size = groups_[g].size;
+        AttributeQuadric q;
+        q.add_stored(size, stored(target, g));
         for (const auto& m : map)
-            if (m.second == target) q += q_[ng * m.first + g];
+            if (m.second == target) q.add_stored(size, stored(m.first, g));
         return q;
     }
+    float* stored(uint32_t wedge, size_t g) { return &q_[record_ * wedge + offset_[g]]; }
+    const float* stored(uint32_t wedge, size_t g) const { return &q_[record_ * wedge + offset_[g]]; }
 
     std::vector<Group> groups_;
     int stride_ = 0;
-    std::vector<AttributeQuadric> q_; // group_count() per wedge
-    std::vector<float> uv_now_;       // per wedge, its texture coordinate now (2 floats), or empty
+    std::vector<float> q_;       // record_ floats per wedge: each group's stored quadric
+    size_t record_ = 0;          // floats per wedge
+    std::vector<size_t> offset_; // per group, where its quadric starts in a wedge's record
+    std::vector<float> uv_now_;  // per wedge, its texture coordinate now (2 floats), or empty
     std::vector<double> weight_;
 };
 

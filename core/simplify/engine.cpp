@@ -629,6 +629,12 @@ CollapseTrace Engine::run() {
     trace.error.reserve(vertex_count);
     trace.deviation.reserve(vertex_count);
     trace.cost.reserve(vertex_count);
+    if (pure_qem_) trace.new_position.reserve(3 * vertex_count);
+    if (trace.value_stride > 0) { // about one fitted wedge per collapse and wedge of the input
+        trace.value_offsets.reserve(vertex_count + 1);
+        trace.value_wedges.reserve(input_.wedges.count());
+        trace.new_values.reserve(size_t(trace.value_stride) * input_.wedges.count());
+    }
     trace.dead_offsets.push_back(0);
     trace.corner_offsets.push_back(0);
     progress_step_ = std::max<size_t>(1, vertex_count / 100);

@@ -70,6 +70,12 @@ double point_triangle_sq(Vec3 p, Vec3 a, Vec3 b, Vec3 c) {
     return dot(r, r);
 }
 
+// The nodes build() makes for `count` triangles (leaves of at most kLeafSize, median splits).
+size_t node_count(size_t count) {
+    if (count <= kLeafSize) return 1;
+    return 1 + node_count(count / 2) + node_count(count - count / 2);
+}
+
 } // namespace
 
 ClosestPointTree::ClosestPointTree(const Mesh& mesh) {
@@ -85,7 +91,7 @@ ClosestPointTree::ClosestPointTree(const Mesh& mesh) {
             centroids[3 * t + k] = s / 3.0f;
         }
     }
-    nodes_.reserve(nt / kLeafSize * 2 + 1);
+    nodes_.reserve(node_count(nt)); // exactly: growing by doubling would hold up to twice as much
     if (nt > 0) build(0, uint32_t(nt), centroids);
     corners_.resize(9 * nt);
     for (size_t i = 0; i < nt; ++i)
@@ -109,8 +115,7 @@ ClosestPointTree::ClosestPointTree(const Mesh& mesh) {
             for (uint32_t i = node.first; i < node.first + node.count; ++i)
                 for (int c = 0; c < 3; ++c)
                     for (int k = 0; k < 3; ++k) {
-                        // the corners came from floats, so the float box holds them exactly
-                        float v = float(corners_[9 * size_t(i) + 3 * c + k]);
+                        float v = corners_[9 * size_t(i) + 3 * c + k];
                         node.lo[k] = std::min(node.lo[k], v);
                         node.hi[k] = std::max(node.hi[k], v);
                     }
@@ -152,7 +157,7 @@ double ClosestPointTree::squared_distance(const double q[3], uint32_t* hint) con
     if (nodes_.empty()) return std::numeric_limits<double>::infinity();
     Vec3 p{q[0], q[1], q[2]};
     auto tri = [&](uint32_t i) {
-        const double* c = &corners_[9 * size_t(i)];
+        const float* c = &corners_[9 * size_t(i)];
         return point_triangle_sq(p, {c[0], c[1], c[2]}, {c[3], c[4], c[5]}, {c[6], c[7], c[8]});
     };
     auto box = [&](const Node& n) {
@@ -200,8 +205,9 @@ double ClosestPointTree::squared_distance(const double q[3], uint32_t* hint) con
 void ClosestPointTree::unit_normal(uint32_t slot, double n[3]) const {
     n[0] = n[1] = n[2] = 0;
     if (slot >= order_.size()) return;
-    const double* c = &corners_[9 * size_t(slot)];
-    Vec3 e = cross(Vec3{c[3] - c[0], c[4] - c[1], c[5] - c[2]}, Vec3{c[6] - c[0], c[7] - c[1], c[8] - c[2]});
+    const float* c = &corners_[9 * size_t(slot)];
+    Vec3 a{c[0], c[1], c[2]}, b{c[3], c[4], c[5]}, d{c[6], c[7], c[8]};
+    Vec3 e = cross(b - a, d - a);
     double l = std::sqrt(dot(e, e));
     if (l > 0) n[0] = e.x / l, n[1] = e.y / l, n[2] = e.z / l;
 }

@@ -30,7 +30,9 @@ private:
     };
     std::vector<Node> nodes_;
     std::vector<uint32_t> order_;
-    std::vector<double> corners_; ///< 9 per triangle, in order_ order
+    /// 9 per triangle, in order_ order: the mesh's own float positions, so keeping them as floats
+    /// loses nothing (queries widen them to double), at half the memory of doubles.
+    std::vector<float> corners_;
     uint32_t build(uint32_t first, uint32_t count, std::vector<float>& centroids);
 };
 

@@ -61,9 +61,11 @@ std::vector<size_t> levels_to_measure(const ProgressiveSequence& seq, double ste
 /// Replays `seq` through its measured levels and stores the readings (measured_levels,
 /// measured_max, measured_mean) and the per-level errors derived from them. `progress` gets the
 /// fraction done after each level; returning false stops and leaves `seq` unmeasured (returns
-/// false).
+/// false). With `threads` above 1 the levels are measured that many at once, each thread
+/// replaying its own copy of the sequence; the readings are the same for any thread count, and
+/// `progress` is called from one thread at a time.
 bool measure_levels(const LevelErrorMeter& meter, const Mesh& base, ProgressiveSequence* seq,
-                    const std::function<bool(double)>& progress = {});
+                    const std::function<bool(double)>& progress = {}, unsigned threads = 1);
 
 /// Fills seq->lod_max and seq->lod_mean (one entry per collapse) from the stored readings: the
 /// readings made non-decreasing (a running maximum), level 0 at zero, and between two measured
