@@ -436,3 +436,33 @@ TEST(Cli, DefaultMethodFollowsWhatTheMeshHolds) {
     EXPECT_EQ(method_of("cow.off", "", "d.off"), "vollod");
     EXPECT_EQ(method_of("spider.obj", "--method pvlod", "e.obj"), "pvlod");
 }
+
+TEST(Cli, AShortStopSaysWhenTheFoldCheckRefusedTheRest) {
+    // the spider's legs fold long before 100 faces: with the default budget the run stops short
+    // and says that the budget refused the last collapses, and what goes further; with the budget
+    // off it reaches the target, and a stop that no fold check caused names none
+    std::string dir = lodtest::temp_dir();
+    const std::string lodlab = lodtest::lodlab();
+    auto run = [&](const std::string& in, const std::string& args) {
+        auto r = lodtest::run(lodlab + " simplify " + asset(in) + " --json " + args + " -o " + dir + "/out.obj");
+        EXPECT_EQ(r.exit_code, 0) << r.err;
+        return r;
+    };
+    auto faces = [](const lodtest::CommandResult& r) {
+        return nlohmann::json::parse(r.out)["output_faces"].get<int>();
+    };
+    auto budget = run("spider.obj", "--faces 100");
+    EXPECT_GT(faces(budget), 110);
+    EXPECT_NE(budget.err.find("no legal collapse left"), std::string::npos) << budget.err;
+    EXPECT_NE(budget.err.find("the fold budget (1 % of the area folded) refused the last"), std::string::npos)
+        << budget.err;
+    EXPECT_NE(budget.err.find("--fold-budget off goes further"), std::string::npos) << budget.err;
+    auto strict = run("spider.obj", "--faces 100 --refuse-folds");
+    EXPECT_NE(strict.err.find("--refuse-folds refused the last"), std::string::npos) << strict.err;
+    auto off = run("spider.obj", "--faces 100 --fold-budget off");
+    EXPECT_EQ(faces(off), 100);
+    EXPECT_EQ(off.err.find("no legal collapse left"), std::string::npos) << off.err;
+    auto floor = run("cow.off", "--faces 2 --fold-budget off"); // stops at its reach, no fold check
+    EXPECT_NE(floor.err.find("no legal collapse left"), std::string::npos) << floor.err;
+    EXPECT_EQ(floor.err.find("refused"), std::string::npos) << floor.err;
+}

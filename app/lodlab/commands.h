@@ -125,5 +125,9 @@ void add_input_options(CLI::App* cmd, InputArgs& a);
 lod::Mesh read_input(const std::string& path, const InputArgs& a = {}, lod::FilterReport* report = nullptr);
 /// lod::write_mesh, printing its warnings as "PATH: warning: ..." on stderr.
 void write_output(const std::string& path, const lod::Mesh& mesh);
+/// For "no legal collapse left" when a run stopped short: why, where the fold check refused the
+/// last collapses offered (lod::CollapseTrace::fold_refusals_at_end), with the option that goes
+/// further; empty otherwise.
+std::string fold_stop_reason(uint32_t refusals, const lod::SimplifyOptions& options);
 
 } // namespace lodcli

@@ -126,6 +126,21 @@ void write_output(const std::string& path, const lod::Mesh& mesh) {
         std::fprintf(stderr, "%s: warning: %s\n", path.c_str(), w.c_str());
 }
 
+std::string fold_stop_reason(uint32_t refusals, const lod::SimplifyOptions& options) {
+    if (refusals == 0) return "";
+    char text[200];
+    if (options.refuse_folds)
+        std::snprintf(text, sizeof text,
+                      "; --refuse-folds refused the last %u collapses offered (without it the engine goes further)",
+                      refusals);
+    else
+        std::snprintf(text, sizeof text,
+                      "; the fold budget (%g %% of the area folded) refused the last %u collapses offered "
+                      "(--fold-budget off goes further, and folds more)",
+                      options.fold_budget_percent, refusals);
+    return text;
+}
+
 double LegalityArgs::fold_budget_percent() const {
     double percent = lodapp::parse_fold_budget(fold_budget);
     if (refuse_folds) percent = 0; // the stricter test takes the budget's place

@@ -105,9 +105,10 @@ ChainResult make_chain(const Mesh& base, SimplifyOptions options, const std::vec
         unsigned faces = seq.level_triangle_count(lo);
         if (faces > r.targets[k]) {
             bool repeat = !r.chosen.empty() && lo == r.chosen.back();
-            std::fprintf(stderr, "%s: level %zu (%g%%): no legal collapse left at %u triangles (asked for %zu)%s\n",
+            std::fprintf(stderr, "%s: level %zu (%g%%): no legal collapse left at %u triangles (asked for %zu)%s%s\n",
                          label.c_str(), k, percents[k], faces, r.targets[k],
-                         repeat ? ": left out, it would repeat the level before" : "");
+                         repeat ? ": left out, it would repeat the level before" : "",
+                         fold_stop_reason(trace.fold_refusals_at_end, options).c_str());
             if (repeat) continue;
         }
         r.chosen.push_back(lo);

@@ -50,6 +50,7 @@ int run_simplify_scene(const SimplifyArgs& a, const MethodDescriptor& method, do
         total_faces += scene.triangle_count(k);
     size_t in_vertices = 0, in_faces = 0, removed = 0, out_vertices = 0, out_faces = 0, asked = 0, meshes = 0;
     double seconds = 0, error = 0;
+    uint32_t fold_refusals = 0; // summed over the meshes: did the fold check stop any of them
     MethodsUsed used;
     SimplifyOptions options;
     options.method = method;
@@ -91,6 +92,7 @@ int run_simplify_scene(const SimplifyArgs& a, const MethodDescriptor& method, do
         out_vertices += out.vertex_count();
         out_faces += out.triangle_count();
         seconds += trace.seconds;
+        fold_refusals += trace.fold_refusals_at_end;
         error = std::max(error, double(seq.level_error(level)));
     }
     progress.finish();
@@ -102,8 +104,8 @@ int run_simplify_scene(const SimplifyArgs& a, const MethodDescriptor& method, do
         std::fprintf(stderr, "%s: only %zu of %zu collapses are legal (%.2f%% of the vertices)\n", a.input.c_str(),
                      removed, asked, achieved);
     if (a.faces >= 0 && out_faces > size_t(a.faces) + meshes)
-        std::fprintf(stderr, "%s: no legal collapse left at %zu faces (asked for %lld)\n", a.input.c_str(), out_faces,
-                     a.faces);
+        std::fprintf(stderr, "%s: no legal collapse left at %zu faces (asked for %lld)%s\n", a.input.c_str(), out_faces,
+                     a.faces, fold_stop_reason(fold_refusals, options).c_str());
     if (a.json) {
         Json j;
         j.str("method", used.names())
@@ -171,8 +173,8 @@ int run_simplify(const SimplifyArgs& a) {
         std::fprintf(stderr, "%s: only %zu of %zu collapses are legal (%.2f%% of the vertices)\n", a.input.c_str(),
                      level, options.max_collapses, achieved);
     if (a.faces >= 0 && out.triangle_count() > size_t(a.faces))
-        std::fprintf(stderr, "%s: no legal collapse left at %zu faces (asked for %lld)\n", a.input.c_str(),
-                     out.triangle_count(), a.faces);
+        std::fprintf(stderr, "%s: no legal collapse left at %zu faces (asked for %lld)%s\n", a.input.c_str(),
+                     out.triangle_count(), a.faces, fold_stop_reason(trace.fold_refusals_at_end, options).c_str());
     if (a.json) {
         Json j;
         j.str("method", method.name())

@@ -577,6 +577,7 @@ void Engine::auto_ratios(CollapseTrace& trace) {
 
 bool Engine::commit(uint32_t v, uint32_t w, Vec3 p, double cost, CollapseTrace& trace) {
     if (legality_.checks_folds()) legality_.commit_folds(); // the fold check just passed it
+    trace.fold_refusals_at_end = 0;
     collapse(v, w, p, trace);
     trace.cost.push_back(float(cost));
     size_t n = trace.collapse_count();
@@ -707,6 +708,7 @@ void Engine::run_exact(CollapseTrace& trace) {
             // second refusal before then takes v out of the queue until a neighbour's collapse
             // re-evaluates it (not into `stuck`: the retry when the queue runs dry would pick the
             // same targets again, forever).
+            ++trace.fold_refusals_at_end;
             if (banned_[v] != kNone) {
                 heap.erase(v);
                 continue;
@@ -795,6 +797,7 @@ void Engine::run_batched(CollapseTrace& trace) {
             uint32_t v = r.second, w = target_[v];
             if (touched[v] == pass || touched[w] == pass) continue; // its neighbourhood changed
             if (legality_.checks_folds() && !legality_.faces_original(mesh_, v, w, placement[v])) {
+                ++trace.fold_refusals_at_end;
                 banned_[v] = w;
                 dirty[v] = 2; // evaluated again next pass, without w
                 continue;

@@ -110,8 +110,12 @@ struct CollapseTrace {
     std::vector<float> cost;      ///< per collapse: the (blended) cost that chose it
     std::array<double, kMeasureCount> ratios{}; ///< blend ratios r_m that were used
     Classification classification;              ///< of the input mesh
-    double seconds = 0;                         ///< wall time of the simplification
-    bool cancelled = false;                     ///< progress() asked to stop
+    /// Collapses the fold check (SimplifyOptions::refuse_folds or fold_budget_percent) refused
+    /// after the last one committed. Above 0 where the sequence ended short of what was asked,
+    /// the fold check is part of why: it refused the last collapses the engine offered.
+    uint32_t fold_refusals_at_end = 0;
+    double seconds = 0;     ///< wall time of the simplification
+    bool cancelled = false; ///< progress() asked to stop
 
     size_t collapse_count() const { return removed_vertex.size(); }
 };
