@@ -227,6 +227,23 @@ TEST(Qem, BoundaryQuadricsHoldTheOutline) {
     EXPECT_NEAR(c.placement.y, m.pos[1].y, 1e-12);
 }
 
+namespace {
+
+// The quad q[0..3] as the two faces (0, 1, 2) and (0, 2, 3), each of weight w, with the values
+// field(p) at its corners, added to *sum; false when a face was degenerate.
+template <typename Field> bool add_quad(AttributeQuadric* sum, const Vec3 (&q)[4], Field field, double w) {
+    const int faces[2][3] = {{0, 1, 2}, {0, 2, 3}};
+    for (const auto& f : faces) {
+        Vec3 p[3] = {q[f[0]], q[f[1]], q[f[2]]};
+        auto v0 = field(p[0]), v1 = field(p[1]), v2 = field(p[2]);
+        const float* s[3] = {v0.data(), v1.data(), v2.data()};
+        if (!sum->add_face(p, s, int(v0.size()), w)) return false;
+    }
+    return true;
+}
+
+} // namespace
+
 // Hoppe 1999's attribute quadric (attribute_quadric.h): over faces that interpolate one linear
 // field, the best value at any point of their plane is the field's value there and costs
 // nothing; off the plane it is the value at the point's projection, and the cost is the
@@ -235,13 +252,7 @@ TEST(AttributeQuadric, FitsTheFieldTheFacesInterpolate) {
     auto field = [](Vec3 p) { return std::array<float, 2>{float(0.5 * p.x - 0.25 * p.y + 0.1), float(2.0 * p.y)}; };
     Vec3 q[4] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
     AttributeQuadric sum;
-    const int faces[2][3] = {{0, 1, 2}, {0, 2, 3}};
-    for (const auto& f : faces) {
-        Vec3 p[3] = {q[f[0]], q[f[1]], q[f[2]]};
-        std::array<float, 2> v[3] = {field(p[0]), field(p[1]), field(p[2])};
-        const float* s[3] = {v[0].data(), v[1].data(), v[2].data()};
-        ASSERT_TRUE(sum.add_face(p, s, 2, 0.5));
-    }
+    ASSERT_TRUE(add_quad(&sum, q, field, 0.5));
     for (Vec3 p : {Vec3{0.3, 0.6, 0}, Vec3{2, -1, 0}, Vec3{0.5, 0.5, 0}}) {
         double s[2];
         ASSERT_TRUE(sum.values_at(p, 2, s));
@@ -289,13 +300,7 @@ TEST(AttributeQuadric, StoredInFloatsItFitsAsInDoubles) {
     auto field = [](Vec3 p) { return std::array<float, 3>{float(0.3 * p.x + 0.2), float(-p.y), 0.5f}; };
     Vec3 q[4] = {{-0.4, -0.3, 0.1}, {0.4, -0.3, 0.1}, {0.4, 0.3, 0.1}, {-0.4, 0.3, 0.1}};
     AttributeQuadric exact;
-    const int faces[2][3] = {{0, 1, 2}, {0, 2, 3}};
-    for (const auto& f : faces) {
-        Vec3 p[3] = {q[f[0]], q[f[1]], q[f[2]]};
-        std::array<float, 3> v[3] = {field(p[0]), field(p[1]), field(p[2])};
-        const float* s[3] = {v[0].data(), v[1].data(), v[2].data()};
-        ASSERT_TRUE(exact.add_face(p, s, 3, 0.24));
-    }
+    ASSERT_TRUE(add_quad(&exact, q, field, 0.24));
     std::vector<float> stored(size_t(AttributeQuadric::stored_size(3)));
     EXPECT_EQ(stored.size(), 23u);
     exact.store(3, stored.data());

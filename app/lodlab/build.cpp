@@ -167,8 +167,7 @@ int run_build(const BuildArgs& a) {
         LevelErrorMeter meter(file.base, lo);
         // fewer methods than threads: the threads left over measure a method's levels at once
         unsigned threads = a.threads > 0 ? a.threads : default_thread_count();
-        unsigned per_method =
-            std::max(1u, threads / unsigned(std::max<size_t>(1, std::min<size_t>(threads, order.size()))));
+        unsigned per_method = std::max(1u, threads / unsigned(std::max<size_t>(1, order.size())));
         parallel_for(order.size(), a.threads, [&](size_t k) {
             size_t i = order[k];
             auto start = std::chrono::steady_clock::now();

@@ -30,21 +30,26 @@ void Adjacency::build(const std::vector<uint32_t>& tri, size_t vertex_count) {
 }
 
 void Adjacency::append(uint32_t v, uint32_t t) {
-    if (count_[v] == capacity_[v]) {
-        uint32_t cap = std::max<uint32_t>(4, capacity_[v] * 2);
-        if (arena_.size() + cap > arena_.capacity() && 4 * holes_ >= arena_.size()) compact(cap);
-        holes_ += capacity_[v];
-        size_t at = arena_.size();
-        arena_.resize(at + cap);
-        std::copy(arena_.begin() + begin_[v], arena_.begin() + begin_[v] + count_[v], arena_.begin() + at);
-        begin_[v] = at;
-        capacity_[v] = cap;
-    }
+    if (count_[v] == capacity_[v]) grow(v);
     where_[corner(t, v)] = count_[v];
     arena_[begin_[v] + count_[v]++] = t;
 }
 
-void Adjacency::compact(size_t extra) {
+void Adjacency::grow(uint32_t v) {
+    uint32_t cap = std::max<uint32_t>(4, capacity_[v] * 2);
+    if (arena_.size() + cap > arena_.capacity() && 4 * holes_ >= arena_.size()) {
+        compact(); // every list packed with room to spare, v's included
+        if (count_[v] < capacity_[v]) return;
+    }
+    holes_ += capacity_[v];
+    size_t at = arena_.size();
+    arena_.resize(at + cap);
+    std::copy(arena_.begin() + begin_[v], arena_.begin() + begin_[v] + count_[v], arena_.begin() + at);
+    begin_[v] = at;
+    capacity_[v] = cap;
+}
+
+void Adjacency::compact() {
     size_t used = 0;
     for (size_t v = 0; v < begin_.size(); ++v) {
         // room for half as many again (a vertex collapsed away keeps none): a list that shrank,
@@ -53,7 +58,7 @@ void Adjacency::compact(size_t extra) {
         used += capacity_[v];
     }
     std::vector<uint32_t> packed;
-    packed.reserve(used + used / 4 + extra);
+    packed.reserve(used + used / 4); // and room for the lists that move on
     for (size_t v = 0; v < begin_.size(); ++v) {
         size_t at = packed.size();
         packed.insert(packed.end(), arena_.begin() + begin_[v], arena_.begin() + begin_[v] + count_[v]);

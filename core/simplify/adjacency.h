@@ -42,7 +42,8 @@ private:
         const uint32_t* c = &(*tri_)[3 * size_t(t)];
         return 3 * size_t(t) + (c[0] == v ? 0 : c[1] == v ? 1 : 2);
     }
-    void compact(size_t extra);
+    void grow(uint32_t v); // v's list is full: room for twice as many, moved or compacted
+    void compact();
     const std::vector<uint32_t>* tri_ = nullptr;
     size_t holes_ = 0; // arena slots no list owns any more
     std::vector<size_t> begin_;

@@ -172,11 +172,8 @@ public:
                                      &src[size_t(m) * wedge[2]]};
                 AttributeQuadric face;
                 if (!face.add_face(p, s, m, area)) continue;
-                for (int k = 0; k < 3; ++k) {
-                    AttributeQuadric sum = face;
-                    sum.add_stored(m, stored(wedge[k], g));
-                    sum.store(m, stored(wedge[k], g));
-                }
+                for (int k = 0; k < 3; ++k)
+                    add_to(wedge[k], g, face);
             }
         }
     }
@@ -232,21 +229,14 @@ public:
                 const std::vector<UvTriangle>& fan, std::vector<uint32_t>* wedges, std::vector<float>* values) {
         const size_t ng = groups_.size();
         for (const auto& m : map)
-            for (size_t g = 0; g < ng; ++g) {
-                const int size = groups_[g].size;
-                AttributeQuadric sum;
-                sum.add_stored(size, stored(m.second, g));
-                sum.add_stored(size, stored(m.first, g));
-                sum.store(size, stored(m.second, g));
-            }
+            for (size_t g = 0; g < ng; ++g)
+                add_to(m.second, g, load(m.first, g));
         for (uint32_t t : targets) {
             wedges->push_back(t);
             for (size_t g = 0; g < ng; ++g) {
                 const Group& gr = groups_[g];
                 double s[AttributeQuadric::kMaxValues];
-                AttributeQuadric q;
-                q.add_stored(gr.size, stored(t, g));
-                if (!q.values_at(p, gr.size, s)) { // no face: keep the wedge's value
+                if (!load(t, g).values_at(p, gr.size, s)) { // no face: keep the wedge's value
                     for (int j = 0; j < gr.size; ++j)
                         s[j] = (*gr.source)[size_t(gr.size) * t + size_t(j)];
                     if (gr.kind == kUvs) s[0] = uv_now_[2 * size_t(t)], s[1] = uv_now_[2 * size_t(t) + 1];
@@ -304,15 +294,24 @@ private:
         const std::vector<float>* source; // the input's values (the input outlives the engine)
     };
     AttributeQuadric merged(const std::vector<std::pair<uint32_t, uint32_t>>& map, uint32_t target, size_t g) const {
-        const int size = groups_[g].size;
-        AttributeQuadric q;
-        q.add_stored(size, stored(target, g));
+        AttributeQuadric q = load(target, g);
         for (const auto& m : map)
-            if (m.second == target) q.add_stored(size, stored(m.first, g));
+            if (m.second == target) q.add_stored(groups_[g].size, stored(m.first, g));
         return q;
     }
     float* stored(uint32_t wedge, size_t g) { return &q_[record_ * wedge + offset_[g]]; }
     const float* stored(uint32_t wedge, size_t g) const { return &q_[record_ * wedge + offset_[g]]; }
+    /// Group g's quadric at the wedge, widened to doubles.
+    AttributeQuadric load(uint32_t wedge, size_t g) const {
+        AttributeQuadric q;
+        q.add_stored(groups_[g].size, stored(wedge, g));
+        return q;
+    }
+    /// The wedge's group-g quadric += q (summed in doubles, stored back as floats).
+    void add_to(uint32_t wedge, size_t g, AttributeQuadric q) {
+        q.add_stored(groups_[g].size, stored(wedge, g));
+        q.store(groups_[g].size, stored(wedge, g));
+    }
 
     std::vector<Group> groups_;
     int stride_ = 0;
