@@ -10,7 +10,7 @@
 #include "simplify/legality.h"
 #include "simplify/live_mesh.h"
 #include "simplify/measure_terms.h"
-#include "simplify/normal_cone.h"
+#include "util/normal_cone.h"
 #include "simplify/qem.h"
 #include "simplify/quadric.h"
 #include "simplify/vertex_heap.h"

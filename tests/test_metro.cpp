@@ -331,3 +331,93 @@ TEST(VertexDeviation, BoundedByMetroOnTheCow) {
         }
     }
 }
+
+namespace {
+
+// The reference for the fold queries: every triangle on its own, in a tree of one triangle, so
+// the distances and normals come from the very arithmetic the full tree uses.
+struct OneByOne {
+    std::vector<ClosestPointTree> trees;
+    explicit OneByOne(const Mesh& mesh) {
+        for (size_t t = 0; t < mesh.triangle_count(); ++t) {
+            Mesh one;
+            one.positions = mesh.positions;
+            one.indices = {mesh.indices[3 * t], mesh.indices[3 * t + 1], mesh.indices[3 * t + 2]};
+            trees.emplace_back(one);
+        }
+    }
+    double distance(size_t t, const double p[3]) const { return trees[t].squared_distance(p); }
+    bool all_face(const double c[3], double r, const double n[3]) const {
+        for (size_t t = 0; t < trees.size(); ++t) {
+            double u[3];
+            trees[t].unit_normal(0, u);
+            bool degenerate = u[0] == 0 && u[1] == 0 && u[2] == 0;
+            if (distance(t, c) <= r * r && !degenerate && u[0] * n[0] + u[1] * n[1] + u[2] * n[2] < 1e-9) return false;
+        }
+        return true;
+    }
+};
+
+void random_direction(std::mt19937& gen, double n[3]) {
+    std::normal_distribution<double> g(0, 1);
+    double l = 0;
+    while (!(l > 1e-6)) {
+        for (int k = 0; k < 3; ++k)
+            n[k] = g(gen);
+        l = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    }
+    for (int k = 0; k < 3; ++k)
+        n[k] /= l;
+}
+
+} // namespace
+
+// The fold estimate's shortcut: no triangle within the radius faces away from n. The cones
+// only prune, so the answer is the same with and without them, and it is that of every triangle
+// tested on its own.
+TEST(Metro, AllFaceMatchesEveryTriangleOnItsOwn) {
+    Mesh cow = read_mesh(asset("cow.off"));
+    OneByOne reference(cow);
+    ClosestPointTree plain(cow), coned(cow);
+    coned.build_normal_cones();
+    std::mt19937 gen(5);
+    std::uniform_real_distribution<double> radius(0, 0.1), lift(-0.01, 0.01);
+    std::uniform_int_distribution<size_t> vertex(0, cow.vertex_count() - 1);
+    int yes = 0;
+    for (int i = 0; i < 300; ++i) {
+        size_t v = vertex(gen);
+        double c[3], n[3];
+        for (int k = 0; k < 3; ++k)
+            c[k] = cow.positions[3 * v + k] + lift(gen);
+        // mostly near the vertex's own facing, so that both answers come up
+        random_direction(gen, n);
+        if (i % 3) {
+            double normal[3] = {0, 0, 0}; // area-weighted, from the triangles at v
+            for (size_t t = 0; t < cow.triangle_count(); ++t) {
+                const uint32_t* f = &cow.indices[3 * t];
+                if (f[0] != v && f[1] != v && f[2] != v) continue;
+                double e1[3], e2[3];
+                for (int k = 0; k < 3; ++k) {
+                    e1[k] = double(cow.positions[3 * f[1] + k]) - cow.positions[3 * f[0] + k];
+                    e2[k] = double(cow.positions[3 * f[2] + k]) - cow.positions[3 * f[0] + k];
+                }
+                normal[0] += e1[1] * e2[2] - e1[2] * e2[1];
+                normal[1] += e1[2] * e2[0] - e1[0] * e2[2];
+                normal[2] += e1[0] * e2[1] - e1[1] * e2[0];
+            }
+            double ln = std::sqrt(normal[0] * normal[0] + normal[1] * normal[1] + normal[2] * normal[2]);
+            for (int k = 0; k < 3; ++k)
+                n[k] = 0.3 * n[k] + normal[k] / ln;
+            double l = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+            for (int k = 0; k < 3; ++k)
+                n[k] /= l;
+        }
+        double r = i % 5 ? radius(gen) * 0.2 : radius(gen);
+        bool expected = reference.all_face(c, r, n);
+        yes += expected;
+        EXPECT_EQ(plain.all_face(c, r, n), expected) << "query " << i;
+        EXPECT_EQ(coned.all_face(c, r, n), expected) << "query " << i;
+    }
+    EXPECT_GT(yes, 30);
+    EXPECT_LT(yes, 270);
+}

@@ -576,7 +576,7 @@ void Engine::auto_ratios(CollapseTrace& trace) {
 }
 
 bool Engine::commit(uint32_t v, uint32_t w, Vec3 p, double cost, CollapseTrace& trace) {
-    if (legality_.checks_folds()) legality_.commit_folds(); // the fold check just passed it
+    if (legality_.checks_folds()) legality_.commit_folds(mesh_); // the fold check just passed it
     trace.fold_refusals_at_end = 0;
     collapse(v, w, p, trace);
     trace.cost.push_back(float(cost));

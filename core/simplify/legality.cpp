@@ -25,6 +25,8 @@ void Legality::init(const LiveMesh& mesh, const SimplifyOptions& options, bool f
         fold_hint_.assign(nt, UINT32_MAX);
         if (fold_budget_ > 0) {
             folded_share_.assign(nt, 0.0f); // the input faces itself
+            vertex_distance_.assign(mesh.vertex_count, -1.0f);
+            original_->build_normal_cones();
             folded_area_ = 0;
             total_area_ = 0;
             live_triangles_ = 0;
@@ -211,12 +213,37 @@ bool Legality::faces_original(const LiveMesh& mesh, uint32_t v, uint32_t w, Vec3
     return check(v, w) && (!full_collapse_ || check(w, v));
 }
 
-float Legality::facing_away_share(uint32_t t, const Vec3 q[3], int split) {
+float Legality::facing_away_share(uint32_t t, const Vec3 q[3], int split, double reach) {
     // Jittered stratified samples: one uniform point in each of the split^2 equal triangles of a
     // regular subdivision. A fixed pattern would be gamed: the engine keeps the collapses
     // whose folds fall between its points (a 4 x 4 pattern of sub-triangle centroids read less
     // than half the folded share that dense uniform sampling found; docs/engine.md).
     Vec3 n = cross(q[1] - q[0], q[2] - q[0]);
+    int samples = split * split;
+    double length_n = length(n);
+    // A shortcut that gives the same answer: when no input triangle that could be nearest to
+    // any point of q faces away from it, every sample reads 0 and the estimate is 0. A point x
+    // of q lies within d(x) <= |x - c| + reach of the input, for each corner c; so the triangle
+    // nearest x lies within |m - x| + |x - c| + reach of q's centroid m. Cut q into three
+    // convex quads, each of a corner c, the midpoints of its two edges and m: over c's quad that
+    // convex sum is largest at one of the quad's vertices, hence the radius below. The random
+    // numbers the samples would have drawn are skipped, so every later estimate is unchanged.
+    bool unfolded = !(length_n > 0); // a degenerate triangle faces nothing away
+    if (!unfolded) {
+        Vec3 m = (1.0 / 3.0) * (q[0] + q[1] + q[2]);
+        double radius = 0;
+        for (int k = 0; k < 3; ++k) {
+            Vec3 mid = 0.5 * (q[k] + q[(k + 1) % 3]);
+            radius = std::max({radius, length(q[k] - m), length(mid - m) + 0.5 * length(q[(k + 1) % 3] - q[k])});
+        }
+        radius = (radius + reach) * (1 + 1e-6) + 1e-12;
+        double centre[3] = {m.x, m.y, m.z}, dir[3] = {n.x / length_n, n.y / length_n, n.z / length_n};
+        unfolded = original_->all_face(centre, radius, dir);
+    }
+    if (unfolded) {
+        fold_random_.skip(2 * uint64_t(samples));
+        return 0.0f;
+    }
     int away = 0;
     for (int i = 0; i < split; ++i)
         for (int j = 0; j + i < split; ++j)
@@ -229,7 +256,44 @@ float Legality::facing_away_share(uint32_t t, const Vec3 q[3], int split) {
                 double bj = up ? (j + 1 - r2) / split : (j + r2) / split;
                 away += faces_away(t, (1.0 - bi - bj) * q[0] + bi * q[1] + bj * q[2], n);
             }
-    return float(away) / float(split * split);
+    return float(away) / float(samples);
+}
+
+double Legality::vertex_distance(const LiveMesh& mesh, uint32_t u) {
+    if (vertex_distance_[u] < 0) {
+        Vec3 x = mesh.pos[u];
+        double xyz[3] = {x.x, x.y, x.z};
+        uint32_t hint = UINT32_MAX;
+        double d = std::sqrt(original_->squared_distance(xyz, &hint));
+        float f = float(d);
+        if (double(f) < d) f = std::nextafter(f, INFINITY); // a bound: never below
+        vertex_distance_[u] = f;
+    }
+    return vertex_distance_[u];
+}
+
+double Legality::corners_distance(const LiveMesh& mesh, const uint32_t corner[3]) {
+    double reach = 0;
+    for (int k = 0; k < 3; ++k) {
+        double d;
+        if (corner[k] != kNone) {
+            d = vertex_distance(mesh, corner[k]);
+        } else {
+            // the point the checked collapse moves to: w's own place for a half-edge collapse
+            if (pending_p_distance_ < 0) {
+                if (full_collapse_) {
+                    double xyz[3] = {pending_p_.x, pending_p_.y, pending_p_.z};
+                    uint32_t hint = UINT32_MAX;
+                    pending_p_distance_ = std::sqrt(original_->squared_distance(xyz, &hint));
+                } else {
+                    pending_p_distance_ = vertex_distance(mesh, pending_target_);
+                }
+            }
+            d = pending_p_distance_;
+        }
+        reach = std::max(reach, d);
+    }
+    return reach;
 }
 
 // Each triangle's folded share is an estimate, and which estimate a decision rests on matters.
@@ -250,6 +314,9 @@ float Legality::facing_away_share(uint32_t t, const Vec3 q[3], int split) {
 // measured by `lodlab bench` (docs/results.md, folded area).
 bool Legality::within_budget(const LiveMesh& mesh, uint32_t v, uint32_t w, Vec3 p) {
     penalty_factor_ = 1;
+    pending_target_ = w;
+    pending_p_ = p;
+    pending_p_distance_ = -1;
     bool near = folded_area_ > kFoldNear * fold_budget_ * total_area_;
     if (since_refresh_ >= std::max<size_t>(32, live_triangles_ / 16) && near) refresh_folds(mesh);
     // What the collapse removes and what it makes.
@@ -258,15 +325,17 @@ bool Legality::within_budget(const LiveMesh& mesh, uint32_t v, uint32_t w, Vec3 
     uint32_t n_gone = mesh.vanishing_triangles(v, w, gone);
     for (uint32_t j = 0; j < n_gone; ++j) {
         double a = 0.5 * mesh.tri_geometry[gone[j]].cross_length;
-        pending_.push_back({gone[j], true, {}, 0.0, a, folded_share_[gone[j]] * a});
+        pending_.push_back({gone[j], true, {kNone, kNone, kNone}, {}, 0.0, a, folded_share_[gone[j]] * a});
     }
     auto change = [&](uint32_t moving, uint32_t other) {
         const uint32_t* tris = mesh.adj.begin(moving);
         for (uint32_t i = 0; i < mesh.adj.count(moving); ++i) {
             uint32_t t = tris[i];
             if (holds(mesh.corners(t), other)) continue; // vanishes
-            PendingTriangle x{t, false, {}, 0.0, 0.5 * mesh.tri_geometry[t].cross_length, 0.0};
+            PendingTriangle x{t, false, {}, {}, 0.0, 0.5 * mesh.tri_geometry[t].cross_length, 0.0};
             corners_after(mesh, t, moving, p, x.q);
+            for (int k = 0; k < 3; ++k)
+                x.corner[k] = mesh.corners(t)[k] == moving ? kNone : mesh.corners(t)[k];
             x.area = 0.5 * length(cross(x.q[1] - x.q[0], x.q[2] - x.q[0]));
             x.old_folded = folded_share_[t] * x.old_area;
             pending_.push_back(x);
@@ -286,7 +355,8 @@ bool Legality::within_budget(const LiveMesh& mesh, uint32_t v, uint32_t w, Vec3 
     if (!penalise && folded_area_ + made <= fold_budget_ * (total_area_ + d_area)) return true;
     double made_folded = 0;
     for (const PendingTriangle& x : pending_)
-        if (!x.vanishes) made_folded += facing_away_share(x.t, x.q, kFoldSplit) * x.area;
+        if (!x.vanishes)
+            made_folded += facing_away_share(x.t, x.q, kFoldSplit, corners_distance(mesh, x.corner)) * x.area;
     d_folded += made_folded;
     // within the budget, or no larger a share than before: so no level's share passes it (a
     // collapse can remove folded area and raise the share, when it removes more of the rest)
@@ -308,7 +378,7 @@ bool Legality::within_budget(const LiveMesh& mesh, uint32_t v, uint32_t w, Vec3 
 float Legality::current_share(const LiveMesh& mesh, uint32_t t) {
     Vec3 q[3];
     corners_after(mesh, t, kNone, {}, q);
-    return facing_away_share(t, q, kFoldSplit);
+    return facing_away_share(t, q, kFoldSplit, corners_distance(mesh, mesh.corners(t)));
 }
 
 void Legality::refresh_folds(const LiveMesh& mesh) {
@@ -325,7 +395,7 @@ void Legality::refresh_folds(const LiveMesh& mesh) {
     since_refresh_ = 0;
 }
 
-void Legality::commit_folds() {
+void Legality::commit_folds(const LiveMesh& mesh) {
     if (fold_budget_ <= 0) return;
     ++since_refresh_;
     // booked with fresh samples, not with the estimate the check decided on (see within_budget)
@@ -334,10 +404,16 @@ void Legality::commit_folds() {
         // booked coarsely far from the budget (unbiased, only noisier; the refresh estimates
         // everything finely once the total comes within a quarter of the budget)
         int split = folded_area_ > kFoldNear * fold_budget_ * total_area_ ? kFoldSplit : 2;
-        double share = x.vanishes ? 0.0 : facing_away_share(x.t, x.q, split);
+        double share = x.vanishes ? 0.0 : facing_away_share(x.t, x.q, split, corners_distance(mesh, x.corner));
         folded_share_[x.t] = float(share);
         folded_area_ += share * x.area - x.old_folded;
         total_area_ += x.area - x.old_area;
+    }
+    // the kept vertex moves to p when the target moves too (pure QEM)
+    if (full_collapse_ && pending_target_ != kNone) {
+        float f = float(pending_p_distance_);
+        if (double(f) < pending_p_distance_) f = std::nextafter(f, INFINITY);
+        vertex_distance_[pending_target_] = pending_p_distance_ < 0 ? -1.0f : f;
     }
     pending_.clear();
 }

@@ -10,7 +10,7 @@
 #include "lodlab/closest_point.h"
 #include "lodlab/simplify.h"
 #include "simplify/live_mesh.h"
-#include "simplify/normal_cone.h"
+#include "util/normal_cone.h"
 #include "util/random.h"
 
 #include <memory>
@@ -39,7 +39,7 @@ public:
     bool faces_original(const LiveMesh& mesh, uint32_t v, uint32_t w, Vec3 p);
     /// With --fold-budget: books the folded area of the collapse faces_original() last passed
     /// (call it when that collapse is committed, before the next check).
-    void commit_folds();
+    void commit_folds(const LiveMesh& mesh);
     /// With --fold-budget and a penalty (SimplifyOptions::fold_penalty): the factor the cost of
     /// the collapse faces_original() last passed is to be multiplied by, 1 when it adds no folded
     /// area or the folded share is still below a quarter of the budget.
@@ -77,17 +77,29 @@ private:
     struct PendingTriangle {
         uint32_t t;
         bool vanishes;
-        Vec3 q[3];         // after the collapse
-        double area;       // after the collapse
-        double old_area;   // before
-        double old_folded; // before: share x area
+        uint32_t corner[3]; // after the collapse: live vertices, kNone for the one moved to p
+        Vec3 q[3];          // after the collapse
+        double area;        // after the collapse
+        double old_area;    // before
+        double old_folded;  // before: share x area
     };
     std::vector<PendingTriangle> pending_;
+    // The distance bound behind facing_away_share's shortcut: per live vertex, its distance to
+    // the input surface (-1 until asked; 0 for every vertex of a half-edge collapse, whose
+    // vertices are the input's), and that of the point the checked collapse moves to.
+    std::vector<float> vertex_distance_;
+    uint32_t pending_target_ = kNone; // the vertex the checked collapse keeps (at pending_p_)
+    Vec3 pending_p_{0, 0, 0};
+    double pending_p_distance_ = -1;
+    double vertex_distance(const LiveMesh& mesh, uint32_t u);
+    double corners_distance(const LiveMesh& mesh, const uint32_t corner[3]);
     bool within_budget(const LiveMesh& mesh, uint32_t v, uint32_t w, Vec3 p);
     /// Does a triangle with normal n (any length) at `at` face away from the input triangle
     /// nearest there? `t`: the live triangle it belongs to (its search hint).
     bool faces_away(uint32_t t, Vec3 at, Vec3 n);
-    float facing_away_share(uint32_t t, const Vec3 q[3], int split);
+    /// The share of triangle q (live triangle t's corners after a collapse) whose samples face
+    /// away; `reach`: an upper bound on its corners' distances to the input surface.
+    float facing_away_share(uint32_t t, const Vec3 q[3], int split, double reach);
     /// A fresh fine estimate of live triangle t as it stands.
     float current_share(const LiveMesh& mesh, uint32_t t);
     void refresh_folds(const LiveMesh& mesh);

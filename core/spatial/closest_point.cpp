@@ -1,6 +1,7 @@
 // lodlab core: closest-point queries against a triangle mesh, for Metro (eval/metro.cpp) and
 // the fold tests of the engine (simplify/legality.cpp). See lodlab/closest_point.h.
 #include "lodlab/closest_point.h"
+#include "util/normal_cone.h"
 #include "util/vec3.h"
 
 #include <algorithm>
@@ -13,6 +14,9 @@ namespace {
 
 constexpr uint32_t kLeafSize = 4;
 
+using detail::angle_between;
+using detail::merge_cones;
+using detail::NormalCone;
 using detail::Vec3;
 
 // Squared distance from p to triangle (a, b, c): the Voronoi-region walk of Ericson,
@@ -200,6 +204,102 @@ double ClosestPointTree::squared_distance(const double q[3], uint32_t* hint) con
     }
     if (hint) *hint = best_slot;
     return best;
+}
+
+// The cone of a node's normals, bottom-up: a leaf's from its triangles, an inner node's as the
+// smallest cone holding its children's (lodlab's NormalCone, after Sander et al. 2000). Each
+// step widens the angle by 1e-6 rad so that the float axes and angles never make a cone narrower
+// than the normals it stands for; all_face() then only prunes where it is sure.
+void ClosestPointTree::build_normal_cones() {
+    constexpr double kWiden = 1e-6;
+    std::vector<NormalCone> cone(nodes_.size());
+    std::vector<char> empty(nodes_.size(), 0);
+    for (size_t n = nodes_.size(); n-- > 0;) {
+        const Node& node = nodes_[n];
+        if (node.count > 0) {
+            Vec3 sum{0, 0, 0}, u[kLeafSize];
+            bool has[kLeafSize];
+            for (uint32_t i = 0; i < node.count; ++i) {
+                double un[3];
+                unit_normal(node.first + i, un);
+                u[i] = {un[0], un[1], un[2]};
+                has[i] = dot(u[i], u[i]) > 0;
+                sum = sum + u[i];
+            }
+            double l = std::sqrt(dot(sum, sum));
+            Vec3 axis{0, 0, 0};
+            if (l > 1e-9) {
+                axis = (1.0 / l) * sum;
+            } else {
+                for (uint32_t i = 0; i < node.count; ++i)
+                    if (has[i]) axis = u[i];
+            }
+            if (!(dot(axis, axis) > 0)) {
+                empty[n] = 1; // degenerate triangles only
+                continue;
+            }
+            double angle = 0;
+            for (uint32_t i = 0; i < node.count; ++i)
+                if (has[i]) angle = std::max(angle, angle_between(axis, u[i]));
+            cone[n] = {float(axis.x), float(axis.y), float(axis.z), float(angle + kWiden)};
+        } else {
+            size_t left = n + 1, right = node.first;
+            if (empty[left] && empty[right]) {
+                empty[n] = 1;
+            } else if (empty[left] || empty[right]) {
+                cone[n] = cone[empty[left] ? right : left];
+            } else {
+                cone[n] = merge_cones(cone[left], cone[right]);
+                cone[n].angle = float(double(cone[n].angle) + kWiden);
+            }
+        }
+    }
+    cones_.resize(nodes_.size());
+    for (size_t n = 0; n < nodes_.size(); ++n) {
+        const NormalCone& c = cone[n];
+        float s = empty[n] ? -1.0f : c.angle < 0.5 * M_PI - 1e-3 ? float(std::sin(double(c.angle))) : 2.0f;
+        cones_[n] = {c.x, c.y, c.z, s};
+    }
+}
+
+bool ClosestPointTree::all_face(const double q[3], double radius, const double n[3]) const {
+    if (nodes_.empty()) return true;
+    Vec3 p{q[0], q[1], q[2]};
+    double r2 = radius * radius;
+    uint32_t stack[64];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+        uint32_t index = stack[--top];
+        const Node& node = nodes_[index];
+        double d = 0;
+        for (int k = 0; k < 3; ++k) {
+            double e = std::max({double(node.lo[k]) - q[k], 0.0, q[k] - double(node.hi[k])});
+            d += e * e;
+        }
+        if (d > r2) continue;
+        if (!cones_.empty()) {
+            // every normal u within angle a of the axis has u . n > 0 when the axis is within
+            // 90 degrees - a of n, i.e. axis . n > sin a (with a margin for the float axis)
+            const Cone& c = cones_[index];
+            if (c.sin_angle < 0) continue;
+            if (c.sin_angle <= 1 && c.x * n[0] + c.y * n[1] + c.z * n[2] > double(c.sin_angle) + 1e-6) continue;
+        }
+        if (node.count > 0) {
+            for (uint32_t i = node.first; i < node.first + node.count; ++i) {
+                const float* c = &corners_[9 * size_t(i)];
+                if (point_triangle_sq(p, {c[0], c[1], c[2]}, {c[3], c[4], c[5]}, {c[6], c[7], c[8]}) > r2) continue;
+                double u[3];
+                unit_normal(i, u);
+                bool degenerate = u[0] == 0 && u[1] == 0 && u[2] == 0;
+                if (!degenerate && u[0] * n[0] + u[1] * n[1] + u[2] * n[2] < 1e-9) return false;
+            }
+            continue;
+        }
+        stack[top++] = node.first;
+        stack[top++] = index + 1;
+    }
+    return true;
 }
 
 void ClosestPointTree::unit_normal(uint32_t slot, double n[3]) const {

@@ -17,6 +17,8 @@ struct Random {
         z ^= z >> 31;
         return double(z >> 11) * (1.0 / 9007199254740992.0); // [0, 1)
     }
+    /// The state after `count` calls of next(), without making their numbers.
+    void skip(uint64_t count) { state += count * 0x9E3779B97F4A7C15ull; }
 };
 
 } // namespace detail
