@@ -5,8 +5,10 @@
 // map: the deviation from the original through a blue-green-yellow-red ramp, red at
 // u_error_scale and beyond; over the wedges (docs/attributes.md): 4 the file's appearance
 // (base-colour texture times vertex and material colour), 5 its normals as colours, 6 a checker
-// over its texture coordinates; a MASK material's fragments under its alpha cutoff are not drawn
-// in 4. Textures are sRGB; the output is gamma-encoded by hand.
+// over its texture coordinates; in 4, a MASK material's fragments under its alpha cutoff are not
+// drawn, and a BLEND material's (v_cutoff -2) are drawn only in the blended pass (u_pass 1), with
+// their alpha, while the others are drawn only in the first. Textures are sRGB; the output is
+// gamma-encoded by hand.
 in vec3 v_world;
 in vec3 v_normal;
 in float v_class;
@@ -22,6 +24,7 @@ uniform vec3 u_colour;
 uniform vec3 u_eye;
 uniform float u_error_scale;
 uniform sampler2DArray u_textures;
+uniform int u_pass;
 
 out vec4 frag_colour;
 
@@ -41,11 +44,15 @@ void main() {
         return;
     }
     vec3 base = u_colour;
+    float alpha = 1.0;
     if (u_colour_mode == 4) {
         vec4 c = v_colour;
         if (v_layer >= 0.0) c *= texture(u_textures, vec3(v_uv, v_layer));
+        bool blend = v_cutoff < -1.5; // glTF alphaMode BLEND
+        if (blend != (u_pass == 1)) discard;
         if (v_cutoff >= 0.0 && c.a < v_cutoff) discard; // glTF alphaMode MASK
         base = c.rgb;
+        if (blend) alpha = c.a;
     }
     if (u_colour_mode == 6) {
         vec2 cell = floor(v_uv * 16.0);
@@ -61,5 +68,5 @@ void main() {
                          : mix(vec3(0.95, 0.85, 0.1), vec3(0.9, 0.1, 0.1), t * 3.0 - 2.0);
     }
     vec3 c = base * (0.18 + 0.62 * diffuse + 0.25 * rim);
-    frag_colour = vec4(pow(c, vec3(1.0 / 2.2)), 1.0);
+    frag_colour = vec4(pow(c, vec3(1.0 / 2.2)), alpha);
 }

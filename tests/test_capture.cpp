@@ -332,15 +332,63 @@ TEST(Viewer, QemLevelsDrawTheAttributeQuadricsValues) {
     EXPECT_NEAR(b, a, 0.03 * a) << "the replay draws other values than the level holds";
 }
 
+// The spider as glTF, written by lodlab into `dir`, for its materials to be edited.
+static Json spider_gltf(const std::string& dir) {
+    auto w = lodtest::run(lodtest::lodlab() + " simplify " + lodtest::asset("spider.obj") + " --percent 0 -o " + dir +
+                          "/spider.gltf");
+    EXPECT_EQ(w.exit_code, 0) << w.err;
+    return Json::parse(lod::read_file(dir + "/spider.gltf"));
+}
+
+// glTF alphaMode BLEND: the material is drawn over what is behind it with its alpha, and at
+// alpha 1 as it would be opaque.
+TEST(Viewer, AlphaBlendShowsWhatIsBehind) {
+    std::string dir = lodtest::temp_dir();
+    Json doc = spider_gltf(dir);
+    ASSERT_TRUE(doc.contains("materials"));
+    std::ofstream(dir + "/opaque.gltf") << doc.dump();
+    for (Json& m : doc["materials"])
+        m["alphaMode"] = "BLEND";
+    std::ofstream(dir + "/blend1.gltf") << doc.dump(); // alpha 1: as opaque
+    for (Json& m : doc["materials"])
+        m["pbrMetallicRoughness"]["baseColorFactor"][3] = 0.4;
+    std::ofstream(dir + "/blend.gltf") << doc.dump();
+    const char* names[3] = {"opaque", "blend1", "blend"};
+    Picture pictures[3];
+    for (int k = 0; k < 3; ++k) {
+        auto r = lodtest::run(lodview() + " --headless --mesh " + dir + "/" + names[k] +
+                              ".gltf --size 160x120 --view angled-right --out " + dir + "/" + names[k] + ".png");
+        ASSERT_EQ(r.exit_code, 0) << r.err;
+        pictures[k] = load(dir + "/" + names[k] + ".png");
+        ASSERT_TRUE(pictures[k].ok());
+    }
+    // how far each picture is from the background, over the pixels the opaque one covers
+    auto mask = pictures[0].mask();
+    const unsigned char* bg = &pictures[0].rgb[0];
+    double contrast[3] = {0, 0, 0}, differs = 0;
+    size_t covered = 0;
+    for (size_t i = 0; i < mask.size(); ++i) {
+        if (!mask[i]) continue;
+        ++covered;
+        for (int k = 0; k < 3; ++k)
+            for (int c = 0; c < 3; ++c)
+                contrast[k] += std::abs(int(pictures[k].rgb[3 * i + c]) - bg[c]);
+        for (int c = 0; c < 3; ++c)
+            differs += std::abs(int(pictures[1].rgb[3 * i + c]) - pictures[0].rgb[3 * i + c]);
+    }
+    ASSERT_GT(covered, 500u);
+    EXPECT_LT(differs / double(3 * covered), 0.5); // BLEND at alpha 1 draws as opaque
+    double ratio = contrast[2] / contrast[0];
+    EXPECT_GT(ratio, 0.25); // drawn ...
+    EXPECT_LT(ratio, 0.8);  // ... over the background, not instead of it
+}
+
 // glTF's alphaMode MASK (docs/attributes.md, materials): the fragments whose alpha (base colour
 // factor times texture times vertex colour) is under the cutoff are not drawn; the same asset
 // with its materials opaque covers the picture as before.
 TEST(Viewer, AlphaMaskHidesWhatIsUnderTheCutoff) {
     std::string dir = lodtest::temp_dir();
-    auto w = lodtest::run(lodtest::lodlab() + " simplify " + lodtest::asset("spider.obj") + " --percent 0 -o " + dir +
-                          "/spider.gltf");
-    ASSERT_EQ(w.exit_code, 0) << w.err;
-    Json doc = Json::parse(lod::read_file(dir + "/spider.gltf"));
+    Json doc = spider_gltf(dir);
     ASSERT_TRUE(doc.contains("materials"));
     for (Json& m : doc["materials"])
         m["pbrMetallicRoughness"]["baseColorFactor"][3] = 0.2;

@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -513,6 +514,85 @@ TEST(Scene, AlphaModesGoThroughTheFlattenedPath) {
         run_json(lodlab() + " simplify " + dir + "/scene.glb --flatten -o " + dir + "/flat.obj --json").is_null());
     std::string mtl = slurp(dir + "/flat.mtl");
     EXPECT_NE(mtl.find("d 0.5"), std::string::npos) << mtl;
+}
+
+// The flattened path keeps a material's other slots (docs/formats.md): metallic and roughness
+// with their texture, the normal, occlusion and emissive textures with their scale, strength and
+// factor, through simplify and through build + extract; a slot on TEXCOORD_1, which the
+// flattened mesh does not keep, is left out with a warning. The Khronos validator finds no error.
+TEST(Scene, MaterialSlotsGoThroughTheFlattenedPath) {
+    const std::string npm = LODLAB_NPM_DIR;
+    ASSERT_TRUE(file_exists(npm + "/node_modules/gltf-validator/package.json"))
+        << "gltf-validator is not installed in " << npm
+        << " (scripts/bootstrap.sh test installs it from npm; was the npm registry reachable?)";
+    std::string dir = temp_dir();
+    write_scene(dir + "/plain.glb");
+    Glb g = read_glb(dir + "/plain.glb");
+    ASSERT_GE(g.doc["materials"].size(), 2u);
+    // a 1 x 1 PNG, embedded twice (two images, so the slots can be told apart)
+    const std::string png = "data:image/png;base64,iVBORw0KGgoAAAANSUhEUgAAAAEAAAABCAYAAAAfFcSJAAAADUlEQVR42mNk+"
+                            "M9QDwADhgGAWjR9awAAAABJRU5ErkJggg==";
+    g.doc["images"] = {{{"uri", png}}, {{"uri", png}, {"name", "second"}}};
+    g.doc["textures"] = {{{"source", 0}}, {{"source", 1}}};
+    json& m0 = g.doc["materials"][0];
+    m0["pbrMetallicRoughness"]["metallicFactor"] = 0.25;
+    m0["pbrMetallicRoughness"]["roughnessFactor"] = 0.5;
+    m0["pbrMetallicRoughness"]["metallicRoughnessTexture"] = {{"index", 1}};
+    m0["normalTexture"] = {{"index", 0}, {"scale", 0.5}};
+    m0["occlusionTexture"] = {{"index", 1}, {"strength", 0.75}};
+    m0["emissiveTexture"] = {{"index", 0}};
+    m0["emissiveFactor"] = {0.5, 0.25, 0.0};
+    g.doc["materials"][1]["normalTexture"] = {{"index", 0}, {"texCoord", 1}};
+    write_glb(dir + "/scene.glb", g.doc, g.bin);
+    auto slots = [](const json& doc) {
+        std::map<std::string, std::string> out; // material name -> what it holds
+        for (const json& m : doc["materials"]) {
+            const json& pbr = m["pbrMetallicRoughness"];
+            std::ostringstream s;
+            s << "metallic " << pbr.value("metallicFactor", 1.0) << " roughness " << pbr.value("roughnessFactor", 1.0);
+            s << (pbr.contains("metallicRoughnessTexture") ? " mr" : "");
+            if (m.contains("normalTexture")) s << " normal " << m["normalTexture"].value("scale", 1.0);
+            if (m.contains("occlusionTexture")) s << " occlusion " << m["occlusionTexture"].value("strength", 1.0);
+            if (m.contains("emissiveTexture")) s << " emissive";
+            if (m.contains("emissiveFactor")) s << " " << m["emissiveFactor"].dump();
+            // every slot names a texture whose image is there
+            for (const json* t : {&pbr, &m})
+                for (const char* key : {"baseColorTexture", "metallicRoughnessTexture", "normalTexture",
+                                        "occlusionTexture", "emissiveTexture"})
+                    if (t->contains(key)) {
+                        size_t index = (*t)[key]["index"];
+                        EXPECT_LT(index, doc["textures"].size()) << key;
+                        EXPECT_LT(size_t(doc["textures"][index]["source"]), doc["images"].size()) << key;
+                    }
+            out[m["name"]] = s.str();
+        }
+        return out;
+    };
+    const std::map<std::string, std::string> want = {
+        {"left", "metallic 0.25 roughness 0.5 mr normal 0.5 occlusion 0.75 emissive [0.5,0.25,0.0]"},
+        {"right", "metallic 1 roughness 1"}};
+    auto flat = run(lodlab() + " simplify " + dir + "/scene.glb --flatten -o " + dir + "/flat.glb");
+    ASSERT_EQ(flat.exit_code, 0) << flat.err;
+    EXPECT_NE(flat.err.find("TEXCOORD_1"), std::string::npos) << flat.err;
+    EXPECT_EQ(slots(read_glb(dir + "/flat.glb").doc), want);
+    ASSERT_FALSE(
+        run_json(lodlab() + " build " + dir + "/scene.glb --flatten --methods vollod -o " + dir + "/s.lodseq --json")
+            .is_null());
+    ASSERT_FALSE(
+        run_json(lodlab() + " extract " + dir + "/s.lodseq --percent 50 -o " + dir + "/level.gltf --json").is_null());
+    EXPECT_EQ(slots(json::parse(slurp(dir + "/level.gltf"))), want);
+    const std::string node = "NODE_PATH=" + npm + "/node_modules node " + std::string(LODLAB_SCRIPTS);
+    auto v = run(node + "/validate-gltf.js " + dir + "/flat.glb " + dir + "/level.gltf");
+    ASSERT_EQ(v.exit_code, 0) << v.err;
+    std::istringstream lines(v.out);
+    std::string line;
+    int checked = 0;
+    while (std::getline(lines, line)) {
+        json r = json::parse(line);
+        EXPECT_EQ(r["errors"], 0) << r.dump();
+        ++checked;
+    }
+    EXPECT_EQ(checked, 2) << v.out;
 }
 
 // lodlab info names what a scene holds beside its triangles.

@@ -17,6 +17,10 @@
 
 namespace lodview {
 
+// The per-wedge cutoff attribute's value for a glTF alphaMode BLEND material (shaders/mesh.frag;
+// -1 is none, 0 and above a MASK cutoff).
+constexpr float kBlendCutoff = -2.0f;
+
 // ===========================================================================================
 // Cameras
 // ===========================================================================================
@@ -279,8 +283,8 @@ void GpuMesh::create_appearance() {
         glBindTexture(GL_TEXTURE_2D_ARRAY, 0);
     }
     // per wedge, in the sequence's wedge order
-    // the material's texture layer, and its alpha cutoff where it has one (glTF alphaMode MASK;
-    // BLEND is drawn opaque)
+    // the material's texture layer, and its alpha cutoff where it has one (glTF alphaMode MASK),
+    // or kBlendCutoff for alphaMode BLEND (drawn in a second, blended pass)
     std::vector<float> normal, uv, colour, layer(nw, -1.0f), cutoff(nw, -1.0f);
     wedge_values(0, nw, &normal, &uv, &colour);
     for (size_t i = 0; i < nw; ++i) {
@@ -289,6 +293,10 @@ void GpuMesh::create_appearance() {
         if (m < layer_of.size()) layer[i] = float(layer_of[m]);
         if (m < base.materials.size() && base.materials[m].alpha_mode == lod::AlphaMode::Mask)
             cutoff[i] = base.materials[m].alpha_cutoff;
+        if (m < base.materials.size() && base.materials[m].alpha_mode == lod::AlphaMode::Blend) {
+            cutoff[i] = kBlendCutoff;
+            has_blend_ = true;
+        }
     }
     // positions per wedge, from the replayer's per-vertex ones (level 0)
     wedge_position_data_.resize(3 * nw);
@@ -625,6 +633,7 @@ void Renderer::create() {
     u_eye_ = glGetUniformLocation(program_, "u_eye");
     u_error_scale_ = glGetUniformLocation(program_, "u_error_scale");
     u_textures_ = glGetUniformLocation(program_, "u_textures");
+    u_pass_ = glGetUniformLocation(program_, "u_pass");
     check_gl("Renderer::create");
 }
 
@@ -673,7 +682,20 @@ void Renderer::draw(const GpuMesh& mesh, const Camera& camera, float aspect, con
                                                                           : 4);
         // the file's normals when it has them (flat otherwise)
         glUniform1i(u_smooth_, mesh.has_file_normals() ? 1 : 0);
+        glUniform1i(u_pass_, 0);
         mesh.draw_appearance();
+        if (mesh.has_blend() && style.shading == Shading::Appearance) {
+            // glTF alphaMode BLEND: after the opaque fragments, blended over them, in the
+            // level's triangle order (not sorted by depth), writing depth as three.js does by
+            // default: a layer behind one already drawn is hidden, and a BLEND material whose
+            // alpha is 1 looks as it would opaque
+            glUniform1i(u_pass_, 1);
+            glEnable(GL_BLEND);
+            glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+            mesh.draw_appearance();
+            glDisable(GL_BLEND);
+            glUniform1i(u_pass_, 0);
+        }
     } else {
         mesh.draw();
     }

@@ -124,6 +124,9 @@ public:
     bool has_appearance() const { return appearance_vao_ != 0; }
     bool has_file_normals() const { return has_file_normals_; }
     bool has_uv() const { return has_uv_; }
+    /// Some material is glTF alphaMode BLEND: Renderer::draw draws those fragments in a second,
+    /// blended pass.
+    bool has_blend() const { return has_blend_; }
     /// Draws the level over its wedges (index-only replay, as draw()), with the textures bound.
     void draw_appearance() const;
     /// Textures that could not be loaded, one line each ("texture X of material 'M' ...").
@@ -171,7 +174,7 @@ private:
     void create_appearance();
     GLuint appearance_vao_ = 0, wedge_positions_ = 0, wedge_normals_ = 0, wedge_uv_ = 0, wedge_colour_ = 0,
            wedge_layer_ = 0, wedge_cutoff_ = 0, wedge_indices_ = 0, textures_ = 0;
-    bool has_file_normals_ = false, has_uv_ = false;
+    bool has_file_normals_ = false, has_uv_ = false, has_blend_ = false;
     /// The GPU's per-wedge normals, texture coordinates and colours (times the material's
     /// factor) of wedges [begin, end) in the sequence's wedge order, at the replayer's level.
     void wedge_values(size_t begin, size_t end, std::vector<float>* normal, std::vector<float>* uv,
@@ -205,7 +208,7 @@ private:
     void use(const GpuMesh& mesh, const Camera& camera, float aspect, glm::vec3 offset);
     GLuint program_ = 0;
     GLint u_model_ = -1, u_view_projection_ = -1, u_offset_ = -1, u_smooth_ = -1, u_colour_mode_ = -1, u_colour_ = -1,
-          u_eye_ = -1, u_error_scale_ = -1, u_textures_ = -1;
+          u_eye_ = -1, u_error_scale_ = -1, u_textures_ = -1, u_pass_ = -1;
 };
 
 /// The bound framebuffer's coverage, width x height, one byte per pixel, top row first: 1 where

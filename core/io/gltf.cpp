@@ -205,27 +205,43 @@ RawMesh parse_gltf(const std::string& bytes, const std::string& name, const Read
     AccessorReader reader(model, name, gltf_data_size(model, bytes.size()));
 
     // materials: glTF's, then one default for primitives without
-    auto image_of = [&](int texture, Material* out) {
+    // a texture's image: a file beside the glTF, or bytes embedded in it
+    auto image_of = [&](int texture, const std::string& material, MaterialTexture* out) {
         if (texture < 0 || size_t(texture) >= model.textures.size()) return;
         int source = model.textures[size_t(texture)].source;
         if (source < 0 || size_t(source) >= model.images.size()) return;
         const tinygltf::Image& img = model.images[size_t(source)];
         bool data_uri = img.uri.compare(0, 5, "data:") == 0;
         if (!img.uri.empty() && !data_uri) {
-            out->base_color_texture = directory_of(name) + img.uri;
-            if (context.read_companions && !is_regular_file(out->base_color_texture))
-                raw.warnings.push_back(missing_texture_warning(*out));
+            out->path = directory_of(name) + img.uri;
+            if (context.read_companions && !is_regular_file(out->path)) {
+                Material named;
+                named.name = material;
+                named.base_color_texture = out->path;
+                raw.warnings.push_back(missing_texture_warning(named));
+            }
         } else {
-            out->base_color_image = image_bytes(model, img);
-            if (out->base_color_image.empty())
-                raw.warnings.push_back("the image of material '" + out->name +
-                                       "' lies outside its buffer: its colour is drawn instead");
-            out->base_color_image_mime = img.mimeType.empty() ? "image/png" : img.mimeType;
+            out->image = image_bytes(model, img);
+            if (out->image.empty())
+                raw.warnings.push_back("an image of material '" + material +
+                                       "' lies outside its buffer: it is left out");
+            out->mime = img.mimeType.empty() ? "image/png" : img.mimeType;
             if (data_uri) {
                 size_t semi = img.uri.find(';');
-                if (semi != std::string::npos && semi > 5) out->base_color_image_mime = img.uri.substr(5, semi - 5);
+                if (semi != std::string::npos && semi > 5) out->mime = img.uri.substr(5, semi - 5);
             }
         }
+    };
+    // the slots beyond the base colour; one on another texture coordinate set is left out
+    auto slot = [&](int texture, int texcoord, const std::string& material, const char* what, MaterialTexture* out) {
+        if (texture < 0) return;
+        if (texcoord != 0) {
+            raw.warnings.push_back("the " + std::string(what) + " texture of material '" + material +
+                                   "' uses TEXCOORD_" + std::to_string(texcoord) +
+                                   ", which the flattened mesh does not keep: it is left out");
+            return;
+        }
+        image_of(texture, material, out);
     };
     for (const tinygltf::Material& gm : model.materials) {
         Material m;
@@ -238,7 +254,26 @@ RawMesh parse_gltf(const std::string& bytes, const std::string& name, const Read
                        : gm.alphaMode == "BLEND" ? AlphaMode::Blend
                                                  : AlphaMode::Opaque;
         if (std::isfinite(gm.alphaCutoff)) m.alpha_cutoff = float(std::max(0.0, std::min(1.0, gm.alphaCutoff)));
-        image_of(gm.pbrMetallicRoughness.baseColorTexture.index, &m);
+        MaterialTexture base;
+        image_of(gm.pbrMetallicRoughness.baseColorTexture.index, m.name, &base);
+        m.base_color_texture = base.path;
+        m.base_color_image = base.image;
+        m.base_color_image_mime = base.image.empty() ? "" : base.mime;
+        auto unit = [](double x, float otherwise) {
+            return std::isfinite(x) ? float(std::max(0.0, std::min(1.0, x))) : otherwise;
+        };
+        const tinygltf::PbrMetallicRoughness& pbr = gm.pbrMetallicRoughness;
+        m.metallic = unit(pbr.metallicFactor, 1.0f);
+        m.roughness = unit(pbr.roughnessFactor, 1.0f);
+        slot(pbr.metallicRoughnessTexture.index, pbr.metallicRoughnessTexture.texCoord, m.name, "metallic-roughness",
+             &m.metallic_roughness);
+        slot(gm.normalTexture.index, gm.normalTexture.texCoord, m.name, "normal", &m.normal);
+        if (std::isfinite(gm.normalTexture.scale)) m.normal_scale = float(gm.normalTexture.scale);
+        slot(gm.occlusionTexture.index, gm.occlusionTexture.texCoord, m.name, "occlusion", &m.occlusion);
+        m.occlusion_strength = unit(gm.occlusionTexture.strength, 1.0f);
+        slot(gm.emissiveTexture.index, gm.emissiveTexture.texCoord, m.name, "emissive", &m.emissive);
+        for (size_t k = 0; k < 3 && k < gm.emissiveFactor.size(); ++k)
+            m.emissive_factor[k] = unit(gm.emissiveFactor[k], 0.0f);
         raw.materials.push_back(m);
     }
     uint32_t default_material = UINT32_MAX;
@@ -633,60 +668,74 @@ std::vector<OutputFile> encode_gltf_lods(const std::vector<const Mesh*>& levels,
     std::string dir = directory_of(path);
     TextureNames names;
     std::vector<std::string> image_keys; // per image: "file:PATH" or "bytes:..."
+    // one image a distinct source (a file, or embedded bytes), shared by the slots that use it;
+    // returns the texture's index, -1 when there is none or it cannot be read
+    auto texture_for = [&](const std::string& source, std::string bytes, std::string mime,
+                           const std::string& material) {
+        std::string key = source.empty() ? "bytes:" + bytes : "file:" + source;
+        for (size_t i = 0; i < image_keys.size(); ++i)
+            if (image_keys[i] == key) return int(i);
+        if (source.empty() && bytes.empty()) return -1;
+        nlohmann::json image;
+        bool fresh = false;
+        if (!source.empty()) {
+            mime = mime_of(source);
+            if (glb) {
+                if (!read_regular_file(source, size_t(1) << 30, &bytes)) {
+                    files.push_back(
+                        {"", "texture " + source + " cannot be read: material '" + material + "' is written without it",
+                         "", true});
+                    bytes.clear();
+                }
+            } else {
+                std::string name = names.for_file(source, &fresh);
+                OutputFile copy;
+                copy.path = dir + name;
+                copy.copy_from = source;
+                files.push_back(copy);
+                image = {{"uri", name}};
+            }
+        }
+        if (image.is_null() && !bytes.empty()) {
+            if (mime.empty()) mime = "image/png";
+            if (glb) {
+                image = {{"bufferView", blob.add(bytes.data(), bytes.size())}, {"mimeType", mime}};
+            } else {
+                std::string name = names.for_bytes(bytes, file_stem(path), extension_of_mime(mime), &fresh);
+                files.push_back({dir + name, bytes, ""});
+                image = {{"uri", name}};
+            }
+        }
+        if (image.is_null()) return -1;
+        images.push_back(image);
+        textures.push_back({{"source", images.size() - 1}});
+        image_keys.push_back(key);
+        return int(textures.size()) - 1;
+    };
     for (size_t m = 0; m < mesh.materials.size(); ++m) {
         const Material& mat = mesh.materials[m];
         nlohmann::json pbr = {
             {"baseColorFactor", {mat.base_color[0], mat.base_color[1], mat.base_color[2], mat.base_color[3]}},
-            {"metallicFactor", 0.0},
-            {"roughnessFactor", 1.0}};
-        // one image a distinct source (a file, or embedded bytes), shared by the materials that use it
-        std::string bytes = mat.base_color_image, mime = mat.base_color_image_mime;
-        std::string source = mat.base_color_texture;
-        std::string key = source.empty() ? "bytes:" + bytes : "file:" + source;
-        int index = -1;
-        for (size_t i = 0; i < image_keys.size(); ++i)
-            if (image_keys[i] == key) index = int(i);
-        if (index < 0 && (!source.empty() || !bytes.empty())) {
-            nlohmann::json image;
-            bool fresh = false;
-            if (!source.empty()) {
-                mime = mime_of(source);
-                if (glb) {
-                    if (!read_regular_file(source, size_t(1) << 30, &bytes)) {
-                        files.push_back(
-                            {"",
-                             "texture " + source + " cannot be read: material '" + mat.name + "' is written without it",
-                             "", true});
-                        bytes.clear();
-                    }
-                } else {
-                    std::string name = names.for_file(source, &fresh);
-                    OutputFile copy;
-                    copy.path = dir + name;
-                    copy.copy_from = source;
-                    files.push_back(copy);
-                    image = {{"uri", name}};
-                }
-            }
-            if (image.is_null() && !bytes.empty()) {
-                if (mime.empty()) mime = "image/png";
-                if (glb) {
-                    image = {{"bufferView", blob.add(bytes.data(), bytes.size())}, {"mimeType", mime}};
-                } else {
-                    std::string name = names.for_bytes(bytes, file_stem(path), extension_of_mime(mime), &fresh);
-                    files.push_back({dir + name, bytes, ""});
-                    image = {{"uri", name}};
-                }
-            }
-            if (!image.is_null()) {
-                images.push_back(image);
-                textures.push_back({{"source", images.size() - 1}});
-                image_keys.push_back(key);
-                index = int(textures.size()) - 1;
-            }
-        }
+            {"metallicFactor", mat.metallic},
+            {"roughnessFactor", mat.roughness}};
+        int index = texture_for(mat.base_color_texture, mat.base_color_image, mat.base_color_image_mime, mat.name);
         if (index >= 0) pbr["baseColorTexture"] = {{"index", index}};
+        auto other = [&](const MaterialTexture& t) { return texture_for(t.path, t.image, t.mime, mat.name); };
+        int metallic_roughness = other(mat.metallic_roughness), normal = other(mat.normal),
+            occlusion = other(mat.occlusion), emissive = other(mat.emissive);
+        if (metallic_roughness >= 0) pbr["metallicRoughnessTexture"] = {{"index", metallic_roughness}};
         nlohmann::json jm = {{"name", mat.name}, {"pbrMetallicRoughness", pbr}};
+        if (normal >= 0) {
+            jm["normalTexture"] = {{"index", normal}};
+            if (mat.normal_scale != 1) jm["normalTexture"]["scale"] = mat.normal_scale;
+        }
+        if (occlusion >= 0) {
+            jm["occlusionTexture"] = {{"index", occlusion}};
+            if (mat.occlusion_strength != 1) jm["occlusionTexture"]["strength"] = mat.occlusion_strength;
+        }
+        if (emissive >= 0) jm["emissiveTexture"] = {{"index", emissive}};
+        if (mat.emissive_factor[0] != 0 || mat.emissive_factor[1] != 0 || mat.emissive_factor[2] != 0)
+            jm["emissiveFactor"] = {mat.emissive_factor[0], mat.emissive_factor[1], mat.emissive_factor[2]};
         if (mat.double_sided) jm["doubleSided"] = true;
         if (mat.alpha_mode == AlphaMode::Mask) {
             jm["alphaMode"] = "MASK";

@@ -44,6 +44,9 @@ constexpr char kTagDoubleSided[4] = {'d', 'b', 'l', 's'};
 // the materials' alpha modes and cutoffs (optional; after ATTR, written only when a material is
 // not opaque or has another cutoff: a reader without it draws them opaque)
 constexpr char kTagMaterialAlpha[4] = {'m', 'a', 'l', 'p'};
+// the materials' metallic-roughness model beyond the base colour (optional; after ATTR, written
+// only when a material has it: a reader without it has the base colour only)
+constexpr char kTagMaterialPbr[4] = {'m', 'p', 'b', 'r'};
 constexpr char kTagScene[4] = {'s', 'c', 'n', 'e'};
 constexpr char kTagScenePart[4] = {'p', 'a', 'r', 't'};
 constexpr uint32_t kMaxParts = 1u << 20;
@@ -608,6 +611,27 @@ LodFile decode_v6(Reader& rd, bool with_attributes, uint32_t version, bool neste
                 m.alpha_mode = AlphaMode(mode);
                 m.alpha_cutoff = cutoff;
             }
+        } else if (std::memcmp(tag, kTagMaterialPbr, 4) == 0) {
+            uint32_t count = rd.pod<uint32_t>("material pbr");
+            if (!file.base.has_attributes() || count != file.base.materials.size() || !file.sequences.empty())
+                rd.fail("metallic-roughness for no material");
+            for (Material& m : file.base.materials) {
+                float values[7];
+                for (float& x : values) {
+                    x = rd.pod<float>("material pbr");
+                    if (!std::isfinite(x)) rd.fail("non-finite material value");
+                }
+                m.metallic = values[0], m.roughness = values[1], m.normal_scale = values[2];
+                m.occlusion_strength = values[3];
+                for (int k = 0; k < 3; ++k)
+                    m.emissive_factor[k] = values[4 + k];
+                for (MaterialTexture* t : {&m.metallic_roughness, &m.normal, &m.occlusion, &m.emissive}) {
+                    t->path = rd.string("material pbr");
+                    std::vector<uint8_t> image = rd.array_any<uint8_t>("material image", uint64_t(1) << 31);
+                    t->image.assign(image.begin(), image.end());
+                    t->mime = rd.string("material pbr");
+                }
+            }
         } else if (std::memcmp(tag, kTagDoubleSided, 4) == 0) {
             file.filter.double_sided_count = size_t(rd.pod<uint64_t>("double-sided count"));
         } else if (std::memcmp(tag, kTagMeasured, 4) == 0) {
@@ -697,6 +721,24 @@ std::string encode_lodseq(const LodFile& file) {
         for (const Material& m : file.base.materials) {
             w.pod(uint8_t(m.alpha_mode));
             w.pod(m.alpha_cutoff);
+        }
+        end_section(w, length_at);
+    }
+    bool pbr = false;
+    for (const Material& m : file.base.materials)
+        pbr |= m.has_pbr();
+    if (pbr && file.base.has_attributes()) {
+        begin_section(w, kTagMaterialPbr, &length_at);
+        w.pod(uint32_t(file.base.materials.size()));
+        for (const Material& m : file.base.materials) {
+            for (float x : {m.metallic, m.roughness, m.normal_scale, m.occlusion_strength, m.emissive_factor[0],
+                            m.emissive_factor[1], m.emissive_factor[2]})
+                w.pod(x);
+            for (const MaterialTexture* t : {&m.metallic_roughness, &m.normal, &m.occlusion, &m.emissive}) {
+                w.string(t->path);
+                w.array(std::vector<uint8_t>(t->image.begin(), t->image.end()));
+                w.string(t->mime);
+            }
         }
         end_section(w, length_at);
     }

@@ -21,6 +21,15 @@ namespace lod {
 /// glTF 2.0's alphaMode: ignored, a cutoff below which nothing is drawn, or blended.
 enum class AlphaMode : uint8_t { Opaque, Mask, Blend };
 
+/// An image one of a material's other slots uses: a file, or bytes embedded in the file, as
+/// Material::base_color_texture and base_color_image are for the base colour.
+struct MaterialTexture {
+    std::string path;  ///< the image's file, "" when none or embedded
+    std::string image; ///< embedded bytes, untouched
+    std::string mime;  ///< their MIME type ("image/png")
+    bool empty() const { return path.empty() && image.empty(); }
+};
+
 struct Material {
     std::string name;
     float base_color[4] = {1, 1, 1, 1}; ///< linear RGBA (MTL: Kd and d)
@@ -33,6 +42,18 @@ struct Material {
     bool double_sided = false;
     AlphaMode alpha_mode = AlphaMode::Opaque; ///< glTF alphaMode; an MTL's d below 1 reads as Blend
     float alpha_cutoff = 0.5f;                ///< glTF alphaCutoff (Mask): below it nothing is drawn
+    /// glTF's metallic-roughness model beyond the base colour, read from glTF and written back
+    /// (lodview draws the base colour only). The textures use TEXCOORD_0, the one set kept.
+    float metallic = 0, roughness = 1; ///< metallicFactor, roughnessFactor (0 and 1 for an MTL)
+    MaterialTexture metallic_roughness, normal, occlusion, emissive;
+    float normal_scale = 1, occlusion_strength = 1;
+    float emissive_factor[3] = {0, 0, 0};
+    /// Any of the above differs from an MTL's plain material.
+    bool has_pbr() const {
+        return metallic != 0 || roughness != 1 || !metallic_roughness.empty() || !normal.empty() ||
+               !occlusion.empty() || !emissive.empty() || normal_scale != 1 || occlusion_strength != 1 ||
+               emissive_factor[0] != 0 || emissive_factor[1] != 0 || emissive_factor[2] != 0;
+    }
 };
 
 /// Per-corner attributes (Hoppe 1998, "Efficient implementation of progressive meshes": wedges).
