@@ -519,7 +519,8 @@ TEST(Scene, AlphaModesGoThroughTheFlattenedPath) {
 // The flattened path keeps a material's other slots (docs/formats.md): metallic and roughness
 // with their texture, the normal, occlusion and emissive textures with their scale, strength and
 // factor, through simplify and through build + extract; a slot on TEXCOORD_1, which the
-// flattened mesh does not keep, is left out with a warning. The Khronos validator finds no error.
+// flattened mesh does not keep, is left out with a warning; an MTL keeps the normal and emissive
+// slots. The Khronos validator finds no error.
 TEST(Scene, MaterialSlotsGoThroughTheFlattenedPath) {
     const std::string npm = LODLAB_NPM_DIR;
     ASSERT_TRUE(file_exists(npm + "/node_modules/gltf-validator/package.json"))
@@ -581,8 +582,19 @@ TEST(Scene, MaterialSlotsGoThroughTheFlattenedPath) {
     ASSERT_FALSE(
         run_json(lodlab() + " extract " + dir + "/s.lodseq --percent 50 -o " + dir + "/level.gltf --json").is_null());
     EXPECT_EQ(slots(json::parse(slurp(dir + "/level.gltf"))), want);
+    // OBJ + MTL holds the normal (`norm`) and emissive (`map_Ke`, `Ke`) slots, and reads them back
+    auto obj = run(lodlab() + " simplify " + dir + "/scene.glb --flatten --percent 0 -o " + dir + "/flat.obj");
+    ASSERT_EQ(obj.exit_code, 0) << obj.err;
+    std::string mtl = slurp(dir + "/flat.mtl");
+    for (const char* line : {"\nnorm ", "\nmap_Ke ", "\nKe 0.5 0.25 0\n"})
+        EXPECT_NE(mtl.find(line), std::string::npos) << line << " in\n" << mtl;
+    auto back = run(lodlab() + " simplify " + dir + "/flat.obj --percent 0 -o " + dir + "/back.glb");
+    ASSERT_EQ(back.exit_code, 0) << back.err;
+    const std::map<std::string, std::string> from_mtl = {
+        {"left", "metallic 0 roughness 1 normal 1 emissive [0.5,0.25,0.0]"}, {"right", "metallic 0 roughness 1"}};
+    EXPECT_EQ(slots(read_glb(dir + "/back.glb").doc), from_mtl);
     const std::string node = "NODE_PATH=" + npm + "/node_modules node " + std::string(LODLAB_SCRIPTS);
-    auto v = run(node + "/validate-gltf.js " + dir + "/flat.glb " + dir + "/level.gltf");
+    auto v = run(node + "/validate-gltf.js " + dir + "/flat.glb " + dir + "/level.gltf " + dir + "/back.glb");
     ASSERT_EQ(v.exit_code, 0) << v.err;
     std::istringstream lines(v.out);
     std::string line;
@@ -592,7 +604,7 @@ TEST(Scene, MaterialSlotsGoThroughTheFlattenedPath) {
         EXPECT_EQ(r["errors"], 0) << r.dump();
         ++checked;
     }
-    EXPECT_EQ(checked, 2) << v.out;
+    EXPECT_EQ(checked, 3) << v.out;
 }
 
 // lodlab info names what a scene holds beside its triangles.

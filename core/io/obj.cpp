@@ -218,6 +218,12 @@ RawMesh parse_obj(const std::string& bytes, const std::string& name, const ReadC
             out.base_color[3] = std::isfinite(m.dissolve) ? std::max(0.0f, std::min(1.0f, float(m.dissolve))) : 1.0f;
             if (out.base_color[3] < 1) out.alpha_mode = AlphaMode::Blend;
             if (!m.diffuse_texname.empty()) out.base_color_texture = resolve_path(m.diffuse_texname, mtl_directory);
+            // MTL's PBR extension: `norm` a normal texture, `map_Ke` and `Ke` the emission
+            if (!m.normal_texname.empty()) out.normal.path = resolve_path(m.normal_texname, mtl_directory);
+            if (!m.emissive_texname.empty()) out.emissive.path = resolve_path(m.emissive_texname, mtl_directory);
+            for (int k = 0; k < 3; ++k)
+                out.emissive_factor[k] =
+                    std::isfinite(m.emission[k]) ? std::max(0.0f, std::min(1.0f, float(m.emission[k]))) : 0.0f;
             raw.materials.push_back(out);
         }
     }
@@ -305,9 +311,16 @@ RawMesh parse_obj(const std::string& bytes, const std::string& name, const ReadC
     if (!any_normal) raw.normals.clear();
     if (!any_uv) raw.uvs.clear();
     if (use_materials && context.read_companions)
-        for (const Material& m : raw.materials)
+        for (const Material& m : raw.materials) {
             if (!m.base_color_texture.empty() && !is_regular_file(m.base_color_texture))
                 raw.warnings.push_back(missing_texture_warning(m));
+            for (const MaterialTexture* t : {&m.normal, &m.emissive})
+                if (!t->path.empty() && !is_regular_file(t->path)) {
+                    Material named = m;
+                    named.base_color_texture = t->path;
+                    raw.warnings.push_back(missing_texture_warning(named));
+                }
+        }
     return raw;
 }
 
@@ -346,23 +359,33 @@ std::vector<OutputFile> encode_obj(const Mesh& mesh, const std::string& path) {
             // MTL's d is a blended opacity; an opaque material's alpha is ignored (glTF) and not written
             if (m.base_color[3] < 1 && m.alpha_mode != AlphaMode::Opaque)
                 append_format(mtl, "d %.6g\n", m.base_color[3]);
-            bool fresh = false;
-            if (!m.base_color_texture.empty()) {
-                std::string image = names.for_file(m.base_color_texture, &fresh);
-                mtl += "map_Kd " + image + "\n";
-                if (fresh) {
-                    OutputFile copy;
-                    copy.path = dir + image;
-                    copy.copy_from = m.base_color_texture;
-                    files.push_back(copy);
+            if (m.emissive_factor[0] != 0 || m.emissive_factor[1] != 0 || m.emissive_factor[2] != 0)
+                append_format(mtl, "Ke %.6g %.6g %.6g\n", m.emissive_factor[0], m.emissive_factor[1],
+                              m.emissive_factor[2]);
+            // a texture: the file copied beside the MTL, or an image embedded in the input (a
+            // .glb's) as a file of its own
+            auto map = [&](const char* key, const std::string& source, const std::string& bytes,
+                           const std::string& mime) {
+                bool fresh = false;
+                if (!source.empty()) {
+                    std::string image = names.for_file(source, &fresh);
+                    mtl += std::string(key) + " " + image + "\n";
+                    if (fresh) {
+                        OutputFile copy;
+                        copy.path = dir + image;
+                        copy.copy_from = source;
+                        files.push_back(copy);
+                    }
+                } else if (!bytes.empty()) {
+                    std::string ext = mime == "image/jpeg" ? "jpg" : "png";
+                    std::string image = names.for_bytes(bytes, file_stem(path), ext, &fresh);
+                    mtl += std::string(key) + " " + image + "\n";
+                    if (fresh) files.push_back({dir + image, bytes, ""});
                 }
-            } else if (!m.base_color_image.empty()) {
-                // an image embedded in the input (a .glb's): a file of its own beside the MTL
-                std::string ext = m.base_color_image_mime == "image/jpeg" ? "jpg" : "png";
-                std::string image = names.for_bytes(m.base_color_image, file_stem(path), ext, &fresh);
-                mtl += "map_Kd " + image + "\n";
-                if (fresh) files.push_back({dir + image, m.base_color_image, ""});
-            }
+            };
+            map("map_Kd", m.base_color_texture, m.base_color_image, m.base_color_image_mime);
+            map("norm", m.normal.path, m.normal.image, m.normal.mime);
+            map("map_Ke", m.emissive.path, m.emissive.image, m.emissive.mime);
         }
         files.push_back({dir + mtl_name, mtl, ""});
         out += "mtllib " + mtl_name + "\n";
