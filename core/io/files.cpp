@@ -74,9 +74,12 @@ std::string one_line(std::string text) {
     return text;
 }
 
+std::string missing_texture_warning(const std::string& path, const std::string& material) {
+    return "texture " + path + " of material '" + material + "' is missing: its colour is drawn instead";
+}
+
 std::string missing_texture_warning(const Material& material) {
-    return "texture " + material.base_color_texture + " of material '" + material.name +
-           "' is missing: its colour is drawn instead";
+    return missing_texture_warning(material.base_color_texture, material.name);
 }
 
 std::string TextureNames::unique(std::string name) {

@@ -72,6 +72,8 @@ std::string file_stem(const std::string& path);
 /// A library's message (tinyobjloader's, tinygltf's: several lines, ending in "\n" or "\n.") as one line.
 std::string one_line(std::string text);
 /// "texture PATH of material 'NAME' is missing: its colour is drawn instead".
+std::string missing_texture_warning(const std::string& path, const std::string& material);
+/// The same for a material's base-colour texture.
 std::string missing_texture_warning(const Material& material);
 
 /// True when `path` is a regular file (not a directory or a device).

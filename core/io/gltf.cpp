@@ -214,12 +214,8 @@ RawMesh parse_gltf(const std::string& bytes, const std::string& name, const Read
         bool data_uri = img.uri.compare(0, 5, "data:") == 0;
         if (!img.uri.empty() && !data_uri) {
             out->path = directory_of(name) + img.uri;
-            if (context.read_companions && !is_regular_file(out->path)) {
-                Material named;
-                named.name = material;
-                named.base_color_texture = out->path;
-                raw.warnings.push_back(missing_texture_warning(named));
-            }
+            if (context.read_companions && !is_regular_file(out->path))
+                raw.warnings.push_back(missing_texture_warning(out->path, material));
         } else {
             out->image = image_bytes(model, img);
             if (out->image.empty())

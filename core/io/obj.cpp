@@ -315,11 +315,8 @@ RawMesh parse_obj(const std::string& bytes, const std::string& name, const ReadC
             if (!m.base_color_texture.empty() && !is_regular_file(m.base_color_texture))
                 raw.warnings.push_back(missing_texture_warning(m));
             for (const MaterialTexture* t : {&m.normal, &m.emissive})
-                if (!t->path.empty() && !is_regular_file(t->path)) {
-                    Material named = m;
-                    named.base_color_texture = t->path;
-                    raw.warnings.push_back(missing_texture_warning(named));
-                }
+                if (!t->path.empty() && !is_regular_file(t->path))
+                    raw.warnings.push_back(missing_texture_warning(t->path, m.name));
         }
     return raw;
 }

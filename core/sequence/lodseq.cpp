@@ -393,6 +393,20 @@ void read_base_arrays(Reader& rd, uint32_t n, uint32_t f, uint64_t hash, LodFile
 }
 
 // The base mesh's wedges (Mesh::wedges) and materials.
+// A material's image slot: its file's path, its embedded bytes and their MIME type.
+void write_image(Writer& w, const std::string& path, const std::string& image, const std::string& mime) {
+    w.string(path);
+    w.array(std::vector<uint8_t>(image.begin(), image.end()));
+    w.string(mime);
+}
+
+void read_image(Reader& rd, const char* what, std::string* path, std::string* image, std::string* mime) {
+    *path = rd.string(what);
+    std::vector<uint8_t> bytes = rd.array_any<uint8_t>("material image", uint64_t(1) << 31);
+    image->assign(bytes.begin(), bytes.end());
+    *mime = rd.string(what);
+}
+
 void write_attributes(Writer& w, const Mesh& m) {
     w.array(m.wedges.vertex);
     w.array(m.wedges.corner);
@@ -405,9 +419,7 @@ void write_attributes(Writer& w, const Mesh& m) {
         w.string(x.name);
         for (float c : x.base_color)
             w.pod(c);
-        w.string(x.base_color_texture);
-        w.array(std::vector<uint8_t>(x.base_color_image.begin(), x.base_color_image.end()));
-        w.string(x.base_color_image_mime);
+        write_image(w, x.base_color_texture, x.base_color_image, x.base_color_image_mime);
         w.pod(uint8_t(x.double_sided));
     }
 }
@@ -441,10 +453,7 @@ void read_attributes(Reader& rd, Mesh* m) {
             c = rd.pod<float>("material");
             if (!std::isfinite(c)) rd.fail("non-finite material colour");
         }
-        x.base_color_texture = rd.string("material");
-        std::vector<uint8_t> image = rd.array_any<uint8_t>("material image", uint64_t(1) << 31);
-        x.base_color_image.assign(image.begin(), image.end());
-        x.base_color_image_mime = rd.string("material");
+        read_image(rd, "material", &x.base_color_texture, &x.base_color_image, &x.base_color_image_mime);
         x.double_sided = rd.pod<uint8_t>("material") != 0;
         m->materials.push_back(x);
     }
@@ -625,12 +634,8 @@ LodFile decode_v6(Reader& rd, bool with_attributes, uint32_t version, bool neste
                 m.occlusion_strength = values[3];
                 for (int k = 0; k < 3; ++k)
                     m.emissive_factor[k] = values[4 + k];
-                for (MaterialTexture* t : {&m.metallic_roughness, &m.normal, &m.occlusion, &m.emissive}) {
-                    t->path = rd.string("material pbr");
-                    std::vector<uint8_t> image = rd.array_any<uint8_t>("material image", uint64_t(1) << 31);
-                    t->image.assign(image.begin(), image.end());
-                    t->mime = rd.string("material pbr");
-                }
+                for (MaterialTexture* t : {&m.metallic_roughness, &m.normal, &m.occlusion, &m.emissive})
+                    read_image(rd, "material pbr", &t->path, &t->image, &t->mime);
             }
         } else if (std::memcmp(tag, kTagDoubleSided, 4) == 0) {
             file.filter.double_sided_count = size_t(rd.pod<uint64_t>("double-sided count"));
@@ -734,11 +739,8 @@ std::string encode_lodseq(const LodFile& file) {
             for (float x : {m.metallic, m.roughness, m.normal_scale, m.occlusion_strength, m.emissive_factor[0],
                             m.emissive_factor[1], m.emissive_factor[2]})
                 w.pod(x);
-            for (const MaterialTexture* t : {&m.metallic_roughness, &m.normal, &m.occlusion, &m.emissive}) {
-                w.string(t->path);
-                w.array(std::vector<uint8_t>(t->image.begin(), t->image.end()));
-                w.string(t->mime);
-            }
+            for (const MaterialTexture* t : {&m.metallic_roughness, &m.normal, &m.occlusion, &m.emissive})
+                write_image(w, t->path, t->image, t->mime);
         }
         end_section(w, length_at);
     }

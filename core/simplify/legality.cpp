@@ -259,15 +259,22 @@ float Legality::facing_away_share(uint32_t t, const Vec3 q[3], int split, double
     return float(away) / float(samples);
 }
 
+namespace {
+
+// The float nearest d that is not below it: the cached distances are bounds.
+float float_at_least(double d) {
+    float f = float(d);
+    return double(f) < d ? std::nextafter(f, INFINITY) : f;
+}
+
+} // namespace
+
 double Legality::vertex_distance(const LiveMesh& mesh, uint32_t u) {
     if (vertex_distance_[u] < 0) {
         Vec3 x = mesh.pos[u];
         double xyz[3] = {x.x, x.y, x.z};
         uint32_t hint = UINT32_MAX;
-        double d = std::sqrt(original_->squared_distance(xyz, &hint));
-        float f = float(d);
-        if (double(f) < d) f = std::nextafter(f, INFINITY); // a bound: never below
-        vertex_distance_[u] = f;
+        vertex_distance_[u] = float_at_least(std::sqrt(original_->squared_distance(xyz, &hint)));
     }
     return vertex_distance_[u];
 }
@@ -410,11 +417,8 @@ void Legality::commit_folds(const LiveMesh& mesh) {
         total_area_ += x.area - x.old_area;
     }
     // the kept vertex moves to p when the target moves too (pure QEM)
-    if (full_collapse_ && pending_target_ != kNone) {
-        float f = float(pending_p_distance_);
-        if (double(f) < pending_p_distance_) f = std::nextafter(f, INFINITY);
-        vertex_distance_[pending_target_] = pending_p_distance_ < 0 ? -1.0f : f;
-    }
+    if (full_collapse_ && pending_target_ != kNone)
+        vertex_distance_[pending_target_] = pending_p_distance_ < 0 ? -1.0f : float_at_least(pending_p_distance_);
     pending_.clear();
 }
 

@@ -74,6 +74,21 @@ double point_triangle_sq(Vec3 p, Vec3 a, Vec3 b, Vec3 c) {
     return dot(r, r);
 }
 
+// Squared distance from q to the box [lo, hi] (0 inside).
+double box_squared(const float lo[3], const float hi[3], const double q[3]) {
+    double d = 0;
+    for (int k = 0; k < 3; ++k) {
+        double e = std::max({double(lo[k]) - q[k], 0.0, q[k] - double(hi[k])});
+        d += e * e;
+    }
+    return d;
+}
+
+// Squared distance from p to the triangle whose 9 float coordinates start at c.
+double corners_squared(const float* c, Vec3 p) {
+    return point_triangle_sq(p, {c[0], c[1], c[2]}, {c[3], c[4], c[5]}, {c[6], c[7], c[8]});
+}
+
 // The nodes build() makes for `count` triangles (leaves of at most kLeafSize, median splits).
 size_t node_count(size_t count) {
     if (count <= kLeafSize) return 1;
@@ -160,18 +175,8 @@ uint32_t ClosestPointTree::build(uint32_t first, uint32_t count, std::vector<flo
 double ClosestPointTree::squared_distance(const double q[3], uint32_t* hint) const {
     if (nodes_.empty()) return std::numeric_limits<double>::infinity();
     Vec3 p{q[0], q[1], q[2]};
-    auto tri = [&](uint32_t i) {
-        const float* c = &corners_[9 * size_t(i)];
-        return point_triangle_sq(p, {c[0], c[1], c[2]}, {c[3], c[4], c[5]}, {c[6], c[7], c[8]});
-    };
-    auto box = [&](const Node& n) {
-        double d = 0;
-        for (int k = 0; k < 3; ++k) {
-            double e = std::max({double(n.lo[k]) - q[k], 0.0, q[k] - double(n.hi[k])});
-            d += e * e;
-        }
-        return d;
-    };
+    auto tri = [&](uint32_t i) { return corners_squared(&corners_[9 * size_t(i)], p); };
+    auto box = [&](const Node& n) { return box_squared(n.lo, n.hi, q); };
     double best = std::numeric_limits<double>::infinity();
     uint32_t best_slot = UINT32_MAX;
     if (hint && *hint < order_.size()) {
@@ -272,12 +277,7 @@ bool ClosestPointTree::all_face(const double q[3], double radius, const double n
     while (top > 0) {
         uint32_t index = stack[--top];
         const Node& node = nodes_[index];
-        double d = 0;
-        for (int k = 0; k < 3; ++k) {
-            double e = std::max({double(node.lo[k]) - q[k], 0.0, q[k] - double(node.hi[k])});
-            d += e * e;
-        }
-        if (d > r2) continue;
+        if (box_squared(node.lo, node.hi, q) > r2) continue;
         if (!cones_.empty()) {
             // every normal u within angle a of the axis has u . n > 0 when the axis is within
             // 90 degrees - a of n, i.e. axis . n > sin a (with a margin for the float axis)
@@ -287,8 +287,7 @@ bool ClosestPointTree::all_face(const double q[3], double radius, const double n
         }
         if (node.count > 0) {
             for (uint32_t i = node.first; i < node.first + node.count; ++i) {
-                const float* c = &corners_[9 * size_t(i)];
-                if (point_triangle_sq(p, {c[0], c[1], c[2]}, {c[3], c[4], c[5]}, {c[6], c[7], c[8]}) > r2) continue;
+                if (corners_squared(&corners_[9 * size_t(i)], p) > r2) continue;
                 double u[3];
                 unit_normal(i, u);
                 bool degenerate = u[0] == 0 && u[1] == 0 && u[2] == 0;
