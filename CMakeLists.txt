@@ -53,6 +53,7 @@ set(LODLAB_CORE_SOURCES
   core/io/mesh.cpp
   core/io/files.cpp
   core/io/gltf.cpp
+  core/io/gltf_animation.cpp
   core/io/gltf_scene.cpp
   core/io/formats.cpp
   core/io/obj.cpp
@@ -235,8 +236,10 @@ if(LODLAB_BUILD_TESTS)
     tests/test_metro.cpp
     tests/test_quality_reference.cpp
     tests/test_attributes.cpp
+    tests/test_animation.cpp
   )
-  target_link_libraries(lodlab_core_tests PRIVATE lodlab_warnings lodcore_internal GTest::gtest GTest::gtest_main)
+  target_link_libraries(lodlab_core_tests PRIVATE lodlab_warnings lodcore_internal nlohmann_json::nlohmann_json
+                        GTest::gtest GTest::gtest_main)
   target_compile_definitions(lodlab_core_tests PRIVATE
     LODLAB_ASSETS="${CMAKE_SOURCE_DIR}/assets"
     LODLAB_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data")

@@ -22,6 +22,7 @@ PUBLIC_STAGE = {
     "mesh": "io",
     "io": "io",
     "scene": "io",
+    "animation": "io",
     "closest_point": "spatial",
     "metro": "eval",
     "measures": "simplify",

@@ -1,6 +1,8 @@
 #version 330 core
 // lodlab mesh shader: positions in model space, per-vertex normal (smooth shading), class and
-// deviation from the original (the error map), and, over the wedges, the file's appearance.
+// deviation from the original (the error map), and, over the wedges, the file's appearance;
+// skinned (u_skinned 1) by four palette matrices and weights per vertex (lod::SceneAnimation:
+// the rest position to the pose; a vertex whose weights are all 0 stays where it is).
 layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec3 a_normal;
 layout(location = 2) in float a_class;
@@ -9,6 +11,11 @@ layout(location = 4) in vec2 a_uv;         // the appearance (wedges): texture c
 layout(location = 5) in vec4 a_colour;     // vertex colour times the material's,
 layout(location = 6) in float a_layer;     // the material's texture layer (-1: none)
 layout(location = 7) in float a_cutoff;    // its alpha cutoff (glTF alphaMode MASK; -1: none)
+layout(location = 8) in vec4 a_joints;     // palette entries
+layout(location = 9) in vec4 a_weights;    // and their weights
+
+uniform int u_skinned;
+uniform samplerBuffer u_palette; // 4 texels (columns) a matrix
 
 uniform mat4 u_model;
 uniform mat4 u_view_projection;
@@ -23,10 +30,24 @@ out vec4 v_colour;
 flat out float v_layer;
 flat out float v_cutoff;
 
+mat4 palette(float entry) {
+    int at = 4 * int(entry);
+    return mat4(texelFetch(u_palette, at), texelFetch(u_palette, at + 1), texelFetch(u_palette, at + 2),
+                texelFetch(u_palette, at + 3));
+}
+
 void main() {
-    vec4 world = u_model * vec4(a_position, 1.0) + vec4(u_offset, 0.0);
+    vec3 position = a_position;
+    vec3 normal = a_normal;
+    if (u_skinned == 1 && dot(a_weights, vec4(1.0)) > 0.0) {
+        mat4 skin = a_weights.x * palette(a_joints.x) + a_weights.y * palette(a_joints.y) +
+                    a_weights.z * palette(a_joints.z) + a_weights.w * palette(a_joints.w);
+        position = (skin * vec4(position, 1.0)).xyz;
+        normal = transpose(inverse(mat3(skin))) * normal;
+    }
+    vec4 world = u_model * vec4(position, 1.0) + vec4(u_offset, 0.0);
     v_world = world.xyz;
-    v_normal = mat3(u_model) * a_normal;
+    v_normal = mat3(u_model) * normal;
     v_class = a_class;
     v_deviation = a_deviation;
     v_uv = a_uv;

@@ -1,5 +1,6 @@
 // lodview headless capture (docs/viewer.md): pictures, grids and the field scene, run in CI
 // through EGL surfaceless / llvmpipe.
+#include "gltf_test_util.h"
 #include "viewer_test_util.h"
 
 #include <fstream>
@@ -412,4 +413,48 @@ TEST(Viewer, AlphaMaskHidesWhatIsUnderTheCutoff) {
     EXPECT_LT(covered[1], 0.001);
     EXPECT_GT(covered[2], 0.001);
     EXPECT_LT(covered[2], covered[0]);
+}
+
+// A glTF's animation (docs/viewer.md, animation): a capture at --time draws the scene where the
+// clip puts it, skinned and with its nodes moved: the same picture as the scene written already
+// posed there (gltf_test_util.h, both framed by the same box), and not the mesh at rest.
+TEST(Viewer, AnAnimationDrawsThePoseAtItsTime) {
+    std::string dir = lodtest::temp_dir();
+    lodtest::write_bending_scene(dir + "/bend.glb");
+    lodtest::write_bending_scene(dir + "/posed.glb", 0.5);
+    auto shot = [&](const std::string& file, const std::string& name, const std::string& args) {
+        auto r = lodtest::run(lodview() + " --headless --mesh " + dir + "/" + file +
+                              " --size 200x200 --view +z --out " + dir + "/" + name + ".png " + args);
+        EXPECT_EQ(r.exit_code, 0) << r.err;
+        return load(dir + "/" + name + ".png");
+    };
+    Picture animated = shot("bend.glb", "animated", "--animation bend --time 0.5");
+    Picture posed = shot("posed.glb", "posed", "");
+    Picture at_rest = shot("bend.glb", "rest", ""); // a capture is at rest unless asked
+    Picture looped = shot("bend.glb", "looped", "--animation 0 --time 2.5");
+    ASSERT_TRUE(animated.ok() && posed.ok() && at_rest.ok() && looped.ok());
+    EXPECT_GT(coverage(posed), 0.05);
+    EXPECT_GT(iou(animated, posed), 0.97);
+    EXPECT_LT(iou(at_rest, posed), 0.9);
+    EXPECT_EQ(animated.rgb, looped.rgb);
+    // the same colours where both cover the pixel (flat shading of the same facets)
+    auto a = animated.mask(), b = posed.mask();
+    double diff = 0;
+    size_t both = 0;
+    for (size_t i = 0; i < a.size(); ++i)
+        if (a[i] && b[i]) {
+            ++both;
+            for (int c = 0; c < 3; ++c)
+                diff += std::abs(int(animated.rgb[3 * i + size_t(c)]) - int(posed.rgb[3 * i + size_t(c)]));
+        }
+    ASSERT_GT(both, 1000u);
+    EXPECT_LT(diff / double(3 * both), 2.0);
+    Json side = read_json(dir + "/animated.json");
+    EXPECT_EQ(side["animation"], "bend");
+    EXPECT_EQ(side["time"], 0.5);
+    // a clip the file does not have: a usage error naming the ones it has
+    auto bad =
+        lodtest::run(lodview() + " --headless --mesh " + dir + "/bend.glb --animation walk --out " + dir + "/bad.png");
+    EXPECT_NE(bad.exit_code, 0);
+    EXPECT_NE(bad.err.find("'bend'"), std::string::npos) << bad.err;
 }

@@ -3,6 +3,7 @@
 // cameras, lights, points and every vertex attribute, byte for byte, and only the triangle
 // primitives' indices and vertex sets change. The scene is built here, so that it holds every
 // kind of object the writer has to carry through.
+#include "gltf_test_util.h"
 #include "lodlab/io.h"
 #include "lodlab/scene.h"
 #include "test_util.h"
@@ -42,22 +43,6 @@ Glb read_glb(const std::string& path) {
         g.bin = b.substr(20 + length + 8, bin_length);
     }
     return g;
-}
-
-void write_glb(const std::string& path, const json& doc, const std::string& bin) {
-    std::string text = doc.dump();
-    while (text.size() % 4)
-        text.push_back(' ');
-    std::string out = "glTF";
-    auto u32 = [&](uint32_t x) { out.append(reinterpret_cast<const char*>(&x), 4); };
-    u32(2);
-    u32(uint32_t(12 + 8 + text.size() + 8 + bin.size()));
-    u32(uint32_t(text.size()));
-    out += "JSON" + text;
-    u32(uint32_t(bin.size()));
-    out.append("BIN\0", 4);
-    out += bin;
-    std::ofstream(path, std::ios::binary) << out;
 }
 
 size_t element_size(const json& a) {
@@ -106,36 +91,6 @@ std::vector<std::string> vertex_records(const Glb& g, const json& prim) {
             out[i] += element(g, a, i);
     return out;
 }
-
-struct BinWriter {
-    std::string bin;
-    json views = json::array(), accessors = json::array();
-    template <class T>
-    size_t add(const std::vector<T>& data, int component, const char* type, size_t count, int target = 0,
-               bool minmax = false, bool normalized = false) {
-        while (bin.size() % 4)
-            bin.push_back('\0');
-        json v = {{"buffer", 0}, {"byteOffset", bin.size()}, {"byteLength", data.size() * sizeof(T)}};
-        if (target) v["target"] = target;
-        bin.append(reinterpret_cast<const char*>(data.data()), data.size() * sizeof(T));
-        views.push_back(v);
-        json a = {{"bufferView", views.size() - 1}, {"componentType", component}, {"type", type}, {"count", count}};
-        if (normalized) a["normalized"] = true;
-        if (minmax) {
-            size_t k = data.size() / count;
-            std::vector<double> lo(k, INFINITY), hi(k, -INFINITY);
-            for (size_t i = 0; i < count; ++i)
-                for (size_t c = 0; c < k; ++c) {
-                    lo[c] = std::min(lo[c], double(data[i * k + c]));
-                    hi[c] = std::max(hi[c], double(data[i * k + c]));
-                }
-            a["min"] = lo;
-            a["max"] = hi;
-        }
-        accessors.push_back(a);
-        return accessors.size() - 1;
-    }
-};
 
 // A skinned, animated, morphing sheet drawn twice (two nodes, one mesh), its two halves two
 // primitives with materials of their own on vertex arrays of their own (the middle column in

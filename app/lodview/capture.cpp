@@ -71,7 +71,9 @@ int run_capture(const Options& o) {
     Renderer& renderer = gl.renderer;
     OffscreenTarget& target = gl.target;
     GpuMesh mesh;
-    mesh.create(scene.base, seq);
+    mesh.create(scene.base, seq, &scene.animation);
+    const size_t clip = animation_clip(o.animation, scene.animation, false);
+    if (clip != SIZE_MAX) renderer.set_palette(scene.animation.pose(clip, o.time));
     size_t level = lodapp::level_for(seq, o.percent, o.faces);
     mesh.set_level(level);
     DrawStyle style = draw_style(o);
@@ -96,6 +98,9 @@ int run_capture(const Options& o) {
         .integer("width", w)
         .integer("height", h)
         .str("backend", gl.context->description());
+    if (clip != SIZE_MAX)
+        j.str("animation", clip < scene.animation.clip_count() ? scene.animation.clip_name(clip) : "rest")
+            .num("time", o.time);
     lod::write_file_atomic(sidecar, j.dump() + "\n");
     if (o.json)
         std::cout << j.dump() << "\n";
@@ -274,6 +279,8 @@ int run_compare(const Options& o) {
     Headless gl(o.backend, w, h);
     Renderer& renderer = gl.renderer;
     OffscreenTarget& target = gl.target;
+    const size_t clip = animation_clip(o.animation, scene.animation, false);
+    if (clip != SIZE_MAX) renderer.set_palette(scene.animation.pose(clip, o.time));
     // Rows: the original, then one per method (Fig. 14); columns: the views.
     size_t rows = methods.size() + 1;
     Image grid;
@@ -284,7 +291,7 @@ int run_compare(const Options& o) {
     for (size_t r = 0; r < rows; ++r) {
         const lod::ProgressiveSequence& seq = scene.sequence_for(r == 0 ? methods[0] : methods[r - 1]);
         GpuMesh mesh;
-        mesh.create(scene.base, seq);
+        mesh.create(scene.base, seq, &scene.animation);
         size_t level = r == 0 ? 0 : lodapp::level_for(seq, o.percent, o.faces);
         mesh.set_level(level);
         DrawStyle style = draw_style(o);

@@ -115,6 +115,11 @@ int main(int argc, char** argv) {
     app.add_flag("--wireframe", o.wireframe, "Wireframe overlay");
     app.add_flag("--classes", o.classes, "Colour vertex classes, draw boundary edges");
     app.add_flag("--json", o.json, "Print one JSON object");
+    app.add_option("--animation", o.animation,
+                   "glTF animation: auto (the window plays the first clip; a capture is at rest), none, rest "
+                   "(the file's pose, skinned), or a clip's name or number");
+    app.add_option("--time", o.time, "Seconds into the --animation clip (the window starts there)")
+        ->check(CLI::Range(-1e6, 1e6));
     int exit_code = 0;
     if (!lodapp::parse_command_line(app, argc, argv, &exit_code)) return exit_code;
     return lodapp::run_reporting_errors("lodview", [&] {

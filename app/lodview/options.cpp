@@ -28,6 +28,21 @@ lod::MethodDescriptor parse_method_or_blend(const std::string& method, const std
     return d;
 }
 
+size_t animation_clip(const std::string& which, const lod::SceneAnimation& animation, bool window) {
+    if (which == "none" || animation.empty()) return SIZE_MAX;
+    if (which == "auto") return window && animation.clip_count() > 0 ? 0 : SIZE_MAX;
+    if (which == "rest") return animation.clip_count();
+    size_t clip = animation.find_clip(which);
+    if (clip == animation.clip_count()) {
+        std::string names;
+        for (size_t c = 0; c < animation.clip_count(); ++c)
+            names += (c ? ", '" : "'") + animation.clip_name(c) + "'";
+        throw UsageError("--animation: no clip '" + which + "' (the file has " +
+                         (names.empty() ? std::string("none") : names) + "; or none, rest, auto)");
+    }
+    return clip;
+}
+
 double fold_budget_percent(const Options& o) { return lodapp::parse_fold_budget(o.fold_budget); }
 
 bool parse_size(const std::string& s, int* w, int* h) {

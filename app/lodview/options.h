@@ -3,6 +3,7 @@
 #pragma once
 
 #include "cli_main.h"
+#include "lodlab/animation.h"
 #include "lodlab/measures.h"
 #include "lodview/renderer.h"
 
@@ -41,7 +42,17 @@ struct Options {
     int screenshot_after = 0;
     /// Window: scripted input (app/input_queue.h); its frames count once the builds are over.
     std::string events;
+    /// A glTF's animation (docs/viewer.md, animation): auto (the window plays the first clip, a
+    /// capture draws the mesh at rest), none, rest (the file's own pose, skinned), or a clip's
+    /// name or number; drawn at --time seconds into it.
+    std::string animation = "auto";
+    double time = 0;
 };
+
+/// The clip --animation (`which`) names, in a window or a headless capture: lod::SceneAnimation::clip_count() for the
+/// rest pose, SIZE_MAX for none (the mesh as simplified, unposed; also for a file without skins
+/// or animations). Throws UsageError for a clip the file does not have.
+size_t animation_clip(const std::string& which, const lod::SceneAnimation& animation, bool window);
 
 /// The shading the options ask for (--shading, --smooth, --normals, --wireframe, --classes).
 DrawStyle draw_style(const Options& options);

@@ -249,6 +249,40 @@ void shading_section(Viewer& v) {
 }
 
 // The camera: the four views of Fig. 14, the up axis, fit.
+// A glTF's skins and animations (docs/viewer.md, animation): shown only for a file that has them.
+void animation_section(Viewer& v) {
+    UiState& ui = v.ui;
+    const lod::SceneAnimation& a = v.scene.animation;
+    if (a.empty()) return;
+    // the choices: none (the mesh as simplified), each clip, the rest pose
+    std::vector<std::string> names = {"none (as simplified)"};
+    for (size_t c = 0; c < a.clip_count(); ++c)
+        names.push_back(a.clip_name(c));
+    names.push_back("rest pose (skinned)");
+    int choice = ui.clip < 0 ? 0 : ui.clip + 1;
+    if (ImGui::BeginCombo("animation", names[size_t(choice)].c_str())) {
+        for (size_t i = 0; i < names.size(); ++i)
+            if (ImGui::Selectable(names[i].c_str(), int(i) == choice)) {
+                ui.clip = int(i) - 1;
+                ui.clip_time = 0;
+            }
+        ImGui::EndCombo();
+    }
+    if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("Draws every level posed: skinned by the file's joints and weights, nodes moved by the\n"
+                          "clip (morph targets are not animated). The measures, the error map and the\n"
+                          "boundary lines stay with the mesh at rest, as it is simplified.");
+    if (ui.clip >= 0 && size_t(ui.clip) < a.clip_count()) {
+        ImGui::Checkbox("play", &ui.playing);
+        ImGui::SameLine();
+        float t = float(ui.clip_time), d = float(a.clip_duration(size_t(ui.clip)));
+        if (ImGui::SliderFloat("time (s)", &t, 0.0f, std::max(d, 1e-3f), "%.2f")) {
+            ui.clip_time = double(t);
+            ui.playing = false;
+        }
+    }
+}
+
 void camera_section(Viewer& v) {
     UiState& ui = v.ui;
     const View views[4] = {View::AngledRight, View::Right, View::Left, View::AngledLeft};
@@ -405,6 +439,7 @@ void draw_panel(Viewer& v) {
     method_section(v);
     level_section(v);
     shading_section(v);
+    animation_section(v);
     camera_section(v);
     mode_section(v);
     actions_section(v);

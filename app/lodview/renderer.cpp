@@ -170,9 +170,9 @@ GpuMesh::~GpuMesh() {
     if (vao_) glDeleteVertexArrays(1, &vao_);
     if (boundary_vao_) glDeleteVertexArrays(1, &boundary_vao_);
     if (appearance_vao_) glDeleteVertexArrays(1, &appearance_vao_);
-    GLuint buffers[13] = {positions_,       normals_,         classes_,       deviation_, indices_,
-                          boundary_buffer_, wedge_positions_, wedge_normals_, wedge_uv_,  wedge_colour_,
-                          wedge_layer_,     wedge_cutoff_,    wedge_indices_};
+    GLuint buffers[17] = {positions_,       normals_,       classes_,  deviation_,    indices_,      boundary_buffer_,
+                          wedge_positions_, wedge_normals_, wedge_uv_, wedge_colour_, wedge_layer_,  wedge_cutoff_,
+                          wedge_indices_,   joints_,        weights_,  wedge_joints_, wedge_weights_};
     for (GLuint b : buffers)
         if (b) glDeleteBuffers(1, &b);
     if (textures_) glDeleteTextures(1, &textures_);
@@ -372,7 +372,61 @@ void GpuMesh::draw_appearance() const {
     glBindTexture(GL_TEXTURE_2D_ARRAY, 0);
 }
 
-void GpuMesh::create(const lod::Mesh& base, const lod::ProgressiveSequence& seq) {
+void GpuMesh::create_skin(const lod::SceneAnimation& animation) {
+    const lod::Mesh& base = *base_;
+    const lod::ProgressiveSequence& seq = *seq_;
+    // the binding is per wedge of a mesh with attributes, else per vertex; the vertex path takes
+    // each vertex's first wedge
+    const bool per_wedge = base.has_attributes();
+    const size_t elements = per_wedge ? base.wedges.count() : base.vertex_count();
+    if (animation.joints().size() != 4 * elements) return; // bound to another mesh
+    std::vector<uint32_t> first_wedge;
+    if (per_wedge) {
+        first_wedge.assign(base.vertex_count(), 0);
+        for (size_t w = base.wedges.count(); w-- > 0;)
+            first_wedge[base.wedges.vertex[w]] = uint32_t(w);
+    }
+    auto gather = [&](size_t n, auto element_of, std::vector<float>* joints, std::vector<float>* weights) {
+        joints->resize(4 * n);
+        weights->resize(4 * n);
+        for (size_t i = 0; i < n; ++i) {
+            size_t e = element_of(i);
+            for (size_t k = 0; k < 4; ++k) {
+                (*joints)[4 * i + k] = float(animation.joints()[4 * e + k]);
+                (*weights)[4 * i + k] = animation.weights()[4 * e + k];
+            }
+        }
+    };
+    auto buffer = [](GLuint* id, const std::vector<float>& data, GLuint location) {
+        glGenBuffers(1, id);
+        glBindBuffer(GL_ARRAY_BUFFER, *id);
+        glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(data.size() * 4), data.data(), GL_STATIC_DRAW);
+        glVertexAttribPointer(location, 4, GL_FLOAT, GL_FALSE, 16, nullptr);
+        glEnableVertexAttribArray(location);
+    };
+    std::vector<float> joints, weights;
+    gather(
+        seq.vertex_count,
+        [&](size_t i) {
+            uint32_t v = seq.vertex_order[i];
+            return per_wedge ? size_t(first_wedge[v]) : size_t(v);
+        },
+        &joints, &weights);
+    glBindVertexArray(vao_);
+    buffer(&joints_, joints, 8);
+    buffer(&weights_, weights, 9);
+    if (appearance_vao_) {
+        gather(
+            seq.wedge_order.size(), [&](size_t i) { return size_t(seq.wedge_order[i]); }, &joints, &weights);
+        glBindVertexArray(appearance_vao_);
+        buffer(&wedge_joints_, joints, 8);
+        buffer(&wedge_weights_, weights, 9);
+    }
+    glBindVertexArray(0);
+    skinned_ = true;
+}
+
+void GpuMesh::create(const lod::Mesh& base, const lod::ProgressiveSequence& seq, const lod::SceneAnimation* animation) {
     base_ = &base;
     seq_ = &seq;
     replayer_ = std::make_unique<lod::Replayer>(base, seq);
@@ -441,6 +495,7 @@ void GpuMesh::create(const lod::Mesh& base, const lod::ProgressiveSequence& seq)
     boundary_lo_ = SIZE_MAX;
     boundary_hi_ = 0;
     if (seq.has_wedges() && base.has_attributes()) create_appearance();
+    if (animation && !animation->empty()) create_skin(*animation);
     check_gl("GpuMesh::create");
 }
 
@@ -634,11 +689,34 @@ void Renderer::create() {
     u_error_scale_ = glGetUniformLocation(program_, "u_error_scale");
     u_textures_ = glGetUniformLocation(program_, "u_textures");
     u_pass_ = glGetUniformLocation(program_, "u_pass");
+    u_skinned_ = glGetUniformLocation(program_, "u_skinned");
+    u_palette_ = glGetUniformLocation(program_, "u_palette");
+    // a vertex without joints and weights (the boundary, a mesh not skinned) has weights 0
+    glVertexAttrib4f(8, 0, 0, 0, 0);
+    glVertexAttrib4f(9, 0, 0, 0, 0);
     check_gl("Renderer::create");
+}
+
+void Renderer::set_palette(const std::vector<float>& palette) {
+    palette_entries_ = palette.size() / 16;
+    if (palette.empty()) return;
+    if (!palette_buffer_) {
+        glGenBuffers(1, &palette_buffer_);
+        glGenTextures(1, &palette_texture_);
+    }
+    glBindBuffer(GL_TEXTURE_BUFFER, palette_buffer_);
+    glBufferData(GL_TEXTURE_BUFFER, GLsizeiptr(palette.size() * 4), palette.data(), GL_STREAM_DRAW);
+    glBindTexture(GL_TEXTURE_BUFFER, palette_texture_);
+    glTexBuffer(GL_TEXTURE_BUFFER, GL_RGBA32F, palette_buffer_);
+    glBindTexture(GL_TEXTURE_BUFFER, 0);
+    glBindBuffer(GL_TEXTURE_BUFFER, 0);
+    check_gl("Renderer::set_palette");
 }
 
 Renderer::~Renderer() {
     if (program_) glDeleteProgram(program_);
+    if (palette_texture_) glDeleteTextures(1, &palette_texture_);
+    if (palette_buffer_) glDeleteBuffers(1, &palette_buffer_);
 }
 
 void Renderer::begin_frame(int x, int y, int width, int height, glm::vec3 clear, bool clear_all) {
@@ -661,6 +739,12 @@ void Renderer::use(const GpuMesh& mesh, const Camera& camera, float aspect, glm:
     glUniform3fv(u_offset_, 1, glm::value_ptr(offset));
     glm::vec3 eye = camera.eye();
     glUniform3fv(u_eye_, 1, glm::value_ptr(eye));
+    const bool skinned = mesh.skinned() && palette_entries_ > 0;
+    glUniform1i(u_skinned_, skinned ? 1 : 0);
+    glUniform1i(u_palette_, 1);
+    glActiveTexture(GL_TEXTURE1);
+    glBindTexture(GL_TEXTURE_BUFFER, skinned ? palette_texture_ : 0);
+    glActiveTexture(GL_TEXTURE0);
 }
 
 void Renderer::draw(const GpuMesh& mesh, const Camera& camera, float aspect, const DrawStyle& style, glm::vec3 offset) {

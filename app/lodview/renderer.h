@@ -3,6 +3,7 @@
 #pragma once
 
 #include "boundary_tracker.h"
+#include "lodlab/animation.h"
 #include "lodlab/closest_point.h"
 #include "lodlab/sequence.h"
 #include "lodlab/simplify.h"
@@ -112,8 +113,13 @@ public:
     GpuMesh& operator=(const GpuMesh&) = delete;
     ~GpuMesh();
 
-    /// `base` and `seq` must outlive this object.
-    void create(const lod::Mesh& base, const lod::ProgressiveSequence& seq);
+    /// `base` and `seq` must outlive this object. `animation`, when given and not empty, is bound
+    /// to `base` (lod::SceneAnimation::bind): its joints and weights go to the GPU beside the
+    /// positions, and the mesh is drawn posed by the renderer's palette (Renderer::set_palette).
+    void create(const lod::Mesh& base, const lod::ProgressiveSequence& seq,
+                const lod::SceneAnimation* animation = nullptr);
+    /// The mesh carries joints and weights (create was given an animation).
+    bool skinned() const { return skinned_; }
     /// Returns the replay time in microseconds (CPU replay plus buffer upload calls).
     double set_level(size_t level);
     /// `base_normals`: see DrawStyle::base_normals.
@@ -155,6 +161,11 @@ public:
 private:
     void update_normals();
     void update_boundary() const; // only when the boundary is drawn, from the slots that changed
+    // the skin: per element of the vertex path and of the wedge path, four palette entries and
+    // four weights (attributes 8 and 9)
+    void create_skin(const lod::SceneAnimation& animation);
+    bool skinned_ = false;
+    GLuint joints_ = 0, weights_ = 0, wedge_joints_ = 0, wedge_weights_ = 0;
     const lod::Mesh* base_ = nullptr;
     const lod::ProgressiveSequence* seq_ = nullptr;
     std::unique_ptr<lod::Replayer> replayer_;
@@ -194,6 +205,10 @@ public:
     /// Compiles the shaders (sources are compiled into the binary from shaders/). Throws
     /// std::runtime_error with the driver's log on failure.
     void create();
+    /// The pose skinned meshes are drawn in (lod::SceneAnimation::pose: 16 floats a matrix);
+    /// empty: at rest, as the mesh's own positions.
+    void set_palette(const std::vector<float>& palette);
+    bool posing() const { return palette_entries_ > 0; }
     ~Renderer();
     void begin_frame(int x, int y, int width, int height, glm::vec3 clear = glm::vec3(0.16f, 0.17f, 0.19f),
                      bool clear_all = true);
@@ -208,7 +223,9 @@ private:
     void use(const GpuMesh& mesh, const Camera& camera, float aspect, glm::vec3 offset);
     GLuint program_ = 0;
     GLint u_model_ = -1, u_view_projection_ = -1, u_offset_ = -1, u_smooth_ = -1, u_colour_mode_ = -1, u_colour_ = -1,
-          u_eye_ = -1, u_error_scale_ = -1, u_textures_ = -1, u_pass_ = -1;
+          u_eye_ = -1, u_error_scale_ = -1, u_textures_ = -1, u_pass_ = -1, u_skinned_ = -1, u_palette_ = -1;
+    GLuint palette_buffer_ = 0, palette_texture_ = 0;
+    size_t palette_entries_ = 0;
 };
 
 /// The bound framebuffer's coverage, width x height, one byte per pixel, top row first: 1 where

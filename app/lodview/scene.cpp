@@ -18,6 +18,7 @@ void Scene::load(const std::string& path) {
     source = path;
     sequences.clear();
     warnings.clear();
+    animation = lod::SceneAnimation();
     if (lod::is_lodseq_file(path)) {
         lod::LodFile file = lod::read_lodseq(path);
         lod::derive_level_errors(&file); // automatic LOD reads the measured error per level
@@ -28,6 +29,7 @@ void Scene::load(const std::string& path) {
         lod::FilterReport report;
         base = lod::read_mesh(path, &report);
         warnings = report.warnings;
+        animation = lod::SceneAnimation::bind(path, base, &warnings);
     }
     classes = lod::classify_vertices(base);
 }

@@ -1,6 +1,7 @@
 // lodview's scene: the base mesh and the sequences built, or read from a .lodseq, so far.
 #pragma once
 
+#include "lodlab/animation.h"
 #include "lodlab/classify.h"
 #include "lodlab/mesh.h"
 #include "lodlab/sequence.h"
@@ -26,6 +27,9 @@ struct Scene {
     double fold_budget_percent = lod::kDefaultFoldBudgetPercent;
     /// What the reader and the noise filter warned of (lod::FilterReport::warnings).
     std::vector<std::string> warnings;
+    /// A glTF's skins and animations bound to `base` (empty for other files and for a .lodseq,
+    /// which keeps the flattened mesh at rest; docs/viewer.md, animation).
+    lod::SceneAnimation animation;
     /// Measure each sequence built here (level_error.h) for automatic LOD. Sequences read from a
     /// .lodseq keep what the file holds.
     bool measure = false;

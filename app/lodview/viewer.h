@@ -10,6 +10,7 @@
 
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <future>
 #include <memory>
@@ -87,6 +88,13 @@ struct UiState {
     float error_scale = 1.0f; // ... red at this percentage of the bounding-box diagonal
     double deviation_ms = 0;  // the last error map's computation, all viewports
     bool overlay = false;     // the original's edges over the level
+    // a glTF's animation (Scene::animation): -1 none (the mesh as simplified), a clip, or
+    // clip_count() for the rest pose; playing advances clip_time by the wall clock
+    int clip = -1;
+    bool playing = true;
+    double clip_time = 0;
+    std::string animation_option = "auto"; // --animation, applied to each file opened
+    std::chrono::steady_clock::time_point clip_clock{};
     Camera camera = camera_for_view(View::AngledRight);
 };
 
@@ -185,6 +193,14 @@ struct Viewer {
         original_mesh.reset();
         std::snprintf(ui.path, sizeof ui.path, "%s", path.c_str());
         ui.fit_request = true; // every newly opened model is framed
+        try {
+            size_t clip = animation_clip(ui.animation_option, scene.animation, true);
+            ui.clip = clip == SIZE_MAX ? -1 : int(clip);
+        } catch (const UsageError& e) { // a clip this file does not have: its first, if any
+            ui.status = e.what();
+            ui.clip = scene.animation.clip_count() > 0 ? 0 : -1;
+        }
+        ui.clip_clock = std::chrono::steady_clock::now();
         title_stale = true;
         summary_pending = true;
         // a .lodseq opens on its first sequence, a mesh on lod::default_measure's, unless a method
@@ -277,13 +293,30 @@ struct Viewer {
             ms += m->update_deviation(scene.base, *original_tree);
         if (ms > 0) ui.deviation_ms = ms;
     }
+    // The pose of this frame (UiState::clip), the clip's time advanced while it plays.
+    void update_pose() {
+        const lod::SceneAnimation& a = scene.animation;
+        auto now = std::chrono::steady_clock::now();
+        double dt = std::chrono::duration<double>(now - ui.clip_clock).count();
+        ui.clip_clock = now;
+        if (a.empty() || ui.clip < 0 || size_t(ui.clip) > a.clip_count()) {
+            renderer.set_palette({});
+            return;
+        }
+        if (ui.playing && size_t(ui.clip) < a.clip_count()) {
+            double d = a.clip_duration(size_t(ui.clip));
+            ui.clip_time = d > 0 ? std::fmod(ui.clip_time + dt, d) : 0.0;
+        }
+        renderer.set_palette(a.pose(size_t(ui.clip), ui.clip_time));
+    }
+    bool playing() const { return ui.playing && ui.clip >= 0 && size_t(ui.clip) < scene.animation.clip_count(); }
     // The overlay (UiState::overlay): the original mesh, drawn as edges over the level.
     std::unique_ptr<GpuMesh> original_mesh;
     const GpuMesh* overlay_mesh() {
         if (!ui.overlay || !placeholder) return nullptr;
         if (!original_mesh) {
             original_mesh = std::make_unique<GpuMesh>();
-            original_mesh->create(scene.base, *placeholder);
+            original_mesh->create(scene.base, *placeholder, &scene.animation);
         }
         return original_mesh.get();
     }
@@ -292,7 +325,7 @@ struct Viewer {
         current = &sequence_or_placeholder(method);
         meshes.clear();
         meshes.push_back(std::make_unique<GpuMesh>());
-        meshes.back()->create(scene.base, *current);
+        meshes.back()->create(scene.base, *current, &scene.animation);
         for (const std::string& w : meshes.back()->texture_warnings()) // an image that would not decode
             if (std::find(scene.warnings.begin(), scene.warnings.end(), w) == scene.warnings.end())
                 scene.warnings.push_back(w);
@@ -328,7 +361,7 @@ struct Viewer {
             if (i < meshes.size() && shown[i] == e && !(stale && shown_pending[i])) continue;
             const lod::ProgressiveSequence& seq = sequence_or_placeholder(entries[size_t(e)].method);
             auto mesh = std::make_unique<GpuMesh>();
-            mesh->create(scene.base, seq);
+            mesh->create(scene.base, seq, &scene.animation);
             mesh->set_smooth(ui.smooth, ui.base_normals);
             mesh->set_level(mesh->sequence().level_for_percent(ui.percent));
             char pending = &seq == placeholder.get();

@@ -144,6 +144,8 @@ void apply_options(Viewer& viewer, const Options& options) {
         ui.shading = int(sh);
     }
     ui.base_normals = options.normals == "base";
+    ui.animation_option = options.animation;
+    ui.clip_time = options.time;
     lod::LodError source;
     if (!lod::parse_lod_error(options.lod_error, &source))
         throw UsageError("--lod-error must be measured, mean or estimate");
@@ -476,6 +478,7 @@ std::vector<DrawnView> draw_scene(Viewer& viewer, const ViewArea& area, int w, i
     glClearColor(0.16f, 0.17f, 0.2f, 1);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     if (!viewer.placeholder) return drawn; // the first file is still being read
+    viewer.update_pose();
     if (ui.mode == ViewerMode::Single && !viewer.meshes.empty()) {
         viewer.refresh_error_maps();
         viewer.renderer.begin_frame(area.x0, 0, area.width, area.height);
@@ -635,7 +638,7 @@ int run_window(const Options& options) {
             // A script and a scripted capture count frames only once the builds are over: until
             // then they wait as a user's window does, so that a capture times what a user sees.
             bool flat_out = (!building && (scripted || options.screenshot_after > 0)) || !input.empty();
-            if (flat_out || viewer.ui.animate)
+            if (flat_out || viewer.ui.animate || viewer.playing())
                 glfwPollEvents();
             else
                 glfwWaitEventsTimeout(building ? 0.25 : 0.5);

@@ -25,14 +25,12 @@
 namespace lod {
 namespace detail {
 
-namespace {
+using Matrix = GltfMatrix;
 
-using Matrix = std::array<double, 16>; // column major, as glTF
+GltfMatrix matrix_identity() { return {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}; }
 
-Matrix identity() { return {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}; }
-
-Matrix multiply(const Matrix& a, const Matrix& b) {
-    Matrix r{};
+GltfMatrix matrix_multiply(const GltfMatrix& a, const GltfMatrix& b) {
+    GltfMatrix r{};
     for (int c = 0; c < 4; ++c)
         for (int rr = 0; rr < 4; ++rr) {
             double s = 0;
@@ -43,40 +41,46 @@ Matrix multiply(const Matrix& a, const Matrix& b) {
     return r;
 }
 
-Matrix node_matrix(const tinygltf::Node& n) {
+GltfMatrix trs_matrix(const double translation[3], const double rotation[4], const double scale[3]) {
+    GltfMatrix t = matrix_identity(), s = matrix_identity();
+    for (int i = 0; i < 3; ++i) {
+        t[size_t(12 + i)] = translation[i];
+        s[size_t(i * 5)] = scale[i];
+    }
+    const double x = rotation[0], y = rotation[1], z = rotation[2], w = rotation[3];
+    GltfMatrix r = {1 - 2 * (y * y + z * z),
+                    2 * (x * y + z * w),
+                    2 * (x * z - y * w),
+                    0,
+                    2 * (x * y - z * w),
+                    1 - 2 * (x * x + z * z),
+                    2 * (y * z + x * w),
+                    0,
+                    2 * (x * z + y * w),
+                    2 * (y * z - x * w),
+                    1 - 2 * (x * x + y * y),
+                    0,
+                    0,
+                    0,
+                    0,
+                    1};
+    return matrix_multiply(t, matrix_multiply(r, s));
+}
+
+GltfMatrix node_matrix(const tinygltf::Node& n) {
     if (n.matrix.size() == 16) {
-        Matrix m;
+        GltfMatrix m;
         std::copy(n.matrix.begin(), n.matrix.end(), m.begin());
         return m;
     }
-    Matrix t = identity(), r = identity(), s = identity();
-    if (n.translation.size() == 3)
-        for (int i = 0; i < 3; ++i)
-            t[12 + i] = n.translation[size_t(i)];
-    if (n.rotation.size() == 4) {
-        double x = n.rotation[0], y = n.rotation[1], z = n.rotation[2], w = n.rotation[3];
-        r = {1 - 2 * (y * y + z * z),
-             2 * (x * y + z * w),
-             2 * (x * z - y * w),
-             0,
-             2 * (x * y - z * w),
-             1 - 2 * (x * x + z * z),
-             2 * (y * z + x * w),
-             0,
-             2 * (x * z + y * w),
-             2 * (y * z - x * w),
-             1 - 2 * (x * x + y * y),
-             0,
-             0,
-             0,
-             0,
-             1};
-    }
-    if (n.scale.size() == 3)
-        for (int i = 0; i < 3; ++i)
-            s[size_t(i * 5)] = n.scale[size_t(i)];
-    return multiply(t, multiply(r, s));
+    double t[3] = {0, 0, 0}, r[4] = {0, 0, 0, 1}, s[3] = {1, 1, 1};
+    if (n.translation.size() == 3) std::copy(n.translation.begin(), n.translation.end(), t);
+    if (n.rotation.size() == 4) std::copy(n.rotation.begin(), n.rotation.end(), r);
+    if (n.scale.size() == 3) std::copy(n.scale.begin(), n.scale.end(), s);
+    return trs_matrix(t, r, s);
 }
+
+namespace {
 
 // The inverse transpose of the upper 3x3 (for normals), up to scale.
 std::array<double, 9> normal_matrix(const Matrix& m) {
@@ -200,9 +204,48 @@ size_t gltf_data_size(const tinygltf::Model& model, size_t file_size) {
 
 RawMesh parse_gltf(const std::string& bytes, const std::string& name, const ReadContext& context) {
     tinygltf::Model model;
+    std::vector<std::string> warnings;
+    load_gltf_model(bytes, name, context, &model, &warnings);
+    return flatten_gltf(model, name, gltf_data_size(model, bytes.size()), context, std::move(warnings), nullptr);
+}
+
+std::vector<GltfInstance> scene_instances(const tinygltf::Model& model, const std::string& name) {
+    std::vector<GltfInstance> instances;
+    std::vector<int> roots;
+    int scene = model.defaultScene >= 0 ? model.defaultScene : 0;
+    if (size_t(scene) < model.scenes.size()) {
+        roots = model.scenes[size_t(scene)].nodes;
+    } else {
+        for (size_t i = 0; i < model.nodes.size(); ++i)
+            roots.push_back(int(i)); // no scene: every node, as a viewer would show them
+    }
+    std::vector<std::pair<int, Matrix>> stack;
+    for (auto it = roots.rbegin(); it != roots.rend(); ++it)
+        stack.emplace_back(*it, matrix_identity());
+    size_t visited = 0;
+    while (!stack.empty()) {
+        auto [n, parent] = stack.back();
+        stack.pop_back();
+        if (n < 0 || size_t(n) >= model.nodes.size())
+            throw InputError(name, "a scene names a node that does not exist");
+        if (++visited > 4 * model.nodes.size() + 16) throw InputError(name, "the node hierarchy has a cycle");
+        const tinygltf::Node& node = model.nodes[size_t(n)];
+        Matrix world = matrix_multiply(parent, node_matrix(node));
+        if (node.mesh >= 0) instances.push_back({n, node.mesh, world});
+        for (auto c = node.children.rbegin(); c != node.children.rend(); ++c)
+            stack.emplace_back(*c, world);
+    }
+    if (model.scenes.empty() && model.nodes.empty())
+        for (size_t i = 0; i < model.meshes.size(); ++i)
+            instances.push_back({-1, int(i), matrix_identity()});
+    return instances;
+}
+
+RawMesh flatten_gltf(const tinygltf::Model& model, const std::string& name, size_t data_size,
+                     const ReadContext& context, std::vector<std::string> warnings, FlattenTrace* trace) {
     RawMesh raw;
-    load_gltf_model(bytes, name, context, &model, &raw.warnings);
-    AccessorReader reader(model, name, gltf_data_size(model, bytes.size()));
+    raw.warnings = std::move(warnings);
+    AccessorReader reader(model, name, data_size);
 
     // materials: glTF's, then one default for primitives without
     // a texture's image: a file beside the glTF, or bytes embedded in it
@@ -275,40 +318,12 @@ RawMesh parse_gltf(const std::string& bytes, const std::string& name, const Read
     uint32_t default_material = UINT32_MAX;
 
     // the scene's nodes, depth first, with their world transforms
-    std::vector<std::pair<int, Matrix>> instances;
-    std::vector<int> roots;
-    int scene = model.defaultScene >= 0 ? model.defaultScene : 0;
-    if (size_t(scene) < model.scenes.size()) {
-        roots = model.scenes[size_t(scene)].nodes;
-    } else {
-        for (size_t i = 0; i < model.nodes.size(); ++i)
-            roots.push_back(int(i)); // no scene: every node, as a viewer would show them
-    }
-    {
-        std::vector<std::pair<int, Matrix>> stack;
-        for (auto it = roots.rbegin(); it != roots.rend(); ++it)
-            stack.emplace_back(*it, identity());
-        size_t visited = 0;
-        while (!stack.empty()) {
-            auto [n, parent] = stack.back();
-            stack.pop_back();
-            if (n < 0 || size_t(n) >= model.nodes.size())
-                throw InputError(name, "a scene names a node that does not exist");
-            if (++visited > 4 * model.nodes.size() + 16) throw InputError(name, "the node hierarchy has a cycle");
-            const tinygltf::Node& node = model.nodes[size_t(n)];
-            Matrix world = multiply(parent, node_matrix(node));
-            if (node.mesh >= 0) instances.emplace_back(node.mesh, world);
-            for (auto c = node.children.rbegin(); c != node.children.rend(); ++c)
-                stack.emplace_back(*c, world);
-        }
-    }
-    if (model.scenes.empty() && model.nodes.empty())
-        for (size_t i = 0; i < model.meshes.size(); ++i)
-            instances.emplace_back(int(i), identity());
+    const std::vector<GltfInstance> instances = scene_instances(model, name);
 
     size_t skipped_primitives = 0, morph = 0;
     PrimitiveGatherer gather(&raw, reader, name, !model.materials.empty());
-    for (const auto& [mesh_index, world] : instances) {
+    for (size_t i = 0; i < instances.size(); ++i) {
+        const int mesh_index = instances[i].mesh;
         if (mesh_index < 0 || size_t(mesh_index) >= model.meshes.size())
             throw InputError(name, "a node names a mesh that does not exist");
         for (const tinygltf::Primitive& prim : model.meshes[size_t(mesh_index)].primitives) {
@@ -329,7 +344,8 @@ RawMesh parse_gltf(const std::string& bytes, const std::string& name, const Read
                 }
                 material = default_material;
             }
-            gather.append(prim, world.data(), material);
+            uint32_t first = gather.append(prim, instances[i].world.data(), material);
+            if (trace) trace->primitives.push_back({i, &prim, first});
         }
     }
     gather.finish();
@@ -395,7 +411,7 @@ uint32_t PrimitiveGatherer::append(const tinygltf::Primitive& prim, const double
         for (size_t i = 0; i < nv; ++i)
             idx[i] = uint32_t(i);
     }
-    Matrix wm = identity();
+    Matrix wm = matrix_identity();
     if (world) std::copy(world, world + 16, wm.begin());
     const double* w = wm.data();
     std::array<double, 9> nm = normal_matrix(wm);

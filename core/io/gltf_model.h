@@ -216,6 +216,40 @@ void load_gltf_model(const std::string& bytes, const std::string& name, const Re
 /// accessor without a buffer view may describe.
 size_t gltf_data_size(const tinygltf::Model& model, size_t file_size);
 
+/// A column-major 4x4 matrix, as glTF stores them.
+using GltfMatrix = std::array<double, 16>;
+GltfMatrix matrix_identity();
+GltfMatrix matrix_multiply(const GltfMatrix& a, const GltfMatrix& b);
+/// T * R * S of a translation, a unit quaternion (x, y, z, w) and a scale.
+GltfMatrix trs_matrix(const double translation[3], const double rotation[4], const double scale[3]);
+/// A node's local transform: its matrix, or its translation, rotation and scale.
+GltfMatrix node_matrix(const tinygltf::Node& node);
+
+/// A node of the default scene that draws a mesh, and its world transform.
+struct GltfInstance {
+    int node; ///< -1 for a file without nodes (each mesh drawn once, untransformed)
+    int mesh;
+    GltfMatrix world;
+};
+/// The default scene's instances, depth first, children in order (the flattening order; a file
+/// without a scene: every node as a root). Throws InputError for a node that does not exist or
+/// a cycle.
+std::vector<GltfInstance> scene_instances(const tinygltf::Model& model, const std::string& name);
+
+struct GatheredPrimitive {
+    size_t instance; ///< index into scene_instances()
+    const tinygltf::Primitive* primitive;
+    uint32_t first_vertex; ///< its vertex 0 in the RawMesh (the others follow in order)
+};
+/// Where flatten_gltf put each triangle primitive it gathered, in order.
+struct FlattenTrace {
+    std::vector<GatheredPrimitive> primitives;
+};
+/// The default scene as one RawMesh in world space (parse_gltf after load_gltf_model), with
+/// `warnings` first among its own; *trace (optional) says where each primitive went.
+RawMesh flatten_gltf(const tinygltf::Model& model, const std::string& name, size_t data_size,
+                     const ReadContext& context, std::vector<std::string> warnings, FlattenTrace* trace);
+
 /// A .glb file: the JSON chunk (padded with spaces) and, when `bin_chunk`, the binary chunk
 /// `bin` (already padded to 4 bytes).
 std::string glb_container(std::string json, const std::string& bin, bool bin_chunk);

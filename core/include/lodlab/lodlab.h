@@ -14,6 +14,7 @@
 //   lodlab/closest_point.h, lodlab/parallel.h, lodlab/version.h
 #pragma once
 
+#include "lodlab/animation.h"
 #include "lodlab/classify.h"
 #include "lodlab/closest_point.h"
 #include "lodlab/io.h"

@@ -1,0 +1,163 @@
+// A glTF's skins and animations bound to its flattened mesh (lodlab/animation.h; docs/viewer.md,
+// animation): every pose of a scene whose poses are known in closed form (gltf_test_util.h)
+// puts each vertex where the formulas do; a damaged animation is left out with a warning.
+#include "gltf_test_util.h"
+#include "lodlab/animation.h"
+#include "lodlab/io.h"
+#include "test_util.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstring>
+
+using namespace lod;
+using namespace lodtest;
+
+namespace {
+
+// The largest distance from a posed vertex of `mesh` (read from the animated file) to the
+// nearest vertex of `expected` (the same scene written posed), and the other way round.
+double pose_error(const SceneAnimation& a, const Mesh& mesh, const std::vector<float>& palette, const Mesh& expected) {
+    const bool per_wedge = mesh.has_attributes();
+    const size_t n = per_wedge ? mesh.wedges.count() : mesh.vertex_count();
+    std::vector<std::array<float, 3>> posed(n);
+    for (size_t e = 0; e < n; ++e)
+        posed[e] = a.posed(palette, e, &mesh.positions[3 * (per_wedge ? mesh.wedges.vertex[e] : e)]);
+    auto nearest = [](const float* p, const std::vector<std::array<float, 3>>& set) {
+        double best = INFINITY;
+        for (const auto& q : set)
+            best = std::min(best, std::hypot(double(p[0]) - q[0], double(p[1]) - q[1], double(p[2]) - q[2]));
+        return best;
+    };
+    std::vector<std::array<float, 3>> want(expected.vertex_count());
+    for (size_t v = 0; v < want.size(); ++v)
+        want[v] = {expected.positions[3 * v], expected.positions[3 * v + 1], expected.positions[3 * v + 2]};
+    double worst = 0;
+    for (const auto& p : posed)
+        worst = std::max(worst, nearest(p.data(), want));
+    for (const auto& q : want)
+        worst = std::max(worst, nearest(q.data(), posed));
+    return worst;
+}
+
+} // namespace
+
+TEST(Animation, EveryPoseIsWhereTheFormulasPutIt) {
+    std::string dir = temp_dir();
+    write_bending_scene(dir + "/bend.glb");
+    for (bool attributes : {true, false}) {
+        FilterOptions fo;
+        fo.keep_attributes = attributes;
+        Mesh mesh = read_mesh(dir + "/bend.glb", nullptr, fo);
+        std::vector<std::string> warnings;
+        SceneAnimation a = SceneAnimation::bind(dir + "/bend.glb", mesh, &warnings);
+        EXPECT_TRUE(warnings.empty()) << warnings.front();
+        ASSERT_FALSE(a.empty());
+        ASSERT_EQ(a.clip_count(), 1u);
+        EXPECT_EQ(a.clip_name(0), "bend");
+        EXPECT_EQ(a.find_clip("bend"), 0u);
+        EXPECT_EQ(a.find_clip("0"), 0u);
+        EXPECT_EQ(a.find_clip("walk"), 1u);
+        EXPECT_DOUBLE_EQ(a.clip_duration(0), 1.0);
+        EXPECT_EQ(a.skinned_instances(), 1u);
+        EXPECT_EQ(a.unmatched(), 0u) << "every wedge is one of the file's vertices";
+        // the weights of each element sum to 1
+        for (size_t e = 0; e < a.weights().size() / 4; ++e) {
+            float s = 0;
+            for (int k = 0; k < 4; ++k)
+                s += a.weights()[4 * e + size_t(k)];
+            ASSERT_NEAR(s, 1.0f, 1e-6f);
+        }
+        // at these times (the clip loops: 1.3 is 0.3; 0.5 is past the STEP key at 0.4)
+        for (double t : {0.0, 0.25, 0.5, 0.9, 0.999, 1.3}) {
+            std::string posed = dir + "/posed.glb";
+            write_bending_scene(posed, std::fmod(t, 1.0));
+            Mesh expected = read_mesh(posed);
+            EXPECT_LT(pose_error(a, mesh, a.pose(0, t), expected), 1e-5)
+                << "t = " << t << ", attributes " << attributes;
+        }
+        // the rest pose skins too: the sheet without its node's translation, which skinning ignores
+        write_bending_scene(dir + "/rest.glb", 0);
+        EXPECT_LT(pose_error(a, mesh, a.pose(a.clip_count(), 0), read_mesh(dir + "/rest.glb")), 1e-5);
+        // and is not the flattened mesh
+        EXPECT_GT(pose_error(a, mesh, a.pose(a.clip_count(), 0), mesh), 0.2);
+    }
+}
+
+// Files without skins or animations, and files that are not glTF, bind to nothing.
+TEST(Animation, AStaticFileBindsToNothing) {
+    std::string dir = temp_dir();
+    write_bending_scene(dir + "/still.glb", 0.5);
+    Mesh mesh = read_mesh(dir + "/still.glb");
+    EXPECT_TRUE(SceneAnimation::bind(dir + "/still.glb", mesh).empty());
+    Mesh cow = read_mesh(asset("cow.off"));
+    SceneAnimation none = SceneAnimation::bind(asset("cow.off"), cow);
+    EXPECT_TRUE(none.empty());
+    EXPECT_EQ(none.clip_count(), 0u);
+    EXPECT_TRUE(none.pose(0, 0).empty());
+}
+
+// What cannot be posed is left out with a warning, never thrown: a channel whose output count
+// does not match its keys, one naming a sampler that is not there, morph weights, a joint the
+// skin does not have. The rest still poses.
+TEST(Animation, ADamagedChannelIsLeftOutWithAWarning) {
+    std::string dir = temp_dir();
+    write_bending_scene(dir + "/bend.glb");
+    std::string bytes = read_file(dir + "/bend.glb");
+    uint32_t length = 0;
+    std::memcpy(&length, bytes.data() + 12, 4);
+    nlohmann::json doc = nlohmann::json::parse(bytes.substr(20, length));
+    uint32_t bin_length = 0;
+    std::memcpy(&bin_length, bytes.data() + 20 + length, 4);
+    std::string bin = bytes.substr(20 + length + 8, bin_length);
+    nlohmann::json& channels = doc["animations"][0]["channels"];
+    channels.push_back({{"sampler", 7}, {"target", {{"node", 2}, {"path", "rotation"}}}});
+    channels.push_back({{"sampler", 0}, {"target", {{"node", 0}, {"path", "weights"}}}});
+    // the CUBICSPLINE sampler read as LINEAR: 6 values for 2 keys
+    doc["animations"][0]["samplers"][1]["interpolation"] = "LINEAR";
+    write_glb(dir + "/damaged.glb", doc, bin);
+    Mesh mesh = read_mesh(dir + "/damaged.glb");
+    std::vector<std::string> warnings;
+    SceneAnimation a = SceneAnimation::bind(dir + "/damaged.glb", mesh, &warnings);
+    std::string all;
+    for (const std::string& w : warnings)
+        all += w + "\n";
+    EXPECT_NE(all.find("names a sampler that does not exist"), std::string::npos) << all;
+    EXPECT_NE(all.find("6 output values for 2 key times"), std::string::npos) << all;
+    EXPECT_NE(all.find("morph weight"), std::string::npos) << all;
+    ASSERT_EQ(a.clip_count(), 1u);
+    // the bend and the step still pose; the slider stays at rest
+    write_bending_scene(dir + "/posed.glb", 0.5);
+    Mesh expected = read_mesh(dir + "/posed.glb");
+    EXPECT_GT(pose_error(a, mesh, a.pose(0, 0.5), expected), 0.1);
+    std::vector<float> palette = a.pose(0, 0.5);
+    size_t on_sheet = 0;
+    for (size_t e = 0; e < mesh.wedges.count(); ++e) {
+        const float* p = &mesh.positions[3 * mesh.wedges.vertex[e]];
+        if (p[0] > 1.26f || p[2] != 0) continue; // the sheet only (at rest: x in [0.25, 1.25])
+        ++on_sheet;
+        auto q = a.posed(palette, e, p);
+        double x = p[0] - 0.25, y = p[1], w1 = std::min(1.0, std::max(0.0, y - 0.5)), c = std::sqrt(0.5);
+        double tx = c * x - c * (y - 1), ty = c * x + c * (y - 1) + 1;
+        EXPECT_NEAR(q[0], (1 - w1) * x + w1 * tx, 1e-5);
+        EXPECT_NEAR(q[1], (1 - w1) * y + w1 * ty, 1e-5);
+    }
+    EXPECT_EQ(on_sheet, 7u * 17u);
+
+    // a vertex naming joint 5 of a 2-joint skin: that weight is left out, with a warning
+    doc = nlohmann::json::parse(bytes.substr(20, length));
+    size_t joints = doc["meshes"][0]["primitives"][0]["attributes"]["JOINTS_0"].get<size_t>();
+    size_t view = doc["accessors"][joints]["bufferView"].get<size_t>();
+    size_t at = doc["bufferViews"][view]["byteOffset"].get<size_t>();
+    std::string edited = bin;
+    edited[at + 4 * 100 + 1] = 5; // vertex 100's second joint
+    write_glb(dir + "/joint.glb", doc, edited);
+    warnings.clear();
+    Mesh joint_mesh = read_mesh(dir + "/joint.glb");
+    SceneAnimation b = SceneAnimation::bind(dir + "/joint.glb", joint_mesh, &warnings);
+    ASSERT_EQ(warnings.size(), 1u);
+    EXPECT_NE(warnings[0].find("names a joint its skin does not have"), std::string::npos) << warnings[0];
+    EXPECT_EQ(b.clip_count(), 1u);
+}
