@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <functional>
 
 using namespace lod;
 using namespace lodtest;
@@ -160,4 +161,68 @@ TEST(Animation, ADamagedChannelIsLeftOutWithAWarning) {
     ASSERT_EQ(warnings.size(), 1u);
     EXPECT_NE(warnings[0].find("names a joint its skin does not have"), std::string::npos) << warnings[0];
     EXPECT_EQ(b.clip_count(), 1u);
+}
+
+// Hostile edits of the skin, the node graph and the animation: binding never throws for a file
+// read_mesh reads, and every pose it gives is finite.
+TEST(Animation, HostileEditsNeverThrowAndPoseFinitely) {
+    std::string dir = temp_dir();
+    write_bending_scene(dir + "/bend.glb");
+    std::string bytes = read_file(dir + "/bend.glb");
+    uint32_t length = 0, bin_length = 0;
+    std::memcpy(&length, bytes.data() + 12, 4);
+    std::memcpy(&bin_length, bytes.data() + 20 + length, 4);
+    const nlohmann::json doc = nlohmann::json::parse(bytes.substr(20, length));
+    const std::string bin = bytes.substr(20 + length + 8, bin_length);
+    using Edit = std::function<void(nlohmann::json&)>;
+    const std::vector<std::pair<const char*, Edit>> edits = {
+        {"input out of range", [](nlohmann::json& d) { d["animations"][0]["samplers"][0]["input"] = 999; }},
+        {"output negative", [](nlohmann::json& d) { d["animations"][0]["samplers"][0]["output"] = -1; }},
+        {"output of indices", [](nlohmann::json& d) { d["animations"][0]["samplers"][0]["output"] = 3; }},
+        {"target node missing", [](nlohmann::json& d) { d["animations"][0]["channels"][0]["target"]["node"] = 999; }},
+        {"unknown path", [](nlohmann::json& d) { d["animations"][0]["channels"][1]["target"]["path"] = "colour"; }},
+        {"joint missing",
+         [](nlohmann::json& d) {
+             d["skins"][0]["joints"] = {1, 99};
+         }},
+        {"no joints", [](nlohmann::json& d) { d["skins"][0]["joints"] = nlohmann::json::array(); }},
+        {"bind matrices of VEC2", [](nlohmann::json& d) { d["skins"][0]["inverseBindMatrices"] = 1; }},
+        {"bind matrices missing", [](nlohmann::json& d) { d["skins"][0]["inverseBindMatrices"] = 4000; }},
+        {"skin missing", [](nlohmann::json& d) { d["nodes"][0]["skin"] = 7; }},
+        {"joint cycle", [](nlohmann::json& d) { d["nodes"][2]["children"] = {1}; }},
+        {"zero scale",
+         [](nlohmann::json& d) {
+             d["nodes"][0]["scale"] = {0, 0, 0};
+         }},
+        {"joints of floats",
+         [](nlohmann::json& d) {
+             auto& a = d["meshes"][0]["primitives"][0]["attributes"];
+             a["JOINTS_0"] = a["WEIGHTS_0"];
+         }},
+        {"weights of VEC2",
+         [](nlohmann::json& d) {
+             auto& a = d["meshes"][0]["primitives"][0]["attributes"];
+             a["WEIGHTS_0"] = a["TEXCOORD_0"];
+         }},
+        {"huge times", [](nlohmann::json& d) { d["animations"][0]["samplers"][0]["input"] = 0; }},
+    };
+    for (const auto& [what, edit] : edits) {
+        nlohmann::json d = doc;
+        edit(d);
+        const std::string path = dir + "/edited.glb";
+        write_glb(path, d, bin);
+        Mesh mesh;
+        try {
+            mesh = read_mesh(path);
+        } catch (const InputError&) {
+            continue; // refused before any animation is read
+        }
+        std::vector<std::string> warnings;
+        SceneAnimation a;
+        EXPECT_NO_THROW(a = SceneAnimation::bind(path, mesh, &warnings)) << what;
+        for (size_t c = 0; c <= a.clip_count(); ++c)
+            for (double t : {0.0, 0.5, 1e9})
+                for (float x : a.pose(c, t))
+                    ASSERT_TRUE(std::isfinite(x)) << what;
+    }
 }
