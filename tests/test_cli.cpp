@@ -143,7 +143,13 @@ TEST(Cli, BuildStoresTheMeasuredErrorUnlessAskedNot) {
     for (const auto& m : info.at("methods")) {
         ASSERT_FALSE(m.at("measured").empty()) << j.out;
         EXPECT_TRUE(m["measured"][0].contains("level")) << j.out;
+        // the normal deviation beside the distance, growing with the level
+        const auto& last = m["measured"].back();
+        ASSERT_TRUE(last.contains("normal_mean_degrees")) << j.out;
+        EXPECT_GT(last["normal_mean_degrees"].get<double>(), m["measured"][0]["normal_mean_degrees"].get<double>());
+        EXPECT_LE(last["normal_mean_degrees"].get<double>(), last["normal_max_degrees"].get<double>());
     }
+    EXPECT_NE(i.out.find("normals max / mean (deg)"), std::string::npos) << i.out;
     auto none = lodtest::run(lodtest::lodlab() + " build " + asset("cow.off") + " -o " + dir +
                              "/n.lodseq --methods pvlod --measure-samples 0 --fold-budget off");
     ASSERT_EQ(none.exit_code, 0) << none.err;

@@ -42,6 +42,62 @@ TEST(LevelError, MeterReadsZeroOnTheBaseAndTheOffsetOfAShiftedCopy) {
     EXPECT_LT(r.mean, r.max);
 }
 
+// The normal deviation (level_error.h): 0 on the base itself, with the file's wedge normals
+// and with the carried smooth normals alike; 180 degrees for a copy whose normals all point the
+// other way; and, on a smooth surface without normals, the carried full-resolution normals stay
+// closer to the original's shading than the level's own faces do.
+TEST(LevelError, NormalDeviationIsZeroOnTheBaseAndFollowsTheShadingNormals) {
+    Mesh spider = read_mesh(lodtest::asset("spider.obj"));
+    ASSERT_FALSE(spider.wedges.normal.empty());
+    LevelErrorMeter meter(spider);
+    LevelErrorMeter::Reading same = meter.measure(spider, true);
+    EXPECT_LT(same.normal_max, 1e-3);
+    EXPECT_LT(same.normal_mean, 1e-4);
+    Mesh turned = spider;
+    for (float& x : turned.wedges.normal)
+        x = -x;
+    LevelErrorMeter::Reading back = meter.measure(turned, true);
+    EXPECT_GT(back.normal_mean, 179.0);
+
+    Mesh bumpy = lodtest::grid(40, 0.3f); // no normals: the base's smooth normals are carried
+    ASSERT_TRUE(bumpy.wedges.normal.empty());
+    LevelErrorMeter grid_meter(bumpy);
+    std::vector<uint32_t> identity(bumpy.vertex_count());
+    for (uint32_t v = 0; v < identity.size(); ++v)
+        identity[v] = v;
+    LevelErrorMeter::Reading own = grid_meter.measure(bumpy, true, identity.data());
+    EXPECT_LT(own.normal_max, 1e-3);
+    LevelErrorMeter::Reading faces = grid_meter.measure(bumpy, true); // no mapping: face normals
+    EXPECT_GT(faces.normal_mean, 0.5);
+    SimplifyOptions o;
+    o.method = MethodDescriptor::single(Measure::VolLOD);
+    ProgressiveSequence s = build_sequence(bumpy, o);
+    ASSERT_TRUE(measure_levels(grid_meter, bumpy, &s));
+    ASSERT_EQ(s.measured_normal_max.size(), s.measured_levels.size());
+    ASSERT_EQ(s.measured_normal_mean.size(), s.measured_levels.size());
+    Replayer r(bumpy, s);
+    for (size_t j = 0; j < s.measured_levels.size(); ++j) {
+        r.set_level(s.measured_levels[j]);
+        LevelErrorMeter::Reading carried = grid_meter.measure(r.mesh(), true, s.vertex_order.data());
+        EXPECT_FLOAT_EQ(s.measured_normal_mean[j], float(carried.normal_mean));
+        EXPECT_LE(s.measured_normal_mean[j], s.measured_normal_max[j]);
+        if (r.triangle_count() > 100) { // flat facets turn further than the carried normals
+            LevelErrorMeter::Reading flat = grid_meter.measure(r.mesh(), true);
+            EXPECT_LT(carried.normal_mean, flat.normal_mean) << "level " << s.measured_levels[j];
+        }
+    }
+    // the mean grows as the level coarsens (between the finest and the coarsest measured level)
+    EXPECT_LT(s.measured_normal_mean.front(), s.measured_normal_mean.back());
+    // between measured levels: linear in the level, the running maximum, 0 at level 0
+    EXPECT_EQ(level_normal_deviation(s, 0, true), 0.0);
+    size_t l0 = s.measured_levels[0];
+    EXPECT_NEAR(level_normal_deviation(s, l0, false), s.measured_normal_mean[0], 1e-6);
+    EXPECT_NEAR(level_normal_deviation(s, l0 / 2, false), s.measured_normal_mean[0] * double(l0 / 2) / double(l0),
+                1e-6);
+    EXPECT_NEAR(level_normal_deviation(s, s.collapse_count(), true),
+                *std::max_element(s.measured_normal_max.begin(), s.measured_normal_max.end()), 1e-6);
+}
+
 TEST(LevelError, LevelsFallByTheStepAndEndAtTheLast) {
     Mesh cow = read_mesh(lodtest::asset("cow.off"));
     ProgressiveSequence s = cow_sequence(cow);
@@ -162,6 +218,9 @@ TEST(LevelError, StoredInTheLodseqAndValidated) {
     EXPECT_EQ(g.sequences[0].measured_levels, f.sequences[0].measured_levels);
     EXPECT_EQ(g.sequences[0].measured_max, f.sequences[0].measured_max);
     EXPECT_EQ(g.sequences[0].measured_mean, f.sequences[0].measured_mean);
+    EXPECT_EQ(g.sequences[0].measured_normal_max, f.sequences[0].measured_normal_max);
+    EXPECT_EQ(g.sequences[0].measured_normal_mean, f.sequences[0].measured_normal_mean);
+    EXPECT_FALSE(g.sequences[0].measured_normal_max.empty());
     EXPECT_EQ(g.sequences[0].lod_max, f.sequences[0].lod_max);
     EXPECT_EQ(g.sequences[0].lod_mean, f.sequences[0].lod_mean);
     EXPECT_FALSE(g.sequences[1].measured());
@@ -186,6 +245,20 @@ TEST(LevelError, StoredInTheLodseqAndValidated) {
     bad = f;
     bad.sequences[0].measured_mean[0] = NAN;
     refuses(bad, "a NaN");
+    bad = f;
+    bad.sequences[0].measured_normal_max[0] = 181.0f;
+    refuses(bad, "an angle over 180 degrees");
+    bad = f;
+    bad.sequences[0].measured_normal_mean[1] = NAN;
+    refuses(bad, "a NaN angle");
+    // a file without them (an older lodlab's) reads, with none
+    bad = f;
+    bad.sequences[0].measured_normal_max.clear();
+    bad.sequences[0].measured_normal_mean.clear();
+    LodFile old = decode_lodseq(encode_lodseq(bad), "x.lodseq");
+    EXPECT_TRUE(old.sequences[0].measured());
+    EXPECT_TRUE(old.sequences[0].measured_normal_max.empty());
+    EXPECT_EQ(level_normal_deviation(old.sequences[0], 10, true), 0.0);
 }
 
 TEST(LevelError, CancelLeavesTheSequenceUnmeasured) {

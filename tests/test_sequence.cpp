@@ -273,6 +273,9 @@ TEST(LodSeq, ReadsVersion5FilesAsTheSequencesTheyHeld) {
             ProgressiveSequence s = build_sequence(base, o);
             if (c.measured) {
                 ASSERT_TRUE(measure_levels(LevelErrorMeter(base), base, &s));
+                // version 5 predates the normal deviation: the old file has the distances only
+                s.measured_normal_max.clear();
+                s.measured_normal_mean.clear();
             }
             expect_same_sequence(old.sequences[i], s);
             now.sequences.push_back(std::move(s));

@@ -3,6 +3,7 @@
 #include "lodview/panels.h"
 
 #include "lodlab/io.h"
+#include "lodlab/level_error.h"
 #include "lodlab/lod_select.h"
 
 #include <GLFW/glfw3.h>
@@ -190,6 +191,14 @@ void level_section(Viewer& v) {
             ImGui::Text("build %.1f ms  replay %.1f us  frame %.2f ms", v.current->build_seconds * 1e3, ui.replay_us,
                         ui.frame_ms);
         ImGui::Text("error bound %.4f of the diagonal", m.replayer().error());
+        const lod::ProgressiveSequence& s = m.sequence();
+        if (!s.measured_normal_max.empty()) {
+            ImGui::Text("normals %.1f deg max, %.2f deg mean", lod::level_normal_deviation(s, m.level(), true),
+                        lod::level_normal_deviation(s, m.level(), false));
+            if (ImGui::IsItemHovered())
+                ImGui::SetTooltip("The angle between the full resolution's shading normals and this level's at the\n"
+                                  "full resolution's sample points, measured at some levels and interpolated between");
+        }
     }
     if (!ui.frame_history.empty()) {
         float sum = 0;

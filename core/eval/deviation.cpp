@@ -1,6 +1,7 @@
 // Per-vertex deviation of a level from its original (lodlab/metro.h): the forward distance at
 // the original's vertices, carried to the corners of the level triangle closest to each, and
 // each level vertex's own distance to the original.
+#include "eval/surface_point.h"
 #include "io/formats.h"
 #include "lodlab/metro.h"
 #include "util/hash.h"
@@ -49,74 +50,6 @@ std::vector<float> vertex_deviation(const Mesh& original, const ClosestPointTree
 }
 
 namespace {
-
-// The closest point of triangle (a, b, c) to p as barycentric weights (the plane's projection
-// when it falls inside, else the closest point of the nearest edge).
-std::array<double, 3> closest_weights(const double p[3], const float* a, const float* b, const float* c) {
-    double e0[3], e1[3], d[3];
-    for (int k = 0; k < 3; ++k) {
-        e0[k] = double(b[k]) - a[k];
-        e1[k] = double(c[k]) - a[k];
-        d[k] = p[k] - a[k];
-    }
-    auto dot = [](const double* x, const double* y) { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; };
-    double d00 = dot(e0, e0), d01 = dot(e0, e1), d11 = dot(e1, e1), d20 = dot(d, e0), d21 = dot(d, e1);
-    double den = d00 * d11 - d01 * d01;
-    if (den > 1e-30) {
-        double v = (d11 * d20 - d01 * d21) / den, w = (d00 * d21 - d01 * d20) / den;
-        if (v >= 0 && w >= 0 && v + w <= 1) return {1 - v - w, v, w};
-    }
-    // on an edge: the best of the three segments
-    const float* q[3] = {a, b, c};
-    std::array<double, 3> best{1, 0, 0};
-    double best_d = INFINITY;
-    for (int i = 0; i < 3; ++i) {
-        const float *s = q[i], *e = q[(i + 1) % 3];
-        double se[3] = {double(e[0]) - s[0], double(e[1]) - s[1], double(e[2]) - s[2]};
-        double sp[3] = {p[0] - s[0], p[1] - s[1], p[2] - s[2]};
-        double len = dot(se, se);
-        double t = len > 0 ? std::clamp(dot(sp, se) / len, 0.0, 1.0) : 0.0;
-        double r[3] = {sp[0] - t * se[0], sp[1] - t * se[1], sp[2] - t * se[2]};
-        double dd = dot(r, r);
-        if (dd < best_d) {
-            best_d = dd;
-            best = {0, 0, 0};
-            best[size_t(i)] = 1 - t;
-            best[size_t((i + 1) % 3)] = t;
-        }
-    }
-    return best;
-}
-
-// Twice the area vector of triangle t of `m`.
-std::array<double, 3> triangle_cross(const Mesh& m, size_t t) {
-    const float* a = &m.positions[3 * size_t(m.indices[3 * t])];
-    const float* b = &m.positions[3 * size_t(m.indices[3 * t + 1])];
-    const float* c = &m.positions[3 * size_t(m.indices[3 * t + 2])];
-    double e0[3] = {double(b[0]) - a[0], double(b[1]) - a[1], double(b[2]) - a[2]};
-    double e1[3] = {double(c[0]) - a[0], double(c[1]) - a[1], double(c[2]) - a[2]};
-    return {e0[1] * e1[2] - e0[2] * e1[1], e0[2] * e1[0] - e0[0] * e1[2], e0[0] * e1[1] - e0[1] * e1[0]};
-}
-
-// The shading normal of `m` at weights `b` in triangle t: its wedges' normals interpolated, or
-// the triangle's normal. Unit length (zero for a degenerate case).
-std::array<double, 3> normal_at(const Mesh& m, size_t t, const std::array<double, 3>& b, bool shading) {
-    std::array<double, 3> n{0, 0, 0};
-    if (shading) {
-        for (int k = 0; k < 3; ++k) {
-            const float* w = &m.wedges.normal[3 * size_t(m.wedges.corner[3 * t + size_t(k)])];
-            for (int q = 0; q < 3; ++q)
-                n[size_t(q)] += b[size_t(k)] * w[q];
-        }
-    } else {
-        n = triangle_cross(m, t);
-    }
-    double l = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-    if (l > 0)
-        for (double& x : n)
-            x /= l;
-    return n;
-}
 
 std::array<double, 2> uv_at(const Mesh& m, size_t t, const std::array<double, 3>& b) {
     std::array<double, 2> uv{0, 0};
@@ -174,7 +107,7 @@ AttributeDeviation attribute_deviation(const Mesh& original, const Mesh& level, 
     std::vector<double> cdf(original.triangle_count());
     double area = 0;
     for (size_t t = 0; t < original.triangle_count(); ++t) {
-        std::array<double, 3> n = triangle_cross(original, t);
+        std::array<double, 3> n = detail::triangle_cross(original, t);
         area += 0.5 * std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
         cdf[t] = area;
     }
@@ -207,10 +140,11 @@ AttributeDeviation attribute_deviation(const Mesh& original, const Mesh& level, 
                 p[q] += b[size_t(k)] * original.positions[3 * size_t(original.indices[3 * t + size_t(k)]) + size_t(q)];
         tree.squared_distance(p, &hint);
         size_t lt = tree.triangle_of(hint);
-        std::array<double, 3> lb = closest_weights(p, &level.positions[3 * size_t(level.indices[3 * lt])],
-                                                   &level.positions[3 * size_t(level.indices[3 * lt + 1])],
-                                                   &level.positions[3 * size_t(level.indices[3 * lt + 2])]);
-        std::array<double, 3> no = normal_at(original, t, b, shading), nl = normal_at(level, lt, lb, shading);
+        std::array<double, 3> lb = detail::closest_weights(p, &level.positions[3 * size_t(level.indices[3 * lt])],
+                                                           &level.positions[3 * size_t(level.indices[3 * lt + 1])],
+                                                           &level.positions[3 * size_t(level.indices[3 * lt + 2])]);
+        std::array<double, 3> no = detail::shading_normal_at(original, t, b, shading),
+                              nl = detail::shading_normal_at(level, lt, lb, shading);
         double cosine = std::clamp(no[0] * nl[0] + no[1] * nl[1] + no[2] * nl[2], -1.0, 1.0);
         angles.push_back(std::acos(cosine) * 180.0 / 3.14159265358979323846);
         if (uv && comparable(t, lt)) {

@@ -1,5 +1,6 @@
 // lodlab core: measured per-level error (see level_error.h).
 #include "lodlab/level_error.h"
+#include "eval/surface_point.h"
 #include "lodlab/parallel.h"
 
 #include <algorithm>
@@ -29,26 +30,81 @@ LevelErrorMeter::LevelErrorMeter(const Mesh& base, const LevelErrorOptions& opti
         base_points_.insert(base_points_.end(), p, p + 3);
     });
     if (!faces_started) base_face_begin_ = base_points_.size() / 3;
+    // the base's shading normal at each face sample: its wedge normals interpolated, or its
+    // smooth vertex normals (area-weighted, as lodview's), at the triangle the sample lies on
+    const bool wedge_normals = !base.wedges.normal.empty();
+    if (!wedge_normals) {
+        std::vector<double> n(3 * base.vertex_count(), 0.0);
+        for (size_t t = 0; t < base.triangle_count(); ++t) {
+            std::array<double, 3> f = detail::triangle_cross(base, t);
+            for (int k = 0; k < 3; ++k)
+                for (int q = 0; q < 3; ++q)
+                    n[3 * size_t(base.indices[3 * t + size_t(k)]) + size_t(q)] += f[size_t(q)];
+        }
+        vertex_normals_.resize(n.size());
+        for (size_t v = 0; v < base.vertex_count(); ++v) {
+            double l = std::sqrt(n[3 * v] * n[3 * v] + n[3 * v + 1] * n[3 * v + 1] + n[3 * v + 2] * n[3 * v + 2]);
+            for (int q = 0; q < 3; ++q)
+                vertex_normals_[3 * v + size_t(q)] = l > 0 ? float(n[3 * v + size_t(q)] / l) : 0.0f;
+        }
+    }
+    uint32_t hint = UINT32_MAX;
+    for (size_t i = base_face_begin_; i < base_points_.size() / 3; ++i) {
+        const double* p = &base_points_[3 * i];
+        base_tree_->squared_distance(p, &hint);
+        std::array<double, 3> n = shading_normal(base, base_tree_->triangle_of(hint), p, nullptr, true);
+        for (double x : n)
+            base_normals_.push_back(float(x));
+    }
+}
+
+std::array<double, 3> LevelErrorMeter::shading_normal(const Mesh& m, size_t t, const double p[3],
+                                                      const uint32_t* base_vertex, bool is_base) const {
+    const uint32_t* c = &m.indices[3 * t];
+    std::array<double, 3> b = detail::closest_weights(p, &m.positions[3 * size_t(c[0])], &m.positions[3 * size_t(c[1])],
+                                                      &m.positions[3 * size_t(c[2])]);
+    const bool carried = !vertex_normals_.empty() && (base_vertex || is_base);
+    return detail::shading_normal_at(m, t, b, !m.wedges.normal.empty(), carried ? vertex_normals_.data() : nullptr,
+                                     base_vertex);
 }
 
 LevelErrorMeter::~LevelErrorMeter() = default;
 
-LevelErrorMeter::Reading LevelErrorMeter::measure(const Mesh& level, bool vertices_on_base) const {
+LevelErrorMeter::Reading LevelErrorMeter::measure(const Mesh& level, bool vertices_on_base,
+                                                  const uint32_t* base_vertex) const {
     Reading r;
     if (level.triangle_count() == 0) { // nothing left: call it the whole diagonal
         r.max = r.mean = 1.0;
+        r.normal_max = r.normal_mean = 180.0;
         return r;
     }
     // Forward: the base's samples against the level.
     ClosestPointTree tree(level);
     uint32_t hint = UINT32_MAX;
-    double max_sq = 0, sum = 0;
-    size_t n = base_points_.size() / 3;
+    double max_sq = 0, sum = 0, angle_max = 0, angle_sum = 0;
+    size_t n = base_points_.size() / 3, angles = 0;
     for (size_t i = 0; i < n; ++i) {
         double d2 = tree.squared_distance(&base_points_[3 * i], &hint);
         max_sq = std::max(max_sq, d2);
-        if (i >= base_face_begin_) sum += std::sqrt(d2);
+        if (i < base_face_begin_) continue;
+        sum += std::sqrt(d2);
+        // the shading normals there: the base's at its sample, the level's at its closest point
+        const float* nb = &base_normals_[3 * (i - base_face_begin_)];
+        std::array<double, 3> nl =
+            shading_normal(level, tree.triangle_of(hint), &base_points_[3 * i], base_vertex, false);
+        if (nl[0] == 0 && nl[1] == 0 && nl[2] == 0) continue;
+        if (nb[0] == 0 && nb[1] == 0 && nb[2] == 0) continue;
+        // atan2 of the sine and the cosine: exact to rounding at small angles, where acos is not
+        const double b0 = nb[0], b1 = nb[1], b2 = nb[2];
+        const double cx = b1 * nl[2] - b2 * nl[1], cy = b2 * nl[0] - b0 * nl[2], cz = b0 * nl[1] - b1 * nl[0];
+        double angle = std::atan2(std::sqrt(cx * cx + cy * cy + cz * cz), b0 * nl[0] + b1 * nl[1] + b2 * nl[2]) *
+                       (180.0 / 3.14159265358979323846);
+        angle_max = std::max(angle_max, angle);
+        angle_sum += angle;
+        ++angles;
     }
+    r.normal_max = angle_max;
+    r.normal_mean = angles ? angle_sum / double(angles) : 0.0;
     double forward_mean = n > base_face_begin_ ? sum / double(n - base_face_begin_) : 0.0;
     // Backward: the level's own samples against the base. A level whose vertices are base
     // vertices (every measure but pure QEM) has its vertex samples at distance 0: skipped.
@@ -90,7 +146,7 @@ std::vector<size_t> levels_to_measure(const ProgressiveSequence& seq, double ste
 bool measure_levels(const LevelErrorMeter& meter, const Mesh& base, ProgressiveSequence* seq,
                     const std::function<bool(double)>& progress, unsigned threads) {
     std::vector<size_t> levels = levels_to_measure(*seq, meter.options().step);
-    std::vector<float> max(levels.size()), mean(levels.size());
+    std::vector<float> max(levels.size()), mean(levels.size()), normal_max(levels.size()), normal_mean(levels.size());
     threads = std::max(1u, std::min<unsigned>(threads, unsigned(levels.size())));
     // One replayer per thread at most: parallel_for hands out the levels in increasing order, so
     // a replayer taken from the pool only ever moves on to a finer-indexed, coarser level.
@@ -110,9 +166,11 @@ bool measure_levels(const LevelErrorMeter& meter, const Mesh& base, ProgressiveS
         }
         if (!replay) replay = std::make_unique<Replayer>(base, *seq);
         replay->set_level(levels[j]);
-        LevelErrorMeter::Reading r = meter.measure(replay->mesh(), !seq->moves_vertices());
+        LevelErrorMeter::Reading r = meter.measure(replay->mesh(), !seq->moves_vertices(), seq->vertex_order.data());
         max[j] = float(r.max);
         mean[j] = float(r.mean);
+        normal_max[j] = float(r.normal_max);
+        normal_mean[j] = float(r.normal_mean);
         std::lock_guard<std::mutex> hold(lock);
         pool.push_back(std::move(replay));
         ++done;
@@ -124,6 +182,8 @@ bool measure_levels(const LevelErrorMeter& meter, const Mesh& base, ProgressiveS
         seq->measured_levels.push_back(uint32_t(level));
     seq->measured_max = std::move(max);
     seq->measured_mean = std::move(mean);
+    seq->measured_normal_max = std::move(normal_max);
+    seq->measured_normal_mean = std::move(normal_mean);
     derive_level_errors(seq);
     return true;
 }
@@ -165,6 +225,22 @@ void derive_level_errors(ProgressiveSequence* seq) {
     }
     derive(*seq, seq->measured_max, &seq->lod_max);
     derive(*seq, seq->measured_mean, &seq->lod_mean);
+}
+
+double level_normal_deviation(const ProgressiveSequence& seq, size_t level, bool max) {
+    const std::vector<float>& reading = max ? seq.measured_normal_max : seq.measured_normal_mean;
+    if (reading.size() != seq.measured_levels.size() || reading.empty() || level == 0) return 0.0;
+    double prev_value = 0;
+    size_t prev_level = 0;
+    for (size_t j = 0; j < reading.size(); ++j) {
+        double value = std::max(prev_value, double(reading[j]));
+        size_t at = seq.measured_levels[j];
+        if (level <= at)
+            return prev_value + (value - prev_value) * double(level - prev_level) / double(at - prev_level);
+        prev_value = value;
+        prev_level = at;
+    }
+    return prev_value;
 }
 
 void derive_level_errors(LodFile* file) {

@@ -29,6 +29,8 @@ constexpr int kVersion5MeasureCount = 12; // version 5 held one weight and one r
 constexpr char kTagMesh[4] = {'M', 'E', 'S', 'H'};     // the filtered base mesh (required, first)
 constexpr char kTagSequence[4] = {'S', 'E', 'Q', 'N'}; // one progressive sequence (required)
 constexpr char kTagMeasured[4] = {'l', 'e', 'r', 'r'}; // measured error of one sequence (optional)
+// the normal deviation at one sequence's measured levels (optional; after its lerr)
+constexpr char kTagNormalDeviation[4] = {'l', 'n', 'r', 'm'};
 // the base mesh's wedges and materials (required when present; written only for a mesh with attributes)
 constexpr char kTagAttributes[4] = {'A', 'T', 'T', 'R'};
 // one sequence's wedge layout (required when present; follows the base's ATTR)
@@ -644,6 +646,17 @@ LodFile decode_v6(Reader& rd, bool with_attributes, uint32_t version, bool neste
             if (which >= file.sequences.size() || file.sequences[which].measured())
                 rd.fail("measured error for no sequence");
             read_measured(rd, &file.sequences[which]);
+        } else if (std::memcmp(tag, kTagNormalDeviation, 4) == 0) {
+            uint32_t which = rd.pod<uint32_t>("normal deviation");
+            if (which >= file.sequences.size() || !file.sequences[which].measured() ||
+                !file.sequences[which].measured_normal_max.empty())
+                rd.fail("normal deviation for no measured sequence");
+            ProgressiveSequence& s = file.sequences[which];
+            s.measured_normal_max = rd.array<float>("normal deviation", s.measured_levels.size());
+            s.measured_normal_mean = rd.array<float>("normal deviation", s.measured_levels.size());
+            for (size_t j = 0; j < s.measured_levels.size(); ++j)
+                for (float x : {s.measured_normal_max[j], s.measured_normal_mean[j]})
+                    if (!(x >= 0 && x <= 180)) rd.fail("bad normal deviation");
         } else if (std::memcmp(tag, kTagScene, 4) == 0) {
             if (nested || have_scene) rd.fail("misplaced scene section");
             file.source_size = rd.pod<uint64_t>("scene");
@@ -771,6 +784,15 @@ std::string encode_lodseq(const LodFile& file) {
         begin_section(w, kTagMeasured, &length_at);
         w.pod(uint32_t(i));
         write_measured(w, file.sequences[i]);
+        end_section(w, length_at);
+        const ProgressiveSequence& s = file.sequences[i];
+        if (s.measured_normal_max.size() != s.measured_levels.size() ||
+            s.measured_normal_mean.size() != s.measured_levels.size())
+            continue;
+        begin_section(w, kTagNormalDeviation, &length_at);
+        w.pod(uint32_t(i));
+        w.array(s.measured_normal_max);
+        w.array(s.measured_normal_mean);
         end_section(w, length_at);
     }
     if (!file.parts.empty()) {

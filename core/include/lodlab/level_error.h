@@ -7,12 +7,21 @@
 // (Cignoni et al. 1998, see metro.h), between the base mesh and the replayed level — and stored
 // in the .lodseq. Between two measured levels the error follows the shape of the estimate,
 // rescaled to pass through both measurements (our construction; docs/viewer.md, automatic LOD).
+//
+// Beside the distance, each measured level gets its normal deviation: at the base's face
+// samples, the angle between the base's shading normal and the level's at its closest point
+// (Cohen, Olano & Manocha 1998 bound it; here it is sampled, as Metro samples the distance). The
+// shading normals are the ones lodview draws every level with: the file's wedge normals,
+// interpolated over each triangle, or, for a mesh without normals, the full-resolution mesh's
+// smooth (area-weighted) vertex normals carried by each vertex to every level (docs/viewer.md,
+// appearance error).
 #pragma once
 
 #include "lodlab/lodseq.h"
 #include "lodlab/metro.h"
 #include "lodlab/sequence.h"
 
+#include <array>
 #include <functional>
 #include <memory>
 
@@ -38,12 +47,17 @@ public:
     ~LevelErrorMeter();
 
     struct Reading {
-        double max = 0;  ///< sampled symmetric Hausdorff distance, relative to the base's diagonal
-        double mean = 0; ///< larger of the two directions' face-sample means, relative too
+        double max = 0;         ///< sampled symmetric Hausdorff distance, relative to the base's diagonal
+        double mean = 0;        ///< larger of the two directions' face-sample means, relative too
+        double normal_max = 0;  ///< largest angle between the two shading normals, degrees
+        double normal_mean = 0; ///< their mean angle, degrees
     };
     /// `vertices_on_base`: every vertex of `level` is a vertex of the base (true of every
     /// measure's levels but pure QEM's), so its vertex samples are at distance 0 and skipped.
-    Reading measure(const Mesh& level, bool vertices_on_base = false) const;
+    /// `base_vertex` (optional): the base vertex of each of the level's vertices (a sequence's
+    /// vertex_order), which carries the base's smooth normals to a level without wedge normals;
+    /// without it such a level is compared by its own face normals.
+    Reading measure(const Mesh& level, bool vertices_on_base = false, const uint32_t* base_vertex = nullptr) const;
     const LevelErrorOptions& options() const { return options_; }
 
 private:
@@ -52,6 +66,12 @@ private:
     std::vector<double> base_points_; ///< 3 per sample of the base mesh
     size_t base_face_begin_ = 0;      ///< first face sample (the ones that count for the mean)
     double diagonal_ = 1;
+    /// The shading normal of triangle t of `m` at its point closest to p (unit; 0 if degenerate);
+    /// `base_vertex` as measure() takes it, or, for the base itself, `is_base`.
+    std::array<double, 3> shading_normal(const Mesh& m, size_t t, const double p[3], const uint32_t* base_vertex,
+                                         bool is_base) const;
+    std::vector<float> base_normals_;   ///< 3 per face sample: the base's unit shading normal there
+    std::vector<float> vertex_normals_; ///< 3 per base vertex, unit: its smooth normal (no wedge normals)
 };
 
 /// The levels measure_levels() measures, increasing, ending with the last level (none when the
@@ -66,6 +86,11 @@ std::vector<size_t> levels_to_measure(const ProgressiveSequence& seq, double ste
 /// `progress` is called from one thread at a time.
 bool measure_levels(const LevelErrorMeter& meter, const Mesh& base, ProgressiveSequence* seq,
                     const std::function<bool(double)>& progress = {}, unsigned threads = 1);
+
+/// The normal deviation of level k (degrees; max or mean): 0 at level 0, the running maximum of
+/// the readings at measured levels, linear in the level between them, the last reading past the
+/// last; 0 when the sequence holds none.
+double level_normal_deviation(const ProgressiveSequence& seq, size_t level, bool max);
 
 /// Fills seq->lod_max and seq->lod_mean (one entry per collapse) from the stored readings: the
 /// readings made non-decreasing (a running maximum), level 0 at zero, and between two measured

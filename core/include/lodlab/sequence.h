@@ -35,6 +35,9 @@ struct ProgressiveSequence {
     std::vector<uint32_t> measured_levels; ///< increasing, each in [1, collapse_count()]
     std::vector<float> measured_max;       ///< sampled Hausdorff distance at each measured level
     std::vector<float> measured_mean;      ///< mean distance at each measured level
+    /// Normal deviation at each measured level, degrees (level_error.h): largest and mean
+    /// angle between the base's shading normals and the level's. Empty in older files.
+    std::vector<float> measured_normal_max, measured_normal_mean;
     /// Derived from the readings (derive_level_errors; not stored): per collapse, non-decreasing.
     std::vector<float> lod_max, lod_mean;
     std::vector<float> positions_before; ///< 3 per collapse (pure QEM), target's old position
