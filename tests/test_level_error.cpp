@@ -299,3 +299,56 @@ TEST(LevelError, ThreadsMeasureTheSameReadings) {
         EXPECT_FALSE(cancelled.measured());
     }
 }
+
+// The texture deviation (level_error.h; Cohen, Olano & Manocha 1998): 0 on the base itself; a
+// copy whose texture coordinates slide along the surface by a known amount reads that amount;
+// and the levels of a sequence read it, stored and restored through the .lodseq.
+TEST(LevelError, TextureDeviationIsHowFarTheSameTextureCoordinateMoved) {
+    Mesh spider = read_mesh(lodtest::asset("spider.obj"));
+    ASSERT_FALSE(spider.wedges.uv.empty());
+    LevelErrorMeter meter(spider);
+    ASSERT_TRUE(meter.measures_texture());
+    LevelErrorMeter::Reading same = meter.measure(spider, true);
+    EXPECT_GT(same.texture_samples, 5000u);
+    EXPECT_LT(same.texture_max, 1e-5);
+    // a flat sheet whose texture slides by a tenth of its width: every point's texture
+    // coordinate now sits 0.1 away on the original (wherever it still lies on the sheet)
+    Mesh sheet = lodtest::grid(20);
+    sheet.wedges.vertex.resize(sheet.vertex_count());
+    for (uint32_t v = 0; v < sheet.vertex_count(); ++v)
+        sheet.wedges.vertex[v] = v;
+    sheet.wedges.corner = sheet.indices;
+    for (uint32_t v = 0; v < sheet.vertex_count(); ++v)
+        sheet.wedges.uv.insert(sheet.wedges.uv.end(), {sheet.positions[3 * v], sheet.positions[3 * v + 1]});
+    LevelErrorMeter sheet_meter(sheet);
+    Mesh slid = sheet;
+    for (size_t w = 0; w < slid.wedges.count(); ++w)
+        slid.wedges.uv[2 * w] -= 0.1f;
+    LevelErrorMeter::Reading r = sheet_meter.measure(slid, true);
+    const double diagonal = std::sqrt(2.0);
+    EXPECT_GT(r.texture_samples, 5000u);
+    EXPECT_NEAR(r.texture_max * diagonal, 0.1, 1e-5);
+    EXPECT_NEAR(r.texture_mean * diagonal, 0.1, 1e-5);
+
+    SimplifyOptions o;
+    o.method = MethodDescriptor::single(Measure::VolLOD);
+    LodFile f;
+    f.base = spider;
+    f.sequences.push_back(build_sequence(spider, o));
+    ASSERT_TRUE(measure_levels(LevelErrorMeter(f.base), f.base, &f.sequences[0]));
+    const ProgressiveSequence& s = f.sequences[0];
+    ASSERT_EQ(s.measured_texture_max.size(), s.measured_levels.size());
+    for (size_t j = 0; j < s.measured_levels.size(); ++j) {
+        EXPECT_GT(s.measured_texture_mean[j], 0.0f);
+        EXPECT_LE(s.measured_texture_mean[j], s.measured_texture_max[j]);
+    }
+    LodFile g = decode_lodseq(encode_lodseq(f), "x.lodseq");
+    EXPECT_EQ(g.sequences[0].measured_texture_max, s.measured_texture_max);
+    EXPECT_EQ(g.sequences[0].measured_texture_mean, s.measured_texture_mean);
+    LodFile bad = f;
+    bad.sequences[0].measured_texture_mean[0] = -1;
+    EXPECT_THROW(decode_lodseq(encode_lodseq(bad), "x.lodseq"), InputError);
+    // without texture coordinates, none
+    Mesh cow = read_mesh(lodtest::asset("cow.off"));
+    EXPECT_FALSE(LevelErrorMeter(cow).measures_texture());
+}

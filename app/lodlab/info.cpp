@@ -73,6 +73,8 @@ int run_info(const std::string& path, bool json, const InputArgs& input) {
                     if (m < s.measured_normal_max.size())
                         r.num("normal_max_degrees", s.measured_normal_max[m])
                             .num("normal_mean_degrees", s.measured_normal_mean[m]);
+                    if (m < s.measured_texture_max.size())
+                        r.num("texture_max", s.measured_texture_max[m]).num("texture_mean", s.measured_texture_mean[m]);
                     measured.push_back(r.json());
                 }
                 j.value("measured", measured);
@@ -132,14 +134,19 @@ int run_info(const std::string& path, bool json, const InputArgs& input) {
             std::printf("measured error of %s (relative to the diagonal; --json lists every level):\n",
                         s.method.name().c_str());
             const bool normals = s.measured_normal_max.size() == s.measured_levels.size();
-            std::printf("  %9s %9s %11s %11s %11s%s\n", "level", "faces", "estimate", "hausdorff", "mean",
-                        normals ? "  normals max / mean (deg)" : "");
+            const bool texture = s.measured_texture_max.size() == s.measured_levels.size();
+            std::printf("  %9s %9s %11s %11s %11s%s%s\n", "level", "faces", "estimate", "hausdorff", "mean",
+                        normals ? "  normals max / mean (deg)" : "", texture ? "  texture max / mean" : "");
             for (size_t m = 0; m < s.measured_levels.size(); m += std::max<size_t>(1, s.measured_levels.size() / 6)) {
                 uint32_t level = s.measured_levels[m];
                 std::printf("  %9u %9u %11.4g %11.4g %11.4g", level, s.level_triangle_count(level),
                             double(s.level_deviation(level)), double(s.measured_max[m]), double(s.measured_mean[m]));
                 if (normals)
-                    std::printf("  %8.2f / %.2f", double(s.measured_normal_max[m]), double(s.measured_normal_mean[m]));
+                    std::printf("  %8.2f / %-8.2f", double(s.measured_normal_max[m]),
+                                double(s.measured_normal_mean[m]));
+                if (texture)
+                    std::printf("  %8.4g / %.4g", double(s.measured_texture_max[m]),
+                                double(s.measured_texture_mean[m]));
                 std::printf("\n");
             }
         }

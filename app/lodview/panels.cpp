@@ -199,6 +199,13 @@ void level_section(Viewer& v) {
                 ImGui::SetTooltip("The angle between the full resolution's shading normals and this level's at the\n"
                                   "full resolution's sample points, measured at some levels and interpolated between");
         }
+        if (!s.measured_texture_max.empty()) {
+            ImGui::Text("texture %.4f max, %.5f mean of the diagonal", lod::level_texture_deviation(s, m.level(), true),
+                        lod::level_texture_deviation(s, m.level(), false));
+            if (ImGui::IsItemHovered())
+                ImGui::SetTooltip("How far apart this level and the full resolution put the same texture coordinate\n"
+                                  "(Cohen et al. 1998), measured at some levels and interpolated between");
+        }
     }
     if (!ui.frame_history.empty()) {
         float sum = 0;

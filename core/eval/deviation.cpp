@@ -2,6 +2,7 @@
 // the original's vertices, carried to the corners of the level triangle closest to each, and
 // each level vertex's own distance to the original.
 #include "eval/surface_point.h"
+#include "eval/uv_locator.h"
 #include "io/formats.h"
 #include "lodlab/metro.h"
 #include "util/hash.h"
@@ -189,80 +190,6 @@ CornerKey corner_key(const Mesh& m, size_t corner) {
     return {{bits_of(p[0]), bits_of(p[1]), bits_of(p[2]), bits_of(uv[0]), bits_of(uv[1])}};
 }
 
-// The original's triangles laid out in texture space, on a uniform grid: the charts whose
-// triangles hold a texture coordinate (within a hundredth of the triangle, in barycentric terms).
-// For the corners whose texture coordinates a level fitted anew (QEM's attribute quadric), which
-// match no corner of the original.
-class UvLocator {
-public:
-    UvLocator(const Mesh& m, const std::vector<uint32_t>& chart_of) : m_(m), chart_of_(chart_of) {
-        const size_t nt = m.triangle_count();
-        lo_[0] = lo_[1] = INFINITY;
-        hi_[0] = hi_[1] = -INFINITY;
-        for (size_t i = 0; i < m.wedges.count(); ++i)
-            for (int k = 0; k < 2; ++k) {
-                lo_[k] = std::min(lo_[k], double(m.wedges.uv[2 * i + size_t(k)]));
-                hi_[k] = std::max(hi_[k], double(m.wedges.uv[2 * i + size_t(k)]));
-            }
-        if (!(hi_[0] >= lo_[0]) || !(hi_[1] >= lo_[1])) return;
-        n_ = std::max<size_t>(1, std::min<size_t>(1024, size_t(std::sqrt(double(nt)))));
-        cells_.assign(n_ * n_ + 1, 0);
-        std::vector<std::pair<size_t, uint32_t>> entries;
-        for (size_t t = 0; t < nt; ++t) {
-            double a[2] = {INFINITY, INFINITY}, b[2] = {-INFINITY, -INFINITY};
-            for (int c = 0; c < 3; ++c) {
-                const float* uv = &m.wedges.uv[2 * size_t(m.wedges.corner[3 * t + size_t(c)])];
-                for (int k = 0; k < 2; ++k) {
-                    a[k] = std::min(a[k], double(uv[k]));
-                    b[k] = std::max(b[k], double(uv[k]));
-                }
-            }
-            size_t x0 = cell(a[0], 0), x1 = cell(b[0], 0), y0 = cell(a[1], 1), y1 = cell(b[1], 1);
-            for (size_t y = y0; y <= y1; ++y)
-                for (size_t x = x0; x <= x1; ++x)
-                    entries.emplace_back(y * n_ + x, uint32_t(t));
-        }
-        std::sort(entries.begin(), entries.end());
-        for (const auto& e : entries) {
-            ++cells_[e.first + 1];
-            triangles_.push_back(e.second);
-        }
-        for (size_t i = 0; i < n_ * n_; ++i)
-            cells_[i + 1] += cells_[i];
-    }
-
-    void charts_at(const float uv[2], std::vector<uint32_t>* out) const {
-        out->clear();
-        if (n_ == 0) return;
-        size_t c = cell(uv[1], 1) * n_ + cell(uv[0], 0);
-        const double at[2] = {uv[0], uv[1]};
-        for (uint32_t i = cells_[c]; i < cells_[c + 1]; ++i) {
-            uint32_t t = triangles_[i];
-            const float* q[3];
-            for (int k = 0; k < 3; ++k)
-                q[k] = &m_.wedges.uv[2 * size_t(m_.wedges.corner[3 * size_t(t) + size_t(k)])];
-            double b1, b2;
-            if (!detail::barycentric_2d(q, at, &b1, &b2)) continue; // no area in texture space
-            const double tol = -0.01;
-            if (b1 < tol || b2 < tol || 1 - b1 - b2 < tol) continue;
-            uint32_t chart = chart_of_[t];
-            if (std::find(out->begin(), out->end(), chart) == out->end()) out->push_back(chart);
-        }
-    }
-
-private:
-    size_t cell(double x, int k) const {
-        double f = hi_[k] > lo_[k] ? (x - lo_[k]) / (hi_[k] - lo_[k]) : 0.0;
-        if (!(f > 0)) return 0; // below the range, or NaN
-        return std::min(n_ - 1, size_t(f * double(n_)));
-    }
-    const Mesh& m_;
-    const std::vector<uint32_t>& chart_of_;
-    double lo_[2], hi_[2];
-    size_t n_ = 0;
-    std::vector<uint32_t> cells_, triangles_;
-};
-
 uint32_t find_root(std::vector<uint32_t>& parent, uint32_t x) {
     while (parent[x] != x) {
         parent[x] = parent[parent[x]];
@@ -317,7 +244,7 @@ SeamIntegrity seam_integrity(const Mesh& original, const Mesh& level) {
     // by where the texture coordinate lies in the original's charts, for a level that fitted new
     // ones (built, with each triangle's chart, on the first such corner)
     std::vector<uint32_t> chart_of;
-    std::unique_ptr<UvLocator> locator;
+    std::unique_ptr<detail::UvLocator> locator;
     std::vector<uint32_t> located[3];
     for (size_t t = 0; t < level.triangle_count(); ++t) {
         const std::vector<uint32_t>* c[3];
@@ -339,9 +266,17 @@ SeamIntegrity seam_integrity(const Mesh& original, const Mesh& level) {
                 chart_of.resize(nt);
                 for (size_t x = 0; x < nt; ++x)
                     chart_of[x] = find_root(parent, uint32_t(x));
-                locator = std::make_unique<UvLocator>(original, chart_of);
+                locator = std::make_unique<detail::UvLocator>(original);
             }
-            locator->charts_at(&level.wedges.uv[2 * size_t(level.wedges.corner[3 * t + size_t(i)])], &located[i]);
+            // the charts whose triangles hold it (within a hundredth of the triangle)
+            const float* uv = &level.wedges.uv[2 * size_t(level.wedges.corner[3 * t + size_t(i)])];
+            const double at[2] = {uv[0], uv[1]};
+            located[i].clear();
+            locator->triangles_at(at, 0.01, [&](uint32_t x, const std::array<double, 3>&) {
+                uint32_t chart = chart_of[x];
+                if (std::find(located[i].begin(), located[i].end(), chart) == located[i].end())
+                    located[i].push_back(chart);
+            });
             if (located[i].empty()) {
                 matched = false;
             } else {

@@ -1,6 +1,7 @@
 // lodlab core: measured per-level error (see level_error.h).
 #include "lodlab/level_error.h"
 #include "eval/surface_point.h"
+#include "eval/uv_locator.h"
 #include "lodlab/parallel.h"
 
 #include <algorithm>
@@ -48,6 +49,10 @@ LevelErrorMeter::LevelErrorMeter(const Mesh& base, const LevelErrorOptions& opti
                 vertex_normals_[3 * v + size_t(q)] = l > 0 ? float(n[3 * v + size_t(q)] / l) : 0.0f;
         }
     }
+    if (!base.wedges.uv.empty()) {
+        textured_base_ = &base;
+        uv_locator_ = std::make_unique<detail::UvLocator>(base);
+    }
     uint32_t hint = UINT32_MAX;
     for (size_t i = base_face_begin_; i < base_points_.size() / 3; ++i) {
         const double* p = &base_points_[3 * i];
@@ -68,6 +73,46 @@ std::array<double, 3> LevelErrorMeter::shading_normal(const Mesh& m, size_t t, c
                                      base_vertex);
 }
 
+double LevelErrorMeter::texture_distance(const Mesh& level, size_t t, const double p[3]) const {
+    const uint32_t* c = &level.indices[3 * t];
+    std::array<double, 3> b = detail::closest_weights(
+        p, &level.positions[3 * size_t(c[0])], &level.positions[3 * size_t(c[1])], &level.positions[3 * size_t(c[2])]);
+    double x[3] = {0, 0, 0}, uv[2] = {0, 0};
+    for (int k = 0; k < 3; ++k) {
+        const float* q = &level.positions[3 * size_t(c[k])];
+        const float* w = &level.wedges.uv[2 * size_t(level.wedges.corner[3 * t + size_t(k)])];
+        for (int j = 0; j < 3; ++j)
+            x[j] += b[size_t(k)] * q[j];
+        uv[0] += b[size_t(k)] * w[0];
+        uv[1] += b[size_t(k)] * w[1];
+    }
+    // a triangle with no area in texture space maps a whole region to a line: no point of the
+    // base has "its" texture coordinate in a sense worth measuring
+    {
+        const float* q[3];
+        for (int k = 0; k < 3; ++k)
+            q[k] = &level.wedges.uv[2 * size_t(level.wedges.corner[3 * t + size_t(k)])];
+        double b1, b2;
+        if (!detail::barycentric_2d(q, uv, &b1, &b2)) return -1;
+    }
+    const Mesh& base = *textured_base_;
+    const uint32_t material = level.triangle_material(t);
+    double best = -1;
+    uv_locator_->triangles_at(uv, 1e-6, [&](uint32_t bt, const std::array<double, 3>& w) {
+        if (base.triangle_material(bt) != material) return;
+        double d2 = 0;
+        for (int j = 0; j < 3; ++j) {
+            double q = 0;
+            for (int k = 0; k < 3; ++k)
+                q += w[size_t(k)] * base.positions[3 * size_t(base.indices[3 * size_t(bt) + size_t(k)]) + size_t(j)];
+            d2 += (q - x[j]) * (q - x[j]);
+        }
+        double d = std::sqrt(d2);
+        if (best < 0 || d < best) best = d;
+    });
+    return best;
+}
+
 LevelErrorMeter::~LevelErrorMeter() = default;
 
 LevelErrorMeter::Reading LevelErrorMeter::measure(const Mesh& level, bool vertices_on_base,
@@ -81,8 +126,9 @@ LevelErrorMeter::Reading LevelErrorMeter::measure(const Mesh& level, bool vertic
     // Forward: the base's samples against the level.
     ClosestPointTree tree(level);
     uint32_t hint = UINT32_MAX;
-    double max_sq = 0, sum = 0, angle_max = 0, angle_sum = 0;
-    size_t n = base_points_.size() / 3, angles = 0;
+    double max_sq = 0, sum = 0, angle_max = 0, angle_sum = 0, texture_max = 0, texture_sum = 0;
+    size_t n = base_points_.size() / 3, angles = 0, textures = 0;
+    const bool texture = uv_locator_ && !level.wedges.uv.empty();
     for (size_t i = 0; i < n; ++i) {
         double d2 = tree.squared_distance(&base_points_[3 * i], &hint);
         max_sq = std::max(max_sq, d2);
@@ -90,8 +136,16 @@ LevelErrorMeter::Reading LevelErrorMeter::measure(const Mesh& level, bool vertic
         sum += std::sqrt(d2);
         // the shading normals there: the base's at its sample, the level's at its closest point
         const float* nb = &base_normals_[3 * (i - base_face_begin_)];
-        std::array<double, 3> nl =
-            shading_normal(level, tree.triangle_of(hint), &base_points_[3 * i], base_vertex, false);
+        const size_t lt = tree.triangle_of(hint);
+        if (texture) { // the texture deviation at that closest point
+            double d = texture_distance(level, lt, &base_points_[3 * i]);
+            if (d >= 0) {
+                texture_max = std::max(texture_max, d);
+                texture_sum += d;
+                ++textures;
+            }
+        }
+        std::array<double, 3> nl = shading_normal(level, lt, &base_points_[3 * i], base_vertex, false);
         if (nl[0] == 0 && nl[1] == 0 && nl[2] == 0) continue;
         if (nb[0] == 0 && nb[1] == 0 && nb[2] == 0) continue;
         // atan2 of the sine and the cosine: exact to rounding at small angles, where acos is not
@@ -105,6 +159,9 @@ LevelErrorMeter::Reading LevelErrorMeter::measure(const Mesh& level, bool vertic
     }
     r.normal_max = angle_max;
     r.normal_mean = angles ? angle_sum / double(angles) : 0.0;
+    r.texture_max = texture_max / diagonal_;
+    r.texture_mean = textures ? texture_sum / double(textures) / diagonal_ : 0.0;
+    r.texture_samples = textures;
     double forward_mean = n > base_face_begin_ ? sum / double(n - base_face_begin_) : 0.0;
     // Backward: the level's own samples against the base. A level whose vertices are base
     // vertices (every measure but pure QEM) has its vertex samples at distance 0: skipped.
@@ -146,7 +203,8 @@ std::vector<size_t> levels_to_measure(const ProgressiveSequence& seq, double ste
 bool measure_levels(const LevelErrorMeter& meter, const Mesh& base, ProgressiveSequence* seq,
                     const std::function<bool(double)>& progress, unsigned threads) {
     std::vector<size_t> levels = levels_to_measure(*seq, meter.options().step);
-    std::vector<float> max(levels.size()), mean(levels.size()), normal_max(levels.size()), normal_mean(levels.size());
+    std::vector<float> max(levels.size()), mean(levels.size()), normal_max(levels.size()), normal_mean(levels.size()),
+        texture_max(levels.size()), texture_mean(levels.size());
     threads = std::max(1u, std::min<unsigned>(threads, unsigned(levels.size())));
     // One replayer per thread at most: parallel_for hands out the levels in increasing order, so
     // a replayer taken from the pool only ever moves on to a finer-indexed, coarser level.
@@ -171,6 +229,8 @@ bool measure_levels(const LevelErrorMeter& meter, const Mesh& base, ProgressiveS
         mean[j] = float(r.mean);
         normal_max[j] = float(r.normal_max);
         normal_mean[j] = float(r.normal_mean);
+        texture_max[j] = float(r.texture_max);
+        texture_mean[j] = float(r.texture_mean);
         std::lock_guard<std::mutex> hold(lock);
         pool.push_back(std::move(replay));
         ++done;
@@ -184,6 +244,12 @@ bool measure_levels(const LevelErrorMeter& meter, const Mesh& base, ProgressiveS
     seq->measured_mean = std::move(mean);
     seq->measured_normal_max = std::move(normal_max);
     seq->measured_normal_mean = std::move(normal_mean);
+    seq->measured_texture_max.clear();
+    seq->measured_texture_mean.clear();
+    if (meter.measures_texture()) {
+        seq->measured_texture_max = std::move(texture_max);
+        seq->measured_texture_mean = std::move(texture_mean);
+    }
     derive_level_errors(seq);
     return true;
 }
@@ -227,8 +293,10 @@ void derive_level_errors(ProgressiveSequence* seq) {
     derive(*seq, seq->measured_mean, &seq->lod_mean);
 }
 
-double level_normal_deviation(const ProgressiveSequence& seq, size_t level, bool max) {
-    const std::vector<float>& reading = max ? seq.measured_normal_max : seq.measured_normal_mean;
+namespace {
+
+// A reading at the measured levels, at any level: the running maximum, linear between them.
+double reading_at(const ProgressiveSequence& seq, const std::vector<float>& reading, size_t level) {
     if (reading.size() != seq.measured_levels.size() || reading.empty() || level == 0) return 0.0;
     double prev_value = 0;
     size_t prev_level = 0;
@@ -241,6 +309,16 @@ double level_normal_deviation(const ProgressiveSequence& seq, size_t level, bool
         prev_level = at;
     }
     return prev_value;
+}
+
+} // namespace
+
+double level_normal_deviation(const ProgressiveSequence& seq, size_t level, bool max) {
+    return reading_at(seq, max ? seq.measured_normal_max : seq.measured_normal_mean, level);
+}
+
+double level_texture_deviation(const ProgressiveSequence& seq, size_t level, bool max) {
+    return reading_at(seq, max ? seq.measured_texture_max : seq.measured_texture_mean, level);
 }
 
 void derive_level_errors(LodFile* file) {

@@ -31,6 +31,8 @@ constexpr char kTagSequence[4] = {'S', 'E', 'Q', 'N'}; // one progressive sequen
 constexpr char kTagMeasured[4] = {'l', 'e', 'r', 'r'}; // measured error of one sequence (optional)
 // the normal deviation at one sequence's measured levels (optional; after its lerr)
 constexpr char kTagNormalDeviation[4] = {'l', 'n', 'r', 'm'};
+// the texture deviation at one sequence's measured levels (optional; after its lerr)
+constexpr char kTagTextureDeviation[4] = {'l', 't', 'e', 'x'};
 // the base mesh's wedges and materials (required when present; written only for a mesh with attributes)
 constexpr char kTagAttributes[4] = {'A', 'T', 'T', 'R'};
 // one sequence's wedge layout (required when present; follows the base's ATTR)
@@ -657,6 +659,17 @@ LodFile decode_v6(Reader& rd, bool with_attributes, uint32_t version, bool neste
             for (size_t j = 0; j < s.measured_levels.size(); ++j)
                 for (float x : {s.measured_normal_max[j], s.measured_normal_mean[j]})
                     if (!(x >= 0 && x <= 180)) rd.fail("bad normal deviation");
+        } else if (std::memcmp(tag, kTagTextureDeviation, 4) == 0) {
+            uint32_t which = rd.pod<uint32_t>("texture deviation");
+            if (which >= file.sequences.size() || !file.sequences[which].measured() ||
+                !file.sequences[which].measured_texture_max.empty())
+                rd.fail("texture deviation for no measured sequence");
+            ProgressiveSequence& s = file.sequences[which];
+            s.measured_texture_max = rd.array<float>("texture deviation", s.measured_levels.size());
+            s.measured_texture_mean = rd.array<float>("texture deviation", s.measured_levels.size());
+            for (size_t j = 0; j < s.measured_levels.size(); ++j)
+                for (float x : {s.measured_texture_max[j], s.measured_texture_mean[j]})
+                    if (!(x >= 0 && std::isfinite(x))) rd.fail("bad texture deviation");
         } else if (std::memcmp(tag, kTagScene, 4) == 0) {
             if (nested || have_scene) rd.fail("misplaced scene section");
             file.source_size = rd.pod<uint64_t>("scene");
@@ -786,14 +799,17 @@ std::string encode_lodseq(const LodFile& file) {
         write_measured(w, file.sequences[i]);
         end_section(w, length_at);
         const ProgressiveSequence& s = file.sequences[i];
-        if (s.measured_normal_max.size() != s.measured_levels.size() ||
-            s.measured_normal_mean.size() != s.measured_levels.size())
-            continue;
-        begin_section(w, kTagNormalDeviation, &length_at);
-        w.pod(uint32_t(i));
-        w.array(s.measured_normal_max);
-        w.array(s.measured_normal_mean);
-        end_section(w, length_at);
+        // the normal and the texture deviation, each where the sequence has it
+        auto readings = [&](const char tag[4], const std::vector<float>& max, const std::vector<float>& mean) {
+            if (max.size() != s.measured_levels.size() || mean.size() != s.measured_levels.size()) return;
+            begin_section(w, tag, &length_at);
+            w.pod(uint32_t(i));
+            w.array(max);
+            w.array(mean);
+            end_section(w, length_at);
+        };
+        readings(kTagNormalDeviation, s.measured_normal_max, s.measured_normal_mean);
+        readings(kTagTextureDeviation, s.measured_texture_max, s.measured_texture_mean);
     }
     if (!file.parts.empty()) {
         begin_section(w, kTagScene, &length_at);

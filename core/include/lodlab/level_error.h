@@ -15,6 +15,12 @@
 // interpolated over each triangle, or, for a mesh without normals, the full-resolution mesh's
 // smooth (area-weighted) vertex normals carried by each vertex to every level (docs/viewer.md,
 // appearance error).
+//
+// A mesh with texture coordinates also gets its texture deviation (Cohen, Olano & Manocha 1998):
+// how far apart in space the level and the base put the same texture coordinates. At the level
+// point closest to each base face sample, its texture coordinate is found on the base (in a
+// triangle of the same material; the nearest such point where charts overlap) and the distance
+// between the two points taken; largest and mean, relative to the diagonal.
 #pragma once
 
 #include "lodlab/lodseq.h"
@@ -26,6 +32,10 @@
 #include <memory>
 
 namespace lod {
+
+namespace detail {
+class UvLocator;
+}
 
 struct LevelErrorOptions {
     /// Face samples per direction and level; edges get a quarter of it; every vertex of the
@@ -41,16 +51,20 @@ struct LevelErrorOptions {
 
 /// Measures levels of any sequence of one base mesh: the base's samples and its closest-point
 /// tree are made once. measure() is const and may run on several threads at once.
+/// A base with texture coordinates must outlive its meter (the texture deviation reads it).
 class LevelErrorMeter {
 public:
     explicit LevelErrorMeter(const Mesh& base, const LevelErrorOptions& options = {});
     ~LevelErrorMeter();
 
     struct Reading {
-        double max = 0;         ///< sampled symmetric Hausdorff distance, relative to the base's diagonal
-        double mean = 0;        ///< larger of the two directions' face-sample means, relative too
-        double normal_max = 0;  ///< largest angle between the two shading normals, degrees
-        double normal_mean = 0; ///< their mean angle, degrees
+        double max = 0;             ///< sampled symmetric Hausdorff distance, relative to the base's diagonal
+        double mean = 0;            ///< larger of the two directions' face-sample means, relative too
+        double normal_max = 0;      ///< largest angle between the two shading normals, degrees
+        double normal_mean = 0;     ///< their mean angle, degrees
+        double texture_max = 0;     ///< largest texture deviation, relative to the diagonal (0 without UVs)
+        double texture_mean = 0;    ///< its mean
+        size_t texture_samples = 0; ///< samples whose texture coordinate was found on the base
     };
     /// `vertices_on_base`: every vertex of `level` is a vertex of the base (true of every
     /// measure's levels but pure QEM's), so its vertex samples are at distance 0 and skipped.
@@ -59,6 +73,8 @@ public:
     /// without it such a level is compared by its own face normals.
     Reading measure(const Mesh& level, bool vertices_on_base = false, const uint32_t* base_vertex = nullptr) const;
     const LevelErrorOptions& options() const { return options_; }
+    /// The base has texture coordinates: readings include the texture deviation.
+    bool measures_texture() const { return uv_locator_ != nullptr; }
 
 private:
     LevelErrorOptions options_;
@@ -70,8 +86,13 @@ private:
     /// `base_vertex` as measure() takes it, or, for the base itself, `is_base`.
     std::array<double, 3> shading_normal(const Mesh& m, size_t t, const double p[3], const uint32_t* base_vertex,
                                          bool is_base) const;
-    std::vector<float> base_normals_;   ///< 3 per face sample: the base's unit shading normal there
-    std::vector<float> vertex_normals_; ///< 3 per base vertex, unit: its smooth normal (no wedge normals)
+    /// The distance from the point of triangle t of `level` closest to p to the base's point with
+    /// its texture coordinate (the nearest, where several hold it); -1 where none does.
+    double texture_distance(const Mesh& level, size_t t, const double p[3]) const;
+    std::vector<float> base_normals_;               ///< 3 per face sample: the base's unit shading normal there
+    std::vector<float> vertex_normals_;             ///< 3 per base vertex, unit: its smooth normal (no wedge normals)
+    const Mesh* textured_base_ = nullptr;           ///< the base, when it has texture coordinates
+    std::unique_ptr<detail::UvLocator> uv_locator_; ///< its triangles by texture coordinate
 };
 
 /// The levels measure_levels() measures, increasing, ending with the last level (none when the
@@ -91,6 +112,8 @@ bool measure_levels(const LevelErrorMeter& meter, const Mesh& base, ProgressiveS
 /// the readings at measured levels, linear in the level between them, the last reading past the
 /// last; 0 when the sequence holds none.
 double level_normal_deviation(const ProgressiveSequence& seq, size_t level, bool max);
+/// The same for the texture deviation (relative to the diagonal).
+double level_texture_deviation(const ProgressiveSequence& seq, size_t level, bool max);
 
 /// Fills seq->lod_max and seq->lod_mean (one entry per collapse) from the stored readings: the
 /// readings made non-decreasing (a running maximum), level 0 at zero, and between two measured

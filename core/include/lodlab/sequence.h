@@ -38,6 +38,10 @@ struct ProgressiveSequence {
     /// Normal deviation at each measured level, degrees (level_error.h): largest and mean
     /// angle between the base's shading normals and the level's. Empty in older files.
     std::vector<float> measured_normal_max, measured_normal_mean;
+    /// Texture deviation at each measured level, relative to the diagonal (level_error.h): the
+    /// largest and mean distance between the level's and the base's points of one texture
+    /// coordinate. Empty without texture coordinates, and in older files.
+    std::vector<float> measured_texture_max, measured_texture_mean;
     /// Derived from the readings (derive_level_errors; not stored): per collapse, non-decreasing.
     std::vector<float> lod_max, lod_mean;
     std::vector<float> positions_before; ///< 3 per collapse (pure QEM), target's old position
