@@ -10,6 +10,7 @@
 #include "lodlab/io.h"
 #include "util/hash.h"
 
+#include <cfloat>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -202,6 +203,21 @@ void read_measured(Reader& rd, ProgressiveSequence* s) {
     s->measured_levels = rd.array_any<uint32_t>("measured levels", s->collapse_count());
     s->measured_max = rd.array<float>("measured errors", s->measured_levels.size());
     s->measured_mean = rd.array<float>("measured errors", s->measured_levels.size());
+}
+
+// A reading beside a measured sequence's distances (lnrm, ltex): its index, then the largest
+// and the mean value at each measured level, each in [0, limit].
+void read_readings(Reader& rd, LodFile* file, const char* what, std::vector<float> ProgressiveSequence::*max,
+                   std::vector<float> ProgressiveSequence::*mean, float limit) {
+    uint32_t which = rd.pod<uint32_t>(what);
+    if (which >= file->sequences.size() || !file->sequences[which].measured() || !(file->sequences[which].*max).empty())
+        rd.fail(std::string(what) + " for no measured sequence");
+    ProgressiveSequence& s = file->sequences[which];
+    s.*max = rd.array<float>(what, s.measured_levels.size());
+    s.*mean = rd.array<float>(what, s.measured_levels.size());
+    for (size_t j = 0; j < s.measured_levels.size(); ++j)
+        for (float x : {(s.*max)[j], (s.*mean)[j]})
+            if (!(x >= 0 && x <= limit)) rd.fail(std::string("bad ") + what);
 }
 
 // Version 8 stores the positions after each collapse only: those before follow from the base
@@ -649,27 +665,11 @@ LodFile decode_v6(Reader& rd, bool with_attributes, uint32_t version, bool neste
                 rd.fail("measured error for no sequence");
             read_measured(rd, &file.sequences[which]);
         } else if (std::memcmp(tag, kTagNormalDeviation, 4) == 0) {
-            uint32_t which = rd.pod<uint32_t>("normal deviation");
-            if (which >= file.sequences.size() || !file.sequences[which].measured() ||
-                !file.sequences[which].measured_normal_max.empty())
-                rd.fail("normal deviation for no measured sequence");
-            ProgressiveSequence& s = file.sequences[which];
-            s.measured_normal_max = rd.array<float>("normal deviation", s.measured_levels.size());
-            s.measured_normal_mean = rd.array<float>("normal deviation", s.measured_levels.size());
-            for (size_t j = 0; j < s.measured_levels.size(); ++j)
-                for (float x : {s.measured_normal_max[j], s.measured_normal_mean[j]})
-                    if (!(x >= 0 && x <= 180)) rd.fail("bad normal deviation");
+            read_readings(rd, &file, "normal deviation", &ProgressiveSequence::measured_normal_max,
+                          &ProgressiveSequence::measured_normal_mean, 180.0f);
         } else if (std::memcmp(tag, kTagTextureDeviation, 4) == 0) {
-            uint32_t which = rd.pod<uint32_t>("texture deviation");
-            if (which >= file.sequences.size() || !file.sequences[which].measured() ||
-                !file.sequences[which].measured_texture_max.empty())
-                rd.fail("texture deviation for no measured sequence");
-            ProgressiveSequence& s = file.sequences[which];
-            s.measured_texture_max = rd.array<float>("texture deviation", s.measured_levels.size());
-            s.measured_texture_mean = rd.array<float>("texture deviation", s.measured_levels.size());
-            for (size_t j = 0; j < s.measured_levels.size(); ++j)
-                for (float x : {s.measured_texture_max[j], s.measured_texture_mean[j]})
-                    if (!(x >= 0 && std::isfinite(x))) rd.fail("bad texture deviation");
+            read_readings(rd, &file, "texture deviation", &ProgressiveSequence::measured_texture_max,
+                          &ProgressiveSequence::measured_texture_mean, FLT_MAX);
         } else if (std::memcmp(tag, kTagScene, 4) == 0) {
             if (nested || have_scene) rd.fail("misplaced scene section");
             file.source_size = rd.pod<uint64_t>("scene");
