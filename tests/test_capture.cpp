@@ -452,9 +452,21 @@ TEST(Viewer, AnAnimationDrawsThePoseAtItsTime) {
     Json side = read_json(dir + "/animated.json");
     EXPECT_EQ(side["animation"], "bend");
     EXPECT_EQ(side["time"], 0.5);
+    // a .lodseq built from it (the source named relative to where lodlab build ran) finds its
+    // source beside it and poses the same way
+    auto built =
+        lodtest::run("cd " + dir + " && " + lodtest::lodlab() + " build bend.glb -o bend.lodseq --methods vollod");
+    ASSERT_EQ(built.exit_code, 0) << built.err;
+    Picture from_lodseq = shot("bend.lodseq", "lodseq", "--animation bend --time 0.5");
+    ASSERT_TRUE(from_lodseq.ok());
+    EXPECT_GT(iou(from_lodseq, posed), 0.97);
     // a clip the file does not have: a usage error naming the ones it has
     auto bad =
         lodtest::run(lodview() + " --headless --mesh " + dir + "/bend.glb --animation walk --out " + dir + "/bad.png");
     EXPECT_NE(bad.exit_code, 0);
     EXPECT_NE(bad.err.find("'bend'"), std::string::npos) << bad.err;
+    auto still = lodtest::run(lodview() + " --headless --mesh " + dir + "/posed.glb --animation bend --out " + dir +
+                              "/still.png");
+    EXPECT_NE(still.exit_code, 0);
+    EXPECT_NE(still.err.find("no skins or animations"), std::string::npos) << still.err;
 }

@@ -29,7 +29,8 @@ lod::MethodDescriptor parse_method_or_blend(const std::string& method, const std
 }
 
 size_t animation_clip(const std::string& which, const lod::SceneAnimation& animation, bool window) {
-    if (which == "none" || animation.empty()) return SIZE_MAX;
+    if (which == "none" || (animation.empty() && (window || which == "auto"))) return SIZE_MAX;
+    if (animation.empty()) throw UsageError("--animation " + which + ": the file has no skins or animations");
     if (which == "auto") return window && animation.clip_count() > 0 ? 0 : SIZE_MAX;
     if (which == "rest") return animation.clip_count();
     size_t clip = animation.find_clip(which);

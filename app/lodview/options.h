@@ -50,8 +50,8 @@ struct Options {
 };
 
 /// The clip --animation (`which`) names, in a window or a headless capture: lod::SceneAnimation::clip_count() for the
-/// rest pose, SIZE_MAX for none (the mesh as simplified, unposed; also for a file without skins
-/// or animations). Throws UsageError for a clip the file does not have.
+/// rest pose, SIZE_MAX for none (the mesh as simplified, unposed; in a window also for a file
+/// without skins or animations). Throws UsageError for a clip the file does not have.
 size_t animation_clip(const std::string& which, const lod::SceneAnimation& animation, bool window);
 
 /// The shading the options ask for (--shading, --smooth, --normals, --wireframe, --classes).

@@ -25,6 +25,7 @@ void Scene::load(const std::string& path) {
         base = std::move(file.base);
         for (auto& s : file.sequences)
             sequences.push_back(std::make_unique<lod::ProgressiveSequence>(std::move(s)));
+        bind_source_animation(path, file.source_name);
     } else {
         lod::FilterReport report;
         base = lod::read_mesh(path, &report);
@@ -32,6 +33,37 @@ void Scene::load(const std::string& path) {
         animation = lod::SceneAnimation::bind(path, base, &warnings);
     }
     classes = lod::classify_vertices(base);
+}
+
+void Scene::bind_source_animation(const std::string& lodseq_path, const std::string& source) {
+    // the source as written in the file (relative to where lodlab build ran), else beside the .lodseq
+    std::string ext = lod::file_extension(source);
+    if (ext != "gltf" && ext != "glb") return;
+    std::vector<std::string> candidates = {source};
+    size_t slash = lodseq_path.rfind('/');
+    if (slash != std::string::npos && !source.empty() && source[0] != '/') {
+        size_t base_slash = source.rfind('/');
+        candidates.push_back(lodseq_path.substr(0, slash + 1) +
+                             (base_slash == std::string::npos ? source : source.substr(base_slash + 1)));
+    }
+    const uint64_t want = lod::mesh_hash(base);
+    for (const std::string& c : candidates) {
+        // as lodlab build read it: with attributes, or --geometry-only
+        for (bool attributes : {true, false}) {
+            lod::FilterOptions fo;
+            fo.keep_attributes = attributes;
+            lod::Mesh again;
+            try {
+                again = lod::read_mesh(c, nullptr, fo);
+            } catch (const lod::InputError&) {
+                break; // not there, or not readable: the next candidate
+            }
+            if (lod::mesh_hash(again) != want) continue;
+            std::vector<std::string> ignored;
+            animation = lod::SceneAnimation::bind(c, base, &ignored);
+            return;
+        }
+    }
 }
 
 const lod::ProgressiveSequence& Scene::sequence_for(const lod::MethodDescriptor& method,

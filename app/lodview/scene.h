@@ -35,6 +35,9 @@ struct Scene {
     bool measure = false;
     /// Throws lod::InputError.
     void load(const std::string& path);
+    /// A .lodseq built from a glTF: its skins and animations, when the source (as the file names
+    /// it, or by that name beside the .lodseq) still reads as the mesh the file holds.
+    void bind_source_animation(const std::string& lodseq_path, const std::string& source);
     /// The sequence of `method` if it is there, else nullptr.
     const lod::ProgressiveSequence* find(const lod::MethodDescriptor& method) const;
     /// The sequence of `method`, built now if it is not there yet.
