@@ -31,6 +31,11 @@ void Scene::load(const std::string& path) {
         base = lod::read_mesh(path, &report);
         warnings = report.warnings;
         animation = lod::SceneAnimation::bind(path, base, &warnings);
+        // the reader says what the flattened mesh lacks; the viewer draws the skins and clips
+        if (!animation.empty())
+            for (std::string& w : warnings)
+                if (w.rfind("read as one mesh in world space", 0) == 0)
+                    w += " (lodview draws it posed by them: the panel's animation combo)";
     }
     classes = lod::classify_vertices(base);
 }
