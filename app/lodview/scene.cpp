@@ -40,16 +40,16 @@ void Scene::load(const std::string& path) {
     classes = lod::classify_vertices(base);
 }
 
-void Scene::bind_source_animation(const std::string& lodseq_path, const std::string& source) {
+void Scene::bind_source_animation(const std::string& lodseq_path, const std::string& source_file) {
     // the source as written in the file (relative to where lodlab build ran), else beside the .lodseq
-    std::string ext = lod::file_extension(source);
+    std::string ext = lod::file_extension(source_file);
     if (ext != "gltf" && ext != "glb") return;
-    std::vector<std::string> candidates = {source};
+    std::vector<std::string> candidates = {source_file};
     size_t slash = lodseq_path.rfind('/');
-    if (slash != std::string::npos && !source.empty() && source[0] != '/') {
-        size_t base_slash = source.rfind('/');
+    if (slash != std::string::npos && !source_file.empty() && source_file[0] != '/') {
+        size_t base_slash = source_file.rfind('/');
         candidates.push_back(lodseq_path.substr(0, slash + 1) +
-                             (base_slash == std::string::npos ? source : source.substr(base_slash + 1)));
+                             (base_slash == std::string::npos ? source_file : source_file.substr(base_slash + 1)));
     }
     const uint64_t want = lod::mesh_hash(base);
     for (const std::string& c : candidates) {

@@ -37,7 +37,7 @@ struct Scene {
     void load(const std::string& path);
     /// A .lodseq built from a glTF: its skins and animations, when the source (as the file names
     /// it, or by that name beside the .lodseq) still reads as the mesh the file holds.
-    void bind_source_animation(const std::string& lodseq_path, const std::string& source);
+    void bind_source_animation(const std::string& lodseq_path, const std::string& source_file);
     /// The sequence of `method` if it is there, else nullptr.
     const lod::ProgressiveSequence* find(const lod::MethodDescriptor& method) const;
     /// The sequence of `method`, built now if it is not there yet.

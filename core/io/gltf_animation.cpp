@@ -238,12 +238,8 @@ size_t SceneAnimation::find_clip(const std::string& name) const {
 
 SceneAnimation SceneAnimation::bind(const std::string& path, const Mesh& mesh, std::vector<std::string>* warnings) {
     SceneAnimation out;
-    auto ends_with = [&](const char* ext) {
-        std::string p = path, e = ext;
-        std::transform(p.begin(), p.end(), p.begin(), [](unsigned char ch) { return char(std::tolower(ch)); });
-        return p.size() >= e.size() && p.compare(p.size() - e.size(), e.size(), e) == 0;
-    };
-    if (!ends_with(".gltf") && !ends_with(".glb")) return out;
+    const std::string ext = file_extension(path);
+    if (ext != "gltf" && ext != "glb") return out;
     std::vector<std::string> ignored;
     std::vector<std::string>& warn = warnings ? *warnings : ignored;
     const std::string bytes = read_file(path);

@@ -121,6 +121,7 @@ LevelErrorMeter::Reading LevelErrorMeter::measure(const Mesh& level, bool vertic
     if (level.triangle_count() == 0) { // nothing left: call it the whole diagonal
         r.max = r.mean = 1.0;
         r.normal_max = r.normal_mean = 180.0;
+        if (uv_locator_) r.texture_max = r.texture_mean = 1.0;
         return r;
     }
     // Forward: the base's samples against the level.
