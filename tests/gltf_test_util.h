@@ -2,11 +2,14 @@
 // accessors, and the .glb container around a document.
 #pragma once
 
+#include "test_util.h"
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -43,6 +46,26 @@ struct BinWriter {
         return accessors.size() - 1;
     }
 };
+
+// A .glb's JSON and binary chunk.
+struct Glb {
+    nlohmann::json doc;
+    std::string bin;
+};
+
+inline Glb read_glb(const std::string& path) {
+    std::string b = slurp(path);
+    Glb g;
+    if (b.size() < 20 || b.compare(0, 4, "glTF") != 0) return g;
+    uint32_t length = 0, bin_length = 0;
+    std::memcpy(&length, b.data() + 12, 4);
+    g.doc = nlohmann::json::parse(b.substr(20, length));
+    if (b.size() >= 20 + length + 8) {
+        std::memcpy(&bin_length, b.data() + 20 + length, 4);
+        g.bin = b.substr(20 + length + 8, bin_length);
+    }
+    return g;
+}
 
 inline void write_glb(const std::string& path, const nlohmann::json& doc, const std::string& bin) {
     std::string text = doc.dump();

@@ -106,13 +106,9 @@ TEST(Animation, AStaticFileBindsToNothing) {
 TEST(Animation, ADamagedChannelIsLeftOutWithAWarning) {
     std::string dir = temp_dir();
     write_bending_scene(dir + "/bend.glb");
-    std::string bytes = read_file(dir + "/bend.glb");
-    uint32_t length = 0;
-    std::memcpy(&length, bytes.data() + 12, 4);
-    nlohmann::json doc = nlohmann::json::parse(bytes.substr(20, length));
-    uint32_t bin_length = 0;
-    std::memcpy(&bin_length, bytes.data() + 20 + length, 4);
-    std::string bin = bytes.substr(20 + length + 8, bin_length);
+    const Glb bend = read_glb(dir + "/bend.glb");
+    nlohmann::json doc = bend.doc;
+    const std::string& bin = bend.bin;
     nlohmann::json& channels = doc["animations"][0]["channels"];
     channels.push_back({{"sampler", 7}, {"target", {{"node", 2}, {"path", "rotation"}}}});
     channels.push_back({{"sampler", 0}, {"target", {{"node", 0}, {"path", "weights"}}}});
@@ -148,7 +144,7 @@ TEST(Animation, ADamagedChannelIsLeftOutWithAWarning) {
     EXPECT_EQ(on_sheet, 7u * 17u);
 
     // a vertex naming joint 5 of a 2-joint skin: that weight is left out, with a warning
-    doc = nlohmann::json::parse(bytes.substr(20, length));
+    doc = bend.doc;
     size_t joints = doc["meshes"][0]["primitives"][0]["attributes"]["JOINTS_0"].get<size_t>();
     size_t view = doc["accessors"][joints]["bufferView"].get<size_t>();
     size_t at = doc["bufferViews"][view]["byteOffset"].get<size_t>();
@@ -168,12 +164,9 @@ TEST(Animation, ADamagedChannelIsLeftOutWithAWarning) {
 TEST(Animation, HostileEditsNeverThrowAndPoseFinitely) {
     std::string dir = temp_dir();
     write_bending_scene(dir + "/bend.glb");
-    std::string bytes = read_file(dir + "/bend.glb");
-    uint32_t length = 0, bin_length = 0;
-    std::memcpy(&length, bytes.data() + 12, 4);
-    std::memcpy(&bin_length, bytes.data() + 20 + length, 4);
-    const nlohmann::json doc = nlohmann::json::parse(bytes.substr(20, length));
-    const std::string bin = bytes.substr(20 + length + 8, bin_length);
+    const Glb bend = read_glb(dir + "/bend.glb");
+    const nlohmann::json& doc = bend.doc;
+    const std::string& bin = bend.bin;
     using Edit = std::function<void(nlohmann::json&)>;
     const std::vector<std::pair<const char*, Edit>> edits = {
         {"input out of range", [](nlohmann::json& d) { d["animations"][0]["samplers"][0]["input"] = 999; }},

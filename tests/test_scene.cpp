@@ -25,26 +25,6 @@ using nlohmann::json;
 
 namespace {
 
-// A .glb's JSON and binary chunk.
-struct Glb {
-    json doc;
-    std::string bin;
-};
-
-Glb read_glb(const std::string& path) {
-    std::string b = slurp(path);
-    Glb g;
-    if (b.size() < 20 || b.compare(0, 4, "glTF") != 0) return g;
-    uint32_t length = 0, bin_length = 0;
-    std::memcpy(&length, b.data() + 12, 4);
-    g.doc = json::parse(b.substr(20, length));
-    if (b.size() >= 20 + length + 8) {
-        std::memcpy(&bin_length, b.data() + 20 + length, 4);
-        g.bin = b.substr(20 + length + 8, bin_length);
-    }
-    return g;
-}
-
 size_t element_size(const json& a) {
     static const std::map<std::string, size_t> n = {{"SCALAR", 1}, {"VEC2", 2}, {"VEC3", 3}, {"VEC4", 4}, {"MAT4", 16}};
     int ct = a["componentType"].get<int>();

@@ -264,7 +264,6 @@ void shading_section(Viewer& v) {
     }
 }
 
-// The camera: the four views of Fig. 14, the up axis, fit.
 // A glTF's skins and animations (docs/viewer.md, animation): shown only for a file that has them.
 void animation_section(Viewer& v) {
     UiState& ui = v.ui;
@@ -299,6 +298,7 @@ void animation_section(Viewer& v) {
     }
 }
 
+// The camera: the four views of Fig. 14, the up axis, fit.
 void camera_section(Viewer& v) {
     UiState& ui = v.ui;
     const View views[4] = {View::AngledRight, View::Right, View::Left, View::AngledLeft};

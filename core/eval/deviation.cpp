@@ -141,9 +141,7 @@ AttributeDeviation attribute_deviation(const Mesh& original, const Mesh& level, 
                 p[q] += b[size_t(k)] * original.positions[3 * size_t(original.indices[3 * t + size_t(k)]) + size_t(q)];
         tree.squared_distance(p, &hint);
         size_t lt = tree.triangle_of(hint);
-        std::array<double, 3> lb = detail::closest_weights(p, &level.positions[3 * size_t(level.indices[3 * lt])],
-                                                           &level.positions[3 * size_t(level.indices[3 * lt + 1])],
-                                                           &level.positions[3 * size_t(level.indices[3 * lt + 2])]);
+        std::array<double, 3> lb = detail::closest_weights(level, lt, p);
         std::array<double, 3> no = detail::shading_normal_at(original, t, b, shading),
                               nl = detail::shading_normal_at(level, lt, lb, shading);
         double cosine = std::clamp(no[0] * nl[0] + no[1] * nl[1] + no[2] * nl[2], -1.0, 1.0);

@@ -50,6 +50,13 @@ inline std::array<double, 3> closest_weights(const double p[3], const float* a, 
     return best;
 }
 
+// The same for triangle t of `m`.
+inline std::array<double, 3> closest_weights(const Mesh& m, size_t t, const double p[3]) {
+    const uint32_t* c = &m.indices[3 * t];
+    return closest_weights(p, &m.positions[3 * size_t(c[0])], &m.positions[3 * size_t(c[1])],
+                           &m.positions[3 * size_t(c[2])]);
+}
+
 // Twice the area vector of triangle t of `m`.
 inline std::array<double, 3> triangle_cross(const Mesh& m, size_t t) {
     const float* a = &m.positions[3 * size_t(m.indices[3 * t])];

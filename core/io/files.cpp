@@ -74,6 +74,8 @@ std::string one_line(std::string text) {
     return text;
 }
 
+std::string extension_of_mime(const std::string& mime) { return mime == "image/jpeg" ? "jpg" : "png"; }
+
 std::string missing_texture_warning(const std::string& path, const std::string& material) {
     return "texture " + path + " of material '" + material + "' is missing: its colour is drawn instead";
 }

@@ -71,6 +71,8 @@ std::string base_name(const std::string& path);
 std::string file_stem(const std::string& path);
 /// A library's message (tinyobjloader's, tinygltf's: several lines, ending in "\n" or "\n.") as one line.
 std::string one_line(std::string text);
+/// The file extension for an embedded image of MIME type `mime`: "jpg" for JPEG, else "png".
+std::string extension_of_mime(const std::string& mime);
 /// "texture PATH of material 'NAME' is missing: its colour is drawn instead".
 std::string missing_texture_warning(const std::string& path, const std::string& material);
 /// The same for a material's base-colour texture.

@@ -73,11 +73,19 @@ GltfMatrix node_matrix(const tinygltf::Node& n) {
         std::copy(n.matrix.begin(), n.matrix.end(), m.begin());
         return m;
     }
-    double t[3] = {0, 0, 0}, r[4] = {0, 0, 0, 1}, s[3] = {1, 1, 1};
+    double t[3], r[4], s[3];
+    node_trs(n, t, r, s);
+    return trs_matrix(t, r, s);
+}
+
+void node_trs(const tinygltf::Node& n, double t[3], double r[4], double s[3]) {
+    t[0] = t[1] = t[2] = 0;
+    r[0] = r[1] = r[2] = 0;
+    r[3] = 1;
+    s[0] = s[1] = s[2] = 1;
     if (n.translation.size() == 3) std::copy(n.translation.begin(), n.translation.end(), t);
     if (n.rotation.size() == 4) std::copy(n.rotation.begin(), n.rotation.end(), r);
     if (n.scale.size() == 3) std::copy(n.scale.begin(), n.scale.end(), s);
-    return trs_matrix(t, r, s);
 }
 
 namespace {
@@ -319,6 +327,7 @@ RawMesh flatten_gltf(const tinygltf::Model& model, const std::string& name, size
 
     // the scene's nodes, depth first, with their world transforms
     const std::vector<GltfInstance> instances = scene_instances(model, name);
+    if (trace) trace->instances = instances;
 
     size_t skipped_primitives = 0, morph = 0;
     PrimitiveGatherer gather(&raw, reader, name, !model.materials.empty());
@@ -505,8 +514,6 @@ std::string mime_of(const std::string& path) {
     return "";
 }
 
-std::string extension_of_mime(const std::string& mime) { return mime == "image/jpeg" ? "jpg" : "png"; }
-
 // The binary buffer: views appended at 4-byte alignment.
 struct Blob {
     std::string bytes;
@@ -551,17 +558,7 @@ nlohmann::json add_vertex_accessors(const Mesh& mesh, Blob& blob, nlohmann::json
     attributes["POSITION"] = p;
     if (wedges && !w.normal.empty()) {
         // glTF requires unit normals: a wedge without one takes its vertex's area-weighted normal
-        std::vector<double> fallback(3 * mesh.vertex_count(), 0.0);
-        for (size_t t = 0; t < mesh.triangle_count(); ++t) {
-            const float* a = &mesh.positions[3 * size_t(mesh.indices[3 * t])];
-            const float* b = &mesh.positions[3 * size_t(mesh.indices[3 * t + 1])];
-            const float* c = &mesh.positions[3 * size_t(mesh.indices[3 * t + 2])];
-            double e1[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, e2[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-            double n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
-            for (int k = 0; k < 3; ++k)
-                for (int q = 0; q < 3; ++q)
-                    fallback[3 * size_t(mesh.indices[3 * t + size_t(k)]) + size_t(q)] += n[q];
-        }
+        const std::vector<double> fallback = area_weighted_normals(mesh);
         std::vector<float> nrm(3 * nv);
         for (size_t i = 0; i < nv; ++i) {
             double v[3] = {w.normal[3 * i], w.normal[3 * i + 1], w.normal[3 * i + 2]};

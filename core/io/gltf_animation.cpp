@@ -253,7 +253,7 @@ SceneAnimation SceneAnimation::bind(const std::string& path, const Mesh& mesh, s
     detail::FlattenTrace trace;
     RawMesh raw = detail::flatten_gltf(model, path, data_size, context, {}, &trace);
     detail::AccessorReader reader(model, path, data_size);
-    const std::vector<detail::GltfInstance> instances = detail::scene_instances(model, path);
+    const std::vector<detail::GltfInstance>& instances = trace.instances;
     Impl& im = *out.impl_;
 
     // the node graph at rest
@@ -267,9 +267,7 @@ SceneAnimation SceneAnimation::bind(const std::string& path, const Mesh& mesh, s
             r.matrix = true;
             r.m = detail::node_matrix(n);
         }
-        if (n.translation.size() == 3) std::copy(n.translation.begin(), n.translation.end(), r.t);
-        if (n.rotation.size() == 4) std::copy(n.rotation.begin(), n.rotation.end(), r.r);
-        if (n.scale.size() == 3) std::copy(n.scale.begin(), n.scale.end(), r.s);
+        detail::node_trs(n, r.t, r.r, r.s);
         for (int c : n.children)
             if (c >= 0 && size_t(c) < nodes && c != int(i) && im.parent[size_t(c)] < 0) im.parent[size_t(c)] = int(i);
     }

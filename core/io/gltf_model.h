@@ -222,6 +222,8 @@ GltfMatrix matrix_identity();
 GltfMatrix matrix_multiply(const GltfMatrix& a, const GltfMatrix& b);
 /// T * R * S of a translation, a unit quaternion (x, y, z, w) and a scale.
 GltfMatrix trs_matrix(const double translation[3], const double rotation[4], const double scale[3]);
+/// A node's translation, rotation and scale, glTF's defaults where it gives none.
+void node_trs(const tinygltf::Node& node, double translation[3], double rotation[4], double scale[3]);
 /// A node's local transform: its matrix, or its translation, rotation and scale.
 GltfMatrix node_matrix(const tinygltf::Node& node);
 
@@ -243,6 +245,7 @@ struct GatheredPrimitive {
 };
 /// Where flatten_gltf put each triangle primitive it gathered, in order.
 struct FlattenTrace {
+    std::vector<GltfInstance> instances; ///< scene_instances(), as flattened
     std::vector<GatheredPrimitive> primitives;
 };
 /// The default scene as one RawMesh in world space (parse_gltf after load_gltf_model), with

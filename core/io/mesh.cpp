@@ -304,6 +304,21 @@ std::string attribute_summary(const Mesh& mesh) {
     return out.empty() ? "none" : out;
 }
 
+std::vector<double> area_weighted_normals(const Mesh& mesh) {
+    std::vector<double> sum(3 * mesh.vertex_count(), 0.0);
+    for (size_t t = 0; t < mesh.triangle_count(); ++t) {
+        const float* a = &mesh.positions[3 * size_t(mesh.indices[3 * t])];
+        const float* b = &mesh.positions[3 * size_t(mesh.indices[3 * t + 1])];
+        const float* c = &mesh.positions[3 * size_t(mesh.indices[3 * t + 2])];
+        double e1[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, e2[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+        double n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+        for (int k = 0; k < 3; ++k)
+            for (int q = 0; q < 3; ++q)
+                sum[3 * size_t(mesh.indices[3 * t + size_t(k)]) + size_t(q)] += n[q];
+    }
+    return sum;
+}
+
 double bounding_box_diagonal(const float* positions, size_t vertex_count) {
     if (vertex_count == 0) return 0.0;
     double lo[3] = {positions[0], positions[1], positions[2]};

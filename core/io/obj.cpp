@@ -374,8 +374,7 @@ std::vector<OutputFile> encode_obj(const Mesh& mesh, const std::string& path) {
                         files.push_back(copy);
                     }
                 } else if (!bytes.empty()) {
-                    std::string ext = mime == "image/jpeg" ? "jpg" : "png";
-                    std::string image = names.for_bytes(bytes, file_stem(path), ext, &fresh);
+                    std::string image = names.for_bytes(bytes, file_stem(path), extension_of_mime(mime), &fresh);
                     mtl += std::string(key) + " " + image + "\n";
                     if (fresh) files.push_back({dir + image, bytes, ""});
                 }

@@ -35,13 +35,7 @@ LevelErrorMeter::LevelErrorMeter(const Mesh& base, const LevelErrorOptions& opti
     // smooth vertex normals (area-weighted, as lodview's), at the triangle the sample lies on
     const bool wedge_normals = !base.wedges.normal.empty();
     if (!wedge_normals) {
-        std::vector<double> n(3 * base.vertex_count(), 0.0);
-        for (size_t t = 0; t < base.triangle_count(); ++t) {
-            std::array<double, 3> f = detail::triangle_cross(base, t);
-            for (int k = 0; k < 3; ++k)
-                for (int q = 0; q < 3; ++q)
-                    n[3 * size_t(base.indices[3 * t + size_t(k)]) + size_t(q)] += f[size_t(q)];
-        }
+        const std::vector<double> n = area_weighted_normals(base);
         vertex_normals_.resize(n.size());
         for (size_t v = 0; v < base.vertex_count(); ++v) {
             double l = std::sqrt(n[3 * v] * n[3 * v] + n[3 * v + 1] * n[3 * v + 1] + n[3 * v + 2] * n[3 * v + 2]);
@@ -57,44 +51,36 @@ LevelErrorMeter::LevelErrorMeter(const Mesh& base, const LevelErrorOptions& opti
     for (size_t i = base_face_begin_; i < base_points_.size() / 3; ++i) {
         const double* p = &base_points_[3 * i];
         base_tree_->squared_distance(p, &hint);
-        std::array<double, 3> n = shading_normal(base, base_tree_->triangle_of(hint), p, nullptr, true);
+        const size_t t = base_tree_->triangle_of(hint);
+        std::array<double, 3> n = shading_normal(base, t, detail::closest_weights(base, t, p), nullptr, true);
         for (double x : n)
             base_normals_.push_back(float(x));
     }
 }
 
-std::array<double, 3> LevelErrorMeter::shading_normal(const Mesh& m, size_t t, const double p[3],
+std::array<double, 3> LevelErrorMeter::shading_normal(const Mesh& m, size_t t, const std::array<double, 3>& b,
                                                       const uint32_t* base_vertex, bool is_base) const {
-    const uint32_t* c = &m.indices[3 * t];
-    std::array<double, 3> b = detail::closest_weights(p, &m.positions[3 * size_t(c[0])], &m.positions[3 * size_t(c[1])],
-                                                      &m.positions[3 * size_t(c[2])]);
     const bool carried = !vertex_normals_.empty() && (base_vertex || is_base);
     return detail::shading_normal_at(m, t, b, !m.wedges.normal.empty(), carried ? vertex_normals_.data() : nullptr,
                                      base_vertex);
 }
 
-double LevelErrorMeter::texture_distance(const Mesh& level, size_t t, const double p[3]) const {
+double LevelErrorMeter::texture_distance(const Mesh& level, size_t t, const std::array<double, 3>& b) const {
     const uint32_t* c = &level.indices[3 * t];
-    std::array<double, 3> b = detail::closest_weights(
-        p, &level.positions[3 * size_t(c[0])], &level.positions[3 * size_t(c[1])], &level.positions[3 * size_t(c[2])]);
+    const float* corner_uv[3];
     double x[3] = {0, 0, 0}, uv[2] = {0, 0};
     for (int k = 0; k < 3; ++k) {
         const float* q = &level.positions[3 * size_t(c[k])];
-        const float* w = &level.wedges.uv[2 * size_t(level.wedges.corner[3 * t + size_t(k)])];
+        corner_uv[k] = &level.wedges.uv[2 * size_t(level.wedges.corner[3 * t + size_t(k)])];
         for (int j = 0; j < 3; ++j)
             x[j] += b[size_t(k)] * q[j];
-        uv[0] += b[size_t(k)] * w[0];
-        uv[1] += b[size_t(k)] * w[1];
+        uv[0] += b[size_t(k)] * corner_uv[k][0];
+        uv[1] += b[size_t(k)] * corner_uv[k][1];
     }
     // a triangle with no area in texture space maps a whole region to a line: no point of the
     // base has "its" texture coordinate in a sense worth measuring
-    {
-        const float* q[3];
-        for (int k = 0; k < 3; ++k)
-            q[k] = &level.wedges.uv[2 * size_t(level.wedges.corner[3 * t + size_t(k)])];
-        double b1, b2;
-        if (!detail::barycentric_2d(q, uv, &b1, &b2)) return -1;
-    }
+    double b1, b2;
+    if (!detail::barycentric_2d(corner_uv, uv, &b1, &b2)) return -1;
     const Mesh& base = *textured_base_;
     const uint32_t material = level.triangle_material(t);
     double best = -1;
@@ -138,15 +124,16 @@ LevelErrorMeter::Reading LevelErrorMeter::measure(const Mesh& level, bool vertic
         // the shading normals there: the base's at its sample, the level's at its closest point
         const float* nb = &base_normals_[3 * (i - base_face_begin_)];
         const size_t lt = tree.triangle_of(hint);
+        const std::array<double, 3> lb = detail::closest_weights(level, lt, &base_points_[3 * i]);
         if (texture) { // the texture deviation at that closest point
-            double d = texture_distance(level, lt, &base_points_[3 * i]);
+            double d = texture_distance(level, lt, lb);
             if (d >= 0) {
                 texture_max = std::max(texture_max, d);
                 texture_sum += d;
                 ++textures;
             }
         }
-        std::array<double, 3> nl = shading_normal(level, lt, &base_points_[3 * i], base_vertex, false);
+        std::array<double, 3> nl = shading_normal(level, lt, lb, base_vertex, false);
         if (nl[0] == 0 && nl[1] == 0 && nl[2] == 0) continue;
         if (nb[0] == 0 && nb[1] == 0 && nb[2] == 0) continue;
         // atan2 of the sine and the cosine: exact to rounding at small angles, where acos is not

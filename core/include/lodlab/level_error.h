@@ -82,13 +82,13 @@ private:
     std::vector<double> base_points_; ///< 3 per sample of the base mesh
     size_t base_face_begin_ = 0;      ///< first face sample (the ones that count for the mean)
     double diagonal_ = 1;
-    /// The shading normal of triangle t of `m` at its point closest to p (unit; 0 if degenerate);
+    /// The shading normal of triangle t of `m` at barycentric weights b (unit; 0 if degenerate);
     /// `base_vertex` as measure() takes it, or, for the base itself, `is_base`.
-    std::array<double, 3> shading_normal(const Mesh& m, size_t t, const double p[3], const uint32_t* base_vertex,
-                                         bool is_base) const;
-    /// The distance from the point of triangle t of `level` closest to p to the base's point with
+    std::array<double, 3> shading_normal(const Mesh& m, size_t t, const std::array<double, 3>& b,
+                                         const uint32_t* base_vertex, bool is_base) const;
+    /// The distance from the point of triangle t of `level` at weights b to the base's point with
     /// its texture coordinate (the nearest, where several hold it); -1 where none does.
-    double texture_distance(const Mesh& level, size_t t, const double p[3]) const;
+    double texture_distance(const Mesh& level, size_t t, const std::array<double, 3>& b) const;
     std::vector<float> base_normals_;               ///< 3 per face sample: the base's unit shading normal there
     std::vector<float> vertex_normals_;             ///< 3 per base vertex, unit: its smooth normal (no wedge normals)
     const Mesh* textured_base_ = nullptr;           ///< the base, when it has texture coordinates
