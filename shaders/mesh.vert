@@ -13,6 +13,13 @@ layout(location = 6) in float a_layer;     // the material's texture layer (-1: 
 layout(location = 7) in float a_cutoff;    // its alpha cutoff (glTF alphaMode MASK; -1: none)
 layout(location = 8) in vec4 a_joints;     // palette entries
 layout(location = 9) in vec4 a_weights;    // and their weights
+// a geomorph (Hoppe 1996, section 4.2): the vertex's ancestor at the coarser level, which
+// u_morph weighs (0: the vertex as it is)
+layout(location = 10) in vec3 a_morph_position;
+layout(location = 11) in vec3 a_morph_normal;
+layout(location = 12) in vec2 a_morph_uv;
+layout(location = 13) in vec4 a_morph_colour;
+uniform float u_morph;
 
 uniform int u_skinned;
 uniform samplerBuffer u_palette; // 4 texels (columns) a matrix
@@ -39,6 +46,14 @@ mat4 palette(float entry) {
 void main() {
     vec3 position = a_position;
     vec3 normal = a_normal;
+    vec2 uv = a_uv;
+    vec4 colour = a_colour;
+    if (u_morph > 0.0) {
+        position = mix(position, a_morph_position, u_morph);
+        normal = mix(normal, a_morph_normal, u_morph);
+        uv = mix(uv, a_morph_uv, u_morph);
+        colour = mix(colour, a_morph_colour, u_morph);
+    }
     if (u_skinned == 1 && dot(a_weights, vec4(1.0)) > 0.0) {
         mat4 skin = a_weights.x * palette(a_joints.x) + a_weights.y * palette(a_joints.y) +
                     a_weights.z * palette(a_joints.z) + a_weights.w * palette(a_joints.w);
@@ -50,8 +65,8 @@ void main() {
     v_normal = mat3(u_model) * normal;
     v_class = a_class;
     v_deviation = a_deviation;
-    v_uv = a_uv;
-    v_colour = a_colour;
+    v_uv = uv;
+    v_colour = colour;
     v_layer = a_layer;
     v_cutoff = a_cutoff;
     gl_Position = u_view_projection * world;

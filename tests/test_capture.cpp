@@ -218,6 +218,35 @@ TEST(Viewer, FieldMeasuredErrorSupersamplingAndDifferenceImage) {
     EXPECT_EQ(bad.exit_code, 2) << bad.err;
 }
 
+// docs/viewer.md, a camera path and popping: along one fly-through, level changes at once pop and
+// geomorphs spread the same change over frames, so no frame of theirs pops as much; with the
+// levels held at full resolution nothing pops and nothing differs.
+TEST(Viewer, AFieldPathMeasuresPoppingAndGeomorphsCutIt) {
+    auto path = [](const std::string& args) {
+        return cow_field("--auto-lod on --reference --path 90 --grid 6 " + args);
+    };
+    auto number = json_number;
+    std::string none = path("--transition none"), morph = path("--transition geomorph");
+    Json a = parse(none), b = parse(morph);
+    ASSERT_EQ(a["differing"].size(), 90u) << none;
+    ASSERT_EQ(a["popping"].size(), 89u) << none; // from the second frame on
+    EXPECT_EQ(a["transition"], "none");
+    EXPECT_EQ(number(none, "morphing_instances_mean"), 0.0);
+    EXPECT_GT(number(morph, "morphing_instances_mean"), 0.1) << morph;
+    // the path changes levels, and they pop
+    EXPECT_GT(number(none, "popping_max"), 0.001) << none;
+    EXPECT_LT(number(morph, "popping_max"), 0.5 * number(none, "popping_max")) << morph;
+    EXPECT_GT(number(none, "differing_mean"), 0.0);
+    // the same path at full resolution: no level changes, no difference
+    std::string full = cow_field("--auto-lod off --reference --path 20 --grid 6");
+    EXPECT_EQ(number(full, "popping_max"), 0.0) << full;
+    EXPECT_EQ(number(full, "differing_max"), 0.0) << full;
+    // a transition needs automatic LOD
+    auto bad = lodtest::run(lodview() + " --headless --mesh " + lodtest::asset("cow.off") +
+                            " --scene field --auto-lod off --path 5 --transition geomorph");
+    EXPECT_EQ(bad.exit_code, 2) << bad.err;
+}
+
 // docs/viewer.md, shading: the textured spider shows its textures and material colours, its UV
 // checker shows the checker, and a bare mesh draws the same whatever the shading asks for.
 TEST(Viewer, AppearanceDrawsTheFilesTexturesAndBareGeometryIsUnchanged) {

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstring>
 #include <fstream>
@@ -101,6 +102,64 @@ TEST(Sequence, DirtyRangeCoversEveryChange) {
         if (before[i] != r.indices()[i]) {
             ASSERT_GE(i, r.dirty_index_begin());
             ASSERT_LT(i, r.dirty_index_end());
+        }
+}
+
+// A geomorph's end (Hoppe 1996, section 4.2): level F with every vertex and wedge moved onto its
+// ancestor at a coarser level C is level C, slot for slot, plus triangles of zero area; with
+// attributes the wedges too, for a half-edge and a QEM sequence.
+TEST(Sequence, AncestorsTurnAFineLevelIntoTheCoarseOne) {
+    for (const char* name : {"cow.off", "spider.obj"})
+        for (Measure m : {Measure::VolLOD, Measure::QEM}) {
+            Built b = build(name, MethodDescriptor::single(m));
+            const ProgressiveSequence& s = b.seq;
+            ASSERT_EQ(s.has_wedges(), std::string(name) == "spider.obj");
+            Replayer fine(b.mesh, s), coarse(b.mesh, s);
+            const size_t n = s.collapse_count();
+            size_t pairs = 0, vanished = 0;
+            for (size_t f : {size_t(0), n / 7, n / 2, n - 5})
+                for (size_t c : {f, f + 1, f + 13, (f + n) / 2, n}) {
+                    if (c > n) continue;
+                    fine.set_level(f);
+                    coarse.set_level(c);
+                    std::vector<uint32_t> va, wa;
+                    level_ancestors(s, f, c, &va, &wa);
+                    ASSERT_EQ(va.size(), s.level_vertex_count(f));
+                    ASSERT_EQ(wa.size(), s.level_wedge_count(f));
+                    for (uint32_t v = 0; v < va.size(); ++v) {
+                        ASSERT_LT(va[v], s.level_vertex_count(c));
+                        if (v < s.level_vertex_count(c)) {
+                            ASSERT_EQ(va[v], v);
+                        }
+                    }
+                    for (uint32_t w = 0; w < wa.size(); ++w) {
+                        ASSERT_LT(wa[w], s.level_wedge_count(c));
+                        // a wedge's ancestor is a wedge of the vertex's ancestor
+                        uint32_t owner = uint32_t(std::upper_bound(s.wedge_offsets.begin(), s.wedge_offsets.end(), w) -
+                                                  s.wedge_offsets.begin() - 1);
+                        ASSERT_GE(wa[w], s.wedge_offsets[va[owner]]);
+                        ASSERT_LT(wa[w], s.wedge_offsets[va[owner] + 1]);
+                    }
+                    for (size_t slot = 0; slot < fine.triangle_count(); ++slot) {
+                        const uint32_t* a = &fine.indices()[3 * slot];
+                        uint32_t x[3] = {va[a[0]], va[a[1]], va[a[2]]};
+                        if (slot < coarse.triangle_count()) {
+                            for (int k = 0; k < 3; ++k) {
+                                ASSERT_EQ(x[k], coarse.indices()[3 * slot + k]) << name << " " << f << "->" << c;
+                                if (s.has_wedges()) {
+                                    ASSERT_EQ(wa[fine.wedge_indices()[3 * slot + k]],
+                                              coarse.wedge_indices()[3 * slot + k]);
+                                }
+                            }
+                        } else {
+                            ASSERT_TRUE(x[0] == x[1] || x[1] == x[2] || x[0] == x[2]) << name << " slot " << slot;
+                            ++vanished;
+                        }
+                    }
+                    ++pairs;
+                }
+            EXPECT_GT(pairs, 15u);
+            EXPECT_GT(vanished, 1000u); // the test has looked at collapsing triangles
         }
 }
 

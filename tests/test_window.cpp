@@ -509,3 +509,32 @@ TEST(Window, StatusKeepsTheReadersWarnings) {
               std::string::npos)
         << json;
 }
+
+TEST(Window, AGeomorphTakesMoreThanOneFrame) {
+    // Zooming the field's camera out coarsens the instances. With geomorphs they are still on
+    // their way three frames later (a scripted run's clock steps 1/60 s a frame; a transition
+    // takes 250 ms), while with none they are there at once; 45 frames on, every morph is over
+    // and the field draws just what it draws without them.
+    if (!have_xvfb()) GTEST_SKIP() << "xvfb-run missing (bootstrap installs it)";
+    std::string dir = lodtest::temp_dir();
+    std::ofstream(dir + "/zoom.txt") << "1 move 1100 420\n2 scroll -5\n";
+    std::ofstream(dir + "/wait.txt") << "1 move 1100 420\n2 scroll -5\n48 move 1101 420\n";
+    auto field = [&](const std::string& transition, const std::string& script) {
+        std::string png = dir + "/" + transition + "_" + script + ".png";
+        auto r = window(lodtest::asset("cow.off") + " --mode field --transition " + transition + " --events " + dir +
+                            "/" + script + ".txt",
+                        png);
+        EXPECT_EQ(r.exit_code, 0) << r.err;
+        return read_json(png.substr(0, png.size() - 4) + ".json");
+    };
+    Json still =
+        read_json((window(lodtest::asset("cow.off") + " --mode field", dir + "/still.png"), dir + "/still.json"));
+    Json at_once = field("none", "zoom"), morphing = field("geomorph", "zoom"), settled = field("geomorph", "wait");
+    EXPECT_EQ(at_once["transition"], "none");
+    EXPECT_EQ(morphing["transition"], "geomorph");
+    EXPECT_NE(at_once["level_histogram"], still["level_histogram"]) << "the zoom changes the levels";
+    EXPECT_EQ(at_once["morphing_instances"], 0) << at_once;
+    EXPECT_GE(morphing["morphing_instances"].get<long long>(), 5) << morphing;
+    EXPECT_EQ(settled["morphing_instances"], 0) << settled;
+    EXPECT_EQ(settled["triangles_drawn"], at_once["triangles_drawn"]) << settled;
+}

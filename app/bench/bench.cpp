@@ -1486,6 +1486,42 @@ std::string gltfpack_table(const std::vector<std::pair<std::string, Mesh>>& mesh
     return t.str();
 }
 
+// Level transitions along a camera path (lodview --headless --scene field --path): the share of
+// the covered pixels that differ from full resolution and the popping, per frame, with level
+// changes at once and with geomorphs, in one run.
+std::string transition_table(const std::vector<std::string>& meshes, int frames) {
+    std::string lodview = lodapp::executable_dir() + "/lodview";
+    std::ostringstream t;
+    t << "A fly-through of " << frames
+      << " frames at 60 frames a second (`lodview --headless --scene field --mesh M --auto-lod on --reference --path "
+      << frames
+      << " --transition T --json`), 10 x 10 instances at 640x480, tau = 1 px, measured error. Per frame: the covered "
+         "pixels that differ from the full-resolution frame by more than 8/255, and the popping: the pixels that the "
+         "frame's level changes alone change (the same camera drawn with the levels of the frame before). Means and "
+         "maxima over the path.\n\n"
+         "| field | transition | triangles per covered pixel | differing, mean | differing, max | popping, mean | "
+         "popping, max | frame (ms, median) |\n|---|---|---|---|---|---|---|---|\n";
+    for (const std::string& mesh : meshes)
+        for (const char* transition : {"none", "geomorph"}) {
+            std::string out = command_output("'" + lodview + "' --headless --scene field --mesh '" + mesh +
+                                             "' --auto-lod on --reference --json --path " + std::to_string(frames) +
+                                             " --transition " + transition);
+            if (out.empty()) {
+                t << "| " << stem(mesh) << " | " << transition << " | lodview failed | | | | | |\n";
+                continue;
+            }
+            char line[320];
+            std::snprintf(line, sizeof line, "| %s | %s | %.2f | %.2f %% | %.2f %% | %.3f %% | %.3f %% | %.1f |\n",
+                          stem(mesh).c_str(), transition, json_number(out, "triangles_per_covered_pixel"),
+                          100 * json_number(out, "differing_mean"), 100 * json_number(out, "differing_max"),
+                          100 * json_number(out, "popping_mean"), 100 * json_number(out, "popping_max"),
+                          json_number(out, "frame_ms_median"));
+            t << line;
+        }
+    t << "\nGoal with geomorphs: popping at most 0.1 % of the covered pixels in every frame.\n";
+    return t.str();
+}
+
 // The 10 x 10 field at 640x480 (lodview --headless --scene field): triangles per
 // covered pixel and the share of covered pixels that differ from full resolution, with one
 // sample a pixel and with 4 x 4, for each per-level error and a few tolerances.
@@ -1599,7 +1635,7 @@ int main(int argc, char** argv) {
     size_t metro_samples = kDefaultSweepMetroSamples;
     bool no_sweep = false, no_speed = false, no_scale = false, large = true, no_figure = false, keep = false;
     bool no_sampling = false, no_folds = false, no_schedule = false, no_lod = false, no_attributes = false,
-         no_gltfpack = false;
+         no_gltfpack = false, no_transitions = false;
     app.add_option("--mesh", meshes,
                    "Meshes for the sweep (default: assets/cow.off, assets/stanford_bunny.obj with its holes, and "
                    "the fetched closed bunny)");
@@ -1611,6 +1647,8 @@ int main(int argc, char** argv) {
     app.add_flag("--no-gltfpack", no_gltfpack, "Skip the table of textured assets beside gltfpack");
     app.add_flag("--no-schedule", no_schedule, "Skip the exact/batched schedule table");
     app.add_flag("--no-lod", no_lod, "Skip the automatic-LOD tables (measured error, lodview's field scene)");
+    app.add_flag("--no-transitions", no_transitions,
+                 "Skip the level-transition table (lodview's field along a camera path, geomorphs or none)");
     app.add_option("--out", out, "Directory for the CSV, plots and tables");
     app.add_option("--percents", percents_text, "Comma list of percentages of vertices removed");
     app.add_option("--repetitions", repetitions, "Google Benchmark repetitions (median reported)")
@@ -1769,6 +1807,13 @@ int main(int argc, char** argv) {
                 write_file_atomic(out + "/field.md", field);
                 report += "## Automatic LOD in the field scene\n\n" + field + "\n";
             }
+        }
+        if (!no_transitions && access(lodview.c_str(), X_OK) == 0) {
+            std::fprintf(stderr, "level transitions\n");
+            std::string table = transition_table(
+                {root + "/assets/cow.off", root + "/assets/stanford_bunny.obj", root + "/assets/spider.obj"}, 120);
+            write_file_atomic(out + "/transitions.md", table);
+            report += "## Level transitions along a camera path\n\n" + table + "\n";
         }
         if (!no_figure && access(lodview.c_str(), X_OK) == 0) {
             ChildRun r = run_child({lodview, "--headless", "--mesh", root + "/assets/cow.off", "--compare",

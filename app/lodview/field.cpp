@@ -20,6 +20,17 @@ using lodapp::Json;
 
 namespace lodview {
 
+const char* transition_name(Transition t) { return t == Transition::Geomorph ? "geomorph" : "none"; }
+
+bool parse_transition(const std::string& name, Transition* out) {
+    for (Transition t : {Transition::None, Transition::Geomorph})
+        if (name == transition_name(t)) {
+            *out = t;
+            return true;
+        }
+    return false;
+}
+
 Camera field_camera() {
     Camera camera;
     camera.yaw = 0;
@@ -92,15 +103,24 @@ FieldStats run_field_frames(Renderer& renderer, const Scene& scene, const lod::P
     for (int f = 0; f < frames; ++f) {
         auto start = std::chrono::steady_clock::now();
         renderer.begin_frame(0, 0, width, height);
-        size_t triangles = 0, culled = 0;
+        size_t triangles = 0, culled = 0, morphing = 0;
+        const uint64_t frame = settings.frame + uint64_t(f);
+        const double now = settings.time + double(f) * settings.frame_seconds;
         for (int i = 0; i < n * n; ++i) {
             glm::vec3 offset = offsets[size_t(i)];
             GpuMesh& m = *instances[size_t(i)];
+            // a level change of an instance on screen the frame before is seen: it morphs; one
+            // that comes into view takes its level at once (and is not held: no frame showed it)
+            const bool seen = m.drawn_frame() != 0 && m.drawn_frame() + 1 == frame;
+            const bool hold = settings.hold_levels && seen;
             size_t level = 0;
-            if (settings.auto_lod && settings.budget > 0) {
+            if (hold) {
+                level = m.destination();
+            } else if (settings.auto_lod && settings.budget > 0) {
                 level = budget_levels[size_t(i)];
             } else if (settings.auto_lod) {
-                level = lod::select_level(seq, pixels[size_t(i)], settings.tau_pixels, m.level(), settings.lod_error);
+                level =
+                    lod::select_level(seq, pixels[size_t(i)], settings.tau_pixels, m.destination(), settings.lod_error);
             } else if (settings.band_percent.size() == 3) {
                 // classic mode: distance bands -> percentages
                 float depth = glm::length(offset - eye);
@@ -116,10 +136,27 @@ FieldStats run_field_frames(Renderer& renderer, const Scene& scene, const lod::P
                 continue; // off screen: neither replayed nor drawn
             }
             m.set_smooth(settings.style.smooth, settings.style.base_normals);
-            if (level != m.level()) m.set_level(level);
+            if (hold) {
+                // as it was
+            } else if (settings.transition == Transition::Geomorph && seen && settings.transition_seconds > 0) {
+                if (m.morphing()) {
+                    double progress = (now - m.morph_start()) / settings.transition_seconds;
+                    if (progress >= 1.0)
+                        m.end_morph();
+                    else
+                        m.set_morph(float(progress));
+                }
+                // the new level's first frame still draws the old one: progress 0
+                if (!m.morphing() && level != m.level()) m.begin_morph(m.level(), level, now);
+            } else if (level != m.level() || m.morphing()) {
+                m.set_level(level);
+            }
+            if (!settings.hold_levels) m.set_drawn_frame(frame);
+            morphing += m.morphing();
             renderer.draw(m, camera, float(width) / float(height), settings.style, offset);
             triangles += m.triangle_count();
         }
+        stats.morphing = morphing;
         if (settings.count_pixels && f == frames - 1) {
             // covered pixels: depth written, from the frame just drawn; a display pixel is
             // covered when any of its ss x ss samples is
@@ -136,11 +173,148 @@ FieldStats run_field_frames(Renderer& renderer, const Scene& scene, const lod::P
     return stats;
 }
 
+Camera field_path_camera(const FieldSettings& settings, int k, int frames) {
+    Camera camera = settings.camera ? *settings.camera : field_camera();
+    const double s = frames > 1 ? double(k) / double(frames - 1) : 0.0;
+    // forward at half a row a second (60 frames a second), turning 3 degrees either side
+    camera.target.z -= float(0.5 * double(settings.spacing) * double(k) / 60.0);
+    camera.yaw += float(3.0 * std::sin(6.283185307179586 * s));
+    return camera;
+}
+
 namespace {
+
+// Two frames of one size (RGB rows), pixel by pixel: a channel apart by more than this is a
+// difference (8/255, as the field's comparison has always counted).
+constexpr int kPixelTolerance = 8;
+
+// Covered pixels (not the background `bg` in either frame) and those among them where the
+// frames differ.
+std::pair<size_t, size_t> compare_frames(const std::vector<unsigned char>& a, const std::vector<unsigned char>& b,
+                                         const unsigned char* bg) {
+    size_t covered = 0, differ = 0;
+    for (size_t i = 0; i + 2 < a.size(); i += 3) {
+        auto is_bg = [&](const std::vector<unsigned char>& f) {
+            return f[i] == bg[0] && f[i + 1] == bg[1] && f[i + 2] == bg[2];
+        };
+        bool differs = false;
+        for (int c = 0; c < 3; ++c)
+            differs |= std::abs(int(a[i + c]) - int(b[i + c])) > kPixelTolerance;
+        covered += !(is_bg(a) && is_bg(b));
+        differ += differs;
+    }
+    return {covered, differ};
+}
 
 // Measuring costs about as much as building again; only automatic LOD needs it.
 bool settings_need_measure(const Options& o, lod::LodError source) {
     return o.auto_lod == "on" && source != lod::LodError::Estimate;
+}
+
+} // namespace
+
+namespace {
+
+double mean_of(const std::vector<double>& x) {
+    double sum = 0;
+    for (double v : x)
+        sum += v;
+    return x.empty() ? 0.0 : sum / double(x.size());
+}
+
+double max_of(const std::vector<double>& x) { return x.empty() ? 0.0 : *std::max_element(x.begin(), x.end()); }
+
+// --path: the fly-through, one frame at a time at 60 frames a second of the field's clock, each
+// frame with its full-resolution twin when --reference asks.
+template <typename ReadDisplay>
+int run_field_path(const Options& o, Renderer& renderer, const Scene& scene, const lod::ProgressiveSequence& seq,
+                   FieldSettings settings, Headless& gl, ReadDisplay read_display) {
+    const int ss = settings.supersample;
+    int w, h;
+    parse_size(o.size, &w, &h);
+    FieldSettings full = settings;
+    full.auto_lod = false;
+    full.band_percent.clear();
+    full.fixed_percent = 0;
+    full.transition = Transition::None;
+    std::vector<std::unique_ptr<GpuMesh>> instances, reference_instances;
+    std::vector<double> frame_ms, per_pixel, differing, popping, morphing;
+    std::vector<unsigned char> frame;
+    size_t triangles = 0;
+    for (int k = 0; k < o.path; ++k) {
+        Camera camera = field_path_camera(settings, k, o.path);
+        FieldSettings at = settings;
+        at.camera = &camera;
+        at.frame = uint64_t(k) + 1;
+        at.time = double(k) / 60.0;
+        // popping: what the level changes alone change in this frame. The camera held, the
+        // instances drawn as the frame before left them; the camera's own motion cancels
+        // exactly, where comparing with the full-resolution frames' change would leave the
+        // facets' shimmer under motion in it
+        std::vector<unsigned char> held;
+        if (o.reference && k > 0) {
+            FieldSettings hold = at;
+            hold.hold_levels = true;
+            hold.count_pixels = false;
+            run_field_frames(renderer, scene, seq, instances, hold, w * ss, h * ss, 1);
+            held = read_display();
+        }
+        FieldStats stats = run_field_frames(renderer, scene, seq, instances, at, w * ss, h * ss, 1);
+        frame = read_display();
+        frame_ms.push_back(stats.frame_ms[0]);
+        triangles = stats.triangles;
+        per_pixel.push_back(stats.covered_pixels ? double(stats.triangles) / double(stats.covered_pixels) : 0.0);
+        morphing.push_back(double(stats.morphing));
+        if (o.reference) {
+            FieldSettings f = full;
+            f.camera = &camera;
+            run_field_frames(renderer, scene, seq, reference_instances, f, w * ss, h * ss, 1);
+            std::vector<unsigned char> reference = read_display();
+            const unsigned char* bg = &reference[0];
+            auto [covered, differ] = compare_frames(frame, reference, bg);
+            differing.push_back(covered ? double(differ) / double(covered) : 0.0);
+            if (k > 0)
+                popping.push_back(covered ? double(compare_frames(held, frame, bg).second) / double(covered) : 0.0);
+        }
+    }
+    if (!o.out.empty()) write_png(o.out, Image{w, h, frame});
+    std::vector<double> sorted = frame_ms;
+    std::sort(sorted.begin(), sorted.end());
+    Json j;
+    j.str("scene", "field")
+        .str("mesh", o.mesh)
+        .str("method", seq.method.name())
+        .boolean("auto_lod", settings.auto_lod)
+        .num("tau_pixels", settings.tau_pixels)
+        .str("lod_error", lod::lod_error_name(settings.lod_error))
+        .str("transition", transition_name(settings.transition))
+        .num("transition_ms", settings.transition_seconds * 1000.0)
+        .integer("supersample", ss)
+        .integer("instances", (long long)(settings.grid * settings.grid))
+        .integer("path_frames", o.path)
+        .num("frame_ms_median", sorted[sorted.size() / 2])
+        .integer("triangles_drawn", (long long)triangles)
+        .num("triangles_per_covered_pixel", mean_of(per_pixel))
+        .num("triangles_per_covered_pixel_max", max_of(per_pixel))
+        .num("differing_mean", o.reference ? mean_of(differing) : -1.0)
+        .num("differing_max", o.reference ? max_of(differing) : -1.0)
+        .num("popping_mean", o.reference ? mean_of(popping) : -1.0)
+        .num("popping_max", o.reference ? max_of(popping) : -1.0)
+        .num("morphing_instances_mean", mean_of(morphing))
+        .value("differing", differing)
+        .value("popping", popping)
+        .value("morphing", morphing)
+        .value("triangles_per_pixel", per_pixel)
+        .value("frame_ms", frame_ms)
+        .str("backend", gl.context->description());
+    if (o.json)
+        std::cout << j.dump() << "\n";
+    else
+        std::printf("field path of %d frames, transition %s: %.2f triangles per covered pixel, differing %.2f %% "
+                    "(max %.2f %%), popping %.3f %% (max %.3f %%)\n",
+                    o.path, transition_name(settings.transition), mean_of(per_pixel), 100 * mean_of(differing),
+                    100 * max_of(differing), 100 * mean_of(popping), 100 * max_of(popping));
+    return 0;
 }
 
 } // namespace
@@ -193,16 +367,18 @@ int run_field(const Options& o) {
         if (settings.band_percent.size() != 3 || settings.auto_lod)
             throw UsageError("--bands takes three percentages (near, middle, far) and needs --auto-lod off");
     }
+    if (!parse_transition(o.transition, &settings.transition))
+        throw UsageError("--transition must be none or geomorph");
+    settings.transition_seconds = o.transition_ms / 1000.0;
     std::vector<std::unique_ptr<GpuMesh>> instances;
+    if (o.path > 0) {
+        if (!settings.auto_lod && settings.transition != Transition::None)
+            throw UsageError("--transition needs --auto-lod on");
+        return run_field_path(o, renderer, scene, seq, settings, gl, read_display);
+    }
     FieldStats stats = run_field_frames(renderer, scene, seq, instances, settings, w * ss, h * ss, o.frames);
     std::vector<unsigned char> frame = read_display();
-    if (!o.out.empty()) {
-        Image img;
-        img.width = w;
-        img.height = h;
-        img.rgb = frame;
-        write_png(o.out, img);
-    }
+    if (!o.out.empty()) write_png(o.out, Image{w, h, frame});
     // --reference: the same camera with every instance at full resolution; the share
     // of the covered pixels (covered in either frame) that differ by more than 8/255 in a channel
     double differing = -1;
@@ -220,19 +396,14 @@ int run_field(const Options& o) {
         diff.width = w;
         diff.height = h;
         diff.rgb.resize(reference.size());
-        size_t covered = 0, differ = 0;
         for (size_t i = 0; i + 2 < frame.size(); i += 3) {
-            auto is_bg = [&](const std::vector<unsigned char>& f) {
-                return std::abs(f[i] - bg[0]) + std::abs(f[i + 1] - bg[1]) + std::abs(f[i + 2] - bg[2]) == 0;
-            };
             bool differs = false;
             for (int c = 0; c < 3; ++c)
-                differs |= std::abs(int(frame[i + c]) - int(reference[i + c])) > 8;
-            covered += !(is_bg(frame) && is_bg(reference));
-            differ += differs;
+                differs |= std::abs(int(frame[i + c]) - int(reference[i + c])) > kPixelTolerance;
             for (int c = 0; c < 3; ++c)
                 diff.rgb[i + c] = (unsigned char)(differs ? (c == 0 ? 255 : 0) : reference[i + c] / 3);
         }
+        auto [covered, differ] = compare_frames(frame, reference, bg);
         differing = covered ? double(differ) / double(covered) : 0.0;
         if (!o.out.empty()) write_png(o.out.substr(0, o.out.size() - 4) + ".diff.png", diff);
     }

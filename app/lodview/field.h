@@ -12,6 +12,14 @@
 
 namespace lodview {
 
+/// What an instance does when automatic LOD changes its level (docs/viewer.md, transitions).
+enum class Transition : uint8_t {
+    None,     ///< the new level at once
+    Geomorph, ///< each vertex slides to where the new level has it (GpuMesh::begin_morph)
+};
+const char* transition_name(Transition t);
+bool parse_transition(const std::string& name, Transition* out);
+
 /// The field scene: grid x grid instances receding into the distance.
 struct FieldSettings {
     bool auto_lod = true;
@@ -30,6 +38,16 @@ struct FieldSettings {
     /// Samples per pixel along each axis: the frame is width x height at supersample times the
     /// display's resolution, while levels are chosen and pixels counted at the display's.
     int supersample = 1;
+    Transition transition = Transition::None;
+    double transition_seconds = 0.25;
+    /// The field's clock at the first frame of a call, in seconds, and its step from one frame
+    /// of the call to the next; `frame` counts frames across calls (GpuMesh::drawn_frame), from 1.
+    double time = 0;
+    double frame_seconds = 1.0 / 60.0;
+    uint64_t frame = 1;
+    /// Draw every instance as the frame before left it (its level, its morph), choosing nothing:
+    /// the frame the camera would see if no level changed (the popping metric's reference).
+    bool hold_levels = false;
 };
 /// Where the field scene looks from unless told otherwise: low over the first row.
 Camera field_camera();
@@ -41,10 +59,15 @@ struct FieldStats {
     size_t covered_pixels = 0; ///< pixels the instances cover (count_pixels only)
     size_t culled = 0;         ///< instances outside the view frustum, not drawn
     double tau_used = 0;       ///< budget mode: the tau the budget came to (pixels)
+    size_t morphing = 0;       ///< instances drawn mid-transition in the last frame
 };
 FieldStats run_field_frames(Renderer& renderer, const Scene& scene, const lod::ProgressiveSequence& seq,
                             std::vector<std::unique_ptr<GpuMesh>>& instances, const FieldSettings& settings, int width,
                             int height, int frames);
+
+/// Frame k of the fly-through of `frames` frames (--path): from the field's camera forward over
+/// half the field's depth, swaying 8 degrees either side.
+Camera field_path_camera(const FieldSettings& settings, int k, int frames);
 
 /// Headless field scene (--scene field): frame times, triangles, and with --reference the share of
 /// covered pixels that differ from full resolution. Returns the process exit code.

@@ -80,6 +80,17 @@ int main(int argc, char** argv) {
                    "Field scene and --reference-mesh: render at N x N samples a pixel and average them (1..4; levels "
                    "are still chosen for the display's pixels), so that comparisons see filtered frames, not aliasing")
         ->check(CLI::Range(1, 4));
+    app.add_option("--transition", o.transition,
+                   "Field, automatic LOD: what a level change does: none (at once, the default) or geomorph (each "
+                   "vertex slides to the new level over --transition-ms; Hoppe 1996)")
+        ->check(CLI::IsMember({"none", "geomorph"}));
+    app.add_option("--transition-ms", o.transition_ms, "How long a level transition takes (default 250)")
+        ->check(CLI::Range(0.0, 10000.0));
+    app.add_option("--path", o.path,
+                   "Field scene, headless: fly forward through the field over N frames at 60 frames a second; with "
+                   "--reference, per frame the pixels that differ from full resolution and the popping (pixels that "
+                   "change from the frame before beyond what full resolution changes)")
+        ->check(CLI::Range(0, 100000));
     app.add_option("--cull", o.cull, "Field scene: frustum culling on (default) or off")
         ->check(CLI::IsMember({"on", "off"}));
     app.add_option("--tau", o.tau, "Automatic LOD: largest projected error in pixels")->check(CLI::Range(0.01, 1000.0));

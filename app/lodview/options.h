@@ -34,6 +34,9 @@ struct Options {
     int grid = 10;
     int frames = 60;
     int supersample = 1;                ///< field scene: samples per pixel along each axis (1..4)
+    std::string transition = "none";    ///< automatic LOD's level changes: none or geomorph (field.h)
+    double transition_ms = 250;         ///< how long a transition takes
+    int path = 0;                       ///< field scene: frames of a fly-through (0: a still camera)
     std::string fold_budget = "1";      ///< sequences built here: off, or a percentage (lod::kDefaultFoldBudgetPercent)
     std::string normals = "level";      ///< smooth shading's normals: level (recomputed) or base (full resolution's)
     std::string shading = "appearance"; ///< the surface: appearance, plain, normals or uv (renderer.h, Shading)

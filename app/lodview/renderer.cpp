@@ -170,9 +170,12 @@ GpuMesh::~GpuMesh() {
     if (vao_) glDeleteVertexArrays(1, &vao_);
     if (boundary_vao_) glDeleteVertexArrays(1, &boundary_vao_);
     if (appearance_vao_) glDeleteVertexArrays(1, &appearance_vao_);
-    GLuint buffers[17] = {positions_,       normals_,       classes_,  deviation_,    indices_,      boundary_buffer_,
-                          wedge_positions_, wedge_normals_, wedge_uv_, wedge_colour_, wedge_layer_,  wedge_cutoff_,
-                          wedge_indices_,   joints_,        weights_,  wedge_joints_, wedge_weights_};
+    GLuint buffers[23] = {
+        positions_,           normals_,         classes_,           deviation_,     indices_,
+        boundary_buffer_,     wedge_positions_, wedge_normals_,     wedge_uv_,      wedge_colour_,
+        wedge_layer_,         wedge_cutoff_,    wedge_indices_,     joints_,        weights_,
+        wedge_joints_,        wedge_weights_,   morph_positions_,   morph_normals_, wedge_morph_positions_,
+        wedge_morph_normals_, wedge_morph_uv_,  wedge_morph_colour_};
     for (GLuint b : buffers)
         if (b) glDeleteBuffers(1, &b);
     if (textures_) glDeleteTextures(1, &textures_);
@@ -501,6 +504,7 @@ void GpuMesh::create(const lod::Mesh& base, const lod::ProgressiveSequence& seq,
 
 double GpuMesh::set_level(size_t level) {
     auto start = std::chrono::steady_clock::now();
+    morphing_ = false;
     replayer_->clear_dirty();
     replayer_->set_level(level);
     size_t b = replayer_->dirty_index_begin(), e = replayer_->dirty_index_end();
@@ -560,20 +564,19 @@ void GpuMesh::set_smooth(bool smooth, bool base_normals) {
     smooth_ = smooth;
     base_normals_ = base_normals;
     if (smooth_) update_normals();
+    if (morphing_) { // the coarser end's normals change with the shading
+        float weight = morph_weight_;
+        begin_morph(morph_from_, morph_to_, morph_start_);
+        morph_weight_ = weight;
+    }
 }
 
-void GpuMesh::update_normals() {
-    // Area-weighted vertex normals, O(F): of the current level, or of level 0 (the full
-    // resolution's, DrawStyle::base_normals; made again only when the shading changes, never per
-    // level, since they never change).
-    std::vector<float> level0_positions;
-    std::vector<uint32_t> level0_indices;
-    if (base_normals_) lod::initial_buffers(*base_, *seq_, &level0_positions, &level0_indices);
-    const std::vector<float>& p = base_normals_ ? level0_positions : replayer_->positions();
-    const std::vector<uint32_t>& idx = base_normals_ ? level0_indices : replayer_->indices();
-    size_t nt = base_normals_ ? seq_->triangle_count : replayer_->triangle_count();
+namespace {
+
+// Area-weighted vertex normals of the first `triangles` triangles, not normalised, O(F).
+std::vector<float> vertex_normals(const std::vector<float>& p, const std::vector<uint32_t>& idx, size_t triangles) {
     std::vector<float> n(p.size(), 0.0f);
-    for (size_t t = 0; t < nt; ++t) {
+    for (size_t t = 0; t < triangles; ++t) {
         const uint32_t* c = &idx[3 * t];
         glm::vec3 a(p[3 * c[0]], p[3 * c[0] + 1], p[3 * c[0] + 2]);
         glm::vec3 b(p[3 * c[1]], p[3 * c[1] + 1], p[3 * c[1] + 2]);
@@ -583,8 +586,110 @@ void GpuMesh::update_normals() {
             for (int j = 0; j < 3; ++j)
                 n[3 * c[k] + j] += f[j];
     }
+    return n;
+}
+
+} // namespace
+
+void GpuMesh::update_normals() {
+    // Area-weighted vertex normals: of the current level, or of level 0 (the full resolution's,
+    // DrawStyle::base_normals; made again only when the shading changes, never per level, since
+    // they never change).
+    if (base_normals_) {
+        std::vector<float> level0_positions;
+        std::vector<uint32_t> level0_indices;
+        lod::initial_buffers(*base_, *seq_, &level0_positions, &level0_indices);
+        normal_data_ = vertex_normals(level0_positions, level0_indices, seq_->triangle_count);
+    } else {
+        normal_data_ = vertex_normals(replayer_->positions(), replayer_->indices(), replayer_->triangle_count());
+    }
     glBindBuffer(GL_ARRAY_BUFFER, normals_);
-    glBufferSubData(GL_ARRAY_BUFFER, 0, GLsizeiptr(n.size() * 4), n.data());
+    glBufferSubData(GL_ARRAY_BUFFER, 0, GLsizeiptr(normal_data_.size() * 4), normal_data_.data());
+}
+
+double GpuMesh::begin_morph(size_t from, size_t to, double start) {
+    auto t0 = std::chrono::steady_clock::now();
+    const lod::ProgressiveSequence& seq = *seq_;
+    from = std::min(from, seq.collapse_count());
+    to = std::min(to, seq.collapse_count());
+    const size_t fine = std::min(from, to), coarse = std::max(from, to);
+    if (level() != fine) set_level(fine);
+    morphing_ = false;
+    if (fine == coarse) return 0;
+    std::vector<uint32_t> va, wa;
+    lod::level_ancestors(seq, fine, coarse, &va, &wa);
+    // the coarser end as its level has it: replayed there and back, on the CPU alone (the
+    // replay is exact both ways, and what it marks dirty is cleared)
+    replayer_->set_level(coarse);
+    const std::vector<float>& cp = replayer_->positions();
+    std::vector<float> position(3 * va.size()), normal;
+    for (size_t v = 0; v < va.size(); ++v)
+        std::memcpy(&position[3 * v], &cp[3 * size_t(va[v])], 12);
+    if (smooth_) {
+        // the normals the coarser level is drawn with: its own, or the full resolution's
+        std::vector<float> level_normals =
+            base_normals_ ? normal_data_ : vertex_normals(cp, replayer_->indices(), replayer_->triangle_count());
+        normal.resize(3 * va.size());
+        for (size_t v = 0; v < va.size(); ++v)
+            std::memcpy(&normal[3 * v], &level_normals[3 * size_t(va[v])], 12);
+    }
+    std::vector<float> wedge_position, wedge_normal, wedge_uv, wedge_colour;
+    if (appearance_vao_ && !wa.empty()) {
+        std::vector<float> n, uv, colour;
+        const size_t wc = seq.level_wedge_count(coarse);
+        wedge_values(0, wc, &n, &uv, &colour);
+        wedge_position.resize(3 * wa.size());
+        wedge_normal.resize(3 * wa.size());
+        wedge_uv.resize(2 * wa.size());
+        wedge_colour.resize(4 * wa.size());
+        for (uint32_t v = 0; v < va.size(); ++v)
+            for (uint32_t w = seq.wedge_offsets[v]; w < seq.wedge_offsets[v + 1]; ++w) {
+                const size_t a = wa[w];
+                std::memcpy(&wedge_position[3 * size_t(w)], &cp[3 * size_t(va[v])], 12);
+                std::memcpy(&wedge_normal[3 * size_t(w)], &n[3 * a], 12);
+                std::memcpy(&wedge_uv[2 * size_t(w)], &uv[2 * a], 8);
+                std::memcpy(&wedge_colour[4 * size_t(w)], &colour[4 * a], 16);
+            }
+    }
+    replayer_->set_level(fine);
+    replayer_->clear_dirty();
+    // the buffers hold every vertex and wedge of level 0; made on the first morph
+    auto upload = [](GLuint vao, GLuint* id, GLuint location, GLint components, size_t capacity,
+                     const std::vector<float>& data) {
+        glBindVertexArray(vao);
+        if (!*id) {
+            glGenBuffers(1, id);
+            glBindBuffer(GL_ARRAY_BUFFER, *id);
+            glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(capacity * size_t(components) * 4), nullptr, GL_DYNAMIC_DRAW);
+            glVertexAttribPointer(location, components, GL_FLOAT, GL_FALSE, components * 4, nullptr);
+            glEnableVertexAttribArray(location);
+        }
+        glBindBuffer(GL_ARRAY_BUFFER, *id);
+        if (!data.empty()) glBufferSubData(GL_ARRAY_BUFFER, 0, GLsizeiptr(data.size() * 4), data.data());
+        glBindVertexArray(0);
+    };
+    upload(vao_, &morph_positions_, 10, 3, seq.vertex_count, position);
+    upload(vao_, &morph_normals_, 11, 3, seq.vertex_count, normal);
+    if (!wedge_position.empty()) {
+        const size_t nw = seq.wedge_order.size();
+        upload(appearance_vao_, &wedge_morph_positions_, 10, 3, nw, wedge_position);
+        upload(appearance_vao_, &wedge_morph_normals_, 11, 3, nw, wedge_normal);
+        upload(appearance_vao_, &wedge_morph_uv_, 12, 2, nw, wedge_uv);
+        upload(appearance_vao_, &wedge_morph_colour_, 13, 4, nw, wedge_colour);
+    }
+    morphing_ = true;
+    coarsening_ = to > from;
+    morph_from_ = from;
+    morph_to_ = to;
+    morph_start_ = start;
+    set_morph(0.0f);
+    check_gl("GpuMesh::begin_morph");
+    return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void GpuMesh::set_morph(float progress) {
+    progress = std::min(std::max(progress, 0.0f), 1.0f);
+    morph_weight_ = coarsening_ ? progress : 1.0f - progress;
 }
 
 void GpuMesh::update_boundary() const {
@@ -691,6 +796,7 @@ void Renderer::create() {
     u_pass_ = glGetUniformLocation(program_, "u_pass");
     u_skinned_ = glGetUniformLocation(program_, "u_skinned");
     u_palette_ = glGetUniformLocation(program_, "u_palette");
+    u_morph_ = glGetUniformLocation(program_, "u_morph");
     // a vertex without joints and weights (the boundary, a mesh not skinned) has weights 0
     glVertexAttrib4f(8, 0, 0, 0, 0);
     glVertexAttrib4f(9, 0, 0, 0, 0);
@@ -741,6 +847,7 @@ void Renderer::use(const GpuMesh& mesh, const Camera& camera, float aspect, glm:
     glUniform3fv(u_eye_, 1, glm::value_ptr(eye));
     const bool skinned = mesh.skinned() && palette_entries_ > 0;
     glUniform1i(u_skinned_, skinned ? 1 : 0);
+    glUniform1f(u_morph_, mesh.morph_weight());
     glUniform1i(u_palette_, 1);
     glActiveTexture(GL_TEXTURE1);
     glBindTexture(GL_TEXTURE_BUFFER, skinned ? palette_texture_ : 0);

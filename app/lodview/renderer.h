@@ -120,8 +120,31 @@ public:
                 const lod::SceneAnimation* animation = nullptr);
     /// The mesh carries joints and weights (create was given an animation).
     bool skinned() const { return skinned_; }
-    /// Returns the replay time in microseconds (CPU replay plus buffer upload calls).
+    /// Returns the replay time in microseconds (CPU replay plus buffer upload calls). Ends a
+    /// geomorph in progress.
     double set_level(size_t level);
+    /// Geomorph (Hoppe 1996, section 4.2; docs/viewer.md, transitions): the mesh shows level
+    /// `from` turning into level `to`. The finer of the two is replayed, and each of its vertices
+    /// and wedges gets a second position, normal, texture coordinate and colour: its ancestor's at
+    /// the coarser level (lod::level_ancestors), as that level has them (a QEM target's moved
+    /// position, the attribute quadric's values). The shader slides between the two by
+    /// set_morph's progress, so no triangle pops. `start`: when it began, on the caller's clock.
+    /// Returns the time taken in microseconds.
+    double begin_morph(size_t from, size_t to, double start);
+    /// Progress 0 (level `from`) to 1 (level `to`).
+    void set_morph(float progress);
+    /// Replays level `to` and draws it as it is.
+    void end_morph() { set_level(morph_to_); }
+    bool morphing() const { return morphing_; }
+    /// The level a morph goes to, else the level shown.
+    size_t destination() const { return morphing_ ? morph_to_ : level(); }
+    double morph_start() const { return morph_start_; }
+    /// The shader's weight of the coarser end (0 when not morphing).
+    float morph_weight() const { return morphing_ ? morph_weight_ : 0.0f; }
+    /// The caller's frame counter when the mesh was last drawn (0: never): a level change of a
+    /// mesh not on screen a frame before is not seen, and needs no transition.
+    uint64_t drawn_frame() const { return drawn_frame_; }
+    void set_drawn_frame(uint64_t frame) { drawn_frame_ = frame; }
     /// `base_normals`: see DrawStyle::base_normals.
     void set_smooth(bool smooth, bool base_normals = false);
     void draw() const;
@@ -179,6 +202,16 @@ private:
     mutable size_t boundary_lo_ = SIZE_MAX, boundary_hi_ = 0;
     mutable lodapp::BoundaryTracker boundary_tracker_;
     bool smooth_ = false, base_normals_ = false;
+    std::vector<float> normal_data_; // what the normals buffer holds (smooth shading)
+    // the geomorph: per vertex of the finer level (attributes 10, 11) and per wedge (10 to 13),
+    // its ancestor's position, normal, texture coordinate and colour at the coarser level
+    GLuint morph_positions_ = 0, morph_normals_ = 0, wedge_morph_positions_ = 0, wedge_morph_normals_ = 0,
+           wedge_morph_uv_ = 0, wedge_morph_colour_ = 0;
+    bool morphing_ = false, coarsening_ = false;
+    size_t morph_from_ = 0, morph_to_ = 0;
+    float morph_weight_ = 0;
+    double morph_start_ = 0;
+    uint64_t drawn_frame_ = 0;
     // the appearance: per wedge positions, the file's normals, uv, colour (vertex colour times the
     // material's), texture layer (-1: none); the wedge index buffer; the textures, one layer a
     // material, in one 2D array
@@ -223,7 +256,8 @@ private:
     void use(const GpuMesh& mesh, const Camera& camera, float aspect, glm::vec3 offset);
     GLuint program_ = 0;
     GLint u_model_ = -1, u_view_projection_ = -1, u_offset_ = -1, u_smooth_ = -1, u_colour_mode_ = -1, u_colour_ = -1,
-          u_eye_ = -1, u_error_scale_ = -1, u_textures_ = -1, u_pass_ = -1, u_skinned_ = -1, u_palette_ = -1;
+          u_eye_ = -1, u_error_scale_ = -1, u_textures_ = -1, u_pass_ = -1, u_skinned_ = -1, u_palette_ = -1,
+          u_morph_ = -1;
     GLuint palette_buffer_ = 0, palette_texture_ = 0;
     size_t palette_entries_ = 0;
 };

@@ -74,6 +74,13 @@ struct UiState {
     std::vector<double> field_frame_ms; // the last 60 frames
     size_t field_triangles = 0, field_pixels = 0, field_culled = 0;
     long long field_frames = 0;
+    int transition = 0;           // field: a level change is 0 at once, 1 a geomorph (Transition's order)
+    float transition_ms = 250.0f; // ... over this long
+    // the field's clock, seconds: the wall clock, or 1/60 s a frame in a scripted run (--events,
+    // --screenshot-after), so that a capture shows the same moment of a transition every time
+    double field_clock = 0;
+    bool fixed_step = false;
+    size_t field_morphing = 0;                                           // instances mid-transition in the last frame
     std::vector<std::pair<std::array<int, 2>, std::string>> tile_labels; // compare: top-left corner, text
     bool screenshot = false;   // write the 3D view (without the panel) after this frame
     bool save_level = false;   // write the level on screen as a mesh after this frame

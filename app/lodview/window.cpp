@@ -107,6 +107,8 @@ void write_window_capture(const std::string& path, Viewer& v, const Options& o, 
             .boolean("measured", v.current && v.current->measured())
             .value("field_camera", camera_json(v.ui.field_camera))
             .integer("culled_instances", (long long)v.ui.field_culled)
+            .str("transition", transition_name(Transition(v.ui.transition)))
+            .integer("morphing_instances", (long long)v.ui.field_morphing)
             .value("level_histogram", v.ui.field_histogram);
     }
     j.value("viewports", list);
@@ -155,6 +157,11 @@ void apply_options(Viewer& viewer, const Options& options) {
     ui.auto_lod = options.auto_lod == "on";
     ui.recent = load_recent();
     ui.tau = float(options.tau);
+    Transition transition = Transition::None;
+    if (!parse_transition(options.transition, &transition)) throw UsageError("--transition must be none or geomorph");
+    ui.transition = int(transition);
+    ui.transition_ms = float(options.transition_ms);
+    ui.fixed_step = !options.events.empty() || options.screenshot_after > 0;
     ui.budget = int(std::min<long long>(options.budget, 2000000));
     View start_view;
     if (!parse_view(options.view, &start_view)) throw UsageError("unknown view '" + options.view + "'");
@@ -443,9 +450,20 @@ void draw_field(Viewer& viewer, const DrawStyle& style, int w, int h, bool count
     fs.style = style;
     // a depth read-back now and then, and on every frame of a scripted capture
     fs.count_pixels = ui.field_frames++ % 15 == 0 || count_every_frame;
+    fs.frame = uint64_t(ui.field_frames);
+    fs.transition = Transition(ui.transition);
+    fs.transition_seconds = double(ui.transition_ms) / 1000.0;
+    if (ui.fixed_step) {
+        ui.field_clock += 1.0 / 60.0;
+    } else {
+        static const auto origin = std::chrono::steady_clock::now();
+        ui.field_clock = std::chrono::duration<double>(std::chrono::steady_clock::now() - origin).count();
+    }
+    fs.time = ui.field_clock;
     FieldStats stats = run_field_frames(viewer.renderer, viewer.scene, *viewer.current, viewer.field, fs, w, h,
                                         1); // the field fills the window: a backdrop
     ui.field_triangles = stats.triangles;
+    ui.field_morphing = stats.morphing;
     if (fs.count_pixels) ui.field_pixels = stats.covered_pixels;
     ui.field_frame_ms.push_back(ui.frame_ms);
     if (ui.field_frame_ms.size() > 60) ui.field_frame_ms.erase(ui.field_frame_ms.begin());
@@ -638,7 +656,8 @@ int run_window(const Options& options) {
             // A script and a scripted capture count frames only once the builds are over: until
             // then they wait as a user's window does, so that a capture times what a user sees.
             bool flat_out = (!building && (scripted || options.screenshot_after > 0)) || !input.empty();
-            if (flat_out || viewer.ui.animate || viewer.playing())
+            const bool morphing = viewer.ui.mode == ViewerMode::Field && viewer.ui.field_morphing > 0;
+            if (flat_out || viewer.ui.animate || viewer.playing() || morphing)
                 glfwPollEvents();
             else
                 glfwWaitEventsTimeout(building ? 0.25 : 0.5);

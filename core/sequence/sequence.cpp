@@ -360,6 +360,30 @@ Mesh Replayer::mesh() const {
     return m;
 }
 
+void level_ancestors(const ProgressiveSequence& seq, size_t fine, size_t coarse, std::vector<uint32_t>* vertices,
+                     std::vector<uint32_t>* wedges) {
+    coarse = std::min(coarse, seq.collapse_count());
+    fine = std::min(fine, coarse);
+    const uint32_t nf = seq.level_vertex_count(fine), nc = seq.level_vertex_count(coarse);
+    // collapse i removes vertex n - 1 - i onto target[i], which is alive after it and so has a
+    // smaller id: in increasing id order, a removed vertex's target already has its ancestor
+    vertices->resize(nf);
+    for (uint32_t v = 0; v < nf; ++v)
+        (*vertices)[v] = v < nc ? v : (*vertices)[seq.target[seq.vertex_count - 1 - v]];
+    if (!wedges) return;
+    wedges->clear();
+    if (!seq.has_wedges()) return;
+    // wedges are sorted by their vertex, and a wedge's target belongs to its vertex's target; a
+    // wedge no corner held when its vertex went has no target and follows the vertex's first
+    const uint32_t wc = seq.level_wedge_count(coarse);
+    wedges->resize(seq.level_wedge_count(fine));
+    for (uint32_t v = 0; v < nf; ++v)
+        for (uint32_t w = seq.wedge_offsets[v]; w < seq.wedge_offsets[v + 1]; ++w) {
+            uint32_t t = seq.wedge_target[w];
+            (*wedges)[w] = w < wc ? w : t < w ? (*wedges)[t] : seq.wedge_offsets[(*vertices)[v]];
+        }
+}
+
 Mesh extract_level(const Mesh& base, const ProgressiveSequence& seq, size_t level) {
     Replayer r(base, seq);
     r.set_level(level);

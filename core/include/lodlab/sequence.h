@@ -148,6 +148,15 @@ private:
     size_t dirty_wbegin_ = SIZE_MAX, dirty_wend_ = 0;
 };
 
+/// Geomorphs (Hoppe 1996, §4.2): for each vertex of level `fine`, the vertex of the coarser level
+/// `coarse` that it has been collapsed into by then (itself where it survives); with `wedges`,
+/// the same for each wedge of `fine` (its vertex's collapses map it through wedge_target). Level
+/// `fine` drawn with every vertex moved onto its ancestor's position at `coarse` is level `coarse`
+/// plus triangles of zero area, so sliding each vertex from one to the other morphs the one level
+/// into the other. O(wedges of `fine`). fine <= coarse <= collapse_count().
+void level_ancestors(const ProgressiveSequence& seq, size_t fine, size_t coarse, std::vector<uint32_t>* vertices,
+                     std::vector<uint32_t>* wedges = nullptr);
+
 /// The level of `seq` as a compact mesh (one-shot; no Replayer kept).
 Mesh extract_level(const Mesh& base, const ProgressiveSequence& seq, size_t level);
 
