@@ -25,10 +25,23 @@ uniform vec3 u_eye;
 uniform float u_error_scale;
 uniform sampler2DArray u_textures;
 uniform int u_pass;
+// a dithered crossfade between two levels: the share of the pixels the finer one keeps (< 0:
+// none), and which end this pass draws (0 the finer, 1 the coarser)
+uniform float u_fade;
+uniform int u_fade_side;
 
 out vec4 frag_colour;
 
+// A 4 x 4 ordered-dither threshold (Bayer) in (0, 1) for the pixel.
+float dither_threshold() {
+    const float bayer[16] = float[16](0.0, 8.0, 2.0, 10.0, 12.0, 4.0, 14.0, 6.0, 3.0, 11.0, 1.0, 9.0, 15.0, 7.0,
+                                      13.0, 5.0);
+    ivec2 p = ivec2(gl_FragCoord.xy) & 3;
+    return (bayer[4 * p.y + p.x] + 0.5) / 16.0;
+}
+
 void main() {
+    if (u_fade >= 0.0 && (dither_threshold() < u_fade) != (u_fade_side == 0)) discard;
     if (u_colour_mode == 2) {
         frag_colour = vec4(u_colour, 1.0);
         return;

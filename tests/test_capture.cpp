@@ -218,15 +218,16 @@ TEST(Viewer, FieldMeasuredErrorSupersamplingAndDifferenceImage) {
     EXPECT_EQ(bad.exit_code, 2) << bad.err;
 }
 
-// docs/viewer.md, a camera path and popping: along one fly-through, level changes at once pop and
-// geomorphs spread the same change over frames, so no frame of theirs pops as much; with the
+// docs/viewer.md, a camera path and popping: along one fly-through, level changes at once pop;
+// geomorphs and crossfades spread the same change over frames, so no frame pops as much; with the
 // levels held at full resolution nothing pops and nothing differs.
 TEST(Viewer, AFieldPathMeasuresPoppingAndGeomorphsCutIt) {
     auto path = [](const std::string& args) {
         return cow_field("--auto-lod on --reference --path 90 --grid 6 " + args);
     };
     auto number = json_number;
-    std::string none = path("--transition none"), morph = path("--transition geomorph");
+    std::string none = path("--transition none"), morph = path("--transition geomorph"),
+                fade = path("--transition crossfade");
     Json a = parse(none), b = parse(morph);
     ASSERT_EQ(a["differing"].size(), 90u) << none;
     ASSERT_EQ(a["popping"].size(), 89u) << none; // from the second frame on
@@ -236,6 +237,10 @@ TEST(Viewer, AFieldPathMeasuresPoppingAndGeomorphsCutIt) {
     // the path changes levels, and they pop
     EXPECT_GT(number(none, "popping_max"), 0.001) << none;
     EXPECT_LT(number(morph, "popping_max"), 0.5 * number(none, "popping_max")) << morph;
+    // a crossfade shifts the pixels from one level to the other a share a frame
+    EXPECT_EQ(parse(fade)["transition"], "crossfade");
+    EXPECT_GT(number(fade, "morphing_instances_mean"), 0.1) << fade;
+    EXPECT_LT(number(fade, "popping_max"), 0.5 * number(none, "popping_max")) << fade;
     EXPECT_GT(number(none, "differing_mean"), 0.0);
     // the same path at full resolution: no level changes, no difference
     std::string full = cow_field("--auto-lod off --reference --path 20 --grid 6");

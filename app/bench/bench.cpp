@@ -1502,7 +1502,7 @@ std::string transition_table(const std::vector<std::string>& meshes, int frames)
          "| field | transition | triangles per covered pixel | differing, mean | differing, max | popping, mean | "
          "popping, max | frame (ms, median) |\n|---|---|---|---|---|---|---|---|\n";
     for (const std::string& mesh : meshes)
-        for (const char* transition : {"none", "geomorph"}) {
+        for (const char* transition : {"none", "geomorph", "crossfade"}) {
             std::string out = command_output("'" + lodview + "' --headless --scene field --mesh '" + mesh +
                                              "' --auto-lod on --reference --json --path " + std::to_string(frames) +
                                              " --transition " + transition);
@@ -1518,7 +1518,8 @@ std::string transition_table(const std::vector<std::string>& meshes, int frames)
                           json_number(out, "frame_ms_median"));
             t << line;
         }
-    t << "\nGoal with geomorphs: popping at most 0.1 % of the covered pixels in every frame.\n";
+    t << "\nGoal with geomorphs: popping at most 0.1 % of the covered pixels in every frame. A transition takes "
+         "250 ms (15 frames).\n";
     return t.str();
 }
 

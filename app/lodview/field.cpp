@@ -20,10 +20,12 @@ using lodapp::Json;
 
 namespace lodview {
 
-const char* transition_name(Transition t) { return t == Transition::Geomorph ? "geomorph" : "none"; }
+const char* transition_name(Transition t) {
+    return t == Transition::Geomorph ? "geomorph" : t == Transition::Crossfade ? "crossfade" : "none";
+}
 
 bool parse_transition(const std::string& name, Transition* out) {
-    for (Transition t : {Transition::None, Transition::Geomorph})
+    for (Transition t : {Transition::None, Transition::Geomorph, Transition::Crossfade})
         if (name == transition_name(t)) {
             *out = t;
             return true;
@@ -138,7 +140,7 @@ FieldStats run_field_frames(Renderer& renderer, const Scene& scene, const lod::P
             m.set_smooth(settings.style.smooth, settings.style.base_normals);
             if (hold) {
                 // as it was
-            } else if (settings.transition == Transition::Geomorph && seen && settings.transition_seconds > 0) {
+            } else if (settings.transition != Transition::None && seen && settings.transition_seconds > 0) {
                 if (m.morphing()) {
                     double progress = (now - m.morph_start()) / settings.transition_seconds;
                     if (progress >= 1.0)
@@ -147,7 +149,8 @@ FieldStats run_field_frames(Renderer& renderer, const Scene& scene, const lod::P
                         m.set_morph(float(progress));
                 }
                 // the new level's first frame still draws the old one: progress 0
-                if (!m.morphing() && level != m.level()) m.begin_morph(m.level(), level, now);
+                if (!m.morphing() && level != m.level())
+                    m.begin_morph(m.level(), level, now, settings.transition == Transition::Crossfade);
             } else if (level != m.level() || m.morphing()) {
                 m.set_level(level);
             }
@@ -368,7 +371,7 @@ int run_field(const Options& o) {
             throw UsageError("--bands takes three percentages (near, middle, far) and needs --auto-lod off");
     }
     if (!parse_transition(o.transition, &settings.transition))
-        throw UsageError("--transition must be none or geomorph");
+        throw UsageError("--transition must be none, geomorph or crossfade");
     settings.transition_seconds = o.transition_ms / 1000.0;
     std::vector<std::unique_ptr<GpuMesh>> instances;
     if (o.path > 0) {

@@ -14,8 +14,9 @@ namespace lodview {
 
 /// What an instance does when automatic LOD changes its level (docs/viewer.md, transitions).
 enum class Transition : uint8_t {
-    None,     ///< the new level at once
-    Geomorph, ///< each vertex slides to where the new level has it (GpuMesh::begin_morph)
+    None,      ///< the new level at once
+    Geomorph,  ///< each vertex slides to where the new level has it (GpuMesh::begin_morph)
+    Crossfade, ///< both levels drawn, each over its share of the pixels in a dither
 };
 const char* transition_name(Transition t);
 bool parse_transition(const std::string& name, Transition* out);

@@ -81,9 +81,10 @@ int main(int argc, char** argv) {
                    "are still chosen for the display's pixels), so that comparisons see filtered frames, not aliasing")
         ->check(CLI::Range(1, 4));
     app.add_option("--transition", o.transition,
-                   "Field, automatic LOD: what a level change does: none (at once, the default) or geomorph (each "
-                   "vertex slides to the new level over --transition-ms; Hoppe 1996)")
-        ->check(CLI::IsMember({"none", "geomorph"}));
+                   "Field, automatic LOD: what a level change does: none (at once, the default), geomorph (each "
+                   "vertex slides to the new level over --transition-ms; Hoppe 1996) or crossfade (both levels "
+                   "drawn, dithered)")
+        ->check(CLI::IsMember({"none", "geomorph", "crossfade"}));
     app.add_option("--transition-ms", o.transition_ms, "How long a level transition takes (default 250)")
         ->check(CLI::Range(0.0, 10000.0));
     app.add_option("--path", o.path,

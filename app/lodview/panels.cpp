@@ -345,11 +345,12 @@ void mode_section(Viewer& v) {
                               "levels when the sequence was built, or the engine's accumulated estimate");
         if (ui.auto_lod) ImGui::SliderInt("triangle budget", &ui.budget, 0, 2000000, ui.budget ? "%d" : "off");
         if (ui.auto_lod) {
-            const char* transitions[] = {"at once", "geomorph"};
-            ImGui::Combo("level change", &ui.transition, transitions, 2);
+            const char* transitions[] = {"at once", "geomorph", "crossfade"};
+            ImGui::Combo("level change", &ui.transition, transitions, 3);
             if (ImGui::IsItemHovered())
-                ImGui::SetTooltip("What an instance does when its level changes: take the new level at once, or\n"
-                                  "slide each vertex to where the new level has it (a geomorph, Hoppe 1996)");
+                ImGui::SetTooltip("What an instance does when its level changes: take the new level at once,\n"
+                                  "slide each vertex to where the new level has it (a geomorph, Hoppe 1996), or\n"
+                                  "draw both levels in a dither that shifts from one to the other (a crossfade)");
             if (ui.transition != 0) ImGui::SliderFloat("transition (ms)", &ui.transition_ms, 0.0f, 2000.0f, "%.0f");
         }
         if (!ui.auto_lod) ImGui::Checkbox("distance bands 0 / 60 / 90 %", &ui.bands);

@@ -566,7 +566,7 @@ void GpuMesh::set_smooth(bool smooth, bool base_normals) {
     if (smooth_) update_normals();
     if (morphing_) { // the coarser end's normals change with the shading
         float weight = morph_weight_;
-        begin_morph(morph_from_, morph_to_, morph_start_);
+        begin_morph(morph_from_, morph_to_, morph_start_, crossfade_);
         morph_weight_ = weight;
     }
 }
@@ -607,7 +607,7 @@ void GpuMesh::update_normals() {
     glBufferSubData(GL_ARRAY_BUFFER, 0, GLsizeiptr(normal_data_.size() * 4), normal_data_.data());
 }
 
-double GpuMesh::begin_morph(size_t from, size_t to, double start) {
+double GpuMesh::begin_morph(size_t from, size_t to, double start, bool crossfade) {
     auto t0 = std::chrono::steady_clock::now();
     const lod::ProgressiveSequence& seq = *seq_;
     from = std::min(from, seq.collapse_count());
@@ -678,6 +678,7 @@ double GpuMesh::begin_morph(size_t from, size_t to, double start) {
         upload(appearance_vao_, &wedge_morph_colour_, 13, 4, nw, wedge_colour);
     }
     morphing_ = true;
+    crossfade_ = crossfade;
     coarsening_ = to > from;
     morph_from_ = from;
     morph_to_ = to;
@@ -797,6 +798,8 @@ void Renderer::create() {
     u_skinned_ = glGetUniformLocation(program_, "u_skinned");
     u_palette_ = glGetUniformLocation(program_, "u_palette");
     u_morph_ = glGetUniformLocation(program_, "u_morph");
+    u_fade_ = glGetUniformLocation(program_, "u_fade");
+    u_fade_side_ = glGetUniformLocation(program_, "u_fade_side");
     // a vertex without joints and weights (the boundary, a mesh not skinned) has weights 0
     glVertexAttrib4f(8, 0, 0, 0, 0);
     glVertexAttrib4f(9, 0, 0, 0, 0);
@@ -847,7 +850,9 @@ void Renderer::use(const GpuMesh& mesh, const Camera& camera, float aspect, glm:
     glUniform3fv(u_eye_, 1, glm::value_ptr(eye));
     const bool skinned = mesh.skinned() && palette_entries_ > 0;
     glUniform1i(u_skinned_, skinned ? 1 : 0);
-    glUniform1f(u_morph_, mesh.morph_weight());
+    // a crossfade draws each end whole, by its own pass (draw)
+    glUniform1f(u_morph_, mesh.crossfading() ? (mesh.morph_weight() < 0.5f ? 0.0f : 1.0f) : mesh.morph_weight());
+    glUniform1f(u_fade_, -1.0f);
     glUniform1i(u_palette_, 1);
     glActiveTexture(GL_TEXTURE1);
     glBindTexture(GL_TEXTURE_BUFFER, skinned ? palette_texture_ : 0);
@@ -863,6 +868,42 @@ void Renderer::draw(const GpuMesh& mesh, const Camera& camera, float aspect, con
     glUniform1i(u_textures_, 0);
     glEnable(GL_POLYGON_OFFSET_FILL);
     glPolygonOffset(1.0f, 1.0f);
+    if (mesh.crossfading()) {
+        // a dithered crossfade (as engines fade LODs): the finer end keeps the pixels whose
+        // dither threshold is under its share, the coarser end (the finer level on its
+        // ancestors) the others, so that every pixel shows exactly one
+        const float finer_share = 1.0f - mesh.morph_weight();
+        for (int side = 0; side < 2; ++side) {
+            glUniform1f(u_morph_, side == 0 ? 0.0f : 1.0f);
+            glUniform1f(u_fade_, finer_share);
+            glUniform1i(u_fade_side_, side);
+            draw_surface(mesh, style);
+        }
+        glUniform1f(u_fade_, -1.0f);
+        glUniform1f(u_morph_, finer_share > 0.5f ? 0.0f : 1.0f);
+    } else {
+        draw_surface(mesh, style);
+    }
+    glDisable(GL_POLYGON_OFFSET_FILL);
+    if (style.wireframe) {
+        glUniform1i(u_colour_mode_, 2);
+        glm::vec3 line(0.08f, 0.09f, 0.1f);
+        glUniform3fv(u_colour_, 1, glm::value_ptr(line));
+        glPolygonMode(GL_FRONT_AND_BACK, GL_LINE);
+        mesh.draw();
+        glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+    }
+    if (style.show_classes) {
+        glUniform1i(u_colour_mode_, 2);
+        glm::vec3 orange(1.0f, 0.45f, 0.0f);
+        glUniform3fv(u_colour_, 1, glm::value_ptr(orange));
+        mesh.draw_boundary();
+    }
+}
+
+void Renderer::draw_surface(const GpuMesh& mesh, const DrawStyle& style) {
+    glUniform1i(u_smooth_, style.smooth ? 1 : 0);
+    glUniform1i(u_colour_mode_, style.error_map ? 3 : style.show_classes ? 1 : 0);
     // the file's look, unless a diagnostic colouring (classes, error map) is asked for
     bool appearance = mesh.has_appearance() && style.shading != Shading::Plain && !style.error_map &&
                       !style.show_classes && (style.shading != Shading::Normals || mesh.has_file_normals()) &&
@@ -889,21 +930,6 @@ void Renderer::draw(const GpuMesh& mesh, const Camera& camera, float aspect, con
         }
     } else {
         mesh.draw();
-    }
-    glDisable(GL_POLYGON_OFFSET_FILL);
-    if (style.wireframe) {
-        glUniform1i(u_colour_mode_, 2);
-        glm::vec3 line(0.08f, 0.09f, 0.1f);
-        glUniform3fv(u_colour_, 1, glm::value_ptr(line));
-        glPolygonMode(GL_FRONT_AND_BACK, GL_LINE);
-        mesh.draw();
-        glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
-    }
-    if (style.show_classes) {
-        glUniform1i(u_colour_mode_, 2);
-        glm::vec3 orange(1.0f, 0.45f, 0.0f);
-        glUniform3fv(u_colour_, 1, glm::value_ptr(orange));
-        mesh.draw_boundary();
     }
 }
 

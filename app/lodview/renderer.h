@@ -130,7 +130,11 @@ public:
     /// position, the attribute quadric's values). The shader slides between the two by
     /// set_morph's progress, so no triangle pops. `start`: when it began, on the caller's clock.
     /// Returns the time taken in microseconds.
-    double begin_morph(size_t from, size_t to, double start);
+    /// `crossfade`: instead of sliding, both ends are drawn, each over its share of the pixels
+    /// in a screen-space dither (Renderer::draw), the coarser end as the finer level at its
+    /// ancestors' positions.
+    double begin_morph(size_t from, size_t to, double start, bool crossfade = false);
+    bool crossfading() const { return morphing_ && crossfade_; }
     /// Progress 0 (level `from`) to 1 (level `to`).
     void set_morph(float progress);
     /// Replays level `to` and draws it as it is.
@@ -207,7 +211,7 @@ private:
     // its ancestor's position, normal, texture coordinate and colour at the coarser level
     GLuint morph_positions_ = 0, morph_normals_ = 0, wedge_morph_positions_ = 0, wedge_morph_normals_ = 0,
            wedge_morph_uv_ = 0, wedge_morph_colour_ = 0;
-    bool morphing_ = false, coarsening_ = false;
+    bool morphing_ = false, coarsening_ = false, crossfade_ = false;
     size_t morph_from_ = 0, morph_to_ = 0;
     float morph_weight_ = 0;
     double morph_start_ = 0;
@@ -257,7 +261,9 @@ private:
     GLuint program_ = 0;
     GLint u_model_ = -1, u_view_projection_ = -1, u_offset_ = -1, u_smooth_ = -1, u_colour_mode_ = -1, u_colour_ = -1,
           u_eye_ = -1, u_error_scale_ = -1, u_textures_ = -1, u_pass_ = -1, u_skinned_ = -1, u_palette_ = -1,
-          u_morph_ = -1;
+          u_morph_ = -1, u_fade_ = -1, u_fade_side_ = -1;
+    /// The surface of `mesh` (its appearance, or one colour), in the passes its style asks for.
+    void draw_surface(const GpuMesh& mesh, const DrawStyle& style);
     GLuint palette_buffer_ = 0, palette_texture_ = 0;
     size_t palette_entries_ = 0;
 };

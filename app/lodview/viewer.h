@@ -74,7 +74,7 @@ struct UiState {
     std::vector<double> field_frame_ms; // the last 60 frames
     size_t field_triangles = 0, field_pixels = 0, field_culled = 0;
     long long field_frames = 0;
-    int transition = 0;           // field: a level change is 0 at once, 1 a geomorph (Transition's order)
+    int transition = 0;           // field: a level change is 0 at once, 1 a geomorph, 2 a crossfade (Transition)
     float transition_ms = 250.0f; // ... over this long
     // the field's clock, seconds: the wall clock, or 1/60 s a frame in a scripted run (--events,
     // --screenshot-after), so that a capture shows the same moment of a transition every time

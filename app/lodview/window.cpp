@@ -158,7 +158,8 @@ void apply_options(Viewer& viewer, const Options& options) {
     ui.recent = load_recent();
     ui.tau = float(options.tau);
     Transition transition = Transition::None;
-    if (!parse_transition(options.transition, &transition)) throw UsageError("--transition must be none or geomorph");
+    if (!parse_transition(options.transition, &transition))
+        throw UsageError("--transition must be none, geomorph or crossfade");
     ui.transition = int(transition);
     ui.transition_ms = float(options.transition_ms);
     ui.fixed_step = !options.events.empty() || options.screenshot_after > 0;
