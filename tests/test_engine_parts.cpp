@@ -10,17 +10,19 @@
 #include "simplify/legality.h"
 #include "simplify/live_mesh.h"
 #include "simplify/measure_terms.h"
-#include "util/normal_cone.h"
 #include "simplify/qem.h"
 #include "simplify/quadric.h"
 #include "simplify/vertex_heap.h"
 #include "test_util.h"
+#include "util/flat_map.h"
+#include "util/normal_cone.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <map>
 #include <random>
 
 using namespace lod;
@@ -409,4 +411,35 @@ TEST(Checker, CatchesABrokenLevel) {
     Mesh repeated = cow;
     repeated.indices[1] = repeated.indices[0];
     EXPECT_NE(check_level(cow, repeated).find("repeated vertex"), std::string::npos);
+}
+
+// The reader's hash table (util/flat_map.h): every key once, the first value kept, the same after
+// it grows from its smallest size, and with keys whose hashes all collide.
+TEST(FlatMap, KeepsTheFirstValueOfEveryKeyThroughGrowthAndCollisions) {
+    struct Identity {
+        size_t operator()(uint64_t k) const { return size_t(k); }
+    };
+    struct Constant {
+        size_t operator()(uint64_t) const { return 7; }
+    };
+    detail::FlatMap<uint64_t, uint32_t, Identity> map; // grows from 16 slots
+    std::mt19937_64 rng(3);
+    std::vector<uint64_t> keys(50000);
+    for (uint64_t& k : keys)
+        k = rng() % 40000; // repeats
+    std::map<uint64_t, uint32_t> first;
+    for (uint32_t i = 0; i < keys.size(); ++i) {
+        auto [value, fresh] = map.emplace(keys[i], i);
+        auto [it, expected_fresh] = first.emplace(keys[i], i);
+        ASSERT_EQ(fresh, expected_fresh) << i;
+        ASSERT_EQ(*value, it->second) << i;
+    }
+    EXPECT_EQ(map.size(), first.size());
+    for (auto [k, v] : first) // looked up again after all the growth
+        EXPECT_EQ(*map.emplace(k, UINT32_MAX).first, v);
+    detail::FlatMap<uint64_t, uint32_t, Constant> same(4);
+    for (uint32_t i = 0; i < 300; ++i)
+        ASSERT_TRUE(same.emplace(i, i).second);
+    for (uint32_t i = 0; i < 300; ++i)
+        ASSERT_EQ(*same.emplace(i, 0).first, i);
 }

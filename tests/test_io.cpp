@@ -8,6 +8,7 @@
 
 #include <cstring>
 #include <fstream>
+#include <sys/stat.h>
 
 using namespace lod;
 using lodtest::asset;
@@ -367,4 +368,22 @@ TEST(Io, PlyStrayHeaderLineIsSkippedWithAWarning) {
     // what says how to read the data stays strict
     std::string bad = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x y\nend_header\n";
     EXPECT_THROW(parse_raw_mesh(bad, "ply", "bad.ply"), InputError);
+}
+
+// Numbers the fast path (std::from_chars) does not take are still read as strtod reads them, and
+// a directory is refused in one line.
+TEST(Io, NumbersBeyondTheFastPathAndADirectory) {
+    std::string dir = lodtest::temp_dir();
+    std::ofstream(dir + "/plus.off") << "OFF\n+3 1 0\n+0 0 0\n0x1p0 0 0\n0 1.0e+0 0\n3 0 1 +2\n";
+    Mesh m = read_mesh(dir + "/plus.off");
+    ASSERT_EQ(m.vertex_count(), 3u);
+    EXPECT_EQ(m.positions[3], 1.0f); // hexadecimal 0x1p0
+    EXPECT_EQ(m.positions[7], 1.0f);
+    ASSERT_EQ(::mkdir((dir + "/folder.obj").c_str(), 0755), 0);
+    try {
+        read_mesh(dir + "/folder.obj");
+        FAIL() << "a directory was read";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("it is a directory"), std::string::npos) << e.what();
+    }
 }

@@ -1581,6 +1581,45 @@ std::string field_table(const std::vector<std::string>& meshes) {
     return t.str();
 }
 
+// Reading: the same ~1.1 M-triangle mesh written as OFF, OBJ and PLY (lodlab's writers: text
+// OFF and OBJ, binary PLY), and read back by read_mesh, CPU time, median of 3.
+std::string reading_table(const Mesh& million, const std::string& dir, bool keep) {
+    std::ostringstream t;
+    t << "The Stanford bunny subdivided to " << million.triangle_count()
+      << " triangles, written by lodlab (OFF and OBJ as text, PLY as binary) and read back by `read_mesh` (the "
+         "parse and the noise filter: welding, degenerate and duplicate triangles), process CPU time, user and "
+         "system, median of 3.\n\n"
+         "| format | triangles | file | read (CPU s) | MB/s |\n|---|---|---|---|---|\n";
+    auto cpu_now = [] {
+        timespec ts{};
+        clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+        return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+    };
+    for (const char* format : {"off", "obj", "ply"}) {
+        std::string path = dir + "/reading_1m." + format;
+        write_mesh(path, million);
+        struct stat st {};
+        stat(path.c_str(), &st);
+        std::vector<double> times;
+        size_t tris = 0;
+        for (int r = 0; r < 3; ++r) {
+            double t0 = cpu_now();
+            Mesh m = read_mesh(path);
+            times.push_back(cpu_now() - t0);
+            tris = m.triangle_count();
+        }
+        std::sort(times.begin(), times.end());
+        char line[256];
+        std::snprintf(line, sizeof line, "| %s | %zu | %.1f MB | %.2f | %.0f |\n", format, tris,
+                      double(st.st_size) / 1e6, times[1], double(st.st_size) / 1e6 / times[1]);
+        t << line;
+        if (!keep) std::remove(path.c_str());
+    }
+    t << "\nGoal: each format read in at most 0.5 s of CPU. The OBJ is parsed by tinyobjloader (Debian's "
+         "libtinyobjloader-dev), which takes most of its time.\n";
+    return t.str();
+}
+
 std::string scale_table(const Mesh& bunny, const std::string& dir, bool large, bool keep) {
     std::string lodlab = lodapp::executable_dir() + "/lodlab";
     std::ostringstream t;
@@ -1636,7 +1675,7 @@ int main(int argc, char** argv) {
     size_t metro_samples = kDefaultSweepMetroSamples;
     bool no_sweep = false, no_speed = false, no_scale = false, large = true, no_figure = false, keep = false;
     bool no_sampling = false, no_folds = false, no_schedule = false, no_lod = false, no_attributes = false,
-         no_gltfpack = false, no_transitions = false;
+         no_gltfpack = false, no_transitions = false, no_reading = false;
     app.add_option("--mesh", meshes,
                    "Meshes for the sweep (default: assets/cow.off, assets/stanford_bunny.obj with its holes, and "
                    "the fetched closed bunny)");
@@ -1648,6 +1687,7 @@ int main(int argc, char** argv) {
     app.add_flag("--no-gltfpack", no_gltfpack, "Skip the table of textured assets beside gltfpack");
     app.add_flag("--no-schedule", no_schedule, "Skip the exact/batched schedule table");
     app.add_flag("--no-lod", no_lod, "Skip the automatic-LOD tables (measured error, lodview's field scene)");
+    app.add_flag("--no-reading", no_reading, "Skip the reading table (OFF, OBJ and PLY of ~1.1 M triangles)");
     app.add_flag("--no-transitions", no_transitions,
                  "Skip the level-transition table (lodview's field along a camera path, geomorphs or none)");
     app.add_option("--out", out, "Directory for the CSV, plots and tables");
@@ -1660,7 +1700,7 @@ int main(int argc, char** argv) {
     app.add_flag("--no-scale", no_scale, "Skip the 1 M / 10 M triangle builds");
     app.add_flag("!--no-10m", large, "Skip the 10 M triangle build only");
     app.add_flag("--no-figure", no_figure, "Skip the Fig. 14 grid");
-    app.add_flag("--keep-meshes", keep, "Keep the generated 1 M / 10 M triangle PLY files in --out");
+    app.add_flag("--keep-meshes", keep, "Keep the generated 1 M / 10 M triangle files in --out");
     lodapp::add_version_flag(app, "lodlab bench");
     int exit_code = 0;
     if (!lodapp::parse_command_line(app, argc, argv, &exit_code)) return exit_code;
@@ -1775,7 +1815,7 @@ int main(int argc, char** argv) {
                       "defaults:\n\n" +
                       detail + "\n";
         }
-        if (!no_speed || !no_scale) {
+        if (!no_speed || !no_scale || !no_reading) {
             if (access(bunny_path.c_str(), R_OK) != 0) {
                 std::fprintf(stderr, "%s: missing (scripts/fetch-meshes.sh fetches it)\n", bunny_path.c_str());
                 return 1;
@@ -1786,6 +1826,12 @@ int main(int argc, char** argv) {
                 std::string table = speed_benchmarks(bunny, million, repetitions, filter);
                 write_file_atomic(out + "/speed.md", table);
                 report += "## Speed\n\n" + table + "\n";
+            }
+            if (!no_reading) {
+                std::fprintf(stderr, "reading\n");
+                std::string table = reading_table(subdivide(bunny, 4), out, keep);
+                write_file_atomic(out + "/reading.md", table);
+                report += "## Reading\n\n" + table + "\n";
             }
             if (!no_scale) {
                 std::string table = scale_table(bunny, out, large, keep);

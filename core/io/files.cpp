@@ -26,12 +26,26 @@ std::string file_extension(const std::string& path) {
 }
 
 std::string read_file(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(path, std::string("cannot open: ") + std::strerror(errno));
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    if (in.bad()) throw InputError(path, "read error");
-    return ss.str();
+    // one read into a buffer of the file's size (a stream's copy costs a third of a large read)
+    FILE* f = std::fopen(path.c_str(), "rb");
+    if (!f) throw InputError(path, std::string("cannot open: ") + std::strerror(errno));
+    std::string bytes;
+    struct stat st {};
+    if (::fstat(::fileno(f), &st) == 0 && S_ISDIR(st.st_mode)) {
+        std::fclose(f);
+        throw InputError(path, "cannot open: it is a directory");
+    }
+    if (S_ISREG(st.st_mode)) bytes.resize(size_t(st.st_size));
+    size_t got = bytes.empty() ? 0 : std::fread(&bytes[0], 1, bytes.size(), f);
+    bytes.resize(got);
+    // whatever is there beyond (a file that grew, a pipe), in blocks
+    char block[1 << 16];
+    for (size_t n; (n = std::fread(block, 1, sizeof block, f)) > 0;)
+        bytes.append(block, n);
+    const bool bad = std::ferror(f) != 0;
+    std::fclose(f);
+    if (bad) throw InputError(path, "read error");
+    return bytes;
 }
 
 void write_file_atomic(const std::string& path, const std::string& bytes) {

@@ -9,7 +9,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <unordered_map>
+
+#include "util/flat_map.h"
 
 namespace lod {
 
@@ -101,8 +102,7 @@ void build_wedges(const RawMesh& raw, const std::vector<uint32_t>& source, Mesh*
     }
     Wedges& w = mesh->wedges;
     w.corner.resize(mesh->indices.size());
-    std::unordered_map<WedgeKey, uint32_t, WedgeHash> ids;
-    ids.reserve(mesh->indices.size());
+    detail::FlatMap<WedgeKey, uint32_t, WedgeHash> ids(mesh->indices.size() / 2);
     for (size_t i = 0; i < mesh->indices.size(); ++i) {
         uint32_t rc = source[i];
         WedgeKey key{mesh->indices[i], 0, {}, has_s ? raw.face_source_ids[rc] : 0};
@@ -120,7 +120,8 @@ void build_wedges(const RawMesh& raw, const std::vector<uint32_t>& source, Mesh*
         key.bits[4] = float_bits(uv[1]);
         for (int k = 0; k < 4; ++k)
             key.bits[5 + k] = float_bits(col[k]);
-        auto [it, fresh] = ids.emplace(key, uint32_t(w.vertex.size()));
+        auto [id, fresh] = ids.emplace(key, uint32_t(w.vertex.size()));
+        w.corner[i] = *id;
         if (fresh) {
             w.vertex.push_back(key.vertex);
             if (has_n) w.normal.insert(w.normal.end(), n, n + 3);
@@ -129,7 +130,6 @@ void build_wedges(const RawMesh& raw, const std::vector<uint32_t>& source, Mesh*
             if (has_m) w.material.push_back(key.material);
             if (has_s) w.source.push_back(key.source);
         }
-        w.corner[i] = it->second;
     }
     mesh->materials = raw.materials;
     if (has_m && mesh->materials.empty()) mesh->materials.emplace_back();
@@ -155,12 +155,9 @@ Mesh filter_mesh(const RawMesh& raw, const std::string& name, FilterReport* repo
     // Weld exactly equal positions onto their first occurrence.
     std::vector<uint32_t> weld(nv);
     {
-        std::unordered_map<PositionKey, uint32_t, PositionHash> first;
-        first.reserve(nv);
-        for (size_t i = 0; i < nv; ++i) {
-            auto it = first.emplace(position_key(&raw.positions[3 * i]), uint32_t(i));
-            weld[i] = it.first->second;
-        }
+        detail::FlatMap<PositionKey, uint32_t, PositionHash> first(nv);
+        for (size_t i = 0; i < nv; ++i)
+            weld[i] = *first.emplace(position_key(&raw.positions[3 * i]), uint32_t(i)).first;
     }
 
     // Triangulate (fan) and drop lines, degenerate and duplicate triangles.
@@ -173,8 +170,7 @@ Mesh filter_mesh(const RawMesh& raw, const std::string& name, FilterReport* repo
                             (!raw.face_normal_indices.empty() || !raw.face_uv_indices.empty() ||
                              !raw.face_color_indices.empty() || !raw.materials.empty() || !raw.face_source_ids.empty());
     // per vertex set: bit 0 the sorted winding seen, bit 1 the other
-    std::unordered_map<TriangleKey, uint8_t, TriangleHash> seen;
-    seen.reserve(raw.face_indices.size());
+    detail::FlatMap<TriangleKey, uint8_t, TriangleHash> seen(raw.face_indices.size() / 3);
     for (size_t f = 0; f < raw.face_count(); ++f) {
         uint32_t begin = raw.face_offsets[f], end = raw.face_offsets[f + 1];
         uint32_t n = end - begin;
@@ -209,13 +205,13 @@ Mesh filter_mesh(const RawMesh& raw, const std::string& name, FilterReport* repo
             TriangleKey key{{a, b, c}};
             std::sort(key.v, key.v + 3);
             uint8_t winding = wound_like_sorted(a, b, c) ? 1 : 2;
-            auto [it, first] = seen.emplace(key, winding);
+            auto [windings, first] = seen.emplace(key, winding);
             if (!first) {
-                if ((it->second & winding) || !options.keep_double_sided) {
+                if ((*windings & winding) || !options.keep_double_sided) {
                     ++report.duplicate_count; // the same way round: noise
                     continue;
                 }
-                it->second = uint8_t(it->second | winding);
+                *windings = uint8_t(*windings | winding);
                 ++report.double_sided_count;
                 back.insert(back.end(), {a, b, c});
                 if (attributes) back_source.insert(back_source.end(), {begin, begin + k, begin + k + 1});
@@ -233,6 +229,7 @@ Mesh filter_mesh(const RawMesh& raw, const std::string& name, FilterReport* repo
     for (uint32_t v : triangles)
         remap[v] = 0;
     Mesh mesh;
+    mesh.positions.reserve(3 * nv);
     uint32_t next = 0;
     for (size_t i = 0; i < nv; ++i) {
         if (remap[i] == UINT32_MAX) {

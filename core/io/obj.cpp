@@ -228,9 +228,20 @@ RawMesh parse_obj(const std::string& bytes, const std::string& name, const ReadC
         }
     }
     raw.line_count = count_occurrences(warning, "Degenerated face found");
-    raw.face_offsets.push_back(0);
     bool any_normal = false, any_uv = false;
     std::vector<uint32_t> normal_idx, uv_idx;
+    {
+        size_t corners = 0, faces = 0;
+        for (const tinyobj::shape_t& shape : shapes) {
+            corners += shape.mesh.indices.size();
+            faces += shape.mesh.num_face_vertices.size();
+        }
+        raw.face_indices.reserve(corners);
+        normal_idx.reserve(corners);
+        uv_idx.reserve(corners);
+        raw.face_offsets.reserve(faces + 1);
+    }
+    raw.face_offsets.push_back(0);
     size_t face = 0;
     for (const tinyobj::shape_t& shape : shapes) {
         const tinyobj::mesh_t& mesh = shape.mesh;

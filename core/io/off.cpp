@@ -45,6 +45,7 @@ RawMesh parse_off(const std::string& bytes, const std::string& name, const ReadC
         }
     }
     raw.face_offsets.reserve(size_t(nf) + 1);
+    raw.face_indices.reserve(3 * size_t(nf)); // triangles, mostly
     raw.face_offsets.push_back(0);
     for (long long f = 0; f < nf; ++f) {
         if (!sc.next_line(tok))

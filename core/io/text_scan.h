@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -24,6 +25,9 @@ inline void require_text(const std::string& bytes, size_t begin, const std::stri
         if (bytes[i] == '\0')
             throw InputError(name, "binary data where text was expected (UTF-16 or not a mesh file?)");
 }
+
+// The C locale's white space (std::isspace without its locale lookup per byte).
+inline bool is_space(char c) { return c == ' ' || (c >= '\t' && c <= '\r'); }
 
 // Line-oriented scanner; '\n', '\r\n' and a lone '\r' all end a line; '#' starts a comment.
 class TextScanner {
@@ -51,10 +55,10 @@ public:
             tokens.clear();
             size_t i = 0;
             while (i < line.size()) {
-                while (i < line.size() && std::isspace((unsigned char)line[i]))
+                while (i < line.size() && is_space(line[i]))
                     ++i;
                 size_t j = i;
-                while (j < line.size() && !std::isspace((unsigned char)line[j]))
+                while (j < line.size() && !is_space(line[j]))
                     ++j;
                 if (j > i) tokens.emplace_back(line.data() + i, j - i);
                 i = j;
@@ -77,8 +81,18 @@ private:
     const std::string& name_;
 };
 
+// Numbers: std::from_chars (locale-free, correctly rounded as strtod is), and where it does not
+// take the whole token (a leading '+', hexadecimal, "inf"), strtod and strtoll as before.
 inline bool parse_double(std::string_view t, double* out) {
     if (t.empty() || t.size() > 64) return false;
+    {
+        double v;
+        auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+        if (ec == std::errc() && end == t.data() + t.size()) {
+            *out = v;
+            return true;
+        }
+    }
     char buf[65];
     std::memcpy(buf, t.data(), t.size());
     buf[t.size()] = 0;
@@ -92,6 +106,14 @@ inline bool parse_double(std::string_view t, double* out) {
 
 inline bool parse_int(std::string_view t, long long* out) {
     if (t.empty() || t.size() > 20) return false;
+    {
+        long long v;
+        auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+        if (ec == std::errc() && end == t.data() + t.size()) {
+            *out = v;
+            return true;
+        }
+    }
     char buf[21];
     std::memcpy(buf, t.data(), t.size());
     buf[t.size()] = 0;
