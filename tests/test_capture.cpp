@@ -198,6 +198,10 @@ TEST(Viewer, FieldMeasuredErrorSupersamplingAndDifferenceImage) {
     EXPECT_EQ(parse(measured)["lod_error"], "measured") << measured;
     EXPECT_LT(number(measured, "triangles_drawn"), 0.8 * number(estimate, "triangles_drawn")) << measured << estimate;
     EXPECT_LT(number(mean, "triangles_drawn"), number(measured, "triangles_drawn")) << mean;
+    // appearance-aware selection keeps the levels whose shading would show finer
+    std::string appearance = field("--lod-error appearance --smooth --normals base");
+    EXPECT_EQ(parse(appearance)["lod_error"], "appearance") << appearance;
+    EXPECT_GT(number(appearance, "triangles_drawn"), 1.5 * number(measured, "triangles_drawn")) << appearance;
     Picture diff = load(dir + "/m.diff.png");
     ASSERT_TRUE(diff.ok());
     EXPECT_EQ(diff.w, 320);

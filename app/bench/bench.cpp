@@ -1495,27 +1495,35 @@ std::string transition_table(const std::vector<std::string>& meshes, int frames)
     t << "A fly-through of " << frames
       << " frames at 60 frames a second (`lodview --headless --scene field --mesh M --auto-lod on --reference --path "
       << frames
-      << " --transition T --json`), 10 x 10 instances at 640x480, tau = 1 px, measured error. Per frame: the covered "
+      << " --lod-error E --transition T --json`), 10 x 10 instances at 640x480, tau = 1 px. Per frame: the covered "
          "pixels that differ from the full-resolution frame by more than 8/255, and the popping: the pixels that the "
          "frame's level changes alone change (the same camera drawn with the levels of the frame before). Means and "
          "maxima over the path.\n\n"
-         "| field | transition | triangles per covered pixel | differing, mean | differing, max | popping, mean | "
-         "popping, max | frame (ms, median) |\n|---|---|---|---|---|---|---|---|\n";
+         "| field | LOD error | transition | triangles per covered pixel | differing, mean | differing, max | "
+         "popping, mean | popping, max | frame (ms, median) |\n|---|---|---|---|---|---|---|---|---|\n";
+    const std::pair<const char*, const char*> settings[] = {{"measured", "none"},
+                                                            {"measured", "geomorph"},
+                                                            {"measured", "crossfade"},
+                                                            {"appearance", "none"},
+                                                            {"appearance", "geomorph"}};
     for (const std::string& mesh : meshes)
-        for (const char* transition : {"none", "geomorph", "crossfade"}) {
+        for (auto [source, transition] : settings) {
+            // the appearance-aware selection with the shading its normal deviation is measured for
+            std::string shading = std::string(source) == "appearance" ? " --smooth --normals base" : "";
             std::string out = command_output("'" + lodview + "' --headless --scene field --mesh '" + mesh +
                                              "' --auto-lod on --reference --json --path " + std::to_string(frames) +
-                                             " --transition " + transition);
+                                             " --lod-error " + source + " --transition " + transition + shading);
             if (out.empty()) {
-                t << "| " << stem(mesh) << " | " << transition << " | lodview failed | | | | | |\n";
+                t << "| " << stem(mesh) << " | " << source << " | " << transition << " | lodview failed | | | | | |\n";
                 continue;
             }
             char line[320];
-            std::snprintf(line, sizeof line, "| %s | %s | %.2f | %.2f %% | %.2f %% | %.3f %% | %.3f %% | %.1f |\n",
-                          stem(mesh).c_str(), transition, json_number(out, "triangles_per_covered_pixel"),
-                          100 * json_number(out, "differing_mean"), 100 * json_number(out, "differing_max"),
-                          100 * json_number(out, "popping_mean"), 100 * json_number(out, "popping_max"),
-                          json_number(out, "frame_ms_median"));
+            std::snprintf(line, sizeof line,
+                          "| %s | %s%s | %s | %.2f | %.2f %% | %.2f %% | %.3f %% | %.3f %% | %.1f |\n",
+                          stem(mesh).c_str(), source, shading.empty() ? "" : " (smooth, base normals)", transition,
+                          json_number(out, "triangles_per_covered_pixel"), 100 * json_number(out, "differing_mean"),
+                          100 * json_number(out, "differing_max"), 100 * json_number(out, "popping_mean"),
+                          100 * json_number(out, "popping_max"), json_number(out, "frame_ms_median"));
             t << line;
         }
     t << "\nGoal with geomorphs: popping at most 0.1 % of the covered pixels in every frame. A transition takes "

@@ -329,7 +329,7 @@ int run_field(const Options& o) {
     const lod::MethodDescriptor named = parse_method_or_blend(o.method, o.blend, o.ratios);
     lod::LodError lod_error;
     if (!lod::parse_lod_error(o.lod_error, &lod_error))
-        throw UsageError("--lod-error must be measured, mean or estimate");
+        throw UsageError("--lod-error must be measured, mean, estimate or appearance");
     Scene scene;
     scene.fold_budget_percent = fold_budget_percent(o);
     scene.measure = settings_need_measure(o, lod_error);

@@ -74,8 +74,9 @@ int main(int argc, char** argv) {
                    "(0, the default: tau decides)");
     app.add_option("--lod-error", o.lod_error,
                    "Automatic LOD's per-level error: measured (Metro's Hausdorff distance at a few levels, the "
-                   "default), mean (its mean distance) or estimate (the engine's accumulated estimate)")
-        ->check(CLI::IsMember({"measured", "mean", "estimate"}));
+                   "default), mean (its mean distance), estimate (the engine's accumulated estimate) or appearance "
+                   "(the measured distance, texture deviation and normal deviation as a shading difference)")
+        ->check(CLI::IsMember({"measured", "mean", "estimate", "appearance"}));
     app.add_option("--supersample", o.supersample,
                    "Field scene and --reference-mesh: render at N x N samples a pixel and average them (1..4; levels "
                    "are still chosen for the display's pixels), so that comparisons see filtered frames, not aliasing")

@@ -21,7 +21,7 @@ struct Options {
     std::string view = "angled-right", views, size = "640x480", out, compare, scene = "single", auto_lod = "on";
     std::string backend = "auto";
     std::string cull = "on";            ///< field scene: frustum culling
-    std::string lod_error = "measured"; ///< automatic LOD: measured, mean or estimate
+    std::string lod_error = "measured"; ///< automatic LOD: measured, mean, estimate or appearance
     long long budget = 0;               ///< field scene: triangle budget per frame (0: off)
     bool reference = false;             ///< field scene: compare with a full-resolution frame
     /// Single capture: render this mesh (the original) beside --mesh with the same camera and

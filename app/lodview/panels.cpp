@@ -338,11 +338,13 @@ void mode_section(Viewer& v) {
     if (ui.mode == ViewerMode::Field) {
         ImGui::Checkbox("automatic LOD", &ui.auto_lod);
         ImGui::SliderFloat("tau (pixels)", &ui.tau, 0.1f, 10.0f);
-        const char* sources[] = {"measured (Hausdorff)", "measured mean", "estimate"};
-        ImGui::Combo("LOD error", &ui.lod_error, sources, 3);
+        const char* sources[] = {"measured (Hausdorff)", "measured mean", "estimate", "appearance"};
+        ImGui::Combo("LOD error", &ui.lod_error, sources, 4);
         if (ImGui::IsItemHovered())
             ImGui::SetTooltip("The per-level error tau is compared with: Metro's distance measured at a few\n"
-                              "levels when the sequence was built, or the engine's accumulated estimate");
+                              "levels when the sequence was built, the engine's accumulated estimate, or what\n"
+                              "the viewer would see (the distance, the texture deviation and the normal\n"
+                              "deviation as a shading difference, in pixels)");
         if (ui.auto_lod) ImGui::SliderInt("triangle budget", &ui.budget, 0, 2000000, ui.budget ? "%d" : "off");
         if (ui.auto_lod) {
             const char* transitions[] = {"at once", "geomorph", "crossfade"};

@@ -48,7 +48,7 @@ struct UiState {
     bool smooth = false, wireframe = false, classes = false;
     bool base_normals = false; // smooth shading with the full-resolution normals at every level
     int shading = 0;           // Shading: appearance, plain, normals, uv checker
-    int lod_error = 0;         // field: 0 measured, 1 mean, 2 estimate (lod::LodError's order)
+    int lod_error = 0;         // field: 0 measured, 1 mean, 2 estimate, 3 appearance (lod::LodError's order)
     ViewerMode mode = ViewerMode::Single;
     int compare_count = 4;
     int compare_methods[8] = {0, 1, 2, 3, 4, 5, 6, 7}; // indices into Viewer::entries, one per viewport

@@ -150,7 +150,7 @@ void apply_options(Viewer& viewer, const Options& options) {
     ui.clip_time = options.time;
     lod::LodError source;
     if (!lod::parse_lod_error(options.lod_error, &source))
-        throw UsageError("--lod-error must be measured, mean or estimate");
+        throw UsageError("--lod-error must be measured, mean, estimate or appearance");
     ui.lod_error = int(source);
     ui.wireframe = options.wireframe;
     ui.classes = options.classes;
