@@ -302,7 +302,7 @@ TEST(BenchCli, SweepWritesCsvAndPeerTable) {
     CommandResult r =
         run(lodlab() + " bench --mesh " + asset("cow.off") +
             " --percents 50,90 --no-speed --no-scale --no-figure --no-sampling --no-folds --no-schedule --no-lod "
-            "--no-attributes --no-gltfpack --out " +
+            "--no-attributes --no-gltfpack --no-reading --no-transitions --out " +
             dir);
     ASSERT_EQ(r.exit_code, 0) << r.err;
     std::string csv = read_file(dir + "/sweep.csv");

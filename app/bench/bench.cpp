@@ -1593,7 +1593,7 @@ std::string field_table(const std::vector<std::string>& meshes) {
 // OFF and OBJ, binary PLY), and read back by read_mesh, CPU time, median of 3.
 std::string reading_table(const Mesh& million, const std::string& dir, bool keep) {
     std::ostringstream t;
-    t << "The Stanford bunny subdivided to " << million.triangle_count()
+    t << "The Stanford bunny (assets/stanford_bunny.obj) subdivided to " << million.triangle_count()
       << " triangles, written by lodlab (OFF and OBJ as text, PLY as binary) and read back by `read_mesh` (the "
          "parse and the noise filter: welding, degenerate and duplicate triangles), process CPU time, user and "
          "system, median of 3.\n\n"
@@ -1823,7 +1823,14 @@ int main(int argc, char** argv) {
                       "defaults:\n\n" +
                       detail + "\n";
         }
-        if (!no_speed || !no_scale || !no_reading) {
+        if (!no_reading) { // the committed bunny: no fetched mesh needed
+            std::fprintf(stderr, "reading\n");
+            Mesh holes = read_mesh(root + "/assets/stanford_bunny.obj", nullptr, kPaperFilter);
+            std::string table = reading_table(subdivide(holes, 4), out, keep);
+            write_file_atomic(out + "/reading.md", table);
+            report += "## Reading\n\n" + table + "\n";
+        }
+        if (!no_speed || !no_scale) {
             if (access(bunny_path.c_str(), R_OK) != 0) {
                 std::fprintf(stderr, "%s: missing (scripts/fetch-meshes.sh fetches it)\n", bunny_path.c_str());
                 return 1;
@@ -1834,12 +1841,6 @@ int main(int argc, char** argv) {
                 std::string table = speed_benchmarks(bunny, million, repetitions, filter);
                 write_file_atomic(out + "/speed.md", table);
                 report += "## Speed\n\n" + table + "\n";
-            }
-            if (!no_reading) {
-                std::fprintf(stderr, "reading\n");
-                std::string table = reading_table(subdivide(bunny, 4), out, keep);
-                write_file_atomic(out + "/reading.md", table);
-                report += "## Reading\n\n" + table + "\n";
             }
             if (!no_scale) {
                 std::string table = scale_table(bunny, out, large, keep);
