@@ -139,7 +139,7 @@ FieldStats run_field_frames(Renderer& renderer, const Scene& scene, const lod::P
             }
             m.set_smooth(settings.style.smooth, settings.style.base_normals);
             if (hold) {
-                // as it was
+                // drawn as the frame before left it
             } else if (settings.transition != Transition::None && seen && settings.transition_seconds > 0) {
                 if (m.morphing()) {
                     double progress = (now - m.morph_start()) / settings.transition_seconds;
@@ -191,6 +191,14 @@ namespace {
 // difference (8/255, as the field's comparison has always counted).
 constexpr int kPixelTolerance = 8;
 
+// The pixel at byte offset i differs between the two frames in some channel.
+bool pixel_differs(const std::vector<unsigned char>& a, const std::vector<unsigned char>& b, size_t i) {
+    bool differs = false;
+    for (size_t c = i; c < i + 3; ++c)
+        differs |= std::abs(int(a[c]) - int(b[c])) > kPixelTolerance;
+    return differs;
+}
+
 // Covered pixels (not the background `bg` in either frame) and those among them where the
 // frames differ.
 std::pair<size_t, size_t> compare_frames(const std::vector<unsigned char>& a, const std::vector<unsigned char>& b,
@@ -200,23 +208,25 @@ std::pair<size_t, size_t> compare_frames(const std::vector<unsigned char>& a, co
         auto is_bg = [&](const std::vector<unsigned char>& f) {
             return f[i] == bg[0] && f[i + 1] == bg[1] && f[i + 2] == bg[2];
         };
-        bool differs = false;
-        for (int c = 0; c < 3; ++c)
-            differs |= std::abs(int(a[i + c]) - int(b[i + c])) > kPixelTolerance;
         covered += !(is_bg(a) && is_bg(b));
-        differ += differs;
+        differ += pixel_differs(a, b, i);
     }
     return {covered, differ};
+}
+
+// The same camera with every instance at full resolution (--reference).
+FieldSettings full_resolution(FieldSettings settings) {
+    settings.auto_lod = false;
+    settings.band_percent.clear();
+    settings.fixed_percent = 0;
+    settings.transition = Transition::None;
+    return settings;
 }
 
 // Measuring costs about as much as building again; only automatic LOD needs it.
 bool settings_need_measure(const Options& o, lod::LodError source) {
     return o.auto_lod == "on" && source != lod::LodError::Estimate;
 }
-
-} // namespace
-
-namespace {
 
 double mean_of(const std::vector<double>& x) {
     double sum = 0;
@@ -231,15 +241,9 @@ double max_of(const std::vector<double>& x) { return x.empty() ? 0.0 : *std::max
 // frame with its full-resolution twin when --reference asks.
 template <typename ReadDisplay>
 int run_field_path(const Options& o, Renderer& renderer, const Scene& scene, const lod::ProgressiveSequence& seq,
-                   FieldSettings settings, Headless& gl, ReadDisplay read_display) {
+                   const FieldSettings& settings, int w, int h, Headless& gl, ReadDisplay read_display) {
     const int ss = settings.supersample;
-    int w, h;
-    parse_size(o.size, &w, &h);
-    FieldSettings full = settings;
-    full.auto_lod = false;
-    full.band_percent.clear();
-    full.fixed_percent = 0;
-    full.transition = Transition::None;
+    const FieldSettings full = full_resolution(settings);
     std::vector<std::unique_ptr<GpuMesh>> instances, reference_instances;
     std::vector<double> frame_ms, per_pixel, differing, popping, morphing;
     std::vector<unsigned char> frame;
@@ -377,7 +381,7 @@ int run_field(const Options& o) {
     if (o.path > 0) {
         if (!settings.auto_lod && settings.transition != Transition::None)
             throw UsageError("--transition needs --auto-lod on");
-        return run_field_path(o, renderer, scene, seq, settings, gl, read_display);
+        return run_field_path(o, renderer, scene, seq, settings, w, h, gl, read_display);
     }
     FieldStats stats = run_field_frames(renderer, scene, seq, instances, settings, w * ss, h * ss, o.frames);
     std::vector<unsigned char> frame = read_display();
@@ -386,10 +390,7 @@ int run_field(const Options& o) {
     // of the covered pixels (covered in either frame) that differ by more than 8/255 in a channel
     double differing = -1;
     if (o.reference) {
-        FieldSettings full = settings;
-        full.auto_lod = false;
-        full.band_percent.clear();
-        full.fixed_percent = 0;
+        const FieldSettings full = full_resolution(settings);
         std::vector<std::unique_ptr<GpuMesh>> reference_instances;
         run_field_frames(renderer, scene, seq, reference_instances, full, w * ss, h * ss, 1);
         std::vector<unsigned char> reference = read_display();
@@ -400,9 +401,7 @@ int run_field(const Options& o) {
         diff.height = h;
         diff.rgb.resize(reference.size());
         for (size_t i = 0; i + 2 < frame.size(); i += 3) {
-            bool differs = false;
-            for (int c = 0; c < 3; ++c)
-                differs |= std::abs(int(frame[i + c]) - int(reference[i + c])) > kPixelTolerance;
+            const bool differs = pixel_differs(frame, reference, i);
             for (int c = 0; c < 3; ++c)
                 diff.rgb[i + c] = (unsigned char)(differs ? (c == 0 ? 255 : 0) : reference[i + c] / 3);
         }

@@ -679,7 +679,6 @@ double GpuMesh::begin_morph(size_t from, size_t to, double start, bool crossfade
     }
     morphing_ = true;
     crossfade_ = crossfade;
-    coarsening_ = to > from;
     morph_from_ = from;
     morph_to_ = to;
     morph_start_ = start;
@@ -690,7 +689,7 @@ double GpuMesh::begin_morph(size_t from, size_t to, double start, bool crossfade
 
 void GpuMesh::set_morph(float progress) {
     progress = std::min(std::max(progress, 0.0f), 1.0f);
-    morph_weight_ = coarsening_ ? progress : 1.0f - progress;
+    morph_weight_ = morph_to_ > morph_from_ ? progress : 1.0f - progress; // the coarser end's weight
 }
 
 void GpuMesh::update_boundary() const {

@@ -211,7 +211,7 @@ private:
     // its ancestor's position, normal, texture coordinate and colour at the coarser level
     GLuint morph_positions_ = 0, morph_normals_ = 0, wedge_morph_positions_ = 0, wedge_morph_normals_ = 0,
            wedge_morph_uv_ = 0, wedge_morph_colour_ = 0;
-    bool morphing_ = false, coarsening_ = false, crossfade_ = false;
+    bool morphing_ = false, crossfade_ = false;
     size_t morph_from_ = 0, morph_to_ = 0;
     float morph_weight_ = 0;
     double morph_start_ = 0;

@@ -64,6 +64,17 @@ float lod_error_at(const ProgressiveSequence& seq, size_t k, LodError source) {
     return k == 0 || e.empty() ? 0.0f : e[std::min(k, e.size()) - 1];
 }
 
+namespace {
+
+// Level k's error on screen, in pixels: appearance_error_pixels where the appearance is asked
+// for and measured, else the per-level error projected.
+double projected_pixels(const ProgressiveSequence& seq, size_t k, double pixels_per_diagonal, LodError source) {
+    if (source == LodError::Appearance && seq.measured()) return appearance_error_pixels(seq, k, pixels_per_diagonal);
+    return double(lod_error_at(seq, k, source)) * pixels_per_diagonal;
+}
+
+} // namespace
+
 size_t coarsest_level_within(const ProgressiveSequence& seq, double pixels_per_diagonal, double tau_pixels,
                              LodError source) {
     if (!(pixels_per_diagonal > 0)) return seq.collapse_count();
@@ -72,7 +83,7 @@ size_t coarsest_level_within(const ProgressiveSequence& seq, double pixels_per_d
         size_t lo = 0, hi = seq.collapse_count(); // lo is within (level 0: no error)
         while (lo < hi) {
             size_t mid = lo + (hi - lo + 1) / 2;
-            if (appearance_error_pixels(seq, mid, pixels_per_diagonal) <= tau_pixels)
+            if (projected_pixels(seq, mid, pixels_per_diagonal, source) <= tau_pixels)
                 lo = mid;
             else
                 hi = mid - 1;
@@ -89,9 +100,7 @@ size_t coarsest_level_within(const ProgressiveSequence& seq, double pixels_per_d
 size_t select_level(const ProgressiveSequence& seq, double pixels_per_diagonal, double tau_pixels, size_t current,
                     LodError source, double hysteresis) {
     current = std::min(current, seq.collapse_count());
-    double projected = source == LodError::Appearance && seq.measured()
-                           ? appearance_error_pixels(seq, current, pixels_per_diagonal)
-                           : double(lod_error_at(seq, current, source)) * pixels_per_diagonal;
+    double projected = projected_pixels(seq, current, pixels_per_diagonal, source);
     if (projected > tau_pixels) return coarsest_level_within(seq, pixels_per_diagonal, tau_pixels, source);
     size_t coarser = coarsest_level_within(seq, pixels_per_diagonal, tau_pixels / hysteresis, source);
     return std::max(current, coarser);
