@@ -195,6 +195,78 @@ TEST(Metro, TreeMatchesBruteForce) {
     }
 }
 
+// The tree at other scales and far from the origin: its boxes are tested in float with a
+// rounding margin, which must never judge a box farther than it is.
+TEST(Metro, TreeMatchesBruteForceFarFromTheOriginAndAtSmallScales) {
+    Mesh cow = read_mesh(asset("cow.off"));
+    for (double scale : {1e-5, 3e3}) {
+        for (double offset : {0.0, 2e3}) {
+            SCOPED_TRACE("scale " + std::to_string(scale) + " offset " + std::to_string(offset));
+            Mesh m = cow;
+            for (size_t i = 0; i < m.positions.size(); ++i)
+                m.positions[i] = float(m.positions[i] * scale + offset);
+            ClosestPointTree tree(m);
+            std::mt19937 gen(11);
+            std::uniform_int_distribution<size_t> vertex(0, m.vertex_count() - 1);
+            std::uniform_real_distribution<double> lift(-0.01, 0.01);
+            uint32_t hint = UINT32_MAX;
+            for (int i = 0; i < 200; ++i) {
+                // near the surface, where boxes are close calls
+                size_t v = vertex(gen);
+                double q[3];
+                for (int k = 0; k < 3; ++k)
+                    q[k] = m.positions[3 * v + k] + lift(gen) * scale;
+                double fast = tree.squared_distance(q, &hint);
+                double slow = brute_sq(m, q);
+                ASSERT_NEAR(fast, slow, 1e-9 * (1e-6 * scale * scale + slow)) << "query " << i;
+            }
+        }
+    }
+}
+
+// Of equally near triangles (a point nearest a shared vertex or edge) the query returns the same
+// one whatever triangle seeds it, so that what depends on the nearest triangle (the fold test,
+// Metro's folded area) does not depend on the order of the queries.
+TEST(Metro, EquallyNearTrianglesResolveAlikeWhateverTheHint) {
+    Mesh cow = read_mesh(asset("cow.off"));
+    ClosestPointTree tree(cow);
+    std::mt19937 gen(3);
+    std::uniform_int_distribution<size_t> vertex(0, cow.vertex_count() - 1);
+    std::uniform_int_distribution<uint32_t> slot(0, uint32_t(cow.triangle_count() - 1));
+    std::normal_distribution<double> dir(0, 1);
+    // per vertex, the slots of the triangles around it: the equally near seeds for a query on it
+    std::vector<std::vector<uint32_t>> around(cow.vertex_count());
+    for (uint32_t s = 0; s < cow.triangle_count(); ++s)
+        for (int c = 0; c < 3; ++c)
+            around[cow.indices[3 * size_t(tree.triangle_of(s)) + c]].push_back(s);
+    int at_vertex = 0;
+    for (int i = 0; i < 200; ++i) {
+        size_t v = vertex(gen);
+        double q[3];
+        for (int k = 0; k < 3; ++k)
+            q[k] = cow.positions[3 * v + k] + (i % 2 ? 0.05 * dir(gen) : 0.0); // on the vertex, or off it
+        uint32_t first = UINT32_MAX;
+        double d = tree.squared_distance(q, &first);
+        if (i % 2 == 0) {
+            // on the vertex: distance 0, and the triangle is one of the vertex's own
+            ASSERT_EQ(d, 0.0);
+            const uint32_t* f = &cow.indices[3 * size_t(tree.triangle_of(first))];
+            EXPECT_TRUE(f[0] == v || f[1] == v || f[2] == v) << "query " << i;
+            ++at_vertex;
+        }
+        std::vector<uint32_t> seeds = around[v];
+        for (int trial = 0; trial < 8; ++trial)
+            seeds.push_back(slot(gen));
+        for (uint32_t seed : seeds) {
+            uint32_t hint = seed;
+            double again = tree.squared_distance(q, &hint);
+            ASSERT_EQ(again, d) << "query " << i;
+            ASSERT_EQ(hint, first) << "query " << i << ", seeded with another triangle";
+        }
+    }
+    EXPECT_EQ(at_vertex, 100);
+}
+
 TEST(Metro, PointTriangleRegions) {
     Mesh t = make_mesh({0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, 1, 2});
     ClosestPointTree tree(t);

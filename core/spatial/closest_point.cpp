@@ -74,25 +74,55 @@ double point_triangle_sq(Vec3 p, Vec3 a, Vec3 b, Vec3 c) {
     return dot(r, r);
 }
 
-// Squared distance from q to the box [lo, hi] (0 inside).
-double box_squared(const float lo[3], const float hi[3], const double q[3]) {
-    double d = 0;
-    for (int k = 0; k < 3; ++k) {
-        double e = std::max({double(lo[k]) - q[k], 0.0, q[k] - double(hi[k])});
-        d += e * e;
-    }
-    return d;
-}
-
 // Squared distance from p to the triangle whose 9 float coordinates start at c.
 double corners_squared(const float* c, Vec3 p) {
     return point_triangle_sq(p, {c[0], c[1], c[2]}, {c[3], c[4], c[5]}, {c[6], c[7], c[8]});
 }
 
-// The nodes build() makes for `count` triangles (leaves of at most kLeafSize, median splits).
-size_t node_count(size_t count) {
+// A binary node of the median-split tree the 4-wide one is gathered from.
+struct BinaryNode {
+    float lo[3], hi[3];
+    uint32_t first; // leaf: first slot; inner: right child (left is this + 1)
+    uint32_t count; // leaf: triangle count; inner: 0
+};
+
+uint32_t build_binary(uint32_t first, uint32_t count, const std::vector<float>& centroids, std::vector<uint32_t>& order,
+                      std::vector<BinaryNode>& nodes) {
+    uint32_t index = uint32_t(nodes.size());
+    nodes.push_back(BinaryNode{{0, 0, 0}, {0, 0, 0}, first, count});
+    if (count <= kLeafSize) return index;
+    // Median split along the longest axis of the centroids' box.
+    float lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    for (uint32_t i = first; i < first + count; ++i)
+        for (int k = 0; k < 3; ++k) {
+            lo[k] = std::min(lo[k], centroids[3 * size_t(order[i]) + k]);
+            hi[k] = std::max(hi[k], centroids[3 * size_t(order[i]) + k]);
+        }
+    int axis = 0;
+    for (int k = 1; k < 3; ++k)
+        if (hi[k] - lo[k] > hi[axis] - lo[axis]) axis = k;
+    uint32_t half = count / 2;
+    std::nth_element(order.begin() + first, order.begin() + first + half, order.begin() + first + count,
+                     [&](uint32_t a, uint32_t b) {
+                         float ca = centroids[3 * size_t(a) + axis], cb = centroids[3 * size_t(b) + axis];
+                         return ca < cb || (ca == cb && a < b);
+                     });
+    build_binary(first, half, centroids, order, nodes);
+    uint32_t right = build_binary(first + half, count - half, centroids, order, nodes);
+    nodes[index].first = right;
+    nodes[index].count = 0;
+    return index;
+}
+
+// The binary nodes the median splits make for `count` triangles.
+size_t binary_node_count(size_t count) {
     if (count <= kLeafSize) return 1;
-    return 1 + node_count(count / 2) + node_count(count - count / 2);
+    return 1 + binary_node_count(count / 2) + binary_node_count(count - count / 2);
+}
+
+float box_area(const float lo[3], const float hi[3]) {
+    float e[3] = {hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]};
+    return e[0] * e[1] + e[1] * e[2] + e[2] * e[0];
 }
 
 } // namespace
@@ -110,21 +140,27 @@ ClosestPointTree::ClosestPointTree(const Mesh& mesh) {
             centroids[3 * t + k] = s / 3.0f;
         }
     }
-    nodes_.reserve(node_count(nt)); // exactly: growing by doubling would hold up to twice as much
-    if (nt > 0) build(0, uint32_t(nt), centroids);
+    if (nt == 0) return;
+    std::vector<BinaryNode> binary;
+    binary.reserve(binary_node_count(nt));
+    build_binary(0, uint32_t(nt), centroids, order_, binary);
+    std::vector<float>().swap(centroids);
     corners_.resize(9 * nt);
     for (size_t i = 0; i < nt; ++i)
         for (int c = 0; c < 3; ++c)
-            for (int k = 0; k < 3; ++k)
-                corners_[9 * i + 3 * c + k] = mesh.positions[3 * size_t(mesh.indices[3 * size_t(order_[i]) + c]) + k];
-    // Node boxes from the triangles they hold (children first: they follow their parent).
-    for (size_t n = nodes_.size(); n-- > 0;) {
-        Node& node = nodes_[n];
+            for (int k = 0; k < 3; ++k) {
+                float v = mesh.positions[3 * size_t(mesh.indices[3 * size_t(order_[i]) + c]) + k];
+                corners_[9 * i + 3 * c + k] = v;
+                if (std::isfinite(v)) scale_ = std::max(scale_, std::fabs(v));
+            }
+    // Binary boxes from the triangles they hold (children first: they follow their parent).
+    for (size_t n = binary.size(); n-- > 0;) {
+        BinaryNode& node = binary[n];
         for (int k = 0; k < 3; ++k) {
             node.lo[k] = std::numeric_limits<float>::infinity();
             node.hi[k] = -std::numeric_limits<float>::infinity();
         }
-        auto grow = [&](const Node& o) {
+        auto grow = [&](const BinaryNode& o) {
             for (int k = 0; k < 3; ++k) {
                 node.lo[k] = std::min(node.lo[k], o.lo[k]);
                 node.hi[k] = std::max(node.hi[k], o.hi[k]);
@@ -139,164 +175,252 @@ ClosestPointTree::ClosestPointTree(const Mesh& mesh) {
                         node.hi[k] = std::max(node.hi[k], v);
                     }
         } else {
-            grow(nodes_[n + 1]);
-            grow(nodes_[node.first]);
+            grow(binary[n + 1]);
+            grow(binary[node.first]);
         }
+    }
+    // Gather 4-wide nodes: each takes up to four descendants of a binary node, opening the
+    // inner one with the largest box first (the usual collapse of a binary BVH into a wide one).
+    // The slots stay those of the binary tree's order.
+    nodes_.reserve(binary.size() / 2 + 1);
+    struct Todo {
+        uint32_t binary, wide;
+    };
+    std::vector<Todo> todo;
+    nodes_.emplace_back();
+    todo.push_back({0, 0});
+    while (!todo.empty()) {
+        Todo job = todo.back();
+        todo.pop_back();
+        uint32_t pick[4] = {job.binary, 0, 0, 0};
+        int n = 1;
+        while (n < 4) {
+            int open = -1;
+            float largest = -1;
+            for (int i = 0; i < n; ++i) {
+                const BinaryNode& b = binary[pick[i]];
+                float a = box_area(b.lo, b.hi);
+                if (b.count == 0 && a > largest) open = i, largest = a;
+            }
+            if (open < 0) break;
+            uint32_t inner = pick[open];
+            pick[open] = inner + 1;
+            pick[n++] = binary[inner].first;
+        }
+        for (int i = 0; i < 4; ++i) {
+            WideNode& w = nodes_[job.wide];
+            if (i >= n) {
+                for (int k = 0; k < 3; ++k)
+                    w.lo[k][i] = INFINITY, w.hi[k][i] = -INFINITY;
+                w.child[i] = 0;
+                w.count[i] = kEmptyChild;
+                continue;
+            }
+            const BinaryNode& b = binary[pick[i]];
+            for (int k = 0; k < 3; ++k)
+                w.lo[k][i] = b.lo[k], w.hi[k][i] = b.hi[k];
+            if (b.count > 0) {
+                w.child[i] = b.first;
+                w.count[i] = b.count;
+            } else {
+                uint32_t wide = uint32_t(nodes_.size());
+                nodes_.emplace_back(); // may move nodes_: w is not used again below
+                nodes_[job.wide].child[i] = wide;
+                nodes_[job.wide].count[i] = 0;
+                todo.push_back({pick[i], wide});
+            }
+        }
+    }
+    nodes_.shrink_to_fit();
+}
+
+// Lower bounds of the squared distances from q to a node's four boxes, in float, each at most
+// the exact one: the float rounding of q and of the differences is taken off every axis's
+// gap first (delta), and the sum is taken in double. An empty slot reads +infinity. Pruning on
+// a bound below the exact distance only visits more, so the answers stay exact.
+void ClosestPointTree::box_bounds(const WideNode& node, const float qf[3], float delta, double out[4]) {
+    float gap[3][4];
+    for (int k = 0; k < 3; ++k)
+        for (int i = 0; i < 4; ++i) {
+            float e = std::max(node.lo[k][i] - qf[k], qf[k] - node.hi[k][i]);
+            gap[k][i] = std::max(e - delta, 0.0f);
+        }
+    for (int i = 0; i < 4; ++i) {
+        double x = gap[0][i], y = gap[1][i], z = gap[2][i];
+        out[i] = x * x + y * y + z * z;
     }
 }
 
-uint32_t ClosestPointTree::build(uint32_t first, uint32_t count, std::vector<float>& centroids) {
-    uint32_t index = uint32_t(nodes_.size());
-    nodes_.push_back(Node{{0, 0, 0}, {0, 0, 0}, first, count});
-    if (count <= kLeafSize) return index;
-    // Median split along the longest axis of the centroids' box.
-    float lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
-    for (uint32_t i = first; i < first + count; ++i)
-        for (int k = 0; k < 3; ++k) {
-            lo[k] = std::min(lo[k], centroids[3 * size_t(order_[i]) + k]);
-            hi[k] = std::max(hi[k], centroids[3 * size_t(order_[i]) + k]);
-        }
-    int axis = 0;
-    for (int k = 1; k < 3; ++k)
-        if (hi[k] - lo[k] > hi[axis] - lo[axis]) axis = k;
-    uint32_t half = count / 2;
-    std::nth_element(order_.begin() + first, order_.begin() + first + half, order_.begin() + first + count,
-                     [&](uint32_t a, uint32_t b) {
-                         float ca = centroids[3 * size_t(a) + axis], cb = centroids[3 * size_t(b) + axis];
-                         return ca < cb || (ca == cb && a < b);
-                     });
-    build(first, half, centroids);
-    uint32_t right = build(first + half, count - half, centroids);
-    nodes_[index].first = right;
-    nodes_[index].count = 0;
-    return index;
+// The query's rounding margin: q is rounded to float (half an ulp of |q|), and each difference
+// with a box bound (at most scale_ in magnitude) rounds by half an ulp of its result. A few ulps
+// of the largest magnitude involved cover both with room to spare.
+float ClosestPointTree::query_delta(const double q[3]) const {
+    double m = scale_;
+    for (int k = 0; k < 3; ++k)
+        m = std::max(m, std::fabs(q[k]));
+    return float(m * 0x1p-21);
 }
 
 double ClosestPointTree::squared_distance(const double q[3], uint32_t* hint) const {
     if (nodes_.empty()) return std::numeric_limits<double>::infinity();
     Vec3 p{q[0], q[1], q[2]};
-    auto tri = [&](uint32_t i) { return corners_squared(&corners_[9 * size_t(i)], p); };
-    auto box = [&](const Node& n) { return box_squared(n.lo, n.hi, q); };
+    const float qf[3] = {float(q[0]), float(q[1]), float(q[2])};
+    const float delta = query_delta(q);
+    // The answer is the least (distance, slot) pair, whatever order the search goes in, so that
+    // equally near triangles (sharing the nearest edge or vertex) always resolve to the same one.
     double best = std::numeric_limits<double>::infinity();
     uint32_t best_slot = UINT32_MAX;
-    if (hint && *hint < order_.size()) {
-        best = tri(*hint);
-        best_slot = *hint;
-    }
-    uint32_t stack[64];
+    auto consider = [&](uint32_t slot) {
+        double d = corners_squared(&corners_[9 * size_t(slot)], p);
+        if (d < best || (d == best && slot < best_slot)) best = d, best_slot = slot;
+    };
+    if (hint && *hint < order_.size()) consider(*hint);
+    // Entries: a wide node (count 0) or a leaf (its first slot and count), with its bound.
+    struct Entry {
+        double bound;
+        uint32_t ref, count;
+    };
+    Entry stack[3 * 64 + 4];
     int top = 0;
-    stack[top++] = 0;
+    stack[top++] = {0.0, 0, 0};
     while (top > 0) {
-        const Node& n = nodes_[stack[--top]];
-        if (box(n) >= best) continue;
-        if (n.count > 0) {
-            for (uint32_t i = n.first; i < n.first + n.count; ++i) {
-                double d = tri(i);
-                if (d < best) {
-                    best = d;
-                    best_slot = i;
-                }
-            }
+        Entry e = stack[--top];
+        if (e.bound > best) continue;
+        if (e.count > 0) {
+            for (uint32_t i = e.ref; i < e.ref + e.count; ++i)
+                consider(i);
             continue;
         }
-        uint32_t left = uint32_t(&n - nodes_.data()) + 1, right = n.first;
-        double dl = box(nodes_[left]), dr = box(nodes_[right]);
-        // Push the farther child first so the nearer one is searched first. The median split
-        // keeps the depth at log2(F / 4) + 1, far below the stack's 64.
-        if (dl < dr) std::swap(left, right), std::swap(dl, dr);
-        if (dl < best) stack[top++] = left;
-        if (dr < best) stack[top++] = right;
+        const WideNode& node = nodes_[e.ref];
+        double bound[4];
+        box_bounds(node, qf, delta, bound);
+        // the children within reach, farthest pushed first so that the nearest is searched first
+        int order[4], n = 0;
+        for (int i = 0; i < 4; ++i) {
+            if (node.count[i] == kEmptyChild || !(bound[i] <= best)) continue;
+            int j = n++;
+            while (j > 0 && bound[order[j - 1]] < bound[i]) {
+                order[j] = order[j - 1];
+                --j;
+            }
+            order[j] = i;
+        }
+        for (int j = 0; j < n; ++j)
+            stack[top++] = {bound[order[j]], node.child[order[j]], node.count[order[j]]};
     }
     if (hint) *hint = best_slot;
     return best;
 }
 
-// The cone of a node's normals, bottom-up: a leaf's from its triangles, an inner node's as the
+// The cone of each child's normals, bottom-up: a leaf's from its triangles, a wide node's as the
 // smallest cone holding its children's (lodlab's NormalCone, after Sander et al. 2000). Each
 // step widens the angle by 1e-6 rad so that the float axes and angles never make a cone narrower
 // than the normals it stands for; all_face() then only prunes where it is sure.
 void ClosestPointTree::build_normal_cones() {
     constexpr double kWiden = 1e-6;
-    std::vector<NormalCone> cone(nodes_.size());
-    std::vector<char> empty(nodes_.size(), 0);
-    for (size_t n = nodes_.size(); n-- > 0;) {
-        const Node& node = nodes_[n];
-        if (node.count > 0) {
-            Vec3 sum{0, 0, 0}, u[kLeafSize];
-            bool has[kLeafSize];
-            for (uint32_t i = 0; i < node.count; ++i) {
-                double un[3];
-                unit_normal(node.first + i, un);
-                u[i] = {un[0], un[1], un[2]};
-                has[i] = dot(u[i], u[i]) > 0;
-                sum = sum + u[i];
-            }
-            double l = std::sqrt(dot(sum, sum));
-            Vec3 axis{0, 0, 0};
-            if (l > 1e-9) {
-                axis = (1.0 / l) * sum;
-            } else {
-                for (uint32_t i = 0; i < node.count; ++i)
-                    if (has[i]) axis = u[i];
-            }
-            if (!(dot(axis, axis) > 0)) {
-                empty[n] = 1; // degenerate triangles only
-                continue;
-            }
-            double angle = 0;
-            for (uint32_t i = 0; i < node.count; ++i)
-                if (has[i]) angle = std::max(angle, angle_between(axis, u[i]));
-            cone[n] = {float(axis.x), float(axis.y), float(axis.z), float(angle + kWiden)};
+    cones_.assign(nodes_.size(), ChildCones{});
+    // per wide node, the cone of all it holds (empty: degenerate triangles only)
+    std::vector<NormalCone> whole(nodes_.size());
+    std::vector<char> empty(nodes_.size(), 1);
+    auto leaf_cone = [&](uint32_t first, uint32_t count, NormalCone* out) {
+        Vec3 sum{0, 0, 0}, u[kLeafSize];
+        bool has[kLeafSize];
+        for (uint32_t i = 0; i < count; ++i) {
+            double un[3];
+            unit_normal(first + i, un);
+            u[i] = {un[0], un[1], un[2]};
+            has[i] = dot(u[i], u[i]) > 0;
+            sum = sum + u[i];
+        }
+        double l = std::sqrt(dot(sum, sum));
+        Vec3 axis{0, 0, 0};
+        if (l > 1e-9) {
+            axis = (1.0 / l) * sum;
         } else {
-            size_t left = n + 1, right = node.first;
-            if (empty[left] && empty[right]) {
-                empty[n] = 1;
-            } else if (empty[left] || empty[right]) {
-                cone[n] = cone[empty[left] ? right : left];
+            for (uint32_t i = 0; i < count; ++i)
+                if (has[i]) axis = u[i];
+        }
+        if (!(dot(axis, axis) > 0)) return false; // degenerate triangles only
+        double angle = 0;
+        for (uint32_t i = 0; i < count; ++i)
+            if (has[i]) angle = std::max(angle, angle_between(axis, u[i]));
+        *out = {float(axis.x), float(axis.y), float(axis.z), float(angle + kWiden)};
+        return true;
+    };
+    // children are created after their parents, so a reverse sweep sees children first
+    for (size_t n = nodes_.size(); n-- > 0;) {
+        const WideNode& node = nodes_[n];
+        ChildCones& out = cones_[n];
+        bool any = false;
+        NormalCone all;
+        for (int i = 0; i < 4; ++i) {
+            NormalCone c;
+            bool has = false;
+            if (node.count[i] == kEmptyChild) {
+                has = false;
+            } else if (node.count[i] > 0) {
+                has = leaf_cone(node.child[i], node.count[i], &c);
+            } else if (!empty[node.child[i]]) {
+                c = whole[node.child[i]];
+                has = true;
+            }
+            out.x[i] = c.x, out.y[i] = c.y, out.z[i] = c.z;
+            out.sin_angle[i] = !has ? -1.0f : c.angle < 0.5 * M_PI - 1e-3 ? float(std::sin(double(c.angle))) : 2.0f;
+            if (!has) continue;
+            if (!any) {
+                all = c;
+                any = true;
             } else {
-                cone[n] = merge_cones(cone[left], cone[right]);
-                cone[n].angle = float(double(cone[n].angle) + kWiden);
+                all = merge_cones(all, c);
+                all.angle = float(double(all.angle) + kWiden);
             }
         }
-    }
-    cones_.resize(nodes_.size());
-    for (size_t n = 0; n < nodes_.size(); ++n) {
-        const NormalCone& c = cone[n];
-        float s = empty[n] ? -1.0f : c.angle < 0.5 * M_PI - 1e-3 ? float(std::sin(double(c.angle))) : 2.0f;
-        cones_[n] = {c.x, c.y, c.z, s};
+        empty[n] = !any;
+        whole[n] = all;
     }
 }
 
 bool ClosestPointTree::all_face(const double q[3], double radius, const double n[3]) const {
     if (nodes_.empty()) return true;
     Vec3 p{q[0], q[1], q[2]};
+    const float qf[3] = {float(q[0]), float(q[1]), float(q[2])};
+    const float delta = query_delta(q);
     double r2 = radius * radius;
-    uint32_t stack[64];
+    auto faces = [&](uint32_t first, uint32_t count) {
+        for (uint32_t i = first; i < first + count; ++i) {
+            if (corners_squared(&corners_[9 * size_t(i)], p) > r2) continue;
+            double u[3];
+            unit_normal(i, u);
+            bool degenerate = u[0] == 0 && u[1] == 0 && u[2] == 0;
+            if (!degenerate && u[0] * n[0] + u[1] * n[1] + u[2] * n[2] < 1e-9) return false;
+        }
+        return true;
+    };
+    uint32_t stack[3 * 64 + 4];
     int top = 0;
     stack[top++] = 0;
     while (top > 0) {
         uint32_t index = stack[--top];
-        const Node& node = nodes_[index];
-        if (box_squared(node.lo, node.hi, q) > r2) continue;
-        if (!cones_.empty()) {
-            // every normal u within angle a of the axis has u . n > 0 when the axis is within
-            // 90 degrees - a of n, i.e. axis . n > sin a (with a margin for the float axis)
-            const Cone& c = cones_[index];
-            if (c.sin_angle < 0) continue;
-            if (c.sin_angle <= 1 && c.x * n[0] + c.y * n[1] + c.z * n[2] > double(c.sin_angle) + 1e-6) continue;
-        }
-        if (node.count > 0) {
-            for (uint32_t i = node.first; i < node.first + node.count; ++i) {
-                if (corners_squared(&corners_[9 * size_t(i)], p) > r2) continue;
-                double u[3];
-                unit_normal(i, u);
-                bool degenerate = u[0] == 0 && u[1] == 0 && u[2] == 0;
-                if (!degenerate && u[0] * n[0] + u[1] * n[1] + u[2] * n[2] < 1e-9) return false;
+        const WideNode& node = nodes_[index];
+        double bound[4];
+        box_bounds(node, qf, delta, bound);
+        for (int i = 0; i < 4; ++i) {
+            if (node.count[i] == kEmptyChild || bound[i] > r2) continue;
+            if (!cones_.empty()) {
+                // every normal u within angle a of the axis has u . n > 0 when the axis is within
+                // 90 degrees - a of n, i.e. axis . n > sin a (with a margin for the float axis)
+                const ChildCones& c = cones_[index];
+                if (c.sin_angle[i] < 0) continue;
+                if (c.sin_angle[i] <= 1 &&
+                    c.x[i] * n[0] + c.y[i] * n[1] + c.z[i] * n[2] > double(c.sin_angle[i]) + 1e-6)
+                    continue;
             }
-            continue;
+            if (node.count[i] > 0) {
+                if (!faces(node.child[i], node.count[i])) return false;
+            } else {
+                stack[top++] = node.child[i];
+            }
         }
-        stack[top++] = node.first;
-        stack[top++] = index + 1;
     }
     return true;
 }
