@@ -337,6 +337,26 @@ TEST(Attributes, MissingMaterialLibraryAndTextureAreWarnedNotFatal) {
     }
 }
 
+// A material name is the rest of its line, in the MTL (newmtl) and in the OBJ (usemtl) alike,
+// spaces and trailing blanks included (Blender and 3ds Max write such names); faces before the
+// first usemtl get a default material of their own.
+TEST(Attributes, MaterialNamesWithSpacesMatchTheirLibrary) {
+    std::string dir = lodtest::temp_dir();
+    std::ofstream(dir + "/s.obj")
+        << "mtllib s.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nv 2 1 0\n"
+           "f 1 2 3\nusemtl  Hard Shiny Plastic \t\nf 2 4 3\nusemtl Two words # note\nf 2 5 4\n";
+    std::ofstream(dir + "/s.mtl") << "newmtl Two words\nKd 0 0 1\nnewmtl Hard Shiny Plastic\nKd 0 1 0\n";
+    Mesh m = read_mesh(dir + "/s.obj");
+    ASSERT_EQ(m.triangle_count(), 3u);
+    ASSERT_EQ(m.materials.size(), 3u);
+    std::vector<std::string> names;
+    for (size_t t = 0; t < 3; ++t)
+        names.push_back(m.materials[m.triangle_material(t)].name);
+    EXPECT_EQ(names, (std::vector<std::string>{"lodlab_default", "Hard Shiny Plastic", "Two words"}));
+    EXPECT_EQ(m.materials[m.triangle_material(1)].base_color[1], 1.0f);
+    EXPECT_EQ(m.materials[m.triangle_material(2)].base_color[2], 1.0f);
+}
+
 TEST(Attributes, SeamVertexMovesOnlyAlongItsSeam) {
     Mesh strip = filter_mesh(parse_raw_mesh(seam_strip_obj(), "obj", "strip.obj"), "strip.obj");
     ASSERT_TRUE(strip.has_attributes());

@@ -234,9 +234,10 @@ TEST(Io, WritersRoundTrip) {
 
 // OBJ goes through tinyobjloader; these pin down what lodlab's wrapper adds to it.
 
-TEST(Io, ObjPolygonWithMoreThan255CornersIsRefusedNotMisread) {
-    // tinyobjloader keeps corner counts in an unsigned char: a 300-gon would come back as a
-    // 44-gon followed by garbage. The wrapper sees the counts no longer add up and refuses.
+TEST(Io, ObjPolygonOfAnyCornerCountReadsAsWritten) {
+    // tinyobjloader's LoadObj keeps corner counts in an unsigned char (a 300-gon would come back
+    // as a 44-gon followed by garbage); the callback interface lodlab reads through passes each
+    // face whole, so a 300-gon is 300 corners in order, fan-triangulated into 298 triangles.
     std::string obj;
     const int n = 300;
     for (int k = 0; k < n; ++k)
@@ -246,25 +247,16 @@ TEST(Io, ObjPolygonWithMoreThan255CornersIsRefusedNotMisread) {
     for (int k = 1; k <= n; ++k)
         obj += " " + std::to_string(k);
     obj += "\nf 1 2 3\n";
-    try {
-        parse_raw_mesh(obj, "obj", "p.obj");
-        ADD_FAILURE() << "a 300-corner face was accepted";
-    } catch (const InputError& e) {
-        EXPECT_NE(std::string(e.what()).find("more than 255 corners"), std::string::npos) << e.what();
-    }
-    // 255 corners is the most it can hold, and that still reads as written
-    std::string ok;
-    for (int k = 0; k < 255; ++k)
-        ok += "v " + std::to_string(std::cos(2 * M_PI * k / 255)) + " " + std::to_string(std::sin(2 * M_PI * k / 255)) +
-              " 0\n";
-    ok += "f";
-    for (int k = 1; k <= 255; ++k)
-        ok += " " + std::to_string(k);
-    ok += "\n";
+    RawMesh raw = parse_raw_mesh(obj, "obj", "p.obj");
+    ASSERT_EQ(raw.face_count(), 2u);
+    EXPECT_EQ(raw.face_offsets, (std::vector<uint32_t>{0, uint32_t(n), uint32_t(n + 3)}));
+    for (int k = 0; k < n; ++k)
+        ASSERT_EQ(raw.face_indices[size_t(k)], uint32_t(k));
     FilterReport r;
-    Mesh m = filter_mesh(parse_raw_mesh(ok, "obj", "q.obj"), "q.obj", &r);
-    EXPECT_EQ(m.triangle_count(), 253u);
+    Mesh m = filter_mesh(std::move(raw), "p.obj", &r);
     EXPECT_EQ(r.polygon_count, 1u);
+    // the 298 triangles of the fan and the separate triangle (a duplicate of the fan's first)
+    EXPECT_EQ(m.triangle_count() + r.duplicate_count, size_t(n - 2 + 1));
 }
 
 TEST(Io, ObjWrapperCatchesWhatTinyobjloaderLetsThrough) {
@@ -274,10 +266,14 @@ TEST(Io, ObjWrapperCatchesWhatTinyobjloaderLetsThrough) {
     };
     const std::string tri = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
     std::vector<Case> cases = {
-        {tri + "f 1 2 4\n", "face 1 refers to vertex 4, outside 1..3"}, // it never range-checks
-        {tri + "f 1 2 3\nf -1 -2 -9\n", "face 2 has a relative index that reaches before the first vertex"},
+        {tri + "f 1 2 4\n", "line 4: face 1 refers to vertex 4, outside 1..3"}, // it never range-checks
+        {tri + "f 1 2 3\nf -1 -2 -9\n", "line 5: face 2 has a relative index that reaches before the first vertex"},
         {tri + "v 1e999 0 0\nf 1 2 4\n", "vertex 3 has a non-finite coordinate"}, // its parser gives inf
-        {tri + "f 1 2 3\nf 0 1 2\n", "line 5"},                                   // its own error, with its line number
+        {tri + "f 1 2 3\nf 0 1 2\n", "line 5: face 2 has vertex index 0"},
+        // a face of 2 corners is noise, but it keeps its number and its line
+        {tri + "f 1 2\n\n# c\nf 1 2 3\nf 1 2 9\n", "line 8: face 3 refers to vertex 9, outside 1..3"},
+        {tri + "vn 0 0 1\nf 1//2 2//1 3//1\n", "line 5: face 1 refers to normal 2, outside 1..1"},
+        {tri + "vt 0 0\nf 1/-2 2/1 3/1\n", "face 1 has a relative texture coordinate index that reaches before"},
     };
     for (const Case& c : cases) {
         try {

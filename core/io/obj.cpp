@@ -8,39 +8,31 @@
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
+#include <map>
 #include <sstream>
 
 namespace lod {
 namespace detail {
 
-namespace {
-
 // ===========================================================================================
 // OBJ, through tinyobjloader (Debian's libtinyobjloader-dev, 2.0 rc10)
 //
-// tinyobjloader parses; this wrapper holds lodlab's promises on what it returns. What the
-// library accepts silently is caught here, after parsing or from its warning text:
+// tinyobjloader parses; this wrapper holds lodlab's promises on what it returns. The file is
+// read through the library's callback interface (LoadObjWithCallback): each vertex, normal,
+// texture coordinate, face and `usemtl` comes to us as it is parsed, with the face's indices
+// as written. That skips the per-face records and shapes LoadObj builds (half its time on a
+// large file), and it lets the wrapper check what LoadObj accepts silently:
 //   - coordinates must be finite (its own number parser turns 1e999 into inf);
-//   - every corner index must name a vertex (it resolves relative indices but never checks the
-//     range, and only warns once, with the last line of the file);
-//   - faces with fewer than 3 corners are dropped with a "Degenerated face" warning: counted
-//     here as noise (paper §3), like `l` and `p` elements;
-//   - it stores each face's corner count in an unsigned char, so a face of more than 255
-//     corners would come back with its count modulo 256: the counts no longer add up to the
-//     corners, and the file is refused rather than read wrong.
-// What it cannot tell us at all (docs/formats.md, OBJ): a coordinate it
-// cannot parse (`nan`, `abc`) or one that is missing (`v 1 2`) becomes 0, and an index beyond
-// the range of int wraps inside its atoi() before we see it.
+//   - every corner index must name a vertex, relative ones resolved against the vertices read so
+//     far; index 0 is refused;
+//   - faces with fewer than 3 corners, `l` and `p` elements are counted as noise (paper §3);
+//   - a face keeps every corner it has (LoadObj stores the count in an unsigned char).
+// The callback interface has no vertex colours, so a file whose `v` lines carry them (x y z r g
+// b) is also read by LoadObj for its vertices and colours (the same number parser).
+// What it cannot tell us at all (docs/formats.md, OBJ): a coordinate it cannot parse (`nan`,
+// `abc`) or one that is missing (`v 1 2`) becomes 0, and an index beyond the range of int wraps
+// inside its atoi() before we see it.
 // ===========================================================================================
-
-size_t count_occurrences(const std::string& text, const std::string& what) {
-    size_t n = 0;
-    for (size_t pos = text.find(what); pos != std::string::npos; pos = text.find(what, pos + what.size()))
-        ++n;
-    return n;
-}
-
-} // namespace
 
 namespace {
 
@@ -55,51 +47,105 @@ std::string resolve_path(std::string written, const std::string& directory) {
     return directory + written;
 }
 
+// A name after `usemtl` or `mtllib`: the rest of the line, without a comment or the white space
+// around it.
+std::string rest_of_line(std::string_view line) {
+    size_t hash = line.find('#');
+    if (hash != std::string_view::npos) line = line.substr(0, hash);
+    while (!line.empty() && is_space(line.front()))
+        line.remove_prefix(1);
+    while (!line.empty() && is_space(line.back()))
+        line.remove_suffix(1);
+    return std::string(line);
+}
+
 // What the reader needs to know before tinyobjloader runs: the `mtllib` files, the `usemtl`
-// names, and whether any `v` line carries a colour (x y z r g b), which tinyobjloader cannot say.
+// names, whether any `v` line carries a colour (x y z r g b), which the callback interface
+// cannot give, and the `l` and `p` elements it skips.
 struct ObjPrescan {
     std::vector<std::string> mtllibs;
     std::vector<std::string> usemtl;
     bool vertex_colors = false;
+    size_t line_elements = 0;                                    // `l` lines
+    size_t point_vertices = 0;                                   // the vertices `p` lines name
+    size_t v_lines = 0, vn_lines = 0, vt_lines = 0, f_lines = 0; // for reserving
 };
+
+// The white-space separated tokens of a line up to a comment, counting at most `limit`.
+size_t count_tokens(std::string_view line, size_t limit) {
+    size_t n = 0, i = 0;
+    while (i < line.size() && n < limit) {
+        while (i < line.size() && is_space(line[i]))
+            ++i;
+        if (i >= line.size() || line[i] == '#') break;
+        ++n;
+        while (i < line.size() && !is_space(line[i]))
+            ++i;
+    }
+    return n;
+}
 
 ObjPrescan prescan(const std::string& bytes) {
     ObjPrescan out;
-    size_t pos = 0;
-    while (pos < bytes.size()) {
-        size_t end = bytes.find_first_of("\r\n", pos);
-        if (end == std::string::npos) end = bytes.size();
-        std::string_view line(bytes.data() + pos, end - pos);
-        pos = end + 1;
+    const char* p = bytes.data();
+    const char* end = p + bytes.size();
+    while (p < end) {
+        const char* eol = p;
+        while (eol < end && *eol != '\n' && *eol != '\r')
+            ++eol;
+        std::string_view line(p, size_t(eol - p));
+        p = eol + 1;
         while (!line.empty() && (line.front() == ' ' || line.front() == '\t'))
             line.remove_prefix(1);
-        auto rest = [&](size_t n) {
-            std::string r(line.substr(n));
-            size_t hash = r.find('#');
-            if (hash != std::string::npos) r.erase(hash);
-            while (!r.empty() && std::isspace((unsigned char)r.front()))
-                r.erase(0, 1);
-            while (!r.empty() && std::isspace((unsigned char)r.back()))
-                r.pop_back();
-            return r;
-        };
-        if (line.compare(0, 7, "mtllib ") == 0 || line.compare(0, 7, "mtllib\t") == 0) {
-            std::string r = rest(7);
+        if (line.size() < 2) continue;
+        const char c = line[0];
+        const bool spaced = line[1] == ' ' || line[1] == '\t';
+        if (c == 'v' && spaced) {
+            ++out.v_lines;
+            // the first three tokens are the position; three more are a colour
+            if (!out.vertex_colors) out.vertex_colors = count_tokens(line.substr(2), 6) >= 6;
+        } else if (c == 'f' && spaced) {
+            ++out.f_lines;
+        } else if (c == 'v' && line[1] == 'n') {
+            ++out.vn_lines;
+        } else if (c == 'v' && line[1] == 't') {
+            ++out.vt_lines;
+        } else if (c == 'l' && spaced) {
+            ++out.line_elements;
+        } else if (c == 'p' && spaced) {
+            out.point_vertices += count_tokens(line.substr(2), SIZE_MAX);
+        } else if (c == 'm' && line.size() >= 7 && line.compare(0, 6, "mtllib") == 0 && is_space(line[6])) {
+            std::string r = rest_of_line(line.substr(7));
             if (!r.empty()) out.mtllibs.push_back(r);
-        } else if (line.compare(0, 7, "usemtl ") == 0 || line.compare(0, 7, "usemtl\t") == 0) {
-            std::string r = rest(7);
+        } else if (c == 'u' && line.size() >= 7 && line.compare(0, 6, "usemtl") == 0 && is_space(line[6])) {
+            std::string r = rest_of_line(line.substr(7));
             if (std::find(out.usemtl.begin(), out.usemtl.end(), r) == out.usemtl.end()) out.usemtl.push_back(r);
-        } else if (!out.vertex_colors && line.size() > 2 && line[0] == 'v' && (line[1] == ' ' || line[1] == '\t')) {
-            std::string r = rest(2);
-            std::istringstream ss(r);
-            std::string tok;
-            int n = 0;
-            while (ss >> tok)
-                ++n;
-            out.vertex_colors = n >= 6;
         }
     }
     return out;
+}
+
+// The line of the file that holds face `face` (counted from 1 as the faces are, over every `f`
+// line with at least one corner), for a message about it; 0 if there is none.
+size_t line_of_face(const std::string& bytes, size_t face) {
+    const char* p = bytes.data();
+    const char* end = p + bytes.size();
+    size_t line_number = 0, seen = 0;
+    while (p < end) {
+        const char* eol = p;
+        while (eol < end && *eol != '\n' && *eol != '\r')
+            ++eol;
+        std::string_view line(p, size_t(eol - p));
+        // '\r\n' ends one line, as the library reads it
+        p = eol < end && *eol == '\r' && eol + 1 < end && eol[1] == '\n' ? eol + 2 : eol + 1;
+        ++line_number;
+        while (!line.empty() && (line.front() == ' ' || line.front() == '\t'))
+            line.remove_prefix(1);
+        if (line.size() >= 2 && line[0] == 'f' && (line[1] == ' ' || line[1] == '\t') &&
+            count_tokens(line.substr(2), 1) > 0 && ++seen == face)
+            return line_number;
+    }
+    return 0;
 }
 
 // The text of the MTL files the OBJ names, read from beside it; names used by `usemtl` that no
@@ -152,6 +198,113 @@ public:
     }
 };
 
+// What the callbacks gather. The first problem found is kept and reported after parsing (an
+// exception thrown through the library's frames would be safe, but it is not ours to unwind).
+struct ObjSink {
+    RawMesh* raw = nullptr;
+    bool positions = true; // false: LoadObj gives the positions (a file with vertex colours)
+    size_t vertices = 0, normals = 0, uvs = 0;
+    std::vector<uint32_t> normal_idx, uv_idx;
+    std::vector<int> face_material;
+    const std::map<std::string, int>* material_ids = nullptr;
+    int material = -1;
+    size_t faces = 0, short_faces = 0;
+    std::vector<size_t> short_at; // per face of fewer than 3 corners: the faces kept before it
+    std::string problem;          // the first, and the face it is in
+    size_t problem_face = 0;
+};
+
+void fail_once(ObjSink& s, size_t face, const std::string& problem) {
+    if (!s.problem.empty()) return;
+    s.problem = problem;
+    s.problem_face = face;
+}
+
+void on_vertex(void* user, tinyobj::real_t x, tinyobj::real_t y, tinyobj::real_t z, tinyobj::real_t) {
+    ObjSink& s = *static_cast<ObjSink*>(user);
+    if (s.positions) {
+        std::vector<float>& p = s.raw->positions;
+        p.push_back(x);
+        p.push_back(y);
+        p.push_back(z);
+    }
+    ++s.vertices;
+}
+
+void on_normal(void* user, tinyobj::real_t x, tinyobj::real_t y, tinyobj::real_t z) {
+    ObjSink& s = *static_cast<ObjSink*>(user);
+    std::vector<float>& n = s.raw->normals;
+    n.push_back(x);
+    n.push_back(y);
+    n.push_back(z);
+    ++s.normals;
+}
+
+void on_uv(void* user, tinyobj::real_t u, tinyobj::real_t v, tinyobj::real_t) {
+    ObjSink& s = *static_cast<ObjSink*>(user);
+    // lodlab keeps texture coordinates as glTF does (v = 0 at the image's first row); OBJ's v
+    // runs up from the last row
+    s.raw->uvs.push_back(u);
+    s.raw->uvs.push_back(1.0f - v);
+    ++s.uvs;
+}
+
+void on_usemtl(void* user, const char* name, int) {
+    ObjSink& s = *static_cast<ObjSink*>(user);
+    auto it = s.material_ids->find(rest_of_line(name));
+    s.material = it == s.material_ids->end() ? -1 : it->second;
+}
+
+void on_face(void* user, tinyobj::index_t* corners, int count) {
+    ObjSink& s = *static_cast<ObjSink*>(user);
+    if (count < 3) { // a point or an edge: noise
+        ++s.short_faces;
+        s.short_at.push_back(s.faces);
+        return;
+    }
+    RawMesh& raw = *s.raw;
+    const size_t face = s.faces + s.short_faces + 1; // as numbered in the file
+    for (int k = 0; k < count; ++k) {
+        const tinyobj::index_t& ix = corners[k];
+        // OBJ counts from 1; a negative index counts back from the last one read so far
+        long long v = ix.vertex_index;
+        if (v == 0) {
+            fail_once(s, face, "face " + std::to_string(face) + " has vertex index 0 (OBJ counts from 1)");
+            v = 1;
+        }
+        if (v < 0) {
+            v += (long long)s.vertices;
+            if (v < 0) {
+                fail_once(s, face,
+                          "face " + std::to_string(face) +
+                              " has a relative index that reaches before the first vertex");
+                v = 0;
+            }
+        } else {
+            v -= 1; // against every vertex of the file, checked once all are read
+        }
+        raw.face_indices.push_back(uint32_t(std::min<long long>(v, UINT32_MAX)));
+        // 0 for a corner without vt / vn; one outside the pool is refused
+        auto attribute = [&](int i, size_t so_far, const char* what) -> uint32_t {
+            if (i == 0) return RawMesh::kNone;
+            long long a = i < 0 ? (long long)so_far + i : (long long)i - 1;
+            if (a < 0) {
+                fail_once(s, face,
+                          "face " + std::to_string(face) + " has a relative " + what +
+                              " index that reaches before the first one");
+                return RawMesh::kNone;
+            }
+            return uint32_t(std::min<long long>(a, UINT32_MAX - 1));
+        };
+        s.normal_idx.push_back(attribute(ix.normal_index, s.normals, "normal"));
+        s.uv_idx.push_back(attribute(ix.texcoord_index, s.uvs, "texture coordinate"));
+    }
+    if (raw.face_indices.size() > UINT32_MAX) fail_once(s, face, "too many face corners");
+    raw.face_offsets.push_back(uint32_t(std::min<size_t>(raw.face_indices.size(), UINT32_MAX)));
+    s.face_material.push_back(s.material);
+    ++s.faces;
+}
+
 } // namespace
 
 RawMesh parse_obj(const std::string& bytes, const std::string& name, const ReadContext& context) {
@@ -161,53 +314,112 @@ RawMesh parse_obj(const std::string& bytes, const std::string& name, const ReadC
     RawMesh raw;
     std::string mtl_directory;
     std::string mtl = load_mtl(pre, name, context, &raw.warnings, &mtl_directory);
-    // tinyobjloader's ParseFromString copies the file into a string buffer first; reading the
-    // bytes in place saves a copy of the whole file (the largest single block at that moment).
-    ViewBuffer obj_buf(bytes);
-    std::istream obj_in(&obj_buf);
-    std::stringbuf mtl_buf(mtl);
-    std::istream mtl_in(&mtl_buf);
-    tinyobj::MaterialStreamReader mtl_reader(mtl_in);
-    tinyobj::attrib_t attrib;
-    std::vector<tinyobj::shape_t> shapes;
+    // The materials, read once from the libraries' text (and the plain entries for names no
+    // library defines); `usemtl` names are looked up here, not by the library.
+    std::map<std::string, int> material_ids;
     std::vector<tinyobj::material_t> materials;
-    std::string warning, error;
-    // polygons stay polygons (triangulate off): every format is triangulated alike
-    if (!tinyobj::LoadObj(&attrib, &shapes, &materials, &warning, &error, &obj_in, &mtl_reader, false,
-                          pre.vertex_colors)) {
-        std::string err = one_line(error);
-        throw InputError(name, err.empty() ? "cannot parse OBJ" : err);
+    if (!mtl.empty()) {
+        std::stringbuf mtl_buf(mtl);
+        std::istream mtl_in(&mtl_buf);
+        std::string mtl_warning, mtl_error;
+        tinyobj::LoadMtl(&material_ids, &materials, &mtl_in, &mtl_warning, &mtl_error);
     }
-    const size_t vertex_count = attrib.vertices.size() / 3;
-    raw.positions.resize(vertex_count * 3);
-    for (size_t i = 0; i < vertex_count * 3; ++i) {
-        check_finite(attrib.vertices[i], i / 3, name);
-        raw.positions[i] = float(attrib.vertices[i]);
+    ObjSink sink;
+    sink.raw = &raw;
+    sink.material_ids = &material_ids;
+    // triangles are the common case; a polygon grows the corner arrays as it must
+    if (!pre.vertex_colors) raw.positions.reserve(3 * pre.v_lines);
+    raw.normals.reserve(3 * pre.vn_lines);
+    raw.uvs.reserve(2 * pre.vt_lines);
+    raw.face_offsets.reserve(pre.f_lines + 1);
+    raw.face_indices.reserve(3 * pre.f_lines);
+    sink.normal_idx.reserve(3 * pre.f_lines);
+    sink.uv_idx.reserve(3 * pre.f_lines);
+    sink.face_material.reserve(pre.f_lines);
+    raw.face_offsets.push_back(0);
+    std::vector<float> colors; // x y z r g b files: from LoadObj
+    if (pre.vertex_colors) {
+        ViewBuffer buf(bytes);
+        std::istream in(&buf);
+        tinyobj::attrib_t attrib;
+        std::vector<tinyobj::shape_t> shapes;
+        std::vector<tinyobj::material_t> unused;
+        std::string warning, error;
+        if (!tinyobj::LoadObj(&attrib, &shapes, &unused, &warning, &error, &in, nullptr, false, true)) {
+            std::string err = one_line(error);
+            throw InputError(name, err.empty() ? "cannot parse OBJ" : err);
+        }
+        raw.positions.assign(attrib.vertices.begin(), attrib.vertices.end());
+        colors.assign(attrib.colors.begin(), attrib.colors.end());
+        sink.positions = false;
     }
-    const size_t normal_count = attrib.normals.size() / 3, uv_count = attrib.texcoords.size() / 2;
-    for (size_t i = 0; i < normal_count * 3; ++i)
-        if (!std::isfinite(attrib.normals[i]))
+    {
+        // tinyobjloader's ParseFromString copies the file into a string buffer first; reading the
+        // bytes in place saves a copy of the whole file (the largest single block at that moment).
+        ViewBuffer obj_buf(bytes);
+        std::istream obj_in(&obj_buf);
+        tinyobj::callback_t callbacks;
+        callbacks.vertex_cb = on_vertex;
+        callbacks.normal_cb = on_normal;
+        callbacks.texcoord_cb = on_uv;
+        callbacks.index_cb = on_face;
+        callbacks.usemtl_cb = on_usemtl;
+        std::string warning, error;
+        if (!tinyobj::LoadObjWithCallback(obj_in, callbacks, &sink, nullptr, &warning, &error)) {
+            std::string err = one_line(error);
+            throw InputError(name, err.empty() ? "cannot parse OBJ" : err);
+        }
+    }
+    // a face's problem names its line too (the library gives no line for what it accepts)
+    auto face_error = [&](size_t face, const std::string& problem) {
+        size_t line = line_of_face(bytes, face);
+        return InputError(name, line > 0 ? "line " + std::to_string(line) + ": " + problem : problem);
+    };
+    if (!sink.problem.empty()) throw face_error(sink.problem_face, sink.problem);
+    const size_t vertex_count = raw.positions.size() / 3;
+    if (vertex_count != sink.vertices) throw InputError(name, "cannot parse OBJ: the vertex counts disagree");
+    for (size_t i = 0; i < vertex_count * 3; ++i)
+        check_finite(raw.positions[i], i / 3, name);
+    for (size_t i = 0; i < raw.normals.size(); ++i)
+        if (!std::isfinite(raw.normals[i]))
             throw InputError(name, "normal " + std::to_string(i / 3 + 1) + " is not finite");
-    for (size_t i = 0; i < uv_count * 2; ++i)
-        if (!std::isfinite(attrib.texcoords[i]))
+    for (size_t i = 0; i < raw.uvs.size(); ++i)
+        if (!std::isfinite(raw.uvs[i]))
             throw InputError(name, "texture coordinate " + std::to_string(i / 2 + 1) + " is not finite");
-    raw.normals.assign(attrib.normals.begin(), attrib.normals.end());
-    // lodlab keeps texture coordinates as glTF does (v = 0 at the image's first row); OBJ's v
-    // runs up from the last row
-    raw.uvs.resize(attrib.texcoords.size());
-    for (size_t i = 0; i < attrib.texcoords.size(); ++i)
-        raw.uvs[i] = i % 2 ? 1.0f - float(attrib.texcoords[i]) : float(attrib.texcoords[i]);
-    bool colors = pre.vertex_colors && attrib.colors.size() == vertex_count * 3;
-    if (colors) {
+    // indices against what the whole file defines (a face may name a vertex written after it)
+    {
+        size_t corner = 0, shorter = 0;
+        for (size_t f = 0; f + 1 < raw.face_offsets.size(); ++f) {
+            while (shorter < sink.short_at.size() && sink.short_at[shorter] <= f)
+                ++shorter;
+            const size_t face = f + 1 + shorter; // as numbered in the file
+            for (; corner < raw.face_offsets[f + 1]; ++corner) {
+                if (raw.face_indices[corner] >= vertex_count)
+                    throw face_error(face, "face " + std::to_string(face) + " refers to vertex " +
+                                               std::to_string(uint64_t(raw.face_indices[corner]) + 1) +
+                                               ", outside 1.." + std::to_string(vertex_count));
+                auto check = [&](uint32_t i, size_t count, const char* what) {
+                    if (i != RawMesh::kNone && i >= count)
+                        throw face_error(face, "face " + std::to_string(face) + " refers to " + what + " " +
+                                                   std::to_string(uint64_t(i) + 1) + ", outside 1.." +
+                                                   std::to_string(count));
+                };
+                check(sink.normal_idx[corner], sink.normals, "normal");
+                check(sink.uv_idx[corner], sink.uvs, "texture coordinate");
+            }
+        }
+    }
+    bool colored = pre.vertex_colors && colors.size() == vertex_count * 3;
+    if (colored) {
         raw.colors.resize(vertex_count * 4);
         for (size_t i = 0; i < vertex_count; ++i) {
             for (int k = 0; k < 3; ++k)
-                raw.colors[4 * i + k] =
-                    std::isfinite(attrib.colors[3 * i + k]) ? float(attrib.colors[3 * i + k]) : 1.0f;
+                raw.colors[4 * i + k] = std::isfinite(colors[3 * i + k]) ? float(colors[3 * i + k]) : 1.0f;
             raw.colors[4 * i + 3] = 1.0f;
         }
     }
-    bool use_materials = !pre.usemtl.empty() && !materials.empty();
+    // groups by material where the file names a library (a `usemtl` alone names nothing to draw)
+    bool use_materials = !pre.usemtl.empty() && !pre.mtllibs.empty() && !materials.empty();
     if (use_materials) {
         for (const tinyobj::material_t& m : materials) {
             Material out;
@@ -226,83 +438,21 @@ RawMesh parse_obj(const std::string& bytes, const std::string& name, const ReadC
                     std::isfinite(m.emission[k]) ? std::max(0.0f, std::min(1.0f, float(m.emission[k]))) : 0.0f;
             raw.materials.push_back(out);
         }
-    }
-    raw.line_count = count_occurrences(warning, "Degenerated face found");
-    bool any_normal = false, any_uv = false;
-    std::vector<uint32_t> normal_idx, uv_idx;
-    {
-        size_t corners = 0, faces = 0;
-        for (const tinyobj::shape_t& shape : shapes) {
-            corners += shape.mesh.indices.size();
-            faces += shape.mesh.num_face_vertices.size();
-        }
-        raw.face_indices.reserve(corners);
-        normal_idx.reserve(corners);
-        uv_idx.reserve(corners);
-        raw.face_offsets.reserve(faces + 1);
-    }
-    raw.face_offsets.push_back(0);
-    size_t face = 0;
-    for (const tinyobj::shape_t& shape : shapes) {
-        const tinyobj::mesh_t& mesh = shape.mesh;
-        size_t corner_sum = 0;
-        for (unsigned char n : mesh.num_face_vertices)
-            corner_sum += n;
-        if (corner_sum != mesh.indices.size())
-            throw InputError(name, "a face has more than 255 corners, which tinyobjloader cannot represent "
-                                   "(convert the file to OFF or PLY)");
-        size_t corner = 0;
-        for (size_t fi = 0; fi < mesh.num_face_vertices.size(); ++fi) {
-            unsigned char n = mesh.num_face_vertices[fi];
-            for (unsigned k = 0; k < n; ++k) {
-                const tinyobj::index_t& ix = mesh.indices[corner + k];
-                int index = ix.vertex_index; // 0-based, relative ones resolved
-                if (index < 0)
-                    throw InputError(name, "face " + std::to_string(face + 1) +
-                                               " has a relative index that reaches before the first vertex");
-                if (size_t(index) >= vertex_count)
-                    throw InputError(name, "face " + std::to_string(face + 1) + " refers to vertex " +
-                                               std::to_string(index + 1) + ", outside 1.." +
-                                               std::to_string(vertex_count));
-                raw.face_indices.push_back(uint32_t(index));
-                // tinyobjloader leaves -1 for a corner without vt / vn; one outside the pool is refused
-                auto attribute = [&](int i, size_t count, const char* what, bool* any) -> uint32_t {
-                    if (i < 0) return RawMesh::kNone;
-                    if (size_t(i) >= count)
-                        throw InputError(name, "face " + std::to_string(face + 1) + " refers to " + what + " " +
-                                                   std::to_string(i + 1) + ", outside 1.." + std::to_string(count));
-                    *any = true;
-                    return uint32_t(i);
-                };
-                normal_idx.push_back(attribute(ix.normal_index, normal_count, "normal", &any_normal));
-                uv_idx.push_back(attribute(ix.texcoord_index, uv_count, "texture coordinate", &any_uv));
-            }
-            corner += n;
-            if (raw.face_indices.size() > UINT32_MAX) throw InputError(name, "too many face corners");
-            raw.face_offsets.push_back(uint32_t(raw.face_indices.size()));
-            if (use_materials) {
-                int m = fi < mesh.material_ids.size() ? mesh.material_ids[fi] : -1;
-                if (m < 0 || size_t(m) >= raw.materials.size()) {
-                    // faces before the first usemtl: a default material of their own
-                    auto it = std::find_if(raw.materials.begin(), raw.materials.end(),
-                                           [](const Material& x) { return x.name == "lodlab_default"; });
-                    if (it == raw.materials.end()) {
-                        raw.materials.emplace_back();
-                        raw.materials.back().name = "lodlab_default";
-                        it = raw.materials.end() - 1;
-                    }
-                    m = int(it - raw.materials.begin());
+        raw.face_materials.reserve(sink.face_material.size());
+        uint32_t fallback = UINT32_MAX;
+        for (int m : sink.face_material) {
+            if (m < 0 || size_t(m) >= materials.size()) {
+                // faces before the first usemtl: a default material of their own
+                if (fallback == UINT32_MAX) {
+                    fallback = uint32_t(raw.materials.size());
+                    raw.materials.emplace_back();
+                    raw.materials.back().name = "lodlab_default";
                 }
-                raw.face_materials.push_back(uint32_t(m));
+                m = int(fallback);
             }
-            ++face;
+            raw.face_materials.push_back(uint32_t(m));
         }
-        raw.line_count += shape.lines.num_line_vertices.size();
-        raw.point_count += shape.points.indices.size();
-    }
-    if (use_materials) {
-        // tinyobjloader adds a nameless entry when it reads the library text more than once (one
-        // per mtllib line): drop nameless materials no face uses, and renumber
+        // a nameless material no face uses (an MTL's entries before its first newmtl) is dropped
         std::vector<uint8_t> used(raw.materials.size(), 0);
         for (uint32_t m : raw.face_materials)
             used[m] = 1;
@@ -316,9 +466,15 @@ RawMesh parse_obj(const std::string& bytes, const std::string& name, const ReadC
             m = renumber[m];
         raw.materials = std::move(kept);
     }
-    if (any_normal) raw.face_normal_indices = std::move(normal_idx);
-    if (any_uv) raw.face_uv_indices = std::move(uv_idx);
-    if (colors) raw.face_color_indices = raw.face_indices;
+    raw.line_count = sink.short_faces + pre.line_elements;
+    raw.point_count = pre.point_vertices;
+    const bool any_normal =
+        std::any_of(sink.normal_idx.begin(), sink.normal_idx.end(), [](uint32_t i) { return i != RawMesh::kNone; });
+    const bool any_uv =
+        std::any_of(sink.uv_idx.begin(), sink.uv_idx.end(), [](uint32_t i) { return i != RawMesh::kNone; });
+    if (any_normal) raw.face_normal_indices = std::move(sink.normal_idx);
+    if (any_uv) raw.face_uv_indices = std::move(sink.uv_idx);
+    if (colored) raw.face_color_indices = raw.face_indices;
     if (!any_normal) raw.normals.clear();
     if (!any_uv) raw.uvs.clear();
     if (use_materials && context.read_companions)
