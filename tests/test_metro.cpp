@@ -267,6 +267,40 @@ TEST(Metro, EquallyNearTrianglesResolveAlikeWhateverTheHint) {
     EXPECT_EQ(at_vertex, 100);
 }
 
+// Leaves are tested two triangles at a time without branches; a degenerate triangle (a repeated
+// corner, collinear corners) is left to the scalar code. Soup of both kinds against brute force,
+// queries in every Voronoi region.
+TEST(Metro, TreeMatchesBruteForceOnDegenerateTriangles) {
+    std::mt19937 gen(17);
+    std::uniform_real_distribution<float> u(-1, 1);
+    std::vector<float> pos;
+    std::vector<uint32_t> idx;
+    for (uint32_t t = 0; t < 300; ++t) {
+        float a[3], b[3], c[3];
+        for (int k = 0; k < 3; ++k)
+            a[k] = u(gen), b[k] = u(gen), c[k] = u(gen);
+        if (t % 3 == 1) // collinear: c on the line through a and b
+            for (int k = 0; k < 3; ++k)
+                c[k] = a[k] + 2.0f * (b[k] - a[k]);
+        if (t % 3 == 2) // a repeated corner
+            for (int k = 0; k < 3; ++k)
+                c[k] = a[k];
+        for (const float* x : {a, b, c}) {
+            idx.push_back(uint32_t(pos.size() / 3));
+            pos.insert(pos.end(), x, x + 3);
+        }
+    }
+    Mesh soup = make_mesh(pos, idx);
+    ClosestPointTree tree(soup);
+    std::uniform_real_distribution<double> q(-2, 2);
+    uint32_t hint = UINT32_MAX;
+    for (int i = 0; i < 500; ++i) {
+        double p[3] = {q(gen), q(gen), q(gen)};
+        double fast = tree.squared_distance(p, &hint);
+        ASSERT_NEAR(fast, brute_sq(soup, p), 1e-9) << "query " << i;
+    }
+}
+
 TEST(Metro, PointTriangleRegions) {
     Mesh t = make_mesh({0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, 1, 2});
     ClosestPointTree tree(t);

@@ -79,6 +79,80 @@ double corners_squared(const float* c, Vec3 p) {
     return point_triangle_sq(p, {c[0], c[1], c[2]}, {c[3], c[4], c[5]}, {c[6], c[7], c[8]});
 }
 
+// The same distance for two triangles at once (SSE2's width), without the branches:
+// every lane evaluates each Voronoi region's closest point with the scalar code's own
+// operations, in its order, and keeps the one the scalar walk would have chosen, so each lane's
+// result is the scalar result bit for bit. A lane whose triangle is degenerate (none of the
+// regions holds and the face's denominator is not positive) is left to the scalar code.
+#if defined(__GNUC__)
+#define LODLAB_LANES 1
+typedef double Lane4 __attribute__((vector_size(16)));
+typedef long long Mask4 __attribute__((vector_size(16)));
+
+void pair_squared(const float* corners, uint32_t count, Vec3 p, double out[2]) {
+    Lane4 ax, ay, az, bx, by, bz, cx, cy, cz;
+    for (uint32_t i = 0; i < 2; ++i) {
+        const float* c = corners + 9 * size_t(i < count ? i : count - 1); // pad with the last
+        ax[i] = c[0], ay[i] = c[1], az[i] = c[2];
+        bx[i] = c[3], by[i] = c[4], bz[i] = c[5];
+        cx[i] = c[6], cy[i] = c[7], cz[i] = c[8];
+    }
+    const Lane4 px = {p.x, p.x}, py = {p.y, p.y}, pz = {p.z, p.z};
+    auto dot = [](Lane4 x1, Lane4 y1, Lane4 z1, Lane4 x2, Lane4 y2, Lane4 z2) { return x1 * x2 + y1 * y2 + z1 * z2; };
+    const Lane4 abx = bx - ax, aby = by - ay, abz = bz - az, acx = cx - ax, acy = cy - ay, acz = cz - az;
+    const Lane4 apx = px - ax, apy = py - ay, apz = pz - az;
+    const Lane4 d1 = dot(abx, aby, abz, apx, apy, apz), d2 = dot(acx, acy, acz, apx, apy, apz);
+    const Lane4 bpx = px - bx, bpy = py - by, bpz = pz - bz;
+    const Lane4 d3 = dot(abx, aby, abz, bpx, bpy, bpz), d4 = dot(acx, acy, acz, bpx, bpy, bpz);
+    const Lane4 vc = d1 * d4 - d3 * d2;
+    const Lane4 cpx = px - cx, cpy = py - cy, cpz = pz - cz;
+    const Lane4 d5 = dot(abx, aby, abz, cpx, cpy, cpz), d6 = dot(acx, acy, acz, cpx, cpy, cpz);
+    const Lane4 vb = d5 * d2 - d1 * d6;
+    const Lane4 va = d3 * d6 - d5 * d4;
+    const Lane4 zero = {0, 0};
+    // the regions, in the order the scalar walk tests them
+    const Mask4 in_a = (d1 <= zero) & (d2 <= zero);
+    const Mask4 in_b = (d3 >= zero) & (d4 <= d3);
+    const Mask4 in_ab = (vc <= zero) & (d1 >= zero) & (d3 <= zero);
+    const Mask4 in_c = (d6 >= zero) & (d5 <= d6);
+    const Mask4 in_ac = (vb <= zero) & (d2 >= zero) & (d6 <= zero);
+    const Lane4 e43 = d4 - d3, e56 = d5 - d6;
+    const Mask4 in_bc = (va <= zero) & (e43 >= zero) & (e56 >= zero);
+    const Lane4 denom = va + vb + vc;
+    // the face (the scalar code: v = vb / denom, w = vc / denom, q = a + ab v + ac w)
+    const Lane4 v = vb / denom, w = vc / denom;
+    Lane4 qx = ax + abx * v + acx * w, qy = ay + aby * v + acy * w, qz = az + abz * v + acz * w;
+    // lerp(s, e, t) = s + t * (e - s), as Vec3's
+    auto pick_lerp = [&](Mask4 m, Lane4 sx, Lane4 sy, Lane4 sz, Lane4 ex, Lane4 ey, Lane4 ez, Lane4 t) {
+        qx = m ? sx + t * (ex - sx) : qx;
+        qy = m ? sy + t * (ey - sy) : qy;
+        qz = m ? sz + t * (ez - sz) : qz;
+    };
+    auto pick = [&](Mask4 m, Lane4 x, Lane4 y, Lane4 z) {
+        qx = m ? x : qx;
+        qy = m ? y : qy;
+        qz = m ? z : qz;
+    };
+    // later picks override earlier ones: from the last region tested to the first
+    pick_lerp(in_bc, bx, by, bz, cx, cy, cz, e43 / (e43 + e56));
+    pick_lerp(in_ac, ax, ay, az, cx, cy, cz, d2 / (d2 - d6));
+    pick(in_c, cx, cy, cz);
+    pick_lerp(in_ab, ax, ay, az, bx, by, bz, d1 / (d1 - d3));
+    pick(in_b, bx, by, bz);
+    pick(in_a, ax, ay, az);
+    const Lane4 rx = px - qx, ry = py - qy, rz = pz - qz;
+    const Lane4 d = rx * rx + ry * ry + rz * rz;
+    const Mask4 region = in_a | in_b | in_ab | in_c | in_ac | in_bc;
+    for (uint32_t i = 0; i < count && i < 2; ++i)
+        out[i] = region[i] || denom[i] > 0 ? d[i] : corners_squared(corners + 9 * size_t(i), p);
+}
+
+void leaf_squared(const float* corners, uint32_t count, Vec3 p, double out[4]) {
+    for (uint32_t i = 0; i < count; i += 2)
+        pair_squared(corners + 9 * size_t(i), count - i, p, out + i);
+}
+#endif
+
 // A binary node of the median-split tree the 4-wide one is gathered from.
 struct BinaryNode {
     float lo[3], hi[3];
@@ -287,8 +361,15 @@ double ClosestPointTree::squared_distance(const double q[3], uint32_t* hint) con
         Entry e = stack[--top];
         if (e.bound > best) continue;
         if (e.count > 0) {
+#ifdef LODLAB_LANES
+            double d[4];
+            leaf_squared(&corners_[9 * size_t(e.ref)], e.count, p, d);
+            for (uint32_t i = 0; i < e.count; ++i)
+                if (d[i] < best || (d[i] == best && e.ref + i < best_slot)) best = d[i], best_slot = e.ref + i;
+#else
             for (uint32_t i = e.ref; i < e.ref + e.count; ++i)
                 consider(i);
+#endif
             continue;
         }
         const WideNode& node = nodes_[e.ref];
