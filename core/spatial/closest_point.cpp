@@ -12,7 +12,7 @@ namespace lod {
 
 namespace {
 
-constexpr uint32_t kLeafSize = 4;
+constexpr uint32_t kLeafSize = 4; // at most 4: leaf_squared() fills four distances
 
 using detail::angle_between;
 using detail::merge_cones;
@@ -340,13 +340,17 @@ double ClosestPointTree::squared_distance(const double q[3], uint32_t* hint) con
     Vec3 p{q[0], q[1], q[2]};
     const float qf[3] = {float(q[0]), float(q[1]), float(q[2])};
     const float delta = query_delta(q);
-    // The answer is the least (distance, slot) pair, whatever order the search goes in, so that
-    // equally near triangles (sharing the nearest edge or vertex) always resolve to the same one.
+    // The answer is the least (distance, the mesh's triangle index) pair, whatever order the
+    // search goes in and however the tree was cut, so that equally near triangles (sharing the
+    // nearest edge or vertex) always resolve to the same one.
     double best = std::numeric_limits<double>::infinity();
     uint32_t best_slot = UINT32_MAX;
+    auto nearer = [&](double d, uint32_t slot) {
+        return d < best || (d == best && (best_slot == UINT32_MAX || order_[slot] < order_[best_slot]));
+    };
     auto consider = [&](uint32_t slot) {
         double d = corners_squared(&corners_[9 * size_t(slot)], p);
-        if (d < best || (d == best && slot < best_slot)) best = d, best_slot = slot;
+        if (nearer(d, slot)) best = d, best_slot = slot;
     };
     if (hint && *hint < order_.size()) consider(*hint);
     // Entries: a wide node (count 0) or a leaf (its first slot and count), with its bound.
@@ -365,7 +369,7 @@ double ClosestPointTree::squared_distance(const double q[3], uint32_t* hint) con
             double d[4];
             leaf_squared(&corners_[9 * size_t(e.ref)], e.count, p, d);
             for (uint32_t i = 0; i < e.count; ++i)
-                if (d[i] < best || (d[i] == best && e.ref + i < best_slot)) best = d[i], best_slot = e.ref + i;
+                if (nearer(d[i], e.ref + i)) best = d[i], best_slot = e.ref + i;
 #else
             for (uint32_t i = e.ref; i < e.ref + e.count; ++i)
                 consider(i);

@@ -16,7 +16,7 @@ public:
     explicit ClosestPointTree(const Mesh& mesh);
     /// Squared distance from p to the mesh; `hint` (a triangle id, or UINT32_MAX) seeds the
     /// search bound, and on return holds the triangle that was closest. Of equally near
-    /// triangles it is always the same one (the least slot), whatever the hint.
+    /// triangles it is always the same one (the least index in the mesh), whatever the hint.
     double squared_distance(const double p[3], uint32_t* hint = nullptr) const;
     /// Unit normal of the triangle a query left in `hint` (zero for a degenerate one).
     void unit_normal(uint32_t hint, double n[3]) const;
