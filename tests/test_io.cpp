@@ -274,6 +274,8 @@ TEST(Io, ObjWrapperCatchesWhatTinyobjloaderLetsThrough) {
         {tri + "f 1 2\n\n# c\nf 1 2 3\nf 1 2 9\n", "line 8: face 3 refers to vertex 9, outside 1..3"},
         {tri + "vn 0 0 1\nf 1//2 2//1 3//1\n", "line 5: face 1 refers to normal 2, outside 1..1"},
         {tri + "vt 0 0\nf 1/-2 2/1 3/1\n", "face 1 has a relative texture coordinate index that reaches before"},
+        {tri + "f 1 2 3\nf 1//1 2//1 3//1\n", "line 5: face 2 refers to normal 1, but the file has none"},
+        {tri + "f 1/4 2/4 3/4\n", "line 4: face 1 refers to texture coordinate 4, but the file has none"},
     };
     for (const Case& c : cases) {
         try {
@@ -368,6 +370,44 @@ TEST(Io, PlyStrayHeaderLineIsSkippedWithAWarning) {
 
 // Numbers the fast path (std::from_chars) does not take are still read as strtod reads them, and
 // a directory is refused in one line.
+// A file of 4 MB or more is read into a buffer of its own pages rather than a string: every
+// format reads the same from it as from the string of its bytes, up to its last byte.
+TEST(Io, ALargeFileReadsAsItsBytesDo) {
+    std::string dir = lodtest::temp_dir();
+    const int n = 360; // a (n+1)^2 grid: 2 n^2 triangles, over 4 MB in every format
+    Mesh grid;
+    for (int y = 0; y <= n; ++y)
+        for (int x = 0; x <= n; ++x)
+            for (float c : {float(x) / n, float(y) / n, 0.25f * float((x * 7 + y * 3) % 5) / n})
+                grid.positions.push_back(c);
+    for (int y = 0; y < n; ++y)
+        for (int x = 0; x < n; ++x) {
+            uint32_t a = uint32_t(y * (n + 1) + x), b = a + 1, c = a + uint32_t(n + 1), d = c + 1;
+            for (uint32_t i : {a, b, d, a, d, c})
+                grid.indices.push_back(i);
+        }
+    for (const char* format : {"off", "obj", "ply"}) {
+        SCOPED_TRACE(format);
+        std::string path = dir + "/grid." + format;
+        write_mesh(path, grid);
+        std::string bytes = read_file(path);
+        ASSERT_GE(bytes.size(), size_t(4) << 20);
+        RawMesh from_file = read_raw_mesh(path), from_bytes = parse_raw_mesh(bytes, format, path);
+        EXPECT_EQ(from_file.positions, from_bytes.positions);
+        EXPECT_EQ(from_file.face_indices, from_bytes.face_indices);
+        EXPECT_EQ(from_file.face_count(), size_t(2 * n * n));
+    }
+    // a large file cut short still fails as a cut file, with its own message
+    std::string bytes = read_file(dir + "/grid.off");
+    std::ofstream(dir + "/cut.off", std::ios::binary) << bytes.substr(0, bytes.size() - 100);
+    try {
+        read_raw_mesh(dir + "/cut.off");
+        FAIL() << "a truncated OFF was read";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("cut.off"), std::string::npos) << e.what();
+    }
+}
+
 TEST(Io, NumbersBeyondTheFastPathAndADirectory) {
     std::string dir = lodtest::temp_dir();
     std::ofstream(dir + "/plus.off") << "OFF\n+3 1 0\n+0 0 0\n0x1p0 0 0\n0 1.0e+0 0\n3 0 1 +2\n";

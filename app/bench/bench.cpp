@@ -1590,19 +1590,17 @@ std::string field_table(const std::vector<std::string>& meshes) {
 }
 
 // Reading: the same ~1.1 M-triangle mesh written as OFF, OBJ and PLY (lodlab's writers: text
-// OFF and OBJ, binary PLY), and read back by read_mesh, CPU time, median of 3.
+// OFF and OBJ, binary PLY), and read back by read_mesh, CPU time, median of 3. Each read runs in
+// a child process of its own (fork), so that it starts as a user's command does: a read in this
+// process would find the heap of the reads before it already in memory (the PLY read took 0.16 s
+// after the OBJ read that way, and 0.35 s as a process of its own).
 std::string reading_table(const Mesh& million, const std::string& dir, bool keep) {
     std::ostringstream t;
     t << "The Stanford bunny (assets/stanford_bunny.obj) subdivided to " << million.triangle_count()
       << " triangles, written by lodlab (OFF and OBJ as text, PLY as binary) and read back by `read_mesh` (the "
-         "parse and the noise filter: welding, degenerate and duplicate triangles), process CPU time, user and "
-         "system, median of 3.\n\n"
+         "parse and the noise filter: welding, degenerate and duplicate triangles), each read in a process of "
+         "its own (forked), its CPU time, user and system, median of 3.\n\n"
          "| format | triangles | file | read (CPU s) | MB/s |\n|---|---|---|---|---|\n";
-    auto cpu_now = [] {
-        timespec ts{};
-        clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-        return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
-    };
     for (const char* format : {"off", "obj", "ply"}) {
         std::string path = dir + "/reading_1m." + format;
         write_mesh(path, million);
@@ -1611,20 +1609,44 @@ std::string reading_table(const Mesh& million, const std::string& dir, bool keep
         std::vector<double> times;
         size_t tris = 0;
         for (int r = 0; r < 3; ++r) {
-            double t0 = cpu_now();
-            Mesh m = read_mesh(path);
-            times.push_back(cpu_now() - t0);
-            tris = m.triangle_count();
+            int fds[2];
+            if (pipe(fds) != 0) break;
+            pid_t pid = fork();
+            if (pid == 0) {
+                close(fds[0]);
+                uint64_t n = 0;
+                try {
+                    n = read_mesh(path).triangle_count();
+                } catch (...) {
+                }
+                ssize_t ignored = write(fds[1], &n, sizeof n);
+                (void)ignored;
+                _exit(0);
+            }
+            close(fds[1]);
+            uint64_t n = 0;
+            if (pid > 0 && read(fds[0], &n, sizeof n) == ssize_t(sizeof n)) tris = size_t(n);
+            close(fds[0]);
+            rusage ru{};
+            int status = 0;
+            if (pid > 0 && wait4(pid, &status, 0, &ru) == pid)
+                times.push_back(double(ru.ru_utime.tv_sec) + 1e-6 * double(ru.ru_utime.tv_usec) +
+                                double(ru.ru_stime.tv_sec) + 1e-6 * double(ru.ru_stime.tv_usec));
         }
-        std::sort(times.begin(), times.end());
-        char line[256];
-        std::snprintf(line, sizeof line, "| %s | %zu | %.1f MB | %.2f | %.0f |\n", format, tris,
-                      double(st.st_size) / 1e6, times[1], double(st.st_size) / 1e6 / times[1]);
-        t << line;
+        if (times.size() < 3 || tris == 0) {
+            t << "| " << format << " | the read failed | | | |\n";
+        } else {
+            std::sort(times.begin(), times.end());
+            char line[256];
+            std::snprintf(line, sizeof line, "| %s | %zu | %.1f MB | %.2f | %.0f |\n", format, tris,
+                          double(st.st_size) / 1e6, times[1], double(st.st_size) / 1e6 / times[1]);
+            t << line;
+        }
         if (!keep) std::remove(path.c_str());
     }
     t << "\nGoal: each format read in at most 0.5 s of CPU. The OBJ is parsed by tinyobjloader (Debian's "
-         "libtinyobjloader-dev), which takes most of its time.\n";
+         "libtinyobjloader-dev) through its callback interface; its own line reading and number parsing take "
+         "about 0.4 s of it (docs/formats.md).\n";
     return t.str();
 }
 

@@ -12,7 +12,7 @@ namespace {
 
 struct FormatEntry {
     MeshFormat info;
-    RawMesh (*parse)(const std::string& bytes, const std::string& name, const detail::ReadContext& context);
+    RawMesh (*parse)(std::string_view bytes, const std::string& name, const detail::ReadContext& context);
     std::vector<detail::OutputFile> (*encode)(const Mesh& mesh, const std::string& path);
     bool keeps_attributes; ///< false: the writer drops normals, UVs, colours and materials
 };
@@ -66,7 +66,8 @@ RawMesh read_raw_mesh(const std::string& path) {
     if (!f) throw InputError(path, "unknown mesh format (expected " + mesh_extension_list() + ")");
     detail::ReadContext context;
     context.read_companions = true;
-    return f->parse(read_file(path), path, context);
+    detail::FileBuffer bytes(path);
+    return f->parse(bytes.view(), path, context);
 }
 
 Mesh read_mesh(const std::string& path, FilterReport* report, const FilterOptions& options) {

@@ -5,6 +5,7 @@
 #include "lodlab/io.h"
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace lod {
@@ -25,16 +26,33 @@ struct OutputFile {
     bool warning = false;
 };
 
+/// A whole file in memory, read in one call. A large one goes into a buffer of its own pages
+/// (huge pages where the kernel has them), which no one zero-fills first as a std::string would:
+/// a tenth of a large OFF's read. Throws InputError as read_file does.
+class FileBuffer {
+public:
+    explicit FileBuffer(const std::string& path);
+    ~FileBuffer();
+    FileBuffer(const FileBuffer&) = delete;
+    FileBuffer& operator=(const FileBuffer&) = delete;
+    std::string_view view() const { return map_ ? std::string_view(map_, size_) : std::string_view(copy_); }
+
+private:
+    char* map_ = nullptr;
+    size_t size_ = 0, mapped_ = 0;
+    std::string copy_; // a small file, or one that is no regular file
+};
+
 /// Writes what a writer produced, each file atomically, in order (the main one last); a copy
 /// that cannot be read and a writer's warnings go to *warnings. Throws InputError.
 void write_output_files(const std::vector<OutputFile>& files, std::vector<std::string>* warnings);
 
 // Readers: the whole file in memory; `name` is used in errors (and, for a file, is its path).
 // Throw InputError.
-RawMesh parse_obj(const std::string& bytes, const std::string& name, const ReadContext& context);
-RawMesh parse_off(const std::string& bytes, const std::string& name, const ReadContext& context);
-RawMesh parse_ply(const std::string& bytes, const std::string& name, const ReadContext& context);
-RawMesh parse_gltf(const std::string& bytes, const std::string& name, const ReadContext& context);
+RawMesh parse_obj(std::string_view bytes, const std::string& name, const ReadContext& context);
+RawMesh parse_off(std::string_view bytes, const std::string& name, const ReadContext& context);
+RawMesh parse_ply(std::string_view bytes, const std::string& name, const ReadContext& context);
+RawMesh parse_gltf(std::string_view bytes, const std::string& name, const ReadContext& context);
 
 // Writers: the files to write, the one at `path` last; `path` is used in errors. Throw InputError.
 std::vector<OutputFile> encode_obj(const Mesh& mesh, const std::string& path);

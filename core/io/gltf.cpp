@@ -141,7 +141,7 @@ namespace {
 // A glTF 1.0 file, which tinygltf refuses with a message about its JSON: a .glb of container
 // version 1, or JSON whose asset version is 1.x or whose objects are keyed by id (glTF 1.0's
 // dictionaries, where 2.0 has arrays).
-bool is_gltf1(const std::string& bytes, bool binary) {
+bool is_gltf1(std::string_view bytes, bool binary) {
     if (binary) return bytes.size() >= 8 && bytes[4] == 1 && bytes[5] == 0 && bytes[6] == 0 && bytes[7] == 0;
     nlohmann::json j = nlohmann::json::parse(bytes, nullptr, false);
     if (!j.is_object()) return false;
@@ -159,7 +159,7 @@ bool is_gltf1(const std::string& bytes, bool binary) {
 
 } // namespace
 
-void load_gltf_model(const std::string& bytes, const std::string& name, const ReadContext& context,
+void load_gltf_model(std::string_view bytes, const std::string& name, const ReadContext& context,
                      tinygltf::Model* model, std::vector<std::string>* warnings) {
     if (bytes.empty()) throw InputError(name, "empty file");
     tinygltf::TinyGLTF loader;
@@ -210,7 +210,7 @@ size_t gltf_data_size(const tinygltf::Model& model, size_t file_size) {
     return data_size;
 }
 
-RawMesh parse_gltf(const std::string& bytes, const std::string& name, const ReadContext& context) {
+RawMesh parse_gltf(std::string_view bytes, const std::string& name, const ReadContext& context) {
     tinygltf::Model model;
     std::vector<std::string> warnings;
     load_gltf_model(bytes, name, context, &model, &warnings);

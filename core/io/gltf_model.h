@@ -209,7 +209,7 @@ private:
 /// `context` reads companions), images kept as their bytes and never decoded, compressed meshes
 /// refused. Appends to *warnings what a user should know (extensions lodlab does not interpret,
 /// tinygltf's own warnings, a missing external image among them). Throws InputError.
-void load_gltf_model(const std::string& bytes, const std::string& name, const ReadContext& context,
+void load_gltf_model(std::string_view bytes, const std::string& name, const ReadContext& context,
                      tinygltf::Model* model, std::vector<std::string>* warnings);
 
 /// The bytes the buffers of `model` hold together with the file's own: the bound on what an

@@ -85,7 +85,7 @@ size_t count_tokens(std::string_view line, size_t limit) {
     return n;
 }
 
-ObjPrescan prescan(const std::string& bytes) {
+ObjPrescan prescan(std::string_view bytes) {
     ObjPrescan out;
     const char* p = bytes.data();
     const char* end = p + bytes.size();
@@ -127,7 +127,7 @@ ObjPrescan prescan(const std::string& bytes) {
 
 // The line of the file that holds face `face` (counted from 1 as the faces are, over every `f`
 // line with at least one corner), for a message about it; 0 if there is none.
-size_t line_of_face(const std::string& bytes, size_t face) {
+size_t line_of_face(std::string_view bytes, size_t face) {
     const char* p = bytes.data();
     const char* end = p + bytes.size();
     size_t line_number = 0, seen = 0;
@@ -192,7 +192,7 @@ std::string load_mtl(const ObjPrescan& pre, const std::string& name, const ReadC
 // A read-only stream buffer over bytes that outlive it (no copy).
 class ViewBuffer : public std::streambuf {
 public:
-    explicit ViewBuffer(const std::string& bytes) {
+    explicit ViewBuffer(std::string_view bytes) {
         char* p = const_cast<char*>(bytes.data()); // never written: a get area only
         setg(p, p, p + bytes.size());
     }
@@ -204,6 +204,9 @@ struct ObjSink {
     RawMesh* raw = nullptr;
     bool positions = true; // false: LoadObj gives the positions (a file with vertex colours)
     size_t vertices = 0, normals = 0, uvs = 0;
+    // per corner, only when the file has `vn` (`vt`) lines at all: a corner that names one in a
+    // file without any is refused as it comes
+    bool track_normals = true, track_uvs = true;
     std::vector<uint32_t> normal_idx, uv_idx;
     std::vector<int> face_material;
     const std::map<std::string, int>* material_ids = nullptr;
@@ -296,8 +299,20 @@ void on_face(void* user, tinyobj::index_t* corners, int count) {
             }
             return uint32_t(std::min<long long>(a, UINT32_MAX - 1));
         };
-        s.normal_idx.push_back(attribute(ix.normal_index, s.normals, "normal"));
-        s.uv_idx.push_back(attribute(ix.texcoord_index, s.uvs, "texture coordinate"));
+        auto untracked = [&](int i, const char* what) {
+            if (i != 0)
+                fail_once(s, face,
+                          "face " + std::to_string(face) + " refers to " + what + " " + std::to_string(i) +
+                              ", but the file has none");
+        };
+        if (s.track_normals)
+            s.normal_idx.push_back(attribute(ix.normal_index, s.normals, "normal"));
+        else
+            untracked(ix.normal_index, "normal");
+        if (s.track_uvs)
+            s.uv_idx.push_back(attribute(ix.texcoord_index, s.uvs, "texture coordinate"));
+        else
+            untracked(ix.texcoord_index, "texture coordinate");
     }
     if (raw.face_indices.size() > UINT32_MAX) fail_once(s, face, "too many face corners");
     raw.face_offsets.push_back(uint32_t(std::min<size_t>(raw.face_indices.size(), UINT32_MAX)));
@@ -307,7 +322,7 @@ void on_face(void* user, tinyobj::index_t* corners, int count) {
 
 } // namespace
 
-RawMesh parse_obj(const std::string& bytes, const std::string& name, const ReadContext& context) {
+RawMesh parse_obj(std::string_view bytes, const std::string& name, const ReadContext& context) {
     if (bytes.empty()) throw InputError(name, "empty file");
     require_text(bytes, 0, name); // tinyobjloader would read UTF-16 or binary garbage as "no data"
     ObjPrescan pre = prescan(bytes);
@@ -333,8 +348,10 @@ RawMesh parse_obj(const std::string& bytes, const std::string& name, const ReadC
     raw.uvs.reserve(2 * pre.vt_lines);
     raw.face_offsets.reserve(pre.f_lines + 1);
     raw.face_indices.reserve(3 * pre.f_lines);
-    sink.normal_idx.reserve(3 * pre.f_lines);
-    sink.uv_idx.reserve(3 * pre.f_lines);
+    sink.track_normals = pre.vn_lines > 0;
+    sink.track_uvs = pre.vt_lines > 0;
+    if (sink.track_normals) sink.normal_idx.reserve(3 * pre.f_lines);
+    if (sink.track_uvs) sink.uv_idx.reserve(3 * pre.f_lines);
     sink.face_material.reserve(pre.f_lines);
     raw.face_offsets.push_back(0);
     std::vector<float> colors; // x y z r g b files: from LoadObj
@@ -404,8 +421,8 @@ RawMesh parse_obj(const std::string& bytes, const std::string& name, const ReadC
                                                    std::to_string(uint64_t(i) + 1) + ", outside 1.." +
                                                    std::to_string(count));
                 };
-                check(sink.normal_idx[corner], sink.normals, "normal");
-                check(sink.uv_idx[corner], sink.uvs, "texture coordinate");
+                if (sink.track_normals) check(sink.normal_idx[corner], sink.normals, "normal");
+                if (sink.track_uvs) check(sink.uv_idx[corner], sink.uvs, "texture coordinate");
             }
         }
     }

@@ -7,7 +7,7 @@
 namespace lod {
 namespace detail {
 
-RawMesh parse_off(const std::string& bytes, const std::string& name, const ReadContext& /*context*/) {
+RawMesh parse_off(std::string_view bytes, const std::string& name, const ReadContext& /*context*/) {
     RawMesh raw;
     require_text(bytes, 0, name);
     TextScanner sc(bytes, 0, name);

@@ -75,7 +75,7 @@ struct PlyElement {
 
 class BinaryCursor {
 public:
-    BinaryCursor(const std::string& s, size_t pos, bool big_endian, const std::string& name)
+    BinaryCursor(std::string_view s, size_t pos, bool big_endian, const std::string& name)
         : s_(s), pos_(pos), big_(big_endian), name_(name) {}
 
     double read(PlyType t) {
@@ -130,7 +130,7 @@ public:
     size_t remaining() const { return s_.size() - pos_; }
 
 private:
-    const std::string& s_;
+    std::string_view s_;
     size_t pos_;
     bool big_;
     const std::string& name_;
@@ -164,7 +164,7 @@ void append_strip_triangles(const std::vector<double>& strip, size_t vertex_coun
 
 } // namespace
 
-RawMesh parse_ply(const std::string& bytes, const std::string& name, const ReadContext& /*context*/) {
+RawMesh parse_ply(std::string_view bytes, const std::string& name, const ReadContext& /*context*/) {
     if (bytes.empty()) throw InputError(name, "empty file");
     if (bytes.compare(0, 3, "ply") != 0) throw InputError(name, "not a PLY file (missing 'ply' magic)");
     // The header is text up to "end_header\n".
@@ -174,7 +174,7 @@ RawMesh parse_ply(const std::string& bytes, const std::string& name, const ReadC
     size_t data_begin = header_end + 10;
     if (data_begin < bytes.size() && bytes[data_begin] == '\r') ++data_begin;
     if (data_begin < bytes.size() && bytes[data_begin] == '\n') ++data_begin;
-    std::string header = bytes.substr(0, header_end);
+    std::string header(bytes.substr(0, header_end));
     require_text(header, 0, name);
 
     std::vector<PlyElement> elements;

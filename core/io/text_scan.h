@@ -19,7 +19,7 @@ namespace lod {
 namespace detail {
 
 // Rejects data that is clearly not a text mesh (NUL bytes: binary garbage or UTF-16).
-inline void require_text(const std::string& bytes, size_t begin, const std::string& name) {
+inline void require_text(std::string_view bytes, size_t begin, const std::string& name) {
     size_t n = std::min(bytes.size(), begin + (size_t(1) << 16));
     for (size_t i = begin; i < n; ++i)
         if (bytes[i] == '\0')
@@ -32,8 +32,7 @@ inline bool is_space(char c) { return c == ' ' || (c >= '\t' && c <= '\r'); }
 // Line-oriented scanner; '\n', '\r\n' and a lone '\r' all end a line; '#' starts a comment.
 class TextScanner {
 public:
-    TextScanner(const std::string& bytes, size_t begin, const std::string& name)
-        : s_(bytes), pos_(begin), name_(name) {}
+    TextScanner(std::string_view bytes, size_t begin, const std::string& name) : s_(bytes), pos_(begin), name_(name) {}
 
     // Next line with at least one token, split into tokens. False at end of data.
     bool next_line(std::vector<std::string_view>& tokens) {
@@ -75,7 +74,7 @@ public:
     }
 
 private:
-    const std::string& s_;
+    std::string_view s_;
     size_t pos_;
     size_t line_number_ = 0;
     const std::string& name_;
