@@ -2,6 +2,7 @@
 // reader and writer and by .lodseq.
 #include "io/formats.h"
 #include "lodlab/io.h"
+#include "util/flat_map.h"
 
 #include <algorithm>
 #include <cctype>
@@ -11,7 +12,6 @@
 #include <fcntl.h>
 #include <fstream>
 #include <sstream>
-#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -53,44 +53,36 @@ std::string read_file(const std::string& path) {
 namespace detail {
 
 FileBuffer::FileBuffer(const std::string& path) {
-    constexpr size_t kLarge = size_t(4) << 20; // below it, read_file's string is as good
+    // below it, read_file's string is as good (and HugePageAllocator takes plain memory)
+    constexpr size_t kLarge = HugePageAllocator<char>::kLarge;
     struct stat st {};
     int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-    bool large = fd >= 0 && ::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && size_t(st.st_size) >= kLarge;
-    if (large) {
+    if (fd >= 0 && ::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && size_t(st.st_size) >= kLarge) {
         // one byte more than the file holds: reading it tells a file that grew meanwhile
         mapped_ = size_t(st.st_size) + 1;
-        void* p = ::mmap(nullptr, mapped_, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
-        if (p == MAP_FAILED) {
-            large = false;
-            mapped_ = 0;
-        } else {
-            ::madvise(p, mapped_, MADV_HUGEPAGE); // advice: refused where the kernel has none to give
-            map_ = static_cast<char*>(p);
-            bool failed = false;
-            while (size_ < mapped_) {
-                ssize_t n = ::read(fd, map_ + size_, mapped_ - size_);
-                if (n < 0 && errno == EINTR) continue;
-                if (n <= 0) {
-                    failed = n < 0;
-                    break;
-                }
-                size_ += size_t(n);
+        map_ = HugePageAllocator<char>().allocate(mapped_);
+        bool failed = false;
+        while (size_ < mapped_) {
+            ssize_t n = ::read(fd, map_ + size_, mapped_ - size_);
+            if (n < 0 && errno == EINTR) continue;
+            if (n <= 0) {
+                failed = n < 0;
+                break;
             }
-            if (failed || size_ == mapped_) { // an error, or more than fstat said: the plain way
-                ::munmap(map_, mapped_);
-                map_ = nullptr;
-                size_ = mapped_ = 0;
-                large = false;
-            }
+            size_ += size_t(n);
+        }
+        if (failed || size_ == mapped_) { // an error, or more than fstat said: the plain way
+            HugePageAllocator<char>().deallocate(map_, mapped_);
+            map_ = nullptr;
+            size_ = mapped_ = 0;
         }
     }
     if (fd >= 0) ::close(fd);
-    if (!large) copy_ = read_file(path); // and its messages for what cannot be opened or read
+    if (!map_) copy_ = read_file(path); // and its messages for what cannot be opened or read
 }
 
 FileBuffer::~FileBuffer() {
-    if (map_) ::munmap(map_, mapped_);
+    if (map_) HugePageAllocator<char>().deallocate(map_, mapped_);
 }
 
 } // namespace detail

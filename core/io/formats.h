@@ -27,8 +27,8 @@ struct OutputFile {
 };
 
 /// A whole file in memory, read in one call. A large one goes into a buffer of its own pages
-/// (huge pages where the kernel has them), which no one zero-fills first as a std::string would:
-/// a tenth of a large OFF's read. Throws InputError as read_file does.
+/// (HugePageAllocator: huge pages where the kernel has them), which no one zero-fills first as a
+/// std::string would: a tenth of a large OFF's read. Throws InputError as read_file does.
 class FileBuffer {
 public:
     explicit FileBuffer(const std::string& path);
