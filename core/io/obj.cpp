@@ -85,19 +85,28 @@ size_t count_tokens(std::string_view line, size_t limit) {
     return n;
 }
 
-ObjPrescan prescan(std::string_view bytes) {
-    ObjPrescan out;
+// Calls f(line, line number) for every line of the file, as tinyobjloader splits them ('\n',
+// "\r\n" or a lone '\r' ends one), without its leading blanks; f returns false to stop.
+template <typename F> void for_each_line(std::string_view bytes, F f) {
     const char* p = bytes.data();
     const char* end = p + bytes.size();
+    size_t line_number = 0;
     while (p < end) {
         const char* eol = p;
         while (eol < end && *eol != '\n' && *eol != '\r')
             ++eol;
         std::string_view line(p, size_t(eol - p));
-        p = eol + 1;
+        p = eol < end && *eol == '\r' && eol + 1 < end && eol[1] == '\n' ? eol + 2 : eol + 1;
         while (!line.empty() && (line.front() == ' ' || line.front() == '\t'))
             line.remove_prefix(1);
-        if (line.size() < 2) continue;
+        if (!f(line, ++line_number)) return;
+    }
+}
+
+ObjPrescan prescan(std::string_view bytes) {
+    ObjPrescan out;
+    for_each_line(bytes, [&](std::string_view line, size_t) {
+        if (line.size() < 2) return true;
         const char c = line[0];
         const bool spaced = line[1] == ' ' || line[1] == '\t';
         if (c == 'v' && spaced) {
@@ -121,31 +130,22 @@ ObjPrescan prescan(std::string_view bytes) {
             std::string r = rest_of_line(line.substr(7));
             if (std::find(out.usemtl.begin(), out.usemtl.end(), r) == out.usemtl.end()) out.usemtl.push_back(r);
         }
-    }
+        return true;
+    });
     return out;
 }
 
 // The line of the file that holds face `face` (counted from 1 as the faces are, over every `f`
 // line with at least one corner), for a message about it; 0 if there is none.
 size_t line_of_face(std::string_view bytes, size_t face) {
-    const char* p = bytes.data();
-    const char* end = p + bytes.size();
-    size_t line_number = 0, seen = 0;
-    while (p < end) {
-        const char* eol = p;
-        while (eol < end && *eol != '\n' && *eol != '\r')
-            ++eol;
-        std::string_view line(p, size_t(eol - p));
-        // '\r\n' ends one line, as the library reads it
-        p = eol < end && *eol == '\r' && eol + 1 < end && eol[1] == '\n' ? eol + 2 : eol + 1;
-        ++line_number;
-        while (!line.empty() && (line.front() == ' ' || line.front() == '\t'))
-            line.remove_prefix(1);
+    size_t found = 0, seen = 0;
+    for_each_line(bytes, [&](std::string_view line, size_t number) {
         if (line.size() >= 2 && line[0] == 'f' && (line[1] == ' ' || line[1] == '\t') &&
             count_tokens(line.substr(2), 1) > 0 && ++seen == face)
-            return line_number;
-    }
-    return 0;
+            found = number;
+        return found == 0;
+    });
+    return found;
 }
 
 // The text of the MTL files the OBJ names, read from beside it; names used by `usemtl` that no
