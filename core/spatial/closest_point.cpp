@@ -86,49 +86,49 @@ double corners_squared(const float* c, Vec3 p) {
 // regions holds and the face's denominator is not positive) is left to the scalar code.
 #if defined(__GNUC__)
 #define LODLAB_LANES 1
-typedef double Lane4 __attribute__((vector_size(16)));
-typedef long long Mask4 __attribute__((vector_size(16)));
+typedef double Lane2 __attribute__((vector_size(16)));
+typedef long long Mask2 __attribute__((vector_size(16)));
 
 void pair_squared(const float* corners, uint32_t count, Vec3 p, double out[2]) {
-    Lane4 ax, ay, az, bx, by, bz, cx, cy, cz;
+    Lane2 ax, ay, az, bx, by, bz, cx, cy, cz;
     for (uint32_t i = 0; i < 2; ++i) {
         const float* c = corners + 9 * size_t(i < count ? i : count - 1); // pad with the last
         ax[i] = c[0], ay[i] = c[1], az[i] = c[2];
         bx[i] = c[3], by[i] = c[4], bz[i] = c[5];
         cx[i] = c[6], cy[i] = c[7], cz[i] = c[8];
     }
-    const Lane4 px = {p.x, p.x}, py = {p.y, p.y}, pz = {p.z, p.z};
-    auto dot = [](Lane4 x1, Lane4 y1, Lane4 z1, Lane4 x2, Lane4 y2, Lane4 z2) { return x1 * x2 + y1 * y2 + z1 * z2; };
-    const Lane4 abx = bx - ax, aby = by - ay, abz = bz - az, acx = cx - ax, acy = cy - ay, acz = cz - az;
-    const Lane4 apx = px - ax, apy = py - ay, apz = pz - az;
-    const Lane4 d1 = dot(abx, aby, abz, apx, apy, apz), d2 = dot(acx, acy, acz, apx, apy, apz);
-    const Lane4 bpx = px - bx, bpy = py - by, bpz = pz - bz;
-    const Lane4 d3 = dot(abx, aby, abz, bpx, bpy, bpz), d4 = dot(acx, acy, acz, bpx, bpy, bpz);
-    const Lane4 vc = d1 * d4 - d3 * d2;
-    const Lane4 cpx = px - cx, cpy = py - cy, cpz = pz - cz;
-    const Lane4 d5 = dot(abx, aby, abz, cpx, cpy, cpz), d6 = dot(acx, acy, acz, cpx, cpy, cpz);
-    const Lane4 vb = d5 * d2 - d1 * d6;
-    const Lane4 va = d3 * d6 - d5 * d4;
-    const Lane4 zero = {0, 0};
+    const Lane2 px = {p.x, p.x}, py = {p.y, p.y}, pz = {p.z, p.z};
+    auto dot = [](Lane2 x1, Lane2 y1, Lane2 z1, Lane2 x2, Lane2 y2, Lane2 z2) { return x1 * x2 + y1 * y2 + z1 * z2; };
+    const Lane2 abx = bx - ax, aby = by - ay, abz = bz - az, acx = cx - ax, acy = cy - ay, acz = cz - az;
+    const Lane2 apx = px - ax, apy = py - ay, apz = pz - az;
+    const Lane2 d1 = dot(abx, aby, abz, apx, apy, apz), d2 = dot(acx, acy, acz, apx, apy, apz);
+    const Lane2 bpx = px - bx, bpy = py - by, bpz = pz - bz;
+    const Lane2 d3 = dot(abx, aby, abz, bpx, bpy, bpz), d4 = dot(acx, acy, acz, bpx, bpy, bpz);
+    const Lane2 vc = d1 * d4 - d3 * d2;
+    const Lane2 cpx = px - cx, cpy = py - cy, cpz = pz - cz;
+    const Lane2 d5 = dot(abx, aby, abz, cpx, cpy, cpz), d6 = dot(acx, acy, acz, cpx, cpy, cpz);
+    const Lane2 vb = d5 * d2 - d1 * d6;
+    const Lane2 va = d3 * d6 - d5 * d4;
+    const Lane2 zero = {0, 0};
     // the regions, in the order the scalar walk tests them
-    const Mask4 in_a = (d1 <= zero) & (d2 <= zero);
-    const Mask4 in_b = (d3 >= zero) & (d4 <= d3);
-    const Mask4 in_ab = (vc <= zero) & (d1 >= zero) & (d3 <= zero);
-    const Mask4 in_c = (d6 >= zero) & (d5 <= d6);
-    const Mask4 in_ac = (vb <= zero) & (d2 >= zero) & (d6 <= zero);
-    const Lane4 e43 = d4 - d3, e56 = d5 - d6;
-    const Mask4 in_bc = (va <= zero) & (e43 >= zero) & (e56 >= zero);
-    const Lane4 denom = va + vb + vc;
+    const Mask2 in_a = (d1 <= zero) & (d2 <= zero);
+    const Mask2 in_b = (d3 >= zero) & (d4 <= d3);
+    const Mask2 in_ab = (vc <= zero) & (d1 >= zero) & (d3 <= zero);
+    const Mask2 in_c = (d6 >= zero) & (d5 <= d6);
+    const Mask2 in_ac = (vb <= zero) & (d2 >= zero) & (d6 <= zero);
+    const Lane2 e43 = d4 - d3, e56 = d5 - d6;
+    const Mask2 in_bc = (va <= zero) & (e43 >= zero) & (e56 >= zero);
+    const Lane2 denom = va + vb + vc;
     // the face (the scalar code: v = vb / denom, w = vc / denom, q = a + ab v + ac w)
-    const Lane4 v = vb / denom, w = vc / denom;
-    Lane4 qx = ax + abx * v + acx * w, qy = ay + aby * v + acy * w, qz = az + abz * v + acz * w;
+    const Lane2 v = vb / denom, w = vc / denom;
+    Lane2 qx = ax + abx * v + acx * w, qy = ay + aby * v + acy * w, qz = az + abz * v + acz * w;
     // lerp(s, e, t) = s + t * (e - s), as Vec3's
-    auto pick_lerp = [&](Mask4 m, Lane4 sx, Lane4 sy, Lane4 sz, Lane4 ex, Lane4 ey, Lane4 ez, Lane4 t) {
+    auto pick_lerp = [&](Mask2 m, Lane2 sx, Lane2 sy, Lane2 sz, Lane2 ex, Lane2 ey, Lane2 ez, Lane2 t) {
         qx = m ? sx + t * (ex - sx) : qx;
         qy = m ? sy + t * (ey - sy) : qy;
         qz = m ? sz + t * (ez - sz) : qz;
     };
-    auto pick = [&](Mask4 m, Lane4 x, Lane4 y, Lane4 z) {
+    auto pick = [&](Mask2 m, Lane2 x, Lane2 y, Lane2 z) {
         qx = m ? x : qx;
         qy = m ? y : qy;
         qz = m ? z : qz;
@@ -140,9 +140,9 @@ void pair_squared(const float* corners, uint32_t count, Vec3 p, double out[2]) {
     pick_lerp(in_ab, ax, ay, az, bx, by, bz, d1 / (d1 - d3));
     pick(in_b, bx, by, bz);
     pick(in_a, ax, ay, az);
-    const Lane4 rx = px - qx, ry = py - qy, rz = pz - qz;
-    const Lane4 d = rx * rx + ry * ry + rz * rz;
-    const Mask4 region = in_a | in_b | in_ab | in_c | in_ac | in_bc;
+    const Lane2 rx = px - qx, ry = py - qy, rz = pz - qz;
+    const Lane2 d = rx * rx + ry * ry + rz * rz;
+    const Mask2 region = in_a | in_b | in_ab | in_c | in_ac | in_bc;
     for (uint32_t i = 0; i < count && i < 2; ++i)
         out[i] = region[i] || denom[i] > 0 ? d[i] : corners_squared(corners + 9 * size_t(i), p);
 }
@@ -358,6 +358,8 @@ double ClosestPointTree::squared_distance(const double q[3], uint32_t* hint) con
         double bound;
         uint32_t ref, count;
     };
+    // Each node popped pushes at most 4 entries, so the stack holds 3 per level of the tree plus
+    // one; the levels are at most those of the median splits, log2(F / 4) + 1, under 64.
     Entry stack[3 * 64 + 4];
     int top = 0;
     stack[top++] = {0.0, 0, 0};
@@ -442,7 +444,7 @@ void ClosestPointTree::build_normal_cones() {
             NormalCone c;
             bool has = false;
             if (node.count[i] == kEmptyChild) {
-                has = false;
+                // nothing there
             } else if (node.count[i] > 0) {
                 has = leaf_cone(node.child[i], node.count[i], &c);
             } else if (!empty[node.child[i]]) {
@@ -481,7 +483,7 @@ bool ClosestPointTree::all_face(const double q[3], double radius, const double n
         }
         return true;
     };
-    uint32_t stack[3 * 64 + 4];
+    uint32_t stack[3 * 64 + 4]; // as squared_distance's
     int top = 0;
     stack[top++] = 0;
     while (top > 0) {
