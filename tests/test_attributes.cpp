@@ -573,9 +573,12 @@ TEST(Attributes, LodseqRefusesAWedgeMapThatMixesVertices) {
     SimplifyOptions o;
     f.sequences.push_back(build_sequence(f.base, o));
     ProgressiveSequence& s = f.sequences[0];
-    // a corner that claims to have held a wedge of another vertex
-    size_t c = s.corners.size() / 2;
-    s.corner_wedges[c] = (s.corner_wedges[c] + 1) % uint32_t(s.wedge_order.size());
+    // a wedge that a switching corner held maps onto a wedge of a vertex other than the target
+    size_t c = s.corners.size() / 2, i = 0;
+    while (s.corner_offsets[i + 1] <= c)
+        ++i;
+    uint32_t other = s.target[i] == 0 ? 1 : 0;
+    s.wedge_target[s.corner_wedges[c]] = s.wedge_offsets[other];
     try {
         decode_lodseq(encode_lodseq(f), "w.lodseq");
         ADD_FAILURE();

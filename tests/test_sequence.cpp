@@ -1,4 +1,5 @@
 // Progressive sequence layout, replay and the .lodseq format (docs/engine.md, the sequence), and the thread pool.
+#include "lodlab/classify.h"
 #include "lodlab/io.h"
 #include "lodlab/level_error.h"
 #include "lodlab/lodseq.h"
@@ -10,6 +11,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <stdexcept>
@@ -207,7 +209,10 @@ TEST(LodSeq, RoundTripsAndRefusesDamage) {
     EXPECT_EQ(g.filter.welded_vertex_count, f.filter.welded_vertex_count);
     for (size_t i = 0; i < 2; ++i) {
         EXPECT_EQ(g.sequences[i].method.name(), f.sequences[i].method.name());
+        // the corners, and the wedges they held, are not stored either: derived on load
+        EXPECT_EQ(g.sequences[i].corner_offsets, f.sequences[i].corner_offsets);
         EXPECT_EQ(g.sequences[i].corners, f.sequences[i].corners);
+        EXPECT_EQ(g.sequences[i].corner_wedges, f.sequences[i].corner_wedges);
         EXPECT_EQ(g.sequences[i].positions_after, f.sequences[i].positions_after);
         // QEM's positions before each collapse are not stored: derived on load, the same bits
         EXPECT_EQ(g.sequences[i].positions_before, f.sequences[i].positions_before);
@@ -241,12 +246,12 @@ TEST(LodSeq, RoundTripsAndRefusesDamage) {
         refuses(flipped, "flipped byte");
     }
     std::string version = bytes;
-    version[8] = 9; // newer than this lodlab reads
+    version[8] = 10; // newer than this lodlab reads
     try {
         decode_lodseq(version, "x.lodseq");
         ADD_FAILURE();
     } catch (const InputError& e) {
-        EXPECT_NE(std::string(e.what()).find("version 9"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("version 10"), std::string::npos) << e.what();
     }
 }
 
@@ -290,6 +295,14 @@ void expect_same_sequence(const ProgressiveSequence& a, const ProgressiveSequenc
     EXPECT_EQ(a.measured_mean, b.measured_mean);
     EXPECT_EQ(a.positions_before, b.positions_before);
     EXPECT_EQ(a.positions_after, b.positions_after);
+    EXPECT_EQ(a.wedge_order, b.wedge_order);
+    EXPECT_EQ(a.wedge_offsets, b.wedge_offsets);
+    EXPECT_EQ(a.wedge_target, b.wedge_target);
+    EXPECT_EQ(a.corner_wedges, b.corner_wedges);
+    EXPECT_EQ(a.value_offsets, b.value_offsets);
+    EXPECT_EQ(a.value_wedges, b.value_wedges);
+    EXPECT_EQ(a.values_before, b.values_before);
+    EXPECT_EQ(a.values_after, b.values_after);
 }
 
 std::string fixture(const std::string& name) { return std::string(LODLAB_TEST_DATA) + "/lodseq/" + name; }
@@ -339,16 +352,128 @@ TEST(LodSeq, ReadsVersion5FilesAsTheSequencesTheyHeld) {
             expect_same_sequence(old.sequences[i], s);
             now.sequences.push_back(std::move(s));
         }
-        // Written again, it is version 8 and reads back the same.
+        // Written again, it is version 9 and reads back the same.
         std::string bytes = encode_lodseq(old);
         uint32_t version;
         std::memcpy(&version, bytes.data() + 8, 4);
-        EXPECT_EQ(version, 8u);
+        EXPECT_EQ(version, 9u);
         EXPECT_EQ(bytes, encode_lodseq(now));
         LodFile again = decode_lodseq(bytes, "again.lodseq");
         for (size_t i = 0; i < c.methods.size(); ++i)
             expect_same_sequence(again.sequences[i], old.sequences[i]);
     }
+}
+
+TEST(LodSeq, ReadsVersion8FilesWithTheirStoredCorners) {
+    // Written by the last lodlab that wrote version 8, which stored each collapse's corners (in
+    // the order the engine met them) and the wedges they held:
+    // `lodlab build spider.obj -o v8_spider.lodseq --methods dclod,qem --fold-budget off --measure-samples 0`.
+    // The spider has normals, texture coordinates and four materials; QEM sets wedge values.
+    LodFile old = read_lodseq(fixture("v8_spider.lodseq"));
+    Mesh spider = read_mesh(asset("spider.obj"));
+    ASSERT_EQ(old.base.positions, spider.positions);
+    ASSERT_EQ(old.base.indices, spider.indices);
+    ASSERT_EQ(old.base.wedges.corner, spider.wedges.corner);
+    ASSERT_EQ(old.sequences.size(), 2u);
+    LodFile now;
+    now.base = old.base; // the same surface; its texture paths as that build resolved them
+    now.source_name = old.source_name;
+    now.filter = old.filter;
+    for (Measure m : {Measure::DCLOD, Measure::QEM}) {
+        SimplifyOptions o;
+        o.method = MethodDescriptor::single(m);
+        o.normal_weight = kDefaultNormalWeight; // what lodlab build gives a mesh with attributes
+        o.uv_weight = kDefaultUvWeight;
+        now.sequences.push_back(build_sequence(spider, o));
+    }
+    for (size_t i = 0; i < 2; ++i) {
+        SCOPED_TRACE(old.sequences[i].method.name());
+        ASSERT_FALSE(old.sequences[i].corners.empty());
+        expect_same_sequence(old.sequences[i], now.sequences[i]);
+    }
+    // written again, version 9 without the corners, and read back the same
+    std::string bytes = encode_lodseq(old);
+    EXPECT_EQ(bytes, encode_lodseq(now));
+    EXPECT_LT(bytes.size(), lodtest::slurp(fixture("v8_spider.lodseq")).size());
+    LodFile again = decode_lodseq(bytes, "again.lodseq");
+    for (size_t i = 0; i < 2; ++i)
+        expect_same_sequence(again.sequences[i], now.sequences[i]);
+}
+
+TEST(LodSeq, RefusesATargetThatWouldFoldATriangleOntoItself) {
+    // Version 9 derives the corners: collapse i switches the removed vertex's corners in the live
+    // triangles. A target that one of those triangles already holds is no collapse the engine
+    // writes, and the file is refused.
+    LodFile f;
+    f.base = read_mesh(fixture("bumpy_sphere.off"));
+    SimplifyOptions o;
+    f.sequences.push_back(build_sequence(f.base, o));
+    ProgressiveSequence& s = f.sequences[0];
+    ASSERT_GT(s.corner_offsets[1], 0u);
+    std::vector<float> pos;
+    std::vector<uint32_t> idx;
+    initial_buffers(f.base, s, &pos, &idx);
+    uint32_t c = s.corners[0];
+    uint32_t other = idx[c - c % 3 + (c % 3 + 1) % 3]; // another vertex of that live triangle
+    ASSERT_NE(other, s.target[0]);
+    s.target[0] = other;
+    try {
+        decode_lodseq(encode_lodseq(f), "t.lodseq");
+        ADD_FAILURE();
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("collapse 0 leaves a triangle holding its target twice"),
+                  std::string::npos)
+            << e.what();
+    }
+}
+
+TEST(LodSeq, RefusesACollapseThatMovesMoreTrianglesThanAFanHolds) {
+    // Derived corners cost what each collapse moves. A crafted file whose collapse moves a fan
+    // larger than any the engine collapses (its legality test bounds both fans of an edge by
+    // 2 x kMaxFanTriangles) is refused, so that loading stays linear in the file's size.
+    const uint32_t ring = 2 * kMaxFanTriangles + 3; // a fan of 2 x kMaxFanTriangles + 2, one vanishing
+    LodFile f;
+    Mesh& m = f.base;
+    for (uint32_t i = 0; i < ring; ++i) // the ring, then the centre, last
+        m.positions.insert(m.positions.end(), {std::cos(0.005f * float(i)), std::sin(0.005f * float(i)), 0.0f});
+    m.positions.insert(m.positions.end(), {0.0f, 0.0f, 1.0f});
+    for (uint32_t i = 0; i + 1 < ring; ++i)
+        m.indices.insert(m.indices.end(), {ring, i, i + 1});
+    ProgressiveSequence s;
+    s.method = MethodDescriptor::single(Measure::DCLOD);
+    s.ratios[size_t(Measure::DCLOD)] = 1.0;
+    s.vertex_count = ring + 1;
+    s.triangle_count = ring - 1;
+    for (uint32_t i = 0; i <= ring; ++i)
+        s.vertex_order.push_back(i);
+    for (uint32_t t = 1; t < ring - 1; ++t) // the triangle on the collapsing edge goes last
+        s.triangle_order.push_back(t);
+    s.triangle_order.push_back(0);
+    s.target = {0}; // the centre onto ring vertex 0
+    s.triangles_after = {s.triangle_count - 1};
+    s.corner_offsets = {0};
+    s.error = {0.1f};
+    s.deviation = {0.1f};
+    f.sequences.push_back(s);
+    try {
+        decode_lodseq(encode_lodseq(f), "fan.lodseq");
+        ADD_FAILURE();
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("collapse 0 moves more triangles than a fan holds"), std::string::npos)
+            << e.what();
+    }
+    // the same fan one triangle smaller than the bound is read
+    f.base.indices.resize(3 * (2 * kMaxFanTriangles + 1));
+    f.base.positions.resize(3 * (ring + 1));
+    ProgressiveSequence& small = f.sequences[0];
+    small.triangle_count = 2 * kMaxFanTriangles + 1;
+    small.triangle_order.clear();
+    for (uint32_t t = 1; t < small.triangle_count; ++t)
+        small.triangle_order.push_back(t);
+    small.triangle_order.push_back(0);
+    small.triangles_after = {small.triangle_count - 1};
+    LodFile back = decode_lodseq(encode_lodseq(f), "fan.lodseq");
+    EXPECT_EQ(back.sequences[0].corners.size(), size_t(2 * kMaxFanTriangles));
 }
 
 namespace {

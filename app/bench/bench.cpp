@@ -19,6 +19,7 @@
 #include "lodlab/classify.h"
 #include "lodlab/io.h"
 #include "lodlab/level_error.h"
+#include "lodlab/lodseq.h"
 #include "lodlab/metro.h"
 #include "lodlab/parallel.h"
 #include "lodlab/sequence.h"
@@ -1650,11 +1651,62 @@ std::string reading_table(const Mesh& million, const std::string& dir, bool keep
     return t.str();
 }
 
+// The bytes per input triangle of the .lodseq that `lodlab build IN --methods M` writes, as
+// shipped (measured error included), for each method on each mesh.
+std::string lodseq_size_table(const std::vector<std::string>& meshes, const std::string& dir) {
+    std::string lodlab = lodapp::executable_dir() + "/lodlab";
+    std::ostringstream t;
+    t << "\n`.lodseq` bytes per input triangle, as `lodlab build IN -o OUT --methods M` writes it (the base mesh, "
+         "with its attributes when it has them, one sequence and its measured error), and the base mesh alone (the "
+         "file without its sequences):\n\n| mesh | triangles | base mesh alone |";
+    for (int m = 0; m < kCanonicalMeasureCount; ++m)
+        t << " " << measure_info(Measure(m)).name << " |";
+    t << "\n|---|---|---|";
+    for (int m = 0; m < kCanonicalMeasureCount; ++m)
+        t << "---|";
+    t << "\n";
+    double worst = 0, worst_attributes = 0;
+    for (const std::string& path : meshes) {
+        LodFile base;
+        base.base = read_mesh(path, &base.filter);
+        const size_t tris = base.base.triangle_count();
+        const bool attributes = base.base.has_attributes();
+        char cell[64];
+        std::snprintf(cell, sizeof cell, " %.1f B |", double(encode_lodseq(base).size()) / double(tris));
+        t << "| " << stem(path) << (attributes ? " (with attributes)" : "") << " | " << tris << " |" << cell;
+        for (int m = 0; m < kCanonicalMeasureCount; ++m) {
+            std::string seq = dir + "/size.lodseq";
+            ChildRun r = run_child({lodlab, "build", path, "--methods", measure_info(Measure(m)).name, "-o", seq});
+            struct stat st {};
+            if (r.status != 0 || stat(seq.c_str(), &st) != 0) {
+                std::snprintf(cell, sizeof cell, " failed |");
+            } else {
+                double per = double(st.st_size) / double(tris);
+                double& w = attributes ? worst_attributes : worst;
+                w = std::max(w, per);
+                std::snprintf(cell, sizeof cell, " %.1f B |", per);
+            }
+            t << cell;
+            std::remove(seq.c_str());
+        }
+        t << "\n";
+    }
+    char line[512];
+    std::snprintf(line, sizeof line,
+                  "\nGoal: at most 40 B a triangle for every method. Bare geometry: the largest is %.1f B (%s). "
+                  "With attributes: the largest is %.1f B (%s); the base mesh's wedges (each vertex's normals, "
+                  "texture coordinates and materials) are the file's own values, stored once.\n",
+                  worst, worst <= 40 ? "met" : "**not met**", worst_attributes,
+                  worst_attributes <= 40 ? "met" : "**not met**");
+    t << line;
+    return t.str();
+}
+
 std::string scale_table(const Mesh& bunny, const std::string& dir, bool large, bool keep) {
     std::string lodlab = lodapp::executable_dir() + "/lodlab";
     std::ostringstream t;
-    t << "| mesh | triangles | `lodlab build --methods dclod` | peak memory | per triangle | .lodseq per triangle |\n"
-         "|---|---|---|---|---|---|\n";
+    t << "| mesh | triangles | `lodlab build --methods` | time | peak memory | per triangle | .lodseq per triangle |\n"
+         "|---|---|---|---|---|---|---|\n";
     double first_seconds = 0;
     size_t first_tris = 0;
     std::vector<int> factors = {4};
@@ -1666,15 +1718,23 @@ std::string scale_table(const Mesh& bunny, const std::string& dir, bool large, b
         write_mesh(ply, big);
         size_t tris = big.triangle_count();
         big = Mesh(); // the child should not compete with us for memory
-        std::fprintf(stderr, "  lodlab build on %zu triangles ...\n", tris);
-        ChildRun r = run_child({lodlab, "build", ply, "--methods", "dclod", "-o", seq});
-        struct stat st {};
-        stat(seq.c_str(), &st);
+        ChildRun r;
+        // dclod at every size; QEM, which also stores each collapse's new position, on the first
+        for (const char* method : {"dclod", "qem"}) {
+            if (std::string(method) == "qem" && first_tris != 0) break;
+            std::fprintf(stderr, "  lodlab build --methods %s on %zu triangles ...\n", method, tris);
+            ChildRun run = run_child({lodlab, "build", ply, "--methods", method, "-o", seq});
+            if (std::string(method) == "dclod") r = run;
+            struct stat st {};
+            stat(seq.c_str(), &st);
+            char line[512];
+            std::snprintf(line, sizeof line, "| bunny x%d | %zu | %s | %.1f s%s | %.0f MiB | %.0f B | %.1f B |\n",
+                          n * n, tris, method, run.seconds, run.status == 0 ? "" : " (failed)",
+                          double(run.max_rss_kb) / 1024.0, double(run.max_rss_kb) * 1024.0 / double(tris),
+                          double(st.st_size) / double(tris));
+            t << line;
+        }
         char line[512];
-        std::snprintf(line, sizeof line, "| bunny x%d | %zu | %.1f s%s | %.0f MiB | %.0f B | %.1f B |\n", n * n, tris,
-                      r.seconds, r.status == 0 ? "" : " (failed)", double(r.max_rss_kb) / 1024.0,
-                      double(r.max_rss_kb) * 1024.0 / double(tris), double(st.st_size) / double(tris));
-        t << line;
         if (first_tris == 0) {
             first_tris = tris;
             first_seconds = r.seconds;
@@ -1865,7 +1925,9 @@ int main(int argc, char** argv) {
                 report += "## Speed\n\n" + table + "\n";
             }
             if (!no_scale) {
-                std::string table = scale_table(bunny, out, large, keep);
+                std::string table =
+                    scale_table(bunny, out, large, keep) +
+                    lodseq_size_table({root + "/assets/stanford_bunny.obj", root + "/assets/spider.obj"}, out);
                 write_file_atomic(out + "/scale.md", table);
                 report += "## Scale\n\n" + table + "\n";
             }

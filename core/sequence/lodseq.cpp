@@ -7,9 +7,11 @@
 // measure changes no layout. Version 5 files (one slot per measure, measured error inline) are
 // still read.
 #include "lodlab/lodseq.h"
+#include "lodlab/classify.h"
 #include "lodlab/io.h"
 #include "util/hash.h"
 
+#include <algorithm>
 #include <cfloat>
 #include <cmath>
 #include <cstring>
@@ -22,7 +24,7 @@ namespace {
 const char kMagic[8] = {'L', 'O', 'D', 'S', 'E', 'Q', '\r', '\n'};
 // 8: QEM's positions before each collapse are derived on load, not stored; 7: attributes (ATTR,
 // SWDG, SVAL); otherwise as 6
-constexpr uint32_t kVersion = 8;
+constexpr uint32_t kVersion = 9;
 constexpr uint32_t kOldestVersion = 5;
 constexpr int kVersion5MeasureCount = 12; // version 5 held one weight and one ratio per measure
 
@@ -141,50 +143,51 @@ void read_filter_report(Reader& rd, FilterReport* r) {
         *f = size_t(rd.pod<uint64_t>("filter report"));
 }
 
-// The per-collapse arrays, the same in versions 5 and 6: the count, the orders, the targets,
+// The per-collapse arrays, laid out alike since version 5: the count, the orders, the targets,
 // corner and vanished-triangle counts per collapse (uint16 and uint8 instead of the replayer's
-// 32-bit prefix sums), the corners, and the error estimates.
+// 32-bit prefix sums), the corners, and the error estimates. Since version 9 the corner counts
+// and the corners are empty: they follow from the rest (derive_corners).
 void write_collapses(Writer& w, const ProgressiveSequence& s) {
     w.pod(uint64_t(s.collapse_count()));
     w.array(s.vertex_order);
     w.array(s.triangle_order);
     w.array(s.target);
-    std::vector<uint16_t> corner_counts(s.collapse_count());
     std::vector<uint8_t> dead_counts(s.collapse_count());
     uint32_t live = s.triangle_count;
     for (size_t i = 0; i < s.collapse_count(); ++i) {
-        uint32_t c = s.corner_offsets[i + 1] - s.corner_offsets[i], d = live - s.triangles_after[i];
-        // A fan is at most 2 x kMaxFanTriangles triangles, and a collapse removes 1 or 2.
-        if (c > UINT16_MAX || d > UINT8_MAX) throw std::logic_error("collapse record too large for .lodseq");
-        corner_counts[i] = uint16_t(c);
+        uint32_t d = live - s.triangles_after[i];
+        // a collapse removes the one or two triangles of its edge (a fan's at most 2 x kMaxFanTriangles)
+        if (d > UINT8_MAX) throw std::logic_error("collapse record too large for .lodseq");
         dead_counts[i] = uint8_t(d);
         live = s.triangles_after[i];
     }
-    w.array(corner_counts);
-    w.array(s.corners);
+    w.array(std::vector<uint16_t>());
+    w.array(std::vector<uint32_t>());
     w.array(dead_counts);
     w.array(s.error);
     w.array(s.deviation);
 }
 
-void read_collapses(Reader& rd, uint32_t n, uint32_t f, ProgressiveSequence* out) {
+void read_collapses(Reader& rd, uint32_t n, uint32_t f, ProgressiveSequence* out, uint32_t version) {
     ProgressiveSequence& s = *out;
     uint64_t k = rd.pod<uint64_t>("collapse count");
     if (k >= n) rd.fail("collapse count " + std::to_string(k) + " not below vertex count");
     s.vertex_order = rd.array<uint32_t>("vertex order", n);
     s.triangle_order = rd.array<uint32_t>("triangle order", f);
     s.target = rd.array<uint32_t>("targets", k);
-    std::vector<uint16_t> corner_counts = rd.array<uint16_t>("corner counts", k);
-    s.corners = rd.array_any<uint32_t>("corners", uint64_t(f) * 3 * (k + 1));
+    const bool stored = version < 9; // else derived once the layout is checked (derive_corners)
+    std::vector<uint16_t> corner_counts = rd.array<uint16_t>("corner counts", stored ? k : 0);
+    s.corners = rd.array_any<uint32_t>("corners", stored ? uint64_t(f) * 3 * (k + 1) : 0);
     std::vector<uint8_t> dead_counts = rd.array<uint8_t>("triangle counts", k);
-    s.corner_offsets.resize(k + 1);
-    s.corner_offsets[0] = 0;
+    s.corner_offsets.assign(stored ? k + 1 : 1, 0);
     s.triangles_after.resize(k);
     uint64_t corner_sum = 0, live = f;
     for (uint64_t i = 0; i < k; ++i) {
-        corner_sum += corner_counts[i];
-        if (corner_sum > s.corners.size()) rd.fail("bad corner counts");
-        s.corner_offsets[i + 1] = uint32_t(corner_sum);
+        if (stored) {
+            corner_sum += corner_counts[i];
+            if (corner_sum > s.corners.size()) rd.fail("bad corner counts");
+            s.corner_offsets[i + 1] = uint32_t(corner_sum);
+        }
         if (dead_counts[i] == 0 || dead_counts[i] > live) rd.fail("bad triangle counts");
         live -= dead_counts[i];
         s.triangles_after[i] = uint32_t(live);
@@ -293,12 +296,80 @@ void read_method_v5(Reader& rd, ProgressiveSequence* s) {
         s->ratios[m] = rd.pod<double>("ratios");
 }
 
+// Version 9 stores no corners. Collapse i switches, of the triangles still live after it, every
+// corner that holds its removed vertex n - 1 - i onto its target: the engine's rule (the
+// triangles that hold both vanish, the rest of the removed vertex's fan follows it), in
+// increasing order, as build_sequence lays them out. Replayed with a list per vertex of the
+// corners that hold it: a corner that switches moves to its target's list, one of a vanished
+// triangle is dropped when its vertex goes, so each collapse costs its removed vertex's fan. A
+// switch that would leave a live triangle holding its target twice is refused: the engine never
+// writes one. So is a collapse that switches more corners than the engine's fans hold (legality
+// keeps both fans of an edge within 2 x kMaxFanTriangles), which bounds the work by the file's
+// size. Called once the permutations and targets are checked.
+void derive_corners(const Mesh& base, ProgressiveSequence* seq, const Reader& rd) {
+    ProgressiveSequence& s = *seq;
+    const uint32_t n = s.vertex_count, none = UINT32_MAX;
+    const uint64_t k = s.collapse_count();
+    std::vector<float> pos;
+    std::vector<uint32_t> idx;
+    initial_buffers(base, s, &pos, &idx);
+    std::vector<uint32_t> head(n, none), next(idx.size());
+    for (size_t c = idx.size(); c-- > 0;) {
+        next[c] = head[idx[c]];
+        head[idx[c]] = uint32_t(c);
+    }
+    s.corner_offsets.assign(1, 0);
+    s.corner_offsets.reserve(k + 1);
+    s.corners.clear();
+    s.corners.reserve(idx.size());
+    for (uint64_t i = 0; i < k; ++i) {
+        const uint32_t removed = n - 1 - uint32_t(i), target = s.target[i], live = 3 * s.triangles_after[i];
+        const size_t begin = s.corners.size();
+        for (uint32_t c = head[removed], after; c != none; c = after) {
+            after = next[c];
+            if (c >= live) continue; // its triangle has vanished, in this collapse or before
+            const uint32_t* t = &idx[c - c % 3];
+            if (t[0] == target || t[1] == target || t[2] == target)
+                rd.fail("collapse " + std::to_string(i) + " leaves a triangle holding its target twice");
+            if (s.corners.size() - begin == 2 * kMaxFanTriangles)
+                rd.fail("collapse " + std::to_string(i) + " moves more triangles than a fan holds");
+            idx[c] = target;
+            next[c] = head[target];
+            head[target] = c;
+            s.corners.push_back(c);
+        }
+        head[removed] = none;
+        std::sort(s.corners.begin() + begin, s.corners.end());
+        s.corner_offsets.push_back(uint32_t(s.corners.size()));
+    }
+}
+
+// Files before version 9 hold each collapse's corners in the order the engine met them; sorted
+// here (with the wedges they held, when stored) to the order build_sequence lays out now.
+void sort_corners(ProgressiveSequence* s) {
+    const bool wedges = !s->corner_wedges.empty();
+    std::vector<std::pair<uint32_t, uint32_t>> pairs;
+    for (size_t i = 0; i + 1 < s->corner_offsets.size(); ++i) {
+        const uint32_t begin = s->corner_offsets[i], end = s->corner_offsets[i + 1];
+        pairs.clear();
+        for (uint32_t c = begin; c < end; ++c)
+            pairs.emplace_back(s->corners[c], wedges ? s->corner_wedges[c] : 0);
+        std::sort(pairs.begin(), pairs.end());
+        for (uint32_t c = begin; c < end; ++c) {
+            s->corners[c] = pairs[c - begin].first;
+            if (wedges) s->corner_wedges[c] = pairs[c - begin].second;
+        }
+    }
+}
+
 // Every count and index of a decoded sequence against its base mesh: permutations, targets
 // below the removed vertex, monotone counts, corners inside the live triangles, and one replay
-// to the coarsest level.
-void validate_wedges(const Mesh& base, const ProgressiveSequence& s, const Reader& rd);
+// to the coarsest level. `derive` (version 9 on): the corners, and with attributes the wedge
+// each switching corner held, are derived here instead of read.
+void validate_wedges(const Mesh& base, ProgressiveSequence* s, const Reader& rd, bool derive);
 
-void validate_sequence(const Mesh& base, const ProgressiveSequence& s, const Reader& rd) {
+void validate_sequence(const Mesh& base, ProgressiveSequence* seq, const Reader& rd, bool derive) {
+    ProgressiveSequence& s = *seq;
     const uint32_t n = s.vertex_count, f = s.triangle_count;
     const uint64_t k = s.collapse_count();
     for (size_t j = 0; j < s.measured_levels.size(); ++j) {
@@ -319,45 +390,54 @@ void validate_sequence(const Mesh& base, const ProgressiveSequence& s, const Rea
         if (t >= f || seen[t]) rd.fail("triangle order is not a permutation");
         seen[t] = 1;
     }
-    if (s.corner_offsets[0] != 0 || s.corner_offsets[k] != s.corners.size()) rd.fail("bad corner offsets");
     uint32_t prev_tri = f;
     for (uint64_t i = 0; i < k; ++i) {
         uint32_t removed = n - 1 - uint32_t(i);
         if (s.target[i] >= removed)
             rd.fail("collapse " + std::to_string(i) + " targets a vertex that is already removed");
-        if (s.corner_offsets[i + 1] < s.corner_offsets[i]) rd.fail("bad corner offsets");
         if (s.triangles_after[i] > prev_tri) rd.fail("triangle counts increase");
         prev_tri = s.triangles_after[i];
         if (!std::isfinite(s.error[i]) || s.error[i] < 0 || !std::isfinite(s.deviation[i]) || s.deviation[i] < 0 ||
             (i > 0 && (s.error[i] < s.error[i - 1] || s.deviation[i] < s.deviation[i - 1])))
             rd.fail("bad error value");
-        for (uint32_t c = s.corner_offsets[i]; c < s.corner_offsets[i + 1]; ++c)
-            if (s.corners[c] >= 3 * s.triangles_after[i]) rd.fail("corner outside the live triangles");
     }
     for (float x : s.positions_after)
         if (!std::isfinite(x)) rd.fail("non-finite position");
-    // Replaying to the coarsest level must only reference live vertices.
-    std::vector<float> pos;
-    std::vector<uint32_t> idx;
-    initial_buffers(base, s, &pos, &idx);
-    for (uint64_t i = 0; i < k; ++i) {
-        uint32_t removed = n - 1 - uint32_t(i);
-        for (uint32_t c = s.corner_offsets[i]; c < s.corner_offsets[i + 1]; ++c) {
-            if (idx[s.corners[c]] != removed)
-                rd.fail("collapse " + std::to_string(i) + " rewrites a corner of another vertex");
-            idx[s.corners[c]] = s.target[i];
-        }
-    }
-    for (size_t j = 0; j < 3 * size_t(k == 0 ? f : s.triangles_after[k - 1]); ++j)
-        if (idx[j] >= n - k) rd.fail("coarsest level references a removed vertex");
     if (base.has_attributes() != s.has_wedges()) rd.fail("a sequence's wedges do not match its base mesh");
-    if (s.has_wedges()) validate_wedges(base, s, rd);
+    if (derive) {
+        derive_corners(base, &s, rd); // a replay that leaves no live triangle on a removed vertex
+    } else {
+        if (s.corner_offsets[0] != 0 || s.corner_offsets[k] != s.corners.size()) rd.fail("bad corner offsets");
+        for (uint64_t i = 0; i < k; ++i) {
+            if (s.corner_offsets[i + 1] < s.corner_offsets[i]) rd.fail("bad corner offsets");
+            for (uint32_t c = s.corner_offsets[i]; c < s.corner_offsets[i + 1]; ++c)
+                if (s.corners[c] >= 3 * s.triangles_after[i]) rd.fail("corner outside the live triangles");
+        }
+        // Replaying to the coarsest level must only reference live vertices.
+        std::vector<float> pos;
+        std::vector<uint32_t> idx;
+        initial_buffers(base, s, &pos, &idx);
+        for (uint64_t i = 0; i < k; ++i) {
+            uint32_t removed = n - 1 - uint32_t(i);
+            for (uint32_t c = s.corner_offsets[i]; c < s.corner_offsets[i + 1]; ++c) {
+                if (idx[s.corners[c]] != removed)
+                    rd.fail("collapse " + std::to_string(i) + " rewrites a corner of another vertex");
+                idx[s.corners[c]] = s.target[i];
+            }
+        }
+        for (size_t j = 0; j < 3 * size_t(k == 0 ? f : s.triangles_after[k - 1]); ++j)
+            if (idx[j] >= n - k) rd.fail("coarsest level references a removed vertex");
+        sort_corners(&s); // older files hold each collapse's corners in the engine's order
+    }
+    if (s.has_wedges()) validate_wedges(base, &s, rd, derive);
 }
 
 // A sequence's wedge layout: the order a permutation grouped by vertex, every target a wedge of
 // the collapse's target vertex, and each switched corner holding, before its collapse, the wedge
 // it says it held (so replay never reads past the arrays or mixes two vertices' wedges).
-void validate_wedges(const Mesh& base, const ProgressiveSequence& s, const Reader& rd) {
+// `derive`: the wedges the corners held are not stored but taken from this replay.
+void validate_wedges(const Mesh& base, ProgressiveSequence* seq, const Reader& rd, bool derive) {
+    ProgressiveSequence& s = *seq;
     const uint32_t n = s.vertex_count, nw = uint32_t(base.wedges.count());
     const uint64_t k = s.collapse_count();
     if (s.wedge_offsets[0] != 0 || s.wedge_offsets[n] != nw) rd.fail("bad wedge offsets");
@@ -380,8 +460,10 @@ void validate_wedges(const Mesh& base, const ProgressiveSequence& s, const Reade
     std::vector<float> pos;
     std::vector<uint32_t> idx, wedge;
     initial_buffers(base, s, &pos, &idx, &wedge);
+    if (derive) s.corner_wedges.resize(s.corners.size());
     for (uint64_t i = 0; i < k; ++i) {
         for (uint32_t c = s.corner_offsets[i]; c < s.corner_offsets[i + 1]; ++c) {
+            if (derive) s.corner_wedges[c] = wedge[s.corners[c]];
             uint32_t before = s.corner_wedges[c];
             uint32_t after = s.wedge_target[before];
             if (wedge[s.corners[c]] != before || after >= nw || owner[after] != s.target[i])
@@ -490,7 +572,7 @@ void write_sequence_wedges(Writer& w, uint32_t which, const ProgressiveSequence&
     w.array(s.wedge_order);
     w.array(s.wedge_offsets);
     w.array(s.wedge_target);
-    w.array(s.corner_wedges);
+    w.array(std::vector<uint32_t>()); // the wedges the corners held: derived on load (validate_wedges)
 }
 
 void read_sequence_wedges(Reader& rd, const Mesh& base, ProgressiveSequence* s) {
@@ -498,7 +580,7 @@ void read_sequence_wedges(Reader& rd, const Mesh& base, ProgressiveSequence* s) 
     s->wedge_order = rd.array<uint32_t>("wedge order", nw);
     s->wedge_offsets = rd.array<uint32_t>("wedge offsets", uint64_t(s->vertex_count) + 1);
     s->wedge_target = rd.array<uint32_t>("wedge targets", nw);
-    s->corner_wedges = rd.array<uint32_t>("corner wedges", s->corners.size());
+    s->corner_wedges = rd.array<uint32_t>("corner wedges", s->corners.size()); // none since version 9
 }
 
 void write_sequence_values(Writer& w, uint32_t which, const ProgressiveSequence& s) {
@@ -563,10 +645,10 @@ LodFile decode_v5(Reader& rd) {
         s.vertex_count = n;
         s.triangle_count = f;
         read_method_v5(rd, &s);
-        read_collapses(rd, n, f, &s);
+        read_collapses(rd, n, f, &s, 5);
         read_measured(rd, &s);
         read_positions(rd, &s, 5);
-        validate_sequence(file.base, s, rd);
+        validate_sequence(file.base, &s, rd, false);
         file.sequences.push_back(std::move(s));
     }
     return file;
@@ -611,7 +693,7 @@ LodFile decode_v6(Reader& rd, bool with_attributes, uint32_t version, bool neste
             s.vertex_count = n;
             s.triangle_count = f;
             read_method(rd, &s);
-            read_collapses(rd, n, f, &s);
+            read_collapses(rd, n, f, &s, version);
             read_positions(rd, &s, version);
             file.sequences.push_back(std::move(s));
         } else if (std::memcmp(tag, kTagAttributes, 4) == 0) {
@@ -706,8 +788,8 @@ LodFile decode_v6(Reader& rd, bool with_attributes, uint32_t version, bool neste
             if (part.sequences[i].method.name() != file.sequences[i].method.name())
                 rd.fail("a scene part with other methods");
     }
-    for (const ProgressiveSequence& s : file.sequences)
-        validate_sequence(file.base, s, rd);
+    for (ProgressiveSequence& s : file.sequences)
+        validate_sequence(file.base, &s, rd, version >= 9);
     for (ProgressiveSequence& s : file.sequences) { // once the layout is known to be sound
         if (version >= 8 && s.moves_vertices()) derive_positions_before(file.base, &s);
         if (s.sets_values()) derive_values_before(file.base, &s);

@@ -174,6 +174,9 @@ ProgressiveSequence build_sequence(const Mesh& base, const CollapseTrace& trace,
         uint32_t t = trace.corners[c] / 3, corner = trace.corners[c] % 3;
         seq.corners[c] = 3 * slot[t] + corner;
     }
+    // each collapse's corners in increasing order, the order a .lodseq reader derives them in
+    for (size_t i = 0; i < k; ++i)
+        std::sort(seq.corners.begin() + seq.corner_offsets[i], seq.corners.begin() + seq.corner_offsets[i + 1]);
     if (!trace.new_position.empty()) {
         seq.positions_after = trace.new_position;
         derive_positions_before(base, &seq);
