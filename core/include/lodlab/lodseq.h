@@ -39,13 +39,14 @@ uint64_t file_checksum(const std::string& bytes);
 /// 64-bit FNV-1a of the base mesh's arrays; stored in .lodseq to tie sequences to their mesh.
 uint64_t mesh_hash(const Mesh& mesh);
 
-/// Serialises (version 8, docs/lodseq.md): magic "LODSEQ\r\n", version, then tagged sections
+/// Serialises (version 9, docs/lodseq.md): magic "LODSEQ\r\n", version, then tagged sections
 /// (the base mesh and its hash, one per sequence, the measured errors), and a trailing FNV-1a
 /// checksum of everything before it.
 std::string encode_lodseq(const LodFile& file);
 /// Parses and validates every count and index; throws InputError("NAME: problem"). Reads
-/// versions 5 to 8. Returns the stored data only: the per-level errors that automatic LOD uses
-/// are derived from it by derive_level_errors() (lodlab/level_error.h).
+/// versions 5 to 9, and derives what version 9 leaves out (each collapse's corners and the wedges
+/// they held). The per-level errors that automatic LOD uses are not derived here but by
+/// derive_level_errors() (lodlab/level_error.h).
 LodFile decode_lodseq(const std::string& bytes, const std::string& name);
 
 void write_lodseq(const std::string& path, const LodFile& file);
