@@ -7,7 +7,6 @@
 // measure changes no layout. Version 5 files (one slot per measure, measured error inline) are
 // still read.
 #include "lodlab/lodseq.h"
-#include "lodlab/classify.h"
 #include "lodlab/io.h"
 #include "util/hash.h"
 
@@ -296,54 +295,6 @@ void read_method_v5(Reader& rd, ProgressiveSequence* s) {
         s->ratios[m] = rd.pod<double>("ratios");
 }
 
-// Version 9 stores no corners. Collapse i switches, of the triangles still live after it, every
-// corner that holds its removed vertex n - 1 - i onto its target: the engine's rule (the
-// triangles that hold both vanish, the rest of the removed vertex's fan follows it), in
-// increasing order, as build_sequence lays them out. Replayed with a list per vertex of the
-// corners that hold it: a corner that switches moves to its target's list, one of a vanished
-// triangle is dropped when its vertex goes, so each collapse costs its removed vertex's fan. A
-// switch that would leave a live triangle holding its target twice is refused: the engine never
-// writes one. So is a collapse that switches more corners than the engine's fans hold (legality
-// keeps both fans of an edge within 2 x kMaxFanTriangles), which bounds the work by the file's
-// size. Called once the permutations and targets are checked.
-void derive_corners(const Mesh& base, ProgressiveSequence* seq, const Reader& rd) {
-    ProgressiveSequence& s = *seq;
-    const uint32_t n = s.vertex_count, none = UINT32_MAX;
-    const uint64_t k = s.collapse_count();
-    std::vector<float> pos;
-    std::vector<uint32_t> idx;
-    initial_buffers(base, s, &pos, &idx);
-    std::vector<uint32_t> head(n, none), next(idx.size());
-    for (size_t c = idx.size(); c-- > 0;) {
-        next[c] = head[idx[c]];
-        head[idx[c]] = uint32_t(c);
-    }
-    s.corner_offsets.assign(1, 0);
-    s.corner_offsets.reserve(k + 1);
-    s.corners.clear();
-    s.corners.reserve(idx.size());
-    for (uint64_t i = 0; i < k; ++i) {
-        const uint32_t removed = n - 1 - uint32_t(i), target = s.target[i], live = 3 * s.triangles_after[i];
-        const size_t begin = s.corners.size();
-        for (uint32_t c = head[removed], after; c != none; c = after) {
-            after = next[c];
-            if (c >= live) continue; // its triangle has vanished, in this collapse or before
-            const uint32_t* t = &idx[c - c % 3];
-            if (t[0] == target || t[1] == target || t[2] == target)
-                rd.fail("collapse " + std::to_string(i) + " leaves a triangle holding its target twice");
-            if (s.corners.size() - begin == 2 * kMaxFanTriangles)
-                rd.fail("collapse " + std::to_string(i) + " moves more triangles than a fan holds");
-            idx[c] = target;
-            next[c] = head[target];
-            head[target] = c;
-            s.corners.push_back(c);
-        }
-        head[removed] = none;
-        std::sort(s.corners.begin() + begin, s.corners.end());
-        s.corner_offsets.push_back(uint32_t(s.corners.size()));
-    }
-}
-
 // Files before version 9 hold each collapse's corners in the order the engine met them; sorted
 // here (with the wedges they held, when stored) to the order build_sequence lays out now.
 void sort_corners(ProgressiveSequence* s) {
@@ -405,7 +356,9 @@ void validate_sequence(const Mesh& base, ProgressiveSequence* seq, const Reader&
         if (!std::isfinite(x)) rd.fail("non-finite position");
     if (base.has_attributes() != s.has_wedges()) rd.fail("a sequence's wedges do not match its base mesh");
     if (derive) {
-        derive_corners(base, &s, rd); // a replay that leaves no live triangle on a removed vertex
+        // a replay that leaves no live triangle on a removed vertex (docs/lodseq.md, what is derived on load)
+        std::string problem = derive_corners(base, &s);
+        if (!problem.empty()) rd.fail(problem);
     } else {
         if (s.corner_offsets[0] != 0 || s.corner_offsets[k] != s.corners.size()) rd.fail("bad corner offsets");
         for (uint64_t i = 0; i < k; ++i) {

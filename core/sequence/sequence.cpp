@@ -1,10 +1,13 @@
 // lodlab core: progressive sequence layout and replay (docs/engine.md).
 #include "lodlab/sequence.h"
+#include "lodlab/classify.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <stdexcept>
+#include <string>
 
 namespace lod {
 
@@ -123,6 +126,49 @@ void derive_values_before(const Mesh& base, ProgressiveSequence* seq) {
     }
 }
 
+std::string derive_corners(const Mesh& base, ProgressiveSequence* seq) {
+    ProgressiveSequence& s = *seq;
+    const uint32_t n = s.vertex_count, none = UINT32_MAX;
+    const uint64_t k = s.collapse_count();
+    std::vector<float> pos;
+    std::vector<uint32_t> idx;
+    initial_buffers(base, s, &pos, &idx);
+    pos = std::vector<float>();
+    // per vertex, a singly linked list of the corners that hold it
+    std::vector<uint32_t> head(n, none), next(idx.size());
+    for (size_t c = idx.size(); c-- > 0;) {
+        next[c] = head[idx[c]];
+        head[idx[c]] = uint32_t(c);
+    }
+    s.corner_offsets.assign(1, 0);
+    s.corner_offsets.reserve(k + 1);
+    s.corners.clear();
+    for (uint64_t i = 0; i < k; ++i) {
+        const uint32_t removed = n - 1 - uint32_t(i), target = s.target[i], live = 3 * s.triangles_after[i];
+        const size_t begin = s.corners.size();
+        for (uint32_t c = head[removed], after; c != none; c = after) {
+            after = next[c];
+            if (c >= live) continue; // its triangle has vanished, in this collapse or before
+            const uint32_t* t = &idx[c - c % 3];
+            if (t[0] == target || t[1] == target || t[2] == target)
+                return "collapse " + std::to_string(i) + " leaves a triangle holding its target twice";
+            if (s.corners.size() - begin == 2 * kMaxFanTriangles)
+                return "collapse " + std::to_string(i) + " moves more triangles than a fan holds";
+            idx[c] = target;
+            next[c] = head[target];
+            head[target] = c;
+            s.corners.push_back(c);
+        }
+        head[removed] = none;
+        // few: insertion sort
+        for (size_t j = begin + 1; j < s.corners.size(); ++j)
+            for (size_t m = j; m > begin && s.corners[m - 1] > s.corners[m]; --m)
+                std::swap(s.corners[m - 1], s.corners[m]);
+        s.corner_offsets.push_back(uint32_t(s.corners.size()));
+    }
+    return {};
+}
+
 ProgressiveSequence build_sequence(const Mesh& base, const CollapseTrace& trace, const MethodDescriptor& method) {
     ProgressiveSequence seq;
     seq.method = method;
@@ -164,24 +210,17 @@ ProgressiveSequence build_sequence(const Mesh& base, const CollapseTrace& trace,
     seq.triangles_after.resize(k);
     seq.error.assign(trace.error.begin(), trace.error.end());
     seq.deviation.assign(trace.deviation.begin(), trace.deviation.end());
-    seq.corner_offsets.assign(trace.corner_offsets.begin(), trace.corner_offsets.end());
-    seq.corners.resize(trace.corners.size());
     for (size_t i = 0; i < k; ++i) {
         seq.target[i] = new_id[trace.target_vertex[i]];
         seq.triangles_after[i] = f - trace.dead_offsets[i + 1];
     }
-    for (size_t c = 0; c < trace.corners.size(); ++c) {
-        uint32_t t = trace.corners[c] / 3, corner = trace.corners[c] % 3;
-        seq.corners[c] = 3 * slot[t] + corner;
-    }
-    // each collapse's corners in increasing order, the order a .lodseq reader derives them in
-    for (size_t i = 0; i < k; ++i)
-        std::sort(seq.corners.begin() + seq.corner_offsets[i], seq.corners.begin() + seq.corner_offsets[i + 1]);
+    // the corners each collapse switches follow from the rest, as a .lodseq reader derives them
+    std::string problem = derive_corners(base, &seq);
+    if (!problem.empty()) throw std::logic_error("build_sequence: " + problem);
     if (!trace.new_position.empty()) {
         seq.positions_after = trace.new_position;
         derive_positions_before(base, &seq);
     }
-    if (seq.corner_offsets.empty()) seq.corner_offsets.push_back(0);
     if (base.has_attributes()) layout_wedges(base, trace, new_id, slot, &seq);
     return seq;
 }

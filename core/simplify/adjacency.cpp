@@ -1,11 +1,23 @@
 // lodlab core: per-vertex triangle lists and rings (see adjacency.h).
 #include "simplify/adjacency.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace lod {
 namespace detail {
+
+namespace {
+
+// begin_ holds 32-bit arena offsets: about 6 slots a triangle at most, so 700 M triangles.
+void check_arena_size(size_t slots) {
+    if (slots > std::numeric_limits<uint32_t>::max())
+        throw std::length_error("mesh too large for the collapse engine (over 2^32 incident-triangle slots)");
+}
+
+} // namespace
 
 void Adjacency::build(const std::vector<uint32_t>& tri, size_t vertex_count) {
     tri_ = &tri;
@@ -17,9 +29,11 @@ void Adjacency::build(const std::vector<uint32_t>& tri, size_t vertex_count) {
         ++capacity_[v];
     size_t offset = 0;
     for (size_t v = 0; v < vertex_count; ++v) {
-        begin_[v] = offset;
+        begin_[v] = uint32_t(offset);
         offset += capacity_[v];
+        check_arena_size(offset);
     }
+    check_arena_size(offset + vertex_count / 4 + 16);
     arena_.assign(offset + vertex_count / 4 + 16, 0);
     holes_ = 0;
     for (size_t c = 0; c < tri.size(); ++c) {
@@ -43,9 +57,10 @@ void Adjacency::grow(uint32_t v) {
     }
     holes_ += capacity_[v];
     size_t at = arena_.size();
+    check_arena_size(at + cap);
     arena_.resize(at + cap);
     std::copy(arena_.begin() + begin_[v], arena_.begin() + begin_[v] + count_[v], arena_.begin() + at);
-    begin_[v] = at;
+    begin_[v] = uint32_t(at);
     capacity_[v] = cap;
 }
 
@@ -57,13 +72,14 @@ void Adjacency::compact() {
         capacity_[v] = count_[v] == 0 ? 0 : count_[v] + count_[v] / 2 + 1;
         used += capacity_[v];
     }
+    check_arena_size(used);
     std::vector<uint32_t> packed;
     packed.reserve(used + used / 4); // and room for the lists that move on
     for (size_t v = 0; v < begin_.size(); ++v) {
         size_t at = packed.size();
         packed.insert(packed.end(), arena_.begin() + begin_[v], arena_.begin() + begin_[v] + count_[v]);
         packed.resize(at + capacity_[v]);
-        begin_[v] = at;
+        begin_[v] = uint32_t(at);
     }
     arena_.swap(packed);
     holes_ = 0;

@@ -45,8 +45,8 @@ private:
     void grow(uint32_t v); // v's list is full: room for twice as many, moved or compacted
     void compact();
     const std::vector<uint32_t>* tri_ = nullptr;
-    size_t holes_ = 0; // arena slots no list owns any more
-    std::vector<size_t> begin_;
+    size_t holes_ = 0;            // arena slots no list owns any more
+    std::vector<uint32_t> begin_; // arena offsets: a 32-bit index, checked where the arena grows
     std::vector<uint32_t> count_, capacity_, where_, arena_;
 };
 

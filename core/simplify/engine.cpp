@@ -328,7 +328,6 @@ void Engine::collapse(uint32_t v, uint32_t w, Vec3 p, CollapseTrace& trace) {
         int k = corner_of(c, v);
         c[k] = w;
         mesh_.update_triangle(t);
-        trace.corners.push_back(uint32_t(3 * t + k));
         adj.append(w, t);
         tri_error_[t] = float(tri_error_[t] + move_v);
         worst = std::max(worst, tri_error_[t]);
@@ -372,7 +371,6 @@ void Engine::collapse(uint32_t v, uint32_t w, Vec3 p, CollapseTrace& trace) {
     trace.removed_vertex.push_back(v);
     trace.target_vertex.push_back(w);
     trace.dead_offsets.push_back(uint32_t(trace.dead_triangles.size()));
-    trace.corner_offsets.push_back(uint32_t(trace.corners.size()));
     trace.error.push_back(float(level_error_));
 }
 
@@ -584,10 +582,8 @@ bool Engine::commit(uint32_t v, uint32_t w, Vec3 p, double cost, CollapseTrace& 
     live_triangles_ -= trace.dead_offsets[n] - trace.dead_offsets[n - 1];
     if (options_.check_invariants) {
         validate(n - 1);
-        for (size_t i = trace.corner_offsets[n - 1]; i < trace.corners.size(); ++i) {
-            uint32_t t = trace.corners[i] / 3;
-            tri_normal_[t] = mesh_.unit_normal(t);
-        }
+        for (uint32_t t : scratch_) // v's fan: the triangles that moved to w (or vanished)
+            if (mesh_.tri_alive[t]) tri_normal_[t] = mesh_.unit_normal(t);
         if (pure_qem_) {
             const uint32_t* tris = mesh_.adj.begin(w);
             for (uint32_t i = 0; i < mesh_.adj.count(w); ++i)
@@ -624,9 +620,7 @@ CollapseTrace Engine::run() {
     trace.removed_vertex.reserve(vertex_count);
     trace.target_vertex.reserve(vertex_count);
     trace.dead_offsets.reserve(vertex_count + 1);
-    trace.corner_offsets.reserve(vertex_count + 1);
     trace.dead_triangles.reserve(nt);
-    trace.corners.reserve(2 * nt);
     trace.error.reserve(vertex_count);
     trace.deviation.reserve(vertex_count);
     trace.cost.reserve(vertex_count);
@@ -637,7 +631,6 @@ CollapseTrace Engine::run() {
         trace.new_values.reserve(size_t(trace.value_stride) * input_.wedges.count());
     }
     trace.dead_offsets.push_back(0);
-    trace.corner_offsets.push_back(0);
     progress_step_ = std::max<size_t>(1, vertex_count / 100);
     live_triangles_ = nt;
     if (options_.schedule == Schedule::Batched)

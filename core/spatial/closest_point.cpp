@@ -199,6 +199,44 @@ float box_area(const float lo[3], const float hi[3]) {
     return e[0] * e[1] + e[1] * e[2] + e[2] * e[0];
 }
 
+// The up to four descendants of binary node `root` that one 4-wide node takes: the inner one
+// with the largest box is opened first (the usual collapse of a binary BVH into a wide one).
+int wide_children(const std::vector<BinaryNode>& binary, uint32_t root, uint32_t pick[4]) {
+    pick[0] = root;
+    int n = 1;
+    while (n < 4) {
+        int open = -1;
+        float largest = -1;
+        for (int i = 0; i < n; ++i) {
+            const BinaryNode& b = binary[pick[i]];
+            float a = box_area(b.lo, b.hi);
+            if (b.count == 0 && a > largest) open = i, largest = a;
+        }
+        if (open < 0) break;
+        uint32_t inner = pick[open];
+        pick[open] = inner + 1;
+        pick[n++] = binary[inner].first;
+    }
+    return n;
+}
+
+// How many 4-wide nodes the gather below makes (so that they are allocated once, at their size:
+// the tree's nodes are a tenth of the peak memory of a build with the fold budget).
+size_t wide_node_count(const std::vector<BinaryNode>& binary) {
+    size_t count = 0;
+    std::vector<uint32_t> todo{0};
+    while (!todo.empty()) {
+        uint32_t root = todo.back();
+        todo.pop_back();
+        ++count;
+        uint32_t pick[4];
+        int n = wide_children(binary, root, pick);
+        for (int i = 0; i < n; ++i)
+            if (binary[pick[i]].count == 0) todo.push_back(pick[i]);
+    }
+    return count;
+}
+
 } // namespace
 
 ClosestPointTree::ClosestPointTree(const Mesh& mesh) {
@@ -253,10 +291,9 @@ ClosestPointTree::ClosestPointTree(const Mesh& mesh) {
             grow(binary[node.first]);
         }
     }
-    // Gather 4-wide nodes: each takes up to four descendants of a binary node, opening the
-    // inner one with the largest box first (the usual collapse of a binary BVH into a wide one).
+    // Gather 4-wide nodes: each takes up to four descendants of a binary node (wide_children).
     // The slots stay those of the binary tree's order.
-    nodes_.reserve(binary.size() / 2 + 1);
+    nodes_.reserve(wide_node_count(binary));
     struct Todo {
         uint32_t binary, wide;
     };
@@ -266,21 +303,8 @@ ClosestPointTree::ClosestPointTree(const Mesh& mesh) {
     while (!todo.empty()) {
         Todo job = todo.back();
         todo.pop_back();
-        uint32_t pick[4] = {job.binary, 0, 0, 0};
-        int n = 1;
-        while (n < 4) {
-            int open = -1;
-            float largest = -1;
-            for (int i = 0; i < n; ++i) {
-                const BinaryNode& b = binary[pick[i]];
-                float a = box_area(b.lo, b.hi);
-                if (b.count == 0 && a > largest) open = i, largest = a;
-            }
-            if (open < 0) break;
-            uint32_t inner = pick[open];
-            pick[open] = inner + 1;
-            pick[n++] = binary[inner].first;
-        }
+        uint32_t pick[4];
+        int n = wide_children(binary, job.binary, pick);
         for (int i = 0; i < 4; ++i) {
             WideNode& w = nodes_[job.wide];
             if (i >= n) {
@@ -298,14 +322,13 @@ ClosestPointTree::ClosestPointTree(const Mesh& mesh) {
                 w.count[i] = b.count;
             } else {
                 uint32_t wide = uint32_t(nodes_.size());
-                nodes_.emplace_back(); // may move nodes_: w is not used again below
+                nodes_.emplace_back(); // within the reserve; w is not used again below either way
                 nodes_[job.wide].child[i] = wide;
                 nodes_[job.wide].count[i] = 0;
                 todo.push_back({pick[i], wide});
             }
         }
     }
-    nodes_.shrink_to_fit();
 }
 
 // Lower bounds of the squared distances from q to a node's four boxes, in float, each at most

@@ -13,6 +13,8 @@
 #include "lodlab/mesh.h"
 #include "lodlab/simplify.h"
 
+#include <string>
+
 namespace lod {
 
 struct ProgressiveSequence {
@@ -85,6 +87,14 @@ struct ProgressiveSequence {
 
 /// Lays a trace out as a progressive sequence.
 ProgressiveSequence build_sequence(const Mesh& base, const CollapseTrace& trace, const MethodDescriptor& method);
+
+/// Fills seq->corner_offsets and seq->corners from the base mesh, the two orders, the targets
+/// and the triangle counts: collapse i switches, of the triangles live after it, every corner
+/// that holds its removed vertex, in increasing order (docs/lodseq.md, what is derived on load).
+/// The orders must be permutations and each target below its removed vertex. Returns what makes
+/// the layout one the engine cannot have written (a live triangle left holding its target twice,
+/// a collapse that moves more triangles than a fan holds), or an empty string.
+std::string derive_corners(const Mesh& base, ProgressiveSequence* seq);
 
 /// Pure QEM: fills seq->positions_before from the base's positions and positions_after, replayed
 /// in order (where each collapse's target was before it moved).

@@ -87,8 +87,6 @@ struct CollapseTrace {
     std::vector<uint32_t> target_vertex;  ///< per collapse: the vertex it collapsed onto
     std::vector<uint32_t> dead_offsets;   ///< CSR, size collapse_count + 1
     std::vector<uint32_t> dead_triangles; ///< triangles that vanish in each collapse (1 or 2)
-    std::vector<uint32_t> corner_offsets; ///< CSR, size collapse_count + 1
-    std::vector<uint32_t> corners;        ///< corners 3*t+c that switch from removed to target
     std::vector<float> new_position;      ///< 3 per collapse: target's new position (pure QEM only)
     /// With attributes (Mesh::wedges): per wedge of the input, the wedge of the target vertex it
     /// was mapped onto when its vertex collapsed (UINT32_MAX for wedges of vertices that stay).
