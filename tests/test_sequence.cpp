@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <random>
 #include <stdexcept>
 
 using namespace lod;
@@ -493,7 +494,73 @@ std::string with_section(const std::string& bytes, const char tag[4], const std:
     return out;
 }
 
+// The checksum recomputed over a file whose body was changed.
+std::string with_checksum(std::string bytes) {
+    uint64_t h = 1469598103934665603ull;
+    for (size_t i = 0; i + 8 < bytes.size(); ++i)
+        h = (h ^ (unsigned char)bytes[i]) * 1099511628211ull;
+    std::memcpy(&bytes[bytes.size() - 8], &h, 8);
+    return bytes;
+}
+
 } // namespace
+
+TEST(LodSeq, DamageThatKeepsTheChecksumIsRefusedInOneLineOrReadWhole) {
+    // What the checksum cannot catch (a file damaged and its checksum written again, or a writer
+    // with a bug): bytes changed in the sequences' sections, where version 9 derives the
+    // corners and the wedges they held from the targets and the triangle counts. Every such
+    // file is refused with a one-line InputError or read whole, and what is read replays.
+    struct Case {
+        LodFile file;
+        const char* name;
+    };
+    std::vector<Case> cases(2);
+    cases[0].name = "bumpy sphere";
+    cases[0].file.base = read_mesh(fixture("bumpy_sphere.off"));
+    cases[1].name = "spider";
+    cases[1].file.base = read_mesh(asset("spider.obj"));
+    for (Case& c : cases)
+        for (Measure m : {Measure::DCLOD, Measure::QEM}) {
+            SimplifyOptions o;
+            o.method = MethodDescriptor::single(m);
+            c.file.sequences.push_back(build_sequence(c.file.base, o));
+        }
+    std::mt19937 rng(7);
+    for (const Case& c : cases) {
+        SCOPED_TRACE(c.name);
+        const std::string bytes = encode_lodseq(c.file);
+        const size_t from = bytes.find("SEQN");
+        ASSERT_NE(from, std::string::npos);
+        size_t refused = 0, read = 0;
+        for (int trial = 0; trial < 1000; ++trial) {
+            std::string damaged = bytes;
+            size_t at = from + rng() % (bytes.size() - 8 - from);
+            if (trial % 2 == 0) {
+                damaged[at] = char(damaged[at] ^ char(1 + rng() % 255)); // one byte
+            } else if (at + 4 <= bytes.size() - 8) {
+                uint32_t word = uint32_t(rng() % (trial % 4 == 1 ? 64u : 1u << 20)); // a small index or count
+                std::memcpy(&damaged[at], &word, 4);
+            }
+            damaged = with_checksum(damaged);
+            try {
+                LodFile back = decode_lodseq(damaged, "d.lodseq");
+                for (const ProgressiveSequence& s : back.sequences) {
+                    Mesh level = extract_level(back.base, s, s.collapse_count());
+                    for (uint32_t i : level.indices)
+                        ASSERT_LT(i, level.vertex_count());
+                }
+                ++read;
+            } catch (const InputError& e) {
+                std::string what = e.what();
+                EXPECT_EQ(what.rfind("d.lodseq: ", 0), 0u) << what;
+                EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+                ++refused;
+            }
+        }
+        EXPECT_GT(refused, 500u); // most damage is caught
+        (void)read;               // a changed error value or position can still be a valid file
+    }
+}
 
 TEST(LodSeq, SkipsOptionalSectionsAndRefusesUnknownRequiredOnes) {
     LodFile f = read_lodseq(fixture("v5.lodseq"));
