@@ -522,16 +522,25 @@ void read_attributes(Reader& rd, Mesh* m) {
 
 void write_sequence_wedges(Writer& w, uint32_t which, const ProgressiveSequence& s) {
     w.pod(which);
-    w.array(s.wedge_order);
-    w.array(s.wedge_offsets);
+    w.array(std::vector<uint32_t>()); // the wedge order and offsets follow from the base's wedges
+    w.array(std::vector<uint32_t>()); // and the vertex order (derive_wedge_layout)
     w.array(s.wedge_target);
     w.array(std::vector<uint32_t>()); // the wedges the corners held: derived on load (validate_wedges)
 }
 
-void read_sequence_wedges(Reader& rd, const Mesh& base, ProgressiveSequence* s) {
+void read_sequence_wedges(Reader& rd, const Mesh& base, ProgressiveSequence* s, uint32_t version) {
     const uint64_t nw = base.wedges.count();
-    s->wedge_order = rd.array<uint32_t>("wedge order", nw);
-    s->wedge_offsets = rd.array<uint32_t>("wedge offsets", uint64_t(s->vertex_count) + 1);
+    const bool stored = version < 9; // else derived from the base's wedges and the vertex order
+    s->wedge_order = rd.array<uint32_t>("wedge order", stored ? nw : 0);
+    s->wedge_offsets = rd.array<uint32_t>("wedge offsets", stored ? uint64_t(s->vertex_count) + 1 : 0);
+    if (!stored) {
+        std::vector<uint8_t> seen(s->vertex_count, 0);
+        for (uint32_t v : s->vertex_order) {
+            if (v >= s->vertex_count || seen[v]) rd.fail("vertex order is not a permutation");
+            seen[v] = 1;
+        }
+        derive_wedge_layout(base, s);
+    }
     s->wedge_target = rd.array<uint32_t>("wedge targets", nw);
     s->corner_wedges = rd.array<uint32_t>("corner wedges", s->corners.size()); // none since version 9
 }
@@ -657,7 +666,7 @@ LodFile decode_v6(Reader& rd, bool with_attributes, uint32_t version, bool neste
             uint32_t which = rd.pod<uint32_t>("sequence wedges");
             if (!file.base.has_attributes() || which >= file.sequences.size() || file.sequences[which].has_wedges())
                 rd.fail("wedges for no sequence");
-            read_sequence_wedges(rd, file.base, &file.sequences[which]);
+            read_sequence_wedges(rd, file.base, &file.sequences[which], version);
         } else if (std::memcmp(tag, kTagSequenceValues, 4) == 0) {
             uint32_t which = rd.pod<uint32_t>("sequence values");
             if (which >= file.sequences.size() || !file.sequences[which].has_wedges() ||

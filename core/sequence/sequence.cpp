@@ -58,23 +58,14 @@ std::vector<float> level0_values(const Mesh& base, const ProgressiveSequence& se
 // The wedges in the order of their vertices' new ids (docs/attributes.md), the map of each onto
 // its target, and for each corner a collapse switches the wedge it held before: replayed from
 // the trace's per-wedge targets, in the collapses' order.
-void layout_wedges(const Mesh& base, const CollapseTrace& trace, const std::vector<uint32_t>& new_id,
-                   const std::vector<uint32_t>& slot, ProgressiveSequence* seq) {
+void layout_wedges(const Mesh& base, const CollapseTrace& trace, const std::vector<uint32_t>& slot,
+                   ProgressiveSequence* seq) {
     const Wedges& w = base.wedges;
-    const uint32_t n = seq->vertex_count, nw = uint32_t(w.count());
-    seq->wedge_offsets.assign(size_t(n) + 1, 0);
-    for (uint32_t i = 0; i < nw; ++i)
-        ++seq->wedge_offsets[new_id[w.vertex[i]] + 1];
-    for (uint32_t v = 0; v < n; ++v)
-        seq->wedge_offsets[v + 1] += seq->wedge_offsets[v];
-    std::vector<uint32_t> fill(seq->wedge_offsets.begin(), seq->wedge_offsets.end() - 1);
+    const uint32_t nw = uint32_t(w.count());
+    derive_wedge_layout(base, seq);
     std::vector<uint32_t> new_wedge(nw);
-    seq->wedge_order.assign(nw, 0);
-    for (uint32_t i = 0; i < nw; ++i) { // stable: a vertex's wedges keep their order
-        uint32_t id = fill[new_id[w.vertex[i]]]++;
-        new_wedge[i] = id;
-        seq->wedge_order[id] = i;
-    }
+    for (uint32_t i = 0; i < nw; ++i)
+        new_wedge[seq->wedge_order[i]] = i;
     seq->wedge_target.assign(nw, UINT32_MAX);
     for (uint32_t i = 0; i < nw && i < trace.wedge_target.size(); ++i)
         if (trace.wedge_target[i] != UINT32_MAX) seq->wedge_target[new_wedge[i]] = new_wedge[trace.wedge_target[i]];
@@ -101,6 +92,23 @@ void layout_wedges(const Mesh& base, const CollapseTrace& trace, const std::vect
 }
 
 } // namespace
+
+void derive_wedge_layout(const Mesh& base, ProgressiveSequence* seq) {
+    const Wedges& w = base.wedges;
+    const uint32_t n = seq->vertex_count, nw = uint32_t(w.count());
+    std::vector<uint32_t> new_id(n);
+    for (uint32_t i = 0; i < n; ++i)
+        new_id[seq->vertex_order[i]] = i;
+    seq->wedge_offsets.assign(size_t(n) + 1, 0);
+    for (uint32_t i = 0; i < nw; ++i)
+        ++seq->wedge_offsets[new_id[w.vertex[i]] + 1];
+    for (uint32_t v = 0; v < n; ++v)
+        seq->wedge_offsets[v + 1] += seq->wedge_offsets[v];
+    std::vector<uint32_t> fill(seq->wedge_offsets.begin(), seq->wedge_offsets.end() - 1);
+    seq->wedge_order.assign(nw, 0);
+    for (uint32_t i = 0; i < nw; ++i) // stable: a vertex's wedges keep their order
+        seq->wedge_order[fill[new_id[w.vertex[i]]]++] = i;
+}
 
 void derive_positions_before(const Mesh& base, ProgressiveSequence* seq) {
     const size_t k = seq->collapse_count();
@@ -221,7 +229,7 @@ ProgressiveSequence build_sequence(const Mesh& base, const CollapseTrace& trace,
         seq.positions_after = trace.new_position;
         derive_positions_before(base, &seq);
     }
-    if (base.has_attributes()) layout_wedges(base, trace, new_id, slot, &seq);
+    if (base.has_attributes()) layout_wedges(base, trace, slot, &seq);
     return seq;
 }
 

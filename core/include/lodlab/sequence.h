@@ -96,6 +96,11 @@ ProgressiveSequence build_sequence(const Mesh& base, const CollapseTrace& trace,
 /// a collapse that moves more triangles than a fan holds), or an empty string.
 std::string derive_corners(const Mesh& base, ProgressiveSequence* seq);
 
+/// With attributes: fills seq->wedge_order and seq->wedge_offsets, the base's wedges grouped by
+/// their vertices' new ids, each vertex's in the base's order (docs/attributes.md). The vertex
+/// order must be a permutation.
+void derive_wedge_layout(const Mesh& base, ProgressiveSequence* seq);
+
 /// Pure QEM: fills seq->positions_before from the base's positions and positions_after, replayed
 /// in order (where each collapse's target was before it moved).
 void derive_positions_before(const Mesh& base, ProgressiveSequence* seq);
