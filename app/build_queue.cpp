@@ -6,12 +6,22 @@
 #include "lodlab/parallel.h"
 #include "lodlab/simplify.h"
 
+#include <algorithm>
+
 namespace lodapp {
 
 void BuildQueue::reset(std::shared_ptr<const lod::Mesh> base) {
     cancel();
     jobs_.clear();
     base_ = std::move(base);
+    std::lock_guard<std::mutex> lock(meter_mutex_);
+    meter_.reset();
+}
+
+std::shared_ptr<const lod::LevelErrorMeter> BuildQueue::meter(const std::shared_ptr<const lod::Mesh>& base) {
+    std::lock_guard<std::mutex> lock(meter_mutex_);
+    if (!meter_) meter_ = std::make_shared<const lod::LevelErrorMeter>(*base);
+    return meter_;
 }
 
 void BuildQueue::enqueue(const std::vector<lod::MethodDescriptor>& methods, unsigned threads) {
@@ -33,14 +43,16 @@ void BuildQueue::enqueue(const std::vector<lod::MethodDescriptor>& methods, unsi
     std::shared_ptr<std::atomic<bool>> cancel = cancel_;
     const double fold_budget = fold_budget_percent;
     threads_.emplace_back([this, batch, base, cancel, threads, fold_budget] {
-        // every sequence is measured for automatic LOD (level_error.h), with one meter (the
-        // base's samples and closest-point tree) for the whole batch; none when already cancelled
-        // (the flag never clears, so then no job runs)
-        std::unique_ptr<lod::LevelErrorMeter> meter;
-        if (!*cancel) meter = std::make_unique<lod::LevelErrorMeter>(*base);
         lod::parallel_for(batch.size(), threads, [&](size_t i) {
             Job& job = *batch[i];
-            if (*cancel) {
+            struct Notify { // on every way out of this job, and when its sequence is handed out
+                const std::function<void()>& f;
+                ~Notify() {
+                    if (f) f();
+                }
+            } notify_at_end{notify};
+            auto stopped = [&job, &cancel] { return *cancel || job.stop; };
+            if (stopped()) {
                 job.state = State::Cancelled;
                 return;
             }
@@ -52,27 +64,36 @@ void BuildQueue::enqueue(const std::vector<lod::MethodDescriptor>& methods, unsi
                 o.normal_weight = lod::kDefaultNormalWeight;
                 o.uv_weight = lod::kDefaultUvWeight;
                 const double share = 0.75; // of the progress bar: collapses, then measuring
-                o.progress = [&job, &cancel, share](double f) {
+                o.progress = [&job, &stopped, share](double f) {
                     job.progress = share * f;
-                    return !*cancel;
+                    return !stopped();
                 };
                 lod::CollapseTrace trace = lod::simplify(*base, o);
-                if (trace.cancelled) {
+                if (trace.cancelled || stopped()) {
                     job.state = State::Cancelled;
                     return;
                 }
                 auto seq = std::make_unique<lod::ProgressiveSequence>(lod::build_sequence(*base, trace, job.method));
-                if (!lod::measure_levels(*meter, *base, seq.get(), [&job, &cancel, share](double f) {
+                trace = lod::CollapseTrace();
+                // the levels go out now; the measured error (for automatic LOD) follows, measured
+                // on a copy while the window shows the sequence
+                auto measured = std::make_unique<lod::ProgressiveSequence>(*seq);
+                {
+                    std::lock_guard<std::mutex> lock(mutex_);
+                    job.result = std::move(seq);
+                    job.state = State::Measuring;
+                }
+                if (notify) notify();
+                std::shared_ptr<const lod::LevelErrorMeter> m = meter(base);
+                if (stopped() || !lod::measure_levels(*m, *base, measured.get(), [&job, &stopped, share](double f) {
                         job.progress = share + (1 - share) * f;
-                        return !*cancel;
+                        return !stopped();
                     })) {
                     job.state = State::Cancelled;
                     return;
                 }
-                {
-                    std::lock_guard<std::mutex> lock(mutex_);
-                    job.result = std::move(seq);
-                }
+                std::lock_guard<std::mutex> lock(mutex_);
+                job.measured = std::move(measured);
                 job.progress = 1.0;
                 job.state = State::Done;
             } catch (const std::exception& e) {
@@ -91,8 +112,13 @@ bool BuildQueue::pending(const lod::MethodDescriptor& method) const {
 
 bool BuildQueue::busy() const {
     for (auto& j : jobs_)
-        if (j->state == State::Queued || j->state == State::Running) return true;
+        if (j->state == State::Queued || j->state == State::Running || j->state == State::Measuring) return true;
     return false;
+}
+
+void BuildQueue::cancel_job(const lod::MethodDescriptor& method) {
+    for (auto& j : jobs_)
+        if (j->method.name() == method.name()) j->stop = true;
 }
 
 void BuildQueue::cancel() {
@@ -101,7 +127,8 @@ void BuildQueue::cancel() {
         t.join();
     threads_.clear();
     for (auto& j : jobs_)
-        if (j->state == State::Queued || j->state == State::Running) j->state = State::Cancelled;
+        if (j->state == State::Queued || j->state == State::Running || j->state == State::Measuring)
+            j->state = State::Cancelled;
     // a fresh flag for the next batches: the old workers are gone
     cancel_ = std::make_shared<std::atomic<bool>>(false);
 }
@@ -111,7 +138,7 @@ std::vector<std::unique_ptr<lod::ProgressiveSequence>> BuildQueue::take_finished
     std::lock_guard<std::mutex> lock(mutex_);
     for (auto& j : jobs_) {
         if (j->taken) continue;
-        if (j->state == State::Done && j->result) {
+        if (j->result) {
             out.push_back(std::move(j->result));
             j->taken = true;
         } else if (j->state == State::Failed) {
@@ -119,16 +146,44 @@ std::vector<std::unique_ptr<lod::ProgressiveSequence>> BuildQueue::take_finished
             j->taken = true;
         }
     }
-    // threads whose batch is over can be joined now
+    // threads whose batch is over can be joined now, and the jobs that were cancelled forgotten
+    // (a live blend cancels one a slider step)
     bool all_over = true;
     for (auto& j : jobs_)
-        all_over &= j->state != State::Queued && j->state != State::Running;
+        all_over &= j->state != State::Queued && j->state != State::Running && j->state != State::Measuring;
     if (all_over) {
         for (std::thread& t : threads_)
             t.join();
         threads_.clear();
+        jobs_.erase(std::remove_if(jobs_.begin(), jobs_.end(),
+                                   [](const std::unique_ptr<Job>& j) {
+                                       return j->state == State::Cancelled && !j->result && !j->measured;
+                                   }),
+                    jobs_.end());
     }
     return out;
+}
+
+std::vector<std::unique_ptr<lod::ProgressiveSequence>> BuildQueue::take_readings() {
+    std::vector<std::unique_ptr<lod::ProgressiveSequence>> out;
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (auto& j : jobs_)
+        if (j->taken && j->measured && !j->readings_taken) {
+            out.push_back(std::move(j->measured));
+            j->readings_taken = true;
+        }
+    return out;
+}
+
+void BuildQueue::copy_readings(const lod::ProgressiveSequence& from, lod::ProgressiveSequence* to) {
+    to->measured_levels = from.measured_levels;
+    to->measured_max = from.measured_max;
+    to->measured_mean = from.measured_mean;
+    to->measured_normal_max = from.measured_normal_max;
+    to->measured_normal_mean = from.measured_normal_mean;
+    to->measured_texture_max = from.measured_texture_max;
+    to->measured_texture_mean = from.measured_texture_mean;
+    lod::derive_level_errors(to);
 }
 
 } // namespace lodapp

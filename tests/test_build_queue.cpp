@@ -2,6 +2,7 @@
 // beside them, and a cancel stops every build early and leaves nothing half made.
 #include "build_queue.h"
 #include "lodlab/io.h"
+#include "lodlab/level_error.h"
 #include "lodlab/simplify.h"
 #include "test_util.h"
 
@@ -94,4 +95,76 @@ TEST(BuildQueue, CancelStopsEarlyAndANewMeshStartsClean) {
     auto built = wait_for(q);
     ASSERT_EQ(built.size(), 1u);
     EXPECT_EQ(built[0]->vertex_count, cow->vertex_count());
+}
+
+TEST(BuildQueue, ASequenceComesBeforeItsMeasuredErrorWhichEqualsADirectMeasure) {
+    // the levels go out as soon as the collapses are done; the measured error follows, and is
+    // what measuring the direct build gives
+    auto cow = std::make_shared<const Mesh>(read_mesh(lodtest::asset("cow.off")));
+    BuildQueue q;
+    q.reset(cow);
+    const MethodDescriptor method = MethodDescriptor::single(Measure::DCLOD);
+    q.enqueue({method});
+    std::unique_ptr<ProgressiveSequence> shown;
+    std::vector<std::unique_ptr<ProgressiveSequence>> readings;
+    for (int i = 0; i < 6000 && (!shown || readings.empty()); ++i) {
+        for (auto& s : q.take_finished()) {
+            EXPECT_FALSE(shown) << "handed out twice";
+            EXPECT_FALSE(s->measured()) << "the sequence comes unmeasured";
+            EXPECT_TRUE(readings.empty());
+            shown = std::move(s);
+        }
+        for (auto& r : q.take_readings())
+            readings.push_back(std::move(r));
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    ASSERT_TRUE(shown);
+    ASSERT_EQ(readings.size(), 1u);
+    EXPECT_TRUE(q.take_readings().empty()); // handed out once
+    EXPECT_FALSE(q.busy());
+    BuildQueue::copy_readings(*readings[0], shown.get());
+    SimplifyOptions o; // the queue's options: the commands'
+    o.method = method;
+    o.fold_budget_percent = kDefaultFoldBudgetPercent;
+    o.normal_weight = kDefaultNormalWeight;
+    o.uv_weight = kDefaultUvWeight;
+    ProgressiveSequence direct = build_sequence(*cow, o);
+    ASSERT_TRUE(measure_levels(LevelErrorMeter(*cow), *cow, &direct));
+    EXPECT_EQ(shown->corners, direct.corners);
+    EXPECT_EQ(shown->measured_levels, direct.measured_levels);
+    EXPECT_EQ(shown->measured_max, direct.measured_max);
+    EXPECT_EQ(shown->measured_normal_mean, direct.measured_normal_mean);
+    EXPECT_EQ(shown->lod_max, direct.lod_max);
+    EXPECT_GT(shown->level_error(shown->collapse_count()), 0.0f);
+}
+
+TEST(BuildQueue, CancellingOneJobLeavesTheOthersToFinish) {
+    // a live blend cancels the build its sliders asked for a moment ago, and nothing else
+    auto bunny = std::make_shared<const Mesh>(read_mesh(lodtest::asset("stanford_bunny.obj")));
+    BuildQueue q;
+    q.fold_budget_percent = 0;
+    q.reset(bunny);
+    const MethodDescriptor stopped = MethodDescriptor::single(Measure::PVLOD);
+    const MethodDescriptor kept = MethodDescriptor::single(Measure::DCLOD);
+    q.enqueue({stopped});
+    q.enqueue({kept});
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    q.cancel_job(stopped); // 20 ms into a build of a quarter of a second or more
+    auto built = wait_for(q);
+    EXPECT_FALSE(q.pending(stopped));
+    ASSERT_EQ(built.size(), 1u);
+    EXPECT_EQ(built[0]->method.name(), kept.name());
+    EXPECT_EQ(built[0]->collapse_count(), build_sequence(*bunny,
+                                                         [&] {
+                                                             SimplifyOptions o;
+                                                             o.method = kept;
+                                                             return o;
+                                                         }())
+                                              .collapse_count());
+    // the cancelled job is forgotten once the queue is idle, and can be asked for again
+    for (auto& j : q.jobs())
+        EXPECT_NE(j->method.name(), stopped.name());
+    q.enqueue({stopped});
+    EXPECT_TRUE(q.pending(stopped));
+    q.cancel();
 }

@@ -90,9 +90,12 @@ struct Outcome {
 };
 
 Outcome attempt(const std::string& command, const std::string& out_dir) {
-    // `timeout` turns a hang (or anything slower than a few seconds, with sanitizer headroom) into exit 124, which no
-    // check below accepts.
-    CommandResult r = run("timeout 20 " + command);
+    // `timeout` turns a hang into exit 124, which no check below accepts. The slowest command
+    // here is Metro of the cow against a fuzz-found PLY whose 12 triangles reach 1e19: from
+    // there every one of the cow's triangles is equally near in double precision, so each
+    // query examines all of them (the least index wins a tie), 5.4 s in a release build and
+    // 14.6 s under the sanitizers on a free core; 60 s leaves room for a busy one.
+    CommandResult r = run("timeout 60 " + command);
     return {r.exit_code, r.err, list_dir(out_dir)};
 }
 

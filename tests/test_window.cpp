@@ -204,6 +204,33 @@ TEST(Window, ClickingTheSliderChangesTheFaceCount) {
     EXPECT_LT(json["viewports"][0].at("faces").get<long long>(), 5804 / 4) << json;
 }
 
+TEST(Window, MovingABlendWeightBuildsAndShowsTheBlend) {
+    // the blend's sliders are live: opening the Blend section and clicking the DCLOD weight's
+    // slider builds the blend it names and puts it on screen, with no button to press
+    if (!have_xvfb()) GTEST_SKIP() << "xvfb-run missing (bootstrap installs it)";
+    std::string dir = lodtest::temp_dir();
+    // the section's header, then its first slider (DCLOD, 0-100) a little right of its middle
+    std::ofstream(dir + "/blend.txt") << "1 move 100 116\n2 button left press\n3 button left release\n"
+                                         "5 move 200 139\n6 button left press\n7 button left release\n";
+    auto r = window(lodtest::asset("cow.off") + " --percent 90 --events " + dir + "/blend.txt", dir + "/blend.png");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    Json json = read_json(dir + "/blend.json");
+    const Json& view = json["viewports"][0];
+    EXPECT_EQ(view["label"], "blend 1") << json;
+    // the other weights as they open (TCLOD 20, VolLOD 60, PVLOD 95), DCLOD where it was clicked
+    const std::string method = view["method"].get<std::string>();
+    EXPECT_EQ(method.rfind("blend(dclod=0.", 0), 0u) << method;
+    EXPECT_NE(method.find("pvlod="), std::string::npos) << method;
+    EXPECT_EQ(method.find("dclod=0.204545"), std::string::npos) << "the weight did not move: " << method;
+    // "blend 1 built in T s", or, when the release moved the slider to other weights and back
+    // (the scripted release can), "blend 1 (built earlier in this session)"; never "building"
+    const std::string status = json["status"].get<std::string>();
+    EXPECT_EQ(status.rfind("blend 1 ", 0), 0u) << status;
+    EXPECT_LT(view.at("faces").get<long long>(), 5804 / 5) << json; // 90 % of the vertices removed
+    // its measured error came after it, before the capture: the label reads "err", not "bound"
+    EXPECT_EQ(view["measured"], true) << json;
+}
+
 TEST(Window, FieldUsesTheMeasuredErrorAndSaysWhenASequenceHasNone) {
     // a .lodseq built with the measured error drives the field by it; one built with
     // --measure-samples 0 falls back to the estimate (more triangles), and the sidecar says so

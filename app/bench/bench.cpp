@@ -14,6 +14,7 @@
 //
 // meshoptimizer and Google Benchmark are linked into this program only, never into the core.
 #include "bench/bench_stats.h"
+#include "build_queue.h"
 #include "cli_main.h"
 #include "cli_support.h"
 #include "lodlab/classify.h"
@@ -38,11 +39,13 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <spawn.h>
 #include <sstream>
 #include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
+#include <thread>
 #include <unistd.h>
 #include <unordered_map>
 
@@ -106,10 +109,25 @@ Mesh meshopt_to(const Mesh& m, size_t triangles, double* seconds) {
     float error = 0;
     size_t n = meshopt_simplify(out.data(), m.indices.data(), m.indices.size(), m.positions.data(), m.vertex_count(),
                                 3 * sizeof(float), 3 * triangles, FLT_MAX, 0, &error);
-    *seconds = seconds_since(t0);
+    if (seconds) *seconds = seconds_since(t0);
     Mesh r;
     r.positions = m.positions;
     r.indices.assign(out.begin(), out.begin() + n);
+    return r;
+}
+
+// `m` without the vertices no triangle uses (meshopt_to keeps every input vertex).
+Mesh compacted(const Mesh& m) {
+    std::vector<uint32_t> remap(m.vertex_count(), UINT32_MAX);
+    Mesh r;
+    r.indices = m.indices;
+    for (uint32_t& i : r.indices) {
+        if (remap[i] == UINT32_MAX) {
+            remap[i] = uint32_t(r.positions.size() / 3);
+            r.positions.insert(r.positions.end(), &m.positions[3 * size_t(i)], &m.positions[3 * size_t(i)] + 3);
+        }
+        i = remap[i];
+    }
     return r;
 }
 
@@ -1060,6 +1078,40 @@ std::string speed_benchmarks(const Mesh& bunny, const Mesh& million, int repetit
         ->Unit(benchmark::kMicrosecond)
         ->UseRealTime();
 
+    // The window's live blend (Viewer::want_blend): a weight moved, the blend built by the
+    // window's queue with the window's options, on a mesh of 100,000 triangles (the bunny
+    // subdivided 2 x 2, brought down by meshopt_simplify); timed from the change to the
+    // sequence's hand-out (its levels on screen), and on to its measured error. Each iteration
+    // is a blend not built before (the DCLOD weight steps by one).
+    auto hundred = std::make_shared<const Mesh>(compacted(meshopt_to(subdivide(bunny, 2), 100000, nullptr)));
+    int blend_step = 0;
+    benchmark::RegisterBenchmark("LiveBlend/100k",
+                                 [hundred, &blend_step](benchmark::State& st) {
+                                     lodapp::BuildQueue q;
+                                     q.reset(hundred);
+                                     double measured = 0;
+                                     for (auto _ : st) {
+                                         MethodDescriptor d;
+                                         d.weights[size_t(Measure::DCLOD)] = float(45 + blend_step++ % 40);
+                                         d.weights[size_t(Measure::TCLOD)] = 20;
+                                         d.weights[size_t(Measure::VolLOD)] = 60;
+                                         d.weights[size_t(Measure::PVLOD)] = 95;
+                                         auto t0 = Clock::now();
+                                         q.enqueue({d});
+                                         while (q.take_finished().empty())
+                                             std::this_thread::sleep_for(std::chrono::microseconds(200));
+                                         st.SetIterationTime(seconds_since(t0));
+                                         while (q.busy())
+                                             std::this_thread::sleep_for(std::chrono::microseconds(200));
+                                         measured = seconds_since(t0);
+                                     }
+                                     st.counters["measured_s"] = measured;
+                                     st.counters["triangles"] = double(hundred->triangle_count());
+                                 })
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(1)
+        ->UseManualTime();
+
     std::vector<std::string> args = {"lodlab_bench", "--benchmark_repetitions=" + std::to_string(repetitions),
                                      "--benchmark_report_aggregates_only=true"};
     if (!filter.empty()) args.push_back("--benchmark_filter=" + filter);
@@ -1151,6 +1203,16 @@ std::string speed_benchmarks(const Mesh& bunny, const Mesh& million, int repetit
                       "| the same with attributes (the bunny texturized: %zu wedges) | %.1f ns per record, %.2f ms "
                       "a sweep both ways | | <= 20 ns %s |\n",
                       textured.wedges.count(), ns, sweep * 1e3, ns <= 20 ? "met" : "**not met**");
+        t << line;
+    }
+    auto live = capture.median_seconds.find("LiveBlend/100k/iterations:1/manual_time");
+    if (live != capture.median_seconds.end()) {
+        std::map<std::string, double>& c = capture.counters["LiveBlend/100k/iterations:1/manual_time"];
+        std::snprintf(line, sizeof line,
+                      "| live blend: a weight moved -> the new blend's levels on screen, %.0f triangles (its measured "
+                      "error %.0f ms after the change) | %.0f ms | %.2f | <= 100 ms %s |\n",
+                      c["triangles"], c["measured_s"] * 1e3, live->second * 1e3, peer > 0 ? live->second / peer : 0,
+                      live->second <= 0.1 ? "met" : "**not met**");
         t << line;
     }
     auto step = capture.median_seconds.find("SliderStep1pct/1M/real_time");

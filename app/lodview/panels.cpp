@@ -143,32 +143,31 @@ void method_section(Viewer& v) {
         v.select(v.entries[size_t(ui.method)].method);
     }
     if (ImGui::CollapsingHeader("Blend (paper section 6)")) {
+        // live: every change of a weight or of the ratio mode builds the blend it names
+        // (Viewer::want_blend), shown as soon as its collapses are done
+        bool changed = false;
         for (int m = 0; m < lod::kMeasureCount; ++m) {
             if (m == lod::kCanonicalMeasureCount && !ImGui::TreeNode("other readings")) break;
-            ImGui::SliderFloat(lod::measure_info(lod::Measure(m)).name, &ui.weights[m], 0, 100);
+            changed |= ImGui::SliderFloat(lod::measure_info(lod::Measure(m)).name, &ui.weights[m], 0, 100);
             if (m == lod::kMeasureCount - 1) ImGui::TreePop();
         }
-        ImGui::RadioButton("ratios: paper (Table 1)", &ui.ratio_mode, 0);
+        changed |= ImGui::RadioButton("ratios: paper (Table 1)", &ui.ratio_mode, 0);
         ImGui::SameLine();
-        ImGui::RadioButton("auto", &ui.ratio_mode, 1);
-        if (!v.pending_select.empty()) {
-            ImGui::TextDisabled("building the blend...");
-        } else if (ImGui::Button("Build blend")) {
+        changed |= ImGui::RadioButton("auto", &ui.ratio_mode, 1);
+        if (changed) {
             lod::MethodDescriptor d;
             for (int m = 0; m < lod::kMeasureCount; ++m)
                 d.weights[m] = ui.weights[m];
             d.ratio_mode = ui.ratio_mode ? lod::RatioMode::Auto : lod::RatioMode::Paper;
-            if (d.active_count() > 0) {
-                v.method_named = true;
-                if (v.scene.find(d)) {
-                    v.select(d);
-                } else {
-                    v.builds.enqueue({d});
-                    v.pending_select = d.name();
-                    v.blend_asked_at = std::chrono::steady_clock::now();
-                    ui.status = "building the blend in the background";
-                }
-            }
+            v.want_blend(d);
+        }
+        if (!v.pending_select.empty()) {
+            float progress = 0;
+            for (const auto& job : v.builds.jobs())
+                if (job->method.name() == v.pending_select) progress = float(job->progress.load() / 0.75);
+            ImGui::ProgressBar(std::min(progress, 1.0f), ImVec2(-1, 0), "building the blend");
+        } else {
+            ImGui::TextDisabled("the blend builds as the weights move");
         }
     }
 }
@@ -433,10 +432,14 @@ void status_section(Viewer& v) {
         // per-method progress of the background builds, last: as they finish, nothing above moves
         for (auto& job : v.builds.jobs()) {
             auto state = job->state.load();
-            if (state != lodapp::BuildQueue::State::Queued && state != lodapp::BuildQueue::State::Running) continue;
+            if (state != lodapp::BuildQueue::State::Queued && state != lodapp::BuildQueue::State::Running &&
+                state != lodapp::BuildQueue::State::Measuring)
+                continue;
             std::string label = job->method.name();
             if (label.size() > 24) label = label.substr(0, 21) + "...";
-            label += state == lodapp::BuildQueue::State::Queued ? " (queued)" : "";
+            label += state == lodapp::BuildQueue::State::Queued      ? " (queued)"
+                     : state == lodapp::BuildQueue::State::Measuring ? " (measuring)"
+                                                                     : "";
             ImGui::ProgressBar(float(job->progress.load()), ImVec2(-1, 0), label.c_str());
         }
         if (ImGui::Button("Cancel builds")) {

@@ -251,9 +251,19 @@ struct Viewer {
         std::vector<std::unique_ptr<lod::ProgressiveSequence>> done = builds.take_finished(&errors);
         for (const std::string& e : errors)
             ui.status = e;
-        if (done.empty()) return;
         for (auto& seq : done)
             if (!scene.find(seq->method)) scene.sequences.push_back(std::move(seq));
+        // the measured error of sequences on screen already: automatic LOD and the labels use it
+        // from the next frame
+        for (auto& measured : builds.take_readings())
+            for (auto& seq : scene.sequences)
+                if (seq->method.name() == measured->method.name() && !seq->measured())
+                    lodapp::BuildQueue::copy_readings(*measured, seq.get());
+        poll_live_blend();
+        if (done.empty()) {
+            report_summary();
+            return;
+        }
         if (!pending_select.empty()) {
             for (auto& seq : scene.sequences)
                 if (seq->method.name() == pending_select) {
@@ -270,7 +280,10 @@ struct Viewer {
         if (showing_placeholder() && scene.find(entries[size_t(ui.method)].method))
             select(entries[size_t(ui.method)].method);
         meshes_stale = true; // compare viewports pick up what arrived at the next sync
-        // Once, when the builds an Open started are over: a later build (a blend) reports itself.
+        report_summary();
+    }
+    // Once, when the builds an Open started are over: a later build (a blend) reports itself.
+    void report_summary() {
         if (summary_pending && !builds.busy() && pending_select.empty()) {
             summary_pending = false;
             char line[600];
@@ -284,6 +297,54 @@ struct Viewer {
             set_status_with_warnings(line);
         }
     }
+    // The blend the weight sliders ask for (panels.cpp): built as soon as they move, one build at
+    // a time. A change while it builds cancels that build, and the newest weights build once it
+    // has stopped; the blend is shown as soon as its collapses are done (its measured error
+    // follows).
+    lod::MethodDescriptor live_wanted;
+    bool live_changed = false;
+    std::string live_building; // the name of the slider blend being built, if any
+    void want_blend(const lod::MethodDescriptor& d) {
+        live_wanted = d;
+        live_changed = true;
+        poll_live_blend();
+    }
+    void poll_live_blend() {
+        if (!live_changed) return;
+        const lod::MethodDescriptor d = live_wanted;
+        if (!live_building.empty() && live_building != d.name()) {
+            lod::MethodDescriptor old;
+            for (const auto& job : builds.jobs())
+                if (job->method.name() == live_building) old = job->method;
+            if (builds.pending(old)) { // wait for it to stop: at most one slider build at a time
+                builds.cancel_job(old);
+                return;
+            }
+        }
+        live_changed = false;
+        if (d.active_count() == 0) { // every weight at 0: nothing to build
+            if (pending_select == live_building) pending_select.clear();
+            live_building.clear();
+            return;
+        }
+        method_named = true; // a .lodseq opened later keeps this choice
+        if (scene.find(d)) { // built earlier in this session
+            pending_select.clear();
+            live_building.clear();
+            const bool other = entries[size_t(ui.method)].method.name() != d.name();
+            if (other) select(d);
+            // the status no longer says a build is on its way (one for other weights was cancelled)
+            if (other || ui.status == kBuildingBlend)
+                ui.status = entries[size_t(ui.method)].label + " (built earlier in this session)";
+            return;
+        }
+        if (live_building == d.name() && builds.pending(d)) return; // already on its way
+        builds.enqueue({d});
+        pending_select = live_building = d.name();
+        blend_asked_at = std::chrono::steady_clock::now();
+        ui.status = kBuildingBlend;
+    }
+    static constexpr const char* kBuildingBlend = "building the blend in the background";
     bool meshes_stale = false;
     std::chrono::steady_clock::time_point opened_at, blend_asked_at;
     bool summary_pending = false;  // the "opened ...: N sequences" line is still to come

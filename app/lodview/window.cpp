@@ -63,7 +63,8 @@ void write_window_capture(const std::string& path, Viewer& v, const Options& o, 
             .str("label", v.entries[size_t(e)].label)
             .integer("level", (long long)m.level())
             .integer("faces", m.triangle_count())
-            .num("error", m.replayer().error());
+            .num("error", m.replayer().error())
+            .boolean("measured", m.sequence().measured()); // its measured error has arrived
         if (v.ui.error_map) j.num("max_deviation", m.max_deviation());
         list.push_back(j.json());
     }
@@ -206,12 +207,15 @@ void on_close(GLFWwindow* window) {
 void draw_quit_confirm(Viewer& viewer, GLFWwindow* window) {
     if (viewer.ui.quit_confirm && !ImGui::IsPopupOpen("Quit lodview?")) ImGui::OpenPopup("Quit lodview?");
     if (!ImGui::BeginPopupModal("Quit lodview?", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) return;
-    size_t running = 0;
+    size_t running = 0, measuring = 0;
     for (const auto& job : viewer.builds.jobs()) {
         auto state = job->state.load();
         running += state == lodapp::BuildQueue::State::Queued || state == lodapp::BuildQueue::State::Running;
+        measuring += state == lodapp::BuildQueue::State::Measuring;
     }
-    ImGui::Text("%zu sequences are still building; quitting loses them.", running);
+    if (running > 0) ImGui::Text("%zu sequences are still building; quitting loses them.", running);
+    if (measuring > 0)
+        ImGui::Text("%zu sequences are still being measured; quitting loses their measured error.", measuring);
     if (ImGui::Button("Quit")) {
         viewer.ui.quit_confirm = false;
         ImGui::CloseCurrentPopup();
@@ -636,8 +640,11 @@ int run_window(const Options& options) {
     input.install(window);
     ImGui_ImplOpenGL3_Init("#version 330 core");
     {
-        Viewer viewer;
+        Viewer viewer; // destroyed (its builds cancelled and joined) before GLFW ends
         input.user = &viewer;
+        // a build that hands out a sequence, or stops, wakes the event loop at once: a blend
+        // appears when it is built, not at the next quarter-second redraw
+        viewer.builds.notify = [] { glfwPostEmptyEvent(); };
         viewer.renderer.create();
         apply_options(viewer, options);
         viewer.open(options.mesh);
