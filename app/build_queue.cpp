@@ -84,11 +84,16 @@ void BuildQueue::enqueue(const std::vector<lod::MethodDescriptor>& methods, unsi
                     job.state = State::Measuring;
                 }
                 if (notify) notify();
+                // a batch of fewer methods than threads (a blend alone) measures its levels on
+                // the threads left over: the same readings for any count (level_error.h)
                 std::shared_ptr<const lod::LevelErrorMeter> m = meter(base);
-                if (stopped() || !lod::measure_levels(*m, *base, measured.get(), [&job, &stopped, share](double f) {
-                        job.progress = share + (1 - share) * f;
-                        return !stopped();
-                    })) {
+                const unsigned pool = threads ? threads : lod::default_thread_count();
+                const unsigned measure_threads = std::max(1u, unsigned(pool / batch.size()));
+                auto progress = [&job, &stopped, share](double f) {
+                    job.progress = share + (1 - share) * f;
+                    return !stopped();
+                };
+                if (stopped() || !lod::measure_levels(*m, *base, measured.get(), progress, measure_threads)) {
                     job.state = State::Cancelled;
                     return;
                 }
