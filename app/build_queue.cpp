@@ -109,9 +109,11 @@ void BuildQueue::enqueue(const std::vector<lod::MethodDescriptor>& methods, unsi
     });
 }
 
-bool BuildQueue::pending(const lod::MethodDescriptor& method) const {
+bool BuildQueue::pending(const lod::MethodDescriptor& method) const { return pending_name(method.name()); }
+
+bool BuildQueue::pending_name(const std::string& name) const {
     for (auto& j : jobs_)
-        if (j->method.name() == method.name() && (j->state == State::Queued || j->state == State::Running)) return true;
+        if (j->method.name() == name && (j->state == State::Queued || j->state == State::Running)) return true;
     return false;
 }
 

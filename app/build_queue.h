@@ -55,6 +55,8 @@ public:
     void enqueue(const std::vector<lod::MethodDescriptor>& methods, unsigned threads = 0);
     /// True when `method` is queued or running (its sequence is not handed out yet).
     bool pending(const lod::MethodDescriptor& method) const;
+    /// The same, by the method's name (lod::MethodDescriptor::name()).
+    bool pending_name(const std::string& name) const;
     /// True while any job is queued, running or measuring.
     bool busy() const;
     /// Stops every build (within about 1 % of its collapses) and waits for the threads.

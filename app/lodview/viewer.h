@@ -259,6 +259,15 @@ struct Viewer {
             for (auto& seq : scene.sequences)
                 if (seq->method.name() == measured->method.name() && !seq->measured())
                     lodapp::BuildQueue::copy_readings(*measured, seq.get());
+        // a blend awaited whose build failed or was cancelled (Cancel builds) is awaited no more
+        if (!pending_select.empty() && !builds.pending_name(pending_select)) {
+            bool arrived = false;
+            for (auto& seq : done)
+                arrived |= seq && seq->method.name() == pending_select;
+            for (auto& seq : scene.sequences)
+                arrived |= seq->method.name() == pending_select;
+            if (!arrived) pending_select.clear();
+        }
         poll_live_blend();
         if (done.empty()) {
             report_summary();
@@ -312,14 +321,11 @@ struct Viewer {
     void poll_live_blend() {
         if (!live_changed) return;
         const lod::MethodDescriptor d = live_wanted;
-        if (!live_building.empty() && live_building != d.name()) {
-            lod::MethodDescriptor old;
+        if (!live_building.empty() && live_building != d.name() && builds.pending_name(live_building)) {
+            // wait for it to stop: at most one slider build at a time
             for (const auto& job : builds.jobs())
-                if (job->method.name() == live_building) old = job->method;
-            if (builds.pending(old)) { // wait for it to stop: at most one slider build at a time
-                builds.cancel_job(old);
-                return;
-            }
+                if (job->method.name() == live_building) builds.cancel_job(job->method);
+            return;
         }
         live_changed = false;
         if (d.active_count() == 0) { // every weight at 0: nothing to build
