@@ -63,7 +63,7 @@ void BuildQueue::enqueue(const std::vector<lod::MethodDescriptor>& methods, unsi
                 o.fold_budget_percent = fold_budget;
                 o.normal_weight = lod::kDefaultNormalWeight;
                 o.uv_weight = lod::kDefaultUvWeight;
-                const double share = 0.75; // of the progress bar: collapses, then measuring
+                const double share = kCollapseShare;
                 o.progress = [&job, &stopped, share](double f) {
                     job.progress = share * f;
                     return !stopped();
@@ -119,13 +119,13 @@ bool BuildQueue::pending_name(const std::string& name) const {
 
 bool BuildQueue::busy() const {
     for (auto& j : jobs_)
-        if (j->state == State::Queued || j->state == State::Running || j->state == State::Measuring) return true;
+        if (in_flight(j->state)) return true;
     return false;
 }
 
-void BuildQueue::cancel_job(const lod::MethodDescriptor& method) {
+void BuildQueue::cancel_job(const std::string& name) {
     for (auto& j : jobs_)
-        if (j->method.name() == method.name()) j->stop = true;
+        if (j->method.name() == name) j->stop = true;
 }
 
 void BuildQueue::cancel() {
@@ -134,8 +134,7 @@ void BuildQueue::cancel() {
         t.join();
     threads_.clear();
     for (auto& j : jobs_)
-        if (j->state == State::Queued || j->state == State::Running || j->state == State::Measuring)
-            j->state = State::Cancelled;
+        if (in_flight(j->state)) j->state = State::Cancelled;
     // a fresh flag for the next batches: the old workers are gone
     cancel_ = std::make_shared<std::atomic<bool>>(false);
 }
@@ -157,7 +156,7 @@ std::vector<std::unique_ptr<lod::ProgressiveSequence>> BuildQueue::take_finished
     // (a live blend cancels one a slider step)
     bool all_over = true;
     for (auto& j : jobs_)
-        all_over &= j->state != State::Queued && j->state != State::Running && j->state != State::Measuring;
+        all_over &= !in_flight(j->state);
     if (all_over) {
         for (std::thread& t : threads_)
             t.join();

@@ -25,9 +25,13 @@ class BuildQueue {
 public:
     /// Measuring: the sequence is handed out, its measured error is being computed.
     enum class State { Queued, Running, Measuring, Done, Failed, Cancelled };
+    /// A job in this state still has work ahead (busy() is true while one does).
+    static bool in_flight(State s) { return s == State::Queued || s == State::Running || s == State::Measuring; }
+    /// The share of a job's progress that its collapses take; the measured error takes the rest.
+    static constexpr double kCollapseShare = 0.75;
     struct Job {
         lod::MethodDescriptor method;
-        /// fraction done: collapses up to 0.75, then the measured error (level_error.h)
+        /// fraction done: collapses up to kCollapseShare, then the measured error (level_error.h)
         std::atomic<double> progress{0.0};
         std::atomic<State> state{State::Queued};
         std::atomic<bool> stop{false}; ///< cancel_job(): this job alone is to stop
@@ -63,7 +67,8 @@ public:
     void cancel();
     /// Stops the jobs of `method` that are queued, running or measuring, without waiting: each
     /// ends within about 1 % of its collapses (or one measured level) and hands out nothing more.
-    void cancel_job(const lod::MethodDescriptor& method);
+    void cancel_job(const std::string& name);
+    void cancel_job(const lod::MethodDescriptor& method) { cancel_job(method.name()); }
     /// The sequences built since the last call (UI thread), and the errors of failed builds.
     /// A sequence may come before its measured error: see take_readings().
     std::vector<std::unique_ptr<lod::ProgressiveSequence>> take_finished(std::vector<std::string>* errors = nullptr);

@@ -164,7 +164,8 @@ void method_section(Viewer& v) {
         if (!v.pending_select.empty()) {
             float progress = 0;
             for (const auto& job : v.builds.jobs())
-                if (job->method.name() == v.pending_select) progress = float(job->progress.load() / 0.75);
+                if (job->method.name() == v.pending_select)
+                    progress = float(job->progress.load() / lodapp::BuildQueue::kCollapseShare);
             ImGui::ProgressBar(std::min(progress, 1.0f), ImVec2(-1, 0), "building the blend");
         } else {
             ImGui::TextDisabled("the blend builds as the weights move");
@@ -432,9 +433,7 @@ void status_section(Viewer& v) {
         // per-method progress of the background builds, last: as they finish, nothing above moves
         for (auto& job : v.builds.jobs()) {
             auto state = job->state.load();
-            if (state != lodapp::BuildQueue::State::Queued && state != lodapp::BuildQueue::State::Running &&
-                state != lodapp::BuildQueue::State::Measuring)
-                continue;
+            if (!lodapp::BuildQueue::in_flight(state)) continue;
             std::string label = job->method.name();
             if (label.size() > 24) label = label.substr(0, 21) + "...";
             label += state == lodapp::BuildQueue::State::Queued      ? " (queued)"

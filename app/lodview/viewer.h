@@ -260,10 +260,9 @@ struct Viewer {
                 if (seq->method.name() == measured->method.name() && !seq->measured())
                     lodapp::BuildQueue::copy_readings(*measured, seq.get());
         // a blend awaited whose build failed or was cancelled (Cancel builds) is awaited no more
+        // (whatever arrived is in the scene by now)
         if (!pending_select.empty() && !builds.pending_name(pending_select)) {
             bool arrived = false;
-            for (auto& seq : done)
-                arrived |= seq && seq->method.name() == pending_select;
             for (auto& seq : scene.sequences)
                 arrived |= seq->method.name() == pending_select;
             if (!arrived) pending_select.clear();
@@ -322,9 +321,7 @@ struct Viewer {
         if (!live_changed) return;
         const lod::MethodDescriptor d = live_wanted;
         if (!live_building.empty() && live_building != d.name() && builds.pending_name(live_building)) {
-            // wait for it to stop: at most one slider build at a time
-            for (const auto& job : builds.jobs())
-                if (job->method.name() == live_building) builds.cancel_job(job->method);
+            builds.cancel_job(live_building); // wait for it to stop: at most one slider build at a time
             return;
         }
         live_changed = false;
