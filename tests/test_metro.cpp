@@ -301,6 +301,52 @@ TEST(Metro, TreeMatchesBruteForceOnDegenerateTriangles) {
     }
 }
 
+// The tree is cut by the surface area heuristic where that pays and by medians where it cannot
+// (every centre on one point): long slivers of a tessellated cylinder (the shape the heuristic
+// is for), a stack of one triangle repeated, and small triangles beside large ones, against brute
+// force; and equally near triangles (the repeated ones) resolve to one whatever the seed.
+TEST(Metro, TreeMatchesBruteForceOnSliversStacksAndMixedSizes) {
+    std::vector<float> pos;
+    std::vector<uint32_t> idx;
+    auto corner = [&](float x, float y, float z) {
+        idx.push_back(uint32_t(pos.size() / 3));
+        pos.insert(pos.end(), {x, y, z});
+    };
+    const int around = 96;
+    for (int i = 0; i < around; ++i) { // a cylinder of radius 0.05 and length 4 along x
+        float a0 = float(2 * M_PI * i / around), a1 = float(2 * M_PI * (i + 1) / around);
+        float y0 = 0.05f * std::cos(a0), z0 = 0.05f * std::sin(a0), y1 = 0.05f * std::cos(a1),
+              z1 = 0.05f * std::sin(a1);
+        corner(-2, y0, z0), corner(2, y0, z0), corner(2, y1, z1);
+        corner(-2, y0, z0), corner(2, y1, z1), corner(-2, y1, z1);
+    }
+    for (int i = 0; i < 40; ++i) // one triangle 40 times
+        corner(0, 0.5f, 0), corner(0.1f, 0.5f, 0), corner(0, 0.6f, 0);
+    std::mt19937 gen(23);
+    std::uniform_real_distribution<float> u(-1, 1);
+    for (int i = 0; i < 200; ++i) { // small triangles and a few large ones
+        float size = i % 20 == 0 ? 1.0f : 0.01f, x = u(gen), y = u(gen), z = u(gen);
+        corner(x, y, z), corner(x + size * u(gen), y + size * u(gen), z),
+            corner(x, y + size * u(gen), z + size * u(gen));
+    }
+    Mesh soup = make_mesh(pos, idx);
+    ClosestPointTree tree(soup);
+    std::uniform_real_distribution<double> q(-2.5, 2.5), near(-0.06, 0.06);
+    uint32_t hint = UINT32_MAX;
+    for (int i = 0; i < 600; ++i) {
+        double p[3] = {q(gen), q(gen), q(gen)};
+        if (i % 3 == 1) p[1] = near(gen), p[2] = near(gen);              // inside or just outside the cylinder
+        if (i % 3 == 2) p[0] = 0.03, p[1] = 0.52, p[2] = 0.02 * (i % 2); // on or above the stack
+        double fast = tree.squared_distance(p, &hint);
+        ASSERT_NEAR(fast, brute_sq(soup, p), 1e-9) << "query " << i;
+        if (i % 3 == 2) {
+            uint32_t seeded = (i * 7919u) % uint32_t(soup.triangle_count());
+            ASSERT_EQ(tree.squared_distance(p, &seeded), fast);
+            ASSERT_EQ(seeded, hint) << "query " << i << ": another of the equally near triangles";
+        }
+    }
+}
+
 TEST(Metro, PointTriangleRegions) {
     Mesh t = make_mesh({0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, 1, 2});
     ClosestPointTree tree(t);

@@ -160,43 +160,121 @@ struct BinaryNode {
     uint32_t count; // leaf: triangle count; inner: 0
 };
 
-uint32_t build_binary(uint32_t first, uint32_t count, const std::vector<float>& centroids, std::vector<uint32_t>& order,
+float box_area(const float lo[3], const float hi[3]) {
+    float e[3] = {hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]};
+    return e[0] * e[1] + e[1] * e[2] + e[2] * e[0];
+}
+
+// Cuts items [first, first + count) in two by the surface area heuristic (MacDonald & Booth
+// 1990), binned over the boxes' centres as in Wald 2007: the plane of least
+// area(left) x count(left) + area(right) x count(right) of 16 bins on each axis. Long thin
+// triangles (tessellated cylinders, CAD parts) make the boxes of median splits overlap so much
+// that a query opens twice the nodes. Falls back to the median of the longest axis when every
+// centre falls in one bin, and below kSahLevels levels, so that the tree is at most kSahLevels
+// levels deeper than the median splits' (the query stacks count on under 64 levels in all). The
+// answers never depend on how the tree is cut.
+constexpr int kSahBins = 16;
+constexpr int kSahLevels = 30;
+
+// The bin of a centre c on an axis from lo, kSahBins / extent apart (a centre that is not a
+// number goes to the first).
+int bin_of(float c, float lo, float to_bin) {
+    float f = (c - lo) * to_bin;
+    return f > 0 ? int(std::min(f, float(kSahBins - 1))) : 0;
+}
+
+// A triangle while the tree is cut: its box, its box's centre and its index, kept in the order
+// the cuts give, so that every pass reads them in sequence.
+struct TreeItem {
+    float lo[3], hi[3], centre[3];
+    uint32_t t;
+};
+
+uint32_t build_binary(uint32_t first, uint32_t count, int level, std::vector<TreeItem>& items,
                       std::vector<BinaryNode>& nodes) {
     uint32_t index = uint32_t(nodes.size());
     nodes.push_back(BinaryNode{{0, 0, 0}, {0, 0, 0}, first, count});
     if (count <= kLeafSize) return index;
-    // Median split along the longest axis of the centroids' box.
+    TreeItem* begin = items.data() + first;
+    TreeItem* end = begin + count;
     float lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
-    for (uint32_t i = first; i < first + count; ++i)
+    for (const TreeItem* it = begin; it != end; ++it)
         for (int k = 0; k < 3; ++k) {
-            lo[k] = std::min(lo[k], centroids[3 * size_t(order[i]) + k]);
-            hi[k] = std::max(hi[k], centroids[3 * size_t(order[i]) + k]);
+            lo[k] = std::min(lo[k], it->centre[k]);
+            hi[k] = std::max(hi[k], it->centre[k]);
         }
     int axis = 0;
     for (int k = 1; k < 3; ++k)
         if (hi[k] - lo[k] > hi[axis] - lo[axis]) axis = k;
+    int split_axis = -1, split_bin = 0;
+    float to_bin[3] = {0, 0, 0};
+    if (level < kSahLevels) {
+        bool binned[3];
+        for (int k = 0; k < 3; ++k) {
+            float extent = hi[k] - lo[k];
+            binned[k] = extent > 0 && std::isfinite(extent);
+            to_bin[k] = binned[k] ? kSahBins / extent : 0.0f;
+        }
+        // every axis's bins in one pass: per axis and bin, the box of the triangles and their count
+        float bin_lo[3][kSahBins][3], bin_hi[3][kSahBins][3];
+        uint32_t bin_count[3][kSahBins] = {};
+        for (int k = 0; k < 3; ++k)
+            for (int b = 0; b < kSahBins; ++b)
+                for (int j = 0; j < 3; ++j)
+                    bin_lo[k][b][j] = INFINITY, bin_hi[k][b][j] = -INFINITY;
+        for (const TreeItem* it = begin; it != end; ++it)
+            for (int k = 0; k < 3; ++k) {
+                int b = bin_of(it->centre[k], lo[k], to_bin[k]);
+                ++bin_count[k][b];
+                for (int j = 0; j < 3; ++j) {
+                    bin_lo[k][b][j] = std::min(bin_lo[k][b][j], it->lo[j]);
+                    bin_hi[k][b][j] = std::max(bin_hi[k][b][j], it->hi[j]);
+                }
+            }
+        double best_cost = INFINITY;
+        for (int k = 0; k < 3; ++k) {
+            if (!binned[k]) continue;
+            // the area and count left of each plane, then the sweep from the right
+            double left_area[kSahBins];
+            uint32_t left_count[kSahBins];
+            float run_lo[3] = {INFINITY, INFINITY, INFINITY}, run_hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+            uint32_t n = 0;
+            for (int b = 0; b + 1 < kSahBins; ++b) {
+                for (int j = 0; j < 3; ++j)
+                    run_lo[j] = std::min(run_lo[j], bin_lo[k][b][j]), run_hi[j] = std::max(run_hi[j], bin_hi[k][b][j]);
+                n += bin_count[k][b];
+                left_count[b] = n;
+                left_area[b] = n ? box_area(run_lo, run_hi) : 0.0;
+            }
+            for (int j = 0; j < 3; ++j)
+                run_lo[j] = INFINITY, run_hi[j] = -INFINITY;
+            n = 0;
+            for (int b = kSahBins - 1; b > 0; --b) {
+                for (int j = 0; j < 3; ++j)
+                    run_lo[j] = std::min(run_lo[j], bin_lo[k][b][j]), run_hi[j] = std::max(run_hi[j], bin_hi[k][b][j]);
+                n += bin_count[k][b];
+                if (n == 0 || left_count[b - 1] == 0) continue;
+                double cost = left_area[b - 1] * left_count[b - 1] + box_area(run_lo, run_hi) * double(n);
+                if (cost < best_cost) best_cost = cost, split_axis = k, split_bin = b;
+            }
+        }
+    }
     uint32_t half = count / 2;
-    std::nth_element(order.begin() + first, order.begin() + first + half, order.begin() + first + count,
-                     [&](uint32_t a, uint32_t b) {
-                         float ca = centroids[3 * size_t(a) + axis], cb = centroids[3 * size_t(b) + axis];
-                         return ca < cb || (ca == cb && a < b);
-                     });
-    build_binary(first, half, centroids, order, nodes);
-    uint32_t right = build_binary(first + half, count - half, centroids, order, nodes);
+    if (split_axis >= 0) {
+        int k = split_axis;
+        TreeItem* mid = std::partition(
+            begin, end, [&](const TreeItem& it) { return bin_of(it.centre[k], lo[k], to_bin[k]) < split_bin; });
+        half = uint32_t(mid - begin);
+    } else {
+        std::nth_element(begin, begin + half, end, [&](const TreeItem& a, const TreeItem& b) {
+            return a.centre[axis] < b.centre[axis] || (a.centre[axis] == b.centre[axis] && a.t < b.t);
+        });
+    }
+    build_binary(first, half, level + 1, items, nodes);
+    uint32_t right = build_binary(first + half, count - half, level + 1, items, nodes);
     nodes[index].first = right;
     nodes[index].count = 0;
     return index;
-}
-
-// The binary nodes the median splits make for `count` triangles.
-size_t binary_node_count(size_t count) {
-    if (count <= kLeafSize) return 1;
-    return 1 + binary_node_count(count / 2) + binary_node_count(count - count / 2);
-}
-
-float box_area(const float lo[3], const float hi[3]) {
-    float e[3] = {hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]};
-    return e[0] * e[1] + e[1] * e[2] + e[2] * e[0];
 }
 
 // The up to four descendants of binary node `root` that one 4-wide node takes: the inner one
@@ -242,21 +320,26 @@ size_t wide_node_count(const std::vector<BinaryNode>& binary) {
 ClosestPointTree::ClosestPointTree(const Mesh& mesh) {
     size_t nt = mesh.triangle_count();
     order_.resize(nt);
-    std::vector<float> centroids(3 * nt);
+    std::vector<TreeItem> items(nt);
     for (size_t t = 0; t < nt; ++t) {
-        order_[t] = uint32_t(t);
+        TreeItem& it = items[t];
+        it.t = uint32_t(t);
         for (int k = 0; k < 3; ++k) {
-            float s = 0;
-            for (int c = 0; c < 3; ++c)
-                s += mesh.positions[3 * size_t(mesh.indices[3 * t + c]) + k];
-            centroids[3 * t + k] = s / 3.0f;
+            it.lo[k] = INFINITY, it.hi[k] = -INFINITY;
+            for (int c = 0; c < 3; ++c) {
+                float v = mesh.positions[3 * size_t(mesh.indices[3 * t + c]) + k];
+                it.lo[k] = std::min(it.lo[k], v), it.hi[k] = std::max(it.hi[k], v);
+            }
+            it.centre[k] = 0.5f * (it.lo[k] + it.hi[k]);
         }
     }
     if (nt == 0) return;
     std::vector<BinaryNode> binary;
-    binary.reserve(binary_node_count(nt));
-    build_binary(0, uint32_t(nt), centroids, order_, binary);
-    std::vector<float>().swap(centroids);
+    binary.reserve(nt / 2 + 1); // about what leaves of 4 make; it grows where leaves are smaller
+    build_binary(0, uint32_t(nt), 0, items, binary);
+    for (size_t i = 0; i < nt; ++i)
+        order_[i] = items[i].t;
+    std::vector<TreeItem>().swap(items);
     corners_.resize(9 * nt);
     for (size_t i = 0; i < nt; ++i)
         for (int c = 0; c < 3; ++c)
@@ -382,7 +465,8 @@ double ClosestPointTree::squared_distance(const double q[3], uint32_t* hint) con
         uint32_t ref, count;
     };
     // Each node popped pushes at most 4 entries, so the stack holds 3 per level of the tree plus
-    // one; the levels are at most those of the median splits, log2(F / 4) + 1, under 64.
+    // one; the levels are at most kSahLevels more than those of median splits, log2(F / 4) + 1:
+    // under 64 for any F below 2^32.
     Entry stack[3 * 64 + 4];
     int top = 0;
     stack[top++] = {0.0, 0, 0};
