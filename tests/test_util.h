@@ -8,11 +8,15 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <sstream>
 #include <string>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <vector>
 
 namespace lodtest {
 
@@ -90,6 +94,7 @@ inline CommandResult run(const std::string& command, const std::string& stdin_te
     int fd = mkstemp(err_path);
     close(fd);
     std::string full = command + " 2>" + err_path;
+    std::string in_file;
     if (!stdin_text.empty()) {
         char in_path[] = "/tmp/lodlab_test_in_XXXXXX";
         int ifd = mkstemp(in_path);
@@ -97,6 +102,7 @@ inline CommandResult run(const std::string& command, const std::string& stdin_te
         }
         close(ifd);
         full += std::string(" <") + in_path;
+        in_file = in_path;
     } else {
         full += " </dev/null";
     }
@@ -113,6 +119,7 @@ inline CommandResult run(const std::string& command, const std::string& stdin_te
         r.err.append(buf, n);
     fclose(e);
     std::remove(err_path);
+    if (!in_file.empty()) std::remove(in_file.c_str());
     return r;
 }
 
@@ -130,10 +137,41 @@ inline std::string slurp(const std::string& path) {
     return ss.str();
 }
 
-/// A fresh empty temporary directory.
+/// The temporary directories a test process made, removed with everything in them when it
+/// exits (kept when LODLAB_KEEP_TEST_FILES is set, to look at what a failing test wrote).
+class TempDirs {
+public:
+    void add(const std::string& path) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        paths_.push_back(path);
+    }
+    ~TempDirs() {
+        if (std::getenv("LODLAB_KEEP_TEST_FILES")) return;
+        for (const std::string& p : paths_) {
+            std::error_code ec;
+            std::filesystem::remove_all(p, ec);
+        }
+    }
+
+private:
+    std::mutex mutex_;
+    std::vector<std::string> paths_;
+};
+
+inline TempDirs& temp_dirs() {
+    static TempDirs dirs;
+    return dirs;
+}
+
+/// A fresh empty temporary directory, removed when the test process exits.
 inline std::string temp_dir() {
     char path[] = "/tmp/lodlab_test_XXXXXX";
-    return mkdtemp(path);
+    if (!mkdtemp(path)) {
+        std::perror("mkdtemp");
+        std::abort();
+    }
+    temp_dirs().add(path);
+    return path;
 }
 
 // Same triangles (as position triples), whatever the vertex numbering.
