@@ -5,9 +5,10 @@
 //     that far, output counts, Metro mean / max / RMS (Cignoni et al. 1998); meshoptimizer's
 //     meshopt_simplify to the same triangle counts in the same run. CSV + gnuplot PNGs in the
 //     style of Figs. 10-13 + a Markdown peer table at 90 % and 95 %.
-//  2. Speed (Google Benchmark, medians of repetitions, ratios against meshoptimizer measured in
-//     the same process): full progressive build per measure against one meshopt_simplify to
-//     5 %; replay cost per collapse record; a 1 % slider step on a 1 M-triangle mesh.
+//  2. Speed (Google Benchmark, medians of repetitions, each row's ratio against meshoptimizer
+//     timed beside it in every repetition): full progressive build per measure against one
+//     meshopt_simplify to 5 %; replay cost per collapse record; a 1 % slider step on a
+//     1 M-triangle mesh.
 //  3. Scale: `lodlab build` on 1 M and 10 M triangle meshes (a subdivided, slightly displaced
 //     bunny made here) as child processes: wall time, peak memory, .lodseq size.
 //  4. Fig. 14 grid through `lodview --headless --compare` when the viewer is built.
@@ -964,6 +965,19 @@ void register_replay_sweep(const char* name, const Mesh& mesh, const Progressive
         ->UseRealTime();
 }
 
+// The peer timed beside a row: meshopt_simplify of the bunny to 5 %, three times right after the
+// row's own run, the median. Each row's ratio is its median over that row's peer median, so a
+// machine that slows or speeds up during the bench moves both sides of the ratio alike.
+void time_peer_beside(benchmark::State& st, const Mesh& bunny) {
+    st.PauseTiming();
+    double s[3];
+    for (double& x : s)
+        benchmark::DoNotOptimize(meshopt_to(bunny, bunny.triangle_count() / 20, &x));
+    std::sort(s, s + 3);
+    st.counters["peer_s"] = s[1];
+    st.ResumeTiming();
+}
+
 std::string speed_benchmarks(const Mesh& bunny, const Mesh& million, int repetitions, const std::string& filter) {
     // Full progressive sequence (engine + layout) per measure, and the peer's single call.
     for (Measure m : kMethods) {
@@ -971,8 +985,10 @@ std::string speed_benchmarks(const Mesh& bunny, const Mesh& million, int repetit
                                      [&bunny, m](benchmark::State& st) {
                                          SimplifyOptions o;
                                          o.method = MethodDescriptor::single(m);
-                                         for (auto _ : st)
+                                         for (auto _ : st) {
                                              benchmark::DoNotOptimize(build_sequence(bunny, o));
+                                             time_peer_beside(st, bunny);
+                                         }
                                      })
             ->Unit(benchmark::kMillisecond)
             ->Iterations(1)
@@ -994,6 +1010,7 @@ std::string speed_benchmarks(const Mesh& bunny, const Mesh& million, int repetit
                                              LevelErrorMeter meter(bunny, LevelErrorOptions{});
                                              measure_levels(meter, bunny, &seq);
                                              benchmark::DoNotOptimize(seq);
+                                             time_peer_beside(st, bunny);
                                          }
                                      })
             ->Unit(benchmark::kMillisecond)
@@ -1007,8 +1024,10 @@ std::string speed_benchmarks(const Mesh& bunny, const Mesh& million, int repetit
                                          SimplifyOptions o;
                                          o.method = MethodDescriptor::single(m);
                                          o.schedule = Schedule::Batched;
-                                         for (auto _ : st)
+                                         for (auto _ : st) {
                                              benchmark::DoNotOptimize(build_sequence(bunny, o));
+                                             time_peer_beside(st, bunny);
+                                         }
                                      })
             ->Unit(benchmark::kMillisecond)
             ->Iterations(1)
@@ -1086,7 +1105,7 @@ std::string speed_benchmarks(const Mesh& bunny, const Mesh& million, int repetit
     auto hundred = std::make_shared<const Mesh>(compacted(meshopt_to(subdivide(bunny, 2), 100000, nullptr)));
     int blend_step = 0;
     benchmark::RegisterBenchmark("LiveBlend/100k",
-                                 [hundred, &blend_step](benchmark::State& st) {
+                                 [hundred, &blend_step, &bunny](benchmark::State& st) {
                                      lodapp::BuildQueue q;
                                      q.reset(hundred);
                                      double measured = 0;
@@ -1104,6 +1123,7 @@ std::string speed_benchmarks(const Mesh& bunny, const Mesh& million, int repetit
                                          while (q.busy())
                                              std::this_thread::sleep_for(std::chrono::microseconds(200));
                                          measured = seconds_since(t0);
+                                         time_peer_beside(st, bunny);
                                      }
                                      st.counters["measured_s"] = measured;
                                      st.counters["triangles"] = double(hundred->triangle_count());
@@ -1130,43 +1150,51 @@ std::string speed_benchmarks(const Mesh& bunny, const Mesh& million, int repetit
     benchmark::Shutdown();
 
     std::ostringstream t;
-    double peer = capture.median_seconds["MeshoptSimplify5pct/real_time"];
+    const double alone = capture.median_seconds["MeshoptSimplify5pct/real_time"];
+    // A row's ratio: its median over the median of the peer timed beside it (time_peer_beside);
+    // the peer's own run where a row has none.
+    double peer_low = INFINITY, peer_high = 0;
+    auto ratio_of = [&](const std::string& key, double seconds) {
+        auto c = capture.counters.find(key);
+        double peer = alone;
+        if (c != capture.counters.end() && c->second.count("peer_s") && c->second["peer_s"] > 0) {
+            peer = c->second["peer_s"];
+            peer_low = std::min(peer_low, peer), peer_high = std::max(peer_high, peer);
+        }
+        return peer > 0 ? seconds / peer : 0.0;
+    };
+    std::ostringstream rows;
     char line[512];
-    t << "| benchmark (bunny, " << bunny.triangle_count()
-      << " triangles) | median | vs meshopt_simplify to 5 % | target |\n"
-      << "|---|---|---|---|\n";
-    std::snprintf(line, sizeof line, "| meshopt_simplify to 5 %% | %.1f ms | 1.00 | |\n", peer * 1e3);
-    t << line;
     for (Measure m : kMethods) {
         std::string key = std::string("BuildFull/") + measure_info(m).name + "/iterations:1/real_time";
         auto it = capture.median_seconds.find(key);
         if (it == capture.median_seconds.end()) continue;
-        double ratio = peer > 0 ? it->second / peer : 0;
+        double ratio = ratio_of(key, it->second);
         double target = m == Measure::QEM ? 6.0 : 4.0; // the exact schedule's targets (docs/results.md)
         std::snprintf(line, sizeof line, "| full sequence, %s | %.1f ms | %.2f | <= %.1f %s |\n", measure_info(m).name,
                       it->second * 1e3, ratio, target, ratio <= target ? "met" : "**not met**");
-        t << line;
+        rows << line;
     }
     for (Measure m : {kDefaultMeasure, Measure::PVLOD, Measure::QEM}) {
         std::string key = std::string("BuildAsShipped/") + measure_info(m).name + "/iterations:1/real_time";
         auto it = capture.median_seconds.find(key);
         if (it == capture.median_seconds.end()) continue;
-        double ratio = peer > 0 ? it->second / peer : 0;
+        double ratio = ratio_of(key, it->second);
         double target = m == Measure::QEM ? 5.0 : 4.0; // the targets for the build as shipped
         std::snprintf(line, sizeof line,
                       "| `lodlab build --methods %s` as shipped (fold budget, measured error) | %.1f ms | %.2f | <= "
                       "%.1f %s |\n",
                       measure_info(m).name, it->second * 1e3, ratio, target, ratio <= target ? "met" : "**not met**");
-        t << line;
+        rows << line;
     }
     for (Measure m : kMethods) {
         std::string key = std::string("BuildFullBatched/") + measure_info(m).name + "/iterations:1/real_time";
         auto it = capture.median_seconds.find(key);
         if (it == capture.median_seconds.end()) continue;
-        double ratio = peer > 0 ? it->second / peer : 0;
+        double ratio = ratio_of(key, it->second);
         std::snprintf(line, sizeof line, "| full sequence, %s, `--schedule batched` | %.1f ms | %.2f | <= 1.0 %s |\n",
                       measure_info(m).name, it->second * 1e3, ratio, ratio <= 1.0 ? "met" : "**not met**");
-        t << line;
+        rows << line;
     }
     auto serial = capture.median_seconds.find("BuildAll8/threads:1/iterations:1/real_time");
     auto pooled = capture.median_seconds.find("BuildAll8/threads:" + std::to_string(default_thread_count()) +
@@ -1185,7 +1213,7 @@ std::string speed_benchmarks(const Mesh& bunny, const Mesh& million, int repetit
                           "| all 8 methods on %u threads | not quoted: a core was busy (a spin loop ran at %.2f of "
                           "one thread's rate on %u threads at once) | | <= 0.6 x 1 thread: not measured |\n",
                           default_thread_count(), share, default_thread_count());
-        t << line;
+        rows << line;
     }
     auto replay = capture.counters.find("ReplaySweep/bunny/real_time");
     if (replay != capture.counters.end() && replay->second["records"] > 0) {
@@ -1193,7 +1221,7 @@ std::string speed_benchmarks(const Mesh& bunny, const Mesh& million, int repetit
         std::snprintf(line, sizeof line,
                       "| replay 100 %% -> coarsest -> 100 %% | %.1f ns per record | | <= 20 ns %s |\n", ns,
                       ns <= 20 ? "met" : "**not met**");
-        t << line;
+        rows << line;
     }
     auto textured_replay = capture.counters.find("ReplaySweep/bunny_textured/real_time");
     if (textured_replay != capture.counters.end() && textured_replay->second["records"] > 0) {
@@ -1203,7 +1231,7 @@ std::string speed_benchmarks(const Mesh& bunny, const Mesh& million, int repetit
                       "| the same with attributes (the bunny texturized: %zu wedges) | %.1f ns per record, %.2f ms "
                       "a sweep both ways | | <= 20 ns %s |\n",
                       textured.wedges.count(), ns, sweep * 1e3, ns <= 20 ? "met" : "**not met**");
-        t << line;
+        rows << line;
     }
     auto live = capture.median_seconds.find("LiveBlend/100k/iterations:1/manual_time");
     if (live != capture.median_seconds.end()) {
@@ -1211,16 +1239,27 @@ std::string speed_benchmarks(const Mesh& bunny, const Mesh& million, int repetit
         std::snprintf(line, sizeof line,
                       "| live blend: a weight moved -> the new blend's levels on screen, %.0f triangles (its measured "
                       "error %.0f ms after the change) | %.0f ms | %.2f | <= 100 ms %s |\n",
-                      c["triangles"], c["measured_s"] * 1e3, live->second * 1e3, peer > 0 ? live->second / peer : 0,
+                      c["triangles"], c["measured_s"] * 1e3, live->second * 1e3,
+                      ratio_of("LiveBlend/100k/iterations:1/manual_time", live->second),
                       live->second <= 0.1 ? "met" : "**not met**");
-        t << line;
+        rows << line;
     }
     auto step = capture.median_seconds.find("SliderStep1pct/1M/real_time");
     if (step != capture.median_seconds.end()) {
         std::snprintf(line, sizeof line, "| 1 %% slider step, %zu triangles | %.3f ms | | <= 0.5 ms %s |\n",
                       million.triangle_count(), step->second * 1e3, step->second <= 5e-4 ? "met" : "**not met**");
-        t << line;
+        rows << line;
     }
+    t << "| benchmark (bunny, " << bunny.triangle_count()
+      << " triangles) | median | vs meshopt_simplify to 5 %, timed beside it | target |\n"
+      << "|---|---|---|---|\n";
+    if (peer_high > 0)
+        std::snprintf(line, sizeof line,
+                      "| meshopt_simplify to 5 %% (alone; beside the rows: %.1f to %.1f ms) | %.1f ms | 1.00 | |\n",
+                      peer_low * 1e3, peer_high * 1e3, alone * 1e3);
+    else
+        std::snprintf(line, sizeof line, "| meshopt_simplify to 5 %% | %.1f ms | 1.00 | |\n", alone * 1e3);
+    t << line << rows.str();
     return t.str();
 }
 
@@ -1984,7 +2023,11 @@ int main(int argc, char** argv) {
                 Mesh million = subdivide(bunny, 4);
                 std::string table = speed_benchmarks(bunny, million, repetitions, filter);
                 write_file_atomic(out + "/speed.md", table);
-                report += "## Speed\n\n" + table + "\n";
+                report += "## Speed\n\n" + table +
+                          "\nEach ratio is the row's median over the median of meshopt_simplify timed right after "
+                          "the row's own run in each repetition (three calls, their median), so that a machine "
+                          "that slows during the bench slows both sides alike; the first row is the peer's own "
+                          "run.\n";
             }
             if (!no_scale) {
                 std::string table =
