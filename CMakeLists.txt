@@ -50,6 +50,7 @@ find_package(nlohmann_json 3 REQUIRED) # every JSON the programs write, and the 
 # ---- core: no GL, GLFW or ImGui ---------------------------------------------------------
 set(LODLAB_CORE_SOURCES
   core/util/parallel.cpp
+  core/util/worker_pool.cpp
   core/io/mesh.cpp
   core/io/files.cpp
   core/io/gltf.cpp
@@ -281,7 +282,7 @@ if(LODLAB_BUILD_TESTS)
     Batched.QemAndTheFoldTestsToo QualityReference.MetroMeanWithinOnePercentOfTheStoredReading
     Simplify.FoldBudgetKeepsEveryLevelNearItsBudgetAndChangesNothingBefore
     Simplify.FoldPenaltyOnlyReordersAndRecordsTheMeasuresOwnCost Metro.DeterministicForAFixedSeed
-    LevelError.ReadingsAgreeWithADenseMetroRun)
+    LevelError.ReadingsAgreeWithADenseMetroRun Legality.FoldEstimatesSharedAmongThreadsGiveTheSameSequence)
   set(LODLAB_SLOW_CLI_TESTS BenchCli.* Interrupt.CtrlCLeavesNoPartialFile MetroCli.JsonKeysAndErrors
     Cli.FoldBudgetReachesTheEngineAndMetroReadsIt Export.RealClientsReadTheChains SceneClients.*)
   list(JOIN LODLAB_SLOW_CORE_TESTS ":" slow_core)

@@ -63,6 +63,12 @@ void BuildQueue::enqueue(const std::vector<lod::MethodDescriptor>& methods, unsi
                 o.fold_budget_percent = fold_budget;
                 o.normal_weight = lod::kDefaultNormalWeight;
                 o.uv_weight = lod::kDefaultUvWeight;
+                // a batch of fewer methods than threads (a blend alone) shares its fold estimates
+                // and then measures its levels on the threads left over: the same sequence and
+                // readings for any count (simplify.h, level_error.h)
+                const unsigned pool = threads ? threads : lod::default_thread_count();
+                const unsigned spare_threads = std::max(1u, unsigned(pool / batch.size()));
+                o.threads = spare_threads;
                 const double share = kCollapseShare;
                 o.progress = [&job, &stopped, share](double f) {
                     job.progress = share * f;
@@ -84,16 +90,12 @@ void BuildQueue::enqueue(const std::vector<lod::MethodDescriptor>& methods, unsi
                     job.state = State::Measuring;
                 }
                 if (notify) notify();
-                // a batch of fewer methods than threads (a blend alone) measures its levels on
-                // the threads left over: the same readings for any count (level_error.h)
                 std::shared_ptr<const lod::LevelErrorMeter> m = meter(base);
-                const unsigned pool = threads ? threads : lod::default_thread_count();
-                const unsigned measure_threads = std::max(1u, unsigned(pool / batch.size()));
                 auto progress = [&job, &stopped, share](double f) {
                     job.progress = share + (1 - share) * f;
                     return !stopped();
                 };
-                if (stopped() || !lod::measure_levels(*m, *base, measured.get(), progress, measure_threads)) {
+                if (stopped() || !lod::measure_levels(*m, *base, measured.get(), progress, spare_threads)) {
                     job.state = State::Cancelled;
                     return;
                 }

@@ -16,11 +16,13 @@
 #include "test_util.h"
 #include "util/flat_map.h"
 #include "util/normal_cone.h"
+#include "util/worker_pool.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <map>
 #include <random>
@@ -442,4 +444,58 @@ TEST(FlatMap, KeepsTheFirstValueOfEveryKeyThroughGrowthAndCollisions) {
         ASSERT_TRUE(same.emplace(i, i).second);
     for (uint32_t i = 0; i < 300; ++i)
         ASSERT_EQ(*same.emplace(i, 0).first, i);
+}
+
+// The pool runs every index of every batch exactly once, on batches of any size one after
+// another (helpers that wake late, batches shorter than the helpers), with more threads than
+// cores; one thread runs them in order on the caller.
+TEST(WorkerPool, RunsEveryIndexOfEveryBatchOnce) {
+    for (unsigned threads : {1u, 2u, 5u}) {
+        WorkerPool pool(threads);
+        EXPECT_EQ(pool.threads(), std::max(1u, threads));
+        std::vector<std::atomic<int>> hits(257);
+        for (int batch = 0; batch < 3000; ++batch) {
+            const size_t n = size_t(batch * 7919 % 258);
+            for (auto& h : hits)
+                h = 0;
+            pool.run(n, [&](size_t i) { hits[i].fetch_add(1); });
+            for (size_t i = 0; i < hits.size(); ++i)
+                ASSERT_EQ(hits[i].load(), i < n ? 1 : 0) << threads << " threads, batch " << batch << ", index " << i;
+        }
+        std::vector<size_t> order;
+        WorkerPool one(1);
+        one.run(5, [&](size_t i) { order.push_back(i); });
+        EXPECT_EQ(order, (std::vector<size_t>{0, 1, 2, 3, 4}));
+    }
+}
+
+// The fold budget's estimates shared among threads (SimplifyOptions::threads) give the sequence
+// one thread gives, collapse for collapse: each estimate draws its random numbers where it would
+// one after another. The cow folds (so the budget is near and every check estimates), the spider
+// has attributes, and QEM moves its targets; with the penalty and the hard budget alone.
+TEST(Legality, FoldEstimatesSharedAmongThreadsGiveTheSameSequence) {
+    Mesh cow = read_mesh(lodtest::asset("cow.off"));
+    Mesh spider = read_mesh(lodtest::asset("spider.obj"));
+    for (const Mesh* mesh : {&cow, &spider}) {
+        for (Measure k : {Measure::DCLOD, Measure::QEM}) {
+            for (double penalty : {16.0, 0.0}) {
+                SimplifyOptions o;
+                o.method = MethodDescriptor::single(k);
+                o.fold_budget_percent = 0.8;
+                o.fold_penalty = penalty;
+                CollapseTrace one = simplify(*mesh, o);
+                o.threads = 3;
+                CollapseTrace three = simplify(*mesh, o);
+                SCOPED_TRACE(std::string(mesh == &cow ? "cow " : "spider ") + measure_info(k).name + " penalty " +
+                             std::to_string(penalty));
+                ASSERT_GT(one.removed_vertex.size(), mesh->vertex_count() / 4);
+                EXPECT_EQ(one.removed_vertex, three.removed_vertex);
+                EXPECT_EQ(one.target_vertex, three.target_vertex);
+                EXPECT_EQ(one.new_position, three.new_position);
+                EXPECT_EQ(one.new_values, three.new_values);
+                EXPECT_EQ(one.cost, three.cost);
+                EXPECT_EQ(one.fold_refusals_at_end, three.fold_refusals_at_end);
+            }
+        }
+    }
 }

@@ -69,6 +69,8 @@ bool build_parts(const BuildArgs& a, const std::vector<MethodDescriptor>& method
     std::function<bool(double)> draw = progress.callback();
     std::vector<double> done(cancelled.size(), 0.0);
     std::mutex mutex;
+    const unsigned threads = a.threads > 0 ? a.threads : default_thread_count();
+    const unsigned per_job = std::max(1u, threads / unsigned(cancelled.size()));
     parallel_for(cancelled.size(), a.threads, [&](size_t job) {
         ScenePart& part = file->parts[job / methods.size()];
         size_t i = job % methods.size();
@@ -76,6 +78,7 @@ bool build_parts(const BuildArgs& a, const std::vector<MethodDescriptor>& method
         options.method = methods[i];
         a.legality.apply(options);
         a.attributes.apply(options);
+        options.threads = per_job;
         options.progress = [&, job](double f) {
             std::lock_guard<std::mutex> lock(mutex);
             done[job] = f;
@@ -141,6 +144,10 @@ int run_build(const BuildArgs& a) {
     file.sequences.resize(methods.size());
     std::vector<char> cancelled(methods.size(), 0);
     std::vector<double> measure_seconds(methods.size(), 0.0);
+    // fewer methods than threads: the threads left over share a method's fold estimates, and
+    // then measure its levels (the same sequence and readings for any count)
+    const unsigned threads = a.threads > 0 ? a.threads : default_thread_count();
+    const unsigned per_method = std::max(1u, threads / unsigned(std::max<size_t>(1, order.size())));
     {
         MultiProgress progress(labels);
         parallel_for(order.size(), a.threads, [&](size_t k) {
@@ -149,6 +156,7 @@ int run_build(const BuildArgs& a) {
             options.method = methods[i];
             a.legality.apply(options);
             a.attributes.apply(options);
+            options.threads = per_method;
             options.progress = progress.callback(i);
             CollapseTrace trace = simplify(file.base, options);
             progress.done(i);
@@ -165,9 +173,6 @@ int run_build(const BuildArgs& a) {
         LevelErrorOptions lo;
         lo.samples = a.measure_samples;
         LevelErrorMeter meter(file.base, lo);
-        // fewer methods than threads: the threads left over measure a method's levels at once
-        unsigned threads = a.threads > 0 ? a.threads : default_thread_count();
-        unsigned per_method = std::max(1u, threads / unsigned(std::max<size_t>(1, order.size())));
         parallel_for(order.size(), a.threads, [&](size_t k) {
             size_t i = order[k];
             auto start = std::chrono::steady_clock::now();
@@ -237,8 +242,8 @@ void add_build_command(CLI::App& app, Command* run) {
     add_attribute_options(cmd, a->attributes);
     add_input_options(cmd, a->input_args);
     cmd->add_option("--threads", a->threads,
-                    "Threads: methods built at once, and the levels of one measured at once where threads are left "
-                    "over (default: the hardware's threads)")
+                    "Threads: methods built at once, and where threads are left over, the fold estimates and the "
+                    "measured levels of one shared among them (default: the hardware's threads)")
         ->check(CLI::Range(1, 1024));
     cmd->add_option("--measure-samples", a->measure_samples,
                     "Face samples per level of the measured error that automatic LOD uses (default " +

@@ -4,6 +4,7 @@
 #include "cli_main.h"
 #include "lodlab/measures.h"
 #include "lodlab/mesh.h"
+#include "lodlab/parallel.h"
 #include "lodlab/simplify.h"
 
 #include <CLI/CLI.hpp>
@@ -85,6 +86,7 @@ struct LegalityArgs {
         o.fold_budget_percent = fold_budget_percent();
         if (fold_penalty >= 0) o.fold_penalty = fold_penalty;
         o.schedule = schedule == "batched" ? lod::Schedule::Batched : lod::Schedule::Exact;
+        o.threads = lod::default_thread_count(); // one build at a time: it may use them all
     }
 };
 /// --angle, --max-deviation, --refuse-folds, --fold-budget, --fold-penalty, --schedule.

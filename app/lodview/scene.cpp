@@ -6,6 +6,8 @@
 #include "lodlab/lodseq.h"
 #include "lodlab/parallel.h"
 
+#include <algorithm>
+
 namespace lodview {
 
 lod::ProgressiveSequence unsimplified(const lod::Mesh& mesh) {
@@ -79,6 +81,7 @@ const lod::ProgressiveSequence& Scene::sequence_for(const lod::MethodDescriptor&
     o.fold_budget_percent = fold_budget_percent;
     o.normal_weight = lod::kDefaultNormalWeight;
     o.uv_weight = lod::kDefaultUvWeight;
+    o.threads = lod::default_thread_count(); // the one build running
     o.progress = progress;
     sequences.push_back(std::make_unique<lod::ProgressiveSequence>(lod::build_sequence(base, o)));
     if (measure) lod::measure_levels(lod::LevelErrorMeter(base), base, sequences.back().get());
@@ -109,12 +112,15 @@ void Scene::prebuild(const std::vector<lod::MethodDescriptor>& methods, unsigned
     std::vector<std::unique_ptr<lod::ProgressiveSequence>> built(missing.size());
     std::unique_ptr<lod::LevelErrorMeter> meter;
     if (measure && !missing.empty()) meter = std::make_unique<lod::LevelErrorMeter>(base);
+    const unsigned pool = threads ? threads : lod::default_thread_count();
+    const unsigned spare = std::max(1u, unsigned(pool / std::max<size_t>(1, missing.size())));
     lod::parallel_for(missing.size(), threads, [&](size_t i) {
         lod::SimplifyOptions o;
         o.method = missing[i];
         o.fold_budget_percent = fold_budget_percent;
         o.normal_weight = lod::kDefaultNormalWeight;
         o.uv_weight = lod::kDefaultUvWeight;
+        o.threads = spare; // fewer methods than threads: they share the fold estimates
         built[i] = std::make_unique<lod::ProgressiveSequence>(lod::build_sequence(base, o));
         if (meter) lod::measure_levels(*meter, base, built[i].get());
     });

@@ -23,10 +23,12 @@ void Legality::init(const LiveMesh& mesh, const SimplifyOptions& options, bool f
         }
         original_ = std::make_unique<ClosestPointTree>(normalised);
         fold_hint_.assign(nt, UINT32_MAX);
+        if (fold_budget_ > 0 && fold_penalty_ > 0) removed_hint_.assign(nt, UINT32_MAX);
         if (fold_budget_ > 0) {
             folded_share_.assign(nt, 0.0f); // the input faces itself
             vertex_distance_.assign(mesh.vertex_count, -1.0f);
             original_->build_normal_cones();
+            if (options.threads > 1) pool_ = std::make_unique<WorkerPool>(options.threads);
             folded_area_ = 0;
             total_area_ = 0;
             live_triangles_ = 0;
@@ -181,10 +183,10 @@ void corners_after(const LiveMesh& mesh, uint32_t t, uint32_t moving, Vec3 p, Ve
 
 } // namespace
 
-bool Legality::faces_away(uint32_t t, Vec3 at, Vec3 n) {
+bool Legality::faces_away(uint32_t* hint, Vec3 at, Vec3 n) {
     double xyz[3] = {at.x, at.y, at.z}, nearest[3];
-    original_->squared_distance(xyz, &fold_hint_[t]);
-    original_->unit_normal(fold_hint_[t], nearest);
+    original_->squared_distance(xyz, hint);
+    original_->unit_normal(*hint, nearest);
     return n.x * nearest[0] + n.y * nearest[1] + n.z * nearest[2] < 0;
 }
 
@@ -205,7 +207,7 @@ bool Legality::faces_original(const LiveMesh& mesh, uint32_t v, uint32_t w, Vec3
             for (int s = 0; s < 4; ++s) {
                 Vec3 at = s == 0 ? (1.0 / 3.0) * (q[0] + q[1] + q[2])
                                  : (2.0 / 3.0) * q[s - 1] + (1.0 / 6.0) * (q[s % 3] + q[(s + 1) % 3]);
-                if (faces_away(t, at, n)) return false;
+                if (faces_away(&fold_hint_[t], at, n)) return false;
             }
         }
         return true;
@@ -213,7 +215,7 @@ bool Legality::faces_original(const LiveMesh& mesh, uint32_t v, uint32_t w, Vec3
     return check(v, w) && (!full_collapse_ || check(w, v));
 }
 
-float Legality::facing_away_share(uint32_t t, const Vec3 q[3], int split, double reach) {
+float Legality::facing_away_share(uint32_t* hint, const Vec3 q[3], int split, double reach, Random& random) {
     // Jittered stratified samples: one uniform point in each of the split^2 equal triangles of a
     // regular subdivision. A fixed pattern would be gamed: the engine keeps the collapses
     // whose folds fall between its points (a 4 x 4 pattern of sub-triangle centroids read less
@@ -241,7 +243,7 @@ float Legality::facing_away_share(uint32_t t, const Vec3 q[3], int split, double
         unfolded = original_->all_face(centre, radius, dir);
     }
     if (unfolded) {
-        fold_random_.skip(2 * uint64_t(samples));
+        random.skip(2 * uint64_t(samples));
         return 0.0f;
     }
     int away = 0;
@@ -250,13 +252,46 @@ float Legality::facing_away_share(uint32_t t, const Vec3 q[3], int split, double
             for (int up = 0; up < (i + j + 1 < split ? 2 : 1); ++up) {
                 // a uniform point of the unit triangle, then into sub-triangle (i, j), upright or
                 // (up) the inverted one beside it
-                double r1 = fold_random_.next(), r2 = fold_random_.next();
+                double r1 = random.next(), r2 = random.next();
                 if (r1 + r2 > 1) r1 = 1 - r1, r2 = 1 - r2;
                 double bi = up ? (i + 1 - r1) / split : (i + r1) / split;
                 double bj = up ? (j + 1 - r2) / split : (j + r2) / split;
-                away += faces_away(t, (1.0 - bi - bj) * q[0] + bi * q[1] + bj * q[2], n);
+                away += faces_away(hint, (1.0 - bi - bj) * q[0] + bi * q[1] + bj * q[2], n);
             }
     return float(away) / float(samples);
+}
+
+void Legality::estimate(std::vector<Estimate>& batch) {
+    // Where each estimate's numbers start: the estimates before it draw 2 split^2 each.
+    const Random start = fold_random_;
+    auto one = [&](size_t k, uint64_t offset) {
+        Estimate& e = batch[k];
+        Random random = start;
+        random.skip(offset);
+        e.share = facing_away_share(e.hint, e.q, e.split, e.reach, random);
+    };
+    uint64_t total = 0;
+    if (pool_ && batch.size() > 1) {
+        std::vector<uint64_t>& offsets = batch_offsets_;
+        offsets.resize(batch.size());
+        for (size_t k = 0; k < batch.size(); ++k) {
+            offsets[k] = total;
+            total += 2 * uint64_t(batch[k].split) * uint64_t(batch[k].split);
+        }
+        pool_->run(batch.size(), [&](size_t k) { one(k, offsets[k]); });
+    } else {
+        for (size_t k = 0; k < batch.size(); ++k) {
+            one(k, total);
+            total += 2 * uint64_t(batch[k].split) * uint64_t(batch[k].split);
+        }
+    }
+    fold_random_.skip(total);
+}
+
+Legality::Estimate Legality::current(const LiveMesh& mesh, uint32_t t) {
+    Estimate e{t, kFoldSplit, corners_distance(mesh, mesh.corners(t)), {}, 0.0f, &fold_hint_[t]};
+    corners_after(mesh, t, kNone, {}, e.q);
+    return e;
 }
 
 namespace {
@@ -360,10 +395,24 @@ bool Legality::within_budget(const LiveMesh& mesh, uint32_t v, uint32_t w, Vec3 
     // (nor, below a quarter of the budget, a penalty).
     bool penalise = fold_penalty_ > 0 && near;
     if (!penalise && folded_area_ + made <= fold_budget_ * (total_area_ + d_area)) return true;
+    // What the collapse makes, and with the penalty what it removes, as one batch (the removed
+    // triangles' estimates search from hints of their own: they are the made ones' triangles)
     double made_folded = 0;
+    batch_.clear();
     for (const PendingTriangle& x : pending_)
         if (!x.vanishes)
-            made_folded += facing_away_share(x.t, x.q, kFoldSplit, corners_distance(mesh, x.corner)) * x.area;
+            batch_.push_back(
+                {x.t, kFoldSplit, corners_distance(mesh, x.corner), {x.q[0], x.q[1], x.q[2]}, 0.0f, &fold_hint_[x.t]});
+    const size_t made_count = batch_.size();
+    if (penalise)
+        for (const PendingTriangle& x : pending_) {
+            batch_.push_back(current(mesh, x.t));
+            removed_hint_[x.t] = fold_hint_[x.t]; // where the made one starts too: both lie near
+            batch_.back().hint = &removed_hint_[x.t];
+        }
+    estimate(batch_);
+    for (size_t k = 0, i = 0; i < pending_.size(); ++i)
+        if (!pending_[i].vanishes) made_folded += batch_[k++].share * pending_[i].area;
     d_folded += made_folded;
     // within the budget, or no larger a share than before: so no level's share passes it (a
     // collapse can remove folded area and raise the share, when it removes more of the rest)
@@ -374,30 +423,32 @@ bool Legality::within_budget(const LiveMesh& mesh, uint32_t v, uint32_t w, Vec3 
         // replacing triangles booked too high and keep those booked too low, and the booked total
         // would drift below the surface's, and the output would end past its budget.
         double removed = 0;
-        for (const PendingTriangle& x : pending_)
-            removed += current_share(mesh, x.t) * x.old_area;
+        for (size_t i = 0; i < pending_.size(); ++i)
+            removed += batch_[made_count + i].share * pending_[i].old_area;
         double added = (folded_area_ + made_folded - removed) / area - folded_area_ / total_area_;
         if (added > 0) penalty_factor_ = 1 + fold_penalty_ * added / fold_budget_;
     }
     return folded <= fold_budget_ * area || folded * total_area_ <= folded_area_ * area;
 }
 
-float Legality::current_share(const LiveMesh& mesh, uint32_t t) {
-    Vec3 q[3];
-    corners_after(mesh, t, kNone, {}, q);
-    return facing_away_share(t, q, kFoldSplit, corners_distance(mesh, mesh.corners(t)));
-}
-
 void Legality::refresh_folds(const LiveMesh& mesh) {
     folded_area_ = total_area_ = 0;
     live_triangles_ = 0;
-    for (uint32_t t = 0; t < mesh.triangle_count(); ++t) {
-        if (!mesh.tri_alive[t]) continue;
-        double area = 0.5 * mesh.tri_geometry[t].cross_length;
-        folded_share_[t] = current_share(mesh, t);
-        folded_area_ += folded_share_[t] * area;
-        total_area_ += area;
-        ++live_triangles_;
+    // in chunks, each estimated as a batch and booked in order
+    constexpr uint32_t kChunk = 1024;
+    for (uint32_t first = 0; first < mesh.triangle_count(); first += kChunk) {
+        const uint32_t end = std::min<uint32_t>(uint32_t(mesh.triangle_count()), first + kChunk);
+        batch_.clear();
+        for (uint32_t t = first; t < end; ++t)
+            if (mesh.tri_alive[t]) batch_.push_back(current(mesh, t));
+        estimate(batch_);
+        for (const Estimate& e : batch_) {
+            double area = 0.5 * mesh.tri_geometry[e.t].cross_length;
+            folded_share_[e.t] = e.share;
+            folded_area_ += folded_share_[e.t] * area;
+            total_area_ += area;
+            ++live_triangles_;
+        }
     }
     since_refresh_ = 0;
 }
@@ -405,13 +456,38 @@ void Legality::refresh_folds(const LiveMesh& mesh) {
 void Legality::commit_folds(const LiveMesh& mesh) {
     if (fold_budget_ <= 0) return;
     ++since_refresh_;
-    // booked with fresh samples, not with the estimate the check decided on (see within_budget)
+    // booked with fresh samples, not with the estimate the check decided on (see within_budget);
+    // coarsely far from the budget (unbiased, only noisier; the refresh estimates everything
+    // finely once the total comes within a quarter of the budget). Each booking can move the
+    // total across that line, and with it the next one's split: the batch is estimated with the
+    // split of the first, and from a booking whose split differs on they are made one by one.
+    auto split_now = [&] { return folded_area_ > kFoldNear * fold_budget_ * total_area_ ? kFoldSplit : 2; };
+    const int first_split = split_now();
+    batch_.clear();
+    for (const PendingTriangle& x : pending_)
+        if (!x.vanishes)
+            batch_.push_back(
+                {x.t, first_split, corners_distance(mesh, x.corner), {x.q[0], x.q[1], x.q[2]}, 0.0f, &fold_hint_[x.t]});
+    const Random start = fold_random_;
+    if (pool_) estimate(batch_);
+    fold_random_ = start;
+    bool ahead = pool_ != nullptr; // the batch's shares still hold
+    size_t k = 0;
     for (const PendingTriangle& x : pending_) {
         live_triangles_ -= x.vanishes;
-        // booked coarsely far from the budget (unbiased, only noisier; the refresh estimates
-        // everything finely once the total comes within a quarter of the budget)
-        int split = folded_area_ > kFoldNear * fold_budget_ * total_area_ ? kFoldSplit : 2;
-        double share = x.vanishes ? 0.0 : facing_away_share(x.t, x.q, split, corners_distance(mesh, x.corner));
+        double share = 0.0;
+        if (!x.vanishes) {
+            Estimate& e = batch_[k++];
+            const int split = split_now();
+            if (ahead && split == e.split) {
+                fold_random_.skip(2 * uint64_t(split) * uint64_t(split));
+            } else {
+                ahead = false;
+                e.split = split;
+                e.share = facing_away_share(e.hint, e.q, split, e.reach, fold_random_);
+            }
+            share = e.share;
+        }
         folded_share_[x.t] = float(share);
         folded_area_ += share * x.area - x.old_folded;
         total_area_ += x.area - x.old_area;

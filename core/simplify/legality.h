@@ -12,6 +12,7 @@
 #include "simplify/live_mesh.h"
 #include "util/normal_cone.h"
 #include "util/random.h"
+#include "util/worker_pool.h"
 
 #include <memory>
 
@@ -63,6 +64,7 @@ private:
     std::vector<NormalCone> cone_;               // per triangle: the original normals it stands for
     std::unique_ptr<ClosestPointTree> original_; // fold check: the input surface (normalised)
     std::vector<uint32_t> fold_hint_;            // per triangle: its last nearest original triangle
+    std::vector<uint32_t> removed_hint_;         // the same, for the penalty's estimates of what a collapse removes
     // --fold-budget: per triangle, the share of its area that faces away; the live sums
     double fold_budget_ = 0;             // fraction; 0: strict refusal
     double fold_penalty_ = 0;            // SimplifyOptions::fold_penalty
@@ -95,14 +97,32 @@ private:
     double corners_distance(const LiveMesh& mesh, const uint32_t corner[3]);
     bool within_budget(const LiveMesh& mesh, uint32_t v, uint32_t w, Vec3 p);
     /// Does a triangle with normal n (any length) at `at` face away from the input triangle
-    /// nearest there? `t`: the live triangle it belongs to (its search hint).
-    bool faces_away(uint32_t t, Vec3 at, Vec3 n);
+    /// nearest there? `hint`: where the search starts, and where it ends (the slot found).
+    bool faces_away(uint32_t* hint, Vec3 at, Vec3 n);
     /// The share of triangle q (live triangle t's corners after a collapse) whose samples face
-    /// away; `reach`: an upper bound on its corners' distances to the input surface.
-    float facing_away_share(uint32_t t, const Vec3 q[3], int split, double reach);
-    /// A fresh fine estimate of live triangle t as it stands.
-    float current_share(const LiveMesh& mesh, uint32_t t);
+    /// away; `reach`: an upper bound on its corners' distances to the input surface. Draws
+    /// exactly 2 split^2 numbers from `random`, whatever it finds.
+    /// `hint`: the search hint of the live triangle it stands for.
+    float facing_away_share(uint32_t* hint, const Vec3 q[3], int split, double reach, Random& random);
+    /// One estimate of a batch: triangle q of live triangle t, with its split and reach.
+    struct Estimate {
+        uint32_t t;
+        int split;
+        double reach;
+        Vec3 q[3];
+        float share;    // the result
+        uint32_t* hint; // of t: estimates of a batch that run at once have hints of their own
+    };
+    /// Every estimate of `batch` (their hints distinct), each drawing its numbers from
+    /// fold_random_ where it would if they were made one after another in order, so that the
+    /// shares are the same for any thread count; fold_random_ ends past them all.
+    void estimate(std::vector<Estimate>& batch);
+    /// The estimate of live triangle t as it stands, fine.
+    Estimate current(const LiveMesh& mesh, uint32_t t);
     void refresh_folds(const LiveMesh& mesh);
+    std::unique_ptr<WorkerPool> pool_; // SimplifyOptions::threads > 1: the estimates share them
+    std::vector<Estimate> batch_;
+    std::vector<uint64_t> batch_offsets_;
 };
 
 } // namespace detail

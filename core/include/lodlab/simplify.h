@@ -70,6 +70,9 @@ struct SimplifyOptions {
     /// kDefaultUvWeight; these defaults leave the term out.
     double normal_weight = 0.0;
     double uv_weight = 0.0;
+    /// Threads one build may use: with the fold budget, the estimates each collapse needs are
+    /// shared among them (docs/engine.md, folds). The sequence is the same for any count.
+    unsigned threads = 1;
     /// Stop after this many collapses; the default runs until no legal collapse remains.
     size_t max_collapses = SIZE_MAX;
     /// Also stop as soon as at most this many triangles are left (0: no such bound).
