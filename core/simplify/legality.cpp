@@ -28,7 +28,8 @@ void Legality::init(const LiveMesh& mesh, const SimplifyOptions& options, bool f
             folded_share_.assign(nt, 0.0f); // the input faces itself
             vertex_distance_.assign(mesh.vertex_count, -1.0f);
             original_->build_normal_cones();
-            if (options.threads > 1) pool_ = std::make_unique<WorkerPool>(options.threads);
+            // a check's batch holds some 7 to 20 estimates: more than 4 threads would mostly spin
+            if (options.threads > 1) pool_ = std::make_unique<WorkerPool>(std::min(options.threads, 4u));
             folded_area_ = 0;
             total_area_ = 0;
             live_triangles_ = 0;
