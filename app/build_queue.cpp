@@ -66,8 +66,7 @@ void BuildQueue::enqueue(const std::vector<lod::MethodDescriptor>& methods, unsi
                 // a batch of fewer methods than threads (a blend alone) shares its fold estimates
                 // and then measures its levels on the threads left over: the same sequence and
                 // readings for any count (simplify.h, level_error.h)
-                const unsigned pool = threads ? threads : lod::default_thread_count();
-                const unsigned spare_threads = std::max(1u, unsigned(pool / batch.size()));
+                const unsigned spare_threads = lod::threads_per_job(threads, batch.size());
                 o.threads = spare_threads;
                 const double share = kCollapseShare;
                 o.progress = [&job, &stopped, share](double f) {

@@ -69,8 +69,7 @@ bool build_parts(const BuildArgs& a, const std::vector<MethodDescriptor>& method
     std::function<bool(double)> draw = progress.callback();
     std::vector<double> done(cancelled.size(), 0.0);
     std::mutex mutex;
-    const unsigned threads = a.threads > 0 ? a.threads : default_thread_count();
-    const unsigned per_job = std::max(1u, threads / unsigned(cancelled.size()));
+    const unsigned per_job = threads_per_job(a.threads, cancelled.size());
     parallel_for(cancelled.size(), a.threads, [&](size_t job) {
         ScenePart& part = file->parts[job / methods.size()];
         size_t i = job % methods.size();
@@ -146,8 +145,7 @@ int run_build(const BuildArgs& a) {
     std::vector<double> measure_seconds(methods.size(), 0.0);
     // fewer methods than threads: the threads left over share a method's fold estimates, and
     // then measure its levels (the same sequence and readings for any count)
-    const unsigned threads = a.threads > 0 ? a.threads : default_thread_count();
-    const unsigned per_method = std::max(1u, threads / unsigned(std::max<size_t>(1, order.size())));
+    const unsigned per_method = threads_per_job(a.threads, order.size());
     {
         MultiProgress progress(labels);
         parallel_for(order.size(), a.threads, [&](size_t k) {

@@ -6,8 +6,6 @@
 #include "lodlab/lodseq.h"
 #include "lodlab/parallel.h"
 
-#include <algorithm>
-
 namespace lodview {
 
 lod::ProgressiveSequence unsimplified(const lod::Mesh& mesh) {
@@ -112,8 +110,7 @@ void Scene::prebuild(const std::vector<lod::MethodDescriptor>& methods, unsigned
     std::vector<std::unique_ptr<lod::ProgressiveSequence>> built(missing.size());
     std::unique_ptr<lod::LevelErrorMeter> meter;
     if (measure && !missing.empty()) meter = std::make_unique<lod::LevelErrorMeter>(base);
-    const unsigned pool = threads ? threads : lod::default_thread_count();
-    const unsigned spare = std::max(1u, unsigned(pool / std::max<size_t>(1, missing.size())));
+    const unsigned spare = lod::threads_per_job(threads, missing.size());
     lod::parallel_for(missing.size(), threads, [&](size_t i) {
         lod::SimplifyOptions o;
         o.method = missing[i];

@@ -244,7 +244,7 @@ float Legality::facing_away_share(uint32_t* hint, const Vec3 q[3], int split, do
         unfolded = original_->all_face(centre, radius, dir);
     }
     if (unfolded) {
-        random.skip(2 * uint64_t(samples));
+        random.skip(draws(split));
         return 0.0f;
     }
     int away = 0;
@@ -263,28 +263,26 @@ float Legality::facing_away_share(uint32_t* hint, const Vec3 q[3], int split, do
 }
 
 void Legality::estimate(std::vector<Estimate>& batch) {
-    // Where each estimate's numbers start: the estimates before it draw 2 split^2 each.
+    // Where each estimate's numbers start: the estimates before it draw theirs first.
     const Random start = fold_random_;
-    auto one = [&](size_t k, uint64_t offset) {
+    std::vector<uint64_t>& offsets = batch_offsets_;
+    offsets.resize(batch.size());
+    uint64_t total = 0;
+    for (size_t k = 0; k < batch.size(); ++k) {
+        offsets[k] = total;
+        total += draws(batch[k].split);
+    }
+    auto one = [&](size_t k) {
         Estimate& e = batch[k];
         Random random = start;
-        random.skip(offset);
+        random.skip(offsets[k]);
         e.share = facing_away_share(e.hint, e.q, e.split, e.reach, random);
     };
-    uint64_t total = 0;
-    if (pool_ && batch.size() > 1) {
-        std::vector<uint64_t>& offsets = batch_offsets_;
-        offsets.resize(batch.size());
-        for (size_t k = 0; k < batch.size(); ++k) {
-            offsets[k] = total;
-            total += 2 * uint64_t(batch[k].split) * uint64_t(batch[k].split);
-        }
-        pool_->run(batch.size(), [&](size_t k) { one(k, offsets[k]); });
+    if (pool_) {
+        pool_->run(batch.size(), one);
     } else {
-        for (size_t k = 0; k < batch.size(); ++k) {
-            one(k, total);
-            total += 2 * uint64_t(batch[k].split) * uint64_t(batch[k].split);
-        }
+        for (size_t k = 0; k < batch.size(); ++k)
+            one(k);
     }
     fold_random_.skip(total);
 }
@@ -481,7 +479,7 @@ void Legality::commit_folds(const LiveMesh& mesh) {
             Estimate& e = batch_[k++];
             const int split = split_now();
             if (ahead && split == e.split) {
-                fold_random_.skip(2 * uint64_t(split) * uint64_t(split));
+                fold_random_.skip(draws(split));
             } else {
                 ahead = false;
                 e.split = split;

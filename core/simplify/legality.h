@@ -104,6 +104,8 @@ private:
     /// exactly 2 split^2 numbers from `random`, whatever it finds.
     /// `hint`: the search hint of the live triangle it stands for.
     float facing_away_share(uint32_t* hint, const Vec3 q[3], int split, double reach, Random& random);
+    /// The random numbers an estimate of split^2 samples draws: two a sample.
+    static uint64_t draws(int split) { return 2 * uint64_t(split) * uint64_t(split); }
     /// One estimate of a batch: triangle q of live triangle t, with its split and reach.
     struct Estimate {
         uint32_t t;

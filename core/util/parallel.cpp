@@ -14,6 +14,11 @@ unsigned default_thread_count() {
     return n > 0 ? n : 1;
 }
 
+unsigned threads_per_job(unsigned threads, size_t jobs) {
+    if (threads == 0) threads = default_thread_count();
+    return std::max(1u, unsigned(threads / std::max<size_t>(1, jobs)));
+}
+
 void parallel_for(size_t count, unsigned threads, const std::function<void(size_t)>& body) {
     if (threads == 0) threads = default_thread_count();
     threads = unsigned(std::min<size_t>(threads, count));

@@ -13,6 +13,11 @@ namespace lod {
 /// std::thread::hardware_concurrency(), or 1 when the platform does not say.
 unsigned default_thread_count();
 
+/// The threads each of `jobs` jobs run at once may use of `threads` (0: default_thread_count()):
+/// a job's share of them, at least 1. Jobs given fewer methods than threads use the rest within
+/// themselves (the fold estimates of a build, the levels of a measured error).
+unsigned threads_per_job(unsigned threads, size_t jobs);
+
 /// Runs body(i) for every i in [0, count) on up to `threads` threads (0: default_thread_count()),
 /// taking indices in increasing order as threads come free. Returns when all are done. If a body
 /// throws, the remaining indices are skipped and the exception of the lowest failing index is
