@@ -2,7 +2,8 @@
 // lodlab mesh shader: positions in model space, per-vertex normal (smooth shading), class and
 // deviation from the original (the error map), and, over the wedges, the file's appearance;
 // skinned (u_skinned 1) by four palette matrices and weights per vertex (lod::SceneAnimation:
-// the rest position to the pose; a vertex whose weights are all 0 stays where it is).
+// the rest position to the pose; a vertex whose weights are all 0 stays where it is), after its
+// glTF morph targets (u_morph_targets 1) move it.
 layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec3 a_normal;
 layout(location = 2) in float a_class;
@@ -23,6 +24,12 @@ uniform float u_morph;
 
 uniform int u_skinned;
 uniform samplerBuffer u_palette; // 4 texels (columns) a matrix
+// glTF morph targets (glTF 2.0 section 3.7.2.2): the vertex's deltas are a_targets.y texels pairs
+// from pair a_targets.x, each the position's delta with its weight slot in w, then the normal's
+layout(location = 14) in uvec2 a_targets;
+uniform int u_morph_targets;
+uniform samplerBuffer u_target_deltas;
+uniform samplerBuffer u_target_weights; // one weight a slot
 
 uniform mat4 u_model;
 uniform mat4 u_view_projection;
@@ -53,6 +60,15 @@ void main() {
         normal = mix(normal, a_morph_normal, u_morph);
         uv = mix(uv, a_morph_uv, u_morph);
         colour = mix(colour, a_morph_colour, u_morph);
+    }
+    if (u_morph_targets == 1) {
+        for (uint k = 0u; k < a_targets.y; ++k) {
+            int at = 2 * int(a_targets.x + k);
+            vec4 d = texelFetch(u_target_deltas, at);
+            float w = texelFetch(u_target_weights, int(d.w)).r;
+            position += w * d.xyz;
+            normal += w * texelFetch(u_target_deltas, at + 1).xyz;
+        }
     }
     if (u_skinned == 1 && dot(a_weights, vec4(1.0)) > 0.0) {
         mat4 skin = a_weights.x * palette(a_joints.x) + a_weights.y * palette(a_joints.y) +

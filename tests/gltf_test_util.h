@@ -222,4 +222,153 @@ inline void write_bending_scene(const std::string& path, double posed_at = -1) {
     write_glb(path, doc, w.bin);
 }
 
+// A scene with morph targets whose every pose is known in closed form (docs/viewer.md,
+// animation): one mesh, a grid over [0, 1]^2 facing +z with normals and texture coordinates,
+// with two targets:
+//   - "bulge": z += 0.3 sin(pi x) sin(pi y), with the normals of that surface (a dense accessor);
+//   - "stretch": x += 0.25 on the column x = 1 only (a sparse accessor without a buffer view);
+// and weights (1, 1) on the mesh. It is drawn twice:
+//   - node "wave" (scaled by (1.5, 1, 1), turned 30 degrees about z, moved to (-2, 0, 0)) with
+//     its own weights (0.25, 0), which the clip "wave" animates LINEAR from (0, 0) at t = 0 to
+//     (1, 0.5) at t = 1;
+//   - node "still" at (1, 0, 0), which keeps the mesh's weights;
+// with two static markers at (-2.7, -0.2, -0.5) and (2.5, 2, 0.5) so that every pose has the same
+// box.
+//
+// With `posed_at` >= 0 the same scene is written without targets or animation, each vertex and
+// normal morphed as the clip puts it at that time (in [0, 1]); `posed_at` = 2: as the file's own
+// weights put them (the rest pose).
+namespace wave {
+inline double bulge(double x, double y) { return 0.3 * std::sin(M_PI * x) * std::sin(M_PI * y); }
+inline void bulge_normal(double x, double y, double n[3]) {
+    double gx = 0.3 * M_PI * std::cos(M_PI * x) * std::sin(M_PI * y);
+    double gy = 0.3 * M_PI * std::sin(M_PI * x) * std::cos(M_PI * y);
+    double l = std::sqrt(gx * gx + gy * gy + 1);
+    n[0] = -gx / l;
+    n[1] = -gy / l;
+    n[2] = 1 / l;
+}
+} // namespace wave
+
+inline void write_morphing_scene(const std::string& path, double posed_at = -1) {
+    const bool posed = posed_at >= 0;
+    BinWriter w;
+    const int nx = 8, ny = 8;
+    auto grid = [&](double w0, double w1, bool targets) {
+        std::vector<float> pos, nrm, uv, d0, n0;
+        std::vector<uint16_t> stretched;
+        std::vector<float> stretch;
+        for (int r = 0; r <= ny; ++r)
+            for (int c = 0; c <= nx; ++c) {
+                double x = double(c) / nx, y = double(r) / ny, bn[3];
+                wave::bulge_normal(x, y, bn);
+                double dn[3] = {bn[0], bn[1], bn[2] - 1};
+                double px = x + (c == nx ? w1 * 0.25 : 0.0), pz = w0 * wave::bulge(x, y);
+                double m[3] = {w0 * dn[0], w0 * dn[1], 1 + w0 * dn[2]};
+                double l = std::sqrt(m[0] * m[0] + m[1] * m[1] + m[2] * m[2]);
+                pos.insert(pos.end(), {float(px), float(y), float(pz)});
+                nrm.insert(nrm.end(), {float(m[0] / l), float(m[1] / l), float(m[2] / l)});
+                uv.insert(uv.end(), {float(x), float(y)});
+                d0.insert(d0.end(), {0.0f, 0.0f, float(wave::bulge(x, y))});
+                n0.insert(n0.end(), {float(dn[0]), float(dn[1]), float(dn[2])});
+                if (c == nx) {
+                    stretched.push_back(uint16_t(r * (nx + 1) + c));
+                    stretch.insert(stretch.end(), {0.25f, 0.0f, 0.0f});
+                }
+            }
+        std::vector<uint16_t> idx;
+        for (int r = 0; r < ny; ++r)
+            for (int c = 0; c < nx; ++c) {
+                uint16_t a = uint16_t(r * (nx + 1) + c), b = uint16_t(a + 1), d = uint16_t(a + nx + 1),
+                         e = uint16_t(d + 1);
+                idx.insert(idx.end(), {a, b, e, a, e, d});
+            }
+        const size_t n = pos.size() / 3;
+        nlohmann::json prim = {{"attributes",
+                                {{"POSITION", w.add(pos, 5126, "VEC3", n, 34962, true)},
+                                 {"NORMAL", w.add(nrm, 5126, "VEC3", n, 34962)},
+                                 {"TEXCOORD_0", w.add(uv, 5126, "VEC2", n, 34962)}}},
+                               {"indices", w.add(idx, 5123, "SCALAR", idx.size(), 34963)},
+                               {"material", 0}};
+        if (targets) {
+            const size_t bulge = w.add(d0, 5126, "VEC3", n, 34962, true);
+            const size_t bulge_normals = w.add(n0, 5126, "VEC3", n, 34962);
+            // the sparse target: indices and values in views of their own, no view of its own
+            const size_t iv = w.views.size();
+            w.add(stretched, 5123, "SCALAR", stretched.size());
+            const size_t vv = w.views.size();
+            w.add(stretch, 5126, "VEC3", stretched.size());
+            w.accessors.push_back({{"componentType", 5126},
+                                   {"type", "VEC3"},
+                                   {"count", n},
+                                   {"min", {0, 0, 0}},
+                                   {"max", {0.25, 0, 0}},
+                                   {"sparse",
+                                    {{"count", stretched.size()},
+                                     {"indices", {{"bufferView", iv}, {"componentType", 5123}}},
+                                     {"values", {{"bufferView", vv}}}}}});
+            prim["targets"] = {{{"POSITION", bulge}, {"NORMAL", bulge_normals}},
+                               {{"POSITION", w.accessors.size() - 1}}};
+        }
+        return prim;
+    };
+    auto marker = [&](double x, double y, double z, double d) {
+        std::vector<float> p = {float(x), float(y), float(z),     float(x + d), float(y),
+                                float(z), float(x), float(y + d), float(z)};
+        return nlohmann::json{
+            {"primitives",
+             {{{"attributes", {{"POSITION", w.add(p, 5126, "VEC3", 3, 34962, true)}}}, {"material", 1}}}}};
+    };
+    const double turn = M_PI / 6;
+    const nlohmann::json wave_rotation = {0, 0, std::sin(turn / 2), std::cos(turn / 2)};
+    nlohmann::json meshes = nlohmann::json::array(), nodes = nlohmann::json::array();
+    if (!posed) {
+        meshes.push_back({{"name", "wave"}, {"primitives", {grid(0, 0, true)}}, {"weights", {1.0, 1.0}}});
+        nodes.push_back({{"name", "wave"},
+                         {"mesh", 0},
+                         {"translation", {-2, 0, 0}},
+                         {"rotation", wave_rotation},
+                         {"scale", {1.5, 1, 1}},
+                         {"weights", {0.25, 0.0}}});
+        nodes.push_back({{"name", "still"}, {"mesh", 0}, {"translation", {1, 0, 0}}});
+    } else {
+        const double t = std::min(1.0, posed_at);
+        const double w0 = posed_at > 1 ? 0.25 : t, w1 = posed_at > 1 ? 0.0 : 0.5 * t;
+        meshes.push_back({{"name", "wave"}, {"primitives", {grid(w0, w1, false)}}});
+        meshes.push_back({{"name", "still"}, {"primitives", {grid(1, 1, false)}}});
+        nodes.push_back({{"name", "wave"},
+                         {"mesh", 0},
+                         {"translation", {-2, 0, 0}},
+                         {"rotation", wave_rotation},
+                         {"scale", {1.5, 1, 1}}});
+        nodes.push_back({{"name", "still"}, {"mesh", 1}, {"translation", {1, 0, 0}}});
+    }
+    meshes.push_back(marker(-2.7, -0.2, -0.5, 0.05));
+    meshes.push_back(marker(2.5, 2, 0.5, -0.05));
+    nodes.push_back({{"name", "low marker"}, {"mesh", meshes.size() - 2}});
+    nodes.push_back({{"name", "high marker"}, {"mesh", meshes.size() - 1}});
+    nlohmann::json doc = {
+        {"asset", {{"version", "2.0"}, {"generator", "lodlab tests"}}},
+        {"scene", 0},
+        {"scenes", {{{"nodes", {0, 1, 2, 3}}}}},
+        {"nodes", nodes},
+        {"materials",
+         {{{"name", "wave"}, {"pbrMetallicRoughness", {{"baseColorFactor", {0.9, 0.5, 0.2, 1.0}}}}},
+          {{"name", "marker"}, {"pbrMetallicRoughness", {{"baseColorFactor", {0.2, 0.5, 0.9, 1.0}}}}}}},
+        {"meshes", meshes},
+    };
+    if (!posed) {
+        std::vector<float> times = {0, 1}, weights = {0, 0, 1, 0.5f};
+        doc["animations"] = {
+            {{"name", "wave"},
+             {"samplers",
+              {{{"input", w.add(times, 5126, "SCALAR", 2, 0, true)}, {"output", w.add(weights, 5126, "SCALAR", 4)}}}},
+             {"channels", {{{"sampler", 0}, {"target", {{"node", 0}, {"path", "weights"}}}}}}}};
+    }
+    doc["accessors"] = w.accessors;
+    doc["bufferViews"] = w.views;
+    doc["buffers"] = {{{"byteLength", w.bin.size()}}};
+    write_glb(path, doc, w.bin);
+}
+
 } // namespace lodtest

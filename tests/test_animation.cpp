@@ -20,12 +20,13 @@ namespace {
 
 // The largest distance from a posed vertex of `mesh` (read from the animated file) to the
 // nearest vertex of `expected` (the same scene written posed), and the other way round.
-double pose_error(const SceneAnimation& a, const Mesh& mesh, const std::vector<float>& palette, const Mesh& expected) {
+double pose_error(const SceneAnimation& a, const Mesh& mesh, const std::vector<float>& palette, const Mesh& expected,
+                  const std::vector<float>* morph_weights = nullptr) {
     const bool per_wedge = mesh.has_attributes();
     const size_t n = per_wedge ? mesh.wedges.count() : mesh.vertex_count();
     std::vector<std::array<float, 3>> posed(n);
     for (size_t e = 0; e < n; ++e)
-        posed[e] = a.posed(palette, e, &mesh.positions[3 * (per_wedge ? mesh.wedges.vertex[e] : e)]);
+        posed[e] = a.posed(palette, e, &mesh.positions[3 * (per_wedge ? mesh.wedges.vertex[e] : e)], morph_weights);
     auto nearest = [](const float* p, const std::vector<std::array<float, 3>>& set) {
         double best = INFINITY;
         for (const auto& q : set)
@@ -85,6 +86,87 @@ TEST(Animation, EveryPoseIsWhereTheFormulasPutIt) {
         // and is not the flattened mesh
         EXPECT_GT(pose_error(a, mesh, a.pose(a.clip_count(), 0), mesh), 0.2);
     }
+}
+
+// Morph targets: every pose of a scene whose poses are known in closed form
+// (write_morphing_scene: a dense target with normals and a sparse one, one mesh drawn by two
+// nodes, one of them turned and scaled, with its own weights animated and the other keeping the
+// mesh's) puts each vertex, and each normal, where the formulas do.
+TEST(Animation, MorphTargetsPoseWhereTheirWeightsPutThem) {
+    std::string dir = temp_dir();
+    write_morphing_scene(dir + "/wave.glb");
+    for (bool attributes : {true, false}) {
+        FilterOptions fo;
+        fo.keep_attributes = attributes;
+        Mesh mesh = read_mesh(dir + "/wave.glb", nullptr, fo);
+        std::vector<std::string> warnings;
+        SceneAnimation a = SceneAnimation::bind(dir + "/wave.glb", mesh, &warnings);
+        EXPECT_TRUE(warnings.empty()) << warnings.front();
+        ASSERT_FALSE(a.empty());
+        ASSERT_EQ(a.clip_count(), 1u);
+        EXPECT_EQ(a.skinned_instances(), 0u);
+        ASSERT_EQ(a.morph_slots(), 4u) << "two targets on each of two instances";
+        const size_t elements = attributes ? mesh.wedges.count() : mesh.vertex_count();
+        ASSERT_EQ(a.morph_offsets().size(), elements + 1);
+        // the file's own weights: the node's, else the mesh's; the clip's over them
+        EXPECT_EQ(a.morph_weights(a.clip_count(), 0), (std::vector<float>{0.25f, 0, 1, 1}));
+        EXPECT_EQ(a.morph_weights(0, 0.5), (std::vector<float>{0.5f, 0.25f, 1, 1}));
+        EXPECT_EQ(a.morph_weights(0, 1.5), a.morph_weights(0, 0.5)) << "the clip loops";
+        for (double t : {0.0, 0.3, 0.75, 0.999, 1.6}) {
+            write_morphing_scene(dir + "/posed.glb", std::fmod(t, 1.0));
+            const Mesh expected = read_mesh(dir + "/posed.glb");
+            const std::vector<float> weights = a.morph_weights(0, t);
+            EXPECT_LT(pose_error(a, mesh, a.pose(0, t), expected, &weights), 1e-5)
+                << "t = " << t << ", attributes " << attributes;
+            if (t == 0.75) {
+                EXPECT_GT(pose_error(a, mesh, a.pose(0, t), expected), 0.05) << "unmorphed";
+            }
+            if (!attributes) continue;
+            // each wedge's normal, morphed, along the posed file's normal at that point
+            double worst = 0;
+            size_t compared = 0;
+            for (size_t e = 0; e < mesh.wedges.count(); ++e) {
+                const float* n = &mesh.wedges.normal[3 * e];
+                if (n[0] == 0 && n[1] == 0 && n[2] == 0) continue; // the markers have none
+                double m[3] = {n[0], n[1], n[2]};
+                for (uint32_t k = a.morph_offsets()[e]; k < a.morph_offsets()[e + 1]; ++k) {
+                    const auto& d = a.morph_deltas()[k];
+                    for (int c = 0; c < 3; ++c)
+                        m[c] += double(weights[d.slot]) * d.normal[c];
+                }
+                double l = std::hypot(m[0], m[1], m[2]);
+                auto p = a.posed(a.pose(0, t), e, &mesh.positions[3 * mesh.wedges.vertex[e]], &weights);
+                for (size_t f = 0; f < expected.wedges.count(); ++f) {
+                    const float* q = &expected.positions[3 * expected.wedges.vertex[f]];
+                    if (std::hypot(double(p[0]) - q[0], double(p[1]) - q[1], double(p[2]) - q[2]) > 1e-5) continue;
+                    const float* want = &expected.wedges.normal[3 * f];
+                    double dot = (m[0] * want[0] + m[1] * want[1] + m[2] * want[2]) / l;
+                    worst = std::max(worst, std::acos(std::min(1.0, dot)));
+                    ++compared;
+                    break;
+                }
+            }
+            EXPECT_GT(compared, 150u);
+            EXPECT_LT(worst, 1e-3) << "t = " << t << ": the largest angle, radians";
+        }
+        write_morphing_scene(dir + "/rest.glb", 2);
+        const std::vector<float> rest = a.morph_weights(a.clip_count(), 0);
+        EXPECT_LT(pose_error(a, mesh, a.pose(a.clip_count(), 0), read_mesh(dir + "/rest.glb"), &rest), 1e-5);
+    }
+    // a target whose count differs from its primitive's is left out with a warning
+    const Glb wave = read_glb(dir + "/wave.glb");
+    nlohmann::json doc = wave.doc;
+    const int bulge = doc["meshes"][0]["primitives"][0]["targets"][0]["POSITION"];
+    doc["accessors"][size_t(bulge)]["count"] = 10;
+    write_glb(dir + "/short.glb", doc, wave.bin);
+    Mesh mesh = read_mesh(dir + "/short.glb");
+    std::vector<std::string> warnings;
+    SceneAnimation a = SceneAnimation::bind(dir + "/short.glb", mesh, &warnings);
+    ASSERT_EQ(warnings.size(), 1u);
+    EXPECT_NE(warnings[0].find("morph targets are not drawn"), std::string::npos) << warnings[0];
+    EXPECT_NE(warnings[0].find("has 10 elements, POSITION 81"), std::string::npos) << warnings[0];
+    EXPECT_TRUE(a.morph_deltas().empty());
+    EXPECT_EQ(a.clip_count(), 1u) << "the clip still plays";
 }
 
 // Files without skins or animations, and files that are not glTF, bind to nothing.
@@ -217,5 +299,63 @@ TEST(Animation, HostileEditsNeverThrowAndPoseFinitely) {
             for (double t : {0.0, 0.5, 1e9})
                 for (float x : a.pose(c, t))
                     ASSERT_TRUE(std::isfinite(x)) << what;
+    }
+}
+
+// The same for morph targets: edits of write_morphing_scene never throw from bind, every slot's
+// weight is finite, and every delta names a slot that exists.
+TEST(Animation, HostileMorphEditsNeverThrowAndMorphFinitely) {
+    std::string dir = temp_dir();
+    write_morphing_scene(dir + "/wave.glb");
+    const Glb wave = read_glb(dir + "/wave.glb");
+    using Edit = std::function<void(nlohmann::json&)>;
+    auto target = [](nlohmann::json& d, int t) -> nlohmann::json& {
+        return d["meshes"][0]["primitives"][0]["targets"][size_t(t)];
+    };
+    const std::vector<std::pair<const char*, Edit>> edits = {
+        {"weights of another count", [](nlohmann::json& d) { d["animations"][0]["samplers"][0]["output"] = 1; }},
+        {"weights on a marker", [](nlohmann::json& d) { d["animations"][0]["channels"][0]["target"]["node"] = 2; }},
+        {"more node weights than targets",
+         [](nlohmann::json& d) {
+             d["nodes"][0]["weights"] = {1, 2, 3, 4, 5};
+         }},
+        {"fewer mesh weights", [](nlohmann::json& d) { d["meshes"][0]["weights"] = {1}; }},
+        {"target accessor missing", [&](nlohmann::json& d) { target(d, 0)["POSITION"] = 999; }},
+        {"target of VEC2", [&](nlohmann::json& d) { target(d, 1)["POSITION"] = 2; }},
+        {"target of indices", [&](nlohmann::json& d) { target(d, 0)["NORMAL"] = 3; }},
+        {"sparse index out of range", [](nlohmann::json& d) { d["accessors"][8]["sparse"]["count"] = 900; }},
+        {"no targets left", [](nlohmann::json& d) { d["meshes"][0]["primitives"][0].erase("targets"); }},
+        {"a third target on the mesh",
+         [&](nlohmann::json& d) { d["meshes"][0]["primitives"][0]["targets"].push_back({}); }},
+        {"zero scale",
+         [](nlohmann::json& d) {
+             d["nodes"][0]["scale"] = {0, 0, 0};
+         }},
+    };
+    for (const auto& [what, edit] : edits) {
+        nlohmann::json d = wave.doc;
+        edit(d);
+        const std::string path = dir + "/edited.glb";
+        write_glb(path, d, wave.bin);
+        Mesh mesh;
+        try {
+            mesh = read_mesh(path);
+        } catch (const InputError&) {
+            continue;
+        }
+        std::vector<std::string> warnings;
+        SceneAnimation a;
+        EXPECT_NO_THROW(a = SceneAnimation::bind(path, mesh, &warnings)) << what;
+        for (const auto& delta : a.morph_deltas())
+            ASSERT_LT(delta.slot, a.morph_slots()) << what;
+        for (size_t c = 0; c <= a.clip_count(); ++c)
+            for (double t : {0.0, 0.5, 1e9}) {
+                for (float x : a.morph_weights(c, t))
+                    ASSERT_TRUE(std::isfinite(x)) << what;
+                const std::vector<float> palette = a.pose(c, t), weights = a.morph_weights(c, t);
+                for (size_t e = 0; e + 1 < a.morph_offsets().size(); ++e)
+                    for (float x : a.posed(palette, e, &mesh.positions[3 * mesh.wedges.vertex[e]], &weights))
+                        ASSERT_TRUE(std::isfinite(x)) << what;
+            }
     }
 }

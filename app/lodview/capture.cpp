@@ -73,7 +73,7 @@ int run_capture(const Options& o) {
     GpuMesh mesh;
     mesh.create(scene.base, seq, &scene.animation);
     const size_t clip = animation_clip(o.animation, scene.animation, false);
-    if (clip != SIZE_MAX) renderer.set_palette(scene.animation.pose(clip, o.time));
+    if (clip != SIZE_MAX) renderer.set_pose(scene.animation, clip, o.time);
     size_t level = lodapp::level_for(seq, o.percent, o.faces);
     mesh.set_level(level);
     DrawStyle style = draw_style(o);
@@ -280,7 +280,7 @@ int run_compare(const Options& o) {
     Renderer& renderer = gl.renderer;
     OffscreenTarget& target = gl.target;
     const size_t clip = animation_clip(o.animation, scene.animation, false);
-    if (clip != SIZE_MAX) renderer.set_palette(scene.animation.pose(clip, o.time));
+    if (clip != SIZE_MAX) renderer.set_pose(scene.animation, clip, o.time);
     // Rows: the original, then one per method (Fig. 14); columns: the views.
     size_t rows = methods.size() + 1;
     Image grid;

@@ -170,18 +170,54 @@ GpuMesh::~GpuMesh() {
     if (vao_) glDeleteVertexArrays(1, &vao_);
     if (boundary_vao_) glDeleteVertexArrays(1, &boundary_vao_);
     if (appearance_vao_) glDeleteVertexArrays(1, &appearance_vao_);
-    GLuint buffers[23] = {
-        positions_,           normals_,         classes_,           deviation_,     indices_,
-        boundary_buffer_,     wedge_positions_, wedge_normals_,     wedge_uv_,      wedge_colour_,
-        wedge_layer_,         wedge_cutoff_,    wedge_indices_,     joints_,        weights_,
-        wedge_joints_,        wedge_weights_,   morph_positions_,   morph_normals_, wedge_morph_positions_,
-        wedge_morph_normals_, wedge_morph_uv_,  wedge_morph_colour_};
+    GLuint buffers[26] = {positions_,
+                          normals_,
+                          classes_,
+                          deviation_,
+                          indices_,
+                          boundary_buffer_,
+                          wedge_positions_,
+                          wedge_normals_,
+                          wedge_uv_,
+                          wedge_colour_,
+                          wedge_layer_,
+                          wedge_cutoff_,
+                          wedge_indices_,
+                          joints_,
+                          weights_,
+                          wedge_joints_,
+                          wedge_weights_,
+                          morph_positions_,
+                          morph_normals_,
+                          wedge_morph_positions_,
+                          wedge_morph_normals_,
+                          wedge_morph_uv_,
+                          wedge_morph_colour_,
+                          target_ranges_,
+                          wedge_target_ranges_,
+                          target_deltas_};
     for (GLuint b : buffers)
         if (b) glDeleteBuffers(1, &b);
     if (textures_) glDeleteTextures(1, &textures_);
+    if (target_deltas_texture_) glDeleteTextures(1, &target_deltas_texture_);
 }
 
 namespace {
+
+// Floats into a texture buffer of `format` texels, created on first use (`usage`: how often
+// they change).
+void fill_texture_buffer(GLuint* buffer, GLuint* texture, const std::vector<float>& data, GLenum format, GLenum usage) {
+    if (!*buffer) {
+        glGenBuffers(1, buffer);
+        glGenTextures(1, texture);
+    }
+    glBindBuffer(GL_TEXTURE_BUFFER, *buffer);
+    glBufferData(GL_TEXTURE_BUFFER, GLsizeiptr(data.size() * 4), data.data(), usage);
+    glBindTexture(GL_TEXTURE_BUFFER, *texture);
+    glTexBuffer(GL_TEXTURE_BUFFER, format, *buffer);
+    glBindTexture(GL_TEXTURE_BUFFER, 0);
+    glBindBuffer(GL_TEXTURE_BUFFER, 0);
+}
 
 // The bytes of a material's base-colour image (embedded, or its file), "" with a warning worded
 // as the reader words it (so the status line shows it once) when the file cannot be read.
@@ -429,6 +465,71 @@ void GpuMesh::create_skin(const lod::SceneAnimation& animation) {
     skinned_ = true;
 }
 
+void GpuMesh::create_targets(const lod::SceneAnimation& animation, std::vector<std::string>* warnings) {
+    const lod::Mesh& base = *base_;
+    const lod::ProgressiveSequence& seq = *seq_;
+    const std::vector<uint32_t>& offsets = animation.morph_offsets();
+    const std::vector<lod::SceneAnimation::MorphDelta>& deltas = animation.morph_deltas();
+    const bool per_wedge = base.has_attributes();
+    const size_t elements = per_wedge ? base.wedges.count() : base.vertex_count();
+    if (offsets.size() != elements + 1 || deltas.empty()) return; // nothing morphed, or bound to another mesh
+    GLint most = 0;
+    glGetIntegerv(GL_MAX_TEXTURE_BUFFER_SIZE, &most);
+    if (2 * deltas.size() > size_t(std::max(most, 0))) {
+        warnings->push_back("the morph targets are not drawn: their " + std::to_string(deltas.size()) +
+                            " deltas exceed the GPU's texture buffer");
+        return;
+    }
+    // two RGBA32F texels a delta: the position's and the weight's slot, the normal's
+    std::vector<float> texels(8 * deltas.size());
+    for (size_t k = 0; k < deltas.size(); ++k) {
+        const auto& d = deltas[k];
+        float* t = &texels[8 * k];
+        for (int c = 0; c < 3; ++c) {
+            t[c] = d.position[c];
+            t[4 + c] = d.normal[c];
+        }
+        t[3] = float(d.slot);
+        t[7] = 0;
+    }
+    fill_texture_buffer(&target_deltas_, &target_deltas_texture_, texels, GL_RGBA32F, GL_STATIC_DRAW);
+    // per vertex of each path: its element's first delta and how many (attribute 14, integers)
+    std::vector<uint32_t> first_wedge;
+    if (per_wedge) {
+        first_wedge.assign(base.vertex_count(), 0);
+        for (size_t w = base.wedges.count(); w-- > 0;)
+            first_wedge[base.wedges.vertex[w]] = uint32_t(w);
+    }
+    auto ranges = [&](size_t n, auto element_of, GLuint* id) {
+        std::vector<uint32_t> r(2 * n);
+        for (size_t i = 0; i < n; ++i) {
+            size_t e = element_of(i);
+            r[2 * i] = offsets[e];
+            r[2 * i + 1] = offsets[e + 1] - offsets[e];
+        }
+        glGenBuffers(1, id);
+        glBindBuffer(GL_ARRAY_BUFFER, *id);
+        glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(r.size() * 4), r.data(), GL_STATIC_DRAW);
+        glVertexAttribIPointer(14, 2, GL_UNSIGNED_INT, 8, nullptr);
+        glEnableVertexAttribArray(14);
+    };
+    glBindVertexArray(vao_);
+    ranges(
+        seq.vertex_count,
+        [&](size_t i) {
+            uint32_t v = seq.vertex_order[i];
+            return per_wedge ? size_t(first_wedge[v]) : size_t(v);
+        },
+        &target_ranges_);
+    if (appearance_vao_) {
+        glBindVertexArray(appearance_vao_);
+        ranges(
+            seq.wedge_order.size(), [&](size_t i) { return size_t(seq.wedge_order[i]); }, &wedge_target_ranges_);
+    }
+    glBindVertexArray(0);
+    target_slots_ = animation.morph_slots();
+}
+
 void GpuMesh::create(const lod::Mesh& base, const lod::ProgressiveSequence& seq, const lod::SceneAnimation* animation) {
     base_ = &base;
     seq_ = &seq;
@@ -498,7 +599,10 @@ void GpuMesh::create(const lod::Mesh& base, const lod::ProgressiveSequence& seq,
     boundary_lo_ = SIZE_MAX;
     boundary_hi_ = 0;
     if (seq.has_wedges() && base.has_attributes()) create_appearance();
-    if (animation && !animation->empty()) create_skin(*animation);
+    if (animation && !animation->empty()) {
+        create_skin(*animation);
+        create_targets(*animation, &texture_warnings_);
+    }
     check_gl("GpuMesh::create");
 }
 
@@ -796,35 +900,49 @@ void Renderer::create() {
     u_pass_ = glGetUniformLocation(program_, "u_pass");
     u_skinned_ = glGetUniformLocation(program_, "u_skinned");
     u_palette_ = glGetUniformLocation(program_, "u_palette");
+    u_morph_targets_ = glGetUniformLocation(program_, "u_morph_targets");
+    u_target_deltas_ = glGetUniformLocation(program_, "u_target_deltas");
+    u_target_weights_ = glGetUniformLocation(program_, "u_target_weights");
     u_morph_ = glGetUniformLocation(program_, "u_morph");
     u_fade_ = glGetUniformLocation(program_, "u_fade");
     u_fade_side_ = glGetUniformLocation(program_, "u_fade_side");
     // a vertex without joints and weights (the boundary, a mesh not skinned) has weights 0
     glVertexAttrib4f(8, 0, 0, 0, 0);
     glVertexAttrib4f(9, 0, 0, 0, 0);
+    glVertexAttribI4ui(14, 0, 0, 0, 0); // and no morph targets
     check_gl("Renderer::create");
 }
 
 void Renderer::set_palette(const std::vector<float>& palette) {
     palette_entries_ = palette.size() / 16;
     if (palette.empty()) return;
-    if (!palette_buffer_) {
-        glGenBuffers(1, &palette_buffer_);
-        glGenTextures(1, &palette_texture_);
-    }
-    glBindBuffer(GL_TEXTURE_BUFFER, palette_buffer_);
-    glBufferData(GL_TEXTURE_BUFFER, GLsizeiptr(palette.size() * 4), palette.data(), GL_STREAM_DRAW);
-    glBindTexture(GL_TEXTURE_BUFFER, palette_texture_);
-    glTexBuffer(GL_TEXTURE_BUFFER, GL_RGBA32F, palette_buffer_);
-    glBindTexture(GL_TEXTURE_BUFFER, 0);
-    glBindBuffer(GL_TEXTURE_BUFFER, 0);
+    fill_texture_buffer(&palette_buffer_, &palette_texture_, palette, GL_RGBA32F, GL_STREAM_DRAW);
     check_gl("Renderer::set_palette");
+}
+
+void Renderer::set_target_weights(const std::vector<float>& weights) {
+    target_weights_ = weights.size();
+    if (weights.empty()) return;
+    fill_texture_buffer(&target_weights_buffer_, &target_weights_texture_, weights, GL_R32F, GL_STREAM_DRAW);
+    check_gl("Renderer::set_target_weights");
+}
+
+void Renderer::set_pose(const lod::SceneAnimation& animation, size_t clip, double time) {
+    set_palette(animation.pose(clip, time));
+    set_target_weights(animation.morph_weights(clip, time));
+}
+
+void Renderer::clear_pose() {
+    set_palette({});
+    set_target_weights({});
 }
 
 Renderer::~Renderer() {
     if (program_) glDeleteProgram(program_);
     if (palette_texture_) glDeleteTextures(1, &palette_texture_);
     if (palette_buffer_) glDeleteBuffers(1, &palette_buffer_);
+    if (target_weights_texture_) glDeleteTextures(1, &target_weights_texture_);
+    if (target_weights_buffer_) glDeleteBuffers(1, &target_weights_buffer_);
 }
 
 void Renderer::begin_frame(int x, int y, int width, int height, glm::vec3 clear, bool clear_all) {
@@ -855,6 +973,16 @@ void Renderer::use(const GpuMesh& mesh, const Camera& camera, float aspect, glm:
     glUniform1i(u_palette_, 1);
     glActiveTexture(GL_TEXTURE1);
     glBindTexture(GL_TEXTURE_BUFFER, skinned ? palette_texture_ : 0);
+    // morph targets: the mesh's deltas, weighed by this frame's weights (a mesh bound to other
+    // weights than those set is drawn unmorphed)
+    const bool targeted = mesh.has_targets() && target_weights_ == mesh.target_slots();
+    glUniform1i(u_morph_targets_, targeted ? 1 : 0);
+    glUniform1i(u_target_deltas_, 2);
+    glUniform1i(u_target_weights_, 3);
+    glActiveTexture(GL_TEXTURE2);
+    glBindTexture(GL_TEXTURE_BUFFER, targeted ? mesh.target_deltas_texture() : 0);
+    glActiveTexture(GL_TEXTURE3);
+    glBindTexture(GL_TEXTURE_BUFFER, targeted ? target_weights_texture_ : 0);
     glActiveTexture(GL_TEXTURE0);
 }
 

@@ -120,6 +120,11 @@ public:
                 const lod::SceneAnimation* animation = nullptr);
     /// The mesh carries joints and weights (create was given an animation).
     bool skinned() const { return skinned_; }
+    /// The mesh carries morph targets' deltas (lod::SceneAnimation::morph_deltas), weighed by the
+    /// renderer's target weights when they are target_slots() many (Renderer::set_pose).
+    bool has_targets() const { return target_deltas_texture_ != 0; }
+    size_t target_slots() const { return target_slots_; }
+    GLuint target_deltas_texture() const { return target_deltas_texture_; }
     /// Returns the replay time in microseconds (CPU replay plus buffer upload calls). Ends a
     /// geomorph in progress.
     double set_level(size_t level);
@@ -193,6 +198,12 @@ private:
     void create_skin(const lod::SceneAnimation& animation);
     bool skinned_ = false;
     GLuint joints_ = 0, weights_ = 0, wedge_joints_ = 0, wedge_weights_ = 0;
+    // morph targets: every delta in one texture buffer (two texels each), and per element of
+    // the vertex path and of the wedge path its first delta and count (attribute 14); a mesh
+    // too large for the texture buffer is left unmorphed with a line in texture_warnings()
+    void create_targets(const lod::SceneAnimation& animation, std::vector<std::string>* warnings);
+    GLuint target_ranges_ = 0, wedge_target_ranges_ = 0, target_deltas_ = 0, target_deltas_texture_ = 0;
+    size_t target_slots_ = 0;
     const lod::Mesh* base_ = nullptr;
     const lod::ProgressiveSequence* seq_ = nullptr;
     std::unique_ptr<lod::Replayer> replayer_;
@@ -246,6 +257,12 @@ public:
     /// empty: at rest, as the mesh's own positions.
     void set_palette(const std::vector<float>& palette);
     bool posing() const { return palette_entries_ > 0; }
+    /// The weight of each morph target slot (lod::SceneAnimation::morph_weights); empty: none.
+    void set_target_weights(const std::vector<float>& weights);
+    /// Both, for `clip` at `time` (lod::SceneAnimation::pose and morph_weights).
+    void set_pose(const lod::SceneAnimation& animation, size_t clip, double time);
+    /// At rest: no palette and no morph weights.
+    void clear_pose();
     ~Renderer();
     void begin_frame(int x, int y, int width, int height, glm::vec3 clear = glm::vec3(0.16f, 0.17f, 0.19f),
                      bool clear_all = true);
@@ -261,11 +278,14 @@ private:
     GLuint program_ = 0;
     GLint u_model_ = -1, u_view_projection_ = -1, u_offset_ = -1, u_smooth_ = -1, u_colour_mode_ = -1, u_colour_ = -1,
           u_eye_ = -1, u_error_scale_ = -1, u_textures_ = -1, u_pass_ = -1, u_skinned_ = -1, u_palette_ = -1,
-          u_morph_ = -1, u_fade_ = -1, u_fade_side_ = -1;
+          u_morph_ = -1, u_fade_ = -1, u_fade_side_ = -1, u_morph_targets_ = -1, u_target_deltas_ = -1,
+          u_target_weights_ = -1;
     /// The surface of `mesh` (its appearance, or one colour), in the passes its style asks for.
     void draw_surface(const GpuMesh& mesh, const DrawStyle& style);
     GLuint palette_buffer_ = 0, palette_texture_ = 0;
     size_t palette_entries_ = 0;
+    GLuint target_weights_buffer_ = 0, target_weights_texture_ = 0;
+    size_t target_weights_ = 0;
 };
 
 /// The bound framebuffer's coverage, width x height, one byte per pixel, top row first: 1 where

@@ -371,14 +371,14 @@ struct Viewer {
         double dt = std::chrono::duration<double>(now - ui.clip_clock).count();
         ui.clip_clock = now;
         if (a.empty() || ui.clip < 0 || size_t(ui.clip) > a.clip_count()) {
-            renderer.set_palette({});
+            renderer.clear_pose();
             return;
         }
         if (ui.playing && size_t(ui.clip) < a.clip_count()) {
             double d = a.clip_duration(size_t(ui.clip));
             ui.clip_time = d > 0 ? std::fmod(ui.clip_time + dt, d) : 0.0;
         }
-        renderer.set_palette(a.pose(size_t(ui.clip), ui.clip_time));
+        renderer.set_pose(a, size_t(ui.clip), ui.clip_time);
     }
     bool playing() const { return ui.playing && ui.clip >= 0 && size_t(ui.clip) < scene.animation.clip_count(); }
     // The overlay (UiState::overlay): the original mesh, drawn as edges over the level.

@@ -88,8 +88,6 @@ void node_trs(const tinygltf::Node& n, double t[3], double r[4], double s[3]) {
     if (n.scale.size() == 3) std::copy(n.scale.begin(), n.scale.end(), s);
 }
 
-namespace {
-
 // The inverse transpose of the upper 3x3 (for normals), up to scale.
 std::array<double, 9> normal_matrix(const Matrix& m) {
     auto a = [&](int r, int c) { return m[size_t(c * 4 + r)]; };
@@ -100,6 +98,8 @@ std::array<double, 9> normal_matrix(const Matrix& m) {
                                  a(0, 0) * a(1, 1) - a(0, 1) * a(1, 0)};
     return cof; // row r of the cofactor matrix = column r of the inverse transpose's scale multiple
 }
+
+namespace {
 
 // An image's bytes from its buffer view, checked against the buffer; empty when they are not there.
 std::string image_bytes(const tinygltf::Model& m, const tinygltf::Image& img) {

@@ -6,7 +6,10 @@
 // vertex with its exact position and attributes (the flattened values are bit-for-bit those the
 // reader gave the filter), or, failing that, at its position. Sampling follows glTF 2.0 §3.11
 // (animations): STEP, LINEAR (spherical for rotations) and CUBICSPLINE (a cubic Hermite spline
-// over in-tangent, value, out-tangent triples, tangents scaled by the key interval).
+// over in-tangent, value, out-tangent triples, tangents scaled by the key interval). Morph
+// targets (glTF 2.0 §3.7.2.2) are bound per element as deltas moved into the flattened mesh's
+// world space at rest, so that rest + sum_i w_i * delta_i is the morphed shape in that space,
+// which the palette then poses.
 #include "lodlab/animation.h"
 
 #include "io/gltf_model.h"
@@ -22,13 +25,14 @@ using detail::GltfMatrix;
 
 namespace {
 
-enum class Path : uint8_t { Translation, Rotation, Scale };
+enum class Path : uint8_t { Translation, Rotation, Scale, Weights };
 enum class Interpolation : uint8_t { Step, Linear, Cubic };
 
 struct Channel {
     size_t node;
     Path path;
     Interpolation interpolation;
+    size_t components; // 3, 4 for a rotation, the node's morph target count for weights
     std::vector<double> times;
     std::vector<double> values; // components per element; CUBICSPLINE: 3 elements per key
 };
@@ -122,9 +126,9 @@ void slerp(const double* a, const double* b_in, double s, double out[4]) {
     normalise(out);
 }
 
-// The channel's value at `time` (clamped to its keys), `n` components.
+// The channel's value at `time` (clamped to its keys), c.components values.
 void sample(const Channel& c, double time, double* out) {
-    const size_t n = c.path == Path::Rotation ? 4 : 3;
+    const size_t n = c.components;
     const size_t keys = c.times.size();
     const bool cubic = c.interpolation == Interpolation::Cubic;
     auto value = [&](size_t k) { return &c.values[(cubic ? 3 * k + 1 : k) * n]; };
@@ -165,6 +169,22 @@ struct Binding {
     float weights[4] = {1, 0, 0, 0};
 };
 
+// A clip's time: looped over its duration.
+double clip_time(const Clip& c, double time) {
+    double t = std::isfinite(time) ? time : 0.0;
+    if (c.duration > 0) {
+        t = std::fmod(t, c.duration);
+        if (t < 0) t += c.duration;
+    }
+    return t;
+}
+
+// The upper 3x3 of a column-major 4x4 applied to a direction.
+void apply_linear(const GltfMatrix& m, const double d[3], double out[3]) {
+    for (int r = 0; r < 3; ++r)
+        out[r] = m[size_t(r)] * d[0] + m[size_t(4 + r)] * d[1] + m[size_t(8 + r)] * d[2];
+}
+
 } // namespace
 
 struct SceneAnimation::Impl {
@@ -178,6 +198,10 @@ struct SceneAnimation::Impl {
         uint32_t first;
         GltfMatrix rest_inverse;
         int skin = -1; // index into skins
+        // morph targets: its weights' slots first_slot .. + rest_weights.size() (the node's
+        // weights, else the mesh's, else 0, one per target)
+        uint32_t first_slot = 0;
+        std::vector<double> rest_weights;
     };
     struct Skin {
         std::vector<int> joints;
@@ -185,9 +209,11 @@ struct SceneAnimation::Impl {
     };
     std::vector<Instance> instances;
     std::vector<Skin> skins;
-    size_t palette = 0, skinned = 0, unmatched = 0;
+    size_t palette = 0, skinned = 0, unmatched = 0, morph_slots = 0;
     std::vector<uint32_t> joints;
     std::vector<float> weights;
+    std::vector<uint32_t> morph_offsets;
+    std::vector<MorphDelta> morph_deltas;
 
     std::vector<GltfMatrix> worlds(const std::vector<Trs>& local) const {
         const size_t n = local.size();
@@ -225,6 +251,9 @@ size_t SceneAnimation::palette_size() const { return impl_->palette; }
 const std::vector<uint32_t>& SceneAnimation::joints() const { return impl_->joints; }
 const std::vector<float>& SceneAnimation::weights() const { return impl_->weights; }
 size_t SceneAnimation::unmatched() const { return impl_->unmatched; }
+size_t SceneAnimation::morph_slots() const { return impl_->morph_slots; }
+const std::vector<uint32_t>& SceneAnimation::morph_offsets() const { return impl_->morph_offsets; }
+const std::vector<SceneAnimation::MorphDelta>& SceneAnimation::morph_deltas() const { return impl_->morph_deltas; }
 
 size_t SceneAnimation::find_clip(const std::string& name) const {
     for (size_t c = 0; c < impl_->clips.size(); ++c)
@@ -248,7 +277,11 @@ SceneAnimation SceneAnimation::bind(const std::string& path, const Mesh& mesh, s
     detail::ReadContext context;
     context.read_companions = true;
     detail::load_gltf_model(bytes, path, context, &model, &reader_warnings);
-    if (model.skins.empty() && model.animations.empty()) return out;
+    bool targets = false;
+    for (const tinygltf::Mesh& m : model.meshes)
+        for (const tinygltf::Primitive& p : m.primitives)
+            targets |= !p.targets.empty();
+    if (model.skins.empty() && model.animations.empty() && !targets) return out;
     const size_t data_size = detail::gltf_data_size(model, bytes.size());
     detail::FlattenTrace trace;
     RawMesh raw = detail::flatten_gltf(model, path, data_size, context, {}, &trace);
@@ -323,6 +356,21 @@ SceneAnimation SceneAnimation::bind(const std::string& path, const Mesh& mesh, s
                 ++im.skinned;
             }
         }
+        // glTF asks every primitive of a mesh for the same number of targets; the most is taken
+        size_t count = 0;
+        if (gi.mesh >= 0 && size_t(gi.mesh) < model.meshes.size()) {
+            const tinygltf::Mesh& gm = model.meshes[size_t(gi.mesh)];
+            for (const tinygltf::Primitive& p : gm.primitives)
+                count = std::max(count, p.targets.size());
+            const std::vector<double>& given = gi.node >= 0 && !model.nodes[size_t(gi.node)].weights.empty()
+                                                   ? model.nodes[size_t(gi.node)].weights
+                                                   : gm.weights;
+            in.rest_weights.assign(count, 0.0);
+            for (size_t k = 0; k < count && k < given.size(); ++k)
+                in.rest_weights[k] = std::isfinite(given[k]) ? given[k] : 0.0;
+        }
+        in.first_slot = uint32_t(im.morph_slots);
+        im.morph_slots += count;
         im.instances.push_back(in);
     }
 
@@ -373,6 +421,92 @@ SceneAnimation SceneAnimation::bind(const std::string& path, const Mesh& mesh, s
         }
     }
     if (second_set) warn.push_back("JOINTS_1/WEIGHTS_1 are not drawn: four joints per vertex are");
+
+    // each file vertex's morph deltas, in world space at rest: a position delta by the upper
+    // 3x3 of its instance's transform; a normal delta by the normal matrix, scaled as the
+    // reader scaled the normal to unit length, so that normal + sum w_i delta_i points where the
+    // morphed normal does
+    std::vector<uint32_t> file_offsets(raw.vertex_count() + 1, 0);
+    std::vector<MorphDelta> file_deltas;
+    {
+        std::vector<std::vector<MorphDelta>> per_primitive(trace.primitives.size());
+        for (size_t p = 0; p < trace.primitives.size(); ++p) {
+            const detail::GatheredPrimitive& gp = trace.primitives[p];
+            const Impl::Instance& in = im.instances[gp.instance];
+            const auto& targets_of = gp.primitive->targets;
+            if (targets_of.empty() || in.rest_weights.empty()) continue;
+            const size_t nv = reader.count(gp.primitive->attributes.at("POSITION"));
+            try {
+                auto attribute = [&](const std::map<std::string, int>& m, const char* key) {
+                    auto it = m.find(key);
+                    if (it == m.end()) return std::vector<double>();
+                    if (reader.count(it->second) != nv)
+                        throw InputError(path, std::string("a morph target's ") + key + " has " +
+                                                   std::to_string(reader.count(it->second)) + " elements, POSITION " +
+                                                   std::to_string(nv));
+                    return reader.read(it->second, 3, key);
+                };
+                const std::vector<double> normals = attribute(gp.primitive->attributes, "NORMAL");
+                std::vector<std::vector<double>> dp, dn;
+                for (const auto& t : targets_of) {
+                    dp.push_back(attribute(t, "POSITION"));
+                    dn.push_back(normals.empty() ? std::vector<double>() : attribute(t, "NORMAL"));
+                }
+                const GltfMatrix& world = trace.instances[gp.instance].world;
+                const std::array<double, 9> normal_matrix = detail::normal_matrix(world);
+                auto apply_normal = [&](const double* d, double out3[3]) {
+                    for (int r = 0; r < 3; ++r)
+                        out3[r] = normal_matrix[size_t(3 * r)] * d[0] + normal_matrix[size_t(3 * r + 1)] * d[1] +
+                                  normal_matrix[size_t(3 * r + 2)] * d[2];
+                };
+                std::vector<MorphDelta>& out_deltas = per_primitive[p];
+                for (size_t v = 0; v < nv; ++v) {
+                    double scale = 0;
+                    if (!normals.empty()) {
+                        double n[3];
+                        apply_normal(&normals[3 * v], n);
+                        double l = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+                        scale = l > 0 && std::isfinite(l) ? 1.0 / l : 0.0;
+                    }
+                    for (size_t t = 0; t < targets_of.size() && t < in.rest_weights.size(); ++t) {
+                        MorphDelta d{};
+                        d.slot = in.first_slot + uint32_t(t);
+                        double a[3];
+                        bool any = false;
+                        if (!dp[t].empty()) {
+                            apply_linear(world, &dp[t][3 * v], a);
+                            for (int c = 0; c < 3; ++c) {
+                                d.position[c] = float(a[c]);
+                                any |= d.position[c] != 0;
+                            }
+                        }
+                        if (!dn[t].empty() && scale > 0) {
+                            apply_normal(&dn[t][3 * v], a);
+                            for (int c = 0; c < 3; ++c) {
+                                d.normal[c] = float(a[c] * scale);
+                                any |= d.normal[c] != 0;
+                            }
+                        }
+                        if (!any) continue;
+                        out_deltas.push_back(d);
+                        ++file_offsets[gp.first_vertex + v + 1];
+                    }
+                }
+            } catch (const InputError& e) {
+                // once for a primitive drawn by several nodes
+                std::string line = std::string("a primitive's morph targets are not drawn: ") + e.what();
+                if (std::find(warn.begin(), warn.end(), line) == warn.end()) warn.push_back(line);
+                for (size_t v = 0; v < nv; ++v)
+                    file_offsets[gp.first_vertex + v + 1] = 0;
+                per_primitive[p].clear();
+            }
+        }
+        for (size_t g = 0; g < raw.vertex_count(); ++g)
+            file_offsets[g + 1] += file_offsets[g];
+        file_deltas.reserve(file_offsets.back());
+        for (auto& d : per_primitive) // primitives are in vertex order
+            file_deltas.insert(file_deltas.end(), d.begin(), d.end());
+    }
     if (bad_joint) warn.push_back("a vertex names a joint its skin does not have: that weight is left out");
 
     // the mesh's wedges (or vertices) matched to file vertices: exactly, then by position
@@ -413,6 +547,8 @@ SceneAnimation SceneAnimation::bind(const std::string& path, const Mesh& mesh, s
     const size_t elements = per_wedge ? mesh.wedges.count() : mesh.vertex_count();
     im.joints.assign(4 * elements, 0);
     im.weights.assign(4 * elements, 0.0f);
+    bool morphed = !file_deltas.empty();
+    if (morphed) im.morph_offsets.assign(elements + 1, 0);
     for (size_t e = 0; e < elements; ++e) {
         const size_t v = per_wedge ? mesh.wedges.vertex[e] : e;
         Key k{};
@@ -436,19 +572,26 @@ SceneAnimation SceneAnimation::bind(const std::string& path, const Mesh& mesh, s
             im.joints[4 * e + size_t(c)] = b.joints[c];
             im.weights[4 * e + size_t(c)] = b.weights[c];
         }
+        if (morphed && im.morph_deltas.size() > (size_t(1) << 31)) {
+            warn.push_back("the morph targets are not drawn: they hold too many deltas");
+            morphed = false;
+            im.morph_offsets.clear();
+            im.morph_deltas.clear();
+        }
+        if (morphed) {
+            if (it != at_position.end())
+                im.morph_deltas.insert(im.morph_deltas.end(), file_deltas.begin() + file_offsets[it->second],
+                                       file_deltas.begin() + file_offsets[it->second + 1]);
+            im.morph_offsets[e + 1] = uint32_t(im.morph_deltas.size());
+        }
     }
 
     // the clips
-    size_t morph_channels = 0;
     for (size_t a = 0; a < model.animations.size(); ++a) {
         const tinygltf::Animation& ga = model.animations[a];
         Clip clip;
         clip.name = ga.name.empty() ? "animation " + std::to_string(a) : ga.name;
         for (const tinygltf::AnimationChannel& gc : ga.channels) {
-            if (gc.target_path == "weights") {
-                ++morph_channels;
-                continue;
-            }
             try {
                 Channel c;
                 if (gc.target_node < 0 || size_t(gc.target_node) >= nodes)
@@ -460,6 +603,8 @@ SceneAnimation SceneAnimation::bind(const std::string& path, const Mesh& mesh, s
                     c.path = Path::Rotation;
                 else if (gc.target_path == "scale")
                     c.path = Path::Scale;
+                else if (gc.target_path == "weights")
+                    c.path = Path::Weights;
                 else
                     throw InputError(path, "a channel has the unknown path '" + gc.target_path + "'");
                 if (gc.sampler < 0 || size_t(gc.sampler) >= ga.samplers.size())
@@ -472,16 +617,31 @@ SceneAnimation SceneAnimation::bind(const std::string& path, const Mesh& mesh, s
                 if (c.times.empty()) throw InputError(path, "a sampler has no key times");
                 for (size_t k = 1; k < c.times.size(); ++k)
                     if (c.times[k] < c.times[k - 1]) throw InputError(path, "a sampler's key times decrease");
-                const int n = c.path == Path::Rotation ? 4 : 3;
+                size_t targets_of_node = 0;
+                if (c.path == Path::Weights) {
+                    const int mesh_of = model.nodes[c.node].mesh;
+                    if (mesh_of >= 0 && size_t(mesh_of) < model.meshes.size())
+                        for (const tinygltf::Primitive& p : model.meshes[size_t(mesh_of)].primitives)
+                            targets_of_node = std::max(targets_of_node, p.targets.size());
+                    if (targets_of_node == 0)
+                        throw InputError(path,
+                                         "it animates the morph weights of a node whose mesh has no morph targets");
+                }
+                const int n = c.path == Path::Weights ? 1 : c.path == Path::Rotation ? 4 : 3;
+                c.components = c.path == Path::Weights ? targets_of_node : size_t(n);
                 if (n == 4 &&
                     tinygltf::GetNumComponentsInType(uint32_t(model.accessors.at(size_t(gsm.output)).type)) != 4)
                     throw InputError(path, "a rotation sampler's output is not VEC4");
                 c.values = reader.read(gsm.output, n, "animation output");
                 const size_t want = c.times.size() * (c.interpolation == Interpolation::Cubic ? 3 : 1);
-                if (c.values.size() != want * size_t(n))
-                    throw InputError(path, "a sampler has " + std::to_string(c.values.size() / size_t(n)) +
-                                               " output values for " + std::to_string(c.times.size()) + " key times");
-                if (model.nodes[c.node].matrix.size() == 16) continue; // glTF forbids animating a matrix
+                if (c.values.size() != want * c.components)
+                    throw InputError(path, "a sampler has " + std::to_string(c.values.size() / c.components) +
+                                               " output values for " + std::to_string(c.times.size()) + " key times" +
+                                               (c.path == Path::Weights
+                                                    ? " of " + std::to_string(c.components) + " morph weights each"
+                                                    : std::string()));
+                // glTF forbids animating a matrix (its morph weights may be)
+                if (c.path != Path::Weights && model.nodes[c.node].matrix.size() == 16) continue;
                 clip.duration = std::max(clip.duration, c.times.back());
                 clip.channels.push_back(std::move(c));
             } catch (const std::exception& e) {
@@ -490,8 +650,6 @@ SceneAnimation SceneAnimation::bind(const std::string& path, const Mesh& mesh, s
         }
         im.clips.push_back(std::move(clip));
     }
-    if (morph_channels)
-        warn.push_back(std::to_string(morph_channels) + " morph weight channels are not drawn: the base shape is");
     return out;
 }
 
@@ -502,12 +660,9 @@ std::vector<float> SceneAnimation::pose(size_t clip, double time) const {
     std::vector<Trs> local = im.rest;
     if (clip < im.clips.size()) {
         const Clip& c = im.clips[clip];
-        double t = std::isfinite(time) ? time : 0.0;
-        if (c.duration > 0) {
-            t = std::fmod(t, c.duration);
-            if (t < 0) t += c.duration;
-        }
+        const double t = clip_time(c, time);
         for (const Channel& ch : c.channels) {
+            if (ch.path == Path::Weights) continue;
             Trs& l = local[ch.node];
             sample(ch, t, ch.path == Path::Translation ? l.t : ch.path == Path::Rotation ? l.r : l.s);
         }
@@ -531,8 +686,38 @@ std::vector<float> SceneAnimation::pose(size_t clip, double time) const {
     return palette;
 }
 
-std::array<float, 3> SceneAnimation::posed(const std::vector<float>& palette, size_t element,
-                                           const float point[3]) const {
+std::vector<float> SceneAnimation::morph_weights(size_t clip, double time) const {
+    const Impl& im = *impl_;
+    std::vector<float> out(im.morph_slots, 0.0f);
+    std::vector<std::vector<double>> animated(im.rest.size());
+    if (clip < im.clips.size()) {
+        const Clip& c = im.clips[clip];
+        const double t = clip_time(c, time);
+        for (const Channel& ch : c.channels)
+            if (ch.path == Path::Weights) {
+                animated[ch.node].assign(ch.components, 0.0);
+                sample(ch, t, animated[ch.node].data());
+            }
+    }
+    for (const Impl::Instance& in : im.instances) {
+        const std::vector<double>* w = &in.rest_weights;
+        if (in.node >= 0 && !animated[size_t(in.node)].empty()) w = &animated[size_t(in.node)];
+        for (size_t k = 0; k < in.rest_weights.size() && k < w->size(); ++k)
+            out[in.first_slot + k] = float((*w)[k]);
+    }
+    return out;
+}
+
+std::array<float, 3> SceneAnimation::posed(const std::vector<float>& palette, size_t element, const float rest[3],
+                                           const std::vector<float>* morph_weights) const {
+    float point[3] = {rest[0], rest[1], rest[2]};
+    if (morph_weights && !impl_->morph_offsets.empty())
+        for (uint32_t k = impl_->morph_offsets[element]; k < impl_->morph_offsets[element + 1]; ++k) {
+            const MorphDelta& d = impl_->morph_deltas[k];
+            const float w = d.slot < morph_weights->size() ? (*morph_weights)[d.slot] : 0.0f;
+            for (int c = 0; c < 3; ++c)
+                point[c] += w * d.position[c];
+        }
     double out[3] = {0, 0, 0};
     for (int k = 0; k < 4; ++k) {
         const float w = impl_->weights[4 * element + size_t(k)];

@@ -226,6 +226,9 @@ GltfMatrix trs_matrix(const double translation[3], const double rotation[4], con
 void node_trs(const tinygltf::Node& node, double translation[3], double rotation[4], double scale[3]);
 /// A node's local transform: its matrix, or its translation, rotation and scale.
 GltfMatrix node_matrix(const tinygltf::Node& node);
+/// The inverse transpose of a transform's upper 3x3 times its determinant (the cofactors), row
+/// major: what takes a normal into the transform's space, before it is made unit length.
+std::array<double, 9> normal_matrix(const GltfMatrix& m);
 
 /// A node of the default scene that draws a mesh, and its world transform.
 struct GltfInstance {

@@ -12,7 +12,10 @@
 // The matrices form one palette; every wedge of the mesh names four entries and their weights.
 // A half-edge level uses the file's own wedges, so its vertices are skinned exactly as the
 // file's; a level that moves a vertex (QEM) skins the new position with the weights of the
-// wedges it keeps. Morph targets are not animated: the base shape is drawn.
+// wedges it keeps. Morph targets (glTF 2.0 §3.7.2.2) are bound per element too, as deltas in
+// the flattened mesh's space: the morphed rest position is rest + sum_i w_i * delta_i, which the
+// palette then poses, as glTF morphs before it skins. The weights of each instance come from its
+// node, else its mesh, and are animated by the clip's `weights` channels.
 #pragma once
 
 #include "lodlab/mesh.h"
@@ -35,12 +38,12 @@ public:
 
     /// Reads the glTF at `path` again and binds its skins and animations to `mesh`, which must
     /// be lod::read_mesh(path) (with attributes or without). Returns an empty animation for a file
-    /// with neither skins nor animations, or for a file that is not glTF. What cannot be bound (a
-    /// malformed channel or skin, morph weights, a second set of joints) is left out with a line
-    /// in *warnings; throws InputError only for a file read_mesh would refuse.
+    /// with no skins, animations or morph targets, or for a file that is not glTF. What cannot be
+    /// bound (a malformed channel, skin or morph target, a second set of joints) is left out with
+    /// a line in *warnings; throws InputError only for a file read_mesh would refuse.
     static SceneAnimation bind(const std::string& path, const Mesh& mesh, std::vector<std::string>* warnings = nullptr);
 
-    /// Nothing to pose: the file has neither skins nor animations.
+    /// Nothing to pose: the file has no skins, animations or morph targets.
     bool empty() const;
     size_t clip_count() const;
     /// The clip's name in the file, or "animation K" when it has none.
@@ -66,9 +69,29 @@ public:
     /// rest pose of the file's own node transforms, which still skins), 16 floats a matrix,
     /// column major.
     std::vector<float> pose(size_t clip, double time) const;
-    /// Where `palette` puts a point of the rest mesh bound by element `element` (a wedge, or a
-    /// vertex for a mesh without attributes).
-    std::array<float, 3> posed(const std::vector<float>& palette, size_t element, const float point[3]) const;
+
+    /// One morph target of one instance: a slot of morph_weights().
+    size_t morph_slots() const;
+    /// What a morph target moves an element by, in the bound mesh's space (a delta of exactly 0
+    /// in both is not stored). The normal delta is scaled as the element's unit normal was, so
+    /// that normal + sum_i w_i * normal_i points along the morphed normal.
+    struct MorphDelta {
+        uint32_t slot;
+        float position[3];
+        float normal[3];
+    };
+    /// Per element, its deltas morph_deltas()[morph_offsets()[e] .. morph_offsets()[e + 1]];
+    /// both empty when nothing is morphed.
+    const std::vector<uint32_t>& morph_offsets() const;
+    const std::vector<MorphDelta>& morph_deltas() const;
+    /// The weight of every slot at `time` seconds into `clip` (clip_count(): the file's own
+    /// weights: the node's, else the mesh's, else 0).
+    std::vector<float> morph_weights(size_t clip, double time) const;
+
+    /// Where `palette` puts a point `rest` of the rest mesh bound by element `element` (a wedge,
+    /// or a vertex for a mesh without attributes), morphed first by `morph_weights` when given.
+    std::array<float, 3> posed(const std::vector<float>& palette, size_t element, const float rest[3],
+                               const std::vector<float>* morph_weights = nullptr) const;
 
 private:
     struct Impl;
