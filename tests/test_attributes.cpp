@@ -394,7 +394,9 @@ TEST(Attributes, SpiderLevelsKeepEveryChartWholeAndUseTheFilesOwnValues) {
         SimplifyOptions o;
         o.method = MethodDescriptor::single(k);
         o.fold_budget_percent = kDefaultFoldBudgetPercent;
-        o.check_invariants = k == Measure::DCLOD;
+        // among the invariants, the seam guard's vertices of one wedge (its shortcut past the
+        // walk of their fans) keep that wedge at every corner
+        o.check_invariants = k == Measure::DCLOD || k == Measure::QEM;
         ProgressiveSequence s = build_sequence(spider, o);
         // seams cost reach, but not much of it on this model: close to half the vertices go
         EXPECT_GT(s.collapse_count(), spider.vertex_count() * 4 / 10) << measure_info(k).name;

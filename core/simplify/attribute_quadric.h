@@ -43,10 +43,17 @@ namespace detail {
 /// The attribute part of the quadric of one attribute group (at most 4 values) at one wedge.
 struct AttributeQuadric {
     static constexpr int kMaxValues = 4;
-    Quadric pp;                          ///< sum w (g_j.p + d_j)^2 as a quadric in p
-    std::array<Vec3, kMaxValues> b{};    ///< per value j: -sum w g_j
-    std::array<double, kMaxValues> bs{}; ///< per value j: -sum w d_j
-    double alpha = 0;                    ///< sum w
+    Quadric pp;                        ///< sum w (g_j.p + d_j)^2 as a quadric in p
+    std::array<Vec3, kMaxValues> b;    ///< per value j: -sum w g_j
+    std::array<double, kMaxValues> bs; ///< per value j: -sum w d_j
+    double alpha;                      ///< sum w
+
+    AttributeQuadric() : b{}, bs{}, alpha(0) {}
+
+    /// The quadric of m values stored at `in` (see store()), widened to doubles. Every field is
+    /// written once, as it is constructed: zeroing the object first and adding to it made each
+    /// read wait on the zeroing's bulk stores, and this runs for every candidate's wedges.
+    static AttributeQuadric from_stored(int m, const float* in) { return AttributeQuadric(m, in); }
 
     AttributeQuadric& operator+=(const AttributeQuadric& o) {
         pp += o.pp;
@@ -98,6 +105,18 @@ struct AttributeQuadric {
         return q;
     }
 
+private:
+    AttributeQuadric(int m, const float* in)
+        : pp{in[0], in[1], in[2], in[3], in[4], in[5], in[6], in[7], in[8], in[9]},
+          b{{value_b(m, in, 0), value_b(m, in, 1), value_b(m, in, 2), value_b(m, in, 3)}},
+          bs{{value_bs(m, in, 0), value_bs(m, in, 1), value_bs(m, in, 2), value_bs(m, in, 3)}}, alpha(in[10]) {}
+    static Vec3 value_b(int m, const float* in, int j) {
+        const float* o = in + 11 + 4 * j;
+        return j < m ? Vec3{o[0], o[1], o[2]} : Vec3{};
+    }
+    static double value_bs(int m, const float* in, int j) { return j < m ? double(in[11 + 4 * j + 3]) : 0.0; }
+
+public:
     /// The floats a stored quadric of m values takes (see WedgeAttributes: pp, alpha, then per
     /// value its B_j and bs_j).
     static constexpr int stored_size(int m) { return 11 + 4 * m; }
@@ -178,6 +197,14 @@ public:
         }
     }
     bool active() const { return !groups_.empty(); }
+    /// Asks the cache for wedge x's quadrics (all groups) ahead of their use: a candidate's target
+    /// is a neighbour whose records lie anywhere in memory, and the evaluation of a fan waits on
+    /// them one after another otherwise.
+    void prefetch(uint32_t x) const {
+        const float* at = q_.data() + record_ * x;
+        for (size_t f = 0; f < record_; f += 16) // a cache line holds 16 floats
+            __builtin_prefetch(at + f);
+    }
     bool has_uvs() const { return !uv_now_.empty(); }
     /// Wedge x's texture coordinate now (the input's, or the last one commit() fitted).
     const float* uv_now(uint32_t x) const { return &uv_now_[2 * size_t(x)]; }
@@ -303,9 +330,7 @@ private:
     const float* stored(uint32_t wedge, size_t g) const { return &q_[record_ * wedge + offset_[g]]; }
     /// Group g's quadric at the wedge, widened to doubles.
     AttributeQuadric load(uint32_t wedge, size_t g) const {
-        AttributeQuadric q;
-        q.add_stored(groups_[g].size, stored(wedge, g));
-        return q;
+        return AttributeQuadric::from_stored(groups_[g].size, stored(wedge, g));
     }
     /// The wedge's group-g quadric += q (summed in doubles, stored back as floats).
     void add_to(uint32_t wedge, size_t g, AttributeQuadric q) {

@@ -259,6 +259,16 @@ double Engine::evaluate(uint32_t v, uint32_t* target, Vec3* placement, std::arra
     }
     candidates_.clear();
     CandidateCost c;
+    if (pure_qem_) {
+        // the candidates' quadrics, fetched together rather than waited on one by one
+        for (const RingEntry& r : ring_v_)
+            __builtin_prefetch(&quadric_[r.vertex]);
+        if (wedge_attributes_.active()) {
+            if (seams_.single_wedge(v) != kNone) wedge_attributes_.prefetch(seams_.single_wedge(v));
+            for (const RingEntry& r : ring_v_)
+                if (seams_.single_wedge(r.vertex) != kNone) wedge_attributes_.prefetch(seams_.single_wedge(r.vertex));
+        }
+    }
     for (uint32_t i = 0; i < ring_v_.size(); ++i) {
         const RingEntry& r = ring_v_[i];
         // An interior edge has two triangles, a boundary edge one (anything else is refused by
@@ -408,6 +418,7 @@ void Engine::validate(size_t index) const {
             fail("vertex " + std::to_string(v) + " changed class (fan no longer a single " +
                  (mesh_.cls[v] == VertexClass::Centre ? "cycle)" : "path)"));
     }
+    if (std::string seam = seams_.broken_single(mesh_); !seam.empty()) fail(seam);
     // the fans were checked above, vertex by vertex: the summary skips them
     std::string change =
         topology_change(topology_, summarize_topology(mesh_.tri, mesh_.vertex_count, mesh_.tri_alive.data(), false));

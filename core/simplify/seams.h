@@ -35,6 +35,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace lod {
@@ -49,6 +50,18 @@ public:
         if (!active_) return;
         corner_ = mesh.wedges.corner;
         target_.assign(mesh.wedges.count(), kNone);
+        // each vertex's one wedge, or kNone for a seam vertex (or one without corners)
+        single_.assign(mesh.vertex_count(), kNone);
+        std::vector<uint8_t> seen(mesh.vertex_count(), 0);
+        for (uint32_t x : corner_) {
+            const uint32_t v = mesh.wedges.vertex[x];
+            if (!seen[v]) {
+                seen[v] = 1;
+                single_[v] = x;
+            } else if (single_[v] != x) {
+                single_[v] = kNone;
+            }
+        }
         normal_ = &mesh.wedges.normal;
         uv_ = &mesh.wedges.uv;
     }
@@ -163,9 +176,16 @@ public:
     /// The wedge map of the last allows(), attribute_change() or commit() that passed: (wedge of
     /// the removed vertex, wedge of the target) pairs.
     const std::vector<std::pair<uint32_t, uint32_t>>& map() const { return map_; }
-    /// The distinct wedges at w's corners now, in the order its fan meets them.
+    /// w's one wedge while every corner at it holds it, else kNone.
+    uint32_t single_wedge(uint32_t w) const { return single_[w]; }
+    /// The distinct wedges at w's corners now, in the order its fan meets them; w is the end of
+    /// an edge (so it has a triangle, and a vertex with one wedge needs no walk).
     void wedges_at(const LiveMesh& mesh, uint32_t w, std::vector<uint32_t>* out) const {
         out->clear();
+        if (single_[w] != kNone) {
+            out->push_back(single_[w]);
+            return;
+        }
         const uint32_t* tris = mesh.adj.begin(w);
         for (uint32_t i = 0; i < mesh.adj.count(w); ++i) {
             uint32_t t = tris[i];
@@ -174,12 +194,38 @@ public:
         }
     }
 
+    /// For the engine's invariant check: "" while every corner at a vertex with one wedge holds
+    /// that wedge, else which corner does not.
+    std::string broken_single(const LiveMesh& mesh) const {
+        if (!active_) return {};
+        for (uint32_t t = 0; t < mesh.triangle_count(); ++t) {
+            if (!mesh.tri_alive[t]) continue;
+            const uint32_t* c = mesh.corners(t);
+            for (int k = 0; k < 3; ++k)
+                if (single_[c[k]] != kNone && corner_[3 * size_t(t) + size_t(k)] != single_[c[k]])
+                    return "corner " + std::to_string(k) + " of triangle " + std::to_string(t) + " holds wedge " +
+                           std::to_string(corner_[3 * size_t(t) + size_t(k)]) + ", not vertex " +
+                           std::to_string(c[k]) + "'s one wedge " + std::to_string(single_[c[k]]);
+        }
+        return {};
+    }
+
 private:
     // Fills map_ with (wedge of v -> wedge of w); false when the rule is broken.
     bool wedge_map(const LiveMesh& mesh, uint32_t v, uint32_t w) {
         map_.clear();
         const uint32_t* tris = mesh.adj.begin(v);
         const uint32_t n = mesh.adj.count(v);
+        if (n > 0 && single_[v] != kNone && single_[w] != kNone) {
+            // both inside a chart: the walk below would find the one pair on any triangle of
+            // the edge, and every corner of v in it (the rule passes when the edge exists)
+            for (uint32_t i = 0; i < n; ++i)
+                if (holds(mesh.corners(tris[i]), w)) {
+                    map_.emplace_back(single_[v], single_[w]);
+                    return true;
+                }
+            return false;
+        }
         for (uint32_t i = 0; i < n; ++i) {
             const uint32_t* c = mesh.corners(tris[i]);
             if (!holds(c, w)) continue;
@@ -210,6 +256,11 @@ private:
 
     bool active_ = false;
     std::vector<uint32_t> corner_; // per corner of the live mesh: its wedge
+    // per vertex: its one wedge while every corner at it holds that wedge, else kNone. A
+    // collapse onto a vertex gives the moved corners one of the target's own wedges, so a vertex
+    // with one wedge keeps it; one with several may come down to one and is then still walked
+    // (kNone only ever costs the walk).
+    std::vector<uint32_t> single_;
     std::vector<uint32_t> target_; // per wedge: where it went
     // per wedge, the input mesh's own values (init()'s mesh outlives the guard); empty vectors
     // when the mesh has none
