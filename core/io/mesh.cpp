@@ -39,19 +39,6 @@ PositionKey position_key(const float* p) {
     return k;
 }
 
-struct TriangleKey {
-    uint32_t v[3]; // sorted
-    bool operator==(const TriangleKey& o) const { return v[0] == o.v[0] && v[1] == o.v[1] && v[2] == o.v[2]; }
-};
-
-struct TriangleHash {
-    size_t operator()(const TriangleKey& k) const {
-        uint64_t h = (uint64_t(k.v[0]) * 0x9E3779B97F4A7C15ull) ^ (uint64_t(k.v[1]) * 0xC2B2AE3D27D4EB4Full) ^
-                     (uint64_t(k.v[2]) * 0x165667B19E3779F9ull);
-        return size_t(h ^ (h >> 31));
-    }
-};
-
 } // namespace
 
 namespace {
@@ -169,8 +156,15 @@ Mesh filter_mesh(const RawMesh& raw, const std::string& name, FilterReport* repo
     const bool attributes = options.keep_attributes &&
                             (!raw.face_normal_indices.empty() || !raw.face_uv_indices.empty() ||
                              !raw.face_color_indices.empty() || !raw.materials.empty() || !raw.face_source_ids.empty());
-    // per vertex set: bit 0 the sorted winding seen, bit 1 the other
-    detail::FlatMap<TriangleKey, uint8_t, TriangleHash> seen(raw.face_indices.size() / 3);
+    // The triangles that are not degenerate, in file order; then those on one vertex set are
+    // found by their smallest vertex (a counting sort by it, each vertex's few sorted by the
+    // other two), which reads memory in order where a hash of every triangle reads it at random.
+    struct Candidate {
+        uint32_t a, b, c;  // welded, in the file's winding
+        uint32_t begin, k; // its fan triangle (begin, begin + k, begin + k + 1) of the raw face
+    };
+    std::vector<Candidate> candidates;
+    candidates.reserve(raw.face_indices.size() / 3 + 1);
     for (size_t f = 0; f < raw.face_count(); ++f) {
         uint32_t begin = raw.face_offsets[f], end = raw.face_offsets[f + 1];
         uint32_t n = end - begin;
@@ -202,27 +196,81 @@ Mesh filter_mesh(const RawMesh& raw, const std::string& name, FilterReport* repo
                 ++report.degenerate_count;
                 continue;
             }
-            TriangleKey key{{a, b, c}};
-            std::sort(key.v, key.v + 3);
-            uint8_t winding = wound_like_sorted(a, b, c) ? 1 : 2;
-            auto [windings, first] = seen.emplace(key, winding);
-            if (!first) {
-                if ((*windings & winding) || !options.keep_double_sided) {
-                    ++report.duplicate_count; // the same way round: noise
-                    continue;
-                }
-                *windings = uint8_t(*windings | winding);
-                ++report.double_sided_count;
-                back.insert(back.end(), {a, b, c});
-                if (attributes) back_source.insert(back_source.end(), {begin, begin + k, begin + k + 1});
-                continue;
+            candidates.push_back({a, b, c, begin, k});
+        }
+    }
+    // Per triangle: kept (0), the back of double-sided geometry (1), or a duplicate (2). Of the
+    // triangles on one vertex set, in file order: the first is kept; a later one wound the other
+    // way is its back (once, when double-sided geometry is kept); any other is a duplicate.
+    enum : uint8_t { kKept = 0, kBack = 1, kDuplicate = 2 };
+    std::vector<uint8_t> status(candidates.size(), kKept);
+    {
+        auto smallest = [](const Candidate& t) { return std::min(t.a, std::min(t.b, t.c)); };
+        std::vector<uint32_t> start(nv + 1, 0);
+        for (const Candidate& t : candidates)
+            ++start[smallest(t) + 1];
+        for (size_t v = 0; v < nv; ++v)
+            start[v + 1] += start[v];
+        // each triangle's other two vertices (sorted) and its winding, written in the order of
+        // its smallest vertex, so that the pass over each vertex's triangles reads in order
+        struct Entry {
+            uint32_t mid, high, index; // index: the candidate, its top bit the winding (set: not as sorted)
+            bool operator<(const Entry& o) const {
+                return mid != o.mid     ? mid < o.mid
+                       : high != o.high ? high < o.high
+                                        : (index & 0x7fffffffu) < (o.index & 0x7fffffffu);
             }
-            triangles.push_back(a);
-            triangles.push_back(b);
-            triangles.push_back(c);
+        };
+        constexpr uint32_t kOtherWinding = 0x80000000u;
+        if (candidates.size() >= kOtherWinding) throw InputError(name, "too many triangles");
+        std::vector<Entry> entries(candidates.size());
+        {
+            std::vector<uint32_t> at(start.begin(), start.end() - 1);
+            for (size_t i = 0; i < candidates.size(); ++i) {
+                const Candidate& t = candidates[i];
+                uint32_t key[3] = {t.a, t.b, t.c};
+                std::sort(key, key + 3);
+                entries[at[key[0]]++] = {key[1], key[2],
+                                         uint32_t(i) | (wound_like_sorted(t.a, t.b, t.c) ? 0u : kOtherWinding)};
+            }
+        }
+        for (size_t v = 0; v < nv; ++v) {
+            if (start[v + 1] - start[v] < 2) continue;
+            Entry* group = entries.data() + start[v];
+            const size_t n = start[v + 1] - start[v];
+            std::sort(group, group + n); // by vertex set, and within one in file order
+            uint8_t windings = 0; // of the kept triangles on this vertex set: bit 0 the sorted winding, bit 1 the other
+            for (size_t j = 0; j < n; ++j) {
+                if (j == 0 || group[j].mid != group[j - 1].mid || group[j].high != group[j - 1].high) windings = 0;
+                const uint8_t winding = (group[j].index & kOtherWinding) ? 2 : 1;
+                uint8_t& st = status[group[j].index & ~kOtherWinding];
+                if (windings == 0) {
+                    st = kKept;
+                } else if ((windings & winding) || !options.keep_double_sided) {
+                    st = kDuplicate; // the same way round: noise
+                    continue;
+                } else {
+                    st = kBack;
+                }
+                windings = uint8_t(windings | winding);
+            }
+        }
+    }
+    for (size_t i = 0; i < candidates.size(); ++i) {
+        const Candidate& t = candidates[i];
+        const uint32_t begin = t.begin, k = t.k;
+        if (status[i] == kDuplicate) {
+            ++report.duplicate_count;
+        } else if (status[i] == kBack) {
+            ++report.double_sided_count;
+            back.insert(back.end(), {t.a, t.b, t.c});
+            if (attributes) back_source.insert(back_source.end(), {begin, begin + k, begin + k + 1});
+        } else {
+            triangles.insert(triangles.end(), {t.a, t.b, t.c});
             if (attributes) source.insert(source.end(), {begin, begin + k, begin + k + 1});
         }
     }
+    std::vector<Candidate>().swap(candidates);
 
     // Compact: keep referenced vertices in their original order.
     std::vector<uint32_t> remap(nv, UINT32_MAX);

@@ -34,34 +34,40 @@ class TextScanner {
 public:
     TextScanner(std::string_view bytes, size_t begin, const std::string& name) : s_(bytes), pos_(begin), name_(name) {}
 
-    // Next line with at least one token, split into tokens. False at end of data.
+    // Next line with at least one token, split into tokens. False at end of data. One pass over
+    // the bytes: the line's end, its comment and its tokens are found together.
     bool next_line(std::vector<std::string_view>& tokens) {
-        while (pos_ < s_.size()) {
-            size_t end = pos_;
-            while (end < s_.size() && s_[end] != '\n' && s_[end] != '\r')
-                ++end;
-            std::string_view line(s_.data() + pos_, end - pos_);
-            pos_ = end;
-            if (pos_ < s_.size() && s_[pos_] == '\r') {
+        const char* d = s_.data();
+        const size_t n = s_.size();
+        while (pos_ < n) {
+            tokens.clear();
+            size_t i = pos_;
+            while (i < n) {
+                const char c = d[i];
+                if (c == '\n' || c == '\r') break;
+                if (c == '#') { // a comment, to the end of the line
+                    while (i < n && d[i] != '\n' && d[i] != '\r')
+                        ++i;
+                    break;
+                }
+                if (is_space(c)) {
+                    ++i;
+                    continue;
+                }
+                size_t j = i + 1;
+                while (j < n && !is_space(d[j]) && d[j] != '#') // is_space holds '\n' and '\r'
+                    ++j;
+                tokens.emplace_back(d + i, j - i);
+                i = j;
+            }
+            pos_ = i;
+            if (pos_ < n && d[pos_] == '\r') {
                 ++pos_;
-                if (pos_ < s_.size() && s_[pos_] == '\n') ++pos_; // CRLF
-            } else if (pos_ < s_.size()) {
+                if (pos_ < n && d[pos_] == '\n') ++pos_; // CRLF
+            } else if (pos_ < n) {
                 ++pos_; // LF
             }
             ++line_number_;
-            size_t hash = line.find('#');
-            if (hash != std::string_view::npos) line = line.substr(0, hash);
-            tokens.clear();
-            size_t i = 0;
-            while (i < line.size()) {
-                while (i < line.size() && is_space(line[i]))
-                    ++i;
-                size_t j = i;
-                while (j < line.size() && !is_space(line[j]))
-                    ++j;
-                if (j > i) tokens.emplace_back(line.data() + i, j - i);
-                i = j;
-            }
             if (!tokens.empty()) return true;
         }
         return false;
