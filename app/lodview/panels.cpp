@@ -284,9 +284,9 @@ void animation_section(Viewer& v) {
         ImGui::EndCombo();
     }
     if (ImGui::IsItemHovered())
-        ImGui::SetTooltip("Draws every level posed: skinned by the file's joints and weights, nodes moved by the\n"
-                          "clip (morph targets are not animated). The measures, the error map and the\n"
-                          "boundary lines stay with the mesh at rest, as it is simplified.");
+        ImGui::SetTooltip("Draws every level posed: morphed by the clip's morph target weights, skinned by the\n"
+                          "file's joints and weights, nodes moved by the clip. The measures, the error map and\n"
+                          "the boundary lines stay with the mesh at rest, as it is simplified.");
     if (ui.clip >= 0 && size_t(ui.clip) < a.clip_count()) {
         ImGui::Checkbox("play", &ui.playing);
         ImGui::SameLine();
