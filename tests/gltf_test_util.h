@@ -83,6 +83,15 @@ inline void write_glb(const std::string& path, const nlohmann::json& doc, const 
     std::ofstream(path, std::ios::binary) << out;
 }
 
+// A mesh of one tiny triangle with its right-angle corner at (x, y, z) and legs d long: a scene
+// with one at each corner of its box has the same box in every pose.
+inline nlohmann::json marker_mesh(BinWriter& w, double x, double y, double z, double d, int material) {
+    std::vector<float> p = {float(x), float(y), float(z),     float(x + d), float(y),
+                            float(z), float(x), float(y + d), float(z)};
+    return {{"primitives",
+             {{{"attributes", {{"POSITION", w.add(p, 5126, "VEC3", 3, 34962, true)}}}, {"material", material}}}}};
+}
+
 // A skinned, animated scene whose every pose is known in closed form (docs/viewer.md,
 // animation): a sheet (x in [0, 1], y in [0, 2], with texture coordinates) skinned to a root
 // joint and a tip joint at y = 1 that turns about z by 90 degrees t (LINEAR, over t in [0, 1]);
@@ -158,11 +167,7 @@ inline void write_bending_scene(const std::string& path, double posed_at = -1) {
     };
     // the markers: tiny triangles with a corner at each corner of the box
     auto marker = [&](double x, double y, double z, double d) {
-        std::vector<float> p = {float(x), float(y), float(z),     float(x + d), float(y),
-                                float(z), float(x), float(y + d), float(z)};
-        meshes.push_back(
-            {{"primitives",
-              {{{"attributes", {{"POSITION", w.add(p, 5126, "VEC3", 3, 34962, true)}}}, {"material", 1}}}}});
+        meshes.push_back(marker_mesh(w, x, y, z, d, 1));
         return meshes.size() - 1;
     };
     nlohmann::json scene_nodes = nlohmann::json::array();
@@ -312,13 +317,6 @@ inline void write_morphing_scene(const std::string& path, double posed_at = -1) 
         }
         return prim;
     };
-    auto marker = [&](double x, double y, double z, double d) {
-        std::vector<float> p = {float(x), float(y), float(z),     float(x + d), float(y),
-                                float(z), float(x), float(y + d), float(z)};
-        return nlohmann::json{
-            {"primitives",
-             {{{"attributes", {{"POSITION", w.add(p, 5126, "VEC3", 3, 34962, true)}}}, {"material", 1}}}}};
-    };
     const double turn = M_PI / 6;
     const nlohmann::json wave_rotation = {0, 0, std::sin(turn / 2), std::cos(turn / 2)};
     nlohmann::json meshes = nlohmann::json::array(), nodes = nlohmann::json::array();
@@ -343,8 +341,8 @@ inline void write_morphing_scene(const std::string& path, double posed_at = -1) 
                          {"scale", {1.5, 1, 1}}});
         nodes.push_back({{"name", "still"}, {"mesh", 1}, {"translation", {1, 0, 0}}});
     }
-    meshes.push_back(marker(-2.7, -0.2, -0.5, 0.05));
-    meshes.push_back(marker(2.5, 2, 0.5, -0.05));
+    meshes.push_back(marker_mesh(w, -2.7, -0.2, -0.5, 0.05, 1));
+    meshes.push_back(marker_mesh(w, 2.5, 2, 0.5, -0.05, 1));
     nodes.push_back({{"name", "low marker"}, {"mesh", meshes.size() - 2}});
     nodes.push_back({{"name", "high marker"}, {"mesh", meshes.size() - 1}});
     nlohmann::json doc = {

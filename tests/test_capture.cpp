@@ -453,9 +453,6 @@ TEST(Viewer, AlphaMaskHidesWhatIsUnderTheCutoff) {
     EXPECT_LT(covered[2], covered[0]);
 }
 
-// A glTF's animation (docs/viewer.md, animation): a capture at --time draws the scene where the
-// clip puts it, skinned and with its nodes moved: the same picture as the scene written already
-// posed there (gltf_test_util.h, both framed by the same box), and not the mesh at rest.
 // Morph targets are drawn as their weights put them: a capture of write_morphing_scene at a
 // time of its clip is the picture of the same scene written already morphed, silhouette and
 // shading (the morphed normals) alike, from the glTF and from a .lodseq built from it.
@@ -470,18 +467,11 @@ TEST(Viewer, MorphTargetsDrawTheShapeTheirWeightsGive) {
         EXPECT_EQ(r.exit_code, 0) << r.err;
         return load(dir + "/" + name + ".png");
     };
-    // the mean colour difference where both cover a pixel
-    auto shade_difference = [](const Picture& a, const Picture& b) {
-        auto ma = a.mask(), mb = b.mask();
-        double diff = 0;
+    // the mean colour difference where both cover a pixel (1e9 where they hardly overlap)
+    auto overlap_shade = [](const Picture& a, const Picture& b) {
         size_t both = 0;
-        for (size_t i = 0; i < ma.size(); ++i)
-            if (ma[i] && mb[i]) {
-                ++both;
-                for (int c = 0; c < 3; ++c)
-                    diff += std::abs(int(a.rgb[3 * i + size_t(c)]) - int(b.rgb[3 * i + size_t(c)]));
-            }
-        return both > 1000 ? diff / double(3 * both) : 1e9;
+        double diff = shade_difference(a, b, &both);
+        return both > 1000 ? diff : 1e9;
     };
     Picture animated = shot("wave.glb", "animated", "--animation wave --time 0.5 --shading normals");
     Picture posed = shot("posed.glb", "posed", "--shading normals");
@@ -491,11 +481,11 @@ TEST(Viewer, MorphTargetsDrawTheShapeTheirWeightsGive) {
     ASSERT_TRUE(animated.ok() && posed.ok() && base.ok() && rest.ok() && rest_file.ok());
     EXPECT_GT(coverage(posed), 0.05);
     EXPECT_GT(iou(animated, posed), 0.98);
-    EXPECT_LT(shade_difference(animated, posed), 2.0);
+    EXPECT_LT(overlap_shade(animated, posed), 2.0);
     EXPECT_GT(iou(rest, rest_file), 0.98);
-    EXPECT_LT(shade_difference(rest, rest_file), 2.0);
+    EXPECT_LT(overlap_shade(rest, rest_file), 2.0);
     // the base shape is another picture: the stretched column and the bulge's normals
-    EXPECT_GT(shade_difference(base, posed), 8.0);
+    EXPECT_GT(overlap_shade(base, posed), 8.0);
     // a .lodseq built from it finds its source beside it and morphs the same way
     auto built =
         lodtest::run("cd " + dir + " && " + lodtest::lodlab() + " build wave.glb -o wave.lodseq --methods vollod");
@@ -503,9 +493,12 @@ TEST(Viewer, MorphTargetsDrawTheShapeTheirWeightsGive) {
     Picture from_lodseq = shot("wave.lodseq", "lodseq", "--animation wave --time 0.5 --shading normals");
     ASSERT_TRUE(from_lodseq.ok());
     EXPECT_GT(iou(from_lodseq, posed), 0.98);
-    EXPECT_LT(shade_difference(from_lodseq, posed), 2.0);
+    EXPECT_LT(overlap_shade(from_lodseq, posed), 2.0);
 }
 
+// A glTF's animation (docs/viewer.md, animation): a capture at --time draws the scene where the
+// clip puts it, skinned and with its nodes moved: the same picture as the scene written already
+// posed there (gltf_test_util.h, both framed by the same box), and not the mesh at rest.
 TEST(Viewer, AnAnimationDrawsThePoseAtItsTime) {
     std::string dir = lodtest::temp_dir();
     lodtest::write_bending_scene(dir + "/bend.glb");
@@ -526,17 +519,10 @@ TEST(Viewer, AnAnimationDrawsThePoseAtItsTime) {
     EXPECT_LT(iou(at_rest, posed), 0.9);
     EXPECT_EQ(animated.rgb, looped.rgb);
     // the same colours where both cover the pixel (flat shading of the same facets)
-    auto a = animated.mask(), b = posed.mask();
-    double diff = 0;
     size_t both = 0;
-    for (size_t i = 0; i < a.size(); ++i)
-        if (a[i] && b[i]) {
-            ++both;
-            for (int c = 0; c < 3; ++c)
-                diff += std::abs(int(animated.rgb[3 * i + size_t(c)]) - int(posed.rgb[3 * i + size_t(c)]));
-        }
+    const double diff = shade_difference(animated, posed, &both);
     ASSERT_GT(both, 1000u);
-    EXPECT_LT(diff / double(3 * both), 2.0);
+    EXPECT_LT(diff, 2.0);
     Json side = read_json(dir + "/animated.json");
     EXPECT_EQ(side["animation"], "bend");
     EXPECT_EQ(side["time"], 0.5);

@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdlib>
 #include <string>
 #include <unistd.h>
 #include <vector>
@@ -54,6 +55,21 @@ inline double iou(const Picture& a, const Picture& b) {
         uni += ma[i] || mb[i];
     }
     return uni ? double(inter) / double(uni) : 0.0;
+}
+
+// The mean difference of the colour channels (0..255) over the pixels both pictures cover;
+// *both: how many they are.
+inline double shade_difference(const Picture& a, const Picture& b, size_t* both) {
+    auto ma = a.mask(), mb = b.mask();
+    double diff = 0;
+    *both = 0;
+    for (size_t i = 0; i < ma.size() && i < mb.size(); ++i)
+        if (ma[i] && mb[i]) {
+            ++*both;
+            for (int c = 0; c < 3; ++c)
+                diff += std::abs(int(a.rgb[3 * i + size_t(c)]) - int(b.rgb[3 * i + size_t(c)]));
+        }
+    return *both ? diff / double(3 * *both) : 0.0;
 }
 
 inline double coverage(const Picture& p) {

@@ -411,25 +411,33 @@ void GpuMesh::draw_appearance() const {
     glBindTexture(GL_TEXTURE_2D_ARRAY, 0);
 }
 
-void GpuMesh::create_skin(const lod::SceneAnimation& animation) {
+std::vector<uint32_t> GpuMesh::animation_elements(bool wedge_path) const {
     const lod::Mesh& base = *base_;
     const lod::ProgressiveSequence& seq = *seq_;
-    // the binding is per wedge of a mesh with attributes, else per vertex; the vertex path takes
-    // each vertex's first wedge
-    const bool per_wedge = base.has_attributes();
-    const size_t elements = per_wedge ? base.wedges.count() : base.vertex_count();
-    if (animation.joints().size() != 4 * elements) return; // bound to another mesh
-    std::vector<uint32_t> first_wedge;
-    if (per_wedge) {
-        first_wedge.assign(base.vertex_count(), 0);
+    if (wedge_path) return std::vector<uint32_t>(seq.wedge_order.begin(), seq.wedge_order.end());
+    std::vector<uint32_t> out(seq.vertex_order.begin(), seq.vertex_order.begin() + seq.vertex_count);
+    if (base.has_attributes()) {
+        std::vector<uint32_t> first_wedge(base.vertex_count(), 0);
         for (size_t w = base.wedges.count(); w-- > 0;)
             first_wedge[base.wedges.vertex[w]] = uint32_t(w);
+        for (uint32_t& e : out)
+            e = first_wedge[e];
     }
-    auto gather = [&](size_t n, auto element_of, std::vector<float>* joints, std::vector<float>* weights) {
+    return out;
+}
+
+void GpuMesh::create_skin(const lod::SceneAnimation& animation) {
+    const lod::Mesh& base = *base_;
+    // the binding is per wedge of a mesh with attributes, else per vertex (animation_elements)
+    const size_t elements = base.has_attributes() ? base.wedges.count() : base.vertex_count();
+    if (animation.joints().size() != 4 * elements) return; // bound to another mesh
+    auto gather = [&](const std::vector<uint32_t>& element_of, std::vector<float>* joints,
+                      std::vector<float>* weights) {
+        const size_t n = element_of.size();
         joints->resize(4 * n);
         weights->resize(4 * n);
         for (size_t i = 0; i < n; ++i) {
-            size_t e = element_of(i);
+            const size_t e = element_of[i];
             for (size_t k = 0; k < 4; ++k) {
                 (*joints)[4 * i + k] = float(animation.joints()[4 * e + k]);
                 (*weights)[4 * i + k] = animation.weights()[4 * e + k];
@@ -444,19 +452,12 @@ void GpuMesh::create_skin(const lod::SceneAnimation& animation) {
         glEnableVertexAttribArray(location);
     };
     std::vector<float> joints, weights;
-    gather(
-        seq.vertex_count,
-        [&](size_t i) {
-            uint32_t v = seq.vertex_order[i];
-            return per_wedge ? size_t(first_wedge[v]) : size_t(v);
-        },
-        &joints, &weights);
+    gather(animation_elements(false), &joints, &weights);
     glBindVertexArray(vao_);
     buffer(&joints_, joints, 8);
     buffer(&weights_, weights, 9);
     if (appearance_vao_) {
-        gather(
-            seq.wedge_order.size(), [&](size_t i) { return size_t(seq.wedge_order[i]); }, &joints, &weights);
+        gather(animation_elements(true), &joints, &weights);
         glBindVertexArray(appearance_vao_);
         buffer(&wedge_joints_, joints, 8);
         buffer(&wedge_weights_, weights, 9);
@@ -467,11 +468,9 @@ void GpuMesh::create_skin(const lod::SceneAnimation& animation) {
 
 void GpuMesh::create_targets(const lod::SceneAnimation& animation, std::vector<std::string>* warnings) {
     const lod::Mesh& base = *base_;
-    const lod::ProgressiveSequence& seq = *seq_;
     const std::vector<uint32_t>& offsets = animation.morph_offsets();
     const std::vector<lod::SceneAnimation::MorphDelta>& deltas = animation.morph_deltas();
-    const bool per_wedge = base.has_attributes();
-    const size_t elements = per_wedge ? base.wedges.count() : base.vertex_count();
+    const size_t elements = base.has_attributes() ? base.wedges.count() : base.vertex_count();
     if (offsets.size() != elements + 1 || deltas.empty()) return; // nothing morphed, or bound to another mesh
     GLint most = 0;
     glGetIntegerv(GL_MAX_TEXTURE_BUFFER_SIZE, &most);
@@ -494,16 +493,10 @@ void GpuMesh::create_targets(const lod::SceneAnimation& animation, std::vector<s
     }
     fill_texture_buffer(&target_deltas_, &target_deltas_texture_, texels, GL_RGBA32F, GL_STATIC_DRAW);
     // per vertex of each path: its element's first delta and how many (attribute 14, integers)
-    std::vector<uint32_t> first_wedge;
-    if (per_wedge) {
-        first_wedge.assign(base.vertex_count(), 0);
-        for (size_t w = base.wedges.count(); w-- > 0;)
-            first_wedge[base.wedges.vertex[w]] = uint32_t(w);
-    }
-    auto ranges = [&](size_t n, auto element_of, GLuint* id) {
-        std::vector<uint32_t> r(2 * n);
-        for (size_t i = 0; i < n; ++i) {
-            size_t e = element_of(i);
+    auto ranges = [&](const std::vector<uint32_t>& element_of, GLuint* id) {
+        std::vector<uint32_t> r(2 * element_of.size());
+        for (size_t i = 0; i < element_of.size(); ++i) {
+            const size_t e = element_of[i];
             r[2 * i] = offsets[e];
             r[2 * i + 1] = offsets[e + 1] - offsets[e];
         }
@@ -514,17 +507,10 @@ void GpuMesh::create_targets(const lod::SceneAnimation& animation, std::vector<s
         glEnableVertexAttribArray(14);
     };
     glBindVertexArray(vao_);
-    ranges(
-        seq.vertex_count,
-        [&](size_t i) {
-            uint32_t v = seq.vertex_order[i];
-            return per_wedge ? size_t(first_wedge[v]) : size_t(v);
-        },
-        &target_ranges_);
+    ranges(animation_elements(false), &target_ranges_);
     if (appearance_vao_) {
         glBindVertexArray(appearance_vao_);
-        ranges(
-            seq.wedge_order.size(), [&](size_t i) { return size_t(seq.wedge_order[i]); }, &wedge_target_ranges_);
+        ranges(animation_elements(true), &wedge_target_ranges_);
     }
     glBindVertexArray(0);
     target_slots_ = animation.morph_slots();

@@ -193,6 +193,9 @@ public:
 private:
     void update_normals();
     void update_boundary() const; // only when the boundary is drawn, from the slots that changed
+    // The animation's element (lod::SceneAnimation: a wedge of a mesh with attributes, else a
+    // vertex) of each vertex of the vertex path (a vertex's first wedge) or of the wedge path.
+    std::vector<uint32_t> animation_elements(bool wedge_path) const;
     // the skin: per element of the vertex path and of the wedge path, four palette entries and
     // four weights (attributes 8 and 9)
     void create_skin(const lod::SceneAnimation& animation);

@@ -439,8 +439,7 @@ uint32_t PrimitiveGatherer::append(const tinygltf::Primitive& prim, const double
         } else {
             const double* q = &nrm[3 * i];
             double v[3];
-            for (int r = 0; r < 3; ++r)
-                v[r] = nm[size_t(r * 3)] * q[0] + nm[size_t(r * 3 + 1)] * q[1] + nm[size_t(r * 3 + 2)] * q[2];
+            apply_normal_matrix(nm, q, v);
             double l = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
             for (double c : v)
                 raw.normals.push_back(l > 0 ? float(c / l) : 0.0f);

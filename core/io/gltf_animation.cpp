@@ -179,6 +179,16 @@ double clip_time(const Clip& c, double time) {
     return t;
 }
 
+// The morph targets a mesh's primitives have (glTF asks all of them for the same number; the
+// most is taken); 0 for a mesh that does not exist.
+size_t target_count(const tinygltf::Model& model, int mesh) {
+    size_t count = 0;
+    if (mesh >= 0 && size_t(mesh) < model.meshes.size())
+        for (const tinygltf::Primitive& p : model.meshes[size_t(mesh)].primitives)
+            count = std::max(count, p.targets.size());
+    return count;
+}
+
 // The upper 3x3 of a column-major 4x4 applied to a direction.
 void apply_linear(const GltfMatrix& m, const double d[3], double out[3]) {
     for (int r = 0; r < 3; ++r)
@@ -278,9 +288,8 @@ SceneAnimation SceneAnimation::bind(const std::string& path, const Mesh& mesh, s
     context.read_companions = true;
     detail::load_gltf_model(bytes, path, context, &model, &reader_warnings);
     bool targets = false;
-    for (const tinygltf::Mesh& m : model.meshes)
-        for (const tinygltf::Primitive& p : m.primitives)
-            targets |= !p.targets.empty();
+    for (size_t m = 0; m < model.meshes.size(); ++m)
+        targets |= target_count(model, int(m)) > 0;
     if (model.skins.empty() && model.animations.empty() && !targets) return out;
     const size_t data_size = detail::gltf_data_size(model, bytes.size());
     detail::FlattenTrace trace;
@@ -356,12 +365,9 @@ SceneAnimation SceneAnimation::bind(const std::string& path, const Mesh& mesh, s
                 ++im.skinned;
             }
         }
-        // glTF asks every primitive of a mesh for the same number of targets; the most is taken
-        size_t count = 0;
-        if (gi.mesh >= 0 && size_t(gi.mesh) < model.meshes.size()) {
+        const size_t count = target_count(model, gi.mesh);
+        if (count > 0) {
             const tinygltf::Mesh& gm = model.meshes[size_t(gi.mesh)];
-            for (const tinygltf::Primitive& p : gm.primitives)
-                count = std::max(count, p.targets.size());
             const std::vector<double>& given = gi.node >= 0 && !model.nodes[size_t(gi.node)].weights.empty()
                                                    ? model.nodes[size_t(gi.node)].weights
                                                    : gm.weights;
@@ -421,6 +427,7 @@ SceneAnimation SceneAnimation::bind(const std::string& path, const Mesh& mesh, s
         }
     }
     if (second_set) warn.push_back("JOINTS_1/WEIGHTS_1 are not drawn: four joints per vertex are");
+    if (bad_joint) warn.push_back("a vertex names a joint its skin does not have: that weight is left out");
 
     // each file vertex's morph deltas, in world space at rest: a position delta by the upper
     // 3x3 of its instance's transform; a normal delta by the normal matrix, scaled as the
@@ -454,17 +461,12 @@ SceneAnimation SceneAnimation::bind(const std::string& path, const Mesh& mesh, s
                 }
                 const GltfMatrix& world = trace.instances[gp.instance].world;
                 const std::array<double, 9> normal_matrix = detail::normal_matrix(world);
-                auto apply_normal = [&](const double* d, double out3[3]) {
-                    for (int r = 0; r < 3; ++r)
-                        out3[r] = normal_matrix[size_t(3 * r)] * d[0] + normal_matrix[size_t(3 * r + 1)] * d[1] +
-                                  normal_matrix[size_t(3 * r + 2)] * d[2];
-                };
                 std::vector<MorphDelta>& out_deltas = per_primitive[p];
                 for (size_t v = 0; v < nv; ++v) {
                     double scale = 0;
                     if (!normals.empty()) {
                         double n[3];
-                        apply_normal(&normals[3 * v], n);
+                        detail::apply_normal_matrix(normal_matrix, &normals[3 * v], n);
                         double l = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
                         scale = l > 0 && std::isfinite(l) ? 1.0 / l : 0.0;
                     }
@@ -481,7 +483,7 @@ SceneAnimation SceneAnimation::bind(const std::string& path, const Mesh& mesh, s
                             }
                         }
                         if (!dn[t].empty() && scale > 0) {
-                            apply_normal(&dn[t][3 * v], a);
+                            detail::apply_normal_matrix(normal_matrix, &dn[t][3 * v], a);
                             for (int c = 0; c < 3; ++c) {
                                 d.normal[c] = float(a[c] * scale);
                                 any |= d.normal[c] != 0;
@@ -507,7 +509,6 @@ SceneAnimation SceneAnimation::bind(const std::string& path, const Mesh& mesh, s
         for (auto& d : per_primitive) // primitives are in vertex order
             file_deltas.insert(file_deltas.end(), d.begin(), d.end());
     }
-    if (bad_joint) warn.push_back("a vertex names a joint its skin does not have: that weight is left out");
 
     // the mesh's wedges (or vertices) matched to file vertices: exactly, then by position
     auto bits = [](float x) {
@@ -619,10 +620,7 @@ SceneAnimation SceneAnimation::bind(const std::string& path, const Mesh& mesh, s
                     if (c.times[k] < c.times[k - 1]) throw InputError(path, "a sampler's key times decrease");
                 size_t targets_of_node = 0;
                 if (c.path == Path::Weights) {
-                    const int mesh_of = model.nodes[c.node].mesh;
-                    if (mesh_of >= 0 && size_t(mesh_of) < model.meshes.size())
-                        for (const tinygltf::Primitive& p : model.meshes[size_t(mesh_of)].primitives)
-                            targets_of_node = std::max(targets_of_node, p.targets.size());
+                    targets_of_node = target_count(model, model.nodes[c.node].mesh);
                     if (targets_of_node == 0)
                         throw InputError(path,
                                          "it animates the morph weights of a node whose mesh has no morph targets");

@@ -229,6 +229,11 @@ GltfMatrix node_matrix(const tinygltf::Node& node);
 /// The inverse transpose of a transform's upper 3x3 times its determinant (the cofactors), row
 /// major: what takes a normal into the transform's space, before it is made unit length.
 std::array<double, 9> normal_matrix(const GltfMatrix& m);
+/// out = normal_matrix(m) * n, for a normal n of m's space.
+inline void apply_normal_matrix(const std::array<double, 9>& nm, const double n[3], double out[3]) {
+    for (int r = 0; r < 3; ++r)
+        out[r] = nm[size_t(r * 3)] * n[0] + nm[size_t(r * 3 + 1)] * n[1] + nm[size_t(r * 3 + 2)] * n[2];
+}
 
 /// A node of the default scene that draws a mesh, and its world transform.
 struct GltfInstance {

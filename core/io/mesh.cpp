@@ -39,10 +39,6 @@ PositionKey position_key(const float* p) {
     return k;
 }
 
-} // namespace
-
-namespace {
-
 // One corner's attributes and material, bit for bit: the key that groups corners into wedges.
 struct WedgeKey {
     uint32_t vertex;
@@ -213,15 +209,15 @@ Mesh filter_mesh(const RawMesh& raw, const std::string& name, FilterReport* repo
             start[v + 1] += start[v];
         // each triangle's other two vertices (sorted) and its winding, written in the order of
         // its smallest vertex, so that the pass over each vertex's triangles reads in order
+        constexpr uint32_t kOtherWinding = 0x80000000u;
         struct Entry {
             uint32_t mid, high, index; // index: the candidate, its top bit the winding (set: not as sorted)
             bool operator<(const Entry& o) const {
                 return mid != o.mid     ? mid < o.mid
                        : high != o.high ? high < o.high
-                                        : (index & 0x7fffffffu) < (o.index & 0x7fffffffu);
+                                        : (index & ~kOtherWinding) < (o.index & ~kOtherWinding);
             }
         };
-        constexpr uint32_t kOtherWinding = 0x80000000u;
         if (candidates.size() >= kOtherWinding) throw InputError(name, "too many triangles");
         std::vector<Entry> entries(candidates.size());
         {
