@@ -264,13 +264,10 @@ double Engine::evaluate(uint32_t v, uint32_t* target, Vec3* placement, std::arra
         for (const RingEntry& r : ring_v_)
             __builtin_prefetch(&quadric_[r.vertex]);
         if (wedge_attributes_.active()) {
-            auto fetch = [&](uint32_t x) {
-                const uint32_t wedge = seams_.single_wedge(x); // a seam vertex's wedges are found later
-                if (wedge != kNone) wedge_attributes_.prefetch(wedge);
-            };
-            fetch(v);
+            // a seam vertex's wedges are found later, by the walk of its fan
+            if (seams_.single_wedge(v) != kNone) wedge_attributes_.prefetch(seams_.single_wedge(v));
             for (const RingEntry& r : ring_v_)
-                fetch(r.vertex);
+                if (seams_.single_wedge(r.vertex) != kNone) wedge_attributes_.prefetch(seams_.single_wedge(r.vertex));
         }
     }
     for (uint32_t i = 0; i < ring_v_.size(); ++i) {
