@@ -63,6 +63,7 @@ set(LODLAB_CORE_SOURCES
   core/spatial/closest_point.cpp
   core/eval/metro.cpp
   core/eval/deviation.cpp
+  core/eval/normal_map.cpp
   core/simplify/measures.cpp
   core/simplify/classify.cpp
   core/simplify/adjacency.cpp
@@ -114,8 +115,12 @@ target_link_libraries(lodapp PUBLIC lodcore CLI11::CLI11 nlohmann_json::nlohmann
 # ---- app: the lodlab CLI ----------------------------------------------------------------
 add_executable(lodlab app/lodlab/main.cpp app/lodlab/common.cpp app/lodlab/simplify.cpp app/lodlab/build.cpp
                app/lodlab/extract.cpp app/lodlab/export.cpp app/lodlab/info.cpp app/lodlab/metro.cpp
-               app/lodlab/menu.cpp)
+               app/lodlab/menu.cpp app/lodlab/bake.cpp)
 target_link_libraries(lodlab PRIVATE lodapp lodcore Threads::Threads)
+# stb_image_write for lodlab bake-normals' PNGs (Debian's libstb-dev builds the implementation)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LODLAB_STB REQUIRED IMPORTED_TARGET stb)
+target_link_libraries(lodlab PRIVATE PkgConfig::LODLAB_STB)
 target_link_libraries(lodlab PRIVATE CLI11::CLI11)
 target_link_libraries(lodlab PRIVATE lodlab_warnings)
 
@@ -238,6 +243,7 @@ if(LODLAB_BUILD_TESTS)
     tests/test_quality_reference.cpp
     tests/test_attributes.cpp
     tests/test_animation.cpp
+    tests/test_normal_map.cpp
   )
   target_link_libraries(lodlab_core_tests PRIVATE lodlab_warnings lodcore_internal nlohmann_json::nlohmann_json
                         GTest::gtest GTest::gtest_main)

@@ -25,6 +25,7 @@ PUBLIC_STAGE = {
     "animation": "io",
     "closest_point": "spatial",
     "metro": "eval",
+    "normal_map": "eval",
     "measures": "simplify",
     "classify": "simplify",
     "simplify": "simplify",

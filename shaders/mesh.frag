@@ -8,7 +8,10 @@
 // over its texture coordinates; in 4, a MASK material's fragments under its alpha cutoff are not
 // drawn, and a BLEND material's (v_cutoff -2) are drawn only in the blended pass (u_pass 1), with
 // their alpha, while the others are drawn only in the first. Textures are sRGB; the output is
-// gamma-encoded by hand.
+// gamma-encoded by hand. With u_normal_map 1, smooth shading takes its normal from the baked
+// object-space map (lod::bake_normal_map: the full-resolution surface's normal at the texture
+// coordinate; Cohen, Olano & Manocha 1998), premultiplied by its coverage, where the texel is on
+// a chart.
 in vec3 v_world;
 in vec3 v_normal;
 in float v_class;
@@ -17,6 +20,7 @@ in vec2 v_uv;
 in vec4 v_colour;
 flat in float v_layer;
 flat in float v_cutoff;
+flat in float v_normal_layer;
 
 uniform int u_smooth;
 uniform int u_colour_mode;
@@ -29,6 +33,9 @@ uniform int u_pass;
 // none), and which end this pass draws (0 the finer, 1 the coarser)
 uniform float u_fade;
 uniform int u_fade_side;
+uniform int u_normal_map;
+uniform sampler2DArray u_normal_maps;
+uniform mat4 u_model;
 
 out vec4 frag_colour;
 
@@ -46,14 +53,19 @@ void main() {
         frag_colour = vec4(u_colour, 1.0);
         return;
     }
-    vec3 n = u_smooth == 1 ? normalize(v_normal) : normalize(cross(dFdx(v_world), dFdy(v_world)));
+    vec3 shading_normal = v_normal;
+    if (u_normal_map == 1 && v_normal_layer >= 0.0) {
+        vec4 t = texture(u_normal_maps, vec3(v_uv, v_normal_layer));
+        if (t.a > 0.98) shading_normal = mat3(u_model) * (t.rgb / t.a * 2.0 - 1.0);
+    }
+    vec3 n = u_smooth == 1 ? normalize(shading_normal) : normalize(cross(dFdx(v_world), dFdy(v_world)));
     vec3 to_eye = normalize(u_eye - v_world);
     if (dot(n, to_eye) < 0.0) n = -n; // two-sided lighting
     vec3 key = normalize(vec3(0.4, 0.8, 0.6));
     float diffuse = max(dot(n, key), 0.0);
     float rim = max(dot(n, to_eye), 0.0);
     if (u_colour_mode == 5) {
-        frag_colour = vec4(normalize(v_normal) * 0.5 + 0.5, 1.0);
+        frag_colour = vec4(normalize(shading_normal) * 0.5 + 0.5, 1.0);
         return;
     }
     vec3 base = u_colour;

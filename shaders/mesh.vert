@@ -27,6 +27,8 @@ uniform samplerBuffer u_palette; // 4 texels (columns) a matrix
 // glTF morph targets (glTF 2.0 section 3.7.2.2): the vertex's deltas are a_targets.y texels pairs
 // from pair a_targets.x, each the position's delta with its weight slot in w, then the normal's
 layout(location = 14) in uvec2 a_targets;
+// the wedge's layer in the baked normal map (lod::bake_normal_map; -1: none)
+layout(location = 15) in float a_normal_layer;
 uniform int u_morph_targets;
 uniform samplerBuffer u_target_deltas;
 uniform samplerBuffer u_target_weights; // one weight a slot
@@ -43,6 +45,7 @@ out vec2 v_uv;
 out vec4 v_colour;
 flat out float v_layer;
 flat out float v_cutoff;
+flat out float v_normal_layer;
 
 mat4 palette(float entry) {
     int at = 4 * int(entry);
@@ -85,5 +88,6 @@ void main() {
     v_colour = colour;
     v_layer = a_layer;
     v_cutoff = a_cutoff;
+    v_normal_layer = a_normal_layer;
     gl_Position = u_view_projection * world;
 }

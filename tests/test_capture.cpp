@@ -544,3 +544,97 @@ TEST(Viewer, AnAnimationDrawsThePoseAtItsTime) {
     EXPECT_NE(still.exit_code, 0);
     EXPECT_NE(still.err.find("no skins or animations"), std::string::npos) << still.err;
 }
+
+// A rippled sheet, z = 0.02 sin(20 x) cos(16 y) over [0, 1]², with planar texture coordinates
+// (x, y), its analytic normals and one untextured material.
+static lod::Mesh rippled_sheet() {
+    lod::Mesh sheet = lodtest::textured_height_field(64, 0.02, 20, 16);
+    lod::Material plain;
+    plain.name = "plain";
+    sheet.materials.push_back(plain);
+    return sheet;
+}
+
+// The baked normal map (docs/viewer.md, baked normal map): a rippled sheet with planar texture
+// coordinates and its analytic normals, drawn at a coarse level. Its own normals, interpolated
+// over the coarse facets, lose the ripples; the map gives every pixel the full-resolution normal
+// at its texture coordinate, so the coarse level looks like the original. At full resolution the
+// map draws what the file's normals draw. A mesh without texture coordinates is drawn with its
+// own normals and a warning.
+TEST(Viewer, NormalMapShadesACoarseLevelLikeFullResolution) {
+    std::string dir = lodtest::temp_dir();
+    const std::string file = dir + "/ripples.obj";
+    lod::write_mesh(file, rippled_sheet());
+    // the covered pixels that differ by more than 8/255 (the field's measure)
+    auto differing = [&](const std::string& args, std::string* err = nullptr) {
+        auto r = lodtest::run(lodview() + " --headless '" + file + "' --reference-mesh '" + file +
+                              "' --views +z,-z --size 128x128 --json " + args);
+        EXPECT_EQ(r.exit_code, 0) << r.err;
+        if (err) *err = r.err;
+        return r.exit_code == 0 ? parse(r.out)["differing_pixels_fraction"].get<double>() : -1.0;
+    };
+    std::string err;
+    const double full = differing("--normal-map", &err);
+    EXPECT_EQ(err, "");
+    EXPECT_LT(full, 0.005);
+    // 125 triangles of 8,192
+    const double own = differing("--method vollod --percent 97");
+    const double mapped = differing("--method vollod --percent 97 --normal-map");
+    EXPECT_GT(own, 0.1);
+    EXPECT_LT(mapped, 0.02) << own;
+    EXPECT_GE(mapped, 0.0);
+    // QEM's levels, whose texture coordinates the attribute quadric places, use the same map
+    const double qem_own = differing("--method qem --percent 97");
+    const double qem_mapped = differing("--method qem --percent 97 --normal-map");
+    EXPECT_GT(qem_own, 0.1);
+    EXPECT_LT(qem_mapped, 0.02) << qem_own;
+    EXPECT_GE(qem_mapped, 0.0);
+    // no texture coordinates: the mesh's own normals, and a warning
+    auto bare = lodtest::run(lodview() + " --headless " + lodtest::asset("cow.off") +
+                             " --normal-map --size 64x64 --out " + dir + "/cow.png");
+    EXPECT_EQ(bare.exit_code, 0) << bare.err;
+    EXPECT_NE(bare.err.find("no texture coordinates"), std::string::npos) << bare.err;
+}
+
+// lodlab bake-normals (docs/cli.md): the map as PNG, a texel the surface's normal at its texture
+// coordinate; one file a material, with the overlap said; a mesh without texture coordinates is
+// an error with no output.
+TEST(Viewer, BakeNormalsWritesTheMapAsPng) {
+    std::string dir = lodtest::temp_dir();
+    const std::string file = dir + "/ripples.obj";
+    lod::write_mesh(file, rippled_sheet());
+    auto r = lodtest::run(lodtest::lodlab() + " bake-normals '" + file + "' -o " + dir + "/map.png --size 64");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(r.err, "");
+    Picture map = load(dir + "/map.png");
+    ASSERT_EQ(map.w, 64);
+    ASSERT_EQ(map.h, 64);
+    for (int y : {5, 32, 50})
+        for (int x : {7, 32, 60}) {
+            // row y holds v = (y + 0.5) / 64, as the sampler reads it
+            const double u = (x + 0.5) / 64, v = (y + 0.5) / 64;
+            const double zx = 0.4 * std::cos(20 * u) * std::cos(16 * v),
+                         zy = -0.32 * std::sin(20 * u) * std::sin(16 * v);
+            const double len = std::sqrt(zx * zx + zy * zy + 1);
+            const double n[3] = {-zx / len, -zy / len, 1 / len};
+            for (int k = 0; k < 3; ++k) // the sheet's facets interpolate the normal: within 0.03
+                EXPECT_NEAR(map.rgb[3 * (size_t(y) * 64 + size_t(x)) + size_t(k)], (n[k] + 1) * 127.5, 0.03 * 127.5)
+                    << x << " " << y << " " << k;
+        }
+    auto spider = lodtest::run(lodtest::lodlab() + " bake-normals " + lodtest::asset("spider.obj") + " -o " + dir +
+                               "/spider.png --size 32 --json");
+    ASSERT_EQ(spider.exit_code, 0) << spider.err;
+    Json j = parse(spider.out);
+    ASSERT_EQ(j["files"].size(), 4u) << j;
+    for (const Json& f : j["files"])
+        EXPECT_TRUE(load(f["path"].get<std::string>()).ok()) << f;
+    EXPECT_GT(j["overlap"].get<double>(), 0.9);
+    EXPECT_NE(spider.err.find("under two charts"), std::string::npos) << spider.err;
+    auto cow =
+        lodtest::run(lodtest::lodlab() + " bake-normals " + lodtest::asset("cow.off") + " -o " + dir + "/cow.png");
+    EXPECT_NE(cow.exit_code, 0);
+    EXPECT_NE(cow.err.find("cow.off: no texture coordinates"), std::string::npos) << cow.err;
+    EXPECT_FALSE(lodtest::file_exists(dir + "/cow.png"));
+    auto bad = lodtest::run(lodtest::lodlab() + " bake-normals '" + file + "' -o " + dir + "/map.jpg");
+    EXPECT_NE(bad.exit_code, 0);
+}

@@ -82,6 +82,27 @@ inline lod::Mesh grid(int n, float bump = 0.0f) {
     return make_mesh(p, t);
 }
 
+/// A height field over [0, 1]², z = a sin(fx x) cos(fy y) on grid(n)'s vertices, with a wedge a
+/// vertex: planar texture coordinates lo + span (x, y) and the surface's analytic unit normals.
+inline lod::Mesh textured_height_field(int n, double a, double fx, double fy, double lo = 0.0, double span = 1.0) {
+    lod::Mesh m = grid(n);
+    const size_t nv = m.vertex_count();
+    m.wedges.vertex.resize(nv);
+    for (uint32_t v = 0; v < nv; ++v)
+        m.wedges.vertex[v] = v;
+    m.wedges.corner = m.indices;
+    for (size_t v = 0; v < nv; ++v) {
+        const double x = m.positions[3 * v], y = m.positions[3 * v + 1];
+        m.positions[3 * v + 2] = float(a * std::sin(fx * x) * std::cos(fy * y));
+        const double zx = a * fx * std::cos(fx * x) * std::cos(fy * y),
+                     zy = -a * fy * std::sin(fx * x) * std::sin(fy * y);
+        const double len = std::sqrt(zx * zx + zy * zy + 1);
+        m.wedges.uv.insert(m.wedges.uv.end(), {float(lo + span * x), float(lo + span * y)});
+        m.wedges.normal.insert(m.wedges.normal.end(), {float(-zx / len), float(-zy / len), float(1 / len)});
+    }
+    return m;
+}
+
 struct CommandResult {
     int exit_code = -1;
     std::string out;

@@ -565,3 +565,22 @@ TEST(Window, AGeomorphTakesMoreThanOneFrame) {
     EXPECT_EQ(settled["morphing_instances"], 0) << settled;
     EXPECT_EQ(settled["triangles_drawn"], at_once["triangles_drawn"]) << settled;
 }
+
+// --normal-map in the window: the spider's map is baked and drawn, and the status says that
+// its legs share one chart (docs/viewer.md, normal map); the cow has no texture coordinates to
+// bake over, and says so.
+TEST(Window, NormalMapIsBakedAndItsLimitsShown) {
+    if (!have_xvfb()) GTEST_SKIP() << "xvfb-run missing (bootstrap installs it)";
+    std::string dir = lodtest::temp_dir();
+    auto r =
+        window(lodtest::asset("spider.obj") + " --normal-map --normal-map-size 256 --percent 50", dir + "/spider.png");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    Json json = read_json(dir + "/spider.json");
+    EXPECT_EQ(json["normal_map"], true) << json;
+    EXPECT_NE(json.at("status").get<std::string>().find("under two charts"), std::string::npos) << json;
+    r = window(lodtest::asset("cow.off") + " --normal-map", dir + "/cow.png");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    json = read_json(dir + "/cow.json");
+    EXPECT_EQ(json["normal_map"], false) << json;
+    EXPECT_NE(json.at("status").get<std::string>().find("no texture coordinates"), std::string::npos) << json;
+}

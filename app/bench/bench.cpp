@@ -1633,6 +1633,56 @@ std::string transition_table(const std::vector<std::string>& meshes, int frames)
     return t.str();
 }
 
+// The shading options in the field (docs/viewer.md, normal map): at tau = 1 px with the measured
+// error, the covered pixels that differ from the full-resolution frame when every level is drawn
+// flat, smooth with its own normals, smooth with the full resolution's, with the file's normals
+// (the appearance), and with the baked normal map; `meshes`: a name and a file.
+std::string shading_table(const std::vector<std::pair<std::string, std::string>>& meshes) {
+    std::string lodview = lodapp::executable_dir() + "/lodview";
+    std::ostringstream t;
+    t << "The 10 x 10 field at 640x480, automatic LOD with the measured error (`lodview --headless --scene field "
+         "--mesh M --auto-lod on --frames 3 --reference --json --tau T` and the shading's options), one sample a "
+         "pixel; each frame against the full-resolution frame drawn the same way without the map. The cow and the "
+         "bunny are given smooth normals and spherical texture coordinates (texturized() in bench.cpp) and no image, "
+         "so that what differs is the shading; the spider keeps its textures. Overlap: the share of the baked map's "
+         "covered texels that two charts hold (left off the map: those pixels keep the level's own normals).\n\n"
+         "| field | shading | tau (px) | triangles per covered pixel | differing | map overlap |\n"
+         "|---|---|---|---|---|---|\n";
+    struct Option {
+        const char* name;
+        const char* args;
+        const char* tau;
+    };
+    const Option options[] = {{"flat", "--shading plain", "1"},
+                              {"smooth, the level's normals", "--shading plain --smooth", "1"},
+                              {"smooth, full-resolution normals", "--shading plain --smooth --normals base", "1"},
+                              {"the file's normals", "", "1"},
+                              {"baked normal map", "--normal-map", "1"},
+                              {"the file's normals", "", "0.5"},
+                              {"baked normal map", "--normal-map", "0.5"}};
+    for (const auto& [name, file] : meshes)
+        for (const Option& o : options) {
+            std::string out =
+                command_output("'" + lodview + "' --headless --scene field --mesh '" + file +
+                               "' --auto-lod on --frames 3 --reference --json --tau " + o.tau + " " + o.args);
+            if (out.empty()) {
+                t << "| " << name << " | " << o.name << " | " << o.tau << " | lodview failed | | |\n";
+                continue;
+            }
+            const bool mapped = std::string(o.args) == "--normal-map";
+            char overlap[32] = "";
+            if (mapped) std::snprintf(overlap, sizeof overlap, "%.1f %%", 100 * json_number(out, "normal_map_overlap"));
+            char line[320];
+            std::snprintf(line, sizeof line, "| %s | %s | %s | %.2f | %.2f %% | %s |\n", name.c_str(), o.name, o.tau,
+                          json_number(out, "triangles_per_covered_pixel"),
+                          100 * json_number(out, "differing_pixels_fraction"), overlap);
+            t << line;
+        }
+    t << "\nGoal at tau = 1 px: <= 1.5 triangles per covered pixel and <= 1 % of the covered pixels differing by more "
+         "than 8/255.\n";
+    return t.str();
+}
+
 // The 10 x 10 field at 640x480 (lodview --headless --scene field): triangles per
 // covered pixel and the share of covered pixels that differ from full resolution, with one
 // sample a pixel and with 4 x 4, for each per-level error and a few tolerances.
@@ -1866,7 +1916,7 @@ int main(int argc, char** argv) {
     size_t metro_samples = kDefaultSweepMetroSamples;
     bool no_sweep = false, no_speed = false, no_scale = false, large = true, no_figure = false, keep = false;
     bool no_sampling = false, no_folds = false, no_schedule = false, no_lod = false, no_attributes = false,
-         no_gltfpack = false, no_transitions = false, no_reading = false;
+         no_gltfpack = false, no_transitions = false, no_reading = false, no_shading = false;
     app.add_option("--mesh", meshes,
                    "Meshes for the sweep (default: assets/cow.off, assets/stanford_bunny.obj with its holes, and "
                    "the fetched closed bunny)");
@@ -1879,6 +1929,9 @@ int main(int argc, char** argv) {
     app.add_flag("--no-schedule", no_schedule, "Skip the exact/batched schedule table");
     app.add_flag("--no-lod", no_lod, "Skip the automatic-LOD tables (measured error, lodview's field scene)");
     app.add_flag("--no-reading", no_reading, "Skip the reading table (OFF, OBJ and PLY of ~1.1 M triangles)");
+    app.add_flag("--no-shading", no_shading,
+                 "Skip the table of shading options in the field (flat, smooth, the file's normals, a baked normal "
+                 "map)");
     app.add_flag("--no-transitions", no_transitions,
                  "Skip the level-transition table (lodview's field along a camera path, geomorphs or none)");
     app.add_option("--out", out, "Directory for the CSV, plots and tables");
@@ -2059,6 +2112,20 @@ int main(int argc, char** argv) {
                 {root + "/assets/cow.off", root + "/assets/stanford_bunny.obj", root + "/assets/spider.obj"}, 120);
             write_file_atomic(out + "/transitions.md", table);
             report += "## Level transitions along a camera path\n\n" + table + "\n";
+        }
+        if (!no_shading && access(lodview.c_str(), X_OK) == 0) {
+            std::fprintf(stderr, "shading options\n");
+            // the cow and the bunny texturized without an image, written where the bench writes
+            std::vector<std::pair<std::string, std::string>> shaded;
+            for (const char* m : {"cow.off", "stanford_bunny.obj"}) {
+                const std::string file = out + "/" + stem(m) + "_texturized.obj";
+                write_mesh(file, texturized(read_mesh(root + "/assets/" + m), ""));
+                shaded.emplace_back(stem(m) + ", texturized", file);
+            }
+            shaded.emplace_back("spider", root + "/assets/spider.obj");
+            std::string table = shading_table(shaded);
+            write_file_atomic(out + "/shading.md", table);
+            report += "## Shading options in the field\n\n" + table + "\n";
         }
         if (!no_figure && access(lodview.c_str(), X_OK) == 0) {
             ChildRun r = run_child({lodview, "--headless", "--mesh", root + "/assets/cow.off", "--compare",

@@ -42,6 +42,7 @@ void add_extract_command(CLI::App& app, Command* run);
 void add_export_command(CLI::App& app, Command* run);
 void add_info_command(CLI::App& app, Command* run);
 void add_metro_command(CLI::App& app, Command* run);
+void add_bake_command(CLI::App& app, Command* run);
 void add_menu_command(CLI::App& app, Command* run);
 
 // ---- shared by several subcommands -------------------------------------------------------

@@ -46,6 +46,7 @@ int main(int argc, char** argv) {
     lodcli::add_export_command(app, &run);
     lodcli::add_info_command(app, &run);
     lodcli::add_metro_command(app, &run);
+    lodcli::add_bake_command(app, &run);
     app.add_subcommand("bench", "The paper's experiments beside meshoptimizer, speed figures (lodlab bench --help)")
         ->allow_extras();
     lodcli::add_menu_command(app, &run);

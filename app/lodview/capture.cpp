@@ -24,6 +24,25 @@ void print_warnings(const std::string& path, const std::vector<std::string>& war
         std::fprintf(stderr, "%s: warning: %s\n", path.c_str(), w.c_str());
 }
 
+// --normal-map: the base's baked map (lod::bake_normal_map), baked once per cache, its warnings
+// on stderr; given to `mesh`.
+struct NormalMapCache {
+    bool baked = false;
+    std::shared_ptr<const NormalMapTexture> map;
+};
+void set_normal_map(const Options& o, const lod::Mesh& base, GpuMesh* mesh, NormalMapCache* cache = nullptr) {
+    if (!o.normal_map) return;
+    NormalMapCache local;
+    NormalMapCache& c = cache ? *cache : local;
+    if (!c.baked) {
+        std::vector<std::string> warnings;
+        c.map = bake_normal_map_texture(base, o.normal_map_size, &warnings);
+        c.baked = true;
+        print_warnings(o.mesh, warnings);
+    }
+    mesh->set_normal_map(c.map);
+}
+
 } // namespace
 
 Image render_tile(Renderer& renderer, OffscreenTarget& target, const GpuMesh& mesh, const Camera& camera,
@@ -72,6 +91,7 @@ int run_capture(const Options& o) {
     OffscreenTarget& target = gl.target;
     GpuMesh mesh;
     mesh.create(scene.base, seq, &scene.animation);
+    set_normal_map(o, scene.base, &mesh);
     const size_t clip = animation_clip(o.animation, scene.animation, false);
     if (clip != SIZE_MAX) renderer.set_pose(scene.animation, clip, o.time);
     size_t level = lodapp::level_for(seq, o.percent, o.faces);
@@ -179,6 +199,7 @@ int run_appearance(const Options& o) {
     GpuMesh ref_mesh, mesh;
     ref_mesh.create(reference, reference_seq);
     mesh.create(scene.base, seq);
+    set_normal_map(o, scene.base, &mesh);
     size_t level = level_asked ? lodapp::level_for(seq, o.percent, o.faces) : 0;
     mesh.set_level(level);
     mesh.use_frame_of(ref_mesh); // one frame for both: the reference's box
@@ -288,10 +309,12 @@ int run_compare(const Options& o) {
     grid.height = int(rows) * h;
     grid.rgb.assign(size_t(grid.width) * grid.height * 3, 0);
     lodapp::JsonValue rows_json = lodapp::JsonValue::array();
+    NormalMapCache normal_map;
     for (size_t r = 0; r < rows; ++r) {
         const lod::ProgressiveSequence& seq = scene.sequence_for(r == 0 ? methods[0] : methods[r - 1]);
         GpuMesh mesh;
         mesh.create(scene.base, seq, &scene.animation);
+        if (r > 0) set_normal_map(o, scene.base, &mesh, &normal_map);
         size_t level = r == 0 ? 0 : lodapp::level_for(seq, o.percent, o.faces);
         mesh.set_level(level);
         DrawStyle style = draw_style(o);

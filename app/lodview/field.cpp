@@ -53,6 +53,7 @@ FieldStats run_field_frames(Renderer& renderer, const Scene& scene, const lod::P
         for (int i = 0; i < n * n; ++i) {
             instances.push_back(std::make_unique<GpuMesh>());
             instances.back()->create(scene.base, seq);
+            instances.back()->set_normal_map(settings.normal_map);
         }
     }
     stats.levels.assign(instances.size(), 0);
@@ -220,6 +221,7 @@ FieldSettings full_resolution(FieldSettings settings) {
     settings.band_percent.clear();
     settings.fixed_percent = 0;
     settings.transition = Transition::None;
+    settings.style.normal_map = false; // the file's own look
     return settings;
 }
 
@@ -296,6 +298,7 @@ int run_field_path(const Options& o, Renderer& renderer, const Scene& scene, con
         .str("lod_error", lod::lod_error_name(settings.lod_error))
         .str("transition", transition_name(settings.transition))
         .num("transition_ms", settings.transition_seconds * 1000.0)
+        .boolean("normal_map", settings.normal_map != nullptr && settings.style.normal_map)
         .integer("supersample", ss)
         .integer("instances", (long long)(settings.grid * settings.grid))
         .integer("path_frames", o.path)
@@ -366,6 +369,12 @@ int run_field(const Options& o) {
     settings.budget = size_t(o.budget);
     settings.lod_error = lod_error;
     settings.style = draw_style(o);
+    if (settings.style.normal_map) {
+        std::vector<std::string> warnings;
+        settings.normal_map = bake_normal_map_texture(scene.base, o.normal_map_size, &warnings);
+        for (const std::string& line : warnings)
+            std::fprintf(stderr, "%s: warning: %s\n", o.mesh.c_str(), line.c_str());
+    }
     if (!o.bands.empty()) {
         std::stringstream bs(o.bands);
         std::string item;
@@ -420,6 +429,8 @@ int run_field(const Options& o) {
         .num("tau_pixels", settings.tau_pixels)
         .str("lod_error", lod::lod_error_name(settings.lod_error))
         .integer("supersample", ss)
+        .boolean("normal_map", settings.normal_map != nullptr && settings.style.normal_map)
+        .num("normal_map_overlap", settings.normal_map ? settings.normal_map->overlap() : 0.0)
         .boolean("measured", seq.measured())
         .integer("instances", (long long)stats.levels.size())
         .integer("frames", o.frames)

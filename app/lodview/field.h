@@ -49,6 +49,8 @@ struct FieldSettings {
     /// Draw every instance as the frame before left it (its level, its morph), choosing nothing:
     /// the frame the camera would see if no level changed (the popping metric's reference).
     bool hold_levels = false;
+    /// The base's baked normal map, given to every instance (DrawStyle::normal_map draws it).
+    std::shared_ptr<const NormalMapTexture> normal_map;
 };
 /// Where the field scene looks from unless told otherwise: low over the first row.
 Camera field_camera();

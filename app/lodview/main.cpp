@@ -125,6 +125,11 @@ int main(int argc, char** argv) {
                    "Smooth shading's vertex normals: level (recomputed from each level's faces, the default) or "
                    "base (the full-resolution mesh's, kept at every level)")
         ->check(CLI::IsMember({"level", "base"}));
+    app.add_flag("--normal-map", o.normal_map,
+                 "Shade the appearance with the full-resolution surface's normals, baked into an object-space "
+                 "map over the texture coordinates (one map serves every level)");
+    app.add_option("--normal-map-size", o.normal_map_size, "The baked normal map's texels a side (default 1024)")
+        ->check(CLI::Range(16, 4096));
     app.add_flag("--wireframe", o.wireframe, "Wireframe overlay");
     app.add_flag("--classes", o.classes, "Colour vertex classes, draw boundary edges");
     app.add_flag("--json", o.json, "Print one JSON object");

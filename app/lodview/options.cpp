@@ -13,6 +13,7 @@ DrawStyle draw_style(const Options& o) {
     parse_shading(o.shading, &style.shading); // CLI11 checked the name
     style.smooth = o.smooth;
     style.base_normals = o.normals == "base";
+    style.normal_map = o.normal_map;
     style.wireframe = o.wireframe;
     style.show_classes = o.classes;
     return style;

@@ -40,6 +40,8 @@ struct Options {
     std::string fold_budget = "1";      ///< sequences built here: off, or a percentage (lod::kDefaultFoldBudgetPercent)
     std::string normals = "level";      ///< smooth shading's normals: level (recomputed) or base (full resolution's)
     std::string shading = "appearance"; ///< the surface: appearance, plain, normals or uv (renderer.h, Shading)
+    bool normal_map = false;            ///< shade the appearance with the baked normal map (lod::bake_normal_map)
+    int normal_map_size = 1024;         ///< its texels a side
     bool headless = false, smooth = false, wireframe = false, classes = false, json = false;
     /// Window: write --out (PNG + JSON sidecar) after this many frames and exit 0 (0: never).
     int screenshot_after = 0;

@@ -244,6 +244,16 @@ void shading_section(Viewer& v) {
     if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
         ImGui::SetTooltip("Smooth shading: every level with the full-resolution mesh's vertex normals\n"
                           "(kept as attributes, as progressive meshes do) instead of the level's own");
+    // the baked normal map: for a mesh with texture coordinates, in the appearance
+    ImGui::SameLine();
+    const bool can_map = v.meshes.empty() ? false : v.meshes[0]->has_uv();
+    ImGui::BeginDisabled(!can_map);
+    if (ImGui::Checkbox("normal map", &ui.normal_map)) v.bake_normal_map_once();
+    ImGui::EndDisabled();
+    if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
+        ImGui::SetTooltip("Appearance: every level shaded with the full-resolution surface's normals,\n"
+                          "baked once into an object-space map over the texture coordinates\n"
+                          "(Cohen, Olano & Manocha 1998; needs texture coordinates)");
     ImGui::SameLine();
     ImGui::Checkbox("wireframe", &ui.wireframe);
     ImGui::SameLine();

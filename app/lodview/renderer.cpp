@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <stdexcept>
 
@@ -170,7 +171,7 @@ GpuMesh::~GpuMesh() {
     if (vao_) glDeleteVertexArrays(1, &vao_);
     if (boundary_vao_) glDeleteVertexArrays(1, &boundary_vao_);
     if (appearance_vao_) glDeleteVertexArrays(1, &appearance_vao_);
-    GLuint buffers[26] = {positions_,
+    GLuint buffers[27] = {positions_,
                           normals_,
                           classes_,
                           deviation_,
@@ -195,7 +196,8 @@ GpuMesh::~GpuMesh() {
                           wedge_morph_colour_,
                           target_ranges_,
                           wedge_target_ranges_,
-                          target_deltas_};
+                          target_deltas_,
+                          wedge_normal_layer_};
     for (GLuint b : buffers)
         if (b) glDeleteBuffers(1, &b);
     if (textures_) glDeleteTextures(1, &textures_);
@@ -400,15 +402,100 @@ void GpuMesh::wedge_values(size_t begin, size_t end, std::vector<float>* normal,
     }
 }
 
-void GpuMesh::draw_appearance() const {
-    if (textures_) {
-        glActiveTexture(GL_TEXTURE0);
-        glBindTexture(GL_TEXTURE_2D_ARRAY, textures_);
+void GpuMesh::draw_appearance(bool with_normal_map) const {
+    if (with_normal_map && normal_map_) {
+        glActiveTexture(GL_TEXTURE4);
+        glBindTexture(GL_TEXTURE_2D_ARRAY, normal_map_->texture());
     }
+    glActiveTexture(GL_TEXTURE0);
+    if (textures_) glBindTexture(GL_TEXTURE_2D_ARRAY, textures_);
     glBindVertexArray(appearance_vao_);
     glDrawElements(GL_TRIANGLES, GLsizei(3 * replayer_->triangle_count()), GL_UNSIGNED_INT, nullptr);
     glBindVertexArray(0);
     glBindTexture(GL_TEXTURE_2D_ARRAY, 0);
+    if (with_normal_map && normal_map_) {
+        glActiveTexture(GL_TEXTURE4);
+        glBindTexture(GL_TEXTURE_2D_ARRAY, 0);
+        glActiveTexture(GL_TEXTURE0);
+    }
+}
+
+void GpuMesh::set_normal_map(std::shared_ptr<const NormalMapTexture> map) {
+    normal_map_ = std::move(map);
+    if (!normal_map_ || !appearance_vao_) {
+        normal_map_.reset();
+        return;
+    }
+    const lod::Mesh& base = *base_;
+    const lod::ProgressiveSequence& seq = *seq_;
+    const std::vector<int>& layer_of = normal_map_->layer_of_material();
+    std::vector<float> layer(seq.wedge_order.size(), -1.0f);
+    for (size_t i = 0; i < layer.size(); ++i) {
+        uint32_t b = seq.wedge_order[i];
+        uint32_t m = base.wedges.material.empty() ? 0 : base.wedges.material[b];
+        if (m < layer_of.size()) layer[i] = float(layer_of[m]);
+    }
+    glBindVertexArray(appearance_vao_);
+    if (!wedge_normal_layer_) glGenBuffers(1, &wedge_normal_layer_);
+    glBindBuffer(GL_ARRAY_BUFFER, wedge_normal_layer_);
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(layer.size() * 4), layer.data(), GL_STATIC_DRAW);
+    glVertexAttribPointer(15, 1, GL_FLOAT, GL_FALSE, 4, nullptr);
+    glEnableVertexAttribArray(15);
+    glBindVertexArray(0);
+    check_gl("GpuMesh::set_normal_map");
+}
+
+NormalMapTexture::NormalMapTexture(const lod::NormalMap& map) : layer_of_material_(map.layer_of_material) {
+    if (map.empty()) return;
+    overlap_ = map.covered_texels ? double(map.conflicting_texels) / double(map.covered_texels) : 0.0;
+    glGenTextures(1, &texture_);
+    glBindTexture(GL_TEXTURE_2D_ARRAY, texture_);
+    // linear RGBA8, premultiplied by coverage (lod::NormalMap::layers): the mipmaps average the
+    // covered texels only once the shader divides by alpha
+    glTexImage3D(GL_TEXTURE_2D_ARRAY, 0, GL_RGBA8, map.size, map.size, GLsizei(map.layers.size()), 0, GL_RGBA,
+                 GL_UNSIGNED_BYTE, nullptr);
+    for (size_t l = 0; l < map.layers.size(); ++l)
+        glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, GLint(l), map.size, map.size, 1, GL_RGBA, GL_UNSIGNED_BYTE,
+                        map.layers[l].data());
+    glGenerateMipmap(GL_TEXTURE_2D_ARRAY);
+    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_S, GL_REPEAT);
+    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_T, GL_REPEAT);
+    // anisotropic filtering where the driver has it: an isotropic mip level blurs the normals
+    // across the long axis of a stretched chart's footprint
+    if (GLAD_GL_EXT_texture_filter_anisotropic || GLAD_GL_ARB_texture_filter_anisotropic) {
+        GLfloat most = 1.0f;
+        glGetFloatv(GL_MAX_TEXTURE_MAX_ANISOTROPY, &most);
+        glTexParameterf(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAX_ANISOTROPY, std::min(16.0f, most));
+    }
+    glBindTexture(GL_TEXTURE_2D_ARRAY, 0);
+    check_gl("NormalMapTexture");
+}
+
+NormalMapTexture::~NormalMapTexture() {
+    if (texture_) glDeleteTextures(1, &texture_);
+}
+
+std::shared_ptr<const NormalMapTexture> bake_normal_map_texture(const lod::Mesh& base, int size,
+                                                                std::vector<std::string>* warnings) {
+    lod::NormalMapOptions options;
+    options.size = size;
+    const lod::NormalMap map = lod::bake_normal_map(base, options);
+    if (map.empty()) {
+        warnings->push_back("no texture coordinates to bake a normal map over: drawn with its own normals");
+        return nullptr;
+    }
+    const double overlap = map.covered_texels ? double(map.conflicting_texels) / double(map.covered_texels) : 0.0;
+    if (overlap > 0.01) {
+        char line[240];
+        std::snprintf(line, sizeof line,
+                      "normal map: %.1f %% of the covered texels lie under two charts with different normals "
+                      "(mirrored or reused texture coordinates): left off the map, they keep the level's own normals",
+                      100.0 * overlap);
+        warnings->push_back(line);
+    }
+    return std::make_shared<NormalMapTexture>(map);
 }
 
 std::vector<uint32_t> GpuMesh::animation_elements(bool wedge_path) const {
@@ -892,10 +979,13 @@ void Renderer::create() {
     u_morph_ = glGetUniformLocation(program_, "u_morph");
     u_fade_ = glGetUniformLocation(program_, "u_fade");
     u_fade_side_ = glGetUniformLocation(program_, "u_fade_side");
+    u_normal_map_ = glGetUniformLocation(program_, "u_normal_map");
+    u_normal_maps_ = glGetUniformLocation(program_, "u_normal_maps");
     // a vertex without joints and weights (the boundary, a mesh not skinned) has weights 0
     glVertexAttrib4f(8, 0, 0, 0, 0);
     glVertexAttrib4f(9, 0, 0, 0, 0);
     glVertexAttribI4ui(14, 0, 0, 0, 0); // and no morph targets
+    glVertexAttrib1f(15, -1.0f);        // nor a normal map layer
     check_gl("Renderer::create");
 }
 
@@ -963,6 +1053,7 @@ void Renderer::use(const GpuMesh& mesh, const Camera& camera, float aspect, glm:
     // weights than those set is drawn unmorphed)
     const bool targeted = mesh.has_targets() && target_weights_ == mesh.target_slots();
     glUniform1i(u_morph_targets_, targeted ? 1 : 0);
+    posed_ = skinned || targeted;
     glUniform1i(u_target_deltas_, 2);
     glUniform1i(u_target_weights_, 3);
     glActiveTexture(GL_TEXTURE2);
@@ -1025,10 +1116,14 @@ void Renderer::draw_surface(const GpuMesh& mesh, const DrawStyle& style) {
         glUniform1i(u_colour_mode_, style.shading == Shading::Normals     ? 5
                                     : style.shading == Shading::UvChecker ? 6
                                                                           : 4);
-        // the file's normals when it has them (flat otherwise)
-        glUniform1i(u_smooth_, mesh.has_file_normals() ? 1 : 0);
+        // the file's normals when it has them (flat otherwise), or the baked map's: not for a
+        // posed skin or morph targets, whose normals the map's rest pose does not follow
+        const bool mapped = style.normal_map && mesh.has_normal_map() && !posed_;
+        glUniform1i(u_smooth_, mesh.has_file_normals() || mapped ? 1 : 0);
+        glUniform1i(u_normal_map_, mapped ? 1 : 0);
+        glUniform1i(u_normal_maps_, 4);
         glUniform1i(u_pass_, 0);
-        mesh.draw_appearance();
+        mesh.draw_appearance(mapped);
         if (mesh.has_blend() && style.shading == Shading::Appearance) {
             // glTF alphaMode BLEND: after the opaque fragments, blended over them, in the
             // level's triangle order (not sorted by depth), writing depth as three.js does by
@@ -1037,10 +1132,11 @@ void Renderer::draw_surface(const GpuMesh& mesh, const DrawStyle& style) {
             glUniform1i(u_pass_, 1);
             glEnable(GL_BLEND);
             glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-            mesh.draw_appearance();
+            mesh.draw_appearance(mapped);
             glDisable(GL_BLEND);
             glUniform1i(u_pass_, 0);
         }
+        glUniform1i(u_normal_map_, 0);
     } else {
         mesh.draw();
     }

@@ -5,6 +5,7 @@
 #include "boundary_tracker.h"
 #include "lodlab/animation.h"
 #include "lodlab/closest_point.h"
+#include "lodlab/normal_map.h"
 #include "lodlab/sequence.h"
 #include "lodlab/simplify.h"
 
@@ -101,8 +102,38 @@ struct DrawStyle {
     /// diagonal) and beyond.
     bool error_map = false;
     float error_scale = 0.01f;
+    /// The appearance shaded by the full-resolution surface's normals baked over its texture
+    /// coordinates (lod::bake_normal_map; GpuMesh::set_normal_map), where the mesh has one.
+    bool normal_map = false;
     glm::vec3 colour{0.85f, 0.82f, 0.76f};
 };
+
+/// A baked normal map on the GPU (lod::NormalMap): one 2D array texture, a layer a material,
+/// mipmapped; shared by every mesh drawn over the same base (the field's instances).
+class NormalMapTexture {
+public:
+    explicit NormalMapTexture(const lod::NormalMap& map);
+    NormalMapTexture(const NormalMapTexture&) = delete;
+    NormalMapTexture& operator=(const NormalMapTexture&) = delete;
+    ~NormalMapTexture();
+    GLuint texture() const { return texture_; }
+    /// Per material, its layer or -1 (lod::NormalMap::layer_of_material).
+    const std::vector<int>& layer_of_material() const { return layer_of_material_; }
+    /// The share of the covered texels that two charts hold (left off the map).
+    double overlap() const { return overlap_; }
+
+private:
+    GLuint texture_ = 0;
+    std::vector<int> layer_of_material_;
+    double overlap_ = 0;
+};
+
+/// The baked normal map of `base` (lod::bake_normal_map at `size` texels a side) on the GPU, or
+/// null with a line in `warnings` when the mesh has no texture coordinates; a line too when
+/// charts overlap on more than 1 % of the covered texels (those pixels shade with one chart's
+/// normals).
+std::shared_ptr<const NormalMapTexture> bake_normal_map_texture(const lod::Mesh& base, int size,
+                                                                std::vector<std::string>* warnings);
 
 /// One progressive sequence replayed on the GPU: moving the level uploads only the index range
 /// (and, for QEM, the vertex range) that changed.
@@ -165,8 +196,13 @@ public:
     /// Some material is glTF alphaMode BLEND: Renderer::draw draws those fragments in a second,
     /// blended pass.
     bool has_blend() const { return has_blend_; }
-    /// Draws the level over its wedges (index-only replay, as draw()), with the textures bound.
-    void draw_appearance() const;
+    /// Draws the level over its wedges (index-only replay, as draw()), with the textures bound
+    /// (and the normal map, `with_normal_map`, where the mesh has one).
+    void draw_appearance(bool with_normal_map = false) const;
+    /// Shades the appearance with `map` (baked from this mesh's base) where DrawStyle::normal_map
+    /// asks: each wedge gets its material's layer (attribute 15). Null: none.
+    void set_normal_map(std::shared_ptr<const NormalMapTexture> map);
+    bool has_normal_map() const { return normal_map_ != nullptr; }
     /// Textures that could not be loaded, one line each ("texture X of material 'M' ...").
     const std::vector<std::string>& texture_warnings() const { return texture_warnings_; }
     /// The error map's values for the level on screen (lod::vertex_deviation against `original`
@@ -243,6 +279,8 @@ private:
                       std::vector<float>* colour) const;
     std::vector<float> wedge_position_data_;
     std::vector<std::string> texture_warnings_;
+    std::shared_ptr<const NormalMapTexture> normal_map_;
+    GLuint wedge_normal_layer_ = 0; // attribute 15: the wedge's layer in the normal map (-1: none)
     glm::mat4 model_{1.0f};
     float diagonal_ = 1.0f;
 };
@@ -282,13 +320,14 @@ private:
     GLint u_model_ = -1, u_view_projection_ = -1, u_offset_ = -1, u_smooth_ = -1, u_colour_mode_ = -1, u_colour_ = -1,
           u_eye_ = -1, u_error_scale_ = -1, u_textures_ = -1, u_pass_ = -1, u_skinned_ = -1, u_palette_ = -1,
           u_morph_ = -1, u_fade_ = -1, u_fade_side_ = -1, u_morph_targets_ = -1, u_target_deltas_ = -1,
-          u_target_weights_ = -1;
+          u_target_weights_ = -1, u_normal_map_ = -1, u_normal_maps_ = -1;
     /// The surface of `mesh` (its appearance, or one colour), in the passes its style asks for.
     void draw_surface(const GpuMesh& mesh, const DrawStyle& style);
     GLuint palette_buffer_ = 0, palette_texture_ = 0;
     size_t palette_entries_ = 0;
     GLuint target_weights_buffer_ = 0, target_weights_texture_ = 0;
     size_t target_weights_ = 0;
+    bool posed_ = false; // the mesh in use() is drawn skinned or morphed
 };
 
 /// The bound framebuffer's coverage, width x height, one byte per pixel, top row first: 1 where

@@ -47,8 +47,10 @@ struct UiState {
     int vertex_target = 0;
     bool smooth = false, wireframe = false, classes = false;
     bool base_normals = false; // smooth shading with the full-resolution normals at every level
-    int shading = 0;           // Shading: appearance, plain, normals, uv checker
-    int lod_error = 0;         // field: 0 measured, 1 mean, 2 estimate, 3 appearance (lod::LodError's order)
+    bool normal_map = false;   // the appearance shaded by the baked normal map (Viewer::normal_map)
+    int normal_map_size = 1024;
+    int shading = 0;   // Shading: appearance, plain, normals, uv checker
+    int lod_error = 0; // field: 0 measured, 1 mean, 2 estimate, 3 appearance (lod::LodError's order)
     ViewerMode mode = ViewerMode::Single;
     int compare_count = 4;
     int compare_methods[8] = {0, 1, 2, 3, 4, 5, 6, 7}; // indices into Viewer::entries, one per viewport
@@ -116,6 +118,22 @@ struct Viewer {
     std::vector<std::unique_ptr<GpuMesh>> meshes; // one per viewport (compare) or one (single)
     const lod::ProgressiveSequence* current = nullptr;
     std::vector<std::unique_ptr<GpuMesh>> field;
+    // The base's baked normal map (lod::bake_normal_map), baked when first asked for and given
+    // to every mesh made after; null when the mesh has none to bake.
+    std::shared_ptr<const NormalMapTexture> normal_map;
+    bool normal_map_baked = false;
+    void bake_normal_map_once() {
+        if (normal_map_baked || !ui.normal_map) return;
+        normal_map_baked = true;
+        std::vector<std::string> warnings;
+        normal_map = bake_normal_map_texture(scene.base, ui.normal_map_size, &warnings);
+        for (const std::string& w : warnings)
+            scene.warnings.push_back(w);
+        if (!warnings.empty()) ui.status = warnings.back();
+        for (auto& m : meshes)
+            m->set_normal_map(normal_map);
+        field.clear(); // made again, with the map
+    }
     // every sequence is built in the background; until a method's sequence is
     // there, its views show the full-resolution mesh (a sequence of no collapses).
     lodapp::BuildQueue builds;
@@ -198,6 +216,9 @@ struct Viewer {
         pending_select.clear();
         original_tree.reset();
         original_mesh.reset();
+        normal_map.reset();
+        normal_map_baked = false;
+        bake_normal_map_once();
         std::snprintf(ui.path, sizeof ui.path, "%s", path.c_str());
         ui.fit_request = true; // every newly opened model is framed
         try {
@@ -397,6 +418,7 @@ struct Viewer {
         meshes.clear();
         meshes.push_back(std::make_unique<GpuMesh>());
         meshes.back()->create(scene.base, *current, &scene.animation);
+        meshes.back()->set_normal_map(normal_map);
         for (const std::string& w : meshes.back()->texture_warnings()) // an image that would not decode
             if (std::find(scene.warnings.begin(), scene.warnings.end(), w) == scene.warnings.end())
                 scene.warnings.push_back(w);
@@ -433,6 +455,7 @@ struct Viewer {
             const lod::ProgressiveSequence& seq = sequence_or_placeholder(entries[size_t(e)].method);
             auto mesh = std::make_unique<GpuMesh>();
             mesh->create(scene.base, seq, &scene.animation);
+            mesh->set_normal_map(normal_map);
             mesh->set_smooth(ui.smooth, ui.base_normals);
             mesh->set_level(mesh->sequence().level_for_percent(ui.percent));
             char pending = &seq == placeholder.get();

@@ -82,6 +82,7 @@ void write_window_capture(const std::string& path, Viewer& v, const Options& o, 
         .boolean("smooth", v.ui.smooth)
         .str("shading", shading_name(Shading(v.ui.shading)))
         .str("normals", v.ui.base_normals ? "base" : "level")
+        .boolean("normal_map", v.ui.normal_map && v.normal_map != nullptr)
         .str("up", v.ui.up_axis == 1 ? "z" : "y")
         .str("status", v.ui.status)
         .str("title", v.title)
@@ -147,6 +148,8 @@ void apply_options(Viewer& viewer, const Options& options) {
         ui.shading = int(sh);
     }
     ui.base_normals = options.normals == "base";
+    ui.normal_map = options.normal_map;
+    ui.normal_map_size = options.normal_map_size;
     ui.animation_option = options.animation;
     ui.clip_time = options.time;
     lod::LodError source;
@@ -385,6 +388,7 @@ DrawStyle draw_style(const UiState& ui) {
     style.shading = Shading(ui.shading);
     style.smooth = ui.smooth;
     style.base_normals = ui.base_normals;
+    style.normal_map = ui.normal_map;
     style.wireframe = ui.wireframe;
     style.show_classes = ui.classes;
     style.error_map = ui.error_map && ui.mode != ViewerMode::Field;
@@ -453,6 +457,7 @@ void draw_field(Viewer& viewer, const DrawStyle& style, int w, int h, bool count
     fs.fixed_percent = ui.percent; // auto LOD off, no bands: the slider sets every instance
     fs.camera = &ui.field_camera;
     fs.style = style;
+    fs.normal_map = viewer.normal_map;
     // a depth read-back now and then, and on every frame of a scripted capture
     fs.count_pixels = ui.field_frames++ % 15 == 0 || count_every_frame;
     fs.frame = uint64_t(ui.field_frames);

@@ -23,6 +23,7 @@
 #include "lodlab/lodseq.h"
 #include "lodlab/measures.h"
 #include "lodlab/mesh.h"
+#include "lodlab/normal_map.h"
 #include "lodlab/metro.h"
 #include "lodlab/parallel.h"
 #include "lodlab/scene.h"
