@@ -589,6 +589,19 @@ TEST(Viewer, NormalMapShadesACoarseLevelLikeFullResolution) {
     EXPECT_GT(qem_own, 0.1);
     EXPECT_LT(qem_mapped, 0.02) << qem_own;
     EXPECT_GE(qem_mapped, 0.0);
+    // mirrored charts (the sheet's right half reuses the left half's coordinates): the texels
+    // both hold are left off the map, so those pixels keep the file's normals instead of the
+    // other half's
+    lod::Mesh mirrored = rippled_sheet();
+    for (size_t w = 0; w < mirrored.wedges.count(); ++w)
+        if (mirrored.wedges.uv[2 * w] > 0.5f) mirrored.wedges.uv[2 * w] = 1.0f - mirrored.wedges.uv[2 * w];
+    const std::string mirrored_file = dir + "/mirrored.obj";
+    lod::write_mesh(mirrored_file, mirrored);
+    auto m = lodtest::run(lodview() + " --headless '" + mirrored_file + "' --reference-mesh '" + mirrored_file +
+                          "' --views +z,-z --size 128x128 --json --normal-map");
+    ASSERT_EQ(m.exit_code, 0) << m.err;
+    EXPECT_LT(parse(m.out)["differing_pixels_fraction"].get<double>(), 0.005) << m.out;
+    EXPECT_NE(m.err.find("under two charts"), std::string::npos) << m.err;
     // no texture coordinates: the mesh's own normals, and a warning
     auto bare = lodtest::run(lodview() + " --headless " + lodtest::asset("cow.off") +
                              " --normal-map --size 64x64 --out " + dir + "/cow.png");

@@ -2,8 +2,9 @@
 #pragma once
 
 #include "lodlab/io.h"
-#include "lodlab/metro.h"
 #include "lodlab/lodseq.h"
+#include "lodlab/metro.h"
+#include "lodlab/normal_map.h"
 #include "lodlab/sequence.h"
 #include "lodlab/simplify.h"
 
@@ -11,10 +12,13 @@ namespace lodfuzz {
 
 /// Simplify (with the connectivity checker on, which throws std::logic_error on a broken
 /// invariant and so aborts the run), lay out, replay to the end and back, round-trip through
-/// .lodseq, and compare the coarsest level with Metro. Small meshes only: the fuzzer wants
-/// many runs per second.
+/// .lodseq, and compare the coarsest level with Metro; bake its normal map. Small meshes only:
+/// the fuzzer wants many runs per second.
 inline void exercise(const lod::Mesh& mesh) {
     if (mesh.triangle_count() > 3000) return;
+    lod::NormalMapOptions nm;
+    nm.size = 32;
+    lod::bake_normal_map(mesh, nm);
     for (lod::Measure m : {lod::Measure::DCLOD, lod::Measure::PVLOD, lod::Measure::QEM}) {
         lod::SimplifyOptions o;
         o.method = lod::MethodDescriptor::single(m);
