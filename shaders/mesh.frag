@@ -8,7 +8,7 @@
 // over its texture coordinates; in 4, a MASK material's fragments under its alpha cutoff are not
 // drawn, and a BLEND material's (v_cutoff -2) are drawn only in the blended pass (u_pass 1), with
 // their alpha, while the others are drawn only in the first. Textures are sRGB; the output is
-// gamma-encoded by hand. With u_normal_map 1, smooth shading takes its normal from the baked
+// gamma-encoded by hand. Compiled with LODLAB_NORMAL_MAP and u_normal_map 1, smooth shading takes its normal from the baked
 // object-space map (lod::bake_normal_map: the full-resolution surface's normal at the texture
 // coordinate; Cohen, Olano & Manocha 1998), premultiplied by its coverage, where the texel is on
 // a chart.
@@ -18,9 +18,7 @@ in float v_class;
 in float v_deviation;
 in vec2 v_uv;
 in vec4 v_colour;
-flat in float v_layer;
-flat in float v_cutoff;
-flat in float v_normal_layer;
+flat in vec3 v_material; // texture layer, alpha cutoff, normal map layer
 
 uniform int u_smooth;
 uniform int u_colour_mode;
@@ -48,16 +46,19 @@ float dither_threshold() {
 }
 
 void main() {
+    float v_layer = v_material.x, v_cutoff = v_material.y, v_normal_layer = v_material.z;
     if (u_fade >= 0.0 && (dither_threshold() < u_fade) != (u_fade_side == 0)) discard;
     if (u_colour_mode == 2) {
         frag_colour = vec4(u_colour, 1.0);
         return;
     }
     vec3 shading_normal = v_normal;
+#ifdef LODLAB_NORMAL_MAP // the renderer's second program (a fragment that never samples the map pays nothing)
     if (u_normal_map == 1 && v_normal_layer >= 0.0) {
         vec4 t = texture(u_normal_maps, vec3(v_uv, v_normal_layer));
         if (t.a > 0.98) shading_normal = mat3(u_model) * (t.rgb / t.a * 2.0 - 1.0);
     }
+#endif
     vec3 n = u_smooth == 1 ? normalize(shading_normal) : normalize(cross(dFdx(v_world), dFdy(v_world)));
     vec3 to_eye = normalize(u_eye - v_world);
     if (dot(n, to_eye) < 0.0) n = -n; // two-sided lighting

@@ -43,9 +43,8 @@ out float v_class;
 out float v_deviation;
 out vec2 v_uv;
 out vec4 v_colour;
-flat out float v_layer;
-flat out float v_cutoff;
-flat out float v_normal_layer;
+// the material's: texture layer, alpha cutoff and normal map layer (one varying, not three)
+flat out vec3 v_material;
 
 mat4 palette(float entry) {
     int at = 4 * int(entry);
@@ -86,8 +85,6 @@ void main() {
     v_deviation = a_deviation;
     v_uv = uv;
     v_colour = colour;
-    v_layer = a_layer;
-    v_cutoff = a_cutoff;
-    v_normal_layer = a_normal_layer;
+    v_material = vec3(a_layer, a_cutoff, a_normal_layer);
     gl_Position = u_view_projection * world;
 }

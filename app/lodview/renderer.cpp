@@ -945,42 +945,64 @@ GLuint compile(GLenum type, const char* source, const char* name) {
 
 } // namespace
 
-void Renderer::create() {
+namespace {
+
+// The mesh program: shaders/mesh.vert and mesh.frag, the fragment shader with `defines` after its
+// #version line (LODLAB_NORMAL_MAP: the baked normal map's sampling, which a software rasteriser
+// would otherwise pay for in every fragment of every draw, even behind a uniform that turns it off).
+GLuint link_mesh_program(const std::string& defines) {
+    std::string frag = kMeshFrag;
+    const size_t eol = frag.find('\n');
+    frag.insert(eol == std::string::npos ? frag.size() : eol + 1, defines);
     GLuint vs = compile(GL_VERTEX_SHADER, kMeshVert, "shaders/mesh.vert");
-    GLuint fs = compile(GL_FRAGMENT_SHADER, kMeshFrag, "shaders/mesh.frag");
-    program_ = glCreateProgram();
-    glAttachShader(program_, vs);
-    glAttachShader(program_, fs);
-    glLinkProgram(program_);
+    GLuint fs = compile(GL_FRAGMENT_SHADER, frag.c_str(), "shaders/mesh.frag");
+    GLuint program = glCreateProgram();
+    glAttachShader(program, vs);
+    glAttachShader(program, fs);
+    glLinkProgram(program);
     glDeleteShader(vs);
     glDeleteShader(fs);
     GLint ok = 0;
-    glGetProgramiv(program_, GL_LINK_STATUS, &ok);
+    glGetProgramiv(program, GL_LINK_STATUS, &ok);
     if (!ok) {
         char log[2048];
-        glGetProgramInfoLog(program_, sizeof log, nullptr, log);
+        glGetProgramInfoLog(program, sizeof log, nullptr, log);
         throw std::runtime_error(std::string("shader link: ") + log);
     }
-    u_model_ = glGetUniformLocation(program_, "u_model");
-    u_view_projection_ = glGetUniformLocation(program_, "u_view_projection");
-    u_offset_ = glGetUniformLocation(program_, "u_offset");
-    u_smooth_ = glGetUniformLocation(program_, "u_smooth");
-    u_colour_mode_ = glGetUniformLocation(program_, "u_colour_mode");
-    u_colour_ = glGetUniformLocation(program_, "u_colour");
-    u_eye_ = glGetUniformLocation(program_, "u_eye");
-    u_error_scale_ = glGetUniformLocation(program_, "u_error_scale");
-    u_textures_ = glGetUniformLocation(program_, "u_textures");
-    u_pass_ = glGetUniformLocation(program_, "u_pass");
-    u_skinned_ = glGetUniformLocation(program_, "u_skinned");
-    u_palette_ = glGetUniformLocation(program_, "u_palette");
-    u_morph_targets_ = glGetUniformLocation(program_, "u_morph_targets");
-    u_target_deltas_ = glGetUniformLocation(program_, "u_target_deltas");
-    u_target_weights_ = glGetUniformLocation(program_, "u_target_weights");
-    u_morph_ = glGetUniformLocation(program_, "u_morph");
-    u_fade_ = glGetUniformLocation(program_, "u_fade");
-    u_fade_side_ = glGetUniformLocation(program_, "u_fade_side");
-    u_normal_map_ = glGetUniformLocation(program_, "u_normal_map");
-    u_normal_maps_ = glGetUniformLocation(program_, "u_normal_maps");
+    return program;
+}
+
+} // namespace
+
+void Renderer::locate(GLuint program) {
+    if (program == located_) return;
+    located_ = program;
+    u_model_ = glGetUniformLocation(program, "u_model");
+    u_view_projection_ = glGetUniformLocation(program, "u_view_projection");
+    u_offset_ = glGetUniformLocation(program, "u_offset");
+    u_smooth_ = glGetUniformLocation(program, "u_smooth");
+    u_colour_mode_ = glGetUniformLocation(program, "u_colour_mode");
+    u_colour_ = glGetUniformLocation(program, "u_colour");
+    u_eye_ = glGetUniformLocation(program, "u_eye");
+    u_error_scale_ = glGetUniformLocation(program, "u_error_scale");
+    u_textures_ = glGetUniformLocation(program, "u_textures");
+    u_pass_ = glGetUniformLocation(program, "u_pass");
+    u_skinned_ = glGetUniformLocation(program, "u_skinned");
+    u_palette_ = glGetUniformLocation(program, "u_palette");
+    u_morph_targets_ = glGetUniformLocation(program, "u_morph_targets");
+    u_target_deltas_ = glGetUniformLocation(program, "u_target_deltas");
+    u_target_weights_ = glGetUniformLocation(program, "u_target_weights");
+    u_morph_ = glGetUniformLocation(program, "u_morph");
+    u_fade_ = glGetUniformLocation(program, "u_fade");
+    u_fade_side_ = glGetUniformLocation(program, "u_fade_side");
+    u_normal_map_ = glGetUniformLocation(program, "u_normal_map");
+    u_normal_maps_ = glGetUniformLocation(program, "u_normal_maps");
+}
+
+void Renderer::create() {
+    program_ = link_mesh_program("");
+    mapped_program_ = link_mesh_program("#define LODLAB_NORMAL_MAP 1\n");
+    locate(program_);
     // a vertex without joints and weights (the boundary, a mesh not skinned) has weights 0
     glVertexAttrib4f(8, 0, 0, 0, 0);
     glVertexAttrib4f(9, 0, 0, 0, 0);
@@ -1015,6 +1037,7 @@ void Renderer::clear_pose() {
 
 Renderer::~Renderer() {
     if (program_) glDeleteProgram(program_);
+    if (mapped_program_) glDeleteProgram(mapped_program_);
     if (palette_texture_) glDeleteTextures(1, &palette_texture_);
     if (palette_buffer_) glDeleteBuffers(1, &palette_buffer_);
     if (target_weights_texture_) glDeleteTextures(1, &target_weights_texture_);
@@ -1032,8 +1055,14 @@ void Renderer::begin_frame(int x, int y, int width, int height, glm::vec3 clear,
     glDepthFunc(GL_LEQUAL);
 }
 
-void Renderer::use(const GpuMesh& mesh, const Camera& camera, float aspect, glm::vec3 offset) {
-    glUseProgram(program_);
+bool Renderer::posed(const GpuMesh& mesh) const {
+    return (mesh.skinned() && palette_entries_ > 0) || (mesh.has_targets() && target_weights_ == mesh.target_slots());
+}
+
+void Renderer::use(const GpuMesh& mesh, const Camera& camera, float aspect, glm::vec3 offset, bool mapped) {
+    const GLuint program = mapped ? mapped_program_ : program_;
+    locate(program);
+    glUseProgram(program);
     glm::mat4 vp = camera.projection(aspect) * camera.view();
     glm::mat4 model = camera.upright() * mesh.model();
     glUniformMatrix4fv(u_model_, 1, GL_FALSE, glm::value_ptr(model));
@@ -1053,7 +1082,6 @@ void Renderer::use(const GpuMesh& mesh, const Camera& camera, float aspect, glm:
     // weights than those set is drawn unmorphed)
     const bool targeted = mesh.has_targets() && target_weights_ == mesh.target_slots();
     glUniform1i(u_morph_targets_, targeted ? 1 : 0);
-    posed_ = skinned || targeted;
     glUniform1i(u_target_deltas_, 2);
     glUniform1i(u_target_weights_, 3);
     glActiveTexture(GL_TEXTURE2);
@@ -1064,7 +1092,10 @@ void Renderer::use(const GpuMesh& mesh, const Camera& camera, float aspect, glm:
 }
 
 void Renderer::draw(const GpuMesh& mesh, const Camera& camera, float aspect, const DrawStyle& style, glm::vec3 offset) {
-    use(mesh, camera, aspect, offset);
+    // the baked normal map: not for a posed skin or morph targets, whose normals the map's rest
+    // pose does not follow
+    const bool mapped = style.normal_map && mesh.has_normal_map() && !posed(mesh);
+    use(mesh, camera, aspect, offset, mapped);
     glUniform1i(u_smooth_, style.smooth ? 1 : 0);
     glUniform1i(u_colour_mode_, style.error_map ? 3 : style.show_classes ? 1 : 0);
     glUniform1f(u_error_scale_, std::max(style.error_scale, 1e-9f));
@@ -1116,9 +1147,8 @@ void Renderer::draw_surface(const GpuMesh& mesh, const DrawStyle& style) {
         glUniform1i(u_colour_mode_, style.shading == Shading::Normals     ? 5
                                     : style.shading == Shading::UvChecker ? 6
                                                                           : 4);
-        // the file's normals when it has them (flat otherwise), or the baked map's: not for a
-        // posed skin or morph targets, whose normals the map's rest pose does not follow
-        const bool mapped = style.normal_map && mesh.has_normal_map() && !posed_;
+        // the file's normals when it has them (flat otherwise), or the baked map's
+        const bool mapped = style.normal_map && mesh.has_normal_map() && !posed(mesh);
         glUniform1i(u_smooth_, mesh.has_file_normals() || mapped ? 1 : 0);
         glUniform1i(u_normal_map_, mapped ? 1 : 0);
         glUniform1i(u_normal_maps_, 4);

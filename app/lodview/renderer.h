@@ -314,9 +314,14 @@ public:
     void draw_edges(const GpuMesh& mesh, const Camera& camera, float aspect, glm::vec3 colour);
 
 private:
-    /// The program and the frame's uniforms: the mesh's model, the camera, the instance offset.
-    void use(const GpuMesh& mesh, const Camera& camera, float aspect, glm::vec3 offset);
-    GLuint program_ = 0;
+    /// The program (`mapped`: the one that samples the baked normal map) and the frame's
+    /// uniforms: the mesh's model, the camera, the instance offset.
+    void use(const GpuMesh& mesh, const Camera& camera, float aspect, glm::vec3 offset, bool mapped = false);
+    /// The mesh is drawn skinned by the palette or moved by morph target weights.
+    bool posed(const GpuMesh& mesh) const;
+    /// The uniform locations below are `program`'s.
+    void locate(GLuint program);
+    GLuint program_ = 0, mapped_program_ = 0, located_ = 0;
     GLint u_model_ = -1, u_view_projection_ = -1, u_offset_ = -1, u_smooth_ = -1, u_colour_mode_ = -1, u_colour_ = -1,
           u_eye_ = -1, u_error_scale_ = -1, u_textures_ = -1, u_pass_ = -1, u_skinned_ = -1, u_palette_ = -1,
           u_morph_ = -1, u_fade_ = -1, u_fade_side_ = -1, u_morph_targets_ = -1, u_target_deltas_ = -1,
@@ -327,7 +332,6 @@ private:
     size_t palette_entries_ = 0;
     GLuint target_weights_buffer_ = 0, target_weights_texture_ = 0;
     size_t target_weights_ = 0;
-    bool posed_ = false; // the mesh in use() is drawn skinned or morphed
 };
 
 /// The bound framebuffer's coverage, width x height, one byte per pixel, top row first: 1 where
