@@ -1633,8 +1633,8 @@ std::string transition_table(const std::vector<std::string>& meshes, int frames)
     return t.str();
 }
 
-// The shading options in the field (docs/viewer.md, normal map): at tau = 1 px with the measured
-// error, the covered pixels that differ from the full-resolution frame when every level is drawn
+// The shading options in the field (docs/viewer.md, baked normal map): at tau = 1 and 0.5 px with
+// the measured error, the covered pixels that differ from the full-resolution frame when every level is drawn
 // flat, smooth with its own normals, smooth with the full resolution's, with the file's normals
 // (the appearance), and with the baked normal map; `meshes`: a name and a file.
 std::string shading_table(const std::vector<std::pair<std::string, std::string>>& meshes) {

@@ -78,7 +78,7 @@ int run_bake(const std::string& input, const std::string& out, int size, const I
     }
     for (const File& f : files)
         write_file_atomic(f.path, f.bytes);
-    const double overlap = map.covered_texels ? double(map.conflicting_texels) / double(map.covered_texels) : 0.0;
+    const double overlap = map.overlap();
     if (overlap > 0.01)
         std::fprintf(stderr,
                      "%s: warning: %.1f %% of the covered texels lie under two charts with different normals "

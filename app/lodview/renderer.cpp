@@ -447,7 +447,7 @@ void GpuMesh::set_normal_map(std::shared_ptr<const NormalMapTexture> map) {
 
 NormalMapTexture::NormalMapTexture(const lod::NormalMap& map) : layer_of_material_(map.layer_of_material) {
     if (map.empty()) return;
-    overlap_ = map.covered_texels ? double(map.conflicting_texels) / double(map.covered_texels) : 0.0;
+    overlap_ = map.overlap();
     glGenTextures(1, &texture_);
     glBindTexture(GL_TEXTURE_2D_ARRAY, texture_);
     // linear RGBA8, premultiplied by coverage (lod::NormalMap::layers): the mipmaps average the
@@ -486,7 +486,7 @@ std::shared_ptr<const NormalMapTexture> bake_normal_map_texture(const lod::Mesh&
         warnings->push_back("no texture coordinates to bake a normal map over: drawn with its own normals");
         return nullptr;
     }
-    const double overlap = map.covered_texels ? double(map.conflicting_texels) / double(map.covered_texels) : 0.0;
+    const double overlap = map.overlap();
     if (overlap > 0.01) {
         char line[240];
         std::snprintf(line, sizeof line,
@@ -1059,8 +1059,14 @@ bool Renderer::posed(const GpuMesh& mesh) const {
     return (mesh.skinned() && palette_entries_ > 0) || (mesh.has_targets() && target_weights_ == mesh.target_slots());
 }
 
-void Renderer::use(const GpuMesh& mesh, const Camera& camera, float aspect, glm::vec3 offset, bool mapped) {
-    const GLuint program = mapped ? mapped_program_ : program_;
+// The baked normal map: not for a posed skin or morph targets, whose normals the map's rest pose
+// does not follow.
+bool Renderer::mapped(const GpuMesh& mesh, const DrawStyle& style) const {
+    return style.normal_map && mesh.has_normal_map() && !posed(mesh);
+}
+
+void Renderer::use(const GpuMesh& mesh, const Camera& camera, float aspect, glm::vec3 offset, bool with_map) {
+    const GLuint program = with_map ? mapped_program_ : program_;
     locate(program);
     glUseProgram(program);
     glm::mat4 vp = camera.projection(aspect) * camera.view();
@@ -1092,10 +1098,7 @@ void Renderer::use(const GpuMesh& mesh, const Camera& camera, float aspect, glm:
 }
 
 void Renderer::draw(const GpuMesh& mesh, const Camera& camera, float aspect, const DrawStyle& style, glm::vec3 offset) {
-    // the baked normal map: not for a posed skin or morph targets, whose normals the map's rest
-    // pose does not follow
-    const bool mapped = style.normal_map && mesh.has_normal_map() && !posed(mesh);
-    use(mesh, camera, aspect, offset, mapped);
+    use(mesh, camera, aspect, offset, mapped(mesh, style));
     glUniform1i(u_smooth_, style.smooth ? 1 : 0);
     glUniform1i(u_colour_mode_, style.error_map ? 3 : style.show_classes ? 1 : 0);
     glUniform1f(u_error_scale_, std::max(style.error_scale, 1e-9f));
@@ -1148,12 +1151,12 @@ void Renderer::draw_surface(const GpuMesh& mesh, const DrawStyle& style) {
                                     : style.shading == Shading::UvChecker ? 6
                                                                           : 4);
         // the file's normals when it has them (flat otherwise), or the baked map's
-        const bool mapped = style.normal_map && mesh.has_normal_map() && !posed(mesh);
-        glUniform1i(u_smooth_, mesh.has_file_normals() || mapped ? 1 : 0);
-        glUniform1i(u_normal_map_, mapped ? 1 : 0);
+        const bool with_map = mapped(mesh, style);
+        glUniform1i(u_smooth_, mesh.has_file_normals() || with_map ? 1 : 0);
+        glUniform1i(u_normal_map_, with_map ? 1 : 0);
         glUniform1i(u_normal_maps_, 4);
         glUniform1i(u_pass_, 0);
-        mesh.draw_appearance(mapped);
+        mesh.draw_appearance(with_map);
         if (mesh.has_blend() && style.shading == Shading::Appearance) {
             // glTF alphaMode BLEND: after the opaque fragments, blended over them, in the
             // level's triangle order (not sorted by depth), writing depth as three.js does by
@@ -1162,7 +1165,7 @@ void Renderer::draw_surface(const GpuMesh& mesh, const DrawStyle& style) {
             glUniform1i(u_pass_, 1);
             glEnable(GL_BLEND);
             glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-            mesh.draw_appearance(mapped);
+            mesh.draw_appearance(with_map);
             glDisable(GL_BLEND);
             glUniform1i(u_pass_, 0);
         }

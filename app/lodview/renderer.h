@@ -130,8 +130,8 @@ private:
 
 /// The baked normal map of `base` (lod::bake_normal_map at `size` texels a side) on the GPU, or
 /// null with a line in `warnings` when the mesh has no texture coordinates; a line too when
-/// charts overlap on more than 1 % of the covered texels (those pixels shade with one chart's
-/// normals).
+/// charts overlap on more than 1 % of the covered texels (left off the map, those pixels keep
+/// the level's own normals).
 std::shared_ptr<const NormalMapTexture> bake_normal_map_texture(const lod::Mesh& base, int size,
                                                                 std::vector<std::string>* warnings);
 
@@ -314,11 +314,13 @@ public:
     void draw_edges(const GpuMesh& mesh, const Camera& camera, float aspect, glm::vec3 colour);
 
 private:
-    /// The program (`mapped`: the one that samples the baked normal map) and the frame's
+    /// The program (`with_map`: the one that samples the baked normal map) and the frame's
     /// uniforms: the mesh's model, the camera, the instance offset.
-    void use(const GpuMesh& mesh, const Camera& camera, float aspect, glm::vec3 offset, bool mapped = false);
+    void use(const GpuMesh& mesh, const Camera& camera, float aspect, glm::vec3 offset, bool with_map = false);
     /// The mesh is drawn skinned by the palette or moved by morph target weights.
     bool posed(const GpuMesh& mesh) const;
+    /// `style` asks for the baked normal map, `mesh` has one and is not posed.
+    bool mapped(const GpuMesh& mesh, const DrawStyle& style) const;
     /// The uniform locations below are `program`'s.
     void locate(GLuint program);
     GLuint program_ = 0, mapped_program_ = 0, located_ = 0;

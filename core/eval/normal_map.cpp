@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <limits>
 
 namespace lod {
@@ -36,6 +35,7 @@ public:
                 a /= len;
                 b /= len;
             }
+            len_[k] = len;
             a_[k] = a;
             b_[k] = b;
             c_[k] = -(a * u[0] + b * u[1]);
@@ -51,12 +51,8 @@ public:
         }
         if (!flat_ && e[0] >= 0 && e[1] >= 0 && e[2] >= 0) {
             // inside: the barycentric weight of corner k is its sub-triangle's share of the area
-            for (int k = 0; k < 3; ++k) {
-                const double* u = q_[(k + 1) % 3];
-                const double* v = q_[(k + 2) % 3];
-                const double len = std::sqrt((v[0] - u[0]) * (v[0] - u[0]) + (v[1] - u[1]) * (v[1] - u[1]));
-                b[k] = e[k] * len / area2_;
-            }
+            for (int k = 0; k < 3; ++k)
+                b[k] = e[k] * len_[k] / area2_;
             const double sum = b[0] + b[1] + b[2];
             for (int k = 0; k < 3; ++k)
                 b[k] /= sum;
@@ -84,7 +80,7 @@ public:
 
 private:
     const double (&q_)[3][2];
-    double a_[3], b_[3], c_[3], area2_ = 0;
+    double a_[3], b_[3], c_[3], len_[3], area2_ = 0; // len_: each edge's length
     bool flat_ = false;
 };
 
@@ -141,17 +137,7 @@ NormalMap bake_normal_map(const Mesh& base, const NormalMapOptions& options) {
         of_layer[size_t(map.layer_of_material[m])].push_back(uint32_t(t));
     }
     // the shading normal at each corner: the file's, else the smooth vertex normal
-    std::vector<float> smooth;
-    if (w.normal.empty()) {
-        std::vector<double> area = area_weighted_normals(base);
-        smooth.resize(area.size());
-        for (size_t v = 0; v < base.vertex_count(); ++v) {
-            double len = std::sqrt(area[3 * v] * area[3 * v] + area[3 * v + 1] * area[3 * v + 1] +
-                                   area[3 * v + 2] * area[3 * v + 2]);
-            for (int k = 0; k < 3; ++k)
-                smooth[3 * v + size_t(k)] = len > 0 ? float(area[3 * v + size_t(k)] / len) : 0.0f;
-        }
-    }
+    const std::vector<float> smooth = w.normal.empty() ? smooth_vertex_normals(base) : std::vector<float>();
     auto corner_normal = [&](size_t corner) -> const float* {
         return w.normal.empty() ? &smooth[3 * size_t(base.indices[corner])] : &w.normal[3 * size_t(w.corner[corner])];
     };

@@ -360,6 +360,17 @@ std::vector<double> area_weighted_normals(const Mesh& mesh) {
     return sum;
 }
 
+std::vector<float> smooth_vertex_normals(const Mesh& mesh) {
+    const std::vector<double> n = area_weighted_normals(mesh);
+    std::vector<float> out(n.size());
+    for (size_t v = 0; v < mesh.vertex_count(); ++v) {
+        double l = std::sqrt(n[3 * v] * n[3 * v] + n[3 * v + 1] * n[3 * v + 1] + n[3 * v + 2] * n[3 * v + 2]);
+        for (int q = 0; q < 3; ++q)
+            out[3 * v + size_t(q)] = l > 0 ? float(n[3 * v + size_t(q)] / l) : 0.0f;
+    }
+    return out;
+}
+
 double bounding_box_diagonal(const float* positions, size_t vertex_count) {
     if (vertex_count == 0) return 0.0;
     double lo[3] = {positions[0], positions[1], positions[2]};

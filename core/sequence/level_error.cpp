@@ -34,15 +34,7 @@ LevelErrorMeter::LevelErrorMeter(const Mesh& base, const LevelErrorOptions& opti
     // the base's shading normal at each face sample: its wedge normals interpolated, or its
     // smooth vertex normals (area-weighted, as lodview's), at the triangle the sample lies on
     const bool wedge_normals = !base.wedges.normal.empty();
-    if (!wedge_normals) {
-        const std::vector<double> n = area_weighted_normals(base);
-        vertex_normals_.resize(n.size());
-        for (size_t v = 0; v < base.vertex_count(); ++v) {
-            double l = std::sqrt(n[3 * v] * n[3 * v] + n[3 * v + 1] * n[3 * v + 1] + n[3 * v + 2] * n[3 * v + 2]);
-            for (int q = 0; q < 3; ++q)
-                vertex_normals_[3 * v + size_t(q)] = l > 0 ? float(n[3 * v + size_t(q)] / l) : 0.0f;
-        }
-    }
+    if (!wedge_normals) vertex_normals_ = smooth_vertex_normals(base);
     if (!base.wedges.uv.empty()) {
         textured_base_ = &base;
         uv_locator_ = std::make_unique<detail::UvLocator>(base);

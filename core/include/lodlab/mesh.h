@@ -180,6 +180,9 @@ std::string attribute_summary(const Mesh& mesh);
 /// Per vertex, the sum of the cross products of its triangles' edges (twice their area vectors):
 /// its area-weighted normal, not normalised (3 per vertex; zero for a vertex no triangle uses).
 std::vector<double> area_weighted_normals(const Mesh& mesh);
+/// The same normalised: each vertex's unit smooth normal (3 per vertex; zero for a vertex whose
+/// area-weighted normal is zero).
+std::vector<float> smooth_vertex_normals(const Mesh& mesh);
 
 /// Axis-aligned bounding box diagonal length of the vertices (0 for an empty mesh).
 double bounding_box_diagonal(const float* positions, size_t vertex_count);

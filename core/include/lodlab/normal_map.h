@@ -54,6 +54,8 @@ struct NormalMap {
     size_t conflicting_texels = 0;
 
     bool empty() const { return layers.empty(); }
+    /// The share of the covered texels that two charts hold (0 for an empty map).
+    double overlap() const { return covered_texels ? double(conflicting_texels) / double(covered_texels) : 0.0; }
     /// The unit normal the map holds at texel (x, y) of `layer`, false off every chart.
     bool normal_at(int layer, int x, int y, float n[3]) const;
 };
